@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.16)
+
+# The project version is the single source of truth for every version number: the generated
+# <mofb/version.h>, the shared library's file name, pkg-config and the CMake package.
+project(mofb VERSION 1.0.0 DESCRIPTION "Zero-shot multi-objective RL with Forward-Backward agents"
+        LANGUAGES C CXX)
+
+# The ABI number (libmofb.so.N). Bumped only on an incompatible ABI change; see
+# docs/api-stability.md.
+set(MOFB_SOVERSION 1)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  # Optimised and with debug info: the ABI tools need DWARF.
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(MOFB_BUILD_TESTS "Build the test suites" ON)
+option(MOFB_BUILD_TOOLS "Build the mofb command-line tool" ON)
+option(MOFB_BUILD_EXAMPLES "Build the examples" ON)
+option(MOFB_BUILD_BENCH "Build the benchmark programs" ON)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_C_STANDARD 99)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+include(GNUInstallDirs)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+add_subdirectory(src)
+include(cmake/install.cmake)
+if(MOFB_BUILD_TOOLS)
+  add_subdirectory(tools)
+endif()
+if(MOFB_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(MOFB_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(MOFB_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

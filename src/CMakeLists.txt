@@ -1,0 +1,53 @@
+# The version header is generated from project(VERSION).
+configure_file(${PROJECT_SOURCE_DIR}/include/mofb/version.h.in
+               ${PROJECT_BINARY_DIR}/include/mofb/version.h @ONLY)
+
+set(MOFB_PUBLIC_INCLUDE_DIRS ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/include)
+
+# --- The C++ core: knows nothing of the C ABI. Tests link these objects directly. ----------
+add_library(mofb_core OBJECT
+  core/env/environment.cpp
+  core/env/deep_sea_treasure.cpp
+  core/env/fruit_tree.cpp
+  core/env/fruit_tree_leaves.cpp
+  core/env/registry.cpp
+  core/env/reference_front.cpp
+  core/pareto/dominance.cpp
+  core/pareto/hypervolume.cpp
+  core/pareto/indicators.cpp
+  core/pareto/weights.cpp
+)
+target_include_directories(mofb_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(mofb_core PUBLIC Eigen3::Eigen)
+target_compile_options(mofb_core PRIVATE -Wall -Wextra)
+set_target_properties(mofb_core PROPERTIES
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+
+# --- The shared library: the C shims plus the core objects. ---------------------------------
+set(MOFB_VERSION_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/libmofb.map)
+add_library(mofb SHARED
+  capi/status.cpp
+  capi/version.cpp
+  capi/env_api.cpp
+  capi/callback_env.cpp
+  capi/pareto_api.cpp
+  $<TARGET_OBJECTS:mofb_core>
+)
+add_library(mofb::mofb ALIAS mofb)
+target_include_directories(mofb
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+         $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(mofb PRIVATE Eigen3::Eigen)
+target_compile_definitions(mofb PRIVATE MOFB_BUILDING_LIBRARY)
+target_compile_options(mofb PRIVATE -Wall -Wextra)
+target_link_options(mofb PRIVATE
+  LINKER:--version-script=${MOFB_VERSION_SCRIPT} LINKER:--no-undefined)
+set_target_properties(mofb PROPERTIES
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${MOFB_SOVERSION}
+  C_VISIBILITY_PRESET hidden
+  CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON
+  LINK_DEPENDS ${MOFB_VERSION_SCRIPT})

@@ -1,0 +1,151 @@
+// User-defined environments: a core Environment whose dynamics are C callbacks.
+#include <string>
+#include <vector>
+
+#include "capi/env_handle.h"
+#include "capi/guard.h"
+
+namespace {
+
+using mofb::core::Error;
+using mofb::core::ErrorKind;
+
+constexpr std::size_t kCallbacksSize10 = sizeof(mofb_env_callbacks);
+constexpr std::size_t kEnvSpecSize10 = sizeof(mofb_env_spec);
+
+// Owns one user_data pointer and calls the user's destroy exactly once.
+class UserData {
+ public:
+  UserData(void* data, void (*destroy)(void*)) : data_(data), destroy_(destroy) {}
+  ~UserData() {
+    if (destroy_ != nullptr) destroy_(data_);
+  }
+  UserData(const UserData&) = delete;
+  UserData& operator=(const UserData&) = delete;
+  void* get() const { return data_; }
+
+ private:
+  void* data_;
+  void (*destroy_)(void*);
+};
+
+class CallbackEnvironment final : public mofb::core::Environment {
+ public:
+  CallbackEnvironment(mofb::core::EnvSpec spec, const mofb_env_callbacks& callbacks,
+                      std::unique_ptr<UserData> user_data)
+      : Environment(std::move(spec)), callbacks_(callbacks), user_data_(std::move(user_data)) {}
+
+  std::unique_ptr<Environment> clone() const override {
+    if (callbacks_.clone == nullptr) {
+      throw Error(ErrorKind::not_supported, "environment '" + spec().name +
+                                                "' cannot be cloned: it has no clone callback");
+    }
+    void* copy = nullptr;
+    const int code = callbacks_.clone(user_data_->get(), &copy);
+    // Own the copy before anything else can fail, so that destroy runs exactly once.
+    auto copy_owner = std::make_unique<UserData>(copy, code == 0 ? callbacks_.destroy : nullptr);
+    check(code, "clone");
+    return std::make_unique<CallbackEnvironment>(spec(), callbacks_, std::move(copy_owner));
+  }
+
+ protected:
+  void do_reset(std::uint64_t seed, double* obs) override {
+    check(callbacks_.reset(user_data_->get(), seed, obs, spec().obs_dim), "reset");
+  }
+
+  mofb::core::StepOutcome do_step(int action, double* obs, double* reward) override {
+    int32_t terminated = 0;
+    int32_t truncated = 0;
+    check(callbacks_.step(user_data_->get(), action, obs, spec().obs_dim, reward,
+                          spec().reward_dim, &terminated, &truncated),
+          "step");
+    mofb::core::StepOutcome outcome;
+    outcome.terminated = terminated != 0;
+    outcome.truncated = truncated != 0;
+    return outcome;
+  }
+
+ private:
+  void check(int code, const char* callback) const {
+    if (code != 0) {
+      throw Error(ErrorKind::callback, "callback '" + std::string(callback) +
+                                           "' of environment '" + spec().name +
+                                           "' failed with code " + std::to_string(code));
+    }
+  }
+
+  mofb_env_callbacks callbacks_;
+  std::unique_ptr<UserData> user_data_;
+};
+
+mofb::core::EnvSpec core_spec(const mofb_env_spec& spec) {
+  using mofb::capi::fail;
+  if (spec.obs_dim == 0) fail(MOFB_EINVAL, "spec->obs_dim must be >= 1");
+  if (spec.num_actions == 0) fail(MOFB_EINVAL, "spec->num_actions must be >= 1");
+  if (spec.reward_dim == 0) fail(MOFB_EINVAL, "spec->reward_dim must be >= 1");
+  mofb::core::EnvSpec out;
+  out.name = spec.name != nullptr ? spec.name : "custom";
+  out.obs_dim = spec.obs_dim;
+  out.num_actions = spec.num_actions;
+  out.reward_dim = spec.reward_dim;
+  out.max_steps = spec.max_steps;
+  if (spec.objective_names != nullptr) {
+    for (uint32_t i = 0; i < spec.reward_dim; ++i) {
+      if (spec.objective_names[i] == nullptr) {
+        fail(MOFB_EINVAL, "spec->objective_names[" + std::to_string(i) + "] is NULL");
+      }
+      out.objective_names.emplace_back(spec.objective_names[i]);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+extern "C" {
+
+mofb_status mofb_env_callbacks_init(mofb_env_callbacks* callbacks, size_t struct_size) {
+  return mofb::capi::guarded(__func__, [&] {
+    const mofb_env_callbacks defaults = MOFB_ENV_CALLBACKS_INIT;
+    mofb::capi::init_versioned(callbacks, struct_size, defaults, kCallbacksSize10, "callbacks");
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_env_create_custom(mofb_env** out, const mofb_env_spec* spec,
+                                   const mofb_env_callbacks* callbacks, void* user_data) {
+  // Take ownership of user_data first: whatever fails below, destroy runs exactly once.
+  void (*destroy)(void*) = nullptr;
+  if (callbacks != nullptr && callbacks->struct_size >= kCallbacksSize10) {
+    destroy = callbacks->destroy;
+  }
+  std::unique_ptr<UserData> owner;
+  const mofb_status status = mofb::capi::guarded(__func__, [&] {
+    owner = std::make_unique<UserData>(user_data, destroy);
+    return MOFB_OK;
+  });
+  if (status != MOFB_OK) {
+    if (destroy != nullptr) destroy(user_data);
+    if (out != nullptr) *out = nullptr;
+    return status;
+  }
+  return mofb::capi::guarded(__func__, [&] {
+    using mofb::capi::fail;
+    mofb::capi::require_arg(out, "out");
+    *out = nullptr;
+    mofb::capi::require_arg(spec, "spec");
+    mofb::capi::require_arg(callbacks, "callbacks");
+    mofb_env_spec spec_copy = MOFB_ENV_SPEC_INIT;
+    mofb::capi::read_versioned(spec_copy, spec, kEnvSpecSize10, "spec");
+    mofb_env_callbacks table = MOFB_ENV_CALLBACKS_INIT;
+    mofb::capi::read_versioned(table, callbacks, kCallbacksSize10, "callbacks");
+    if (table.reset == nullptr) fail(MOFB_EINVAL, "callbacks->reset is NULL");
+    if (table.step == nullptr) fail(MOFB_EINVAL, "callbacks->step is NULL");
+    auto environment =
+        std::make_unique<CallbackEnvironment>(core_spec(spec_copy), table, std::move(owner));
+    mofb::capi::publish_env(out, std::move(environment));
+    return MOFB_OK;
+  });
+}
+
+}  // extern "C"

@@ -1,0 +1,315 @@
+// The C API of environments: built-in creation, description, episodes, reference fronts.
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "capi/env_handle.h"
+#include "capi/guard.h"
+#include "core/env/reference_front.h"
+#include "core/env/registry.h"
+
+using mofb::capi::fail;
+using mofb::capi::guarded;
+using mofb::capi::require_arg;
+using mofb::capi::require_array;
+
+mofb_env::mofb_env(std::unique_ptr<mofb::core::Environment> environment)
+    : impl(std::move(environment)) {
+  for (const std::string& name : impl->spec().objective_names) {
+    objective_name_ptrs.push_back(name.c_str());
+  }
+}
+
+namespace mofb::capi {
+
+void publish_env(mofb_env** out, std::unique_ptr<core::Environment> environment) {
+  *out = new mofb_env(std::move(environment));
+}
+
+}  // namespace mofb::capi
+
+namespace {
+
+// The first published layouts (libmofb 1.0).
+constexpr std::size_t kEnvOptionsSize10 = sizeof(mofb_env_options);
+constexpr std::size_t kEnvSpecSize10 = sizeof(mofb_env_spec);
+
+const mofb::core::Environment& env_ref(const mofb_env* env, const char* name = "env") {
+  require_arg(env, name);
+  return *env->impl;
+}
+
+mofb::core::Environment& env_ref(mofb_env* env, const char* name = "env") {
+  require_arg(env, name);
+  return *env->impl;
+}
+
+void write_flag(int32_t* out, bool value) {
+  if (out != nullptr) *out = value ? 1 : 0;
+}
+
+// Validates the handles of a batch call; all must share the first one's dimensions.
+const mofb::core::EnvSpec& batch_spec(mofb_env* const* envs, std::size_t num_envs) {
+  require_arg(envs, "envs");
+  if (num_envs == 0) fail(MOFB_ERANGE, "num_envs is 0");
+  for (std::size_t i = 0; i < num_envs; ++i) {
+    if (envs[i] == nullptr) fail(MOFB_EINVAL, "envs[" + std::to_string(i) + "] is NULL");
+  }
+  const mofb::core::EnvSpec& first = envs[0]->impl->spec();
+  for (std::size_t i = 1; i < num_envs; ++i) {
+    const mofb::core::EnvSpec& other = envs[i]->impl->spec();
+    if (other.obs_dim != first.obs_dim || other.reward_dim != first.reward_dim ||
+        other.num_actions != first.num_actions) {
+      fail(MOFB_EINVAL, "envs[" + std::to_string(i) +
+                            "] has different dimensions from envs[0]");
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (envs[j] == envs[i]) {
+        fail(MOFB_EINVAL, "envs[" + std::to_string(i) + "] repeats envs[" + std::to_string(j) + "]");
+      }
+    }
+  }
+  return first;
+}
+
+}  // namespace
+
+extern "C" {
+
+mofb_status mofb_env_options_init(mofb_env_options* opts, size_t struct_size) {
+  return guarded(__func__, [&] {
+    const mofb_env_options defaults = MOFB_ENV_OPTIONS_INIT;
+    mofb::capi::init_versioned(opts, struct_size, defaults, kEnvOptionsSize10, "opts");
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_env_spec_init(mofb_env_spec* spec, size_t struct_size) {
+  return guarded(__func__, [&] {
+    const mofb_env_spec defaults = MOFB_ENV_SPEC_INIT;
+    mofb::capi::init_versioned(spec, struct_size, defaults, kEnvSpecSize10, "spec");
+    return MOFB_OK;
+  });
+}
+
+size_t mofb_env_builtin_count(void) { return mofb::core::builtin_environments().size(); }
+
+mofb_status mofb_env_builtin_id(const char** out, size_t index) {
+  return guarded(__func__, [&] {
+    require_arg(out, "out");
+    *out = nullptr;
+    const auto& list = mofb::core::builtin_environments();
+    if (index >= list.size()) {
+      fail(MOFB_ERANGE, "index " + std::to_string(index) + " is out of range [0, " +
+                            std::to_string(list.size()) + ")");
+    }
+    *out = list[index].id;
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_env_create(mofb_env** out, const char* id, const mofb_env_options* opts) {
+  return guarded(__func__, [&] {
+    require_arg(out, "out");
+    *out = nullptr;
+    require_arg(id, "id");
+    mofb_env_options options = MOFB_ENV_OPTIONS_INIT;
+    mofb::capi::read_versioned(options, opts, kEnvOptionsSize10, "opts");
+    mofb::core::BuiltinOptions builtin;
+    switch (options.obs_mode) {
+      case MOFB_OBS_RAW: builtin.obs_mode = mofb::core::ObsMode::raw; break;
+      case MOFB_OBS_SCALED: builtin.obs_mode = mofb::core::ObsMode::scaled; break;
+      default:
+        fail(MOFB_EINVAL, "opts->obs_mode " + std::to_string(options.obs_mode) +
+                              " is not a mofb_obs_mode");
+    }
+    builtin.max_steps = options.max_steps;
+    mofb::capi::publish_env(out, mofb::core::make_builtin(id, builtin));
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_env_clone(mofb_env** out, const mofb_env* env) {
+  return guarded(__func__, [&] {
+    require_arg(out, "out");
+    *out = nullptr;
+    mofb::capi::publish_env(out, env_ref(env).clone());
+    return MOFB_OK;
+  });
+}
+
+void mofb_env_destroy(mofb_env* env) { delete env; }
+
+mofb_status mofb_env_get_spec(mofb_env_spec* out, const mofb_env* env) {
+  return guarded(__func__, [&] {
+    require_arg(out, "out");
+    const mofb::core::EnvSpec& spec = env_ref(env).spec();
+    if (out->struct_size < kEnvSpecSize10) {
+      fail(MOFB_EVERSION, "out->struct_size " + std::to_string(out->struct_size) +
+                              " unsupported (min " + std::to_string(kEnvSpecSize10) +
+                              "); initialise it with MOFB_ENV_SPEC_INIT");
+    }
+    mofb_env_spec full = MOFB_ENV_SPEC_INIT;
+    full.obs_dim = static_cast<uint32_t>(spec.obs_dim);
+    full.num_actions = static_cast<uint32_t>(spec.num_actions);
+    full.reward_dim = static_cast<uint32_t>(spec.reward_dim);
+    full.max_steps = spec.max_steps;
+    full.name = spec.name.c_str();
+    full.objective_names = env->objective_name_ptrs.data();
+    // A caller compiled against a newer header keeps its own struct_size and unknown tail.
+    const uint32_t caller_size = out->struct_size;
+    std::memcpy(out, &full, caller_size < sizeof(full) ? caller_size : sizeof(full));
+    out->struct_size = caller_size;
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_env_objective_name(const char** out, const mofb_env* env, size_t index) {
+  return guarded(__func__, [&] {
+    require_arg(out, "out");
+    *out = nullptr;
+    const mofb::core::EnvSpec& spec = env_ref(env).spec();
+    if (index >= spec.reward_dim) {
+      fail(MOFB_ERANGE, "index " + std::to_string(index) + " is out of range [0, " +
+                            std::to_string(spec.reward_dim) + ")");
+    }
+    *out = spec.objective_names[index].c_str();
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_env_obs_bounds(double* low_out, double* high_out, size_t len,
+                                const mofb_env* env) {
+  return guarded(__func__, [&] {
+    const mofb::core::EnvSpec& spec = env_ref(env).spec();
+    require_array(low_out, len, spec.obs_dim, "low_out", "len");
+    require_arg(high_out, "high_out");
+    std::copy(spec.obs_low.begin(), spec.obs_low.end(), low_out);
+    std::copy(spec.obs_high.begin(), spec.obs_high.end(), high_out);
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_env_reward_bounds(double* low_out, double* high_out, size_t len,
+                                   const mofb_env* env) {
+  return guarded(__func__, [&] {
+    const mofb::core::EnvSpec& spec = env_ref(env).spec();
+    require_array(low_out, len, spec.reward_dim, "low_out", "len");
+    require_arg(high_out, "high_out");
+    std::copy(spec.reward_low.begin(), spec.reward_low.end(), low_out);
+    std::copy(spec.reward_high.begin(), spec.reward_high.end(), high_out);
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_env_reset(double* obs_out, size_t obs_len, mofb_env* env, uint64_t seed) {
+  return guarded(__func__, [&] {
+    mofb::core::Environment& e = env_ref(env);
+    require_array(obs_out, obs_len, e.spec().obs_dim, "obs_out", "obs_len");
+    e.reset(seed, obs_out);
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_env_step(double* obs_out, size_t obs_len, double* reward_out,
+                          size_t reward_len, int32_t* terminated_out, int32_t* truncated_out,
+                          mofb_env* env, int32_t action) {
+  return guarded(__func__, [&] {
+    mofb::core::Environment& e = env_ref(env);
+    require_array(obs_out, obs_len, e.spec().obs_dim, "obs_out", "obs_len");
+    require_array(reward_out, reward_len, e.spec().reward_dim, "reward_out", "reward_len");
+    const mofb::core::StepOutcome outcome = e.step(action, obs_out, reward_out);
+    write_flag(terminated_out, outcome.terminated);
+    write_flag(truncated_out, outcome.truncated);
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_env_reset_batch(double* obs_out, size_t obs_len, mofb_env* const* envs,
+                                 size_t num_envs, uint64_t seed) {
+  return guarded(__func__, [&] {
+    const mofb::core::EnvSpec& spec = batch_spec(envs, num_envs);
+    require_array(obs_out, obs_len, mofb::capi::checked_product(num_envs, spec.obs_dim, "obs_len"),
+                  "obs_out", "obs_len");
+    for (std::size_t i = 0; i < num_envs; ++i) {
+      envs[i]->impl->reset(seed + i, obs_out + i * spec.obs_dim);
+    }
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_env_step_batch(double* obs_out, size_t obs_len, double* reward_out,
+                                size_t reward_len, int32_t* terminated_out,
+                                int32_t* truncated_out, size_t flags_len, mofb_env* const* envs,
+                                size_t num_envs, const int32_t* actions, size_t actions_len) {
+  return guarded(__func__, [&] {
+    const mofb::core::EnvSpec& spec = batch_spec(envs, num_envs);
+    using mofb::capi::checked_product;
+    require_array(obs_out, obs_len, checked_product(num_envs, spec.obs_dim, "obs_len"),
+                  "obs_out", "obs_len");
+    require_array(reward_out, reward_len, checked_product(num_envs, spec.reward_dim, "reward_len"),
+                  "reward_out", "reward_len");
+    require_array(actions, actions_len, num_envs, "actions", "actions_len");
+    if ((terminated_out != nullptr || truncated_out != nullptr) && flags_len != num_envs) {
+      fail(MOFB_ERANGE, "flags_len is " + std::to_string(flags_len) + ", expected " +
+                            std::to_string(num_envs));
+    }
+    for (std::size_t i = 0; i < num_envs; ++i) {
+      const mofb::core::Environment& e = *envs[i]->impl;
+      if (!e.episode_running()) {
+        fail(MOFB_ESTATE, "envs[" + std::to_string(i) + "] has no running episode; reset it first");
+      }
+      if (actions[i] < 0 || static_cast<std::size_t>(actions[i]) >= spec.num_actions) {
+        fail(MOFB_ERANGE, "actions[" + std::to_string(i) + "] = " + std::to_string(actions[i]) +
+                              " is out of range [0, " + std::to_string(spec.num_actions) + ")");
+      }
+    }
+    for (std::size_t i = 0; i < num_envs; ++i) {
+      const mofb::core::StepOutcome outcome = envs[i]->impl->step(
+          actions[i], obs_out + i * spec.obs_dim, reward_out + i * spec.reward_dim);
+      if (terminated_out != nullptr) write_flag(terminated_out + i, outcome.terminated);
+      if (truncated_out != nullptr) write_flag(truncated_out + i, outcome.truncated);
+    }
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_env_episode_steps(uint64_t* out, const mofb_env* env) {
+  return guarded(__func__, [&] {
+    require_arg(out, "out");
+    *out = env_ref(env).episode_steps();
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_env_reference_front(double* points_out, size_t points_len,
+                                     size_t* num_points_out, const mofb_env* env, double gamma,
+                                     const uint32_t* objectives, size_t num_objectives,
+                                     uint32_t flags) {
+  return guarded(__func__, [&] {
+    require_arg(num_points_out, "num_points_out");
+    *num_points_out = 0;
+    const mofb::core::Environment& e = env_ref(env);
+    if (num_objectives != 0) require_arg(objectives, "objectives");
+    if ((flags & ~MOFB_FRONT_NONDOMINATED) != 0) {
+      fail(MOFB_EINVAL, "flags has unknown bits " +
+                            std::to_string(flags & ~MOFB_FRONT_NONDOMINATED));
+    }
+    std::vector<std::size_t> selection(objectives, objectives + num_objectives);
+    const mofb::core::PointSet front = mofb::core::reference_front(
+        e, gamma, selection, (flags & MOFB_FRONT_NONDOMINATED) != 0);
+    *num_points_out = front.size();
+    if (points_out == nullptr && points_len == 0) return MOFB_OK;
+    require_arg(points_out, "points_out");
+    if (points_len < front.values.size()) {
+      fail(MOFB_ERANGE, "points_len is " + std::to_string(points_len) + ", need " +
+                            std::to_string(front.values.size()) + " (" +
+                            std::to_string(front.size()) + " points of dimension " +
+                            std::to_string(front.dim) + ")");
+    }
+    std::copy(front.values.begin(), front.values.end(), points_out);
+    return MOFB_OK;
+  });
+}
+
+}  // extern "C"

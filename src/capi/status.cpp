@@ -1,0 +1,81 @@
+// Status strings and the thread-local last error.
+#include <string>
+
+#include "capi/guard.h"
+
+namespace mofb::capi {
+namespace {
+
+struct LastError {
+  mofb_status status = MOFB_OK;
+  std::string message;
+};
+
+LastError& last_error() {
+  thread_local LastError error;
+  return error;
+}
+
+}  // namespace
+
+mofb_status set_error(mofb_status status, const std::string& message) {
+  LastError& error = last_error();
+  error.status = status;
+  try {
+    error.message = message;
+  } catch (...) {
+    // Out of memory while recording the message: keep the status, drop the text.
+    error.message.clear();
+  }
+  return status;
+}
+
+mofb_status status_for(core::ErrorKind kind) {
+  switch (kind) {
+    case core::ErrorKind::invalid_argument: return MOFB_EINVAL;
+    case core::ErrorKind::out_of_range: return MOFB_ERANGE;
+    case core::ErrorKind::bad_state: return MOFB_ESTATE;
+    case core::ErrorKind::version: return MOFB_EVERSION;
+    case core::ErrorKind::not_supported: return MOFB_ENOTSUP;
+    case core::ErrorKind::io: return MOFB_EIO;
+    case core::ErrorKind::callback: return MOFB_ECALLBACK;
+    case core::ErrorKind::canceled: return MOFB_ECANCELED;
+    case core::ErrorKind::not_found: return MOFB_ENOTFOUND;
+    case core::ErrorKind::internal: return MOFB_EINTERNAL;
+  }
+  return MOFB_EINTERNAL;
+}
+
+}  // namespace mofb::capi
+
+extern "C" {
+
+const char* mofb_status_str(mofb_status status) {
+  switch (status) {
+    case MOFB_OK: return "success";
+    case MOFB_EINVAL: return "invalid argument";
+    case MOFB_ENOMEM: return "out of memory";
+    case MOFB_ERANGE: return "length or index out of range";
+    case MOFB_ESTATE: return "invalid call order";
+    case MOFB_EVERSION: return "unsupported version or struct size";
+    case MOFB_ENOTSUP: return "operation not supported";
+    case MOFB_EIO: return "input/output error";
+    case MOFB_ECALLBACK: return "user callback failed";
+    case MOFB_ECANCELED: return "operation cancelled";
+    case MOFB_EINTERNAL: return "internal error";
+    case MOFB_ENOTFOUND: return "not found";
+  }
+  return "unknown status";
+}
+
+const char* mofb_last_error(void) { return mofb::capi::last_error().message.c_str(); }
+
+mofb_status mofb_last_status(void) { return mofb::capi::last_error().status; }
+
+void mofb_clear_error(void) {
+  mofb::capi::LastError& error = mofb::capi::last_error();
+  error.status = MOFB_OK;
+  error.message.clear();
+}
+
+}  // extern "C"

@@ -1,0 +1,87 @@
+// The environment interface of the libmofb core.
+//
+// Environment is an episodic MDP with a real observation vector, discrete actions and a vector
+// reward. The public reset()/step() enforce the episode protocol for every implementation
+// (non-virtual interface): no step before reset or after the episode ended, actions in range,
+// the step limit (truncation, as Gymnasium's TimeLimit reports it) and finite outputs.
+// Implementations supply only the dynamics in do_reset()/do_step().
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/pareto/point_set.h"
+
+namespace mofb::core {
+
+struct EnvSpec {
+  std::string name;
+  std::size_t obs_dim = 0;
+  std::size_t num_actions = 0;
+  std::size_t reward_dim = 0;
+  std::uint32_t max_steps = 0;  // 0 = no step limit
+  std::vector<std::string> objective_names;
+  std::vector<double> obs_low, obs_high;        // obs_dim each
+  std::vector<double> reward_low, reward_high;  // reward_dim each
+};
+
+// Fills the bounds with -inf/+inf and the objective names with "objective_<i>" where missing,
+// and checks the dimensions (each >= 1). Throws Error on an invalid spec.
+void complete_spec(EnvSpec& spec);
+
+struct StepOutcome {
+  bool terminated = false;  // a true terminal state: no future reward
+  bool truncated = false;   // the step limit was reached
+};
+
+// How built-in environments encode observations.
+enum class ObsMode { raw, scaled };
+
+struct BuiltinOptions {
+  ObsMode obs_mode = ObsMode::raw;
+  std::uint32_t max_steps = 0;  // 0 = the environment's registered limit
+};
+
+class Environment {
+ public:
+  explicit Environment(EnvSpec spec);
+  virtual ~Environment() = default;
+  Environment(const Environment&) = delete;
+  Environment& operator=(const Environment&) = delete;
+
+  const EnvSpec& spec() const { return spec_; }
+
+  // Starts an episode; obs receives obs_dim values.
+  void reset(std::uint64_t seed, double* obs);
+
+  // Advances the episode; obs receives obs_dim values and reward reward_dim values.
+  StepOutcome step(std::int64_t action, double* obs, double* reward);
+
+  std::uint64_t episode_steps() const { return steps_; }
+  bool episode_running() const { return state_ == State::running; }
+
+  // A new, independent environment of the same kind in its initial (not yet reset) state.
+  virtual std::unique_ptr<Environment> clone() const = 0;
+
+  // The known Pareto front of expected returns, discounted by gamma in (0, 1] the way
+  // MO-Gymnasium's pareto_front(gamma) does. Throws Error(not_supported) if there is none.
+  virtual bool has_reference_front() const { return false; }
+  virtual PointSet reference_front(double gamma) const;
+
+ protected:
+  virtual void do_reset(std::uint64_t seed, double* obs) = 0;
+  virtual StepOutcome do_step(int action, double* obs, double* reward) = 0;
+
+ private:
+  enum class State { fresh, running, ended };
+  void check_finite(const double* values, std::size_t n, const char* what) const;
+
+  EnvSpec spec_;
+  State state_ = State::fresh;
+  std::uint64_t steps_ = 0;
+};
+
+}  // namespace mofb::core

@@ -1,0 +1,46 @@
+#include "core/env/registry.h"
+
+#include "core/env/deep_sea_treasure.h"
+#include "core/env/fruit_tree.h"
+#include "core/util/error.h"
+
+namespace mofb::core {
+
+const std::vector<BuiltinInfo>& builtin_environments() {
+  static const std::vector<BuiltinInfo> list = {
+      {"dst-convex", "deep-sea-treasure-v0", "Deep Sea Treasure, convex values (Yang et al. 2019), 11x11"},
+      {"dst-concave", "deep-sea-treasure-concave-v0", "Deep Sea Treasure, concave values (Vamplew et al.), 11x11"},
+      {"dst-mirrored", "deep-sea-treasure-mirrored-v0", "Deep Sea Treasure, mirrored map (Felten et al. 2022), 11x20"},
+      {"ftn-5", nullptr, "Fruit Tree Navigation, depth 5 (32 leaves)"},
+      {"ftn-6", "fruit-tree-v0", "Fruit Tree Navigation, depth 6 (64 leaves)"},
+      {"ftn-7", nullptr, "Fruit Tree Navigation, depth 7 (128 leaves)"},
+  };
+  return list;
+}
+
+const char* canonical_builtin_id(const std::string& id_or_alias) {
+  for (const BuiltinInfo& info : builtin_environments()) {
+    if (id_or_alias == info.id || (info.alias != nullptr && id_or_alias == info.alias)) {
+      return info.id;
+    }
+  }
+  return nullptr;
+}
+
+std::unique_ptr<Environment> make_builtin(const std::string& id_or_alias,
+                                          const BuiltinOptions& options) {
+  const char* id = canonical_builtin_id(id_or_alias);
+  if (id == nullptr) {
+    throw Error(ErrorKind::not_found, "unknown environment id '" + id_or_alias +
+                                          "' (see mofb_env_builtin_id for the list)");
+  }
+  const std::string canonical = id;
+  if (canonical == "dst-convex") return std::make_unique<DeepSeaTreasure>(DstVariant::convex, options);
+  if (canonical == "dst-concave") return std::make_unique<DeepSeaTreasure>(DstVariant::concave, options);
+  if (canonical == "dst-mirrored") return std::make_unique<DeepSeaTreasure>(DstVariant::mirrored, options);
+  if (canonical == "ftn-5") return std::make_unique<FruitTree>(5, options);
+  if (canonical == "ftn-6") return std::make_unique<FruitTree>(6, options);
+  return std::make_unique<FruitTree>(7, options);
+}
+
+}  // namespace mofb::core

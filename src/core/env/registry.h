@@ -1,0 +1,29 @@
+// The built-in environments by id, with MO-Gymnasium's ids as aliases.
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/env/environment.h"
+
+namespace mofb::core {
+
+struct BuiltinInfo {
+  const char* id;           // canonical id, e.g. "dst-convex"
+  const char* alias;        // MO-Gymnasium id, or nullptr
+  const char* description;  // one line
+};
+
+// The built-in environments, in a fixed order.
+const std::vector<BuiltinInfo>& builtin_environments();
+
+// The canonical id for an id or alias, or nullptr if unknown.
+const char* canonical_builtin_id(const std::string& id_or_alias);
+
+// Creates a built-in environment; throws Error(not_found) for an unknown id.
+std::unique_ptr<Environment> make_builtin(const std::string& id_or_alias,
+                                          const BuiltinOptions& options);
+
+}  // namespace mofb::core

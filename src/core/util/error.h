@@ -1,0 +1,40 @@
+// Errors raised by the libmofb core.
+//
+// The core reports every failure by throwing mofb::core::Error with a kind and a message that
+// names the offending argument. It knows nothing of the C ABI: src/capi maps each kind to a
+// public mofb_status at the boundary.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace mofb::core {
+
+enum class ErrorKind {
+  invalid_argument,  // NULL, NaN, unknown value
+  out_of_range,      // a length, size or index out of range or mismatched
+  bad_state,         // wrong call order
+  version,           // unsupported struct size or file version
+  not_supported,     // the object cannot do this
+  io,                // file system failure
+  callback,          // a user callback failed or returned invalid data
+  canceled,          // the operation was cancelled
+  not_found,         // a named object does not exist
+  internal           // a broken invariant
+};
+
+class Error : public std::runtime_error {
+ public:
+  Error(ErrorKind kind, const std::string& message) : std::runtime_error(message), kind_(kind) {}
+  ErrorKind kind() const noexcept { return kind_; }
+
+ private:
+  ErrorKind kind_;
+};
+
+// Throws Error(kind, message) when `condition` is false.
+inline void require(bool condition, ErrorKind kind, const std::string& message) {
+  if (!condition) throw Error(kind, message);
+}
+
+}  // namespace mofb::core

@@ -1,0 +1,12 @@
+add_subdirectory(cpp)
+add_subdirectory(c)
+add_subdirectory(headertest)
+add_subdirectory(abi)
+if(MOFB_BUILD_TOOLS)
+  add_subdirectory(cli)
+endif()
+if(MOFB_BUILD_EXAMPLES)
+  add_test(NAME example_c_custom_env COMMAND mofb_example_custom_env)
+  set_tests_properties(example_c_custom_env PROPERTIES PASS_REGULAR_EXPRESSION
+    "always-right +steps= 4 +return = \\(fish 0.0, wood 5.0, fuel -4.0\\).*\\[truncated\\].*destroy: the environment was reset 3 times")
+endif()

@@ -1,0 +1,48 @@
+# cmocka suite for the public C ABI. The tests are plain C99, include only <mofb.h> and link
+# only the shared library (mofb::mofb) and cmocka: they see exactly what a C user sees.
+
+find_package(cmocka CONFIG QUIET)
+if(cmocka_FOUND AND CMOCKA_LIBRARIES)
+  set(MOFB_CMOCKA_INCLUDE_DIRS ${CMOCKA_INCLUDE_DIR})
+  set(MOFB_CMOCKA_LIBRARIES ${CMOCKA_LIBRARIES})
+else()
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(CMOCKA REQUIRED cmocka)
+  set(MOFB_CMOCKA_INCLUDE_DIRS ${CMOCKA_INCLUDE_DIRS})
+  set(MOFB_CMOCKA_LIBRARIES ${CMOCKA_LINK_LIBRARIES})
+endif()
+
+find_package(Threads REQUIRED)
+
+# The C standard library's math part (sqrt, floor, ...) is a separate libm on most Unix
+# systems; it is not a dependency of its own.
+find_library(MOFB_LIBM m)
+if(NOT MOFB_LIBM)
+  set(MOFB_LIBM "")
+endif()
+
+# mofb_add_c_test(<name> [LIBS <extra libraries>...])
+# Builds tests/c/<name>.c as a C99 executable and registers it as the test c_<name>. It links
+# only the shared library and cmocka (plus libm and the LIBS given), so it sees exactly what a
+# C user of <mofb.h> sees.
+function(mofb_add_c_test name)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  add_executable(c_${name} ${CMAKE_CURRENT_SOURCE_DIR}/${name}.c)
+  set_target_properties(c_${name} PROPERTIES
+    C_STANDARD 99
+    C_STANDARD_REQUIRED ON
+    C_EXTENSIONS OFF
+    OUTPUT_NAME ${name})
+  target_compile_options(c_${name} PRIVATE -Wall -Wextra -pedantic)
+  target_include_directories(c_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+                                                ${MOFB_CMOCKA_INCLUDE_DIRS})
+  target_link_libraries(c_${name} PRIVATE mofb::mofb ${MOFB_CMOCKA_LIBRARIES} ${ARG_LIBS}
+                        ${MOFB_LIBM})
+  add_test(NAME c_${name} COMMAND c_${name})
+  set_tests_properties(c_${name} PROPERTIES ENVIRONMENT "MALLOC_CHECK_=3")
+endfunction()
+
+mofb_add_c_test(test_errors LIBS Threads::Threads)
+mofb_add_c_test(test_env_api)
+mofb_add_c_test(test_custom_env)
+mofb_add_c_test(test_pareto_api)

@@ -1,0 +1,28 @@
+# Smoke tests of the mofb command-line tool: its output, its JSON, and its errors.
+function(mofb_cli_test name regex)
+  add_test(NAME cli_${name} COMMAND mofb_cli ${ARGN})
+  set_tests_properties(cli_${name} PROPERTIES PASS_REGULAR_EXPRESSION "${regex}")
+endfunction()
+
+mofb_cli_test(version "libmofb ${PROJECT_VERSION} \\(headers ${PROJECT_VERSION}, ABI ${MOFB_SOVERSION}\\)" version)
+mofb_cli_test(version_json "\"library\": \"${PROJECT_VERSION}\"" version --json)
+mofb_cli_test(envs "dst-mirrored +Box\\[0,10\\]x\\[0,19\\] +Discrete\\(4\\) +100 +treasure,time" envs)
+mofb_cli_test(envs_json "\"id\": \"ftn-7\"" envs --json)
+mofb_cli_test(front_dst_concave "dst-concave: 10 reference points.*9  124 +-19" front dst-concave)
+mofb_cli_test(front_ftn6_pair "ftn-6: 10 reference points.*#  Fats +Vitamins" front ftn-6 --objectives 2,3)
+mofb_cli_test(front_alias_gamma_hv "hypervolume: 854.85" front deep-sea-treasure-v0 --gamma 0.99 --ref 0,-50)
+mofb_cli_test(front_json "\"num_points\": 64" front ftn-6 --json)
+mofb_cli_test(help "Print an environment's reference Pareto front" --help)
+mofb_cli_test(front_help "--objectives" front --help)
+
+# Errors: a clear message from the library and a non-zero exit status.
+function(mofb_cli_error_test name regex)
+  add_test(NAME cli_error_${name} COMMAND mofb_cli ${ARGN})
+  set_tests_properties(cli_error_${name} PROPERTIES WILL_FAIL TRUE)
+  add_test(NAME cli_error_${name}_message COMMAND mofb_cli ${ARGN})
+  set_tests_properties(cli_error_${name}_message PROPERTIES PASS_REGULAR_EXPRESSION "${regex}")
+endfunction()
+mofb_cli_error_test(unknown_env "unknown environment id 'nope'" front nope)
+mofb_cli_error_test(bad_gamma "gamma must be in \\(0, 1\\]" front ftn-5 --gamma 1.5)
+mofb_cli_error_test(bad_objective "objectives: index 9 is out of range" front dst-convex --objectives 9)
+mofb_cli_error_test(bad_ref "ref_len is 1, expected 2" front dst-convex --ref 0)

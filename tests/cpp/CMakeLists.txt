@@ -1,0 +1,23 @@
+# GoogleTest suite for the C++ core. It links the core's object files directly, so internals
+# hidden from the shared library stay testable.
+find_package(GTest REQUIRED)
+find_package(nlohmann_json 3.2 REQUIRED)
+
+add_executable(mofb_core_tests
+  refdata.cpp
+  test_deep_sea_treasure.cpp
+  test_fruit_tree.cpp
+  test_environment.cpp
+  test_reference_front.cpp
+  test_hypervolume_ceilings.cpp
+  test_dominance.cpp
+  test_hypervolume.cpp
+  test_indicators.cpp
+  test_weights.cpp
+)
+target_link_libraries(mofb_core_tests PRIVATE mofb_core GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(mofb_core_tests PRIVATE
+  MOFB_REFDATA_DIR="${PROJECT_SOURCE_DIR}/tests/data/refdata")
+target_compile_options(mofb_core_tests PRIVATE -Wall -Wextra)
+include(GoogleTest)
+gtest_discover_tests(mofb_core_tests TEST_PREFIX "core.")

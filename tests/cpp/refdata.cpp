@@ -1,0 +1,29 @@
+#include "refdata.h"
+
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+namespace mofb::test {
+namespace {
+
+nlohmann::json load(const std::string& name) {
+  const std::string path = std::string(MOFB_REFDATA_DIR) + "/" + name;
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot open " + path);
+  return nlohmann::json::parse(in);
+}
+
+}  // namespace
+
+const nlohmann::json& dst_refdata() {
+  static const nlohmann::json data = load("dst.json");
+  return data;
+}
+
+const nlohmann::json& fruit_tree_refdata() {
+  static const nlohmann::json data = load("fruit_tree.json");
+  return data;
+}
+
+}  // namespace mofb::test

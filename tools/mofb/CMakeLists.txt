@@ -1,0 +1,15 @@
+# The mofb command-line tool: a client of the public C API only (it links the shared library
+# and includes nothing but <mofb.h>).
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.2 REQUIRED)
+
+add_executable(mofb_cli
+  main.cpp
+  commands_info.cpp
+  commands_front.cpp
+  output.cpp
+)
+set_target_properties(mofb_cli PROPERTIES OUTPUT_NAME mofb)
+target_link_libraries(mofb_cli PRIVATE mofb::mofb CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_options(mofb_cli PRIVATE -Wall -Wextra)
+install(TARGETS mofb_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,13 @@
+// The CLI's subcommands. Each add_* function registers one subcommand and its options on the
+// application; the subcommand runs from its callback.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace mofb_cli {
+
+void add_version_command(CLI::App& app);
+void add_envs_command(CLI::App& app);
+void add_front_command(CLI::App& app);
+
+}  // namespace mofb_cli

@@ -1,0 +1,88 @@
+// `mofb version` and `mofb envs`.
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "output.h"
+
+namespace mofb_cli {
+namespace {
+
+nlohmann::json describe_env(const std::string& id) {
+  Env env(id);
+  const mofb_env_spec spec = env.spec();
+  std::vector<double> low(spec.obs_dim), high(spec.obs_dim);
+  check(mofb_env_obs_bounds(low.data(), high.data(), low.size(), env.get()));
+  return {{"id", id},
+          {"obs_dim", spec.obs_dim},
+          {"obs_low", low},
+          {"obs_high", high},
+          {"num_actions", spec.num_actions},
+          {"reward_dim", spec.reward_dim},
+          {"max_steps", spec.max_steps},
+          {"objectives", env.objective_names()}};
+}
+
+std::string join(const std::vector<std::string>& parts, const char* separator) {
+  std::string out;
+  for (std::size_t i = 0; i < parts.size(); ++i) out += (i ? separator : "") + parts[i];
+  return out;
+}
+
+std::string box(const std::vector<double>& low, const std::vector<double>& high) {
+  std::vector<std::string> parts;
+  for (std::size_t i = 0; i < low.size(); ++i) {
+    parts.push_back("[" + format_number(low[i]) + "," + format_number(high[i]) + "]");
+  }
+  return "Box" + join(parts, "x");
+}
+
+}  // namespace
+
+void add_version_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("version", "Print the library and header versions");
+  auto json = std::make_shared<bool>(false);
+  cmd->add_flag("--json", *json, "Print JSON");
+  cmd->callback([json] {
+    if (*json) {
+      std::cout << nlohmann::json{{"library", mofb_version_string()},
+                                  {"library_number", mofb_version()},
+                                  {"header", MOFB_VERSION_STRING},
+                                  {"soversion", MOFB_SOVERSION}}
+                       .dump(2)
+                << '\n';
+    } else {
+      std::cout << "libmofb " << mofb_version_string() << " (headers " << MOFB_VERSION_STRING
+                << ", ABI " << MOFB_SOVERSION << ")\n";
+    }
+  });
+}
+
+void add_envs_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("envs", "List the built-in environments, their spaces and objectives");
+  auto json = std::make_shared<bool>(false);
+  cmd->add_flag("--json", *json, "Print JSON");
+  cmd->callback([json] {
+    nlohmann::json all = nlohmann::json::array();
+    for (const std::string& id : builtin_ids()) all.push_back(describe_env(id));
+    if (*json) {
+      std::cout << all.dump(2) << '\n';
+      return;
+    }
+    std::vector<std::vector<std::string>> rows;
+    for (const auto& e : all) {
+      const unsigned max_steps = e["max_steps"].get<unsigned>();
+      rows.push_back({e["id"].get<std::string>(),
+                      box(e["obs_low"].get<std::vector<double>>(), e["obs_high"].get<std::vector<double>>()),
+                      "Discrete(" + std::to_string(e["num_actions"].get<unsigned>()) + ")",
+                      max_steps == 0 ? "none" : std::to_string(max_steps),
+                      join(e["objectives"].get<std::vector<std::string>>(), ",")});
+    }
+    print_table({"id", "observation", "actions", "max_steps", "objectives"}, rows);
+  });
+}
+
+}  // namespace mofb_cli

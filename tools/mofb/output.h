@@ -1,0 +1,48 @@
+// Helpers shared by the CLI's commands: C API error handling and table output.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <mofb.h>
+
+namespace mofb_cli {
+
+// A failed libmofb call, carrying the library's message.
+class ApiError : public std::runtime_error {
+ public:
+  ApiError(mofb_status status, const std::string& message)
+      : std::runtime_error(message), status(status) {}
+  mofb_status status;
+};
+
+// Throws ApiError with mofb_last_error() unless status is MOFB_OK.
+void check(mofb_status status);
+
+// Owns a mofb_env handle.
+class Env {
+ public:
+  explicit Env(const std::string& id);
+  ~Env() { mofb_env_destroy(env_); }
+  Env(const Env&) = delete;
+  Env& operator=(const Env&) = delete;
+  mofb_env* get() const { return env_; }
+  mofb_env_spec spec() const;
+  std::vector<std::string> objective_names() const;
+
+ private:
+  mofb_env* env_ = nullptr;
+};
+
+// Every built-in id, in library order.
+std::vector<std::string> builtin_ids();
+
+// Formats a number compactly for a table (shortest round-trip up to 10 significant digits).
+std::string format_number(double value);
+
+// Prints rows as an aligned text table with a header line.
+void print_table(const std::vector<std::string>& header,
+                 const std::vector<std::vector<std::string>>& rows);
+
+}  // namespace mofb_cli
