@@ -132,13 +132,16 @@ MOFB_API mofb_status mofb_env_step(double *obs_out, size_t obs_len, double *rewa
                                    size_t reward_len, int32_t *terminated_out,
                                    int32_t *truncated_out, mofb_env *env, int32_t action);
 
-/* Resets num_envs environments with the same spec; environment i gets seed `seed + i` and
- * writes its observation at obs_out[i * obs_dim]. obs_len must equal num_envs * obs_dim. */
+/* Resets num_envs environments with the same dimensions (else MOFB_EINVAL); environment i
+ * gets seed `seed + i` and writes its observation at obs_out[i * obs_dim]. obs_len must equal
+ * num_envs * obs_dim. Arguments are validated before any environment is reset; if a reset
+ * then fails, the earlier environments have already been reset. */
 MOFB_API mofb_status mofb_env_reset_batch(double *obs_out, size_t obs_len,
                                           mofb_env *const *envs, size_t num_envs,
                                           uint64_t seed);
 
-/* Steps num_envs environments with the same spec, environment i with actions[i]. Outputs are
+/* Steps num_envs environments with the same dimensions (else MOFB_EINVAL), each listed once
+ * and each with a running episode, environment i with actions[i]. Outputs are
  * laid out row by row: obs_out holds num_envs * obs_dim values, reward_out num_envs *
  * reward_dim, and terminated_out / truncated_out (each may be NULL) flags_len == num_envs
  * flags. All arguments are validated before any environment is stepped; if an environment

@@ -53,11 +53,12 @@ MOFB_API mofb_status mofb_pareto_igd_plus(double *out, const double *front, size
                                           size_t dim);
 
 /* Expected utility metric under linear utilities over `weights` (num_weights rows of dim
- * values). Front and weights must be non-empty. */
+ * values, each >= 0). Front and weights must be non-empty (MOFB_ERANGE). */
 MOFB_API mofb_status mofb_pareto_eum(double *out, const double *front, size_t num_front,
                                      const double *weights, size_t num_weights, size_t dim);
 
-/* Maximum utility loss of `front` against `reference` under linear utilities over `weights`. */
+/* Maximum utility loss of `front` against `reference` under linear utilities over `weights`.
+ * Front, reference and weights must be non-empty (MOFB_ERANGE). */
 MOFB_API mofb_status mofb_pareto_mul(double *out, const double *front, size_t num_front,
                                      const double *reference, size_t num_reference,
                                      const double *weights, size_t num_weights, size_t dim);
@@ -94,8 +95,10 @@ MOFB_API mofb_status mofb_weights_simplex_lattice_count(size_t *out, size_t dim,
 MOFB_API mofb_status mofb_weights_simplex_lattice(double *out, size_t out_len, size_t dim,
                                                   uint32_t divisions);
 
-/* num_weights weights drawn uniformly from the simplex (Dirichlet(1)), deterministically from
- * `seed` (the same seed gives the same weights on every platform). out_len == num_weights * dim. */
+/* num_weights weights drawn uniformly from the simplex (Dirichlet(1), as the gaps between
+ * sorted uniform cuts), deterministically from `seed`: the same seed gives bit-identical
+ * weights on every platform (no transcendental functions are involved).
+ * out_len == num_weights * dim. */
 MOFB_API mofb_status mofb_weights_random(double *out, size_t out_len, size_t num_weights,
                                          size_t dim, uint64_t seed);
 

@@ -106,7 +106,8 @@ extern "C" {
 
 mofb_status mofb_env_callbacks_init(mofb_env_callbacks* callbacks, size_t struct_size) {
   return mofb::capi::guarded(__func__, [&] {
-    const mofb_env_callbacks defaults = MOFB_ENV_CALLBACKS_INIT;
+    // Static storage zero-fills the padding, so callers get byte-identical structs.
+    static const mofb_env_callbacks defaults = MOFB_ENV_CALLBACKS_INIT;
     mofb::capi::init_versioned(callbacks, struct_size, defaults, kCallbacksSize10, "callbacks");
     return MOFB_OK;
   });

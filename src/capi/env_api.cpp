@@ -78,7 +78,8 @@ extern "C" {
 
 mofb_status mofb_env_options_init(mofb_env_options* opts, size_t struct_size) {
   return guarded(__func__, [&] {
-    const mofb_env_options defaults = MOFB_ENV_OPTIONS_INIT;
+    // Static storage zero-fills any padding, so callers get byte-identical structs.
+    static const mofb_env_options defaults = MOFB_ENV_OPTIONS_INIT;
     mofb::capi::init_versioned(opts, struct_size, defaults, kEnvOptionsSize10, "opts");
     return MOFB_OK;
   });
@@ -86,7 +87,8 @@ mofb_status mofb_env_options_init(mofb_env_options* opts, size_t struct_size) {
 
 mofb_status mofb_env_spec_init(mofb_env_spec* spec, size_t struct_size) {
   return guarded(__func__, [&] {
-    const mofb_env_spec defaults = MOFB_ENV_SPEC_INIT;
+    // Static storage zero-fills the padding, so callers get byte-identical structs.
+    static const mofb_env_spec defaults = MOFB_ENV_SPEC_INIT;
     mofb::capi::init_versioned(spec, struct_size, defaults, kEnvSpecSize10, "spec");
     return MOFB_OK;
   });
@@ -149,7 +151,9 @@ mofb_status mofb_env_get_spec(mofb_env_spec* out, const mofb_env* env) {
                               " unsupported (min " + std::to_string(kEnvSpecSize10) +
                               "); initialise it with MOFB_ENV_SPEC_INIT");
     }
-    mofb_env_spec full = MOFB_ENV_SPEC_INIT;
+    mofb_env_spec full;
+    std::memset(&full, 0, sizeof full);  // no uninitialised padding reaches the caller
+    full.struct_size = static_cast<uint32_t>(sizeof full);
     full.obs_dim = static_cast<uint32_t>(spec.obs_dim);
     full.num_actions = static_cast<uint32_t>(spec.num_actions);
     full.reward_dim = static_cast<uint32_t>(spec.reward_dim);

@@ -177,12 +177,8 @@ static void test_callbacks_init(void **state) {
 }
 
 /* The whole of each struct, padding included, against a static MOFB_*_INIT instance (whose
- * padding is zero). KNOWN LIBRARY BUG: mofb_env_spec_init and mofb_env_callbacks_init memcpy
- * an automatic C++ `defaults` object whose padding bytes are never initialised (spec bytes
- * 20..23, callbacks bytes 4..7 on LP64), so those bytes of the caller's struct receive stale
- * stack contents (0xA5 after dirty_stack) and valgrind reports the memcmp. This check runs only
- * with MOFB_TEST_KNOWN_BUGS=1 in the environment, so that the suite stays green until the
- * library is fixed (e.g. with `static const` defaults). */
+ * padding is zero), after dirtying the stack: the library must not copy uninitialised padding
+ * (spec bytes 20..23, callbacks bytes 4..7 on LP64) into the caller's struct. */
 static void test_init_padding_bytes(void **state) {
   static const mofb_env_options options_macro = MOFB_ENV_OPTIONS_INIT;
   static const mofb_env_spec spec_macro = MOFB_ENV_SPEC_INIT;
@@ -190,13 +186,7 @@ static void test_init_padding_bytes(void **state) {
   mofb_env_options options;
   mofb_env_spec spec;
   mofb_env_callbacks callbacks;
-  const char *enabled = getenv("MOFB_TEST_KNOWN_BUGS");
   (void)state;
-  if (enabled == NULL || strcmp(enabled, "1") != 0) {
-    print_message("test_init_padding_bytes: skipped (known library bug; set "
-                  "MOFB_TEST_KNOWN_BUGS=1 to run)\n");
-    skip();
-  }
   memset(&options, 0, sizeof options);
   memset(&spec, 0, sizeof spec);
   memset(&callbacks, 0, sizeof callbacks);
@@ -211,6 +201,23 @@ static void test_init_padding_bytes(void **state) {
   assert_memory_equal(&options, &options_macro, sizeof options);
   assert_memory_equal(&spec, &spec_macro, sizeof spec);
   assert_memory_equal(&callbacks, &callbacks_macro, sizeof callbacks);
+  /* mofb_env_get_spec must not leak padding either. */
+  {
+    mofb_env *env = make_env("dst-convex");
+    mofb_env_spec got;
+    static const unsigned char zeros[sizeof(mofb_env_spec)] = {0};
+    const size_t pad = offsetof(mofb_env_spec, max_steps) + sizeof(uint32_t);
+    memset(&got, 0, sizeof got);
+    got.struct_size = sizeof got;
+    dirty_stack();
+    expect_ok(mofb_env_get_spec(&got, env));
+    /* The bytes between max_steps and name (if any) must still be zero. */
+    if (offsetof(mofb_env_spec, name) > pad) {
+      assert_memory_equal((const unsigned char *)&got + pad, zeros,
+                          offsetof(mofb_env_spec, name) - pad);
+    }
+    mofb_env_destroy(env);
+  }
 }
 
 /* --- Built-in ids and creation ------------------------------------------------------------- */

@@ -112,6 +112,61 @@ static void test_expect_error_helper(void **state) {
   expect_error(mofb_weights_simplex_lattice_count(&count, 0, 3), MOFB_EINVAL, "dim");
 }
 
+/* Minimal callbacks for a user-defined environment whose reset can fail. */
+static int tiny_reset(void *user_data, uint64_t seed, double *obs, size_t obs_len) {
+  (void)seed;
+  (void)obs_len;
+  obs[0] = 0.0;
+  return *(int *)user_data;
+}
+
+static int tiny_step(void *user_data, int32_t action, double *obs, size_t obs_len,
+                     double *reward, size_t reward_len, int32_t *terminated,
+                     int32_t *truncated) {
+  (void)user_data, (void)action, (void)obs_len, (void)reward_len, (void)truncated;
+  obs[0] = 1.0;
+  reward[0] = 1.0;
+  *terminated = 1;
+  return 0;
+}
+
+/* Every status the API can produce without exhausting memory is reported by
+ * mofb_last_status() and described by mofb_status_str(). */
+static void test_each_reachable_status(void **state) {
+  mofb_env *dst = NULL, *custom = NULL, *copy = NULL;
+  mofb_env_spec spec = MOFB_ENV_SPEC_INIT;
+  mofb_env_callbacks cb = MOFB_ENV_CALLBACKS_INIT;
+  mofb_env_options opts = MOFB_ENV_OPTIONS_INIT;
+  int reset_code = 0;
+  double obs[2], reward[2];
+  size_t num = 0;
+  (void)state;
+  expect_ok(mofb_env_create(&dst, "dst-convex", NULL));
+  spec.obs_dim = 1;
+  spec.num_actions = 1;
+  spec.reward_dim = 1;
+  cb.reset = tiny_reset;
+  cb.step = tiny_step;
+  expect_ok(mofb_env_create_custom(&custom, &spec, &cb, &reset_code));
+
+  expect_error(mofb_env_reset(NULL, 2, dst, 0), MOFB_EINVAL, "obs_out");
+  expect_error(mofb_env_reset(obs, 1, dst, 0), MOFB_ERANGE, "obs_len");
+  expect_error(mofb_env_step(obs, 2, reward, 2, NULL, NULL, dst, 0), MOFB_ESTATE, "reset");
+  opts.struct_size = 1;
+  expect_error(mofb_env_create(&copy, "dst-convex", &opts), MOFB_EVERSION, "struct_size");
+  expect_error(mofb_env_clone(&copy, custom), MOFB_ENOTSUP, "clone");
+  expect_error(mofb_env_reference_front(NULL, 0, &num, custom, 1.0, NULL, 0, 0), MOFB_ENOTSUP,
+               "reference front");
+  reset_code = 3;
+  expect_error(mofb_env_reset(obs, 1, custom, 0), MOFB_ECALLBACK, "code 3");
+  expect_error(mofb_env_create(&copy, "dst-nowhere", NULL), MOFB_ENOTFOUND, "dst-nowhere");
+  assert_null(copy);
+  /* The message starts with the function's name. */
+  assert_true(strncmp(mofb_last_error(), "mofb_env_create: ", 17) == 0);
+  mofb_env_destroy(dst);
+  mofb_env_destroy(custom);
+}
+
 static void test_version_macros(void **state) {
   char buffer[64];
   (void)state;
@@ -280,6 +335,7 @@ int main(void) {
       cmocka_unit_test(test_status_str_unknown),
       cmocka_unit_test(test_last_error_lifecycle),
       cmocka_unit_test(test_expect_error_helper),
+      cmocka_unit_test(test_each_reachable_status),
       cmocka_unit_test(test_version_macros),
       cmocka_unit_test(test_version_check),
       cmocka_unit_test(test_errors_are_thread_local),

@@ -650,12 +650,13 @@ static void test_random_weights(void **state) {
   assert_memory_not_equal(a, b, N * D * sizeof(double));
   /* Rows are not all the same. */
   assert_memory_not_equal(a, a + D, D * sizeof(double));
-  /* "The same seed gives the same weights on every platform": values recorded from this
-   * build (x86-64, glibc) for seed 42, 2 weights of dim 3, as exact hexadecimal doubles. */
+  /* "The same seed gives the same weights on every platform": values recorded for seed 42,
+   * 2 weights of dim 3, as exact hexadecimal doubles. The generator uses only uniform draws,
+   * sorting and subtraction, so these hold on any IEEE-754 platform. */
   {
-    static const double golden[6] = {0x1.0c0742e586b9fp-1, 0x1.40006131ffe87p-2,
-                                     0x1.4fe23205e5478p-3, 0x1.2ed6526c4e774p-3,
-                                     0x1.29ae7b170da16p-2, 0x1.1f732dd965918p-1};
+    static const double golden[6] = {0x1.a27b96dbda8fcp-2, 0x1.69a82fbf6724cp-3,
+                                     0x1.a8b0514471ddep-2, 0x1.ed88f49e2677p-3,
+                                     0x1.7aa707546e84p-3, 0x1.25f401035ac14p-1};
     double w[6];
     expect_ok(mofb_weights_random(w, 6, 2, 3, 42));
     for (i = 0; i < 6; ++i) expect_double_eq(w[i], golden[i]);

@@ -38,7 +38,8 @@ typedef struct mofb_env_callbacks {
                           int32_t *truncated_out);
 
   /* Optional (may be NULL). Creates independent user data for a copy of the environment in
-   * its initial state, stored in *clone_out. Needed by mofb_env_clone(). */
+   * its initial state, stored in *clone_out. Needed by mofb_env_clone(). A clone callback that
+   * fails must release whatever it allocated: libmofb does not destroy *clone_out then. */
   int MOFB_CALLBACK(clone)(void *user_data, void **clone_out);
 
   /* Optional (may be NULL). Releases user_data; called exactly once per user_data: when the
@@ -55,7 +56,9 @@ MOFB_API mofb_status mofb_env_callbacks_init(mofb_env_callbacks *callbacks, size
  * Creates an environment backed by `callbacks` and `user_data`. spec gives the dimensions
  * (obs_dim, num_actions and reward_dim >= 1), the step limit (0 = none) and optional names,
  * which are copied. The environment takes ownership of user_data: callbacks->destroy (if set)
- * is called once, at mofb_env_destroy() or right away when this call fails.
+ * is called once, at mofb_env_destroy() or right away when this call fails. The one exception:
+ * when callbacks is NULL or its struct_size is unsupported, destroy cannot be read and is not
+ * called (MOFB_EINVAL / MOFB_EVERSION); the caller still owns user_data then.
  */
 MOFB_API mofb_status mofb_env_create_custom(mofb_env **out, const mofb_env_spec *spec,
                                             const mofb_env_callbacks *callbacks,

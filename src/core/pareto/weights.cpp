@@ -1,5 +1,7 @@
 #include "core/pareto/weights.h"
 
+#include <algorithm>
+
 #include <cmath>
 #include <limits>
 #include <string>
@@ -143,18 +145,17 @@ PointSet random_weights(std::size_t num_weights, std::size_t dim, std::uint64_t 
   RandomStream stream(seed, kPurposeWeights);
   PointSet weights(dim);
   weights.values.reserve(num_weights * dim);
+  std::vector<double> cuts(dim + 1);
   std::vector<double> row(dim);
   for (std::size_t n = 0; n < num_weights; ++n) {
-    double total = 0.0;
-    // An all-zero draw has probability 2^-53 per coordinate; drawing again keeps the
-    // normalisation well defined without biasing the distribution measurably.
-    while (total == 0.0) {
-      for (std::size_t i = 0; i < dim; ++i) {
-        row[i] = stream.exponential() + 0.0;  // -log(1) is -0.0; + 0.0 makes it +0.0
-      }
-      total = sequential_sum(row.data(), dim);
-    }
-    for (std::size_t i = 0; i < dim; ++i) row[i] /= total;
+    // Dirichlet(1, ..., 1) is the law of the gaps between dim - 1 sorted uniform cuts of
+    // [0, 1]. Unlike normalised exponentials this needs no logarithm, so the weights are
+    // bit-identical on every platform, whatever its libm.
+    cuts[0] = 0.0;
+    cuts[dim] = 1.0;
+    for (std::size_t i = 1; i < dim; ++i) cuts[i] = stream.uniform();
+    std::sort(cuts.begin() + 1, cuts.begin() + dim);
+    for (std::size_t i = 0; i < dim; ++i) row[i] = cuts[i + 1] - cuts[i];
     close_sum_to_one(row.data(), dim);
     weights.push_back(row.data());
   }
