@@ -51,6 +51,21 @@ void write_weights(double* out, std::size_t out_len, const PointSet& weights) {
   std::copy(weights.values.begin(), weights.values.end(), out);
 }
 
+// IGD and IGD+: a possibly empty front against a non-empty reference front.
+mofb_status distance_indicator(const char* function,
+                               double (*indicator)(const PointSet&, const PointSet&), double* out,
+                               const double* front, std::size_t num_front,
+                               const double* reference, std::size_t num_reference,
+                               std::size_t dim) {
+  return guarded(function, [&] {
+    require_arg(out, "out");
+    const PointSet f = read_points(front, num_front, dim, "front", true);
+    const PointSet r = read_points(reference, num_reference, dim, "reference", false);
+    *out = indicator(f, r);
+    return MOFB_OK;
+  });
+}
+
 }  // namespace
 
 extern "C" {
@@ -80,24 +95,14 @@ mofb_status mofb_pareto_hypervolume(double* out, const double* points, size_t nu
 
 mofb_status mofb_pareto_igd(double* out, const double* front, size_t num_front,
                             const double* reference, size_t num_reference, size_t dim) {
-  return guarded(__func__, [&] {
-    require_arg(out, "out");
-    const PointSet f = read_points(front, num_front, dim, "front", true);
-    const PointSet r = read_points(reference, num_reference, dim, "reference", false);
-    *out = mofb::core::igd(f, r);
-    return MOFB_OK;
-  });
+  return distance_indicator(__func__, mofb::core::igd, out, front, num_front, reference,
+                            num_reference, dim);
 }
 
 mofb_status mofb_pareto_igd_plus(double* out, const double* front, size_t num_front,
                                  const double* reference, size_t num_reference, size_t dim) {
-  return guarded(__func__, [&] {
-    require_arg(out, "out");
-    const PointSet f = read_points(front, num_front, dim, "front", true);
-    const PointSet r = read_points(reference, num_reference, dim, "reference", false);
-    *out = mofb::core::igd_plus(f, r);
-    return MOFB_OK;
-  });
+  return distance_indicator(__func__, mofb::core::igd_plus, out, front, num_front, reference,
+                            num_reference, dim);
 }
 
 mofb_status mofb_pareto_eum(double* out, const double* front, size_t num_front,

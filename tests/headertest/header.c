@@ -1,4 +1,5 @@
-// Compiles the public header on its own as C++ with strict flags (see CMakeLists.txt).
+/* Compiles the public header on its own with strict C and C++ flags (see CMakeLists.txt), and uses a
+ * few of its declarations so that the initialiser macros are exercised too. */
 #include <mofb.h>
 
 int main(void) {
