@@ -29,6 +29,10 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 include(GNUInstallDirs)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+set(BLA_VENDOR OpenBLAS)
+find_package(BLAS REQUIRED)
+find_package(ZLIB REQUIRED)                 # CRC-32 of checkpoint data
+find_package(nlohmann_json 3.2 REQUIRED)    # checkpoint headers and the CLI's JSON
 
 add_subdirectory(src)
 include(cmake/install.cmake)

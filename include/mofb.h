@@ -23,6 +23,7 @@
 #include "mofb/errors.h"
 #include "mofb/env.h"
 #include "mofb/pareto.h"
+#include "mofb/agent.h"
 #include "mofb/sys/env_impl.h"
 
 #endif /* MOFB_H */

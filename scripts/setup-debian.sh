@@ -5,8 +5,9 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config         # toolchain
-  libeigen3-dev                            # the core's linear algebra
-  nlohmann-json3-dev libcli11-dev          # the CLI's JSON and command line
+  libeigen3-dev libopenblas-dev            # the core's linear algebra; BLAS with CPU dispatch
+  nlohmann-json3-dev zlib1g-dev            # checkpoint headers and checksums
+  libcli11-dev                             # the CLI's command line
   libgtest-dev libgmock-dev libcmocka-dev  # test frameworks
 )
 

@@ -16,9 +16,27 @@ add_library(mofb_core OBJECT
   core/pareto/hypervolume.cpp
   core/pareto/indicators.cpp
   core/pareto/weights.cpp
+  core/nn/mlp.cpp
+  core/nn/adam.cpp
+  core/nn/orthogonal.cpp
+  core/fb/config.cpp
+  core/fb/hyperparameters.cpp
+  core/fb/encoder.cpp
+  core/fb/fb_networks.cpp
+  core/fb/fb_loss.cpp
+  core/fb/replay_buffer.cpp
+  core/fb/fb_agent.cpp
+  core/fb/goal_reaching.cpp
+  core/util/blas_threads.cpp
+  core/io/atomic_file.cpp
+  core/io/safetensors.cpp
 )
 target_include_directories(mofb_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(mofb_core PUBLIC Eigen3::Eigen)
+# Eigen routes its large matrix products to OpenBLAS, which picks its kernels for the CPU at
+# run time (Debian builds it with DYNAMIC_ARCH): the packaged library is fast on any x86-64
+# without -march=native. Defined PUBLIC: every translation unit must agree (ODR).
+target_link_libraries(mofb_core PUBLIC Eigen3::Eigen ${BLAS_LIBRARIES} ZLIB::ZLIB nlohmann_json::nlohmann_json)
+target_compile_definitions(mofb_core PUBLIC EIGEN_USE_BLAS)
 target_compile_options(mofb_core PRIVATE -Wall -Wextra)
 set_target_properties(mofb_core PROPERTIES
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
@@ -31,6 +49,7 @@ add_library(mofb SHARED
   capi/env_api.cpp
   capi/callback_env.cpp
   capi/pareto_api.cpp
+  capi/agent_api.cpp
   $<TARGET_OBJECTS:mofb_core>
 )
 add_library(mofb::mofb ALIAS mofb)
@@ -39,7 +58,8 @@ target_include_directories(mofb
          $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(mofb PRIVATE Eigen3::Eigen)
+target_link_libraries(mofb PRIVATE Eigen3::Eigen ${BLAS_LIBRARIES} ZLIB::ZLIB nlohmann_json::nlohmann_json)
+target_compile_definitions(mofb PRIVATE EIGEN_USE_BLAS)
 target_compile_definitions(mofb PRIVATE MOFB_BUILDING_LIBRARY)
 target_compile_options(mofb PRIVATE -Wall -Wextra)
 target_link_options(mofb PRIVATE

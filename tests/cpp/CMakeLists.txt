@@ -14,6 +14,12 @@ add_executable(mofb_core_tests
   test_hypervolume.cpp
   test_indicators.cpp
   test_weights.cpp
+  test_nn_layers.cpp
+  test_nn_adam.cpp
+  test_fb_loss.cpp
+  test_fb_tabular.cpp
+  test_atomic_file.cpp
+  test_safetensors.cpp
 )
 target_link_libraries(mofb_core_tests PRIVATE mofb_core GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(mofb_core_tests PRIVATE

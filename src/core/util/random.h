@@ -60,6 +60,10 @@ class RandomStream {
 // Purposes of random streams; each subsystem uses its own so that streams never collide.
 enum RandomPurpose : std::uint64_t {
   kPurposeWeights = 1,
+  kPurposeNetworkInit = 2,     // index: which network
+  kPurposeReplaySample = 3,    // index: update number
+  kPurposeTrainingLatent = 4,  // index: update number
+  kPurposeCollection = 5,      // index: 0 (one stream for the whole collection loop)
 };
 
 }  // namespace mofb::core

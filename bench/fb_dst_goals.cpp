@@ -1,0 +1,75 @@
+// Pretrains an FB agent on Deep Sea Treasure and prints the goal-reaching table: for each
+// treasure, whether z = B(treasure) reaches it and in how many steps against the shortest
+// path, plus the wall time and throughput of the whole pretraining loop.
+//
+// Usage: mofb_bench_fb_dst_goals [env-id] [steps] [seed] [name=value ...]
+//   hyperparameter names as in `mofb pretrain --help`; architecture keys: z_dim, f_hidden,
+//   b_hidden, encoding (raw|scaled|one_hot).
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "core/env/deep_sea_treasure.h"
+#include "core/env/registry.h"
+#include "core/fb/fb_agent.h"
+#include "core/fb/goal_reaching.h"
+#include "core/fb/hyperparameters.h"
+
+using namespace mofb::core;
+
+int main(int argc, char** argv) {
+  const std::string env_id = argc > 1 ? argv[1] : "dst-convex";
+  const std::uint64_t steps = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 100000;
+  const std::uint64_t seed = argc > 3 ? std::strtoull(argv[3], nullptr, 10) : 0;
+  auto env = make_builtin(env_id, {});
+  FbArchitecture arch;
+  arch.obs_dim = env->spec().obs_dim;
+  arch.num_actions = env->spec().num_actions;
+  arch.obs_low = env->spec().obs_low;
+  arch.obs_high = env->spec().obs_high;
+  arch.seed = seed;
+  FbHyperparameters hp;
+  for (int i = 4; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const auto eq = arg.find('=');
+    const std::string key = arg.substr(0, eq), value = arg.substr(eq + 1);
+    if (key == "z_dim") arch.z_dim = std::stoul(value);
+    else if (key == "f_hidden") arch.f_hidden = std::stoul(value);
+    else if (key == "b_hidden") arch.b_hidden = std::stoul(value);
+    else if (key == "encoding") arch.encoding = value == "raw" ? ObsEncoding::raw : value == "scaled" ? ObsEncoding::scaled : ObsEncoding::one_hot;
+    else set_hyperparameter(hp, key, std::stod(value));
+  }
+  FbAgent agent(arch, hp, env->spec().reward_dim);
+  const auto start = std::chrono::steady_clock::now();
+  agent.train_online(*env, steps, [](const TrainProgress& p) {
+    std::fprintf(stderr, "\r%9llu steps %8llu updates  offdiag %.4g diag %.4g ortho_err %.3f  %.1fs",
+                 (unsigned long long)p.env_steps, (unsigned long long)p.updates, p.loss.fb_offdiag,
+                 p.loss.fb_diag, p.loss.ortho_error, p.elapsed_seconds);
+    return true;
+  }, 10000);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::fprintf(stderr, "\n");
+  std::printf("%s: %llu env steps, %llu updates in %.1f s (%.0f env steps/s, %.0f updates/s)\n",
+              env_id.c_str(), (unsigned long long)steps, (unsigned long long)agent.updates(), seconds,
+              steps / seconds, agent.updates() / seconds);
+  // Coverage: how often each treasure was entered during collection.
+  const auto* dst = dynamic_cast<const DeepSeaTreasure*>(env.get());
+  if (dst == nullptr) return 0;
+  int perfect = 0;
+  std::printf("%-10s %8s %8s %8s %10s\n", "treasure", "reached", "steps", "shortest", "visits");
+  for (const DstTreasure& t : dst->map().treasures) {
+    std::size_t visits = 0;
+    for (std::size_t i = 0; i < agent.buffer().size(); ++i) {
+      const double* o = agent.buffer().next_obs(i);
+      if (o[0] == t.row && o[1] == t.col) ++visits;
+    }
+    const GoalOutcome g = reach_goal(agent, *env, {double(t.row), double(t.col)}, 100);
+    const bool shortest = g.reached && g.steps == static_cast<std::uint64_t>(t.shortest_steps);
+    perfect += shortest;
+    std::printf("%-10g %8s %8llu %8d %10zu%s\n", t.value, g.reached ? "yes" : "no",
+                (unsigned long long)g.steps, t.shortest_steps, visits, shortest ? "" : "  <--");
+  }
+  std::printf("goals reached in their shortest step count: %d/10\n", perfect);
+  return 0;
+}

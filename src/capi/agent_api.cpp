@@ -1,0 +1,399 @@
+// The C API of Forward-Backward agents: creation, hyperparameters, training, queries.
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "capi/agent_handle.h"
+#include "capi/env_handle.h"
+#include "capi/guard.h"
+#include "core/fb/hyperparameters.h"
+
+using mofb::capi::checked_product;
+using mofb::capi::fail;
+using mofb::capi::guarded;
+using mofb::capi::require_arg;
+using mofb::capi::require_array;
+using mofb::capi::require_finite;
+
+namespace {
+
+constexpr std::size_t kAgentOptionsSize10 = sizeof(mofb_agent_options);
+constexpr std::size_t kParamInfoSize10 = sizeof(mofb_param_info);
+constexpr std::size_t kAgentInfoSize10 = sizeof(mofb_agent_info);
+
+const mofb::core::FbAgent& agent_ref(const mofb_agent* agent) {
+  require_arg(agent, "agent");
+  return *agent->impl;
+}
+
+mofb::core::FbAgent& agent_ref(mofb_agent* agent) {
+  require_arg(agent, "agent");
+  return *agent->impl;
+}
+
+mofb::core::FbArchitecture architecture(const mofb_agent_options& o, std::size_t obs_dim,
+                                        std::size_t num_actions, std::vector<double> low,
+                                        std::vector<double> high) {
+  mofb::core::FbArchitecture arch;
+  switch (o.encoding) {
+    case MOFB_ENCODING_RAW: arch.encoding = mofb::core::ObsEncoding::raw; break;
+    case MOFB_ENCODING_SCALED: arch.encoding = mofb::core::ObsEncoding::scaled; break;
+    case MOFB_ENCODING_ONE_HOT: arch.encoding = mofb::core::ObsEncoding::one_hot; break;
+    default:
+      fail(MOFB_EINVAL, "opts->encoding " + std::to_string(o.encoding) + " is not a mofb_obs_encoding");
+  }
+  arch.obs_dim = obs_dim;
+  arch.num_actions = num_actions;
+  arch.obs_low = std::move(low);
+  arch.obs_high = std::move(high);
+  arch.z_dim = o.z_dim;
+  arch.f_hidden = o.f_hidden;
+  arch.b_hidden = o.b_hidden;
+  arch.seed = o.seed;
+  return arch;
+}
+
+mofb_status create_agent(mofb_agent** out, const mofb::core::FbArchitecture& arch,
+                         std::size_t reward_dim, uint32_t num_threads) {
+  auto agent = std::make_unique<mofb_agent>();
+  agent->impl = std::make_unique<mofb::core::FbAgent>(arch, mofb::core::FbHyperparameters{}, reward_dim);
+  agent->impl->set_num_threads(static_cast<int>(num_threads));
+  *out = agent.release();
+  return MOFB_OK;
+}
+
+mofb_agent_options read_agent_options(const mofb_agent_options* opts) {
+  mofb_agent_options options = MOFB_AGENT_OPTIONS_INIT;
+  mofb::capi::read_versioned(options, opts, kAgentOptionsSize10, "opts");
+  if (options.num_threads > 256) fail(MOFB_ERANGE, "opts->num_threads must be <= 256");
+  return options;
+}
+
+// Adapts a C progress callback to the core's; remembers whether the caller asked to stop.
+struct ProgressBridge {
+  mofb_progress_fn callback;
+  void* user_data;
+  bool stopped = false;
+
+  mofb::core::ProgressFn function() {
+    if (callback == nullptr) return nullptr;
+    return [this](const mofb::core::TrainProgress& p) {
+      mofb_train_progress c;
+      std::memset(&c, 0, sizeof c);
+      c.struct_size = sizeof c;
+      c.env_steps = p.env_steps;
+      c.updates = p.updates;
+      c.episodes = p.episodes;
+      c.done = p.chunk_done;
+      c.total = p.chunk_total;
+      c.elapsed_seconds = p.elapsed_seconds;
+      c.loss_fb_offdiag = p.loss.fb_offdiag;
+      c.loss_fb_diag = p.loss.fb_diag;
+      c.loss_ortho = p.loss.ortho;
+      c.ortho_error = p.loss.ortho_error;
+      stopped = callback(&c, user_data) != 0;
+      return !stopped;
+    };
+  }
+
+  mofb_status result(uint64_t done, uint64_t total) const {
+    if (stopped && done < total) {
+      fail(MOFB_ECANCELED, "training stopped by the progress callback after " +
+                               std::to_string(done) + " of " + std::to_string(total));
+    }
+    return MOFB_OK;
+  }
+};
+
+}  // namespace
+
+extern "C" {
+
+mofb_status mofb_agent_options_init(mofb_agent_options* opts, size_t struct_size) {
+  return guarded(__func__, [&] {
+    static const mofb_agent_options defaults = MOFB_AGENT_OPTIONS_INIT;
+    mofb::capi::init_versioned(opts, struct_size, defaults, kAgentOptionsSize10, "opts");
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_agent_create(mofb_agent** out, const mofb_env* env, const mofb_agent_options* opts) {
+  return guarded(__func__, [&] {
+    require_arg(out, "out");
+    *out = nullptr;
+    require_arg(env, "env");
+    const mofb_agent_options o = read_agent_options(opts);
+    const mofb::core::EnvSpec& spec = env->impl->spec();
+    return create_agent(out, architecture(o, spec.obs_dim, spec.num_actions, spec.obs_low, spec.obs_high),
+                        spec.reward_dim, o.num_threads);
+  });
+}
+
+mofb_status mofb_agent_create_for_spaces(mofb_agent** out, uint32_t obs_dim, uint32_t num_actions,
+                                         const double* obs_low, const double* obs_high,
+                                         size_t bounds_len, const mofb_agent_options* opts) {
+  return guarded(__func__, [&] {
+    require_arg(out, "out");
+    *out = nullptr;
+    if (obs_dim == 0) fail(MOFB_EINVAL, "obs_dim must be >= 1");
+    if (num_actions == 0) fail(MOFB_EINVAL, "num_actions must be >= 1");
+    const mofb_agent_options o = read_agent_options(opts);
+    std::vector<double> low, high;
+    if (bounds_len != 0 || obs_low != nullptr || obs_high != nullptr) {
+      require_array(obs_low, bounds_len, obs_dim, "obs_low", "bounds_len");
+      require_arg(obs_high, "obs_high");
+      require_finite(obs_low, bounds_len, "obs_low");
+      require_finite(obs_high, bounds_len, "obs_high");
+      low.assign(obs_low, obs_low + bounds_len);
+      high.assign(obs_high, obs_high + bounds_len);
+    }
+    return create_agent(out, architecture(o, obs_dim, num_actions, low, high), 0, o.num_threads);
+  });
+}
+
+void mofb_agent_destroy(mofb_agent* agent) { delete agent; }
+
+size_t mofb_agent_param_count(void) { return mofb::core::hyperparameter_table().size(); }
+
+mofb_status mofb_agent_param_info(mofb_param_info* out, size_t index) {
+  return guarded(__func__, [&] {
+    require_arg(out, "out");
+    if (out->struct_size < kParamInfoSize10) {
+      fail(MOFB_EVERSION, "out->struct_size " + std::to_string(out->struct_size) +
+                              " unsupported; initialise it with MOFB_PARAM_INFO_INIT");
+    }
+    const auto& table = mofb::core::hyperparameter_table();
+    if (index >= table.size()) {
+      fail(MOFB_ERANGE, "index " + std::to_string(index) + " is out of range [0, " +
+                            std::to_string(table.size()) + ")");
+    }
+    const auto& e = table[index];
+    mofb_param_info info;
+    std::memset(&info, 0, sizeof info);
+    info.struct_size = out->struct_size;
+    info.name = e.name;
+    info.default_value = e.default_value;
+    info.min_value = e.min_value;
+    info.max_value = e.max_value;
+    info.integer = e.integer ? 1 : 0;
+    info.description = e.description;
+    std::memcpy(out, &info, std::min<std::size_t>(out->struct_size, sizeof info));
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_agent_get_param(double* out, const mofb_agent* agent, const char* name) {
+  return guarded(__func__, [&] {
+    require_arg(out, "out");
+    const auto& a = agent_ref(agent);
+    require_arg(name, "name");
+    *out = mofb::core::get_hyperparameter(a.hyperparameters(), name);
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_agent_set_param(mofb_agent* agent, const char* name, double value) {
+  return guarded(__func__, [&] {
+    auto& a = agent_ref(agent);
+    require_arg(name, "name");
+    if (std::string(name) == "replay_capacity" && a.buffer().size() != 0) {
+      fail(MOFB_ESTATE, "replay_capacity cannot change once the agent holds transitions");
+    }
+    mofb::core::set_hyperparameter(a.hyperparameters(), name, value);
+    if (std::string(name) == "replay_capacity") {
+      a.buffer() = mofb::core::ReplayBuffer(a.hyperparameters().replay_capacity,
+                                            a.architecture().obs_dim, a.buffer().reward_dim());
+    }
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_agent_train(mofb_agent* agent, mofb_env* env, uint64_t env_steps,
+                             uint64_t report_every, mofb_progress_fn progress, void* user_data) {
+  return guarded(__func__, [&] {
+    auto& a = agent_ref(agent);
+    require_arg(env, "env");
+    ProgressBridge bridge{progress, user_data};
+    const uint64_t before = a.env_steps();
+    a.train_online(*env->impl, env_steps, bridge.function(), report_every);
+    return bridge.result(a.env_steps() - before, env_steps);
+  });
+}
+
+mofb_status mofb_agent_add_transitions(mofb_agent* agent, const double* obs, size_t obs_len,
+                                       const int32_t* actions, const double* next_obs,
+                                       size_t next_obs_len, const int32_t* terminals,
+                                       size_t num_transitions) {
+  return guarded(__func__, [&] {
+    auto& a = agent_ref(agent);
+    const std::size_t d = a.architecture().obs_dim;
+    const std::size_t values = checked_product(num_transitions, d, "obs_len");
+    require_array(obs, obs_len, values, "obs", "obs_len");
+    require_array(next_obs, next_obs_len, values, "next_obs", "next_obs_len");
+    if (num_transitions != 0) {
+      require_arg(actions, "actions");
+      require_arg(terminals, "terminals");
+    }
+    require_finite(obs, values, "obs");
+    require_finite(next_obs, values, "next_obs");
+    for (std::size_t i = 0; i < num_transitions; ++i) {
+      if (actions[i] < 0 || static_cast<std::size_t>(actions[i]) >= a.architecture().num_actions) {
+        fail(MOFB_ERANGE, "actions[" + std::to_string(i) + "] = " + std::to_string(actions[i]) +
+                              " is out of range [0, " + std::to_string(a.architecture().num_actions) + ")");
+      }
+      if (terminals[i] != 0 && terminals[i] != 1) {
+        fail(MOFB_EINVAL, "terminals[" + std::to_string(i) + "] must be 0 or 1");
+      }
+    }
+    // Encode once up front so that a layout error is reported before anything is stored.
+    mofb::core::Mat<float> probe(1, static_cast<Eigen::Index>(a.encoder().output_dim()));
+    for (std::size_t i = 0; i < num_transitions; ++i) {
+      a.encoder().encode(obs + i * d, 1, probe);
+      a.encoder().encode(next_obs + i * d, 1, probe);
+    }
+    if (a.buffer().reward_dim() != 0 && num_transitions != 0) {
+      fail(MOFB_ESTATE, "this agent's buffer holds environment transitions with rewards; "
+                        "reward-free transitions cannot be mixed in");
+    }
+    for (std::size_t i = 0; i < num_transitions; ++i) {
+      a.buffer().add(obs + i * d, actions[i], next_obs + i * d, terminals[i] != 0, nullptr);
+    }
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_agent_train_offline(mofb_agent* agent, uint64_t updates, uint64_t report_every,
+                                     mofb_progress_fn progress, void* user_data) {
+  return guarded(__func__, [&] {
+    auto& a = agent_ref(agent);
+    ProgressBridge bridge{progress, user_data};
+    const uint64_t before = a.updates();
+    a.train_offline(updates, bridge.function(), report_every);
+    return bridge.result(a.updates() - before, updates);
+  });
+}
+
+mofb_status mofb_agent_act(int32_t* actions_out, size_t count, const mofb_agent* agent,
+                           const double* obs, size_t obs_len, const double* z, size_t z_len) {
+  return guarded(__func__, [&] {
+    const auto& a = agent_ref(agent);
+    if (count == 0) fail(MOFB_ERANGE, "count is 0");
+    require_arg(actions_out, "actions_out");
+    require_array(obs, obs_len, checked_product(count, a.architecture().obs_dim, "obs_len"), "obs", "obs_len");
+    require_array(z, z_len, checked_product(count, a.z_dim(), "z_len"), "z", "z_len");
+    require_finite(obs, obs_len, "obs");
+    require_finite(z, z_len, "z");
+    std::vector<int> actions(count);
+    a.greedy_actions(obs, z, count, actions.data());
+    for (std::size_t i = 0; i < count; ++i) actions_out[i] = actions[i];
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_agent_q_values(double* q_out, size_t q_len, const mofb_agent* agent,
+                                const double* obs, size_t obs_len, const double* z, size_t z_len,
+                                size_t count) {
+  return guarded(__func__, [&] {
+    const auto& a = agent_ref(agent);
+    if (count == 0) fail(MOFB_ERANGE, "count is 0");
+    require_array(q_out, q_len, checked_product(count, a.architecture().num_actions, "q_len"), "q_out", "q_len");
+    require_array(obs, obs_len, checked_product(count, a.architecture().obs_dim, "obs_len"), "obs", "obs_len");
+    require_array(z, z_len, checked_product(count, a.z_dim(), "z_len"), "z", "z_len");
+    require_finite(obs, obs_len, "obs");
+    require_finite(z, z_len, "z");
+    a.q_values(obs, z, count, q_out);
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_agent_embed(double* z_out, size_t z_len, const mofb_agent* agent,
+                             const double* obs, size_t obs_len, size_t count) {
+  return guarded(__func__, [&] {
+    const auto& a = agent_ref(agent);
+    if (count == 0) fail(MOFB_ERANGE, "count is 0");
+    require_array(z_out, z_len, checked_product(count, a.z_dim(), "z_len"), "z_out", "z_len");
+    require_array(obs, obs_len, checked_product(count, a.architecture().obs_dim, "obs_len"), "obs", "obs_len");
+    require_finite(obs, obs_len, "obs");
+    a.embed(obs, count, z_out);
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_agent_reward_latent(double* z_out, size_t z_len, const mofb_agent* agent,
+                                     const double* weights, size_t num_weights) {
+  return guarded(__func__, [&] {
+    const auto& a = agent_ref(agent);
+    require_array(z_out, z_len, a.z_dim(), "z_out", "z_len");
+    const std::size_t reward_dim = a.buffer().reward_dim();
+    if (reward_dim == 0) {
+      fail(MOFB_ESTATE, "the agent's transitions carry no reward vectors (reward-free dataset); "
+                        "use mofb_agent_reward_latent_fn");
+    }
+    require_array(weights, num_weights, reward_dim, "weights", "num_weights");
+    require_finite(weights, num_weights, "weights");
+    std::vector<double> rewards(a.buffer().size());
+    for (std::size_t i = 0; i < rewards.size(); ++i) {
+      const double* r = a.buffer().reward(i);
+      double total = 0.0;
+      for (std::size_t j = 0; j < reward_dim; ++j) total += weights[j] * r[j];
+      rewards[i] = total;
+    }
+    a.reward_latent(rewards.data(), z_out);
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_agent_reward_latent_fn(double* z_out, size_t z_len, const mofb_agent* agent,
+                                        mofb_reward_fn reward, void* user_data) {
+  return guarded(__func__, [&] {
+    const auto& a = agent_ref(agent);
+    require_array(z_out, z_len, a.z_dim(), "z_out", "z_len");
+    if (reward == nullptr) fail(MOFB_EINVAL, "reward is NULL");
+    const std::size_t d = a.architecture().obs_dim;
+    std::vector<double> rewards(a.buffer().size());
+    for (std::size_t i = 0; i < rewards.size(); ++i) {
+      const int code = reward(&rewards[i], a.buffer().next_obs(i), d, user_data);
+      if (code != 0) {
+        fail(MOFB_ECALLBACK, "reward callback failed with code " + std::to_string(code) +
+                                 " on transition " + std::to_string(i));
+      }
+      if (!std::isfinite(rewards[i])) {
+        fail(MOFB_ECALLBACK, "reward callback returned a non-finite reward on transition " +
+                                 std::to_string(i));
+      }
+    }
+    a.reward_latent(rewards.data(), z_out);
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_agent_get_info(mofb_agent_info* out, const mofb_agent* agent) {
+  return guarded(__func__, [&] {
+    require_arg(out, "out");
+    const auto& a = agent_ref(agent);
+    if (out->struct_size < kAgentInfoSize10) {
+      fail(MOFB_EVERSION, "out->struct_size " + std::to_string(out->struct_size) +
+                              " unsupported; initialise it with MOFB_AGENT_INFO_INIT");
+    }
+    const auto& arch = a.architecture();
+    mofb_agent_info info;
+    std::memset(&info, 0, sizeof info);
+    info.struct_size = out->struct_size;
+    info.obs_dim = static_cast<uint32_t>(arch.obs_dim);
+    info.num_actions = static_cast<uint32_t>(arch.num_actions);
+    info.reward_dim = static_cast<uint32_t>(a.buffer().reward_dim());
+    info.z_dim = static_cast<uint32_t>(arch.z_dim);
+    info.f_hidden = static_cast<uint32_t>(arch.f_hidden);
+    info.b_hidden = static_cast<uint32_t>(arch.b_hidden);
+    info.encoding = static_cast<int32_t>(arch.encoding);
+    info.seed = arch.seed;
+    info.env_steps = a.env_steps();
+    info.updates = a.updates();
+    info.episodes = a.episodes();
+    info.transitions = a.buffer().size();
+    std::memcpy(out, &info, std::min<std::size_t>(out->struct_size, sizeof info));
+    return MOFB_OK;
+  });
+}
+
+}  // extern "C"

@@ -1,0 +1,63 @@
+// Configuration of a Forward-Backward agent.
+//
+// FbArchitecture is fixed when the agent is created (it decides the shapes of the networks
+// and what a checkpoint holds); FbHyperparameters can change between training chunks. The
+// defaults follow ../shared/research/FB_ALGORITHM.md §9 ([CA] loss structure) except where
+// docs/fb-defaults.md explains a measured change.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace mofb::core {
+
+// How observations are turned into network inputs.
+enum class ObsEncoding {
+  raw,     // the observation as it is
+  scaled,  // (obs - low) / (high - low) per coordinate, with the training environment's bounds
+  one_hot  // integer grid coordinates within the bounds -> one-hot cell index (fixed layouts)
+};
+
+// What reduces the two F heads in the target and when acting.
+enum class TwinReduction { min, mean };
+
+struct FbArchitecture {
+  ObsEncoding encoding = ObsEncoding::one_hot;
+  std::size_t obs_dim = 0;      // raw observation length
+  std::size_t num_actions = 0;
+  std::vector<double> obs_low;  // bounds used by the scaled and one-hot encodings
+  std::vector<double> obs_high;
+  std::size_t z_dim = 100;
+  std::size_t f_hidden = 256;
+  std::size_t b_hidden = 256;
+  std::uint64_t seed = 0;
+};
+
+struct FbHyperparameters {
+  double learning_rate_f = 1e-4;
+  double learning_rate_b = 1e-4;
+  double gamma = 0.98;
+  double tau = 0.01;                 // Polyak step of the target networks
+  double ortho_coef = 1.0;
+  double mix_ratio = 0.5;            // share of training latents taken from B(next obs)
+  double boltzmann_temperature = 0;  // 0 = greedy next action in the target
+  TwinReduction target_reduction = TwinReduction::mean;
+  std::size_t batch_size = 256;
+  // Online data collection.
+  double epsilon = 0.2;               // epsilon-greedy exploration after the warm-up
+  std::uint64_t random_steps = 4000;  // uniform random actions first
+  std::uint64_t update_every = 2;     // environment steps per gradient update
+  std::uint64_t z_resample_every = 300;
+  std::size_t replay_capacity = 1000000;
+};
+
+// Number of network input features of an encoding.
+std::size_t encoded_dim(const FbArchitecture& arch);
+
+// Throws Error(invalid_argument / out_of_range) naming the first bad field.
+void validate(const FbArchitecture& arch);
+void validate(const FbHyperparameters& hp);
+
+}  // namespace mofb::core

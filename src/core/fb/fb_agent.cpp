@@ -1,0 +1,330 @@
+#include "core/fb/fb_agent.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "core/util/blas_threads.h"
+#include "core/util/error.h"
+
+namespace mofb::core {
+namespace {
+
+nn::Adam<float>::Config adam_config(double learning_rate) {
+  nn::Adam<float>::Config config;
+  config.learning_rate = learning_rate;
+  return config;
+}
+
+// A point uniformly distributed on the sphere of radius sqrt(d).
+template <typename Row>
+void sample_sphere(RandomStream& stream, Row&& row) {
+  const Eigen::Index d = row.size();
+  double norm = 0.0;
+  while (norm == 0.0) {
+    for (Eigen::Index c = 0; c < d; ++c) row(c) = static_cast<float>(stream.normal());
+    norm = static_cast<double>(row.norm());
+  }
+  row *= static_cast<float>(std::sqrt(static_cast<double>(d)) / norm);
+}
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+FbLossOptions loss_options(const FbHyperparameters& hp) {
+  FbLossOptions options;
+  options.ortho_coef = hp.ortho_coef;
+  options.boltzmann_temperature = hp.boltzmann_temperature;
+  options.target_reduction = hp.target_reduction;
+  return options;
+}
+
+// Accumulates loss terms between progress reports.
+struct LossMean {
+  FbLossTerms sum;
+  std::uint64_t count = 0;
+  void add(const FbLossTerms& t) {
+    sum.fb_offdiag += t.fb_offdiag;
+    sum.fb_diag += t.fb_diag;
+    sum.ortho += t.ortho;
+    sum.ortho_error += t.ortho_error;
+    ++count;
+  }
+  FbLossTerms take() {
+    FbLossTerms mean;
+    if (count != 0) {
+      mean.fb_offdiag = sum.fb_offdiag / count;
+      mean.fb_diag = sum.fb_diag / count;
+      mean.ortho = sum.ortho / count;
+      mean.ortho_error = sum.ortho_error / count;
+    }
+    *this = LossMean{};
+    return mean;
+  }
+};
+
+}  // namespace
+
+FbAgent::FbAgent(const FbArchitecture& arch, const FbHyperparameters& hp, std::size_t reward_dim)
+    : arch_(arch), hp_(hp), collection_stream_(arch.seed, kPurposeCollection) {
+  validate(arch_);
+  validate(hp_);
+  encoder_ = ObsEncoder(arch_);
+  online_ = FbNetworks<float>(encoder_.output_dim(), arch_);
+  online_.initialize(arch_.seed);
+  target_ = online_;
+  optimizers_[0] = nn::Adam<float>(online_.f_trunk.num_parameters(), adam_config(hp_.learning_rate_f));
+  optimizers_[1] = nn::Adam<float>(online_.f_heads[0].num_parameters(), adam_config(hp_.learning_rate_f));
+  optimizers_[2] = nn::Adam<float>(online_.f_heads[1].num_parameters(), adam_config(hp_.learning_rate_f));
+  optimizers_[3] = nn::Adam<float>(online_.b.num_parameters(), adam_config(hp_.learning_rate_b));
+  grads_.resize_like(online_);
+  buffer_ = ReplayBuffer(hp_.replay_capacity, arch_.obs_dim, reward_dim);
+  collection_z_.assign(arch_.z_dim, 0.0);
+}
+
+void FbAgent::set_counters(std::uint64_t env_steps, std::uint64_t updates, std::uint64_t episodes) {
+  env_steps_ = env_steps;
+  updates_ = updates;
+  episodes_ = episodes;
+}
+
+void FbAgent::sample_batch() {
+  const std::size_t n = hp_.batch_size;
+  const auto in = static_cast<Eigen::Index>(encoder_.output_dim());
+  batch_.obs.resize(static_cast<Eigen::Index>(n), in);
+  batch_.next_obs.resize(static_cast<Eigen::Index>(n), in);
+  batch_.actions.resize(n);
+  batch_.discount.resize(n);
+  RandomStream stream(arch_.seed, kPurposeReplaySample, updates_);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t k = static_cast<std::size_t>(stream.below(buffer_.size()));
+    encoder_.encode(buffer_.obs(k), 1, batch_.obs, i);
+    encoder_.encode(buffer_.next_obs(k), 1, batch_.next_obs, i);
+    batch_.actions[i] = buffer_.action(k);
+    batch_.discount[i] = buffer_.terminal(k) ? 0.0f : static_cast<float>(hp_.gamma);
+  }
+}
+
+void FbAgent::sample_latents(std::uint64_t update_index) {
+  const auto n = batch_.obs.rows();
+  const auto d = static_cast<Eigen::Index>(arch_.z_dim);
+  batch_.z.resize(n, d);
+  RandomStream stream(arch_.seed, kPurposeTrainingLatent, update_index);
+  // Rows mixed with B of a random permutation of the batch's next observations ([MM]'s
+  // choice; FB_ALGORITHM.md §4 and ANCHOR_NOTES.md lesson 2).
+  std::vector<Eigen::Index> mixed;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (stream.uniform() < hp_.mix_ratio) {
+      mixed.push_back(i);
+    } else {
+      sample_sphere(stream, batch_.z.row(i));
+    }
+  }
+  if (mixed.empty()) return;
+  Mat<float> goals(static_cast<Eigen::Index>(mixed.size()), batch_.next_obs.cols());
+  for (std::size_t m = 0; m < mixed.size(); ++m) {
+    goals.row(static_cast<Eigen::Index>(m)) = batch_.next_obs.row(static_cast<Eigen::Index>(stream.below(n)));
+  }
+  Mat<float> embedded;
+  FbQueryCache<float> cache;
+  core::embed(online_, goals, embedded, cache);
+  for (std::size_t m = 0; m < mixed.size(); ++m) {
+    batch_.z.row(mixed[m]) = embedded.row(static_cast<Eigen::Index>(m));
+  }
+}
+
+FbLossTerms FbAgent::update() {
+  require(buffer_.size() >= 1, ErrorKind::bad_state, "the replay buffer is empty: nothing to train on");
+  sample_batch();
+  sample_latents(updates_);
+  grads_.set_zero();
+  const FbLossTerms terms =
+      loss_.compute(online_, target_, batch_, arch_.num_actions, loss_options(hp_), grads_);
+  require(std::isfinite(terms.total()), ErrorKind::internal,
+          "the FB loss diverged (non-finite) at update " + std::to_string(updates_));
+  optimizers_[0].set_learning_rate(hp_.learning_rate_f);
+  optimizers_[1].set_learning_rate(hp_.learning_rate_f);
+  optimizers_[2].set_learning_rate(hp_.learning_rate_f);
+  optimizers_[3].set_learning_rate(hp_.learning_rate_b);
+  optimizers_[0].step(online_.f_trunk.parameters(), grads_.f_trunk.data());
+  optimizers_[1].step(online_.f_heads[0].parameters(), grads_.f_head0.data());
+  optimizers_[2].step(online_.f_heads[1].parameters(), grads_.f_head1.data());
+  optimizers_[3].step(online_.b.parameters(), grads_.b.data());
+  target_.polyak_from(online_, hp_.tau);
+  ++updates_;
+  return terms;
+}
+
+void FbAgent::resample_collection_latent() {
+  Eigen::Map<Eigen::VectorXd> z(collection_z_.data(), static_cast<Eigen::Index>(arch_.z_dim));
+  double norm = 0.0;
+  while (norm == 0.0) {
+    for (Eigen::Index c = 0; c < z.size(); ++c) z(c) = collection_stream_.normal();
+    norm = z.norm();
+  }
+  z *= std::sqrt(static_cast<double>(arch_.z_dim)) / norm;
+}
+
+int FbAgent::collection_action(const double* obs) {
+  const bool warming_up = env_steps_ < hp_.random_steps;
+  const double explore = collection_stream_.uniform();
+  const int random_action = static_cast<int>(collection_stream_.below(arch_.num_actions));
+  if (warming_up || explore < hp_.epsilon) return random_action;
+  int action = 0;
+  greedy_actions(obs, collection_z_.data(), 1, &action);
+  return action;
+}
+
+void FbAgent::train_online(Environment& env, std::uint64_t steps, const ProgressFn& progress,
+                           std::uint64_t report_every) {
+  const EnvSpec& spec = env.spec();
+  require(spec.obs_dim == arch_.obs_dim && spec.num_actions == arch_.num_actions,
+          ErrorKind::invalid_argument,
+          "environment '" + spec.name + "' has obs_dim " + std::to_string(spec.obs_dim) +
+              " and " + std::to_string(spec.num_actions) + " actions; the agent expects " +
+              std::to_string(arch_.obs_dim) + " and " + std::to_string(arch_.num_actions));
+  require(buffer_.reward_dim() == 0 || buffer_.reward_dim() == spec.reward_dim,
+          ErrorKind::invalid_argument, "environment '" + spec.name + "' has a different reward_dim");
+  const ScopedBlasThreads threads(num_threads_);
+  if (&env != collecting_env_) episode_running_ = false;
+  collecting_env_ = &env;
+  obs_.resize(spec.obs_dim);
+  next_obs_.resize(spec.obs_dim);
+  reward_.resize(spec.reward_dim);
+  const auto start = std::chrono::steady_clock::now();
+  LossMean losses;
+  TrainProgress report;
+  report.chunk_total = steps;
+  auto fill_report = [&](std::uint64_t done) {
+    report.env_steps = env_steps_;
+    report.updates = updates_;
+    report.episodes = episodes_;
+    report.chunk_done = done;
+    report.elapsed_seconds = seconds_since(start);
+    report.loss = losses.take();
+  };
+  for (std::uint64_t done = 0; done < steps; ++done) {
+    if (!episode_running_) {
+      env.reset(arch_.seed + episode_index_++, obs_.data());
+      resample_collection_latent();
+      episode_running_ = true;
+    } else if (env_steps_ % hp_.z_resample_every == 0) {
+      resample_collection_latent();
+    }
+    const int action = collection_action(obs_.data());
+    const StepOutcome outcome = env.step(action, next_obs_.data(), reward_.data());
+    buffer_.add(obs_.data(), action, next_obs_.data(), outcome.terminated,
+                buffer_.reward_dim() != 0 ? reward_.data() : nullptr);
+    obs_.swap(next_obs_);
+    ++env_steps_;
+    if (outcome.terminated || outcome.truncated) {
+      episode_running_ = false;
+      ++episodes_;
+    }
+    if (env_steps_ >= hp_.random_steps && env_steps_ % hp_.update_every == 0 &&
+        buffer_.size() >= hp_.batch_size) {
+      losses.add(update());
+    }
+    if (progress && report_every != 0 && (done + 1) % report_every == 0 && done + 1 < steps) {
+      fill_report(done + 1);
+      if (!progress(report)) return;
+    }
+  }
+  if (progress) {
+    fill_report(steps);
+    progress(report);
+  }
+}
+
+void FbAgent::train_offline(std::uint64_t updates, const ProgressFn& progress,
+                            std::uint64_t report_every) {
+  require(buffer_.size() >= 2, ErrorKind::bad_state,
+          "offline training needs a dataset: the replay buffer holds " +
+              std::to_string(buffer_.size()) + " transitions");
+  const ScopedBlasThreads threads(num_threads_);
+  const auto start = std::chrono::steady_clock::now();
+  LossMean losses;
+  TrainProgress report;
+  report.chunk_total = updates;
+  for (std::uint64_t done = 0; done < updates; ++done) {
+    losses.add(update());
+    const bool last = done + 1 == updates;
+    if (progress && ((report_every != 0 && (done + 1) % report_every == 0) || last)) {
+      report.env_steps = env_steps_;
+      report.updates = updates_;
+      report.episodes = episodes_;
+      report.chunk_done = done + 1;
+      report.elapsed_seconds = seconds_since(start);
+      report.loss = losses.take();
+      if (!progress(report) && !last) return;
+    }
+  }
+}
+
+void FbAgent::greedy_actions(const double* obs, const double* z, std::size_t count,
+                             int* actions) const {
+  const auto n = static_cast<Eigen::Index>(count);
+  Mat<float> input(n, static_cast<Eigen::Index>(encoder_.output_dim()));
+  encoder_.encode(obs, count, input);
+  Mat<float> zm = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+                      z, n, static_cast<Eigen::Index>(arch_.z_dim))
+                      .cast<float>();
+  FbQueryCache<float> cache;
+  Mat<float> q;
+  core::q_values(forward_heads(online_, input, zm, cache), zm, arch_.num_actions,
+                 hp_.target_reduction, q);
+  std::vector<int> best;
+  argmax_rows(q, best);
+  std::copy(best.begin(), best.end(), actions);
+}
+
+void FbAgent::q_values(const double* obs, const double* z, std::size_t count, double* q_out) const {
+  const auto n = static_cast<Eigen::Index>(count);
+  Mat<float> input(n, static_cast<Eigen::Index>(encoder_.output_dim()));
+  encoder_.encode(obs, count, input);
+  Mat<float> zm = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+                      z, n, static_cast<Eigen::Index>(arch_.z_dim))
+                      .cast<float>();
+  FbQueryCache<float> cache;
+  Mat<float> q;
+  core::q_values(forward_heads(online_, input, zm, cache), zm, arch_.num_actions,
+                 hp_.target_reduction, q);
+  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+      q_out, n, q.cols()) = q.cast<double>();
+}
+
+void FbAgent::embed(const double* obs, std::size_t count, double* z_out) const {
+  const auto n = static_cast<Eigen::Index>(count);
+  Mat<float> input(n, static_cast<Eigen::Index>(encoder_.output_dim()));
+  encoder_.encode(obs, count, input);
+  FbQueryCache<float> cache;
+  Mat<float> embedded;
+  core::embed(online_, input, embedded, cache);
+  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+      z_out, n, embedded.cols()) = embedded.cast<double>();
+}
+
+void FbAgent::reward_latent(const double* rewards, double* z_out) const {
+  require(buffer_.size() >= 1, ErrorKind::bad_state,
+          "reward inference needs transitions: the agent's buffer is empty");
+  const std::size_t d = arch_.z_dim;
+  const std::size_t chunk = 1024;
+  std::vector<double> sum(d, 0.0), embedded(chunk * d);
+  for (std::size_t first = 0; first < buffer_.size(); first += chunk) {
+    const std::size_t count = std::min(chunk, buffer_.size() - first);
+    // The buffer stores transitions contiguously, so consecutive next observations form
+    // one row-major block.
+    embed(buffer_.next_obs(first), count, embedded.data());
+    for (std::size_t i = 0; i < count; ++i) {
+      for (std::size_t c = 0; c < d; ++c) sum[c] += rewards[first + i] * embedded[i * d + c];
+    }
+  }
+  double norm = 0.0;
+  for (double v : sum) norm += v * v;
+  norm = std::sqrt(norm);
+  require(norm > 0.0, ErrorKind::invalid_argument,
+          "the reward is zero on every transition of the buffer: its latent is undefined");
+  for (std::size_t c = 0; c < d; ++c) z_out[c] = sum[c] * std::sqrt(static_cast<double>(d)) / norm;
+}
+
+}  // namespace mofb::core

@@ -1,0 +1,114 @@
+// A Forward-Backward agent: networks, training (online from an environment, or offline from
+// a dataset) and the frozen-policy queries that extraction uses.
+//
+// Determinism: every random choice comes from a RandomStream keyed by the architecture's seed
+// (network initialisation, replay sampling and training latents per update index, and one
+// collection stream), so the same seed and the same calls give bit-identical networks.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "core/env/environment.h"
+#include "core/fb/config.h"
+#include "core/fb/encoder.h"
+#include "core/fb/fb_loss.h"
+#include "core/fb/fb_networks.h"
+#include "core/fb/replay_buffer.h"
+#include "core/util/random.h"
+
+namespace mofb::core {
+
+struct TrainProgress {
+  std::uint64_t env_steps = 0;   // total over the agent's life
+  std::uint64_t updates = 0;     // total gradient updates
+  std::uint64_t episodes = 0;    // total finished episodes
+  std::uint64_t chunk_done = 0;  // steps (online) or updates (offline) done in this call
+  std::uint64_t chunk_total = 0;
+  double elapsed_seconds = 0;    // in this call
+  FbLossTerms loss;              // mean over the updates since the last report
+};
+
+// Called every `report_every` steps or updates and at the end; returning false stops early.
+using ProgressFn = std::function<bool(const TrainProgress&)>;
+
+class FbAgent {
+ public:
+  FbAgent(const FbArchitecture& arch, const FbHyperparameters& hp, std::size_t reward_dim);
+
+  const FbArchitecture& architecture() const { return arch_; }
+  FbHyperparameters& hyperparameters() { return hp_; }
+  const FbHyperparameters& hyperparameters() const { return hp_; }
+  const ReplayBuffer& buffer() const { return buffer_; }
+  ReplayBuffer& buffer() { return buffer_; }
+  std::uint64_t env_steps() const { return env_steps_; }
+  std::uint64_t updates() const { return updates_; }
+  std::uint64_t episodes() const { return episodes_; }
+  std::size_t z_dim() const { return arch_.z_dim; }
+
+  // Threads of the matrix products while training (default 1). Small networks run fastest on
+  // one thread: OpenBLAS's synchronisation costs more than it saves below ~256 units.
+  void set_num_threads(int threads) { num_threads_ = threads < 1 ? 1 : threads; }
+  int num_threads() const { return num_threads_; }
+
+  // Collects `steps` environment steps (epsilon-greedy on F(s, ., z)^T z, z resampled every
+  // episode and every z_resample_every steps, uniform random actions for the first
+  // random_steps) and takes one gradient update every update_every steps once the buffer
+  // holds a batch. Resumes the running episode of the previous call on the same env.
+  void train_online(Environment& env, std::uint64_t steps, const ProgressFn& progress,
+                    std::uint64_t report_every);
+
+  // Takes `updates` gradient updates on the buffer (e.g. a user's dataset).
+  void train_offline(std::uint64_t updates, const ProgressFn& progress, std::uint64_t report_every);
+
+  // One gradient update on a batch sampled from the buffer.
+  FbLossTerms update();
+
+  // --- Frozen-policy queries (const; each call uses its own workspace: thread-safe) ---
+  void greedy_actions(const double* obs, const double* z, std::size_t count, int* actions) const;
+  void q_values(const double* obs, const double* z, std::size_t count, double* q) const;
+  void embed(const double* obs, std::size_t count, double* z_out) const;
+  // z_r = sqrt(d) normalise(mean_i r_i B(s'_i)) over every transition i of the buffer, with
+  // rewards[i] the reward of transition i (buffer().size() values).
+  void reward_latent(const double* rewards, double* z_out) const;
+
+  // Parameters, for checkpoints.
+  FbNetworks<float>& online() { return online_; }
+  const FbNetworks<float>& online() const { return online_; }
+  FbNetworks<float>& target() { return target_; }
+  const ObsEncoder& encoder() const { return encoder_; }
+  void set_counters(std::uint64_t env_steps, std::uint64_t updates, std::uint64_t episodes);
+
+ private:
+  void sample_batch();
+  void sample_latents(std::uint64_t update_index);
+  void resample_collection_latent();
+  int collection_action(const double* obs);
+
+  FbArchitecture arch_;
+  FbHyperparameters hp_;
+  ObsEncoder encoder_;
+  FbNetworks<float> online_, target_;
+  std::array<nn::Adam<float>, 4> optimizers_;  // trunk, head 0, head 1, B
+  FbLoss<float> loss_;
+  FbGradients<float> grads_;
+  FbBatch<float> batch_;
+  ReplayBuffer buffer_;
+  std::uint64_t env_steps_ = 0, updates_ = 0, episodes_ = 0;
+  int num_threads_ = 1;
+
+  // Online collection state (kept between train_online calls).
+  RandomStream collection_stream_;
+  const Environment* collecting_env_ = nullptr;
+  bool episode_running_ = false;
+  std::vector<double> obs_, next_obs_, reward_;
+  std::vector<double> collection_z_;
+  std::uint64_t episode_index_ = 0;
+  FbQueryCache<float> collection_cache_;
+  Mat<float> collection_input_, collection_zmat_, collection_q_;
+};
+
+}  // namespace mofb::core

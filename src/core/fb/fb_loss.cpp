@@ -1,0 +1,180 @@
+#include "core/fb/fb_loss.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/util/error.h"
+
+namespace mofb::core {
+
+template <typename Scalar>
+void FbGradients<Scalar>::resize_like(const FbNetworks<Scalar>& net) {
+  f_trunk.resize(net.f_trunk.num_parameters());
+  f_head0.resize(net.f_heads[0].num_parameters());
+  f_head1.resize(net.f_heads[1].num_parameters());
+  b.resize(net.b.num_parameters());
+}
+
+template <typename Scalar>
+void FbGradients<Scalar>::set_zero() {
+  for (auto* v : {&f_trunk, &f_head0, &f_head1, &b}) std::fill(v->begin(), v->end(), Scalar(0));
+}
+
+namespace {
+
+// Column a of a head's d x A block for every row: out(i, c) = heads(i, c*A + a_i).
+template <typename Scalar>
+void gather_action_columns(const Mat<Scalar>& heads, const std::vector<int>& actions,
+                           std::size_t num_actions, Mat<Scalar>& out) {
+  const Eigen::Index n = heads.rows();
+  const auto a_count = static_cast<Eigen::Index>(num_actions);
+  const Eigen::Index d = heads.cols() / a_count;
+  out.resize(n, d);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Index a = actions[static_cast<std::size_t>(i)];
+    for (Eigen::Index c = 0; c < d; ++c) out(i, c) = heads(i, c * a_count + a);
+  }
+}
+
+// The inverse of gather: d_heads(i, c*A + a_i) = d_f(i, c), zero elsewhere.
+template <typename Scalar>
+void scatter_action_columns(const Mat<Scalar>& d_f, const std::vector<int>& actions,
+                            std::size_t num_actions, Mat<Scalar>& d_heads) {
+  const Eigen::Index n = d_f.rows(), d = d_f.cols();
+  const auto a_count = static_cast<Eigen::Index>(num_actions);
+  d_heads.setZero(n, d * a_count);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Index a = actions[static_cast<std::size_t>(i)];
+    for (Eigen::Index c = 0; c < d; ++c) d_heads(i, c * a_count + a) = d_f(i, c);
+  }
+}
+
+// f_bar(i, c) = sum_a pi(i, a) heads(i, c*A + a) with pi = softmax(q / temperature) per row.
+template <typename Scalar>
+void boltzmann_columns(const Mat<Scalar>& heads, const Mat<Scalar>& q, double temperature,
+                       std::size_t num_actions, Mat<Scalar>& out) {
+  const Eigen::Index n = heads.rows();
+  const auto a_count = static_cast<Eigen::Index>(num_actions);
+  const Eigen::Index d = heads.cols() / a_count;
+  out.setZero(n, d);
+  std::vector<Scalar> pi(num_actions);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Scalar top = q.row(i).maxCoeff();
+    Scalar total = 0;
+    for (Eigen::Index a = 0; a < a_count; ++a) {
+      pi[a] = std::exp((q(i, a) - top) / static_cast<Scalar>(temperature));
+      total += pi[a];
+    }
+    for (Eigen::Index a = 0; a < a_count; ++a) {
+      const Scalar p = pi[a] / total;
+      for (Eigen::Index c = 0; c < d; ++c) out(i, c) += p * heads(i, c * a_count + a);
+    }
+  }
+}
+
+}  // namespace
+
+template <typename Scalar>
+void FbLoss<Scalar>::target_matrix(const FbNetworks<Scalar>& target, const FbBatch<Scalar>& batch,
+                                   std::size_t num_actions, const FbLossOptions& options) {
+  const auto heads = forward_heads(target, batch.next_obs, batch.z, target_cache_);
+  q_values(heads, batch.z, num_actions, options.target_reduction, q_);
+  if (options.boltzmann_temperature > 0) {
+    for (int k = 0; k < 2; ++k) {
+      boltzmann_columns(*heads[k], q_, options.boltzmann_temperature, num_actions, f_bar_[k]);
+    }
+  } else {
+    argmax_rows(q_, next_actions_);
+    for (int k = 0; k < 2; ++k) gather_action_columns(*heads[k], next_actions_, num_actions, f_bar_[k]);
+  }
+  embed(target, batch.next_obs, b_bar_, target_cache_);
+  if (options.target_reduction == TwinReduction::mean) {
+    f_bar_[0] = (f_bar_[0] + f_bar_[1]) * Scalar(0.5);
+    t_.noalias() = f_bar_[0] * b_bar_.transpose();
+  } else {
+    for (int k = 0; k < 2; ++k) t_heads_[k].noalias() = f_bar_[k] * b_bar_.transpose();
+    t_ = t_heads_[0].cwiseMin(t_heads_[1]);
+  }
+  // Row i of the target is discounted by gamma_i (zero after a true terminal).
+  for (Eigen::Index i = 0; i < t_.rows(); ++i) t_.row(i) *= batch.discount[static_cast<std::size_t>(i)];
+}
+
+template <typename Scalar>
+FbLossTerms FbLoss<Scalar>::compute(const FbNetworks<Scalar>& online,
+                                    const FbNetworks<Scalar>& target, const FbBatch<Scalar>& batch,
+                                    std::size_t num_actions, const FbLossOptions& options,
+                                    FbGradients<Scalar>& grads) {
+  const Eigen::Index n = batch.obs.rows();
+  require(n >= 2, ErrorKind::invalid_argument, "an FB batch needs at least 2 transitions");
+  const Scalar off_count = static_cast<Scalar>(n) * static_cast<Scalar>(n - 1);
+  target_matrix(target, batch, num_actions, options);
+
+  // Online forward: the stored actions' columns of both heads, and normalised B(s').
+  const auto heads = forward_heads(online, batch.obs, batch.z, online_cache_);
+  for (int k = 0; k < 2; ++k) gather_action_columns(*heads[k], batch.actions, num_actions, f_[k]);
+  const Mat<Scalar>& b_raw = online.b.forward(batch.next_obs, online_cache_.b);
+  normalize_rows_to_sqrt_d(b_raw, b_, &b_norms_);
+
+  FbLossTerms terms;
+  d_b_.setZero(n, b_.cols());
+  d_trunk_.setZero(n, online.f_trunk.out_features());
+  for (int k = 0; k < 2; ++k) {
+    m_.noalias() = f_[k] * b_.transpose();
+    // g_ = dL/dM: the off-diagonal TD error over N(N-1), and -1/N on the diagonal.
+    g_ = m_ - t_;
+    g_.diagonal().setZero();
+    terms.fb_offdiag += 0.5 * static_cast<double>(g_.squaredNorm()) / static_cast<double>(off_count);
+    terms.fb_diag -= static_cast<double>(m_.trace()) / static_cast<double>(n);
+    g_ /= off_count;
+    g_.diagonal().setConstant(Scalar(-1) / static_cast<Scalar>(n));
+
+    d_f_.noalias() = g_ * b_;
+    d_b_.noalias() += g_.transpose() * f_[k];
+    scatter_action_columns(d_f_, batch.actions, num_actions, d_heads_[k]);
+    Scalar* head_grad = k == 0 ? grads.f_head0.data() : grads.f_head1.data();
+    online.f_heads[k].backward(online_cache_.head[k], d_heads_[k], head_grad, &d_trunk_part_);
+    d_trunk_ += d_trunk_part_;
+  }
+  online.f_trunk.backward(online_cache_.trunk, d_trunk_, grads.f_trunk.data(), nullptr);
+
+  // Orthonormality: lambda (mean_{i!=j} C_ij^2 - 2 mean_i C_ii), dL/dB = 2 H B.
+  if (options.ortho_coef != 0) {
+    const Scalar lambda = static_cast<Scalar>(options.ortho_coef);
+    c_.noalias() = b_ * b_.transpose();
+    const Scalar trace = c_.trace();
+    h_ = c_;
+    h_.diagonal().setZero();
+    terms.ortho = static_cast<double>(lambda) *
+                  (static_cast<double>(h_.squaredNorm()) / static_cast<double>(off_count) -
+                   2.0 * static_cast<double>(trace) / static_cast<double>(n));
+    h_ *= Scalar(2) * lambda / off_count;
+    h_.diagonal().setConstant(Scalar(-2) * lambda / static_cast<Scalar>(n));
+    d_b_.noalias() += Scalar(2) * h_ * b_;
+  }
+
+  {
+    const Eigen::Index d = b_.cols();
+    Mat<Scalar> covariance = b_.transpose() * b_ / static_cast<Scalar>(n);
+    covariance.diagonal().array() -= Scalar(1);
+    terms.ortho_error = static_cast<double>(covariance.norm()) / std::sqrt(static_cast<double>(d));
+  }
+
+  // Back through y = sqrt(d) x / |x|: dx = (sqrt(d) / |x|) (g - (g.u) u), u = x / |x|.
+  const Scalar scale = std::sqrt(static_cast<Scalar>(b_.cols()));
+  d_b_raw_.resize(n, b_.cols());
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Scalar norm = std::max(b_norms_(i), static_cast<Scalar>(1e-12));
+    const auto u = b_raw.row(i) / norm;
+    const Scalar along = d_b_.row(i).dot(u);
+    d_b_raw_.row(i) = (d_b_.row(i) - along * u) * (scale / norm);
+  }
+  online.b.backward(online_cache_.b, d_b_raw_, grads.b.data(), nullptr);
+  return terms;
+}
+
+template struct FbGradients<float>;
+template struct FbGradients<double>;
+template class FbLoss<float>;
+template class FbLoss<double>;
+
+}  // namespace mofb::core

@@ -1,0 +1,72 @@
+// The Forward-Backward loss of one batch and its gradients (FB_ALGORITHM.md §3.1, §3.3, §3.6).
+//
+//   L = sum_k [ 1/2 mean_{i!=j} (M_k[i,j] - g_i T[i,j])^2 - mean_i M_k[i,i] ]
+//       + lambda (mean_{i!=j} C[i,j]^2 - 2 mean_i C[i,i])
+//
+// with M_k = F_k(s_i, a_i, z_i)^T B(s'_j), T = reduce_k Fbar_k(s'_i, a*_i, z_i)^T Bbar(s'_j)
+// (target networks, no gradient), C = B B^T and g_i = gamma * (1 - terminal_i). The measure
+// counts next states: a transition's own next state is the positive (diagonal) sample.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "core/fb/fb_networks.h"
+
+namespace mofb::core {
+
+template <typename Scalar>
+struct FbBatch {
+  Mat<Scalar> obs;         // N x input_dim (encoded)
+  Mat<Scalar> next_obs;    // N x input_dim (encoded)
+  std::vector<int> actions;
+  std::vector<Scalar> discount;  // gamma * (1 - terminal), per row
+  Mat<Scalar> z;           // N x d, each on the sphere of radius sqrt(d)
+};
+
+struct FbLossOptions {
+  double ortho_coef = 1.0;
+  double boltzmann_temperature = 0.0;  // 0 = greedy
+  TwinReduction target_reduction = TwinReduction::mean;
+};
+
+struct FbLossTerms {
+  double fb_offdiag = 0;  // 1/2 mean off-diagonal squared TD error, summed over heads
+  double fb_diag = 0;     // - mean diagonal of M, summed over heads
+  double ortho = 0;       // the orthonormality term, times its coefficient
+  double ortho_error = 0; // ||B^T B / N - I||_F / sqrt(d): a diagnostic, not part of the loss
+  double total() const { return fb_offdiag + fb_diag + ortho; }
+};
+
+// Gradients of the online networks, flat, in each network's parameter layout.
+template <typename Scalar>
+struct FbGradients {
+  std::vector<Scalar> f_trunk, f_head0, f_head1, b;
+  void resize_like(const FbNetworks<Scalar>& net);
+  void set_zero();
+};
+
+// Computes the loss of `batch` and ADDS its gradients with respect to the online networks
+// into `grads` (call grads.set_zero() first). Holds the workspaces, so reuse one instance.
+template <typename Scalar>
+class FbLoss {
+ public:
+  FbLossTerms compute(const FbNetworks<Scalar>& online, const FbNetworks<Scalar>& target,
+                      const FbBatch<Scalar>& batch, std::size_t num_actions,
+                      const FbLossOptions& options, FbGradients<Scalar>& grads);
+
+ private:
+  void target_matrix(const FbNetworks<Scalar>& target, const FbBatch<Scalar>& batch,
+                     std::size_t num_actions, const FbLossOptions& options);
+
+  FbQueryCache<Scalar> target_cache_, online_cache_;
+  Mat<Scalar> q_, f_bar_[2], b_bar_, t_heads_[2], t_;
+  Mat<Scalar> f_[2], b_, m_, g_, c_, h_, d_f_, d_b_, d_heads_[2], d_trunk_, d_trunk_part_, d_b_raw_;
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> b_norms_;
+  std::vector<int> next_actions_;
+};
+
+extern template class FbLoss<float>;
+extern template class FbLoss<double>;
+
+}  // namespace mofb::core

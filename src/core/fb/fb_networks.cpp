@@ -1,0 +1,150 @@
+#include "core/fb/fb_networks.h"
+
+#include <cmath>
+
+#include "core/util/random.h"
+
+namespace mofb::core {
+namespace {
+
+using nn::LayerKind;
+using nn::LayerSpec;
+
+// FB_ALGORITHM.md §2.1: trunk Linear, LayerNorm, tanh, Linear, ReLU, Linear, ReLU.
+std::vector<LayerSpec> trunk_layers(int hidden) {
+  return {{LayerKind::linear, hidden}, {LayerKind::layer_norm}, {LayerKind::tanh},
+          {LayerKind::linear, hidden}, {LayerKind::relu},       {LayerKind::linear, hidden},
+          {LayerKind::relu}};
+}
+
+// Each head: Linear, ReLU, Linear to d * A.
+std::vector<LayerSpec> head_layers(int hidden, int outputs) {
+  return {{LayerKind::linear, hidden}, {LayerKind::relu}, {LayerKind::linear, outputs}};
+}
+
+// B: Linear, LayerNorm, tanh, Linear, ReLU, Linear to d.
+std::vector<LayerSpec> backward_layers(int hidden, int z_dim) {
+  return {{LayerKind::linear, hidden}, {LayerKind::layer_norm}, {LayerKind::tanh},
+          {LayerKind::linear, hidden}, {LayerKind::relu},       {LayerKind::linear, z_dim}};
+}
+
+}  // namespace
+
+template <typename Scalar>
+FbNetworks<Scalar>::FbNetworks(std::size_t input_dim, const FbArchitecture& arch) {
+  const int in = static_cast<int>(input_dim);
+  const int d = static_cast<int>(arch.z_dim);
+  const int fh = static_cast<int>(arch.f_hidden);
+  const int bh = static_cast<int>(arch.b_hidden);
+  const int outputs = d * static_cast<int>(arch.num_actions);
+  f_trunk = nn::Mlp<Scalar>(in + d, trunk_layers(fh));
+  for (auto& head : f_heads) head = nn::Mlp<Scalar>(fh, head_layers(fh, outputs));
+  b = nn::Mlp<Scalar>(in, backward_layers(bh, d));
+}
+
+template <typename Scalar>
+void FbNetworks<Scalar>::initialize(std::uint64_t seed) {
+  RandomStream trunk_stream(seed, kPurposeNetworkInit, 0);
+  RandomStream head0_stream(seed, kPurposeNetworkInit, 1);
+  RandomStream head1_stream(seed, kPurposeNetworkInit, 2);
+  RandomStream b_stream(seed, kPurposeNetworkInit, 3);
+  f_trunk.initialize(trunk_stream);
+  f_heads[0].initialize(head0_stream);
+  f_heads[1].initialize(head1_stream);
+  b.initialize(b_stream);
+}
+
+template <typename Scalar>
+void FbNetworks<Scalar>::copy_parameters_from(const FbNetworks& other) {
+  f_trunk.copy_parameters_from(other.f_trunk);
+  for (int k = 0; k < 2; ++k) f_heads[k].copy_parameters_from(other.f_heads[k]);
+  b.copy_parameters_from(other.b);
+}
+
+template <typename Scalar>
+void FbNetworks<Scalar>::polyak_from(const FbNetworks& online, double tau) {
+  nn::polyak_update(f_trunk.parameters(), online.f_trunk.parameters(), f_trunk.num_parameters(), tau);
+  for (int k = 0; k < 2; ++k) {
+    nn::polyak_update(f_heads[k].parameters(), online.f_heads[k].parameters(),
+                      f_heads[k].num_parameters(), tau);
+  }
+  nn::polyak_update(b.parameters(), online.b.parameters(), b.num_parameters(), tau);
+}
+
+template <typename Scalar>
+void normalize_rows_to_sqrt_d(const Mat<Scalar>& in, Mat<Scalar>& out,
+                              Eigen::Matrix<Scalar, Eigen::Dynamic, 1>* norms) {
+  const Scalar scale = std::sqrt(static_cast<Scalar>(in.cols()));
+  out.resize(in.rows(), in.cols());
+  if (norms != nullptr) norms->resize(in.rows());
+  for (Eigen::Index i = 0; i < in.rows(); ++i) {
+    const Scalar norm = in.row(i).norm();
+    if (norms != nullptr) (*norms)(i) = norm;
+    out.row(i) = in.row(i) * (scale / std::max(norm, static_cast<Scalar>(1e-12)));
+  }
+}
+
+template <typename Scalar>
+std::array<const Mat<Scalar>*, 2> forward_heads(const FbNetworks<Scalar>& net,
+                                                const Mat<Scalar>& encoded_obs,
+                                                const Mat<Scalar>& z, FbQueryCache<Scalar>& cache) {
+  const Eigen::Index n = encoded_obs.rows();
+  cache.trunk_input.resize(n, encoded_obs.cols() + z.cols());
+  cache.trunk_input.leftCols(encoded_obs.cols()) = encoded_obs;
+  cache.trunk_input.rightCols(z.cols()) = z;
+  const Mat<Scalar>& features = net.f_trunk.forward(cache.trunk_input, cache.trunk);
+  return {&net.f_heads[0].forward(features, cache.head[0]),
+          &net.f_heads[1].forward(features, cache.head[1])};
+}
+
+template <typename Scalar>
+void q_values(const std::array<const Mat<Scalar>*, 2>& heads, const Mat<Scalar>& z,
+              std::size_t num_actions, TwinReduction reduction, Mat<Scalar>& q) {
+  const Eigen::Index n = z.rows(), d = z.cols();
+  const auto actions = static_cast<Eigen::Index>(num_actions);
+  q.resize(n, actions);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index a = 0; a < actions; ++a) {
+      Scalar q0 = 0, q1 = 0;
+      for (Eigen::Index c = 0; c < d; ++c) {
+        q0 += (*heads[0])(i, c * actions + a) * z(i, c);
+        q1 += (*heads[1])(i, c * actions + a) * z(i, c);
+      }
+      q(i, a) = reduction == TwinReduction::min ? std::min(q0, q1) : (q0 + q1) / 2;
+    }
+  }
+}
+
+template <typename Scalar>
+void argmax_rows(const Mat<Scalar>& q, std::vector<int>& actions) {
+  actions.resize(static_cast<std::size_t>(q.rows()));
+  for (Eigen::Index i = 0; i < q.rows(); ++i) {
+    Eigen::Index best = 0;
+    for (Eigen::Index a = 1; a < q.cols(); ++a) {
+      if (q(i, a) > q(i, best)) best = a;
+    }
+    actions[static_cast<std::size_t>(i)] = static_cast<int>(best);
+  }
+}
+
+template <typename Scalar>
+void embed(const FbNetworks<Scalar>& net, const Mat<Scalar>& encoded_obs, Mat<Scalar>& out,
+           FbQueryCache<Scalar>& cache) {
+  normalize_rows_to_sqrt_d(net.b.forward(encoded_obs, cache.b), out);
+}
+
+#define MOFB_INSTANTIATE(S)                                                                   \
+  template struct FbNetworks<S>;                                                              \
+  template void normalize_rows_to_sqrt_d<S>(const Mat<S>&, Mat<S>&,                           \
+                                            Eigen::Matrix<S, Eigen::Dynamic, 1>*);            \
+  template std::array<const Mat<S>*, 2> forward_heads<S>(const FbNetworks<S>&, const Mat<S>&, \
+                                                         const Mat<S>&, FbQueryCache<S>&);    \
+  template void q_values<S>(const std::array<const Mat<S>*, 2>&, const Mat<S>&, std::size_t,  \
+                            TwinReduction, Mat<S>&);                                          \
+  template void argmax_rows<S>(const Mat<S>&, std::vector<int>&);                             \
+  template void embed<S>(const FbNetworks<S>&, const Mat<S>&, Mat<S>&, FbQueryCache<S>&);
+MOFB_INSTANTIATE(float)
+MOFB_INSTANTIATE(double)
+#undef MOFB_INSTANTIATE
+
+}  // namespace mofb::core

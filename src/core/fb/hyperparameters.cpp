@@ -1,0 +1,100 @@
+#include "core/fb/hyperparameters.h"
+
+#include <cmath>
+#include <string>
+
+#include "core/util/error.h"
+
+namespace mofb::core {
+namespace {
+
+// One accessor per name: a pointer to the field, with its type.
+struct Field {
+  double FbHyperparameters::*real = nullptr;
+  std::size_t FbHyperparameters::*size = nullptr;
+  std::uint64_t FbHyperparameters::*count = nullptr;
+  bool is_reduction = false;
+};
+
+Field field_of(const std::string& name) {
+  using H = FbHyperparameters;
+  Field f;
+  if (name == "learning_rate_f") f.real = &H::learning_rate_f;
+  else if (name == "learning_rate_b") f.real = &H::learning_rate_b;
+  else if (name == "gamma") f.real = &H::gamma;
+  else if (name == "tau") f.real = &H::tau;
+  else if (name == "ortho_coef") f.real = &H::ortho_coef;
+  else if (name == "mix_ratio") f.real = &H::mix_ratio;
+  else if (name == "boltzmann_temperature") f.real = &H::boltzmann_temperature;
+  else if (name == "epsilon") f.real = &H::epsilon;
+  else if (name == "batch_size") f.size = &H::batch_size;
+  else if (name == "replay_capacity") f.size = &H::replay_capacity;
+  else if (name == "random_steps") f.count = &H::random_steps;
+  else if (name == "update_every") f.count = &H::update_every;
+  else if (name == "z_resample_every") f.count = &H::z_resample_every;
+  else if (name == "target_reduction_mean") f.is_reduction = true;
+  return f;
+}
+
+}  // namespace
+
+const std::vector<HyperparameterInfo>& hyperparameter_table() {
+  static const FbHyperparameters d;
+  static const std::vector<HyperparameterInfo> table = {
+      {"learning_rate_f", d.learning_rate_f, 1e-7, 1.0, false, "Adam learning rate of the forward network F"},
+      {"learning_rate_b", d.learning_rate_b, 1e-7, 1.0, false, "Adam learning rate of the backward network B"},
+      {"gamma", d.gamma, 0.0, 0.9999, false, "discount factor of the successor measure"},
+      {"tau", d.tau, 1e-6, 1.0, false, "Polyak step of the target networks per update"},
+      {"ortho_coef", d.ortho_coef, 0.0, 1e3, false, "weight of the orthonormality loss on B"},
+      {"mix_ratio", d.mix_ratio, 0.0, 1.0, false, "share of training latents z taken from B(next observation)"},
+      {"boltzmann_temperature", d.boltzmann_temperature, 0.0, 1e6, false,
+       "softmax temperature of the target's next action; 0 = greedy"},
+      {"target_reduction_mean", d.target_reduction == TwinReduction::mean ? 1.0 : 0.0, 0.0, 1.0, true,
+       "1 = mean of the twin F heads in the target and when acting, 0 = minimum"},
+      {"batch_size", static_cast<double>(d.batch_size), 2, 65536, true, "transitions per gradient update"},
+      {"epsilon", d.epsilon, 0.0, 1.0, false, "epsilon-greedy exploration rate after the warm-up"},
+      {"random_steps", static_cast<double>(d.random_steps), 0, 1e12, true,
+       "environment steps with uniform random actions before learning starts"},
+      {"update_every", static_cast<double>(d.update_every), 1, 1e6, true,
+       "environment steps per gradient update"},
+      {"z_resample_every", static_cast<double>(d.z_resample_every), 1, 1e12, true,
+       "environment steps between latent resamples during collection (also at every episode)"},
+      {"replay_capacity", static_cast<double>(d.replay_capacity), 16, 1e9, true,
+       "transitions kept in the replay buffer (oldest dropped first)"},
+  };
+  return table;
+}
+
+const HyperparameterInfo& hyperparameter_info(const std::string& name) {
+  for (const HyperparameterInfo& info : hyperparameter_table()) {
+    if (name == info.name) return info;
+  }
+  throw Error(ErrorKind::not_found, "unknown hyperparameter '" + name + "'");
+}
+
+double get_hyperparameter(const FbHyperparameters& hp, const std::string& name) {
+  hyperparameter_info(name);
+  const Field f = field_of(name);
+  if (f.real) return hp.*f.real;
+  if (f.size) return static_cast<double>(hp.*f.size);
+  if (f.count) return static_cast<double>(hp.*f.count);
+  return hp.target_reduction == TwinReduction::mean ? 1.0 : 0.0;
+}
+
+void set_hyperparameter(FbHyperparameters& hp, const std::string& name, double value) {
+  const HyperparameterInfo& info = hyperparameter_info(name);
+  require(std::isfinite(value), ErrorKind::invalid_argument,
+          "hyperparameter '" + name + "' must be finite");
+  require(value >= info.min_value && value <= info.max_value, ErrorKind::out_of_range,
+          "hyperparameter '" + name + "' = " + std::to_string(value) + " is outside [" +
+              std::to_string(info.min_value) + ", " + std::to_string(info.max_value) + "]");
+  require(!info.integer || value == std::floor(value), ErrorKind::invalid_argument,
+          "hyperparameter '" + name + "' must be a whole number");
+  const Field f = field_of(name);
+  if (f.real) hp.*f.real = value;
+  else if (f.size) hp.*f.size = static_cast<std::size_t>(value);
+  else if (f.count) hp.*f.count = static_cast<std::uint64_t>(value);
+  else hp.target_reduction = value != 0.0 ? TwinReduction::mean : TwinReduction::min;
+}
+
+}  // namespace mofb::core

@@ -1,0 +1,390 @@
+#include "core/nn/mlp.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "core/nn/orthogonal.h"
+#include "core/util/error.h"
+
+// Allocation discipline. Every matrix a pass writes lives in the MlpCache (or in the caller's
+// dx) and is assigned with Eigen expressions whose size equals the destination's, so Eigen
+// reuses the storage and reallocates only when the batch size (or the network) changes.
+// Matrix products are written `dst.noalias() += a * b`, which evaluates straight into dst
+// without a temporary. The remaining allocations are not ours: without EIGEN_USE_BLAS, Eigen's
+// own GEMM packs its operands into blocks it puts on the stack below 128 KiB and on the heap
+// above; with EIGEN_USE_BLAS the products go to ?gemm_, and OpenBLAS packs into a buffer pool
+// allocated once. Error messages are built only when an error is thrown: a std::string per
+// call would allocate. The test MlpCache.ReusesStorageForTheSameBatchSize checks that the
+// cache keeps its storage.
+
+namespace mofb::core::nn {
+namespace {
+
+using Eigen::Dynamic;
+using Eigen::RowMajor;
+
+template <typename Scalar>
+using RowMajorMatrix = Eigen::Matrix<Scalar, Dynamic, Dynamic, RowMajor>;
+template <typename Scalar>
+using ConstVectorMap = Eigen::Map<const Vector<Scalar>>;
+template <typename Scalar>
+using VectorMap = Eigen::Map<Vector<Scalar>>;
+// Backward reads and writes gradients that live in the caller's matrices or in the cache's
+// flat workspace; Refs take both without copying.
+template <typename Scalar>
+using ConstMatrixRef = Eigen::Ref<const Matrix<Scalar>>;
+template <typename Scalar>
+using MatrixRef = Eigen::Ref<Matrix<Scalar>>;
+
+// PyTorch's nn.LayerNorm default.
+constexpr double kLayerNormEpsilon = 1e-5;
+
+std::string layer_name(std::size_t layer) { return "Mlp: layer " + std::to_string(layer); }
+
+// --- Linear: y = x W^T + b, with W {out, in} row-major followed by b {out}. -----------------
+
+template <typename Scalar>
+void linear_forward(const Scalar* params, int in, int out, const Matrix<Scalar>& x,
+                    Matrix<Scalar>& y) {
+  const Eigen::Map<const RowMajorMatrix<Scalar>> weight(params, out, in);
+  const ConstVectorMap<Scalar> bias(params + static_cast<std::size_t>(out) * in, out);
+  // Start from the bias and let the GEMM accumulate onto it (beta = 1): assigning a product
+  // with "=" makes Eigen zero y first and then accumulate anyway, a wasted pass over y.
+  y = bias.transpose().replicate(x.rows(), 1);
+  y.noalias() += x * weight.transpose();
+}
+
+template <typename Scalar>
+void linear_parameter_gradients(int in, int out, const ConstMatrixRef<Scalar>& x,
+                                const ConstMatrixRef<Scalar>& dy, Scalar* grad) {
+  Eigen::Map<RowMajorMatrix<Scalar>> weight_grad(grad, out, in);
+  VectorMap<Scalar> bias_grad(grad + static_cast<std::size_t>(out) * in, out);
+  weight_grad.noalias() += dy.transpose() * x;
+  bias_grad.noalias() += dy.colwise().sum().transpose();
+}
+
+template <typename Scalar>
+void linear_input_gradient(const Scalar* params, int in, int out,
+                           const ConstMatrixRef<Scalar>& dy, MatrixRef<Scalar> dx) {
+  const Eigen::Map<const RowMajorMatrix<Scalar>> weight(params, out, in);
+  dx.noalias() = dy * weight;
+}
+
+// --- LayerNorm over the features of each row: gain {width} followed by offset {width}. -------
+
+template <typename Scalar>
+void layer_norm_forward(const Scalar* params, int width, const Matrix<Scalar>& x,
+                        Matrix<Scalar>& x_hat, Vector<Scalar>& inv_std, Matrix<Scalar>& y) {
+  const ConstVectorMap<Scalar> gain(params, width);
+  const ConstVectorMap<Scalar> offset(params + width, width);
+  // Two passes (the mean, then the mean squared deviation) rather than E[x^2] - E[x]^2, which
+  // cancels catastrophically in float when |mean| >> sigma. The biased variance, as PyTorch.
+  inv_std = x.rowwise().mean();  // holds the row means until the next line has used them
+  x_hat = x.colwise() - inv_std;
+  inv_std = (x_hat.array().square().rowwise().mean() + Scalar(kLayerNormEpsilon)).rsqrt();
+  // A constant row has x_hat = 0 and a finite 1/sigma = 1/sqrt(eps), so y = offset, no NaN.
+  x_hat.array().colwise() *= inv_std.array();
+  y.resize(x.rows(), width);
+  y.array() = (x_hat.array().rowwise() * gain.transpose().array()).rowwise() +
+              offset.transpose().array();
+}
+
+template <typename Scalar>
+void layer_norm_parameter_gradients(int width, const Matrix<Scalar>& x_hat,
+                                    const ConstMatrixRef<Scalar>& dy, Scalar* grad) {
+  VectorMap<Scalar> gain_grad(grad, width);
+  VectorMap<Scalar> offset_grad(grad + width, width);
+  gain_grad.noalias() += (dy.array() * x_hat.array()).colwise().sum().matrix().transpose();
+  offset_grad.noalias() += dy.colwise().sum().transpose();
+}
+
+// With d_x_hat = dy * gain: dx = (1/sigma) (d_x_hat - mean(d_x_hat) - x_hat mean(d_x_hat x_hat))
+// per row (FB_ALGORITHM.md 3.6). mean_a and mean_b are per-row workspace.
+template <typename Scalar>
+void layer_norm_input_gradient(const Scalar* params, int width, const Matrix<Scalar>& x_hat,
+                               const Vector<Scalar>& inv_std, const ConstMatrixRef<Scalar>& dy,
+                               MatrixRef<Scalar> dx, Vector<Scalar>& mean_a,
+                               Vector<Scalar>& mean_b) {
+  const ConstVectorMap<Scalar> gain(params, width);
+  dx.array() = dy.array().rowwise() * gain.transpose().array();  // d_x_hat
+  mean_a = dx.rowwise().mean();
+  mean_b = (dx.array() * x_hat.array()).rowwise().mean();
+  // Coefficient-wise, so reading and writing dx in one expression is safe.
+  dx.array() = (dx.array().colwise() - mean_a.array() -
+                x_hat.array().colwise() * mean_b.array())
+                   .colwise() *
+               inv_std.array();
+}
+
+// --- Activations: their backward passes only need the output. -----------------------------
+
+template <typename Scalar>
+void tanh_input_gradient(const Matrix<Scalar>& y, const ConstMatrixRef<Scalar>& dy,
+                         MatrixRef<Scalar> dx) {
+  dx.array() = dy.array() * (Scalar(1) - y.array().square());
+}
+
+// The derivative at 0 is taken as 0, as PyTorch does.
+template <typename Scalar>
+void relu_input_gradient(const Matrix<Scalar>& y, const ConstMatrixRef<Scalar>& dy,
+                         MatrixRef<Scalar> dx) {
+  dx.array() = (y.array() > Scalar(0)).select(dy.array(), Scalar(0));
+}
+
+void require_width_kept(const LayerSpec& layer, int width, std::size_t index) {
+  if (layer.out_features != 0 && layer.out_features != width) {
+    throw Error(ErrorKind::invalid_argument,
+                layer_name(index) + " keeps the width " + std::to_string(width) +
+                    " but has out_features " + std::to_string(layer.out_features));
+  }
+}
+
+}  // namespace
+
+template <typename Scalar>
+Mlp<Scalar>::Mlp(int in_features, const std::vector<LayerSpec>& layers)
+    : in_features_(in_features), layers_(layers) {
+  if (in_features < 1) {
+    throw Error(ErrorKind::invalid_argument,
+                "Mlp: in_features is " + std::to_string(in_features) + ", expected >= 1");
+  }
+  if (layers.empty()) throw Error(ErrorKind::invalid_argument, "Mlp: no layers");
+  int width = in_features;
+  widths_.push_back(width);
+  for (std::size_t i = 0; i < layers.size(); ++i) {
+    const LayerSpec& layer = layers[i];
+    const std::string prefix = std::to_string(i);
+    layer_offset_.push_back(tensors_.empty() ? 0 : tensors_.back().offset + tensors_.back().size);
+    switch (layer.kind) {
+      case LayerKind::linear:
+        if (layer.out_features < 1) {
+          throw Error(ErrorKind::invalid_argument,
+                      layer_name(i) + " (linear) has out_features " +
+                          std::to_string(layer.out_features) + ", expected >= 1");
+        }
+        add_tensor(prefix + ".weight", {layer.out_features, width});
+        add_tensor(prefix + ".bias", {layer.out_features});
+        width = layer.out_features;
+        break;
+      case LayerKind::layer_norm:
+        require_width_kept(layer, width, i);
+        add_tensor(prefix + ".gain", {width});
+        add_tensor(prefix + ".offset", {width});
+        break;
+      case LayerKind::tanh:
+      case LayerKind::relu:
+        require_width_kept(layer, width, i);
+        break;
+      default:
+        throw Error(ErrorKind::invalid_argument, layer_name(i) + " has an unknown kind");
+    }
+    widths_.push_back(width);
+  }
+  out_features_ = width;
+  // The widths between layers, whose gradients backward() keeps in the workspace.
+  const auto hidden_begin = widths_.begin() + 1;
+  const auto hidden_end = widths_.end() - 1;
+  widest_hidden_ = hidden_begin == hidden_end ? 0 : *std::max_element(hidden_begin, hidden_end);
+  parameters_.assign(tensors_.empty() ? 0 : tensors_.back().offset + tensors_.back().size,
+                     Scalar(0));
+}
+
+template <typename Scalar>
+void Mlp<Scalar>::add_tensor(const std::string& name, std::vector<std::int64_t> shape) {
+  TensorInfo tensor;
+  tensor.name = name;
+  tensor.offset = tensors_.empty() ? 0 : tensors_.back().offset + tensors_.back().size;
+  tensor.size = 1;
+  for (const std::int64_t extent : shape) tensor.size *= static_cast<std::size_t>(extent);
+  tensor.shape = std::move(shape);
+  tensors_.push_back(std::move(tensor));
+}
+
+template <typename Scalar>
+void Mlp<Scalar>::initialize(RandomStream& stream, double gain) {
+  if (!std::isfinite(gain)) {
+    throw Error(ErrorKind::invalid_argument, "Mlp::initialize: gain is not finite");
+  }
+  for (std::size_t i = 0; i < layers_.size(); ++i) {
+    Scalar* params = parameters_.data() + layer_offset_[i];
+    const int in = widths_[i];
+    const int out = widths_[i + 1];
+    switch (layers_[i].kind) {
+      case LayerKind::linear:
+        fill_orthogonal(stream, out, in, gain, params);
+        std::fill_n(params + static_cast<std::size_t>(out) * in, out, Scalar(0));
+        break;
+      case LayerKind::layer_norm:
+        std::fill_n(params, in, Scalar(1));
+        std::fill_n(params + in, in, Scalar(0));
+        break;
+      case LayerKind::tanh:
+      case LayerKind::relu:
+        break;
+    }
+  }
+}
+
+template <typename Scalar>
+void Mlp<Scalar>::prepare_cache(MlpCache<Scalar>& cache) const {
+  // Only the number of slots is fixed here; each matrix takes its shape from the assignment
+  // that fills it, which keeps the storage when the shape is unchanged.
+  const std::size_t num_layers = layers_.size();
+  if (cache.activations.size() != num_layers + 1) cache.activations.resize(num_layers + 1);
+  if (cache.normalized.size() != num_layers) cache.normalized.resize(num_layers);
+  if (cache.inv_std.size() != num_layers) cache.inv_std.resize(num_layers);
+}
+
+template <typename Scalar>
+const Matrix<Scalar>& Mlp<Scalar>::forward(const Matrix<Scalar>& x,
+                                           MlpCache<Scalar>& cache) const {
+  if (layers_.empty()) throw Error(ErrorKind::bad_state, "Mlp::forward: the Mlp has no layers");
+  if (x.cols() != in_features_) {
+    throw Error(ErrorKind::out_of_range, "Mlp::forward: x has " + std::to_string(x.cols()) +
+                                             " columns, expected " +
+                                             std::to_string(in_features_));
+  }
+  prepare_cache(cache);
+  cache.activations[0] = x;
+  for (std::size_t i = 0; i < layers_.size(); ++i) {
+    const Matrix<Scalar>& in = cache.activations[i];
+    Matrix<Scalar>& out = cache.activations[i + 1];
+    const Scalar* params = parameters_.data() + layer_offset_[i];
+    switch (layers_[i].kind) {
+      case LayerKind::linear:
+        linear_forward(params, widths_[i], widths_[i + 1], in, out);
+        break;
+      case LayerKind::layer_norm:
+        layer_norm_forward(params, widths_[i], in, cache.normalized[i], cache.inv_std[i], out);
+        break;
+      case LayerKind::tanh:
+        out = in.array().tanh().matrix();
+        break;
+      case LayerKind::relu:
+        out = in.cwiseMax(Scalar(0));
+        break;
+    }
+  }
+  return cache.activations.back();
+}
+
+template <typename Scalar>
+void Mlp<Scalar>::check_backward_arguments(const MlpCache<Scalar>& cache,
+                                           const Matrix<Scalar>& dy, const Scalar* grad,
+                                           const Matrix<Scalar>* dx) const {
+  if (layers_.empty()) throw Error(ErrorKind::bad_state, "Mlp::backward: the Mlp has no layers");
+  bool cache_matches = cache.activations.size() == layers_.size() + 1;
+  for (std::size_t i = 0; cache_matches && i < cache.activations.size(); ++i) {
+    cache_matches = cache.activations[i].cols() == widths_[i] &&
+                    cache.activations[i].rows() == cache.activations[0].rows();
+  }
+  if (!cache_matches) {
+    throw Error(ErrorKind::out_of_range,
+                "Mlp::backward: the cache does not hold a forward pass of this Mlp");
+  }
+  const Matrix<Scalar>& y = cache.activations.back();
+  if (dy.rows() != y.rows() || dy.cols() != y.cols()) {
+    throw Error(ErrorKind::out_of_range,
+                "Mlp::backward: dy is " + std::to_string(dy.rows()) + "x" +
+                    std::to_string(dy.cols()) + ", expected " + std::to_string(y.rows()) + "x" +
+                    std::to_string(y.cols()));
+  }
+  if (grad == nullptr && !parameters_.empty()) {
+    throw Error(ErrorKind::invalid_argument, "Mlp::backward: grad is null");
+  }
+  if (dx == &dy) throw Error(ErrorKind::invalid_argument, "Mlp::backward: dx is &dy");
+}
+
+template <typename Scalar>
+void Mlp<Scalar>::backward(const MlpCache<Scalar>& cache, const Matrix<Scalar>& dy,
+                           Scalar* grad, Matrix<Scalar>* dx) const {
+  check_backward_arguments(cache, dy, grad, dx);
+  const auto workspace_size = static_cast<Eigen::Index>(dy.rows()) * widest_hidden_;
+  cache.grad_a.resize(workspace_size);  // no-ops unless the batch size changed
+  cache.grad_b.resize(workspace_size);
+  if (dx != nullptr) dx->resize(dy.rows(), in_features_);
+  // Layer i reads dL/d(its output) from `upstream` and writes dL/d(its input) to the buffer
+  // the previous layer reads next: the workspace buffers alternate, so a layer never writes the
+  // one it reads, and the first layer writes the caller's dx (or nothing).
+  const Scalar* upstream = dy.data();
+  for (std::size_t i = layers_.size(); i-- > 0;) {
+    Scalar* downstream = nullptr;
+    if (i > 0) {
+      const bool odd_step = (layers_.size() - 1 - i) % 2 == 1;
+      downstream = (odd_step ? cache.grad_b : cache.grad_a).data();
+    } else if (dx != nullptr) {
+      downstream = dx->data();
+    }
+    backward_layer(i, cache, upstream, grad, downstream);
+    upstream = downstream;
+  }
+}
+
+template <typename Scalar>
+void Mlp<Scalar>::backward_layer(std::size_t layer, const MlpCache<Scalar>& cache,
+                                 const Scalar* dy_data, Scalar* grad, Scalar* dx_data) const {
+  const Eigen::Index batch = cache.activations[0].rows();
+  const int in = widths_[layer];
+  const int out = widths_[layer + 1];
+  const Eigen::Map<const Matrix<Scalar>> dy(dy_data, batch, out);
+  const Scalar* params = parameters_.data() + layer_offset_[layer];
+  const Matrix<Scalar>& y = cache.activations[layer + 1];
+  // Only layers with parameters touch grad, which may be null when there are none.
+  switch (layers_[layer].kind) {
+    case LayerKind::linear:
+      linear_parameter_gradients<Scalar>(in, out, cache.activations[layer], dy,
+                                         grad + layer_offset_[layer]);
+      break;
+    case LayerKind::layer_norm:
+      layer_norm_parameter_gradients<Scalar>(in, cache.normalized[layer], dy,
+                                             grad + layer_offset_[layer]);
+      break;
+    case LayerKind::tanh:
+    case LayerKind::relu:
+      break;
+  }
+  if (dx_data == nullptr) return;
+  Eigen::Map<Matrix<Scalar>> dx(dx_data, batch, in);
+  switch (layers_[layer].kind) {
+    case LayerKind::linear:
+      linear_input_gradient<Scalar>(params, in, out, dy, dx);
+      break;
+    case LayerKind::layer_norm:
+      layer_norm_input_gradient<Scalar>(params, in, cache.normalized[layer], cache.inv_std[layer],
+                                        dy, dx, cache.row_mean_a, cache.row_mean_b);
+      break;
+    case LayerKind::tanh:
+      tanh_input_gradient<Scalar>(y, dy, dx);
+      break;
+    case LayerKind::relu:
+      relu_input_gradient<Scalar>(y, dy, dx);
+      break;
+  }
+}
+
+template <typename Scalar>
+bool Mlp<Scalar>::same_architecture(const Mlp& other) const {
+  if (in_features_ != other.in_features_ || layers_.size() != other.layers_.size()) return false;
+  for (std::size_t i = 0; i < layers_.size(); ++i) {
+    // Widths are compared rather than the specs: a non-linear layer may spell its width as 0.
+    if (layers_[i].kind != other.layers_[i].kind || widths_[i + 1] != other.widths_[i + 1]) {
+      return false;
+    }
+  }
+  return true;
+}
+
+template <typename Scalar>
+void Mlp<Scalar>::copy_parameters_from(const Mlp& other) {
+  if (!same_architecture(other)) {
+    throw Error(ErrorKind::invalid_argument,
+                "Mlp::copy_parameters_from: the two Mlps have different architectures");
+  }
+  std::copy(other.parameters_.begin(), other.parameters_.end(), parameters_.begin());
+}
+
+template class Mlp<float>;
+template class Mlp<double>;
+
+}  // namespace mofb::core::nn

@@ -1,0 +1,165 @@
+// The FB loss's hand-written gradients against central finite differences, in double, for
+// every parameter of every online network, with greedy and Boltzmann targets and both twin
+// reductions.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <string>
+
+#include "core/fb/fb_loss.h"
+#include "core/util/random.h"
+
+namespace mofb::core {
+namespace {
+
+struct LossSetup {
+  FbArchitecture arch;
+  FbNetworks<double> online, target;
+  FbBatch<double> batch;
+};
+
+LossSetup make_setup(std::uint64_t seed) {
+  LossSetup s;
+  s.arch.encoding = ObsEncoding::raw;
+  s.arch.obs_dim = 3;
+  s.arch.num_actions = 3;
+  s.arch.z_dim = 4;
+  s.arch.f_hidden = 7;
+  s.arch.b_hidden = 6;
+  s.online = FbNetworks<double>(3, s.arch);
+  s.online.initialize(seed);
+  s.target = FbNetworks<double>(3, s.arch);
+  s.target.initialize(seed + 1);
+  RandomStream stream(seed, 99);
+  const int n = 6;
+  s.batch.obs.resize(n, 3);
+  s.batch.next_obs.resize(n, 3);
+  s.batch.z.resize(n, 4);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      s.batch.obs(i, j) = stream.normal();
+      s.batch.next_obs(i, j) = stream.normal();
+    }
+    double norm = 0;
+    for (int c = 0; c < 4; ++c) {
+      s.batch.z(i, c) = stream.normal();
+      norm += s.batch.z(i, c) * s.batch.z(i, c);
+    }
+    s.batch.z.row(i) *= 2.0 / std::sqrt(norm);
+    s.batch.actions.push_back(static_cast<int>(stream.below(3)));
+    s.batch.discount.push_back(i == 2 ? 0.0 : 0.9);  // one terminal transition
+  }
+  return s;
+}
+
+double loss_value(LossSetup& s, const FbLossOptions& options) {
+  FbLoss<double> loss;
+  FbGradients<double> grads;
+  grads.resize_like(s.online);
+  grads.set_zero();
+  return loss.compute(s.online, s.target, s.batch, s.arch.num_actions, options, grads).total();
+}
+
+// Max relative error over every parameter of one network.
+double check_network(LossSetup& s, nn::Mlp<double>& net, const std::vector<double>& analytic,
+                     const FbLossOptions& options) {
+  double worst = 0.0;
+  const double h = 1e-6;
+  for (std::size_t p = 0; p < net.num_parameters(); ++p) {
+    double& value = net.parameters()[p];
+    const double saved = value;
+    value = saved + h;
+    const double up = loss_value(s, options);
+    value = saved - h;
+    const double down = loss_value(s, options);
+    value = saved;
+    const double numeric = (up - down) / (2 * h);
+    const double error = std::abs(numeric - analytic[p]) / std::max(1e-4, std::abs(numeric) + std::abs(analytic[p]));
+    worst = std::max(worst, error);
+  }
+  return worst;
+}
+
+void check_gradients(const FbLossOptions& options, const std::string& label) {
+  LossSetup s = make_setup(7);
+  FbLoss<double> loss;
+  FbGradients<double> grads;
+  grads.resize_like(s.online);
+  grads.set_zero();
+  const FbLossTerms terms =
+      loss.compute(s.online, s.target, s.batch, s.arch.num_actions, options, grads);
+  ASSERT_TRUE(std::isfinite(terms.total()));
+  const double trunk = check_network(s, s.online.f_trunk, grads.f_trunk, options);
+  const double head0 = check_network(s, s.online.f_heads[0], grads.f_head0, options);
+  const double head1 = check_network(s, s.online.f_heads[1], grads.f_head1, options);
+  const double b = check_network(s, s.online.b, grads.b, options);
+  std::cout << "[ gradcheck ] " << label << ": max relative error trunk " << trunk << ", head0 "
+            << head0 << ", head1 " << head1 << ", B " << b << '\n';
+  EXPECT_LT(trunk, 1e-6);
+  EXPECT_LT(head0, 1e-6);
+  EXPECT_LT(head1, 1e-6);
+  EXPECT_LT(b, 1e-6);
+}
+
+TEST(FbLossGradients, GreedyMeanTarget) {
+  FbLossOptions options;
+  options.target_reduction = TwinReduction::mean;
+  check_gradients(options, "greedy, mean");
+}
+
+TEST(FbLossGradients, GreedyMinTarget) {
+  FbLossOptions options;
+  options.target_reduction = TwinReduction::min;
+  check_gradients(options, "greedy, min");
+}
+
+TEST(FbLossGradients, BoltzmannTargetWithStrongOrthonormality) {
+  FbLossOptions options;
+  options.boltzmann_temperature = 0.5;
+  options.ortho_coef = 3.0;
+  check_gradients(options, "boltzmann T=0.5, ortho 3");
+}
+
+TEST(FbLossGradients, WithoutOrthonormality) {
+  FbLossOptions options;
+  options.ortho_coef = 0.0;
+  check_gradients(options, "no ortho");
+}
+
+TEST(FbLoss, TermsMatchADirectComputation) {
+  LossSetup s = make_setup(11);
+  FbLossOptions options;
+  options.target_reduction = TwinReduction::min;
+  FbLoss<double> loss;
+  FbGradients<double> grads;
+  grads.resize_like(s.online);
+  grads.set_zero();
+  const FbLossTerms terms = loss.compute(s.online, s.target, s.batch, 3, options, grads);
+  // Recompute the diagonal term by brute force from the networks' outputs.
+  FbQueryCache<double> cache;
+  const auto heads = forward_heads(s.online, s.batch.obs, s.batch.z, cache);
+  Mat<double> b;
+  embed(s.online, s.batch.next_obs, b, cache);
+  const int n = static_cast<int>(s.batch.obs.rows());
+  double diag = 0;
+  for (int k = 0; k < 2; ++k) {
+    for (int i = 0; i < n; ++i) {
+      for (int c = 0; c < 4; ++c) diag += (*heads[k])(i, c * 3 + s.batch.actions[i]) * b(i, c);
+    }
+  }
+  EXPECT_NEAR(terms.fb_diag, -diag / n, 1e-12);
+  // B rows have norm sqrt(d) = 2, so C_ii = 4 and the ortho term is mean C_ij^2 - 8.
+  double off = 0;
+  for (int i = 0; i < n; ++i) {
+    EXPECT_NEAR(b.row(i).norm(), 2.0, 1e-12);
+    for (int j = 0; j < n; ++j) {
+      if (i != j) off += std::pow(b.row(i).dot(b.row(j)), 2);
+    }
+  }
+  EXPECT_NEAR(terms.ortho, off / (n * (n - 1)) - 8.0, 1e-10);
+}
+
+}  // namespace
+}  // namespace mofb::core

@@ -1,0 +1,129 @@
+// Correctness beyond the loss curve: on a small deterministic MDP trained offline from
+// uniform data, the learned successor measure F(s,a,z)^T B(s+) rho(s+) of the agent's own
+// greedy policy pi_z must match the exact one, P_a (I - gamma P_pi)^-1 (the measure counts
+// next states, as the loss does).
+//
+// The MDP is a 7-state chain with actions left / stay / right, so that every goal latent has
+// a unique optimal policy: on a grid, many states have two equally short paths to a goal, the
+// learned F then averages over near-tied actions while the exact measure follows one of them,
+// and the comparison measures the tie-breaking rather than the model (a 3x3 grid gave 0.2
+// relative error for that reason alone; this chain gives about 0.07).
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <iostream>
+
+#include "core/fb/fb_agent.h"
+
+namespace mofb::core {
+namespace {
+
+constexpr int kStates = 7;
+constexpr int kActions = 3;  // left, stay, right
+
+int next_state(int s, int a) {
+  if (a == 0 && s > 0) return s - 1;
+  if (a == 2 && s < kStates - 1) return s + 1;
+  return s;
+}
+
+FbAgent train_on_uniform_data(double gamma) {
+  FbArchitecture arch;
+  arch.encoding = ObsEncoding::one_hot;
+  arch.obs_dim = 2;
+  arch.num_actions = kActions;
+  arch.obs_low = {0, 0};
+  arch.obs_high = {1, kStates - 1};
+  arch.z_dim = 16;
+  arch.f_hidden = 64;
+  arch.b_hidden = 64;
+  arch.seed = 3;
+  FbHyperparameters hp;
+  hp.gamma = gamma;
+  hp.batch_size = 128;
+  hp.learning_rate_f = 1e-3;
+  hp.learning_rate_b = 1e-3;
+  hp.tau = 0.02;
+  FbAgent agent(arch, hp, 0);
+  for (int repeat = 0; repeat < 20; ++repeat) {
+    for (int s = 0; s < kStates; ++s) {
+      for (int a = 0; a < kActions; ++a) {
+        const int t = next_state(s, a);
+        const double obs[2] = {0.0, static_cast<double>(s)};
+        const double next[2] = {0.0, static_cast<double>(t)};
+        agent.buffer().add(obs, a, next, false, nullptr);
+      }
+    }
+  }
+  agent.train_offline(3000, nullptr, 0);
+  return agent;
+}
+
+TEST(FbTabular, LearnedSuccessorMeasureMatchesTheExactOne) {
+  const double gamma = 0.8;
+  FbAgent agent = train_on_uniform_data(gamma);
+  // rho: the next-state distribution of the (uniform over (s, a)) dataset.
+  Eigen::VectorXd rho = Eigen::VectorXd::Zero(kStates);
+  for (int s = 0; s < kStates; ++s) {
+    for (int a = 0; a < kActions; ++a) rho(next_state(s, a)) += 1.0 / (kStates * kActions);
+  }
+  std::vector<double> all_obs;
+  for (int s = 0; s < kStates; ++s) {
+    all_obs.push_back(0);
+    all_obs.push_back(s);
+  }
+  std::vector<double> goal_latents(kStates * 16);
+  agent.embed(all_obs.data(), kStates, goal_latents.data());
+  Eigen::MatrixXd b = Eigen::Map<Eigen::Matrix<double, kStates, 16, Eigen::RowMajor>>(goal_latents.data());
+
+  double worst = 0;
+  double total_error = 0, total_norm = 0;
+  for (int goal = 0; goal < kStates; ++goal) {
+    const double* z = goal_latents.data() + goal * 16;
+    std::vector<double> zs;
+    for (int s = 0; s < kStates; ++s) zs.insert(zs.end(), z, z + 16);
+    std::vector<int> policy(kStates);
+    agent.greedy_actions(all_obs.data(), zs.data(), kStates, policy.data());
+    Eigen::MatrixXd p_pi = Eigen::MatrixXd::Zero(kStates, kStates);
+    for (int s = 0; s < kStates; ++s) p_pi(s, next_state(s, policy[s])) = 1.0;
+    const Eigen::MatrixXd resolvent =
+        (Eigen::MatrixXd::Identity(kStates, kStates) - gamma * p_pi).inverse();
+    // Learned: F(s, a, z)^T B(s+) rho(s+). Recover F(s, a, z)^T B(s+) from Q-values against
+    // each B(s+): Q(s, a, z') with z' = B(s+) would change the policy, so compute the
+    // products directly from the heads instead.
+    FbQueryCache<float> cache;
+    Mat<float> input(kStates, agent.encoder().output_dim());
+    agent.encoder().encode(all_obs.data(), kStates, input);
+    Mat<float> zm(kStates, 16);
+    for (int s = 0; s < kStates; ++s) {
+      for (int c = 0; c < 16; ++c) zm(s, c) = static_cast<float>(z[c]);
+    }
+    const auto heads = forward_heads(agent.online(), input, zm, cache);
+    for (int s = 0; s < kStates; ++s) {
+      for (int a = 0; a < kActions; ++a) {
+        const Eigen::VectorXd exact = resolvent.row(next_state(s, a)).transpose();
+        Eigen::VectorXd learned(kStates);
+        for (int target = 0; target < kStates; ++target) {
+          double m = 0;
+          for (int c = 0; c < 16; ++c) {
+            const double f = 0.5 * ((*heads[0])(s, c * kActions + a) + (*heads[1])(s, c * kActions + a));
+            m += f * b(target, c);
+          }
+          learned(target) = m * rho(target);
+        }
+        total_error += (learned - exact).squaredNorm();
+        total_norm += exact.squaredNorm();
+        worst = std::max(worst, (learned - exact).cwiseAbs().maxCoeff());
+      }
+    }
+  }
+  const double relative = std::sqrt(total_error / total_norm);
+  std::cout << "[ tabular ] successor measure, 7-state chain, gamma " << gamma
+            << ": relative Frobenius error " << relative << ", max abs error " << worst
+            << " (entries up to " << 1.0 / (1 - gamma) << ")\n";
+  EXPECT_LT(relative, 0.12);
+}
+
+}  // namespace
+}  // namespace mofb::core
