@@ -27,6 +27,7 @@ add_library(mofb_core OBJECT
   core/fb/replay_buffer.cpp
   core/fb/fb_agent.cpp
   core/fb/goal_reaching.cpp
+  core/fb/checkpoint.cpp
   core/util/blas_threads.cpp
   core/io/atomic_file.cpp
   core/io/safetensors.cpp

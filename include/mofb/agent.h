@@ -15,8 +15,8 @@
  *
  * Thread-safety: training and set_param need exclusive use of the agent. The query functions
  * (act, q_values, embed, *_latent, save, get_info) only read it: any number of threads may
- * query one agent concurrently while nobody trains it. Training uses up to num_threads
- * threads for its matrix products (OpenBLAS; a process-wide setting while training runs).
+ * query one agent concurrently while nobody trains it. Training runs on the calling thread
+ * (its matrix products single-threaded, so that results never depend on a thread count).
  */
 #ifndef MOFB_AGENT_H
 #define MOFB_AGENT_H
@@ -45,12 +45,11 @@ typedef struct mofb_agent_options {
   uint32_t z_dim;        /* latent dimension d; default 100                              */
   uint32_t f_hidden;     /* width of F's layers; default 256                             */
   uint32_t b_hidden;     /* width of B's layers; default 256                             */
-  uint32_t num_threads;  /* threads for training's matrix products; 0 = 1; default 1     */
   uint64_t seed;         /* every random choice derives from it; default 0               */
 } mofb_agent_options;
 
 #define MOFB_AGENT_OPTIONS_INIT \
-  { (uint32_t)sizeof(mofb_agent_options), MOFB_ENCODING_ONE_HOT, 100u, 256u, 256u, 1u, 0u }
+  { (uint32_t)sizeof(mofb_agent_options), MOFB_ENCODING_ONE_HOT, 100u, 256u, 256u, 0u }
 
 MOFB_API mofb_status mofb_agent_options_init(mofb_agent_options *opts, size_t struct_size);
 
@@ -179,6 +178,21 @@ typedef int MOFB_CALLBACK(mofb_reward_fn)(double *reward_out, const double *next
 MOFB_API mofb_status mofb_agent_reward_latent_fn(double *z_out, size_t z_len,
                                                  const mofb_agent *agent, mofb_reward_fn reward,
                                                  void *user_data);
+
+/* --- Checkpoints ----------------------------------------------------------------------- */
+
+/* Saves the agent to `path` (docs/checkpoint-format.md): its networks, configuration,
+ * hyperparameters, counters, the environment it was trained on, the library version and up
+ * to 10,000 stored transitions for reward inference. The write is atomic: a temporary file
+ * in the same directory is renamed over `path` only once complete, so a crash or a full disk
+ * (MOFB_EIO) leaves any previous file intact. */
+MOFB_API mofb_status mofb_agent_save(const mofb_agent *agent, const char *path);
+
+/* Loads an agent saved by mofb_agent_save. A truncated, corrupted or foreign file fails
+ * with MOFB_EIO naming the problem; a checkpoint of an unsupported format version with
+ * MOFB_EVERSION. The loaded agent acts bit-identically to the saved one. Training it further
+ * works but starts a fresh optimiser state and replay history (the saved sample). */
+MOFB_API mofb_status mofb_agent_load(mofb_agent **out, const char *path);
 
 /* What an agent is. */
 typedef struct mofb_agent_info {

@@ -6,6 +6,7 @@
 #include "capi/agent_handle.h"
 #include "capi/env_handle.h"
 #include "capi/guard.h"
+#include "core/fb/checkpoint.h"
 #include "core/fb/hyperparameters.h"
 
 using mofb::capi::checked_product;
@@ -54,10 +55,9 @@ mofb::core::FbArchitecture architecture(const mofb_agent_options& o, std::size_t
 }
 
 mofb_status create_agent(mofb_agent** out, const mofb::core::FbArchitecture& arch,
-                         std::size_t reward_dim, uint32_t num_threads) {
+                         std::size_t reward_dim) {
   auto agent = std::make_unique<mofb_agent>();
   agent->impl = std::make_unique<mofb::core::FbAgent>(arch, mofb::core::FbHyperparameters{}, reward_dim);
-  agent->impl->set_num_threads(static_cast<int>(num_threads));
   *out = agent.release();
   return MOFB_OK;
 }
@@ -65,7 +65,6 @@ mofb_status create_agent(mofb_agent** out, const mofb::core::FbArchitecture& arc
 mofb_agent_options read_agent_options(const mofb_agent_options* opts) {
   mofb_agent_options options = MOFB_AGENT_OPTIONS_INIT;
   mofb::capi::read_versioned(options, opts, kAgentOptionsSize10, "opts");
-  if (options.num_threads > 256) fail(MOFB_ERANGE, "opts->num_threads must be <= 256");
   return options;
 }
 
@@ -125,7 +124,7 @@ mofb_status mofb_agent_create(mofb_agent** out, const mofb_env* env, const mofb_
     const mofb_agent_options o = read_agent_options(opts);
     const mofb::core::EnvSpec& spec = env->impl->spec();
     return create_agent(out, architecture(o, spec.obs_dim, spec.num_actions, spec.obs_low, spec.obs_high),
-                        spec.reward_dim, o.num_threads);
+                        spec.reward_dim);
   });
 }
 
@@ -147,7 +146,7 @@ mofb_status mofb_agent_create_for_spaces(mofb_agent** out, uint32_t obs_dim, uin
       low.assign(obs_low, obs_low + bounds_len);
       high.assign(obs_high, obs_high + bounds_len);
     }
-    return create_agent(out, architecture(o, obs_dim, num_actions, low, high), 0, o.num_threads);
+    return create_agent(out, architecture(o, obs_dim, num_actions, low, high), 0);
   });
 }
 
@@ -363,6 +362,27 @@ mofb_status mofb_agent_reward_latent_fn(double* z_out, size_t z_len, const mofb_
       }
     }
     a.reward_latent(rewards.data(), z_out);
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_agent_save(const mofb_agent* agent, const char* path) {
+  return guarded(__func__, [&] {
+    const auto& a = agent_ref(agent);
+    require_arg(path, "path");
+    mofb::core::save_agent(path, a, MOFB_VERSION_STRING);
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_agent_load(mofb_agent** out, const char* path) {
+  return guarded(__func__, [&] {
+    require_arg(out, "out");
+    *out = nullptr;
+    require_arg(path, "path");
+    auto agent = std::make_unique<mofb_agent>();
+    agent->impl = mofb::core::load_agent(path);
+    *out = agent.release();
     return MOFB_OK;
   });
 }

@@ -26,3 +26,19 @@ mofb_cli_error_test(unknown_env "unknown environment id 'nope'" front nope)
 mofb_cli_error_test(bad_gamma "gamma must be in \\(0, 1\\]" front ftn-5 --gamma 1.5)
 mofb_cli_error_test(bad_objective "objectives: index 9 is out of range" front dst-convex --objectives 9)
 mofb_cli_error_test(bad_ref "ref_len is 1, expected 2" front dst-convex --ref 0)
+
+# Pretraining writes a checkpoint that `mofb info` reads back.
+set(MOFB_CLI_CHECKPOINT ${CMAKE_CURRENT_BINARY_DIR}/cli_test_agent.mofb)
+mofb_cli_test(pretrain "saved .*cli_test_agent.mofb: 2000 env steps, [0-9]+ updates"
+  pretrain --env dst-convex --steps 2000 --seed 3 -o ${MOFB_CLI_CHECKPOINT} --z-dim 16
+  --f-hidden 32 --b-hidden 32 --set batch_size=32 --set random_steps=500 --quiet)
+mofb_cli_test(info "env_steps +2000.*z_dim +16.*batch_size +32" info ${MOFB_CLI_CHECKPOINT})
+set_tests_properties(cli_info PROPERTIES DEPENDS cli_pretrain)
+mofb_cli_test(info_json "\"seed\": 3" info ${MOFB_CLI_CHECKPOINT} --json)
+set_tests_properties(cli_info_json PROPERTIES DEPENDS cli_pretrain)
+mofb_cli_test(pretrain_help "learning_rate_f = 0.0001 in" pretrain --help)
+mofb_cli_error_test(bad_param "unknown hyperparameter 'nope'"
+  pretrain --env dst-convex --steps 10 -o ${CMAKE_CURRENT_BINARY_DIR}/x.mofb --set nope=1)
+mofb_cli_error_test(param_out_of_range "hyperparameter 'gamma' = 2.000000 is outside"
+  pretrain --env dst-convex --steps 10 -o ${CMAKE_CURRENT_BINARY_DIR}/x.mofb --set gamma=2)
+mofb_cli_error_test(missing_checkpoint "cannot|No such file" info ${CMAKE_CURRENT_BINARY_DIR}/missing.mofb)

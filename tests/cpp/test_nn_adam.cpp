@@ -174,10 +174,12 @@ void expect_polyak_semantics() {
   target = start;
   polyak_update(target.data(), online.data(), target.size(), 0.01);
   for (std::size_t i = 0; i < target.size(); ++i) {
-    const double expected = 0.99 * static_cast<double>(start[i]) + 0.01 * static_cast<double>(online[i]);
-    EXPECT_NEAR(static_cast<double>(target[i]), expected,
-                std::numeric_limits<Scalar>::epsilon() * 4 *
-                    (std::abs(static_cast<double>(start[i])) + std::abs(static_cast<double>(online[i]))))
+    const double expected =
+        0.99 * static_cast<double>(start[i]) + 0.01 * static_cast<double>(online[i]);
+    EXPECT_NEAR(
+        static_cast<double>(target[i]), expected,
+        std::numeric_limits<Scalar>::epsilon() * 4 *
+            (std::abs(static_cast<double>(start[i])) + std::abs(static_cast<double>(online[i]))))
         << i;
   }
 }
@@ -193,7 +195,8 @@ TEST(PolyakUpdate, InvalidArguments) {
     expect_error(ErrorKind::invalid_argument,
                  [&] { polyak_update(target.data(), online.data(), 3, tau); });
   }
-  expect_error(ErrorKind::invalid_argument, [&] { polyak_update<double>(nullptr, online.data(), 3, 0.5); });
+  expect_error(ErrorKind::invalid_argument,
+               [&] { polyak_update<double>(nullptr, online.data(), 3, 0.5); });
   EXPECT_NO_THROW(polyak_update<float>(nullptr, nullptr, 0, 0.5));
 }
 

@@ -1,8 +1,6 @@
 // Tests of core/nn/mlp: the forward formulas of each layer, hand-written gradients against
 // central finite differences (in double), float/double agreement, the flat parameter layout,
 // orthogonal initialisation, cache reuse and argument checking.
-#include "core/nn/mlp.h"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -14,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/nn/mlp.h"
 #include "core/util/error.h"
 #include "core/util/random.h"
 
@@ -23,8 +22,8 @@ namespace {
 using MatrixD = Matrix<double>;
 using MatrixF = Matrix<float>;
 template <typename Scalar>
-using RowMajorMap = Eigen::Map<const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic,
-                                                   Eigen::RowMajor>>;
+using RowMajorMap =
+    Eigen::Map<const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
 
 LayerSpec linear(int out) { return {LayerKind::linear, out}; }
 LayerSpec layer_norm() { return {LayerKind::layer_norm}; }
@@ -33,7 +32,7 @@ LayerSpec relu() { return {LayerKind::relu}; }
 
 // FB_ALGORITHM.md 2.1: the F trunk followed by one head, and B (before its normalisation).
 std::vector<LayerSpec> forward_map_layers(int hidden, int out) {
-  return {linear(hidden), layer_norm(), tanh_layer(), linear(hidden), relu(),
+  return {linear(hidden), layer_norm(), tanh_layer(),   linear(hidden), relu(),
           linear(hidden), relu(),       linear(hidden), relu(),         linear(out)};
 }
 std::vector<LayerSpec> backward_map_layers(int hidden, int d) {
@@ -343,12 +342,12 @@ TEST(Mlp, FloatAndDoubleAgree) {
     largest = std::max(largest, std::abs(grad_double[k]));
     worst = std::max(worst, std::abs(grad_float[k] - grad_double[k]));
   }
-  std::cout << "[float vs double] gradients: max abs difference / max |grad| = "
-            << worst / largest << "\n";
+  std::cout << "[float vs double] gradients: max abs difference / max |grad| = " << worst / largest
+            << "\n";
   EXPECT_LT(worst / largest, 1e-5);
-  EXPECT_LT((dx_float.cast<double>() - dx_double).cwiseAbs().maxCoeff() /
-                dx_double.cwiseAbs().maxCoeff(),
-            1e-5);
+  EXPECT_LT(
+      (dx_float.cast<double>() - dx_double).cwiseAbs().maxCoeff() / dx_double.cwiseAbs().maxCoeff(),
+      1e-5);
 }
 
 // --- Parameter layout -----------------------------------------------------------------------
@@ -425,7 +424,8 @@ TEST(MlpInitialize, WeightsAreOrthogonalTimesTheGain) {
       // Orthonormal columns for tall and square weights, orthonormal rows for wide ones.
       const MatrixF gram = out >= in ? MatrixF(w.transpose() * w) : MatrixF(w * w.transpose());
       const MatrixF identity = MatrixF::Identity(gram.rows(), gram.cols());
-      const double error = (gram - static_cast<float>(gain * gain) * identity).cwiseAbs().maxCoeff();
+      const double error =
+          (gram - static_cast<float>(gain * gain) * identity).cwiseAbs().maxCoeff();
       EXPECT_LE(error, 1e-5 * gain * gain) << tensor.name << " gain " << gain;
     }
   }
@@ -576,8 +576,9 @@ TEST(Mlp, CopyParametersFromTheSameArchitecture) {
   EXPECT_TRUE(std::equal(online.parameters(), online.parameters() + online.num_parameters(),
                          target.parameters()));
   // A non-linear layer may give its width explicitly.
-  Mlp<float> spelled(7, {linear(9), {LayerKind::layer_norm, 9}, {LayerKind::tanh, 9}, linear(9),
-                         relu(), linear(3)});
+  Mlp<float> spelled(
+      7,
+      {linear(9), {LayerKind::layer_norm, 9}, {LayerKind::tanh, 9}, linear(9), relu(), linear(3)});
   spelled.copy_parameters_from(online);
 }
 
@@ -622,6 +623,12 @@ TEST(MlpErrors, MismatchedShapesAndNulls) {
   other.forward(MatrixD::Zero(2, 4), other_cache);
   expect_error(ErrorKind::out_of_range,
                [&] { net.backward(other_cache, MatrixD::Zero(2, 2), grad.data(), nullptr); });
+  // Same widths, but a LayerNorm where the recorded pass had a ReLU: nothing to read x_hat from.
+  Mlp<double> normalized(4, {linear(3), layer_norm(), linear(2)});
+  std::vector<double> normalized_grad(normalized.num_parameters(), 0.0);
+  expect_error(ErrorKind::out_of_range, [&] {
+    normalized.backward(cache, MatrixD::Zero(2, 2), normalized_grad.data(), nullptr);
+  });
 }
 
 TEST(MlpErrors, CopyRequiresTheSameArchitecture) {

@@ -7,6 +7,7 @@ add_executable(mofb_cli
   main.cpp
   commands_info.cpp
   commands_front.cpp
+  commands_agent.cpp
   output.cpp
 )
 set_target_properties(mofb_cli PROPERTIES OUTPUT_NAME mofb)

@@ -9,5 +9,7 @@ namespace mofb_cli {
 void add_version_command(CLI::App& app);
 void add_envs_command(CLI::App& app);
 void add_front_command(CLI::App& app);
+void add_pretrain_command(CLI::App& app);
+void add_info_command(CLI::App& app);
 
 }  // namespace mofb_cli

@@ -13,6 +13,8 @@ int main(int argc, char** argv) {
   mofb_cli::add_version_command(app);
   mofb_cli::add_envs_command(app);
   mofb_cli::add_front_command(app);
+  mofb_cli::add_pretrain_command(app);
+  mofb_cli::add_info_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

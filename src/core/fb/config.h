@@ -50,6 +50,10 @@ struct FbHyperparameters {
   std::uint64_t random_steps = 4000;  // uniform random actions first
   std::uint64_t update_every = 2;     // environment steps per gradient update
   std::uint64_t z_resample_every = 300;
+  // Share of collection latents that are goal latents B(g) of a distinct observation g seen
+  // so far (uniform over distinct observations, not over visits, so rarely visited frontier
+  // states are targeted as often as common ones); the rest are uniform on the sphere.
+  double collection_goal_ratio = 0.5;
   std::size_t replay_capacity = 1000000;
 };
 

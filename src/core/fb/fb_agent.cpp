@@ -88,6 +88,11 @@ void FbAgent::set_counters(std::uint64_t env_steps, std::uint64_t updates, std::
   episodes_ = episodes;
 }
 
+void FbAgent::set_environment_info(std::string name, std::vector<std::string> objective_names) {
+  environment_name_ = std::move(name);
+  objective_names_ = std::move(objective_names);
+}
+
 void FbAgent::sample_batch() {
   const std::size_t n = hp_.batch_size;
   const auto in = static_cast<Eigen::Index>(encoder_.output_dim());
@@ -155,7 +160,25 @@ FbLossTerms FbAgent::update() {
   return terms;
 }
 
+void FbAgent::remember_distinct(const double* obs) {
+  // Bounded so that continuous observation spaces (every observation distinct) cannot grow
+  // it without limit; past the bound the set stays a sample of the early observations.
+  constexpr std::size_t kMaxDistinct = 1 << 18;
+  if (distinct_keys_.size() >= kMaxDistinct) return;
+  std::string key(reinterpret_cast<const char*>(obs), arch_.obs_dim * sizeof(double));
+  if (distinct_keys_.insert(std::move(key)).second) {
+    distinct_obs_.insert(distinct_obs_.end(), obs, obs + arch_.obs_dim);
+  }
+}
+
 void FbAgent::resample_collection_latent() {
+  const std::size_t distinct = distinct_obs_.size() / arch_.obs_dim;
+  const bool goal = collection_stream_.uniform() < hp_.collection_goal_ratio;
+  if (goal && distinct != 0) {
+    const std::size_t k = static_cast<std::size_t>(collection_stream_.below(distinct));
+    embed(distinct_obs_.data() + k * arch_.obs_dim, 1, collection_z_.data());
+    return;
+  }
   Eigen::Map<Eigen::VectorXd> z(collection_z_.data(), static_cast<Eigen::Index>(arch_.z_dim));
   double norm = 0.0;
   while (norm == 0.0) {
@@ -185,7 +208,8 @@ void FbAgent::train_online(Environment& env, std::uint64_t steps, const Progress
               std::to_string(arch_.obs_dim) + " and " + std::to_string(arch_.num_actions));
   require(buffer_.reward_dim() == 0 || buffer_.reward_dim() == spec.reward_dim,
           ErrorKind::invalid_argument, "environment '" + spec.name + "' has a different reward_dim");
-  const ScopedBlasThreads threads(num_threads_);
+  const ScopedBlasThreads single_threaded(1);
+  if (environment_name_.empty()) set_environment_info(spec.name, spec.objective_names);
   if (&env != collecting_env_) episode_running_ = false;
   collecting_env_ = &env;
   obs_.resize(spec.obs_dim);
@@ -215,6 +239,7 @@ void FbAgent::train_online(Environment& env, std::uint64_t steps, const Progress
     const StepOutcome outcome = env.step(action, next_obs_.data(), reward_.data());
     buffer_.add(obs_.data(), action, next_obs_.data(), outcome.terminated,
                 buffer_.reward_dim() != 0 ? reward_.data() : nullptr);
+    remember_distinct(next_obs_.data());
     obs_.swap(next_obs_);
     ++env_steps_;
     if (outcome.terminated || outcome.truncated) {
@@ -241,7 +266,7 @@ void FbAgent::train_offline(std::uint64_t updates, const ProgressFn& progress,
   require(buffer_.size() >= 2, ErrorKind::bad_state,
           "offline training needs a dataset: the replay buffer holds " +
               std::to_string(buffer_.size()) + " transitions");
-  const ScopedBlasThreads threads(num_threads_);
+  const ScopedBlasThreads single_threaded(1);
   const auto start = std::chrono::steady_clock::now();
   LossMean losses;
   TrainProgress report;

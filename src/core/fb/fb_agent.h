@@ -4,12 +4,17 @@
 // Determinism: every random choice comes from a RandomStream keyed by the architecture's seed
 // (network initialisation, replay sampling and training latents per update index, and one
 // collection stream), so the same seed and the same calls give bit-identical networks.
+// Training runs OpenBLAS on one thread: its multi-threaded products round differently from
+// its single-threaded ones (measured: tests/cpp/test_fb_checkpoint.cpp), which would make the
+// result depend on the thread count.
 #pragma once
 
 #include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <string>
+#include <unordered_set>
 #include <vector>
 
 #include "core/env/environment.h"
@@ -49,10 +54,6 @@ class FbAgent {
   std::uint64_t episodes() const { return episodes_; }
   std::size_t z_dim() const { return arch_.z_dim; }
 
-  // Threads of the matrix products while training (default 1). Small networks run fastest on
-  // one thread: OpenBLAS's synchronisation costs more than it saves below ~256 units.
-  void set_num_threads(int threads) { num_threads_ = threads < 1 ? 1 : threads; }
-  int num_threads() const { return num_threads_; }
 
   // Collects `steps` environment steps (epsilon-greedy on F(s, ., z)^T z, z resampled every
   // episode and every z_resample_every steps, uniform random actions for the first
@@ -82,10 +83,16 @@ class FbAgent {
   const ObsEncoder& encoder() const { return encoder_; }
   void set_counters(std::uint64_t env_steps, std::uint64_t updates, std::uint64_t episodes);
 
+  // The environment the agent was trained on (set by train_online; kept in checkpoints).
+  const std::string& environment_name() const { return environment_name_; }
+  const std::vector<std::string>& objective_names() const { return objective_names_; }
+  void set_environment_info(std::string name, std::vector<std::string> objective_names);
+
  private:
   void sample_batch();
   void sample_latents(std::uint64_t update_index);
   void resample_collection_latent();
+  void remember_distinct(const double* obs);
   int collection_action(const double* obs);
 
   FbArchitecture arch_;
@@ -98,7 +105,8 @@ class FbAgent {
   FbBatch<float> batch_;
   ReplayBuffer buffer_;
   std::uint64_t env_steps_ = 0, updates_ = 0, episodes_ = 0;
-  int num_threads_ = 1;
+  std::string environment_name_;
+  std::vector<std::string> objective_names_;
 
   // Online collection state (kept between train_online calls).
   RandomStream collection_stream_;
@@ -107,6 +115,9 @@ class FbAgent {
   std::vector<double> obs_, next_obs_, reward_;
   std::vector<double> collection_z_;
   std::uint64_t episode_index_ = 0;
+  // Distinct observations seen during collection, for goal-directed exploration.
+  std::unordered_set<std::string> distinct_keys_;
+  std::vector<double> distinct_obs_;
   FbQueryCache<float> collection_cache_;
   Mat<float> collection_input_, collection_zmat_, collection_q_;
 };

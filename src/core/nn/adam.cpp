@@ -20,9 +20,9 @@ template <typename Config>
 void validate(const Config& config) {
   const auto in_unit_interval = [](double beta) { return beta >= 0.0 && beta < 1.0; };
   if (!(std::isfinite(config.learning_rate) && config.learning_rate >= 0.0)) {
-    throw Error(ErrorKind::invalid_argument,
-                "Adam: learning_rate is " + std::to_string(config.learning_rate) +
-                    ", expected a finite value >= 0");
+    throw Error(ErrorKind::invalid_argument, "Adam: learning_rate is " +
+                                                 std::to_string(config.learning_rate) +
+                                                 ", expected a finite value >= 0");
   }
   if (!in_unit_interval(config.beta1) || !in_unit_interval(config.beta2)) {
     throw Error(ErrorKind::invalid_argument,
@@ -30,9 +30,8 @@ void validate(const Config& config) {
                     std::to_string(config.beta2) + ", expected both in [0, 1)");
   }
   if (!(std::isfinite(config.epsilon) && config.epsilon >= 0.0)) {
-    throw Error(ErrorKind::invalid_argument,
-                "Adam: epsilon is " + std::to_string(config.epsilon) +
-                    ", expected a finite value >= 0");
+    throw Error(ErrorKind::invalid_argument, "Adam: epsilon is " + std::to_string(config.epsilon) +
+                                                 ", expected a finite value >= 0");
   }
 }
 

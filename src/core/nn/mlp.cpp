@@ -8,15 +8,17 @@
 #include "core/util/error.h"
 
 // Allocation discipline. Every matrix a pass writes lives in the MlpCache (or in the caller's
-// dx) and is assigned with Eigen expressions whose size equals the destination's, so Eigen
-// reuses the storage and reallocates only when the batch size (or the network) changes.
-// Matrix products are written `dst.noalias() += a * b`, which evaluates straight into dst
-// without a temporary. The remaining allocations are not ours: without EIGEN_USE_BLAS, Eigen's
-// own GEMM packs its operands into blocks it puts on the stack below 128 KiB and on the heap
-// above; with EIGEN_USE_BLAS the products go to ?gemm_, and OpenBLAS packs into a buffer pool
-// allocated once. Error messages are built only when an error is thrown: a std::string per
-// call would allocate. The test MlpCache.ReusesStorageForTheSameBatchSize checks that the
-// cache keeps its storage.
+// dx) and is assigned from an expression of its own size, so Eigen keeps the storage and
+// reallocates only when the batch size (or the network) changes; backward's gradients share
+// two workspace buffers sized for the widest layer, so layers of different widths do not
+// resize them either. Products are written `dst.noalias() += a * b`, which evaluates straight
+// into dst, and error messages are built only when an error is thrown (a std::string per call
+// would allocate). What remains is inside the GEMM: Eigen's own GEMM packs its operands on the
+// stack below 128 KiB and on the heap above (two allocations per 1024 x 1024 product), while
+// with EIGEN_USE_BLAS OpenBLAS packs into a pool it allocates once - but its multi-threaded
+// driver allocates once per ?gemm_ call. Measured with a malloc-counting harness (OpenBLAS
+// 0.3.21): 0 allocations per warmed-up forward + backward with EIGEN_USE_BLAS and one OpenBLAS
+// thread. MlpCache.KeepsItsBuffersForTheSameBatchSize checks that the buffers stay put.
 
 namespace mofb::core::nn {
 namespace {
@@ -65,8 +67,8 @@ void linear_parameter_gradients(int in, int out, const ConstMatrixRef<Scalar>& x
 }
 
 template <typename Scalar>
-void linear_input_gradient(const Scalar* params, int in, int out,
-                           const ConstMatrixRef<Scalar>& dy, MatrixRef<Scalar> dx) {
+void linear_input_gradient(const Scalar* params, int in, int out, const ConstMatrixRef<Scalar>& dy,
+                           MatrixRef<Scalar> dx) {
   const Eigen::Map<const RowMajorMatrix<Scalar>> weight(params, out, in);
   dx.noalias() = dy * weight;
 }
@@ -86,8 +88,8 @@ void layer_norm_forward(const Scalar* params, int width, const Matrix<Scalar>& x
   // A constant row has x_hat = 0 and a finite 1/sigma = 1/sqrt(eps), so y = offset, no NaN.
   x_hat.array().colwise() *= inv_std.array();
   y.resize(x.rows(), width);
-  y.array() = (x_hat.array().rowwise() * gain.transpose().array()).rowwise() +
-              offset.transpose().array();
+  y.array() =
+      (x_hat.array().rowwise() * gain.transpose().array()).rowwise() + offset.transpose().array();
 }
 
 template <typename Scalar>
@@ -111,10 +113,9 @@ void layer_norm_input_gradient(const Scalar* params, int width, const Matrix<Sca
   mean_a = dx.rowwise().mean();
   mean_b = (dx.array() * x_hat.array()).rowwise().mean();
   // Coefficient-wise, so reading and writing dx in one expression is safe.
-  dx.array() = (dx.array().colwise() - mean_a.array() -
-                x_hat.array().colwise() * mean_b.array())
-                   .colwise() *
-               inv_std.array();
+  dx.array() =
+      (dx.array().colwise() - mean_a.array() - x_hat.array().colwise() * mean_b.array()).colwise() *
+      inv_std.array();
 }
 
 // --- Activations: their backward passes only need the output. -----------------------------
@@ -134,9 +135,9 @@ void relu_input_gradient(const Matrix<Scalar>& y, const ConstMatrixRef<Scalar>& 
 
 void require_width_kept(const LayerSpec& layer, int width, std::size_t index) {
   if (layer.out_features != 0 && layer.out_features != width) {
-    throw Error(ErrorKind::invalid_argument,
-                layer_name(index) + " keeps the width " + std::to_string(width) +
-                    " but has out_features " + std::to_string(layer.out_features));
+    throw Error(ErrorKind::invalid_argument, layer_name(index) + " keeps the width " +
+                                                 std::to_string(width) + " but has out_features " +
+                                                 std::to_string(layer.out_features));
   }
 }
 
@@ -159,9 +160,9 @@ Mlp<Scalar>::Mlp(int in_features, const std::vector<LayerSpec>& layers)
     switch (layer.kind) {
       case LayerKind::linear:
         if (layer.out_features < 1) {
-          throw Error(ErrorKind::invalid_argument,
-                      layer_name(i) + " (linear) has out_features " +
-                          std::to_string(layer.out_features) + ", expected >= 1");
+          throw Error(ErrorKind::invalid_argument, layer_name(i) + " (linear) has out_features " +
+                                                       std::to_string(layer.out_features) +
+                                                       ", expected >= 1");
         }
         add_tensor(prefix + ".weight", {layer.out_features, width});
         add_tensor(prefix + ".bias", {layer.out_features});
@@ -237,13 +238,11 @@ void Mlp<Scalar>::prepare_cache(MlpCache<Scalar>& cache) const {
 }
 
 template <typename Scalar>
-const Matrix<Scalar>& Mlp<Scalar>::forward(const Matrix<Scalar>& x,
-                                           MlpCache<Scalar>& cache) const {
+const Matrix<Scalar>& Mlp<Scalar>::forward(const Matrix<Scalar>& x, MlpCache<Scalar>& cache) const {
   if (layers_.empty()) throw Error(ErrorKind::bad_state, "Mlp::forward: the Mlp has no layers");
   if (x.cols() != in_features_) {
     throw Error(ErrorKind::out_of_range, "Mlp::forward: x has " + std::to_string(x.cols()) +
-                                             " columns, expected " +
-                                             std::to_string(in_features_));
+                                             " columns, expected " + std::to_string(in_features_));
   }
   prepare_cache(cache);
   cache.activations[0] = x;
@@ -270,14 +269,22 @@ const Matrix<Scalar>& Mlp<Scalar>::forward(const Matrix<Scalar>& x,
 }
 
 template <typename Scalar>
-void Mlp<Scalar>::check_backward_arguments(const MlpCache<Scalar>& cache,
-                                           const Matrix<Scalar>& dy, const Scalar* grad,
-                                           const Matrix<Scalar>* dx) const {
+void Mlp<Scalar>::check_backward_arguments(const MlpCache<Scalar>& cache, const Matrix<Scalar>& dy,
+                                           const Scalar* grad, const Matrix<Scalar>* dx) const {
   if (layers_.empty()) throw Error(ErrorKind::bad_state, "Mlp::backward: the Mlp has no layers");
-  bool cache_matches = cache.activations.size() == layers_.size() + 1;
+  // Shapes only, O(layers): enough to rule out reading past a buffer, not a proof that the
+  // pass came from this very Mlp.
+  bool cache_matches = cache.activations.size() == layers_.size() + 1 &&
+                       cache.normalized.size() == layers_.size() &&
+                       cache.inv_std.size() == layers_.size();
+  const Eigen::Index batch = cache_matches ? cache.activations[0].rows() : 0;
   for (std::size_t i = 0; cache_matches && i < cache.activations.size(); ++i) {
-    cache_matches = cache.activations[i].cols() == widths_[i] &&
-                    cache.activations[i].rows() == cache.activations[0].rows();
+    cache_matches =
+        cache.activations[i].rows() == batch && cache.activations[i].cols() == widths_[i];
+    if (cache_matches && i < layers_.size() && layers_[i].kind == LayerKind::layer_norm) {
+      cache_matches = cache.normalized[i].rows() == batch &&
+                      cache.normalized[i].cols() == widths_[i] && cache.inv_std[i].size() == batch;
+    }
   }
   if (!cache_matches) {
     throw Error(ErrorKind::out_of_range,
@@ -285,10 +292,10 @@ void Mlp<Scalar>::check_backward_arguments(const MlpCache<Scalar>& cache,
   }
   const Matrix<Scalar>& y = cache.activations.back();
   if (dy.rows() != y.rows() || dy.cols() != y.cols()) {
-    throw Error(ErrorKind::out_of_range,
-                "Mlp::backward: dy is " + std::to_string(dy.rows()) + "x" +
-                    std::to_string(dy.cols()) + ", expected " + std::to_string(y.rows()) + "x" +
-                    std::to_string(y.cols()));
+    throw Error(ErrorKind::out_of_range, "Mlp::backward: dy is " + std::to_string(dy.rows()) + "x" +
+                                             std::to_string(dy.cols()) + ", expected " +
+                                             std::to_string(y.rows()) + "x" +
+                                             std::to_string(y.cols()));
   }
   if (grad == nullptr && !parameters_.empty()) {
     throw Error(ErrorKind::invalid_argument, "Mlp::backward: grad is null");
@@ -297,8 +304,8 @@ void Mlp<Scalar>::check_backward_arguments(const MlpCache<Scalar>& cache,
 }
 
 template <typename Scalar>
-void Mlp<Scalar>::backward(const MlpCache<Scalar>& cache, const Matrix<Scalar>& dy,
-                           Scalar* grad, Matrix<Scalar>* dx) const {
+void Mlp<Scalar>::backward(const MlpCache<Scalar>& cache, const Matrix<Scalar>& dy, Scalar* grad,
+                           Matrix<Scalar>* dx) const {
   check_backward_arguments(cache, dy, grad, dx);
   const auto workspace_size = static_cast<Eigen::Index>(dy.rows()) * widest_hidden_;
   cache.grad_a.resize(workspace_size);  // no-ops unless the batch size changed

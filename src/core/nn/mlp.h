@@ -112,7 +112,7 @@ class Mlp {
   int in_features_ = 0;
   int out_features_ = 0;
   std::vector<LayerSpec> layers_;
-  std::vector<int> widths_;  // input width of each layer, then the output width
+  std::vector<int> widths_;                // input width of each layer, then the output width
   std::vector<std::size_t> layer_offset_;  // first parameter of each layer
   int widest_hidden_ = 0;  // the largest of widths_[1 .. layers - 1], 0 for a single layer
   std::vector<Scalar> parameters_;

@@ -1,0 +1,178 @@
+#include "core/fb/checkpoint.h"
+
+#include <nlohmann/json.hpp>
+
+#include "core/fb/hyperparameters.h"
+#include "core/util/error.h"
+
+namespace mofb::core {
+namespace {
+
+using nlohmann::json;
+
+constexpr const char* kConfigKey = "mofb.agent";
+constexpr const char* kLibraryKey = "mofb.library_version";
+
+// The online networks' tensor-name prefixes.
+std::vector<std::pair<std::string, const nn::Mlp<float>*>> networks(const FbNetworks<float>& net) {
+  return {{"F.trunk.", &net.f_trunk}, {"F.head0.", &net.f_heads[0]}, {"F.head1.", &net.f_heads[1]},
+          {"B.", &net.b}};
+}
+
+const char* encoding_name(ObsEncoding e) {
+  switch (e) {
+    case ObsEncoding::raw: return "raw";
+    case ObsEncoding::scaled: return "scaled";
+    case ObsEncoding::one_hot: return "one_hot";
+  }
+  return "raw";
+}
+
+ObsEncoding encoding_from(const std::string& name, const std::string& what) {
+  if (name == "raw") return ObsEncoding::raw;
+  if (name == "scaled") return ObsEncoding::scaled;
+  if (name == "one_hot") return ObsEncoding::one_hot;
+  throw Error(ErrorKind::io, what + ": unknown observation encoding '" + name + "'");
+}
+
+json config_json(const FbAgent& agent) {
+  const FbArchitecture& a = agent.architecture();
+  json hp = json::object();
+  for (const HyperparameterInfo& info : hyperparameter_table()) {
+    hp[info.name] = get_hyperparameter(agent.hyperparameters(), info.name);
+  }
+  return {{"architecture",
+           {{"encoding", encoding_name(a.encoding)},
+            {"obs_dim", a.obs_dim},
+            {"num_actions", a.num_actions},
+            {"obs_low", a.obs_low},
+            {"obs_high", a.obs_high},
+            {"z_dim", a.z_dim},
+            {"f_hidden", a.f_hidden},
+            {"b_hidden", a.b_hidden},
+            {"seed", a.seed}}},
+          {"hyperparameters", hp},
+          {"environment",
+           {{"name", agent.environment_name()},
+            {"reward_dim", agent.buffer().reward_dim()},
+            {"objective_names", agent.objective_names()}}},
+          {"counters",
+           {{"env_steps", agent.env_steps()}, {"updates", agent.updates()}, {"episodes", agent.episodes()}}}};
+}
+
+// Indices of up to kCheckpointTransitions transitions, evenly spread.
+std::vector<std::size_t> kept_transitions(std::size_t size) {
+  std::vector<std::size_t> kept;
+  const std::size_t count = std::min(size, kCheckpointTransitions);
+  for (std::size_t i = 0; i < count; ++i) kept.push_back(i * size / count);
+  return kept;
+}
+
+}  // namespace
+
+io::TensorFile agent_to_tensors(const FbAgent& agent, const std::string& library_version) {
+  io::TensorFile file;
+  for (const auto& [prefix, mlp] : networks(agent.online())) {
+    for (const nn::TensorInfo& t : mlp->tensors()) {
+      io::add_tensor(file, prefix + t.name, t.shape, mlp->parameters() + t.offset, t.size);
+    }
+  }
+  const ReplayBuffer& buffer = agent.buffer();
+  const std::vector<std::size_t> kept = kept_transitions(buffer.size());
+  const auto n = static_cast<std::int64_t>(kept.size());
+  const auto d = static_cast<std::int64_t>(buffer.obs_dim());
+  const auto r = static_cast<std::int64_t>(buffer.reward_dim());
+  std::vector<double> obs, next_obs, rewards;
+  std::vector<std::int64_t> actions;
+  std::vector<std::uint8_t> terminals;
+  for (std::size_t i : kept) {
+    obs.insert(obs.end(), buffer.obs(i), buffer.obs(i) + d);
+    next_obs.insert(next_obs.end(), buffer.next_obs(i), buffer.next_obs(i) + d);
+    if (r != 0) rewards.insert(rewards.end(), buffer.reward(i), buffer.reward(i) + r);
+    actions.push_back(buffer.action(i));
+    terminals.push_back(buffer.terminal(i) ? 1 : 0);
+  }
+  io::add_tensor(file, "data.obs", {n, d}, obs);
+  io::add_tensor(file, "data.actions", {n}, actions);
+  io::add_tensor(file, "data.next_obs", {n, d}, next_obs);
+  io::add_tensor(file, "data.terminals", {n}, terminals);
+  io::add_tensor(file, "data.rewards", {n, r}, rewards);
+  file.metadata[kConfigKey] = config_json(agent).dump();
+  file.metadata[kLibraryKey] = library_version;
+  return file;
+}
+
+std::unique_ptr<FbAgent> agent_from_tensors(const io::TensorFile& file, const std::string& what) {
+  const auto config_it = file.metadata.find(kConfigKey);
+  require(config_it != file.metadata.end(), ErrorKind::io,
+          what + ": not an FB agent checkpoint (no '" + std::string(kConfigKey) + "' metadata)");
+  json config;
+  try {
+    config = json::parse(config_it->second);
+    const json& a = config.at("architecture");
+    FbArchitecture arch;
+    arch.encoding = encoding_from(a.at("encoding").get<std::string>(), what);
+    arch.obs_dim = a.at("obs_dim").get<std::size_t>();
+    arch.num_actions = a.at("num_actions").get<std::size_t>();
+    arch.obs_low = a.at("obs_low").get<std::vector<double>>();
+    arch.obs_high = a.at("obs_high").get<std::vector<double>>();
+    arch.z_dim = a.at("z_dim").get<std::size_t>();
+    arch.f_hidden = a.at("f_hidden").get<std::size_t>();
+    arch.b_hidden = a.at("b_hidden").get<std::size_t>();
+    arch.seed = a.at("seed").get<std::uint64_t>();
+    FbHyperparameters hp;
+    for (const auto& [name, value] : config.at("hyperparameters").items()) {
+      set_hyperparameter(hp, name, value.get<double>());
+    }
+    const json& env = config.at("environment");
+    const auto reward_dim = env.at("reward_dim").get<std::size_t>();
+    auto agent = std::make_unique<FbAgent>(arch, hp, reward_dim);
+    agent->set_environment_info(env.at("name").get<std::string>(),
+                                env.at("objective_names").get<std::vector<std::string>>());
+    const json& counters = config.at("counters");
+    agent->set_counters(counters.at("env_steps").get<std::uint64_t>(),
+                        counters.at("updates").get<std::uint64_t>(),
+                        counters.at("episodes").get<std::uint64_t>());
+    for (const auto& [prefix, mlp_view] : networks(agent->online())) {
+      auto* mlp = const_cast<nn::Mlp<float>*>(mlp_view);
+      for (const nn::TensorInfo& t : mlp->tensors()) {
+        const io::Tensor& tensor = io::require_tensor(file, prefix + t.name, io::kDtypeF32, t.shape);
+        io::copy_tensor_values(tensor, mlp->parameters() + t.offset, t.size);
+      }
+    }
+    agent->target().copy_parameters_from(agent->online());
+    const io::Tensor* actions_tensor = io::find_tensor(file, "data.actions");
+    require(actions_tensor != nullptr && actions_tensor->shape.size() == 1, ErrorKind::io,
+            what + ": missing tensor 'data.actions'");
+    const std::int64_t n = actions_tensor->shape[0];
+    const auto d = static_cast<std::int64_t>(arch.obs_dim);
+    const auto r = static_cast<std::int64_t>(reward_dim);
+    const auto obs = io::require_values<double>(file, "data.obs", {n, d});
+    const auto next_obs = io::require_values<double>(file, "data.next_obs", {n, d});
+    const auto actions = io::require_values<std::int64_t>(file, "data.actions", {n});
+    const auto terminals = io::require_values<std::uint8_t>(file, "data.terminals", {n});
+    const auto rewards = io::require_values<double>(file, "data.rewards", {n, r});
+    for (std::int64_t i = 0; i < n; ++i) {
+      require(actions[i] >= 0 && static_cast<std::size_t>(actions[i]) < arch.num_actions, ErrorKind::io,
+              what + ": data.actions[" + std::to_string(i) + "] is out of range");
+      agent->buffer().add(obs.data() + i * d, static_cast<int>(actions[i]), next_obs.data() + i * d,
+                          terminals[i] != 0, r != 0 ? rewards.data() + i * r : nullptr);
+    }
+    return agent;
+  } catch (const json::exception& e) {
+    throw Error(ErrorKind::io, what + ": malformed agent configuration: " + e.what());
+  } catch (const Error& e) {
+    if (e.kind() == ErrorKind::io) throw;
+    throw Error(ErrorKind::io, what + ": inconsistent agent configuration: " + e.what());
+  }
+}
+
+void save_agent(const std::string& path, const FbAgent& agent, const std::string& library_version) {
+  io::save_safetensors(path, agent_to_tensors(agent, library_version));
+}
+
+std::unique_ptr<FbAgent> load_agent(const std::string& path) {
+  return agent_from_tensors(io::load_safetensors(path), path);
+}
+
+}  // namespace mofb::core

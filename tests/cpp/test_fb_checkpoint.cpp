@@ -1,0 +1,157 @@
+// FB agent checkpoints (a loaded agent acts bit-identically; bad files give clear errors) and
+// determinism (the same seed gives bit-identical checkpoints with 1 and with 2 threads).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+#include <unistd.h>
+
+#include "core/env/registry.h"
+#include "core/fb/checkpoint.h"
+#include "core/io/atomic_file.h"
+#include "core/util/blas_threads.h"
+#include "core/util/error.h"
+
+namespace mofb::core {
+namespace {
+
+std::unique_ptr<FbAgent> train_small_agent(std::uint64_t seed, int threads, std::uint64_t steps = 600,
+                                           std::size_t width = 32) {
+  auto env = make_builtin("dst-convex", {});
+  FbArchitecture arch;
+  arch.obs_dim = 2;
+  arch.num_actions = 4;
+  arch.obs_low = env->spec().obs_low;
+  arch.obs_high = env->spec().obs_high;
+  arch.z_dim = 16;
+  arch.f_hidden = width;
+  arch.b_hidden = width;
+  arch.seed = seed;
+  FbHyperparameters hp;
+  hp.batch_size = width;
+  hp.random_steps = 100;
+  auto agent = std::make_unique<FbAgent>(arch, hp, 2);
+  // The process-wide BLAS thread count a host application might have set.
+  const ScopedBlasThreads host_setting(threads);
+  agent->train_online(*env, steps, nullptr, 0);
+  return agent;
+}
+
+std::string temp_path(const std::string& name) {
+  return ::testing::TempDir() + "mofb_" + std::to_string(::getpid()) + "_" + name;
+}
+
+std::string checkpoint_bytes(const FbAgent& agent) {
+  return io::encode_safetensors(agent_to_tensors(agent, "test"));
+}
+
+ErrorKind load_error(const std::string& path) {
+  try {
+    load_agent(path);
+  } catch (const Error& e) {
+    return e.kind();
+  }
+  ADD_FAILURE() << "loading " << path << " succeeded";
+  return ErrorKind::internal;
+}
+
+TEST(FbCheckpoint, LoadedAgentActsBitIdentically) {
+  const auto agent = train_small_agent(5, 1);
+  ASSERT_GT(agent->updates(), 0u);
+  const std::string path = temp_path("roundtrip.mofb");
+  save_agent(path, *agent, "test");
+  const auto loaded = load_agent(path);
+  EXPECT_EQ(loaded->env_steps(), agent->env_steps());
+  EXPECT_EQ(loaded->updates(), agent->updates());
+  EXPECT_EQ(loaded->environment_name(), "dst-convex");
+  EXPECT_EQ(checkpoint_bytes(*loaded), checkpoint_bytes(*agent));
+  // Every sea cell, with several latents: the same actions, Q-values and embeddings.
+  std::vector<double> obs;
+  for (int r = 0; r <= 10; ++r) {
+    for (int c = 0; c <= 10; ++c) {
+      obs.push_back(r);
+      obs.push_back(c);
+    }
+  }
+  const std::size_t n = obs.size() / 2;
+  std::vector<double> z_a(n * 16), z_b(n * 16);
+  agent->embed(obs.data(), n, z_a.data());
+  loaded->embed(obs.data(), n, z_b.data());
+  EXPECT_EQ(z_a, z_b);
+  for (std::size_t goal = 0; goal < n; goal += 17) {
+    std::vector<double> z;
+    for (std::size_t i = 0; i < n; ++i) z.insert(z.end(), z_a.begin() + goal * 16, z_a.begin() + goal * 16 + 16);
+    std::vector<int> actions_a(n), actions_b(n);
+    std::vector<double> q_a(n * 4), q_b(n * 4);
+    agent->greedy_actions(obs.data(), z.data(), n, actions_a.data());
+    loaded->greedy_actions(obs.data(), z.data(), n, actions_b.data());
+    agent->q_values(obs.data(), z.data(), n, q_a.data());
+    loaded->q_values(obs.data(), z.data(), n, q_b.data());
+    EXPECT_EQ(actions_a, actions_b);
+    EXPECT_EQ(q_a, q_b);
+  }
+  std::remove(path.c_str());
+}
+
+TEST(FbCheckpoint, TruncatedAndCorruptedFilesAreRefused) {
+  const auto agent = train_small_agent(6, 1, 300);
+  const std::string bytes = checkpoint_bytes(*agent);
+  const std::string path = temp_path("bad.mofb");
+  for (std::size_t length : {std::size_t{0}, std::size_t{7}, std::size_t{64}, bytes.size() / 2, bytes.size() - 1}) {
+    io::write_file_atomically(path, bytes.substr(0, length));
+    EXPECT_EQ(load_error(path), ErrorKind::io) << "truncated to " << length;
+  }
+  for (std::size_t offset : {std::size_t{3}, std::size_t{40}, bytes.size() / 3, bytes.size() - 5}) {
+    std::string corrupted = bytes;
+    corrupted[offset] = static_cast<char>(corrupted[offset] ^ 0x5a);
+    io::write_file_atomically(path, corrupted);
+    EXPECT_EQ(load_error(path), ErrorKind::io) << "byte " << offset << " flipped";
+  }
+  EXPECT_EQ(load_error(temp_path("missing.mofb")), ErrorKind::io);
+  std::remove(path.c_str());
+}
+
+TEST(FbCheckpoint, NewerFormatVersionIsAVersionError) {
+  const auto agent = train_small_agent(6, 1, 300);
+  std::string bytes = checkpoint_bytes(*agent);
+  const std::string marker = "\"mofb.format_version\":\"1\"";
+  const auto at = bytes.find(marker);
+  ASSERT_NE(at, std::string::npos);
+  bytes[at + marker.size() - 2] = '7';
+  const std::string path = temp_path("v7.mofb");
+  io::write_file_atomically(path, bytes);
+  EXPECT_EQ(load_error(path), ErrorKind::version);
+  std::remove(path.c_str());
+}
+
+TEST(FbDeterminism, SameSeedGivesBitIdenticalCheckpointsWithOneAndTwoThreads) {
+  const auto one = train_small_agent(9, 1);
+  const auto two = train_small_agent(9, 2);
+  const auto again = train_small_agent(9, 1);
+  EXPECT_EQ(checkpoint_bytes(*one), checkpoint_bytes(*two));
+  EXPECT_EQ(checkpoint_bytes(*one), checkpoint_bytes(*again));
+  const auto other = train_small_agent(10, 1);
+  EXPECT_NE(checkpoint_bytes(*one), checkpoint_bytes(*other));
+}
+
+// Large enough that a two-threaded OpenBLAS really splits its products (and, measured, rounds
+// differently): the agent must shield training from the host's BLAS thread setting.
+TEST(FbDeterminism, SameSeedGivesBitIdenticalCheckpointsWithOneAndTwoThreadsAtWidth256) {
+  const auto one = train_small_agent(4, 1, 400, 256);
+  const auto two = train_small_agent(4, 2, 400, 256);
+  ASSERT_GT(one->updates(), 50u);
+  EXPECT_EQ(checkpoint_bytes(*one), checkpoint_bytes(*two));
+}
+
+TEST(FbDeterminism, ChunkedTrainingEqualsOneCall) {
+  auto env_a = make_builtin("dst-convex", {});
+  auto env_b = make_builtin("dst-convex", {});
+  auto a = train_small_agent(12, 1, 0);
+  auto b = train_small_agent(12, 1, 0);
+  a->train_online(*env_a, 700, nullptr, 0);
+  for (int chunk = 0; chunk < 7; ++chunk) b->train_online(*env_b, 100, nullptr, 0);
+  EXPECT_EQ(checkpoint_bytes(*a), checkpoint_bytes(*b));
+}
+
+}  // namespace
+}  // namespace mofb::core

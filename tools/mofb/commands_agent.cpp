@@ -1,0 +1,191 @@
+// `mofb pretrain` and `mofb info`.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "output.h"
+
+namespace mofb_cli {
+namespace {
+
+// Owns a mofb_agent handle.
+struct Agent {
+  mofb_agent* handle = nullptr;
+  ~Agent() { mofb_agent_destroy(handle); }
+};
+
+struct PretrainOptions {
+  std::string env;
+  uint64_t steps = 100000;
+  uint64_t seed = 0;
+  std::string output;
+  std::string encoding = "one_hot";
+  uint32_t z_dim = 100, f_hidden = 256, b_hidden = 256;
+  std::vector<std::string> params;  // name=value
+  bool quiet = false;
+  bool json = false;
+};
+
+int32_t encoding_from(const std::string& name) {
+  if (name == "raw") return MOFB_ENCODING_RAW;
+  if (name == "scaled") return MOFB_ENCODING_SCALED;
+  if (name == "one_hot") return MOFB_ENCODING_ONE_HOT;
+  throw std::runtime_error("--encoding must be raw, scaled or one_hot, not '" + name + "'");
+}
+
+const char* encoding_name(int32_t encoding) {
+  switch (encoding) {
+    case MOFB_ENCODING_RAW: return "raw";
+    case MOFB_ENCODING_SCALED: return "scaled";
+    case MOFB_ENCODING_ONE_HOT: return "one_hot";
+  }
+  return "?";
+}
+
+// The live progress line: steps, throughput, losses and the time left; redrawn at most about
+// five times a second (user_data holds the elapsed time of the last redraw).
+int print_progress(const mofb_train_progress* p, void* user_data) {
+  double& last_draw = *static_cast<double*>(user_data);
+  if (p->done < p->total && p->elapsed_seconds - last_draw < 0.2) return 0;
+  last_draw = p->elapsed_seconds;
+  const double rate = p->elapsed_seconds > 0 ? p->done / p->elapsed_seconds : 0;
+  const double eta = rate > 0 ? (p->total - p->done) / rate : 0;
+  std::fprintf(stderr,
+               "\r%10llu/%llu steps  %7.0f steps/s  %8llu updates  fb %.3g %+.3g  ortho %.3g  ETA %4.0fs ",
+               (unsigned long long)p->done, (unsigned long long)p->total, rate,
+               (unsigned long long)p->updates, p->loss_fb_offdiag, p->loss_fb_diag, p->ortho_error, eta);
+  std::fflush(stderr);
+  return 0;
+}
+
+void run_pretrain(const PretrainOptions& o) {
+  Env env(o.env);
+  mofb_agent_options options = MOFB_AGENT_OPTIONS_INIT;
+  options.encoding = encoding_from(o.encoding);
+  options.z_dim = o.z_dim;
+  options.f_hidden = o.f_hidden;
+  options.b_hidden = o.b_hidden;
+  options.seed = o.seed;
+  Agent agent;
+  check(mofb_agent_create(&agent.handle, env.get(), &options));
+  for (const std::string& assignment : o.params) {
+    const auto eq = assignment.find('=');
+    if (eq == std::string::npos) throw std::runtime_error("--set expects name=value, got '" + assignment + "'");
+    const std::string name = assignment.substr(0, eq);
+    double value = 0;
+    try {
+      value = std::stod(assignment.substr(eq + 1));
+    } catch (const std::exception&) {
+      throw std::runtime_error("--set " + name + ": '" + assignment.substr(eq + 1) + "' is not a number");
+    }
+    check(mofb_agent_set_param(agent.handle, name.c_str(), value));
+  }
+  const uint64_t report_every = o.steps >= 200 ? o.steps / 200 : 1;
+  double last_draw = -1.0;
+  check(mofb_agent_train(agent.handle, env.get(), o.steps, report_every,
+                         o.quiet ? nullptr : print_progress, &last_draw));
+  if (!o.quiet) std::fprintf(stderr, "\n");
+  check(mofb_agent_save(agent.handle, o.output.c_str()));
+  mofb_agent_info info = MOFB_AGENT_INFO_INIT;
+  check(mofb_agent_get_info(&info, agent.handle));
+  if (o.json) {
+    std::cout << nlohmann::json{{"checkpoint", o.output}, {"env", o.env}, {"env_steps", info.env_steps},
+                                {"updates", info.updates}, {"episodes", info.episodes}}
+                     .dump(2)
+              << '\n';
+  } else {
+    std::cout << "saved " << o.output << ": " << info.env_steps << " env steps, " << info.updates
+              << " updates, " << info.episodes << " episodes on " << o.env << '\n';
+  }
+}
+
+void run_info(const std::string& path, bool json) {
+  Agent agent;
+  check(mofb_agent_load(&agent.handle, path.c_str()));
+  mofb_agent_info info = MOFB_AGENT_INFO_INIT;
+  check(mofb_agent_get_info(&info, agent.handle));
+  nlohmann::json params = nlohmann::json::object();
+  for (size_t i = 0; i < mofb_agent_param_count(); ++i) {
+    mofb_param_info p = MOFB_PARAM_INFO_INIT;
+    check(mofb_agent_param_info(&p, i));
+    double value = 0;
+    check(mofb_agent_get_param(&value, agent.handle, p.name));
+    params[p.name] = value;
+  }
+  nlohmann::json out = {{"checkpoint", path},
+                        {"obs_dim", info.obs_dim},
+                        {"num_actions", info.num_actions},
+                        {"reward_dim", info.reward_dim},
+                        {"encoding", encoding_name(info.encoding)},
+                        {"z_dim", info.z_dim},
+                        {"f_hidden", info.f_hidden},
+                        {"b_hidden", info.b_hidden},
+                        {"seed", info.seed},
+                        {"env_steps", info.env_steps},
+                        {"updates", info.updates},
+                        {"episodes", info.episodes},
+                        {"transitions_kept", info.transitions},
+                        {"hyperparameters", params}};
+  if (json) {
+    std::cout << out.dump(2) << '\n';
+    return;
+  }
+  std::vector<std::vector<std::string>> rows;
+  for (auto it = out.begin(); it != out.end(); ++it) {
+    if (it.key() == "hyperparameters") continue;
+    rows.push_back({it.key(), it->is_string() ? it->get<std::string>() : it->dump()});
+  }
+  print_table({"field", "value"}, rows);
+  std::cout << '\n';
+  rows.clear();
+  for (auto it = params.begin(); it != params.end(); ++it) rows.push_back({it.key(), format_number(it->get<double>())});
+  print_table({"hyperparameter", "value"}, rows);
+}
+
+std::string parameter_help() {
+  std::string help = "Set a hyperparameter, name=value (repeatable). Names, defaults and bounds:\n";
+  for (size_t i = 0; i < mofb_agent_param_count(); ++i) {
+    mofb_param_info p = MOFB_PARAM_INFO_INIT;
+    if (mofb_agent_param_info(&p, i) != MOFB_OK) continue;
+    help += std::string("  ") + p.name + " = " + format_number(p.default_value) + " in [" +
+            format_number(p.min_value) + ", " + format_number(p.max_value) + "]: " + p.description + "\n";
+  }
+  return help;
+}
+
+}  // namespace
+
+void add_pretrain_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("pretrain", "Pretrain a reward-free FB agent and save a checkpoint");
+  auto o = std::make_shared<PretrainOptions>();
+  cmd->add_option("--env", o->env, "Environment id (see `mofb envs`)")->required();
+  cmd->add_option("--steps", o->steps, "Environment steps to collect and train on")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "Seed of every random choice")->capture_default_str();
+  cmd->add_option("-o,--output", o->output, "Checkpoint file to write (atomically)")->required();
+  cmd->add_option("--encoding", o->encoding, "Observation encoding: raw, scaled or one_hot")->capture_default_str();
+  cmd->add_option("--z-dim", o->z_dim, "Latent dimension d")->capture_default_str();
+  cmd->add_option("--f-hidden", o->f_hidden, "Width of F's layers")->capture_default_str();
+  cmd->add_option("--b-hidden", o->b_hidden, "Width of B's layers")->capture_default_str();
+  cmd->add_option("--set", o->params, parameter_help());
+  cmd->add_flag("-q,--quiet", o->quiet, "No progress line");
+  cmd->add_flag("--json", o->json, "Print the result as JSON");
+  cmd->callback([o] { run_pretrain(*o); });
+}
+
+void add_info_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("info", "Describe an agent checkpoint");
+  auto path = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  cmd->add_option("CHECKPOINT", *path, "Checkpoint file written by `mofb pretrain`")->required();
+  cmd->add_flag("--json", *json, "Print JSON");
+  cmd->callback([path, json] { run_info(*path, *json); });
+}
+
+}  // namespace mofb_cli
