@@ -517,9 +517,9 @@ TEST(MlpBackward, AddsParameterGradientsAndOverwritesDx) {
   EXPECT_EQ(without_dx, once);
 }
 
-// The cache keeps its buffers across calls at the same batch size (mlp.cpp explains why no
-// call then allocates; a reallocation of a different size would show up here as a moved
-// buffer).
+// The cache keeps its buffers across calls at the same batch size. mlp.cpp explains why such a
+// call allocates nothing (and reports the malloc count measured); this test catches a buffer
+// that gets reallocated, unless the allocator happens to hand back the same block.
 TEST(MlpCache, KeepsItsBuffersForTheSameBatchSize) {
   RandomStream stream(17, 100);
   Mlp<float> net(10, {linear(48), layer_norm(), tanh_layer(), linear(30), relu(), linear(64),

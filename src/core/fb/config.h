@@ -54,6 +54,11 @@ struct FbHyperparameters {
   // so far (uniform over distinct observations, not over visits, so rarely visited frontier
   // states are targeted as often as common ones); the rest are uniform on the sphere.
   double collection_goal_ratio = 0.5;
+  // Share of each batch whose transitions are drawn by first picking a distinct next
+  // observation uniformly (then one of its transitions): it flattens the replay distribution
+  // rho over states, so rarely visited states are not drowned by common ones. Reward
+  // inference averages over the same mixture, as z_r = E_rho[r B] requires.
+  double replay_balance = 0.0;
   std::size_t replay_capacity = 1000000;
 };
 

@@ -102,7 +102,13 @@ void FbAgent::sample_batch() {
   batch_.discount.resize(n);
   RandomStream stream(arch_.seed, kPurposeReplaySample, updates_);
   for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t k = static_cast<std::size_t>(stream.below(buffer_.size()));
+    std::size_t k = 0;
+    if (stream.uniform() < hp_.replay_balance) {
+      const auto& group = buffer_.group(static_cast<std::size_t>(stream.below(buffer_.num_groups())));
+      k = group[static_cast<std::size_t>(stream.below(group.size()))];
+    } else {
+      k = static_cast<std::size_t>(stream.below(buffer_.size()));
+    }
     encoder_.encode(buffer_.obs(k), 1, batch_.obs, i);
     encoder_.encode(buffer_.next_obs(k), 1, batch_.next_obs, i);
     batch_.actions[i] = buffer_.action(k);
@@ -286,36 +292,33 @@ void FbAgent::train_offline(std::uint64_t updates, const ProgressFn& progress,
   }
 }
 
-void FbAgent::greedy_actions(const double* obs, const double* z, std::size_t count,
-                             int* actions) const {
+void FbAgent::compute_q(const double* obs, const double* z, std::size_t count, Mat<float>& q) const {
   const auto n = static_cast<Eigen::Index>(count);
   Mat<float> input(n, static_cast<Eigen::Index>(encoder_.output_dim()));
   encoder_.encode(obs, count, input);
-  Mat<float> zm = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-                      z, n, static_cast<Eigen::Index>(arch_.z_dim))
-                      .cast<float>();
+  const Mat<float> latents =
+      Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+          z, n, static_cast<Eigen::Index>(arch_.z_dim))
+          .cast<float>();
   FbQueryCache<float> cache;
-  Mat<float> q;
-  core::q_values(forward_heads(online_, input, zm, cache), zm, arch_.num_actions,
+  core::q_values(forward_heads(online_, input, latents, cache), latents, arch_.num_actions,
                  hp_.target_reduction, q);
+}
+
+void FbAgent::greedy_actions(const double* obs, const double* z, std::size_t count,
+                             int* actions) const {
+  Mat<float> q;
+  compute_q(obs, z, count, q);
   std::vector<int> best;
   argmax_rows(q, best);
   std::copy(best.begin(), best.end(), actions);
 }
 
 void FbAgent::q_values(const double* obs, const double* z, std::size_t count, double* q_out) const {
-  const auto n = static_cast<Eigen::Index>(count);
-  Mat<float> input(n, static_cast<Eigen::Index>(encoder_.output_dim()));
-  encoder_.encode(obs, count, input);
-  Mat<float> zm = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-                      z, n, static_cast<Eigen::Index>(arch_.z_dim))
-                      .cast<float>();
-  FbQueryCache<float> cache;
   Mat<float> q;
-  core::q_values(forward_heads(online_, input, zm, cache), zm, arch_.num_actions,
-                 hp_.target_reduction, q);
+  compute_q(obs, z, count, q);
   Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-      q_out, n, q.cols()) = q.cast<double>();
+      q_out, q.rows(), q.cols()) = q.cast<double>();
 }
 
 void FbAgent::embed(const double* obs, std::size_t count, double* z_out) const {
@@ -332,16 +335,27 @@ void FbAgent::embed(const double* obs, std::size_t count, double* z_out) const {
 void FbAgent::reward_latent(const double* rewards, double* z_out) const {
   require(buffer_.size() >= 1, ErrorKind::bad_state,
           "reward inference needs transitions: the agent's buffer is empty");
+  // z_r = E_rho[r(s') B(s')] under the training distribution rho: a mixture of uniform over
+  // transitions (weight 1 - beta) and uniform over distinct next observations (beta).
+  const double beta = hp_.replay_balance;
   const std::size_t d = arch_.z_dim;
+  const std::size_t n = buffer_.size();
+  std::vector<double> weight(n, (1.0 - beta) / static_cast<double>(n));
+  for (std::size_t g = 0; g < buffer_.num_groups(); ++g) {
+    const auto& members = buffer_.group(g);
+    const double share = beta / static_cast<double>(buffer_.num_groups() * members.size());
+    for (std::size_t i : members) weight[i] += share;
+  }
   const std::size_t chunk = 1024;
   std::vector<double> sum(d, 0.0), embedded(chunk * d);
-  for (std::size_t first = 0; first < buffer_.size(); first += chunk) {
-    const std::size_t count = std::min(chunk, buffer_.size() - first);
+  for (std::size_t first = 0; first < n; first += chunk) {
+    const std::size_t count = std::min(chunk, n - first);
     // The buffer stores transitions contiguously, so consecutive next observations form
     // one row-major block.
     embed(buffer_.next_obs(first), count, embedded.data());
     for (std::size_t i = 0; i < count; ++i) {
-      for (std::size_t c = 0; c < d; ++c) sum[c] += rewards[first + i] * embedded[i * d + c];
+      const double w = weight[first + i] * rewards[first + i];
+      for (std::size_t c = 0; c < d; ++c) sum[c] += w * embedded[i * d + c];
     }
   }
   double norm = 0.0;

@@ -94,6 +94,8 @@ class FbAgent {
   void resample_collection_latent();
   void remember_distinct(const double* obs);
   int collection_action(const double* obs);
+  // Q(s, ., z) of the online networks for `count` pairs.
+  void compute_q(const double* obs, const double* z, std::size_t count, Mat<float>& q) const;
 
   FbArchitecture arch_;
   FbHyperparameters hp_;

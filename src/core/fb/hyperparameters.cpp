@@ -28,6 +28,7 @@ Field field_of(const std::string& name) {
   else if (name == "boltzmann_temperature") f.real = &H::boltzmann_temperature;
   else if (name == "epsilon") f.real = &H::epsilon;
   else if (name == "collection_goal_ratio") f.real = &H::collection_goal_ratio;
+  else if (name == "replay_balance") f.real = &H::replay_balance;
   else if (name == "batch_size") f.size = &H::batch_size;
   else if (name == "replay_capacity") f.size = &H::replay_capacity;
   else if (name == "random_steps") f.count = &H::random_steps;
@@ -62,6 +63,8 @@ const std::vector<HyperparameterInfo>& hyperparameter_table() {
        "environment steps between latent resamples during collection (also at every episode)"},
       {"collection_goal_ratio", d.collection_goal_ratio, 0.0, 1.0, false,
        "share of collection latents that target a distinct observation seen so far, B(g)"},
+      {"replay_balance", d.replay_balance, 0.0, 1.0, false,
+       "share of each batch sampled uniformly over distinct next observations (flattens rho)"},
       {"replay_capacity", static_cast<double>(d.replay_capacity), 16, 1e9, true,
        "transitions kept in the replay buffer (oldest dropped first)"},
   };

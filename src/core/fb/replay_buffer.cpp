@@ -12,8 +12,37 @@ ReplayBuffer::ReplayBuffer(std::size_t capacity, std::size_t obs_dim, std::size_
   // Storage grows with use (up to capacity), so a large capacity costs nothing until filled.
 }
 
+std::string ReplayBuffer::key_of(std::size_t slot) const {
+  return std::string(reinterpret_cast<const char*>(next_obs(slot)), obs_dim_ * sizeof(double));
+}
+
+void ReplayBuffer::join_group(std::size_t slot) {
+  const auto [it, inserted] = group_of_key_.try_emplace(key_of(slot), groups_.size());
+  if (inserted) groups_.emplace_back();
+  groups_[it->second].push_back(slot);
+  if (group_of_slot_.size() <= slot) group_of_slot_.resize(slot + 1);
+  group_of_slot_[slot] = it->second;
+}
+
+void ReplayBuffer::leave_group(std::size_t slot) {
+  const std::size_t g = group_of_slot_[slot];
+  std::vector<std::size_t>& members = groups_[g];
+  members.erase(std::find(members.begin(), members.end(), slot));
+  if (!members.empty()) return;
+  // Remove the empty group by moving the last group into its place.
+  group_of_key_.erase(key_of(slot));
+  const std::size_t last = groups_.size() - 1;
+  if (g != last) {
+    groups_[g] = std::move(groups_[last]);
+    for (std::size_t member : groups_[g]) group_of_slot_[member] = g;
+    group_of_key_[key_of(groups_[g].front())] = g;
+  }
+  groups_.pop_back();
+}
+
 void ReplayBuffer::add(const double* obs, int action, const double* next_obs, bool terminal,
                        const double* reward) {
+  if (size_ == capacity_) leave_group(next_);
   if (size_ < capacity_) {
     obs_.insert(obs_.end(), obs, obs + obs_dim_);
     next_obs_.insert(next_obs_.end(), next_obs, next_obs + obs_dim_);
@@ -28,6 +57,7 @@ void ReplayBuffer::add(const double* obs, int action, const double* next_obs, bo
     actions_[next_] = action;
     terminals_[next_] = terminal ? 1 : 0;
   }
+  join_group(next_);
   next_ = (next_ + 1) % capacity_;
   ++total_added_;
 }

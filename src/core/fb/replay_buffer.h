@@ -4,6 +4,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace mofb::core {
@@ -32,6 +34,11 @@ class ReplayBuffer {
   int action(std::size_t i) const { return actions_[i]; }
   bool terminal(std::size_t i) const { return terminals_[i] != 0; }
 
+  // Transitions grouped by their (exactly equal) next observation, so that training can
+  // sample next states uniformly over the distinct states seen instead of by visit count.
+  std::size_t num_groups() const { return groups_.size(); }
+  const std::vector<std::size_t>& group(std::size_t g) const { return groups_[g]; }
+
  private:
   std::size_t capacity_ = 0, obs_dim_ = 0, reward_dim_ = 0;
   std::size_t size_ = 0, next_ = 0;
@@ -39,6 +46,13 @@ class ReplayBuffer {
   std::vector<double> obs_, next_obs_, rewards_;
   std::vector<int> actions_;
   std::vector<unsigned char> terminals_;
+
+  void join_group(std::size_t slot);
+  void leave_group(std::size_t slot);
+  std::string key_of(std::size_t slot) const;
+  std::vector<std::vector<std::size_t>> groups_;
+  std::unordered_map<std::string, std::size_t> group_of_key_;
+  std::vector<std::size_t> group_of_slot_;
 };
 
 }  // namespace mofb::core
