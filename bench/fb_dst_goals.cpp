@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   arch.obs_high = env->spec().obs_high;
   arch.seed = seed;
   FbHyperparameters hp;
+  bool uniform_dataset = false;
   for (int i = 4; i < argc; ++i) {
     const std::string arg = argv[i];
     const auto eq = arg.find('=');
@@ -37,12 +38,38 @@ int main(int argc, char** argv) {
     if (key == "z_dim") arch.z_dim = std::stoul(value);
     else if (key == "f_hidden") arch.f_hidden = std::stoul(value);
     else if (key == "b_hidden") arch.b_hidden = std::stoul(value);
+    else if (key == "dataset") uniform_dataset = value == "uniform";
     else if (key == "encoding") arch.encoding = value == "raw" ? ObsEncoding::raw : value == "scaled" ? ObsEncoding::scaled : ObsEncoding::one_hot;
     else set_hyperparameter(hp, key, std::stod(value));
   }
   FbAgent agent(arch, hp, env->spec().reward_dim);
   const auto start = std::chrono::steady_clock::now();
-  agent.train_online(*env, steps, [](const TrainProgress& p) {
+  const auto* dst_env = dynamic_cast<const DeepSeaTreasure*>(env.get());
+  if (uniform_dataset && dst_env != nullptr) {
+    // Perfect coverage: every (sea cell, action) transition, repeated; then `steps` updates.
+    // Separates what exploration fails to collect from what the learner fails to learn.
+    const DstMap& map = dst_env->map();
+    for (int repeat = 0; repeat < 50; ++repeat) {
+      for (int r = 0; r < map.rows; ++r) {
+        for (int c = 0; c < map.cols; ++c) {
+          if (map.is_rock(r, c) || map.treasure_at(r, c) != nullptr) continue;
+          for (int a = 0; a < 4; ++a) {
+            const int dr[4] = {-1, 1, 0, 0}, dc[4] = {0, 0, -1, 1};
+            int nr = r + dr[a], nc = c + dc[a];
+            if (nr < 0 || nr >= map.rows || nc < 0 || nc >= map.cols || map.is_rock(nr, nc)) {
+              nr = r;
+              nc = c;
+            }
+            const DstTreasure* t = map.treasure_at(nr, nc);
+            const double obs[2] = {double(r), double(c)}, next[2] = {double(nr), double(nc)};
+            const double reward[2] = {t ? t->value : 0.0, -1.0};
+            agent.buffer().add(obs, a, next, t != nullptr, reward);
+          }
+        }
+      }
+    }
+    agent.train_offline(steps, nullptr, 0);
+  } else agent.train_online(*env, steps, [](const TrainProgress& p) {
     std::fprintf(stderr, "\r%9llu steps %8llu updates  offdiag %.4g diag %.4g ortho_err %.3f  %.1fs",
                  (unsigned long long)p.env_steps, (unsigned long long)p.updates, p.loss.fb_offdiag,
                  p.loss.fb_diag, p.loss.ortho_error, p.elapsed_seconds);
