@@ -124,7 +124,9 @@ typedef int MOFB_CALLBACK(mofb_progress_fn)(const mofb_train_progress *progress,
 /* Collects `env_steps` steps from `env` (epsilon-greedy on F(s, ., z)^T z, z resampled every
  * episode and every z_resample_every steps) and trains as it goes (one update every
  * update_every steps). Calling again continues where the previous call stopped. `env` must
- * have the agent's spaces; a user-defined environment's callbacks run on this thread.
+ * have the agent's spaces (and, for the one-hot encoding, observations inside its layout:
+ * else MOFB_EINVAL, with nothing stored); a user-defined environment's callbacks run on this
+ * thread.
  * `progress` (may be NULL) is called about every `report_every` steps (0 = only at the end).
  */
 MOFB_API mofb_status mofb_agent_train(mofb_agent *agent, mofb_env *env, uint64_t env_steps,
@@ -140,7 +142,9 @@ MOFB_API mofb_status mofb_agent_add_transitions(mofb_agent *agent, const double 
                                                 const int32_t *terminals,
                                                 size_t num_transitions);
 
-/* Takes `updates` gradient updates on the agent's dataset (MOFB_ESTATE if it is empty). */
+/* Takes `updates` gradient updates on the agent's dataset (MOFB_ESTATE if it is empty). An
+ * agent made with mofb_agent_create stores reward vectors: reward-free transitions go to an
+ * agent made with mofb_agent_create_for_spaces. */
 MOFB_API mofb_status mofb_agent_train_offline(mofb_agent *agent, uint64_t updates,
                                               uint64_t report_every, mofb_progress_fn progress,
                                               void *user_data);

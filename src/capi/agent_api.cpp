@@ -1,4 +1,5 @@
 // The C API of Forward-Backward agents: creation, hyperparameters, training, queries.
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -195,6 +196,8 @@ mofb_status mofb_agent_set_param(mofb_agent* agent, const char* name, double val
   return guarded(__func__, [&] {
     auto& a = agent_ref(agent);
     require_arg(name, "name");
+    mofb::core::FbHyperparameters validated = a.hyperparameters();
+    mofb::core::set_hyperparameter(validated, name, value);  // validates before the state check
     if (std::string(name) == "replay_capacity" && a.buffer().size() != 0) {
       fail(MOFB_ESTATE, "replay_capacity cannot change once the agent holds transitions");
     }
@@ -244,15 +247,14 @@ mofb_status mofb_agent_add_transitions(mofb_agent* agent, const double* obs, siz
         fail(MOFB_EINVAL, "terminals[" + std::to_string(i) + "] must be 0 or 1");
       }
     }
-    // Encode once up front so that a layout error is reported before anything is stored.
-    mofb::core::Mat<float> probe(1, static_cast<Eigen::Index>(a.encoder().output_dim()));
-    for (std::size_t i = 0; i < num_transitions; ++i) {
-      a.encoder().encode(obs + i * d, 1, probe);
-      a.encoder().encode(next_obs + i * d, 1, probe);
-    }
+    // Check the layout up front so that an error is reported before anything is stored.
+    a.encoder().check(obs, num_transitions, "obs");
+    a.encoder().check(next_obs, num_transitions, "next_obs");
     if (a.buffer().reward_dim() != 0 && num_transitions != 0) {
-      fail(MOFB_ESTATE, "this agent's buffer holds environment transitions with rewards; "
-                        "reward-free transitions cannot be mixed in");
+      fail(MOFB_ESTATE, "this agent stores reward vectors (it was created for an environment with " +
+                            std::to_string(a.buffer().reward_dim()) +
+                            " objectives), so reward-free transitions cannot be added; create it "
+                            "with mofb_agent_create_for_spaces for a reward-free dataset");
     }
     for (std::size_t i = 0; i < num_transitions; ++i) {
       a.buffer().add(obs + i * d, actions[i], next_obs + i * d, terminals[i] != 0, nullptr);
@@ -282,6 +284,7 @@ mofb_status mofb_agent_act(int32_t* actions_out, size_t count, const mofb_agent*
     require_array(z, z_len, checked_product(count, a.z_dim(), "z_len"), "z", "z_len");
     require_finite(obs, obs_len, "obs");
     require_finite(z, z_len, "z");
+    a.encoder().check(obs, count, "obs");
     std::vector<int> actions(count);
     a.greedy_actions(obs, z, count, actions.data());
     for (std::size_t i = 0; i < count; ++i) actions_out[i] = actions[i];
@@ -300,6 +303,7 @@ mofb_status mofb_agent_q_values(double* q_out, size_t q_len, const mofb_agent* a
     require_array(z, z_len, checked_product(count, a.z_dim(), "z_len"), "z", "z_len");
     require_finite(obs, obs_len, "obs");
     require_finite(z, z_len, "z");
+    a.encoder().check(obs, count, "obs");
     a.q_values(obs, z, count, q_out);
     return MOFB_OK;
   });
@@ -313,6 +317,7 @@ mofb_status mofb_agent_embed(double* z_out, size_t z_len, const mofb_agent* agen
     require_array(z_out, z_len, checked_product(count, a.z_dim(), "z_len"), "z_out", "z_len");
     require_array(obs, obs_len, checked_product(count, a.architecture().obs_dim, "obs_len"), "obs", "obs_len");
     require_finite(obs, obs_len, "obs");
+    a.encoder().check(obs, count, "obs");
     a.embed(obs, count, z_out);
     return MOFB_OK;
   });
@@ -330,6 +335,9 @@ mofb_status mofb_agent_reward_latent(double* z_out, size_t z_len, const mofb_age
     }
     require_array(weights, num_weights, reward_dim, "weights", "num_weights");
     require_finite(weights, num_weights, "weights");
+    if (std::all_of(weights, weights + num_weights, [](double w) { return w == 0.0; })) {
+      fail(MOFB_EINVAL, "weights are all zero: the reward is zero everywhere and has no latent");
+    }
     std::vector<double> rewards(a.buffer().size());
     for (std::size_t i = 0; i < rewards.size(); ++i) {
       const double* r = a.buffer().reward(i);

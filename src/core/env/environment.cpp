@@ -1,5 +1,6 @@
 #include "core/env/environment.h"
 
+#include <atomic>
 #include <cmath>
 #include <limits>
 
@@ -30,7 +31,13 @@ void complete_spec(EnvSpec& spec) {
           ErrorKind::internal, "environment bounds do not match its dimensions");
 }
 
-Environment::Environment(EnvSpec spec) : spec_(std::move(spec)) { complete_spec(spec_); }
+namespace {
+std::atomic<std::uint64_t> next_serial{1};
+}  // namespace
+
+Environment::Environment(EnvSpec spec) : spec_(std::move(spec)), serial_(next_serial++) {
+  complete_spec(spec_);
+}
 
 void Environment::reset(std::uint64_t seed, double* obs) {
   // A reset that fails leaves no episode running: the environment's state is unknown.

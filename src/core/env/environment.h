@@ -61,6 +61,10 @@ class Environment {
   StepOutcome step(std::int64_t action, double* obs, double* reward);
 
   std::uint64_t episode_steps() const { return steps_; }
+
+  // A number no other Environment of this process has had: lets a trainer tell whether it is
+  // given the same environment again without keeping a pointer that could dangle or be reused.
+  std::uint64_t serial() const { return serial_; }
   bool episode_running() const { return state_ == State::running; }
 
   // A new, independent environment of the same kind in its initial (not yet reset) state.
@@ -81,6 +85,7 @@ class Environment {
 
   EnvSpec spec_;
   State state_ = State::fresh;
+  std::uint64_t serial_;
   std::uint64_t steps_ = 0;
 };
 

@@ -21,6 +21,29 @@ ObsEncoder::ObsEncoder(const FbArchitecture& arch)
   }
 }
 
+void ObsEncoder::check(const double* obs, std::size_t count, const std::string& what) const {
+  if (encoding_ != ObsEncoding::one_hot) return;
+  for (std::size_t r = 0; r < count; ++r) {
+    for (std::size_t i = 0; i < raw_dim_; ++i) {
+      const double v = obs[r * raw_dim_ + i];
+      if (!(v >= low_[i] && v <= high_[i]) || v != std::round(v)) {
+        throw Error(ErrorKind::out_of_range,
+                    what + "[" + std::to_string(r) + "]: coordinate " + std::to_string(i) + " = " +
+                        std::to_string(v) + " is not an integer cell in [" + std::to_string(low_[i]) +
+                        ", " + std::to_string(high_[i]) + "] of the agent's one-hot layout");
+      }
+    }
+  }
+}
+
+bool ObsEncoder::covers(const std::vector<double>& low, const std::vector<double>& high) const {
+  if (encoding_ != ObsEncoding::one_hot) return true;
+  for (std::size_t i = 0; i < raw_dim_; ++i) {
+    if (low[i] < low_[i] || high[i] > high_[i]) return false;
+  }
+  return true;
+}
+
 void ObsEncoder::encode(const double* obs, std::size_t count, nn::Matrix<float>& out,
                         std::size_t first_row) const {
   for (std::size_t r = 0; r < count; ++r) {

@@ -2,6 +2,8 @@
 #pragma once
 
 #include <cstddef>
+#include <string>
+#include <vector>
 
 #include "core/fb/config.h"
 #include "core/nn/mlp.h"
@@ -21,6 +23,13 @@ class ObsEncoder {
   // Error(out_of_range) when a one-hot coordinate falls outside the training layout.
   void encode(const double* obs, std::size_t count, nn::Matrix<float>& out,
               std::size_t first_row = 0) const;
+
+  // Throws Error(out_of_range) naming `what`[row] if a row of `obs` cannot be encoded (a
+  // one-hot coordinate outside the layout); writes nothing.
+  void check(const double* obs, std::size_t count, const std::string& what) const;
+
+  // Whether every observation inside the box [low, high] can be encoded.
+  bool covers(const std::vector<double>& low, const std::vector<double>& high) const;
 
  private:
   ObsEncoding encoding_ = ObsEncoding::raw;

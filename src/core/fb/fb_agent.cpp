@@ -216,8 +216,13 @@ void FbAgent::train_online(Environment& env, std::uint64_t steps, const Progress
           ErrorKind::invalid_argument, "environment '" + spec.name + "' has a different reward_dim");
   const ScopedBlasThreads single_threaded(1);
   if (environment_name_.empty()) set_environment_info(spec.name, spec.objective_names);
-  if (&env != collecting_env_) episode_running_ = false;
-  collecting_env_ = &env;
+  if (!encoder_.covers(spec.obs_low, spec.obs_high)) {
+    throw Error(ErrorKind::invalid_argument,
+                "environment '" + spec.name + "' has observations outside the one-hot layout the agent "
+                "was created for (use the scaled or raw encoding to move between layouts)");
+  }
+  if (env.serial() != collecting_env_serial_) episode_running_ = false;
+  collecting_env_serial_ = env.serial();
   obs_.resize(spec.obs_dim);
   next_obs_.resize(spec.obs_dim);
   reward_.resize(spec.reward_dim);
@@ -243,6 +248,8 @@ void FbAgent::train_online(Environment& env, std::uint64_t steps, const Progress
     }
     const int action = collection_action(obs_.data());
     const StepOutcome outcome = env.step(action, next_obs_.data(), reward_.data());
+    // Nothing that cannot be encoded enters the buffer: it would break every later update.
+    encoder_.check(next_obs_.data(), 1, "environment '" + spec.name + "' observation");
     buffer_.add(obs_.data(), action, next_obs_.data(), outcome.terminated,
                 buffer_.reward_dim() != 0 ? reward_.data() : nullptr);
     remember_distinct(next_obs_.data());
@@ -269,9 +276,8 @@ void FbAgent::train_online(Environment& env, std::uint64_t steps, const Progress
 
 void FbAgent::train_offline(std::uint64_t updates, const ProgressFn& progress,
                             std::uint64_t report_every) {
-  require(buffer_.size() >= 2, ErrorKind::bad_state,
-          "offline training needs a dataset: the replay buffer holds " +
-              std::to_string(buffer_.size()) + " transitions");
+  require(buffer_.size() >= 1, ErrorKind::bad_state,
+          "offline training needs a dataset: the agent holds no transitions");
   const ScopedBlasThreads single_threaded(1);
   const auto start = std::chrono::steady_clock::now();
   LossMean losses;
@@ -328,8 +334,15 @@ void FbAgent::embed(const double* obs, std::size_t count, double* z_out) const {
   FbQueryCache<float> cache;
   Mat<float> embedded;
   core::embed(online_, input, embedded, cache);
-  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-      z_out, n, embedded.cols()) = embedded.cast<double>();
+  // Renormalise in double: the float network gets the norm right only to ~1e-7.
+  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> out(
+      z_out, n, embedded.cols());
+  out = embedded.cast<double>();
+  const double radius = std::sqrt(static_cast<double>(embedded.cols()));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double norm = out.row(i).norm();
+    if (norm > 0) out.row(i) *= radius / norm;
+  }
 }
 
 void FbAgent::reward_latent(const double* rewards, double* z_out) const {

@@ -112,7 +112,7 @@ class FbAgent {
 
   // Online collection state (kept between train_online calls).
   RandomStream collection_stream_;
-  const Environment* collecting_env_ = nullptr;
+  std::uint64_t collecting_env_serial_ = 0;
   bool episode_running_ = false;
   std::vector<double> obs_, next_obs_, reward_;
   std::vector<double> collection_z_;
