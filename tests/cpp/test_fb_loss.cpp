@@ -66,7 +66,7 @@ double loss_value(LossSetup& s, const FbLossOptions& options) {
 double check_network(LossSetup& s, nn::Mlp<double>& net, const std::vector<double>& analytic,
                      const FbLossOptions& options) {
   double worst = 0.0;
-  const double h = 1e-6;
+  const double h = 1e-5;  // balances truncation (h^2) and round-off (eps / h) error
   for (std::size_t p = 0; p < net.num_parameters(); ++p) {
     double& value = net.parameters()[p];
     const double saved = value;

@@ -91,7 +91,11 @@ std::array<const Mat<Scalar>*, 2> forward_heads(const FbNetworks<Scalar>& net,
   const Eigen::Index n = encoded_obs.rows();
   cache.trunk_input.resize(n, encoded_obs.cols() + z.cols());
   cache.trunk_input.leftCols(encoded_obs.cols()) = encoded_obs;
-  cache.trunk_input.rightCols(z.cols()) = z;
+  // z lies on the sphere of radius sqrt(d) while an encoded observation has norm about 1: fed
+  // raw, z would dominate the first layer. Like [AT]'s squashing (FB_ALGORITHM.md §2.2), F
+  // sees z / sqrt(d); measured on DST with perfect data, it converged faster and reached more
+  // goals (docs/fb-training.md).
+  cache.trunk_input.rightCols(z.cols()) = z / std::sqrt(static_cast<Scalar>(z.cols()));
   const Mat<Scalar>& features = net.f_trunk.forward(cache.trunk_input, cache.trunk);
   return {&net.f_heads[0].forward(features, cache.head[0]),
           &net.f_heads[1].forward(features, cache.head[1])};
