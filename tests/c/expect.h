@@ -91,4 +91,17 @@ static inline int expect_report_teardown(void **state) {
   return 0;
 }
 
+/* Fills a stretch of the stack with 0xA5 through a call the compiler cannot inline, so that a
+ * library function that copies uninitialised bytes (e.g. struct padding) into a caller's
+ * struct shows up as 0xA5 bytes instead of lucky zeros. */
+static inline void dirty_stack_impl(void) {
+  volatile unsigned char buffer[8192];
+  size_t i;
+  for (i = 0; i < sizeof buffer; ++i) buffer[i] = 0xA5;
+}
+static inline void dirty_stack(void) {
+  void (*volatile impl)(void) = dirty_stack_impl;
+  impl();
+}
+
 #endif /* MOFB_TESTS_C_EXPECT_H */

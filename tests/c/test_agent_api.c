@@ -349,12 +349,6 @@ static int record_progress(const mofb_train_progress *p, void *user_data) {
 
 /* Leaves a recognisable pattern on the stack where the next library call's locals will live.
  * Called through a volatile pointer so that it is not inlined away. */
-static void dirty_stack_impl(void) {
-  volatile unsigned char buffer[8192];
-  size_t i;
-  for (i = 0; i < sizeof buffer; ++i) buffer[i] = 0xA5;
-}
-static void (*volatile dirty_stack)(void) = dirty_stack_impl;
 
 static void test_options_init(void **state) {
   static const mofb_agent_options from_macro = MOFB_AGENT_OPTIONS_INIT;

@@ -89,15 +89,6 @@ static void assert_member_bytes(const void *a, const void *b, size_t offset, siz
 #define ASSERT_MEMBER_BYTES(a, b, T, member) \
   assert_member_bytes((a), (b), offsetof(T, member), sizeof(((T *)0)->member))
 
-/* Leaves a recognisable pattern on the stack below the caller, where the next library call's
- * locals will live. Called through a volatile pointer so that it is not inlined away. */
-static void dirty_stack_impl(void) {
-  volatile unsigned char buffer[8192];
-  size_t i;
-  for (i = 0; i < sizeof buffer; ++i) buffer[i] = 0xA5;
-}
-static void (*volatile dirty_stack)(void) = dirty_stack_impl;
-
 static void test_options_init(void **state) {
   static const mofb_env_options from_macro = MOFB_ENV_OPTIONS_INIT;
   mofb_env_options opts;

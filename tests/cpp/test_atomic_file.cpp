@@ -1,6 +1,8 @@
 #include "core/io/atomic_file.h"
 
 #include <gtest/gtest.h>
+
+#include "core_errors.h"
 #include <signal.h>
 #include <stdlib.h>
 #include <sys/resource.h>
@@ -59,17 +61,6 @@ void put_file(const std::string& path, const std::string& bytes) {
 }
 
 // Runs `call`, expects Error(kind) and returns its message.
-template <typename Call>
-std::string error_message(ErrorKind kind, Call call) {
-  try {
-    call();
-  } catch (const Error& error) {
-    EXPECT_EQ(error.kind(), kind) << error.what();
-    return error.what();
-  }
-  ADD_FAILURE() << "expected an Error";
-  return "";
-}
 
 const std::string kBinary("head\0\x01\xff\n\r tail", 14);
 

@@ -1,6 +1,8 @@
 // Tests of the Adam optimiser and Polyak averaging in core/nn.
 #include <gtest/gtest.h>
 
+#include "core_errors.h"
+
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -12,15 +14,6 @@
 namespace mofb::core::nn {
 namespace {
 
-template <typename Fn>
-void expect_error(ErrorKind kind, Fn&& call) {
-  try {
-    call();
-    ADD_FAILURE() << "expected an Error";
-  } catch (const Error& error) {
-    EXPECT_EQ(error.kind(), kind) << error.what();
-  }
-}
 
 Adam<double>::Config hand_config() {
   Adam<double>::Config config;

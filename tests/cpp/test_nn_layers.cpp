@@ -3,6 +3,8 @@
 // orthogonal initialisation, cache reuse and argument checking.
 #include <gtest/gtest.h>
 
+#include "core_errors.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -63,15 +65,6 @@ void randomize_parameters(Mlp<double>& net, RandomStream& stream, double scale) 
   }
 }
 
-template <typename Fn>
-void expect_error(ErrorKind kind, Fn&& call) {
-  try {
-    call();
-    ADD_FAILURE() << "expected an Error";
-  } catch (const Error& error) {
-    EXPECT_EQ(error.kind(), kind) << error.what();
-  }
-}
 
 // --- Gradient checks ------------------------------------------------------------------------
 

@@ -1,6 +1,8 @@
 #include "core/io/safetensors.h"
 
 #include <gtest/gtest.h>
+
+#include "core_errors.h"
 #include <stdlib.h>
 #include <zlib.h>
 
@@ -76,17 +78,6 @@ class ScratchDirectory {
 };
 
 // Runs `call`, expects Error(kind) and returns its message.
-template <typename Call>
-std::string error_message(ErrorKind kind, Call call) {
-  try {
-    call();
-  } catch (const Error& error) {
-    EXPECT_EQ(error.kind(), kind) << error.what();
-    return error.what();
-  }
-  ADD_FAILURE() << "expected an Error";
-  return "";
-}
 
 std::string decode_error(const std::string& bytes, ErrorKind kind = ErrorKind::io) {
   return error_message(kind, [&] { decode_safetensors(bytes, kWhat); });
