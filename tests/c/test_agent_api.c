@@ -347,9 +347,6 @@ static int record_progress(const mofb_train_progress *p, void *user_data) {
 
 /* --- Versioned structs -------------------------------------------------------------------- */
 
-/* Leaves a recognisable pattern on the stack where the next library call's locals will live.
- * Called through a volatile pointer so that it is not inlined away. */
-
 static void test_options_init(void **state) {
   static const mofb_agent_options from_macro = MOFB_AGENT_OPTIONS_INIT;
   mofb_agent_options opts;
