@@ -7,3 +7,13 @@ target_compile_options(mofb_bench_hypervolume PRIVATE -Wall -Wextra)
 # replay buffer for coverage figures, which the public API does not expose).
 add_executable(mofb_bench_fb_dst_goals fb_dst_goals.cpp)
 target_link_libraries(mofb_bench_fb_dst_goals PRIVATE mofb_core)
+
+# Speed of FB training (bench/README.md): the sgemm peak through Eigen + OpenBLAS, and
+# updates/s, GFLOP/s and whole-loop env steps/s of the FB agent. Both link the core so they
+# use the library's own product path (EIGEN_USE_BLAS).
+add_executable(mofb_bench_gemm_peak gemm_peak.cpp)
+target_link_libraries(mofb_bench_gemm_peak PRIVATE mofb_core)
+target_compile_options(mofb_bench_gemm_peak PRIVATE -Wall -Wextra)
+add_executable(mofb_bench_fb_updates fb_updates.cpp)
+target_link_libraries(mofb_bench_fb_updates PRIVATE mofb_core)
+target_compile_options(mofb_bench_fb_updates PRIVATE -Wall -Wextra)
