@@ -122,14 +122,14 @@ awk -v peak1="$peak1" -v peak2="$peak2" '
     impl = (FILENAME ~ /torch/) ? "torch" : "libmofb"
     part = field($0, "part"); th = field($0, "threads")
     if (part == "loop") { loop[impl] = field($0, "env_steps_per_s"); loopw[impl] = field($0, "with_warmup_env_steps_per_s") }
-    else if (part == "matmul1024") { torch_mm = field($0, "gflops") }
+    else if (part == "matmul1024") { mm = field($0, "gflops"); if (mm > torch_mm + 0) torch_mm = mm }
     else { ups[impl, part, th] = field($0, "updates_per_s"); g = field($0, "gflop_per_update"); if (g != "") gf[part] = g }
   }
   function r(x, y) { return (x != "" && y != "" && y > 0) ? sprintf("%.2fx", x / y) : "-" }
   function v(x, fmt) { return x == "" ? "-" : sprintf(fmt, x) }
   function o(name) { return (name in others) ? sprintf("%.2f", others[name]) : "-" }
   END {
-    printf "sgemm peak (Eigen+OpenBLAS, best over 256..2048): %.1f GFLOP/s 1 thread, %.1f GFLOP/s 2 threads (others busy %s CPUs); torch 1024^2 matmul %s GFLOP/s\n\n", peak1, peak2, o("gemm"), v(torch_mm, "%.1f")
+    printf "sgemm peak (Eigen+OpenBLAS, best over 256..2048): %.1f GFLOP/s 1 thread, %.1f GFLOP/s 2 threads (others busy %s CPUs); torch 1024^2 matmul %s GFLOP/s (best of its runs)\n\n", peak1, peak2, o("gemm"), v(torch_mm, "%.1f")
     fmt = "%-36s %12s %12s %12s %10s %10s %14s\n"
     printf fmt, "figure", "libmofb 1thr", "libmofb 2thr", "PyTorch 2thr", "ratio 1thr", "ratio 2thr", "others busy*"
     n = split("a b", parts, " ")
