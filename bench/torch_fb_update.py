@@ -17,8 +17,8 @@ One update, identical to FbAgent::update() (src/core/fb/fb_agent.cpp, fb_loss.cp
     online B (no gradient) of a random next observation of the batch;
   * the target: both target heads at (s', z), Q = mean over heads of F^T z, greedy a*, f-bar =
     mean of the heads' a* columns, B-bar(s'), T = f-bar B-bar^T, row i times gamma_i;
-  * online: F trunk (Linear LayerNorm tanh Linear ReLU Linear ReLU) + 2 heads (Linear ReLU
-    Linear to d*A, read as d x A row-major) at (s, z), the stored actions' columns, and B(s')
+  * online: F trunk (Linear LayerNorm tanh Linear ReLU Linear ReLU) over [s; z / sqrt(d)] + 2
+    heads (Linear ReLU Linear to d*A, read as d x A row-major), the stored actions' columns, B(s')
     (Linear LayerNorm tanh Linear ReLU Linear, sqrt(d)-normalised);
   * loss = sum_k [1/2 mean_{i!=j}(M_k - T)^2 - mean_i M_k[i,i]] + (mean_{i!=j} C^2 - 2 mean C_ii),
     C = B B^T, plus the ||B^T B/N - I|| diagnostic, the finiteness check of the loss;
@@ -36,6 +36,7 @@ them. Machine-readable lines start with "RESULT ".
 """
 import math
 import os
+import random
 import sys
 import time
 
@@ -113,7 +114,8 @@ class FbNets(nn.Module):
         self.apply(orthogonal_init)
 
     def forward_heads(self, obs, z):
-        x = self.trunk(torch.cat([obs, z], dim=1))
+        # F sees z / sqrt(d), as src/core/fb/fb_networks.cpp forward_heads does.
+        x = self.trunk(torch.cat([obs, z * (1.0 / math.sqrt(self.d))], dim=1))
         # d x A row-major: element (c, a) at c*A + a.
         return [head(x).view(-1, self.d, NUM_ACTIONS) for head in self.heads]
 
@@ -245,17 +247,14 @@ class Loop:
         self.distinct_set = set()
         self.z = None
         self.obs = None
-        self.rng = torch.Generator().manual_seed(1)
 
     def resample_z(self):
-        import random
         if random.random() < self.goal_ratio and self.distinct:
             self.z = self.agent.goal_latent(self.distinct[random.randrange(len(self.distinct))])
         else:
             self.z = sphere(1, self.agent.d)
 
     def run(self, steps):
-        import random
         a = self.agent
         for _ in range(steps):
             if not self.running:
@@ -317,7 +316,6 @@ def blas_report():
 
 def fill_random(agent, transitions):
     env = Dst()
-    import random
     obs = cell(env.reset())
     for _ in range(transitions):
         action = random.randrange(NUM_ACTIONS)
@@ -393,7 +391,6 @@ def main():
         opt[key] = value
     torch.set_num_threads(int(opt.get("threads", 2)))
     torch.manual_seed(0)
-    import random
     random.seed(0)
     print("environment: " + " ".join(f"{k}={os.environ.get(k, '(unset)')}" for k in list(FAIR_ENV) + ["OPENBLAS_NUM_THREADS"]))
     blas_report()
