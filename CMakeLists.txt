@@ -31,6 +31,10 @@ include(GNUInstallDirs)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 set(BLA_VENDOR OpenBLAS)
 find_package(BLAS REQUIRED)
+option(MOFB_USE_OPENMP "Run training's chunked products on OpenMP threads" ON)
+if(MOFB_USE_OPENMP)
+  find_package(OpenMP REQUIRED COMPONENTS CXX)
+endif()
 find_package(ZLIB REQUIRED)                 # CRC-32 of checkpoint data
 find_package(nlohmann_json 3.2 REQUIRED)    # checkpoint headers and the CLI's JSON
 

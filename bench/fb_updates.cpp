@@ -10,8 +10,9 @@
 //   reps=3             repetitions; the median is reported
 //   min_updates=20     minimum updates per repetition (the reference size needs it)
 //   fill=20000         random-policy transitions collected before timing updates
-//   threads=1,2        OpenBLAS thread counts to time the updates with: 1 is the library's
-//                      training setting, 2 is for information (two_threads=0 drops it)
+//   threads=1,2        agent thread counts (FbAgent::set_threads, mofb_agent_options
+//                      .num_threads) to time the updates with
+//   loop_threads=2     agent threads for the whole loop
 //   loop_steps=4000    env steps per timed repetition of the whole loop
 //   loop_reps=3
 //   any hyperparameter name of `mofb pretrain --help`, or z_dim / f_hidden / b_hidden:
@@ -23,10 +24,9 @@
 //   (b) F hidden 1024, B hidden 526, d 50, batch 1024 (the reference [CA] size; B 526 as the
 //       PyTorch anchor in ANCHOR_NOTES.md, so the ratios compare identical computations)
 //
-// One timed update is exactly what training runs: the 1-thread figure goes through
-// FbAgent::train_offline, which sets OpenBLAS to one thread as all training does (see
-// fb_agent.h on determinism); the 2-thread figure calls FbAgent::update() (which sets no
-// guard) after openblas_set_num_threads(2), for information only.
+// One timed update is exactly what training runs: FbAgent::train_offline, with the agent's
+// own threads running fixed chunks of every large product over a single-threaded OpenBLAS
+// (core/util/parallel.h), so every thread count gives bit-identical results.
 //
 // Machine-readable lines start with "RESULT ".
 #include <algorithm>
@@ -149,28 +149,17 @@ struct Options {
 };
 
 // Times updates until `seconds` and `min_updates` are both reached; returns updates/s.
-// threads == 1: through train_offline (the library's 1-thread guard); otherwise update()
-// directly with OpenBLAS at `threads`.
 double time_updates(FbAgent& agent, int threads, double seconds, std::uint64_t min_updates) {
   std::uint64_t count = 0;
+  agent.set_threads(threads);
   const auto start = Clock::now();
-  if (threads == 1) {
-    agent.train_offline(
-        ~std::uint64_t{0} >> 1,
-        [&](const TrainProgress& p) {
-          count = p.chunk_done;
-          return !(count >= min_updates && since(start) >= seconds);
-        },
-        1);
-  } else {
-    const int previous = openblas_get_num_threads();
-    openblas_set_num_threads(threads);
-    while (count < min_updates || since(start) < seconds) {
-      agent.update();
-      ++count;
-    }
-    openblas_set_num_threads(previous);
-  }
+  agent.train_offline(
+      ~std::uint64_t{0} >> 1,
+      [&](const TrainProgress& p) {
+        count = p.chunk_done;
+        return !(count >= min_updates && since(start) >= seconds);
+      },
+      1);
   return static_cast<double>(count) / since(start);
 }
 
@@ -207,33 +196,27 @@ void run_updates(const Shape& shape, const Options& opt, double peak1, double pe
   // Warm-up: workspaces, OpenBLAS buffers, page faults.
   agent.train_offline(3, nullptr, 0);
   std::vector<int> thread_counts;
-  for (const char* t : {"1", "2"}) {
-    if (("," + opt.get("threads", "1,2") + ",").find(std::string(",") + t + ",") != std::string::npos) {
-      thread_counts.push_back(std::atoi(t));
+  {
+    const std::string list = opt.get("threads", "1,2") + ",";
+    for (std::size_t begin = 0, end; (end = list.find(',', begin)) != std::string::npos; begin = end + 1) {
+      if (end > begin) thread_counts.push_back(std::atoi(list.substr(begin, end - begin).c_str()));
     }
   }
-  if (opt.num("two_threads", 1) == 0) thread_counts.erase(std::remove(thread_counts.begin(), thread_counts.end(), 2), thread_counts.end());
   for (int threads : thread_counts) {
-    if (threads == 2) {
-      openblas_set_num_threads(2);
-      agent.update();  // warm the threaded path
-      openblas_set_num_threads(1);
-    }
     std::vector<double> rates;
     for (int r = 0; r < reps; ++r) {
       rates.push_back(time_updates(agent, threads, seconds, min_updates));
-      std::printf("  rep %d, %d BLAS thread%s: %.2f updates/s\n", r + 1, threads, threads == 1 ? "" : "s",
+      std::printf("  rep %d, %d thread%s: %.2f updates/s\n", r + 1, threads, threads == 1 ? "" : "s",
                   rates.back());
       std::fflush(stdout);
     }
     const double ups = median(rates);
     const double gflops = ups * flops.total / 1e9;
     const double peak = threads == 1 ? peak1 : peak2;
-    std::printf("(%s) %d BLAS thread%s: %.2f updates/s (median of %d), %.1f GFLOP/s = %.0f%% of the "
-                "%d-thread sgemm peak (%.1f), %.0f%% of the 2-thread peak (%.1f)%s\n",
+    std::printf("(%s) %d thread%s: %.2f updates/s (median of %d), %.1f GFLOP/s = %.0f%% of the "
+                "%d-thread sgemm peak (%.1f), %.0f%% of the 2-thread peak (%.1f)\n",
                 shape.name, threads, threads == 1 ? " " : "s", ups, reps, gflops, 100 * gflops / peak,
-                threads, peak, 100 * gflops / peak2, peak2,
-                threads == 1 ? "  [library default]" : "  [information]");
+                threads == 1 ? 1 : 2, peak, 100 * gflops / peak2, peak2);
     std::printf("RESULT impl=libmofb part=%s threads=%d updates_per_s=%.4f gflop_per_update=%.4f "
                 "gflops=%.2f peak_same_threads=%.2f peak_2threads=%.2f\n",
                 shape.name, threads, ups, flops.total / 1e9, gflops, peak, peak2);
@@ -247,7 +230,7 @@ void run_loop(const Options& opt) {
   FbHyperparameters hp;
   for (const auto& [key, value] : opt.values) {
     static const char* ours[] = {"peak1", "peak2", "only", "seconds", "reps", "min_updates", "fill",
-                                 "two_threads", "threads", "loop_steps", "loop_reps"};
+                                 "threads", "loop_threads", "loop_steps", "loop_reps"};
     if (std::find_if(std::begin(ours), std::end(ours), [&](const char* k) { return key == k; }) !=
         std::end(ours)) {
       continue;
@@ -258,9 +241,10 @@ void run_loop(const Options& opt) {
     else set_hyperparameter(hp, key, std::stod(value));
   }
   FbAgent agent(arch, hp, env->spec().reward_dim);
-  std::printf("\n== whole loop: train_online on dst-convex, d %zu, F hidden %zu, B hidden %zu, batch %zu, "
+  agent.set_threads(static_cast<int>(opt.num("loop_threads", 2)));
+  std::printf("\n== whole loop (%d threads): train_online on dst-convex, d %zu, F hidden %zu, B hidden %zu, batch %zu, "
               "1 update per %llu steps, %llu random steps first, epsilon %.2g, z every %llu steps ==\n",
-              arch.z_dim, arch.f_hidden, arch.b_hidden, hp.batch_size,
+              agent.threads(), arch.z_dim, arch.f_hidden, arch.b_hidden, hp.batch_size,
               (unsigned long long)hp.update_every, (unsigned long long)hp.random_steps, hp.epsilon,
               (unsigned long long)hp.z_resample_every);
   const auto warm_start = Clock::now();

@@ -29,6 +29,7 @@ add_library(mofb_core OBJECT
   core/fb/goal_reaching.cpp
   core/fb/checkpoint.cpp
   core/util/blas_threads.cpp
+  core/util/parallel.cpp
   core/io/atomic_file.cpp
   core/io/safetensors.cpp
 )
@@ -38,6 +39,12 @@ target_include_directories(mofb_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 # without -march=native. Defined PUBLIC: every translation unit must agree (ODR).
 target_link_libraries(mofb_core PUBLIC Eigen3::Eigen ${BLAS_LIBRARIES} ZLIB::ZLIB nlohmann_json::nlohmann_json)
 target_compile_definitions(mofb_core PUBLIC EIGEN_USE_BLAS)
+# Training's chunked products run on OpenMP threads (util/parallel.h); without OpenMP the same
+# chunks run one after another, with the same results.
+if(MOFB_USE_OPENMP)
+  target_link_libraries(mofb_core PUBLIC OpenMP::OpenMP_CXX)
+  target_compile_definitions(mofb_core PRIVATE MOFB_USE_OPENMP)
+endif()
 target_compile_options(mofb_core PRIVATE -Wall -Wextra)
 set_target_properties(mofb_core PROPERTIES
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
@@ -60,6 +67,9 @@ target_include_directories(mofb
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(mofb PRIVATE Eigen3::Eigen ${BLAS_LIBRARIES} ZLIB::ZLIB nlohmann_json::nlohmann_json)
+if(MOFB_USE_OPENMP)
+  target_link_libraries(mofb PRIVATE OpenMP::OpenMP_CXX)
+endif()
 target_compile_definitions(mofb PRIVATE EIGEN_USE_BLAS)
 target_compile_definitions(mofb PRIVATE MOFB_BUILDING_LIBRARY)
 target_compile_options(mofb PRIVATE -Wall -Wextra)

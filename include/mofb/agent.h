@@ -46,10 +46,12 @@ typedef struct mofb_agent_options {
   uint32_t f_hidden;     /* width of F's layers; default 256                             */
   uint32_t b_hidden;     /* width of B's layers; default 256                             */
   uint64_t seed;         /* every random choice derives from it; default 0               */
+  uint32_t num_threads;  /* threads for training and queries; 0 = one per online CPU;   *
+                          * default 1. Results are bit-identical for any value.         */
 } mofb_agent_options;
 
 #define MOFB_AGENT_OPTIONS_INIT \
-  { (uint32_t)sizeof(mofb_agent_options), MOFB_ENCODING_ONE_HOT, 100u, 256u, 256u, 0u }
+  { (uint32_t)sizeof(mofb_agent_options), MOFB_ENCODING_ONE_HOT, 100u, 256u, 256u, 0u, 1u }
 
 MOFB_API mofb_status mofb_agent_options_init(mofb_agent_options *opts, size_t struct_size);
 
@@ -69,6 +71,11 @@ MOFB_API mofb_status mofb_agent_create_for_spaces(mofb_agent **out, uint32_t obs
 
 /* Destroys an agent. NULL is a no-op. */
 MOFB_API void mofb_agent_destroy(mofb_agent *agent);
+
+/* Sets the threads the agent computes with (as mofb_agent_options.num_threads: 0 = one per
+ * online CPU), e.g. for an agent loaded from a checkpoint. Results do not depend on it. Not
+ * thread-safe: no other call may use the agent meanwhile. */
+MOFB_API mofb_status mofb_agent_set_threads(mofb_agent *agent, uint32_t num_threads);
 
 /* --- Hyperparameters ------------------------------------------------------------------ */
 

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "capi/agent_handle.h"
@@ -55,10 +56,23 @@ mofb::core::FbArchitecture architecture(const mofb_agent_options& o, std::size_t
   return arch;
 }
 
+// mofb_agent_options.num_threads: 0 means one per online CPU.
+int thread_count(uint32_t requested) {
+  constexpr uint32_t kMaxThreads = 1024;
+  if (requested > kMaxThreads) {
+    fail(MOFB_ERANGE, "num_threads " + std::to_string(requested) + " is above " + std::to_string(kMaxThreads));
+  }
+  if (requested != 0) return static_cast<int>(requested);
+  const unsigned online = std::thread::hardware_concurrency();
+  return online == 0 ? 1 : static_cast<int>(online);
+}
+
 mofb_status create_agent(mofb_agent** out, const mofb::core::FbArchitecture& arch,
-                         std::size_t reward_dim) {
+                         std::size_t reward_dim, uint32_t num_threads) {
+  const int threads = thread_count(num_threads);
   auto agent = std::make_unique<mofb_agent>();
   agent->impl = std::make_unique<mofb::core::FbAgent>(arch, mofb::core::FbHyperparameters{}, reward_dim);
+  agent->impl->set_threads(threads);
   *out = agent.release();
   return MOFB_OK;
 }
@@ -125,7 +139,7 @@ mofb_status mofb_agent_create(mofb_agent** out, const mofb_env* env, const mofb_
     const mofb_agent_options o = read_agent_options(opts);
     const mofb::core::EnvSpec& spec = env->impl->spec();
     return create_agent(out, architecture(o, spec.obs_dim, spec.num_actions, spec.obs_low, spec.obs_high),
-                        spec.reward_dim);
+                        spec.reward_dim, o.num_threads);
   });
 }
 
@@ -147,11 +161,19 @@ mofb_status mofb_agent_create_for_spaces(mofb_agent** out, uint32_t obs_dim, uin
       low.assign(obs_low, obs_low + bounds_len);
       high.assign(obs_high, obs_high + bounds_len);
     }
-    return create_agent(out, architecture(o, obs_dim, num_actions, low, high), 0);
+    return create_agent(out, architecture(o, obs_dim, num_actions, low, high), 0, o.num_threads);
   });
 }
 
 void mofb_agent_destroy(mofb_agent* agent) { delete agent; }
+
+mofb_status mofb_agent_set_threads(mofb_agent* agent, uint32_t num_threads) {
+  return guarded(__func__, [&] {
+    mofb::core::FbAgent& a = agent_ref(agent);
+    a.set_threads(thread_count(num_threads));
+    return MOFB_OK;
+  });
+}
 
 size_t mofb_agent_param_count(void) { return mofb::core::hyperparameter_table().size(); }
 

@@ -364,6 +364,7 @@ static void test_options_init(void **state) {
   assert_int_equal(opts.f_hidden, 256);
   assert_int_equal(opts.b_hidden, 256);
   assert_int_equal(opts.seed, 0);
+  assert_int_equal(opts.num_threads, 1);
 
   expect_error(mofb_agent_options_init(NULL, sizeof opts), MOFB_EINVAL, "opts");
   expect_error(mofb_agent_options_init(&opts, 0), MOFB_EVERSION, "struct_size");
@@ -395,7 +396,7 @@ static void test_options_struct_size(void **state) {
   expect_error(mofb_agent_create_for_spaces(&agent, 2, 4, low, high, 2, &opts), MOFB_EVERSION,
                "opts");
   assert_null(agent);
-  opts.struct_size = (uint32_t)sizeof opts - 8; /* without `seed` */
+  opts.struct_size = (uint32_t)sizeof opts - 8; /* without `num_threads` */
   expect_error(mofb_agent_create(&agent, env, &opts), MOFB_EVERSION, "opts");
   opts.struct_size = 0;
   expect_error(mofb_agent_create(&agent, env, &opts), MOFB_EVERSION, "opts");
@@ -479,6 +480,28 @@ static void test_create_bad_arguments(void **state) {
   opts.b_hidden = 0;
   expect_error(mofb_agent_create(&agent, env, &opts), MOFB_ERANGE, "b_hidden");
   assert_null(agent);
+  opts = small_options(MOFB_ENCODING_ONE_HOT, 0);
+  opts.num_threads = 1025;
+  expect_error(mofb_agent_create(&agent, env, &opts), MOFB_ERANGE, "num_threads");
+  assert_null(agent);
+  opts.num_threads = UINT32_MAX;
+  expect_error(mofb_agent_create(&agent, env, &opts), MOFB_ERANGE, "num_threads");
+  mofb_env_destroy(env);
+}
+
+static void test_set_threads(void **state) {
+  mofb_env *env = make_env("dst-convex");
+  mofb_agent_options opts = small_options(MOFB_ENCODING_ONE_HOT, 0);
+  mofb_agent *agent = NULL;
+  (void)state;
+  opts.num_threads = 0; /* one per CPU */
+  expect_ok(mofb_agent_create(&agent, env, &opts));
+  expect_error(mofb_agent_set_threads(NULL, 2), MOFB_EINVAL, "agent");
+  expect_error(mofb_agent_set_threads(agent, 5000), MOFB_ERANGE, "num_threads");
+  expect_ok(mofb_agent_set_threads(agent, 0));
+  expect_ok(mofb_agent_set_threads(agent, 2));
+  expect_ok(mofb_agent_set_threads(agent, 1));
+  mofb_agent_destroy(agent);
   mofb_env_destroy(env);
 }
 
@@ -1790,6 +1813,7 @@ int main(void) {
       cmocka_unit_test(test_create_for_spaces_bad_arguments),
       cmocka_unit_test(test_create_one_hot_on_unbounded_env),
       cmocka_unit_test(test_destroy_null),
+      cmocka_unit_test(test_set_threads),
       cmocka_unit_test(test_get_info),
       cmocka_unit_test(test_param_info),
       cmocka_unit_test(test_param_get_set_errors),

@@ -15,8 +15,9 @@
 namespace mofb::core {
 namespace {
 
+// `threads` is the host's BLAS thread setting, `agent_threads` the agent's own thread count.
 std::unique_ptr<FbAgent> train_small_agent(std::uint64_t seed, int threads, std::uint64_t steps = 600,
-                                           std::size_t width = 32) {
+                                           std::size_t width = 32, int agent_threads = 1) {
   auto env = make_builtin("dst-convex", {});
   FbArchitecture arch;
   arch.obs_dim = 2;
@@ -31,9 +32,13 @@ std::unique_ptr<FbAgent> train_small_agent(std::uint64_t seed, int threads, std:
   hp.batch_size = width;
   hp.random_steps = 100;
   auto agent = std::make_unique<FbAgent>(arch, hp, 2);
+  agent->set_threads(agent_threads);
   // The process-wide BLAS thread count a host application might have set.
-  const ScopedBlasThreads host_setting(threads);
+  const int before = host_blas_threads();
+  set_host_blas_threads(threads);
   agent->train_online(*env, steps, nullptr, 0);
+  EXPECT_EQ(host_blas_threads(), threads) << "training must restore the host's BLAS setting";
+  set_host_blas_threads(before);
   return agent;
 }
 
@@ -141,6 +146,29 @@ TEST(FbDeterminism, SameSeedGivesBitIdenticalCheckpointsWithOneAndTwoThreadsAtWi
   const auto two = train_small_agent(4, 2, 400, 256);
   ASSERT_GT(one->updates(), 50u);
   EXPECT_EQ(checkpoint_bytes(*one), checkpoint_bytes(*two));
+}
+
+// The agent's own threads run fixed chunks of every large product: 1, 2 and 3 threads (more
+// than this machine's cores) must give the same bits, at a width where the chunks are used.
+TEST(FbDeterminism, SameSeedGivesBitIdenticalCheckpointsWithOneTwoAndThreeAgentThreads) {
+  const auto one = train_small_agent(7, 1, 400, 256, 1);
+  const auto two = train_small_agent(7, 1, 400, 256, 2);
+  const auto three = train_small_agent(7, 2, 400, 256, 3);
+  ASSERT_GT(one->updates(), 50u);
+  EXPECT_EQ(checkpoint_bytes(*one), checkpoint_bytes(*two));
+  EXPECT_EQ(checkpoint_bytes(*one), checkpoint_bytes(*three));
+  // Queries too: Q-values of a batch large enough to be chunked.
+  const std::size_t n = 512;
+  std::vector<double> obs(2 * n), z(16 * n), q1(4 * n), q2(4 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    obs[2 * i] = static_cast<double>(i % 11);
+    obs[2 * i + 1] = static_cast<double>((i / 11) % 11);
+  }
+  one->embed(obs.data(), n, z.data());
+  one->q_values(obs.data(), z.data(), n, q1.data());
+  one->set_threads(2);
+  one->q_values(obs.data(), z.data(), n, q2.data());
+  EXPECT_EQ(q1, q2);
 }
 
 TEST(FbDeterminism, ChunkedTrainingEqualsOneCall) {

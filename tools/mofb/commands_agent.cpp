@@ -25,6 +25,7 @@ struct PretrainOptions {
   std::string env;
   uint64_t steps = 100000;
   uint64_t seed = 0;
+  uint32_t threads = 0;
   std::string output;
   std::string encoding = "one_hot";
   uint32_t z_dim = 100, f_hidden = 256, b_hidden = 256;
@@ -73,6 +74,7 @@ void run_pretrain(const PretrainOptions& o) {
   options.f_hidden = o.f_hidden;
   options.b_hidden = o.b_hidden;
   options.seed = o.seed;
+  options.num_threads = o.threads;
   Agent agent;
   check(mofb_agent_create(&agent.handle, env.get(), &options));
   for (const std::string& assignment : o.params) {
@@ -168,6 +170,9 @@ void add_pretrain_command(CLI::App& app) {
   cmd->add_option("--env", o->env, "Environment id (see `mofb envs`)")->required();
   cmd->add_option("--steps", o->steps, "Environment steps to collect and train on")->capture_default_str();
   cmd->add_option("--seed", o->seed, "Seed of every random choice")->capture_default_str();
+  cmd->add_option("--threads", o->threads,
+                  "Threads to train with, 0 = one per CPU (the result does not depend on it)")
+      ->capture_default_str();
   cmd->add_option("-o,--output", o->output, "Checkpoint file to write (atomically)")->required();
   cmd->add_option("--encoding", o->encoding, "Observation encoding: raw, scaled or one_hot")->capture_default_str();
   cmd->add_option("--z-dim", o->z_dim, "Latent dimension d")->capture_default_str();

@@ -21,14 +21,16 @@ ObsEncoder::ObsEncoder(const FbArchitecture& arch)
   }
 }
 
-void ObsEncoder::check(const double* obs, std::size_t count, const std::string& what) const {
+// `what` is a plain label so that the per-step check in training builds no string unless it
+// fails.
+void ObsEncoder::check(const double* obs, std::size_t count, const char* what) const {
   if (encoding_ != ObsEncoding::one_hot) return;
   for (std::size_t r = 0; r < count; ++r) {
     for (std::size_t i = 0; i < raw_dim_; ++i) {
       const double v = obs[r * raw_dim_ + i];
       if (!(v >= low_[i] && v <= high_[i]) || v != std::round(v)) {
         throw Error(ErrorKind::out_of_range,
-                    what + "[" + std::to_string(r) + "]: coordinate " + std::to_string(i) + " = " +
+                    std::string(what) + "[" + std::to_string(r) + "]: coordinate " + std::to_string(i) + " = " +
                         std::to_string(v) + " is not an integer cell in [" + std::to_string(low_[i]) +
                         ", " + std::to_string(high_[i]) + "] of the agent's one-hot layout");
       }

@@ -26,7 +26,7 @@ class ObsEncoder {
 
   // Throws Error(out_of_range) naming `what`[row] if a row of `obs` cannot be encoded (a
   // one-hot coordinate outside the layout); writes nothing.
-  void check(const double* obs, std::size_t count, const std::string& what) const;
+  void check(const double* obs, std::size_t count, const char* what) const;
 
   // Whether every observation inside the box [low, high] can be encoded.
   bool covers(const std::vector<double>& low, const std::vector<double>& high) const;

@@ -5,6 +5,7 @@
 
 #include "core/util/blas_threads.h"
 #include "core/util/error.h"
+#include "core/util/parallel.h"
 
 namespace mofb::core {
 namespace {
@@ -26,6 +27,14 @@ void sample_sphere(RandomStream& stream, Row&& row) {
   }
   row *= static_cast<float>(std::sqrt(static_cast<double>(d)) / norm);
 }
+
+// What every computation of the agent runs under: its own fixed-chunk threads over a
+// single-threaded BLAS, so the result does not depend on either thread count.
+struct ComputeScope {
+  explicit ComputeScope(int threads) : parallel(threads) {}
+  ScopedSingleThreadedBlas single_threaded_blas;
+  ScopedParallelism parallel;
+};
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -123,7 +132,8 @@ void FbAgent::sample_latents(std::uint64_t update_index) {
   RandomStream stream(arch_.seed, kPurposeTrainingLatent, update_index);
   // Rows mixed with B of a random permutation of the batch's next observations ([MM]'s
   // choice; FB_ALGORITHM.md §4 and ANCHOR_NOTES.md lesson 2).
-  std::vector<Eigen::Index> mixed;
+  std::vector<Eigen::Index>& mixed = mixed_rows_;
+  mixed.clear();
   for (Eigen::Index i = 0; i < n; ++i) {
     if (stream.uniform() < hp_.mix_ratio) {
       mixed.push_back(i);
@@ -132,15 +142,14 @@ void FbAgent::sample_latents(std::uint64_t update_index) {
     }
   }
   if (mixed.empty()) return;
-  Mat<float> goals(static_cast<Eigen::Index>(mixed.size()), batch_.next_obs.cols());
+  mixed_goals_.resize(static_cast<Eigen::Index>(mixed.size()), batch_.next_obs.cols());
   for (std::size_t m = 0; m < mixed.size(); ++m) {
-    goals.row(static_cast<Eigen::Index>(m)) = batch_.next_obs.row(static_cast<Eigen::Index>(stream.below(n)));
+    mixed_goals_.row(static_cast<Eigen::Index>(m)) =
+        batch_.next_obs.row(static_cast<Eigen::Index>(stream.below(n)));
   }
-  Mat<float> embedded;
-  FbQueryCache<float> cache;
-  core::embed(online_, goals, embedded, cache);
+  core::embed(online_, mixed_goals_, mixed_embedded_, mixed_cache_);
   for (std::size_t m = 0; m < mixed.size(); ++m) {
-    batch_.z.row(mixed[m]) = embedded.row(static_cast<Eigen::Index>(m));
+    batch_.z.row(mixed[m]) = mixed_embedded_.row(static_cast<Eigen::Index>(m));
   }
 }
 
@@ -199,9 +208,10 @@ int FbAgent::collection_action(const double* obs) {
   const double explore = collection_stream_.uniform();
   const int random_action = static_cast<int>(collection_stream_.below(arch_.num_actions));
   if (warming_up || explore < hp_.epsilon) return random_action;
-  int action = 0;
-  greedy_actions(obs, collection_z_.data(), 1, &action);
-  return action;
+  // The collection workspace is kept, so acting allocates nothing once warmed up.
+  compute_q(obs, collection_z_.data(), 1, collection_work_);
+  argmax_rows(collection_work_.q, collection_work_.best);
+  return collection_work_.best[0];
 }
 
 void FbAgent::train_online(Environment& env, std::uint64_t steps, const ProgressFn& progress,
@@ -214,7 +224,7 @@ void FbAgent::train_online(Environment& env, std::uint64_t steps, const Progress
               std::to_string(arch_.obs_dim) + " and " + std::to_string(arch_.num_actions));
   require(buffer_.reward_dim() == 0 || buffer_.reward_dim() == spec.reward_dim,
           ErrorKind::invalid_argument, "environment '" + spec.name + "' has a different reward_dim");
-  const ScopedBlasThreads single_threaded(1);
+  const ComputeScope compute(threads_);
   if (environment_name_.empty()) set_environment_info(spec.name, spec.objective_names);
   if (!encoder_.covers(spec.obs_low, spec.obs_high)) {
     throw Error(ErrorKind::invalid_argument,
@@ -249,7 +259,7 @@ void FbAgent::train_online(Environment& env, std::uint64_t steps, const Progress
     const int action = collection_action(obs_.data());
     const StepOutcome outcome = env.step(action, next_obs_.data(), reward_.data());
     // Nothing that cannot be encoded enters the buffer: it would break every later update.
-    encoder_.check(next_obs_.data(), 1, "environment '" + spec.name + "' observation");
+    encoder_.check(next_obs_.data(), 1, "the environment's observation");
     buffer_.add(obs_.data(), action, next_obs_.data(), outcome.terminated,
                 buffer_.reward_dim() != 0 ? reward_.data() : nullptr);
     remember_distinct(next_obs_.data());
@@ -278,7 +288,7 @@ void FbAgent::train_offline(std::uint64_t updates, const ProgressFn& progress,
                             std::uint64_t report_every) {
   require(buffer_.size() >= 1, ErrorKind::bad_state,
           "offline training needs a dataset: the agent holds no transitions");
-  const ScopedBlasThreads single_threaded(1);
+  const ComputeScope compute(threads_);
   const auto start = std::chrono::steady_clock::now();
   LossMean losses;
   TrainProgress report;
@@ -298,33 +308,32 @@ void FbAgent::train_offline(std::uint64_t updates, const ProgressFn& progress,
   }
 }
 
-void FbAgent::compute_q(const double* obs, const double* z, std::size_t count, Mat<float>& q) const {
+void FbAgent::compute_q(const double* obs, const double* z, std::size_t count,
+                        QueryWorkspace& work) const {
+  const ComputeScope compute(threads_);
   const auto n = static_cast<Eigen::Index>(count);
-  Mat<float> input(n, static_cast<Eigen::Index>(encoder_.output_dim()));
-  encoder_.encode(obs, count, input);
-  const Mat<float> latents =
-      Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-          z, n, static_cast<Eigen::Index>(arch_.z_dim))
-          .cast<float>();
-  FbQueryCache<float> cache;
-  core::q_values(forward_heads(online_, input, latents, cache), latents, arch_.num_actions,
-                 hp_.target_reduction, q);
+  work.input.resize(n, static_cast<Eigen::Index>(encoder_.output_dim()));
+  encoder_.encode(obs, count, work.input);
+  work.latents = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+                     z, n, static_cast<Eigen::Index>(arch_.z_dim))
+                     .cast<float>();
+  core::q_values(forward_heads(online_, work.input, work.latents, work.cache), work.latents,
+                 arch_.num_actions, hp_.target_reduction, work.q);
 }
 
 void FbAgent::greedy_actions(const double* obs, const double* z, std::size_t count,
                              int* actions) const {
-  Mat<float> q;
-  compute_q(obs, z, count, q);
-  std::vector<int> best;
-  argmax_rows(q, best);
-  std::copy(best.begin(), best.end(), actions);
+  QueryWorkspace work;
+  compute_q(obs, z, count, work);
+  argmax_rows(work.q, work.best);
+  std::copy(work.best.begin(), work.best.end(), actions);
 }
 
 void FbAgent::q_values(const double* obs, const double* z, std::size_t count, double* q_out) const {
-  Mat<float> q;
-  compute_q(obs, z, count, q);
+  QueryWorkspace work;
+  compute_q(obs, z, count, work);
   Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-      q_out, q.rows(), q.cols()) = q.cast<double>();
+      q_out, work.q.rows(), work.q.cols()) = work.q.cast<double>();
 }
 
 void FbAgent::embed(const double* obs, std::size_t count, double* z_out) const {
@@ -333,7 +342,10 @@ void FbAgent::embed(const double* obs, std::size_t count, double* z_out) const {
   encoder_.encode(obs, count, input);
   FbQueryCache<float> cache;
   Mat<float> embedded;
-  core::embed(online_, input, embedded, cache);
+  {
+    const ComputeScope compute(threads_);
+    core::embed(online_, input, embedded, cache);
+  }
   // Renormalise in double: the float network gets the norm right only to ~1e-7.
   Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> out(
       z_out, n, embedded.cols());

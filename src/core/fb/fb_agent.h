@@ -69,6 +69,11 @@ class FbAgent {
   FbLossTerms update();
 
   // --- Frozen-policy queries (const; each call uses its own workspace: thread-safe) ---
+  // Threads for training and queries (>= 1; default 1). Results do not depend on it. Not to
+  // be changed while another thread uses the agent.
+  void set_threads(int threads) { threads_ = threads < 1 ? 1 : threads; }
+  int threads() const { return threads_; }
+
   void greedy_actions(const double* obs, const double* z, std::size_t count, int* actions) const;
   void q_values(const double* obs, const double* z, std::size_t count, double* q) const;
   void embed(const double* obs, std::size_t count, double* z_out) const;
@@ -95,7 +100,13 @@ class FbAgent {
   void remember_distinct(const double* obs);
   int collection_action(const double* obs);
   // Q(s, ., z) of the online networks for `count` pairs.
-  void compute_q(const double* obs, const double* z, std::size_t count, Mat<float>& q) const;
+  // Buffers of one Q-value query, reused across calls where the caller keeps them.
+  struct QueryWorkspace {
+    Mat<float> input, latents, q;
+    FbQueryCache<float> cache;
+    std::vector<int> best;
+  };
+  void compute_q(const double* obs, const double* z, std::size_t count, QueryWorkspace& work) const;
 
   FbArchitecture arch_;
   FbHyperparameters hp_;
@@ -105,8 +116,13 @@ class FbAgent {
   FbLoss<float> loss_;
   FbGradients<float> grads_;
   FbBatch<float> batch_;
+  // sample_latents() workspace, kept so that an update allocates nothing once warmed up.
+  std::vector<Eigen::Index> mixed_rows_;
+  Mat<float> mixed_goals_, mixed_embedded_;
+  FbQueryCache<float> mixed_cache_;
   ReplayBuffer buffer_;
   std::uint64_t env_steps_ = 0, updates_ = 0, episodes_ = 0;
+  int threads_ = 1;
   std::string environment_name_;
   std::vector<std::string> objective_names_;
 
@@ -120,8 +136,7 @@ class FbAgent {
   // Distinct observations seen during collection, for goal-directed exploration.
   std::unordered_set<std::string> distinct_keys_;
   std::vector<double> distinct_obs_;
-  FbQueryCache<float> collection_cache_;
-  Mat<float> collection_input_, collection_zmat_, collection_q_;
+  QueryWorkspace collection_work_;
 };
 
 }  // namespace mofb::core

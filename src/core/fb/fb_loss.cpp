@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/util/error.h"
+#include "core/util/parallel.h"
 
 namespace mofb::core {
 
@@ -90,9 +91,13 @@ void FbLoss<Scalar>::target_matrix(const FbNetworks<Scalar>& target, const FbBat
   embed(target, batch.next_obs, b_bar_, target_cache_);
   if (options.target_reduction == TwinReduction::mean) {
     f_bar_[0] = (f_bar_[0] + f_bar_[1]) * Scalar(0.5);
-    t_.noalias() = f_bar_[0] * b_bar_.transpose();
+    t_.resize(f_bar_[0].rows(), b_bar_.rows());
+    product_by_rows(t_, f_bar_[0], b_bar_.transpose(), false);
   } else {
-    for (int k = 0; k < 2; ++k) t_heads_[k].noalias() = f_bar_[k] * b_bar_.transpose();
+    for (int k = 0; k < 2; ++k) {
+      t_heads_[k].resize(f_bar_[k].rows(), b_bar_.rows());
+      product_by_rows(t_heads_[k], f_bar_[k], b_bar_.transpose(), false);
+    }
     t_ = t_heads_[0].cwiseMin(t_heads_[1]);
   }
   // Row i of the target is discounted by gamma_i (zero after a true terminal).
@@ -119,7 +124,8 @@ FbLossTerms FbLoss<Scalar>::compute(const FbNetworks<Scalar>& online,
   d_b_.setZero(n, b_.cols());
   d_trunk_.setZero(n, online.f_trunk.out_features());
   for (int k = 0; k < 2; ++k) {
-    m_.noalias() = f_[k] * b_.transpose();
+    m_.resize(n, n);
+    product_by_rows(m_, f_[k], b_.transpose(), false);
     // g_ = dL/dM: the off-diagonal TD error over N(N-1), and -1/N on the diagonal.
     g_ = m_ - t_;
     g_.diagonal().setZero();
@@ -128,8 +134,9 @@ FbLossTerms FbLoss<Scalar>::compute(const FbNetworks<Scalar>& online,
     g_ /= off_count;
     g_.diagonal().setConstant(Scalar(-1) / static_cast<Scalar>(n));
 
-    d_f_.noalias() = g_ * b_;
-    d_b_.noalias() += g_.transpose() * f_[k];
+    d_f_.resize(n, b_.cols());
+    product_by_rows(d_f_, g_, b_, false);
+    product_by_rows(d_b_, g_.transpose(), f_[k], true);
     scatter_action_columns(d_f_, batch.actions, num_actions, d_heads_[k]);
     Scalar* head_grad = k == 0 ? grads.f_head0.data() : grads.f_head1.data();
     online.f_heads[k].backward(online_cache_.head[k], d_heads_[k], head_grad, &d_trunk_part_);
@@ -140,16 +147,18 @@ FbLossTerms FbLoss<Scalar>::compute(const FbNetworks<Scalar>& online,
   // Orthonormality: lambda (mean_{i!=j} C_ij^2 - 2 mean_i C_ii), dL/dB = 2 H B.
   if (options.ortho_coef != 0) {
     const Scalar lambda = static_cast<Scalar>(options.ortho_coef);
-    c_.noalias() = b_ * b_.transpose();
+    c_.resize(n, n);
+    product_by_rows(c_, b_, b_.transpose(), false);
     const Scalar trace = c_.trace();
     h_ = c_;
     h_.diagonal().setZero();
     terms.ortho = static_cast<double>(lambda) *
                   (static_cast<double>(h_.squaredNorm()) / static_cast<double>(off_count) -
                    2.0 * static_cast<double>(trace) / static_cast<double>(n));
-    h_ *= Scalar(2) * lambda / off_count;
-    h_.diagonal().setConstant(Scalar(-2) * lambda / static_cast<Scalar>(n));
-    d_b_.noalias() += Scalar(2) * h_ * b_;
+    // H carries the factor 2 of dL/dB = 2 H B.
+    h_ *= Scalar(4) * lambda / off_count;
+    h_.diagonal().setConstant(Scalar(-4) * lambda / static_cast<Scalar>(n));
+    product_by_rows(d_b_, h_, b_, true);
   }
 
   {

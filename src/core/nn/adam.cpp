@@ -7,6 +7,7 @@
 
 #include "core/nn/mlp.h"
 #include "core/util/error.h"
+#include "core/util/parallel.h"
 
 namespace mofb::core::nn {
 namespace {
@@ -68,13 +69,15 @@ void Adam<Scalar>::step(Scalar* params, const Scalar* grad) {
   const auto epsilon = static_cast<Scalar>(config_.epsilon);
   if (n == 0) return;
 
-  ArrayMap<Scalar> m(m_.data(), n);
-  ArrayMap<Scalar> v(v_.data(), n);
-  ArrayMap<Scalar> p(params, n);
-  const ConstArrayMap<Scalar> g(grad, n);
-  m = beta1 * m + one_minus_beta1 * g;
-  v = beta2 * v + one_minus_beta2 * g.square();
-  p -= step_size * (m / (v.sqrt() / sqrt_bias_correction2 + epsilon));
+  for_each_block(n, [&](Eigen::Index begin, Eigen::Index count) {
+    ArrayMap<Scalar> m(m_.data() + begin, count);
+    ArrayMap<Scalar> v(v_.data() + begin, count);
+    ArrayMap<Scalar> p(params + begin, count);
+    const ConstArrayMap<Scalar> g(grad + begin, count);
+    m = beta1 * m + one_minus_beta1 * g;
+    v = beta2 * v + one_minus_beta2 * g.square();
+    p -= step_size * (m / (v.sqrt() / sqrt_bias_correction2 + epsilon));
+  });
 }
 
 template <typename Scalar>
@@ -87,10 +90,14 @@ void polyak_update(Scalar* target, const Scalar* online, std::size_t n, double t
   if (target == nullptr || online == nullptr) {
     throw Error(ErrorKind::invalid_argument, "polyak_update: target or online is null");
   }
-  ArrayMap<Scalar> t(target, static_cast<Eigen::Index>(n));
-  const ConstArrayMap<Scalar> o(online, static_cast<Eigen::Index>(n));
-  // With tau = 0 this is 1 * t + 0 * o and with tau = 1 it is 0 * t + 1 * o: exact.
-  t = static_cast<Scalar>(1.0 - tau) * t + static_cast<Scalar>(tau) * o;
+  const auto keep = static_cast<Scalar>(1.0 - tau);
+  const auto take = static_cast<Scalar>(tau);
+  for_each_block(static_cast<Eigen::Index>(n), [&](Eigen::Index begin, Eigen::Index count) {
+    ArrayMap<Scalar> t(target + begin, count);
+    const ConstArrayMap<Scalar> o(online + begin, count);
+    // With tau = 0 this is 1 * t + 0 * o and with tau = 1 it is 0 * t + 1 * o: exact.
+    t = keep * t + take * o;
+  });
 }
 
 template class Adam<float>;

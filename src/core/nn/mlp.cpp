@@ -6,13 +6,15 @@
 
 #include "core/nn/orthogonal.h"
 #include "core/util/error.h"
+#include "core/util/parallel.h"
 
 // Allocation discipline. Every matrix a pass writes lives in the MlpCache (or in the caller's
 // dx) and is assigned from an expression of its own size, so Eigen keeps the storage and
 // reallocates only when the batch size (or the network) changes; backward's gradients share
 // two workspace buffers sized for the widest layer, so layers of different widths do not
-// resize them either. Products are written `dst.noalias() += a * b`, which evaluates straight
-// into dst, and error messages are built only when an error is thrown (a std::string per call
+// resize them either. Products go through product_by_rows() (util/parallel.h: fixed row
+// blocks, so any thread count gives the same bits), each block `dst.noalias() += a * b`, which
+// evaluates straight into dst, and error messages are built only when an error is thrown (a std::string per call
 // would allocate). What remains is inside the GEMM: Eigen's own GEMM packs its operands on the
 // stack below 128 KiB and on the heap above (two allocations per 1024 x 1024 product), while
 // with EIGEN_USE_BLAS OpenBLAS packs into a pool it allocates once - but its multi-threaded
@@ -39,6 +41,12 @@ using ConstMatrixRef = Eigen::Ref<const Matrix<Scalar>>;
 template <typename Scalar>
 using MatrixRef = Eigen::Ref<Matrix<Scalar>>;
 
+// A matrix's storage as a flat array, for element-wise passes cut into blocks.
+template <typename Scalar>
+using FlatMap = Eigen::Map<Eigen::Array<Scalar, Dynamic, 1>>;
+template <typename Scalar>
+using ConstFlatMap = Eigen::Map<const Eigen::Array<Scalar, Dynamic, 1>>;
+
 // PyTorch's nn.LayerNorm default.
 constexpr double kLayerNormEpsilon = 1e-5;
 
@@ -53,8 +61,11 @@ void linear_forward(const Scalar* params, int in, int out, const Matrix<Scalar>&
   const ConstVectorMap<Scalar> bias(params + static_cast<std::size_t>(out) * in, out);
   // Start from the bias and let the GEMM accumulate onto it (beta = 1): assigning a product
   // with "=" makes Eigen zero y first and then accumulate anyway, a wasted pass over y.
-  y = bias.transpose().replicate(x.rows(), 1);
-  y.noalias() += x * weight.transpose();
+  // Column by column: y is column-major, so each fill is a contiguous, vectorised store (a
+  // replicate() expression evaluates element by element with an index division).
+  y.resize(x.rows(), out);
+  for (int j = 0; j < out; ++j) y.col(j).setConstant(bias(j));
+  product_by_rows(y, x, weight.transpose(), /*accumulate=*/true);
 }
 
 template <typename Scalar>
@@ -62,7 +73,7 @@ void linear_parameter_gradients(int in, int out, const ConstMatrixRef<Scalar>& x
                                 const ConstMatrixRef<Scalar>& dy, Scalar* grad) {
   Eigen::Map<RowMajorMatrix<Scalar>> weight_grad(grad, out, in);
   VectorMap<Scalar> bias_grad(grad + static_cast<std::size_t>(out) * in, out);
-  weight_grad.noalias() += dy.transpose() * x;
+  product_by_rows(weight_grad, dy.transpose(), x, /*accumulate=*/true);
   bias_grad.noalias() += dy.colwise().sum().transpose();
 }
 
@@ -70,7 +81,7 @@ template <typename Scalar>
 void linear_input_gradient(const Scalar* params, int in, int out, const ConstMatrixRef<Scalar>& dy,
                            MatrixRef<Scalar> dx) {
   const Eigen::Map<const RowMajorMatrix<Scalar>> weight(params, out, in);
-  dx.noalias() = dy * weight;
+  product_by_rows(dx, dy, weight, /*accumulate=*/false);
 }
 
 // --- LayerNorm over the features of each row: gain {width} followed by offset {width}. -------
@@ -80,16 +91,24 @@ void layer_norm_forward(const Scalar* params, int width, const Matrix<Scalar>& x
                         Matrix<Scalar>& x_hat, Vector<Scalar>& inv_std, Matrix<Scalar>& y) {
   const ConstVectorMap<Scalar> gain(params, width);
   const ConstVectorMap<Scalar> offset(params + width, width);
-  // Two passes (the mean, then the mean squared deviation) rather than E[x^2] - E[x]^2, which
-  // cancels catastrophically in float when |mean| >> sigma. The biased variance, as PyTorch.
-  inv_std = x.rowwise().mean();  // holds the row means until the next line has used them
-  x_hat = x.colwise() - inv_std;
-  inv_std = (x_hat.array().square().rowwise().mean() + Scalar(kLayerNormEpsilon)).rsqrt();
-  // A constant row has x_hat = 0 and a finite 1/sigma = 1/sqrt(eps), so y = offset, no NaN.
-  x_hat.array().colwise() *= inv_std.array();
+  x_hat.resize(x.rows(), width);
+  inv_std.resize(x.rows());
   y.resize(x.rows(), width);
-  y.array() =
-      (x_hat.array().rowwise() * gain.transpose().array()).rowwise() + offset.transpose().array();
+  // Rows are independent: blocks of them run in parallel.
+  for_each_row_block(x.rows(), width, [&](Eigen::Index begin, Eigen::Index count) {
+    const auto xb = x.middleRows(begin, count);
+    auto x_hat_b = x_hat.middleRows(begin, count);
+    auto inv_std_b = inv_std.segment(begin, count);
+    // Two passes (the mean, then the mean squared deviation) rather than E[x^2] - E[x]^2, which
+    // cancels catastrophically in float when |mean| >> sigma. The biased variance, as PyTorch.
+    inv_std_b = xb.rowwise().mean();  // holds the row means until the next line has used them
+    x_hat_b = xb.colwise() - inv_std_b;
+    inv_std_b = (x_hat_b.array().square().rowwise().mean() + Scalar(kLayerNormEpsilon)).rsqrt();
+    // A constant row has x_hat = 0 and a finite 1/sigma = 1/sqrt(eps), so y = offset, no NaN.
+    x_hat_b.array().colwise() *= inv_std_b.array();
+    y.middleRows(begin, count).array() =
+        (x_hat_b.array().rowwise() * gain.transpose().array()).rowwise() + offset.transpose().array();
+  });
 }
 
 template <typename Scalar>
@@ -109,13 +128,22 @@ void layer_norm_input_gradient(const Scalar* params, int width, const Matrix<Sca
                                MatrixRef<Scalar> dx, Vector<Scalar>& mean_a,
                                Vector<Scalar>& mean_b) {
   const ConstVectorMap<Scalar> gain(params, width);
-  dx.array() = dy.array().rowwise() * gain.transpose().array();  // d_x_hat
-  mean_a = dx.rowwise().mean();
-  mean_b = (dx.array() * x_hat.array()).rowwise().mean();
-  // Coefficient-wise, so reading and writing dx in one expression is safe.
-  dx.array() =
-      (dx.array().colwise() - mean_a.array() - x_hat.array().colwise() * mean_b.array()).colwise() *
-      inv_std.array();
+  mean_a.resize(dy.rows());
+  mean_b.resize(dy.rows());
+  for_each_row_block(dy.rows(), width, [&](Eigen::Index begin, Eigen::Index count) {
+    auto dxb = dx.middleRows(begin, count);
+    const auto x_hat_b = x_hat.middleRows(begin, count);
+    auto mean_a_b = mean_a.segment(begin, count);
+    auto mean_b_b = mean_b.segment(begin, count);
+    dxb.array() = dy.middleRows(begin, count).array().rowwise() * gain.transpose().array();  // d_x_hat
+    mean_a_b = dxb.rowwise().mean();
+    mean_b_b = (dxb.array() * x_hat_b.array()).rowwise().mean();
+    // Coefficient-wise, so reading and writing dx in one expression is safe.
+    dxb.array() = (dxb.array().colwise() - mean_a_b.array() -
+                   x_hat_b.array().colwise() * mean_b_b.array())
+                      .colwise() *
+                  inv_std.segment(begin, count).array();
+  });
 }
 
 // --- Activations: their backward passes only need the output. -----------------------------
@@ -130,7 +158,8 @@ void tanh_input_gradient(const Matrix<Scalar>& y, const ConstMatrixRef<Scalar>& 
 template <typename Scalar>
 void relu_input_gradient(const Matrix<Scalar>& y, const ConstMatrixRef<Scalar>& dy,
                          MatrixRef<Scalar> dx) {
-  dx.array() = (y.array() > Scalar(0)).select(dy.array(), Scalar(0));
+  // A multiply by the 0/1 mask vectorises; select() here compiled to a scalar loop.
+  dx.array() = dy.array() * (y.array() > Scalar(0)).template cast<Scalar>();
 }
 
 void require_width_kept(const LayerSpec& layer, int width, std::size_t index) {
@@ -258,10 +287,17 @@ const Matrix<Scalar>& Mlp<Scalar>::forward(const Matrix<Scalar>& x, MlpCache<Sca
         layer_norm_forward(params, widths_[i], in, cache.normalized[i], cache.inv_std[i], out);
         break;
       case LayerKind::tanh:
-        out = in.array().tanh().matrix();
+        out.resize(in.rows(), in.cols());
+        for_each_block(in.size(), [&](Eigen::Index begin, Eigen::Index count) {
+          FlatMap<Scalar>(out.data() + begin, count) = ConstFlatMap<Scalar>(in.data() + begin, count).tanh();
+        });
         break;
       case LayerKind::relu:
-        out = in.cwiseMax(Scalar(0));
+        out.resize(in.rows(), in.cols());
+        for_each_block(in.size(), [&](Eigen::Index begin, Eigen::Index count) {
+          FlatMap<Scalar>(out.data() + begin, count) =
+              ConstFlatMap<Scalar>(in.data() + begin, count).max(Scalar(0));
+        });
         break;
     }
   }

@@ -1,0 +1,114 @@
+// Deterministic parallelism for the training and query hot paths.
+//
+// Work is cut into chunks whose number and bounds depend only on the problem's shape, never on
+// the thread count; threads merely execute chunks. Every chunk does the same arithmetic
+// whichever thread runs it, so results are bit-identical for 1, 2 or any number of threads.
+// (OpenBLAS's own multi-threaded sgemm splits the work by thread count and rounds differently
+// from its single-threaded path - measured - so the BLAS itself always runs single-threaded
+// inside a chunk.)
+//
+// The thread count is a per-calling-thread setting, installed for the duration of a call by
+// ScopedParallelism; by default it is 1. Chunks run on OpenMP threads (libgomp) when the
+// library is built with it, otherwise one after another on the caller's thread.
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <functional>
+
+namespace mofb::core {
+
+// The maximum number of threads run_chunks() uses on the calling thread.
+int parallel_threads();
+
+class ScopedParallelism {
+ public:
+  explicit ScopedParallelism(int threads);
+  ~ScopedParallelism();
+  ScopedParallelism(const ScopedParallelism&) = delete;
+  ScopedParallelism& operator=(const ScopedParallelism&) = delete;
+
+ private:
+  int previous_;
+};
+
+// Calls chunk(i) for every i in [0, chunks), on up to parallel_threads() threads, and returns
+// when all are done. Chunks must write disjoint memory. An exception thrown by a chunk is
+// rethrown on the caller's thread (the first one, if several throw).
+void run_chunks(int chunks, const std::function<void(int)>& chunk);
+
+// Calls block(begin, count) over [0, n) cut into fixed blocks of kElementBlock elements (the
+// last one shorter), on up to parallel_threads() threads: for element-wise passes over large
+// arrays (optimiser steps, target-network averaging).
+constexpr Eigen::Index kElementBlock = Eigen::Index{1} << 16;
+template <typename Block>
+void for_each_block(Eigen::Index n, const Block& block) {
+  const Eigen::Index blocks = (n + kElementBlock - 1) / kElementBlock;
+  if (blocks <= 1) {
+    if (n > 0) block(Eigen::Index{0}, n);
+    return;
+  }
+  run_chunks(static_cast<int>(blocks), [&](int c) {
+    const Eigen::Index begin = static_cast<Eigen::Index>(c) * kElementBlock;
+    block(begin, std::min(kElementBlock, n - begin));
+  });
+}
+
+// Calls block(begin, count) over the rows [0, rows) of a rows x cols matrix, cut into fixed
+// blocks of about kRowBlockElements values, on up to parallel_threads() threads: for row-wise
+// passes (LayerNorm) over a batch.
+constexpr Eigen::Index kRowBlockElements = Eigen::Index{1} << 14;
+template <typename Block>
+void for_each_row_block(Eigen::Index rows, Eigen::Index cols, const Block& block) {
+  const Eigen::Index block_rows =
+      std::max<Eigen::Index>(8, kRowBlockElements / std::max<Eigen::Index>(cols, 1));
+  const Eigen::Index blocks = (rows + block_rows - 1) / block_rows;
+  if (blocks <= 1) {
+    if (rows > 0) block(Eigen::Index{0}, rows);
+    return;
+  }
+  run_chunks(static_cast<int>(blocks), [&](int c) {
+    const Eigen::Index begin = static_cast<Eigen::Index>(c) * block_rows;
+    block(begin, std::min(block_rows, rows - begin));
+  });
+}
+
+// The number of row blocks product_by_rows() splits a (rows x depth) * (depth x cols) product
+// into: 1 for products too small to gain from threads, otherwise kProductChunks. A function of
+// the shape only.
+constexpr int kProductChunks = 2;
+inline int product_chunks(Eigen::Index rows, Eigen::Index cols, Eigen::Index depth) {
+  constexpr double kMinMultiplyAdds = 1 << 20;  // below this, waking a thread costs more
+  return rows >= 8 * kProductChunks &&
+                 static_cast<double>(rows) * static_cast<double>(cols) * static_cast<double>(depth) >=
+                     kMinMultiplyAdds
+             ? kProductChunks
+             : 1;
+}
+
+// dst = lhs * rhs (or dst += lhs * rhs with accumulate), computed in fixed blocks of dst's
+// rows. dst must already have its final shape and must not alias lhs or rhs.
+template <typename Dst, typename Lhs, typename Rhs>
+void product_by_rows(Dst&& dst, const Lhs& lhs, const Rhs& rhs, bool accumulate) {
+  const Eigen::Index rows = dst.rows();
+  const int chunks = product_chunks(rows, dst.cols(), lhs.cols());
+  auto block = [&](Eigen::Index begin, Eigen::Index count) {
+    auto out = dst.middleRows(begin, count);
+    if (accumulate) {
+      out.noalias() += lhs.middleRows(begin, count) * rhs;
+    } else {
+      out.noalias() = lhs.middleRows(begin, count) * rhs;
+    }
+  };
+  if (chunks == 1) {
+    block(0, rows);
+    return;
+  }
+  run_chunks(chunks, [&](int c) {
+    const Eigen::Index begin = rows * c / chunks;
+    const Eigen::Index end = rows * (c + 1) / chunks;
+    block(begin, end - begin);
+  });
+}
+
+}  // namespace mofb::core
