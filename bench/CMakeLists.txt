@@ -5,8 +5,8 @@ target_compile_options(mofb_bench_hypervolume PRIVATE -Wall -Wextra)
 
 # Pretraining on DST with the goal-reaching table (links the core directly: it reads the
 # replay buffer for coverage figures, which the public API does not expose).
-add_executable(mofb_bench_fb_dst_goals fb_dst_goals.cpp)
-target_link_libraries(mofb_bench_fb_dst_goals PRIVATE mofb_core)
+add_executable(mofb_bench_fb_goal_reaching fb_goal_reaching.cpp)
+target_link_libraries(mofb_bench_fb_goal_reaching PRIVATE mofb_core)
 
 # Speed of FB training (bench/README.md): the sgemm peak through Eigen + OpenBLAS, and
 # updates/s, GFLOP/s and whole-loop env steps/s of the FB agent. Both link the core so they

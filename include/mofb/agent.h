@@ -43,15 +43,15 @@ typedef struct mofb_agent_options {
   uint32_t struct_size;  /* sizeof(mofb_agent_options) as compiled by the caller        */
   int32_t encoding;      /* a mofb_obs_encoding; default MOFB_ENCODING_ONE_HOT           */
   uint32_t z_dim;        /* latent dimension d; default 100                              */
-  uint32_t f_hidden;     /* width of F's layers; default 256                             */
-  uint32_t b_hidden;     /* width of B's layers; default 256                             */
+  uint32_t f_hidden;     /* width of F's layers; default 128                             */
+  uint32_t b_hidden;     /* width of B's layers; default 128                             */
   uint64_t seed;         /* every random choice derives from it; default 0               */
   uint32_t num_threads;  /* threads for training and queries; 0 = one per online CPU;   *
                           * default 1. Results are bit-identical for any value.         */
 } mofb_agent_options;
 
 #define MOFB_AGENT_OPTIONS_INIT \
-  { (uint32_t)sizeof(mofb_agent_options), MOFB_ENCODING_ONE_HOT, 100u, 256u, 256u, 0u, 1u }
+  { (uint32_t)sizeof(mofb_agent_options), MOFB_ENCODING_ONE_HOT, 100u, 128u, 128u, 0u, 1u }
 
 MOFB_API mofb_status mofb_agent_options_init(mofb_agent_options *opts, size_t struct_size);
 

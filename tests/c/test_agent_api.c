@@ -361,8 +361,8 @@ static void test_options_init(void **state) {
   assert_int_equal(opts.struct_size, sizeof(mofb_agent_options));
   assert_int_equal(opts.encoding, MOFB_ENCODING_ONE_HOT);
   assert_int_equal(opts.z_dim, 100);
-  assert_int_equal(opts.f_hidden, 256);
-  assert_int_equal(opts.b_hidden, 256);
+  assert_int_equal(opts.f_hidden, 128);
+  assert_int_equal(opts.b_hidden, 128);
   assert_int_equal(opts.seed, 0);
   assert_int_equal(opts.num_threads, 1);
 
@@ -444,8 +444,8 @@ static void test_create_defaults(void **state) {
   assert_int_equal(info.num_actions, 4);
   assert_int_equal(info.reward_dim, 2);
   assert_int_equal(info.z_dim, 100);
-  assert_int_equal(info.f_hidden, 256);
-  assert_int_equal(info.b_hidden, 256);
+  assert_int_equal(info.f_hidden, 128);
+  assert_int_equal(info.b_hidden, 128);
   assert_int_equal(info.encoding, MOFB_ENCODING_ONE_HOT);
   assert_int_equal(info.seed, 0);
   assert_int_equal(info.env_steps, 0);
@@ -738,7 +738,7 @@ static void test_param_get_set_errors(void **state) {
 
   /* Failed sets change nothing; a successful one is read back. */
   expect_ok(mofb_agent_get_param(&value, agent, "gamma"));
-  expect_double_eq(value, 0.98);
+  expect_double_eq(value, 0.9);
   expect_ok(mofb_agent_get_param(&value, agent, "batch_size"));
   expect_double_eq(value, 16.0);
   expect_ok(mofb_agent_set_param(agent, "gamma", 0.5));

@@ -36,7 +36,7 @@ mofb_cli_test(info "env_steps +2000.*z_dim +16.*batch_size +32" info ${MOFB_CLI_
 set_tests_properties(cli_info PROPERTIES DEPENDS cli_pretrain)
 mofb_cli_test(info_json "\"seed\": 3" info ${MOFB_CLI_CHECKPOINT} --json)
 set_tests_properties(cli_info_json PROPERTIES DEPENDS cli_pretrain)
-mofb_cli_test(pretrain_help "learning_rate_f = 0.0001 in" pretrain --help)
+mofb_cli_test(pretrain_help "learning_rate_f = 0.001 in" pretrain --help)
 mofb_cli_error_test(bad_param "unknown hyperparameter 'nope'"
   pretrain --env dst-convex --steps 10 -o ${CMAKE_CURRENT_BINARY_DIR}/x.mofb --set nope=1)
 mofb_cli_error_test(param_out_of_range "hyperparameter 'gamma' = 2.000000 is outside"

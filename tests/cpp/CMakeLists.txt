@@ -21,6 +21,7 @@ add_executable(mofb_core_tests
   test_atomic_file.cpp
   test_safetensors.cpp
   test_fb_checkpoint.cpp
+  test_fb_goal_reaching.cpp
 )
 target_link_libraries(mofb_core_tests PRIVATE mofb_core GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(mofb_core_tests PRIVATE

@@ -28,7 +28,10 @@ struct PretrainOptions {
   uint32_t threads = 0;
   std::string output;
   std::string encoding = "one_hot";
-  uint32_t z_dim = 100, f_hidden = 256, b_hidden = 256;
+  // The library's defaults, so `--help` shows what an agent gets when nothing is given.
+  uint32_t z_dim = mofb_agent_options(MOFB_AGENT_OPTIONS_INIT).z_dim;
+  uint32_t f_hidden = mofb_agent_options(MOFB_AGENT_OPTIONS_INIT).f_hidden;
+  uint32_t b_hidden = mofb_agent_options(MOFB_AGENT_OPTIONS_INIT).b_hidden;
   std::vector<std::string> params;  // name=value
   bool quiet = false;
   bool json = false;

@@ -30,21 +30,25 @@ struct FbArchitecture {
   std::vector<double> obs_low;  // bounds used by the scaled and one-hot encodings
   std::vector<double> obs_high;
   std::size_t z_dim = 100;
-  std::size_t f_hidden = 256;
-  std::size_t b_hidden = 256;
+  // Measured on DST and Fruit Tree (docs/fb-training.md): width 128 trains as well as 256 there,
+  // at about 3x the updates per second.
+  std::size_t f_hidden = 128;
+  std::size_t b_hidden = 128;
   std::uint64_t seed = 0;
 };
 
 struct FbHyperparameters {
-  double learning_rate_f = 1e-4;
-  double learning_rate_b = 1e-4;
-  double gamma = 0.98;
+  // The measured defaults of docs/fb-training.md (DST, Fruit Tree): a larger learning rate and
+  // gamma 0.9 (ANCHOR_NOTES.md lesson 2) than FB_ALGORITHM.md §9's 1e-4 and 0.98.
+  double learning_rate_f = 1e-3;
+  double learning_rate_b = 1e-3;
+  double gamma = 0.9;
   double tau = 0.01;                 // Polyak step of the target networks
   double ortho_coef = 1.0;
   double mix_ratio = 0.5;            // share of training latents taken from B(next obs)
   double boltzmann_temperature = 0;  // 0 = greedy next action in the target
   TwinReduction target_reduction = TwinReduction::mean;
-  std::size_t batch_size = 256;
+  std::size_t batch_size = 128;
   // Online data collection.
   double epsilon = 0.2;               // epsilon-greedy exploration after the warm-up
   std::uint64_t random_steps = 4000;  // uniform random actions first

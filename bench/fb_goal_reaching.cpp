@@ -1,16 +1,19 @@
-// Pretrains an FB agent on Deep Sea Treasure and prints the goal-reaching table: for each
-// treasure, whether z = B(treasure) reaches it and in how many steps against the shortest
-// path, plus the wall time and throughput of the whole pretraining loop.
+// Pretrains an FB agent and prints the goal-reaching table, plus the wall time and throughput
+// of the whole pretraining loop. On Deep Sea Treasure: for each treasure, whether
+// z = B(treasure) reaches it and in how many steps against the shortest path. On Fruit Tree:
+// how many of the leaves z = B(leaf) reaches (every leaf is depth steps away).
 //
-// Usage: mofb_bench_fb_dst_goals [env-id] [steps] [seed] [name=value ...]
+// Usage: mofb_bench_fb_goal_reaching [env-id] [steps] [seed] [name=value ...]
 //   hyperparameter names as in `mofb pretrain --help`; architecture keys: z_dim, f_hidden,
-//   b_hidden, encoding (raw|scaled|one_hot).
+//   b_hidden, encoding (raw|scaled|one_hot), threads (the agent's threads, default 2),
+//   dataset=uniform (DST only: every transition 50 times, then `steps` offline updates).
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 
 #include "core/env/deep_sea_treasure.h"
+#include "core/env/fruit_tree.h"
 #include "core/env/registry.h"
 #include "core/fb/fb_agent.h"
 #include "core/fb/goal_reaching.h"
@@ -31,6 +34,7 @@ int main(int argc, char** argv) {
   arch.seed = seed;
   FbHyperparameters hp;
   bool uniform_dataset = false;
+  int threads = 2;
   for (int i = 4; i < argc; ++i) {
     const std::string arg = argv[i];
     const auto eq = arg.find('=');
@@ -39,10 +43,12 @@ int main(int argc, char** argv) {
     else if (key == "f_hidden") arch.f_hidden = std::stoul(value);
     else if (key == "b_hidden") arch.b_hidden = std::stoul(value);
     else if (key == "dataset") uniform_dataset = value == "uniform";
+    else if (key == "threads") threads = std::stoi(value);
     else if (key == "encoding") arch.encoding = value == "raw" ? ObsEncoding::raw : value == "scaled" ? ObsEncoding::scaled : ObsEncoding::one_hot;
     else set_hyperparameter(hp, key, std::stod(value));
   }
   FbAgent agent(arch, hp, env->spec().reward_dim);
+  agent.set_threads(threads);
   const auto start = std::chrono::steady_clock::now();
   const auto* dst_env = dynamic_cast<const DeepSeaTreasure*>(env.get());
   if (uniform_dataset && dst_env != nullptr) {
@@ -81,6 +87,16 @@ int main(int argc, char** argv) {
               env_id.c_str(), (unsigned long long)steps, (unsigned long long)agent.updates(), seconds,
               steps / seconds, agent.updates() / seconds);
   // Coverage: how often each treasure was entered during collection.
+  if (const auto* tree = dynamic_cast<const FruitTree*>(env.get())) {
+    std::size_t reached = 0;
+    for (std::size_t leaf = 0; leaf < tree->num_leaves(); ++leaf) {
+      const std::vector<double> goal = {double(tree->depth()), double(leaf)};
+      const GoalOutcome g = reach_goal(agent, *env, goal, 100);
+      reached += g.reached && g.steps == static_cast<std::uint64_t>(tree->depth());
+    }
+    std::printf("leaves reached by their goal latent: %zu/%zu\n", reached, tree->num_leaves());
+    return 0;
+  }
   const auto* dst = dynamic_cast<const DeepSeaTreasure*>(env.get());
   if (dst == nullptr) return 0;
   int perfect = 0;
