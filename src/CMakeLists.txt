@@ -30,6 +30,10 @@ add_library(mofb_core OBJECT
   core/fb/checkpoint.cpp
   core/util/blas_threads.cpp
   core/util/parallel.cpp
+  core/extract/utility.cpp
+  core/extract/candidates.cpp
+  core/extract/rollouts.cpp
+  core/extract/job.cpp
   core/io/atomic_file.cpp
   core/io/safetensors.cpp
 )

@@ -22,6 +22,7 @@ add_executable(mofb_core_tests
   test_safetensors.cpp
   test_fb_checkpoint.cpp
   test_fb_goal_reaching.cpp
+  test_extract_job.cpp
 )
 target_link_libraries(mofb_core_tests PRIVATE mofb_core GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(mofb_core_tests PRIVATE

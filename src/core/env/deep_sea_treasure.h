@@ -45,6 +45,8 @@ class DeepSeaTreasure final : public Environment {
   std::unique_ptr<Environment> clone() const override;
   bool has_reference_front() const override { return true; }
   PointSet reference_front(double gamma) const override;
+  bool deterministic() const override { return true; }
+  std::vector<double> hypervolume_reference() const override { return {0.0, -25.0}; }
 
   DstVariant variant() const { return variant_; }
   const DstMap& map() const { return map_; }

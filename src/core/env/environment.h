@@ -75,6 +75,14 @@ class Environment {
   virtual bool has_reference_front() const { return false; }
   virtual PointSet reference_front(double gamma) const;
 
+  // True if reset and step ignore randomness entirely (the same actions always give the same
+  // episode): then one rollout of a greedy policy is its exact expected return.
+  virtual bool deterministic() const { return false; }
+
+  // The hypervolume reference point the MORL literature uses for this environment (the
+  // morl-baselines points for the built-ins), or empty if there is none.
+  virtual std::vector<double> hypervolume_reference() const { return {}; }
+
  protected:
   virtual void do_reset(std::uint64_t seed, double* obs) = 0;
   virtual StepOutcome do_step(int action, double* obs, double* reward) = 0;

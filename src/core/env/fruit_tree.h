@@ -25,6 +25,8 @@ class FruitTree final : public Environment {
   std::unique_ptr<Environment> clone() const override;
   bool has_reference_front() const override { return true; }
   PointSet reference_front(double gamma) const override;
+  bool deterministic() const override { return true; }
+  std::vector<double> hypervolume_reference() const override { return std::vector<double>(6, 0.0); }
 
   int depth() const { return depth_; }
   std::size_t num_leaves() const { return std::size_t{1} << depth_; }

@@ -324,6 +324,11 @@ void FbAgent::compute_q(const double* obs, const double* z, std::size_t count,
 void FbAgent::greedy_actions(const double* obs, const double* z, std::size_t count,
                              int* actions) const {
   QueryWorkspace work;
+  greedy_actions(obs, z, count, actions, work);
+}
+
+void FbAgent::greedy_actions(const double* obs, const double* z, std::size_t count, int* actions,
+                             QueryWorkspace& work) const {
   compute_q(obs, z, count, work);
   argmax_rows(work.q, work.best);
   std::copy(work.best.begin(), work.best.end(), actions);

@@ -75,6 +75,15 @@ class FbAgent {
   int threads() const { return threads_; }
 
   void greedy_actions(const double* obs, const double* z, std::size_t count, int* actions) const;
+  // Buffers of one query, reused across calls by a caller that keeps them (one per thread).
+  struct QueryWorkspace {
+    Mat<float> input, latents, q;
+    FbQueryCache<float> cache;
+    std::vector<int> best;
+  };
+  // greedy_actions() with the caller's workspace: no allocation once warmed up.
+  void greedy_actions(const double* obs, const double* z, std::size_t count, int* actions,
+                      QueryWorkspace& work) const;
   void q_values(const double* obs, const double* z, std::size_t count, double* q) const;
   void embed(const double* obs, std::size_t count, double* z_out) const;
   // z_r = sqrt(d) normalise(mean_i r_i B(s'_i)) over every transition i of the buffer, with
@@ -100,12 +109,6 @@ class FbAgent {
   void remember_distinct(const double* obs);
   int collection_action(const double* obs);
   // Q(s, ., z) of the online networks for `count` pairs.
-  // Buffers of one Q-value query, reused across calls where the caller keeps them.
-  struct QueryWorkspace {
-    Mat<float> input, latents, q;
-    FbQueryCache<float> cache;
-    std::vector<int> best;
-  };
   void compute_q(const double* obs, const double* z, std::size_t count, QueryWorkspace& work) const;
 
   FbArchitecture arch_;

@@ -8,7 +8,7 @@
 // inside a chunk.)
 //
 // The thread count is a per-calling-thread setting, installed for the duration of a call by
-// ScopedParallelism; by default it is 1. Chunks run on OpenMP threads (libgomp) when the
+// ScopedParallelism; by default it is 1. Inside a chunk it is 1: nested work runs serially. Chunks run on OpenMP threads (libgomp) when the
 // library is built with it, otherwise one after another on the caller's thread.
 #pragma once
 

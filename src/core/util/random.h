@@ -64,6 +64,9 @@ enum RandomPurpose : std::uint64_t {
   kPurposeReplaySample = 3,    // index: update number
   kPurposeTrainingLatent = 4,  // index: update number
   kPurposeCollection = 5,      // index: 0 (one stream for the whole collection loop)
+  kPurposePoolRollout = 6,     // index: pool rollout episode
+  kPurposeGaussianCandidate = 7,  // index: 0
+  kPurposeEpisodeSeed = 8,     // index: 0 estimation, 1 evaluation, 2 prescoring
 };
 
 }  // namespace mofb::core

@@ -1,0 +1,131 @@
+#include "core/extract/candidates.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <unordered_set>
+
+#include "core/util/error.h"
+#include "core/util/random.h"
+
+namespace mofb::core {
+namespace {
+
+void sphere_point(RandomStream& stream, double* z, std::size_t d) {
+  double norm = 0.0;
+  while (norm == 0.0) {
+    norm = 0.0;
+    for (std::size_t c = 0; c < d; ++c) {
+      z[c] = stream.normal();
+      norm += z[c] * z[c];
+    }
+    norm = std::sqrt(norm);
+  }
+  const double scale = std::sqrt(static_cast<double>(d)) / norm;
+  for (std::size_t c = 0; c < d; ++c) z[c] *= scale;
+}
+
+}  // namespace
+
+PoolData collect_pool(const FbAgent& agent, Environment& env, const PoolSpec& spec) {
+  const EnvSpec& s = env.spec();
+  PoolData pool;
+  pool.obs_dim = s.obs_dim;
+  pool.reward_dim = s.reward_dim;
+  const std::size_t d = agent.z_dim();
+  std::vector<double> obs(s.obs_dim), next(s.obs_dim), reward(s.reward_dim), z(d);
+  // Byte keys: observations are compared exactly, as the replay buffer groups them.
+  std::unordered_set<std::string> seen;
+  auto remember = [&](const double* o) {
+    std::string key(reinterpret_cast<const char*>(o), s.obs_dim * sizeof(double));
+    if (seen.insert(std::move(key)).second) pool.distinct_obs.insert(pool.distinct_obs.end(), o, o + s.obs_dim);
+  };
+  FbAgent::QueryWorkspace work;
+  for (std::size_t e = 0; e < spec.episodes; ++e) {
+    RandomStream stream(spec.seed, kPurposePoolRollout, e);
+    env.reset(stream.next_u64(), obs.data());
+    remember(obs.data());
+    sphere_point(stream, z.data(), d);
+    for (std::uint64_t t = 0; t < spec.horizon; ++t) {
+      if (spec.z_every != 0 && t != 0 && t % spec.z_every == 0) sphere_point(stream, z.data(), d);
+      int action = 0;
+      const double explore = stream.uniform();
+      const auto random_action = static_cast<int>(stream.below(s.num_actions));
+      if (explore < spec.epsilon) {
+        action = random_action;
+      } else {
+        agent.greedy_actions(obs.data(), z.data(), 1, &action, work);
+      }
+      const StepOutcome outcome = env.step(action, next.data(), reward.data());
+      ++pool.env_steps;
+      remember(next.data());
+      pool.next_obs.insert(pool.next_obs.end(), next.begin(), next.end());
+      pool.rewards.insert(pool.rewards.end(), reward.begin(), reward.end());
+      obs.swap(next);
+      if (outcome.terminated || outcome.truncated) break;
+    }
+  }
+  return pool;
+}
+
+std::vector<double> pool_latents(const FbAgent& agent, const PoolData& pool, const PoolSpec& spec) {
+  const std::size_t distinct = pool.obs_dim == 0 ? 0 : pool.distinct_obs.size() / pool.obs_dim;
+  std::vector<std::size_t> chosen(distinct);
+  for (std::size_t i = 0; i < distinct; ++i) chosen[i] = i;
+  if (distinct > spec.pool_size) {
+    // A seeded partial Fisher-Yates shuffle, then back into order of first visit.
+    RandomStream stream(spec.seed, kPurposePoolRollout, ~std::uint64_t{0});
+    for (std::size_t i = 0; i < spec.pool_size; ++i) {
+      const std::size_t j = i + static_cast<std::size_t>(stream.below(distinct - i));
+      std::swap(chosen[i], chosen[j]);
+    }
+    chosen.resize(spec.pool_size);
+    std::sort(chosen.begin(), chosen.end());
+  }
+  std::vector<double> obs(chosen.size() * pool.obs_dim);
+  for (std::size_t i = 0; i < chosen.size(); ++i) {
+    std::copy_n(pool.distinct_obs.data() + chosen[i] * pool.obs_dim, pool.obs_dim,
+                obs.data() + i * pool.obs_dim);
+  }
+  std::vector<double> z(chosen.size() * agent.z_dim());
+  if (!chosen.empty()) agent.embed(obs.data(), chosen.size(), z.data());
+  return z;
+}
+
+std::vector<double> gaussian_latents(std::size_t count, std::size_t d, std::uint64_t seed) {
+  std::vector<double> z(count * d);
+  RandomStream stream(seed, kPurposeGaussianCandidate, 0);
+  for (std::size_t i = 0; i < count; ++i) sphere_point(stream, z.data() + i * d, d);
+  return z;
+}
+
+std::vector<double> embed_transitions(const FbAgent& agent, const PoolData& pool) {
+  const std::size_t n = pool.obs_dim == 0 ? 0 : pool.next_obs.size() / pool.obs_dim;
+  std::vector<double> z(n * agent.z_dim());
+  if (n != 0) agent.embed(pool.next_obs.data(), n, z.data());
+  return z;
+}
+
+bool reward_embedding(const PoolData& pool, const std::vector<double>& embedded, std::size_t d,
+                      const std::vector<std::size_t>& objectives, const double* weight,
+                      double* z) {
+  const std::size_t n = pool.reward_dim == 0 ? 0 : pool.rewards.size() / pool.reward_dim;
+  std::vector<double> sum(d, 0.0);
+  for (std::size_t t = 0; t < n; ++t) {
+    double r = 0.0;
+    for (std::size_t k = 0; k < objectives.size(); ++k) {
+      r += weight[k] * pool.rewards[t * pool.reward_dim + objectives[k]];
+    }
+    if (r == 0.0) continue;
+    for (std::size_t c = 0; c < d; ++c) sum[c] += r * embedded[t * d + c];
+  }
+  double norm = 0.0;
+  for (double v : sum) norm += v * v;
+  norm = std::sqrt(norm);
+  if (!(norm > 0.0)) return false;
+  const double scale = std::sqrt(static_cast<double>(d)) / norm;
+  for (std::size_t c = 0; c < d; ++c) z[c] = sum[c] * scale;
+  return true;
+}
+
+}  // namespace mofb::core

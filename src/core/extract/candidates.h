@@ -1,0 +1,61 @@
+// Candidate latents for extraction (DESIGN.md §1, step i): goal latents B(o) of observations
+// visited by reward-free rollouts in the target environment, optionally normalised Gaussian
+// samples, and optionally the reward embedding z_r of each weight.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "core/env/environment.h"
+#include "core/fb/fb_agent.h"
+
+namespace mofb::core {
+
+enum class CandidateStrategy {
+  pool_only,            // B(o) for visited observations o
+  pool_plus_gaussian,   // ... plus normalised Gaussian latents
+  pool_plus_embedding,  // ... plus z_r for each weight
+  embedding_only        // z_r for each weight: plain FB reward inference (the baseline)
+};
+
+struct PoolSpec {
+  std::size_t pool_size = 256;       // distinct observations embedded (a seeded subset if more)
+  std::size_t episodes = 64;         // reward-free rollouts that visit them
+  std::uint64_t z_every = 0;         // resample z every k steps within an episode; 0 = never
+  double epsilon = 0.2;              // random-action rate of those rollouts
+  std::uint64_t horizon = 1000;      // step limit per rollout
+  std::uint64_t seed = 0;
+};
+
+// What the reward-free pool rollouts saw.
+struct PoolData {
+  std::size_t obs_dim = 0, reward_dim = 0;
+  std::vector<double> distinct_obs;  // in order of first visit
+  std::vector<double> next_obs;      // every transition's next observation ...
+  std::vector<double> rewards;       // ... and reward vector, for reward inference
+  std::uint64_t env_steps = 0;
+};
+
+// Runs spec.episodes rollouts of pi_z, z uniform on the sphere (per episode and every z_every
+// steps), epsilon-greedy, on `env` (which it resets and steps).
+PoolData collect_pool(const FbAgent& agent, Environment& env, const PoolSpec& spec);
+
+// B(o) of up to spec.pool_size distinct observations (all of them if fewer; otherwise a
+// seeded uniform subset, in order of first visit): rows of a count x d matrix.
+std::vector<double> pool_latents(const FbAgent& agent, const PoolData& pool, const PoolSpec& spec);
+
+// `count` latents sqrt(d) g / |g|, g ~ N(0, I), from the stream (seed, Gaussian candidates).
+std::vector<double> gaussian_latents(std::size_t count, std::size_t d, std::uint64_t seed);
+
+// B(s') of every pool transition (transitions x d), computed once and kept by a job so that
+// reward embeddings of new weights cost no environment steps.
+std::vector<double> embed_transitions(const FbAgent& agent, const PoolData& pool);
+
+// z_r = sqrt(d) normalise(mean_t (w . r_t[objectives]) B(s'_t)) for one weight. Returns false
+// (and leaves z untouched) when the weighted reward is zero on every transition.
+bool reward_embedding(const PoolData& pool, const std::vector<double>& embedded, std::size_t d,
+                      const std::vector<std::size_t>& objectives, const double* weight,
+                      double* z);
+
+}  // namespace mofb::core

@@ -1,0 +1,537 @@
+#include "core/extract/job.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "core/env/reference_front.h"
+#include "core/pareto/dominance.h"
+#include "core/pareto/hypervolume.h"
+#include "core/pareto/indicators.h"
+#include "core/pareto/weights.h"
+
+namespace mofb::core {
+namespace {
+
+constexpr std::uint64_t kDefaultHorizon = 1000;
+constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+
+double now_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// The default preferences for a number of objectives: 11 evenly spaced weights for two, the
+// simplex lattice with 4 divisions otherwise.
+PointSet default_weights(std::size_t dim) {
+  if (dim == 1) return PointSet(1, {1.0});
+  if (dim == 2) return evenly_spaced_weights(11);
+  return simplex_lattice(dim, 4);
+}
+
+std::vector<double> project(const std::vector<double>& returns, const std::vector<std::size_t>& objectives) {
+  std::vector<double> out(objectives.size());
+  for (std::size_t k = 0; k < objectives.size(); ++k) out[k] = returns[objectives[k]];
+  return out;
+}
+
+}  // namespace
+
+ExtractionJob::ExtractionJob(const FbAgent& agent, Environment& env, const ExtractionConfig& config)
+    : agent_(agent), env_(&env), config_(config), reward_dim_(env.spec().reward_dim) {
+  const EnvSpec& spec = env.spec();
+  const FbArchitecture& arch = agent.architecture();
+  require(spec.obs_dim == arch.obs_dim && spec.num_actions == arch.num_actions,
+          ErrorKind::invalid_argument,
+          "environment '" + spec.name + "' has obs_dim " + std::to_string(spec.obs_dim) + " and " +
+              std::to_string(spec.num_actions) + " actions; the agent expects " +
+              std::to_string(arch.obs_dim) + " and " + std::to_string(arch.num_actions));
+  require(agent.encoder().covers(spec.obs_low, spec.obs_high), ErrorKind::invalid_argument,
+          "environment '" + spec.name + "' has observations outside the one-hot layout the agent "
+          "was trained on (agents for other layouts need the scaled or raw encoding)");
+  try {
+    owned_env_ = env.clone();
+    env_ = owned_env_.get();
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::not_supported) throw;
+  }
+  horizon_ = config_.horizon != 0 ? config_.horizon
+             : spec.max_steps != 0 ? spec.max_steps
+                                   : kDefaultHorizon;
+  config_.pool.horizon = horizon_;
+  config_.pool.seed = config_.seed;
+  if (env_->deterministic()) config_.episodes_per_candidate = 1;
+  set_objectives({});
+}
+
+ExtractionJob::~ExtractionJob() {
+  cancel();
+  std::thread worker;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    worker = std::move(worker_);
+  }
+  if (worker.joinable()) worker.join();
+}
+
+void ExtractionJob::require_not_running(const char* what) const {
+  if (state_.load() == JobState::running) {
+    throw Error(ErrorKind::bad_state, std::string(what) + ": the job is running");
+  }
+}
+
+void ExtractionJob::set_objectives(std::vector<std::size_t> objectives) {
+  require_not_running("set_objectives");
+  if (objectives.empty()) {
+    for (std::size_t j = 0; j < reward_dim_; ++j) objectives.push_back(j);
+  }
+  for (std::size_t k = 0; k < objectives.size(); ++k) {
+    require(objectives[k] < reward_dim_, ErrorKind::out_of_range,
+            "objective index " + std::to_string(objectives[k]) + " (position " + std::to_string(k) +
+                ") is not below the environment's " + std::to_string(reward_dim_) + " objectives");
+    for (std::size_t m = 0; m < k; ++m) {
+      require(objectives[m] != objectives[k], ErrorKind::invalid_argument,
+              "objective index " + std::to_string(objectives[k]) + " is repeated");
+    }
+  }
+  const bool same_count = objectives.size() == objectives_.size();
+  objectives_ = std::move(objectives);
+  if (!same_count || weights_.dim != objectives_.size()) weights_ = default_weights(objectives_.size());
+}
+
+void ExtractionJob::set_weights(PointSet weights) {
+  require_not_running("set_weights");
+  require(weights.dim == objectives_.size(), ErrorKind::out_of_range,
+          "the weights have " + std::to_string(weights.dim) + " columns for " +
+              std::to_string(objectives_.size()) + " objectives");
+  require(!weights.empty(), ErrorKind::out_of_range, "no weights");
+  for (std::size_t i = 0; i < weights.size(); ++i) {
+    double sum = 0.0;
+    for (std::size_t k = 0; k < weights.dim; ++k) {
+      const double w = weights.point(i)[k];
+      require(std::isfinite(w) && w >= 0.0, ErrorKind::invalid_argument,
+              "weight " + std::to_string(i) + ", objective " + std::to_string(k) + " is " +
+                  std::to_string(w) + ": weights must be finite and >= 0");
+      sum += w;
+    }
+    require(sum > 0.0, ErrorKind::invalid_argument, "weight " + std::to_string(i) + " is all zeros");
+  }
+  weights_ = std::move(weights);
+}
+
+void ExtractionJob::set_utility(Utility utility) {
+  require_not_running("set_utility");
+  utility_ = std::move(utility);
+}
+
+void ExtractionJob::set_hv_reference(std::vector<double> reference) {
+  require_not_running("set_hv_reference");
+  for (double v : reference) {
+    require(std::isfinite(v), ErrorKind::invalid_argument, "the hypervolume reference point must be finite");
+  }
+  hv_reference_ = std::move(reference);
+}
+
+JobProgress ExtractionJob::progress() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return progress_;
+}
+
+ErrorKind ExtractionJob::error_kind() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return error_kind_;
+}
+
+std::string ExtractionJob::error_message() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return error_message_;
+}
+
+const ExtractionJob::Results& ExtractionJob::results() const {
+  require_not_running("results");
+  require(has_results_, ErrorKind::bad_state,
+          state_.load() == JobState::idle ? "the job has not run yet"
+                                          : "the job's last run did not succeed");
+  return results_;
+}
+
+void ExtractionJob::cancel() { cancel_.store(true); }
+
+void ExtractionJob::report(const ProgressFn& progress, JobPhase phase, std::size_t done,
+                           std::size_t total, std::uint64_t steps, double start) {
+  JobProgress p;
+  p.phase = phase;
+  p.done = done;
+  p.total = total;
+  p.env_steps = steps;
+  p.elapsed_seconds = now_seconds() - start;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    progress_ = p;
+  }
+  if (cancel_.load()) throw Error(ErrorKind::canceled, "the extraction job was cancelled");
+  if (progress && !progress(p)) {
+    throw Error(ErrorKind::canceled, "the extraction job was cancelled by its progress callback");
+  }
+}
+
+void ExtractionJob::run(const ProgressFn& progress) {
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    JobState expected = state_.load();
+    require(expected != JobState::running, ErrorKind::bad_state, "run: the job is already running");
+    if (worker_.joinable() && worker_.get_id() != std::this_thread::get_id()) worker_.join();
+    state_.store(JobState::running);
+    cancel_.store(false);
+    error_message_.clear();
+  }
+  execute(progress);
+}
+
+void ExtractionJob::start(ProgressFn progress) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  require(state_.load() != JobState::running, ErrorKind::bad_state, "start: the job is already running");
+  if (worker_.joinable()) worker_.join();
+  state_.store(JobState::running);
+  cancel_.store(false);
+  error_message_.clear();
+  worker_ = std::thread([this, progress = std::move(progress)] {
+    try {
+      execute(progress);
+    } catch (...) {
+      // execute() records the failure; wait() reports it.
+    }
+  });
+}
+
+void ExtractionJob::wait() {
+  std::thread worker;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    worker = std::move(worker_);
+  }
+  if (worker.joinable()) worker.join();
+  const JobState s = state_.load();
+  if (s == JobState::failed || s == JobState::canceled) {
+    throw Error(error_kind(), error_message());
+  }
+}
+
+void ExtractionJob::execute(const ProgressFn& progress) {
+  const double start = now_seconds();
+  std::uint64_t steps = 0;
+  try {
+    has_results_ = false;
+    utility_.check(objectives_.size());
+    require(!weights_.empty(), ErrorKind::bad_state, "no weights");
+    const std::size_t d = agent_.z_dim();
+    const bool uses_pool = config_.strategy != CandidateStrategy::embedding_only;
+    const bool uses_embedding = config_.strategy == CandidateStrategy::pool_plus_embedding ||
+                                config_.strategy == CandidateStrategy::embedding_only;
+
+    // (i) Candidates: built once, on the first run.
+    if (!pool_built_) {
+      report(progress, JobPhase::pool, 0, config_.pool.episodes, steps, start);
+      pool_ = collect_pool(agent_, *env_, config_.pool);
+      steps += pool_.env_steps;
+      total_env_steps_ += pool_.env_steps;
+      if (uses_embedding) pool_embeddings_ = embed_transitions(agent_, pool_);
+      if (uses_pool) {
+        add_candidates(pool_latents(agent_, pool_, config_.pool));
+        num_pool_candidates_ = num_candidates();
+      }
+      if (config_.strategy == CandidateStrategy::pool_plus_gaussian) {
+        add_candidates(gaussian_latents(config_.gaussian_count, d, config_.seed));
+      }
+      pool_built_ = true;
+      report(progress, JobPhase::pool, config_.pool.episodes, config_.pool.episodes, steps, start);
+    }
+    const std::size_t base = uses_pool ? num_candidates() - embedding_candidate_.size() : 0;
+    std::vector<std::size_t> embedding_of(weights_.size(), kNone);
+    if (uses_embedding) ensure_embedding_candidates(embedding_of, steps);
+
+    // The candidates each weight chooses from.
+    const std::size_t num_weights = weights_.size();
+    auto candidates_of = [&](std::size_t w) {
+      std::vector<std::size_t> c;
+      if (uses_pool) {
+        for (std::size_t i = 0; i < base; ++i) c.push_back(i);
+      }
+      if (embedding_of[w] != kNone) c.push_back(embedding_of[w]);
+      return c;
+    };
+    for (std::size_t w = 0; w < num_weights; ++w) {
+      require(uses_pool || embedding_of[w] != kNone, ErrorKind::bad_state,
+              "weight " + std::to_string(w) + " has no candidate: its weighted reward is zero on "
+              "every pool transition, so its reward embedding is undefined");
+    }
+    require(num_candidates() > 0, ErrorKind::bad_state, "the candidate pool is empty");
+
+    // (ii) Estimates, optionally two-stage.
+    std::vector<std::vector<std::size_t>> choose_from(num_weights);
+    if (config_.prescore_horizon > 0 && config_.prescore_horizon < horizon_) {
+      std::vector<std::size_t> need;
+      for (std::size_t i = 0; i < num_candidates(); ++i) {
+        if (!estimates_[i].prescored) need.push_back(i);
+      }
+      estimate(need, config_.prescore_horizon, true, steps, progress, JobPhase::prescore, start);
+      for (std::size_t w = 0; w < num_weights; ++w) {
+        std::vector<std::size_t> c = candidates_of(w);
+        std::vector<double> score(c.size());
+        for (std::size_t k = 0; k < c.size(); ++k) score[k] = utility_of(estimates_[c[k]].prescore, w);
+        std::vector<std::size_t> order(c.size());
+        for (std::size_t k = 0; k < c.size(); ++k) order[k] = k;
+        const std::size_t keep = std::min(config_.top_k, c.size());
+        std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(keep), order.end(),
+                          [&](std::size_t a, std::size_t b) {
+                            return score[a] > score[b] || (score[a] == score[b] && c[a] < c[b]);
+                          });
+        for (std::size_t k = 0; k < keep; ++k) choose_from[w].push_back(c[order[k]]);
+        std::sort(choose_from[w].begin(), choose_from[w].end());
+      }
+    } else {
+      for (std::size_t w = 0; w < num_weights; ++w) choose_from[w] = candidates_of(w);
+    }
+    {
+      std::vector<bool> wanted(num_candidates(), false);
+      for (const auto& c : choose_from) {
+        for (std::size_t i : c) wanted[i] = true;
+      }
+      std::vector<std::size_t> need;
+      for (std::size_t i = 0; i < num_candidates(); ++i) {
+        if (wanted[i] && !estimates_[i].full) need.push_back(i);
+      }
+      estimate(need, horizon_, false, steps, progress, JobPhase::estimate, start);
+    }
+
+    // Selection: the best estimated utility; ties go to the lower candidate index.
+    Results r;
+    r.weights = weights_;
+    r.objectives = objectives_;
+    for (std::size_t w = 0; w < num_weights; ++w) {
+      std::size_t best = kNone;
+      double best_value = -std::numeric_limits<double>::infinity();
+      for (std::size_t i : choose_from[w]) {
+        const double value = utility_of(estimates_[i].undiscounted, w);
+        if (best == kNone || value > best_value) {
+          best = i;
+          best_value = value;
+        }
+      }
+      r.selected.push_back(best);
+    }
+
+    // (iii) Evaluation with fresh episodes. On a deterministic environment a fresh episode of a
+    // greedy policy repeats its estimate exactly, so the estimate is reused.
+    {
+      std::vector<std::size_t> need;
+      for (std::size_t i : r.selected) {
+        if (!estimates_[i].evaluated && std::find(need.begin(), need.end(), i) == need.end()) need.push_back(i);
+      }
+      std::sort(need.begin(), need.end());
+      if (env_->deterministic()) {
+        for (std::size_t i : need) {
+          estimates_[i].eval = estimates_[i].undiscounted;
+          estimates_[i].eval_discounted = estimates_[i].discounted;
+          estimates_[i].evaluated = true;
+        }
+      } else if (!need.empty()) {
+        report(progress, JobPhase::evaluate, 0, need.size(), steps, start);
+        std::vector<double> z(need.size() * d);
+        for (std::size_t k = 0; k < need.size(); ++k) {
+          std::copy_n(candidates_.data() + need[k] * d, d, z.data() + k * d);
+        }
+        RolloutSpec spec;
+        spec.episodes = config_.eval_episodes;
+        spec.horizon = horizon_;
+        spec.gamma = config_.gamma;
+        spec.seed = config_.seed;
+        spec.seed_purpose_index = 1;
+        const RolloutEngine engine(agent_, *env_, config_.threads, &cancel_);
+        const RolloutReturns out = engine.evaluate(z.data(), need.size(), spec, nullptr);
+        steps += out.env_steps;
+        total_env_steps_ += out.env_steps;
+        for (std::size_t k = 0; k < need.size(); ++k) {
+          Estimate& e = estimates_[need[k]];
+          e.eval.assign(out.undiscounted.begin() + k * reward_dim_, out.undiscounted.begin() + (k + 1) * reward_dim_);
+          e.eval_discounted.assign(out.discounted.begin() + k * reward_dim_, out.discounted.begin() + (k + 1) * reward_dim_);
+          e.evaluated = true;
+        }
+        report(progress, JobPhase::evaluate, need.size(), need.size(), steps, start);
+      }
+    }
+
+    // (iv) Fronts and metrics.
+    PointSet selected_all(objectives_.size()), selected_discounted(objectives_.size());
+    for (std::size_t w = 0; w < num_weights; ++w) {
+      const Estimate& e = estimates_[r.selected[w]];
+      r.latents.insert(r.latents.end(), candidates_.begin() + r.selected[w] * d,
+                       candidates_.begin() + (r.selected[w] + 1) * d);
+      r.estimated.insert(r.estimated.end(), e.undiscounted.begin(), e.undiscounted.end());
+      r.evaluated.insert(r.evaluated.end(), e.eval.begin(), e.eval.end());
+      r.evaluated_discounted.insert(r.evaluated_discounted.end(), e.eval_discounted.begin(), e.eval_discounted.end());
+      selected_all.push_back(project(e.eval, objectives_).data());
+      selected_discounted.push_back(project(e.eval_discounted, objectives_).data());
+    }
+    PointSet archive_all(objectives_.size()), archive_discounted(objectives_.size());
+    for (std::size_t i = 0; i < num_candidates(); ++i) {
+      if (!estimates_[i].full) continue;
+      archive_all.push_back(project(estimates_[i].undiscounted, objectives_).data());
+      archive_discounted.push_back(project(estimates_[i].discounted, objectives_).data());
+    }
+    // The hypervolume reference point: the caller's, else the environment's, else just below
+    // every evaluated return.
+    r.hv_reference = hv_reference_;
+    if (r.hv_reference.empty()) {
+      const std::vector<double> env_ref = env_->hypervolume_reference();
+      if (env_ref.size() == reward_dim_) {
+        r.hv_reference = project(env_ref, objectives_);
+      } else {
+        r.hv_reference.assign(objectives_.size(), std::numeric_limits<double>::infinity());
+        for (std::size_t i = 0; i < archive_discounted.size(); ++i) {
+          for (std::size_t k = 0; k < objectives_.size(); ++k) {
+            r.hv_reference[k] = std::min(r.hv_reference[k], archive_discounted.point(i)[k] - 1.0);
+          }
+        }
+      }
+    }
+    require(r.hv_reference.size() == objectives_.size(), ErrorKind::out_of_range,
+            "the hypervolume reference point has " + std::to_string(r.hv_reference.size()) +
+                " values for " + std::to_string(objectives_.size()) + " objectives");
+    r.selected_front = nondominated(selected_all);
+    r.archive_front = nondominated(archive_all);
+    results_ = std::move(r);
+    results_.selected_metrics = metrics(results_.selected_front, nondominated(selected_discounted));
+    results_.archive_metrics = metrics(results_.archive_front, nondominated(archive_discounted));
+    results_.env_steps = steps;
+    results_.seconds = now_seconds() - start;
+    has_results_ = true;
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      progress_.phase = JobPhase::done;
+      progress_.env_steps = steps;
+      progress_.elapsed_seconds = results_.seconds;
+    }
+    state_.store(JobState::succeeded);
+  } catch (const Error& e) {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      error_kind_ = e.kind();
+      error_message_ = e.what();
+    }
+    state_.store(e.kind() == ErrorKind::canceled ? JobState::canceled : JobState::failed);
+    throw;
+  } catch (const std::bad_alloc&) {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      error_kind_ = ErrorKind::internal;
+      error_message_ = "out of memory";
+    }
+    state_.store(JobState::failed);
+    throw;
+  } catch (const std::exception& e) {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      error_kind_ = ErrorKind::internal;
+      error_message_ = e.what();
+    }
+    state_.store(JobState::failed);
+    throw Error(ErrorKind::internal, e.what());
+  }
+}
+
+std::size_t ExtractionJob::add_candidates(const std::vector<double>& z) {
+  const std::size_t first = num_candidates();
+  candidates_.insert(candidates_.end(), z.begin(), z.end());
+  estimates_.resize(num_candidates());
+  return first;
+}
+
+void ExtractionJob::ensure_embedding_candidates(std::vector<std::size_t>& per_weight, std::uint64_t&) {
+  const std::size_t d = agent_.z_dim();
+  std::vector<double> z(d);
+  for (std::size_t w = 0; w < weights_.size(); ++w) {
+    // Keyed by the objective indices and the weight, which decide z_r.
+    std::vector<double> key(objectives_.begin(), objectives_.end());
+    key.insert(key.end(), weights_.point(w), weights_.point(w) + weights_.dim);
+    const auto it = embedding_candidate_.find(key);
+    if (it != embedding_candidate_.end()) {
+      per_weight[w] = it->second;
+      continue;
+    }
+    if (!reward_embedding(pool_, pool_embeddings_, d, objectives_, weights_.point(w), z.data())) continue;
+    per_weight[w] = add_candidates(z);
+    embedding_candidate_.emplace(std::move(key), per_weight[w]);
+  }
+}
+
+void ExtractionJob::estimate(const std::vector<std::size_t>& which, std::uint64_t horizon,
+                             bool prescore, std::uint64_t& steps, const ProgressFn& progress,
+                             JobPhase phase, double start) {
+  if (which.empty()) return;
+  const std::size_t d = agent_.z_dim();
+  std::vector<double> z(which.size() * d);
+  for (std::size_t k = 0; k < which.size(); ++k) {
+    std::copy_n(candidates_.data() + which[k] * d, d, z.data() + k * d);
+  }
+  RolloutSpec spec;
+  spec.episodes = config_.episodes_per_candidate;
+  spec.horizon = horizon;
+  spec.gamma = config_.gamma;
+  spec.seed = config_.seed;
+  spec.seed_purpose_index = prescore ? 2 : 0;
+  const RolloutEngine engine(agent_, *env_, config_.threads, &cancel_);
+  report(progress, phase, 0, which.size(), steps, start);
+  const RolloutReturns out = engine.evaluate(z.data(), which.size(), spec, [&](std::size_t done) {
+    report(progress, phase, done, which.size(), steps, start);
+    return true;
+  });
+  steps += out.env_steps;
+  total_env_steps_ += out.env_steps;
+  for (std::size_t k = 0; k < which.size(); ++k) {
+    Estimate& e = estimates_[which[k]];
+    const auto row = out.undiscounted.begin() + static_cast<std::ptrdiff_t>(k * reward_dim_);
+    if (prescore) {
+      e.prescore.assign(row, row + static_cast<std::ptrdiff_t>(reward_dim_));
+      e.prescored = true;
+    } else {
+      e.undiscounted.assign(row, row + static_cast<std::ptrdiff_t>(reward_dim_));
+      const auto drow = out.discounted.begin() + static_cast<std::ptrdiff_t>(k * reward_dim_);
+      e.discounted.assign(drow, drow + static_cast<std::ptrdiff_t>(reward_dim_));
+      e.full = true;
+    }
+  }
+}
+
+double ExtractionJob::utility_of(const std::vector<double>& returns, std::size_t weight) const {
+  double projected[64];
+  std::vector<double> heap;
+  double* p = projected;
+  if (objectives_.size() > 64) {
+    heap.resize(objectives_.size());
+    p = heap.data();
+  }
+  for (std::size_t k = 0; k < objectives_.size(); ++k) p[k] = returns[objectives_[k]];
+  return utility_(p, weights_.point(weight), objectives_.size());
+}
+
+FrontMetrics ExtractionJob::metrics(const PointSet& front, const PointSet& discounted) const {
+  FrontMetrics m;
+  m.points = front.size();
+  m.hypervolume = hypervolume(discounted, results_.hv_reference);
+  m.eum = front.empty() ? 0.0 : expected_utility(front, weights_);
+  m.sparsity = sparsity(front);
+  m.igd = m.igd_plus = m.mul = std::numeric_limits<double>::quiet_NaN();
+  if (env_->has_reference_front()) {
+    const PointSet reference = reference_front(*env_, 1.0, objectives_, true);
+    m.has_reference = true;
+    m.reference_size = reference.size();
+    m.recovered = recovered_count(front, reference, config_.tolerance);
+    m.igd = igd(front, reference);
+    m.igd_plus = igd_plus(front, reference);
+    if (!front.empty()) m.mul = maximum_utility_loss(front, reference, weights_);
+  }
+  return m;
+}
+
+}  // namespace mofb::core

@@ -1,0 +1,199 @@
+// An extraction job (DESIGN.md §1 steps i-iv): from one frozen FB agent and an environment
+// with the agent's spaces, a Pareto-front approximation for a set of preferences, with no
+// learning.
+//
+// Late binding. A candidate's rollouts give its return over *every* objective of the
+// environment, and the job keeps them. Preferences (weights, the objective subset, the
+// utility, the hypervolume reference point) can change between runs: a new run selects from
+// the cached returns and performs no environment step, unless it needs candidates or
+// evaluations it has not seen (the reward embeddings of new weights under the embedding
+// strategies, the top-k refinement of new weights under two-stage prescoring, or fresh
+// evaluation episodes on a stochastic environment).
+//
+// Threads. run() blocks; start() runs it on a background thread, and wait(), progress() and
+// cancel() may then be called from any thread. Everything else must not overlap a run.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/env/environment.h"
+#include "core/extract/candidates.h"
+#include "core/extract/rollouts.h"
+#include "core/extract/utility.h"
+#include "core/fb/fb_agent.h"
+#include "core/pareto/point_set.h"
+#include "core/util/error.h"
+
+namespace mofb::core {
+
+struct ExtractionConfig {
+  CandidateStrategy strategy = CandidateStrategy::pool_plus_gaussian;
+  PoolSpec pool;                       // its horizon and seed are taken from below
+  std::size_t gaussian_count = 256;
+  std::size_t episodes_per_candidate = 1;
+  std::uint64_t horizon = 0;           // 0 = the environment's max_steps (1000 if it has none)
+  std::uint64_t prescore_horizon = 0;  // > 0: two-stage, a short prescore then top-k refinement
+  std::size_t top_k = 8;
+  std::size_t eval_episodes = 1;
+  std::uint64_t seed = 0;
+  int threads = 1;
+  double gamma = 0.99;       // discount of the returns whose hypervolume is reported
+  double tolerance = 1e-4;   // per-coordinate match of a recovered reference point
+};
+
+// Quality of one front against the environment's reference front (undiscounted returns for
+// recovery, IGD, EUM and MUL; gamma-discounted returns for the hypervolume).
+struct FrontMetrics {
+  std::size_t points = 0;
+  bool has_reference = false;
+  std::size_t reference_size = 0;
+  std::size_t recovered = 0;
+  double hypervolume = 0.0;
+  double igd = 0.0, igd_plus = 0.0;  // against the reference front (NaN without one)
+  double eum = 0.0;                  // mean over the job's weights of max_front w . R
+  double mul = 0.0;                  // maximum utility loss against the reference (NaN without)
+  double sparsity = 0.0;
+};
+
+enum class JobPhase { idle, pool, prescore, estimate, evaluate, done };
+
+struct JobProgress {
+  JobPhase phase = JobPhase::idle;
+  std::size_t done = 0, total = 0;    // candidates (or weights) of the current phase
+  std::uint64_t env_steps = 0;        // of this run so far
+  double elapsed_seconds = 0.0;
+};
+
+enum class JobState { idle, running, succeeded, failed, canceled };
+
+class ExtractionJob {
+ public:
+  // Error(invalid_argument) if env's spaces differ from the agent's. The agent must outlive
+  // the job and must not be trained while it runs; env is cloned when it can be (so the
+  // caller's environment stays untouched), otherwise used in place and must outlive the job.
+  ExtractionJob(const FbAgent& agent, Environment& env, const ExtractionConfig& config);
+  ~ExtractionJob();  // cancels and joins a background run
+  ExtractionJob(const ExtractionJob&) = delete;
+  ExtractionJob& operator=(const ExtractionJob&) = delete;
+
+  const ExtractionConfig& config() const { return config_; }
+  std::size_t reward_dim() const { return reward_dim_; }
+  std::size_t z_dim() const { return agent_.z_dim(); }
+
+  // --- Preferences (late-bound; Error(bad_state) while running) ---
+  // Objective indices (< reward_dim, no repeats); empty = all. Resets the weights to the
+  // default for the new count unless they match it.
+  void set_objectives(std::vector<std::size_t> objectives);
+  const std::vector<std::size_t>& objectives() const { return objectives_; }
+  std::size_t num_objectives() const { return objectives_.size(); }
+  // weights.dim must be num_objectives(); every value finite and >= 0, rows not all zero.
+  void set_weights(PointSet weights);
+  const PointSet& weights() const { return weights_; }
+  void set_utility(Utility utility);
+  // num_objectives() values, or empty for the default (the environment's, else the
+  // coordinate-wise minimum of all evaluated returns minus 1).
+  void set_hv_reference(std::vector<double> reference);
+
+  // --- Running ---
+  // progress (optional) is called on the running thread; returning false cancels.
+  using ProgressFn = std::function<bool(const JobProgress&)>;
+  void run(const ProgressFn& progress);
+  void start(ProgressFn progress);
+  // Blocks until a background run ends; rethrows its error (no-op if none is running).
+  void wait();
+  void cancel();  // idempotent; a run ends with Error(canceled)
+  JobState state() const { return state_.load(); }
+  JobProgress progress() const;
+  // The last run's failure (kind and message), if it failed or was cancelled.
+  ErrorKind error_kind() const;
+  std::string error_message() const;
+
+  // --- Results of the last successful run (Error(bad_state) otherwise) ---
+  struct Results {
+    PointSet weights;                     // over objectives
+    std::vector<std::size_t> objectives;
+    std::vector<std::size_t> selected;    // candidate index per weight
+    std::vector<double> latents;          // weights x d
+    std::vector<double> estimated;        // weights x reward_dim, undiscounted estimates
+    std::vector<double> evaluated;        // weights x reward_dim, undiscounted evaluations
+    std::vector<double> evaluated_discounted;
+    PointSet selected_front, archive_front;   // undiscounted, over objectives
+    FrontMetrics selected_metrics, archive_metrics;
+    std::vector<double> hv_reference;
+    std::uint64_t env_steps = 0;          // of that run
+    double seconds = 0.0;
+  };
+  const Results& results() const;
+
+  // Lifetime counters.
+  std::size_t num_candidates() const { return candidates_.size() / agent_.z_dim(); }
+  // Distinct observations the pool rollouts visited, and how many of them are candidates.
+  std::size_t num_pool_observations() const {
+    return pool_.obs_dim == 0 ? 0 : pool_.distinct_obs.size() / pool_.obs_dim;
+  }
+  std::size_t num_pool_candidates() const { return num_pool_candidates_; }
+  std::uint64_t total_env_steps() const { return total_env_steps_; }
+
+ private:
+  struct Estimate {
+    bool full = false, prescored = false, evaluated = false;
+    std::vector<double> undiscounted, discounted;   // reward_dim, full horizon
+    std::vector<double> prescore;                   // reward_dim, prescore horizon (undiscounted)
+    std::vector<double> eval, eval_discounted;      // reward_dim
+  };
+
+  const FbAgent& agent_;
+  std::unique_ptr<Environment> owned_env_;
+  Environment* env_;
+  ExtractionConfig config_;
+  std::size_t reward_dim_;
+  std::uint64_t horizon_;
+
+  std::vector<std::size_t> objectives_;
+  PointSet weights_;
+  Utility utility_;
+  std::vector<double> hv_reference_;
+
+  // Candidate cache.
+  bool pool_built_ = false;
+  PoolData pool_;
+  std::vector<double> pool_embeddings_;  // B(s') of pool transitions, for reward embeddings
+  std::vector<double> candidates_;       // n x d
+  std::vector<Estimate> estimates_;
+  std::map<std::vector<double>, std::size_t> embedding_candidate_;  // (objectives, weight) -> index
+  std::uint64_t total_env_steps_ = 0;
+  std::size_t num_pool_candidates_ = 0;
+
+  // Run state.
+  std::atomic<JobState> state_{JobState::idle};
+  std::atomic<bool> cancel_{false};
+  mutable std::mutex mutex_;  // guards progress_, error_, and the worker handle
+  JobProgress progress_;
+  ErrorKind error_kind_ = ErrorKind::internal;
+  std::string error_message_;
+  std::thread worker_;
+  bool has_results_ = false;
+  Results results_;
+
+  void require_not_running(const char* what) const;
+  void execute(const ProgressFn& progress);
+  void report(const ProgressFn& progress, JobPhase phase, std::size_t done, std::size_t total,
+              std::uint64_t steps, double seconds);
+  std::size_t add_candidates(const std::vector<double>& z);
+  void ensure_embedding_candidates(std::vector<std::size_t>& per_weight, std::uint64_t& steps);
+  void estimate(const std::vector<std::size_t>& which, std::uint64_t horizon, bool prescore,
+                std::uint64_t& steps, const ProgressFn& progress, JobPhase phase, double start);
+  double utility_of(const std::vector<double>& returns, std::size_t weight) const;
+  FrontMetrics metrics(const PointSet& front, const PointSet& discounted) const;
+};
+
+}  // namespace mofb::core

@@ -1,0 +1,126 @@
+#include "core/extract/rollouts.h"
+
+#include <algorithm>
+#include <memory>
+
+#include "core/util/error.h"
+#include "core/util/parallel.h"
+#include "core/util/random.h"
+
+namespace mofb::core {
+namespace {
+
+// Chunks per wave: how often progress is reported and cancellation asked for.
+constexpr std::size_t kChunksPerWave = 8;
+
+}  // namespace
+
+RolloutEngine::RolloutEngine(const FbAgent& agent, Environment& prototype, int threads,
+                             const std::atomic<bool>* cancel)
+    : agent_(agent), prototype_(prototype), threads_(threads < 1 ? 1 : threads), cancel_(cancel) {
+  try {
+    (void)prototype_.clone();
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::not_supported) throw;
+    clonable_ = false;
+  }
+}
+
+void RolloutEngine::run_chunk(const double* z, std::size_t first, std::size_t count,
+                              const RolloutSpec& spec, const std::vector<std::uint64_t>& episode_seeds,
+                              RolloutReturns& out, std::uint64_t& steps) const {
+  const EnvSpec& env_spec = prototype_.spec();
+  const std::size_t obs_dim = env_spec.obs_dim, reward_dim = env_spec.reward_dim;
+  const std::size_t d = agent_.z_dim();
+  std::vector<std::unique_ptr<Environment>> copies;
+  std::vector<Environment*> envs(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    if (clonable_) {
+      copies.push_back(prototype_.clone());
+      envs[i] = copies.back().get();
+    } else {
+      envs[i] = &prototype_;  // count == 1 here
+    }
+  }
+  std::vector<double> obs(count * obs_dim), latents(count * d), reward(reward_dim);
+  std::vector<double> sum(count * reward_dim, 0.0), discounted_sum(count * reward_dim, 0.0);
+  std::vector<std::size_t> active;
+  std::vector<int> actions(count);
+  FbAgent::QueryWorkspace work;
+  std::vector<double> batch_obs(count * obs_dim), batch_z(count * d);
+  for (std::size_t e = 0; e < spec.episodes; ++e) {
+    active.clear();
+    for (std::size_t i = 0; i < count; ++i) {
+      envs[i]->reset(episode_seeds[e], obs.data() + i * obs_dim);
+      active.push_back(i);
+    }
+    double discount = 1.0;
+    for (std::uint64_t t = 0; t < spec.horizon && !active.empty(); ++t) {
+      if (cancel_ != nullptr && cancel_->load(std::memory_order_relaxed)) {
+        throw Error(ErrorKind::canceled, "the extraction job was cancelled");
+      }
+      const std::size_t k = active.size();
+      for (std::size_t r = 0; r < k; ++r) {
+        const std::size_t i = active[r];
+        std::copy_n(obs.data() + i * obs_dim, obs_dim, batch_obs.data() + r * obs_dim);
+        std::copy_n(z + (first + i) * d, d, batch_z.data() + r * d);
+      }
+      agent_.greedy_actions(batch_obs.data(), batch_z.data(), k, actions.data(), work);
+      std::size_t kept = 0;
+      for (std::size_t r = 0; r < k; ++r) {
+        const std::size_t i = active[r];
+        const StepOutcome outcome = envs[i]->step(actions[r], obs.data() + i * obs_dim, reward.data());
+        for (std::size_t j = 0; j < reward_dim; ++j) {
+          sum[i * reward_dim + j] += reward[j];
+          discounted_sum[i * reward_dim + j] += discount * reward[j];
+        }
+        if (!(outcome.terminated || outcome.truncated)) active[kept++] = i;
+      }
+      steps += k;
+      active.resize(kept);
+      discount *= spec.gamma;
+    }
+  }
+  const double scale = 1.0 / static_cast<double>(spec.episodes);
+  for (std::size_t i = 0; i < count; ++i) {
+    for (std::size_t j = 0; j < reward_dim; ++j) {
+      out.undiscounted[(first + i) * reward_dim + j] = sum[i * reward_dim + j] * scale;
+      out.discounted[(first + i) * reward_dim + j] = discounted_sum[i * reward_dim + j] * scale;
+    }
+  }
+}
+
+RolloutReturns RolloutEngine::evaluate(const double* z, std::size_t count, const RolloutSpec& spec,
+                                       const RolloutProgressFn& progress) const {
+  require(spec.episodes >= 1 && spec.horizon >= 1, ErrorKind::invalid_argument,
+          "rollouts need at least one episode and a horizon of at least one step");
+  RolloutReturns out;
+  out.reward_dim = prototype_.spec().reward_dim;
+  out.undiscounted.assign(count * out.reward_dim, 0.0);
+  out.discounted.assign(count * out.reward_dim, 0.0);
+  std::vector<std::uint64_t> episode_seeds(spec.episodes);
+  RandomStream seeds(spec.seed, kPurposeEpisodeSeed, spec.seed_purpose_index);
+  for (auto& s : episode_seeds) s = seeds.next_u64();
+
+  const std::size_t per_chunk = clonable_ ? kCandidatesPerChunk : 1;
+  const std::size_t chunks = (count + per_chunk - 1) / per_chunk;
+  std::vector<std::uint64_t> chunk_steps(chunks, 0);
+  const ScopedParallelism parallel(clonable_ ? threads_ : 1);
+  for (std::size_t wave = 0; wave < chunks; wave += kChunksPerWave) {
+    const std::size_t wave_chunks = std::min(kChunksPerWave, chunks - wave);
+    run_chunks(static_cast<int>(wave_chunks), [&](int c) {
+      const std::size_t chunk = wave + static_cast<std::size_t>(c);
+      const std::size_t first = chunk * per_chunk;
+      run_chunk(z, first, std::min(per_chunk, count - first), spec, episode_seeds, out,
+                chunk_steps[chunk]);
+    });
+    const std::size_t done = std::min(count, (wave + wave_chunks) * per_chunk);
+    if (progress && !progress(done)) {
+      throw Error(ErrorKind::canceled, "the extraction job was cancelled by its progress callback");
+    }
+  }
+  for (std::uint64_t s : chunk_steps) out.env_steps += s;
+  return out;
+}
+
+}  // namespace mofb::core

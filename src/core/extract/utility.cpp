@@ -1,0 +1,63 @@
+#include "core/extract/utility.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "core/util/error.h"
+
+namespace mofb::core {
+
+Utility Utility::linear() { return Utility(); }
+
+Utility Utility::chebyshev(std::vector<double> reference) {
+  Utility u;
+  u.kind_ = UtilityKind::chebyshev;
+  u.reference_ = std::move(reference);
+  return u;
+}
+
+Utility Utility::callback(UtilityFn fn) {
+  Utility u;
+  u.kind_ = UtilityKind::callback;
+  u.fn_ = std::move(fn);
+  return u;
+}
+
+void Utility::check(std::size_t dim) const {
+  if (kind_ == UtilityKind::chebyshev && reference_.size() != dim) {
+    throw Error(ErrorKind::out_of_range, "the Chebyshev reference point has " +
+                                             std::to_string(reference_.size()) + " values for " +
+                                             std::to_string(dim) + " objectives");
+  }
+  if (kind_ == UtilityKind::callback && !fn_) {
+    throw Error(ErrorKind::invalid_argument, "the utility callback is empty");
+  }
+}
+
+double Utility::operator()(const double* returns, const double* weight, std::size_t dim) const {
+  switch (kind_) {
+    case UtilityKind::linear: {
+      double sum = 0.0;
+      for (std::size_t i = 0; i < dim; ++i) sum += weight[i] * returns[i];
+      return sum;
+    }
+    case UtilityKind::chebyshev: {
+      double worst = 0.0;
+      for (std::size_t i = 0; i < dim; ++i) {
+        worst = std::max(worst, weight[i] * std::fabs(reference_[i] - returns[i]));
+      }
+      return -worst;
+    }
+    case UtilityKind::callback: {
+      const double value = fn_(returns, weight, dim);
+      if (!std::isfinite(value)) {
+        throw Error(ErrorKind::callback, "the utility callback returned a non-finite value");
+      }
+      return value;
+    }
+  }
+  throw Error(ErrorKind::internal, "unknown utility kind");
+}
+
+}  // namespace mofb::core

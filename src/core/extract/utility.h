@@ -1,0 +1,45 @@
+// Utilities that score a vector return under a preference weight: how an extraction job picks,
+// for each weight, the candidate latent whose estimated return it values most.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+namespace mofb::core {
+
+enum class UtilityKind {
+  linear,     // w . R
+  chebyshev,  // -max_i w_i |z*_i - R_i| with a reference (utopia) point z*
+  callback    // the caller's function
+};
+
+// f(returns, weight, dim): both arrays hold dim values over the job's objectives. Must be
+// thread-safe if the job runs on several threads (it is only called from the selecting
+// thread; see ExtractionJob).
+using UtilityFn = std::function<double(const double* returns, const double* weight, std::size_t dim)>;
+
+class Utility {
+ public:
+  Utility() = default;  // linear
+  static Utility linear();
+  // reference.size() must be the number of objectives scored.
+  static Utility chebyshev(std::vector<double> reference);
+  static Utility callback(UtilityFn fn);
+
+  UtilityKind kind() const { return kind_; }
+  const std::vector<double>& reference() const { return reference_; }
+
+  // Throws Error(out_of_range) unless a Chebyshev reference point has dim values.
+  void check(std::size_t dim) const;
+  // The utility of `returns` (after check(dim)); Error(callback) if a callback returns a
+  // non-finite value.
+  double operator()(const double* returns, const double* weight, std::size_t dim) const;
+
+ private:
+  UtilityKind kind_ = UtilityKind::linear;
+  std::vector<double> reference_;
+  UtilityFn fn_;
+};
+
+}  // namespace mofb::core

@@ -1,0 +1,179 @@
+// Extraction jobs in the core: late binding (no environment steps for new preferences),
+// determinism across thread counts, two-stage prescoring, the strategies, cancellation and
+// misuse.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <memory>
+
+#include "core/env/registry.h"
+#include "core/extract/job.h"
+#include "core/pareto/weights.h"
+
+namespace mofb::core {
+namespace {
+
+// A briefly trained DST agent, shared by the tests (training dominates their cost).
+const FbAgent& dst_agent() {
+  static const std::unique_ptr<FbAgent> agent = [] {
+    auto env = make_builtin("dst-convex", {});
+    FbArchitecture arch;
+    arch.obs_dim = 2;
+    arch.num_actions = 4;
+    arch.obs_low = env->spec().obs_low;
+    arch.obs_high = env->spec().obs_high;
+    arch.z_dim = 32;
+    arch.f_hidden = 64;
+    arch.b_hidden = 64;
+    arch.seed = 3;
+    FbHyperparameters hp;
+    hp.batch_size = 64;
+    hp.random_steps = 500;
+    auto a = std::make_unique<FbAgent>(arch, hp, env->spec().reward_dim);
+    a->train_online(*env, 3000, nullptr, 0);
+    return a;
+  }();
+  return *agent;
+}
+
+ExtractionConfig small_config(int threads = 1) {
+  ExtractionConfig c;
+  c.pool.pool_size = 64;
+  c.pool.episodes = 16;
+  c.gaussian_count = 64;
+  c.threads = threads;
+  c.seed = 11;
+  return c;
+}
+
+TEST(ExtractionJob, RunsAndReportsFrontsAndMetrics) {
+  auto env = make_builtin("dst-convex", {});
+  ExtractionJob job(dst_agent(), *env, small_config());
+  job.set_weights(evenly_spaced_weights(21));
+  job.run(nullptr);
+  const auto& r = job.results();
+  EXPECT_EQ(r.selected.size(), 21u);
+  EXPECT_EQ(r.latents.size(), 21u * 32);
+  EXPECT_EQ(r.evaluated.size(), 21u * 2);
+  EXPECT_GT(r.env_steps, 0u);
+  EXPECT_GE(r.selected_front.size(), 1u);
+  EXPECT_GE(r.archive_front.size(), r.selected_front.size());
+  EXPECT_TRUE(r.archive_metrics.has_reference);
+  EXPECT_EQ(r.archive_metrics.reference_size, 10u);
+  EXPECT_GE(r.archive_metrics.recovered, r.selected_metrics.recovered);
+  EXPECT_EQ(r.hv_reference, (std::vector<double>{0.0, -25.0}));
+  // Every distinct visited observation up to the pool size, plus the Gaussian latents.
+  EXPECT_EQ(job.num_pool_candidates(), std::min<std::size_t>(64, job.num_pool_observations()));
+  EXPECT_GT(job.num_pool_candidates(), 10u);
+  EXPECT_EQ(job.num_candidates(), job.num_pool_candidates() + 64u);
+  // A deterministic environment: the evaluation repeats the estimate.
+  EXPECT_EQ(r.estimated, r.evaluated);
+  // Every selected return is a candidate's return that the archive front weakly dominates.
+  EXPECT_EQ(job.state(), JobState::succeeded);
+}
+
+TEST(ExtractionJob, NewPreferencesCostNoEnvironmentSteps) {
+  auto env = make_builtin("dst-convex", {});
+  ExtractionJob job(dst_agent(), *env, small_config());
+  job.run(nullptr);
+  const std::uint64_t first = job.total_env_steps();
+  ASSERT_GT(first, 0u);
+  job.set_weights(evenly_spaced_weights(1001));
+  job.run(nullptr);
+  EXPECT_EQ(job.results().env_steps, 0u);
+  job.set_objectives({1});
+  job.run(nullptr);
+  EXPECT_EQ(job.results().env_steps, 0u);
+  EXPECT_EQ(job.results().selected_front.dim, 1u);
+  job.set_objectives({});
+  job.set_utility(Utility::chebyshev({124.0, 0.0}));
+  job.run(nullptr);
+  EXPECT_EQ(job.results().env_steps, 0u);
+  EXPECT_EQ(job.total_env_steps(), first);
+}
+
+TEST(ExtractionJob, SameResultsWithOneAndTwoThreads) {
+  auto env = make_builtin("dst-convex", {});
+  ExtractionJob one(dst_agent(), *env, small_config(1));
+  ExtractionJob two(dst_agent(), *env, small_config(2));
+  one.run(nullptr);
+  two.run(nullptr);
+  EXPECT_EQ(one.results().selected, two.results().selected);
+  EXPECT_EQ(one.results().estimated, two.results().estimated);
+  EXPECT_EQ(one.results().archive_front.values, two.results().archive_front.values);
+  EXPECT_EQ(one.results().env_steps, two.results().env_steps);
+}
+
+TEST(ExtractionJob, StrategiesBuildTheirCandidates) {
+  auto env = make_builtin("dst-convex", {});
+  ExtractionConfig c = small_config();
+  c.strategy = CandidateStrategy::embedding_only;
+  ExtractionJob embedding(dst_agent(), *env, c);
+  embedding.set_weights(evenly_spaced_weights(5));
+  embedding.run(nullptr);
+  EXPECT_EQ(embedding.num_candidates(), 5u);  // one z_r per weight
+  c.strategy = CandidateStrategy::pool_plus_embedding;
+  ExtractionJob plus(dst_agent(), *env, c);
+  plus.set_weights(evenly_spaced_weights(5));
+  plus.run(nullptr);
+  EXPECT_EQ(plus.num_candidates(), plus.num_pool_candidates() + 5u);
+  c.strategy = CandidateStrategy::pool_only;
+  ExtractionJob pool(dst_agent(), *env, c);
+  pool.run(nullptr);
+  EXPECT_EQ(pool.num_candidates(), pool.num_pool_candidates());
+  // A pool smaller than the distinct observations: a seeded subset of that size.
+  c.pool.pool_size = 8;
+  ExtractionJob subset(dst_agent(), *env, c);
+  subset.run(nullptr);
+  EXPECT_EQ(subset.num_pool_candidates(), 8u);
+  EXPECT_GT(subset.num_pool_observations(), 8u);
+}
+
+TEST(ExtractionJob, TwoStagePrescoringRefinesTopK) {
+  auto env = make_builtin("dst-convex", {});
+  ExtractionConfig c = small_config();
+  c.prescore_horizon = 5;
+  c.top_k = 4;
+  ExtractionJob job(dst_agent(), *env, c);
+  job.run(nullptr);
+  EXPECT_EQ(job.results().selected.size(), 11u);
+}
+
+TEST(ExtractionJob, CancelFromProgressAndFromAnotherThread) {
+  auto env = make_builtin("dst-convex", {});
+  ExtractionJob job(dst_agent(), *env, small_config());
+  EXPECT_THROW(job.run([](const JobProgress&) { return false; }), Error);
+  EXPECT_EQ(job.state(), JobState::canceled);
+  EXPECT_EQ(job.error_kind(), ErrorKind::canceled);
+  EXPECT_THROW(job.results(), Error);
+  job.start(nullptr);
+  job.cancel();
+  job.cancel();
+  try {
+    job.wait();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::canceled);
+  }
+  // Runs again after a cancellation.
+  job.run(nullptr);
+  EXPECT_EQ(job.state(), JobState::succeeded);
+}
+
+TEST(ExtractionJob, BadPreferencesAreRefused) {
+  auto env = make_builtin("dst-convex", {});
+  ExtractionJob job(dst_agent(), *env, small_config());
+  EXPECT_THROW(job.set_objectives({2}), Error);
+  EXPECT_THROW(job.set_objectives({0, 0}), Error);
+  EXPECT_THROW(job.set_weights(PointSet(2, {0.5, NAN})), Error);
+  EXPECT_THROW(job.set_weights(PointSet(2, {-0.5, 1.5})), Error);
+  EXPECT_THROW(job.set_weights(PointSet(2, {0.0, 0.0})), Error);
+  EXPECT_THROW(job.set_weights(PointSet(3, {0.2, 0.3, 0.5})), Error);
+  job.set_utility(Utility::chebyshev({1.0}));
+  EXPECT_THROW(job.run(nullptr), Error);
+  auto other = make_builtin("ftn-5", {});
+  EXPECT_THROW(ExtractionJob(dst_agent(), *other, small_config()), Error);
+}
+
+}  // namespace
+}  // namespace mofb::core
