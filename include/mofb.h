@@ -24,6 +24,7 @@
 #include "mofb/env.h"
 #include "mofb/pareto.h"
 #include "mofb/agent.h"
+#include "mofb/extract.h"
 #include "mofb/sys/env_impl.h"
 
 #endif /* MOFB_H */

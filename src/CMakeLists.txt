@@ -34,6 +34,7 @@ add_library(mofb_core OBJECT
   core/extract/candidates.cpp
   core/extract/rollouts.cpp
   core/extract/job.cpp
+  core/extract/report.cpp
   core/io/atomic_file.cpp
   core/io/safetensors.cpp
 )
@@ -62,6 +63,7 @@ add_library(mofb SHARED
   capi/callback_env.cpp
   capi/pareto_api.cpp
   capi/agent_api.cpp
+  capi/extract_api.cpp
   $<TARGET_OBJECTS:mofb_core>
 )
 add_library(mofb::mofb ALIAS mofb)

@@ -108,6 +108,21 @@ void read_versioned(T& out, const T* in, std::size_t min_size, const char* name)
   out.struct_size = static_cast<std::uint32_t>(sizeof(T));
 }
 
+// Writes `value` into a caller's versioned output struct whose struct_size the caller set: at
+// least min_size (the first published size), and only as many bytes as it says are written
+// (a newer library never overruns an older caller's struct). `init_hint` names its _INIT macro.
+template <typename T>
+void write_versioned(T* out, T value, std::size_t min_size, const char* init_hint) {
+  require_arg(out, "out");
+  const std::size_t size = out->struct_size;
+  if (size < min_size) {
+    fail(MOFB_EVERSION, "out->struct_size " + std::to_string(size) +
+                            " unsupported; initialise it with " + init_hint);
+  }
+  value.struct_size = static_cast<std::uint32_t>(size < sizeof(T) ? size : sizeof(T));
+  std::memcpy(out, &value, size < sizeof(T) ? size : sizeof(T));
+}
+
 // Initialises a caller's versioned struct with `defaults`: the struct_size must be a size the
 // library knows (from min_size up to sizeof(T)); only that many bytes are written.
 template <typename T>

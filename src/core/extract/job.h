@@ -87,6 +87,7 @@ class ExtractionJob {
 
   const ExtractionConfig& config() const { return config_; }
   std::size_t reward_dim() const { return reward_dim_; }
+  const EnvSpec& environment_spec() const { return env_->spec(); }
   std::size_t z_dim() const { return agent_.z_dim(); }
 
   // --- Preferences (late-bound; Error(bad_state) while running) ---

@@ -1,0 +1,453 @@
+// The C API of extraction jobs: options, preferences, running, results and export.
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "capi/agent_handle.h"
+#include "capi/env_handle.h"
+#include "capi/guard.h"
+#include "capi/job_handle.h"
+#include "core/extract/report.h"
+#include "core/io/atomic_file.h"
+#include "core/pareto/weights.h"
+
+using mofb::capi::checked_product;
+using mofb::capi::fail;
+using mofb::capi::guarded;
+using mofb::capi::require_arg;
+using mofb::capi::require_array;
+using mofb::capi::require_finite;
+using mofb::core::ExtractionJob;
+
+namespace {
+
+constexpr std::size_t kJobOptionsSize10 = sizeof(mofb_job_options);
+constexpr std::size_t kJobProgressSize10 = sizeof(mofb_job_progress);
+constexpr std::size_t kJobInfoSize10 = sizeof(mofb_job_info);
+constexpr std::size_t kFrontMetricsSize10 = sizeof(mofb_front_metrics);
+
+// Guards against requests that would thrash the machine rather than fail: beyond these the
+// job refuses at once (MOFB_ERANGE) instead of allocating or stepping for hours.
+constexpr std::uint64_t kMaxCandidates = 1u << 22;       // pool + Gaussian latents
+constexpr std::uint64_t kMaxEpisodes = 1u << 20;         // per candidate, per pool, per evaluation
+constexpr std::uint64_t kMaxHorizon = 100000000;         // steps per episode
+constexpr std::uint32_t kMaxThreads = 1024;
+
+ExtractionJob& job_ref(mofb_job* job) {
+  require_arg(job, "job");
+  return *job->impl;
+}
+
+const ExtractionJob& job_ref(const mofb_job* job) {
+  require_arg(job, "job");
+  return *job->impl;
+}
+
+void require_at_most(std::uint64_t value, std::uint64_t limit, const char* name) {
+  if (value > limit) {
+    fail(MOFB_ERANGE, std::string(name) + " is " + std::to_string(value) + ", above the limit " +
+                          std::to_string(limit));
+  }
+}
+
+mofb::core::ExtractionConfig config_from(const mofb_job_options& o) {
+  mofb::core::ExtractionConfig c;
+  switch (o.strategy) {
+    case MOFB_CANDIDATES_POOL_ONLY: c.strategy = mofb::core::CandidateStrategy::pool_only; break;
+    case MOFB_CANDIDATES_POOL_PLUS_GAUSSIAN: c.strategy = mofb::core::CandidateStrategy::pool_plus_gaussian; break;
+    case MOFB_CANDIDATES_POOL_PLUS_EMBEDDING: c.strategy = mofb::core::CandidateStrategy::pool_plus_embedding; break;
+    case MOFB_CANDIDATES_EMBEDDING_ONLY: c.strategy = mofb::core::CandidateStrategy::embedding_only; break;
+    default:
+      fail(MOFB_EINVAL, "opts->strategy " + std::to_string(o.strategy) + " is not a mofb_candidate_strategy");
+  }
+  const bool uses_pool = o.strategy != MOFB_CANDIDATES_EMBEDDING_ONLY;
+  if (uses_pool && o.pool_size == 0) fail(MOFB_ERANGE, "opts->pool_size is 0: the candidate pool would be empty");
+  if (o.pool_episodes == 0) fail(MOFB_ERANGE, "opts->pool_episodes is 0");
+  if (o.episodes_per_candidate == 0) fail(MOFB_ERANGE, "opts->episodes_per_candidate is 0");
+  if (o.eval_episodes == 0) fail(MOFB_ERANGE, "opts->eval_episodes is 0");
+  if (o.prescore_horizon != 0 && o.top_k == 0) fail(MOFB_ERANGE, "opts->top_k is 0 with two-stage prescoring");
+  require_at_most(static_cast<std::uint64_t>(o.pool_size) + o.gaussian_count, kMaxCandidates,
+                  "opts->pool_size + opts->gaussian_count");
+  require_at_most(o.pool_episodes, kMaxEpisodes, "opts->pool_episodes");
+  require_at_most(o.episodes_per_candidate, kMaxEpisodes, "opts->episodes_per_candidate");
+  require_at_most(o.eval_episodes, kMaxEpisodes, "opts->eval_episodes");
+  require_at_most(o.horizon, kMaxHorizon, "opts->horizon");
+  require_at_most(o.prescore_horizon, kMaxHorizon, "opts->prescore_horizon");
+  require_at_most(o.num_threads, kMaxThreads, "opts->num_threads");
+  if (!(std::isfinite(o.pool_epsilon) && o.pool_epsilon >= 0.0 && o.pool_epsilon <= 1.0)) {
+    fail(MOFB_EINVAL, "opts->pool_epsilon must be in [0, 1]");
+  }
+  if (!(std::isfinite(o.gamma) && o.gamma > 0.0 && o.gamma <= 1.0)) {
+    fail(MOFB_EINVAL, "opts->gamma must be in (0, 1]");
+  }
+  if (!(std::isfinite(o.match_tolerance) && o.match_tolerance >= 0.0)) {
+    fail(MOFB_EINVAL, "opts->match_tolerance must be finite and >= 0");
+  }
+  c.pool.pool_size = o.pool_size;
+  c.pool.episodes = o.pool_episodes;
+  c.pool.z_every = o.pool_z_every;
+  c.pool.epsilon = o.pool_epsilon;
+  c.gaussian_count = o.gaussian_count;
+  c.episodes_per_candidate = o.episodes_per_candidate;
+  c.horizon = o.horizon;
+  c.prescore_horizon = o.prescore_horizon;
+  c.top_k = o.top_k;
+  c.eval_episodes = o.eval_episodes;
+  c.seed = o.seed;
+  const unsigned online = std::thread::hardware_concurrency();
+  c.threads = o.num_threads != 0 ? static_cast<int>(o.num_threads) : online == 0 ? 1 : static_cast<int>(online);
+  c.gamma = o.gamma;
+  c.tolerance = o.match_tolerance;
+  return c;
+}
+
+// Adapts a C progress callback.
+ExtractionJob::ProgressFn progress_function(mofb_job_progress_fn fn, void* user_data) {
+  if (fn == nullptr) return nullptr;
+  return [fn, user_data](const mofb::core::JobProgress& p) {
+    mofb_job_progress c;
+    std::memset(&c, 0, sizeof c);
+    c.struct_size = sizeof c;
+    c.phase = static_cast<int32_t>(p.phase);
+    c.done = p.done;
+    c.total = p.total;
+    c.env_steps = p.env_steps;
+    c.elapsed_seconds = p.elapsed_seconds;
+    return fn(&c, user_data) == 0;
+  };
+}
+
+void copy_out(double* out, std::size_t out_len, const std::vector<double>& values, const char* name,
+              const char* len_name) {
+  if (out == nullptr && out_len == 0) return;
+  require_array(out, out_len, values.size(), name, len_name);
+  std::copy(values.begin(), values.end(), out);
+}
+
+const mofb::core::PointSet& front_of(const ExtractionJob::Results& r, int32_t which) {
+  if (which == MOFB_FRONT_SELECTED) return r.selected_front;
+  if (which == MOFB_FRONT_ARCHIVE) return r.archive_front;
+  fail(MOFB_EINVAL, "which " + std::to_string(which) + " is not a mofb_front_kind");
+}
+
+}  // namespace
+
+extern "C" {
+
+mofb_status mofb_job_options_init(mofb_job_options* opts, size_t struct_size) {
+  return guarded(__func__, [&] {
+    static const mofb_job_options defaults = MOFB_JOB_OPTIONS_INIT;
+    mofb::capi::init_versioned(opts, struct_size, defaults, kJobOptionsSize10, "opts");
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_job_create(mofb_job** out, const mofb_agent* agent, mofb_env* env,
+                            const mofb_job_options* opts) {
+  return guarded(__func__, [&] {
+    require_arg(out, "out");
+    *out = nullptr;
+    require_arg(agent, "agent");
+    require_arg(env, "env");
+    mofb_job_options o = MOFB_JOB_OPTIONS_INIT;
+    mofb::capi::read_versioned(o, opts, kJobOptionsSize10, "opts");
+    const mofb::core::ExtractionConfig config = config_from(o);
+    auto job = std::make_unique<mofb_job>();
+    job->impl = std::make_unique<ExtractionJob>(*agent->impl, *env->impl, config);
+    *out = job.release();
+    return MOFB_OK;
+  });
+}
+
+void mofb_job_destroy(mofb_job* job) { delete job; }
+
+mofb_status mofb_job_set_objectives(mofb_job* job, const uint32_t* indices, size_t count) {
+  return guarded(__func__, [&] {
+    ExtractionJob& j = job_ref(job);
+    if (count != 0) require_arg(indices, "indices");
+    j.set_objectives(std::vector<std::size_t>(indices, indices + count));
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_job_set_weights(mofb_job* job, const double* weights, size_t weights_len,
+                                 size_t num_weights) {
+  return guarded(__func__, [&] {
+    ExtractionJob& j = job_ref(job);
+    if (num_weights == 0) fail(MOFB_ERANGE, "num_weights is 0");
+    require_at_most(num_weights, mofb::core::kMaxWeights, "num_weights");
+    const std::size_t dim = j.num_objectives();
+    require_array(weights, weights_len, checked_product(num_weights, dim, "num_weights * num_objectives"),
+                  "weights", "weights_len");
+    require_finite(weights, weights_len, "weights");
+    for (std::size_t i = 0; i < weights_len; ++i) {
+      if (weights[i] < 0) fail(MOFB_EINVAL, "weights[" + std::to_string(i) + "] is negative");
+    }
+    j.set_weights(mofb::core::PointSet(dim, std::vector<double>(weights, weights + weights_len)));
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_job_generate_weights(mofb_job* job, int32_t scheme, uint32_t count, uint64_t seed) {
+  return guarded(__func__, [&] {
+    ExtractionJob& j = job_ref(job);
+    const std::size_t dim = j.num_objectives();
+    switch (scheme) {
+      case MOFB_WEIGHTS_EVENLY_SPACED:
+        if (dim != 2) {
+          fail(MOFB_EINVAL, "scheme MOFB_WEIGHTS_EVENLY_SPACED needs 2 objectives, the job has " +
+                                std::to_string(dim));
+        }
+        if (count < 2) fail(MOFB_ERANGE, "count is " + std::to_string(count) + ", expected >= 2");
+        require_at_most(count, mofb::core::kMaxWeights, "count");
+        j.set_weights(mofb::core::evenly_spaced_weights(count));
+        break;
+      case MOFB_WEIGHTS_SIMPLEX_LATTICE:
+        if (count == 0 && dim > 1) fail(MOFB_ERANGE, "count (divisions) is 0");
+        j.set_weights(mofb::core::simplex_lattice(dim, count));
+        break;
+      case MOFB_WEIGHTS_RANDOM:
+        if (count == 0) fail(MOFB_ERANGE, "count is 0");
+        require_at_most(count, mofb::core::kMaxWeights, "count");
+        j.set_weights(mofb::core::random_weights(count, dim, seed));
+        break;
+      default:
+        fail(MOFB_EINVAL, "scheme " + std::to_string(scheme) + " is not a mofb_weight_scheme");
+    }
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_job_set_utility(mofb_job* job, int32_t kind, const double* reference,
+                                 size_t reference_len) {
+  return guarded(__func__, [&] {
+    ExtractionJob& j = job_ref(job);
+    switch (kind) {
+      case MOFB_UTILITY_LINEAR:
+        if (reference_len != 0) fail(MOFB_EINVAL, "reference_len must be 0 for the linear utility");
+        j.set_utility(mofb::core::Utility::linear());
+        break;
+      case MOFB_UTILITY_CHEBYSHEV:
+        require_array(reference, reference_len, j.num_objectives(), "reference", "reference_len");
+        require_finite(reference, reference_len, "reference");
+        j.set_utility(mofb::core::Utility::chebyshev(std::vector<double>(reference, reference + reference_len)));
+        break;
+      default:
+        fail(MOFB_EINVAL, "kind " + std::to_string(kind) + " is not a mofb_utility_kind");
+    }
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_job_set_utility_fn(mofb_job* job, mofb_utility_fn fn, void* user_data) {
+  return guarded(__func__, [&] {
+    ExtractionJob& j = job_ref(job);
+    require_arg(reinterpret_cast<const void*>(fn), "fn");
+    j.set_utility(mofb::core::Utility::callback(
+        [fn, user_data](const double* returns, const double* weight, std::size_t dim) {
+          return fn(returns, weight, dim, user_data);
+        }));
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_job_set_hv_reference(mofb_job* job, const double* ref, size_t len) {
+  return guarded(__func__, [&] {
+    ExtractionJob& j = job_ref(job);
+    if (len == 0) {
+      j.set_hv_reference({});
+      return MOFB_OK;
+    }
+    require_array(ref, len, j.num_objectives(), "ref", "len");
+    require_finite(ref, len, "ref");
+    j.set_hv_reference(std::vector<double>(ref, ref + len));
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_job_run(mofb_job* job, mofb_job_progress_fn progress, void* user_data) {
+  return guarded(__func__, [&] {
+    ExtractionJob& j = job_ref(job);
+    j.run(progress_function(progress, user_data));
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_job_start(mofb_job* job, mofb_job_progress_fn progress, void* user_data) {
+  return guarded(__func__, [&] {
+    ExtractionJob& j = job_ref(job);
+    j.start(progress_function(progress, user_data));
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_job_wait(mofb_job* job) {
+  return guarded(__func__, [&] {
+    ExtractionJob& j = job_ref(job);
+    j.wait();
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_job_cancel(mofb_job* job) {
+  return guarded(__func__, [&] {
+    job_ref(job).cancel();
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_job_get_progress(mofb_job_progress* out, const mofb_job* job) {
+  return guarded(__func__, [&] {
+    const ExtractionJob& j = job_ref(job);
+    const mofb::core::JobProgress p = j.progress();
+    mofb_job_progress c;
+    std::memset(&c, 0, sizeof c);
+    c.phase = static_cast<int32_t>(p.phase);
+    c.done = p.done;
+    c.total = p.total;
+    c.env_steps = p.env_steps;
+    c.elapsed_seconds = p.elapsed_seconds;
+    mofb::capi::write_versioned(out, c, kJobProgressSize10, "MOFB_JOB_PROGRESS_INIT");
+    return MOFB_OK;
+  });
+}
+
+const char* mofb_job_error(const mofb_job* job) {
+  if (job == nullptr) return "";
+  try {
+    const mofb::core::JobState s = job->impl->state();
+    job->error_text = s == mofb::core::JobState::failed || s == mofb::core::JobState::canceled
+                          ? job->impl->error_message()
+                          : std::string();
+  } catch (...) {
+    job->error_text.clear();
+  }
+  return job->error_text.c_str();
+}
+
+mofb_status mofb_job_get_info(mofb_job_info* out, const mofb_job* job) {
+  return guarded(__func__, [&] {
+    const ExtractionJob& j = job_ref(job);
+    mofb_job_info info;
+    std::memset(&info, 0, sizeof info);
+    info.state = static_cast<int32_t>(j.state());
+    info.reward_dim = static_cast<uint32_t>(j.reward_dim());
+    info.z_dim = static_cast<uint32_t>(j.z_dim());
+    const bool running = j.state() == mofb::core::JobState::running;
+    if (!running) {
+      info.num_objectives = static_cast<uint32_t>(j.num_objectives());
+      info.num_weights = j.weights().size();
+      info.num_candidates = j.num_candidates();
+      info.pool_observations = j.num_pool_observations();
+      info.total_env_steps = j.total_env_steps();
+      if (j.state() == mofb::core::JobState::succeeded) {
+        info.last_run_env_steps = j.results().env_steps;
+        info.last_run_seconds = j.results().seconds;
+      }
+    }
+    mofb::capi::write_versioned(out, info, kJobInfoSize10, "MOFB_JOB_INFO_INIT");
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_job_get_objectives(uint32_t* out, size_t out_len, const mofb_job* job) {
+  return guarded(__func__, [&] {
+    const auto& r = job_ref(job).results();
+    require_array(out, out_len, r.objectives.size(), "out", "out_len");
+    for (std::size_t k = 0; k < r.objectives.size(); ++k) out[k] = static_cast<uint32_t>(r.objectives[k]);
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_job_get_weights(double* out, size_t out_len, const mofb_job* job) {
+  return guarded(__func__, [&] {
+    const auto& r = job_ref(job).results();
+    require_array(out, out_len, r.weights.values.size(), "out", "out_len");
+    std::copy(r.weights.values.begin(), r.weights.values.end(), out);
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_job_get_selection(double* latents_out, size_t latents_len, double* estimated_out,
+                                   size_t estimated_len, double* evaluated_out, size_t evaluated_len,
+                                   const mofb_job* job) {
+  return guarded(__func__, [&] {
+    const auto& r = job_ref(job).results();
+    copy_out(latents_out, latents_len, r.latents, "latents_out", "latents_len");
+    copy_out(estimated_out, estimated_len, r.estimated, "estimated_out", "estimated_len");
+    copy_out(evaluated_out, evaluated_len, r.evaluated, "evaluated_out", "evaluated_len");
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_job_get_front(double* out, size_t out_len, size_t* num_points, const mofb_job* job,
+                               int32_t which) {
+  return guarded(__func__, [&] {
+    require_arg(num_points, "num_points");
+    const auto& r = job_ref(job).results();
+    const mofb::core::PointSet& front = front_of(r, which);
+    *num_points = front.size();
+    if (out == nullptr && out_len == 0) return MOFB_OK;
+    require_arg(out, "out");
+    if (out_len < front.values.size()) {
+      fail(MOFB_ERANGE, "out_len is " + std::to_string(out_len) + ", the front needs " +
+                            std::to_string(front.values.size()));
+    }
+    std::copy(front.values.begin(), front.values.end(), out);
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_job_get_metrics(mofb_front_metrics* out, const mofb_job* job, int32_t which) {
+  return guarded(__func__, [&] {
+    require_arg(out, "out");
+    const auto& r = job_ref(job).results();
+    front_of(r, which);
+    const mofb::core::FrontMetrics& m = which == MOFB_FRONT_SELECTED ? r.selected_metrics : r.archive_metrics;
+    mofb_front_metrics c;
+    std::memset(&c, 0, sizeof c);
+    c.points = m.points;
+    c.has_reference = m.has_reference ? 1 : 0;
+    c.reference_size = m.reference_size;
+    c.recovered = m.recovered;
+    c.hypervolume = m.hypervolume;
+    c.igd = m.igd;
+    c.igd_plus = m.igd_plus;
+    c.eum = m.eum;
+    c.mul = m.mul;
+    c.sparsity = m.sparsity;
+    mofb::capi::write_versioned(out, c, kFrontMetricsSize10, "MOFB_FRONT_METRICS_INIT");
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_job_get_hv_reference(double* out, size_t out_len, const mofb_job* job) {
+  return guarded(__func__, [&] {
+    const auto& r = job_ref(job).results();
+    require_array(out, out_len, r.hv_reference.size(), "out", "out_len");
+    std::copy(r.hv_reference.begin(), r.hv_reference.end(), out);
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_job_export(const mofb_job* job, const char* path, int32_t format) {
+  return guarded(__func__, [&] {
+    const ExtractionJob& j = job_ref(job);
+    require_arg(path, "path");
+    if (*path == '\0') fail(MOFB_EINVAL, "path is empty");
+    std::string text;
+    switch (format) {
+      case MOFB_EXPORT_JSON: text = mofb::core::results_to_json(j, MOFB_VERSION_STRING); break;
+      case MOFB_EXPORT_CSV: text = mofb::core::results_to_csv(j); break;
+      default: fail(MOFB_EINVAL, "format " + std::to_string(format) + " is not a mofb_export_format");
+    }
+    mofb::core::io::write_file_atomically(path, text);
+    return MOFB_OK;
+  });
+}
+
+}  // extern "C"

@@ -1,0 +1,124 @@
+#include "core/extract/report.h"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+
+namespace mofb::core {
+namespace {
+
+using nlohmann::json;
+
+json rows(const std::vector<double>& values, std::size_t width) {
+  json out = json::array();
+  for (std::size_t i = 0; width != 0 && i < values.size() / width; ++i) {
+    out.push_back(std::vector<double>(values.begin() + i * width, values.begin() + (i + 1) * width));
+  }
+  return out;
+}
+
+// NaN (a metric without a reference front) as JSON null.
+json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json metrics_json(const FrontMetrics& m) {
+  return {{"points", m.points},
+          {"has_reference", m.has_reference},
+          {"reference_size", m.reference_size},
+          {"recovered", m.recovered},
+          {"hypervolume", number(m.hypervolume)},
+          {"igd", number(m.igd)},
+          {"igd_plus", number(m.igd_plus)},
+          {"eum", number(m.eum)},
+          {"mul", number(m.mul)},
+          {"sparsity", number(m.sparsity)}};
+}
+
+const char* strategy_name(CandidateStrategy s) {
+  switch (s) {
+    case CandidateStrategy::pool_only: return "pool_only";
+    case CandidateStrategy::pool_plus_gaussian: return "pool_plus_gaussian";
+    case CandidateStrategy::pool_plus_embedding: return "pool_plus_embedding";
+    case CandidateStrategy::embedding_only: return "embedding_only";
+  }
+  return "?";
+}
+
+}  // namespace
+
+std::string results_to_json(const ExtractionJob& job, const std::string& library_version) {
+  const auto& r = job.results();
+  const ExtractionConfig& c = job.config();
+  const std::size_t rd = job.reward_dim(), d = job.z_dim();
+  json selections = json::array();
+  for (std::size_t w = 0; w < r.selected.size(); ++w) {
+    selections.push_back(
+        {{"weight", std::vector<double>(r.weights.point(w), r.weights.point(w) + r.weights.dim)},
+         {"candidate", r.selected[w]},
+         {"latent", std::vector<double>(r.latents.begin() + w * d, r.latents.begin() + (w + 1) * d)},
+         {"estimated", std::vector<double>(r.estimated.begin() + w * rd, r.estimated.begin() + (w + 1) * rd)},
+         {"evaluated", std::vector<double>(r.evaluated.begin() + w * rd, r.evaluated.begin() + (w + 1) * rd)},
+         {"evaluated_discounted", std::vector<double>(r.evaluated_discounted.begin() + w * rd,
+                                                      r.evaluated_discounted.begin() + (w + 1) * rd)}});
+  }
+  json doc = {
+      {"format", "mofb-extraction-results"},
+      {"format_version", 1},
+      {"library_version", library_version},
+      {"environment", job.environment_spec().name},
+      {"objective_names", job.environment_spec().objective_names},
+      {"options",
+       {{"strategy", strategy_name(c.strategy)},
+        {"pool_size", c.pool.pool_size},
+        {"pool_episodes", c.pool.episodes},
+        {"pool_z_every", c.pool.z_every},
+        {"pool_epsilon", c.pool.epsilon},
+        {"gaussian_count", c.gaussian_count},
+        {"episodes_per_candidate", c.episodes_per_candidate},
+        {"horizon", c.pool.horizon},
+        {"prescore_horizon", c.prescore_horizon},
+        {"top_k", c.top_k},
+        {"eval_episodes", c.eval_episodes},
+        {"seed", c.seed},
+        {"gamma", c.gamma},
+        {"match_tolerance", c.tolerance}}},
+      {"objectives", r.objectives},
+      {"weights", rows(r.weights.values, r.weights.dim)},
+      {"selections", selections},
+      {"fronts",
+       {{"selected", rows(r.selected_front.values, r.selected_front.dim)},
+        {"archive", rows(r.archive_front.values, r.archive_front.dim)}}},
+      {"metrics",
+       {{"selected", metrics_json(r.selected_metrics)}, {"archive", metrics_json(r.archive_metrics)}}},
+      {"hypervolume_reference", r.hv_reference},
+      {"returns_for_recovery", "undiscounted"},
+      {"returns_for_hypervolume", "discounted with gamma"},
+      {"candidates", job.num_candidates()},
+      {"env_steps", r.env_steps},
+      {"seconds", r.seconds}};
+  return doc.dump(2) + "\n";
+}
+
+std::string results_to_csv(const ExtractionJob& job) {
+  const auto& r = job.results();
+  const std::size_t rd = job.reward_dim();
+  std::ostringstream out;
+  out.precision(17);
+  out << "weight_index";
+  for (std::size_t k = 0; k < r.objectives.size(); ++k) out << ",w_" << r.objectives[k];
+  out << ",candidate";
+  for (std::size_t j = 0; j < rd; ++j) out << ",estimated_" << j;
+  for (std::size_t j = 0; j < rd; ++j) out << ",evaluated_" << j;
+  out << "\n";
+  for (std::size_t w = 0; w < r.selected.size(); ++w) {
+    out << w;
+    for (std::size_t k = 0; k < r.weights.dim; ++k) out << "," << r.weights.point(w)[k];
+    out << "," << r.selected[w];
+    for (std::size_t j = 0; j < rd; ++j) out << "," << r.estimated[w * rd + j];
+    for (std::size_t j = 0; j < rd; ++j) out << "," << r.evaluated[w * rd + j];
+    out << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace mofb::core
