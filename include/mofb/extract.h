@@ -123,8 +123,9 @@ typedef enum mofb_utility_kind {
   MOFB_UTILITY_CHEBYSHEV = 1  /* -max_i w_i |z*_i - R_i| with the reference point z*        */
 } mofb_utility_kind;
 
-/* A built-in utility: linear (reference NULL, reference_len 0) or Chebyshev (reference of
- * num_objectives finite values, typically a utopia point). */
+/* A built-in utility: linear (reference NULL, reference_len 0) or Chebyshev with a reference
+ * point of num_objectives finite values (a utopia point), or with reference_len 0 the automatic
+ * one: 1 above the best estimated value of each objective over the candidates. */
 MOFB_API mofb_status mofb_job_set_utility(mofb_job *job, int32_t kind, const double *reference,
                                           size_t reference_len);
 

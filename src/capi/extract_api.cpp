@@ -232,6 +232,10 @@ mofb_status mofb_job_set_utility(mofb_job* job, int32_t kind, const double* refe
         j.set_utility(mofb::core::Utility::linear());
         break;
       case MOFB_UTILITY_CHEBYSHEV:
+        if (reference_len == 0) {  // the automatic reference point
+          j.set_utility(mofb::core::Utility::chebyshev({}));
+          break;
+        }
         require_array(reference, reference_len, j.num_objectives(), "reference", "reference_len");
         require_finite(reference, reference_len, "reference");
         j.set_utility(mofb::core::Utility::chebyshev(std::vector<double>(reference, reference + reference_len)));

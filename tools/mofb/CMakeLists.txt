@@ -8,6 +8,7 @@ add_executable(mofb_cli
   commands_info.cpp
   commands_front.cpp
   commands_agent.cpp
+  commands_extract.cpp
   output.cpp
 )
 set_target_properties(mofb_cli PROPERTIES OUTPUT_NAME mofb)

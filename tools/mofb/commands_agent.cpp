@@ -15,11 +15,6 @@
 namespace mofb_cli {
 namespace {
 
-// Owns a mofb_agent handle.
-struct Agent {
-  mofb_agent* handle = nullptr;
-  ~Agent() { mofb_agent_destroy(handle); }
-};
 
 struct PretrainOptions {
   std::string env;

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   mofb_cli::add_front_command(app);
   mofb_cli::add_pretrain_command(app);
   mofb_cli::add_info_command(app);
+  mofb_cli::add_extract_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -35,6 +35,15 @@ class Env {
   mofb_env* env_ = nullptr;
 };
 
+// Owns a mofb_agent handle.
+struct Agent {
+  Agent() = default;
+  ~Agent() { mofb_agent_destroy(handle); }
+  Agent(const Agent&) = delete;
+  Agent& operator=(const Agent&) = delete;
+  mofb_agent* handle = nullptr;
+};
+
 // Every built-in id, in library order.
 std::vector<std::string> builtin_ids();
 

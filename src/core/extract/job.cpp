@@ -275,6 +275,9 @@ void ExtractionJob::execute(const ProgressFn& progress) {
         if (!estimates_[i].prescored) need.push_back(i);
       }
       estimate(need, config_.prescore_horizon, true, steps, progress, JobPhase::prescore, start);
+      std::vector<std::size_t> all(num_candidates());
+      for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+      resolve_utility({all}, /*prescores=*/true);
       for (std::size_t w = 0; w < num_weights; ++w) {
         std::vector<std::size_t> c = candidates_of(w);
         std::vector<double> score(c.size());
@@ -303,6 +306,8 @@ void ExtractionJob::execute(const ProgressFn& progress) {
       }
       estimate(need, horizon_, false, steps, progress, JobPhase::estimate, start);
     }
+
+    resolve_utility(choose_from, /*prescores=*/false);
 
     // Selection: the best estimated utility; ties go to the lower candidate index.
     Results r;
@@ -503,6 +508,22 @@ void ExtractionJob::estimate(const std::vector<std::size_t>& which, std::uint64_
   }
 }
 
+// A Chebyshev utility without a reference point takes the utopia point (plus 1) of the
+// candidates the weights choose from.
+void ExtractionJob::resolve_utility(const std::vector<std::vector<std::size_t>>& choose_from,
+                                    bool prescores) {
+  std::vector<double> utopia(objectives_.size(), -std::numeric_limits<double>::infinity());
+  for (const auto& c : choose_from) {
+    for (std::size_t i : c) {
+      const std::vector<double>& r = prescores ? estimates_[i].prescore : estimates_[i].undiscounted;
+      for (std::size_t k = 0; k < objectives_.size(); ++k) {
+        utopia[k] = std::max(utopia[k], r[objectives_[k]] + 1.0);
+      }
+    }
+  }
+  active_utility_ = utility_.resolved(utopia);
+}
+
 double ExtractionJob::utility_of(const std::vector<double>& returns, std::size_t weight) const {
   double projected[64];
   std::vector<double> heap;
@@ -512,7 +533,7 @@ double ExtractionJob::utility_of(const std::vector<double>& returns, std::size_t
     p = heap.data();
   }
   for (std::size_t k = 0; k < objectives_.size(); ++k) p[k] = returns[objectives_[k]];
-  return utility_(p, weights_.point(weight), objectives_.size());
+  return active_utility_(p, weights_.point(weight), objectives_.size());
 }
 
 FrontMetrics ExtractionJob::metrics(const PointSet& front, const PointSet& discounted) const {

@@ -162,6 +162,7 @@ class ExtractionJob {
   std::vector<std::size_t> objectives_;
   PointSet weights_;
   Utility utility_;
+  Utility active_utility_;  // utility_ with an automatic reference point resolved
   std::vector<double> hv_reference_;
 
   // Candidate cache.
@@ -193,6 +194,7 @@ class ExtractionJob {
   void ensure_embedding_candidates(std::vector<std::size_t>& per_weight, std::uint64_t& steps);
   void estimate(const std::vector<std::size_t>& which, std::uint64_t horizon, bool prescore,
                 std::uint64_t& steps, const ProgressFn& progress, JobPhase phase, double start);
+  void resolve_utility(const std::vector<std::vector<std::size_t>>& choose_from, bool prescores);
   double utility_of(const std::vector<double>& returns, std::size_t weight) const;
   FrontMetrics metrics(const PointSet& front, const PointSet& discounted) const;
 };

@@ -24,8 +24,13 @@ Utility Utility::callback(UtilityFn fn) {
   return u;
 }
 
+Utility Utility::resolved(const std::vector<double>& utopia) const {
+  if (kind_ != UtilityKind::chebyshev || !reference_.empty()) return *this;
+  return chebyshev(utopia);
+}
+
 void Utility::check(std::size_t dim) const {
-  if (kind_ == UtilityKind::chebyshev && reference_.size() != dim) {
+  if (kind_ == UtilityKind::chebyshev && !reference_.empty() && reference_.size() != dim) {
     throw Error(ErrorKind::out_of_range, "the Chebyshev reference point has " +
                                              std::to_string(reference_.size()) + " values for " +
                                              std::to_string(dim) + " objectives");

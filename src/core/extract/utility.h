@@ -23,11 +23,16 @@ class Utility {
  public:
   Utility() = default;  // linear
   static Utility linear();
-  // reference.size() must be the number of objectives scored.
+  // reference.size() must be the number of objectives scored, or 0 for the automatic
+  // reference: the utopia point of the candidates (see resolved()).
   static Utility chebyshev(std::vector<double> reference);
   static Utility callback(UtilityFn fn);
 
   UtilityKind kind() const { return kind_; }
+  // A Chebyshev utility without a reference point takes `utopia` (the best value of each
+  // objective over the returns it will compare, plus 1, so that no return sits on it); any
+  // other utility is returned unchanged.
+  Utility resolved(const std::vector<double>& utopia) const;
   const std::vector<double>& reference() const { return reference_; }
 
   // Throws Error(out_of_range) unless a Chebyshev reference point has dim values.

@@ -1,0 +1,214 @@
+// `mofb extract`: zero-shot Pareto extraction from a checkpoint on one or more environments,
+// printed as a recovery table (and optionally written as JSON / CSV).
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "output.h"
+
+namespace mofb_cli {
+namespace {
+
+struct ExtractOptions {
+  std::string agent;
+  std::vector<std::string> envs;
+  uint32_t weights = 0;  // 0: 121 for 2 objectives, else the lattice with 4 divisions
+  std::string scheme = "auto";
+  std::string strategy = "pool_plus_gaussian";
+  std::vector<uint32_t> objectives;
+  std::string utility = "linear";
+  std::vector<double> chebyshev_reference;
+  mofb_job_options job = MOFB_JOB_OPTIONS_INIT;
+  std::string json_path, csv_path;
+  bool show_fronts = false;
+  bool quiet = false;
+  bool json = false;
+};
+
+struct Job {
+  mofb_job* handle = nullptr;
+  ~Job() { mofb_job_destroy(handle); }
+};
+
+int32_t strategy_from(const std::string& name) {
+  if (name == "pool_only") return MOFB_CANDIDATES_POOL_ONLY;
+  if (name == "pool_plus_gaussian") return MOFB_CANDIDATES_POOL_PLUS_GAUSSIAN;
+  if (name == "pool_plus_embedding") return MOFB_CANDIDATES_POOL_PLUS_EMBEDDING;
+  if (name == "embedding_only") return MOFB_CANDIDATES_EMBEDDING_ONLY;
+  throw std::runtime_error("--strategy must be pool_only, pool_plus_gaussian, pool_plus_embedding or "
+                           "embedding_only, not '" + name + "'");
+}
+
+const char* phase_name(int32_t phase) {
+  switch (phase) {
+    case MOFB_PHASE_POOL: return "pool rollouts";
+    case MOFB_PHASE_PRESCORE: return "prescoring";
+    case MOFB_PHASE_ESTIMATE: return "candidate rollouts";
+    case MOFB_PHASE_EVALUATE: return "evaluation";
+    default: return "";
+  }
+}
+
+int print_progress(const mofb_job_progress* p, void*) {
+  std::fprintf(stderr, "\r  %-18s %8llu/%-8llu  %10llu env steps  %6.1fs ", phase_name(p->phase),
+               (unsigned long long)p->done, (unsigned long long)p->total,
+               (unsigned long long)p->env_steps, p->elapsed_seconds);
+  std::fflush(stderr);
+  return 0;
+}
+
+// Output files of one environment when several are extracted: NAME.json -> NAME.ENV.json.
+std::string per_env_path(const std::string& path, const std::string& env, bool several) {
+  if (!several || path.empty()) return path;
+  const auto dot = path.find_last_of('.');
+  const auto slash = path.find_last_of('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return path + "." + env;
+  return path.substr(0, dot) + "." + env + path.substr(dot);
+}
+
+std::vector<double> front_points(const mofb_job* job, int32_t which, size_t* count) {
+  check(mofb_job_get_front(nullptr, 0, count, job, which));
+  mofb_job_info info = MOFB_JOB_INFO_INIT;
+  check(mofb_job_get_info(&info, job));
+  std::vector<double> points(*count * info.num_objectives);
+  if (!points.empty()) check(mofb_job_get_front(points.data(), points.size(), count, job, which));
+  return points;
+}
+
+nlohmann::json metrics_json(const mofb_front_metrics& m) {
+  auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  return {{"points", m.points},         {"recovered", m.recovered}, {"reference_size", m.reference_size},
+          {"hypervolume", m.hypervolume}, {"igd", number(m.igd)},   {"eum", number(m.eum)},
+          {"mul", number(m.mul)}};
+}
+
+void run_extract(const ExtractOptions& o) {
+  Agent agent;
+  check(mofb_agent_load(&agent.handle, o.agent.c_str()));
+  check(mofb_agent_set_threads(agent.handle, 1));
+  mofb_job_options options = o.job;
+  options.strategy = strategy_from(o.strategy);
+  const bool several = o.envs.size() > 1;
+  std::vector<std::vector<std::string>> rows;
+  nlohmann::json summary = nlohmann::json::array();
+  for (const std::string& id : o.envs) {
+    Env env(id);
+    Job job;
+    check(mofb_job_create(&job.handle, agent.handle, env.get(), &options));
+    if (!o.objectives.empty()) check(mofb_job_set_objectives(job.handle, o.objectives.data(), o.objectives.size()));
+    mofb_job_info info = MOFB_JOB_INFO_INIT;
+    check(mofb_job_get_info(&info, job.handle));
+    const uint32_t dim = info.num_objectives;
+    std::string scheme = o.scheme;
+    if (scheme == "auto") scheme = dim == 2 ? "even" : "lattice";
+    if (scheme == "even") {
+      check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_EVENLY_SPACED, o.weights != 0 ? o.weights : 121, 0));
+    } else if (scheme == "lattice") {
+      check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_SIMPLEX_LATTICE, o.weights != 0 ? o.weights : 4, 0));
+    } else if (scheme == "random") {
+      check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_RANDOM, o.weights != 0 ? o.weights : 121, o.job.seed));
+    } else {
+      throw std::runtime_error("--scheme must be auto, even, lattice or random, not '" + scheme + "'");
+    }
+    if (o.utility == "chebyshev") {
+      check(mofb_job_set_utility(job.handle, MOFB_UTILITY_CHEBYSHEV, o.chebyshev_reference.data(),
+                                 o.chebyshev_reference.size()));
+    } else if (o.utility != "linear") {
+      throw std::runtime_error("--utility must be linear or chebyshev, not '" + o.utility + "'");
+    }
+    if (!o.quiet) std::fprintf(stderr, "%s:\n", id.c_str());
+    check(mofb_job_run(job.handle, o.quiet ? nullptr : print_progress, nullptr));
+    if (!o.quiet) std::fprintf(stderr, "\n");
+    check(mofb_job_get_info(&info, job.handle));
+    const std::string json_path = per_env_path(o.json_path, id, several);
+    const std::string csv_path = per_env_path(o.csv_path, id, several);
+    if (!json_path.empty()) check(mofb_job_export(job.handle, json_path.c_str(), MOFB_EXPORT_JSON));
+    if (!csv_path.empty()) check(mofb_job_export(job.handle, csv_path.c_str(), MOFB_EXPORT_CSV));
+    nlohmann::json entry = {{"env", id},
+                            {"weights", info.num_weights},
+                            {"candidates", info.num_candidates},
+                            {"env_steps", info.last_run_env_steps},
+                            {"seconds", info.last_run_seconds}};
+    for (const int32_t which : {MOFB_FRONT_SELECTED, MOFB_FRONT_ARCHIVE}) {
+      mofb_front_metrics m = MOFB_FRONT_METRICS_INIT;
+      check(mofb_job_get_metrics(&m, job.handle, which));
+      const char* kind = which == MOFB_FRONT_SELECTED ? "selected" : "archive";
+      entry[kind] = metrics_json(m);
+      rows.push_back({id, kind, std::to_string(m.points),
+                      m.has_reference ? std::to_string(m.recovered) + "/" + std::to_string(m.reference_size) : "-",
+                      format_number(m.hypervolume), m.has_reference ? format_number(m.igd) : "-",
+                      format_number(m.eum), std::to_string(info.num_candidates),
+                      std::to_string(info.last_run_env_steps), format_number(info.last_run_seconds)});
+      if (o.show_fronts && !o.json) {
+        size_t count = 0;
+        const std::vector<double> points = front_points(job.handle, which, &count);
+        std::ostringstream line;
+        line << id << " " << kind << " front:";
+        for (size_t i = 0; i < count; ++i) {
+          line << " (";
+          for (uint32_t k = 0; k < dim; ++k) line << (k ? "," : "") << format_number(points[i * dim + k]);
+          line << ")";
+        }
+        std::cerr << line.str() << '\n';
+      }
+    }
+    summary.push_back(entry);
+  }
+  if (o.json) {
+    std::cout << summary.dump(2) << '\n';
+    return;
+  }
+  print_table({"env", "front", "points", "recovered", "hypervolume", "IGD", "EUM", "candidates",
+               "env steps", "seconds"},
+              rows);
+}
+
+}  // namespace
+
+void add_extract_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "extract", "Extract Pareto fronts from a pretrained agent, zero-shot, and print the recovery table");
+  auto o = std::make_shared<ExtractOptions>();
+  cmd->add_option("--agent", o->agent, "Checkpoint written by `mofb pretrain`")->required();
+  cmd->add_option("--env", o->envs, "Environment id(s), comma-separated; each must have the agent's spaces")
+      ->required()
+      ->delimiter(',');
+  cmd->add_option("--weights", o->weights,
+                  "Number of weights (for --scheme lattice: divisions); default 121, lattice 4");
+  cmd->add_option("--scheme", o->scheme, "Weights: auto (even for 2 objectives, else lattice), even, lattice, random")
+      ->capture_default_str();
+  cmd->add_option("--strategy", o->strategy,
+                  "Candidates: pool_only, pool_plus_gaussian, pool_plus_embedding, embedding_only")
+      ->capture_default_str();
+  cmd->add_option("--objectives", o->objectives, "Objective indices, comma-separated (default all)")->delimiter(',');
+  cmd->add_option("--utility", o->utility, "linear or chebyshev")->capture_default_str();
+  cmd->add_option("--chebyshev-ref", o->chebyshev_reference, "Chebyshev reference point, comma-separated")
+      ->delimiter(',');
+  cmd->add_option("--pool-size", o->job.pool_size, "Distinct visited observations embedded")->capture_default_str();
+  cmd->add_option("--pool-episodes", o->job.pool_episodes, "Reward-free pool rollouts")->capture_default_str();
+  cmd->add_option("--gaussians", o->job.gaussian_count, "Gaussian candidates")->capture_default_str();
+  cmd->add_option("--horizon", o->job.horizon, "Steps per episode, 0 = the environment's limit")->capture_default_str();
+  cmd->add_option("--prescore-horizon", o->job.prescore_horizon, "Two-stage: prescore horizon (0 = off)")
+      ->capture_default_str();
+  cmd->add_option("--top-k", o->job.top_k, "Two-stage: candidates refined per weight")->capture_default_str();
+  cmd->add_option("--eval-episodes", o->job.eval_episodes, "Fresh evaluation episodes per selection")
+      ->capture_default_str();
+  cmd->add_option("--gamma", o->job.gamma, "Discount of the returns behind hypervolumes")->capture_default_str();
+  cmd->add_option("--seed", o->job.seed, "Seed of every random choice")->capture_default_str();
+  cmd->add_option("--threads", o->job.num_threads, "Rollout threads, 0 = one per CPU (results do not depend on it)")
+      ->capture_default_str();
+  cmd->add_option("--json-out", o->json_path, "Write the full results as JSON (NAME.ENV.json for several envs)");
+  cmd->add_option("--csv-out", o->csv_path, "Write one row per weight as CSV");
+  cmd->add_flag("--fronts", o->show_fronts, "Also print the fronts' points (to stderr)");
+  cmd->add_flag("-q,--quiet", o->quiet, "No progress line");
+  cmd->add_flag("--json", o->json, "Print the summary as JSON");
+  cmd->callback([o] { run_extract(*o); });
+}
+
+}  // namespace mofb_cli
