@@ -1,22 +1,36 @@
 #!/usr/bin/env bash
-# The main job: builds libmofb and shows what it knows about its benchmark environments —
-# the built-in environments and their reference Pareto fronts, with hypervolume ceilings.
+# The main job: pretrain one reward-free FB agent on Deep Sea Treasure (the convex layout),
+# then extract, zero-shot, the Pareto fronts of all three variants — convex, concave and the
+# mirrored 11 x 20 layout — and print the recovery table.
+#
+# The agent uses the scaled observation encoding, so that one checkpoint serves the mirrored
+# layout too (a one-hot agent only knows the 11 x 11 cells). Selection is Chebyshev with the
+# automatic utopia reference, which reaches the concave front's unsupported points that a
+# linear utility cannot select; 121 weights as in the paper. docs/extraction.md explains each
+# choice and its measurements. Environment overrides: STEPS (pretraining env steps, default
+# 20000), SEED (default 0), THREADS (default 0 = one per CPU), OUT (default build/demo).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build_dir=${MOFB_BUILD_DIR:-build}
+steps=${STEPS:-20000}
+seed=${SEED:-0}
+threads=${THREADS:-0}
+out=${OUT:-$build_dir/demo}
 scripts/build.sh > /dev/null
 mofb="$build_dir/tools/mofb/mofb"
+mkdir -p "$out"
 "$mofb" version
 echo
-"$mofb" envs
-for env in dst-convex dst-concave dst-mirrored; do
-  echo
-  "$mofb" front "$env" --gamma 0.99 --ref 0,-50
-done
+echo "== pretraining on dst-convex: $steps reward-free env steps, seed $seed =="
+start=$(date +%s.%N)
+"$mofb" pretrain --env dst-convex --steps "$steps" --seed "$seed" --threads "$threads" \
+  --encoding scaled -o "$out/dst.mofb"
+echo "pretraining wall time: $(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }') s"
 echo
-"$mofb" front ftn-6 --objectives 2,3
+echo "== zero-shot extraction: 121 weights, Chebyshev utility, pool + 16384 Gaussian candidates =="
+"$mofb" extract --agent "$out/dst.mofb" --env dst-convex,dst-concave,dst-mirrored --weights 121 \
+  --utility chebyshev --pool-episodes 512 --pool-size 1000 --gaussians 16384 --seed "$seed" \
+  --threads "$threads" --json-out "$out/fronts.json"
 echo
-ftn6=$("$mofb" front ftn-6 --gamma 0.99 --ref -1,-1,-1,-1,-1,-1)
-echo "$ftn6" | head -4
-echo "  ... (64 leaves in all)"
-echo "$ftn6" | tail -1
+echo "recovered = reference Pareto points matched within 1e-4 (undiscounted returns);"
+echo "hypervolume at gamma 0.99 with reference point (0, -25); full results: $out/fronts.*.json"
