@@ -17,3 +17,8 @@ target_compile_options(mofb_bench_gemm_peak PRIVATE -Wall -Wextra)
 add_executable(mofb_bench_fb_updates fb_updates.cpp)
 target_link_libraries(mofb_bench_fb_updates PRIVATE mofb_core)
 target_compile_options(mofb_bench_fb_updates PRIVATE -Wall -Wextra)
+
+# The cost of the alternative: one tabular Q-learning policy per weight (docs/RESULTS.md).
+add_executable(mofb_bench_scalarised_baseline scalarised_baseline.c)
+target_link_libraries(mofb_bench_scalarised_baseline PRIVATE mofb::mofb m)
+target_compile_options(mofb_bench_scalarised_baseline PRIVATE -Wall -Wextra)

@@ -149,6 +149,6 @@ awk -v peak1="$peak1" -v peak2="$peak2" '
     }
     printf "\n* CPUs kept busy by OTHER processes during the libmofb / PyTorch run (0 = quiet machine, 2 = both cores taken).\n"
     printf "targets: (a) libmofb >= 1.5x PyTorch; (b) >= 1.0x PyTorch and >= 60%% of the sgemm peak; whole loop >= 10x PyTorch.\n"
-    printf "libmofb trains with 1 OpenBLAS thread (determinism, src/core/fb/fb_agent.h): the 1thr column is what users get;\n"
-    printf "the 2thr column times the same FbAgent::update() with OpenBLAS at 2 threads, for information.\n"
+    printf "libmofb's 1thr / 2thr columns are the agent's own thread count (mofb_agent_options.num_threads) over a\n"
+    printf "single-threaded OpenBLAS; both give bit-identical results (src/core/util/parallel.h). The whole loop runs 2.\n"
   }' "$LOG_DIR/others.txt" "$LOG_DIR/libmofb.txt" "$LOG_DIR/torch.txt"

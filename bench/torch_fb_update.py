@@ -348,8 +348,9 @@ def run_updates(name, d, h, hb, batch, opt):
 
 
 def run_loop(opt):
-    cfg = {"z_dim": 100, "f_hidden": 256, "b_hidden": 256, "batch_size": 256, "gamma": 0.98, "tau": 0.01,
-           "learning_rate_f": 1e-4, "learning_rate_b": 1e-4, "mix_ratio": 0.5, "ortho_coef": 1.0,
+    # The library's defaults (src/core/fb/config.h); keep the two in step.
+    cfg = {"z_dim": 100, "f_hidden": 128, "b_hidden": 128, "batch_size": 128, "gamma": 0.9, "tau": 0.01,
+           "learning_rate_f": 1e-3, "learning_rate_b": 1e-3, "mix_ratio": 0.5, "ortho_coef": 1.0,
            "epsilon": 0.2, "random_steps": 4000, "update_every": 2, "z_resample_every": 300,
            "collection_goal_ratio": 0.5}
     for k in list(cfg):

@@ -9,6 +9,7 @@ add_executable(mofb_cli
   commands_front.cpp
   commands_agent.cpp
   commands_extract.cpp
+  commands_reproduce.cpp
   output.cpp
 )
 set_target_properties(mofb_cli PROPERTIES OUTPUT_NAME mofb)

@@ -12,5 +12,6 @@ void add_front_command(CLI::App& app);
 void add_pretrain_command(CLI::App& app);
 void add_info_command(CLI::App& app);
 void add_extract_command(CLI::App& app);
+void add_reproduce_command(CLI::App& app);
 
 }  // namespace mofb_cli

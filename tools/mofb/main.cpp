@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   mofb_cli::add_pretrain_command(app);
   mofb_cli::add_info_command(app);
   mofb_cli::add_extract_command(app);
+  mofb_cli::add_reproduce_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

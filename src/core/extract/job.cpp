@@ -403,6 +403,7 @@ void ExtractionJob::execute(const ProgressFn& progress) {
     require(r.hv_reference.size() == objectives_.size(), ErrorKind::out_of_range,
             "the hypervolume reference point has " + std::to_string(r.hv_reference.size()) +
                 " values for " + std::to_string(objectives_.size()) + " objectives");
+    if (env_->has_reference_front()) r.reference_front = reference_front(*env_, 1.0, objectives_, true);
     r.selected_front = nondominated(selected_all);
     r.archive_front = nondominated(archive_all);
     results_ = std::move(r);
@@ -544,7 +545,7 @@ FrontMetrics ExtractionJob::metrics(const PointSet& front, const PointSet& disco
   m.sparsity = sparsity(front);
   m.igd = m.igd_plus = m.mul = std::numeric_limits<double>::quiet_NaN();
   if (env_->has_reference_front()) {
-    const PointSet reference = reference_front(*env_, 1.0, objectives_, true);
+    const PointSet& reference = results_.reference_front;
     m.has_reference = true;
     m.reference_size = reference.size();
     m.recovered = recovered_count(front, reference, config_.tolerance);

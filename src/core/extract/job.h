@@ -130,6 +130,7 @@ class ExtractionJob {
     PointSet selected_front, archive_front;   // undiscounted, over objectives
     FrontMetrics selected_metrics, archive_metrics;
     std::vector<double> hv_reference;
+    PointSet reference_front;             // the environment's (undiscounted), if it has one
     std::uint64_t env_steps = 0;          // of that run
     double seconds = 0.0;
   };
