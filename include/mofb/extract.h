@@ -124,8 +124,11 @@ typedef enum mofb_utility_kind {
 } mofb_utility_kind;
 
 /* A built-in utility: linear (reference NULL, reference_len 0) or Chebyshev with a reference
- * point of num_objectives finite values (a utopia point), or with reference_len 0 the automatic
- * one: 1 above the best estimated value of each objective over the candidates. */
+ * point of num_objectives finite values (a utopia point). With reference_len 0 the Chebyshev
+ * utility is normalised automatically over the candidates' estimated returns R:
+ * -max_i w_i (z*_i - R_i) / range_i, with range_i = max R_i - min R_i and the utopia point
+ * z*_i = max R_i + 0.01 range_i, so that weights trade objectives in proportion to their
+ * spread, whatever their units. */
 MOFB_API mofb_status mofb_job_set_utility(mofb_job *job, int32_t kind, const double *reference,
                                           size_t reference_len);
 

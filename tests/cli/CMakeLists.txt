@@ -42,3 +42,22 @@ mofb_cli_error_test(bad_param "unknown hyperparameter 'nope'"
 mofb_cli_error_test(param_out_of_range "hyperparameter 'gamma' = 2.000000 is outside"
   pretrain --env dst-convex --steps 10 -o ${CMAKE_CURRENT_BINARY_DIR}/x.mofb --set gamma=2)
 mofb_cli_error_test(missing_checkpoint "cannot|No such file" info ${CMAKE_CURRENT_BINARY_DIR}/missing.mofb)
+
+# mofb extract on the checkpoint above: the recovery table, JSON output, and its errors.
+set(MOFB_CLI_FRONTS ${CMAKE_CURRENT_BINARY_DIR}/cli_fronts.json)
+mofb_cli_test(extract "dst-convex +selected +[0-9]+ +[0-9]+/10.*dst-concave +archive +[0-9]+ +[0-9]+/10"
+  extract --agent ${MOFB_CLI_CHECKPOINT} --env dst-convex,dst-concave --weights 21 --pool-episodes 8
+  --gaussians 64 --quiet --json-out ${MOFB_CLI_FRONTS})
+set_tests_properties(cli_extract PROPERTIES DEPENDS cli_pretrain)
+mofb_cli_test(extract_json "\"recovered\": [0-9]+"
+  extract --agent ${MOFB_CLI_CHECKPOINT} --env dst-convex --weights 5 --pool-episodes 4 --gaussians 8
+  --utility chebyshev --objectives 0,1 --json --quiet)
+set_tests_properties(cli_extract_json PROPERTIES DEPENDS cli_pretrain)
+mofb_cli_test(extract_help "--strategy" extract --help)
+mofb_cli_test(reproduce_help "--dst-steps" reproduce --help)
+mofb_cli_error_test(extract_wrong_spaces "obs_dim 2 and 2 actions; the agent expects 2 and 4"
+  extract --agent ${MOFB_CLI_CHECKPOINT} --env ftn-5 --quiet)
+mofb_cli_error_test(extract_bad_objective "objective index 7"
+  extract --agent ${MOFB_CLI_CHECKPOINT} --env dst-convex --objectives 7 --quiet)
+mofb_cli_error_test(extract_bad_strategy "--strategy must be"
+  extract --agent ${MOFB_CLI_CHECKPOINT} --env dst-convex --strategy nope --quiet)

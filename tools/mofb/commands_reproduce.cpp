@@ -10,7 +10,7 @@
 // subset: candidates are rolled out once and the later preferences are late-bound (no env
 // steps). Writes results.md and results.json (mean +- std recovery, perfect-seed counts,
 // hypervolumes, budgets, wall times) and one JSON per extraction for the plots
-// (scripts/plot_fronts.py).
+// (scripts/plot_fronts.py), and each seed's checkpoint (agent.mofb).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -192,6 +192,7 @@ void run_reproduce(const ReproduceOptions& o) {
           fixed(seconds, 1) + " s");
       const std::string dir = o.out + "/dst/seed" + std::to_string(seed);
       make_dir(dir);
+      check(mofb_agent_save(agent.handle, (dir + "/agent.mofb").c_str()));
       for (const auto& [variant, paper] : variants) {
         JobHandle job;
         create_job(job, agent, variant, seed, o);
@@ -221,7 +222,7 @@ void run_reproduce(const ReproduceOptions& o) {
     const std::map<std::string, std::string> paper_pairs = {{"0,1", "7/7"}, {"4,5", "5/5"}, {"2,3", "8/10"}};
     std::map<std::string, Row> by_pair;
     Row all_pairs{"FTN-6, all 15 pairs, 61 weights (points recovered of the pairs' total)", "—", {}};
-    Row all_six{"FTN-6, all 6 objectives at once (simplex lattice, 5 divisions = 252 weights)", "not attempted", {}};
+    Row all_six{"FTN-6, all 6 objectives at once (simplex lattice, 8 divisions = 1287 weights)", "not attempted", {}};
     std::vector<double> pretrain_seconds;
     for (uint32_t seed = 0; seed < o.seeds; ++seed) {
       Agent agent;
@@ -232,6 +233,7 @@ void run_reproduce(const ReproduceOptions& o) {
           fixed(seconds, 1) + " s");
       const std::string dir = o.out + "/ftn6/seed" + std::to_string(seed);
       make_dir(dir);
+      check(mofb_agent_save(agent.handle, (dir + "/agent.mofb").c_str()));
       JobHandle job;
       create_job(job, agent, "ftn-6", seed, o);
       Outcome pairs_total;
@@ -261,7 +263,7 @@ void run_reproduce(const ReproduceOptions& o) {
       }
       all_pairs.per_seed.push_back(pairs_total);
       check(mofb_job_set_objectives(job.handle, nullptr, 0));
-      check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_SIMPLEX_LATTICE, 5, 0));
+      check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_SIMPLEX_LATTICE, 8, 0));
       const Outcome six = run_job(job, dir + "/all_six.json");
       all_six.per_seed.push_back(six);
       log("  all six: " + std::to_string(six.recovered) + "/" + std::to_string(six.reference_size) + " (archive " +

@@ -509,20 +509,22 @@ void ExtractionJob::estimate(const std::vector<std::size_t>& which, std::uint64_
   }
 }
 
-// A Chebyshev utility without a reference point takes the utopia point (plus 1) of the
-// candidates the weights choose from.
+// A Chebyshev utility without a reference point is normalised over the candidates the weights
+// choose from (Utility::resolved).
 void ExtractionJob::resolve_utility(const std::vector<std::vector<std::size_t>>& choose_from,
                                     bool prescores) {
-  std::vector<double> utopia(objectives_.size(), -std::numeric_limits<double>::infinity());
+  std::vector<double> best(objectives_.size(), -std::numeric_limits<double>::infinity());
+  std::vector<double> worst(objectives_.size(), std::numeric_limits<double>::infinity());
   for (const auto& c : choose_from) {
     for (std::size_t i : c) {
       const std::vector<double>& r = prescores ? estimates_[i].prescore : estimates_[i].undiscounted;
       for (std::size_t k = 0; k < objectives_.size(); ++k) {
-        utopia[k] = std::max(utopia[k], r[objectives_[k]] + 1.0);
+        best[k] = std::max(best[k], r[objectives_[k]]);
+        worst[k] = std::min(worst[k], r[objectives_[k]]);
       }
     }
   }
-  active_utility_ = utility_.resolved(utopia);
+  active_utility_ = utility_.resolved(best, worst);
 }
 
 double ExtractionJob::utility_of(const std::vector<double>& returns, std::size_t weight) const {

@@ -24,9 +24,16 @@ Utility Utility::callback(UtilityFn fn) {
   return u;
 }
 
-Utility Utility::resolved(const std::vector<double>& utopia) const {
+Utility Utility::resolved(const std::vector<double>& best, const std::vector<double>& worst) const {
   if (kind_ != UtilityKind::chebyshev || !reference_.empty()) return *this;
-  return chebyshev(utopia);
+  Utility u = chebyshev(best);
+  u.scale_.resize(best.size());
+  for (std::size_t i = 0; i < best.size(); ++i) {
+    const double range = best[i] - worst[i];
+    u.scale_[i] = range > 0 ? range : 1.0;
+    u.reference_[i] = best[i] + 0.01 * u.scale_[i];
+  }
+  return u;
 }
 
 void Utility::check(std::size_t dim) const {
@@ -50,7 +57,8 @@ double Utility::operator()(const double* returns, const double* weight, std::siz
     case UtilityKind::chebyshev: {
       double worst = 0.0;
       for (std::size_t i = 0; i < dim; ++i) {
-        worst = std::max(worst, weight[i] * std::fabs(reference_[i] - returns[i]));
+        const double gap = std::fabs(reference_[i] - returns[i]);
+        worst = std::max(worst, weight[i] * (scale_.empty() ? gap : gap / scale_[i]));
       }
       return -worst;
     }

@@ -10,7 +10,7 @@ namespace mofb::core {
 
 enum class UtilityKind {
   linear,     // w . R
-  chebyshev,  // -max_i w_i |z*_i - R_i| with a reference (utopia) point z*
+  chebyshev,  // -max_i w_i |z*_i - R_i| / s_i with a reference (utopia) point z* and scales s
   callback    // the caller's function
 };
 
@@ -29,10 +29,12 @@ class Utility {
   static Utility callback(UtilityFn fn);
 
   UtilityKind kind() const { return kind_; }
-  // A Chebyshev utility without a reference point takes `utopia` (the best value of each
-  // objective over the returns it will compare, plus 1, so that no return sits on it); any
-  // other utility is returned unchanged.
-  Utility resolved(const std::vector<double>& utopia) const;
+  // A Chebyshev utility without a reference point becomes the normalised one over the returns
+  // it will compare: z* = their best value of each objective plus 1% of its range (so that no
+  // return sits on it), s_i = the range (best minus worst, or 1 if they are equal), so that a
+  // weight trades objectives in proportion to their spread, whatever their units. Any other
+  // utility is returned unchanged.
+  Utility resolved(const std::vector<double>& best, const std::vector<double>& worst) const;
   const std::vector<double>& reference() const { return reference_; }
 
   // Throws Error(out_of_range) unless a Chebyshev reference point has dim values.
@@ -44,6 +46,7 @@ class Utility {
  private:
   UtilityKind kind_ = UtilityKind::linear;
   std::vector<double> reference_;
+  std::vector<double> scale_;  // empty = 1
   UtilityFn fn_;
 };
 

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# The paper's experiments end to end (docs/RESULTS.md): builds libmofb, runs `mofb reproduce`
+# (5 seeds; DST and Fruit Tree depth 6) and draws the front-versus-reference plots.
+# Usage: scripts/reproduce.sh [OUT_DIR] [extra `mofb reproduce` options]
+# The plots need Debian's python3-matplotlib for /usr/bin/python3 (installed here when
+# running as root and it is missing).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out=${1:-build/reproduce}
+shift || true
+build_dir=${MOFB_BUILD_DIR:-build}
+scripts/build.sh > /dev/null
+"$build_dir/tools/mofb/mofb" reproduce --out "$out" "$@"
+if ! /usr/bin/python3 -c 'import matplotlib' 2> /dev/null; then
+  if [[ $(id -u) == 0 ]]; then
+    apt-get install -y -q python3-matplotlib > /dev/null
+  else
+    echo "plots skipped: install python3-matplotlib" >&2
+    exit 0
+  fi
+fi
+/usr/bin/python3 scripts/plot_fronts.py "$out" > /dev/null
+echo "plots: $out/*/seed*/*.png"
