@@ -30,7 +30,7 @@ echo
 echo "== zero-shot extraction: 121 weights, Chebyshev utility, pool + 16384 Gaussian candidates =="
 "$mofb" extract --agent "$out/dst.mofb" --env dst-convex,dst-concave,dst-mirrored --weights 121 \
   --utility chebyshev --pool-episodes 512 --pool-size 1000 --gaussians 16384 --seed "$seed" \
-  --threads "$threads" --json-out "$out/fronts.json"
+  --threads "$threads" --json "$out/fronts.json"
 echo
 echo "recovered = reference Pareto points matched within 1e-4 (undiscounted returns);"
 echo "hypervolume at gamma 0.99 with reference point (0, -25); full results: $out/fronts.*.json"

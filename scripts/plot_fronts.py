@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Front-versus-reference plots of `mofb reproduce` (or `mofb extract --json-out`) results.
+"""Front-versus-reference plots of `mofb reproduce` (or `mofb extract --json FILE`) results.
 
 Usage: /usr/bin/python3 scripts/plot_fronts.py DIR_OR_JSON...
 

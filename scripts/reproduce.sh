@@ -10,14 +10,8 @@ out=${1:-build/reproduce}
 shift || true
 build_dir=${MOFB_BUILD_DIR:-build}
 scripts/build.sh > /dev/null
-"$build_dir/tools/mofb/mofb" reproduce --out "$out" "$@"
-if ! /usr/bin/python3 -c 'import matplotlib' 2> /dev/null; then
-  if [[ $(id -u) == 0 ]]; then
-    apt-get install -y -q python3-matplotlib > /dev/null
-  else
-    echo "plots skipped: install python3-matplotlib" >&2
-    exit 0
-  fi
+if ! /usr/bin/python3 -c 'import matplotlib' 2> /dev/null && [[ $(id -u) == 0 ]]; then
+  apt-get install -y -q python3-matplotlib > /dev/null
 fi
-/usr/bin/python3 scripts/plot_fronts.py "$out" > /dev/null
-echo "plots: $out/*/seed*/*.png"
+# mofb reproduce draws the plots itself when /usr/bin/python3 has matplotlib.
+"$build_dir/tools/mofb/mofb" reproduce --out "$out" "$@"

@@ -47,11 +47,11 @@ mofb_cli_error_test(missing_checkpoint "cannot|No such file" info ${CMAKE_CURREN
 set(MOFB_CLI_FRONTS ${CMAKE_CURRENT_BINARY_DIR}/cli_fronts.json)
 mofb_cli_test(extract "dst-convex +selected +[0-9]+ +[0-9]+/10.*dst-concave +archive +[0-9]+ +[0-9]+/10"
   extract --agent ${MOFB_CLI_CHECKPOINT} --env dst-convex,dst-concave --weights 21 --pool-episodes 8
-  --gaussians 64 --quiet --json-out ${MOFB_CLI_FRONTS})
+  --gaussians 64 --quiet --json ${MOFB_CLI_FRONTS})
 set_tests_properties(cli_extract PROPERTIES DEPENDS cli_pretrain)
 mofb_cli_test(extract_json "\"recovered\": [0-9]+"
   extract --agent ${MOFB_CLI_CHECKPOINT} --env dst-convex --weights 5 --pool-episodes 4 --gaussians 8
-  --utility chebyshev --objectives 0,1 --json --quiet)
+  --utility chebyshev --objectives 0,1 --print-json --quiet)
 set_tests_properties(cli_extract_json PROPERTIES DEPENDS cli_pretrain)
 mofb_cli_test(extract_help "--strategy" extract --help)
 mofb_cli_test(reproduce_help "--dst-steps" reproduce --help)
@@ -61,3 +61,7 @@ mofb_cli_error_test(extract_bad_objective "objective index 7"
   extract --agent ${MOFB_CLI_CHECKPOINT} --env dst-convex --objectives 7 --quiet)
 mofb_cli_error_test(extract_bad_strategy "--strategy must be"
   extract --agent ${MOFB_CLI_CHECKPOINT} --env dst-convex --strategy nope --quiet)
+# The reproduce protocol at a toy budget: its table and files (the figures are in docs/RESULTS.md).
+mofb_cli_test(reproduce_tiny "DST convex, 121 weights.*FTN-6, all 6 objectives at once"
+  reproduce --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_tiny --seeds 1 --dst-steps 300 --ftn-steps 300
+  --gaussians 16 --pool-episodes 2 --no-plots --quiet)

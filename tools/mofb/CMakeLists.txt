@@ -15,4 +15,9 @@ add_executable(mofb_cli
 set_target_properties(mofb_cli PROPERTIES OUTPUT_NAME mofb)
 target_link_libraries(mofb_cli PRIVATE mofb::mofb CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(mofb_cli PRIVATE -Wall -Wextra)
+# `mofb reproduce` draws its plots with scripts/plot_fronts.py (Python + matplotlib).
+target_compile_definitions(mofb_cli PRIVATE
+  MOFB_SOURCE_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/plot_fronts.py"
+  MOFB_INSTALLED_PLOT_SCRIPT="${CMAKE_INSTALL_FULL_DATADIR}/mofb/plot_fronts.py")
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/plot_fronts.py DESTINATION ${CMAKE_INSTALL_DATADIR}/mofb)
 install(TARGETS mofb_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -203,11 +203,11 @@ void add_extract_command(CLI::App& app) {
   cmd->add_option("--seed", o->job.seed, "Seed of every random choice")->capture_default_str();
   cmd->add_option("--threads", o->job.num_threads, "Rollout threads, 0 = one per CPU (results do not depend on it)")
       ->capture_default_str();
-  cmd->add_option("--json-out", o->json_path, "Write the full results as JSON (NAME.ENV.json for several envs)");
-  cmd->add_option("--csv-out", o->csv_path, "Write one row per weight as CSV");
+  cmd->add_option("--json", o->json_path, "Write the full results as JSON to FILE (FILE.ENV.json for several envs)");
+  cmd->add_option("--csv", o->csv_path, "Write one row per weight as CSV to FILE");
   cmd->add_flag("--fronts", o->show_fronts, "Also print the fronts' points (to stderr)");
   cmd->add_flag("-q,--quiet", o->quiet, "No progress line");
-  cmd->add_flag("--json", o->json, "Print the summary as JSON");
+  cmd->add_flag("--print-json", o->json, "Print the summary as JSON instead of the table");
   cmd->callback([o] { run_extract(*o); });
 }
 

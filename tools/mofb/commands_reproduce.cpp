@@ -20,6 +20,7 @@
 #include <map>
 #include <memory>
 #include <sstream>
+#include <cstdlib>
 #include <sys/stat.h>
 
 #include <nlohmann/json.hpp>
@@ -40,12 +41,36 @@ struct ReproduceOptions {
   uint32_t pool_episodes = 512;
   std::vector<std::string> only = {"dst", "ftn"};
   bool quiet = false;
+  bool plots = true;
 };
 
 struct JobHandle {
   mofb_job* handle = nullptr;
   ~JobHandle() { mofb_job_destroy(handle); }
 };
+
+// The plotting script: next to the sources in a build tree, else where `make install` put it.
+std::string plot_script() {
+  for (const char* path : {MOFB_SOURCE_PLOT_SCRIPT, MOFB_INSTALLED_PLOT_SCRIPT}) {
+    struct stat st {};
+    if (::stat(path, &st) == 0) return path;
+  }
+  return "";
+}
+
+// Front-versus-reference PNGs through Debian's /usr/bin/python3 and python3-matplotlib; a
+// missing interpreter or library only skips them (the results do not depend on them).
+void draw_plots(const std::string& out, bool quiet) {
+  const std::string script = plot_script();
+  const std::string probe = "/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1";
+  if (script.empty() || std::system(probe.c_str()) != 0) {
+    std::cerr << "plots skipped: needs /usr/bin/python3 with python3-matplotlib and plot_fronts.py\n";
+    return;
+  }
+  const std::string command = "/usr/bin/python3 '" + script + "' '" + out + "' > /dev/null" +
+                              (quiet ? " 2>&1" : "");
+  if (std::system(command.c_str()) != 0) std::cerr << "plots: " << script << " failed\n";
+}
 
 double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
@@ -307,8 +332,9 @@ void run_reproduce(const ReproduceOptions& o) {
   std::ofstream(o.out + "/results.json") << doc.dump(2) << '\n';
   std::ofstream(o.out + "/results.md") << md.str();
   std::cout << md.str();
+  if (o.plots) draw_plots(o.out, o.quiet);
   std::cout << "\nwall time " << fixed(seconds_since(total_start), 1) << " s; results in " << o.out
-            << "/results.{md,json}; plots: /usr/bin/python3 scripts/plot_fronts.py " << o.out << '\n';
+            << "/results.{md,json}" << (o.plots ? ", plots beside each extraction's JSON" : "") << '\n';
 }
 
 }  // namespace
@@ -326,6 +352,7 @@ void add_reproduce_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--only", o->only, "Parts: dst, ftn")->delimiter(',')->capture_default_str();
   cmd->add_flag("-q,--quiet", o->quiet, "No per-seed log");
+  cmd->add_flag("!--no-plots", o->plots, "Do not draw the PNG plots");
   cmd->callback([o] { run_reproduce(*o); });
 }
 
