@@ -3,7 +3,7 @@
 // FbArchitecture is fixed when the agent is created (it decides the shapes of the networks
 // and what a checkpoint holds); FbHyperparameters can change between training chunks. The
 // defaults follow ../shared/research/FB_ALGORITHM.md §9 ([CA] loss structure) except where
-// docs/fb-defaults.md explains a measured change.
+// docs/fb-training.md ("Defaults") explains a measured change.
 #pragma once
 
 #include <cstddef>
