@@ -223,6 +223,13 @@ static int count_calls(const mofb_job_progress *p, void *user_data) {
   return 0;
 }
 
+/* Records the largest env_steps a progress report carried. */
+static int track_steps(const mofb_job_progress *p, void *user_data) {
+  uint64_t *most = (uint64_t *)user_data;
+  if (p->env_steps > *most) *most = p->env_steps;
+  return 0;
+}
+
 static int stop_at_once(const mofb_job_progress *p, void *user_data) {
   (void)p;
   (void)user_data;
@@ -256,12 +263,22 @@ static void test_run_results_and_late_binding(void **state) {
   size_t count = 0;
   int calls = 0;
   const uint32_t second[1] = {1};
+  uint64_t most_steps = 0;
   (void)state;
   expect_ok(mofb_job_run(job, count_calls, &calls));
   assert_true(calls > 0);
   expect_ok(mofb_job_get_info(&info, job));
   assert_int_equal(info.state, MOFB_JOB_SUCCEEDED);
   assert_true(info.last_run_env_steps > 0);
+  {
+    /* Progress reports count the steps as they are taken: the last equals the run's total. */
+    mofb_job *again = make_job("dst-convex", &opts);
+    mofb_job_info again_info = MOFB_JOB_INFO_INIT;
+    expect_ok(mofb_job_run(again, track_steps, &most_steps));
+    expect_ok(mofb_job_get_info(&again_info, again));
+    assert_int_equal(most_steps, again_info.last_run_env_steps);
+    mofb_job_destroy(again);
+  }
   assert_int_equal(info.total_env_steps, info.last_run_env_steps);
   expect_ok(mofb_job_get_objectives(objectives, 2, job));
   assert_int_equal(objectives[1], 1);

@@ -488,10 +488,11 @@ void ExtractionJob::estimate(const std::vector<std::size_t>& which, std::uint64_
   spec.seed_purpose_index = prescore ? 2 : 0;
   const RolloutEngine engine(agent_, *env_, config_.threads, &cancel_);
   report(progress, phase, 0, which.size(), steps, start);
-  const RolloutReturns out = engine.evaluate(z.data(), which.size(), spec, [&](std::size_t done) {
-    report(progress, phase, done, which.size(), steps, start);
-    return true;
-  });
+  const RolloutReturns out =
+      engine.evaluate(z.data(), which.size(), spec, [&](std::size_t done, std::uint64_t so_far) {
+        report(progress, phase, done, which.size(), steps + so_far, start);
+        return true;
+      });
   steps += out.env_steps;
   total_env_steps_ += out.env_steps;
   for (std::size_t k = 0; k < which.size(); ++k) {

@@ -115,7 +115,9 @@ RolloutReturns RolloutEngine::evaluate(const double* z, std::size_t count, const
                 chunk_steps[chunk]);
     });
     const std::size_t done = std::min(count, (wave + wave_chunks) * per_chunk);
-    if (progress && !progress(done)) {
+    std::uint64_t steps_so_far = 0;
+    for (std::size_t c = 0; c < wave + wave_chunks; ++c) steps_so_far += chunk_steps[c];
+    if (progress && !progress(done, steps_so_far)) {
       throw Error(ErrorKind::canceled, "the extraction job was cancelled by its progress callback");
     }
   }

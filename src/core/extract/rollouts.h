@@ -37,9 +37,10 @@ struct RolloutReturns {
   std::uint64_t env_steps = 0;
 };
 
-// Called on the calling thread between waves of chunks with the candidates done so far;
-// returning false cancels (the evaluation throws Error(canceled)).
-using RolloutProgressFn = std::function<bool(std::size_t done)>;
+// Called on the calling thread between waves of chunks with the candidates done and the
+// environment steps taken so far; returning false cancels (the evaluation throws
+// Error(canceled)).
+using RolloutProgressFn = std::function<bool(std::size_t done, std::uint64_t env_steps)>;
 
 class RolloutEngine {
  public:
