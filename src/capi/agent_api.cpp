@@ -2,7 +2,6 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "capi/agent_handle.h"
@@ -56,20 +55,9 @@ mofb::core::FbArchitecture architecture(const mofb_agent_options& o, std::size_t
   return arch;
 }
 
-// mofb_agent_options.num_threads: 0 means one per online CPU.
-int thread_count(uint32_t requested) {
-  constexpr uint32_t kMaxThreads = 1024;
-  if (requested > kMaxThreads) {
-    fail(MOFB_ERANGE, "num_threads " + std::to_string(requested) + " is above " + std::to_string(kMaxThreads));
-  }
-  if (requested != 0) return static_cast<int>(requested);
-  const unsigned online = std::thread::hardware_concurrency();
-  return online == 0 ? 1 : static_cast<int>(online);
-}
-
 mofb_status create_agent(mofb_agent** out, const mofb::core::FbArchitecture& arch,
                          std::size_t reward_dim, uint32_t num_threads) {
-  const int threads = thread_count(num_threads);
+  const int threads = mofb::capi::thread_count(num_threads, "opts->num_threads");
   auto agent = std::make_unique<mofb_agent>();
   agent->impl = std::make_unique<mofb::core::FbAgent>(arch, mofb::core::FbHyperparameters{}, reward_dim);
   agent->impl->set_threads(threads);
@@ -170,7 +158,7 @@ void mofb_agent_destroy(mofb_agent* agent) { delete agent; }
 mofb_status mofb_agent_set_threads(mofb_agent* agent, uint32_t num_threads) {
   return guarded(__func__, [&] {
     mofb::core::FbAgent& a = agent_ref(agent);
-    a.set_threads(thread_count(num_threads));
+    a.set_threads(mofb::capi::thread_count(num_threads, "num_threads"));
     return MOFB_OK;
   });
 }

@@ -4,7 +4,6 @@
 #include <cstring>
 #include <limits>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "capi/agent_handle.h"
@@ -35,7 +34,6 @@ constexpr std::size_t kFrontMetricsSize10 = sizeof(mofb_front_metrics);
 constexpr std::uint64_t kMaxCandidates = 1u << 22;       // pool + Gaussian latents
 constexpr std::uint64_t kMaxEpisodes = 1u << 20;         // per candidate, per pool, per evaluation
 constexpr std::uint64_t kMaxHorizon = 100000000;         // steps per episode
-constexpr std::uint32_t kMaxThreads = 1024;
 
 ExtractionJob& job_ref(mofb_job* job) {
   require_arg(job, "job");
@@ -77,7 +75,6 @@ mofb::core::ExtractionConfig config_from(const mofb_job_options& o) {
   require_at_most(o.eval_episodes, kMaxEpisodes, "opts->eval_episodes");
   require_at_most(o.horizon, kMaxHorizon, "opts->horizon");
   require_at_most(o.prescore_horizon, kMaxHorizon, "opts->prescore_horizon");
-  require_at_most(o.num_threads, kMaxThreads, "opts->num_threads");
   if (!(std::isfinite(o.pool_epsilon) && o.pool_epsilon >= 0.0 && o.pool_epsilon <= 1.0)) {
     fail(MOFB_EINVAL, "opts->pool_epsilon must be in [0, 1]");
   }
@@ -98,8 +95,7 @@ mofb::core::ExtractionConfig config_from(const mofb_job_options& o) {
   c.top_k = o.top_k;
   c.eval_episodes = o.eval_episodes;
   c.seed = o.seed;
-  const unsigned online = std::thread::hardware_concurrency();
-  c.threads = o.num_threads != 0 ? static_cast<int>(o.num_threads) : online == 0 ? 1 : static_cast<int>(online);
+  c.threads = mofb::capi::thread_count(o.num_threads, "opts->num_threads");
   c.gamma = o.gamma;
   c.tolerance = o.match_tolerance;
   return c;

@@ -5,9 +5,11 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <cstring>
 #include <new>
 #include <string>
+#include <thread>
 
 #include "core/util/error.h"
 #include "mofb.h"
@@ -79,6 +81,19 @@ inline std::size_t checked_product(std::size_t a, std::size_t b, const char* wha
     fail(MOFB_ERANGE, std::string(what) + " overflows size_t");
   }
   return a * b;
+}
+
+// An options struct's num_threads: 0 means one per online CPU; above 1024 fails with
+// MOFB_ERANGE naming `name`.
+inline int thread_count(std::uint32_t requested, const char* name) {
+  constexpr std::uint32_t kMaxThreads = 1024;
+  if (requested > kMaxThreads) {
+    fail(MOFB_ERANGE, std::string(name) + " is " + std::to_string(requested) + ", above the limit " +
+                          std::to_string(kMaxThreads));
+  }
+  if (requested != 0) return static_cast<int>(requested);
+  const unsigned online = std::thread::hardware_concurrency();
+  return online == 0 ? 1 : static_cast<int>(online);
 }
 
 // Reads a caller's versioned struct (struct_size first) into `out`, which holds the defaults.

@@ -16,6 +16,8 @@ namespace {
 
 constexpr std::uint64_t kDefaultHorizon = 1000;
 constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+// Reset-seed streams of the three kinds of rollouts (RolloutSpec::seed_purpose_index).
+constexpr std::uint64_t kEstimationSeeds = 0, kEvaluationSeeds = 1, kPrescoreSeeds = 2;
 
 double now_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -342,20 +344,8 @@ void ExtractionJob::execute(const ProgressFn& progress) {
         }
       } else if (!need.empty()) {
         report(progress, JobPhase::evaluate, 0, need.size(), steps, start);
-        std::vector<double> z(need.size() * d);
-        for (std::size_t k = 0; k < need.size(); ++k) {
-          std::copy_n(candidates_.data() + need[k] * d, d, z.data() + k * d);
-        }
-        RolloutSpec spec;
-        spec.episodes = config_.eval_episodes;
-        spec.horizon = horizon_;
-        spec.gamma = config_.gamma;
-        spec.seed = config_.seed;
-        spec.seed_purpose_index = 1;
-        const RolloutEngine engine(agent_, *env_, config_.threads, &cancel_);
-        const RolloutReturns out = engine.evaluate(z.data(), need.size(), spec, nullptr);
-        steps += out.env_steps;
-        total_env_steps_ += out.env_steps;
+        const RolloutReturns out =
+            roll_out(need, config_.eval_episodes, horizon_, kEvaluationSeeds, nullptr, steps);
         for (std::size_t k = 0; k < need.size(); ++k) {
           Estimate& e = estimates_[need[k]];
           e.eval.assign(out.undiscounted.begin() + k * reward_dim_, out.undiscounted.begin() + (k + 1) * reward_dim_);
@@ -471,30 +461,40 @@ void ExtractionJob::ensure_embedding_candidates(std::vector<std::size_t>& per_we
   }
 }
 
-void ExtractionJob::estimate(const std::vector<std::size_t>& which, std::uint64_t horizon,
-                             bool prescore, std::uint64_t& steps, const ProgressFn& progress,
-                             JobPhase phase, double start) {
-  if (which.empty()) return;
+RolloutReturns ExtractionJob::roll_out(const std::vector<std::size_t>& which, std::size_t episodes,
+                                      std::uint64_t horizon, std::uint64_t seeds,
+                                      const RolloutProgressFn& progress, std::uint64_t& steps) {
   const std::size_t d = agent_.z_dim();
   std::vector<double> z(which.size() * d);
   for (std::size_t k = 0; k < which.size(); ++k) {
     std::copy_n(candidates_.data() + which[k] * d, d, z.data() + k * d);
   }
   RolloutSpec spec;
-  spec.episodes = config_.episodes_per_candidate;
+  spec.episodes = episodes;
   spec.horizon = horizon;
   spec.gamma = config_.gamma;
   spec.seed = config_.seed;
-  spec.seed_purpose_index = prescore ? 2 : 0;
+  spec.seed_purpose_index = seeds;
   const RolloutEngine engine(agent_, *env_, config_.threads, &cancel_);
-  report(progress, phase, 0, which.size(), steps, start);
-  const RolloutReturns out =
-      engine.evaluate(z.data(), which.size(), spec, [&](std::size_t done, std::uint64_t so_far) {
-        report(progress, phase, done, which.size(), steps + so_far, start);
-        return true;
-      });
+  RolloutReturns out = engine.evaluate(z.data(), which.size(), spec, progress);
   steps += out.env_steps;
   total_env_steps_ += out.env_steps;
+  return out;
+}
+
+void ExtractionJob::estimate(const std::vector<std::size_t>& which, std::uint64_t horizon,
+                             bool prescore, std::uint64_t& steps, const ProgressFn& progress,
+                             JobPhase phase, double start) {
+  if (which.empty()) return;
+  report(progress, phase, 0, which.size(), steps, start);
+  const std::uint64_t before = steps;
+  const RolloutReturns out = roll_out(
+      which, config_.episodes_per_candidate, horizon, prescore ? kPrescoreSeeds : kEstimationSeeds,
+      [&](std::size_t done, std::uint64_t so_far) {
+        report(progress, phase, done, which.size(), before + so_far, start);
+        return true;
+      },
+      steps);
   for (std::size_t k = 0; k < which.size(); ++k) {
     Estimate& e = estimates_[which[k]];
     const auto row = out.undiscounted.begin() + static_cast<std::ptrdiff_t>(k * reward_dim_);

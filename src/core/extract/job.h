@@ -193,6 +193,10 @@ class ExtractionJob {
               std::uint64_t steps, double seconds);
   std::size_t add_candidates(const std::vector<double>& z);
   void ensure_embedding_candidates(std::vector<std::size_t>& per_weight, std::uint64_t& steps);
+  // Rolls out the candidates `which` and adds their env steps to `steps` and the lifetime count.
+  RolloutReturns roll_out(const std::vector<std::size_t>& which, std::size_t episodes,
+                          std::uint64_t horizon, std::uint64_t seeds,
+                          const RolloutProgressFn& progress, std::uint64_t& steps);
   void estimate(const std::vector<std::size_t>& which, std::uint64_t horizon, bool prescore,
                 std::uint64_t& steps, const ProgressFn& progress, JobPhase phase, double start);
   void resolve_utility(const std::vector<std::vector<std::size_t>>& choose_from, bool prescores);
