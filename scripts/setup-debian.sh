@@ -9,6 +9,8 @@ packages=(
   nlohmann-json3-dev zlib1g-dev            # checkpoint headers and checksums
   libcli11-dev                             # the CLI's command line
   libgtest-dev libgmock-dev libcmocka-dev  # test frameworks
+  swig python3-dev python3-numpy           # the Python bindings (numpy.i ships with numpy)
+  python3-pytest python3-matplotlib        # their tests, and mofb.plot / reproduce's figures
 )
 
 missing=()

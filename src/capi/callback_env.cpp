@@ -1,4 +1,5 @@
 // User-defined environments: a core Environment whose dynamics are C callbacks.
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,8 @@ class CallbackEnvironment final : public mofb::core::Environment {
 
   mofb::core::StepOutcome do_step(int action, double* obs, double* reward) override {
     int32_t terminated = 0;
+    // A step that pays only some objectives may write only those: the others are zero.
+    std::fill(reward, reward + spec().reward_dim, 0.0);
     int32_t truncated = 0;
     check(callbacks_.step(user_data_->get(), action, obs, spec().obs_dim, reward,
                           spec().reward_dim, &terminated, &truncated),

@@ -32,7 +32,8 @@ typedef struct mofb_env_callbacks {
   int MOFB_CALLBACK(reset)(void *user_data, uint64_t seed, double *obs_out, size_t obs_len);
 
   /* Required. Applies action and writes the next observation, the reward vector and the
-   * terminated / truncated flags (0 or non-zero; both are pre-set to 0). */
+   * terminated / truncated flags (0 or non-zero). The reward vector and both flags are pre-set
+   * to 0, so a step may write only the objectives it pays. */
   int MOFB_CALLBACK(step)(void *user_data, int32_t action, double *obs_out, size_t obs_len,
                           double *reward_out, size_t reward_len, int32_t *terminated_out,
                           int32_t *truncated_out);

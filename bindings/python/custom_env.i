@@ -1,0 +1,148 @@
+/*
+ * User-defined environments written in Python. mofb_py_env_create takes an adapter object
+ * with two methods (the mofb package's mofb.env._PythonEnvAdapter provides them around any
+ * Gymnasium-style object):
+ *   reset(seed: int) -> float64 array of obs_dim values
+ *   step(action: int) -> (float64 obs, float64 reward, bool terminated, bool truncated)
+ * The environment holds a reference to the adapter until it is destroyed. It has no clone
+ * callback, so an extraction job steps it in place, on the thread that runs the job.
+ */
+
+%{
+#include <vector>
+
+namespace mofb_py {
+
+// Copies a float64 array of exactly `len` values into `out`; else sets a Python error.
+static int copy_values(double* out, size_t len, PyObject* value, const char* what) {
+  int is_new = 0;
+  PyArrayObject* array = obj_to_array_contiguous_allow_conversion(value, NPY_DOUBLE, &is_new);
+  if (array == nullptr) return -1;
+  const size_t n = (size_t)PyArray_SIZE(array);
+  int rc = 0;
+  if (n != len) {
+    PyErr_Format(PyExc_ValueError, "%s has %zu values, expected %zu", what, n, len);
+    rc = -1;
+  } else if (n != 0) {
+    std::memcpy(out, PyArray_DATA(array), n * sizeof(double));
+  }
+  if (is_new) Py_DECREF(array);
+  return rc;
+}
+
+static int env_reset(void* user_data, uint64_t seed, double* obs_out, size_t obs_len) {
+  HeldGil gil;
+  PyObject* adapter = static_cast<PyObject*>(user_data);
+  PyObject* obs = PyObject_CallMethod(adapter, "reset", "K", (unsigned long long)seed);
+  if (obs == nullptr || copy_values(obs_out, obs_len, obs, "reset()'s observation") != 0) {
+    Py_XDECREF(obs);
+    capture_callback_exception(adapter);
+    return -1;
+  }
+  Py_DECREF(obs);
+  return 0;
+}
+
+static int env_step(void* user_data, int32_t action, double* obs_out, size_t obs_len,
+                    double* reward_out, size_t reward_len, int32_t* terminated_out,
+                    int32_t* truncated_out) {
+  HeldGil gil;
+  PyObject* adapter = static_cast<PyObject*>(user_data);
+  PyObject* result = PyObject_CallMethod(adapter, "step", "i", (int)action);
+  int rc = result == nullptr ? -1 : 0;
+  if (rc == 0 && !(PyTuple_Check(result) && PyTuple_GET_SIZE(result) == 4)) {
+    PyErr_SetString(PyExc_TypeError,
+                    "step() must return (observation, reward, terminated, truncated)");
+    rc = -1;
+  }
+  if (rc == 0) {
+    rc = copy_values(obs_out, obs_len, PyTuple_GET_ITEM(result, 0), "step()'s observation");
+  }
+  if (rc == 0) {
+    rc = copy_values(reward_out, reward_len, PyTuple_GET_ITEM(result, 1), "step()'s reward");
+  }
+  if (rc == 0) {
+    const int terminated = PyObject_IsTrue(PyTuple_GET_ITEM(result, 2));
+    const int truncated = PyObject_IsTrue(PyTuple_GET_ITEM(result, 3));
+    if (terminated < 0 || truncated < 0) {
+      rc = -1;
+    } else {
+      *terminated_out = terminated;
+      *truncated_out = truncated;
+    }
+  }
+  Py_XDECREF(result);
+  if (rc != 0) capture_callback_exception(adapter);
+  return rc;
+}
+
+static void env_destroy(void* user_data) {
+  if (!Py_IsInitialized()) return;  // the interpreter is gone: nothing left to release
+  HeldGil gil;
+  Py_DECREF(static_cast<PyObject*>(user_data));
+}
+
+}  // namespace mofb_py
+%}
+
+/* Runs with the GIL held: it reads Python objects. */
+%exception mofb_py_env_create {
+  $action
+}
+
+%feature("docstring") mofb_py_env_create
+"mofb_py_env_create(adapter, obs_dim, num_actions, reward_dim, max_steps, name, objective_names)
+    -> mofb_env: an environment whose reset/step call the adapter's methods.";
+
+%inline %{
+mofb_status mofb_py_env_create(mofb_env **out, PyObject *adapter, uint32_t obs_dim,
+                               uint32_t num_actions, uint32_t reward_dim, uint32_t max_steps,
+                               const char *name, PyObject *objective_names) {
+  mofb_bind_clear_error();
+  if (!PyObject_HasAttrString(adapter, "reset") || !PyObject_HasAttrString(adapter, "step")) {
+    mofb_bind::fail(MOFB_EINVAL, "adapter has no reset and step methods");
+    return MOFB_EINVAL;
+  }
+  std::vector<std::string> names;
+  std::vector<const char*> name_pointers;
+  if (objective_names != Py_None) {
+    PyObject* sequence = PySequence_Fast(objective_names, "objective_names must be a sequence");
+    if (sequence == nullptr) {
+      PyErr_Clear();
+      mofb_bind::fail(MOFB_EINVAL, "objective_names must be a sequence of strings or None");
+      return MOFB_EINVAL;
+    }
+    const Py_ssize_t n = PySequence_Fast_GET_SIZE(sequence);
+    for (Py_ssize_t i = 0; i < n; ++i) {
+      const char* text = PyUnicode_AsUTF8(PySequence_Fast_GET_ITEM(sequence, i));
+      if (text == nullptr) {
+        PyErr_Clear();
+        Py_DECREF(sequence);
+        mofb_bind::fail(MOFB_EINVAL, "objective_names[" + std::to_string(i) + "] is not a string");
+        return MOFB_EINVAL;
+      }
+      names.emplace_back(text);
+    }
+    Py_DECREF(sequence);
+    if (names.size() != reward_dim) {
+      mofb_bind::fail(MOFB_ERANGE, "objective_names has " + std::to_string(names.size()) +
+                                       " names, reward_dim is " + std::to_string(reward_dim));
+      return MOFB_ERANGE;
+    }
+    for (const std::string& s : names) name_pointers.push_back(s.c_str());
+  }
+  mofb_env_spec spec = MOFB_ENV_SPEC_INIT;
+  spec.obs_dim = obs_dim;
+  spec.num_actions = num_actions;
+  spec.reward_dim = reward_dim;
+  spec.max_steps = max_steps;
+  spec.name = name;
+  spec.objective_names = name_pointers.empty() ? NULL : name_pointers.data();
+  mofb_env_callbacks callbacks = MOFB_ENV_CALLBACKS_INIT;
+  callbacks.reset = mofb_py::env_reset;
+  callbacks.step = mofb_py::env_step;
+  callbacks.destroy = mofb_py::env_destroy;
+  Py_INCREF(adapter);  // released by env_destroy, also when the creation fails
+  return mofb_env_create_custom(out, &spec, &callbacks, adapter);
+}
+%}

@@ -1,0 +1,208 @@
+"""Multi-objective environments: libmofb's built-ins and your own Python ones.
+
+The conventions are MO-Gymnasium's: reset() returns (observation, info), step() returns
+(observation, vector_reward, terminated, truncated, info), and pareto_front(gamma) gives the
+known Pareto front of a benchmark.
+"""
+from __future__ import annotations
+
+from typing import Any, Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+
+from . import _arrays, capi
+
+_OBS_MODES = {"raw": capi.MOFB_OBS_RAW, "scaled": capi.MOFB_OBS_SCALED}
+
+
+def builtin_ids() -> List[str]:
+    """The ids of libmofb's built-in environments."""
+    return [capi.mofb_env_builtin_id(i) for i in range(capi.mofb_env_builtin_count())]
+
+
+def make(env_id: str, *, obs_mode: str = "raw", max_steps: int = 0) -> "Env":
+    """Creates a built-in environment, like gymnasium.make: "dst-convex", "dst-concave",
+    "dst-mirrored", "ftn-5", "ftn-6", "ftn-7" (or the MO-Gymnasium ids, such as
+    "deep-sea-treasure-v0"). obs_mode "scaled" gives coordinates in about [0, 1];
+    max_steps overrides the registered step limit (0 keeps it)."""
+    if not isinstance(env_id, str):
+        raise TypeError(f"env_id must be a str, not {type(env_id).__name__}")
+    if obs_mode not in _OBS_MODES:
+        raise ValueError(f"obs_mode is {obs_mode!r}, expected one of {sorted(_OBS_MODES)}")
+    options = capi.mofb_env_options()
+    options.obs_mode = _OBS_MODES[obs_mode]
+    options.max_steps = _arrays.count(max_steps, "max_steps")
+    return Env(capi.mofb_env_create(env_id, options))
+
+
+class _PythonEnvAdapter:
+    """Turns a Gymnasium-style object into the two methods the C callbacks call, with every
+    value checked: reset(seed) -> observation, step(action) -> (obs, reward, terminated,
+    truncated)."""
+
+    def __init__(self, env: Any, obs_dim: int, reward_dim: int):
+        self.env = env
+        self.obs_dim = obs_dim
+        self.reward_dim = reward_dim
+
+    def reset(self, seed: int) -> np.ndarray:
+        result = self.env.reset(seed=seed)
+        if isinstance(result, tuple) and len(result) == 2 and isinstance(result[1], dict):
+            result = result[0]
+        return _arrays.floats(result, "reset()'s observation", (self.obs_dim,))
+
+    def step(self, action: int) -> Tuple[np.ndarray, np.ndarray, bool, bool]:
+        result = self.env.step(action)
+        if not isinstance(result, tuple) or len(result) not in (4, 5):
+            raise TypeError("step() must return (observation, reward, terminated, truncated"
+                            "[, info]), not " + type(result).__name__)
+        obs = _arrays.floats(result[0], "step()'s observation", (self.obs_dim,))
+        reward = _arrays.floats(result[1], "step()'s reward", (self.reward_dim,))
+        return obs, reward, bool(result[2]), bool(result[3])
+
+
+def _dimension(explicit: Optional[int], env: Any, attribute: str, space: str, name: str,
+               from_space) -> int:
+    if explicit is not None:
+        return _arrays.count(explicit, name, minimum=1)
+    if hasattr(env, attribute):
+        return _arrays.count(getattr(env, attribute), name, minimum=1)
+    if hasattr(env, space):
+        return _arrays.count(int(from_space(getattr(env, space))), name, minimum=1)
+    raise ValueError(f"{name} is not given and the environment has neither .{attribute} nor "
+                     f".{space}")
+
+
+class Env:
+    """A multi-objective environment: continuous observations, discrete actions, vector rewards.
+
+    Create one with mofb.make(id) or Env.from_python(obj). Use it from one thread at a time.
+    """
+
+    def __init__(self, handle: Any):
+        self._handle = handle
+        spec = capi.mofb_env_get_spec(handle)
+        self.obs_dim: int = spec.obs_dim
+        self.num_actions: int = spec.num_actions
+        self.reward_dim: int = spec.reward_dim
+        self.max_steps: int = spec.max_steps
+        self.name: str = spec.name
+        self.objective_names: Tuple[str, ...] = tuple(
+            capi.mofb_env_objective_name(handle, i) for i in range(spec.reward_dim))
+
+    @classmethod
+    def from_python(cls, env: Any, *, obs_dim: Optional[int] = None,
+                    num_actions: Optional[int] = None, reward_dim: Optional[int] = None,
+                    max_steps: Optional[int] = None, name: Optional[str] = None,
+                    objective_names: Optional[Sequence[str]] = None) -> "Env":
+        """Wraps your own environment: any object with reset(seed=...) returning an
+        observation (or (observation, info)) and step(action) returning (observation,
+        reward vector, terminated, truncated[, info]).
+
+        Dimensions not given are read from the object: obs_dim / observation_space.shape[0],
+        num_actions / action_space.n, reward_dim / reward_space.shape[0], max_steps (0 = no
+        limit), name, objective_names. An exception raised by the object reaches whoever
+        called into the library (training, an extraction), with its traceback.
+        """
+        obs = _dimension(obs_dim, env, "obs_dim", "observation_space", "obs_dim",
+                         lambda s: s.shape[0])
+        actions = _dimension(num_actions, env, "num_actions", "action_space", "num_actions",
+                             lambda s: s.n)
+        rewards = _dimension(reward_dim, env, "reward_dim", "reward_space", "reward_dim",
+                             lambda s: s.shape[0])
+        steps = max_steps if max_steps is not None else getattr(env, "max_steps", 0)
+        label = name if name is not None else getattr(env, "name", type(env).__name__)
+        names = objective_names if objective_names is not None else getattr(env, "objective_names", None)
+        adapter = _PythonEnvAdapter(env, obs, rewards)
+        handle = capi.mofb_py_env_create(adapter, obs, actions, rewards,
+                                         _arrays.count(steps, "max_steps"), str(label),
+                                         None if names is None else [str(n) for n in names])
+        created = cls(handle)
+        created.unwrapped = env
+        return created
+
+    # --- Episodes --------------------------------------------------------------------------
+
+    def reset(self, seed: Optional[int] = None) -> Tuple[np.ndarray, Dict[str, Any]]:
+        """Starts an episode: (observation, info)."""
+        s = 0 if seed is None else _arrays.count(seed, "seed")
+        return capi.mofb_env_reset(self.obs_dim, self._live(), s), {}
+
+    def step(self, action: int) -> Tuple[np.ndarray, np.ndarray, bool, bool, Dict[str, Any]]:
+        """Applies an action: (observation, reward vector, terminated, truncated, info)."""
+        a = _arrays.index(action, "action", self.num_actions)
+        obs, reward, terminated, truncated = capi.mofb_env_step(self.obs_dim, self.reward_dim,
+                                                                self._live(), a)
+        return obs, reward, bool(terminated), bool(truncated), {}
+
+    @property
+    def episode_steps(self) -> int:
+        """Steps taken in the current episode."""
+        return capi.mofb_env_episode_steps(self._live())
+
+    # --- Description -----------------------------------------------------------------------
+
+    @property
+    def observation_bounds(self) -> Tuple[np.ndarray, np.ndarray]:
+        """(low, high) of the observation box; +-inf where unbounded."""
+        low, high = capi.mofb_env_obs_bounds(self.obs_dim, self.obs_dim, self._live())
+        return low, high
+
+    @property
+    def reward_bounds(self) -> Tuple[np.ndarray, np.ndarray]:
+        """(low, high) of the per-step reward vector."""
+        low, high = capi.mofb_env_reward_bounds(self.reward_dim, self.reward_dim, self._live())
+        return low, high
+
+    def pareto_front(self, gamma: float = 1.0, objectives: Optional[Sequence[int]] = None,
+                     nondominated: bool = True) -> np.ndarray:
+        """The known Pareto front of expected returns, as MO-Gymnasium's pareto_front(gamma):
+        an (n, k) array, k = len(objectives) or reward_dim. Raises NotSupportedError for a
+        user-defined environment."""
+        idx = None if objectives is None else _arrays.integers(objectives, "objectives", (None,),
+                                                               np.uint32)
+        flags = capi.MOFB_FRONT_NONDOMINATED if nondominated else 0
+        dim = self.reward_dim if idx is None else len(idx)
+        handle = self._live()
+        _, n = capi.mofb_env_reference_front(0, handle, float(gamma), idx, flags)
+        points, n = capi.mofb_env_reference_front(n * dim, handle, float(gamma), idx, flags)
+        return points.reshape(n, dim)
+
+    @property
+    def has_reference_front(self) -> bool:
+        try:
+            capi.mofb_env_reference_front(0, self._live(), 1.0, None, 0)
+            return True
+        except capi.NotSupportedError:
+            return False
+
+    def clone(self) -> "Env":
+        """An independent copy in its initial state (built-in environments only)."""
+        return Env(capi.mofb_env_clone(self._live()))
+
+    # --- Lifetime --------------------------------------------------------------------------
+
+    def close(self) -> None:
+        """Releases this object's hold on the environment (a job or agent that uses it keeps
+        it alive until it is done). Idempotent."""
+        self._handle = None
+
+    @property
+    def closed(self) -> bool:
+        return self._handle is None
+
+    def __enter__(self) -> "Env":
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        self.close()
+
+    def _live(self) -> Any:
+        if self._handle is None:
+            raise capi.StateError(f"the environment {self.name!r} is closed")
+        return self._handle
+
+    def __repr__(self) -> str:
+        state = " closed" if self._handle is None else ""
+        return (f"<mofb.Env {self.name!r}: obs_dim={self.obs_dim}, num_actions={self.num_actions}, "
+                f"objectives={list(self.objective_names)}, max_steps={self.max_steps}{state}>")

@@ -1,0 +1,375 @@
+"""Zero-shot Pareto extraction: from a frozen agent and an environment (the training layout
+or another with the same spaces), the Pareto front for any preferences, without learning.
+"""
+from __future__ import annotations
+
+import os
+import threading
+from dataclasses import dataclass, field
+from typing import Any, Callable, Dict, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from . import _arrays, capi
+from ._progress import StopRecorder
+from .agent import Agent
+from .env import Env
+
+STRATEGIES = {"pool": capi.MOFB_CANDIDATES_POOL_ONLY,
+              "pool+gaussian": capi.MOFB_CANDIDATES_POOL_PLUS_GAUSSIAN,
+              "pool+embedding": capi.MOFB_CANDIDATES_POOL_PLUS_EMBEDDING,
+              "embedding": capi.MOFB_CANDIDATES_EMBEDDING_ONLY}
+WEIGHT_SCHEMES = {"even": capi.MOFB_WEIGHTS_EVENLY_SPACED,
+                  "lattice": capi.MOFB_WEIGHTS_SIMPLEX_LATTICE,
+                  "random": capi.MOFB_WEIGHTS_RANDOM}
+PHASES = {capi.MOFB_PHASE_IDLE: "idle", capi.MOFB_PHASE_POOL: "pool",
+          capi.MOFB_PHASE_PRESCORE: "prescore", capi.MOFB_PHASE_ESTIMATE: "estimate",
+          capi.MOFB_PHASE_EVALUATE: "evaluate", capi.MOFB_PHASE_DONE: "done"}
+STATES = {capi.MOFB_JOB_IDLE: "idle", capi.MOFB_JOB_RUNNING: "running",
+          capi.MOFB_JOB_SUCCEEDED: "succeeded", capi.MOFB_JOB_FAILED: "failed",
+          capi.MOFB_JOB_CANCELED: "canceled"}
+_FRONTS = {"selected": capi.MOFB_FRONT_SELECTED, "archive": capi.MOFB_FRONT_ARCHIVE}
+_EXPORTS = {"json": capi.MOFB_EXPORT_JSON, "csv": capi.MOFB_EXPORT_CSV}
+
+Utility = Union[str, Callable[[np.ndarray, np.ndarray], float]]
+Progress = Optional[Callable[[Dict[str, Any]], Any]]
+
+# Option name -> (mofb_job_options field, converter).
+_OPTION_FIELDS = {
+    "pool_size": "pool_size", "pool_episodes": "pool_episodes", "pool_z_every": "pool_z_every",
+    "pool_epsilon": "pool_epsilon", "gaussians": "gaussian_count",
+    "episodes_per_candidate": "episodes_per_candidate", "horizon": "horizon",
+    "prescore_horizon": "prescore_horizon", "top_k": "top_k", "eval_episodes": "eval_episodes",
+    "threads": "num_threads", "seed": "seed", "gamma": "gamma",
+    "match_tolerance": "match_tolerance",
+}
+_FLOAT_OPTIONS = {"pool_epsilon", "gamma", "match_tolerance"}
+
+
+def _job_options(strategy: str, options: Dict[str, Any]) -> Any:
+    if strategy not in STRATEGIES:
+        raise ValueError(f"strategy is {strategy!r}, expected one of {sorted(STRATEGIES)}")
+    o = capi.mofb_job_options()
+    o.strategy = STRATEGIES[strategy]
+    for name, value in options.items():
+        if name not in _OPTION_FIELDS:
+            raise TypeError(f"unknown extraction option {name!r}; known: {sorted(_OPTION_FIELDS)}")
+        if name in _FLOAT_OPTIONS:
+            setattr(o, _OPTION_FIELDS[name], float(value))
+        else:
+            bits = 64 if name in ("horizon", "prescore_horizon", "seed") else 32
+            v = _arrays.count(value, name)
+            if v >= 1 << bits:
+                raise ValueError(f"{name} is {v}, above the limit {(1 << bits) - 1}")
+            setattr(o, _OPTION_FIELDS[name], v)
+    return o
+
+
+def _metrics_dict(m: Any) -> Dict[str, Any]:
+    return {"points": m.points, "has_reference": bool(m.has_reference),
+            "reference_size": m.reference_size, "recovered": m.recovered,
+            "hypervolume": m.hypervolume, "igd": m.igd, "igd_plus": m.igd_plus, "eum": m.eum,
+            "mul": m.mul, "sparsity": m.sparsity}
+
+
+@dataclass(frozen=True)
+class ExtractionResult:
+    """The results of one extraction run. Returns are undiscounted; fronts and weights are over
+    `objectives`, per-weight returns (estimated, evaluated) over all of the environment's."""
+
+    env: str
+    objectives: Tuple[int, ...]
+    objective_names: Tuple[str, ...]
+    weights: np.ndarray                 # (num_weights, k)
+    latents: np.ndarray                 # (num_weights, z_dim): the selected z per weight
+    estimated: np.ndarray               # (num_weights, reward_dim)
+    evaluated: np.ndarray               # (num_weights, reward_dim)
+    fronts: Dict[str, np.ndarray]       # "selected", "archive": (m, k)
+    metrics: Dict[str, Dict[str, Any]]  # "selected", "archive": recovered, hypervolume, ...
+    hv_reference: np.ndarray            # (k,)
+    reference_front: Optional[np.ndarray]  # (r, k) undiscounted, or None
+    info: Dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def selected_front(self) -> np.ndarray:
+        return self.fronts["selected"]
+
+    @property
+    def archive_front(self) -> np.ndarray:
+        return self.fronts["archive"]
+
+    @property
+    def recovered(self) -> int:
+        """Reference points the selected front recovers."""
+        return self.metrics["selected"]["recovered"]
+
+    def to_dict(self) -> Dict[str, Any]:
+        """Plain lists and numbers, e.g. for json.dump."""
+        def plain(v: Any) -> Any:
+            if isinstance(v, np.ndarray):
+                return v.tolist()
+            if isinstance(v, dict):
+                return {k: plain(x) for k, x in v.items()}
+            if isinstance(v, tuple):
+                return list(v)
+            return v
+        return {k: plain(getattr(self, k)) for k in self.__dataclass_fields__}
+
+    def __repr__(self) -> str:
+        m = self.metrics["selected"]
+        ref = f"{m['recovered']}/{m['reference_size']} recovered, " if m["has_reference"] else ""
+        return (f"<mofb.ExtractionResult {self.env}: {len(self.weights)} weights, "
+                f"{len(self.selected_front)} selected points, {ref}"
+                f"hypervolume {m['hypervolume']:.4g}>")
+
+
+class Job:
+    """An extraction job: candidates (B of visited observations, Gaussian latents, reward
+    embeddings), their rollouts, and per-weight selection; see docs/extraction.md.
+
+    Preferences (objectives, weights, utility, hypervolume reference) are late-bound: after a
+    run, changing them and running again reuses the cached returns, with no environment step
+    on a deterministic environment. The job keeps the agent and environment alive.
+    """
+
+    def __init__(self, agent: Agent, env: Env, *, strategy: str = "pool+gaussian", **options: Any):
+        if not isinstance(agent, Agent):
+            raise TypeError(f"agent must be a mofb.Agent, not {type(agent).__name__}")
+        if not isinstance(env, Env):
+            raise TypeError(f"env must be a mofb.Env, not {type(env).__name__}")
+        self._agent_handle = agent._live()
+        self._env_handle = env._live()
+        self._env_name = env.name
+        self._objective_names = env.objective_names
+        self._env = env
+        self._reward_dim = env.reward_dim
+        self._objectives: Tuple[int, ...] = tuple(range(env.reward_dim))
+        self._handle = capi.mofb_job_create(self._agent_handle, self._env_handle,
+                                            _job_options(strategy, options))
+        self._utility_fn: Optional[Callable[..., float]] = None
+        self._thread: Optional[threading.Thread] = None
+        self._thread_error: Optional[BaseException] = None
+        self._thread_result: Optional[ExtractionResult] = None
+        self._cancel_requested = False
+
+    # --- Preferences -------------------------------------------------------------------------
+
+    @property
+    def objectives(self) -> Tuple[int, ...]:
+        """The reward indices weights and fronts refer to (None sets all)."""
+        return self._objectives
+
+    @objectives.setter
+    def objectives(self, indices: Optional[Sequence[int]]) -> None:
+        idx = None if indices is None else _arrays.integers(indices, "objectives", (None,), np.uint32)
+        capi.mofb_job_set_objectives(self._live(), idx)
+        self._objectives = tuple(range(self._reward_dim)) if idx is None else tuple(int(i) for i in idx)
+
+    def set_weights(self, weights: Any) -> None:
+        """The weights: (num_weights, k) non-negative values, k = number of objectives."""
+        w = _arrays.floats(weights, "weights")
+        if w.ndim == 1:
+            w = w.reshape(1, -1)
+        _arrays.check_shape(w, (None, self.info["num_objectives"]), "weights")
+        capi.mofb_job_set_weights(self._live(), w, w.shape[0])
+
+    def generate_weights(self, count: int, scheme: str = "auto", seed: int = 0) -> None:
+        """scheme "even" (count weights, 2 objectives), "lattice" (count divisions per
+        objective), "random" (count Dirichlet(1) weights from seed), or "auto": "even" for 2
+        objectives, else "lattice"."""
+        if scheme == "auto":
+            scheme = "even" if len(self._objectives) == 2 else "lattice"
+        if scheme not in WEIGHT_SCHEMES:
+            raise ValueError(f"scheme is {scheme!r}, expected one of {sorted(WEIGHT_SCHEMES)}")
+        capi.mofb_job_generate_weights(self._live(), WEIGHT_SCHEMES[scheme],
+                                       _arrays.count(count, "count"), _arrays.count(seed, "seed"))
+
+    def set_utility(self, utility: Utility = "linear", reference: Optional[Sequence[float]] = None) -> None:
+        """"linear" (w . R), "chebyshev" (normalised automatically, or against the utopia point
+        `reference`), or a callable utility(returns, weight) -> float."""
+        if callable(utility):
+            if reference is not None:
+                raise TypeError("reference applies to the chebyshev utility only")
+            capi.mofb_job_set_utility_fn(self._live(), utility)
+            self._utility_fn = utility  # the C job borrows it
+            return
+        kinds = {"linear": capi.MOFB_UTILITY_LINEAR, "chebyshev": capi.MOFB_UTILITY_CHEBYSHEV}
+        if utility not in kinds:
+            raise ValueError(f"utility is {utility!r}, expected 'linear', 'chebyshev' or a callable")
+        ref = None if reference is None else _arrays.floats(reference, "reference", (None,))
+        capi.mofb_job_set_utility(self._live(), kinds[utility], ref)
+        self._utility_fn = None
+
+    def set_hv_reference(self, reference: Optional[Sequence[float]]) -> None:
+        """The hypervolume reference point (None = the environment's default)."""
+        ref = None if reference is None else _arrays.floats(reference, "reference", (None,))
+        capi.mofb_job_set_hv_reference(self._live(), ref)
+
+    # --- Running -----------------------------------------------------------------------------
+
+    def run(self, progress: Progress = None) -> ExtractionResult:
+        """Runs on this thread (the GIL is released meanwhile). progress(dict) gets phase, done,
+        total, env_steps, elapsed_seconds; returning True cancels (CanceledError)."""
+        self._require_not_started()
+        recorder = StopRecorder(progress)
+        capi.mofb_job_run(self._live(), recorder.callback)
+        return self.result()
+
+    def start(self, progress: Progress = None) -> "Job":
+        """Runs on a background thread; wait() returns the result or raises the run's error."""
+        self._require_not_started()
+        handle = self._live()
+        self._cancel_requested = False
+
+        def check_cancel(info: Dict[str, Any]) -> Any:
+            # A cancel() that came before the C run started is honoured at the first report.
+            return self._cancel_requested or (progress is not None and progress(info))
+
+        recorder = StopRecorder(check_cancel)
+
+        def body() -> None:
+            try:
+                capi.mofb_job_run(handle, recorder.callback)
+                self._thread_result = self.result()
+            except BaseException as error:  # handed to wait()
+                self._thread_error = error
+
+        self._thread_error = self._thread_result = None
+        self._thread = threading.Thread(target=body, name="mofb-job", daemon=True)
+        self._thread.start()
+        return self
+
+    def wait(self, timeout: Optional[float] = None) -> ExtractionResult:
+        """Waits for start()'s run: its result, or its exception. TimeoutError on timeout."""
+        if self._thread is None:
+            raise capi.StateError("the job was not started")
+        self._thread.join(timeout)
+        if self._thread.is_alive():
+            raise TimeoutError(f"the job is still running after {timeout} s")
+        self._thread = None
+        if self._thread_error is not None:
+            error, self._thread_error = self._thread_error, None
+            raise error
+        return self._thread_result
+
+    @property
+    def running(self) -> bool:
+        return self.state == "running"
+
+    def cancel(self) -> None:
+        """Asks a running job to stop (its run raises CanceledError). Safe from any thread."""
+        self._cancel_requested = True
+        capi.mofb_job_cancel(self._live())
+
+    @property
+    def progress(self) -> Dict[str, Any]:
+        """A snapshot of the current or last run's progress."""
+        p = capi.mofb_job_get_progress(self._live())
+        return {"phase": PHASES.get(p.phase, p.phase), "done": p.done, "total": p.total,
+                "env_steps": p.env_steps, "elapsed_seconds": p.elapsed_seconds}
+
+    @property
+    def state(self) -> str:
+        return STATES.get(capi.mofb_job_get_info(self._live()).state, "unknown")
+
+    @property
+    def info(self) -> Dict[str, Any]:
+        i = capi.mofb_job_get_info(self._live())
+        return {"state": STATES.get(i.state, i.state), "reward_dim": i.reward_dim,
+                "num_objectives": i.num_objectives, "num_weights": i.num_weights,
+                "z_dim": i.z_dim, "num_candidates": i.num_candidates,
+                "pool_observations": i.pool_observations, "total_env_steps": i.total_env_steps,
+                "last_run_env_steps": i.last_run_env_steps, "last_run_seconds": i.last_run_seconds}
+
+    # --- Results -------------------------------------------------------------------------------
+
+    def _front(self, which: str, k: int) -> np.ndarray:
+        handle = self._live()
+        _, n = capi.mofb_job_get_front(0, handle, _FRONTS[which])
+        points, n = capi.mofb_job_get_front(n * k, handle, _FRONTS[which])
+        return points.reshape(n, k)
+
+    def result(self) -> ExtractionResult:
+        """The last successful run's results (StateError before one or while running)."""
+        handle = self._live()
+        i = self.info
+        objectives = tuple(int(x) for x in capi.mofb_job_get_objectives(i["num_objectives"], handle))
+        k, n, d, r = len(objectives), i["num_weights"], i["z_dim"], i["reward_dim"]
+        weights = capi.mofb_job_get_weights(n * k, handle).reshape(n, k)
+        latents, estimated, evaluated = capi.mofb_job_get_selection(n * d, n * r, n * r, handle)
+        fronts = {name: self._front(name, k) for name in _FRONTS}
+        metrics = {name: _metrics_dict(capi.mofb_job_get_metrics(handle, code))
+                   for name, code in _FRONTS.items()}
+        reference = None
+        if metrics["selected"]["has_reference"]:
+            reference = self._env.pareto_front(1.0, objectives) if not self._env.closed else None
+        return ExtractionResult(
+            env=self._env_name, objectives=objectives,
+            objective_names=tuple(self._objective_names[o] for o in objectives),
+            weights=weights, latents=latents.reshape(n, d), estimated=estimated.reshape(n, r),
+            evaluated=evaluated.reshape(n, r), fronts=fronts, metrics=metrics,
+            hv_reference=capi.mofb_job_get_hv_reference(k, handle), reference_front=reference,
+            info={"num_candidates": i["num_candidates"], "pool_observations": i["pool_observations"],
+                  "env_steps": i["last_run_env_steps"], "seconds": i["last_run_seconds"]})
+
+    def export(self, path: Union[str, "os.PathLike[str]"], format: str = "json") -> None:
+        """Writes the last run's results atomically: "json" (everything) or "csv" (per weight)."""
+        if format not in _EXPORTS:
+            raise ValueError(f"format is {format!r}, expected 'json' or 'csv'")
+        capi.mofb_job_export(self._live(), os.fspath(path), _EXPORTS[format])
+
+    # --- Lifetime ------------------------------------------------------------------------------
+
+    def _require_not_started(self) -> None:
+        if self._thread is not None and self._thread.is_alive():
+            raise capi.StateError("the job is running: wait() for it first")
+
+    def close(self) -> None:
+        """Cancels a background run, waits for it, and releases the job. Idempotent."""
+        if self._handle is None:
+            return
+        if self._thread is not None:
+            capi.mofb_job_cancel(self._handle)
+            self._thread.join()
+            self._thread = None
+        self._handle = None
+
+    def __enter__(self) -> "Job":
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        self.close()
+
+    def _live(self) -> Any:
+        if self._handle is None:
+            raise capi.StateError("the job is closed")
+        return self._handle
+
+    def __repr__(self) -> str:
+        if self._handle is None:
+            return "<mofb.Job closed>"
+        i = self.info
+        return (f"<mofb.Job on {self._env_name!r}: {i['state']}, {i['num_objectives']} objectives, "
+                f"{i['num_weights']} weights, {i['num_candidates']} cached candidates>")
+
+
+def extract(agent: Agent, env: Env, *, weights: Union[int, Any, None] = None,
+            scheme: str = "auto", objectives: Optional[Sequence[int]] = None,
+            utility: Utility = "linear", reference: Optional[Sequence[float]] = None,
+            strategy: str = "pool+gaussian", progress: Progress = None,
+            **options: Any) -> ExtractionResult:
+    """One call: a Job on (agent, env) with these preferences, run once.
+
+    weights: None (the default set), a count (generated with `scheme`, see
+    Job.generate_weights), or an explicit (n, k) array. options are the
+    Job's (pool_size, pool_episodes, gaussians, horizon, threads, seed, gamma, ...).
+    """
+    with Job(agent, env, strategy=strategy, **options) as job:
+        if objectives is not None:
+            job.objectives = objectives
+        if isinstance(weights, (int, np.integer)) and not isinstance(weights, bool):
+            job.generate_weights(int(weights), scheme, options.get("seed", 0))
+        elif weights is not None:
+            job.set_weights(weights)
+        job.set_utility(utility, reference)
+        return job.run(progress)

@@ -1,0 +1,122 @@
+"""Environments written in Python: their errors reach the caller, and they pretrain and extract."""
+import traceback
+
+import numpy as np
+import pytest
+
+import mofb
+from conftest import Corridor, small_agent
+
+
+class FailingCorridor(Corridor):
+    """Raises from step() on its `fail_at`-th call."""
+
+    def __init__(self, fail_at):
+        super().__init__()
+        self.fail_at = fail_at
+
+    def step(self, action):
+        if self.steps + 1 == self.fail_at:
+            self.steps += 1
+            raise KeyError("the corridor flooded")
+        return super().step(action)
+
+
+def test_exception_in_step_reaches_the_caller_with_its_traceback():
+    env = mofb.Env.from_python(FailingCorridor(fail_at=2))
+    env.reset()
+    env.step(1)
+    with pytest.raises(KeyError, match="flooded") as caught:
+        env.step(1)
+    frames = [f.name for f in traceback.extract_tb(caught.value.__traceback__)]
+    assert "step" in frames  # the user's own frame is in the traceback
+    assert any("libmofb: mofb_env_step: callback 'step'" in n for n in caught.value.__notes__)
+
+
+def test_exception_during_training_stops_it_and_propagates():
+    env = mofb.Env.from_python(FailingCorridor(fail_at=50))
+    agent = mofb.Agent(env, encoding="raw", z_dim=8, f_hidden=16, b_hidden=16)
+    with pytest.raises(KeyError, match="flooded"):
+        agent.train(env, 1000)
+    assert agent.info["env_steps"] < 50
+
+
+def test_exception_in_reset_propagates():
+    class BadReset(Corridor):
+        def reset(self, seed=None, options=None):
+            raise RuntimeError(f"no reset for seed {seed}")
+
+    env = mofb.Env.from_python(BadReset())
+    with pytest.raises(RuntimeError, match="no reset for seed 9"):
+        env.reset(seed=9)
+
+
+@pytest.mark.parametrize("bad_obs, error", [
+    (np.zeros(3), ValueError),         # wrong length
+    ("abc", TypeError),                # not numbers
+    (np.array([1 + 2j]), TypeError),   # complex
+])
+def test_bad_observations_raise_value_or_type_errors(bad_obs, error):
+    class Bad(Corridor):
+        def step(self, action):
+            return bad_obs, np.zeros(2), False, False, {}
+
+    env = mofb.Env.from_python(Bad())
+    env.reset()
+    with pytest.raises(error):
+        env.step(0)
+
+
+def test_non_finite_reward_is_rejected_by_the_library():
+    class NanReward(Corridor):
+        def step(self, action):
+            return np.zeros(1), np.array([np.nan, 0.0]), False, False, {}
+
+    env = mofb.Env.from_python(NanReward())
+    env.reset()
+    with pytest.raises(mofb.CallbackError, match="NaN|non-finite|infinite"):
+        env.step(0)
+
+
+def test_wrong_step_tuple_is_a_type_error():
+    class Short(Corridor):
+        def step(self, action):
+            return np.zeros(1), np.zeros(2)
+
+    env = mofb.Env.from_python(Short())
+    env.reset()
+    with pytest.raises(TypeError, match="step\\(\\) must return"):
+        env.step(0)
+
+
+def test_library_enforces_the_step_limit_on_python_envs():
+    class Endless(Corridor):
+        def step(self, action):
+            return np.zeros(1), np.zeros(2), False, False, {}
+
+    env = mofb.Env.from_python(Endless(), max_steps=3)
+    env.reset()
+    assert [env.step(0)[3] for _ in range(3)] == [False, False, True]
+    with pytest.raises(mofb.StateError):
+        env.step(0)
+
+
+def test_python_env_is_pretrained_and_extracted():
+    corridor = Corridor()
+    env = mofb.Env.from_python(corridor, max_steps=12)
+    agent = small_agent(env, encoding="raw", steps=2500)
+    assert corridor.steps == 2500
+    result = mofb.extract(agent, env, weights=11, utility="chebyshev", pool_episodes=16,
+                          gaussians=256)
+    points = {tuple(p) for p in result.selected_front}
+    # Both ends of the corridor are Pareto-optimal: (1, 0) and (0, 2).
+    assert points == {(1.0, 0.0), (0.0, 2.0)}
+    assert result.reference_front is None and not result.metrics["selected"]["has_reference"]
+
+
+def test_exception_inside_an_extraction_propagates():
+    env = mofb.Env.from_python(FailingCorridor(fail_at=10**9))
+    agent = small_agent(env, encoding="raw", steps=600)
+    env.unwrapped.fail_at = env.unwrapped.steps + 20
+    with pytest.raises(KeyError, match="flooded"):
+        mofb.extract(agent, env, weights=5, pool_episodes=8, gaussians=16)

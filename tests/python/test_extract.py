@@ -1,0 +1,162 @@
+"""Extraction from Python: the pipeline, late binding, utilities, background runs, results."""
+import json
+import threading
+
+import numpy as np
+import pytest
+
+import mofb
+import mofb.plot
+from conftest import small_agent
+
+FAST = dict(pool_episodes=16, gaussians=256)
+
+
+def test_pretrain_then_extract_every_layout_zero_shot():
+    env = mofb.make("dst-convex")
+    agent = small_agent(env, seed=0, steps=5000)
+    for layout in ("dst-convex", "dst-concave", "dst-mirrored"):
+        result = mofb.extract(agent, mofb.make(layout), weights=41, utility="chebyshev",
+                              pool_episodes=64, gaussians=2048, threads=2)
+        m = result.metrics["selected"]
+        assert result.selected_front.shape[1] == 2 and m["reference_size"] == 10
+        assert m["recovered"] >= 4, (layout, m)
+        assert result.reference_front.shape == (10, 2)
+        assert m["hypervolume"] > 0 and np.isfinite(m["igd"])
+
+
+def test_result_arrays_and_dict(dst_agent):
+    result = mofb.extract(dst_agent, mofb.make("dst-convex"), weights=11, **FAST)
+    assert result.weights.shape == (11, 2)
+    assert result.latents.shape == (11, 16)
+    assert result.estimated.shape == result.evaluated.shape == (11, 2)
+    assert result.objectives == (0, 1) and result.objective_names == ("treasure", "time")
+    assert result.hv_reference.tolist() == [0.0, -25.0]
+    assert set(result.fronts) == {"selected", "archive"}
+    assert len(result.archive_front) >= 1
+    text = json.dumps(result.to_dict())
+    assert '"recovered"' in text and "ExtractionResult dst-convex: 11 weights" in repr(result)
+
+
+def test_late_binding_reuses_the_cached_returns(dst_agent):
+    with mofb.Job(dst_agent, mofb.make("dst-concave"), **FAST) as job:
+        job.generate_weights(11)
+        first = job.run()
+        assert first.info["env_steps"] > 0
+        job.generate_weights(41)
+        job.set_utility("chebyshev")
+        second = job.run()
+        assert second.info["env_steps"] == 0  # deterministic: no environment step
+        assert second.weights.shape == (41, 2)
+        job.set_weights([[0.5, 0.5], [1.0, 0.0]])
+        assert job.run().weights.tolist() == [[0.5, 0.5], [1.0, 0.0]]
+
+
+def test_python_utility_and_its_exception(dst_agent):
+    with mofb.Job(dst_agent, mofb.make("dst-convex"), **FAST) as job:
+        job.generate_weights(5)
+        calls = []
+
+        def treasure_only(returns, weight):
+            calls.append(1)
+            return float(returns[0])
+
+        job.set_utility(treasure_only)
+        result = job.run()
+        assert calls and np.all(result.evaluated[:, 0] == result.evaluated[0, 0])
+
+        def broken(returns, weight):
+            raise ArithmeticError("bad utility")
+
+        job.set_utility(broken)
+        with pytest.raises(ArithmeticError, match="bad utility"):
+            job.run()
+
+
+def test_objective_subset_on_fruit_tree():
+    env = mofb.make("ftn-5")
+    agent = small_agent(env, encoding="one_hot", steps=1500)
+    result = mofb.extract(agent, env, objectives=[2, 3], weights=11, **FAST)
+    assert result.objectives == (2, 3) and result.selected_front.shape[1] == 2
+    assert result.estimated.shape[1] == 6
+    assert result.reference_front.shape[1] == 2
+
+
+def test_background_run_progress_and_cancel(dst_agent):
+    job = mofb.Job(dst_agent, mofb.make("dst-convex"), pool_episodes=64, gaussians=20000)
+    phases = set()
+    job.start(progress=lambda p: phases.add(p["phase"]))
+    with pytest.raises(mofb.StateError):
+        job.run()  # already running
+    job.cancel()
+    with pytest.raises(mofb.CanceledError):
+        job.wait()
+    assert job.state == "canceled"
+    job.close()
+    with mofb.Job(dst_agent, mofb.make("dst-convex"), **FAST) as job:
+        result = job.start().wait(timeout=120)
+        assert result.metrics["selected"]["reference_size"] == 10
+        assert job.progress["phase"] == "done"
+
+
+def test_progress_returning_true_cancels(dst_agent):
+    with mofb.Job(dst_agent, mofb.make("dst-convex"), **FAST) as job:
+        with pytest.raises(mofb.CanceledError):
+            job.run(progress=lambda p: True)
+        with pytest.raises(mofb.StateError):
+            job.result()
+
+
+def test_cancel_from_another_thread(dst_agent):
+    with mofb.Job(dst_agent, mofb.make("dst-convex"), pool_episodes=64, gaussians=50000) as job:
+        timer = threading.Timer(0.2, job.cancel)
+        timer.start()
+        with pytest.raises(mofb.CanceledError):
+            job.run()
+        timer.join()
+
+
+def test_results_before_a_run_and_bad_preferences(dst_agent):
+    with mofb.Job(dst_agent, mofb.make("dst-convex"), **FAST) as job:
+        with pytest.raises(mofb.StateError):
+            job.result()
+        with pytest.raises(ValueError, match="weights has shape"):
+            job.set_weights(np.ones((3, 3)))
+        with pytest.raises(mofb.InvalidArgumentError):
+            job.set_weights([[-1.0, 0.5]])
+        with pytest.raises(mofb.RangeError):
+            job.objectives = [0, 5]
+        with pytest.raises(ValueError, match="scheme"):
+            job.generate_weights(5, "spiral")
+        with pytest.raises(ValueError, match="utility"):
+            job.set_utility("quadratic")
+    with pytest.raises(TypeError, match="unknown extraction option 'pool'"):
+        mofb.Job(dst_agent, mofb.make("dst-convex"), pool=3)
+    with pytest.raises(mofb.RangeError, match="pool_size \\+ opts->gaussian_count"):
+        mofb.Job(dst_agent, mofb.make("dst-convex"), gaussians=2**31)
+    with pytest.raises(mofb.InvalidArgumentError, match="observation or action space|obs_dim"):
+        mofb.Job(dst_agent, mofb.make("ftn-5"))
+
+
+def test_export_and_plot(tmp_path, dst_agent):
+    with mofb.Job(dst_agent, mofb.make("dst-convex"), **FAST) as job:
+        job.generate_weights(11)
+        result = job.run()
+        job.export(tmp_path / "r.json")
+        job.export(tmp_path / "r.csv", format="csv")
+    doc = json.loads((tmp_path / "r.json").read_text())
+    assert doc["format"] == "mofb-extraction-results" and len(doc["weights"]) == 11
+    assert len((tmp_path / "r.csv").read_text().splitlines()) == 12
+    figure = mofb.plot.fronts({"convex": result}, tmp_path / "fronts.png")
+    assert (tmp_path / "fronts.png").stat().st_size > 5000
+    assert figure.axes[0].get_xlabel() == "treasure"
+
+
+def test_job_keeps_agent_and_env_alive(dst_agent):
+    env = mofb.make("dst-convex")
+    agent = small_agent(env, steps=600)
+    job = mofb.Job(agent, env, **FAST)
+    agent.close()
+    env.close()
+    assert job.run().weights.shape[0] == 11  # the default weights
+    job.close()
