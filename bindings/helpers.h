@@ -53,6 +53,12 @@ inline bool same_length(size_t a_len, const char* a, size_t b_len, const char* b
   return false;
 }
 
+// Calls a distance indicator of (front, reference) with row counts derived from lengths.
+template <typename Indicator>
+mofb_status front_against_reference(Indicator indicator, double* out, const double* front,
+                                    size_t front_len, const double* reference,
+                                    size_t reference_len, size_t dim);
+
 }  // namespace mofb_bind
 #endif /* SWIG */
 
@@ -69,6 +75,22 @@ inline void mofb_bind_clear_error(void) { mofb_bind::error_slot().clear(); }
 #endif /* SWIG */
 
 /* --- Pareto toolkit: point sets as (values, values_len, dim) ------------------------------- */
+
+#ifndef SWIG
+template <typename Indicator>
+mofb_status mofb_bind::front_against_reference(Indicator indicator, double* out,
+                                               const double* front, size_t front_len,
+                                               const double* reference, size_t reference_len,
+                                               size_t dim) {
+  mofb_bind_clear_error();
+  size_t nf = 0, nr = 0;
+  if (!rows_of(&nf, front_len, dim, "front") ||
+      !rows_of(&nr, reference_len, dim, "reference")) {
+    return MOFB_ERANGE;
+  }
+  return indicator(out, front, nf, reference, nr, dim);
+}
+#endif /* SWIG */
 
 inline mofb_status mofb_bind_pareto_filter(double* out, size_t out_len, size_t* num_out,
                                            const double* points, size_t points_len, size_t dim) {
@@ -90,25 +112,15 @@ inline mofb_status mofb_bind_pareto_hypervolume(double* out, const double* point
 inline mofb_status mofb_bind_pareto_igd(double* out, const double* front, size_t front_len,
                                         const double* reference, size_t reference_len,
                                         size_t dim) {
-  mofb_bind_clear_error();
-  size_t nf = 0, nr = 0;
-  if (!mofb_bind::rows_of(&nf, front_len, dim, "front") ||
-      !mofb_bind::rows_of(&nr, reference_len, dim, "reference")) {
-    return MOFB_ERANGE;
-  }
-  return mofb_pareto_igd(out, front, nf, reference, nr, dim);
+  return mofb_bind::front_against_reference(mofb_pareto_igd, out, front, front_len, reference,
+                                            reference_len, dim);
 }
 
 inline mofb_status mofb_bind_pareto_igd_plus(double* out, const double* front, size_t front_len,
                                              const double* reference, size_t reference_len,
                                              size_t dim) {
-  mofb_bind_clear_error();
-  size_t nf = 0, nr = 0;
-  if (!mofb_bind::rows_of(&nf, front_len, dim, "front") ||
-      !mofb_bind::rows_of(&nr, reference_len, dim, "reference")) {
-    return MOFB_ERANGE;
-  }
-  return mofb_pareto_igd_plus(out, front, nf, reference, nr, dim);
+  return mofb_bind::front_against_reference(mofb_pareto_igd_plus, out, front, front_len,
+                                            reference, reference_len, dim);
 }
 
 inline mofb_status mofb_bind_pareto_eum(double* out, const double* front, size_t front_len,

@@ -7,9 +7,13 @@ if(MOFB_BUILD_TOOLS)
 endif()
 if(MOFB_BUILD_PYTHON AND MOFB_BUILD_TOOLS)
   add_subdirectory(python)
+  add_subdirectory(install)
 endif()
 if(MOFB_BUILD_EXAMPLES)
   add_test(NAME example_c_custom_env COMMAND mofb_example_custom_env)
   set_tests_properties(example_c_custom_env PROPERTIES PASS_REGULAR_EXPRESSION
     "always-right +steps= 4 +return = \\(fish 0.0, wood 5.0, fuel -4.0\\).*\\[truncated\\].*destroy: the environment was reset 3 times")
+  add_test(NAME example_c_extract_custom_env COMMAND mofb_example_extract_custom_env 3000)
+  set_tests_properties(example_c_extract_custom_env PROPERTIES PASS_REGULAR_EXPRESSION
+    "selected front \\(8 points\\).*recovered 8 of the 8 Pareto-optimal trade-offs")
 endif()

@@ -15,6 +15,9 @@
 #define SWIG_FILE_WITH_INIT
 %}
 
+/* Docstrings with each function's Python signature. */
+%feature("autodoc", "1");
+
 %include "runtime.i"
 %include "arrays.i"
 %include "callbacks.i"

@@ -2,9 +2,9 @@
 """A multi-objective environment written in Python, pretrained and extracted with libmofb.
 
 The "orchard": a picker walks along a row of trees, one step per hour. Each tree bears apples
-(objective 0) and pears (objective 1) in different amounts; picking ends the day. The Pareto
-front is the set of trees no other tree beats on both fruits, after the hours the walk costs
-(objective 2, here dropped by extracting over objectives 0 and 1 only).
+(objective 0) and pears (objective 1) in different amounts; picking ends the day. Walking costs
+hours (objective 2), which this example leaves out of the preferences by extracting over
+objectives 0 and 1: the Pareto front is then the trees no other tree beats on both fruits.
 
     /usr/bin/python3 examples/python/custom_env.py [--steps 6000]
 

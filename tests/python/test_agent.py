@@ -170,3 +170,30 @@ def test_closed_agent_and_repr(dst_agent):
         agent.act([0, 0], np.zeros(8))
     with pytest.raises(TypeError, match="mofb.Env"):
         mofb.Agent("dst-convex")
+
+
+def test_a_signal_handler_interrupts_training_promptly():
+    """Ctrl-C works: the library calls back into Python every few milliseconds, where pending
+    signal handlers run (SIGUSR1 stands in for SIGINT, so a late signal cannot end pytest)."""
+    import signal
+
+    class Interrupted(Exception):
+        pass
+
+    def handler(signum, frame):
+        raise Interrupted()
+
+    previous = signal.signal(signal.SIGUSR1, handler)
+    env = mofb.make("dst-convex")
+    agent = mofb.Agent(env, z_dim=8, f_hidden=16, b_hidden=16)
+    timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGUSR1))
+    try:
+        timer.start()
+        start = time.perf_counter()
+        with pytest.raises(Interrupted):
+            agent.train(env, 10**8)
+        assert time.perf_counter() - start < 5
+    finally:
+        timer.cancel()
+        signal.signal(signal.SIGUSR1, previous)
+    assert 0 < agent.info["env_steps"] < 10**8

@@ -120,3 +120,21 @@ def test_exception_inside_an_extraction_propagates():
     env.unwrapped.fail_at = env.unwrapped.steps + 20
     with pytest.raises(KeyError, match="flooded"):
         mofb.extract(agent, env, weights=5, pool_episodes=8, gaussians=16)
+
+
+def test_exception_on_a_library_thread_goes_to_the_unraisable_hook(monkeypatch):
+    """mofb_job_start runs the job on a thread libmofb owns: no Python caller waits there, so a
+    Python environment's exception is reported through sys.unraisablehook and the job fails
+    with the library's CallbackError (the mofb package's Job.start uses a Python thread and
+    re-raises instead)."""
+    import sys
+    seen = []
+    monkeypatch.setattr(sys, "unraisablehook", lambda u: seen.append(u.exc_value))
+    env = mofb.Env.from_python(FailingCorridor(fail_at=10**9))
+    agent = small_agent(env, encoding="raw", steps=600)
+    env.unwrapped.fail_at = env.unwrapped.steps + 5
+    job = mofb.capi.mofb_job_create(agent._handle, env._handle, None)
+    mofb.capi.mofb_job_start(job)
+    with pytest.raises(mofb.CallbackError, match="callback 'step'"):
+        mofb.capi.mofb_job_wait(job)
+    assert len(seen) == 1 and isinstance(seen[0], KeyError)

@@ -160,3 +160,22 @@ def test_job_keeps_agent_and_env_alive(dst_agent):
     env.close()
     assert job.run().weights.shape[0] == 11  # the default weights
     job.close()
+
+
+def test_progress_callback_may_call_into_the_library(dst_agent):
+    with mofb.Job(dst_agent, mofb.make("dst-convex"), **FAST) as job:
+        snapshots = []
+
+        def progress(p):
+            snapshots.append((job.progress["phase"], job.state, mofb.make("ftn-5").reward_dim))
+
+        job.run(progress)
+        assert snapshots and all(s[1] == "running" and s[2] == 6 for s in snapshots)
+
+
+def test_results_are_identical_for_any_thread_count(dst_agent):
+    runs = [mofb.extract(dst_agent, mofb.make("dst-concave"), weights=21, threads=t,
+                         pool_episodes=32, gaussians=1024) for t in (1, 2, 3)]
+    for other in runs[1:]:
+        assert np.array_equal(runs[0].latents, other.latents)
+        assert np.array_equal(runs[0].selected_front, other.selected_front)

@@ -7,15 +7,20 @@ from typing import Any, Callable, Dict, List, Optional, Sequence, Union
 import numpy as np
 
 from . import _arrays, capi
-from ._progress import StopRecorder
+from ._handle import HandleOwner
+from ._progress import Progress, ProgressRelay
 from .env import Env
 
 _ENCODINGS = {"raw": capi.MOFB_ENCODING_RAW, "scaled": capi.MOFB_ENCODING_SCALED,
               "one_hot": capi.MOFB_ENCODING_ONE_HOT}
 _ENCODING_NAMES = {v: k for k, v in _ENCODINGS.items()}
 
+# How often the library calls back into Python even without a progress callable, so that
+# Ctrl-C stops training promptly: every 256 env steps (a few ms), every 8 offline updates.
+_TRAIN_HEARTBEAT_STEPS = 256
+_OFFLINE_HEARTBEAT_UPDATES = 8
+
 PathLike = Union[str, "os.PathLike[str]"]
-Progress = Optional[Callable[[Dict[str, Any]], Any]]
 
 
 def _options(encoding: str, z_dim: int, f_hidden: int, b_hidden: int, seed: int,
@@ -43,7 +48,7 @@ def param_info() -> List[Dict[str, Any]]:
     return result
 
 
-class Agent:
+class Agent(HandleOwner):
     """A Forward-Backward agent. Pretrain it without rewards, then extract Pareto fronts from
     it (mofb.extract) for any preferences.
 
@@ -51,6 +56,8 @@ class Agent:
     checkpoint (one written by the C API or `mofb pretrain`). Queries may run from several
     threads at once while nobody trains the agent.
     """
+
+    _kind = "agent"
 
     def __init__(self, env: Env, *, encoding: str = "one_hot", z_dim: int = 100,
                  f_hidden: int = 128, b_hidden: int = 128, seed: int = 0, threads: int = 1,
@@ -102,11 +109,11 @@ class Agent:
         stops early. Returns the agent's info plus "stopped"."""
         if not isinstance(env, Env):
             raise TypeError(f"env must be a mofb.Env, not {type(env).__name__}")
-        recorder = StopRecorder(progress)
+        relay = ProgressRelay(progress, _arrays.count(report_every, "report_every"))
         stopped = self._run_stoppable(
-            recorder, lambda cb: capi.mofb_agent_train(
+            relay, lambda: capi.mofb_agent_train(
                 self._live(), env._live(), _arrays.count(steps, "steps"),
-                _arrays.count(report_every, "report_every"), cb))
+                relay.heartbeat(_TRAIN_HEARTBEAT_STEPS), relay))
         return {**self.info, "stopped": stopped}
 
     def add_transitions(self, obs: Any, actions: Any, next_obs: Any, terminals: Any) -> None:
@@ -124,21 +131,21 @@ class Agent:
     def train_offline(self, updates: int, *, report_every: int = 0,
                       progress: Progress = None) -> Dict[str, Any]:
         """Takes `updates` gradient updates on the stored transitions."""
-        recorder = StopRecorder(progress)
+        relay = ProgressRelay(progress, _arrays.count(report_every, "report_every"))
         stopped = self._run_stoppable(
-            recorder, lambda cb: capi.mofb_agent_train_offline(
+            relay, lambda: capi.mofb_agent_train_offline(
                 self._live(), _arrays.count(updates, "updates"),
-                _arrays.count(report_every, "report_every"), cb))
+                relay.heartbeat(_OFFLINE_HEARTBEAT_UPDATES), relay))
         return {**self.info, "stopped": stopped}
 
     @staticmethod
-    def _run_stoppable(recorder: StopRecorder, call: Callable[[Any], None]) -> bool:
+    def _run_stoppable(relay: ProgressRelay, call: Callable[[], None]) -> bool:
         try:
-            call(recorder.callback)
+            call()
         except capi.CanceledError:
-            if not recorder.stopped:
+            if not relay.stopped:
                 raise
-        return recorder.stopped
+        return relay.stopped
 
     # --- Queries -------------------------------------------------------------------------------
 
@@ -235,27 +242,6 @@ class Agent:
     @property
     def z_dim(self) -> int:
         return self.info["z_dim"]
-
-    # --- Lifetime ---------------------------------------------------------------------------------
-
-    def close(self) -> None:
-        """Releases this object's hold on the agent (jobs that use it keep it alive)."""
-        self._handle = None
-
-    @property
-    def closed(self) -> bool:
-        return self._handle is None
-
-    def __enter__(self) -> "Agent":
-        return self
-
-    def __exit__(self, *exc: Any) -> None:
-        self.close()
-
-    def _live(self) -> Any:
-        if self._handle is None:
-            raise capi.StateError("the agent is closed")
-        return self._handle
 
     def __repr__(self) -> str:
         if self._handle is None:

@@ -11,6 +11,7 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 from . import _arrays, capi
+from ._handle import HandleOwner
 
 _OBS_MODES = {"raw": capi.MOFB_OBS_RAW, "scaled": capi.MOFB_OBS_SCALED}
 
@@ -73,11 +74,13 @@ def _dimension(explicit: Optional[int], env: Any, attribute: str, space: str, na
                      f".{space}")
 
 
-class Env:
+class Env(HandleOwner):
     """A multi-objective environment: continuous observations, discrete actions, vector rewards.
 
     Create one with mofb.make(id) or Env.from_python(obj). Use it from one thread at a time.
     """
+
+    _kind = "environment"
 
     def __init__(self, handle: Any):
         self._handle = handle
@@ -179,28 +182,6 @@ class Env:
     def clone(self) -> "Env":
         """An independent copy in its initial state (built-in environments only)."""
         return Env(capi.mofb_env_clone(self._live()))
-
-    # --- Lifetime --------------------------------------------------------------------------
-
-    def close(self) -> None:
-        """Releases this object's hold on the environment (a job or agent that uses it keeps
-        it alive until it is done). Idempotent."""
-        self._handle = None
-
-    @property
-    def closed(self) -> bool:
-        return self._handle is None
-
-    def __enter__(self) -> "Env":
-        return self
-
-    def __exit__(self, *exc: Any) -> None:
-        self.close()
-
-    def _live(self) -> Any:
-        if self._handle is None:
-            raise capi.StateError(f"the environment {self.name!r} is closed")
-        return self._handle
 
     def __repr__(self) -> str:
         state = " closed" if self._handle is None else ""

@@ -11,7 +11,8 @@ from typing import Any, Callable, Dict, Optional, Sequence, Tuple, Union
 import numpy as np
 
 from . import _arrays, capi
-from ._progress import StopRecorder
+from ._handle import HandleOwner
+from ._progress import Progress, ProgressRelay
 from .agent import Agent
 from .env import Env
 
@@ -32,7 +33,6 @@ _FRONTS = {"selected": capi.MOFB_FRONT_SELECTED, "archive": capi.MOFB_FRONT_ARCH
 _EXPORTS = {"json": capi.MOFB_EXPORT_JSON, "csv": capi.MOFB_EXPORT_CSV}
 
 Utility = Union[str, Callable[[np.ndarray, np.ndarray], float]]
-Progress = Optional[Callable[[Dict[str, Any]], Any]]
 
 # Option name -> (mofb_job_options field, converter).
 _OPTION_FIELDS = {
@@ -123,7 +123,7 @@ class ExtractionResult:
                 f"hypervolume {m['hypervolume']:.4g}>")
 
 
-class Job:
+class Job(HandleOwner):
     """An extraction job: candidates (B of visited observations, Gaussian latents, reward
     embeddings), their rollouts, and per-weight selection; see docs/extraction.md.
 
@@ -131,6 +131,8 @@ class Job:
     run, changing them and running again reuses the cached returns, with no environment step
     on a deterministic environment. The job keeps the agent and environment alive.
     """
+
+    _kind = "job"
 
     def __init__(self, agent: Agent, env: Env, *, strategy: str = "pool+gaussian", **options: Any):
         if not isinstance(agent, Agent):
@@ -211,8 +213,7 @@ class Job:
         """Runs on this thread (the GIL is released meanwhile). progress(dict) gets phase, done,
         total, env_steps, elapsed_seconds; returning True cancels (CanceledError)."""
         self._require_not_started()
-        recorder = StopRecorder(progress)
-        capi.mofb_job_run(self._live(), recorder.callback)
+        capi.mofb_job_run(self._live(), ProgressRelay(progress, every=None))
         return self.result()
 
     def start(self, progress: Progress = None) -> "Job":
@@ -225,11 +226,11 @@ class Job:
             # A cancel() that came before the C run started is honoured at the first report.
             return self._cancel_requested or (progress is not None and progress(info))
 
-        recorder = StopRecorder(check_cancel)
+        relay = ProgressRelay(check_cancel, every=None)
 
         def body() -> None:
             try:
-                capi.mofb_job_run(handle, recorder.callback)
+                capi.mofb_job_run(handle, relay)
                 self._thread_result = self.result()
             except BaseException as error:  # handed to wait()
                 self._thread_error = error
@@ -333,17 +334,6 @@ class Job:
             self._thread.join()
             self._thread = None
         self._handle = None
-
-    def __enter__(self) -> "Job":
-        return self
-
-    def __exit__(self, *exc: Any) -> None:
-        self.close()
-
-    def _live(self) -> Any:
-        if self._handle is None:
-            raise capi.StateError("the job is closed")
-        return self._handle
 
     def __repr__(self) -> str:
         if self._handle is None:
