@@ -27,8 +27,10 @@ swig_add_library(mofb_python_capi
   OUTPUT_DIR ${MOFB_PYTHON_PACKAGE_DIR}
   OUTFILE_DIR ${CMAKE_CURRENT_BINARY_DIR}/python
   SOURCES python/capi.i)
+# _capi.cpython-311-x86_64-linux-gnu.so: the name Debian's python3 and dh_python expect.
 set_target_properties(mofb_python_capi PROPERTIES
   OUTPUT_NAME capi
+  SUFFIX .${Python3_SOABI}.so
   LIBRARY_OUTPUT_DIRECTORY ${MOFB_PYTHON_PACKAGE_DIR})
 target_include_directories(mofb_python_capi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mofb_python_capi PRIVATE mofb::mofb Python3::Module Python3::NumPy)

@@ -26,6 +26,8 @@
     $1 = $2 != 0 ? (T *)array_data(array) : NULL;
   }
 }
+%typemap(doc) (const T *MOFB_IN, size_t MOFB_IN_LEN) "$1_name: array-like of T";
+%typemap(doc) (T *MOFB_OUT, size_t MOFB_OUT_LEN) "$1_name: int, the length of the returned T array";
 %typemap(freearg) (const T *MOFB_IN, size_t MOFB_IN_LEN) {
   if (is_new_object$argnum && array$argnum != NULL) {
     Py_DECREF(array$argnum);

@@ -16,7 +16,7 @@
 %}
 
 /* Docstrings with each function's Python signature. */
-%feature("autodoc", "1");
+%feature("autodoc", "3");
 
 %include "runtime.i"
 %include "arrays.i"

@@ -23,7 +23,8 @@ _STYLES = (
 def draw_front(ax: Any, result: ExtractionResult, objectives: Tuple[int, int] = (0, 1),
                show_archive: bool = True, title: Optional[str] = None) -> Any:
     """Draws the reference, archive and selected fronts of `result` on `ax`, over two of its
-    objectives (positions in result.objectives)."""
+    objectives (positions in result.objectives), titled `title` (default: the environment)
+    with the weights and the recovery count."""
     a, b = (_arrays.index(objectives[0], "objectives[0]", len(result.objectives)),
             _arrays.index(objectives[1], "objectives[1]", len(result.objectives)))
     sets = {"reference": result.reference_front,
@@ -39,8 +40,8 @@ def draw_front(ax: Any, result: ExtractionResult, objectives: Tuple[int, int] = 
     ax.legend(loc="best", fontsize=8)
     m = result.metrics["selected"]
     recovered = f", {m['recovered']}/{m['reference_size']} recovered" if m["has_reference"] else ""
-    ax.set_title(title if title is not None else f"{result.env}: {len(result.weights)} weights{recovered}",
-                 fontsize=10)
+    ax.set_title(f"{title if title is not None else result.env}: {len(result.weights)} weights"
+                 f"{recovered}", fontsize=10)
     return ax
 
 
