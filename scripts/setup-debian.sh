@@ -11,6 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libcmocka-dev  # test frameworks
   swig python3-dev python3-numpy           # the Python bindings (numpy.i ships with numpy)
   python3-pytest python3-matplotlib        # their tests, and mofb.plot / reproduce's figures
+  abigail-tools                            # the ABI gate (abidw, abidiff)
 )
 
 missing=()

@@ -23,10 +23,15 @@ add_executable(mofb_core_tests
   test_fb_checkpoint.cpp
   test_fb_goal_reaching.cpp
   test_extract_job.cpp
+  test_versioned_structs.cpp
 )
 target_link_libraries(mofb_core_tests PRIVATE mofb_core GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(mofb_core_tests PRIVATE
   MOFB_REFDATA_DIR="${PROJECT_SOURCE_DIR}/tests/data/refdata")
 target_compile_options(mofb_core_tests PRIVATE -Wall -Wextra)
+# test_versioned_structs.cpp tests the C shims' struct_size rules (capi/guard.h), which use
+# the public header's status codes.
+target_include_directories(mofb_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/include
+                           ${PROJECT_BINARY_DIR}/include)
 include(GoogleTest)
 gtest_discover_tests(mofb_core_tests TEST_PREFIX "core.")

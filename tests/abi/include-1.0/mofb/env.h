@@ -1,0 +1,187 @@
+/*
+ * libmofb — multi-objective environments.
+ *
+ * A mofb_env is one episodic environment with a continuous observation vector, a discrete
+ * action set and a vector reward. libmofb ships the Deep Sea Treasure and Fruit Tree Navigation
+ * benchmarks (MO-Gymnasium 1.3.2 semantics); users add their own through the callback table in
+ * <mofb/sys/env_impl.h>, and such an environment works everywhere a built-in one does.
+ *
+ * Episodes: mofb_env_reset() starts one; mofb_env_step() advances it. An episode ends when a
+ * step reports terminated (a true terminal state) or truncated (the step limit was reached);
+ * stepping again before the next reset fails with MOFB_ESTATE.
+ *
+ * Ownership: a mofb_env returned through `out` belongs to the caller, who releases it with
+ * mofb_env_destroy(). Strings returned as `const char *` are owned by the environment (or are
+ * static) and stay valid until the environment is destroyed.
+ *
+ * Thread-safety: an environment is not internally synchronised. Use each one from one thread at
+ * a time; different environments may be used concurrently from different threads. The
+ * functions that take no environment (listing ids, options init) are always thread-safe.
+ */
+#ifndef MOFB_ENV_H
+#define MOFB_ENV_H
+
+#include "common.h"
+#include "errors.h"
+
+MOFB_BEGIN_DECL
+
+/* An environment instance (opaque). */
+typedef struct mofb_env mofb_env;
+
+/* How built-in environments encode observations. */
+typedef enum mofb_obs_mode {
+  /* Raw grid coordinates, e.g. DST [row, col] and Fruit Tree [row, position]. */
+  MOFB_OBS_RAW = 0,
+  /* Coordinates scaled to about [0, 1]: DST [row, col] * 0.1 (MO-Gymnasium's float_state, so
+   * the mirrored map's column reaches 1.9); Fruit Tree [row / depth, position / (2^depth - 1)]. */
+  MOFB_OBS_SCALED = 1
+} mofb_obs_mode;
+
+/* Options for creating a built-in environment. Initialise with MOFB_ENV_OPTIONS_INIT or
+ * mofb_env_options_init(); fields are only ever appended. */
+typedef struct mofb_env_options {
+  uint32_t struct_size; /* sizeof(mofb_env_options) as compiled by the caller           */
+  int32_t obs_mode;     /* a mofb_obs_mode; default MOFB_OBS_RAW                          */
+  uint32_t max_steps;   /* episode step limit; 0 = the registered one (DST 100, FTN none) */
+} mofb_env_options;
+
+#define MOFB_ENV_OPTIONS_INIT { (uint32_t)sizeof(mofb_env_options), MOFB_OBS_RAW, 0u }
+
+/* Fills `opts` with the defaults. struct_size must be the caller's sizeof(mofb_env_options);
+ * older (smaller) published sizes are accepted. */
+MOFB_API mofb_status mofb_env_options_init(mofb_env_options *opts, size_t struct_size);
+
+/* The shape of an environment. Returned by mofb_env_get_spec() and used to declare a
+ * user-defined environment (see <mofb/sys/env_impl.h>). Fields are only ever appended. */
+typedef struct mofb_env_spec {
+  uint32_t struct_size;  /* sizeof(mofb_env_spec) as compiled by the caller                  */
+  uint32_t obs_dim;      /* length of an observation vector (>= 1)                           */
+  uint32_t num_actions;  /* actions are 0 .. num_actions - 1 (>= 1)                          */
+  uint32_t reward_dim;   /* number of objectives (>= 1)                                      */
+  uint32_t max_steps;    /* step limit after which an episode is truncated; 0 = no limit     */
+  const char *name;      /* environment id; may be NULL for a user-defined one ("custom")    */
+  /* reward_dim objective names; may be NULL for a user-defined one ("objective_0", ...).
+   * Copied by mofb_env_create_custom(); borrowed from the environment in mofb_env_get_spec(). */
+  const char *const *objective_names;
+} mofb_env_spec;
+
+#define MOFB_ENV_SPEC_INIT { (uint32_t)sizeof(mofb_env_spec), 0u, 0u, 0u, 0u, NULL, NULL }
+
+/* Fills `spec` with zero dimensions and NULL names. */
+MOFB_API mofb_status mofb_env_spec_init(mofb_env_spec *spec, size_t struct_size);
+
+/* --- Built-in environments --------------------------------------------------------------- */
+
+/* Number of built-in environment ids ("dst-convex", "dst-concave", "dst-mirrored", "ftn-5",
+ * "ftn-6", "ftn-7"). Thread-safe. */
+MOFB_API size_t mofb_env_builtin_count(void);
+
+/* The index-th built-in id, in the order above. *out is static storage. Fails with
+ * MOFB_ERANGE when index >= mofb_env_builtin_count(). Thread-safe. */
+MOFB_API mofb_status mofb_env_builtin_id(const char **out, size_t index);
+
+/* Creates a built-in environment by id. The MO-Gymnasium ids are accepted as aliases:
+ * "deep-sea-treasure-v0" (dst-convex), "deep-sea-treasure-concave-v0",
+ * "deep-sea-treasure-mirrored-v0" and "fruit-tree-v0" (ftn-6). `opts` may be NULL for the
+ * defaults. Unknown ids fail with MOFB_ENOTFOUND. On failure *out is set to NULL. */
+MOFB_API mofb_status mofb_env_create(mofb_env **out, const char *id,
+                                     const mofb_env_options *opts);
+
+/* Creates an independent copy of `env` in its initial (not yet reset) state. A user-defined
+ * environment can be cloned only when it provides the `clone` callback (else MOFB_ENOTSUP). */
+MOFB_API mofb_status mofb_env_clone(mofb_env **out, const mofb_env *env);
+
+/* Destroys an environment. NULL is a no-op. */
+MOFB_API void mofb_env_destroy(mofb_env *env);
+
+/* --- Description ------------------------------------------------------------------------- */
+
+/* Writes the environment's dimensions and names into *out. The `name` and `objective_names`
+ * pointers are borrowed from `env`. out->struct_size must be set by the caller (use
+ * MOFB_ENV_SPEC_INIT); only the fields that fit in it are written. */
+MOFB_API mofb_status mofb_env_get_spec(mofb_env_spec *out, const mofb_env *env);
+
+/* Writes the name of objective `index` (0-based, < reward_dim) into *out (borrowed). */
+MOFB_API mofb_status mofb_env_objective_name(const char **out, const mofb_env *env,
+                                             size_t index);
+
+/* Writes the observation box bounds: obs_dim values into each of low_out and high_out
+ * (len must equal obs_dim). Unbounded coordinates are -/+ infinity (user-defined
+ * environments are unbounded). */
+MOFB_API mofb_status mofb_env_obs_bounds(double *low_out, double *high_out, size_t len,
+                                         const mofb_env *env);
+
+/* Writes the per-step reward bounds: reward_dim values into each of low_out and high_out. */
+MOFB_API mofb_status mofb_env_reward_bounds(double *low_out, double *high_out, size_t len,
+                                            const mofb_env *env);
+
+/* --- Episodes ---------------------------------------------------------------------------- */
+
+/* Starts an episode and writes the first observation (obs_len must equal obs_dim). The seed
+ * is passed to a user-defined environment's reset; the built-ins are deterministic. */
+MOFB_API mofb_status mofb_env_reset(double *obs_out, size_t obs_len, mofb_env *env,
+                                    uint64_t seed);
+
+/* Applies `action` (0 .. num_actions - 1) and writes the next observation (obs_len ==
+ * obs_dim), the vector reward (reward_len == reward_dim), and whether the episode terminated
+ * or was truncated (0 or 1; either pointer may be NULL). As in Gymnasium's TimeLimit, the step
+ * that reaches max_steps reports truncated = 1 even when it also terminates.
+ * Fails with MOFB_ESTATE before the first reset and after the episode ended. */
+MOFB_API mofb_status mofb_env_step(double *obs_out, size_t obs_len, double *reward_out,
+                                   size_t reward_len, int32_t *terminated_out,
+                                   int32_t *truncated_out, mofb_env *env, int32_t action);
+
+/* Resets num_envs environments with the same dimensions (else MOFB_EINVAL); environment i
+ * gets seed `seed + i` and writes its observation at obs_out[i * obs_dim]. obs_len must equal
+ * num_envs * obs_dim. Arguments are validated before any environment is reset; if a reset
+ * then fails, the earlier environments have already been reset. */
+MOFB_API mofb_status mofb_env_reset_batch(double *obs_out, size_t obs_len,
+                                          mofb_env *const *envs, size_t num_envs,
+                                          uint64_t seed);
+
+/* Steps num_envs environments with the same dimensions (else MOFB_EINVAL), each listed once
+ * and each with a running episode, environment i with actions[i]. Outputs are
+ * laid out row by row: obs_out holds num_envs * obs_dim values, reward_out num_envs *
+ * reward_dim, and terminated_out / truncated_out (each may be NULL) flags_len == num_envs
+ * flags. All arguments are validated before any environment is stepped; if an environment
+ * then fails, the earlier ones have already advanced. */
+MOFB_API mofb_status mofb_env_step_batch(double *obs_out, size_t obs_len, double *reward_out,
+                                         size_t reward_len, int32_t *terminated_out,
+                                         int32_t *truncated_out, size_t flags_len,
+                                         mofb_env *const *envs, size_t num_envs,
+                                         const int32_t *actions, size_t actions_len);
+
+/* Number of steps taken in the current episode (0 right after reset). */
+MOFB_API mofb_status mofb_env_episode_steps(uint64_t *out, const mofb_env *env);
+
+/* --- Reference Pareto fronts ------------------------------------------------------------- */
+
+/* Flags for mofb_env_reference_front(). */
+#define MOFB_FRONT_NONDOMINATED 0x1u /* keep only the non-dominated points (duplicates removed) */
+
+/*
+ * The environment's known Pareto front of expected returns, as MO-Gymnasium's
+ * pareto_front(gamma) gives it: gamma = 1 is undiscounted; any gamma in (0, 1] discounts each
+ * point as the return of its shortest path would be discounted.
+ *
+ * objectives / num_objectives select and order a subset of reward indices (each < reward_dim,
+ * no repeats); NULL and 0 mean all objectives in order. With MOFB_FRONT_NONDOMINATED in
+ * `flags` the projected points are filtered to their non-dominated set (the first occurrence
+ * of each point is kept, in order); otherwise every reference point is returned in the stored
+ * order.
+ *
+ * Output: *num_points_out receives the number of points; points_out receives them row by row
+ * (num_points * dim values, dim = num_objectives or reward_dim). Pass points_out = NULL and
+ * points_len = 0 to query the count only; a too-small points_len fails with MOFB_ERANGE and
+ * still sets *num_points_out. A user-defined environment has no reference front
+ * (MOFB_ENOTSUP).
+ */
+MOFB_API mofb_status mofb_env_reference_front(double *points_out, size_t points_len,
+                                              size_t *num_points_out, const mofb_env *env,
+                                              double gamma, const uint32_t *objectives,
+                                              size_t num_objectives, uint32_t flags);
+
+MOFB_END_DECL
+
+#endif /* MOFB_ENV_H */

@@ -1,0 +1,282 @@
+/*
+ * Zero-shot Pareto extraction jobs: from one frozen FB agent and an environment with the
+ * agent's observation and action spaces (the training layout or another one), an
+ * approximation of the Pareto front for any set of preferences, with no learning.
+ *
+ * A job (docs/extraction.md):
+ *  (i)   builds candidate latents: B(o) of observations o that reward-free rollouts in the
+ *        job's environment visit, optionally normalised Gaussian latents, optionally the
+ *        reward embedding z_r of each weight;
+ *  (ii)  estimates every candidate's vector return (over all of the environment's objectives)
+ *        by rollouts of its greedy policy, optionally in two stages (a short prescore, then
+ *        full rollouts of each weight's top k);
+ *  (iii) selects for each weight the candidate of highest utility and evaluates it with fresh
+ *        episodes (on a deterministic environment, the estimate is already exact);
+ *  (iv)  reports the *selected* front (non-dominated per-weight selections) and the *archive*
+ *        front (non-dominated over every evaluated candidate), with metrics against the
+ *        environment's reference front when it has one.
+ *
+ * Late binding: candidates' returns are cached in the job. After a run, new weights, a new
+ * objective subset, a new utility or a new hypervolume reference point take effect on the next
+ * mofb_job_run(), which then performs no environment step (mofb_job_info.last_run_env_steps
+ * says so) unless it needs new candidates or evaluations: reward embeddings of new weights
+ * (the embedding strategies), top-k refinements of new weights (two-stage prescoring), or fresh
+ * evaluation episodes of newly selected candidates on a stochastic environment.
+ *
+ * Ownership and threads: the job borrows the agent, which must outlive it and must not be
+ * trained, loaded into or destroyed while the job exists. The environment is cloned at creation
+ * when it can be (then the caller's handle may be destroyed at once); a user-defined
+ * environment without a clone callback is used in place and must outlive the job. Candidate
+ * rollouts run on the job's threads, each on its own environment copy: a user-defined
+ * environment's callbacks may then run on several threads at once, on different copies.
+ * Results are bit-identical for any thread count. Progress and utility callbacks run on the
+ * thread that runs the job (the caller's for mofb_job_run, a background thread after
+ * mofb_job_start). While a job runs in the background, only mofb_job_wait, mofb_job_cancel,
+ * mofb_job_get_progress, mofb_job_get_info and mofb_job_destroy may be called on it; other
+ * calls fail with MOFB_ESTATE.
+ */
+#ifndef MOFB_EXTRACT_H
+#define MOFB_EXTRACT_H
+
+#include "mofb/common.h"
+#include "mofb/errors.h"
+#include "mofb/env.h"
+#include "mofb/agent.h"
+
+MOFB_BEGIN_DECL
+
+typedef struct mofb_job mofb_job;
+
+/* Where candidate latents come from. */
+typedef enum mofb_candidate_strategy {
+  MOFB_CANDIDATES_POOL_ONLY = 0,           /* B(o) of visited observations                */
+  MOFB_CANDIDATES_POOL_PLUS_GAUSSIAN = 1,  /* ... plus gaussian_count Gaussian latents     */
+  MOFB_CANDIDATES_POOL_PLUS_EMBEDDING = 2, /* ... plus z_r of each weight                  */
+  MOFB_CANDIDATES_EMBEDDING_ONLY = 3       /* z_r of each weight: plain FB reward inference */
+} mofb_candidate_strategy;
+
+typedef struct mofb_job_options {
+  uint32_t struct_size;            /* sizeof(mofb_job_options) as compiled by the caller       */
+  int32_t strategy;                /* a mofb_candidate_strategy; default POOL_PLUS_GAUSSIAN    */
+  uint32_t pool_size;              /* distinct visited observations embedded; default 256      */
+  uint32_t pool_episodes;          /* reward-free rollouts that visit them; default 64         */
+  uint32_t pool_z_every;           /* they resample z every k steps; 0 (default) = per episode */
+  double pool_epsilon;             /* their random-action rate; default 0.2                    */
+  uint32_t gaussian_count;         /* Gaussian candidates; default 256                         */
+  uint32_t episodes_per_candidate; /* estimation episodes; default 1 (always 1 when the
+                                    * environment is deterministic)                            */
+  uint64_t horizon;                /* step limit per episode; 0 (default) = the environment's
+                                    * max_steps, or 1000 if it has none                        */
+  uint64_t prescore_horizon;       /* > 0 and < horizon: two-stage estimation; default 0       */
+  uint32_t top_k;                  /* candidates refined per weight when two-stage; default 8  */
+  uint32_t eval_episodes;          /* fresh evaluation episodes per selection; default 1       */
+  uint32_t num_threads;            /* 0 = one per online CPU; default 1                        */
+  uint64_t seed;                   /* every random choice derives from it; default 0           */
+  double gamma;                    /* discount of the returns behind hypervolumes; default 0.99 */
+  double match_tolerance;          /* per-coordinate tolerance of a recovered reference point
+                                    * (undiscounted returns); default 1e-4                     */
+} mofb_job_options;
+
+#define MOFB_JOB_OPTIONS_INIT                                                                  \
+  { (uint32_t)sizeof(mofb_job_options), MOFB_CANDIDATES_POOL_PLUS_GAUSSIAN, 256u, 64u, 0u, 0.2, \
+    256u, 1u, 0u, 0u, 8u, 1u, 1u, 0u, 0.99, 1e-4 }
+
+MOFB_API mofb_status mofb_job_options_init(mofb_job_options *opts, size_t struct_size);
+
+/* Creates a job for `agent` on `env` (opts NULL for the defaults). MOFB_EINVAL if env's
+ * observation or action space differs from the agent's, or (one-hot agents) if env's
+ * observations leave the agent's layout. The objectives start as all of env's, the weights as
+ * their default (11 evenly spaced for 2 objectives; the simplex lattice with 4 divisions for
+ * more; weight (1) for one), the utility as linear. */
+MOFB_API mofb_status mofb_job_create(mofb_job **out, const mofb_agent *agent, mofb_env *env,
+                                     const mofb_job_options *opts);
+
+/* Cancels a running job, waits for it, and frees it. NULL is a no-op. */
+MOFB_API void mofb_job_destroy(mofb_job *job);
+
+/* --- Preferences (late-bound) ------------------------------------------------------------- */
+
+/* The objectives (reward indices) that weights, utilities and fronts refer to, in this order;
+ * count 0 (indices may be NULL) selects all. Each index < reward_dim, no repeats. If the
+ * number of objectives changes, the weights are reset to the default for the new number. */
+MOFB_API mofb_status mofb_job_set_objectives(mofb_job *job, const uint32_t *indices,
+                                             size_t count);
+
+/* The caller's weights: num_weights rows of num_objectives values, row-major
+ * (weights_len == num_weights * num_objectives). Finite, >= 0, no row all zero; they need not
+ * sum to 1. */
+MOFB_API mofb_status mofb_job_set_weights(mofb_job *job, const double *weights,
+                                          size_t weights_len, size_t num_weights);
+
+typedef enum mofb_weight_scheme {
+  MOFB_WEIGHTS_EVENLY_SPACED = 0,  /* `count` weights; 2 objectives only                 */
+  MOFB_WEIGHTS_SIMPLEX_LATTICE = 1, /* the lattice with `count` divisions per objective   */
+  MOFB_WEIGHTS_RANDOM = 2           /* `count` Dirichlet(1) weights from `seed`            */
+} mofb_weight_scheme;
+
+/* Generates the weights (as the mofb_weights_* functions of <mofb/pareto.h>). */
+MOFB_API mofb_status mofb_job_generate_weights(mofb_job *job, int32_t scheme, uint32_t count,
+                                               uint64_t seed);
+
+typedef enum mofb_utility_kind {
+  MOFB_UTILITY_LINEAR = 0,    /* w . R                                                     */
+  MOFB_UTILITY_CHEBYSHEV = 1  /* -max_i w_i |z*_i - R_i| with the reference point z*        */
+} mofb_utility_kind;
+
+/* A built-in utility: linear (reference NULL, reference_len 0) or Chebyshev with a reference
+ * point of num_objectives finite values (a utopia point). With reference_len 0 the Chebyshev
+ * utility is normalised automatically over the candidates' estimated returns R:
+ * -max_i w_i (z*_i - R_i) / range_i, with range_i = max R_i - min R_i and the utopia point
+ * z*_i = max R_i + 0.01 range_i, so that weights trade objectives in proportion to their
+ * spread, whatever their units. */
+MOFB_API mofb_status mofb_job_set_utility(mofb_job *job, int32_t kind, const double *reference,
+                                          size_t reference_len);
+
+/* The caller's utility of a vector return under a weight (both num_objectives values); it
+ * must return a finite value (else the run fails with MOFB_ECALLBACK) and must not call into
+ * this job. */
+typedef double MOFB_CALLBACK(mofb_utility_fn)(const double *returns, const double *weight,
+                                              size_t num_objectives, void *user_data);
+MOFB_API mofb_status mofb_job_set_utility_fn(mofb_job *job, mofb_utility_fn fn, void *user_data);
+
+/* The hypervolume reference point (num_objectives finite values); len 0 (ref may be NULL)
+ * restores the default: the environment's (DST (0, -25), Fruit Tree 0, projected onto the
+ * objectives), else just below every evaluated return. */
+MOFB_API mofb_status mofb_job_set_hv_reference(mofb_job *job, const double *ref, size_t len);
+
+/* --- Running -------------------------------------------------------------------------------- */
+
+typedef enum mofb_job_phase {
+  MOFB_PHASE_IDLE = 0,
+  MOFB_PHASE_POOL = 1,      /* reward-free pool rollouts                    */
+  MOFB_PHASE_PRESCORE = 2,  /* short rollouts of every candidate (two-stage) */
+  MOFB_PHASE_ESTIMATE = 3,  /* candidate rollouts                           */
+  MOFB_PHASE_EVALUATE = 4,  /* fresh episodes of the selections             */
+  MOFB_PHASE_DONE = 5
+} mofb_job_phase;
+
+typedef enum mofb_job_state {
+  MOFB_JOB_IDLE = 0,       /* never run                                    */
+  MOFB_JOB_RUNNING = 1,
+  MOFB_JOB_SUCCEEDED = 2,  /* results are available                        */
+  MOFB_JOB_FAILED = 3,     /* mofb_job_error() says why                    */
+  MOFB_JOB_CANCELED = 4
+} mofb_job_state;
+
+typedef struct mofb_job_progress {
+  uint32_t struct_size;  /* sizeof(mofb_job_progress) as compiled by the caller / library */
+  int32_t phase;         /* a mofb_job_phase                                     */
+  uint64_t done;         /* candidates (or pool episodes) done in this phase     */
+  uint64_t total;
+  uint64_t env_steps;    /* environment steps of this run so far                 */
+  double elapsed_seconds;
+} mofb_job_progress;
+
+#define MOFB_JOB_PROGRESS_INIT { (uint32_t)sizeof(mofb_job_progress), 0, 0u, 0u, 0u, 0.0 }
+
+/* Called between batches of rollouts; return 0 to continue, non-zero to cancel. */
+typedef int MOFB_CALLBACK(mofb_job_progress_fn)(const mofb_job_progress *progress,
+                                                void *user_data);
+
+/* Runs the job on the calling thread (progress may be NULL). MOFB_ECANCELED if cancelled; the
+ * job keeps every candidate return it computed, and can run again. */
+MOFB_API mofb_status mofb_job_run(mofb_job *job, mofb_job_progress_fn progress, void *user_data);
+
+/* Runs the job on a background thread and returns at once. MOFB_ESTATE if it is running. */
+MOFB_API mofb_status mofb_job_start(mofb_job *job, mofb_job_progress_fn progress,
+                                    void *user_data);
+
+/* Waits for a background run and returns its status (MOFB_OK if none was started); a failure's
+ * message is both mofb_job_error(job) and this thread's mofb_last_error(). */
+MOFB_API mofb_status mofb_job_wait(mofb_job *job);
+
+/* Asks a running job to stop (it ends with MOFB_ECANCELED); a no-op otherwise, and safe to
+ * call twice or from any thread. */
+MOFB_API mofb_status mofb_job_cancel(mofb_job *job);
+
+/* A snapshot of the current (or last) run's progress; callable from any thread.
+ * out->struct_size must be set by the caller. */
+MOFB_API mofb_status mofb_job_get_progress(mofb_job_progress *out, const mofb_job *job);
+
+/* The job's own error message of its last failed or cancelled run ("" if none). Owned by the
+ * job; valid until the next run starts or the job is destroyed. */
+MOFB_API const char *mofb_job_error(const mofb_job *job);
+
+typedef struct mofb_job_info {
+  uint32_t struct_size;         /* set by the caller                                     */
+  int32_t state;                /* a mofb_job_state                                      */
+  uint32_t reward_dim;          /* objectives of the environment                         */
+  uint32_t num_objectives;      /* objectives selected                                   */
+  uint64_t num_weights;
+  uint32_t z_dim;
+  uint64_t num_candidates;      /* in the cache                                          */
+  uint64_t pool_observations;   /* distinct observations the pool rollouts visited       */
+  uint64_t total_env_steps;     /* over the job's life                                   */
+  uint64_t last_run_env_steps;  /* of the last successful run                            */
+  double last_run_seconds;
+} mofb_job_info;
+
+#define MOFB_JOB_INFO_INIT \
+  { (uint32_t)sizeof(mofb_job_info), 0, 0u, 0u, 0u, 0u, 0u, 0u, 0u, 0u, 0.0 }
+
+MOFB_API mofb_status mofb_job_get_info(mofb_job_info *out, const mofb_job *job);
+
+/* --- Results of the last successful run (MOFB_ESTATE before one, or while running) ---------- */
+
+/* The objectives (num_objectives values) and weights (num_weights * num_objectives). */
+MOFB_API mofb_status mofb_job_get_objectives(uint32_t *out, size_t out_len, const mofb_job *job);
+MOFB_API mofb_status mofb_job_get_weights(double *out, size_t out_len, const mofb_job *job);
+
+/* Per weight, row-major: the selected latent (num_weights * z_dim), its estimated and its
+ * evaluated undiscounted vector return over *all* reward_dim objectives
+ * (num_weights * reward_dim each). Any output may be NULL with length 0. */
+MOFB_API mofb_status mofb_job_get_selection(double *latents_out, size_t latents_len,
+                                            double *estimated_out, size_t estimated_len,
+                                            double *evaluated_out, size_t evaluated_len,
+                                            const mofb_job *job);
+
+typedef enum mofb_front_kind {
+  MOFB_FRONT_SELECTED = 0,  /* non-dominated per-weight selections (the paper's front) */
+  MOFB_FRONT_ARCHIVE = 1    /* non-dominated over every evaluated candidate            */
+} mofb_front_kind;
+
+/* A front's points (undiscounted returns over the objectives): *num_points receives their
+ * count; out may be NULL with out_len 0 to ask for it, else out_len must be at least
+ * *num_points * num_objectives (MOFB_ERANGE otherwise, with *num_points set). */
+MOFB_API mofb_status mofb_job_get_front(double *out, size_t out_len, size_t *num_points,
+                                        const mofb_job *job, int32_t which);
+
+typedef struct mofb_front_metrics {
+  uint32_t struct_size;     /* set by the caller                                         */
+  uint64_t points;          /* the front's cardinality                                   */
+  int32_t has_reference;    /* 1 if the environment has a reference front                */
+  uint64_t reference_size;  /* its non-dominated points over the objectives              */
+  uint64_t recovered;       /* reference points matched within match_tolerance           */
+  double hypervolume;       /* of the gamma-discounted front, w.r.t. the reference point */
+  double igd, igd_plus;     /* against the reference front (NaN without one)              */
+  double eum;               /* mean over the weights of max over the front of w . R      */
+  double mul;               /* maximum utility loss against the reference (NaN without)  */
+  double sparsity;
+} mofb_front_metrics;
+
+#define MOFB_FRONT_METRICS_INIT \
+  { (uint32_t)sizeof(mofb_front_metrics), 0u, 0, 0u, 0u, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 }
+
+MOFB_API mofb_status mofb_job_get_metrics(mofb_front_metrics *out, const mofb_job *job,
+                                          int32_t which);
+
+/* The hypervolume reference point the last run used (num_objectives values). */
+MOFB_API mofb_status mofb_job_get_hv_reference(double *out, size_t out_len, const mofb_job *job);
+
+typedef enum mofb_export_format {
+  MOFB_EXPORT_JSON = 0,  /* everything: options, preferences, selections, fronts, metrics */
+  MOFB_EXPORT_CSV = 1    /* one row per weight                                            */
+} mofb_export_format;
+
+/* Writes the last run's results to `path`, atomically (a temporary file renamed over it: a
+ * crash leaves any previous file intact). */
+MOFB_API mofb_status mofb_job_export(const mofb_job *job, const char *path, int32_t format);
+
+MOFB_END_DECL
+
+#endif /* MOFB_EXTRACT_H */

@@ -1,0 +1,70 @@
+/*
+ * libmofb — user-defined environments (the "systems" API).
+ *
+ * A user-defined environment is a table of C callbacks plus a user_data pointer. The table is
+ * copied on creation, so it may live on the caller's stack. Every callback takes user_data
+ * first and returns 0 on success; any other value aborts the libmofb call that invoked it with
+ * MOFB_ECALLBACK and a message naming the callback and the returned code. libmofb never
+ * interprets the code further, so a language binding can round-trip its own error.
+ *
+ * libmofb keeps the episode bookkeeping for the callbacks: it refuses to step before reset or
+ * after the episode ended, validates actions against num_actions, enforces spec->max_steps
+ * (truncation), and rejects observations or rewards that are NaN or infinite
+ * (MOFB_ECALLBACK) so that they never reach training.
+ *
+ * Threads: the callbacks of one environment run only on the thread that is calling into
+ * libmofb with that environment (or, for later APIs that run work in the background, the
+ * worker thread that owns the environment); one environment never runs two callbacks at once.
+ */
+#ifndef MOFB_SYS_ENV_IMPL_H
+#define MOFB_SYS_ENV_IMPL_H
+
+#include "../common.h"
+#include "../errors.h"
+#include "../env.h"
+
+MOFB_BEGIN_DECL
+
+typedef struct mofb_env_callbacks {
+  uint32_t struct_size; /* sizeof(mofb_env_callbacks) as compiled by the caller */
+
+  /* Required. Starts an episode and writes obs_len (= obs_dim) values into obs_out. */
+  int MOFB_CALLBACK(reset)(void *user_data, uint64_t seed, double *obs_out, size_t obs_len);
+
+  /* Required. Applies action and writes the next observation, the reward vector and the
+   * terminated / truncated flags (0 or non-zero). The reward vector and both flags are pre-set
+   * to 0, so a step may write only the objectives it pays. */
+  int MOFB_CALLBACK(step)(void *user_data, int32_t action, double *obs_out, size_t obs_len,
+                          double *reward_out, size_t reward_len, int32_t *terminated_out,
+                          int32_t *truncated_out);
+
+  /* Optional (may be NULL). Creates independent user data for a copy of the environment in
+   * its initial state, stored in *clone_out. Needed by mofb_env_clone(). A clone callback that
+   * fails must release whatever it allocated: libmofb does not destroy *clone_out then. */
+  int MOFB_CALLBACK(clone)(void *user_data, void **clone_out);
+
+  /* Optional (may be NULL). Releases user_data; called exactly once per user_data: when the
+   * environment is destroyed, or immediately if mofb_env_create_custom() fails. */
+  void MOFB_CALLBACK(destroy)(void *user_data);
+} mofb_env_callbacks;
+
+#define MOFB_ENV_CALLBACKS_INIT { (uint32_t)sizeof(mofb_env_callbacks), NULL, NULL, NULL, NULL }
+
+/* Fills `callbacks` with NULL members. */
+MOFB_API mofb_status mofb_env_callbacks_init(mofb_env_callbacks *callbacks, size_t struct_size);
+
+/*
+ * Creates an environment backed by `callbacks` and `user_data`. spec gives the dimensions
+ * (obs_dim, num_actions and reward_dim >= 1), the step limit (0 = none) and optional names,
+ * which are copied. The environment takes ownership of user_data: callbacks->destroy (if set)
+ * is called once, at mofb_env_destroy() or right away when this call fails. The one exception:
+ * when callbacks is NULL or its struct_size is unsupported, destroy cannot be read and is not
+ * called (MOFB_EINVAL / MOFB_EVERSION); the caller still owns user_data then.
+ */
+MOFB_API mofb_status mofb_env_create_custom(mofb_env **out, const mofb_env_spec *spec,
+                                            const mofb_env_callbacks *callbacks,
+                                            void *user_data);
+
+MOFB_END_DECL
+
+#endif /* MOFB_SYS_ENV_IMPL_H */
