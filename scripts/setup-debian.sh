@@ -12,6 +12,8 @@ packages=(
   swig python3-dev python3-numpy           # the Python bindings (numpy.i ships with numpy)
   python3-pytest python3-matplotlib        # their tests, and mofb.plot / reproduce's figures
   abigail-tools                            # the ABI gate (abidw, abidiff)
+  debhelper dh-python fakeroot lintian     # the Debian packages (packaging/)
+  debootstrap                              # their install test in a fresh root
 )
 
 missing=()

@@ -1,7 +1,19 @@
 #!/usr/bin/env bash
-# Builds everything and runs every test with ctest (output of failing tests shown).
+# Builds everything and runs every test: ctest (output of failing tests shown), then the Debian
+# package build and install test.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build_dir=${MOFB_BUILD_DIR:-build}
 scripts/build.sh
 ctest --test-dir "$build_dir" --output-on-failure --parallel "$(nproc)"
+
+# The Debian packages: built the Debian way, checked by lintian, installed into a fresh
+# debootstrap root, used and removed there (packaging/). Needs root; MOFB_TEST_PACKAGES=0 skips.
+if [ "${MOFB_TEST_PACKAGES:-1}" = 0 ]; then
+  echo "test.sh: package tests skipped (MOFB_TEST_PACKAGES=0)"
+elif [ "$(id -u)" -ne 0 ]; then
+  echo "test.sh: package tests skipped (they need root)"
+else
+  DEB_BUILD_OPTIONS="nocheck parallel=$(nproc)" packaging/build-debs.sh "$build_dir/debs"
+  packaging/test-install-chroot.sh "$build_dir/debs" "$build_dir/chroot"
+fi

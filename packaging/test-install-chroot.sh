@@ -1,0 +1,118 @@
+#!/usr/bin/env bash
+# The install test: the built .deb files installed into a fresh Debian 12 root made by
+# debootstrap, used there as a user would, then removed. Run as root.
+#   packaging/test-install-chroot.sh [DEB_DIR] [WORK_DIR]     (defaults build/debs, build/chroot)
+#
+# Why a debootstrap chroot: it is a minimal Debian 12 system that shares nothing with the build
+# machine but the kernel, so apt must resolve every dependency the packages declare from the
+# archive, and nothing the build left behind (headers, libraries, Python modules) can make a
+# broken package look fine. A container image or a VM would need a registry or an image this
+# machine cannot reach; for user-space packages the shared kernel changes nothing.
+#
+# In the root it: installs libmofb1, libmofb-dev, python3-mofb and mofb-tools with apt;
+# compiles and runs examples/c/extract_custom_env.c through pkg-config and through CMake
+# find_package(mofb); imports mofb with /usr/bin/python3 and runs a pretrain -> extract; runs the
+# mofb CLI; purges the packages and checks that none of their files is left.
+set -euo pipefail
+repo=$(cd "$(dirname "$0")/.." && pwd)
+debs=$(cd "${1:-$repo/build/debs}" && pwd)
+work=${2:-$repo/build/chroot}
+mirror=${MOFB_DEBIAN_MIRROR:-http://deb.debian.org/debian}
+root=$work/root
+[ "$(id -u)" -eq 0 ] || { echo "test-install-chroot: must run as root"; exit 1; }
+command -v debootstrap > /dev/null || { echo "test-install-chroot: needs debootstrap"; exit 1; }
+ls "$debs"/libmofb1_*.deb "$debs"/libmofb-dev_*.deb "$debs"/python3-mofb_*.deb \
+   "$debs"/mofb-tools_*.deb > /dev/null
+
+step() { echo; echo "== $*"; }
+in_root() { chroot "$root" /usr/bin/env -i PATH=/usr/sbin:/usr/bin:/sbin:/bin HOME=/root \
+              LANG=C.UTF-8 DEBIAN_FRONTEND=noninteractive "$@"; }
+cleanup() {
+  for m in proc dev/pts; do mountpoint -q "$root/$m" && umount "$root/$m"; done
+  true
+}
+trap cleanup EXIT
+
+step "a fresh Debian 12 root (debootstrap --variant=minbase bookworm)"
+rm -rf "$work"
+mkdir -p "$work"
+start=$(date +%s)
+debootstrap --variant=minbase bookworm "$root" "$mirror" > "$work/debootstrap.log" 2>&1 ||
+  { tail -20 "$work/debootstrap.log"; exit 1; }
+echo "debootstrap: $(( $(date +%s) - start )) s, $(du -sh "$root" | cut -f1)"
+cp /etc/resolv.conf "$root/etc/resolv.conf"
+mount -t proc proc "$root/proc"
+mount -t devpts devpts "$root/dev/pts"
+in_root apt-get update -qq
+
+step "installing the packages with apt (dependencies from the archive)"
+mkdir -p "$root/tmp/debs"
+cp "$debs"/libmofb1_*.deb "$debs"/libmofb-dev_*.deb "$debs"/python3-mofb_*.deb \
+   "$debs"/mofb-tools_*.deb "$root/tmp/debs/"
+in_root sh -c 'apt-get install -y -qq --no-install-recommends /tmp/debs/*.deb' > "$work/apt.log" 2>&1 ||
+  { tail -30 "$work/apt.log"; exit 1; }
+in_root dpkg-query -W -f='${Package} ${Version} ${Status}\n' libmofb1 libmofb-dev python3-mofb mofb-tools
+
+step "a compiler, pkg-config and CMake for the C example (not dependencies of ours)"
+in_root apt-get install -y -qq --no-install-recommends gcc libc6-dev pkg-config cmake make \
+  > "$work/apt-tools.log" 2>&1 || { tail -30 "$work/apt-tools.log"; exit 1; }
+mkdir -p "$root/tmp/example"
+cp "$repo/examples/c/extract_custom_env.c" "$root/tmp/example/"
+cat > "$root/tmp/example/CMakeLists.txt" <<'CMAKE'
+cmake_minimum_required(VERSION 3.16)
+project(extract_custom_env C)
+find_package(mofb 1.0 REQUIRED)
+message(STATUS "found mofb ${mofb_VERSION}")
+add_executable(extract_custom_env extract_custom_env.c)
+target_link_libraries(extract_custom_env PRIVATE mofb::mofb)
+CMAKE
+
+step "the C example through pkg-config"
+in_root sh -c 'cd /tmp/example && echo "pkg-config: $(pkg-config --modversion mofb): $(pkg-config --cflags --libs mofb)" &&
+  cc -std=c99 -Wall -Wextra -Werror extract_custom_env.c $(pkg-config --cflags --libs mofb) -o by-pkg-config &&
+  ./by-pkg-config 3000'
+
+step "the C example through CMake find_package(mofb)"
+in_root sh -c 'cd /tmp/example && cmake -S . -B build > cmake.log && grep "found mofb" cmake.log &&
+  cmake --build build > /dev/null && ./build/extract_custom_env 3000 | tail -1'
+
+step "Python: import mofb with /usr/bin/python3, pretrain and extract"
+in_root /usr/bin/python3 -c '
+import mofb
+env = mofb.make("dst-convex")
+agent = mofb.Agent(env, z_dim=16, f_hidden=32, b_hidden=32, encoding="scaled")
+agent.train(env, 2000)
+r = mofb.extract(agent, mofb.make("dst-concave"), weights=11, pool_episodes=16, gaussians=256)
+print("mofb", mofb.__version__, "from", mofb.__file__)
+print(r)'
+
+step "the mofb command"
+in_root sh -c 'mofb version && mofb front dst-concave --gamma 0.99 | head -4 &&
+  mofb pretrain --env dst-convex --steps 2000 --z-dim 16 --f-hidden 32 --b-hidden 32 --set random_steps=500 -o /tmp/a.mofb --quiet &&
+  mofb extract --agent /tmp/a.mofb --env dst-convex --weights 11 --pool-episodes 8 --gaussians 64 --quiet | head -3 &&
+  man -w mofb 2> /dev/null || test -f /usr/share/man/man1/mofb.1.gz'
+
+step "removing the packages"
+files=$(in_root dpkg -L libmofb1 libmofb-dev python3-mofb mofb-tools | sort -u)
+in_root apt-get purge -y -qq libmofb1 libmofb-dev python3-mofb mofb-tools > "$work/purge.log" 2>&1 ||
+  { tail -20 "$work/purge.log"; exit 1; }
+left=$(in_root dpkg-query -W -f='${Package} ${Status}\n' libmofb1 libmofb-dev python3-mofb mofb-tools 2>/dev/null |
+       grep -v "not-installed" || true)
+[ -z "$left" ] || { echo "FAIL: still registered: $left"; exit 1; }
+leftovers=0
+while read -r f; do
+  # Directories may be shared with other packages; every file must be gone.
+  if { [ -e "$root$f" ] || [ -L "$root$f" ]; } && [ ! -d "$root$f" ]; then
+    echo "left behind: $f"
+    leftovers=$((leftovers + 1))
+  fi
+done <<< "$files"
+for d in /usr/lib/python3/dist-packages/mofb /usr/include/mofb /usr/lib/x86_64-linux-gnu/cmake/mofb /usr/share/mofb; do
+  [ ! -e "$root$d" ] || { echo "left behind: $d"; ls -la "$root$d"; leftovers=$((leftovers + 1)); }
+done
+[ "$leftovers" -eq 0 ] || { echo "FAIL: $leftovers paths left behind"; exit 1; }
+echo "purged: no package registered, none of their $(wc -l <<< "$files") paths left"
+
+cleanup
+echo
+echo "install test: OK"
