@@ -11,8 +11,8 @@ import mofb
 
 CYCLES = 10_000
 # Resident-set growth allowed over the measured cycles, after a warm-up (allocator pools,
-# caches). A leak of one small handle per cycle would exceed it: 10,000 x 1 KiB = 10 MiB.
-TOLERANCE_KIB = 4096
+# caches): 1 MiB, so a leak of 105 bytes or more per cycle fails. Measured growth: 0 to 96 KiB.
+TOLERANCE_KIB = 1024
 
 
 def rss_kib() -> int:
