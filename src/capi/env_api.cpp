@@ -1,6 +1,7 @@
 // The C API of environments: built-in creation, description, episodes, reference fronts.
 #include <algorithm>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "capi/env_handle.h"
@@ -49,27 +50,37 @@ void write_flag(int32_t* out, bool value) {
 }
 
 // Validates the handles of a batch call; all must share the first one's dimensions.
-const mofb::core::EnvSpec& batch_spec(mofb_env* const* envs, std::size_t num_envs) {
+// The spec every environment of a batch must share, read from envs[0] alone: callers check
+// their array lengths against it before check_batch walks envs, so that a num_envs larger than
+// the caller's arrays is refused before anything past envs[0] is read.
+const mofb::core::EnvSpec& first_spec(mofb_env* const* envs, std::size_t num_envs) {
   require_arg(envs, "envs");
   if (num_envs == 0) fail(MOFB_ERANGE, "num_envs is 0");
-  for (std::size_t i = 0; i < num_envs; ++i) {
-    if (envs[i] == nullptr) fail(MOFB_EINVAL, "envs[" + std::to_string(i) + "] is NULL");
-  }
-  const mofb::core::EnvSpec& first = envs[0]->impl->spec();
+  if (envs[0] == nullptr) fail(MOFB_EINVAL, "envs[0] is NULL");
+  return envs[0]->impl->spec();
+}
+
+// Every environment is non-NULL, has envs[0]'s dimensions, and appears once (found by sorting
+// a copy of the pointers: O(n log n) for any batch size).
+void check_batch(mofb_env* const* envs, std::size_t num_envs, const mofb::core::EnvSpec& first) {
   for (std::size_t i = 1; i < num_envs; ++i) {
+    if (envs[i] == nullptr) fail(MOFB_EINVAL, "envs[" + std::to_string(i) + "] is NULL");
     const mofb::core::EnvSpec& other = envs[i]->impl->spec();
     if (other.obs_dim != first.obs_dim || other.reward_dim != first.reward_dim ||
         other.num_actions != first.num_actions) {
-      fail(MOFB_EINVAL, "envs[" + std::to_string(i) +
-                            "] has different dimensions from envs[0]");
-    }
-    for (std::size_t j = 0; j < i; ++j) {
-      if (envs[j] == envs[i]) {
-        fail(MOFB_EINVAL, "envs[" + std::to_string(i) + "] repeats envs[" + std::to_string(j) + "]");
-      }
+      fail(MOFB_EINVAL, "envs[" + std::to_string(i) + "] has different dimensions from envs[0]");
     }
   }
-  return first;
+  std::vector<std::pair<const mofb_env*, std::size_t>> sorted(num_envs);
+  for (std::size_t i = 0; i < num_envs; ++i) sorted[i] = {envs[i], i};
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t k = 1; k < num_envs; ++k) {
+    if (sorted[k].first == sorted[k - 1].first) {
+      const std::size_t i = std::max(sorted[k].second, sorted[k - 1].second);
+      const std::size_t j = std::min(sorted[k].second, sorted[k - 1].second);
+      fail(MOFB_EINVAL, "envs[" + std::to_string(i) + "] repeats envs[" + std::to_string(j) + "]");
+    }
+  }
 }
 
 }  // namespace
@@ -232,9 +243,10 @@ mofb_status mofb_env_step(double* obs_out, size_t obs_len, double* reward_out,
 mofb_status mofb_env_reset_batch(double* obs_out, size_t obs_len, mofb_env* const* envs,
                                  size_t num_envs, uint64_t seed) {
   return guarded(__func__, [&] {
-    const mofb::core::EnvSpec& spec = batch_spec(envs, num_envs);
+    const mofb::core::EnvSpec& spec = first_spec(envs, num_envs);
     require_array(obs_out, obs_len, mofb::capi::checked_product(num_envs, spec.obs_dim, "obs_len"),
                   "obs_out", "obs_len");
+    check_batch(envs, num_envs, spec);
     for (std::size_t i = 0; i < num_envs; ++i) {
       envs[i]->impl->reset(seed + i, obs_out + i * spec.obs_dim);
     }
@@ -247,7 +259,7 @@ mofb_status mofb_env_step_batch(double* obs_out, size_t obs_len, double* reward_
                                 int32_t* truncated_out, size_t flags_len, mofb_env* const* envs,
                                 size_t num_envs, const int32_t* actions, size_t actions_len) {
   return guarded(__func__, [&] {
-    const mofb::core::EnvSpec& spec = batch_spec(envs, num_envs);
+    const mofb::core::EnvSpec& spec = first_spec(envs, num_envs);
     using mofb::capi::checked_product;
     require_array(obs_out, obs_len, checked_product(num_envs, spec.obs_dim, "obs_len"),
                   "obs_out", "obs_len");
@@ -258,6 +270,7 @@ mofb_status mofb_env_step_batch(double* obs_out, size_t obs_len, double* reward_
       fail(MOFB_ERANGE, "flags_len is " + std::to_string(flags_len) + ", expected " +
                             std::to_string(num_envs));
     }
+    check_batch(envs, num_envs, spec);
     for (std::size_t i = 0; i < num_envs; ++i) {
       const mofb::core::Environment& e = *envs[i]->impl;
       if (!e.episode_running()) {

@@ -1039,7 +1039,6 @@ static void test_step_batch_errors(void **state) {
   int32_t bad_low[3] = {3, 3, -1};
   int32_t bad_high[3] = {4, 0, 0};
   int32_t term[3], trunc[3];
-  double ftn_reward[12];
   (void)state;
   e[0] = make_env("dst-convex");
   e[1] = make_env("dst-convex");
@@ -1070,8 +1069,12 @@ static void test_step_batch_errors(void **state) {
                MOFB_EINVAL, "envs[2] is NULL");
   expect_error(STEP_B(obs, 6, reward, 6, term, trunc, 3, twice, 3, actions, 3), MOFB_EINVAL,
                "envs[2] repeats envs[1]");
-  expect_error(STEP_B(obs, 4, ftn_reward, 12, NULL, NULL, 0, mixed, 2, actions, 2),
+  expect_error(STEP_B(obs, 4, reward, 4, NULL, NULL, 0, mixed, 2, actions, 2),
                MOFB_EINVAL, "envs[1] has different dimensions");
+  /* A num_envs beyond the caller's arrays is refused by the lengths before envs[1..] is read
+   * (found by tests/c/test_resource_limits.c: it used to walk envs first). */
+  expect_error(STEP_B(obs, 6, reward, 6, term, trunc, 3, e, (size_t)1 << 40, actions, 3),
+               MOFB_ERANGE, "obs_len");
   expect_error(STEP_B(obs, 5, reward, 6, term, trunc, 3, e, 3, actions, 3), MOFB_ERANGE,
                "obs_len");
   expect_error(STEP_B(obs, 2, reward, 6, term, trunc, 3, e, 3, actions, 3), MOFB_ERANGE,

@@ -1,12 +1,15 @@
 #include "core/io/atomic_file.h"
 
+#include <dirent.h>
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <sys/types.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <memory>
 #include <utility>
@@ -80,6 +83,29 @@ std::string next_temporary_path(const std::string& path) {
   return path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
 }
 
+// Removes the temporary files of writers of `path` that died before renaming them (killed or
+// crashed: nothing else could clean up), so that crashes do not pile up files next to it. A
+// temporary is "<path>.tmp.<pid>.<n>"; it is stale when no process <pid> exists. (This assumes
+// the writers run on this host; on a directory shared over the network a remote writer's
+// temporary could be taken for stale, and that writer's save would then fail, not corrupt.)
+// Best effort: any failure here is ignored, the save itself reports its own errors.
+void remove_stale_temporaries(const std::string& path) {
+  const std::string directory = directory_of(path);
+  const std::size_t slash = path.find_last_of('/');
+  const std::string prefix = (slash == std::string::npos ? path : path.substr(slash + 1)) + ".tmp.";
+  std::unique_ptr<DIR, int (*)(DIR*)> dir(::opendir(directory.c_str()), ::closedir);
+  if (!dir) return;
+  while (const dirent* entry = ::readdir(dir.get())) {
+    const std::string name = entry->d_name;
+    if (name.compare(0, prefix.size(), prefix) != 0) continue;
+    char* end = nullptr;
+    const long pid = std::strtol(name.c_str() + prefix.size(), &end, 10);
+    if (pid <= 0 || end == nullptr || *end != '.' || pid == ::getpid()) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // alive, or unknown
+    ::unlink((directory + "/" + name).c_str());
+  }
+}
+
 std::unique_ptr<TemporaryFile> create_temporary_file(const std::string& path) {
   constexpr int kMaxAttempts = 100;
   int error_number = EEXIST;
@@ -143,6 +169,7 @@ void AtomicFileSink::write(const void* data, std::size_t size) {
 void write_file_atomically(const std::string& path,
                            const std::function<void(AtomicFileSink&)>& writer) {
   check_target_path(path);
+  remove_stale_temporaries(path);
   std::unique_ptr<TemporaryFile> temporary = create_temporary_file(path);
   AtomicFileSink sink(temporary->fd.get(), path);
   writer(sink);
