@@ -19,6 +19,8 @@ option(MOFB_BUILD_TOOLS "Build the mofb command-line tool" ON)
 option(MOFB_BUILD_EXAMPLES "Build the examples" ON)
 option(MOFB_BUILD_BENCH "Build the benchmark programs" ON)
 option(MOFB_BUILD_PYTHON "Build the Python bindings (SWIG, numpy)" ON)
+set(MOFB_SANITIZE "" CACHE STRING
+    "Sanitizers for every target, e.g. address,undefined or thread (scripts/test-sanitizers.sh)")
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -30,6 +32,12 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 include(GNUInstallDirs)
+
+if(MOFB_SANITIZE)
+  # Every report is an error: no recovery, so a test fails at the first one.
+  add_compile_options(-fsanitize=${MOFB_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${MOFB_SANITIZE})
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 set(BLA_VENDOR OpenBLAS)
