@@ -19,6 +19,7 @@ option(MOFB_BUILD_TOOLS "Build the mofb command-line tool" ON)
 option(MOFB_BUILD_EXAMPLES "Build the examples" ON)
 option(MOFB_BUILD_BENCH "Build the benchmark programs" ON)
 option(MOFB_BUILD_PYTHON "Build the Python bindings (SWIG, numpy)" ON)
+option(MOFB_BUILD_FUZZERS "Build the libFuzzer targets (clang, with MOFB_SANITIZE including fuzzer-no-link)" OFF)
 set(MOFB_SANITIZE "" CACHE STRING
     "Sanitizers for every target, e.g. address,undefined or thread (scripts/test-sanitizers.sh)")
 
@@ -37,6 +38,10 @@ if(MOFB_SANITIZE)
   # Every report is an error: no recovery, so a test fails at the first one.
   add_compile_options(-fsanitize=${MOFB_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${MOFB_SANITIZE})
+  if(CMAKE_C_COMPILER_ID MATCHES "Clang")
+    # C programs linking the C++ library need the C++ parts of the sanitizer runtimes too.
+    add_link_options($<$<LINK_LANGUAGE:C>:-fsanitize-link-c++-runtime> $<$<LINK_LANGUAGE:C>:-lstdc++>)
+  endif()
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -80,7 +80,7 @@ step "Python: import mofb with /usr/bin/python3, pretrain and extract"
 in_root /usr/bin/python3 -c '
 import mofb
 env = mofb.make("dst-convex")
-agent = mofb.Agent(env, z_dim=16, f_hidden=32, b_hidden=32, encoding="scaled")
+agent = mofb.Agent(env, z_dim=16, f_hidden=32, b_hidden=32, encoding="scaled", params={"random_steps": 500})
 agent.train(env, 2000)
 r = mofb.extract(agent, mofb.make("dst-concave"), weights=11, pool_episodes=16, gaussians=256)
 print("mofb", mofb.__version__, "from", mofb.__file__)

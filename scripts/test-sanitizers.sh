@@ -3,7 +3,8 @@
 #   build-asan  AddressSanitizer + UndefinedBehaviorSanitizer (leaks included): every ctest test
 #               except those that check build artifacts rather than run code (the ABI gates
 #               relink the objects, the install test installs them) and the Python suite (the
-#               interpreter is not instrumented);
+#               interpreter is not instrumented); plus the libFuzzer targets, their committed
+#               corpora replayed and a short fuzzing run of each;
 #   build-tsan  ThreadSanitizer (OpenMP off: libgomp is not instrumented and its barriers look
 #               like races) on the concurrency, error-state, extraction and agent tests;
 #   valgrind    memcheck on the C tests in the normal build (scripts/build.sh first).
@@ -14,18 +15,22 @@ stages=${*:-asan tsan valgrind}
 jobs=$(nproc)
 supp=$PWD/tests/sanitizers
 
+# Clang, at -O1: it compiles the Eigen-heavy core with sanitizers several times faster than
+# GCC at -O2, and its libFuzzer runtime lets the same build hold the fuzz targets.
 configure() {  # configure DIR ARGS...
   local dir=$1
   shift
-  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOFB_BUILD_BENCH=OFF \
-    -DMOFB_BUILD_PYTHON=OFF "$@" > "$dir.configure.log" 2>&1 || { cat "$dir.configure.log"; exit 1; }
+  CC=clang CXX=clang++ cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+    -DMOFB_BUILD_BENCH=OFF -DMOFB_BUILD_PYTHON=OFF "$@" > "$dir.configure.log" 2>&1 ||
+    { cat "$dir.configure.log"; exit 1; }
 }
 
 for stage in $stages; do
   case $stage in
     asan)
       echo "== AddressSanitizer + UndefinedBehaviorSanitizer (build-asan)"
-      configure build-asan -DMOFB_SANITIZE=address,undefined
+      configure build-asan -DMOFB_SANITIZE=address,undefined,fuzzer-no-link -DMOFB_BUILD_FUZZERS=ON
       cmake --build build-asan --parallel "$jobs"
       ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1 \
       LSAN_OPTIONS=suppressions=$supp/lsan.supp:print_suppressions=0 \

@@ -80,7 +80,12 @@ target_compile_definitions(mofb PRIVATE EIGEN_USE_BLAS)
 target_compile_definitions(mofb PRIVATE MOFB_BUILDING_LIBRARY)
 target_compile_options(mofb PRIVATE -Wall -Wextra)
 target_link_options(mofb PRIVATE
-  LINKER:--version-script=${MOFB_VERSION_SCRIPT} LINKER:--no-undefined)
+  LINKER:--version-script=${MOFB_VERSION_SCRIPT})
+# Every symbol the library needs must resolve at link time. (Not with sanitizers: clang leaves
+# their runtime to the executable, so a sanitized shared library has undefined __asan_* names.)
+if(NOT MOFB_SANITIZE)
+  target_link_options(mofb PRIVATE LINKER:--no-undefined)
+endif()
 set_target_properties(mofb PROPERTIES
   VERSION ${PROJECT_VERSION}
   SOVERSION ${MOFB_SOVERSION}

@@ -17,3 +17,6 @@ if(MOFB_BUILD_EXAMPLES)
   set_tests_properties(example_c_extract_custom_env PROPERTIES PASS_REGULAR_EXPRESSION
     "selected front \\(8 points\\).*recovered 8 of the 8 Pareto-optimal trade-offs")
 endif()
+if(MOFB_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()

@@ -152,6 +152,12 @@ mofb_status mofb_job_create(mofb_job** out, const mofb_agent* agent, mofb_env* e
     mofb_job_options o = MOFB_JOB_OPTIONS_INIT;
     mofb::capi::read_versioned(o, opts, kJobOptionsSize10, "opts");
     const mofb::core::ExtractionConfig config = config_from(o);
+    // An agent that never took a gradient update has random networks: its fronts would mean
+    // nothing, and the mistake (extracting before pretraining or loading) is easy to make.
+    if (agent->impl->updates() == 0) {
+      fail(MOFB_ESTATE, "the agent is untrained (0 gradient updates): pretrain it with "
+                        "mofb_agent_train / mofb_agent_train_offline or load a checkpoint first");
+    }
     auto job = std::make_unique<mofb_job>();
     job->impl = std::make_unique<ExtractionJob>(*agent->impl, *env->impl, config);
     *out = job.release();

@@ -112,6 +112,18 @@ static void test_create_bad_arguments(void **state) {
   expect_error(mofb_job_create(&job, g_agent, ftn, NULL), MOFB_EINVAL, "obs_dim");
   /* A one-hot agent cannot see the mirrored 11 x 20 layout. */
   expect_error(mofb_job_create(&job, g_agent, mirrored, NULL), MOFB_EINVAL, "layout");
+  {
+    /* Wrong call order: extracting before pretraining. */
+    mofb_agent *untrained = NULL;
+    mofb_agent_options small = MOFB_AGENT_OPTIONS_INIT;
+    small.z_dim = 4;
+    small.f_hidden = 8;
+    small.b_hidden = 8;
+    expect_ok(mofb_agent_create(&untrained, dst, &small));
+    expect_error(mofb_job_create(&job, untrained, dst, NULL), MOFB_ESTATE, "untrained");
+    assert_null(job);
+    mofb_agent_destroy(untrained);
+  }
   opts.strategy = 9;
   expect_error(mofb_job_create(&job, g_agent, dst, &opts), MOFB_EINVAL, "strategy");
   opts = small_job_options();

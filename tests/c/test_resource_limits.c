@@ -49,6 +49,9 @@ static int setup(void **state) {
   opts.b_hidden = 16;
   expect_ok(mofb_env_create(&f.env, "dst-convex", NULL));
   expect_ok(mofb_agent_create(&f.agent, f.env, &opts));
+  expect_ok(mofb_agent_set_param(f.agent, "random_steps", 50));
+  expect_ok(mofb_agent_set_param(f.agent, "batch_size", 16));
+  expect_ok(mofb_agent_train(f.agent, f.env, 200, 0, NULL, NULL)); /* jobs need updates */
   *state = &f;
   return 0;
 }

@@ -14,7 +14,7 @@ def run(script, *args):
 
 
 def test_dst_pretrain_extract_plot(tmp_path):
-    out = run("dst_pretrain_extract_plot.py", "--steps", "3000", "--weights", "21",
+    out = run("dst_pretrain_extract_plot.py", "--steps", "5000", "--weights", "21",
               "--gaussians", "1024", "--threads", "2", "--out", str(tmp_path))
     for layout in ("dst-convex", "dst-concave", "dst-mirrored"):
         assert layout in out

@@ -46,7 +46,8 @@ def cycle_python_env():
 
 
 _ENV = mofb.make("dst-convex")
-_AGENT = mofb.Agent(_ENV, z_dim=8, f_hidden=16, b_hidden=16)
+_AGENT = mofb.Agent(_ENV, z_dim=8, f_hidden=16, b_hidden=16, params={"random_steps": 100})
+_AGENT.train(_ENV, 300)  # jobs need a trained agent
 
 
 def cycle_agent():

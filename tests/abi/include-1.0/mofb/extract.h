@@ -85,7 +85,8 @@ MOFB_API mofb_status mofb_job_options_init(mofb_job_options *opts, size_t struct
 
 /* Creates a job for `agent` on `env` (opts NULL for the defaults). MOFB_EINVAL if env's
  * observation or action space differs from the agent's, or (one-hot agents) if env's
- * observations leave the agent's layout. The objectives start as all of env's, the weights as
+ * observations leave the agent's layout; MOFB_ESTATE if the agent is untrained (no gradient
+ * update yet). The objectives start as all of env's, the weights as
  * their default (11 evenly spaced for 2 objectives; the simplex lattice with 4 divisions for
  * more; weight (1) for one), the utility as linear. */
 MOFB_API mofb_status mofb_job_create(mofb_job **out, const mofb_agent *agent, mofb_env *env,
