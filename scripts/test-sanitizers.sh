@@ -14,6 +14,9 @@ cd "$(dirname "$0")/.."
 stages=${*:-asan tsan valgrind}
 jobs=$(nproc)
 supp=$PWD/tests/sanitizers
+# The two long quality tests (20,000 and 10,000 training steps) skip themselves: instrumented,
+# each would take over ten minutes, and shorter tests run the same code.
+export MOFB_TEST_QUICK=1
 
 # Clang, at -O1: it compiles the Eigen-heavy core with sanitizers several times faster than
 # GCC at -O2, and its libFuzzer runtime lets the same build hold the fuzz targets.

@@ -1,4 +1,5 @@
 // Status strings and the thread-local last error.
+#include <cstring>
 #include <string>
 
 #include "capi/guard.h"
@@ -51,7 +52,11 @@ mofb_status status_for(core::ErrorKind kind) {
 extern "C" {
 
 const char* mofb_status_str(mofb_status status) {
-  switch (status) {
+  // A C caller may pass any int (C enums are ints), but in C++ loading a mofb_status outside
+  // its enumerators' range is undefined (UBSan: -fsanitize=enum), so read the bytes instead.
+  int code = 0;
+  std::memcpy(&code, &status, sizeof code);
+  switch (code) {
     case MOFB_OK: return "success";
     case MOFB_EINVAL: return "invalid argument";
     case MOFB_ENOMEM: return "out of memory";

@@ -406,7 +406,12 @@ static void test_export(void **state) {
 /* Pretrain on DST, extract the three variants, and require the measured recovery level. */
 static void test_end_to_end_recovery(void **state) {
   const char *variants[3] = {"dst-convex", "dst-concave", "dst-mirrored"};
-  mofb_env *train = make_env("dst-convex");
+  mofb_env *train;
+  /* A quality test of 10,000 training steps: skipped in the sanitizer and valgrind runs
+   * (MOFB_TEST_QUICK), which would take it past ten minutes; the same code paths run there in
+   * the shorter tests. */
+  if (getenv("MOFB_TEST_QUICK") != NULL) skip();
+  train = make_env("dst-convex");
   mofb_agent_options aopts = MOFB_AGENT_OPTIONS_INIT;
   mofb_agent *agent = NULL;
   int v;

@@ -8,6 +8,8 @@
 // kernels, which round differently. An untrained agent reaches at most the first treasure.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include "core/env/deep_sea_treasure.h"
 #include "core/env/registry.h"
 #include "core/fb/fb_agent.h"
@@ -33,6 +35,8 @@ GoalTally tally(const FbAgent& agent, Environment& env, const DstMap& map) {
 }
 
 TEST(FbGoalReaching, SmallBudgetOnDstReachesShallowTreasuresByShortestPaths) {
+  // A quality test of 20,000 training steps; the sanitizer runs skip it (MOFB_TEST_QUICK).
+  if (std::getenv("MOFB_TEST_QUICK") != nullptr) GTEST_SKIP() << "MOFB_TEST_QUICK is set";
   auto env = make_builtin("dst-convex", {});
   const auto& map = dynamic_cast<const DeepSeaTreasure&>(*env).map();
   FbArchitecture arch;

@@ -28,6 +28,15 @@ static uint8_t take_byte(input *in) {
   return b;
 }
 
+static uint64_t take_u64(input *in) {
+  uint64_t v = 0;
+  size_t n = in->size < sizeof v ? in->size : sizeof v;
+  memcpy(&v, in->data, n);
+  in->data += n;
+  in->size -= n;
+  return v;
+}
+
 static double take_double(input *in) {
   double v = 0.0;
   size_t n = in->size < sizeof v ? in->size : sizeof v;
@@ -117,7 +126,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
       dim = take_byte(&in) % 8;
       mofb_weights_simplex_lattice_count(&count, dim, take_byte(&in));
       mofb_weights_simplex_lattice(out, take_byte(&in) % 64, dim, take_byte(&in) % 5);
-      mofb_weights_random(out, take_byte(&in) % 64, take_byte(&in) % 16, dim, (uint64_t)take_double(&in));
+      mofb_weights_random(out, take_byte(&in) % 64, take_byte(&in) % 16, dim, take_u64(&in));
       break;
     case 5: {
       uint8_t raw[64];

@@ -101,6 +101,13 @@ void pretrain(Agent& agent, const std::string& env_id, int32_t encoding, uint64_
   o.seed = seed;
   o.num_threads = threads;
   check(mofb_agent_create(&agent.handle, env.get(), &o));
+  // The random warm-up takes at most a fifth of a budget, so that even a toy budget trains
+  // (the default budgets are far above five warm-ups and keep the default warm-up).
+  double warmup = 0.0;
+  check(mofb_agent_get_param(&warmup, agent.handle, "random_steps"));
+  if (warmup > static_cast<double>(steps / 5)) {
+    check(mofb_agent_set_param(agent.handle, "random_steps", static_cast<double>(steps / 5)));
+  }
   const auto start = std::chrono::steady_clock::now();
   check(mofb_agent_train(agent.handle, env.get(), steps, 0, nullptr, nullptr));
   *seconds = seconds_since(start);
