@@ -85,7 +85,7 @@ static void *run_job(void *arg) {
 }
 
 typedef struct query_load {
-  volatile int stop;
+  int stop; /* read and written with __atomic builtins: the test itself must be race-free */
   unsigned long queries;
   mofb_status status;
 } query_load;
@@ -95,7 +95,7 @@ static void *query_agent(void *arg) {
   query_load *q = (query_load *)arg;
   double obs[4] = {0.0, 0.0, 0.3, 0.2}, z[32], qv[8];
   int32_t actions[2];
-  while (!q->stop && q->status == MOFB_OK) {
+  while (!__atomic_load_n(&q->stop, __ATOMIC_ACQUIRE) && q->status == MOFB_OK) {
     q->status = mofb_agent_embed(z, 32, g_agent, obs, 4, 2);
     if (q->status == MOFB_OK) q->status = mofb_agent_act(actions, 2, g_agent, obs, 4, z, 32);
     if (q->status == MOFB_OK) q->status = mofb_agent_q_values(qv, 8, g_agent, obs, 4, z, 32, 2);
@@ -128,7 +128,7 @@ static void test_jobs_on_a_shared_agent_match_sequential_runs(void **state) {
   for (i = 0; i < JOBS; ++i) assert_int_equal(pthread_create(&threads[i], NULL, run_job, &parallel[i]), 0);
   for (i = 0; i < JOBS; ++i) assert_int_equal(pthread_join(threads[i], NULL), 0);
   for (i = 0; i < 2; ++i) {
-    load[i].stop = 1;
+    __atomic_store_n(&load[i].stop, 1, __ATOMIC_RELEASE);
     assert_int_equal(pthread_join(queriers[i], NULL), 0);
     expect_ok(load[i].status);
     assert_true(load[i].queries > 0);
