@@ -7,7 +7,8 @@
 #               corpora replayed and a short fuzzing run of each;
 #   build-tsan  ThreadSanitizer (OpenMP off: libgomp is not instrumented and its barriers look
 #               like races) on the concurrency, error-state, extraction and agent tests;
-#   valgrind    memcheck on the C tests in the normal build (scripts/build.sh first).
+#   valgrind    memcheck on the C tests in the normal build (scripts/build.sh first), but the
+#               concurrency test (ThreadSanitizer covers it; valgrind serialises threads).
 # Every report fails the run. Usage: scripts/test-sanitizers.sh [asan] [tsan] [valgrind]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -54,8 +55,9 @@ for stage in $stages; do
     valgrind)
       echo "== valgrind memcheck on the C tests (build)"
       [ -x build/tests/c/test_errors ] || scripts/build.sh > /dev/null
+      # (test_concurrency runs under ThreadSanitizer instead: valgrind serialises its threads.)
       for t in test_errors test_env_api test_custom_env test_pareto_api test_agent_api \
-               test_resource_limits test_concurrency; do
+               test_resource_limits test_extract_api test_crash_safety; do
         log=build/valgrind-$t.log
         if valgrind --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite,indirect \
              --show-leak-kinds=definite,indirect --track-origins=yes --quiet \

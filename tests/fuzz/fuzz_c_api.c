@@ -28,21 +28,24 @@ static uint8_t take_byte(input *in) {
   return b;
 }
 
-static uint64_t take_u64(input *in) {
-  uint64_t v = 0;
-  size_t n = in->size < sizeof v ? in->size : sizeof v;
-  memcpy(&v, in->data, n);
+/* The next `size` bytes of the input into out (zero-padded past its end). */
+static void take_raw(input *in, void *out, size_t size) {
+  size_t n = in->size < size ? in->size : size;
+  memset(out, 0, size);
+  memcpy(out, in->data, n);
   in->data += n;
   in->size -= n;
+}
+
+static uint64_t take_u64(input *in) {
+  uint64_t v;
+  take_raw(in, &v, sizeof v);
   return v;
 }
 
 static double take_double(input *in) {
-  double v = 0.0;
-  size_t n = in->size < sizeof v ? in->size : sizeof v;
-  memcpy(&v, in->data, n);
-  in->data += n;
-  in->size -= n;
+  double v;
+  take_raw(in, &v, sizeof v);
   return v;
 }
 
@@ -56,11 +59,7 @@ static size_t take_doubles(input *in, double *out, size_t max) {
 /* Raw bytes of a versioned struct: struct_size is the fuzzer's, at most the buffer. */
 static void take_struct(input *in, void *out, size_t buffer_size) {
   uint32_t struct_size;
-  size_t n = in->size < buffer_size ? in->size : buffer_size;
-  memset(out, 0, buffer_size);
-  memcpy(out, in->data, n);
-  in->data += n;
-  in->size -= n;
+  take_raw(in, out, buffer_size);
   memcpy(&struct_size, out, sizeof struct_size);
   struct_size %= (uint32_t)buffer_size + 1;
   memcpy(out, &struct_size, sizeof struct_size);
