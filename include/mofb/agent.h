@@ -11,7 +11,10 @@
  * radius sqrt(z_dim) (mofb_agent_embed and the latent functions return such vectors).
  *
  * Ownership: an agent returned through `out` belongs to the caller (mofb_agent_destroy). An
- * agent never keeps a pointer to an environment passed to it.
+ * agent never keeps a pointer to an environment passed to it. Extraction jobs share the agent
+ * they were created for: it lives until its handle and all of them are destroyed, and while any
+ * of them exists, mofb_agent_train, mofb_agent_train_offline, mofb_agent_add_transitions and
+ * mofb_agent_set_param fail with MOFB_ESTATE (the jobs' cached results depend on it).
  *
  * Thread-safety: training and set_param need exclusive use of the agent. The query functions
  * (act, q_values, embed, *_latent, save, get_info) only read it: any number of threads may

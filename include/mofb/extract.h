@@ -23,10 +23,12 @@
  * (the embedding strategies), top-k refinements of new weights (two-stage prescoring), or fresh
  * evaluation episodes of newly selected candidates on a stochastic environment.
  *
- * Ownership and threads: the job borrows the agent, which must outlive it and must not be
- * trained, loaded into or destroyed while the job exists. The environment is cloned at creation
- * when it can be (then the caller's handle may be destroyed at once); a user-defined
- * environment without a clone callback is used in place and must outlive the job. Candidate
+ * Ownership and threads: the job shares the agent and keeps it alive, so the caller may destroy
+ * the agent's handle before the job; while the job exists, the calls that change the agent
+ * (training, adding transitions, set_param) fail with MOFB_ESTATE. The environment is cloned at
+ * creation when it can be; a user-defined environment without a clone callback is used in
+ * place and kept alive by the job (the caller may destroy its handle at once, but must not use
+ * it while the job runs). Candidate
  * rollouts run on the job's threads, each on its own environment copy: a user-defined
  * environment's callbacks may then run on several threads at once, on different copies.
  * Results are bit-identical for any thread count. Progress and utility callbacks run on the

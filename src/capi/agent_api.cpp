@@ -28,8 +28,17 @@ const mofb::core::FbAgent& agent_ref(const mofb_agent* agent) {
   return *agent->impl;
 }
 
-mofb::core::FbAgent& agent_ref(mofb_agent* agent) {
+// The agent for a call that changes it. Jobs hold shared references to the agent they borrow
+// (job_handle.h) and read it while they exist, so a change must wait until they are destroyed:
+// refusing it turns what would be a data race or a silently different front into an error.
+mofb::core::FbAgent& mutable_agent(mofb_agent* agent) {
   require_arg(agent, "agent");
+  const long jobs = agent->impl.use_count() - 1;
+  if (jobs > 0) {
+    fail(MOFB_ESTATE, "the agent is borrowed by " + std::to_string(jobs) + " extraction job" +
+                          (jobs == 1 ? "" : "s") + ": destroy " + (jobs == 1 ? "it" : "them") +
+                          " before training or changing the agent");
+  }
   return *agent->impl;
 }
 
@@ -157,7 +166,9 @@ void mofb_agent_destroy(mofb_agent* agent) { delete agent; }
 
 mofb_status mofb_agent_set_threads(mofb_agent* agent, uint32_t num_threads) {
   return guarded(__func__, [&] {
-    mofb::core::FbAgent& a = agent_ref(agent);
+    // The thread count never changes results, so jobs holding the agent do not forbid it.
+    require_arg(agent, "agent");
+    mofb::core::FbAgent& a = *agent->impl;
     a.set_threads(mofb::capi::thread_count(num_threads, "num_threads"));
     return MOFB_OK;
   });
@@ -204,7 +215,7 @@ mofb_status mofb_agent_get_param(double* out, const mofb_agent* agent, const cha
 
 mofb_status mofb_agent_set_param(mofb_agent* agent, const char* name, double value) {
   return guarded(__func__, [&] {
-    auto& a = agent_ref(agent);
+    auto& a = mutable_agent(agent);
     require_arg(name, "name");
     mofb::core::FbHyperparameters validated = a.hyperparameters();
     mofb::core::set_hyperparameter(validated, name, value);  // validates before the state check
@@ -223,7 +234,7 @@ mofb_status mofb_agent_set_param(mofb_agent* agent, const char* name, double val
 mofb_status mofb_agent_train(mofb_agent* agent, mofb_env* env, uint64_t env_steps,
                              uint64_t report_every, mofb_progress_fn progress, void* user_data) {
   return guarded(__func__, [&] {
-    auto& a = agent_ref(agent);
+    auto& a = mutable_agent(agent);
     require_arg(env, "env");
     ProgressBridge bridge{progress, user_data};
     const uint64_t before = a.env_steps();
@@ -237,7 +248,7 @@ mofb_status mofb_agent_add_transitions(mofb_agent* agent, const double* obs, siz
                                        size_t next_obs_len, const int32_t* terminals,
                                        size_t num_transitions) {
   return guarded(__func__, [&] {
-    auto& a = agent_ref(agent);
+    auto& a = mutable_agent(agent);
     const std::size_t d = a.architecture().obs_dim;
     const std::size_t values = checked_product(num_transitions, d, "obs_len");
     require_array(obs, obs_len, values, "obs", "obs_len");
@@ -276,7 +287,7 @@ mofb_status mofb_agent_add_transitions(mofb_agent* agent, const double* obs, siz
 mofb_status mofb_agent_train_offline(mofb_agent* agent, uint64_t updates, uint64_t report_every,
                                      mofb_progress_fn progress, void* user_data) {
   return guarded(__func__, [&] {
-    auto& a = agent_ref(agent);
+    auto& a = mutable_agent(agent);
     ProgressBridge bridge{progress, user_data};
     const uint64_t before = a.updates();
     a.train_offline(updates, bridge.function(), report_every);

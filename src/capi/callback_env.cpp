@@ -86,6 +86,18 @@ mofb::core::EnvSpec core_spec(const mofb_env_spec& spec) {
   if (spec.obs_dim == 0) fail(MOFB_EINVAL, "spec->obs_dim must be >= 1");
   if (spec.num_actions == 0) fail(MOFB_EINVAL, "spec->num_actions must be >= 1");
   if (spec.reward_dim == 0) fail(MOFB_EINVAL, "spec->reward_dim must be >= 1");
+  // Far beyond any real environment, and low enough that buffers of these sizes can always be
+  // allocated: an absurd spec fails here instead of exhausting memory later.
+  constexpr std::uint32_t kMaxObsDim = 1u << 20, kMaxActions = 1u << 20, kMaxObjectives = 1024;
+  const auto require_at_most = [](std::uint32_t value, std::uint32_t limit, const char* name) {
+    if (value > limit) {
+      fail(MOFB_ERANGE, std::string(name) + " is " + std::to_string(value) +
+                            ", above the limit " + std::to_string(limit));
+    }
+  };
+  require_at_most(spec.obs_dim, kMaxObsDim, "spec->obs_dim");
+  require_at_most(spec.num_actions, kMaxActions, "spec->num_actions");
+  require_at_most(spec.reward_dim, kMaxObjectives, "spec->reward_dim");
   mofb::core::EnvSpec out;
   out.name = spec.name != nullptr ? spec.name : "custom";
   out.obs_dim = spec.obs_dim;

@@ -308,6 +308,11 @@ mofb_status mofb_env_reference_front(double* points_out, size_t points_len,
     *num_points_out = 0;
     const mofb::core::Environment& e = env_ref(env);
     if (num_objectives != 0) require_arg(objectives, "objectives");
+    // More than reward_dim indices must repeat one: refuse before reading them.
+    if (num_objectives > e.spec().reward_dim) {
+      fail(MOFB_ERANGE, "num_objectives is " + std::to_string(num_objectives) +
+                            ", the environment has " + std::to_string(e.spec().reward_dim));
+    }
     if ((flags & ~MOFB_FRONT_NONDOMINATED) != 0) {
       fail(MOFB_EINVAL, "flags has unknown bits " +
                             std::to_string(flags & ~MOFB_FRONT_NONDOMINATED));

@@ -10,7 +10,9 @@
 struct mofb_env {
   explicit mofb_env(std::unique_ptr<mofb::core::Environment> environment);
 
-  std::unique_ptr<mofb::core::Environment> impl;
+  // Shared with a job that uses this environment in place (one that cannot be cloned), so that
+  // destroying the handle first cannot leave the job with a dangling environment.
+  std::shared_ptr<mofb::core::Environment> impl;
   // Borrowed C views of the spec's names, valid for the handle's lifetime.
   std::vector<const char*> objective_name_ptrs;
 };

@@ -159,7 +159,9 @@ mofb_status mofb_job_create(mofb_job** out, const mofb_agent* agent, mofb_env* e
                         "mofb_agent_train / mofb_agent_train_offline or load a checkpoint first");
     }
     auto job = std::make_unique<mofb_job>();
+    job->agent = agent->impl;
     job->impl = std::make_unique<ExtractionJob>(*agent->impl, *env->impl, config);
+    if (job->impl->uses_env_in_place()) job->env_in_place = env->impl;
     *out = job.release();
     return MOFB_OK;
   });
@@ -171,6 +173,11 @@ mofb_status mofb_job_set_objectives(mofb_job* job, const uint32_t* indices, size
   return guarded(__func__, [&] {
     ExtractionJob& j = job_ref(job);
     if (count != 0) require_arg(indices, "indices");
+    // More than reward_dim indices must repeat one: refuse before reading them.
+    if (count > j.reward_dim()) {
+      fail(MOFB_ERANGE, "count is " + std::to_string(count) + ", the environment has " +
+                            std::to_string(j.reward_dim()) + " objectives");
+    }
     j.set_objectives(std::vector<std::size_t>(indices, indices + count));
     return MOFB_OK;
   });

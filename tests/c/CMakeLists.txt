@@ -21,13 +21,17 @@ if(NOT MOFB_LIBM)
   set(MOFB_LIBM "")
 endif()
 
-# mofb_add_c_test(<name> [LIBS <extra libraries>...])
-# Builds tests/c/<name>.c as a C99 executable and registers it as the test c_<name>. It links
-# only the shared library and cmocka (plus libm and the LIBS given), so it sees exactly what a
-# C user of <mofb.h> sees.
+# mofb_add_c_test(<name> [SOURCES <files>...] [ARGS <arguments>...] [LIBS <libraries>...])
+# Builds tests/c/<name>.c (or the SOURCES given) as a C99 executable and registers it as the
+# test c_<name>, run with ARGS. It links only the shared library and cmocka (plus libm and the
+# LIBS given), so it sees exactly what a C user of <mofb.h> sees.
 function(mofb_add_c_test name)
-  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
-  add_executable(c_${name} ${CMAKE_CURRENT_SOURCE_DIR}/${name}.c)
+  cmake_parse_arguments(ARG "" "" "SOURCES;ARGS;LIBS" ${ARGN})
+  if(NOT ARG_SOURCES)
+    set(ARG_SOURCES ${name}.c)
+  endif()
+  list(TRANSFORM ARG_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+  add_executable(c_${name} ${ARG_SOURCES})
   set_target_properties(c_${name} PROPERTIES
     C_STANDARD 99
     C_STANDARD_REQUIRED ON
@@ -38,7 +42,7 @@ function(mofb_add_c_test name)
                                                 ${MOFB_CMOCKA_INCLUDE_DIRS})
   target_link_libraries(c_${name} PRIVATE mofb::mofb ${MOFB_CMOCKA_LIBRARIES} ${ARG_LIBS}
                         ${MOFB_LIBM})
-  add_test(NAME c_${name} COMMAND c_${name})
+  add_test(NAME c_${name} COMMAND c_${name} ${ARG_ARGS})
   set_tests_properties(c_${name} PROPERTIES ENVIRONMENT "MALLOC_CHECK_=3")
 endfunction()
 
@@ -51,3 +55,10 @@ mofb_add_c_test(test_extract_api)
 mofb_add_c_test(test_crash_safety)
 mofb_add_c_test(test_resource_limits)
 mofb_add_c_test(test_concurrency LIBS Threads::Threads)
+
+# The misuse battery: one executable, one file per public header (tests/c/misuse/). It reads
+# the linker version script to fail when an exported function has no misuse case.
+mofb_add_c_test(test_misuse
+  SOURCES misuse/misuse_main.c misuse/misuse_fixtures.c misuse/misuse_errors.c
+          misuse/misuse_env.c misuse/misuse_pareto.c misuse/misuse_agent.c misuse/misuse_job.c
+  ARGS ${PROJECT_SOURCE_DIR}/src/libmofb.map)

@@ -30,7 +30,10 @@
 
 #include "expect.h"
 
+/* SIGKILLs per run; the sanitizer runs (MOFB_TEST_QUICK), whose processes start several times
+ * slower, take 20. */
 #define KILLS 100
+#define QUICK_KILLS 20
 
 static char self_path[4096];
 static char work_dir[] = "/tmp/mofb_crash_XXXXXX";
@@ -114,6 +117,7 @@ static unsigned count_temporaries(void) {
 static void test_sigkill_during_saves_never_corrupts_the_checkpoint(void **state) {
   char target[512], a[512], b[512];
   unsigned kills, left, versions[3] = {0, 0, 0};
+  const unsigned num_kills = getenv("MOFB_TEST_QUICK") != NULL ? QUICK_KILLS : KILLS;
   mofb_status status;
   (void)state;
   path_in_work(target, sizeof target, "agent.mofb");
@@ -123,7 +127,7 @@ static void test_sigkill_during_saves_never_corrupts_the_checkpoint(void **state
   write_checkpoint(b, 202);
   write_checkpoint(target, 7); /* the version before any kill */
   srand(12345);
-  for (kills = 0; kills < KILLS; ++kills) {
+  for (kills = 0; kills < num_kills; ++kills) {
     int ready[2], child_status = 0;
     char byte;
     pid_t pid;

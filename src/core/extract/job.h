@@ -88,6 +88,8 @@ class ExtractionJob {
   const ExtractionConfig& config() const { return config_; }
   std::size_t reward_dim() const { return reward_dim_; }
   const EnvSpec& environment_spec() const { return env_->spec(); }
+  // True when the environment could not be cloned and the caller's is used in place.
+  bool uses_env_in_place() const { return owned_env_ == nullptr; }
   std::size_t z_dim() const { return agent_.z_dim(); }
 
   // --- Preferences (late-bound; Error(bad_state) while running) ---

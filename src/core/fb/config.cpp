@@ -23,6 +23,11 @@ std::size_t encoded_dim(const FbArchitecture& arch) {
 
 void validate(const FbArchitecture& arch) {
   require(arch.obs_dim >= 1, ErrorKind::invalid_argument, "obs_dim must be >= 1");
+  // The networks' input width is an int in the MLP code; far below that, 2^20 inputs already
+  // mean gigabytes of weights.
+  constexpr std::size_t kMaxObsDim = std::size_t{1} << 20;
+  require(arch.obs_dim <= kMaxObsDim, ErrorKind::out_of_range,
+          "obs_dim is " + std::to_string(arch.obs_dim) + ", above the limit 2^20");
   require(arch.num_actions >= 1 && arch.num_actions <= 4096, ErrorKind::out_of_range,
           "num_actions must be in [1, 4096]");
   require(arch.z_dim >= 1 && arch.z_dim <= 4096, ErrorKind::out_of_range, "z_dim must be in [1, 4096]");
@@ -43,9 +48,11 @@ void validate(const FbArchitecture& arch) {
     if (arch.encoding == ObsEncoding::one_hot) {
       require(lo == std::floor(lo) && hi == std::floor(hi), ErrorKind::invalid_argument,
               "the one-hot encoding needs integer observation bounds");
-      cells *= static_cast<std::size_t>(hi - lo + 1);
-      require(cells <= kMaxOneHotCells, ErrorKind::out_of_range,
-              "the one-hot encoding would have more than 2^20 cells");
+      // Compared as doubles first: converting a span beyond size_t's range would be undefined.
+      const double span = hi - lo + 1;
+      require(static_cast<double>(cells) * span <= static_cast<double>(kMaxOneHotCells),
+              ErrorKind::out_of_range, "the one-hot encoding would have more than 2^20 cells");
+      cells *= static_cast<std::size_t>(span);
     }
   }
 }

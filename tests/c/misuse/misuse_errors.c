@@ -1,0 +1,65 @@
+/* Misuse of errors.h and version.h: functions without a status, so each case checks the
+ * documented safe result. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <limits.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include <mofb.h>
+
+#include "misuse/misuse.h"
+
+static int is_unknown(const char *text) { return text != NULL && strcmp(text, "unknown status") == 0; }
+
+static void status_str_of_any_int(void **state) {
+  /* C enums are ints: a caller may pass any value, including ones no status has. */
+  const int values[] = {1, 2, -12, -99, -100, 12345, INT_MIN, INT_MAX};
+  size_t i;
+  (void)state;
+  for (i = 0; i < MISUSE_ARRAY_LEN(values); ++i)
+    MISUSE_SAFE(MISUSE_VALUE, mofb_status_str((mofb_status)values[i]),
+                is_unknown(mofb_status_str((mofb_status)values[i])));
+}
+
+static void last_error_in_every_state(void **state) {
+  mofb_env *env = NULL;
+  (void)state;
+  mofb_clear_error();
+  /* Nothing recorded yet on this thread: "" and MOFB_OK, never NULL. */
+  MISUSE_SAFE(MISUSE_ORDER, mofb_last_error(), strcmp(mofb_last_error(), "") == 0);
+  MISUSE_SAFE(MISUSE_ORDER, mofb_last_status(), mofb_last_status() == MOFB_OK);
+  /* Clearing twice is harmless. */
+  MISUSE_SAFE(MISUSE_ORDER, mofb_clear_error(), (mofb_clear_error(), mofb_clear_error(),
+                                                 mofb_last_status() == MOFB_OK));
+  /* After a failure, both describe it... */
+  assert_int_equal(mofb_env_create(&env, NULL, NULL), MOFB_EINVAL);
+  MISUSE_SAFE(MISUSE_ORDER, mofb_last_error(), strstr(mofb_last_error(), "id") != NULL);
+  MISUSE_SAFE(MISUSE_ORDER, mofb_last_status(), mofb_last_status() == MOFB_EINVAL);
+  /* ... until cleared. */
+  MISUSE_SAFE(MISUSE_ORDER, mofb_clear_error(),
+              (mofb_clear_error(), strcmp(mofb_last_error(), "") == 0 &&
+                                       mofb_last_status() == MOFB_OK));
+}
+
+static void version_matches_the_headers(void **state) {
+  (void)state;
+  /* A client compiled against other headers detects the mismatch with these. */
+  MISUSE_SAFE(MISUSE_VERSION, mofb_version(), mofb_version() / 10000 == MOFB_VERSION_MAJOR);
+  MISUSE_SAFE(MISUSE_VERSION, mofb_version(), mofb_version() == MOFB_VERSION_NUMBER);
+  MISUSE_SAFE(MISUSE_VERSION, mofb_version_string(),
+              mofb_version_string() != NULL &&
+                  strcmp(mofb_version_string(), MOFB_VERSION_STRING) == 0);
+}
+
+static const struct CMUnitTest tests[] = {
+    cmocka_unit_test(status_str_of_any_int),
+    cmocka_unit_test(last_error_in_every_state),
+    cmocka_unit_test(version_matches_the_headers),
+};
+
+const struct misuse_group misuse_errors_group = {"misuse: errors and version", tests,
+                                                 MISUSE_ARRAY_LEN(tests), NULL, NULL};
