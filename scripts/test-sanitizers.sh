@@ -5,10 +5,12 @@
 #               relink the objects, the install test installs them) and the Python suite (the
 #               interpreter is not instrumented); plus the libFuzzer targets, their committed
 #               corpora replayed and a short fuzzing run of each;
-#   build-tsan  ThreadSanitizer (OpenMP off: libgomp is not instrumented and its barriers look
-#               like races) on the concurrency, error-state, extraction and agent tests;
-#   valgrind    memcheck on the C tests in the normal build (scripts/build.sh first), but the
-#               concurrency test (ThreadSanitizer covers it; valgrind serialises threads).
+#   build-tsan  ThreadSanitizer, OpenMP through LLVM's libomp and its Archer tool (which tells
+#               TSan about OpenMP's synchronisation), on the C tests of the thread rules:
+#               concurrency, error state, agents, jobs, the misuse battery;
+#   valgrind    memcheck on every C test of the normal build (scripts/build.sh first), but the
+#               concurrency test (ThreadSanitizer covers it; valgrind serialises threads), as
+#               many at once as there are CPUs.
 # Every report fails the run. Usage: scripts/test-sanitizers.sh [asan] [tsan] [valgrind]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -44,29 +46,46 @@ for stage in $stages; do
       ;;
     tsan)
       echo "== ThreadSanitizer (build-tsan)"
-      configure build-tsan -DMOFB_SANITIZE=thread -DMOFB_USE_OPENMP=OFF -DMOFB_BUILD_TOOLS=OFF \
-        -DMOFB_BUILD_EXAMPLES=OFF
-      cmake --build build-tsan --parallel "$jobs" --target c_test_concurrency c_test_errors \
-        c_test_extract_api c_test_agent_api mofb_core_tests
-      TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1:suppressions=$supp/tsan.supp \
+      # The library and the C tests of its thread rules: concurrency (shared agent, cancel
+      # races, re-entrant callbacks), errors (per-thread messages), agents and jobs (their own
+      # threads), the misuse battery (a held background run).
+      tsan_tests=(c_test_concurrency c_test_errors c_test_agent_api c_test_extract_api c_test_misuse)
+      configure build-tsan -DMOFB_SANITIZE=thread -DMOFB_BUILD_TOOLS=OFF -DMOFB_BUILD_EXAMPLES=OFF
+      cmake --build build-tsan --parallel "$jobs" --target "${tsan_tests[@]}"
+      # The rollouts' and products' OpenMP threads are LLVM's libomp, whose synchronisation
+      # ThreadSanitizer learns from Archer, the OMPT tool next to it (libomp-14-dev).
+      libomp=$(sed -n 's/^OpenMP_omp_LIBRARY:FILEPATH=//p' build-tsan/CMakeCache.txt)
+      archer=$(dirname "$libomp")/libarcher.so
+      [ -f "$archer" ] || { echo "tsan: no Archer next to $libomp (libomp-14-dev)"; exit 1; }
+      OMP_TOOL_LIBRARIES=$archer \
+      TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1:ignore_noninstrumented_modules=1:suppressions=$supp/tsan.supp \
         ctest --test-dir build-tsan --output-on-failure --parallel "$jobs" \
-          -R '^(c_test_concurrency|c_test_errors|c_test_extract_api|c_test_agent_api|core\.(ExtractionJob|FbDeterminism|AtomicFile)\..*)$'
+          -R "^($(IFS='|'; echo "${tsan_tests[*]}"))\$"
       ;;
     valgrind)
       echo "== valgrind memcheck on the C tests (build)"
       [ -x build/tests/c/test_errors ] || scripts/build.sh > /dev/null
-      # (test_concurrency runs under ThreadSanitizer instead: valgrind serialises its threads.)
-      for t in test_errors test_env_api test_custom_env test_pareto_api test_agent_api \
-               test_resource_limits test_extract_api test_crash_safety; do
-        log=build/valgrind-$t.log
+      # Every C test of the normal build, with its arguments as ctest runs it, but the
+      # concurrency test (ThreadSanitizer covers it; valgrind serialises its threads).
+      mapfile -t commands < <(ctest --test-dir build -N -V -R '^c_test_' -E '^c_test_concurrency$' |
+                              sed -n 's/^[0-9]*: Test command: //p')
+      [ ${#commands[@]} -gt 0 ] || { echo "valgrind: no C test found in build/"; exit 1; }
+      memcheck() {  # memcheck COMMAND...: one test under valgrind; its log is build/valgrind-NAME.log
+        local name log start
+        name=$(basename "$1")
+        log=build/valgrind-$name.log
+        start=$SECONDS
         if valgrind --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite,indirect \
              --show-leak-kinds=definite,indirect --track-origins=yes --quiet \
-             --log-file="$log" "build/tests/c/$t" > /dev/null 2>&1; then
-          echo "valgrind $t: 0 errors"
+             --log-file="$log" "$@" > "$log.out" 2>&1; then
+          echo "valgrind $name: 0 errors ($((SECONDS - start)) s)"
         else
-          echo "valgrind $t: FAILED"; cat "$log"; exit 1
+          echo "valgrind $name: FAILED"; cat "$log" "$log.out"; return 1
         fi
-      done
+      }
+      export -f memcheck
+      printf '%s\n' "${commands[@]}" | xargs -P "$jobs" -I{} bash -c 'memcheck {}' ||
+        { echo "valgrind: reports above"; exit 1; }
       ;;
     *) echo "unknown stage $stage"; exit 2 ;;
   esac

@@ -1,11 +1,19 @@
 #!/usr/bin/env bash
-# Builds everything and runs every test: ctest (output of failing tests shown), then the Debian
-# package build and install test.
+# Builds everything and runs every test: ctest (output of failing tests shown), the sanitizer
+# and valgrind runs, then the Debian package build and install test.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build_dir=${MOFB_BUILD_DIR:-build}
 scripts/build.sh
 ctest --test-dir "$build_dir" --output-on-failure --parallel "$(nproc)"
+
+# The suite again under AddressSanitizer + UndefinedBehaviorSanitizer (with the fuzz targets),
+# ThreadSanitizer and valgrind (scripts/test-sanitizers.sh). MOFB_TEST_SANITIZERS=0 skips.
+if [ "${MOFB_TEST_SANITIZERS:-1}" = 0 ]; then
+  echo "test.sh: sanitizer runs skipped (MOFB_TEST_SANITIZERS=0)"
+else
+  scripts/test-sanitizers.sh
+fi
 
 # The Debian packages: built the Debian way, checked by lintian, installed into a fresh
 # debootstrap root, used and removed there (packaging/). Needs root; MOFB_TEST_PACKAGES=0 skips.

@@ -5,7 +5,8 @@
  *    give the same results as the same jobs run one after another;
  *  - queries (act, q_values, embed) on that agent from several threads while jobs run;
  *  - mofb_job_cancel racing a background run's completion, at every kind of moment;
- *  - a progress callback that itself calls into the library, including cancelling its job.
+ *  - a progress callback that itself calls into the library, including cancelling its job;
+ *  - training on the agent's own threads (its chunked products) equals training on one.
  */
 #define _POSIX_C_SOURCE 200809L
 
@@ -251,11 +252,49 @@ static void test_progress_callback_calls_into_the_library(void **state) {
   mofb_env_destroy(env);
 }
 
+/* An agent wide enough that its products are split into chunks across threads. */
+static mofb_agent *wide_agent_trained(uint32_t threads) {
+  mofb_env *env = NULL;
+  mofb_agent *agent = NULL;
+  mofb_agent_options opts = MOFB_AGENT_OPTIONS_INIT;
+  opts.encoding = MOFB_ENCODING_SCALED;
+  opts.z_dim = 32;
+  opts.f_hidden = 256;
+  opts.b_hidden = 256;
+  opts.seed = 11;
+  opts.num_threads = threads;
+  expect_ok(mofb_env_create(&env, "dst-convex", NULL));
+  expect_ok(mofb_agent_create(&agent, env, &opts));
+  expect_ok(mofb_agent_set_param(agent, "random_steps", 100));
+  expect_ok(mofb_agent_set_param(agent, "batch_size", 64));
+  expect_ok(mofb_agent_train(agent, env, 300, 0, NULL, NULL));
+  mofb_env_destroy(env);
+  return agent;
+}
+
+static void test_training_on_two_threads_matches_one(void **state) {
+  mofb_agent *one = wide_agent_trained(1), *two = wide_agent_trained(2);
+  double obs[2 * 8], z[32 * 8], q_one[4 * 8], q_two[4 * 8];
+  size_t i;
+  (void)state;
+  for (i = 0; i < 8; ++i) {
+    obs[2 * i] = 0.1 * (double)i;
+    obs[2 * i + 1] = 0.05 * (double)i;
+  }
+  expect_ok(mofb_agent_embed(z, 32 * 8, one, obs, 2 * 8, 8));
+  expect_ok(mofb_agent_q_values(q_one, 4 * 8, one, obs, 2 * 8, z, 32 * 8, 8));
+  expect_ok(mofb_agent_q_values(q_two, 4 * 8, two, obs, 2 * 8, z, 32 * 8, 8));
+  assert_memory_equal(q_one, q_two, sizeof q_one); /* bit-identical */
+  mofb_agent_destroy(one);
+  mofb_agent_destroy(two);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_jobs_on_a_shared_agent_match_sequential_runs),
       cmocka_unit_test(test_cancel_races_completion),
       cmocka_unit_test(test_progress_callback_calls_into_the_library),
+      cmocka_unit_test(test_training_on_two_threads_matches_one),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

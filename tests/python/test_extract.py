@@ -162,6 +162,18 @@ def test_job_keeps_agent_and_env_alive(dst_agent):
     job.close()
 
 
+def test_an_agent_borrowed_by_a_job_cannot_be_trained():
+    env = mofb.make("dst-convex")
+    agent = small_agent(env, steps=600)
+    job = mofb.Job(agent, env, **FAST)
+    with pytest.raises(mofb.StateError, match="borrowed by 1 extraction job"):
+        agent.train(env, 100)
+    with pytest.raises(mofb.StateError, match="borrowed"):
+        agent.set_param("batch_size", 64)
+    job.close()
+    agent.train(env, 100)  # allowed again once the job is gone
+
+
 def test_progress_callback_may_call_into_the_library(dst_agent):
     with mofb.Job(dst_agent, mofb.make("dst-convex"), **FAST) as job:
         snapshots = []

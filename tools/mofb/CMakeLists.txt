@@ -15,6 +15,12 @@ add_executable(mofb_cli
 set_target_properties(mofb_cli PROPERTIES OUTPUT_NAME mofb)
 target_link_libraries(mofb_cli PRIVATE mofb::mofb CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(mofb_cli PRIVATE -Wall -Wextra)
+if(MOFB_SANITIZE)
+  # Sanitizer builds: the CLI spends its time in the (optimised) library, while its CLI11 and
+  # JSON code takes twice as long to compile optimised. (Only safe because it links the shared
+  # library: a static link could pick unoptimised copies of the core's inline functions.)
+  target_compile_options(mofb_cli PRIVATE -O0)
+endif()
 # `mofb reproduce` draws its plots with scripts/plot_fronts.py (Python + matplotlib).
 target_compile_definitions(mofb_cli PRIVATE
   MOFB_SOURCE_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/plot_fronts.py"
