@@ -51,7 +51,7 @@ for stage in $stages; do
       # threads), the misuse battery (a held background run).
       tsan_tests=(c_test_concurrency c_test_errors c_test_agent_api c_test_extract_api c_test_misuse)
       configure build-tsan -DMOFB_SANITIZE=thread -DMOFB_BUILD_TOOLS=OFF -DMOFB_BUILD_EXAMPLES=OFF
-      cmake --build build-tsan --parallel "$jobs" --target "${tsan_tests[@]}"
+      cmake --build build-tsan --parallel "$jobs" --target "${tsan_tests[@]}" canary_data_race
       # The rollouts' and products' OpenMP threads are LLVM's libomp, whose synchronisation
       # ThreadSanitizer learns from Archer, the OMPT tool next to it (libomp-14-dev).
       libomp=$(sed -n 's/^OpenMP_omp_LIBRARY:FILEPATH=//p' build-tsan/CMakeCache.txt)
@@ -60,7 +60,7 @@ for stage in $stages; do
       OMP_TOOL_LIBRARIES=$archer \
       TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1:ignore_noninstrumented_modules=1:suppressions=$supp/tsan.supp \
         ctest --test-dir build-tsan --output-on-failure --parallel "$jobs" \
-          -R "^($(IFS='|'; echo "${tsan_tests[*]}"))\$"
+          -R "^($(IFS='|'; echo "${tsan_tests[*]}")|sanitizer_canary_data_race)\$"
       ;;
     valgrind)
       echo "== valgrind memcheck on the C tests (build)"
@@ -83,6 +83,15 @@ for stage in $stages; do
           echo "valgrind $name: FAILED"; cat "$log" "$log.out"; return 1
         fi
       }
+      # The canary first: valgrind must report its invalid read, or this stage checks nothing.
+      canary_status=0
+      valgrind --error-exitcode=99 --quiet build/tests/sanitizers/canary_heap_overflow \
+        > build/valgrind-canary.log 2>&1 || canary_status=$?
+      if [ "$canary_status" -ne 99 ] || ! grep -q "Invalid read" build/valgrind-canary.log; then
+        echo "valgrind: the canary's invalid read was not reported"; cat build/valgrind-canary.log
+        exit 1
+      fi
+      echo "valgrind canary_heap_overflow: its invalid read reported, as it must be"
       export -f memcheck
       printf '%s\n' "${commands[@]}" | xargs -P "$jobs" -I{} bash -c 'memcheck {}' ||
         { echo "valgrind: reports above"; exit 1; }
