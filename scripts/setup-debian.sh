@@ -15,7 +15,7 @@ packages=(
   debhelper dh-python fakeroot lintian     # the Debian packages (packaging/)
   debootstrap                              # their install test in a fresh root
   clang libclang-rt-14-dev libomp-14-dev   # sanitizer and libFuzzer builds (test-sanitizers.sh)
-  llvm-14 valgrind                         # symbolised sanitizer reports; memcheck
+  llvm valgrind                            # llvm-symbolizer for sanitizer reports; memcheck
 )
 
 missing=()

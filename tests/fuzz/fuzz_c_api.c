@@ -2,7 +2,8 @@
  * libFuzzer target: the C API's entry points that take arrays, lengths, numbers and options
  * structs, driven by arbitrary bytes. The first byte picks an entry point; the rest supplies
  * its inputs: doubles (any bit pattern: NaN, infinities, denormals), lengths, indices and raw
- * options-struct bytes with any struct_size. Lengths passed to the library never exceed the
+ * options-struct bytes with any struct_size; user-defined environments from fuzzed specs, agents
+ * from fuzzed spaces and datasets, batches of environments. Lengths passed to the library never exceed the
  * buffers really provided (a caller that lies about a length is outside what any C API can
  * check); everything else is the fuzzer's choice. Every call must return a status, never crash.
  */
@@ -82,14 +83,50 @@ static void init_once(void) {
   mofb_agent_train(g_agent, g_env, 200, 0, NULL, NULL);
 }
 
+/* A user-defined environment for fuzzed specs: fills whatever lengths it is given. */
+static int fuzz_reset(void *user_data, uint64_t seed, double *obs_out, size_t obs_len) {
+  size_t i;
+  (void)user_data;
+  for (i = 0; i < obs_len; ++i) obs_out[i] = (double)(seed % 7) + (double)i;
+  return 0;
+}
+
+static int fuzz_step(void *user_data, int32_t action, double *obs_out, size_t obs_len,
+                     double *reward_out, size_t reward_len, int32_t *terminated_out,
+                     int32_t *truncated_out) {
+  size_t i;
+  (void)user_data;
+  (void)truncated_out;
+  for (i = 0; i < obs_len; ++i) obs_out[i] = (double)action;
+  for (i = 0; i < reward_len; ++i) reward_out[i] = (double)(action % 3) - 1.0;
+  *terminated_out = action == 0;
+  return 0;
+}
+
+/* Agent options from raw bytes, with the networks kept small (each input must stay fast). */
+static void take_agent_options(input *in, uint8_t *raw, size_t size) {
+  mofb_agent_options *o = (mofb_agent_options *)raw;
+  take_struct(in, raw, size);
+  if (o->struct_size >= sizeof(mofb_agent_options)) {
+    o->z_dim %= 64;
+    o->f_hidden %= 64;
+    o->b_hidden %= 64;
+    o->num_threads %= 4;
+  }
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   input in = {data, size};
   double a[MAX_VALUES], b[MAX_VALUES], c[MAX_VALUES], out[4 * MAX_VALUES];
   size_t na, nb, nc, count = 0, dim;
   double value = 0.0;
   uint32_t indices[8];
+  /* Defined contents even where a case reads past what it took: runs must be reproducible. */
+  memset(a, 0, sizeof a);
+  memset(b, 0, sizeof b);
+  memset(c, 0, sizeof c);
   init_once();
-  switch (take_byte(&in) % 14) {
+  switch (take_byte(&in) % 17) {
     case 0:
       dim = 1 + take_byte(&in) % 8;
       na = take_doubles(&in, a, MAX_VALUES);
@@ -163,14 +200,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     case 8: {
       uint8_t raw[128];
       mofb_agent *agent = NULL;
-      take_struct(&in, raw, sizeof raw);
-      /* Keep the networks small whatever the bytes say, so that each input stays fast. */
-      if (((mofb_agent_options *)raw)->struct_size >= sizeof(mofb_agent_options)) {
-        ((mofb_agent_options *)raw)->z_dim %= 64;
-        ((mofb_agent_options *)raw)->f_hidden %= 64;
-        ((mofb_agent_options *)raw)->b_hidden %= 64;
-        ((mofb_agent_options *)raw)->num_threads %= 4;
-      }
+      take_agent_options(&in, raw, sizeof raw);
       mofb_agent_create(&agent, g_env, (const mofb_agent_options *)raw);
       mofb_agent_destroy(agent);
       break;
@@ -221,6 +251,74 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         }
         mofb_job_destroy(job);
       }
+      break;
+    }
+    case 14: {
+      /* A user-defined environment from a fuzzed spec, reset and stepped. */
+      uint8_t raw[96];
+      mofb_env_spec *spec = (mofb_env_spec *)raw;
+      mofb_env_callbacks callbacks = MOFB_ENV_CALLBACKS_INIT;
+      mofb_env *env = NULL;
+      take_struct(&in, raw, sizeof raw);
+      if (spec->struct_size >= sizeof(mofb_env_spec)) {
+        spec->name = take_byte(&in) % 2 ? "fuzzed" : NULL; /* pointers cannot come from bytes */
+        spec->objective_names = NULL;
+      }
+      callbacks.reset = fuzz_reset;
+      callbacks.step = fuzz_step;
+      if (mofb_env_create_custom(&env, spec, &callbacks, NULL) == MOFB_OK) {
+        int32_t t = 0, u = 0;
+        int steps = take_byte(&in) % 16, i;
+        mofb_env_reset(out, take_byte(&in) % (4 * MAX_VALUES + 1), env, take_u64(&in));
+        for (i = 0; i < steps; ++i) {
+          mofb_env_step(out, take_byte(&in) % (4 * MAX_VALUES + 1), b, take_byte(&in) % MAX_VALUES,
+                        &t, &u, env, (int32_t)(int8_t)take_byte(&in));
+        }
+        mofb_env_destroy(env);
+      }
+      break;
+    }
+    case 15: {
+      /* An agent from explicit spaces, given a fuzzed reward-free dataset, trained briefly. */
+      uint8_t raw[128];
+      mofb_agent *agent = NULL;
+      const uint32_t obs_dim = take_byte(&in) % 5, num_actions = take_byte(&in) % 6;
+      take_agent_options(&in, raw, sizeof raw);
+      na = take_doubles(&in, a, 8);
+      nb = take_doubles(&in, b, 8);
+      if (mofb_agent_create_for_spaces(&agent, obs_dim, num_actions, na ? a : NULL, nb ? b : NULL,
+                                       take_byte(&in) % 9, (const mofb_agent_options *)raw) == MOFB_OK) {
+        int32_t actions[16], terminals[16];
+        size_t n = take_byte(&in) % 17, i;
+        for (i = 0; i < n; ++i) {
+          actions[i] = (int32_t)(int8_t)take_byte(&in);
+          terminals[i] = take_byte(&in) % 3;
+        }
+        na = take_doubles(&in, a, MAX_VALUES);
+        nc = take_doubles(&in, c, MAX_VALUES);
+        mofb_agent_add_transitions(agent, a, na, actions, c, nc, terminals, n);
+        mofb_agent_train_offline(agent, take_byte(&in) % 4, 0, NULL, NULL);
+        mofb_agent_destroy(agent);
+      }
+      break;
+    }
+    case 16: {
+      /* Batches of environments: any subset, order and repetition, any lengths and actions. */
+      static const char *const ids[] = {"dst-convex", "dst-concave", "ftn-5"};
+      mofb_env *pool[3] = {NULL, NULL, NULL}, *envs[4];
+      int32_t actions[4], terminated[4], truncated[4];
+      size_t n = take_byte(&in) % 5, i;
+      for (i = 0; i < 3; ++i) mofb_env_create(&pool[i], ids[i], NULL);
+      for (i = 0; i < n; ++i) {
+        const uint8_t pick = take_byte(&in) % 4;
+        envs[i] = pick < 3 ? pool[pick] : NULL;
+        actions[i] = (int32_t)(int8_t)take_byte(&in);
+      }
+      mofb_env_reset_batch(out, take_byte(&in) % 16, envs, n, take_u64(&in));
+      mofb_env_step_batch(out, take_byte(&in) % 16, b, take_byte(&in) % 16,
+                          take_byte(&in) % 2 ? terminated : NULL, take_byte(&in) % 2 ? truncated : NULL,
+                          take_byte(&in) % 5, envs, n, actions, take_byte(&in) % 5);
+      for (i = 0; i < 3; ++i) mofb_env_destroy(pool[i]);
       break;
     }
     default: {
