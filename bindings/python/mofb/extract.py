@@ -129,7 +129,8 @@ class Job(HandleOwner):
 
     Preferences (objectives, weights, utility, hypervolume reference) are late-bound: after a
     run, changing them and running again reuses the cached returns, with no environment step
-    on a deterministic environment. The job keeps the agent and environment alive.
+    on a deterministic environment. The job keeps the agent and environment alive; while it
+    exists, training or re-configuring the agent raises mofb.StateError (close the job first).
     """
 
     _kind = "job"
