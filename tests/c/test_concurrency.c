@@ -21,6 +21,7 @@
 #include <time.h>
 
 #include "expect.h"
+#include "agent_fixture.h"
 
 #define JOBS 4
 #define WEIGHTS 11
@@ -29,20 +30,10 @@
 static mofb_agent *g_agent;
 
 static int setup(void **state) {
-  mofb_env *env = NULL;
-  mofb_agent_options opts = MOFB_AGENT_OPTIONS_INIT;
+  const agent_fixture f = {.encoding = MOFB_ENCODING_SCALED, .z_dim = 16, .hidden = 32,
+                           .seed = 3, .batch_size = 32, .random_steps = 500, .steps = 2000};
   (void)state;
-  opts.encoding = MOFB_ENCODING_SCALED;
-  opts.z_dim = 16;
-  opts.f_hidden = 32;
-  opts.b_hidden = 32;
-  opts.seed = 3;
-  expect_ok(mofb_env_create(&env, "dst-convex", NULL));
-  expect_ok(mofb_agent_create(&g_agent, env, &opts));
-  expect_ok(mofb_agent_set_param(g_agent, "random_steps", 500));
-  expect_ok(mofb_agent_set_param(g_agent, "batch_size", 32));
-  expect_ok(mofb_agent_train(g_agent, env, 2000, 0, NULL, NULL));
-  mofb_env_destroy(env);
+  g_agent = agent_fixture_train(&f);
   return 0;
 }
 
@@ -254,22 +245,10 @@ static void test_progress_callback_calls_into_the_library(void **state) {
 
 /* An agent wide enough that its products are split into chunks across threads. */
 static mofb_agent *wide_agent_trained(uint32_t threads) {
-  mofb_env *env = NULL;
-  mofb_agent *agent = NULL;
-  mofb_agent_options opts = MOFB_AGENT_OPTIONS_INIT;
-  opts.encoding = MOFB_ENCODING_SCALED;
-  opts.z_dim = 32;
-  opts.f_hidden = 256;
-  opts.b_hidden = 256;
-  opts.seed = 11;
-  opts.num_threads = threads;
-  expect_ok(mofb_env_create(&env, "dst-convex", NULL));
-  expect_ok(mofb_agent_create(&agent, env, &opts));
-  expect_ok(mofb_agent_set_param(agent, "random_steps", 100));
-  expect_ok(mofb_agent_set_param(agent, "batch_size", 64));
-  expect_ok(mofb_agent_train(agent, env, 300, 0, NULL, NULL));
-  mofb_env_destroy(env);
-  return agent;
+  const agent_fixture f = {.encoding = MOFB_ENCODING_SCALED, .z_dim = 32, .hidden = 256,
+                           .num_threads = threads, .seed = 11, .batch_size = 64,
+                           .random_steps = 100, .steps = 300};
+  return agent_fixture_train(&f);
 }
 
 static void test_training_on_two_threads_matches_one(void **state) {

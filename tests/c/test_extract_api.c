@@ -25,6 +25,7 @@
 #include <mofb.h>
 
 #include "expect.h"
+#include "agent_fixture.h"
 
 #define SENTINEL_JOB ((mofb_job *)(uintptr_t)0x1)
 
@@ -34,21 +35,11 @@ static mofb_env *make_env(const char *id) {
   return env;
 }
 
-/* A small agent trained briefly: enough for the API tests (not for quality). */
+/* A small agent trained briefly on dst-convex: enough for the API tests (not for quality). */
 static mofb_agent *small_agent(uint64_t steps, int32_t encoding) {
-  mofb_env *env = make_env("dst-convex");
-  mofb_agent_options opts = MOFB_AGENT_OPTIONS_INIT;
-  mofb_agent *agent = NULL;
-  opts.encoding = encoding;
-  opts.z_dim = 16;
-  opts.f_hidden = 32;
-  opts.b_hidden = 32;
-  expect_ok(mofb_agent_create(&agent, env, &opts));
-  expect_ok(mofb_agent_set_param(agent, "batch_size", 32));
-  expect_ok(mofb_agent_set_param(agent, "random_steps", 200));
-  expect_ok(mofb_agent_train(agent, env, steps, 0, NULL, NULL));
-  mofb_env_destroy(env);
-  return agent;
+  const agent_fixture f = {.encoding = encoding, .z_dim = 16, .hidden = 32, .batch_size = 32,
+                           .random_steps = 200, .steps = steps};
+  return agent_fixture_train(&f);
 }
 
 static mofb_job_options small_job_options(void) {

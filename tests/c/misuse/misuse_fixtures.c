@@ -11,6 +11,7 @@
 #include <mofb.h>
 
 #include "misuse/misuse.h"
+#include "agent_fixture.h"
 
 mofb_env *misuse_env(const char *id) {
   mofb_env *env = NULL;
@@ -20,18 +21,9 @@ mofb_env *misuse_env(const char *id) {
 }
 
 mofb_agent *misuse_trained_agent(void) {
-  mofb_env *env = misuse_env("dst-convex");
-  mofb_agent_options opts = MOFB_AGENT_OPTIONS_INIT;
-  mofb_agent *agent = NULL;
-  opts.z_dim = 8;
-  opts.f_hidden = 16;
-  opts.b_hidden = 16;
-  expect_ok(mofb_agent_create(&agent, env, &opts));
-  expect_ok(mofb_agent_set_param(agent, "batch_size", 16));
-  expect_ok(mofb_agent_set_param(agent, "random_steps", 100));
-  expect_ok(mofb_agent_train(agent, env, 300, 0, NULL, NULL));
-  mofb_env_destroy(env);
-  return agent;
+  const agent_fixture f = {.encoding = MOFB_ENCODING_ONE_HOT, .z_dim = 8, .hidden = 16,
+                           .batch_size = 16, .random_steps = 100, .steps = 300};
+  return agent_fixture_train(&f);
 }
 
 /* A corridor: observation (position, 0), action 0 moves on and pays (1, 0), any other action

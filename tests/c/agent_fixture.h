@@ -1,0 +1,46 @@
+/*
+ * A briefly trained agent for the C tests: enough for API, concurrency and misuse checks (not
+ * for quality). Describe it with designated initialisers; zero fields take the defaults noted.
+ *
+ *   const agent_fixture f = {.encoding = MOFB_ENCODING_SCALED, .z_dim = 16, .hidden = 32,
+ *                            .steps = 2000};
+ *   mofb_agent *agent = agent_fixture_train(&f);
+ *
+ * Include after expect.h.
+ */
+#ifndef MOFB_TESTS_C_AGENT_FIXTURE_H
+#define MOFB_TESTS_C_AGENT_FIXTURE_H
+
+#include <mofb.h>
+
+typedef struct agent_fixture {
+  const char *env_id;    /* NULL: "dst-convex"                                  */
+  int32_t encoding;      /* a mofb_obs_encoding (0: raw)                         */
+  uint32_t z_dim;        /* 0: the library's default                             */
+  uint32_t hidden;       /* width of F and B; 0: the library's default           */
+  uint32_t num_threads;  /* 0: 1                                                 */
+  uint64_t seed;
+  double batch_size;     /* 0: the library's default                             */
+  double random_steps;   /* 0: the library's default                             */
+  uint64_t steps;        /* environment steps of training                        */
+} agent_fixture;
+
+static inline mofb_agent *agent_fixture_train(const agent_fixture *f) {
+  mofb_env *env = NULL;
+  mofb_agent *agent = NULL;
+  mofb_agent_options opts = MOFB_AGENT_OPTIONS_INIT;
+  opts.encoding = f->encoding;
+  if (f->z_dim != 0) opts.z_dim = f->z_dim;
+  if (f->hidden != 0) opts.f_hidden = opts.b_hidden = f->hidden;
+  opts.num_threads = f->num_threads != 0 ? f->num_threads : 1;
+  opts.seed = f->seed;
+  expect_ok(mofb_env_create(&env, f->env_id != NULL ? f->env_id : "dst-convex", NULL));
+  expect_ok(mofb_agent_create(&agent, env, &opts));
+  if (f->batch_size != 0) expect_ok(mofb_agent_set_param(agent, "batch_size", f->batch_size));
+  if (f->random_steps != 0) expect_ok(mofb_agent_set_param(agent, "random_steps", f->random_steps));
+  expect_ok(mofb_agent_train(agent, env, f->steps, 0, NULL, NULL));
+  mofb_env_destroy(env);
+  return agent;
+}
+
+#endif /* MOFB_TESTS_C_AGENT_FIXTURE_H */
