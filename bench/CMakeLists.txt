@@ -22,3 +22,10 @@ target_compile_options(mofb_bench_fb_updates PRIVATE -Wall -Wextra)
 add_executable(mofb_bench_scalarised_baseline scalarised_baseline.c)
 target_link_libraries(mofb_bench_scalarised_baseline PRIVATE mofb::mofb m)
 target_compile_options(mofb_bench_scalarised_baseline PRIVATE -Wall -Wextra)
+
+# The learner against the exact answer on small deterministic environments: goal reaching,
+# exact planning on the implied reward, and the learned against the exact successor measure
+# per goal and per distance (docs/fb-training.md).
+add_executable(mofb_bench_fb_ground_truth fb_ground_truth.cpp)
+target_link_libraries(mofb_bench_fb_ground_truth PRIVATE mofb_core)
+target_compile_options(mofb_bench_fb_ground_truth PRIVATE -Wall -Wextra)

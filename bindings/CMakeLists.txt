@@ -34,7 +34,10 @@ set_target_properties(mofb_python_capi PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${MOFB_PYTHON_PACKAGE_DIR})
 target_include_directories(mofb_python_capi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mofb_python_capi PRIVATE mofb::mofb Python3::Module Python3::NumPy)
-set_property(TARGET mofb_python_capi PROPERTY SWIG_DEPENDS
+# The public headers are %included too: a changed header must regenerate the wrapper.
+file(GLOB MOFB_PUBLIC_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/mofb.h
+     ${PROJECT_SOURCE_DIR}/include/mofb/*.h)
+set_property(TARGET mofb_python_capi PROPERTY SWIG_DEPENDS ${MOFB_PUBLIC_HEADERS}
   ${CMAKE_CURRENT_SOURCE_DIR}/mofb.i ${CMAKE_CURRENT_SOURCE_DIR}/helpers.h
   ${CMAKE_CURRENT_SOURCE_DIR}/python/runtime.i ${CMAKE_CURRENT_SOURCE_DIR}/python/arrays.i
   ${CMAKE_CURRENT_SOURCE_DIR}/python/callbacks.i ${CMAKE_CURRENT_SOURCE_DIR}/python/custom_env.i)

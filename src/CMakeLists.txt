@@ -28,6 +28,8 @@ add_library(mofb_core OBJECT
   core/fb/fb_agent.cpp
   core/fb/goal_reaching.cpp
   core/fb/checkpoint.cpp
+  core/analysis/tabular_model.cpp
+  core/analysis/fb_ground_truth.cpp
   core/util/blas_threads.cpp
   core/util/parallel.cpp
   core/extract/utility.cpp

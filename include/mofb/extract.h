@@ -77,18 +77,30 @@ typedef struct mofb_job_options {
   double gamma;                    /* discount of the returns behind hypervolumes; default 0.99 */
   double match_tolerance;          /* per-coordinate tolerance of a recovered reference point
                                     * (undiscounted returns); default 1e-4                     */
+  /* --- since 1.1 --- */
+  uint64_t flags;                  /* mofb_job_flag bits, OR-ed; default 0                     */
 } mofb_job_options;
+
+/* Bits of mofb_job_options.flags (since 1.1). */
+typedef enum mofb_job_flag {
+  /* Accept an agent that never took a gradient update: its networks are the initial random
+   * ones of its architecture and seed. This is the untrained-network control that every
+   * quality figure is compared with (docs/RESULTS.md): the same candidates, weights and seeds
+   * through a network that learned nothing. Without this bit such an agent is refused with
+   * MOFB_ESTATE, because extracting before pretraining is usually a mistake. */
+  MOFB_JOB_ALLOW_UNTRAINED = 1
+} mofb_job_flag;
 
 #define MOFB_JOB_OPTIONS_INIT                                                                  \
   { (uint32_t)sizeof(mofb_job_options), MOFB_CANDIDATES_POOL_PLUS_GAUSSIAN, 256u, 64u, 0u, 0.2, \
-    256u, 1u, 0u, 0u, 8u, 1u, 1u, 0u, 0.99, 1e-4 }
+    256u, 1u, 0u, 0u, 8u, 1u, 1u, 0u, 0.99, 1e-4, 0u }
 
 MOFB_API mofb_status mofb_job_options_init(mofb_job_options *opts, size_t struct_size);
 
 /* Creates a job for `agent` on `env` (opts NULL for the defaults). MOFB_EINVAL if env's
  * observation or action space differs from the agent's, or (one-hot agents) if env's
  * observations leave the agent's layout; MOFB_ESTATE if the agent is untrained (no gradient
- * update yet). The objectives start as all of env's, the weights as
+ * update yet) and opts->flags lacks MOFB_JOB_ALLOW_UNTRAINED. The objectives start as all of env's, the weights as
  * their default (11 evenly spaced for 2 objectives; the simplex lattice with 4 divisions for
  * more; weight (1) for one), the utility as linear. */
 MOFB_API mofb_status mofb_job_create(mofb_job **out, const mofb_agent *agent, mofb_env *env,

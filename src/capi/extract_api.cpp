@@ -1,6 +1,7 @@
 // The C API of extraction jobs: options, preferences, running, results and export.
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 #include <limits>
 #include <string>
@@ -24,7 +25,9 @@ using mofb::core::ExtractionJob;
 
 namespace {
 
-constexpr std::size_t kJobOptionsSize10 = sizeof(mofb_job_options);
+// The 1.0 size of mofb_job_options: everything before the 1.1 field `flags`.
+constexpr std::size_t kJobOptionsSize10 = offsetof(mofb_job_options, flags);
+static_assert(kJobOptionsSize10 == 96, "mofb_job_options 1.0 layout changed");
 constexpr std::size_t kJobProgressSize10 = sizeof(mofb_job_progress);
 constexpr std::size_t kJobInfoSize10 = sizeof(mofb_job_info);
 constexpr std::size_t kFrontMetricsSize10 = sizeof(mofb_front_metrics);
@@ -152,11 +155,16 @@ mofb_status mofb_job_create(mofb_job** out, const mofb_agent* agent, mofb_env* e
     mofb_job_options o = MOFB_JOB_OPTIONS_INIT;
     mofb::capi::read_versioned(o, opts, kJobOptionsSize10, "opts");
     const mofb::core::ExtractionConfig config = config_from(o);
-    // An agent that never took a gradient update has random networks: its fronts would mean
-    // nothing, and the mistake (extracting before pretraining or loading) is easy to make.
-    if (agent->impl->updates() == 0) {
+    if ((o.flags & ~static_cast<std::uint64_t>(MOFB_JOB_ALLOW_UNTRAINED)) != 0) {
+      fail(MOFB_EINVAL, "opts->flags has unknown bits (" + std::to_string(o.flags) + ")");
+    }
+    // An agent that never took a gradient update has random networks: extracting from it is
+    // usually a mistake (before pretraining or loading), unless the caller asks for exactly
+    // that, as the untrained-network control.
+    if (agent->impl->updates() == 0 && (o.flags & MOFB_JOB_ALLOW_UNTRAINED) == 0) {
       fail(MOFB_ESTATE, "the agent is untrained (0 gradient updates): pretrain it with "
-                        "mofb_agent_train / mofb_agent_train_offline or load a checkpoint first");
+                        "mofb_agent_train / mofb_agent_train_offline or load a checkpoint first "
+                        "(or set MOFB_JOB_ALLOW_UNTRAINED in opts->flags for the untrained control)");
     }
     auto job = std::make_unique<mofb_job>();
     job->agent = agent->impl;

@@ -395,6 +395,58 @@ static void test_export(void **state) {
 }
 
 /* Pretrain on DST, extract the three variants, and require the measured recovery level. */
+/* The untrained-network control: an agent that never trained is refused unless the job asks
+ * for it with MOFB_JOB_ALLOW_UNTRAINED; then it extracts like any agent, its networks are a
+ * pure function of (architecture, seed), and a checkpoint of it (`mofb pretrain --steps 0`)
+ * gives the same fronts. */
+static void test_untrained_control(void **state) {
+  mofb_env *dst = make_env("dst-convex");
+  mofb_agent_options small = MOFB_AGENT_OPTIONS_INIT;
+  mofb_agent *first = NULL, *second = NULL, *loaded = NULL;
+  mofb_job_options opts = small_job_options();
+  mofb_job *job = SENTINEL_JOB;
+  double fronts[3][40];
+  size_t counts[3] = {0, 0, 0};
+  mofb_agent_info info = MOFB_AGENT_INFO_INIT;
+  char path[] = "/tmp/mofb_control_XXXXXX";
+  int fd = mkstemp(path);
+  int k;
+  (void)state;
+  assert_true(fd >= 0);
+  close(fd);
+  small.z_dim = 16;
+  small.f_hidden = small.b_hidden = 32;
+  small.seed = 7;
+  expect_ok(mofb_agent_create(&first, dst, &small));
+  expect_ok(mofb_agent_create(&second, dst, &small));
+  expect_ok(mofb_agent_save(first, path));
+  expect_ok(mofb_agent_load(&loaded, path));
+  expect_ok(mofb_agent_get_info(&info, loaded));
+  assert_int_equal(info.updates, 0);
+  expect_error(mofb_job_create(&job, first, dst, &opts), MOFB_ESTATE, "MOFB_JOB_ALLOW_UNTRAINED");
+  opts.flags = MOFB_JOB_ALLOW_UNTRAINED;
+  for (k = 0; k < 3; ++k) {
+    mofb_agent *agent = k == 0 ? first : k == 1 ? second : loaded;
+    expect_ok(mofb_job_create(&job, agent, dst, &opts));
+    expect_ok(mofb_job_run(job, NULL, NULL));
+    expect_ok(mofb_job_get_front(fronts[k], 40, &counts[k], job, MOFB_FRONT_ARCHIVE));
+    assert_true(counts[k] >= 1);
+    mofb_job_destroy(job);
+  }
+  assert_int_equal(counts[0], counts[1]);
+  assert_int_equal(counts[0], counts[2]);
+  assert_memory_equal(fronts[0], fronts[1], counts[0] * 2 * sizeof(double));
+  assert_memory_equal(fronts[0], fronts[2], counts[0] * 2 * sizeof(double));
+  /* The flag changes nothing for a trained agent. */
+  expect_ok(mofb_job_create(&job, g_agent, dst, &opts));
+  mofb_job_destroy(job);
+  remove(path);
+  mofb_agent_destroy(first);
+  mofb_agent_destroy(second);
+  mofb_agent_destroy(loaded);
+  mofb_env_destroy(dst);
+}
+
 static void test_end_to_end_recovery(void **state) {
   const char *variants[3] = {"dst-convex", "dst-concave", "dst-mirrored"};
   mofb_env *train;
@@ -445,6 +497,7 @@ int main(void) {
       cmocka_unit_test(test_run_results_and_late_binding),
       cmocka_unit_test(test_cancel_and_background_runs),
       cmocka_unit_test(test_export),
+      cmocka_unit_test(test_untrained_control),
       cmocka_unit_test(test_end_to_end_recovery),
   };
   return cmocka_run_group_tests(tests, group_setup, group_teardown);

@@ -18,6 +18,7 @@ add_executable(mofb_core_tests
   test_nn_adam.cpp
   test_fb_loss.cpp
   test_fb_tabular.cpp
+  test_tabular_model.cpp
   test_atomic_file.cpp
   test_safetensors.cpp
   test_fb_checkpoint.cpp

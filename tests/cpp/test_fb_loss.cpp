@@ -8,6 +8,8 @@
 #include <iostream>
 #include <string>
 
+#include <Eigen/QR>
+
 #include "core/fb/fb_loss.h"
 #include "core/util/random.h"
 
@@ -82,7 +84,9 @@ double check_network(LossSetup& s, nn::Mlp<double>& net, const std::vector<doubl
   return worst;
 }
 
-void check_gradients(const FbLossOptions& options, const std::string& label) {
+// check_b false: B is left out, for the Q-loss, whose target depends on B with no gradient by
+// design (finite differences would see that dependence).
+void check_gradients(const FbLossOptions& options, const std::string& label, bool check_b = true) {
   LossSetup s = make_setup(7);
   FbLoss<double> loss;
   FbGradients<double> grads;
@@ -94,7 +98,7 @@ void check_gradients(const FbLossOptions& options, const std::string& label) {
   const double trunk = check_network(s, s.online.f_trunk, grads.f_trunk, options);
   const double head0 = check_network(s, s.online.f_heads[0], grads.f_head0, options);
   const double head1 = check_network(s, s.online.f_heads[1], grads.f_head1, options);
-  const double b = check_network(s, s.online.b, grads.b, options);
+  const double b = check_b ? check_network(s, s.online.b, grads.b, options) : 0.0;
   std::cout << "[ gradcheck ] " << label << ": max relative error trunk " << trunk << ", head0 "
             << head0 << ", head1 " << head1 << ", B " << b << '\n';
   EXPECT_LT(trunk, 1e-6);
@@ -126,6 +130,57 @@ TEST(FbLossGradients, WithoutOrthonormality) {
   FbLossOptions options;
   options.ortho_coef = 0.0;
   check_gradients(options, "no ortho");
+}
+
+TEST(FbLossGradients, QLossOnTheImpliedReward) {
+  for (const TwinReduction reduction : {TwinReduction::mean, TwinReduction::min}) {
+    FbLossOptions options;
+    options.q_loss_coef = 0.1;
+    options.target_reduction = reduction;
+    check_gradients(options, reduction == TwinReduction::mean ? "Q-loss 0.1, mean" : "Q-loss 0.1, min",
+                    /*check_b=*/false);
+  }
+}
+
+TEST(FbLoss, QLossLeavesTheGradientOfBUnchangedAndMatchesADirectComputation) {
+  LossSetup s = make_setup(5);
+  FbLossOptions plain, with_q;
+  with_q.q_loss_coef = 0.3;
+  FbLoss<double> loss;
+  FbGradients<double> g_plain, g_q;
+  g_plain.resize_like(s.online);
+  g_q.resize_like(s.online);
+  g_plain.set_zero();
+  g_q.set_zero();
+  const FbLossTerms t_plain = loss.compute(s.online, s.target, s.batch, 3, plain, g_plain);
+  const FbLossTerms t_q = loss.compute(s.online, s.target, s.batch, 3, with_q, g_q);
+  EXPECT_EQ(g_plain.b, g_q.b);
+  EXPECT_DOUBLE_EQ(t_plain.fb_offdiag, t_q.fb_offdiag);
+  EXPECT_EQ(t_plain.q_loss, 0.0);
+  // The Q-loss by brute force: Sigma^+ from the online B(s'), the target's greedy action.
+  FbQueryCache<double> cache, target_cache;
+  const int n = static_cast<int>(s.batch.obs.rows());
+  Mat<double> b;
+  embed(s.online, s.batch.next_obs, b, cache);
+  const Eigen::MatrixXd sigma_inverse =
+      (b.transpose() * b / n).completeOrthogonalDecomposition().pseudoInverse();
+  const auto target_heads = forward_heads(s.target, s.batch.next_obs, s.batch.z, target_cache);
+  Mat<double> target_q;
+  q_values(target_heads, s.batch.z, 3, TwinReduction::mean, target_q);
+  const auto heads = forward_heads(s.online, s.batch.obs, s.batch.z, cache);
+  double expected = 0;
+  for (int i = 0; i < n; ++i) {
+    const double reward = b.row(i).dot(sigma_inverse * s.batch.z.row(i).transpose());
+    Eigen::Index best = 0;
+    target_q.row(i).maxCoeff(&best);
+    const double target = reward + s.batch.discount[static_cast<std::size_t>(i)] * target_q(i, best);
+    for (int k = 0; k < 2; ++k) {
+      double q = 0;
+      for (int c = 0; c < 4; ++c) q += (*heads[k])(i, c * 3 + s.batch.actions[i]) * s.batch.z(i, c);
+      expected += (q - target) * (q - target) / n;
+    }
+  }
+  EXPECT_NEAR(t_q.q_loss, 0.3 * expected, 1e-8 * std::max(1.0, expected));
 }
 
 TEST(FbLoss, TermsMatchADirectComputation) {

@@ -10,6 +10,8 @@ add_executable(mofb_cli
   commands_agent.cpp
   commands_extract.cpp
   commands_reproduce.cpp
+  reproduce_budget.cpp
+  reproduce_common.cpp
   output.cpp
 )
 set_target_properties(mofb_cli PROPERTIES OUTPUT_NAME mofb)
@@ -21,9 +23,11 @@ if(MOFB_SANITIZE)
   # library: a static link could pick unoptimised copies of the core's inline functions.)
   target_compile_options(mofb_cli PRIVATE -O0)
 endif()
-# `mofb reproduce` draws its plots with scripts/plot_fronts.py (Python + matplotlib).
+# `mofb reproduce` draws its plots with scripts/plot_fronts.py and scripts/plot_budget_curve.py
+# (Python + matplotlib), found next to the sources or where they are installed.
 target_compile_definitions(mofb_cli PRIVATE
-  MOFB_SOURCE_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/plot_fronts.py"
-  MOFB_INSTALLED_PLOT_SCRIPT="${CMAKE_INSTALL_FULL_DATADIR}/mofb/plot_fronts.py")
-install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/plot_fronts.py DESTINATION ${CMAKE_INSTALL_DATADIR}/mofb)
+  MOFB_SOURCE_SCRIPT_DIR="${PROJECT_SOURCE_DIR}/scripts"
+  MOFB_INSTALLED_SCRIPT_DIR="${CMAKE_INSTALL_FULL_DATADIR}/mofb")
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/plot_fronts.py ${PROJECT_SOURCE_DIR}/scripts/plot_budget_curve.py
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/mofb)
 install(TARGETS mofb_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -166,7 +166,10 @@ void add_pretrain_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("pretrain", "Pretrain a reward-free FB agent and save a checkpoint");
   auto o = std::make_shared<PretrainOptions>();
   cmd->add_option("--env", o->env, "Environment id (see `mofb envs`)")->required();
-  cmd->add_option("--steps", o->steps, "Environment steps to collect and train on")->capture_default_str();
+  cmd->add_option("--steps", o->steps,
+                  "Environment steps to collect and train on; 0 writes the initial, untrained networks "
+                  "of this architecture and seed (the control: extract it with --allow-untrained)")
+      ->capture_default_str();
   cmd->add_option("--seed", o->seed, "Seed of every random choice")->capture_default_str();
   cmd->add_option("--threads", o->threads,
                   "Threads to train with, 0 = one per CPU (the result does not depend on it)")

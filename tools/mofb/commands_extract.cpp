@@ -29,11 +29,7 @@ struct ExtractOptions {
   bool show_fronts = false;
   bool quiet = false;
   bool json = false;
-};
-
-struct Job {
-  mofb_job* handle = nullptr;
-  ~Job() { mofb_job_destroy(handle); }
+  bool allow_untrained = false;
 };
 
 int32_t strategy_from(const std::string& name) {
@@ -94,6 +90,7 @@ void run_extract(const ExtractOptions& o) {
   check(mofb_agent_set_threads(agent.handle, 1));
   mofb_job_options options = o.job;
   options.strategy = strategy_from(o.strategy);
+  if (o.allow_untrained) options.flags |= MOFB_JOB_ALLOW_UNTRAINED;
   const bool several = o.envs.size() > 1;
   std::vector<std::vector<std::string>> rows;
   nlohmann::json summary = nlohmann::json::array();
@@ -205,6 +202,9 @@ void add_extract_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--json", o->json_path, "Write the full results as JSON to FILE (FILE.ENV.json for several envs)");
   cmd->add_option("--csv", o->csv_path, "Write one row per weight as CSV to FILE");
+  cmd->add_flag("--allow-untrained", o->allow_untrained,
+                "Accept an agent that took no gradient update (`mofb pretrain --steps 0`): the "
+                "untrained-network control");
   cmd->add_flag("--fronts", o->show_fronts, "Also print the fronts' points (to stderr)");
   cmd->add_flag("-q,--quiet", o->quiet, "No progress line");
   cmd->add_flag("--print-json", o->json, "Print the summary as JSON instead of the table");

@@ -8,266 +8,145 @@
 //
 // Within a seed and an environment, one extraction job serves every weight set and objective
 // subset: candidates are rolled out once and the later preferences are late-bound (no env
-// steps). Writes results.md and results.json (mean +- std recovery, perfect-seed counts,
-// hypervolumes, budgets, wall times) and one JSON per extraction for the plots
-// (scripts/plot_fronts.py), and each seed's checkpoint (agent.mofb).
-#include <chrono>
-#include <cmath>
-#include <cstdio>
+// steps). Every row is measured twice: for the pretrained agent and for the untrained-network
+// control (the same architecture and seed, no training, the same candidates and weights), so
+// that what pretraining contributes can be read off (--no-control skips it). Writes results.md
+// and results.json (mean +- std recovery, perfect-seed counts, hypervolumes, budgets, wall
+// times), one JSON per extraction for the plots (scripts/plot_fronts.py), and each seed's
+// checkpoints (agent.mofb, control.mofb). --budget-curve runs reproduce_budget.cpp instead.
 #include <fstream>
-#include <iomanip>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <sstream>
-#include <cstdlib>
-#include <sys/stat.h>
-
-#include <nlohmann/json.hpp>
 
 #include "commands.h"
-#include "output.h"
+#include "reproduce_common.h"
 
 namespace mofb_cli {
 namespace {
 
-struct ReproduceOptions {
-  std::string out = "reproduce";
-  uint32_t seeds = 5;
-  uint64_t dst_steps = 20000;
-  uint64_t ftn_steps = 50000;
-  uint32_t threads = 0;
-  uint32_t gaussians = 16384;
-  uint32_t pool_episodes = 512;
-  std::vector<std::string> only = {"dst", "ftn"};
-  bool quiet = false;
-  bool plots = true;
-};
-
-struct JobHandle {
-  mofb_job* handle = nullptr;
-  ~JobHandle() { mofb_job_destroy(handle); }
-};
-
-// The plotting script: next to the sources in a build tree, else where `make install` put it.
-std::string plot_script() {
-  for (const char* path : {MOFB_SOURCE_PLOT_SCRIPT, MOFB_INSTALLED_PLOT_SCRIPT}) {
-    struct stat st {};
-    if (::stat(path, &st) == 0) return path;
-  }
-  return "";
-}
-
-// Front-versus-reference PNGs through Debian's /usr/bin/python3 and python3-matplotlib; a
-// missing interpreter or library only skips them (the results do not depend on them).
-void draw_plots(const std::string& out, bool quiet) {
-  const std::string script = plot_script();
-  const std::string probe = "/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1";
-  if (script.empty() || std::system(probe.c_str()) != 0) {
-    std::cerr << "plots skipped: needs /usr/bin/python3 with python3-matplotlib and plot_fronts.py\n";
-    return;
-  }
-  const std::string command = "/usr/bin/python3 '" + script + "' '" + out + "' > /dev/null" +
-                              (quiet ? " 2>&1" : "");
-  if (std::system(command.c_str()) != 0) std::cerr << "plots: " << script << " failed\n";
-}
-
-double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
-
-void make_dir(const std::string& path) {
-  std::string partial;
-  std::stringstream parts(path);
-  std::string piece;
-  if (!path.empty() && path[0] == '/') partial = "/";
-  while (std::getline(parts, piece, '/')) {
-    if (piece.empty()) continue;
-    partial += piece + "/";
-    ::mkdir(partial.c_str(), 0755);
-  }
-  struct stat st {};
-  if (::stat(path.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) {
-    throw std::runtime_error("cannot create the directory '" + path + "'");
-  }
-}
-
-// Pretrains one agent; returns it and fills the wall time.
-void pretrain(Agent& agent, const std::string& env_id, int32_t encoding, uint64_t steps, uint64_t seed,
-              uint32_t threads, double* seconds) {
-  Env env(env_id);
-  mofb_agent_options o = MOFB_AGENT_OPTIONS_INIT;
-  o.encoding = encoding;
-  o.seed = seed;
-  o.num_threads = threads;
-  check(mofb_agent_create(&agent.handle, env.get(), &o));
-  // The random warm-up takes at most a fifth of a budget, so that even a toy budget trains
-  // (the default budgets are far above five warm-ups and keep the default warm-up).
-  double warmup = 0.0;
-  check(mofb_agent_get_param(&warmup, agent.handle, "random_steps"));
-  if (warmup > static_cast<double>(steps / 5)) {
-    check(mofb_agent_set_param(agent.handle, "random_steps", static_cast<double>(steps / 5)));
-  }
-  const auto start = std::chrono::steady_clock::now();
-  check(mofb_agent_train(agent.handle, env.get(), steps, 0, nullptr, nullptr));
-  *seconds = seconds_since(start);
-}
-
-void create_job(JobHandle& job, const Agent& agent, const std::string& env_id, uint64_t seed,
-                const ReproduceOptions& o) {
-  Env env(env_id);
-  mofb_job_options jo = MOFB_JOB_OPTIONS_INIT;
-  jo.pool_episodes = o.pool_episodes;
-  jo.pool_size = 1000;
-  jo.gaussian_count = o.gaussians;
-  jo.seed = seed;
-  jo.num_threads = o.threads;
-  check(mofb_job_create(&job.handle, agent.handle, env.get(), &jo));
-  check(mofb_job_set_utility(job.handle, MOFB_UTILITY_CHEBYSHEV, nullptr, 0));
-}
-
-// One extraction's outcome.
-struct Outcome {
-  uint64_t recovered = 0, archive_recovered = 0, reference_size = 0;
-  double hypervolume = 0, seconds = 0;
-  uint64_t env_steps = 0;
-};
-
-Outcome run_job(JobHandle& job, const std::string& export_path) {
-  check(mofb_job_run(job.handle, nullptr, nullptr));
-  mofb_front_metrics selected = MOFB_FRONT_METRICS_INIT, archive = MOFB_FRONT_METRICS_INIT;
-  check(mofb_job_get_metrics(&selected, job.handle, MOFB_FRONT_SELECTED));
-  check(mofb_job_get_metrics(&archive, job.handle, MOFB_FRONT_ARCHIVE));
-  mofb_job_info info = MOFB_JOB_INFO_INIT;
-  check(mofb_job_get_info(&info, job.handle));
-  check(mofb_job_export(job.handle, export_path.c_str(), MOFB_EXPORT_JSON));
-  Outcome out;
-  out.recovered = selected.recovered;
-  out.archive_recovered = archive.recovered;
-  out.reference_size = selected.reference_size;
-  out.hypervolume = selected.hypervolume;
-  out.seconds = info.last_run_seconds;
-  out.env_steps = info.last_run_env_steps;
-  return out;
-}
-
-// Mean and sample standard deviation.
-std::pair<double, double> mean_std(const std::vector<double>& v) {
-  double mean = 0;
-  for (double x : v) mean += x;
-  mean /= static_cast<double>(v.size());
-  double var = 0;
-  for (double x : v) var += (x - mean) * (x - mean);
-  return {mean, v.size() > 1 ? std::sqrt(var / static_cast<double>(v.size() - 1)) : 0.0};
-}
-
-std::string fixed(double v, int digits) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(digits) << v;
-  return s.str();
-}
-
-// Results of one experiment row over seeds.
+// Results of one experiment row over seeds, for both agents.
 struct Row {
   std::string experiment;
   std::string paper;
-  std::vector<Outcome> per_seed;
+  std::map<AgentRole, std::vector<Outcome>> per_seed;
 };
 
-nlohmann::json row_json(const Row& r) {
-  nlohmann::json seeds = nlohmann::json::array();
-  std::vector<double> rec, hv;
+struct Summary {
+  double recovery_mean = 0, recovery_std = 0, archive_mean = 0, archive_std = 0;
+  double hypervolume_mean = 0, hypervolume_std = 0;
   unsigned perfect = 0;
-  for (const Outcome& o : r.per_seed) {
-    seeds.push_back({{"recovered", o.recovered},
-                     {"archive_recovered", o.archive_recovered},
-                     {"reference_size", o.reference_size},
-                     {"hypervolume", o.hypervolume},
-                     {"env_steps", o.env_steps},
-                     {"seconds", o.seconds}});
-    rec.push_back(o.reference_size ? double(o.recovered) / double(o.reference_size) : 0.0);
+  uint64_t points = 0;
+};
+
+Summary summarise(const std::vector<Outcome>& outcomes) {
+  std::vector<double> rec, arch, hv;
+  Summary s;
+  for (const Outcome& o : outcomes) {
+    const double size = o.reference_size ? double(o.reference_size) : 1.0;
+    rec.push_back(double(o.recovered) / size);
+    arch.push_back(double(o.archive_recovered) / size);
     hv.push_back(o.hypervolume);
-    perfect += o.recovered == o.reference_size;
+    s.perfect += o.recovered == o.reference_size;
+    s.points = o.reference_size;
   }
-  const auto [m, s] = mean_std(rec);
-  const auto [hm, hs] = mean_std(hv);
-  return {{"experiment", r.experiment}, {"paper", r.paper},       {"recovery_mean", m},
-          {"recovery_std", s},          {"perfect_seeds", perfect}, {"seeds", seeds},
-          {"hypervolume_mean", hm},     {"hypervolume_std", hs}};
+  std::tie(s.recovery_mean, s.recovery_std) = mean_std(rec);
+  std::tie(s.archive_mean, s.archive_std) = mean_std(arch);
+  std::tie(s.hypervolume_mean, s.hypervolume_std) = mean_std(hv);
+  return s;
 }
 
-void run_reproduce(const ReproduceOptions& o) {
-  make_dir(o.out);
-  const auto total_start = std::chrono::steady_clock::now();
-  std::vector<Row> rows;
-  nlohmann::json budgets = nlohmann::json::object();
-  auto want = [&](const std::string& part) {
-    return std::find(o.only.begin(), o.only.end(), part) != o.only.end();
-  };
-  auto log = [&](const std::string& line) {
-    if (!o.quiet) std::cerr << line << std::endl;
-  };
+nlohmann::json row_json(const Row& r) {
+  nlohmann::json j = {{"experiment", r.experiment}, {"paper", r.paper}};
+  for (const auto& [role, outcomes] : r.per_seed) {
+    nlohmann::json seeds = nlohmann::json::array();
+    for (const Outcome& o : outcomes) seeds.push_back(outcome_json(o));
+    const Summary s = summarise(outcomes);
+    j[role_name(role)] = {{"recovery_mean", s.recovery_mean},       {"recovery_std", s.recovery_std},
+                          {"archive_recovery_mean", s.archive_mean}, {"archive_recovery_std", s.archive_std},
+                          {"perfect_seeds", s.perfect},             {"hypervolume_mean", s.hypervolume_mean},
+                          {"hypervolume_std", s.hypervolume_std},   {"seeds", seeds}};
+  }
+  return j;
+}
 
-  if (want("dst")) {
-    const std::vector<std::pair<std::string, std::string>> variants = {
-        {"dst-convex", "1.00 ± 0.00 (5/5)"}, {"dst-concave", "0.94 ± 0.05 (2/5)"}, {"dst-mirrored", "0.98 ± 0.04 (4/5)"}};
-    const std::map<std::string, std::string> paper41 = {
-        {"dst-convex", "1.00 ± 0.00"}, {"dst-concave", "0.84 ± 0.12"}, {"dst-mirrored", "0.82 ± 0.10"}};
-    std::map<std::string, Row> by_key;
-    std::vector<double> pretrain_seconds;
-    for (uint32_t seed = 0; seed < o.seeds; ++seed) {
+std::string recovery_cell(const Summary& s) {
+  return fixed(s.recovery_mean, 2) + " ± " + fixed(s.recovery_std, 2);
+}
+
+void log_outcome(const ReproduceOptions& o, const std::string& what, AgentRole role, const Outcome& out) {
+  o.log("  " + std::string(role_name(role)) + " " + what + ": " + std::to_string(out.recovered) + "/" +
+        std::to_string(out.reference_size) + " (archive " + std::to_string(out.archive_recovered) + "), " +
+        std::to_string(out.candidates) + " candidates, " + fixed(out.seconds, 1) + " s, " +
+        std::to_string(out.env_steps) + " env steps");
+}
+
+std::vector<AgentRole> roles(const ReproduceOptions& o) {
+  if (o.control) return {AgentRole::pretrained, AgentRole::control};
+  return {AgentRole::pretrained};
+}
+
+std::string checkpoint_name(AgentRole role) { return role == AgentRole::pretrained ? "agent.mofb" : "control.mofb"; }
+
+void run_dst(const ReproduceOptions& o, std::vector<Row>& rows, nlohmann::json& budgets) {
+  const std::vector<std::pair<std::string, std::string>> variants = {
+      {"dst-convex", "1.00 ± 0.00 (5/5)"}, {"dst-concave", "0.94 ± 0.05 (2/5)"}, {"dst-mirrored", "0.98 ± 0.04 (4/5)"}};
+  const std::map<std::string, std::string> paper41 = {
+      {"dst-convex", "1.00 ± 0.00"}, {"dst-concave", "0.84 ± 0.12"}, {"dst-mirrored", "0.82 ± 0.10"}};
+  std::map<std::string, Row> by_key;
+  std::vector<double> pretrain_seconds;
+  for (uint32_t seed = 0; seed < o.seeds; ++seed) {
+    const std::string dir = o.out + "/dst/seed" + std::to_string(seed);
+    make_dir(dir);
+    for (const AgentRole role : roles(o)) {
       Agent agent;
-      double seconds = 0;
-      pretrain(agent, "dst-convex", MOFB_ENCODING_SCALED, o.dst_steps, seed, o.threads, &seconds);
-      pretrain_seconds.push_back(seconds);
-      log("dst seed " + std::to_string(seed) + ": pretrained " + std::to_string(o.dst_steps) + " steps in " +
-          fixed(seconds, 1) + " s");
-      const std::string dir = o.out + "/dst/seed" + std::to_string(seed);
-      make_dir(dir);
-      check(mofb_agent_save(agent.handle, (dir + "/agent.mofb").c_str()));
+      const double seconds = make_agent(agent, role, "dst-convex", MOFB_ENCODING_SCALED, o.dst_steps, seed,
+                                        dir + "/" + checkpoint_name(role), o);
+      if (role == AgentRole::pretrained) pretrain_seconds.push_back(seconds);
       for (const auto& [variant, paper] : variants) {
-        JobHandle job;
-        create_job(job, agent, variant, seed, o);
+        Job job;
+        create_job(job, agent, role, variant, seed, o.pool_episodes, o.pool_size, o.gaussians, o.threads);
         for (const uint32_t count : {121u, 41u}) {
           check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_EVENLY_SPACED, count, 0));
-          const Outcome out = run_job(job, dir + "/" + variant + "_w" + std::to_string(count) + ".json");
+          const std::string suffix = role == AgentRole::control ? "_control" : "";
+          const Outcome out =
+              run_job(job, dir + "/" + variant + "_w" + std::to_string(count) + suffix + ".json");
           const std::string key = variant + " " + std::to_string(count);
           Row& row = by_key[key];
           row.experiment = "DST " + variant.substr(4) + ", " + std::to_string(count) + " weights";
           row.paper = count == 121 ? paper : paper41.at(variant);
-          row.per_seed.push_back(out);
-          log("  " + key + " weights: " + std::to_string(out.recovered) + "/" + std::to_string(out.reference_size) +
-              " (archive " + std::to_string(out.archive_recovered) + "), " + fixed(out.seconds, 1) + " s, " +
-              std::to_string(out.env_steps) + " env steps");
+          row.per_seed[role].push_back(out);
+          log_outcome(o, key + " weights", role, out);
         }
       }
     }
-    for (const uint32_t count : {121u, 41u}) {
-      for (const auto& v : variants) rows.push_back(by_key[v.first + " " + std::to_string(count)]);
-    }
-    const auto [pm, ps] = mean_std(pretrain_seconds);
-    budgets["dst"] = {{"pretrain_env_steps", o.dst_steps}, {"pretrain_seconds_mean", pm}, {"pretrain_seconds_std", ps},
-                      {"encoding", "scaled"}};
   }
+  for (const uint32_t count : {121u, 41u}) {
+    for (const auto& v : variants) rows.push_back(by_key[v.first + " " + std::to_string(count)]);
+  }
+  const auto [pm, ps] = mean_std(pretrain_seconds);
+  budgets["dst"] = {{"pretrain_env_steps", o.dst_steps}, {"pretrain_seconds_mean", pm}, {"pretrain_seconds_std", ps},
+                    {"encoding", "scaled"}};
+}
 
-  if (want("ftn")) {
-    const std::map<std::string, std::string> paper_pairs = {{"0,1", "7/7"}, {"4,5", "5/5"}, {"2,3", "8/10"}};
-    std::map<std::string, Row> by_pair;
-    Row all_pairs{"FTN-6, all 15 pairs, 61 weights (points recovered of the pairs' total)", "—", {}};
-    Row all_six{"FTN-6, all 6 objectives at once (simplex lattice, 8 divisions = 1287 weights)", "not attempted", {}};
-    std::vector<double> pretrain_seconds;
-    for (uint32_t seed = 0; seed < o.seeds; ++seed) {
+void run_ftn(const ReproduceOptions& o, std::vector<Row>& rows, nlohmann::json& budgets) {
+  const std::map<std::string, std::string> paper_pairs = {{"0,1", "7/7"}, {"4,5", "5/5"}, {"2,3", "8/10"}};
+  std::map<std::string, Row> by_pair;
+  Row all_pairs{"FTN-6, all 15 pairs, 61 weights (points recovered of the pairs' total)", "—", {}};
+  Row all_six{"FTN-6, all 6 objectives at once (simplex lattice, 8 divisions = 1287 weights)", "not attempted", {}};
+  std::vector<double> pretrain_seconds;
+  for (uint32_t seed = 0; seed < o.seeds; ++seed) {
+    const std::string dir = o.out + "/ftn6/seed" + std::to_string(seed);
+    make_dir(dir);
+    for (const AgentRole role : roles(o)) {
       Agent agent;
-      double seconds = 0;
-      pretrain(agent, "ftn-6", MOFB_ENCODING_ONE_HOT, o.ftn_steps, seed, o.threads, &seconds);
-      pretrain_seconds.push_back(seconds);
-      log("ftn seed " + std::to_string(seed) + ": pretrained " + std::to_string(o.ftn_steps) + " steps in " +
-          fixed(seconds, 1) + " s");
-      const std::string dir = o.out + "/ftn6/seed" + std::to_string(seed);
-      make_dir(dir);
-      check(mofb_agent_save(agent.handle, (dir + "/agent.mofb").c_str()));
-      JobHandle job;
-      create_job(job, agent, "ftn-6", seed, o);
+      const double seconds = make_agent(agent, role, "ftn-6", MOFB_ENCODING_ONE_HOT, o.ftn_steps, seed,
+                                        dir + "/" + checkpoint_name(role), o);
+      if (role == AgentRole::pretrained) pretrain_seconds.push_back(seconds);
+      const std::string suffix = role == AgentRole::control ? "_control" : "";
+      Job job;
+      create_job(job, agent, role, "ftn-6", seed, o.pool_episodes, o.pool_size, o.gaussians, o.threads);
       Outcome pairs_total;
       for (uint32_t i = 0; i < 6; ++i) {
         for (uint32_t j = i + 1; j < 6; ++j) {
@@ -275,71 +154,80 @@ void run_reproduce(const ReproduceOptions& o) {
           check(mofb_job_set_objectives(job.handle, pair, 2));
           check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_EVENLY_SPACED, 61, 0));
           const std::string name = std::to_string(i) + "," + std::to_string(j);
-          const Outcome out = run_job(job, dir + "/pair_" + std::to_string(i) + std::to_string(j) + ".json");
-          pairs_total.recovered += out.recovered;
-          pairs_total.archive_recovered += out.archive_recovered;
-          pairs_total.reference_size += out.reference_size;
-          pairs_total.env_steps += out.env_steps;
-          pairs_total.seconds += out.seconds;
-          pairs_total.hypervolume += out.hypervolume;
+          const Outcome out =
+              run_job(job, dir + "/pair_" + std::to_string(i) + std::to_string(j) + suffix + ".json");
+          pairs_total += out;
           if (paper_pairs.count(name)) {
             Row& row = by_pair[name];
             row.experiment = "FTN-6 pair (" + name + "), 61 weights";
             row.paper = paper_pairs.at(name) + " (one seed)";
-            row.per_seed.push_back(out);
+            row.per_seed[role].push_back(out);
           }
-          log("  pair (" + name + "): " + std::to_string(out.recovered) + "/" + std::to_string(out.reference_size) +
-              " (archive " + std::to_string(out.archive_recovered) + "), " + std::to_string(out.env_steps) +
-              " env steps");
+          log_outcome(o, "pair (" + name + ")", role, out);
         }
       }
-      all_pairs.per_seed.push_back(pairs_total);
+      all_pairs.per_seed[role].push_back(pairs_total);
       check(mofb_job_set_objectives(job.handle, nullptr, 0));
       check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_SIMPLEX_LATTICE, 8, 0));
-      const Outcome six = run_job(job, dir + "/all_six.json");
-      all_six.per_seed.push_back(six);
-      log("  all six: " + std::to_string(six.recovered) + "/" + std::to_string(six.reference_size) + " (archive " +
-          std::to_string(six.archive_recovered) + ")");
+      const Outcome six = run_job(job, dir + "/all_six" + suffix + ".json");
+      all_six.per_seed[role].push_back(six);
+      log_outcome(o, "all six", role, six);
     }
-    for (const char* p : {"0,1", "4,5", "2,3"}) rows.push_back(by_pair[p]);
-    rows.push_back(all_pairs);
-    rows.push_back(all_six);
-    const auto [pm, ps] = mean_std(pretrain_seconds);
-    budgets["ftn6"] = {{"pretrain_env_steps", o.ftn_steps}, {"pretrain_seconds_mean", pm}, {"pretrain_seconds_std", ps},
-                       {"encoding", "one_hot"}};
   }
+  for (const char* p : {"0,1", "4,5", "2,3"}) rows.push_back(by_pair[p]);
+  rows.push_back(all_pairs);
+  rows.push_back(all_six);
+  const auto [pm, ps] = mean_std(pretrain_seconds);
+  budgets["ftn6"] = {{"pretrain_env_steps", o.ftn_steps}, {"pretrain_seconds_mean", pm}, {"pretrain_seconds_std", ps},
+                     {"encoding", "one_hot"}};
+}
+
+void run_reproduce(const ReproduceOptions& o) {
+  if (o.budget_curve) {
+    run_budget_curve(o);
+    return;
+  }
+  make_dir(o.out);
+  const auto total_start = std::chrono::steady_clock::now();
+  std::vector<Row> rows;
+  nlohmann::json budgets = nlohmann::json::object();
+  if (o.wants("dst")) run_dst(o, rows, budgets);
+  if (o.wants("ftn")) run_ftn(o, rows, budgets);
 
   nlohmann::json doc = {{"library_version", mofb_version_string()},
                         {"seeds", o.seeds},
                         {"extraction",
                          {{"utility", "chebyshev (automatic utopia reference)"},
                           {"pool_episodes", o.pool_episodes},
-                          {"pool_size", 1000},
+                          {"pool_size", o.pool_size},
                           {"gaussian_candidates", o.gaussians}}},
+                        {"control", o.control},
                         {"budgets", budgets},
                         {"rows", nlohmann::json::array()},
-                        {"wall_seconds", seconds_since(total_start)}};
+                        {"wall_seconds", 0.0}};
   std::ostringstream md;
-  md << "| experiment | paper | libmofb recovery (mean ± std over " << o.seeds
-     << " seeds) | perfect seeds | archive recovery | hypervolume (γ 0.99, mean) |\n|---|---|---|---|---|---|\n";
+  md << "| experiment | paper | pretrained recovery (mean ± std, " << o.seeds
+     << " seeds) | perfect seeds | archive recovery | hypervolume (γ 0.99, mean)";
+  if (o.control) md << " | control recovery | control perfect | control archive | control hypervolume";
+  md << " |\n|---|---|---|---|---|---|" << (o.control ? "---|---|---|---|" : "") << "\n";
   for (const Row& r : rows) {
-    const nlohmann::json j = row_json(r);
-    doc["rows"].push_back(j);
-    std::vector<double> archive;
-    for (const Outcome& out : r.per_seed) {
-      archive.push_back(out.reference_size ? double(out.archive_recovered) / double(out.reference_size) : 0.0);
+    doc["rows"].push_back(row_json(r));
+    const Summary p = summarise(r.per_seed.at(AgentRole::pretrained));
+    md << "| " << r.experiment << " | " << r.paper << " | " << recovery_cell(p) << " (of " << p.points << ") | "
+       << p.perfect << "/" << o.seeds << " | " << fixed(p.archive_mean, 2) << " ± " << fixed(p.archive_std, 2)
+       << " | " << fixed(p.hypervolume_mean, 2);
+    if (o.control) {
+      const Summary c = summarise(r.per_seed.at(AgentRole::control));
+      md << " | " << recovery_cell(c) << " | " << c.perfect << "/" << o.seeds << " | " << fixed(c.archive_mean, 2)
+         << " ± " << fixed(c.archive_std, 2) << " | " << fixed(c.hypervolume_mean, 2);
     }
-    const auto [am, as] = mean_std(archive);
-    uint64_t points = r.per_seed.empty() ? 0 : r.per_seed[0].reference_size;
-    md << "| " << r.experiment << " | " << r.paper << " | " << fixed(j["recovery_mean"].get<double>(), 2) << " ± "
-       << fixed(j["recovery_std"].get<double>(), 2) << " (of " << points << ") | " << j["perfect_seeds"].get<unsigned>()
-       << "/" << r.per_seed.size() << " | " << fixed(am, 2) << " ± " << fixed(as, 2) << " | "
-       << fixed(j["hypervolume_mean"].get<double>(), 2) << " |\n";
+    md << " |\n";
   }
+  doc["wall_seconds"] = seconds_since(total_start);
   std::ofstream(o.out + "/results.json") << doc.dump(2) << '\n';
   std::ofstream(o.out + "/results.md") << md.str();
   std::cout << md.str();
-  if (o.plots) draw_plots(o.out, o.quiet);
+  if (o.plots) run_plot_script("plot_fronts.py", "'" + o.out + "'", o.quiet);
   std::cout << "\nwall time " << fixed(seconds_since(total_start), 1) << " s; results in " << o.out
             << "/results.{md,json}" << (o.plots ? ", plots beside each extraction's JSON" : "") << '\n';
 }
@@ -355,9 +243,24 @@ void add_reproduce_command(CLI::App& app) {
   cmd->add_option("--ftn-steps", o->ftn_steps, "Fruit Tree pretraining env steps per seed")->capture_default_str();
   cmd->add_option("--gaussians", o->gaussians, "Gaussian candidates per job")->capture_default_str();
   cmd->add_option("--pool-episodes", o->pool_episodes, "Pool rollouts per job")->capture_default_str();
+  cmd->add_option("--pool-size", o->pool_size, "Distinct pool observations embedded per job")->capture_default_str();
   cmd->add_option("--threads", o->threads, "Threads, 0 = one per CPU (results do not depend on it)")
       ->capture_default_str();
   cmd->add_option("--only", o->only, "Parts: dst, ftn")->delimiter(',')->capture_default_str();
+  cmd->add_flag("!--no-control", o->control,
+                "Skip the untrained-network control (same architecture, seed, candidates, weights)");
+  cmd->add_flag("--budget-curve", o->budget_curve,
+                "Recovery and hypervolume against the number of candidates (pool only, then + each of "
+                "--budgets Gaussian latents), pretrained against control; writes budget_curve.{md,json,png}");
+  cmd->add_option("--budgets", o->budgets, "Gaussian latents added to the pool at each point of the budget curve")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--curve-pool-episodes", o->curve_pool_episodes, "Pool rollouts of the budget curve's jobs")
+      ->capture_default_str();
+  cmd->add_option("--curve-pool-size", o->curve_pool_size, "Pool observations of the budget curve's jobs")
+      ->capture_default_str();
+  cmd->add_flag("--reuse-agents", o->reuse_agents,
+                "Load each seed's checkpoints from --out when a previous run left them (same budget)");
   cmd->add_flag("-q,--quiet", o->quiet, "No per-seed log");
   cmd->add_flag("!--no-plots", o->plots, "Do not draw the PNG plots");
   cmd->callback([o] { run_reproduce(*o); });

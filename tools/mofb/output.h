@@ -44,6 +44,15 @@ struct Agent {
   mofb_agent* handle = nullptr;
 };
 
+// Owns a mofb_job handle.
+struct Job {
+  Job() = default;
+  ~Job() { mofb_job_destroy(handle); }
+  Job(const Job&) = delete;
+  Job& operator=(const Job&) = delete;
+  mofb_job* handle = nullptr;
+};
+
 // Every built-in id, in library order.
 std::vector<std::string> builtin_ids();
 

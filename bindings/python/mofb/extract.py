@@ -52,8 +52,14 @@ def _job_options(strategy: str, options: Dict[str, Any]) -> Any:
     o = capi.mofb_job_options()
     o.strategy = STRATEGIES[strategy]
     for name, value in options.items():
+        if name == "allow_untrained":
+            if not isinstance(value, (bool, np.bool_)):
+                raise TypeError(f"allow_untrained must be a bool, not {type(value).__name__}")
+            o.flags = capi.MOFB_JOB_ALLOW_UNTRAINED if value else 0
+            continue
         if name not in _OPTION_FIELDS:
-            raise TypeError(f"unknown extraction option {name!r}; known: {sorted(_OPTION_FIELDS)}")
+            known = sorted(list(_OPTION_FIELDS) + ["allow_untrained"])
+            raise TypeError(f"unknown extraction option {name!r}; known: {known}")
         if name in _FLOAT_OPTIONS:
             setattr(o, _OPTION_FIELDS[name], float(value))
         else:
@@ -131,6 +137,10 @@ class Job(HandleOwner):
     run, changing them and running again reuses the cached returns, with no environment step
     on a deterministic environment. The job keeps the agent and environment alive; while it
     exists, training or re-configuring the agent raises mofb.StateError (close the job first).
+
+    An agent that never trained is refused (mofb.StateError) unless allow_untrained=True: the
+    untrained-network control, Agent(env, seed=s) with no training, given the same candidates,
+    weights and seeds as a pretrained agent, shows what pretraining itself contributes.
     """
 
     _kind = "job"

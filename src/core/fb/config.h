@@ -47,6 +47,8 @@ struct FbHyperparameters {
   double ortho_coef = 1.0;
   double mix_ratio = 0.5;            // share of training latents taken from B(next obs)
   double boltzmann_temperature = 0;  // 0 = greedy next action in the target
+  // Weight of the auxiliary Q-loss on the implied reward (fb_loss.h); 0 = off.
+  double q_loss_coef = 0.0;
   TwinReduction target_reduction = TwinReduction::mean;
   std::size_t batch_size = 128;
   // Online data collection.

@@ -45,6 +45,7 @@ FbLossOptions loss_options(const FbHyperparameters& hp) {
   options.ortho_coef = hp.ortho_coef;
   options.boltzmann_temperature = hp.boltzmann_temperature;
   options.target_reduction = hp.target_reduction;
+  options.q_loss_coef = hp.q_loss_coef;
   return options;
 }
 
@@ -56,6 +57,7 @@ struct LossMean {
     sum.fb_offdiag += t.fb_offdiag;
     sum.fb_diag += t.fb_diag;
     sum.ortho += t.ortho;
+    sum.q_loss += t.q_loss;
     sum.ortho_error += t.ortho_error;
     ++count;
   }
@@ -65,6 +67,7 @@ struct LossMean {
       mean.fb_offdiag = sum.fb_offdiag / count;
       mean.fb_diag = sum.fb_diag / count;
       mean.ortho = sum.ortho / count;
+      mean.q_loss = sum.q_loss / count;
       mean.ortho_error = sum.ortho_error / count;
     }
     *this = LossMean{};
@@ -362,20 +365,41 @@ void FbAgent::embed(const double* obs, std::size_t count, double* z_out) const {
   }
 }
 
-void FbAgent::reward_latent(const double* rewards, double* z_out) const {
-  require(buffer_.size() >= 1, ErrorKind::bad_state,
-          "reward inference needs transitions: the agent's buffer is empty");
-  // z_r = E_rho[r(s') B(s')] under the training distribution rho: a mixture of uniform over
-  // transitions (weight 1 - beta) and uniform over distinct next observations (beta).
+void FbAgent::forward_measure(const double* obs, const double* z, std::size_t count,
+                              double* f_out) const {
+  QueryWorkspace work;
+  const ComputeScope compute(threads_);
+  const auto n = static_cast<Eigen::Index>(count);
+  work.input.resize(n, static_cast<Eigen::Index>(encoder_.output_dim()));
+  encoder_.encode(obs, count, work.input);
+  work.latents = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+                     z, n, static_cast<Eigen::Index>(arch_.z_dim))
+                     .cast<float>();
+  const auto heads = forward_heads(online_, work.input, work.latents, work.cache);
+  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+      f_out, n, heads[0]->cols()) = ((*heads[0] + *heads[1]) * 0.5f).cast<double>();
+}
+
+std::vector<double> FbAgent::transition_weights() const {
   const double beta = hp_.replay_balance;
-  const std::size_t d = arch_.z_dim;
   const std::size_t n = buffer_.size();
-  std::vector<double> weight(n, (1.0 - beta) / static_cast<double>(n));
+  std::vector<double> weight(n, n == 0 ? 0.0 : (1.0 - beta) / static_cast<double>(n));
   for (std::size_t g = 0; g < buffer_.num_groups(); ++g) {
     const auto& members = buffer_.group(g);
     const double share = beta / static_cast<double>(buffer_.num_groups() * members.size());
     for (std::size_t i : members) weight[i] += share;
   }
+  return weight;
+}
+
+void FbAgent::reward_latent(const double* rewards, double* z_out) const {
+  require(buffer_.size() >= 1, ErrorKind::bad_state,
+          "reward inference needs transitions: the agent's buffer is empty");
+  // z_r = E_rho[r(s') B(s')] under the training distribution rho: a mixture of uniform over
+  // transitions (weight 1 - beta) and uniform over distinct next observations (beta).
+  const std::size_t d = arch_.z_dim;
+  const std::size_t n = buffer_.size();
+  const std::vector<double> weight = transition_weights();
   const std::size_t chunk = 1024;
   std::vector<double> sum(d, 0.0), embedded(chunk * d);
   for (std::size_t first = 0; first < n; first += chunk) {

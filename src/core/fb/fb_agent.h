@@ -86,6 +86,13 @@ class FbAgent {
                       QueryWorkspace& work) const;
   void q_values(const double* obs, const double* z, std::size_t count, double* q) const;
   void embed(const double* obs, std::size_t count, double* z_out) const;
+  // F(s, ., z) averaged over the twin heads: count rows of d * A values, element (c, a) of a
+  // row at c * A + a. F(s, a, z)^T B(s+) rho(s+) is the learned successor measure.
+  void forward_measure(const double* obs, const double* z, std::size_t count, double* f_out) const;
+  // The training distribution over the buffer's transitions (buffer().size() weights summing
+  // to 1): uniform over transitions, mixed with uniform over distinct next observations by
+  // replay_balance, as update() samples them. rho(s+) sums it over next observations.
+  std::vector<double> transition_weights() const;
   // z_r = sqrt(d) normalise(mean_i r_i B(s'_i)) over every transition i of the buffer, with
   // rewards[i] the reward of transition i (buffer().size() values).
   void reward_latent(const double* rewards, double* z_out) const;

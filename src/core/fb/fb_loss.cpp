@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Eigenvalues>
+
 #include "core/util/error.h"
 #include "core/util/parallel.h"
 
@@ -89,6 +91,16 @@ void FbLoss<Scalar>::target_matrix(const FbNetworks<Scalar>& target, const FbBat
     for (int k = 0; k < 2; ++k) gather_action_columns(*heads[k], next_actions_, num_actions, f_bar_[k]);
   }
   embed(target, batch.next_obs, b_bar_, target_cache_);
+  if (options.q_loss_coef != 0) {
+    // Vbar_i = reduce_k Fbar_k(s'_i, a*_i, z_i)^T z_i, before the heads are merged below.
+    const Eigen::Matrix<Scalar, Eigen::Dynamic, 1> v0 = (f_bar_[0].array() * batch.z.array()).rowwise().sum();
+    const Eigen::Matrix<Scalar, Eigen::Dynamic, 1> v1 = (f_bar_[1].array() * batch.z.array()).rowwise().sum();
+    if (options.target_reduction == TwinReduction::mean) {
+      v_bar_ = (v0 + v1) * Scalar(0.5);
+    } else {
+      v_bar_ = v0.cwiseMin(v1);
+    }
+  }
   if (options.target_reduction == TwinReduction::mean) {
     f_bar_[0] = (f_bar_[0] + f_bar_[1]) * Scalar(0.5);
     t_.resize(f_bar_[0].rows(), b_bar_.rows());
@@ -102,6 +114,30 @@ void FbLoss<Scalar>::target_matrix(const FbNetworks<Scalar>& target, const FbBat
   }
   // Row i of the target is discounted by gamma_i (zero after a true terminal).
   for (Eigen::Index i = 0; i < t_.rows(); ++i) t_.row(i) *= batch.discount[static_cast<std::size_t>(i)];
+}
+
+template <typename Scalar>
+void FbLoss<Scalar>::q_targets(const FbBatch<Scalar>& batch) {
+  const Eigen::Index n = b_.rows();
+  // Sigma^+ by eigendecomposition in double: Sigma is d x d, positive semi-definite, and of
+  // rank at most the number of distinct next states in the batch. Eigenvalues below 1e-6 of
+  // the largest count as zero (noise directions would otherwise blow the reward up).
+  const Eigen::MatrixXd sigma = (b_.transpose() * b_).template cast<double>() / static_cast<double>(n);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(sigma);
+  const Eigen::VectorXd& values = eigen.eigenvalues();
+  const double cutoff = 1e-6 * std::max(values.maxCoeff(), 1e-30);
+  Eigen::VectorXd inverted(values.size());
+  for (Eigen::Index i = 0; i < values.size(); ++i) inverted(i) = values(i) > cutoff ? 1.0 / values(i) : 0.0;
+  sigma_inverse_ = (eigen.eigenvectors() * inverted.asDiagonal() * eigen.eigenvectors().transpose())
+                       .template cast<Scalar>();
+  // r_i = B(s'_i)^T Sigma^+ z_i.
+  implied_.resize(n, b_.cols());
+  product_by_rows(implied_, b_, sigma_inverse_, false);
+  q_target_.resize(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    q_target_(i) = implied_.row(i).dot(batch.z.row(i)) +
+                   batch.discount[static_cast<std::size_t>(i)] * v_bar_(i);
+  }
 }
 
 template <typename Scalar>
@@ -121,6 +157,7 @@ FbLossTerms FbLoss<Scalar>::compute(const FbNetworks<Scalar>& online,
   normalize_rows_to_sqrt_d(b_raw, b_, &b_norms_);
 
   FbLossTerms terms;
+  if (options.q_loss_coef != 0) q_targets(batch);
   d_b_.setZero(n, b_.cols());
   d_trunk_.setZero(n, online.f_trunk.out_features());
   for (int k = 0; k < 2; ++k) {
@@ -137,6 +174,17 @@ FbLossTerms FbLoss<Scalar>::compute(const FbNetworks<Scalar>& online,
     d_f_.resize(n, b_.cols());
     product_by_rows(d_f_, g_, b_, false);
     product_by_rows(d_b_, g_.transpose(), f_[k], true);
+    if (options.q_loss_coef != 0) {
+      // dL_Q/dF_k(i) = 2 coef (Q_k(i) - target_i) z_i / N.
+      const Scalar coef = static_cast<Scalar>(options.q_loss_coef);
+      double squares = 0;
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const Scalar error = f_[k].row(i).dot(batch.z.row(i)) - q_target_(i);
+        squares += static_cast<double>(error) * static_cast<double>(error);
+        d_f_.row(i) += (Scalar(2) * coef * error / static_cast<Scalar>(n)) * batch.z.row(i);
+      }
+      terms.q_loss += options.q_loss_coef * squares / static_cast<double>(n);
+    }
     scatter_action_columns(d_f_, batch.actions, num_actions, d_heads_[k]);
     Scalar* head_grad = k == 0 ? grads.f_head0.data() : grads.f_head1.data();
     online.f_heads[k].backward(online_cache_.head[k], d_heads_[k], head_grad, &d_trunk_part_);

@@ -6,6 +6,15 @@
 // with M_k = F_k(s_i, a_i, z_i)^T B(s'_j), T = reduce_k Fbar_k(s'_i, a*_i, z_i)^T Bbar(s'_j)
 // (target networks, no gradient), C = B B^T and g_i = gamma * (1 - terminal_i). The measure
 // counts next states: a transition's own next state is the positive (diagonal) sample.
+//
+// Optionally (q_loss_coef > 0, FB_ALGORITHM.md §3.4) the auxiliary Q-loss on the implied
+// reward trains the quantity the policy acts on, Q_k(s, a, z) = F_k(s, a, z)^T z, directly:
+//
+//   L_Q = q_loss_coef * sum_k mean_i (F_k(s_i, a_i, z_i)^T z_i - r_i - g_i Vbar_i)^2
+//
+// with r_i = B(s'_i)^T Sigma^+ z_i, Sigma = B^T B / N over the batch's online B(s') (no
+// gradient; the pseudo-inverse, because the batch's B has rank at most its distinct next
+// states), and Vbar_i = reduce_k Fbar_k(s'_i, a*_i, z_i)^T z_i.
 #pragma once
 
 #include <array>
@@ -28,14 +37,16 @@ struct FbLossOptions {
   double ortho_coef = 1.0;
   double boltzmann_temperature = 0.0;  // 0 = greedy
   TwinReduction target_reduction = TwinReduction::mean;
+  double q_loss_coef = 0.0;  // 0 = no Q-loss
 };
 
 struct FbLossTerms {
   double fb_offdiag = 0;  // 1/2 mean off-diagonal squared TD error, summed over heads
   double fb_diag = 0;     // - mean diagonal of M, summed over heads
   double ortho = 0;       // the orthonormality term, times its coefficient
+  double q_loss = 0;      // the Q-loss term, times its coefficient
   double ortho_error = 0; // ||B^T B / N - I||_F / sqrt(d): a diagnostic, not part of the loss
-  double total() const { return fb_offdiag + fb_diag + ortho; }
+  double total() const { return fb_offdiag + fb_diag + ortho + q_loss; }
 };
 
 // Gradients of the online networks, flat, in each network's parameter layout.
@@ -58,11 +69,14 @@ class FbLoss {
  private:
   void target_matrix(const FbNetworks<Scalar>& target, const FbBatch<Scalar>& batch,
                      std::size_t num_actions, const FbLossOptions& options);
+  // The Q-loss targets r_i + g_i Vbar_i from b_ (online B(s')) and v_bar_.
+  void q_targets(const FbBatch<Scalar>& batch);
 
   FbQueryCache<Scalar> target_cache_, online_cache_;
   Mat<Scalar> q_, f_bar_[2], b_bar_, t_heads_[2], t_;
   Mat<Scalar> f_[2], b_, m_, g_, c_, h_, d_f_, d_b_, d_heads_[2], d_trunk_, d_trunk_part_, d_b_raw_;
-  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> b_norms_;
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> b_norms_, v_bar_, q_target_;
+  Mat<Scalar> sigma_inverse_, implied_;
   std::vector<int> next_actions_;
 };
 

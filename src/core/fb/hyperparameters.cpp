@@ -26,6 +26,7 @@ Field field_of(const std::string& name) {
   else if (name == "ortho_coef") f.real = &H::ortho_coef;
   else if (name == "mix_ratio") f.real = &H::mix_ratio;
   else if (name == "boltzmann_temperature") f.real = &H::boltzmann_temperature;
+  else if (name == "q_loss_coef") f.real = &H::q_loss_coef;
   else if (name == "epsilon") f.real = &H::epsilon;
   else if (name == "collection_goal_ratio") f.real = &H::collection_goal_ratio;
   else if (name == "replay_balance") f.real = &H::replay_balance;
@@ -67,6 +68,9 @@ const std::vector<HyperparameterInfo>& hyperparameter_table() {
        "share of each batch sampled uniformly over distinct next observations (flattens rho)"},
       {"replay_capacity", static_cast<double>(d.replay_capacity), 16, 1e9, true,
        "transitions kept in the replay buffer (oldest dropped first)"},
+      // Since 1.1; appended, so that the indices of mofb_agent_param_info() stay stable.
+      {"q_loss_coef", d.q_loss_coef, 0.0, 1e3, false,
+       "weight of the auxiliary Q-loss on the implied reward B(s')^T Sigma^+ z (0 = off)"},
   };
   return table;
 }

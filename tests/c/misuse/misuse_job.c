@@ -63,7 +63,8 @@ static void options_init_and_create(void **state) {
   mofb_job *job = SENTINEL_JOB;
   mofb_env *ftn = misuse_env("ftn-5"), *mirrored = misuse_env("dst-mirrored");
   mofb_agent *untrained = NULL;
-  const size_t bad_sizes[] = {0, 4, sizeof o - 1, sizeof o + 8, HUGE_LEN};
+  /* Below the 1.0 size (everything before the 1.1 field `flags`), or above this library's. */
+  const size_t bad_sizes[] = {0, 4, offsetof(mofb_job_options, flags) - 1, sizeof o + 8, HUGE_LEN};
   size_t i;
   (void)state;
   MISUSE(MISUSE_NULL, mofb_job_options_init(NULL, sizeof o), MOFB_EINVAL, "opts is NULL");
@@ -85,6 +86,11 @@ static void options_init_and_create(void **state) {
     expect_ok(mofb_agent_create(&untrained, g_env, &ao));
     MISUSE(MISUSE_ORDER, mofb_job_create(&job, untrained, g_env, &o), MOFB_ESTATE,
            "untrained");
+    o.flags = 2; /* not a mofb_job_flag */
+    MISUSE(MISUSE_VALUE, mofb_job_create(&job, untrained, g_env, &o), MOFB_EINVAL, "flags");
+    o.flags = (uint64_t)MOFB_JOB_ALLOW_UNTRAINED | 4u;
+    MISUSE(MISUSE_VALUE, mofb_job_create(&job, g_agent, g_env, &o), MOFB_EINVAL, "flags");
+    o = small_options();
     mofb_agent_destroy(untrained);
   }
 

@@ -1,0 +1,157 @@
+// Pretrains an FB agent on a small deterministic environment and compares what it learned with
+// the exact answer (src/core/analysis/): for every goal (the terminal states by default: DST's
+// treasures, Fruit Tree's leaves), whether z = B(goal) reaches it by its shortest path, whether
+// exact planning on the agent's implied reward would, how blurred B is around it, and, per
+// shortest distance, the learned goal-slice measure F(s,a,z_g)^T B(g) rho(g) against the exact
+// measure of the agent's own policy and the optimal one.
+//
+// Usage: mofb_bench_fb_ground_truth [env-id] [steps] [seed] [name=value ...]
+//   hyperparameter names as in `mofb pretrain --help`; architecture keys z_dim, f_hidden,
+//   b_hidden, encoding (raw|scaled|one_hot); threads (the agent's, default 1);
+//   dataset=uniform (every (state, action) of the exact model `repeats` times, default 50,
+//   then `steps` offline updates) or online (default: `steps` env steps);
+//   every=N (a summary line every N steps or updates; default steps / 10);
+//   goals=terminal|all.
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "core/analysis/fb_ground_truth.h"
+#include "core/env/registry.h"
+#include "core/fb/fb_agent.h"
+#include "core/fb/hyperparameters.h"
+
+using namespace mofb::core;
+
+namespace {
+
+void print_summary(const char* unit, std::uint64_t done, const FbAgent& agent,
+                   const GroundTruthReport& r, double seconds) {
+  double accuracy = 0, bleed = 0;
+  for (const GoalDiagnosis& g : r.goals) {
+    accuracy += g.policy_accuracy;
+    bleed = std::max(bleed, g.bleed);
+  }
+  accuracy /= static_cast<double>(r.goals.size());
+  std::printf("%9llu %s  %7llu updates  shortest %2zu/%zu  planning %2zu/%zu  policy-acc %.3f  "
+              "max-bleed %.3f  %.0fs\n",
+              (unsigned long long)done, unit, (unsigned long long)agent.updates(), r.shortest,
+              r.goals.size(), r.planning_shortest, r.goals.size(), accuracy, bleed, seconds);
+  std::fflush(stdout);
+}
+
+void print_report(const GroundTruthReport& r, const TabularModel& model) {
+  std::printf("\nper goal (gamma %.3g; measures at the start state, optimal first action):\n", r.gamma);
+  std::printf("%-14s %5s %8s %6s %5s %8s %7s %8s %9s %8s %8s\n", "goal", "dist", "rho", "steps",
+              "short", "planning", "bleed", "pol-acc", "learned", "exact", "optimal");
+  for (const GoalDiagnosis& g : r.goals) {
+    std::string name;
+    for (double v : model.observations[g.goal]) name += (name.empty() ? "(" : ",") + std::to_string(static_cast<long long>(v));
+    name += ")";
+    std::printf("%-14s %5d %8.5f %6d %5s %8s %7.3f %8.3f %9.4f %8.4f %8.4f\n", name.c_str(),
+                g.distance, g.rho, g.steps, g.shortest ? "yes" : "no", g.planning_shortest ? "yes" : "no",
+                g.bleed, g.policy_accuracy, g.start_learned, g.start_exact, g.start_optimal);
+  }
+  std::printf("\nper shortest distance (means over (state, goal) pairs; measures at the optimal action):\n");
+  std::printf("%5s %6s %8s %9s %9s %9s %9s %9s %10s %10s\n", "dist", "pairs", "pol-acc", "optimal",
+              "learned", "other-z", "exact", "opt-gap", "rms-exact", "rms-opt");
+  for (const DistanceDiagnosis& d : r.by_distance) {
+    std::printf("%5d %6zu %8.3f %9.4f %9.4f %9.4f %9.4f %9.4f %10.4f %10.4f\n", d.distance, d.pairs,
+                d.policy_accuracy, d.optimal, d.learned, d.learned_other_latents, d.exact,
+                d.optimal_gap, d.rms_vs_exact, d.rms_vs_optimal);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string env_id = argc > 1 ? argv[1] : "dst-convex";
+  const std::uint64_t steps = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 20000;
+  const std::uint64_t seed = argc > 3 ? std::strtoull(argv[3], nullptr, 10) : 0;
+  try {
+    auto env = make_builtin(env_id, {});
+    const TabularModel model = tabulate(*env);
+    FbArchitecture arch;
+    arch.obs_dim = env->spec().obs_dim;
+    arch.num_actions = env->spec().num_actions;
+    arch.obs_low = env->spec().obs_low;
+    arch.obs_high = env->spec().obs_high;
+    arch.seed = seed;
+    FbHyperparameters hp;
+    bool uniform = false, all_goals = false;
+    int threads = 1, repeats = 50;
+    std::uint64_t every = steps / 10;
+    for (int i = 4; i < argc; ++i) {
+      const std::string arg = argv[i];
+      const auto eq = arg.find('=');
+      const std::string key = arg.substr(0, eq), value = arg.substr(eq + 1);
+      if (key == "z_dim") arch.z_dim = std::stoul(value);
+      else if (key == "f_hidden") arch.f_hidden = std::stoul(value);
+      else if (key == "b_hidden") arch.b_hidden = std::stoul(value);
+      else if (key == "dataset") uniform = value == "uniform";
+      else if (key == "repeats") repeats = std::stoi(value);
+      else if (key == "threads") threads = std::stoi(value);
+      else if (key == "every") every = std::stoull(value);
+      else if (key == "goals") all_goals = value == "all";
+      else if (key == "encoding") {
+        arch.encoding = value == "raw" ? ObsEncoding::raw
+                        : value == "scaled" ? ObsEncoding::scaled
+                                            : ObsEncoding::one_hot;
+      } else set_hyperparameter(hp, key, std::stod(value));
+    }
+    std::vector<std::size_t> goals;
+    for (std::size_t s = 0; s < model.num_states(); ++s) {
+      if ((all_goals && s != model.start) || model.terminal[s]) goals.push_back(s);
+    }
+    std::printf("%s: %zu states (%zu terminal), %zu goals\n", env_id.c_str(), model.num_states(),
+                [&] { std::size_t t = 0; for (auto x : model.terminal) t += x; return t; }(),
+                goals.size());
+    FbAgent agent(arch, hp, env->spec().reward_dim);
+    agent.set_threads(threads);
+    const auto start = std::chrono::steady_clock::now();
+    auto seconds = [&] {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    };
+    auto summarise = [&](const char* unit, std::uint64_t done) {
+      const GroundTruthReport r =
+          diagnose_goal_latents(agent, model, goals, replay_state_distribution(agent, model));
+      print_summary(unit, done, agent, r, seconds());
+    };
+    const ProgressFn progress = [&](const TrainProgress& p) {
+      summarise(uniform ? "updates" : "steps", p.chunk_done);
+      std::printf("          loss: offdiag %.4g diag %.4g q %.4g ortho_err %.3f\n", p.loss.fb_offdiag,
+                  p.loss.fb_diag, p.loss.q_loss, p.loss.ortho_error);
+      return true;
+    };
+    if (uniform) {
+      // Perfect coverage: every (non-terminal state, action) of the exact model, repeated.
+      // Separates what exploration fails to collect from what the learner fails to learn.
+      for (int repeat = 0; repeat < repeats; ++repeat) {
+        for (std::size_t s = 0; s < model.num_states(); ++s) {
+          if (model.terminal[s]) continue;
+          for (std::size_t a = 0; a < model.num_actions; ++a) {
+            const std::size_t i = s * model.num_actions + a;
+            agent.buffer().add(model.observations[s].data(), static_cast<int>(a),
+                               model.observations[model.next[i]].data(), model.ends[i] != 0,
+                               model.reward.data() + i * model.reward_dim);
+          }
+        }
+      }
+      agent.train_offline(steps, progress, every);
+    } else {
+      agent.train_online(*env, steps, progress, every);
+    }
+    const GroundTruthReport r =
+        diagnose_goal_latents(agent, model, goals, replay_state_distribution(agent, model));
+    std::printf("\n%s: %llu %s, %llu updates in %.1f s\n", env_id.c_str(), (unsigned long long)steps,
+                uniform ? "offline updates" : "env steps", (unsigned long long)agent.updates(), seconds());
+    print_report(r, model);
+    std::printf("\ngoals reached by their shortest path: %zu/%zu (exact planning on the implied "
+                "reward: %zu/%zu)\n", r.shortest, r.goals.size(), r.planning_shortest, r.goals.size());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

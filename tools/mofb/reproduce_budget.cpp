@@ -1,0 +1,162 @@
+// `mofb reproduce --budget-curve`: recovery and hypervolume against the number of candidate
+// latents, for the pretrained agent and the untrained-network control of the same
+// architecture and seed, with the same candidates and weights.
+//
+// The candidates are B of up to curve_pool_size distinct observations visited by
+// curve_pool_episodes reward-free rollouts (the pool), then the pool plus each of `budgets`
+// isotropic Gaussian latents. A large Gaussian budget is brute-force search over the policy
+// family, which a random network's family can serve as well; the small budgets are where
+// pretraining has to show (docs/RESULTS.md). Rows: DST convex, concave and mirrored at 121 and
+// at 41 weights (one convex-trained, scaled-encoding agent per seed); Fruit Tree depth 6, the
+// 15 objective pairs at 61 weights (116 reference points in all) and all six objectives.
+// Writes budget_curve.json, budget_curve.md and budget_curve.png
+// (scripts/plot_budget_curve.py).
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "reproduce_common.h"
+
+namespace mofb_cli {
+namespace {
+
+using Curve = std::map<AgentRole, std::map<uint32_t, std::vector<Outcome>>>;  // role -> budget -> seeds
+
+struct Curves {
+  std::vector<std::string> order;
+  std::map<std::string, Curve> by_env;
+  void add(const std::string& key, AgentRole role, uint32_t budget, const Outcome& out) {
+    if (!by_env.count(key)) order.push_back(key);
+    by_env[key][role][budget].push_back(out);
+  }
+};
+
+std::vector<AgentRole> both_roles() { return {AgentRole::pretrained, AgentRole::control}; }
+
+std::string budget_label(uint32_t gaussians) {
+  return gaussians == 0 ? "pool only" : "pool + " + std::to_string(gaussians);
+}
+
+void dst_curves(const ReproduceOptions& o, Curves& curves) {
+  for (uint32_t seed = 0; seed < o.seeds; ++seed) {
+    const std::string dir = o.out + "/dst/seed" + std::to_string(seed);
+    make_dir(dir);
+    for (const AgentRole role : both_roles()) {
+      Agent agent;
+      make_agent(agent, role, "dst-convex", MOFB_ENCODING_SCALED, o.dst_steps, seed,
+                 dir + (role == AgentRole::pretrained ? "/agent.mofb" : "/control.mofb"), o);
+      for (const char* variant : {"dst-convex", "dst-concave", "dst-mirrored"}) {
+        for (const uint32_t budget : o.budgets) {
+          Job job;
+          create_job(job, agent, role, variant, seed, o.curve_pool_episodes, o.curve_pool_size, budget, o.threads);
+          for (const uint32_t count : {121u, 41u}) {
+            check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_EVENLY_SPACED, count, 0));
+            const Outcome out = run_job(job, "");
+            curves.add(std::string(variant) + ", " + std::to_string(count) + " weights", role, budget, out);
+          }
+        }
+        o.log("  seed " + std::to_string(seed) + " " + role_name(role) + " " + variant + " done");
+      }
+    }
+  }
+}
+
+void ftn_curves(const ReproduceOptions& o, Curves& curves) {
+  for (uint32_t seed = 0; seed < o.seeds; ++seed) {
+    const std::string dir = o.out + "/ftn6/seed" + std::to_string(seed);
+    make_dir(dir);
+    for (const AgentRole role : both_roles()) {
+      Agent agent;
+      make_agent(agent, role, "ftn-6", MOFB_ENCODING_ONE_HOT, o.ftn_steps, seed,
+                 dir + (role == AgentRole::pretrained ? "/agent.mofb" : "/control.mofb"), o);
+      for (const uint32_t budget : o.budgets) {
+        Job job;
+        create_job(job, agent, role, "ftn-6", seed, o.curve_pool_episodes, o.curve_pool_size, budget, o.threads);
+        Outcome pairs;
+        for (uint32_t i = 0; i < 6; ++i) {
+          for (uint32_t j = i + 1; j < 6; ++j) {
+            const uint32_t pair[2] = {i, j};
+            check(mofb_job_set_objectives(job.handle, pair, 2));
+            check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_EVENLY_SPACED, 61, 0));
+            pairs += run_job(job, "");
+          }
+        }
+        curves.add("ftn-6, 15 pairs, 61 weights", role, budget, pairs);
+        check(mofb_job_set_objectives(job.handle, nullptr, 0));
+        check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_SIMPLEX_LATTICE, 8, 0));
+        curves.add("ftn-6, all six objectives", role, budget, run_job(job, ""));
+      }
+      o.log("  seed " + std::to_string(seed) + " " + role_name(role) + " ftn-6 done");
+    }
+  }
+}
+
+// "mean ± std" of recovered points (not fractions: the counts are what the targets name).
+std::string points_cell(const std::vector<Outcome>& outcomes, bool archive) {
+  std::vector<double> v;
+  for (const Outcome& out : outcomes) v.push_back(double(archive ? out.archive_recovered : out.recovered));
+  const auto [m, s] = mean_std(v);
+  return fixed(m, 1) + " ± " + fixed(s, 1);
+}
+
+std::string hypervolume_cell(const std::vector<Outcome>& outcomes) {
+  std::vector<double> v;
+  for (const Outcome& out : outcomes) v.push_back(out.hypervolume);
+  return fixed(mean_std(v).first, 2);
+}
+
+}  // namespace
+
+void run_budget_curve(const ReproduceOptions& o) {
+  make_dir(o.out);
+  const auto start = std::chrono::steady_clock::now();
+  Curves curves;
+  if (o.wants("dst")) dst_curves(o, curves);
+  if (o.wants("ftn")) ftn_curves(o, curves);
+
+  nlohmann::json doc = {{"format", "mofb-budget-curve"},
+                        {"library_version", mofb_version_string()},
+                        {"seeds", o.seeds},
+                        {"dst_steps", o.dst_steps},
+                        {"ftn_steps", o.ftn_steps},
+                        {"pool_episodes", o.curve_pool_episodes},
+                        {"pool_size", o.curve_pool_size},
+                        {"budgets", o.budgets},
+                        {"utility", "chebyshev (automatic utopia reference)"},
+                        {"curves", nlohmann::json::array()}};
+  std::ostringstream md;
+  md << "| environment | candidates | pretrained: selected | archive | hypervolume | control: selected | archive | "
+        "hypervolume |\n|---|---|---|---|---|---|---|---|\n";
+  for (const std::string& key : curves.order) {
+    const Curve& curve = curves.by_env.at(key);
+    nlohmann::json entry = {{"environment", key}, {"points", nlohmann::json::array()}};
+    for (const uint32_t budget : o.budgets) {
+      const std::vector<Outcome>& p = curve.at(AgentRole::pretrained).at(budget);
+      const std::vector<Outcome>& c = curve.at(AgentRole::control).at(budget);
+      nlohmann::json point = {{"gaussians", budget}, {"reference_size", p.front().reference_size}};
+      for (const auto& [role, outcomes] : {std::pair{AgentRole::pretrained, &p}, std::pair{AgentRole::control, &c}}) {
+        nlohmann::json seeds = nlohmann::json::array();
+        for (const Outcome& out : *outcomes) seeds.push_back(outcome_json(out));
+        point[role_name(role)] = seeds;
+      }
+      entry["points"].push_back(point);
+      std::vector<double> candidates;
+      for (const Outcome& out : p) candidates.push_back(double(out.candidates));
+      md << "| " << key << " | " << budget_label(budget) << " (" << fixed(mean_std(candidates).first, 0) << ") | "
+         << points_cell(p, false) << " / " << p.front().reference_size << " | " << points_cell(p, true) << " | "
+         << hypervolume_cell(p) << " | " << points_cell(c, false) << " | " << points_cell(c, true) << " | "
+         << hypervolume_cell(c) << " |\n";
+    }
+    doc["curves"].push_back(entry);
+  }
+  doc["wall_seconds"] = seconds_since(start);
+  std::ofstream(o.out + "/budget_curve.json") << doc.dump(2) << '\n';
+  std::ofstream(o.out + "/budget_curve.md") << md.str();
+  std::cout << md.str();
+  if (o.plots) run_plot_script("plot_budget_curve.py", "'" + o.out + "/budget_curve.json'", o.quiet);
+  std::cout << "\nwall time " << fixed(seconds_since(start), 1) << " s; results in " << o.out
+            << "/budget_curve.{md,json" << (o.plots ? ",png" : "") << "}\n";
+}
+
+}  // namespace mofb_cli

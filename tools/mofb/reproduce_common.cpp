@@ -1,0 +1,188 @@
+#include "reproduce_common.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <sys/stat.h>
+
+namespace mofb_cli {
+
+bool ReproduceOptions::wants(const std::string& part) const {
+  return std::find(only.begin(), only.end(), part) != only.end();
+}
+
+void ReproduceOptions::log(const std::string& line) const {
+  if (!quiet) std::cerr << line << std::endl;
+}
+
+const char* role_name(AgentRole role) { return role == AgentRole::pretrained ? "pretrained" : "control"; }
+
+namespace {
+
+bool file_exists(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+
+// A checkpoint at `path` that a previous run wrote for the same role and budget.
+bool load_matching(Agent& agent, const std::string& path, uint64_t steps) {
+  if (!file_exists(path)) return false;
+  Agent loaded;
+  if (mofb_agent_load(&loaded.handle, path.c_str()) != MOFB_OK) return false;
+  mofb_agent_info info = MOFB_AGENT_INFO_INIT;
+  check(mofb_agent_get_info(&info, loaded.handle));
+  if (info.env_steps != steps) return false;
+  std::swap(agent.handle, loaded.handle);
+  return true;
+}
+
+}  // namespace
+
+double make_agent(Agent& agent, AgentRole role, const std::string& env_id, int32_t encoding,
+                  uint64_t steps, uint64_t seed, const std::string& path, const ReproduceOptions& o) {
+  const uint64_t budget = role == AgentRole::pretrained ? steps : 0;
+  if (o.reuse_agents && load_matching(agent, path, budget)) {
+    check(mofb_agent_set_threads(agent.handle, o.threads));
+    o.log(env_id + " seed " + std::to_string(seed) + ": " + role_name(role) + " agent loaded from " + path);
+    return 0.0;
+  }
+  Env env(env_id);
+  mofb_agent_options options = MOFB_AGENT_OPTIONS_INIT;
+  options.encoding = encoding;
+  options.seed = seed;
+  options.num_threads = o.threads;
+  check(mofb_agent_create(&agent.handle, env.get(), &options));
+  double seconds = 0.0;
+  if (budget != 0) {
+    // The random warm-up takes at most a fifth of a budget, so that even a toy budget trains
+    // (the default budgets are far above five warm-ups and keep the default warm-up).
+    double warmup = 0.0;
+    check(mofb_agent_get_param(&warmup, agent.handle, "random_steps"));
+    if (warmup > static_cast<double>(budget / 5)) {
+      check(mofb_agent_set_param(agent.handle, "random_steps", static_cast<double>(budget / 5)));
+    }
+    const auto start = std::chrono::steady_clock::now();
+    check(mofb_agent_train(agent.handle, env.get(), budget, 0, nullptr, nullptr));
+    seconds = seconds_since(start);
+    o.log(env_id + " seed " + std::to_string(seed) + ": pretrained " + std::to_string(budget) +
+          " steps in " + fixed(seconds, 1) + " s");
+  }
+  check(mofb_agent_save(agent.handle, path.c_str()));
+  return seconds;
+}
+
+Outcome& Outcome::operator+=(const Outcome& other) {
+  recovered += other.recovered;
+  archive_recovered += other.archive_recovered;
+  reference_size += other.reference_size;
+  candidates = std::max(candidates, other.candidates);
+  hypervolume += other.hypervolume;
+  archive_hypervolume += other.archive_hypervolume;
+  seconds += other.seconds;
+  env_steps += other.env_steps;
+  return *this;
+}
+
+void create_job(Job& job, const Agent& agent, AgentRole role, const std::string& env_id, uint64_t seed,
+                uint32_t pool_episodes, uint32_t pool_size, uint32_t gaussians, uint32_t threads) {
+  Env env(env_id);
+  mofb_job_options jo = MOFB_JOB_OPTIONS_INIT;
+  jo.strategy = gaussians == 0 ? MOFB_CANDIDATES_POOL_ONLY : MOFB_CANDIDATES_POOL_PLUS_GAUSSIAN;
+  jo.pool_episodes = pool_episodes;
+  jo.pool_size = pool_size;
+  jo.gaussian_count = gaussians;
+  jo.seed = seed;
+  jo.num_threads = threads;
+  if (role == AgentRole::control) jo.flags |= MOFB_JOB_ALLOW_UNTRAINED;
+  check(mofb_job_create(&job.handle, agent.handle, env.get(), &jo));
+  check(mofb_job_set_utility(job.handle, MOFB_UTILITY_CHEBYSHEV, nullptr, 0));
+}
+
+Outcome run_job(Job& job, const std::string& export_path) {
+  check(mofb_job_run(job.handle, nullptr, nullptr));
+  mofb_front_metrics selected = MOFB_FRONT_METRICS_INIT, archive = MOFB_FRONT_METRICS_INIT;
+  check(mofb_job_get_metrics(&selected, job.handle, MOFB_FRONT_SELECTED));
+  check(mofb_job_get_metrics(&archive, job.handle, MOFB_FRONT_ARCHIVE));
+  mofb_job_info info = MOFB_JOB_INFO_INIT;
+  check(mofb_job_get_info(&info, job.handle));
+  if (!export_path.empty()) check(mofb_job_export(job.handle, export_path.c_str(), MOFB_EXPORT_JSON));
+  Outcome out;
+  out.recovered = selected.recovered;
+  out.archive_recovered = archive.recovered;
+  out.reference_size = selected.reference_size;
+  out.candidates = info.num_candidates;
+  out.hypervolume = selected.hypervolume;
+  out.archive_hypervolume = archive.hypervolume;
+  out.seconds = info.last_run_seconds;
+  out.env_steps = info.last_run_env_steps;
+  return out;
+}
+
+nlohmann::json outcome_json(const Outcome& o) {
+  return {{"recovered", o.recovered},
+          {"archive_recovered", o.archive_recovered},
+          {"reference_size", o.reference_size},
+          {"candidates", o.candidates},
+          {"hypervolume", o.hypervolume},
+          {"archive_hypervolume", o.archive_hypervolume},
+          {"env_steps", o.env_steps},
+          {"seconds", o.seconds}};
+}
+
+std::pair<double, double> mean_std(const std::vector<double>& v) {
+  if (v.empty()) return {0.0, 0.0};
+  double mean = 0;
+  for (double x : v) mean += x;
+  mean /= static_cast<double>(v.size());
+  double var = 0;
+  for (double x : v) var += (x - mean) * (x - mean);
+  return {mean, v.size() > 1 ? std::sqrt(var / static_cast<double>(v.size() - 1)) : 0.0};
+}
+
+std::string fixed(double v, int digits) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << v;
+  return s.str();
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+void make_dir(const std::string& path) {
+  std::string partial;
+  std::stringstream parts(path);
+  std::string piece;
+  if (!path.empty() && path[0] == '/') partial = "/";
+  while (std::getline(parts, piece, '/')) {
+    if (piece.empty()) continue;
+    partial += piece + "/";
+    ::mkdir(partial.c_str(), 0755);
+  }
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) {
+    throw std::runtime_error("cannot create the directory '" + path + "'");
+  }
+}
+
+void run_plot_script(const std::string& script_name, const std::string& args, bool quiet) {
+  std::string script;
+  for (const std::string dir : {MOFB_SOURCE_SCRIPT_DIR, MOFB_INSTALLED_SCRIPT_DIR}) {
+    if (file_exists(dir + "/" + script_name)) {
+      script = dir + "/" + script_name;
+      break;
+    }
+  }
+  const std::string probe = "/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1";
+  if (script.empty() || std::system(probe.c_str()) != 0) {
+    std::cerr << "plots skipped: needs /usr/bin/python3 with python3-matplotlib and " << script_name << "\n";
+    return;
+  }
+  const std::string command = "/usr/bin/python3 '" + script + "' " + args + " > /dev/null" + (quiet ? " 2>&1" : "");
+  if (std::system(command.c_str()) != 0) std::cerr << "plots: " << script << " failed\n";
+}
+
+}  // namespace mofb_cli

@@ -1,0 +1,83 @@
+// What `mofb reproduce` and its budget curve share: options, agents (pretrained and the
+// untrained control of the same architecture and seed), extraction runs and their outcomes,
+// and small helpers for the result files.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "output.h"
+
+namespace mofb_cli {
+
+struct ReproduceOptions {
+  std::string out = "reproduce";
+  uint32_t seeds = 5;
+  uint64_t dst_steps = 20000;
+  uint64_t ftn_steps = 50000;
+  uint32_t threads = 0;
+  uint32_t gaussians = 16384;
+  uint32_t pool_episodes = 512;
+  uint32_t pool_size = 1000;
+  std::vector<std::string> only = {"dst", "ftn"};
+  bool control = true;        // the untrained-network control beside every pretrained row
+  bool budget_curve = false;  // recovery against the number of candidates instead
+  std::vector<uint32_t> budgets = {0, 256, 1024, 4096, 16384};  // Gaussian latents added
+  uint32_t curve_pool_episodes = 128;  // the budget curve's pool: small on purpose
+  uint32_t curve_pool_size = 256;
+  bool reuse_agents = false;  // load a seed's checkpoint from --out when it is there
+  bool quiet = false;
+  bool plots = true;
+
+  bool wants(const std::string& part) const;
+  void log(const std::string& line) const;
+};
+
+// The two agents of one seed, by role.
+enum class AgentRole { pretrained, control };
+const char* role_name(AgentRole role);
+
+// The agent of `role` for (env_id, encoding, seed): pretrained for `steps` env steps, or the
+// control, the same architecture and seed with no training. With o.reuse_agents a checkpoint
+// at `path` of the same environment and budget is loaded instead; otherwise the agent is saved
+// there. Returns the pretraining wall time (0 when loaded or for the control).
+double make_agent(Agent& agent, AgentRole role, const std::string& env_id, int32_t encoding,
+                  uint64_t steps, uint64_t seed, const std::string& path, const ReproduceOptions& o);
+
+// One extraction's outcome.
+struct Outcome {
+  uint64_t recovered = 0, archive_recovered = 0, reference_size = 0, candidates = 0;
+  double hypervolume = 0, archive_hypervolume = 0, seconds = 0;
+  uint64_t env_steps = 0;
+  Outcome& operator+=(const Outcome& other);  // sums (objective pairs of one job)
+};
+
+// A job of `agent` on env_id with the candidate budget (gaussians = 0: the pool alone) and
+// the automatic Chebyshev utility; the control's agent is allowed untrained.
+void create_job(Job& job, const Agent& agent, AgentRole role, const std::string& env_id, uint64_t seed,
+                uint32_t pool_episodes, uint32_t pool_size, uint32_t gaussians, uint32_t threads);
+
+// Runs the job's current preferences; writes its JSON to export_path unless empty.
+Outcome run_job(Job& job, const std::string& export_path);
+
+nlohmann::json outcome_json(const Outcome& o);
+
+// Mean and sample standard deviation.
+std::pair<double, double> mean_std(const std::vector<double>& v);
+std::string fixed(double v, int digits);
+double seconds_since(std::chrono::steady_clock::time_point t);
+void make_dir(const std::string& path);
+
+// Runs /usr/bin/python3 SCRIPT ARGS (a plotting script found next to the sources or where
+// `make install` put it); a missing interpreter or matplotlib only skips the plots.
+void run_plot_script(const std::string& script_name, const std::string& args, bool quiet);
+
+// The budget curve (reproduce_budget.cpp).
+void run_budget_curve(const ReproduceOptions& o);
+
+}  // namespace mofb_cli
