@@ -14,7 +14,10 @@
 #include <cmath>
 #include <iostream>
 
+#include "core/analysis/fb_ground_truth.h"
+#include "core/analysis/tabular_model.h"
 #include "core/fb/fb_agent.h"
+#include "corridor_env.h"
 
 namespace mofb::core {
 namespace {
@@ -123,6 +126,86 @@ TEST(FbTabular, LearnedSuccessorMeasureMatchesTheExactOne) {
             << ": relative Frobenius error " << relative << ", max abs error " << worst
             << " (entries up to " << 1.0 / (1 - gamma) << ")\n";
   EXPECT_LT(relative, 0.12);
+}
+
+// Terminal states: on a corridor whose last cell ends the episode, the learned measure must be
+// the exact one under the agent's semantics, absorbing or not (analysis/tabular_model.h): the
+// goal latent of the terminal cell must see 1/(1 - gamma) from its neighbour when terminals
+// absorb, and 1 when they end the sum.
+double corridor_measure_error(bool absorbing, double* terminal_goal_from_neighbour) {
+  const double gamma = 0.8;
+  const int cells = 6;
+  Corridor env(cells);
+  TabularModel model = tabulate(env);
+  FbArchitecture arch;
+  arch.encoding = ObsEncoding::one_hot;
+  arch.obs_dim = 1;
+  arch.num_actions = 2;
+  arch.obs_low = {0};
+  arch.obs_high = {cells - 1.0};
+  arch.z_dim = 16;
+  arch.f_hidden = arch.b_hidden = 64;
+  arch.seed = 5;
+  FbHyperparameters hp;
+  hp.gamma = gamma;
+  hp.tau = 0.02;
+  hp.absorbing_terminals = absorbing;
+  FbAgent agent(arch, hp, 1);
+  for (int repeat = 0; repeat < 20; ++repeat) {
+    for (std::size_t s = 0; s < model.num_states(); ++s) {
+      if (model.terminal[s]) continue;
+      for (std::size_t a = 0; a < 2; ++a) {
+        const std::size_t i = s * 2 + a;
+        agent.buffer().add(model.observations[s].data(), static_cast<int>(a),
+                           model.observations[model.next[i]].data(), model.ends[i] != 0, &model.reward[i]);
+      }
+    }
+  }
+  agent.train_offline(2500, nullptr, 0);
+  model.absorbing = absorbing;
+  const std::vector<double> rho = replay_state_distribution(agent, model);
+  const std::size_t S = model.num_states(), d = arch.z_dim;
+  std::vector<double> all_obs;
+  for (const auto& o : model.observations) all_obs.push_back(o[0]);
+  std::vector<double> b(S * d), f(S * d * 2), latents(S * d);
+  agent.embed(all_obs.data(), S, b.data());
+  double error = 0, norm = 0;
+  for (std::size_t g = 0; g < S; ++g) {
+    for (std::size_t s = 0; s < S; ++s) std::copy_n(b.data() + g * d, d, latents.data() + s * d);
+    std::vector<int> policy(S);
+    agent.greedy_actions(all_obs.data(), latents.data(), S, policy.data());
+    agent.forward_measure(all_obs.data(), latents.data(), S, f.data());
+    const Eigen::MatrixXd exact = successor_measure(model, policy, gamma);
+    for (std::size_t s = 0; s < S; ++s) {
+      if (model.terminal[s]) continue;
+      for (std::size_t a = 0; a < 2; ++a) {
+        for (std::size_t t = 0; t < S; ++t) {
+          double m = 0;
+          for (std::size_t c = 0; c < d; ++c) m += f[s * d * 2 + c * 2 + a] * b[t * d + c];
+          const double learned = m * rho[t];
+          const double want = exact(static_cast<Eigen::Index>(s * 2 + a), static_cast<Eigen::Index>(t));
+          error += (learned - want) * (learned - want);
+          norm += want * want;
+          if (g == S - 1 && t == g && s == S - 2 && a == 1) *terminal_goal_from_neighbour = learned;
+        }
+      }
+    }
+  }
+  return std::sqrt(error / norm);
+}
+
+TEST(FbTabular, TerminalStatesEndOrAbsorbTheLearnedMeasure) {
+  for (const bool absorbing : {false, true}) {
+    double from_neighbour = 0;
+    const double relative = corridor_measure_error(absorbing, &from_neighbour);
+    std::cout << "[ tabular ] corridor of 6, gamma 0.8, absorbing " << absorbing
+              << ": relative Frobenius error " << relative << ", learned M(4, right, 5) "
+              << from_neighbour << " (exact " << (absorbing ? 5.0 : 1.0) << ")\n";
+    // The whole measure, every goal latent: measured 0.31 (ending) and 0.25 (absorbing) at
+    // 4000 updates; the terminal goal's own entry is what absorbing changes.
+    EXPECT_LT(relative, 0.45);
+    EXPECT_NEAR(from_neighbour, absorbing ? 5.0 : 1.0, absorbing ? 1.0 : 0.2);
+  }
 }
 
 }  // namespace

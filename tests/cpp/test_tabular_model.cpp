@@ -15,43 +15,10 @@
 #include "core/env/deep_sea_treasure.h"
 #include "core/env/registry.h"
 #include "core/util/error.h"
+#include "corridor_env.h"
 
 namespace mofb::core {
 namespace {
-
-class Corridor final : public Environment {
- public:
-  explicit Corridor(bool deterministic = true) : Environment(spec()), deterministic_(deterministic) {}
-  static EnvSpec spec() {
-    EnvSpec s;
-    s.name = "corridor";
-    s.obs_dim = 1;
-    s.num_actions = 2;
-    s.reward_dim = 1;
-    s.obs_low = {0};
-    s.obs_high = {3};
-    complete_spec(s);
-    return s;
-  }
-  std::unique_ptr<Environment> clone() const override { return std::make_unique<Corridor>(deterministic_); }
-  bool deterministic() const override { return deterministic_; }
-
- protected:
-  void do_reset(std::uint64_t, double* obs) override {
-    cell_ = 0;
-    obs[0] = 0;
-  }
-  StepOutcome do_step(int action, double* obs, double* reward) override {
-    cell_ = action == 0 ? std::max(0, cell_ - 1) : cell_ + 1;
-    obs[0] = cell_;
-    reward[0] = cell_ == 3 ? 1.0 : 0.0;
-    return {cell_ == 3, false};
-  }
-
- private:
-  bool deterministic_;
-  int cell_ = 0;
-};
 
 std::size_t state_of(const TabularModel& m, double cell) {
   const auto s = m.find(&cell);
@@ -124,7 +91,7 @@ TEST(TabularModel, DeepSeaTreasureMatchesItsMap) {
 
 TEST(TabularModel, RefusesStochasticEnvironmentsAndTooManyStates) {
   try {
-    tabulate(Corridor(/*deterministic=*/false));
+    tabulate(Corridor(4, /*deterministic=*/false));
     ADD_FAILURE() << "a stochastic environment was tabulated";
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::not_supported);

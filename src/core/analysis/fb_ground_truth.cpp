@@ -59,9 +59,12 @@ std::vector<double> replay_state_distribution(const FbAgent& agent, const Tabula
   return rho;
 }
 
-GroundTruthReport diagnose_goal_latents(const FbAgent& agent, const TabularModel& model,
+GroundTruthReport diagnose_goal_latents(const FbAgent& agent, const TabularModel& environment,
                                         const std::vector<std::size_t>& goals,
                                         const std::vector<double>& rho) {
+  // The exact measures under the agent's own semantics of terminal states.
+  TabularModel model = environment;
+  model.absorbing = agent.hyperparameters().absorbing_terminals;
   const std::size_t S = model.num_states(), A = model.num_actions, d = agent.z_dim();
   require(model.obs_dim == agent.architecture().obs_dim && A == agent.architecture().num_actions,
           ErrorKind::invalid_argument, "the model's spaces differ from the agent's");
@@ -136,7 +139,7 @@ GroundTruthReport diagnose_goal_latents(const FbAgent& agent, const TabularModel
     for (std::size_t s = 0; s < S; ++s) {
       for (std::size_t a = 0; a < A; ++a) {
         reward(static_cast<Eigen::Index>(s * A + a), 0) =
-            model.terminal[s] ? 0.0 : b.row(static_cast<Eigen::Index>(model.successor(s, a))).dot(reward_weights);
+            !model.acts(s) ? 0.0 : b.row(static_cast<Eigen::Index>(model.successor(s, a))).dot(reward_weights);
       }
     }
     const std::vector<int> planned = greedy_policy(model, optimal_q(model, reward, gamma), 0);

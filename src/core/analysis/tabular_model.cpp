@@ -106,8 +106,8 @@ Eigen::MatrixXd successor_measure(const TabularModel& model, const std::vector<i
   Eigen::MatrixXd p_pi = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(S), static_cast<Eigen::Index>(S));
   Eigen::MatrixXd system = Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(S), static_cast<Eigen::Index>(S));
   for (std::size_t s = 0; s < S; ++s) {
-    if (model.terminal[s]) continue;
-    const int a = policy[s];
+    if (!model.acts(s)) continue;
+    const int a = model.terminal[s] ? 0 : policy[s];
     require(a >= 0 && static_cast<std::size_t>(a) < A, ErrorKind::out_of_range,
             "policy[" + std::to_string(s) + "] is not an action");
     const std::size_t t = model.successor(s, static_cast<std::size_t>(a));
@@ -119,7 +119,7 @@ Eigen::MatrixXd successor_measure(const TabularModel& model, const std::vector<i
   const Eigen::MatrixXd m = system.partialPivLu().solve(p_pi);
   Eigen::MatrixXd out = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(S * A), static_cast<Eigen::Index>(S));
   for (std::size_t s = 0; s < S; ++s) {
-    if (model.terminal[s]) continue;
+    if (!model.acts(s)) continue;
     for (std::size_t a = 0; a < A; ++a) {
       const auto row = static_cast<Eigen::Index>(s * A + a);
       const auto t = static_cast<Eigen::Index>(model.successor(s, a));
@@ -146,7 +146,7 @@ Eigen::MatrixXd optimal_q(const TabularModel& model, const Eigen::MatrixXd& rewa
       for (std::size_t a = 0; a < A; ++a) {
         const auto row = static_cast<Eigen::Index>(s * A + a);
         updated.row(row) = rewards.row(row);
-        if (model.terminal[s]) {
+        if (!model.acts(s)) {
           updated.row(row).setZero();
         } else if (!model.step_ends(s, a)) {
           updated.row(row) += gamma * v.row(static_cast<Eigen::Index>(model.successor(s, a)));
@@ -172,7 +172,7 @@ Eigen::MatrixXd optimal_goal_measure(const TabularModel& model, double gamma) {
   const std::size_t S = model.num_states(), A = model.num_actions;
   Eigen::MatrixXd entered = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(S * A), static_cast<Eigen::Index>(S));
   for (std::size_t s = 0; s < S; ++s) {
-    if (model.terminal[s]) continue;
+    if (!model.acts(s)) continue;
     for (std::size_t a = 0; a < A; ++a) {
       entered(static_cast<Eigen::Index>(s * A + a), static_cast<Eigen::Index>(model.successor(s, a))) = 1.0;
     }

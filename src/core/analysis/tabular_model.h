@@ -30,10 +30,19 @@ struct TabularModel {
   // A state is terminal when a step into it ended the episode; its actions are not expanded
   // (next = itself, ends = 1, reward 0).
   std::vector<unsigned char> terminal;
+  // The measure semantics: false, a terminal step ends the sum (the environment's episode);
+  // true, terminal states absorb (every action stays, nothing ends), as an FB agent with
+  // absorbing_terminals models them. Tabulation gives false; shortest paths, follow() and the
+  // terminal flags are the same either way.
+  bool absorbing = false;
 
   std::size_t num_states() const { return observations.size(); }
   std::size_t successor(std::size_t s, std::size_t a) const { return next[s * num_actions + a]; }
-  bool step_ends(std::size_t s, std::size_t a) const { return ends[s * num_actions + a] != 0; }
+  bool step_ends(std::size_t s, std::size_t a) const {
+    return !absorbing && ends[s * num_actions + a] != 0;
+  }
+  // Whether the measure continues from state s (it has steps of its own).
+  bool acts(std::size_t s) const { return absorbing || !terminal[s]; }
   // The state whose observation is exactly `obs`, if any.
   std::optional<std::size_t> find(const double* obs) const;
 

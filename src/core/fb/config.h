@@ -49,6 +49,12 @@ struct FbHyperparameters {
   double boltzmann_temperature = 0;  // 0 = greedy next action in the target
   // Weight of the auxiliary Q-loss on the implied reward (fb_loss.h); 0 = off.
   double q_loss_coef = 0.0;
+  // Model terminal states as absorbing: a terminal transition (s, a, g) is bootstrapped like any
+  // other, and half of the batch rows drawn from terminal transitions become the self-loop
+  // (g, random action, g). The next-state distribution rho is unchanged. The learned measure of
+  // a goal g then accumulates 1/(1 - gamma) once g is reached instead of at most 1, so goal
+  // latents B(g) of terminal goals carry a signal F can resolve (docs/fb-training.md).
+  bool absorbing_terminals = false;
   TwinReduction target_reduction = TwinReduction::mean;
   std::size_t batch_size = 128;
   // Online data collection.

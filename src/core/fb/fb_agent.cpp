@@ -121,10 +121,17 @@ void FbAgent::sample_batch() {
     } else {
       k = static_cast<std::size_t>(stream.below(buffer_.size()));
     }
-    encoder_.encode(buffer_.obs(k), 1, batch_.obs, i);
+    const bool terminal = buffer_.terminal(k);
+    // Absorbing terminals: half of the rows drawn from a terminal transition (s, a, g) become
+    // the self-loop (g, random action, g); both continue with gamma. The next observation is
+    // g either way, so rho is unchanged.
+    const bool self_loop = terminal && hp_.absorbing_terminals && stream.uniform() < 0.5;
+    encoder_.encode(self_loop ? buffer_.next_obs(k) : buffer_.obs(k), 1, batch_.obs, i);
     encoder_.encode(buffer_.next_obs(k), 1, batch_.next_obs, i);
-    batch_.actions[i] = buffer_.action(k);
-    batch_.discount[i] = buffer_.terminal(k) ? 0.0f : static_cast<float>(hp_.gamma);
+    batch_.actions[i] =
+        self_loop ? static_cast<int>(stream.below(arch_.num_actions)) : buffer_.action(k);
+    batch_.discount[i] =
+        terminal && !hp_.absorbing_terminals ? 0.0f : static_cast<float>(hp_.gamma);
   }
 }
 

@@ -14,6 +14,7 @@ struct Field {
   std::size_t FbHyperparameters::*size = nullptr;
   std::uint64_t FbHyperparameters::*count = nullptr;
   bool is_reduction = false;
+  bool FbHyperparameters::*flag = nullptr;
 };
 
 Field field_of(const std::string& name) {
@@ -36,6 +37,7 @@ Field field_of(const std::string& name) {
   else if (name == "update_every") f.count = &H::update_every;
   else if (name == "z_resample_every") f.count = &H::z_resample_every;
   else if (name == "target_reduction_mean") f.is_reduction = true;
+  else if (name == "absorbing_terminals") f.flag = &H::absorbing_terminals;
   return f;
 }
 
@@ -71,6 +73,8 @@ const std::vector<HyperparameterInfo>& hyperparameter_table() {
       // Since 1.1; appended, so that the indices of mofb_agent_param_info() stay stable.
       {"q_loss_coef", d.q_loss_coef, 0.0, 1e3, false,
        "weight of the auxiliary Q-loss on the implied reward B(s')^T Sigma^+ z (0 = off)"},
+      {"absorbing_terminals", d.absorbing_terminals ? 1.0 : 0.0, 0.0, 1.0, true,
+       "1 = terminal states absorb in the learned measure (goal latents of terminal goals resolve)"},
   };
   return table;
 }
@@ -88,6 +92,7 @@ double get_hyperparameter(const FbHyperparameters& hp, const std::string& name) 
   if (f.real) return hp.*f.real;
   if (f.size) return static_cast<double>(hp.*f.size);
   if (f.count) return static_cast<double>(hp.*f.count);
+  if (f.flag) return hp.*f.flag ? 1.0 : 0.0;
   return hp.target_reduction == TwinReduction::mean ? 1.0 : 0.0;
 }
 
@@ -104,6 +109,7 @@ void set_hyperparameter(FbHyperparameters& hp, const std::string& name, double v
   if (f.real) hp.*f.real = value;
   else if (f.size) hp.*f.size = static_cast<std::size_t>(value);
   else if (f.count) hp.*f.count = static_cast<std::uint64_t>(value);
+  else if (f.flag) hp.*f.flag = value != 0.0;
   else hp.target_reduction = value != 0.0 ? TwinReduction::mean : TwinReduction::min;
 }
 
