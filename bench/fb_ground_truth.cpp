@@ -63,6 +63,46 @@ void print_report(const GroundTruthReport& r, const TabularModel& model) {
   }
 }
 
+// For each goal not reached by its shortest path: the first state on the greedy path from the
+// start whose action is not optimal, with every action's learned measure of the goal
+// F(s, a, z_g)^T B(g) rho(g) against the optimal one.
+void print_first_mistakes(const FbAgent& agent, const TabularModel& environment,
+                          const GroundTruthReport& r, const std::vector<double>& rho) {
+  TabularModel model = environment;
+  model.absorbing = agent.hyperparameters().absorbing_terminals;
+  const std::size_t S = model.num_states(), A = model.num_actions, d = agent.z_dim();
+  const Eigen::MatrixXd star = optimal_goal_measure(model, r.gamma);
+  std::vector<double> z(d), f(d * A);
+  bool header = false;
+  for (const GoalDiagnosis& g : r.goals) {
+    if (g.shortest) continue;
+    agent.embed(model.observations[g.goal].data(), 1, z.data());
+    std::vector<double> goal_b = z;
+    std::size_t s = model.start;
+    for (std::size_t step = 0; step < S && !model.terminal[s]; ++step) {
+      int action = 0;
+      agent.greedy_actions(model.observations[s].data(), z.data(), 1, &action);
+      double best = 0;
+      for (std::size_t a = 0; a < A; ++a) best = std::max(best, star(static_cast<Eigen::Index>(s * A + a), static_cast<Eigen::Index>(g.goal)));
+      if (star(static_cast<Eigen::Index>(s * A + action), static_cast<Eigen::Index>(g.goal)) < best - 1e-9) {
+        if (!header) std::printf("\nfirst mistake on the greedy path of each goal missed (learned / optimal measure per action):\n");
+        header = true;
+        agent.forward_measure(model.observations[s].data(), z.data(), 1, f.data());
+        std::printf("goal (%g,%g) at (%g,%g), step %zu, took %d:", model.observations[g.goal][0],
+                    model.observations[g.goal][1], model.observations[s][0], model.observations[s][1], step, action);
+        for (std::size_t a = 0; a < A; ++a) {
+          double m = 0;
+          for (std::size_t c = 0; c < d; ++c) m += f[c * A + a] * goal_b[c];
+          std::printf("  a%zu %.3f/%.3f", a, m * rho[g.goal], star(static_cast<Eigen::Index>(s * A + a), static_cast<Eigen::Index>(g.goal)));
+        }
+        std::printf("\n");
+        break;
+      }
+      s = model.successor(s, static_cast<std::size_t>(action));
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -147,6 +187,7 @@ int main(int argc, char** argv) {
     std::printf("\n%s: %llu %s, %llu updates in %.1f s\n", env_id.c_str(), (unsigned long long)steps,
                 uniform ? "offline updates" : "env steps", (unsigned long long)agent.updates(), seconds());
     print_report(r, model);
+    print_first_mistakes(agent, model, r, replay_state_distribution(agent, model));
     std::printf("\ngoals reached by their shortest path: %zu/%zu (exact planning on the implied "
                 "reward: %zu/%zu)\n", r.shortest, r.goals.size(), r.planning_shortest, r.goals.size());
   } catch (const std::exception& e) {

@@ -87,11 +87,15 @@ void run_pretrain(const PretrainOptions& o) {
     }
     check(mofb_agent_set_param(agent.handle, name.c_str(), value));
   }
-  const uint64_t report_every = o.steps >= 200 ? o.steps / 200 : 1;
-  double last_draw = -1.0;
-  check(mofb_agent_train(agent.handle, env.get(), o.steps, report_every,
-                         o.quiet ? nullptr : print_progress, &last_draw));
-  if (!o.quiet) std::fprintf(stderr, "\n");
+  // --steps 0 saves the initial networks: the untrained-network control of this architecture
+  // and seed.
+  if (o.steps > 0) {
+    const uint64_t report_every = o.steps >= 200 ? o.steps / 200 : 1;
+    double last_draw = -1.0;
+    check(mofb_agent_train(agent.handle, env.get(), o.steps, report_every,
+                           o.quiet ? nullptr : print_progress, &last_draw));
+    if (!o.quiet) std::fprintf(stderr, "\n");
+  }
   check(mofb_agent_save(agent.handle, o.output.c_str()));
   mofb_agent_info info = MOFB_AGENT_INFO_INIT;
   check(mofb_agent_get_info(&info, agent.handle));

@@ -16,7 +16,7 @@ namespace mofb_cli {
 namespace {
 
 struct ExtractOptions {
-  std::string agent;
+  std::vector<std::string> agents;
   std::vector<std::string> envs;
   uint32_t weights = 0;  // 0: 121 for 2 objectives, else the lattice with 4 divisions
   std::string scheme = "auto";
@@ -59,13 +59,21 @@ int print_progress(const mofb_job_progress* p, void*) {
   return 0;
 }
 
-// Output files of one environment when several are extracted: NAME.json -> NAME.ENV.json.
-std::string per_env_path(const std::string& path, const std::string& env, bool several) {
-  if (!several || path.empty()) return path;
+// Output files of one run when several are extracted: NAME.json -> NAME.TAG.json.
+std::string tagged_path(const std::string& path, const std::string& tag) {
+  if (tag.empty() || path.empty()) return path;
   const auto dot = path.find_last_of('.');
   const auto slash = path.find_last_of('/');
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return path + "." + env;
-  return path.substr(0, dot) + "." + env + path.substr(dot);
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return path + "." + tag;
+  return path.substr(0, dot) + "." + tag + path.substr(dot);
+}
+
+// The checkpoint's file name without directory and extension: its label in tables and files.
+std::string agent_label(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
+  const auto dot = name.find_last_of('.');
+  return dot == std::string::npos || dot == 0 ? name : name.substr(0, dot);
 }
 
 std::vector<double> front_points(const mofb_job* job, int32_t which, size_t* count) {
@@ -85,85 +93,96 @@ nlohmann::json metrics_json(const mofb_front_metrics& m) {
 }
 
 void run_extract(const ExtractOptions& o) {
-  Agent agent;
-  check(mofb_agent_load(&agent.handle, o.agent.c_str()));
-  check(mofb_agent_set_threads(agent.handle, 1));
   mofb_job_options options = o.job;
   options.strategy = strategy_from(o.strategy);
   if (o.allow_untrained) options.flags |= MOFB_JOB_ALLOW_UNTRAINED;
-  const bool several = o.envs.size() > 1;
+  const bool several_envs = o.envs.size() > 1, several_agents = o.agents.size() > 1;
   std::vector<std::vector<std::string>> rows;
   nlohmann::json summary = nlohmann::json::array();
-  for (const std::string& id : o.envs) {
-    Env env(id);
-    Job job;
-    check(mofb_job_create(&job.handle, agent.handle, env.get(), &options));
-    if (!o.objectives.empty()) check(mofb_job_set_objectives(job.handle, o.objectives.data(), o.objectives.size()));
-    mofb_job_info info = MOFB_JOB_INFO_INIT;
-    check(mofb_job_get_info(&info, job.handle));
-    const uint32_t dim = info.num_objectives;
-    std::string scheme = o.scheme;
-    if (scheme == "auto") scheme = dim == 2 ? "even" : "lattice";
-    if (scheme == "even") {
-      check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_EVENLY_SPACED, o.weights != 0 ? o.weights : 121, 0));
-    } else if (scheme == "lattice") {
-      check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_SIMPLEX_LATTICE, o.weights != 0 ? o.weights : 4, 0));
-    } else if (scheme == "random") {
-      check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_RANDOM, o.weights != 0 ? o.weights : 121, o.job.seed));
-    } else {
-      throw std::runtime_error("--scheme must be auto, even, lattice or random, not '" + scheme + "'");
-    }
-    if (o.utility == "chebyshev") {
-      check(mofb_job_set_utility(job.handle, MOFB_UTILITY_CHEBYSHEV, o.chebyshev_reference.data(),
-                                 o.chebyshev_reference.size()));
-    } else if (o.utility != "linear") {
-      throw std::runtime_error("--utility must be linear or chebyshev, not '" + o.utility + "'");
-    }
-    if (!o.quiet) std::fprintf(stderr, "%s:\n", id.c_str());
-    check(mofb_job_run(job.handle, o.quiet ? nullptr : print_progress, nullptr));
-    if (!o.quiet) std::fprintf(stderr, "\n");
-    check(mofb_job_get_info(&info, job.handle));
-    const std::string json_path = per_env_path(o.json_path, id, several);
-    const std::string csv_path = per_env_path(o.csv_path, id, several);
-    if (!json_path.empty()) check(mofb_job_export(job.handle, json_path.c_str(), MOFB_EXPORT_JSON));
-    if (!csv_path.empty()) check(mofb_job_export(job.handle, csv_path.c_str(), MOFB_EXPORT_CSV));
-    nlohmann::json entry = {{"env", id},
-                            {"weights", info.num_weights},
-                            {"candidates", info.num_candidates},
-                            {"env_steps", info.last_run_env_steps},
-                            {"seconds", info.last_run_seconds}};
-    for (const int32_t which : {MOFB_FRONT_SELECTED, MOFB_FRONT_ARCHIVE}) {
-      mofb_front_metrics m = MOFB_FRONT_METRICS_INIT;
-      check(mofb_job_get_metrics(&m, job.handle, which));
-      const char* kind = which == MOFB_FRONT_SELECTED ? "selected" : "archive";
-      entry[kind] = metrics_json(m);
-      rows.push_back({id, kind, std::to_string(m.points),
-                      m.has_reference ? std::to_string(m.recovered) + "/" + std::to_string(m.reference_size) : "-",
-                      format_number(m.hypervolume), m.has_reference ? format_number(m.igd) : "-",
-                      format_number(m.eum), std::to_string(info.num_candidates),
-                      std::to_string(info.last_run_env_steps), format_number(info.last_run_seconds)});
-      if (o.show_fronts && !o.json) {
-        size_t count = 0;
-        const std::vector<double> points = front_points(job.handle, which, &count);
-        std::ostringstream line;
-        line << id << " " << kind << " front:";
-        for (size_t i = 0; i < count; ++i) {
-          line << " (";
-          for (uint32_t k = 0; k < dim; ++k) line << (k ? "," : "") << format_number(points[i * dim + k]);
-          line << ")";
-        }
-        std::cerr << line.str() << '\n';
+  for (const std::string& agent_path : o.agents) {
+    Agent agent;
+    check(mofb_agent_load(&agent.handle, agent_path.c_str()));
+    check(mofb_agent_set_threads(agent.handle, 1));
+    const std::string label = agent_label(agent_path);
+    for (const std::string& id : o.envs) {
+      Env env(id);
+      Job job;
+      check(mofb_job_create(&job.handle, agent.handle, env.get(), &options));
+      if (!o.objectives.empty()) check(mofb_job_set_objectives(job.handle, o.objectives.data(), o.objectives.size()));
+      mofb_job_info info = MOFB_JOB_INFO_INIT;
+      check(mofb_job_get_info(&info, job.handle));
+      const uint32_t dim = info.num_objectives;
+      std::string scheme = o.scheme;
+      if (scheme == "auto") scheme = dim == 2 ? "even" : "lattice";
+      if (scheme == "even") {
+        check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_EVENLY_SPACED, o.weights != 0 ? o.weights : 121, 0));
+      } else if (scheme == "lattice") {
+        check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_SIMPLEX_LATTICE, o.weights != 0 ? o.weights : 4, 0));
+      } else if (scheme == "random") {
+        check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_RANDOM, o.weights != 0 ? o.weights : 121, o.job.seed));
+      } else {
+        throw std::runtime_error("--scheme must be auto, even, lattice or random, not '" + scheme + "'");
       }
+      if (o.utility == "chebyshev") {
+        check(mofb_job_set_utility(job.handle, MOFB_UTILITY_CHEBYSHEV, o.chebyshev_reference.data(),
+                                   o.chebyshev_reference.size()));
+      } else if (o.utility != "linear") {
+        throw std::runtime_error("--utility must be linear or chebyshev, not '" + o.utility + "'");
+      }
+      if (!o.quiet) std::fprintf(stderr, "%s%s:\n", several_agents ? (label + " on ").c_str() : "", id.c_str());
+      check(mofb_job_run(job.handle, o.quiet ? nullptr : print_progress, nullptr));
+      if (!o.quiet) std::fprintf(stderr, "\n");
+      check(mofb_job_get_info(&info, job.handle));
+      const std::string tag = std::string(several_agents ? label : "") + (several_agents && several_envs ? "." : "") +
+                              (several_envs ? id : "");
+      const std::string json_path = tagged_path(o.json_path, tag);
+      const std::string csv_path = tagged_path(o.csv_path, tag);
+      if (!json_path.empty()) check(mofb_job_export(job.handle, json_path.c_str(), MOFB_EXPORT_JSON));
+      if (!csv_path.empty()) check(mofb_job_export(job.handle, csv_path.c_str(), MOFB_EXPORT_CSV));
+      nlohmann::json entry = {{"agent", agent_path},
+                              {"env", id},
+                              {"weights", info.num_weights},
+                              {"candidates", info.num_candidates},
+                              {"env_steps", info.last_run_env_steps},
+                              {"seconds", info.last_run_seconds}};
+      for (const int32_t which : {MOFB_FRONT_SELECTED, MOFB_FRONT_ARCHIVE}) {
+        mofb_front_metrics m = MOFB_FRONT_METRICS_INIT;
+        check(mofb_job_get_metrics(&m, job.handle, which));
+        const char* kind = which == MOFB_FRONT_SELECTED ? "selected" : "archive";
+        entry[kind] = metrics_json(m);
+        std::vector<std::string> row;
+        if (several_agents) row.push_back(label);
+        const std::vector<std::string> cells = {id, kind, std::to_string(m.points),
+                        m.has_reference ? std::to_string(m.recovered) + "/" + std::to_string(m.reference_size) : "-",
+                        format_number(m.hypervolume), m.has_reference ? format_number(m.igd) : "-",
+                        format_number(m.eum), std::to_string(info.num_candidates),
+                        std::to_string(info.last_run_env_steps), format_number(info.last_run_seconds)};
+        row.insert(row.end(), cells.begin(), cells.end());
+        rows.push_back(row);
+        if (o.show_fronts && !o.json) {
+          size_t count = 0;
+          const std::vector<double> points = front_points(job.handle, which, &count);
+          std::ostringstream line;
+          line << id << " " << kind << " front:";
+          for (size_t i = 0; i < count; ++i) {
+            line << " (";
+            for (uint32_t k = 0; k < dim; ++k) line << (k ? "," : "") << format_number(points[i * dim + k]);
+            line << ")";
+          }
+          std::cerr << line.str() << '\n';
+        }
+      }
+      summary.push_back(entry);
     }
-    summary.push_back(entry);
   }
   if (o.json) {
     std::cout << summary.dump(2) << '\n';
     return;
   }
-  print_table({"env", "front", "points", "recovered", "hypervolume", "IGD", "EUM", "candidates",
-               "env steps", "seconds"},
-              rows);
+  std::vector<std::string> header = {"env", "front", "points", "recovered", "hypervolume", "IGD", "EUM",
+                                     "candidates", "env steps", "seconds"};
+  if (several_agents) header.insert(header.begin(), "agent");
+  print_table(header, rows);
 }
 
 }  // namespace
@@ -172,7 +191,11 @@ void add_extract_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "extract", "Extract Pareto fronts from a pretrained agent, zero-shot, and print the recovery table");
   auto o = std::make_shared<ExtractOptions>();
-  cmd->add_option("--agent", o->agent, "Checkpoint written by `mofb pretrain`")->required();
+  cmd->add_option("--agent", o->agents,
+                  "Checkpoint(s) written by `mofb pretrain`, comma-separated (e.g. a pretrained agent and "
+                  "its untrained control: one table, an agent column)")
+      ->required()
+      ->delimiter(',');
   cmd->add_option("--env", o->envs, "Environment id(s), comma-separated; each must have the agent's spaces")
       ->required()
       ->delimiter(',');
@@ -200,7 +223,8 @@ void add_extract_command(CLI::App& app) {
   cmd->add_option("--seed", o->job.seed, "Seed of every random choice")->capture_default_str();
   cmd->add_option("--threads", o->job.num_threads, "Rollout threads, 0 = one per CPU (results do not depend on it)")
       ->capture_default_str();
-  cmd->add_option("--json", o->json_path, "Write the full results as JSON to FILE (FILE.ENV.json for several envs)");
+  cmd->add_option("--json", o->json_path,
+                  "Write the full results as JSON to FILE (FILE.AGENT.ENV.json for several agents or envs)");
   cmd->add_option("--csv", o->csv_path, "Write one row per weight as CSV to FILE");
   cmd->add_flag("--allow-untrained", o->allow_untrained,
                 "Accept an agent that took no gradient update (`mofb pretrain --steps 0`): the "

@@ -55,6 +55,9 @@ struct FbHyperparameters {
   // a goal g then accumulates 1/(1 - gamma) once g is reached instead of at most 1, so goal
   // latents B(g) of terminal goals carry a signal F can resolve (docs/fb-training.md).
   bool absorbing_terminals = false;
+  // Both learning rates decay as 2^(-updates / learning_rate_half_life), down to a tenth of
+  // their value; 0 = constant. By the update count, so a run split into chunks decays alike.
+  std::uint64_t learning_rate_half_life = 0;
   TwinReduction target_reduction = TwinReduction::mean;
   std::size_t batch_size = 128;
   // Online data collection.

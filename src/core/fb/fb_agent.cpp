@@ -1,5 +1,6 @@
 #include "core/fb/fb_agent.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -38,6 +39,13 @@ struct ComputeScope {
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// 2^(-updates / half_life), floored at 0.1; 1 when the half-life is 0.
+double learning_rate_factor(const FbHyperparameters& hp, std::uint64_t updates) {
+  if (hp.learning_rate_half_life == 0) return 1.0;
+  const double halvings = static_cast<double>(updates) / static_cast<double>(hp.learning_rate_half_life);
+  return std::max(0.1, std::exp2(-halvings));
 }
 
 FbLossOptions loss_options(const FbHyperparameters& hp) {
@@ -172,10 +180,11 @@ FbLossTerms FbAgent::update() {
       loss_.compute(online_, target_, batch_, arch_.num_actions, loss_options(hp_), grads_);
   require(std::isfinite(terms.total()), ErrorKind::internal,
           "the FB loss diverged (non-finite) at update " + std::to_string(updates_));
-  optimizers_[0].set_learning_rate(hp_.learning_rate_f);
-  optimizers_[1].set_learning_rate(hp_.learning_rate_f);
-  optimizers_[2].set_learning_rate(hp_.learning_rate_f);
-  optimizers_[3].set_learning_rate(hp_.learning_rate_b);
+  const double decay = learning_rate_factor(hp_, updates_);
+  optimizers_[0].set_learning_rate(hp_.learning_rate_f * decay);
+  optimizers_[1].set_learning_rate(hp_.learning_rate_f * decay);
+  optimizers_[2].set_learning_rate(hp_.learning_rate_f * decay);
+  optimizers_[3].set_learning_rate(hp_.learning_rate_b * decay);
   optimizers_[0].step(online_.f_trunk.parameters(), grads_.f_trunk.data());
   optimizers_[1].step(online_.f_heads[0].parameters(), grads_.f_head0.data());
   optimizers_[2].step(online_.f_heads[1].parameters(), grads_.f_head1.data());

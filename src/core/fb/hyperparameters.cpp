@@ -36,6 +36,7 @@ Field field_of(const std::string& name) {
   else if (name == "random_steps") f.count = &H::random_steps;
   else if (name == "update_every") f.count = &H::update_every;
   else if (name == "z_resample_every") f.count = &H::z_resample_every;
+  else if (name == "learning_rate_half_life") f.count = &H::learning_rate_half_life;
   else if (name == "target_reduction_mean") f.is_reduction = true;
   else if (name == "absorbing_terminals") f.flag = &H::absorbing_terminals;
   return f;
@@ -75,6 +76,8 @@ const std::vector<HyperparameterInfo>& hyperparameter_table() {
        "weight of the auxiliary Q-loss on the implied reward B(s')^T Sigma^+ z (0 = off)"},
       {"absorbing_terminals", d.absorbing_terminals ? 1.0 : 0.0, 0.0, 1.0, true,
        "1 = terminal states absorb in the learned measure (goal latents of terminal goals resolve)"},
+      {"learning_rate_half_life", static_cast<double>(d.learning_rate_half_life), 0, 1e12, true,
+       "updates over which the learning rates halve, down to a tenth (0 = constant)"},
   };
   return table;
 }
