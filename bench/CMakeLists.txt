@@ -3,11 +3,6 @@ add_executable(mofb_bench_hypervolume hypervolume.c)
 target_link_libraries(mofb_bench_hypervolume PRIVATE mofb::mofb m)
 target_compile_options(mofb_bench_hypervolume PRIVATE -Wall -Wextra)
 
-# Pretraining on DST with the goal-reaching table (links the core directly: it reads the
-# replay buffer for coverage figures, which the public API does not expose).
-add_executable(mofb_bench_fb_goal_reaching fb_goal_reaching.cpp)
-target_link_libraries(mofb_bench_fb_goal_reaching PRIVATE mofb_core)
-
 # Speed of FB training (bench/README.md): the sgemm peak through Eigen + OpenBLAS, and
 # updates/s, GFLOP/s and whole-loop env steps/s of the FB agent. Both link the core so they
 # use the library's own product path (EIGEN_USE_BLAS).
@@ -25,7 +20,8 @@ target_compile_options(mofb_bench_scalarised_baseline PRIVATE -Wall -Wextra)
 
 # The learner against the exact answer on small deterministic environments: goal reaching,
 # exact planning on the implied reward, and the learned against the exact successor measure
-# per goal and per distance (docs/fb-training.md).
+# per goal and per distance, and coverage (docs/fb-training.md). Links the core directly: it
+# reads the replay buffer and the networks, which the public API does not expose.
 add_executable(mofb_bench_fb_ground_truth fb_ground_truth.cpp)
 target_link_libraries(mofb_bench_fb_ground_truth PRIVATE mofb_core)
 target_compile_options(mofb_bench_fb_ground_truth PRIVATE -Wall -Wextra)

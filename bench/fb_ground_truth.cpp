@@ -5,13 +5,17 @@
 // shortest distance, the learned goal-slice measure F(s,a,z_g)^T B(g) rho(g) against the exact
 // measure of the agent's own policy and the optimal one.
 //
+// It replaces the earlier goal-reaching table: "steps"/"short" per goal is that table, and
+// "visits" the number of collected transitions that entered the goal (coverage).
+//
 // Usage: mofb_bench_fb_ground_truth [env-id] [steps] [seed] [name=value ...]
 //   hyperparameter names as in `mofb pretrain --help`; architecture keys z_dim, f_hidden,
 //   b_hidden, encoding (raw|scaled|one_hot); threads (the agent's, default 1);
 //   dataset=uniform (every (state, action) of the exact model `repeats` times, default 50,
 //   then `steps` offline updates) or online (default: `steps` env steps);
 //   every=N (a summary line every N steps or updates; default steps / 10);
-//   goals=terminal|all.
+//   goals=terminal|all; agent=PATH diagnoses a checkpoint instead of training (steps and
+//   the training keys are then ignored; rho comes from the transitions it keeps).
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -19,6 +23,7 @@
 
 #include "core/analysis/fb_ground_truth.h"
 #include "core/env/registry.h"
+#include "core/fb/checkpoint.h"
 #include "core/fb/fb_agent.h"
 #include "core/fb/hyperparameters.h"
 
@@ -41,16 +46,21 @@ void print_summary(const char* unit, std::uint64_t done, const FbAgent& agent,
   std::fflush(stdout);
 }
 
-void print_report(const GroundTruthReport& r, const TabularModel& model) {
+void print_report(const GroundTruthReport& r, const TabularModel& model, const FbAgent& agent) {
+  // Coverage: how many buffer transitions enter each state (rho is flattened by replay_balance).
+  std::vector<std::size_t> visits(model.num_states(), 0);
+  for (std::size_t i = 0; i < agent.buffer().size(); ++i) {
+    if (const auto s = model.find(agent.buffer().next_obs(i))) ++visits[*s];
+  }
   std::printf("\nper goal (gamma %.3g; measures at the start state, optimal first action):\n", r.gamma);
-  std::printf("%-14s %5s %8s %6s %5s %8s %7s %8s %9s %8s %8s\n", "goal", "dist", "rho", "steps",
-              "short", "planning", "bleed", "pol-acc", "learned", "exact", "optimal");
+  std::printf("%-14s %5s %7s %8s %6s %5s %8s %7s %8s %9s %8s %8s\n", "goal", "dist", "visits", "rho",
+              "steps", "short", "planning", "bleed", "pol-acc", "learned", "exact", "optimal");
   for (const GoalDiagnosis& g : r.goals) {
     std::string name;
     for (double v : model.observations[g.goal]) name += (name.empty() ? "(" : ",") + std::to_string(static_cast<long long>(v));
     name += ")";
-    std::printf("%-14s %5d %8.5f %6d %5s %8s %7.3f %8.3f %9.4f %8.4f %8.4f\n", name.c_str(),
-                g.distance, g.rho, g.steps, g.shortest ? "yes" : "no", g.planning_shortest ? "yes" : "no",
+    std::printf("%-14s %5d %7zu %8.5f %6d %5s %8s %7.3f %8.3f %9.4f %8.4f %8.4f\n", name.c_str(),
+                g.distance, visits[g.goal], g.rho, g.steps, g.shortest ? "yes" : "no", g.planning_shortest ? "yes" : "no",
                 g.bleed, g.policy_accuracy, g.start_learned, g.start_exact, g.start_optimal);
   }
   std::printf("\nper shortest distance (means over (state, goal) pairs; measures at the optimal action):\n");
@@ -121,6 +131,7 @@ int main(int argc, char** argv) {
     FbHyperparameters hp;
     bool uniform = false, all_goals = false;
     int threads = 1, repeats = 50;
+    std::string checkpoint;
     std::uint64_t every = steps / 10;
     for (int i = 4; i < argc; ++i) {
       const std::string arg = argv[i];
@@ -134,6 +145,7 @@ int main(int argc, char** argv) {
       else if (key == "threads") threads = std::stoi(value);
       else if (key == "every") every = std::stoull(value);
       else if (key == "goals") all_goals = value == "all";
+      else if (key == "agent") checkpoint = value;
       else if (key == "encoding") {
         arch.encoding = value == "raw" ? ObsEncoding::raw
                         : value == "scaled" ? ObsEncoding::scaled
@@ -147,7 +159,10 @@ int main(int argc, char** argv) {
     std::printf("%s: %zu states (%zu terminal), %zu goals\n", env_id.c_str(), model.num_states(),
                 [&] { std::size_t t = 0; for (auto x : model.terminal) t += x; return t; }(),
                 goals.size());
-    FbAgent agent(arch, hp, env->spec().reward_dim);
+    std::unique_ptr<FbAgent> owned = checkpoint.empty()
+                                         ? std::make_unique<FbAgent>(arch, hp, env->spec().reward_dim)
+                                         : load_agent(checkpoint);
+    FbAgent& agent = *owned;
     agent.set_threads(threads);
     const auto start = std::chrono::steady_clock::now();
     auto seconds = [&] {
@@ -164,7 +179,10 @@ int main(int argc, char** argv) {
                   p.loss.fb_diag, p.loss.q_loss, p.loss.ortho_error);
       return true;
     };
-    if (uniform) {
+    if (!checkpoint.empty()) {
+      std::printf("%s: %llu env steps, %llu updates\n", checkpoint.c_str(),
+                  (unsigned long long)agent.env_steps(), (unsigned long long)agent.updates());
+    } else if (uniform) {
       // Perfect coverage: every (non-terminal state, action) of the exact model, repeated.
       // Separates what exploration fails to collect from what the learner fails to learn.
       for (int repeat = 0; repeat < repeats; ++repeat) {
@@ -186,10 +204,18 @@ int main(int argc, char** argv) {
         diagnose_goal_latents(agent, model, goals, replay_state_distribution(agent, model));
     std::printf("\n%s: %llu %s, %llu updates in %.1f s\n", env_id.c_str(), (unsigned long long)steps,
                 uniform ? "offline updates" : "env steps", (unsigned long long)agent.updates(), seconds());
-    print_report(r, model);
+    print_report(r, model, agent);
     print_first_mistakes(agent, model, r, replay_state_distribution(agent, model));
     std::printf("\ngoals reached by their shortest path: %zu/%zu (exact planning on the implied "
                 "reward: %zu/%zu)\n", r.shortest, r.goals.size(), r.planning_shortest, r.goals.size());
+    // The untrained-network control: the same architecture and seed, no training.
+    const FbAgent control(agent.architecture(), agent.hyperparameters(), env->spec().reward_dim);
+    const GroundTruthReport c =
+        diagnose_goal_latents(control, model, goals, replay_state_distribution(control, model));
+    double accuracy = 0;
+    for (const GoalDiagnosis& g : c.goals) accuracy += g.policy_accuracy / static_cast<double>(c.goals.size());
+    std::printf("untrained control (same architecture and seed): %zu/%zu goals, policy optimal %.3f\n",
+                c.shortest, c.goals.size(), accuracy);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

@@ -6,6 +6,8 @@
 #include <string>
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+
 #include "core/env/registry.h"
 #include "core/fb/checkpoint.h"
 #include "core/io/atomic_file.h"
@@ -114,6 +116,31 @@ TEST(FbCheckpoint, TruncatedAndCorruptedFilesAreRefused) {
   }
   EXPECT_EQ(load_error(temp_path("missing.mofb")), ErrorKind::io);
   std::remove(path.c_str());
+}
+
+// A checkpoint written before a hyperparameter existed keeps the behaviour of the library that
+// wrote it: the 1.1 additions load as "off", not as today's defaults (absorbing terminals on).
+TEST(FbCheckpoint, HyperparametersAddedAfter10LoadAsOffFromOlderCheckpoints) {
+  const auto agent = train_small_agent(8, 1, 300);
+  ASSERT_TRUE(agent->hyperparameters().absorbing_terminals);  // today's default
+  io::TensorFile file = agent_to_tensors(*agent, "1.0.0");
+  std::string& config_text = file.metadata.at("mofb.agent");
+  nlohmann::json config = nlohmann::json::parse(config_text);
+  for (const char* name : {"q_loss_coef", "absorbing_terminals", "learning_rate_half_life", "double_target"}) {
+    ASSERT_EQ(config.at("hyperparameters").erase(name), 1u) << name;
+  }
+  config_text = config.dump();
+  const auto old = agent_from_tensors(file, "a 1.0 checkpoint");
+  EXPECT_FALSE(old->hyperparameters().absorbing_terminals);
+  EXPECT_EQ(old->hyperparameters().learning_rate_half_life, 0u);
+  EXPECT_EQ(old->hyperparameters().q_loss_coef, 0.0);
+  EXPECT_FALSE(old->hyperparameters().double_target);
+  // Names the file has keep their stored values.
+  EXPECT_EQ(old->hyperparameters().mix_ratio, agent->hyperparameters().mix_ratio);
+  // And a current checkpoint round-trips every one of them.
+  const auto same = agent_from_tensors(agent_to_tensors(*agent, "1.1.0"), "a 1.1 checkpoint");
+  EXPECT_TRUE(same->hyperparameters().absorbing_terminals);
+  EXPECT_EQ(same->hyperparameters().learning_rate_half_life, agent->hyperparameters().learning_rate_half_life);
 }
 
 TEST(FbCheckpoint, NewerFormatVersionIsAVersionError) {

@@ -132,6 +132,33 @@ TEST(FbLossGradients, WithoutOrthonormality) {
   check_gradients(options, "no ortho");
 }
 
+TEST(FbLossGradients, DoubleTargetWithQLoss) {
+  FbLossOptions options;
+  options.double_target = true;
+  options.q_loss_coef = 0.1;
+  check_gradients(options, "double target, Q-loss 0.1", /*check_b=*/false);
+  options.q_loss_coef = 0;
+  check_gradients(options, "double target");
+}
+
+TEST(FbLoss, DoubleTargetLetsTheOnlineNetworksChooseTheNextAction) {
+  // With identical online and target networks the choice is the same; with different ones
+  // the target term changes (the online networks choose).
+  LossSetup s = make_setup(13);
+  FbLossOptions plain, with_double;
+  with_double.double_target = true;
+  FbLoss<double> loss;
+  FbGradients<double> g;
+  g.resize_like(s.online);
+  g.set_zero();
+  const double a = loss.compute(s.online, s.target, s.batch, 3, plain, g).fb_offdiag;
+  const double b = loss.compute(s.online, s.target, s.batch, 3, with_double, g).fb_offdiag;
+  EXPECT_NE(a, b);
+  const double c = loss.compute(s.target, s.target, s.batch, 3, plain, g).fb_offdiag;
+  const double d = loss.compute(s.target, s.target, s.batch, 3, with_double, g).fb_offdiag;
+  EXPECT_EQ(c, d);
+}
+
 TEST(FbLossGradients, QLossOnTheImpliedReward) {
   for (const TwinReduction reduction : {TwinReduction::mean, TwinReduction::min}) {
     FbLossOptions options;

@@ -18,7 +18,7 @@ namespace mofb_cli {
 struct ReproduceOptions {
   std::string out = "reproduce";
   uint32_t seeds = 5;
-  uint64_t dst_steps = 20000;
+  uint64_t dst_steps = 100000;
   uint64_t ftn_steps = 50000;
   uint32_t threads = 0;
   uint32_t gaussians = 16384;

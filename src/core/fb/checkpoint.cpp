@@ -120,7 +120,13 @@ std::unique_ptr<FbAgent> agent_from_tensors(const io::TensorFile& file, const st
     arch.f_hidden = a.at("f_hidden").get<std::size_t>();
     arch.b_hidden = a.at("b_hidden").get<std::size_t>();
     arch.seed = a.at("seed").get<std::uint64_t>();
+    // Hyperparameters added after 1.0 take the value that reproduces the behaviour of the
+    // library that wrote a checkpoint without them (1.0 had none of them), not today's default.
     FbHyperparameters hp;
+    hp.q_loss_coef = 0.0;
+    hp.absorbing_terminals = false;
+    hp.learning_rate_half_life = 0;
+    hp.double_target = false;
     for (const auto& [name, value] : config.at("hyperparameters").items()) {
       set_hyperparameter(hp, name, value.get<double>());
     }

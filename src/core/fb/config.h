@@ -45,7 +45,7 @@ struct FbHyperparameters {
   double gamma = 0.9;
   double tau = 0.01;                 // Polyak step of the target networks
   double ortho_coef = 1.0;
-  double mix_ratio = 0.5;            // share of training latents taken from B(next obs)
+  double mix_ratio = 0.8;            // share of training latents taken from B(next obs)
   double boltzmann_temperature = 0;  // 0 = greedy next action in the target
   // Weight of the auxiliary Q-loss on the implied reward (fb_loss.h); 0 = off.
   double q_loss_coef = 0.0;
@@ -54,10 +54,12 @@ struct FbHyperparameters {
   // (g, random action, g). The next-state distribution rho is unchanged. The learned measure of
   // a goal g then accumulates 1/(1 - gamma) once g is reached instead of at most 1, so goal
   // latents B(g) of terminal goals carry a signal F can resolve (docs/fb-training.md).
-  bool absorbing_terminals = false;
+  bool absorbing_terminals = true;
   // Both learning rates decay as 2^(-updates / learning_rate_half_life), down to a tenth of
   // their value; 0 = constant. By the update count, so a run split into chunks decays alike.
-  std::uint64_t learning_rate_half_life = 0;
+  std::uint64_t learning_rate_half_life = 20000;
+  // The target's next action chosen by the online networks (fb_loss.h, double_target).
+  bool double_target = false;
   TwinReduction target_reduction = TwinReduction::mean;
   std::size_t batch_size = 128;
   // Online data collection.
@@ -73,7 +75,7 @@ struct FbHyperparameters {
   // observation uniformly (then one of its transitions): it flattens the replay distribution
   // rho over states, so rarely visited states are not drowned by common ones. Reward
   // inference averages over the same mixture, as z_r = E_rho[r B] requires.
-  double replay_balance = 0.0;
+  double replay_balance = 1.0;
   std::size_t replay_capacity = 1000000;
 };
 

@@ -54,6 +54,7 @@ FbLossOptions loss_options(const FbHyperparameters& hp) {
   options.boltzmann_temperature = hp.boltzmann_temperature;
   options.target_reduction = hp.target_reduction;
   options.q_loss_coef = hp.q_loss_coef;
+  options.double_target = hp.double_target;
   return options;
 }
 

@@ -78,16 +78,23 @@ void boltzmann_columns(const Mat<Scalar>& heads, const Mat<Scalar>& q, double te
 }  // namespace
 
 template <typename Scalar>
-void FbLoss<Scalar>::target_matrix(const FbNetworks<Scalar>& target, const FbBatch<Scalar>& batch,
-                                   std::size_t num_actions, const FbLossOptions& options) {
+void FbLoss<Scalar>::target_matrix(const FbNetworks<Scalar>& online, const FbNetworks<Scalar>& target,
+                                   const FbBatch<Scalar>& batch, std::size_t num_actions,
+                                   const FbLossOptions& options) {
   const auto heads = forward_heads(target, batch.next_obs, batch.z, target_cache_);
   q_values(heads, batch.z, num_actions, options.target_reduction, q_);
+  if (options.double_target) {
+    // The online networks choose, the target networks evaluate (q_ is then the online Q).
+    q_values(forward_heads(online, batch.next_obs, batch.z, chooser_cache_), batch.z, num_actions,
+             options.target_reduction, q_chooser_);
+  }
+  const Mat<Scalar>& chooser = options.double_target ? q_chooser_ : q_;
   if (options.boltzmann_temperature > 0) {
     for (int k = 0; k < 2; ++k) {
-      boltzmann_columns(*heads[k], q_, options.boltzmann_temperature, num_actions, f_bar_[k]);
+      boltzmann_columns(*heads[k], chooser, options.boltzmann_temperature, num_actions, f_bar_[k]);
     }
   } else {
-    argmax_rows(q_, next_actions_);
+    argmax_rows(chooser, next_actions_);
     for (int k = 0; k < 2; ++k) gather_action_columns(*heads[k], next_actions_, num_actions, f_bar_[k]);
   }
   embed(target, batch.next_obs, b_bar_, target_cache_);
@@ -148,7 +155,7 @@ FbLossTerms FbLoss<Scalar>::compute(const FbNetworks<Scalar>& online,
   const Eigen::Index n = batch.obs.rows();
   require(n >= 2, ErrorKind::invalid_argument, "an FB batch needs at least 2 transitions");
   const Scalar off_count = static_cast<Scalar>(n) * static_cast<Scalar>(n - 1);
-  target_matrix(target, batch, num_actions, options);
+  target_matrix(online, target, batch, num_actions, options);
 
   // Online forward: the stored actions' columns of both heads, and normalised B(s').
   const auto heads = forward_heads(online, batch.obs, batch.z, online_cache_);

@@ -38,6 +38,10 @@ struct FbLossOptions {
   double boltzmann_temperature = 0.0;  // 0 = greedy
   TwinReduction target_reduction = TwinReduction::mean;
   double q_loss_coef = 0.0;  // 0 = no Q-loss
+  // Double-Q target: the next action a* is the online networks' greedy action at s' (no
+  // gradient), evaluated by the target networks. Decouples the choice from the target's own
+  // noise, whose maximum over actions otherwise overestimates self-loops (moves into walls).
+  bool double_target = false;
 };
 
 struct FbLossTerms {
@@ -67,13 +71,13 @@ class FbLoss {
                       const FbLossOptions& options, FbGradients<Scalar>& grads);
 
  private:
-  void target_matrix(const FbNetworks<Scalar>& target, const FbBatch<Scalar>& batch,
-                     std::size_t num_actions, const FbLossOptions& options);
+  void target_matrix(const FbNetworks<Scalar>& online, const FbNetworks<Scalar>& target,
+                     const FbBatch<Scalar>& batch, std::size_t num_actions, const FbLossOptions& options);
   // The Q-loss targets r_i + g_i Vbar_i from b_ (online B(s')) and v_bar_.
   void q_targets(const FbBatch<Scalar>& batch);
 
-  FbQueryCache<Scalar> target_cache_, online_cache_;
-  Mat<Scalar> q_, f_bar_[2], b_bar_, t_heads_[2], t_;
+  FbQueryCache<Scalar> target_cache_, online_cache_, chooser_cache_;
+  Mat<Scalar> q_, q_chooser_, f_bar_[2], b_bar_, t_heads_[2], t_;
   Mat<Scalar> f_[2], b_, m_, g_, c_, h_, d_f_, d_b_, d_heads_[2], d_trunk_, d_trunk_part_, d_b_raw_;
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> b_norms_, v_bar_, q_target_;
   Mat<Scalar> sigma_inverse_, implied_;

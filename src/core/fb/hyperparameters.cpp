@@ -39,6 +39,7 @@ Field field_of(const std::string& name) {
   else if (name == "learning_rate_half_life") f.count = &H::learning_rate_half_life;
   else if (name == "target_reduction_mean") f.is_reduction = true;
   else if (name == "absorbing_terminals") f.flag = &H::absorbing_terminals;
+  else if (name == "double_target") f.flag = &H::double_target;
   return f;
 }
 
@@ -78,6 +79,8 @@ const std::vector<HyperparameterInfo>& hyperparameter_table() {
        "1 = terminal states absorb in the learned measure (goal latents of terminal goals resolve)"},
       {"learning_rate_half_life", static_cast<double>(d.learning_rate_half_life), 0, 1e12, true,
        "updates over which the learning rates halve, down to a tenth (0 = constant)"},
+      {"double_target", d.double_target ? 1.0 : 0.0, 0.0, 1.0, true,
+       "1 = the online networks choose the target's next action, the target networks evaluate it"},
   };
   return table;
 }
