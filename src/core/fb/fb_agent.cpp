@@ -328,17 +328,22 @@ void FbAgent::train_offline(std::uint64_t updates, const ProgressFn& progress,
   }
 }
 
-void FbAgent::compute_q(const double* obs, const double* z, std::size_t count,
-                        QueryWorkspace& work) const {
-  const ComputeScope compute(threads_);
+std::array<const Mat<float>*, 2> FbAgent::forward_f(const double* obs, const double* z,
+                                                    std::size_t count, QueryWorkspace& work) const {
   const auto n = static_cast<Eigen::Index>(count);
   work.input.resize(n, static_cast<Eigen::Index>(encoder_.output_dim()));
   encoder_.encode(obs, count, work.input);
   work.latents = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
                      z, n, static_cast<Eigen::Index>(arch_.z_dim))
                      .cast<float>();
-  core::q_values(forward_heads(online_, work.input, work.latents, work.cache), work.latents,
-                 arch_.num_actions, hp_.target_reduction, work.q);
+  return forward_heads(online_, work.input, work.latents, work.cache);
+}
+
+void FbAgent::compute_q(const double* obs, const double* z, std::size_t count,
+                        QueryWorkspace& work) const {
+  const ComputeScope compute(threads_);
+  core::q_values(forward_f(obs, z, count, work), work.latents, arch_.num_actions,
+                 hp_.target_reduction, work.q);
 }
 
 void FbAgent::greedy_actions(const double* obs, const double* z, std::size_t count,
@@ -386,15 +391,10 @@ void FbAgent::forward_measure(const double* obs, const double* z, std::size_t co
                               double* f_out) const {
   QueryWorkspace work;
   const ComputeScope compute(threads_);
-  const auto n = static_cast<Eigen::Index>(count);
-  work.input.resize(n, static_cast<Eigen::Index>(encoder_.output_dim()));
-  encoder_.encode(obs, count, work.input);
-  work.latents = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-                     z, n, static_cast<Eigen::Index>(arch_.z_dim))
-                     .cast<float>();
-  const auto heads = forward_heads(online_, work.input, work.latents, work.cache);
+  const auto heads = forward_f(obs, z, count, work);
   Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-      f_out, n, heads[0]->cols()) = ((*heads[0] + *heads[1]) * 0.5f).cast<double>();
+      f_out, static_cast<Eigen::Index>(count), heads[0]->cols()) =
+      ((*heads[0] + *heads[1]) * 0.5f).cast<double>();
 }
 
 std::vector<double> FbAgent::transition_weights() const {

@@ -115,6 +115,9 @@ class FbAgent {
   void resample_collection_latent();
   void remember_distinct(const double* obs);
   int collection_action(const double* obs);
+  // Both online F heads for `count` (observation, latent) pairs, into `work`.
+  std::array<const Mat<float>*, 2> forward_f(const double* obs, const double* z, std::size_t count,
+                                             QueryWorkspace& work) const;
   // Q(s, ., z) of the online networks for `count` pairs.
   void compute_q(const double* obs, const double* z, std::size_t count, QueryWorkspace& work) const;
 
