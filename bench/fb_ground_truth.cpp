@@ -14,6 +14,7 @@
 //   dataset=uniform (every (state, action) of the exact model `repeats` times, default 50,
 //   then `steps` offline updates) or online (default: `steps` env steps);
 //   every=N (a summary line every N steps or updates; default steps / 10);
+//   variant=ca|at (the [AT] network variant: no LayerNorm, unnormalised B, one F head);
 //   goals=terminal|all; agent=PATH diagnoses a checkpoint instead of training (steps and
 //   the training keys are then ignored; rho comes from the transitions it keeps).
 #include <chrono>
@@ -146,6 +147,11 @@ int main(int argc, char** argv) {
       else if (key == "every") every = std::stoull(value);
       else if (key == "goals") all_goals = value == "all";
       else if (key == "agent") checkpoint = value;
+      else if (key == "variant") {
+        // at: the [AT] network variant (no LayerNorm, unnormalised B, one F head).
+        const bool ca = value != "at";
+        arch.layer_norm = arch.normalize_b = arch.twin_heads = ca;
+      }
       else if (key == "encoding") {
         arch.encoding = value == "raw" ? ObsEncoding::raw
                         : value == "scaled" ? ObsEncoding::scaled

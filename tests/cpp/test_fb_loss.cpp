@@ -22,8 +22,9 @@ struct LossSetup {
   FbBatch<double> batch;
 };
 
-LossSetup make_setup(std::uint64_t seed) {
+LossSetup make_setup(std::uint64_t seed, bool at_variant = false) {
   LossSetup s;
+  s.arch.layer_norm = s.arch.normalize_b = s.arch.twin_heads = !at_variant;
   s.arch.encoding = ObsEncoding::raw;
   s.arch.obs_dim = 3;
   s.arch.num_actions = 3;
@@ -86,8 +87,9 @@ double check_network(LossSetup& s, nn::Mlp<double>& net, const std::vector<doubl
 
 // check_b false: B is left out, for the Q-loss, whose target depends on B with no gradient by
 // design (finite differences would see that dependence).
-void check_gradients(const FbLossOptions& options, const std::string& label, bool check_b = true) {
-  LossSetup s = make_setup(7);
+void check_gradients(const FbLossOptions& options, const std::string& label, bool check_b = true,
+                     bool at_variant = false) {
+  LossSetup s = make_setup(7, at_variant);
   FbLoss<double> loss;
   FbGradients<double> grads;
   grads.resize_like(s.online);
@@ -157,6 +159,11 @@ TEST(FbLoss, DoubleTargetLetsTheOnlineNetworksChooseTheNextAction) {
   const double c = loss.compute(s.target, s.target, s.batch, 3, plain, g).fb_offdiag;
   const double d = loss.compute(s.target, s.target, s.batch, 3, with_double, g).fb_offdiag;
   EXPECT_EQ(c, d);
+}
+
+TEST(FbLossGradients, AtVariantWithoutLayerNormOrNormalisedB) {
+  FbLossOptions options;
+  check_gradients(options, "[AT] variant", /*check_b=*/true, /*at_variant=*/true);
 }
 
 TEST(FbLossGradients, QLossOnTheImpliedReward) {

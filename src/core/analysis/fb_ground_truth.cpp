@@ -150,8 +150,8 @@ GroundTruthReport diagnose_goal_latents(const FbAgent& agent, const TabularModel
       bool neighbour = false;
       for (std::size_t a = 0; a < A; ++a) neighbour = neighbour || model.successor(n, a) == g;
       if (!neighbour) continue;
-      const double cosine = b.row(static_cast<Eigen::Index>(n)).dot(b.row(static_cast<Eigen::Index>(g))) /
-                            static_cast<double>(d);
+      const auto bn = b.row(static_cast<Eigen::Index>(n)), bg = b.row(static_cast<Eigen::Index>(g));
+      const double cosine = bn.dot(bg) / std::max(bn.norm() * bg.norm(), 1e-300);
       goal.bleed = std::max(goal.bleed, cosine);
     }
 

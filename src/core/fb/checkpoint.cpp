@@ -50,7 +50,10 @@ json config_json(const FbAgent& agent) {
             {"z_dim", a.z_dim},
             {"f_hidden", a.f_hidden},
             {"b_hidden", a.b_hidden},
-            {"seed", a.seed}}},
+            {"seed", a.seed},
+            {"layer_norm", a.layer_norm},
+            {"normalize_b", a.normalize_b},
+            {"twin_heads", a.twin_heads}}},
           {"hyperparameters", hp},
           {"environment",
            {{"name", agent.environment_name()},
@@ -120,6 +123,10 @@ std::unique_ptr<FbAgent> agent_from_tensors(const io::TensorFile& file, const st
     arch.f_hidden = a.at("f_hidden").get<std::size_t>();
     arch.b_hidden = a.at("b_hidden").get<std::size_t>();
     arch.seed = a.at("seed").get<std::uint64_t>();
+    // The network variant (since 1.1); older checkpoints are the default variant.
+    arch.layer_norm = a.value("layer_norm", true);
+    arch.normalize_b = a.value("normalize_b", true);
+    arch.twin_heads = a.value("twin_heads", true);
     // Hyperparameters added after 1.0 take the value that reproduces the behaviour of the
     // library that wrote a checkpoint without them (1.0 had none of them), not today's default.
     FbHyperparameters hp;

@@ -35,6 +35,14 @@ struct FbArchitecture {
   std::size_t f_hidden = 128;
   std::size_t b_hidden = 128;
   std::uint64_t seed = 0;
+  // The network variant. The default ([CA], FB_ALGORITHM.md §2.1) has LayerNorm after the first
+  // layer of F's trunk and of B, B rescaled to norm sqrt(d), and twin F heads. The [AT] variant
+  // turns all three off; with twin_heads false, head 1 starts as a copy of head 0 and, getting
+  // the same gradients, stays equal to it: one head. Core-only (measured in
+  // docs/fb-training.md); the C API creates the default variant.
+  bool layer_norm = true;
+  bool normalize_b = true;
+  bool twin_heads = true;
 };
 
 struct FbHyperparameters {

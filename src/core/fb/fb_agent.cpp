@@ -380,6 +380,7 @@ void FbAgent::embed(const double* obs, std::size_t count, double* z_out) const {
   Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> out(
       z_out, n, embedded.cols());
   out = embedded.cast<double>();
+  if (!arch_.normalize_b) return;
   const double radius = std::sqrt(static_cast<double>(embedded.cols()));
   for (Eigen::Index i = 0; i < n; ++i) {
     const double norm = out.row(i).norm();

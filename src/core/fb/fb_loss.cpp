@@ -161,7 +161,11 @@ FbLossTerms FbLoss<Scalar>::compute(const FbNetworks<Scalar>& online,
   const auto heads = forward_heads(online, batch.obs, batch.z, online_cache_);
   for (int k = 0; k < 2; ++k) gather_action_columns(*heads[k], batch.actions, num_actions, f_[k]);
   const Mat<Scalar>& b_raw = online.b.forward(batch.next_obs, online_cache_.b);
-  normalize_rows_to_sqrt_d(b_raw, b_, &b_norms_);
+  if (online.normalize_b) {
+    normalize_rows_to_sqrt_d(b_raw, b_, &b_norms_);
+  } else {
+    b_ = b_raw;
+  }
 
   FbLossTerms terms;
   if (options.q_loss_coef != 0) q_targets(batch);
@@ -226,7 +230,8 @@ FbLossTerms FbLoss<Scalar>::compute(const FbNetworks<Scalar>& online,
   // Back through y = sqrt(d) x / |x|: dx = (sqrt(d) / |x|) (g - (g.u) u), u = x / |x|.
   const Scalar scale = std::sqrt(static_cast<Scalar>(b_.cols()));
   d_b_raw_.resize(n, b_.cols());
-  for (Eigen::Index i = 0; i < n; ++i) {
+  if (!online.normalize_b) d_b_raw_ = d_b_;
+  for (Eigen::Index i = 0; online.normalize_b && i < n; ++i) {
     const Scalar norm = std::max(b_norms_(i), static_cast<Scalar>(1e-12));
     const auto u = b_raw.row(i) / norm;
     const Scalar along = d_b_.row(i).dot(u);

@@ -10,8 +10,13 @@ namespace {
 using nn::LayerKind;
 using nn::LayerSpec;
 
-// FB_ALGORITHM.md §2.1: trunk Linear, LayerNorm, tanh, Linear, ReLU, Linear, ReLU.
-std::vector<LayerSpec> trunk_layers(int hidden) {
+// FB_ALGORITHM.md §2.1: trunk Linear, LayerNorm, tanh, Linear, ReLU, Linear, ReLU; without
+// LayerNorm ([AT]) the first activation is a ReLU too.
+std::vector<LayerSpec> trunk_layers(int hidden, bool layer_norm) {
+  if (!layer_norm) {
+    return {{LayerKind::linear, hidden}, {LayerKind::relu}, {LayerKind::linear, hidden},
+            {LayerKind::relu},           {LayerKind::linear, hidden}, {LayerKind::relu}};
+  }
   return {{LayerKind::linear, hidden}, {LayerKind::layer_norm}, {LayerKind::tanh},
           {LayerKind::linear, hidden}, {LayerKind::relu},       {LayerKind::linear, hidden},
           {LayerKind::relu}};
@@ -22,8 +27,12 @@ std::vector<LayerSpec> head_layers(int hidden, int outputs) {
   return {{LayerKind::linear, hidden}, {LayerKind::relu}, {LayerKind::linear, outputs}};
 }
 
-// B: Linear, LayerNorm, tanh, Linear, ReLU, Linear to d.
-std::vector<LayerSpec> backward_layers(int hidden, int z_dim) {
+// B: Linear, LayerNorm, tanh, Linear, ReLU, Linear to d (without LayerNorm: ReLU first).
+std::vector<LayerSpec> backward_layers(int hidden, int z_dim, bool layer_norm) {
+  if (!layer_norm) {
+    return {{LayerKind::linear, hidden}, {LayerKind::relu}, {LayerKind::linear, hidden},
+            {LayerKind::relu},           {LayerKind::linear, z_dim}};
+  }
   return {{LayerKind::linear, hidden}, {LayerKind::layer_norm}, {LayerKind::tanh},
           {LayerKind::linear, hidden}, {LayerKind::relu},       {LayerKind::linear, z_dim}};
 }
@@ -37,9 +46,11 @@ FbNetworks<Scalar>::FbNetworks(std::size_t input_dim, const FbArchitecture& arch
   const int fh = static_cast<int>(arch.f_hidden);
   const int bh = static_cast<int>(arch.b_hidden);
   const int outputs = d * static_cast<int>(arch.num_actions);
-  f_trunk = nn::Mlp<Scalar>(in + d, trunk_layers(fh));
+  f_trunk = nn::Mlp<Scalar>(in + d, trunk_layers(fh, arch.layer_norm));
   for (auto& head : f_heads) head = nn::Mlp<Scalar>(fh, head_layers(fh, outputs));
-  b = nn::Mlp<Scalar>(in, backward_layers(bh, d));
+  b = nn::Mlp<Scalar>(in, backward_layers(bh, d, arch.layer_norm));
+  normalize_b = arch.normalize_b;
+  twin_heads = arch.twin_heads;
 }
 
 template <typename Scalar>
@@ -51,6 +62,8 @@ void FbNetworks<Scalar>::initialize(std::uint64_t seed) {
   f_trunk.initialize(trunk_stream);
   f_heads[0].initialize(head0_stream);
   f_heads[1].initialize(head1_stream);
+  // One head: head 1 starts equal to head 0 and, with the same gradients, stays equal.
+  if (!twin_heads) f_heads[1].copy_parameters_from(f_heads[0]);
   b.initialize(b_stream);
 }
 
@@ -134,7 +147,12 @@ void argmax_rows(const Mat<Scalar>& q, std::vector<int>& actions) {
 template <typename Scalar>
 void embed(const FbNetworks<Scalar>& net, const Mat<Scalar>& encoded_obs, Mat<Scalar>& out,
            FbQueryCache<Scalar>& cache) {
-  normalize_rows_to_sqrt_d(net.b.forward(encoded_obs, cache.b), out);
+  const Mat<Scalar>& raw = net.b.forward(encoded_obs, cache.b);
+  if (net.normalize_b) {
+    normalize_rows_to_sqrt_d(raw, out);
+  } else {
+    out = raw;
+  }
 }
 
 #define MOFB_INSTANTIATE(S)                                                                   \

@@ -21,6 +21,8 @@ struct FbNetworks {
   nn::Mlp<Scalar> f_trunk;
   std::array<nn::Mlp<Scalar>, 2> f_heads;
   nn::Mlp<Scalar> b;
+  bool normalize_b = true;  // B rescaled to norm sqrt(d) (FbArchitecture::normalize_b)
+  bool twin_heads = true;
 
   FbNetworks() = default;
   FbNetworks(std::size_t input_dim, const FbArchitecture& arch);
@@ -61,7 +63,7 @@ void q_values(const std::array<const Mat<Scalar>*, 2>& heads, const Mat<Scalar>&
 template <typename Scalar>
 void argmax_rows(const Mat<Scalar>& q, std::vector<int>& actions);
 
-// B(obs) rescaled to norm sqrt(d): N x d.
+// B(obs), rescaled to norm sqrt(d) unless the networks leave B unnormalised: N x d.
 template <typename Scalar>
 void embed(const FbNetworks<Scalar>& net, const Mat<Scalar>& encoded_obs, Mat<Scalar>& out,
            FbQueryCache<Scalar>& cache);
