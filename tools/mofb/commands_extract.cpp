@@ -212,6 +212,10 @@ void add_extract_command(CLI::App& app) {
       ->delimiter(',');
   cmd->add_option("--pool-size", o->job.pool_size, "Distinct visited observations embedded")->capture_default_str();
   cmd->add_option("--pool-episodes", o->job.pool_episodes, "Reward-free pool rollouts")->capture_default_str();
+  cmd->add_option("--pool-epsilon", o->job.pool_epsilon, "Random-action rate of the pool rollouts")
+      ->capture_default_str();
+  cmd->add_option("--pool-z-every", o->job.pool_z_every, "Pool rollouts resample z every k steps (0 = per episode)")
+      ->capture_default_str();
   cmd->add_option("--gaussians", o->job.gaussian_count, "Gaussian candidates")->capture_default_str();
   cmd->add_option("--horizon", o->job.horizon, "Steps per episode, 0 = the environment's limit")->capture_default_str();
   cmd->add_option("--prescore-horizon", o->job.prescore_horizon, "Two-stage: prescore horizon (0 = off)")
