@@ -126,7 +126,8 @@ TEST(FbCheckpoint, HyperparametersAddedAfter10LoadAsOffFromOlderCheckpoints) {
   io::TensorFile file = agent_to_tensors(*agent, "1.0.0");
   std::string& config_text = file.metadata.at("mofb.agent");
   nlohmann::json config = nlohmann::json::parse(config_text);
-  for (const char* name : {"q_loss_coef", "absorbing_terminals", "learning_rate_half_life", "double_target"}) {
+  for (const char* name : {"q_loss_coef", "absorbing_terminals", "learning_rate_half_life", "double_target",
+                           "collection_goal_rarity"}) {
     ASSERT_EQ(config.at("hyperparameters").erase(name), 1u) << name;
   }
   config_text = config.dump();

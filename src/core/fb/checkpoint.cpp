@@ -134,6 +134,7 @@ std::unique_ptr<FbAgent> agent_from_tensors(const io::TensorFile& file, const st
     hp.absorbing_terminals = false;
     hp.learning_rate_half_life = 0;
     hp.double_target = false;
+    hp.collection_goal_rarity = 0.0;
     for (const auto& [name, value] : config.at("hyperparameters").items()) {
       set_hyperparameter(hp, name, value.get<double>());
     }

@@ -79,6 +79,10 @@ struct FbHyperparameters {
   // so far (uniform over distinct observations, not over visits, so rarely visited frontier
   // states are targeted as often as common ones); the rest are uniform on the sphere.
   double collection_goal_ratio = 0.5;
+  // How goal latents of collection pick their observation: uniformly over the distinct ones (0),
+  // or with weight visits^-rarity, so that rarely entered states are targeted more (1: in
+  // inverse proportion to their visits).
+  double collection_goal_rarity = 0.0;
   // Share of each batch whose transitions are drawn by first picking a distinct next
   // observation uniformly (then one of its transitions): it flattens the replay distribution
   // rho over states, so rarely visited states are not drowned by common ones. Reward

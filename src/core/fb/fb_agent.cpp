@@ -199,18 +199,35 @@ void FbAgent::remember_distinct(const double* obs) {
   // Bounded so that continuous observation spaces (every observation distinct) cannot grow
   // it without limit; past the bound the set stays a sample of the early observations.
   constexpr std::size_t kMaxDistinct = 1 << 18;
-  if (distinct_keys_.size() >= kMaxDistinct) return;
   std::string key(reinterpret_cast<const char*>(obs), arch_.obs_dim * sizeof(double));
-  if (distinct_keys_.insert(std::move(key)).second) {
-    distinct_obs_.insert(distinct_obs_.end(), obs, obs + arch_.obs_dim);
+  const auto found = distinct_index_.find(key);
+  if (found != distinct_index_.end()) {
+    ++distinct_visits_[found->second];
+    return;
   }
+  if (distinct_index_.size() >= kMaxDistinct) return;
+  distinct_index_.emplace(std::move(key), distinct_visits_.size());
+  distinct_obs_.insert(distinct_obs_.end(), obs, obs + arch_.obs_dim);
+  distinct_visits_.push_back(1);
 }
 
 void FbAgent::resample_collection_latent() {
   const std::size_t distinct = distinct_obs_.size() / arch_.obs_dim;
   const bool goal = collection_stream_.uniform() < hp_.collection_goal_ratio;
   if (goal && distinct != 0) {
-    const std::size_t k = static_cast<std::size_t>(collection_stream_.below(distinct));
+    std::size_t k = 0;
+    if (hp_.collection_goal_rarity > 0) {
+      // Weight visits^-rarity: the least-visited observations (the frontier) are targeted most.
+      double total = 0;
+      for (std::uint64_t v : distinct_visits_) total += std::pow(static_cast<double>(v), -hp_.collection_goal_rarity);
+      double pick = collection_stream_.uniform() * total;
+      for (k = 0; k + 1 < distinct; ++k) {
+        pick -= std::pow(static_cast<double>(distinct_visits_[k]), -hp_.collection_goal_rarity);
+        if (pick < 0) break;
+      }
+    } else {
+      k = static_cast<std::size_t>(collection_stream_.below(distinct));
+    }
     embed(distinct_obs_.data() + k * arch_.obs_dim, 1, collection_z_.data());
     return;
   }

@@ -14,7 +14,7 @@
 #include <functional>
 #include <memory>
 #include <string>
-#include <unordered_set>
+#include <unordered_map>
 #include <vector>
 
 #include "core/env/environment.h"
@@ -147,8 +147,9 @@ class FbAgent {
   std::vector<double> collection_z_;
   std::uint64_t episode_index_ = 0;
   // Distinct observations seen during collection, for goal-directed exploration.
-  std::unordered_set<std::string> distinct_keys_;
+  std::unordered_map<std::string, std::size_t> distinct_index_;
   std::vector<double> distinct_obs_;
+  std::vector<std::uint64_t> distinct_visits_;  // collection steps that entered each one
   QueryWorkspace collection_work_;
 };
 

@@ -30,6 +30,7 @@ Field field_of(const std::string& name) {
   else if (name == "q_loss_coef") f.real = &H::q_loss_coef;
   else if (name == "epsilon") f.real = &H::epsilon;
   else if (name == "collection_goal_ratio") f.real = &H::collection_goal_ratio;
+  else if (name == "collection_goal_rarity") f.real = &H::collection_goal_rarity;
   else if (name == "replay_balance") f.real = &H::replay_balance;
   else if (name == "batch_size") f.size = &H::batch_size;
   else if (name == "replay_capacity") f.size = &H::replay_capacity;
@@ -81,6 +82,8 @@ const std::vector<HyperparameterInfo>& hyperparameter_table() {
        "updates over which the learning rates halve, down to a tenth (0 = constant)"},
       {"double_target", d.double_target ? 1.0 : 0.0, 0.0, 1.0, true,
        "1 = the online networks choose the target's next action, the target networks evaluate it"},
+      {"collection_goal_rarity", d.collection_goal_rarity, 0.0, 4.0, false,
+       "collection goal latents pick observations with weight visits^-rarity (0 = uniform)"},
   };
   return table;
 }
