@@ -17,7 +17,7 @@ if(MOFB_ABIDIFF AND MOFB_ABIDW)
   if(MOFB_PYTHON_EXECUTABLE)
     add_test(NAME abi_gate_catches_breaks
       COMMAND ${MOFB_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_gate_catches_breaks.py
-              ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+              ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} $<TARGET_FILE:mofb>)
   endif()
 else()
   message(WARNING "abigail-tools (abidw, abidiff) not found: the ABI gate tests are not built")

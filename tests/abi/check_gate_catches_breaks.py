@@ -15,7 +15,8 @@ compile_commands.json); each recompiles at most one source against patched heade
                it must be declared in abidiff.suppr, so undeclared it fails, and declared
                (a [suppress_type] block, as a release would add) it passes
 
-Usage: check_gate_catches_breaks.py BUILD_DIR SOURCE_DIR
+Usage: check_gate_catches_breaks.py BUILD_DIR SOURCE_DIR LIBRARY
+(LIBRARY: the built libmofb.so.1.x.y, whose file name follows the project version)
 """
 import json
 import os
@@ -50,9 +51,9 @@ def needed_libraries(lib: pathlib.Path):
             if not name.startswith(("libc.so", "libm.so", "ld-linux", "libgcc_s", "libstdc++"))]
 
 
-def link(objects, map_file, out_dir: pathlib.Path, libs):
+def link(objects, map_file, out_dir: pathlib.Path, libs, file_name):
     out_dir.mkdir(parents=True)
-    target = out_dir / "libmofb.so.1.0.0"
+    target = out_dir / file_name
     subprocess.run(["c++", "-shared", "-g", f"-Wl,--version-script={map_file}", "-Wl,--no-undefined",
                     "-Wl,-soname,libmofb.so.1", "-fopenmp", "-o", str(target), *map(str, objects), *libs],
                    check=True)
@@ -81,8 +82,7 @@ def patched(text: str, old: str, new: str, what: str) -> str:
     return text.replace(old, new, 1)
 
 
-def main(build: pathlib.Path, source: pathlib.Path) -> int:
-    real = build / "src" / "libmofb.so.1.0.0"
+def main(build: pathlib.Path, source: pathlib.Path, real: pathlib.Path) -> int:
     objects = library_objects(build)
     by_name = {o[0].name: o for o in objects}
     if len(objects) < 10 or "env_api.cpp" not in by_name or "extract_api.cpp" not in by_name:
@@ -118,7 +118,7 @@ def main(build: pathlib.Path, source: pathlib.Path) -> int:
                 recompile(by_name["extract_api.cpp"][2], src, overlay, d / "extract_api.o")
                 objs[by_name["extract_api.cpp"][1]] = d / "extract_api.o"
             (d / "libmofb.map").write_text(map_body)
-            return link(list(objs.values()), d / "libmofb.map", d / "lib", libs), d
+            return link(list(objs.values()), d / "libmofb.map", d / "lib", libs, real.name), d
 
         def gate(built, suppressions=None):
             lib, root = built
@@ -175,4 +175,4 @@ def main(build: pathlib.Path, source: pathlib.Path) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main(pathlib.Path(sys.argv[1]).resolve(), pathlib.Path(sys.argv[2]).resolve()))
+    sys.exit(main(*(pathlib.Path(a).resolve() for a in sys.argv[1:4])))

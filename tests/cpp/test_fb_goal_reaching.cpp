@@ -1,11 +1,12 @@
 // Goal reaching after a small pretraining budget on Deep Sea Treasure: the CI-sized version of
-// the benchmark `bench/fb_goal_reaching.cpp` (docs/fb-training.md has the full-budget numbers).
+// `bench/fb_ground_truth.cpp` (docs/fb-training.md has the full-budget numbers).
 //
-// Measured with this configuration at 20k env steps (2-core AMD EPYC, OpenBLAS Haswell
-// kernels): seeds 0-3 reach 4, 3, 5 and 4 of the 10 treasures in their shortest step count,
-// and every seed reaches the two shallowest ones (0.7 in 1 step, 8.2 in 3). The test uses seed
-// 2 and asks for 3 of 10 including those two: a margin of 2 goals for a different CPU's
-// kernels, which round differently. An untrained agent reaches at most the first treasure.
+// Measured with the library defaults at 20k env steps (2-core AMD EPYC, OpenBLAS Haswell
+// kernels; `build/bench/mofb_bench_fb_ground_truth dst-convex 20000 SEED`): seeds 0-3 reach 3,
+// 4, 4 and 4 of the 10 treasures in their shortest step count, and not the same ones (seed 2:
+// 8.2, 11.5, 24.0 and 74.0; deep ones too). The untrained control reaches none. The test uses
+// seed 2 and asks for 2 of 10: a margin of 2 goals for a different CPU's kernels, which round
+// differently.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -18,23 +19,17 @@
 namespace mofb::core {
 namespace {
 
-struct GoalTally {
-  int shortest = 0;
-  std::vector<bool> per_treasure;
-};
-
-GoalTally tally(const FbAgent& agent, Environment& env, const DstMap& map) {
-  GoalTally t;
+// How many treasures z = B(treasure) reaches from the start in their shortest step count.
+int treasures_by_shortest_path(const FbAgent& agent, Environment& env, const DstMap& map) {
+  int count = 0;
   for (const DstTreasure& treasure : map.treasures) {
     const GoalOutcome g = reach_goal(agent, env, {double(treasure.row), double(treasure.col)}, 100);
-    const bool ok = g.reached && g.steps == static_cast<std::uint64_t>(treasure.shortest_steps);
-    t.per_treasure.push_back(ok);
-    t.shortest += ok;
+    count += g.reached && g.steps == static_cast<std::uint64_t>(treasure.shortest_steps);
   }
-  return t;
+  return count;
 }
 
-TEST(FbGoalReaching, SmallBudgetOnDstReachesShallowTreasuresByShortestPaths) {
+TEST(FbGoalReaching, SmallBudgetOnDstReachesTreasuresByShortestPathsWhereTheControlReachesNone) {
   // A quality test of 20,000 training steps; the sanitizer runs skip it (MOFB_TEST_QUICK).
   if (std::getenv("MOFB_TEST_QUICK") != nullptr) GTEST_SKIP() << "MOFB_TEST_QUICK is set";
   auto env = make_builtin("dst-convex", {});
@@ -56,15 +51,12 @@ TEST(FbGoalReaching, SmallBudgetOnDstReachesShallowTreasuresByShortestPaths) {
   FbAgent agent(arch, hp, env->spec().reward_dim);
   agent.set_threads(2);
 
-  const GoalTally untrained = tally(agent, *env, map);
-  EXPECT_LE(untrained.shortest, 1);
+  EXPECT_EQ(treasures_by_shortest_path(agent, *env, map), 0) << "the untrained control";
 
   agent.train_online(*env, 20000, nullptr, 0);
-  const GoalTally trained = tally(agent, *env, map);
-  EXPECT_TRUE(trained.per_treasure[0]) << "treasure 0.7 (1 step)";
-  EXPECT_TRUE(trained.per_treasure[1]) << "treasure 8.2 (3 steps)";
-  EXPECT_GE(trained.shortest, 3);
-  RecordProperty("goals_in_shortest_steps", trained.shortest);
+  const int trained = treasures_by_shortest_path(agent, *env, map);
+  EXPECT_GE(trained, 2);
+  RecordProperty("goals_in_shortest_steps", trained);
 }
 
 }  // namespace

@@ -122,18 +122,22 @@ TEST(FbGroundTruth, ReportOfAnUntrainedAgentIsWellFormed) {
     if (m.terminal[s]) goals.push_back(s);
   }
   const GroundTruthReport r = diagnose_goal_latents(agent, m, goals, replay_state_distribution(agent, m));
+  // A terminal goal reached in d steps is worth gamma^(d-1) once, or for ever after when the
+  // agent's semantics make terminals absorbing (the default): gamma^(d-1) / (1 - gamma).
+  const double gamma = agent.hyperparameters().gamma;
+  const double stay = agent.hyperparameters().absorbing_terminals ? 1.0 / (1.0 - gamma) : 1.0;
   ASSERT_EQ(r.goals.size(), 10u);
   EXPECT_LE(r.shortest, 10u);
   ASSERT_FALSE(r.by_distance.empty());
   EXPECT_EQ(r.by_distance.front().distance, 1);
   for (const DistanceDiagnosis& d : r.by_distance) {
-    EXPECT_NEAR(d.optimal, std::pow(0.9, d.distance - 1), 1e-9);  // terminal goals
+    EXPECT_NEAR(d.optimal, std::pow(gamma, d.distance - 1) * stay, 1e-9);
     EXPECT_GE(d.policy_accuracy, 0.0);
     EXPECT_LE(d.policy_accuracy, 1.0);
   }
   for (const GoalDiagnosis& g : r.goals) {
     EXPECT_EQ(g.shortest, g.steps == g.distance);
-    EXPECT_NEAR(g.start_optimal, std::pow(0.9, g.distance - 1), 1e-9);
+    EXPECT_NEAR(g.start_optimal, std::pow(gamma, g.distance - 1) * stay, 1e-9);
   }
 }
 
