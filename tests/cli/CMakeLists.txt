@@ -65,3 +65,6 @@ mofb_cli_error_test(extract_bad_strategy "--strategy must be"
 mofb_cli_test(reproduce_tiny "DST convex, 121 weights.*FTN-6, all 6 objectives at once"
   reproduce --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_tiny --seeds 1 --dst-steps 300 --ftn-steps 300
   --gaussians 16 --pool-episodes 2 --no-plots --quiet)
+mofb_cli_test(reproduce_budget_curve_tiny "dst-mirrored, 41 weights \\| pool \\+ 16.*ftn-6, all six objectives \\| pool only"
+  reproduce --budget-curve --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_curve_tiny --seeds 1 --dst-steps 300
+  --ftn-steps 300 --budgets 0,16 --curve-pool-episodes 2 --no-plots --quiet)

@@ -14,7 +14,6 @@
 // and results.json (mean +- std recovery, perfect-seed counts, hypervolumes, budgets, wall
 // times), one JSON per extraction for the plots (scripts/plot_fronts.py), and each seed's
 // checkpoints (agent.mofb, control.mofb). --budget-curve runs reproduce_budget.cpp instead.
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -82,13 +81,6 @@ void log_outcome(const ReproduceOptions& o, const std::string& what, AgentRole r
         std::to_string(out.env_steps) + " env steps");
 }
 
-std::vector<AgentRole> roles(const ReproduceOptions& o) {
-  if (o.control) return {AgentRole::pretrained, AgentRole::control};
-  return {AgentRole::pretrained};
-}
-
-std::string checkpoint_name(AgentRole role) { return role == AgentRole::pretrained ? "agent.mofb" : "control.mofb"; }
-
 void run_dst(const ReproduceOptions& o, std::vector<Row>& rows, nlohmann::json& budgets) {
   const std::vector<std::pair<std::string, std::string>> variants = {
       {"dst-convex", "1.00 ± 0.00 (5/5)"}, {"dst-concave", "0.94 ± 0.05 (2/5)"}, {"dst-mirrored", "0.98 ± 0.04 (4/5)"}};
@@ -96,32 +88,26 @@ void run_dst(const ReproduceOptions& o, std::vector<Row>& rows, nlohmann::json& 
       {"dst-convex", "1.00 ± 0.00"}, {"dst-concave", "0.84 ± 0.12"}, {"dst-mirrored", "0.82 ± 0.10"}};
   std::map<std::string, Row> by_key;
   std::vector<double> pretrain_seconds;
-  for (uint32_t seed = 0; seed < o.seeds; ++seed) {
-    const std::string dir = o.out + "/dst/seed" + std::to_string(seed);
-    make_dir(dir);
-    for (const AgentRole role : roles(o)) {
-      Agent agent;
-      const double seconds = make_agent(agent, role, "dst-convex", MOFB_ENCODING_SCALED, o.dst_steps, seed,
-                                        dir + "/" + checkpoint_name(role), o);
-      if (role == AgentRole::pretrained) pretrain_seconds.push_back(seconds);
-      for (const auto& [variant, paper] : variants) {
-        Job job;
-        create_job(job, agent, role, variant, seed, o.pool_episodes, o.pool_size, o.gaussians, o.threads);
-        for (const uint32_t count : {121u, 41u}) {
-          check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_EVENLY_SPACED, count, 0));
-          const std::string suffix = role == AgentRole::control ? "_control" : "";
-          const Outcome out =
-              run_job(job, dir + "/" + variant + "_w" + std::to_string(count) + suffix + ".json");
-          const std::string key = variant + " " + std::to_string(count);
-          Row& row = by_key[key];
-          row.experiment = "DST " + variant.substr(4) + ", " + std::to_string(count) + " weights";
-          row.paper = count == 121 ? paper : paper41.at(variant);
-          row.per_seed[role].push_back(out);
-          log_outcome(o, key + " weights", role, out);
-        }
+  for_each_seed_agent(o, roles(o), "dst", "dst-convex", MOFB_ENCODING_SCALED, o.dst_steps,
+                      [&](uint32_t seed, AgentRole role, const Agent& agent, const std::string& dir, double seconds) {
+    if (role == AgentRole::pretrained) pretrain_seconds.push_back(seconds);
+    for (const auto& [variant, paper] : variants) {
+      Job job;
+      create_job(job, agent, role, variant, seed, o.pool_episodes, o.pool_size, o.gaussians, o.threads);
+      for (const uint32_t count : {121u, 41u}) {
+        check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_EVENLY_SPACED, count, 0));
+        const std::string suffix = role == AgentRole::control ? "_control" : "";
+        const Outcome out =
+            run_job(job, dir + "/" + variant + "_w" + std::to_string(count) + suffix + ".json");
+        const std::string key = variant + " " + std::to_string(count);
+        Row& row = by_key[key];
+        row.experiment = "DST " + variant.substr(4) + ", " + std::to_string(count) + " weights";
+        row.paper = count == 121 ? paper : paper41.at(variant);
+        row.per_seed[role].push_back(out);
+        log_outcome(o, key + " weights", role, out);
       }
     }
-  }
+  });
   for (const uint32_t count : {121u, 41u}) {
     for (const auto& v : variants) rows.push_back(by_key[v.first + " " + std::to_string(count)]);
   }
@@ -136,44 +122,38 @@ void run_ftn(const ReproduceOptions& o, std::vector<Row>& rows, nlohmann::json& 
   Row all_pairs{"FTN-6, all 15 pairs, 61 weights (points recovered of the pairs' total)", "—", {}};
   Row all_six{"FTN-6, all 6 objectives at once (simplex lattice, 8 divisions = 1287 weights)", "not attempted", {}};
   std::vector<double> pretrain_seconds;
-  for (uint32_t seed = 0; seed < o.seeds; ++seed) {
-    const std::string dir = o.out + "/ftn6/seed" + std::to_string(seed);
-    make_dir(dir);
-    for (const AgentRole role : roles(o)) {
-      Agent agent;
-      const double seconds = make_agent(agent, role, "ftn-6", MOFB_ENCODING_ONE_HOT, o.ftn_steps, seed,
-                                        dir + "/" + checkpoint_name(role), o);
-      if (role == AgentRole::pretrained) pretrain_seconds.push_back(seconds);
-      const std::string suffix = role == AgentRole::control ? "_control" : "";
-      Job job;
-      create_job(job, agent, role, "ftn-6", seed, o.pool_episodes, o.pool_size, o.gaussians, o.threads);
-      Outcome pairs_total;
-      for (uint32_t i = 0; i < 6; ++i) {
-        for (uint32_t j = i + 1; j < 6; ++j) {
-          const uint32_t pair[2] = {i, j};
-          check(mofb_job_set_objectives(job.handle, pair, 2));
-          check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_EVENLY_SPACED, 61, 0));
-          const std::string name = std::to_string(i) + "," + std::to_string(j);
-          const Outcome out =
-              run_job(job, dir + "/pair_" + std::to_string(i) + std::to_string(j) + suffix + ".json");
-          pairs_total += out;
-          if (paper_pairs.count(name)) {
-            Row& row = by_pair[name];
-            row.experiment = "FTN-6 pair (" + name + "), 61 weights";
-            row.paper = paper_pairs.at(name) + " (one seed)";
-            row.per_seed[role].push_back(out);
-          }
-          log_outcome(o, "pair (" + name + ")", role, out);
+  for_each_seed_agent(o, roles(o), "ftn6", "ftn-6", MOFB_ENCODING_ONE_HOT, o.ftn_steps,
+                      [&](uint32_t seed, AgentRole role, const Agent& agent, const std::string& dir, double seconds) {
+    if (role == AgentRole::pretrained) pretrain_seconds.push_back(seconds);
+    const std::string suffix = role == AgentRole::control ? "_control" : "";
+    Job job;
+    create_job(job, agent, role, "ftn-6", seed, o.pool_episodes, o.pool_size, o.gaussians, o.threads);
+    Outcome pairs_total;
+    for (uint32_t i = 0; i < 6; ++i) {
+      for (uint32_t j = i + 1; j < 6; ++j) {
+        const uint32_t pair[2] = {i, j};
+        check(mofb_job_set_objectives(job.handle, pair, 2));
+        check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_EVENLY_SPACED, 61, 0));
+        const std::string name = std::to_string(i) + "," + std::to_string(j);
+        const Outcome out =
+            run_job(job, dir + "/pair_" + std::to_string(i) + std::to_string(j) + suffix + ".json");
+        pairs_total += out;
+        if (paper_pairs.count(name)) {
+          Row& row = by_pair[name];
+          row.experiment = "FTN-6 pair (" + name + "), 61 weights";
+          row.paper = paper_pairs.at(name) + " (one seed)";
+          row.per_seed[role].push_back(out);
         }
+        log_outcome(o, "pair (" + name + ")", role, out);
       }
-      all_pairs.per_seed[role].push_back(pairs_total);
-      check(mofb_job_set_objectives(job.handle, nullptr, 0));
-      check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_SIMPLEX_LATTICE, 8, 0));
-      const Outcome six = run_job(job, dir + "/all_six" + suffix + ".json");
-      all_six.per_seed[role].push_back(six);
-      log_outcome(o, "all six", role, six);
     }
-  }
+    all_pairs.per_seed[role].push_back(pairs_total);
+    check(mofb_job_set_objectives(job.handle, nullptr, 0));
+    check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_SIMPLEX_LATTICE, 8, 0));
+    const Outcome six = run_job(job, dir + "/all_six" + suffix + ".json");
+    all_six.per_seed[role].push_back(six);
+    log_outcome(o, "all six", role, six);
+  });
   for (const char* p : {"0,1", "4,5", "2,3"}) rows.push_back(by_pair[p]);
   rows.push_back(all_pairs);
   rows.push_back(all_six);
@@ -223,13 +203,8 @@ void run_reproduce(const ReproduceOptions& o) {
     }
     md << " |\n";
   }
-  doc["wall_seconds"] = seconds_since(total_start);
-  std::ofstream(o.out + "/results.json") << doc.dump(2) << '\n';
-  std::ofstream(o.out + "/results.md") << md.str();
-  std::cout << md.str();
-  if (o.plots) run_plot_script("plot_fronts.py", "'" + o.out + "'", o.quiet);
-  std::cout << "\nwall time " << fixed(seconds_since(total_start), 1) << " s; results in " << o.out
-            << "/results.{md,json}" << (o.plots ? ", plots beside each extraction's JSON" : "") << '\n';
+  finish_results(o, "results", doc, md.str(), "plot_fronts.py", "'" + o.out + "'",
+                 "}, plots beside each extraction's JSON", total_start);
 }
 
 }  // namespace

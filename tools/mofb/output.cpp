@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
+
+#include <unistd.h>
 
 namespace mofb_cli {
 
@@ -61,6 +64,25 @@ void print_table(const std::vector<std::string>& header,
   };
   print_row(header);
   for (const auto& row : rows) print_row(row);
+}
+
+void write_text_file_atomically(const std::string& path, const std::string& text) {
+  // The same directory keeps the rename on one file system, hence atomic; the process id keeps
+  // two concurrent writers of one path from sharing a temporary file.
+  const std::string temporary = path + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.flush();
+    if (!out) {
+      std::remove(temporary.c_str());
+      throw std::runtime_error("cannot write '" + temporary + "'");
+    }
+  }
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+    std::remove(temporary.c_str());
+    throw std::runtime_error("cannot replace '" + path + "'");
+  }
 }
 
 }  // namespace mofb_cli

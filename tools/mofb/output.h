@@ -59,6 +59,10 @@ std::vector<std::string> builtin_ids();
 // Formats a number compactly for a table (shortest round-trip up to 10 significant digits).
 std::string format_number(double value);
 
+// Writes `text` to `path` through a temporary file in the same directory and a rename, so a
+// crash mid-write leaves the previous file intact. Throws std::runtime_error naming the path.
+void write_text_file_atomically(const std::string& path, const std::string& text);
+
 // Prints rows as an aligned text table with a header line.
 void print_table(const std::vector<std::string>& header,
                  const std::vector<std::vector<std::string>>& rows);

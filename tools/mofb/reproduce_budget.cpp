@@ -11,7 +11,6 @@
 // 15 objective pairs at 61 weights (116 reference points in all) and all six objectives.
 // Writes budget_curve.json, budget_curve.md and budget_curve.png
 // (scripts/plot_budget_curve.py).
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -32,64 +31,52 @@ struct Curves {
   }
 };
 
-std::vector<AgentRole> both_roles() { return {AgentRole::pretrained, AgentRole::control}; }
+const std::vector<AgentRole> kBothRoles = {AgentRole::pretrained, AgentRole::control};
 
 std::string budget_label(uint32_t gaussians) {
   return gaussians == 0 ? "pool only" : "pool + " + std::to_string(gaussians);
 }
 
 void dst_curves(const ReproduceOptions& o, Curves& curves) {
-  for (uint32_t seed = 0; seed < o.seeds; ++seed) {
-    const std::string dir = o.out + "/dst/seed" + std::to_string(seed);
-    make_dir(dir);
-    for (const AgentRole role : both_roles()) {
-      Agent agent;
-      make_agent(agent, role, "dst-convex", MOFB_ENCODING_SCALED, o.dst_steps, seed,
-                 dir + (role == AgentRole::pretrained ? "/agent.mofb" : "/control.mofb"), o);
-      for (const char* variant : {"dst-convex", "dst-concave", "dst-mirrored"}) {
-        for (const uint32_t budget : o.budgets) {
-          Job job;
-          create_job(job, agent, role, variant, seed, o.curve_pool_episodes, o.curve_pool_size, budget, o.threads);
-          for (const uint32_t count : {121u, 41u}) {
-            check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_EVENLY_SPACED, count, 0));
-            const Outcome out = run_job(job, "");
-            curves.add(std::string(variant) + ", " + std::to_string(count) + " weights", role, budget, out);
-          }
+  for_each_seed_agent(o, kBothRoles, "dst", "dst-convex", MOFB_ENCODING_SCALED, o.dst_steps,
+                      [&](uint32_t seed, AgentRole role, const Agent& agent, const std::string&, double) {
+    for (const char* variant : {"dst-convex", "dst-concave", "dst-mirrored"}) {
+      for (const uint32_t budget : o.budgets) {
+        Job job;
+        create_job(job, agent, role, variant, seed, o.curve_pool_episodes, o.curve_pool_size, budget, o.threads);
+        for (const uint32_t count : {121u, 41u}) {
+          check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_EVENLY_SPACED, count, 0));
+          const Outcome out = run_job(job, "");
+          curves.add(std::string(variant) + ", " + std::to_string(count) + " weights", role, budget, out);
         }
-        o.log("  seed " + std::to_string(seed) + " " + role_name(role) + " " + variant + " done");
       }
+      o.log("  seed " + std::to_string(seed) + " " + role_name(role) + " " + variant + " done");
     }
-  }
+  });
 }
 
 void ftn_curves(const ReproduceOptions& o, Curves& curves) {
-  for (uint32_t seed = 0; seed < o.seeds; ++seed) {
-    const std::string dir = o.out + "/ftn6/seed" + std::to_string(seed);
-    make_dir(dir);
-    for (const AgentRole role : both_roles()) {
-      Agent agent;
-      make_agent(agent, role, "ftn-6", MOFB_ENCODING_ONE_HOT, o.ftn_steps, seed,
-                 dir + (role == AgentRole::pretrained ? "/agent.mofb" : "/control.mofb"), o);
-      for (const uint32_t budget : o.budgets) {
-        Job job;
-        create_job(job, agent, role, "ftn-6", seed, o.curve_pool_episodes, o.curve_pool_size, budget, o.threads);
-        Outcome pairs;
-        for (uint32_t i = 0; i < 6; ++i) {
-          for (uint32_t j = i + 1; j < 6; ++j) {
-            const uint32_t pair[2] = {i, j};
-            check(mofb_job_set_objectives(job.handle, pair, 2));
-            check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_EVENLY_SPACED, 61, 0));
-            pairs += run_job(job, "");
-          }
+  for_each_seed_agent(o, kBothRoles, "ftn6", "ftn-6", MOFB_ENCODING_ONE_HOT, o.ftn_steps,
+                      [&](uint32_t seed, AgentRole role, const Agent& agent, const std::string&, double) {
+    for (const uint32_t budget : o.budgets) {
+      Job job;
+      create_job(job, agent, role, "ftn-6", seed, o.curve_pool_episodes, o.curve_pool_size, budget, o.threads);
+      Outcome pairs;
+      for (uint32_t i = 0; i < 6; ++i) {
+        for (uint32_t j = i + 1; j < 6; ++j) {
+          const uint32_t pair[2] = {i, j};
+          check(mofb_job_set_objectives(job.handle, pair, 2));
+          check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_EVENLY_SPACED, 61, 0));
+          pairs += run_job(job, "");
         }
-        curves.add("ftn-6, 15 pairs, 61 weights", role, budget, pairs);
-        check(mofb_job_set_objectives(job.handle, nullptr, 0));
-        check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_SIMPLEX_LATTICE, 8, 0));
-        curves.add("ftn-6, all six objectives", role, budget, run_job(job, ""));
       }
-      o.log("  seed " + std::to_string(seed) + " " + role_name(role) + " ftn-6 done");
+      curves.add("ftn-6, 15 pairs, 61 weights", role, budget, pairs);
+      check(mofb_job_set_objectives(job.handle, nullptr, 0));
+      check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_SIMPLEX_LATTICE, 8, 0));
+      curves.add("ftn-6, all six objectives", role, budget, run_job(job, ""));
     }
-  }
+    o.log("  seed " + std::to_string(seed) + " " + role_name(role) + " ftn-6 done");
+  });
 }
 
 // "mean ± std" of recovered points (not fractions: the counts are what the targets name).
@@ -150,13 +137,8 @@ void run_budget_curve(const ReproduceOptions& o) {
     }
     doc["curves"].push_back(entry);
   }
-  doc["wall_seconds"] = seconds_since(start);
-  std::ofstream(o.out + "/budget_curve.json") << doc.dump(2) << '\n';
-  std::ofstream(o.out + "/budget_curve.md") << md.str();
-  std::cout << md.str();
-  if (o.plots) run_plot_script("plot_budget_curve.py", "'" + o.out + "/budget_curve.json'", o.quiet);
-  std::cout << "\nwall time " << fixed(seconds_since(start), 1) << " s; results in " << o.out
-            << "/budget_curve.{md,json" << (o.plots ? ",png" : "") << "}\n";
+  finish_results(o, "budget_curve", doc, md.str(), "plot_budget_curve.py", "'" + o.out + "/budget_curve.json'",
+                 ",png}", start);
 }
 
 }  // namespace mofb_cli

@@ -74,6 +74,39 @@ double make_agent(Agent& agent, AgentRole role, const std::string& env_id, int32
   return seconds;
 }
 
+std::vector<AgentRole> roles(const ReproduceOptions& o) {
+  if (o.control) return {AgentRole::pretrained, AgentRole::control};
+  return {AgentRole::pretrained};
+}
+
+void for_each_seed_agent(const ReproduceOptions& o, const std::vector<AgentRole>& roles,
+                         const std::string& subdir, const std::string& env_id, int32_t encoding,
+                         uint64_t steps, const SeedAgentFn& body) {
+  for (uint32_t seed = 0; seed < o.seeds; ++seed) {
+    const std::string dir = o.out + "/" + subdir + "/seed" + std::to_string(seed);
+    make_dir(dir);
+    for (const AgentRole role : roles) {
+      Agent agent;
+      const std::string checkpoint = role == AgentRole::pretrained ? "/agent.mofb" : "/control.mofb";
+      const double seconds = make_agent(agent, role, env_id, encoding, steps, seed, dir + checkpoint, o);
+      body(seed, role, agent, dir, seconds);
+    }
+  }
+}
+
+void finish_results(const ReproduceOptions& o, const std::string& stem, nlohmann::json& doc,
+                    const std::string& markdown, const std::string& plot_script,
+                    const std::string& plot_args, const std::string& plot_note,
+                    std::chrono::steady_clock::time_point start) {
+  doc["wall_seconds"] = seconds_since(start);
+  write_text_file_atomically(o.out + "/" + stem + ".json", doc.dump(2) + "\n");
+  write_text_file_atomically(o.out + "/" + stem + ".md", markdown);
+  std::cout << markdown;
+  if (o.plots) run_plot_script(plot_script, plot_args, o.quiet);
+  std::cout << "\nwall time " << fixed(seconds_since(start), 1) << " s; results in " << o.out << "/" << stem
+            << ".{md,json" << (o.plots ? plot_note : std::string()) << '\n';
+}
+
 Outcome& Outcome::operator+=(const Outcome& other) {
   recovered += other.recovered;
   archive_recovered += other.archive_recovered;

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -49,6 +50,18 @@ const char* role_name(AgentRole role);
 double make_agent(Agent& agent, AgentRole role, const std::string& env_id, int32_t encoding,
                   uint64_t steps, uint64_t seed, const std::string& path, const ReproduceOptions& o);
 
+// The roles that o asks for: the pretrained agent, then the control unless --no-control.
+std::vector<AgentRole> roles(const ReproduceOptions& o);
+
+// For each seed of o: makes OUT/SUBDIR/seedN and, for each role in `roles`, makes the agent
+// (make_agent, checkpoint agent.mofb or control.mofb there) and calls
+// body(seed, role, agent, seed directory, pretraining seconds).
+using SeedAgentFn = std::function<void(uint32_t seed, AgentRole role, const Agent& agent,
+                                       const std::string& dir, double pretrain_seconds)>;
+void for_each_seed_agent(const ReproduceOptions& o, const std::vector<AgentRole>& roles,
+                         const std::string& subdir, const std::string& env_id, int32_t encoding,
+                         uint64_t steps, const SeedAgentFn& body);
+
 // One extraction's outcome.
 struct Outcome {
   uint64_t recovered = 0, archive_recovered = 0, reference_size = 0, candidates = 0;
@@ -76,6 +89,13 @@ void make_dir(const std::string& path);
 // Runs /usr/bin/python3 SCRIPT ARGS (a plotting script found next to the sources or where
 // `make install` put it); a missing interpreter or matplotlib only skips the plots.
 void run_plot_script(const std::string& script_name, const std::string& args, bool quiet);
+
+// Writes OUT/STEM.json and OUT/STEM.md atomically, prints the table, draws the plots with
+// plot_script (unless o.plots is off) and prints the wall time since `start`.
+void finish_results(const ReproduceOptions& o, const std::string& stem, nlohmann::json& doc,
+                    const std::string& markdown, const std::string& plot_script,
+                    const std::string& plot_args, const std::string& plot_note,
+                    std::chrono::steady_clock::time_point start);
 
 // The budget curve (reproduce_budget.cpp).
 void run_budget_curve(const ReproduceOptions& o);
