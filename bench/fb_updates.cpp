@@ -15,11 +15,14 @@
 //   loop_threads=2     agent threads for the whole loop
 //   loop_steps=4000    env steps per timed repetition of the whole loop
 //   loop_reps=3
-//   any hyperparameter name of `mofb pretrain --help`, or z_dim / f_hidden / b_hidden:
-//                      overrides of the library defaults (config.h) for the whole loop only
+//   any hyperparameter name of `mofb pretrain --help`: overrides of the library defaults
+//                      (config.h) for every part (batch_size: the whole loop only, (a) and
+//                      (b) fix their own), e.g. the 1.0 defaults mix_ratio=0.5
+//                      replay_balance=0 absorbing_terminals=0 learning_rate_half_life=0
+//   z_dim / f_hidden / b_hidden: architecture overrides for the whole loop
 //
 // Configurations, on dst-convex's one-hot input (11 x 11 = 121 features, 4 actions), with the
-// library's default hyperparameters otherwise (mean twin reduction, mix ratio 0.5, ortho 1):
+// library's default hyperparameters otherwise (or the overrides):
 //   (a) F hidden 256, B hidden 256, d 32, batch 256
 //   (b) F hidden 1024, B hidden 526, d 50, batch 1024 (the reference [CA] size; B 526 as the
 //       PyTorch anchor in ANCHOR_NOTES.md, so the ratios compare identical computations)
@@ -163,6 +166,25 @@ double time_updates(FbAgent& agent, int threads, double seconds, std::uint64_t m
   return static_cast<double>(count) / since(start);
 }
 
+// The key=value options that are not the program's own: architecture keys (into *arch, when
+// given) and hyperparameter names.
+void apply_overrides(const Options& opt, FbArchitecture* arch, FbHyperparameters& hp) {
+  for (const auto& [key, value] : opt.values) {
+    static const char* ours[] = {"peak1", "peak2", "only", "seconds", "reps", "min_updates", "fill",
+                                 "threads", "loop_threads", "loop_steps", "loop_reps"};
+    if (std::find_if(std::begin(ours), std::end(ours), [&](const char* k) { return key == k; }) !=
+        std::end(ours)) {
+      continue;
+    }
+    const bool arch_key = key == "z_dim" || key == "f_hidden" || key == "b_hidden";
+    if (arch_key && arch == nullptr) continue;
+    if (key == "z_dim") arch->z_dim = std::stoul(value);
+    else if (key == "f_hidden") arch->f_hidden = std::stoul(value);
+    else if (key == "b_hidden") arch->b_hidden = std::stoul(value);
+    else set_hyperparameter(hp, key, std::stod(value));
+  }
+}
+
 void run_updates(const Shape& shape, const Options& opt, double peak1, double peak2) {
   auto env = make_builtin("dst-convex", {});
   FbArchitecture arch = dst_architecture(*env);
@@ -170,6 +192,7 @@ void run_updates(const Shape& shape, const Options& opt, double peak1, double pe
   arch.f_hidden = shape.f_hidden;
   arch.b_hidden = shape.b_hidden;
   FbHyperparameters hp;
+  apply_overrides(opt, nullptr, hp);
   hp.batch_size = shape.batch;
   const auto fill = static_cast<std::uint64_t>(opt.num("fill", 20000));
   hp.random_steps = fill + 1;  // a random-policy collection: no update during the fill
@@ -228,18 +251,7 @@ void run_loop(const Options& opt) {
   auto env = make_builtin("dst-convex", {});
   FbArchitecture arch = dst_architecture(*env);
   FbHyperparameters hp;
-  for (const auto& [key, value] : opt.values) {
-    static const char* ours[] = {"peak1", "peak2", "only", "seconds", "reps", "min_updates", "fill",
-                                 "threads", "loop_threads", "loop_steps", "loop_reps"};
-    if (std::find_if(std::begin(ours), std::end(ours), [&](const char* k) { return key == k; }) !=
-        std::end(ours)) {
-      continue;
-    }
-    if (key == "z_dim") arch.z_dim = std::stoul(value);
-    else if (key == "f_hidden") arch.f_hidden = std::stoul(value);
-    else if (key == "b_hidden") arch.b_hidden = std::stoul(value);
-    else set_hyperparameter(hp, key, std::stod(value));
-  }
+  apply_overrides(opt, &arch, hp);
   FbAgent agent(arch, hp, env->spec().reward_dim);
   agent.set_threads(static_cast<int>(opt.num("loop_threads", 2)));
   std::printf("\n== whole loop (%d threads): train_online on dst-convex, d %zu, F hidden %zu, B hidden %zu, batch %zu, "

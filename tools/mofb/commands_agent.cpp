@@ -48,19 +48,27 @@ const char* encoding_name(int32_t encoding) {
   return "?";
 }
 
-// The live progress line: steps, throughput, losses and the time left; redrawn at most about
-// five times a second (user_data holds the elapsed time of the last redraw).
+// The progress line: steps, throughput, losses and the time left; redrawn at most about five
+// times a second, and a milestone (a line of its own in a log) at every tenth of the budget.
+struct ProgressState {
+  double last_draw = -1.0;
+  uint64_t next_milestone = 0;
+};
+
 int print_progress(const mofb_train_progress* p, void* user_data) {
-  double& last_draw = *static_cast<double*>(user_data);
-  if (p->done < p->total && p->elapsed_seconds - last_draw < 0.2) return 0;
-  last_draw = p->elapsed_seconds;
+  ProgressState& state = *static_cast<ProgressState*>(user_data);
+  const bool milestone = p->done >= state.next_milestone || p->done == p->total;
+  if (!milestone && p->elapsed_seconds - state.last_draw < 0.2) return 0;
+  if (milestone) state.next_milestone = p->done + std::max<uint64_t>(1, p->total / 10);
+  state.last_draw = p->elapsed_seconds;
   const double rate = p->elapsed_seconds > 0 ? p->done / p->elapsed_seconds : 0;
   const double eta = rate > 0 ? (p->total - p->done) / rate : 0;
-  std::fprintf(stderr,
-               "\r%10llu/%llu steps  %7.0f steps/s  %8llu updates  fb %.3g %+.3g  ortho %.3g  ETA %4.0fs ",
-               (unsigned long long)p->done, (unsigned long long)p->total, rate,
-               (unsigned long long)p->updates, p->loss_fb_offdiag, p->loss_fb_diag, p->ortho_error, eta);
-  std::fflush(stderr);
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "%10llu/%llu steps  %7.0f steps/s  %8llu updates  fb %.3g %+.3g  ortho %.3g  ETA %4.0fs ",
+                (unsigned long long)p->done, (unsigned long long)p->total, rate,
+                (unsigned long long)p->updates, p->loss_fb_offdiag, p->loss_fb_diag, p->ortho_error, eta);
+  progress_line(line, milestone);
   return 0;
 }
 
@@ -91,10 +99,10 @@ void run_pretrain(const PretrainOptions& o) {
   // and seed.
   if (o.steps > 0) {
     const uint64_t report_every = o.steps >= 200 ? o.steps / 200 : 1;
-    double last_draw = -1.0;
+    ProgressState progress;
     check(mofb_agent_train(agent.handle, env.get(), o.steps, report_every,
-                           o.quiet ? nullptr : print_progress, &last_draw));
-    if (!o.quiet) std::fprintf(stderr, "\n");
+                           o.quiet ? nullptr : print_progress, &progress));
+    if (!o.quiet) end_progress();
   }
   check(mofb_agent_save(agent.handle, o.output.c_str()));
   mofb_agent_info info = MOFB_AGENT_INFO_INIT;

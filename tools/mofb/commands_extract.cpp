@@ -51,11 +51,13 @@ const char* phase_name(int32_t phase) {
   }
 }
 
+// The progress line of a job; the end of each phase is a milestone (a line of its own in a log).
 int print_progress(const mofb_job_progress* p, void*) {
-  std::fprintf(stderr, "\r  %-18s %8llu/%-8llu  %10llu env steps  %6.1fs ", phase_name(p->phase),
-               (unsigned long long)p->done, (unsigned long long)p->total,
-               (unsigned long long)p->env_steps, p->elapsed_seconds);
-  std::fflush(stderr);
+  char line[160];
+  std::snprintf(line, sizeof line, "  %-18s %8llu/%-8llu  %10llu env steps  %6.1fs ", phase_name(p->phase),
+                (unsigned long long)p->done, (unsigned long long)p->total,
+                (unsigned long long)p->env_steps, p->elapsed_seconds);
+  progress_line(line, p->done == p->total);
   return 0;
 }
 
@@ -131,7 +133,7 @@ void run_extract(const ExtractOptions& o) {
       }
       if (!o.quiet) std::fprintf(stderr, "%s%s:\n", several_agents ? (label + " on ").c_str() : "", id.c_str());
       check(mofb_job_run(job.handle, o.quiet ? nullptr : print_progress, nullptr));
-      if (!o.quiet) std::fprintf(stderr, "\n");
+      if (!o.quiet) end_progress();
       check(mofb_job_get_info(&info, job.handle));
       const std::string tag = std::string(several_agents ? label : "") + (several_agents && several_envs ? "." : "") +
                               (several_envs ? id : "");

@@ -66,6 +66,26 @@ void print_table(const std::vector<std::string>& header,
   for (const auto& row : rows) print_row(row);
 }
 
+namespace {
+bool stderr_is_terminal() {
+  static const bool terminal = ::isatty(STDERR_FILENO) == 1;
+  return terminal;
+}
+}  // namespace
+
+void progress_line(const char* text, bool milestone) {
+  if (stderr_is_terminal()) {
+    std::fprintf(stderr, "\r%s", text);
+  } else if (milestone) {
+    std::fprintf(stderr, "%s\n", text);
+  }
+  std::fflush(stderr);
+}
+
+void end_progress() {
+  if (stderr_is_terminal()) std::fprintf(stderr, "\n");
+}
+
 void write_text_file_atomically(const std::string& path, const std::string& text) {
   // The same directory keeps the rename on one file system, hence atomic; the process id keeps
   // two concurrent writers of one path from sharing a temporary file.

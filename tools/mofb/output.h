@@ -63,6 +63,12 @@ std::string format_number(double value);
 // crash mid-write leaves the previous file intact. Throws std::runtime_error naming the path.
 void write_text_file_atomically(const std::string& path, const std::string& text);
 
+// Live progress on stderr. On a terminal each call redraws the line in place ("\r") and
+// end_progress() moves past it. In a log file or a pipe, where "\r" would pile every redraw into
+// one line, only milestones are written, one per line, and end_progress() writes nothing.
+void progress_line(const char* text, bool milestone);
+void end_progress();
+
 // Prints rows as an aligned text table with a header line.
 void print_table(const std::vector<std::string>& header,
                  const std::vector<std::vector<std::string>>& rows);
