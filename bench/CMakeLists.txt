@@ -25,3 +25,8 @@ target_compile_options(mofb_bench_scalarised_baseline PRIVATE -Wall -Wextra)
 add_executable(mofb_bench_fb_ground_truth fb_ground_truth.cpp)
 target_link_libraries(mofb_bench_fb_ground_truth PRIVATE mofb_core)
 target_compile_options(mofb_bench_fb_ground_truth PRIVATE -Wall -Wextra)
+
+# The cost of one environment step on the rollouts' path (Environment::step and its checks).
+add_executable(mofb_bench_env_steps env_steps.cpp)
+target_link_libraries(mofb_bench_env_steps PRIVATE mofb_core)
+target_compile_options(mofb_bench_env_steps PRIVATE -Wall -Wextra)

@@ -49,14 +49,16 @@ void Environment::reset(std::uint64_t seed, double* obs) {
 }
 
 StepOutcome Environment::step(std::int64_t action, double* obs, double* reward) {
+  // The hot path of every rollout: messages are built only when a check fails.
   require(state_ != State::fresh, ErrorKind::bad_state,
-          "environment '" + spec_.name + "': step before the first reset");
+          [&] { return "environment '" + spec_.name + "': step before the first reset"; });
   require(state_ == State::running, ErrorKind::bad_state,
-          "environment '" + spec_.name + "': the episode has ended; call reset first");
-  require(action >= 0 && static_cast<std::uint64_t>(action) < spec_.num_actions,
-          ErrorKind::out_of_range,
-          "action " + std::to_string(action) + " is out of range [0, " +
-              std::to_string(spec_.num_actions) + ") for environment '" + spec_.name + "'");
+          [&] { return "environment '" + spec_.name + "': the episode has ended; call reset first"; });
+  require(action >= 0 && static_cast<std::uint64_t>(action) < spec_.num_actions, ErrorKind::out_of_range,
+          [&] {
+            return "action " + std::to_string(action) + " is out of range [0, " +
+                   std::to_string(spec_.num_actions) + ") for environment '" + spec_.name + "'";
+          });
   // A step that fails ends the episode: the environment's state is unknown.
   state_ = State::ended;
   StepOutcome outcome = do_step(static_cast<int>(action), obs, reward);

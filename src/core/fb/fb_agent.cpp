@@ -180,7 +180,7 @@ FbLossTerms FbAgent::update() {
   const FbLossTerms terms =
       loss_.compute(online_, target_, batch_, arch_.num_actions, loss_options(hp_), grads_);
   require(std::isfinite(terms.total()), ErrorKind::internal,
-          "the FB loss diverged (non-finite) at update " + std::to_string(updates_));
+          [&] { return "the FB loss diverged (non-finite) at update " + std::to_string(updates_); });
   const double decay = learning_rate_factor(hp_, updates_);
   optimizers_[0].set_learning_rate(hp_.learning_rate_f * decay);
   optimizers_[1].set_learning_rate(hp_.learning_rate_f * decay);

@@ -7,6 +7,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 namespace mofb::core {
 
@@ -35,6 +36,20 @@ class Error : public std::runtime_error {
 // Throws Error(kind, message) when `condition` is false.
 inline void require(bool condition, ErrorKind kind, const std::string& message) {
   if (!condition) throw Error(kind, message);
+}
+
+// The same for a literal: no std::string is built unless the check fails.
+inline void require(bool condition, ErrorKind kind, const char* message) {
+  if (!condition) throw Error(kind, message);
+}
+
+// The same with a message built only when the check fails, for checks on hot paths (an
+// environment step, a gradient update), where composing the message on every success would
+// cost more than the check: require(ok, kind, [&] { return "x " + std::to_string(x); }).
+template <class MakeMessage,
+          class = std::enable_if_t<std::is_invocable_r_v<std::string, MakeMessage&>>>
+inline void require(bool condition, ErrorKind kind, MakeMessage&& make_message) {
+  if (!condition) throw Error(kind, make_message());
 }
 
 }  // namespace mofb::core
