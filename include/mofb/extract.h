@@ -88,7 +88,13 @@ typedef enum mofb_job_flag {
    * quality figure is compared with (docs/RESULTS.md): the same candidates, weights and seeds
    * through a network that learned nothing. Without this bit such an agent is refused with
    * MOFB_ESTATE, because extracting before pretraining is usually a mistake. */
-  MOFB_JOB_ALLOW_UNTRAINED = 1
+  MOFB_JOB_ALLOW_UNTRAINED = 1,
+  /* Normalise the automatic Chebyshev utility (no reference point given) over every
+   * candidate's estimated return, as libmofb 1.0 did. By default (without this bit) its utopia
+   * point and scales come from the ideal and nadir of the non-dominated candidates: dominated
+   * candidates, such as policies that never reach a goal, would otherwise stretch the scales
+   * and leave points of the archive unselected at sparse weights (docs/extraction.md). */
+  MOFB_JOB_NORMALISE_OVER_ALL_CANDIDATES = 2
 } mofb_job_flag;
 
 #define MOFB_JOB_OPTIONS_INIT                                                                  \

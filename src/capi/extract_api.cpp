@@ -154,9 +154,13 @@ mofb_status mofb_job_create(mofb_job** out, const mofb_agent* agent, mofb_env* e
     require_arg(env, "env");
     mofb_job_options o = MOFB_JOB_OPTIONS_INIT;
     mofb::capi::read_versioned(o, opts, kJobOptionsSize10, "opts");
-    const mofb::core::ExtractionConfig config = config_from(o);
-    if ((o.flags & ~static_cast<std::uint64_t>(MOFB_JOB_ALLOW_UNTRAINED)) != 0) {
-      fail(MOFB_EINVAL, "opts->flags has unknown bits (" + std::to_string(o.flags) + ")");
+    mofb::core::ExtractionConfig config = config_from(o);
+    if (o.flags & MOFB_JOB_NORMALISE_OVER_ALL_CANDIDATES) {
+      config.normalisation = mofb::core::ChebyshevNormalisation::all_candidates;
+    }
+    const std::uint64_t known = MOFB_JOB_ALLOW_UNTRAINED | MOFB_JOB_NORMALISE_OVER_ALL_CANDIDATES;
+    if ((o.flags & ~known) != 0) {
+      fail(MOFB_EINVAL, "opts->flags has unknown bits (" + std::to_string(o.flags & ~known) + ")");
     }
     // An agent that never took a gradient update has random networks: extracting from it is
     // usually a mistake (before pretraining or loading), unless the caller asks for exactly

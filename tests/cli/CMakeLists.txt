@@ -61,6 +61,11 @@ mofb_cli_error_test(extract_bad_objective "objective index 7"
   extract --agent ${MOFB_CLI_CHECKPOINT} --env dst-convex --objectives 7 --quiet)
 mofb_cli_error_test(extract_bad_strategy "--strategy must be"
   extract --agent ${MOFB_CLI_CHECKPOINT} --env dst-convex --strategy nope --quiet)
+mofb_cli_error_test(extract_bad_normalisation "--normalisation must be archive or all"
+  extract --agent ${MOFB_CLI_CHECKPOINT} --env dst-convex --normalisation pareto --quiet)
+mofb_cli_test(extract_normalisation_all "dst-convex +selected"
+  extract --agent ${MOFB_CLI_CHECKPOINT} --env dst-convex --utility chebyshev --normalisation all
+  --weights 11 --pool-episodes 4 --gaussians 16 --quiet)
 # The reproduce protocol at a toy budget: its table and files (the figures are in docs/RESULTS.md).
 mofb_cli_test(reproduce_tiny "DST convex, 121 weights.*FTN-6, all 6 objectives at once"
   reproduce --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_tiny --seeds 1 --dst-steps 300 --ftn-steps 300

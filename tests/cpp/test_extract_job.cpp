@@ -160,6 +160,25 @@ TEST(ExtractionJob, CancelFromProgressAndFromAnotherThread) {
   EXPECT_EQ(job.state(), JobState::succeeded);
 }
 
+// The automatic Chebyshev utility's bounds: by default those of the non-dominated returns, so
+// that a dominated candidate (here one that reaches no treasure and wanders for 100 steps)
+// does not stretch the scales; over every return as in 1.0 on request.
+TEST(ChebyshevNormalisation, ArchiveBoundsIgnoreDominatedCandidates) {
+  const PointSet returns(2, {1.0, -1.0, 124.0, -19.0, 0.0, -100.0, 1.0, -1.0, 50.0, -30.0});
+  std::vector<double> best, worst;
+  normalisation_bounds(returns, ChebyshevNormalisation::archive, best, worst);
+  EXPECT_EQ(best, (std::vector<double>{124.0, -1.0}));
+  EXPECT_EQ(worst, (std::vector<double>{1.0, -19.0}));  // (0, -100) and (50, -30) are dominated
+  normalisation_bounds(returns, ChebyshevNormalisation::all_candidates, best, worst);
+  EXPECT_EQ(best, (std::vector<double>{124.0, -1.0}));
+  EXPECT_EQ(worst, (std::vector<double>{0.0, -100.0}));
+  // The utility resolved from archive bounds scales time by 18, not 99: a weight's direction
+  // among the non-dominated points no longer depends on how bad the worst candidate is.
+  const Utility u = Utility::chebyshev({}).resolved({124.0, -1.0}, {1.0, -19.0});
+  ASSERT_EQ(u.reference().size(), 2u);
+  EXPECT_DOUBLE_EQ(u.reference()[1], -1.0 + 0.01 * 18.0);
+}
+
 TEST(ExtractionJob, BadPreferencesAreRefused) {
   auto env = make_builtin("dst-convex", {});
   ExtractionJob job(dst_agent(), *env, small_config());

@@ -29,6 +29,18 @@ def test_pretrain_then_extract_every_layout_zero_shot():
         assert m["hypervolume"] > 0 and np.isfinite(m["igd"])
 
 
+def test_chebyshev_normalisation_by_name(dst_agent):
+    # The archive normalisation (default) never selects fewer archive points than 1.0's over
+    # every candidate on this agent; both runs see the same candidates and returns.
+    runs = {}
+    for name in ("archive", "all"):
+        r = mofb.extract(dst_agent, mofb.make("dst-concave"), weights=41, utility="chebyshev",
+                         normalisation=name, **FAST)
+        runs[name] = r
+    assert np.array_equal(runs["archive"].archive_front, runs["all"].archive_front)
+    assert runs["archive"].metrics["selected"]["recovered"] >= runs["all"].metrics["selected"]["recovered"]
+
+
 def test_result_arrays_and_dict(dst_agent):
     result = mofb.extract(dst_agent, mofb.make("dst-convex"), weights=11, **FAST)
     assert result.weights.shape == (11, 2)
@@ -136,6 +148,8 @@ def test_results_before_a_run_and_bad_preferences(dst_agent):
             job.set_utility("quadratic")
     with pytest.raises(TypeError, match="unknown extraction option 'pool'"):
         mofb.Job(dst_agent, mofb.make("dst-convex"), pool=3)
+    with pytest.raises(ValueError, match="normalisation is 'pareto'"):
+        mofb.Job(dst_agent, mofb.make("dst-convex"), normalisation="pareto")
     with pytest.raises(mofb.RangeError, match="pool_size \\+ opts->gaussian_count"):
         mofb.Job(dst_agent, mofb.make("dst-convex"), gaussians=2**31)
     with pytest.raises(mofb.InvalidArgumentError, match="observation or action space|obs_dim"):

@@ -30,6 +30,7 @@ struct ExtractOptions {
   bool quiet = false;
   bool json = false;
   bool allow_untrained = false;
+  std::string normalisation = "archive";
 };
 
 int32_t strategy_from(const std::string& name) {
@@ -98,6 +99,11 @@ void run_extract(const ExtractOptions& o) {
   mofb_job_options options = o.job;
   options.strategy = strategy_from(o.strategy);
   if (o.allow_untrained) options.flags |= MOFB_JOB_ALLOW_UNTRAINED;
+  if (o.normalisation == "all") {
+    options.flags |= MOFB_JOB_NORMALISE_OVER_ALL_CANDIDATES;
+  } else if (o.normalisation != "archive") {
+    throw std::runtime_error("--normalisation must be archive or all, not '" + o.normalisation + "'");
+  }
   const bool several_envs = o.envs.size() > 1, several_agents = o.agents.size() > 1;
   std::vector<std::vector<std::string>> rows;
   nlohmann::json summary = nlohmann::json::array();
@@ -232,6 +238,10 @@ void add_extract_command(CLI::App& app) {
   cmd->add_option("--json", o->json_path,
                   "Write the full results as JSON to FILE (FILE.AGENT.ENV.json for several agents or envs)");
   cmd->add_option("--csv", o->csv_path, "Write one row per weight as CSV to FILE");
+  cmd->add_option("--normalisation", o->normalisation,
+                  "What the automatic Chebyshev utility is normalised over: archive (the ideal and nadir of "
+                  "the non-dominated candidates) or all (every candidate's estimate, as in 1.0)")
+      ->capture_default_str();
   cmd->add_flag("--allow-untrained", o->allow_untrained,
                 "Accept an agent that took no gradient update (`mofb pretrain --steps 0`): the "
                 "untrained-network control");

@@ -55,10 +55,17 @@ def _job_options(strategy: str, options: Dict[str, Any]) -> Any:
         if name == "allow_untrained":
             if not isinstance(value, (bool, np.bool_)):
                 raise TypeError(f"allow_untrained must be a bool, not {type(value).__name__}")
-            o.flags = capi.MOFB_JOB_ALLOW_UNTRAINED if value else 0
+            if value:
+                o.flags |= capi.MOFB_JOB_ALLOW_UNTRAINED
+            continue
+        if name == "normalisation":
+            if value not in ("archive", "all"):
+                raise ValueError(f"normalisation is {value!r}, expected 'archive' or 'all'")
+            if value == "all":
+                o.flags |= capi.MOFB_JOB_NORMALISE_OVER_ALL_CANDIDATES
             continue
         if name not in _OPTION_FIELDS:
-            known = sorted(list(_OPTION_FIELDS) + ["allow_untrained"])
+            known = sorted(list(_OPTION_FIELDS) + ["allow_untrained", "normalisation"])
             raise TypeError(f"unknown extraction option {name!r}; known: {known}")
         if name in _FLOAT_OPTIONS:
             setattr(o, _OPTION_FIELDS[name], float(value))
@@ -141,6 +148,9 @@ class Job(HandleOwner):
     An agent that never trained is refused (mofb.StateError) unless allow_untrained=True: the
     untrained-network control, Agent(env, seed=s) with no training, given the same candidates,
     weights and seeds as a pretrained agent, shows what pretraining itself contributes.
+
+    normalisation="archive" (default) normalises the automatic Chebyshev utility over the ideal
+    and nadir of the non-dominated candidates; "all" over every candidate's estimate (1.0).
     """
 
     _kind = "job"

@@ -511,20 +511,28 @@ void ExtractionJob::estimate(const std::vector<std::size_t>& which, std::uint64_
 }
 
 // A Chebyshev utility without a reference point is normalised over the candidates the weights
-// choose from (Utility::resolved).
+// choose from (Utility::resolved): by default over the non-dominated ones among their distinct
+// estimates, so that dominated candidates (a policy that never reaches a treasure, a long
+// detour) do not stretch the scales and shift every weight's direction; with
+// ChebyshevNormalisation::all_candidates over all of them.
 void ExtractionJob::resolve_utility(const std::vector<std::vector<std::size_t>>& choose_from,
                                     bool prescores) {
-  std::vector<double> best(objectives_.size(), -std::numeric_limits<double>::infinity());
-  std::vector<double> worst(objectives_.size(), std::numeric_limits<double>::infinity());
+  const std::size_t dim = objectives_.size();
+  // Every weight usually chooses from the same pool: each candidate counts once.
+  std::vector<char> chosen(num_candidates(), 0);
   for (const auto& c : choose_from) {
-    for (std::size_t i : c) {
-      const std::vector<double>& r = prescores ? estimates_[i].prescore : estimates_[i].undiscounted;
-      for (std::size_t k = 0; k < objectives_.size(); ++k) {
-        best[k] = std::max(best[k], r[objectives_[k]]);
-        worst[k] = std::min(worst[k], r[objectives_[k]]);
-      }
-    }
+    for (std::size_t i : c) chosen[i] = 1;
   }
+  PointSet returns(dim);
+  std::vector<double> p(dim);
+  for (std::size_t i = 0; i < chosen.size(); ++i) {
+    if (!chosen[i]) continue;
+    const std::vector<double>& r = prescores ? estimates_[i].prescore : estimates_[i].undiscounted;
+    for (std::size_t k = 0; k < dim; ++k) p[k] = r[objectives_[k]];
+    returns.push_back(p.data());
+  }
+  std::vector<double> best, worst;
+  normalisation_bounds(returns, config_.normalisation, best, worst);
   active_utility_ = utility_.resolved(best, worst);
 }
 

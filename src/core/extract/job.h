@@ -48,6 +48,11 @@ struct ExtractionConfig {
   int threads = 1;
   double gamma = 0.99;       // discount of the returns whose hypervolume is reported
   double tolerance = 1e-4;   // per-coordinate match of a recovered reference point
+  // What the automatic Chebyshev utility is normalised over (Utility::resolved): the ideal and
+  // nadir of the non-dominated candidate estimates (default), or the best and worst value of
+  // every candidate's estimate (1.0's behaviour), which dominated candidates, such as policies
+  // that never reach a treasure, stretch.
+  ChebyshevNormalisation normalisation = ChebyshevNormalisation::archive;
 };
 
 // Quality of one front against the environment's reference front (undiscounted returns for

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
+#include "core/pareto/dominance.h"
 #include "core/util/error.h"
 
 namespace mofb::core {
@@ -34,6 +36,28 @@ Utility Utility::resolved(const std::vector<double>& best, const std::vector<dou
     u.reference_[i] = best[i] + 0.01 * u.scale_[i];
   }
   return u;
+}
+
+void normalisation_bounds(const PointSet& returns, ChebyshevNormalisation normalisation,
+                          std::vector<double>& best, std::vector<double>& worst) {
+  const std::size_t dim = returns.dim;
+  // Candidates often share returns (many latents, few distinct policies): the distinct rows
+  // keep the non-dominated filter, quadratic in its input, cheap.
+  std::vector<std::vector<double>> rows;
+  for (std::size_t i = 0; i < returns.size(); ++i) rows.emplace_back(returns.point(i), returns.point(i) + dim);
+  std::sort(rows.begin(), rows.end());
+  rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+  PointSet basis(dim);
+  for (const auto& p : rows) basis.push_back(p.data());
+  if (normalisation == ChebyshevNormalisation::archive) basis = nondominated(basis);
+  best.assign(dim, -std::numeric_limits<double>::infinity());
+  worst.assign(dim, std::numeric_limits<double>::infinity());
+  for (std::size_t j = 0; j < basis.size(); ++j) {
+    for (std::size_t k = 0; k < dim; ++k) {
+      best[k] = std::max(best[k], basis.point(j)[k]);
+      worst[k] = std::min(worst[k], basis.point(j)[k]);
+    }
+  }
 }
 
 void Utility::check(std::size_t dim) const {

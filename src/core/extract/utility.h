@@ -6,6 +6,8 @@
 #include <functional>
 #include <vector>
 
+#include "core/pareto/point_set.h"
+
 namespace mofb::core {
 
 enum class UtilityKind {
@@ -13,6 +15,17 @@ enum class UtilityKind {
   chebyshev,  // -max_i w_i |z*_i - R_i| / s_i with a reference (utopia) point z* and scales s
   callback    // the caller's function
 };
+
+// What an automatic Chebyshev utility is normalised over (ExtractionConfig::normalisation).
+enum class ChebyshevNormalisation {
+  archive,        // the ideal and nadir of the non-dominated returns (default)
+  all_candidates  // the best and worst of every return (1.0)
+};
+
+// The per-objective best and worst values that Utility::resolved normalises with, over the
+// returns (one row per candidate, duplicates allowed) by `normalisation`.
+void normalisation_bounds(const PointSet& returns, ChebyshevNormalisation normalisation,
+                          std::vector<double>& best, std::vector<double>& worst);
 
 // f(returns, weight, dim): both arrays hold dim values over the job's objectives. Must be
 // thread-safe if the job runs on several threads (it is only called from the selecting

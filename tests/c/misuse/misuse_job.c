@@ -86,9 +86,9 @@ static void options_init_and_create(void **state) {
     expect_ok(mofb_agent_create(&untrained, g_env, &ao));
     MISUSE(MISUSE_ORDER, mofb_job_create(&job, untrained, g_env, &o), MOFB_ESTATE,
            "untrained");
-    o.flags = 2; /* not a mofb_job_flag */
+    o.flags = 4; /* not a mofb_job_flag */
     MISUSE(MISUSE_VALUE, mofb_job_create(&job, untrained, g_env, &o), MOFB_EINVAL, "flags");
-    o.flags = (uint64_t)MOFB_JOB_ALLOW_UNTRAINED | 4u;
+    o.flags = (uint64_t)MOFB_JOB_ALLOW_UNTRAINED | (uint64_t)MOFB_JOB_NORMALISE_OVER_ALL_CANDIDATES | 8u;
     MISUSE(MISUSE_VALUE, mofb_job_create(&job, g_agent, g_env, &o), MOFB_EINVAL, "flags");
     o = small_options();
     mofb_agent_destroy(untrained);
