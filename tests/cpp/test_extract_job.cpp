@@ -10,6 +10,7 @@
 #include "core/env/registry.h"
 #include "core/extract/job.h"
 #include "core/pareto/weights.h"
+#include "env_architecture.h"
 
 namespace mofb::core {
 namespace {
@@ -18,15 +19,7 @@ namespace {
 const FbAgent& dst_agent() {
   static const std::unique_ptr<FbAgent> agent = [] {
     auto env = make_builtin("dst-convex", {});
-    FbArchitecture arch;
-    arch.obs_dim = 2;
-    arch.num_actions = 4;
-    arch.obs_low = env->spec().obs_low;
-    arch.obs_high = env->spec().obs_high;
-    arch.z_dim = 32;
-    arch.f_hidden = 64;
-    arch.b_hidden = 64;
-    arch.seed = 3;
+    const FbArchitecture arch = architecture_for(*env, 32, 64, /*seed=*/3);
     FbHyperparameters hp;
     hp.batch_size = 64;
     hp.random_steps = 500;

@@ -13,6 +13,7 @@
 #include "core/io/atomic_file.h"
 #include "core/util/blas_threads.h"
 #include "core/util/error.h"
+#include "env_architecture.h"
 
 namespace mofb::core {
 namespace {
@@ -21,15 +22,7 @@ namespace {
 std::unique_ptr<FbAgent> train_small_agent(std::uint64_t seed, int threads, std::uint64_t steps = 600,
                                            std::size_t width = 32, int agent_threads = 1) {
   auto env = make_builtin("dst-convex", {});
-  FbArchitecture arch;
-  arch.obs_dim = 2;
-  arch.num_actions = 4;
-  arch.obs_low = env->spec().obs_low;
-  arch.obs_high = env->spec().obs_high;
-  arch.z_dim = 16;
-  arch.f_hidden = width;
-  arch.b_hidden = width;
-  arch.seed = seed;
+  const FbArchitecture arch = architecture_for(*env, 16, width, seed);
   FbHyperparameters hp;
   hp.batch_size = width;
   hp.random_steps = 100;

@@ -15,6 +15,7 @@
 #include "core/env/registry.h"
 #include "core/fb/fb_agent.h"
 #include "core/fb/goal_reaching.h"
+#include "env_architecture.h"
 
 namespace mofb::core {
 namespace {
@@ -34,15 +35,7 @@ TEST(FbGoalReaching, SmallBudgetOnDstReachesTreasuresByShortestPathsWhereTheCont
   if (std::getenv("MOFB_TEST_QUICK") != nullptr) GTEST_SKIP() << "MOFB_TEST_QUICK is set";
   auto env = make_builtin("dst-convex", {});
   const auto& map = dynamic_cast<const DeepSeaTreasure&>(*env).map();
-  FbArchitecture arch;
-  arch.obs_dim = 2;
-  arch.num_actions = 4;
-  arch.obs_low = env->spec().obs_low;
-  arch.obs_high = env->spec().obs_high;
-  arch.z_dim = 100;
-  arch.f_hidden = 128;
-  arch.b_hidden = 128;
-  arch.seed = 2;
+  const FbArchitecture arch = architecture_for(*env, 100, 128, /*seed=*/2);
   FbHyperparameters hp;
   hp.batch_size = 128;
   hp.gamma = 0.9;

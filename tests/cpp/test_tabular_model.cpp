@@ -16,6 +16,7 @@
 #include "core/env/registry.h"
 #include "core/util/error.h"
 #include "corridor_env.h"
+#include "env_architecture.h"
 
 namespace mofb::core {
 namespace {
@@ -109,14 +110,7 @@ TEST(TabularModel, RefusesStochasticEnvironmentsAndTooManyStates) {
 TEST(FbGroundTruth, ReportOfAnUntrainedAgentIsWellFormed) {
   auto env = make_builtin("dst-convex", {});
   const TabularModel m = tabulate(*env);
-  FbArchitecture arch;
-  arch.obs_dim = 2;
-  arch.num_actions = 4;
-  arch.obs_low = env->spec().obs_low;
-  arch.obs_high = env->spec().obs_high;
-  arch.z_dim = 16;
-  arch.f_hidden = arch.b_hidden = 32;
-  FbAgent agent(arch, FbHyperparameters{}, 2);
+  FbAgent agent(architecture_for(*env, 16, 32), FbHyperparameters{}, 2);
   std::vector<std::size_t> goals;
   for (std::size_t s = 0; s < m.num_states(); ++s) {
     if (m.terminal[s]) goals.push_back(s);
