@@ -129,24 +129,18 @@ void run_ftn(const ReproduceOptions& o, std::vector<Row>& rows, nlohmann::json& 
     Job job;
     create_job(job, agent, role, "ftn-6", seed, o.pool_episodes, o.pool_size, o.gaussians, o.threads);
     Outcome pairs_total;
-    for (uint32_t i = 0; i < 6; ++i) {
-      for (uint32_t j = i + 1; j < 6; ++j) {
-        const uint32_t pair[2] = {i, j};
-        check(mofb_job_set_objectives(job.handle, pair, 2));
-        check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_EVENLY_SPACED, 61, 0));
-        const std::string name = std::to_string(i) + "," + std::to_string(j);
-        const Outcome out =
-            run_job(job, dir + "/pair_" + std::to_string(i) + std::to_string(j) + suffix + ".json");
-        pairs_total += out;
-        if (paper_pairs.count(name)) {
-          Row& row = by_pair[name];
-          row.experiment = "FTN-6 pair (" + name + "), 61 weights";
-          row.paper = paper_pairs.at(name) + " (one seed)";
-          row.per_seed[role].push_back(out);
-        }
-        log_outcome(o, "pair (" + name + ")", role, out);
+    for_each_objective_pair(job, 6, 61, [&](uint32_t i, uint32_t j) {
+      const std::string name = std::to_string(i) + "," + std::to_string(j);
+      const Outcome out = run_job(job, dir + "/pair_" + std::to_string(i) + std::to_string(j) + suffix + ".json");
+      pairs_total += out;
+      if (paper_pairs.count(name)) {
+        Row& row = by_pair[name];
+        row.experiment = "FTN-6 pair (" + name + "), 61 weights";
+        row.paper = paper_pairs.at(name) + " (one seed)";
+        row.per_seed[role].push_back(out);
       }
-    }
+      log_outcome(o, "pair (" + name + ")", role, out);
+    });
     all_pairs.per_seed[role].push_back(pairs_total);
     check(mofb_job_set_objectives(job.handle, nullptr, 0));
     check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_SIMPLEX_LATTICE, 8, 0));

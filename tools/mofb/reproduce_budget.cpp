@@ -62,14 +62,7 @@ void ftn_curves(const ReproduceOptions& o, Curves& curves) {
       Job job;
       create_job(job, agent, role, "ftn-6", seed, o.curve_pool_episodes, o.curve_pool_size, budget, o.threads);
       Outcome pairs;
-      for (uint32_t i = 0; i < 6; ++i) {
-        for (uint32_t j = i + 1; j < 6; ++j) {
-          const uint32_t pair[2] = {i, j};
-          check(mofb_job_set_objectives(job.handle, pair, 2));
-          check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_EVENLY_SPACED, 61, 0));
-          pairs += run_job(job, "");
-        }
-      }
+      for_each_objective_pair(job, 6, 61, [&](uint32_t, uint32_t) { pairs += run_job(job, ""); });
       curves.add("ftn-6, 15 pairs, 61 weights", role, budget, pairs);
       check(mofb_job_set_objectives(job.handle, nullptr, 0));
       check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_SIMPLEX_LATTICE, 8, 0));

@@ -94,6 +94,18 @@ void for_each_seed_agent(const ReproduceOptions& o, const std::vector<AgentRole>
   }
 }
 
+void for_each_objective_pair(Job& job, uint32_t num_objectives, uint32_t num_weights,
+                             const std::function<void(uint32_t i, uint32_t j)>& body) {
+  for (uint32_t i = 0; i < num_objectives; ++i) {
+    for (uint32_t j = i + 1; j < num_objectives; ++j) {
+      const uint32_t pair[2] = {i, j};
+      check(mofb_job_set_objectives(job.handle, pair, 2));
+      check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_EVENLY_SPACED, num_weights, 0));
+      body(i, j);
+    }
+  }
+}
+
 void finish_results(const ReproduceOptions& o, const std::string& stem, nlohmann::json& doc,
                     const std::string& markdown, const std::string& plot_script,
                     const std::string& plot_args, const std::string& plot_note,

@@ -62,6 +62,11 @@ void for_each_seed_agent(const ReproduceOptions& o, const std::vector<AgentRole>
                          const std::string& subdir, const std::string& env_id, int32_t encoding,
                          uint64_t steps, const SeedAgentFn& body);
 
+// For every pair i < j of the job's first `num_objectives` objectives: selects that pair and
+// `num_weights` evenly spaced weights on the job, then calls body(i, j), which runs it.
+void for_each_objective_pair(Job& job, uint32_t num_objectives, uint32_t num_weights,
+                             const std::function<void(uint32_t i, uint32_t j)>& body);
+
 // One extraction's outcome.
 struct Outcome {
   uint64_t recovered = 0, archive_recovered = 0, reference_size = 0, candidates = 0;
