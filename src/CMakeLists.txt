@@ -36,6 +36,7 @@ add_library(mofb_core OBJECT
   core/extract/candidates.cpp
   core/extract/rollouts.cpp
   core/extract/job.cpp
+  core/extract/job_search.cpp
   core/extract/report.cpp
   core/io/atomic_file.cpp
   core/io/safetensors.cpp

@@ -54,7 +54,12 @@ typedef enum mofb_candidate_strategy {
   MOFB_CANDIDATES_POOL_ONLY = 0,           /* B(o) of visited observations                */
   MOFB_CANDIDATES_POOL_PLUS_GAUSSIAN = 1,  /* ... plus gaussian_count Gaussian latents     */
   MOFB_CANDIDATES_POOL_PLUS_EMBEDDING = 2, /* ... plus z_r of each weight                  */
-  MOFB_CANDIDATES_EMBEDDING_ONLY = 3       /* z_r of each weight: plain FB reward inference */
+  MOFB_CANDIDATES_EMBEDDING_ONLY = 3,      /* z_r of each weight: plain FB reward inference */
+  /* Since 1.1: the pool and gaussian_count Gaussian latents, then an adaptive search that
+   * draws new latents around each weight's best candidates so far, generation after
+   * generation, until the run has taken search_budget environment steps (docs/extraction.md).
+   * Does not combine with subset_size or prescore_horizon. */
+  MOFB_CANDIDATES_ADAPTIVE = 4
 } mofb_candidate_strategy;
 
 typedef struct mofb_job_options {
@@ -79,6 +84,20 @@ typedef struct mofb_job_options {
                                     * (undiscounted returns); default 1e-4                     */
   /* --- since 1.1 --- */
   uint64_t flags;                  /* mofb_job_flag bits, OR-ed; default 0                     */
+  uint32_t subset_size;            /* > 0: each weight chooses from its own seeded random subset
+                                    * of this many candidates (the paper's protocol: 96, with
+                                    * the linear utility); 0 (default) = from all of them      */
+  uint32_t search_parents;         /* adaptive: best distinct candidates per weight that
+                                    * parent each generation; 0 = the default, 2               */
+  uint64_t search_budget;          /* adaptive: environment steps of the first run, pool
+                                    * included; default 100000; 0 = no search                  */
+  uint32_t search_children;        /* adaptive: new latents per parent per generation;
+                                    * 0 = the default, 8                                       */
+  uint32_t search_max_generations; /* adaptive: 0 = the default, 200                           */
+  double search_initial_step;      /* adaptive: a parent's first step, about the angle (radians)
+                                    * between parent and child; 0 = the default, 1.0           */
+  double search_min_step;          /* adaptive: a parent whose step falls below it has
+                                    * converged; 0 = the default, 0.02                         */
 } mofb_job_options;
 
 /* Bits of mofb_job_options.flags (since 1.1). */
@@ -99,7 +118,7 @@ typedef enum mofb_job_flag {
 
 #define MOFB_JOB_OPTIONS_INIT                                                                  \
   { (uint32_t)sizeof(mofb_job_options), MOFB_CANDIDATES_POOL_PLUS_GAUSSIAN, 256u, 64u, 0u, 0.2, \
-    256u, 1u, 0u, 0u, 8u, 1u, 1u, 0u, 0.99, 1e-4, 0u }
+    256u, 1u, 0u, 0u, 8u, 1u, 1u, 0u, 0.99, 1e-4, 0u, 0u, 0u, 100000u, 0u, 0u, 0.0, 0.0 }
 
 MOFB_API mofb_status mofb_job_options_init(mofb_job_options *opts, size_t struct_size);
 
@@ -160,6 +179,14 @@ typedef double MOFB_CALLBACK(mofb_utility_fn)(const double *returns, const doubl
                                               size_t num_objectives, void *user_data);
 MOFB_API mofb_status mofb_job_set_utility_fn(mofb_job *job, mofb_utility_fn fn, void *user_data);
 
+/* The adaptive strategy's search budget for the next run (since 1.1): the environment steps
+ * it may take, counted from the run's start, drawing new latents around the current weights'
+ * best candidates. The first run's budget is opts->search_budget; every successful run resets
+ * it to 0, so that a later run with new preferences selects from the cache with no environment
+ * step unless this is called again (a refinement run). MOFB_EINVAL for the other strategies;
+ * MOFB_ESTATE while the job runs. */
+MOFB_API mofb_status mofb_job_set_search_budget(mofb_job *job, uint64_t env_steps);
+
 /* The hypervolume reference point (num_objectives finite values); len 0 (ref may be NULL)
  * restores the default: the environment's (DST (0, -25), Fruit Tree 0, projected onto the
  * objectives), else just below every evaluated return. */
@@ -173,7 +200,9 @@ typedef enum mofb_job_phase {
   MOFB_PHASE_PRESCORE = 2,  /* short rollouts of every candidate (two-stage) */
   MOFB_PHASE_ESTIMATE = 3,  /* candidate rollouts                           */
   MOFB_PHASE_EVALUATE = 4,  /* fresh episodes of the selections             */
-  MOFB_PHASE_DONE = 5
+  MOFB_PHASE_DONE = 5,
+  MOFB_PHASE_SEARCH = 6     /* since 1.1: the adaptive strategy's search; done and total count
+                             * the current generation's candidates          */
 } mofb_job_phase;
 
 typedef enum mofb_job_state {

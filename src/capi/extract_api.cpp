@@ -62,6 +62,7 @@ mofb::core::ExtractionConfig config_from(const mofb_job_options& o) {
     case MOFB_CANDIDATES_POOL_PLUS_GAUSSIAN: c.strategy = mofb::core::CandidateStrategy::pool_plus_gaussian; break;
     case MOFB_CANDIDATES_POOL_PLUS_EMBEDDING: c.strategy = mofb::core::CandidateStrategy::pool_plus_embedding; break;
     case MOFB_CANDIDATES_EMBEDDING_ONLY: c.strategy = mofb::core::CandidateStrategy::embedding_only; break;
+    case MOFB_CANDIDATES_ADAPTIVE: c.strategy = mofb::core::CandidateStrategy::adaptive; break;
     default:
       fail(MOFB_EINVAL, "opts->strategy " + std::to_string(o.strategy) + " is not a mofb_candidate_strategy");
   }
@@ -101,6 +102,17 @@ mofb::core::ExtractionConfig config_from(const mofb_job_options& o) {
   c.threads = mofb::capi::thread_count(o.num_threads, "opts->num_threads");
   c.gamma = o.gamma;
   c.tolerance = o.match_tolerance;
+  c.subset_size = o.subset_size;
+  // The search's zero fields take the defaults, so that a zero-filled struct means "defaults";
+  // the core checks what the values mean (ExtractionJob's constructor).
+  require_at_most(o.search_children, kMaxCandidates, "opts->search_children");
+  require_at_most(o.search_parents, kMaxCandidates, "opts->search_parents");
+  c.search.budget = o.search_budget;
+  if (o.search_parents != 0) c.search.parents = o.search_parents;
+  if (o.search_children != 0) c.search.children = o.search_children;
+  if (o.search_max_generations != 0) c.search.max_generations = o.search_max_generations;
+  if (o.search_initial_step != 0.0) c.search.initial_step = o.search_initial_step;
+  if (o.search_min_step != 0.0) c.search.min_step = o.search_min_step;
   return c;
 }
 
@@ -276,6 +288,13 @@ mofb_status mofb_job_set_utility_fn(mofb_job* job, mofb_utility_fn fn, void* use
         [fn, user_data](const double* returns, const double* weight, std::size_t dim) {
           return fn(returns, weight, dim, user_data);
         }));
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_job_set_search_budget(mofb_job* job, uint64_t env_steps) {
+  return guarded(__func__, [&] {
+    job_ref(job).set_search_budget(env_steps);
     return MOFB_OK;
   });
 }

@@ -447,6 +447,47 @@ static void test_untrained_control(void **state) {
   mofb_env_destroy(dst);
 }
 
+/* The adaptive strategy: the first run searches until its budget, reporting the search phase;
+ * new weights then select from the cache with no environment step; a refinement run
+ * (mofb_job_set_search_budget) searches again within its own budget. */
+static int saw_search_phase(const mofb_job_progress *p, void *user_data) {
+  if (p->phase == MOFB_PHASE_SEARCH) *(int *)user_data = 1;
+  return 0;
+}
+
+static void test_adaptive_search_and_refinement(void **state) {
+  mofb_env *dst = make_env("dst-convex");
+  mofb_job_options opts = small_job_options();
+  mofb_job *job = NULL;
+  mofb_job_info info = MOFB_JOB_INFO_INIT;
+  uint64_t candidates;
+  int searched = 0;
+  (void)state;
+  opts.strategy = MOFB_CANDIDATES_ADAPTIVE;
+  opts.search_budget = 20000;
+  expect_ok(mofb_job_create(&job, g_agent, dst, &opts));
+  expect_ok(mofb_job_run(job, saw_search_phase, &searched));
+  assert_true(searched);
+  expect_ok(mofb_job_get_info(&info, job));
+  assert_true(info.last_run_env_steps >= 18000 && info.last_run_env_steps <= 21000);
+  candidates = info.num_candidates;
+  assert_true(candidates > 32 + 32);
+
+  expect_ok(mofb_job_generate_weights(job, MOFB_WEIGHTS_EVENLY_SPACED, 41, 0));
+  expect_ok(mofb_job_run(job, NULL, NULL));
+  expect_ok(mofb_job_get_info(&info, job));
+  assert_int_equal(info.last_run_env_steps, 0);
+  assert_int_equal(info.num_candidates, candidates);
+
+  expect_ok(mofb_job_set_search_budget(job, 5000));
+  expect_ok(mofb_job_run(job, NULL, NULL));
+  expect_ok(mofb_job_get_info(&info, job));
+  assert_true(info.last_run_env_steps > 0 && info.last_run_env_steps <= 6000);
+  assert_true(info.num_candidates > candidates);
+  mofb_job_destroy(job);
+  mofb_env_destroy(dst);
+}
+
 static void test_end_to_end_recovery(void **state) {
   const char *variants[3] = {"dst-convex", "dst-concave", "dst-mirrored"};
   mofb_env *train;
@@ -498,6 +539,7 @@ int main(void) {
       cmocka_unit_test(test_cancel_and_background_runs),
       cmocka_unit_test(test_export),
       cmocka_unit_test(test_untrained_control),
+      cmocka_unit_test(test_adaptive_search_and_refinement),
       cmocka_unit_test(test_end_to_end_recovery),
   };
   return cmocka_run_group_tests(tests, group_setup, group_teardown);

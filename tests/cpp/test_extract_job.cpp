@@ -10,35 +10,10 @@
 #include "core/env/registry.h"
 #include "core/extract/job.h"
 #include "core/pareto/weights.h"
-#include "env_architecture.h"
+#include "extract_fixture.h"
 
 namespace mofb::core {
 namespace {
-
-// A briefly trained DST agent, shared by the tests (training dominates their cost).
-const FbAgent& dst_agent() {
-  static const std::unique_ptr<FbAgent> agent = [] {
-    auto env = make_builtin("dst-convex", {});
-    const FbArchitecture arch = architecture_for(*env, 32, 64, /*seed=*/3);
-    FbHyperparameters hp;
-    hp.batch_size = 64;
-    hp.random_steps = 500;
-    auto a = std::make_unique<FbAgent>(arch, hp, env->spec().reward_dim);
-    a->train_online(*env, 3000, nullptr, 0);
-    return a;
-  }();
-  return *agent;
-}
-
-ExtractionConfig small_config(int threads = 1) {
-  ExtractionConfig c;
-  c.pool.pool_size = 64;
-  c.pool.episodes = 16;
-  c.gaussian_count = 64;
-  c.threads = threads;
-  c.seed = 11;
-  return c;
-}
 
 TEST(ExtractionJob, RunsAndReportsFrontsAndMetrics) {
   auto env = make_builtin("dst-convex", {});

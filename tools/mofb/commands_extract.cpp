@@ -31,15 +31,22 @@ struct ExtractOptions {
   bool json = false;
   bool allow_untrained = false;
   std::string normalisation = "archive";
+  std::string protocol = "whole-pool";
 };
+
+// The paper's protocol (docs/extraction.md): per weight a random subset of 96 candidates, 3
+// estimation episodes per candidate and 20 evaluation episodes per selection (episodes only
+// matter on a stochastic environment), with the linear utility. Options given explicitly win.
+constexpr uint32_t kPaperSubsetSize = 96, kPaperCandidateEpisodes = 3, kPaperEvalEpisodes = 20;
 
 int32_t strategy_from(const std::string& name) {
   if (name == "pool_only") return MOFB_CANDIDATES_POOL_ONLY;
   if (name == "pool_plus_gaussian") return MOFB_CANDIDATES_POOL_PLUS_GAUSSIAN;
   if (name == "pool_plus_embedding") return MOFB_CANDIDATES_POOL_PLUS_EMBEDDING;
   if (name == "embedding_only") return MOFB_CANDIDATES_EMBEDDING_ONLY;
-  throw std::runtime_error("--strategy must be pool_only, pool_plus_gaussian, pool_plus_embedding or "
-                           "embedding_only, not '" + name + "'");
+  if (name == "adaptive") return MOFB_CANDIDATES_ADAPTIVE;
+  throw std::runtime_error("--strategy must be pool_only, pool_plus_gaussian, pool_plus_embedding, "
+                           "embedding_only or adaptive, not '" + name + "'");
 }
 
 const char* phase_name(int32_t phase) {
@@ -48,6 +55,7 @@ const char* phase_name(int32_t phase) {
     case MOFB_PHASE_PRESCORE: return "prescoring";
     case MOFB_PHASE_ESTIMATE: return "candidate rollouts";
     case MOFB_PHASE_EVALUATE: return "evaluation";
+    case MOFB_PHASE_SEARCH: return "adaptive search";
     default: return "";
   }
 }
@@ -212,8 +220,27 @@ void add_extract_command(CLI::App& app) {
   cmd->add_option("--scheme", o->scheme, "Weights: auto (even for 2 objectives, else lattice), even, lattice, random")
       ->capture_default_str();
   cmd->add_option("--strategy", o->strategy,
-                  "Candidates: pool_only, pool_plus_gaussian, pool_plus_embedding, embedding_only")
+                  "Candidates: pool_only, pool_plus_gaussian, pool_plus_embedding, embedding_only, adaptive")
       ->capture_default_str();
+  cmd->add_option("--protocol", o->protocol,
+                  "Selection: whole-pool (every weight chooses from every candidate) or paper (per weight "
+                  "a random subset of --subset-size 96 candidates, --episodes 3, --eval-episodes 20)")
+      ->capture_default_str();
+  auto* subset = cmd->add_option("--subset-size", o->job.subset_size,
+                                 "Each weight chooses from its own random subset of this many candidates (0 = all)")
+      ->capture_default_str();
+  auto* episodes = cmd->add_option("--episodes", o->job.episodes_per_candidate,
+                                   "Estimation episodes per candidate (stochastic environments)")
+      ->capture_default_str();
+  cmd->add_option("--search-budget", o->job.search_budget,
+                  "adaptive: environment steps of the run, pool included (0 = no search)")
+      ->capture_default_str();
+  cmd->add_option("--search-parents", o->job.search_parents,
+                  "adaptive: best distinct candidates per weight that parent a generation (0 = 2)");
+  cmd->add_option("--search-children", o->job.search_children,
+                  "adaptive: new latents per parent per generation (0 = 8)");
+  cmd->add_option("--search-step", o->job.search_initial_step,
+                  "adaptive: first step size, about the angle in radians between parent and child (0 = 1.0)");
   cmd->add_option("--objectives", o->objectives, "Objective indices, comma-separated (default all)")->delimiter(',');
   cmd->add_option("--utility", o->utility, "linear or chebyshev")->capture_default_str();
   cmd->add_option("--chebyshev-ref", o->chebyshev_reference, "Chebyshev reference point, comma-separated")
@@ -229,7 +256,7 @@ void add_extract_command(CLI::App& app) {
   cmd->add_option("--prescore-horizon", o->job.prescore_horizon, "Two-stage: prescore horizon (0 = off)")
       ->capture_default_str();
   cmd->add_option("--top-k", o->job.top_k, "Two-stage: candidates refined per weight")->capture_default_str();
-  cmd->add_option("--eval-episodes", o->job.eval_episodes, "Fresh evaluation episodes per selection")
+  auto* eval = cmd->add_option("--eval-episodes", o->job.eval_episodes, "Fresh evaluation episodes per selection")
       ->capture_default_str();
   cmd->add_option("--gamma", o->job.gamma, "Discount of the returns behind hypervolumes")->capture_default_str();
   cmd->add_option("--seed", o->job.seed, "Seed of every random choice")->capture_default_str();
@@ -248,7 +275,16 @@ void add_extract_command(CLI::App& app) {
   cmd->add_flag("--fronts", o->show_fronts, "Also print the fronts' points (to stderr)");
   cmd->add_flag("-q,--quiet", o->quiet, "No progress line");
   cmd->add_flag("--print-json", o->json, "Print the summary as JSON instead of the table");
-  cmd->callback([o] { run_extract(*o); });
+  cmd->callback([o, subset, episodes, eval] {
+    if (o->protocol == "paper") {
+      if (subset->count() == 0) o->job.subset_size = kPaperSubsetSize;
+      if (episodes->count() == 0) o->job.episodes_per_candidate = kPaperCandidateEpisodes;
+      if (eval->count() == 0) o->job.eval_episodes = kPaperEvalEpisodes;
+    } else if (o->protocol != "whole-pool") {
+      throw std::runtime_error("--protocol must be whole-pool or paper, not '" + o->protocol + "'");
+    }
+    run_extract(*o);
+  });
 }
 
 }  // namespace mofb_cli

@@ -25,24 +25,27 @@
 namespace mofb_cli {
 namespace {
 
-// Results of one experiment row over seeds, for both agents.
+// Results of one experiment row over seeds, for both agents and every recipe of the protocol.
+using RecipeRole = std::pair<std::size_t, AgentRole>;
 struct Row {
   std::string experiment;
   std::string paper;
-  std::map<AgentRole, std::vector<Outcome>> per_seed;
+  std::map<RecipeRole, std::vector<Outcome>> per_seed;
 };
 
 struct Summary {
   double recovery_mean = 0, recovery_std = 0, archive_mean = 0, archive_std = 0;
-  double hypervolume_mean = 0, hypervolume_std = 0;
+  double hypervolume_mean = 0, hypervolume_std = 0, env_steps_mean = 0, seconds_mean = 0;
   unsigned perfect = 0;
   uint64_t points = 0;
 };
 
 Summary summarise(const std::vector<Outcome>& outcomes) {
-  std::vector<double> rec, arch, hv;
+  std::vector<double> rec, arch, hv, steps, seconds;
   Summary s;
   for (const Outcome& o : outcomes) {
+    steps.push_back(double(o.env_steps));
+    seconds.push_back(o.seconds);
     const double size = o.reference_size ? double(o.reference_size) : 1.0;
     rec.push_back(double(o.recovered) / size);
     arch.push_back(double(o.archive_recovered) / size);
@@ -53,19 +56,29 @@ Summary summarise(const std::vector<Outcome>& outcomes) {
   std::tie(s.recovery_mean, s.recovery_std) = mean_std(rec);
   std::tie(s.archive_mean, s.archive_std) = mean_std(arch);
   std::tie(s.hypervolume_mean, s.hypervolume_std) = mean_std(hv);
+  s.env_steps_mean = mean_std(steps).first;
+  s.seconds_mean = mean_std(seconds).first;
   return s;
 }
 
-nlohmann::json row_json(const Row& r) {
+nlohmann::json row_json(const Row& r, const std::vector<Recipe>& recipes) {
   nlohmann::json j = {{"experiment", r.experiment}, {"paper", r.paper}};
-  for (const auto& [role, outcomes] : r.per_seed) {
+  for (const auto& [key, outcomes] : r.per_seed) {
     nlohmann::json seeds = nlohmann::json::array();
     for (const Outcome& o : outcomes) seeds.push_back(outcome_json(o));
     const Summary s = summarise(outcomes);
-    j[role_name(role)] = {{"recovery_mean", s.recovery_mean},       {"recovery_std", s.recovery_std},
-                          {"archive_recovery_mean", s.archive_mean}, {"archive_recovery_std", s.archive_std},
-                          {"perfect_seeds", s.perfect},             {"hypervolume_mean", s.hypervolume_mean},
-                          {"hypervolume_std", s.hypervolume_std},   {"seeds", seeds}};
+    const nlohmann::json summary = {
+        {"recovery_mean", s.recovery_mean},       {"recovery_std", s.recovery_std},
+        {"archive_recovery_mean", s.archive_mean}, {"archive_recovery_std", s.archive_std},
+        {"perfect_seeds", s.perfect},             {"hypervolume_mean", s.hypervolume_mean},
+        {"hypervolume_std", s.hypervolume_std},   {"env_steps_mean", s.env_steps_mean},
+        {"seconds_mean", s.seconds_mean},         {"seeds", seeds}};
+    // One recipe: the role's summary directly (the format of whole-pool runs); several: by recipe.
+    if (recipes.size() == 1) {
+      j[role_name(key.second)] = summary;
+    } else {
+      j[role_name(key.second)][recipes[key.first].name] = summary;
+    }
   }
   return j;
 }
@@ -81,7 +94,24 @@ void log_outcome(const ReproduceOptions& o, const std::string& what, AgentRole r
         std::to_string(out.env_steps) + " env steps");
 }
 
+// The file name suffix of one extraction's JSON: the recipe (when the protocol has several, or
+// is not whole-pool) and the control.
+std::string file_suffix(const ReproduceOptions& o, const std::vector<Recipe>& recipes, std::size_t k,
+                        AgentRole role) {
+  std::string suffix;
+  if (o.protocol != "whole-pool") {
+    suffix = "_" + o.protocol;
+    if (recipes.size() > 1) suffix += recipes[k].options.strategy == MOFB_CANDIDATES_POOL_ONLY ? "_pool" : "_gaussian";
+  }
+  return suffix + (role == AgentRole::control ? "_control" : "");
+}
+
+std::string recipe_note(const std::vector<Recipe>& recipes, std::size_t k) {
+  return recipes.size() > 1 ? " (" + recipes[k].name + ")" : "";
+}
+
 void run_dst(const ReproduceOptions& o, std::vector<Row>& rows, nlohmann::json& budgets) {
+  const std::vector<Recipe> recipes = protocol_recipes(o, o.search_budget);
   const std::vector<std::pair<std::string, std::string>> variants = {
       {"dst-convex", "1.00 ± 0.00 (5/5)"}, {"dst-concave", "0.94 ± 0.05 (2/5)"}, {"dst-mirrored", "0.98 ± 0.04 (4/5)"}};
   const std::map<std::string, std::string> paper41 = {
@@ -92,19 +122,21 @@ void run_dst(const ReproduceOptions& o, std::vector<Row>& rows, nlohmann::json& 
                       [&](uint32_t seed, AgentRole role, const Agent& agent, const std::string& dir, double seconds) {
     if (role == AgentRole::pretrained) pretrain_seconds.push_back(seconds);
     for (const auto& [variant, paper] : variants) {
-      Job job;
-      create_job(job, agent, role, variant, seed, o.pool_episodes, o.pool_size, o.gaussians, o.threads);
-      for (const uint32_t count : {121u, 41u}) {
-        check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_EVENLY_SPACED, count, 0));
-        const std::string suffix = role == AgentRole::control ? "_control" : "";
-        const Outcome out =
-            run_job(job, dir + "/" + variant + "_w" + std::to_string(count) + suffix + ".json");
-        const std::string key = variant + " " + std::to_string(count);
-        Row& row = by_key[key];
-        row.experiment = "DST " + variant.substr(4) + ", " + std::to_string(count) + " weights";
-        row.paper = count == 121 ? paper : paper41.at(variant);
-        row.per_seed[role].push_back(out);
-        log_outcome(o, key + " weights", role, out);
+      for (std::size_t k = 0; k < recipes.size(); ++k) {
+        Job job;
+        create_job(job, agent, role, variant, seed, recipes[k], o.threads);
+        for (const uint32_t count : {121u, 41u}) {
+          check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_EVENLY_SPACED, count, 0));
+          const std::string suffix = file_suffix(o, recipes, k, role);
+          const Outcome out =
+              run_job(job, dir + "/" + variant + "_w" + std::to_string(count) + suffix + ".json");
+          const std::string key = variant + " " + std::to_string(count);
+          Row& row = by_key[key];
+          row.experiment = "DST " + variant.substr(4) + ", " + std::to_string(count) + " weights";
+          row.paper = count == 121 ? paper : paper41.at(variant);
+          row.per_seed[{k, role}].push_back(out);
+          log_outcome(o, key + " weights" + recipe_note(recipes, k), role, out);
+        }
       }
     }
   });
@@ -117,6 +149,7 @@ void run_dst(const ReproduceOptions& o, std::vector<Row>& rows, nlohmann::json& 
 }
 
 void run_ftn(const ReproduceOptions& o, std::vector<Row>& rows, nlohmann::json& budgets) {
+  const std::vector<Recipe> recipes = protocol_recipes(o, o.ftn_search_budget);
   const std::map<std::string, std::string> paper_pairs = {{"0,1", "7/7"}, {"4,5", "5/5"}, {"2,3", "8/10"}};
   std::map<std::string, Row> by_pair;
   Row all_pairs{"FTN-6, all 15 pairs, 61 weights (points recovered of the pairs' total)", "—", {}};
@@ -125,28 +158,32 @@ void run_ftn(const ReproduceOptions& o, std::vector<Row>& rows, nlohmann::json& 
   for_each_seed_agent(o, roles(o), "ftn6", "ftn-6", MOFB_ENCODING_ONE_HOT, o.ftn_steps,
                       [&](uint32_t seed, AgentRole role, const Agent& agent, const std::string& dir, double seconds) {
     if (role == AgentRole::pretrained) pretrain_seconds.push_back(seconds);
-    const std::string suffix = role == AgentRole::control ? "_control" : "";
-    Job job;
-    create_job(job, agent, role, "ftn-6", seed, o.pool_episodes, o.pool_size, o.gaussians, o.threads);
-    Outcome pairs_total;
-    for_each_objective_pair(job, 6, 61, [&](uint32_t i, uint32_t j) {
-      const std::string name = std::to_string(i) + "," + std::to_string(j);
-      const Outcome out = run_job(job, dir + "/pair_" + std::to_string(i) + std::to_string(j) + suffix + ".json");
-      pairs_total += out;
-      if (paper_pairs.count(name)) {
-        Row& row = by_pair[name];
-        row.experiment = "FTN-6 pair (" + name + "), 61 weights";
-        row.paper = paper_pairs.at(name) + " (one seed)";
-        row.per_seed[role].push_back(out);
-      }
-      log_outcome(o, "pair (" + name + ")", role, out);
-    });
-    all_pairs.per_seed[role].push_back(pairs_total);
-    check(mofb_job_set_objectives(job.handle, nullptr, 0));
-    check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_SIMPLEX_LATTICE, 8, 0));
-    const Outcome six = run_job(job, dir + "/all_six" + suffix + ".json");
-    all_six.per_seed[role].push_back(six);
-    log_outcome(o, "all six", role, six);
+    for (std::size_t k = 0; k < recipes.size(); ++k) {
+      const std::string suffix = file_suffix(o, recipes, k, role);
+      // The all-six job runs first on a fresh job, so that an adaptive search is spent on its
+      // weights; the pairs then select from its cache (late binding, no env steps), except
+      // under the paper's protocol, where each pair has its own subsets.
+      Job job;
+      create_job(job, agent, role, "ftn-6", seed, recipes[k], o.threads);
+      check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_SIMPLEX_LATTICE, 8, 0));
+      const Outcome six = run_job(job, dir + "/all_six" + suffix + ".json");
+      all_six.per_seed[{k, role}].push_back(six);
+      log_outcome(o, "all six" + recipe_note(recipes, k), role, six);
+      Outcome pairs_total;
+      for_each_objective_pair(job, 6, 61, [&](uint32_t i, uint32_t j) {
+        const std::string name = std::to_string(i) + "," + std::to_string(j);
+        const Outcome out = run_job(job, dir + "/pair_" + std::to_string(i) + std::to_string(j) + suffix + ".json");
+        pairs_total += out;
+        if (paper_pairs.count(name)) {
+          Row& row = by_pair[name];
+          row.experiment = "FTN-6 pair (" + name + "), 61 weights";
+          row.paper = paper_pairs.at(name) + " (one seed)";
+          row.per_seed[{k, role}].push_back(out);
+        }
+        log_outcome(o, "pair (" + name + ")" + recipe_note(recipes, k), role, out);
+      });
+      all_pairs.per_seed[{k, role}].push_back(pairs_total);
+    }
   });
   for (const char* p : {"0,1", "4,5", "2,3"}) rows.push_back(by_pair[p]);
   rows.push_back(all_pairs);
@@ -154,6 +191,51 @@ void run_ftn(const ReproduceOptions& o, std::vector<Row>& rows, nlohmann::json& 
   const auto [pm, ps] = mean_std(pretrain_seconds);
   budgets["ftn6"] = {{"pretrain_env_steps", o.ftn_steps}, {"pretrain_seconds_mean", pm}, {"pretrain_seconds_std", ps},
                      {"encoding", "one_hot"}};
+}
+
+// The results table: per role and recipe the recovery (mean ± std and perfect seeds) and the
+// hypervolume; with one recipe also the archive's recovery; with several, the better recipe
+// of each row (the paper reports the better strategy per layout); env steps and wall time.
+std::string results_table(const ReproduceOptions& o, const std::vector<Row>& rows, const std::vector<Recipe>& recipes) {
+  std::ostringstream md;
+  std::vector<AgentRole> shown = roles(o);
+  md << "| experiment | paper |";
+  std::size_t columns = 2;
+  for (const AgentRole role : shown) {
+    for (const Recipe& r : recipes) {
+      const std::string who = std::string(role_name(role)) + (recipes.size() > 1 ? ", " + r.name : "");
+      md << " " << who << " recovery (" << o.seeds << " seeds) |";
+      if (recipes.size() == 1) md << " " << who << " archive |";
+      md << " " << who << " hypervolume |";
+      columns += recipes.size() == 1 ? 3 : 2;
+    }
+    if (recipes.size() > 1) {
+      md << " " << role_name(role) << ", better |";
+      ++columns;
+    }
+  }
+  md << " env steps (mean) | seconds (mean) |\n|";
+  for (std::size_t c = 0; c < columns + 2; ++c) md << "---|";
+  md << "\n";
+  for (const Row& r : rows) {
+    md << "| " << r.experiment << " | " << r.paper << " |";
+    std::vector<double> steps, seconds;
+    for (const AgentRole role : shown) {
+      double best = -1;
+      for (std::size_t k = 0; k < recipes.size(); ++k) {
+        const Summary s = summarise(r.per_seed.at({k, role}));
+        best = std::max(best, s.recovery_mean);
+        md << " " << recovery_cell(s) << " (of " << s.points << "; " << s.perfect << "/" << o.seeds << " perfect) |";
+        if (recipes.size() == 1) md << " " << fixed(s.archive_mean, 2) << " ± " << fixed(s.archive_std, 2) << " |";
+        md << " " << fixed(s.hypervolume_mean, 2) << " |";
+        steps.push_back(s.env_steps_mean);
+        seconds.push_back(s.seconds_mean);
+      }
+      if (recipes.size() > 1) md << " " << fixed(best, 2) << " |";
+    }
+    md << " " << fixed(mean_std(steps).first, 0) << " | " << fixed(mean_std(seconds).first, 2) << " |\n";
+  }
+  return md.str();
 }
 
 void run_reproduce(const ReproduceOptions& o) {
@@ -165,39 +247,34 @@ void run_reproduce(const ReproduceOptions& o) {
   const auto total_start = std::chrono::steady_clock::now();
   std::vector<Row> rows;
   nlohmann::json budgets = nlohmann::json::object();
+  const std::vector<Recipe> recipes = protocol_recipes(o, o.search_budget);  // checks --protocol
   if (o.wants("dst")) run_dst(o, rows, budgets);
   if (o.wants("ftn")) run_ftn(o, rows, budgets);
 
+  nlohmann::json extraction = {{"protocol", o.protocol}, {"recipes", nlohmann::json::array()}};
+  for (const Recipe& r : recipes) {
+    extraction["recipes"].push_back({{"name", r.name},
+                                     {"utility", r.chebyshev ? "chebyshev (automatic utopia reference)" : "linear"},
+                                     {"pool_episodes", r.options.pool_episodes},
+                                     {"pool_size", r.options.pool_size},
+                                     {"gaussian_candidates", r.options.gaussian_count},
+                                     {"subset_size", r.options.subset_size},
+                                     {"episodes_per_candidate", r.options.episodes_per_candidate},
+                                     {"eval_episodes", r.options.eval_episodes}});
+  }
+  if (o.protocol == "adaptive") {
+    extraction["search_budget"] = {{"dst", o.search_budget}, {"ftn6", o.ftn_search_budget}};
+  }
   nlohmann::json doc = {{"library_version", mofb_version_string()},
                         {"seeds", o.seeds},
-                        {"extraction",
-                         {{"utility", "chebyshev (automatic utopia reference)"},
-                          {"pool_episodes", o.pool_episodes},
-                          {"pool_size", o.pool_size},
-                          {"gaussian_candidates", o.gaussians}}},
+                        {"extraction", extraction},
                         {"control", o.control},
                         {"budgets", budgets},
                         {"rows", nlohmann::json::array()},
                         {"wall_seconds", 0.0}};
-  std::ostringstream md;
-  md << "| experiment | paper | pretrained recovery (mean ± std, " << o.seeds
-     << " seeds) | perfect seeds | archive recovery | hypervolume (γ 0.99, mean)";
-  if (o.control) md << " | control recovery | control perfect | control archive | control hypervolume";
-  md << " |\n|---|---|---|---|---|---|" << (o.control ? "---|---|---|---|" : "") << "\n";
-  for (const Row& r : rows) {
-    doc["rows"].push_back(row_json(r));
-    const Summary p = summarise(r.per_seed.at(AgentRole::pretrained));
-    md << "| " << r.experiment << " | " << r.paper << " | " << recovery_cell(p) << " (of " << p.points << ") | "
-       << p.perfect << "/" << o.seeds << " | " << fixed(p.archive_mean, 2) << " ± " << fixed(p.archive_std, 2)
-       << " | " << fixed(p.hypervolume_mean, 2);
-    if (o.control) {
-      const Summary c = summarise(r.per_seed.at(AgentRole::control));
-      md << " | " << recovery_cell(c) << " | " << c.perfect << "/" << o.seeds << " | " << fixed(c.archive_mean, 2)
-         << " ± " << fixed(c.archive_std, 2) << " | " << fixed(c.hypervolume_mean, 2);
-    }
-    md << " |\n";
-  }
-  finish_results(o, "results", doc, md.str(), "plot_fronts.py", "'" + o.out + "'",
+  for (const Row& r : rows) doc["rows"].push_back(row_json(r, recipes));
+  const std::string stem = o.protocol == "whole-pool" ? "results" : "results_" + o.protocol;
+  finish_results(o, stem, doc, results_table(o, rows, recipes), "plot_fronts.py", "'" + o.out + "'",
                  "}, plots beside each extraction's JSON", total_start);
 }
 
@@ -227,6 +304,15 @@ void add_reproduce_command(CLI::App& app) {
   cmd->add_option("--curve-pool-episodes", o->curve_pool_episodes, "Pool rollouts of the budget curve's jobs")
       ->capture_default_str();
   cmd->add_option("--curve-pool-size", o->curve_pool_size, "Pool observations of the budget curve's jobs")
+      ->capture_default_str();
+  cmd->add_option("--protocol", o->protocol,
+                  "Extraction: whole-pool (Chebyshev over the pool and --gaussians, every weight choosing from "
+                  "every candidate), paper (per-weight random subsets of 96, linear utility, pool only and "
+                  "pool + Gaussians, the better reported) or adaptive (the adaptive search); writes "
+                  "results.{md,json}, results_paper.* or results_adaptive.*")
+      ->capture_default_str();
+  cmd->add_option("--search-budget", o->search_budget, "adaptive: env steps per DST job")->capture_default_str();
+  cmd->add_option("--ftn-search-budget", o->ftn_search_budget, "adaptive: env steps per Fruit Tree job")
       ->capture_default_str();
   cmd->add_flag("--reuse-agents", o->reuse_agents,
                 "Load each seed's checkpoints from --out when a previous run left them (same budget)");

@@ -43,7 +43,8 @@ void dst_curves(const ReproduceOptions& o, Curves& curves) {
     for (const char* variant : {"dst-convex", "dst-concave", "dst-mirrored"}) {
       for (const uint32_t budget : o.budgets) {
         Job job;
-        create_job(job, agent, role, variant, seed, o.curve_pool_episodes, o.curve_pool_size, budget, o.threads);
+        create_job(job, agent, role, variant, seed,
+                   whole_pool_recipe(o.curve_pool_episodes, o.curve_pool_size, budget), o.threads);
         for (const uint32_t count : {121u, 41u}) {
           check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_EVENLY_SPACED, count, 0));
           const Outcome out = run_job(job, "");
@@ -60,7 +61,8 @@ void ftn_curves(const ReproduceOptions& o, Curves& curves) {
                       [&](uint32_t seed, AgentRole role, const Agent& agent, const std::string&, double) {
     for (const uint32_t budget : o.budgets) {
       Job job;
-      create_job(job, agent, role, "ftn-6", seed, o.curve_pool_episodes, o.curve_pool_size, budget, o.threads);
+      create_job(job, agent, role, "ftn-6", seed,
+                 whole_pool_recipe(o.curve_pool_episodes, o.curve_pool_size, budget), o.threads);
       Outcome pairs;
       for_each_objective_pair(job, 6, 61, [&](uint32_t, uint32_t) { pairs += run_job(job, ""); });
       curves.add("ftn-6, 15 pairs, 61 weights", role, budget, pairs);

@@ -131,19 +131,48 @@ Outcome& Outcome::operator+=(const Outcome& other) {
   return *this;
 }
 
+Recipe whole_pool_recipe(uint32_t pool_episodes, uint32_t pool_size, uint32_t gaussians) {
+  Recipe r;
+  r.name = gaussians == 0 ? "pool only" : "pool + " + std::to_string(gaussians);
+  r.options.strategy = gaussians == 0 ? MOFB_CANDIDATES_POOL_ONLY : MOFB_CANDIDATES_POOL_PLUS_GAUSSIAN;
+  r.options.pool_episodes = pool_episodes;
+  r.options.pool_size = pool_size;
+  r.options.gaussian_count = gaussians;
+  return r;
+}
+
+std::vector<Recipe> protocol_recipes(const ReproduceOptions& o, uint64_t search_budget) {
+  if (o.protocol == "whole-pool") return {whole_pool_recipe(o.pool_episodes, o.pool_size, o.gaussians)};
+  if (o.protocol == "paper") {
+    std::vector<Recipe> recipes = {whole_pool_recipe(o.pool_episodes, o.pool_size, 0),
+                                   whole_pool_recipe(o.pool_episodes, o.pool_size, o.gaussians)};
+    for (Recipe& r : recipes) {
+      r.options.subset_size = 96;
+      r.options.episodes_per_candidate = 3;
+      r.options.eval_episodes = 20;
+      r.chebyshev = false;
+    }
+    return recipes;
+  }
+  if (o.protocol == "adaptive") {
+    Recipe r = whole_pool_recipe(o.curve_pool_episodes, o.curve_pool_size, 256);
+    r.name = "adaptive";
+    r.options.strategy = MOFB_CANDIDATES_ADAPTIVE;
+    r.options.search_budget = search_budget;
+    return {r};
+  }
+  throw std::runtime_error("--protocol must be whole-pool, paper or adaptive, not '" + o.protocol + "'");
+}
+
 void create_job(Job& job, const Agent& agent, AgentRole role, const std::string& env_id, uint64_t seed,
-                uint32_t pool_episodes, uint32_t pool_size, uint32_t gaussians, uint32_t threads) {
+                const Recipe& recipe, uint32_t threads) {
   Env env(env_id);
-  mofb_job_options jo = MOFB_JOB_OPTIONS_INIT;
-  jo.strategy = gaussians == 0 ? MOFB_CANDIDATES_POOL_ONLY : MOFB_CANDIDATES_POOL_PLUS_GAUSSIAN;
-  jo.pool_episodes = pool_episodes;
-  jo.pool_size = pool_size;
-  jo.gaussian_count = gaussians;
+  mofb_job_options jo = recipe.options;
   jo.seed = seed;
   jo.num_threads = threads;
   if (role == AgentRole::control) jo.flags |= MOFB_JOB_ALLOW_UNTRAINED;
   check(mofb_job_create(&job.handle, agent.handle, env.get(), &jo));
-  check(mofb_job_set_utility(job.handle, MOFB_UTILITY_CHEBYSHEV, nullptr, 0));
+  if (recipe.chebyshev) check(mofb_job_set_utility(job.handle, MOFB_UTILITY_CHEBYSHEV, nullptr, 0));
 }
 
 Outcome run_job(Job& job, const std::string& export_path) {

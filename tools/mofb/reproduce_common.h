@@ -32,6 +32,11 @@ struct ReproduceOptions {
   uint32_t curve_pool_episodes = 128;  // the budget curve's pool: small on purpose
   uint32_t curve_pool_size = 256;
   bool reuse_agents = false;  // load a seed's checkpoint from --out when it is there
+  // How rows extract: whole-pool (Chebyshev over the pool and `gaussians` Gaussians), paper
+  // (per-weight subsets of 96, linear, pool only and pool + Gaussians) or adaptive.
+  std::string protocol = "whole-pool";
+  uint64_t search_budget = 100000;     // adaptive: env steps per DST job
+  uint64_t ftn_search_budget = 10000;  // adaptive: env steps per Fruit Tree job
   bool quiet = false;
   bool plots = true;
 
@@ -75,10 +80,27 @@ struct Outcome {
   Outcome& operator+=(const Outcome& other);  // sums (objective pairs of one job)
 };
 
-// A job of `agent` on env_id with the candidate budget (gaussians = 0: the pool alone) and
-// the automatic Chebyshev utility; the control's agent is allowed untrained.
+// How a job extracts: its options (pool, candidates, selection, episodes) and its utility. The
+// seed, the threads and the control's flag are set per job by create_job.
+struct Recipe {
+  std::string name;  // a column label
+  mofb_job_options options = MOFB_JOB_OPTIONS_INIT;
+  bool chebyshev = true;  // the automatic Chebyshev utility, else the linear one
+};
+
+// Whole-pool Chebyshev selection over the pool and `gaussians` Gaussian latents (0: the pool
+// alone).
+Recipe whole_pool_recipe(uint32_t pool_episodes, uint32_t pool_size, uint32_t gaussians);
+
+// The recipes of o.protocol for a job whose adaptive search may take `search_budget` steps:
+// whole-pool: one; paper: pool only and pool + o.gaussians, each with per-weight subsets of
+// 96 candidates, 3 estimation and 20 evaluation episodes and the linear utility; adaptive: the
+// curve's small pool, 256 Gaussians and the search.
+std::vector<Recipe> protocol_recipes(const ReproduceOptions& o, uint64_t search_budget);
+
+// A job of `agent` on env_id by `recipe`; the control's agent is allowed untrained.
 void create_job(Job& job, const Agent& agent, AgentRole role, const std::string& env_id, uint64_t seed,
-                uint32_t pool_episodes, uint32_t pool_size, uint32_t gaussians, uint32_t threads);
+                const Recipe& recipe, uint32_t threads);
 
 // Runs the job's current preferences; writes its JSON to export_path unless empty.
 Outcome run_job(Job& job, const std::string& export_path);

@@ -99,6 +99,21 @@ std::vector<double> gaussian_latents(std::size_t count, std::size_t d, std::uint
   return z;
 }
 
+void perturbed_latent(const double* parent, std::size_t d, double step, RandomStream& stream,
+                      double* child) {
+  const double radius = std::sqrt(static_cast<double>(d));
+  double norm = 0.0;
+  while (norm == 0.0) {
+    norm = 0.0;
+    for (std::size_t c = 0; c < d; ++c) {
+      child[c] = parent[c] / radius + step * stream.normal() / radius;
+      norm += child[c] * child[c];
+    }
+    norm = std::sqrt(norm);
+  }
+  for (std::size_t c = 0; c < d; ++c) child[c] *= radius / norm;
+}
+
 std::vector<double> embed_transitions(const FbAgent& agent, const PoolData& pool) {
   const std::size_t n = pool.obs_dim == 0 ? 0 : pool.next_obs.size() / pool.obs_dim;
   std::vector<double> z(n * agent.z_dim());

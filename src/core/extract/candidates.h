@@ -9,6 +9,7 @@
 
 #include "core/env/environment.h"
 #include "core/fb/fb_agent.h"
+#include "core/util/random.h"
 
 namespace mofb::core {
 
@@ -16,7 +17,8 @@ enum class CandidateStrategy {
   pool_only,            // B(o) for visited observations o
   pool_plus_gaussian,   // ... plus normalised Gaussian latents
   pool_plus_embedding,  // ... plus z_r for each weight
-  embedding_only        // z_r for each weight: plain FB reward inference (the baseline)
+  embedding_only,       // z_r for each weight: plain FB reward inference (the baseline)
+  adaptive              // pool plus Gaussian latents, then a search around each weight's best
 };
 
 struct PoolSpec {
@@ -47,6 +49,12 @@ std::vector<double> pool_latents(const FbAgent& agent, const PoolData& pool, con
 
 // `count` latents sqrt(d) g / |g|, g ~ N(0, I), from the stream (seed, Gaussian candidates).
 std::vector<double> gaussian_latents(std::size_t count, std::size_t d, std::uint64_t seed);
+
+// A latent near `parent` (both d values on the sphere of radius sqrt(d)): the direction of
+// parent/sqrt(d) + step * g/sqrt(d), g ~ N(0, I) from `stream`, scaled back to radius sqrt(d).
+// `step` is roughly the angle (in radians) between parent and child.
+void perturbed_latent(const double* parent, std::size_t d, double step, RandomStream& stream,
+                      double* child);
 
 // B(s') of every pool transition (transitions x d), computed once and kept by a job so that
 // reward embeddings of new weights cost no environment steps.

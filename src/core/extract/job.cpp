@@ -10,6 +10,7 @@
 #include "core/pareto/hypervolume.h"
 #include "core/pareto/indicators.h"
 #include "core/pareto/weights.h"
+#include "core/util/random.h"
 
 namespace mofb::core {
 namespace {
@@ -29,12 +30,6 @@ PointSet default_weights(std::size_t dim) {
   if (dim == 1) return PointSet(1, {1.0});
   if (dim == 2) return evenly_spaced_weights(11);
   return simplex_lattice(dim, 4);
-}
-
-std::vector<double> project(const std::vector<double>& returns, const std::vector<std::size_t>& objectives) {
-  std::vector<double> out(objectives.size());
-  for (std::size_t k = 0; k < objectives.size(); ++k) out[k] = returns[objectives[k]];
-  return out;
 }
 
 }  // namespace
@@ -63,6 +58,30 @@ ExtractionJob::ExtractionJob(const FbAgent& agent, Environment& env, const Extra
   config_.pool.horizon = horizon_;
   config_.pool.seed = config_.seed;
   if (env_->deterministic()) config_.episodes_per_candidate = 1;
+  // The search's settings are checked whatever the strategy, so that a bad value never passes
+  // silently; only the adaptive strategy uses them.
+  const AdaptiveSearchSpec& a = config_.search;
+  require(a.parents >= 1 && a.children >= 1, ErrorKind::out_of_range,
+          "the adaptive search needs at least one parent per weight (search_parents) and one "
+          "child per parent (search_children)");
+  require(std::isfinite(a.initial_step) && std::isfinite(a.min_step) && a.min_step > 0.0 &&
+              a.initial_step >= a.min_step,
+          ErrorKind::invalid_argument,
+          "the adaptive search's step sizes (search_initial_step " + std::to_string(a.initial_step) +
+              ", search_min_step " + std::to_string(a.min_step) +
+              ") must be finite with 0 < min_step <= initial_step");
+  require(std::isfinite(a.grow) && a.grow >= 1.0 && std::isfinite(a.shrink) && a.shrink > 0.0 &&
+              a.shrink < 1.0,
+          ErrorKind::invalid_argument,
+          "the adaptive search's step factors must be grow >= 1 and 0 < shrink < 1");
+  if (config_.strategy == CandidateStrategy::adaptive) {
+    require(config_.subset_size == 0, ErrorKind::invalid_argument,
+            "subset_size (the paper's per-weight subsets) does not combine with the adaptive "
+            "strategy, which searches around every weight's best candidates");
+    require(config_.prescore_horizon == 0, ErrorKind::invalid_argument,
+            "prescore_horizon (two-stage estimation) does not combine with the adaptive strategy");
+    search_budget_ = a.budget;
+  }
   set_objectives({});
 }
 
@@ -132,6 +151,13 @@ void ExtractionJob::set_hv_reference(std::vector<double> reference) {
     require(std::isfinite(v), ErrorKind::invalid_argument, "the hypervolume reference point must be finite");
   }
   hv_reference_ = std::move(reference);
+}
+
+void ExtractionJob::set_search_budget(std::uint64_t env_steps) {
+  require_not_running("set_search_budget");
+  require(config_.strategy == CandidateStrategy::adaptive, ErrorKind::invalid_argument,
+          "a search budget needs the adaptive strategy");
+  search_budget_ = env_steps;
 }
 
 JobProgress ExtractionJob::progress() const {
@@ -230,6 +256,7 @@ void ExtractionJob::execute(const ProgressFn& progress) {
     const bool uses_pool = config_.strategy != CandidateStrategy::embedding_only;
     const bool uses_embedding = config_.strategy == CandidateStrategy::pool_plus_embedding ||
                                 config_.strategy == CandidateStrategy::embedding_only;
+    const bool adaptive = config_.strategy == CandidateStrategy::adaptive;
 
     // (i) Candidates: built once, on the first run.
     if (!pool_built_) {
@@ -242,7 +269,7 @@ void ExtractionJob::execute(const ProgressFn& progress) {
         add_candidates(pool_latents(agent_, pool_, config_.pool));
         num_pool_candidates_ = num_candidates();
       }
-      if (config_.strategy == CandidateStrategy::pool_plus_gaussian) {
+      if (config_.strategy == CandidateStrategy::pool_plus_gaussian || adaptive) {
         add_candidates(gaussian_latents(config_.gaussian_count, d, config_.seed));
       }
       pool_built_ = true;
@@ -250,18 +277,9 @@ void ExtractionJob::execute(const ProgressFn& progress) {
     }
     const std::size_t base = uses_pool ? num_candidates() - embedding_candidate_.size() : 0;
     std::vector<std::size_t> embedding_of(weights_.size(), kNone);
-    if (uses_embedding) ensure_embedding_candidates(embedding_of, steps);
+    if (uses_embedding) ensure_embedding_candidates(embedding_of);
 
-    // The candidates each weight chooses from.
     const std::size_t num_weights = weights_.size();
-    auto candidates_of = [&](std::size_t w) {
-      std::vector<std::size_t> c;
-      if (uses_pool) {
-        for (std::size_t i = 0; i < base; ++i) c.push_back(i);
-      }
-      if (embedding_of[w] != kNone) c.push_back(embedding_of[w]);
-      return c;
-    };
     for (std::size_t w = 0; w < num_weights; ++w) {
       require(uses_pool || embedding_of[w] != kNone, ErrorKind::bad_state,
               "weight " + std::to_string(w) + " has no candidate: its weighted reward is zero on "
@@ -270,7 +288,7 @@ void ExtractionJob::execute(const ProgressFn& progress) {
     require(num_candidates() > 0, ErrorKind::bad_state, "the candidate pool is empty");
 
     // (ii) Estimates, optionally two-stage.
-    std::vector<std::vector<std::size_t>> choose_from(num_weights);
+    std::vector<std::vector<std::size_t>> choose_from = candidate_lists(base, embedding_of);
     if (config_.prescore_horizon > 0 && config_.prescore_horizon < horizon_) {
       std::vector<std::size_t> need;
       for (std::size_t i = 0; i < num_candidates(); ++i) {
@@ -281,7 +299,7 @@ void ExtractionJob::execute(const ProgressFn& progress) {
       for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
       resolve_utility({all}, /*prescores=*/true);
       for (std::size_t w = 0; w < num_weights; ++w) {
-        std::vector<std::size_t> c = candidates_of(w);
+        const std::vector<std::size_t> c = std::move(choose_from[w]);
         std::vector<double> score(c.size());
         for (std::size_t k = 0; k < c.size(); ++k) score[k] = utility_of(estimates_[c[k]].prescore, w);
         std::vector<std::size_t> order(c.size());
@@ -291,11 +309,10 @@ void ExtractionJob::execute(const ProgressFn& progress) {
                           [&](std::size_t a, std::size_t b) {
                             return score[a] > score[b] || (score[a] == score[b] && c[a] < c[b]);
                           });
+        choose_from[w].clear();
         for (std::size_t k = 0; k < keep; ++k) choose_from[w].push_back(c[order[k]]);
         std::sort(choose_from[w].begin(), choose_from[w].end());
       }
-    } else {
-      for (std::size_t w = 0; w < num_weights; ++w) choose_from[w] = candidates_of(w);
     }
     {
       std::vector<bool> wanted(num_candidates(), false);
@@ -309,24 +326,19 @@ void ExtractionJob::execute(const ProgressFn& progress) {
       estimate(need, horizon_, false, steps, progress, JobPhase::estimate, start);
     }
 
+    // The adaptive search adds candidates around the weights' best; every weight then chooses
+    // from all of them.
+    if (adaptive && search_budget_ > steps) {
+      search(steps, progress, start);
+      choose_from = candidate_lists(num_candidates(), embedding_of);
+    }
+
     resolve_utility(choose_from, /*prescores=*/false);
 
-    // Selection: the best estimated utility; ties go to the lower candidate index.
     Results r;
     r.weights = weights_;
     r.objectives = objectives_;
-    for (std::size_t w = 0; w < num_weights; ++w) {
-      std::size_t best = kNone;
-      double best_value = -std::numeric_limits<double>::infinity();
-      for (std::size_t i : choose_from[w]) {
-        const double value = utility_of(estimates_[i].undiscounted, w);
-        if (best == kNone || value > best_value) {
-          best = i;
-          best_value = value;
-        }
-      }
-      r.selected.push_back(best);
-    }
+    r.selected = select(choose_from);
 
     // (iii) Evaluation with fresh episodes. On a deterministic environment a fresh episode of a
     // greedy policy repeats its estimate exactly, so the estimate is reused.
@@ -402,6 +414,7 @@ void ExtractionJob::execute(const ProgressFn& progress) {
     results_.env_steps = steps;
     results_.seconds = now_seconds() - start;
     has_results_ = true;
+    search_budget_ = 0;
     {
       const std::lock_guard<std::mutex> lock(mutex_);
       progress_.phase = JobPhase::done;
@@ -443,7 +456,7 @@ std::size_t ExtractionJob::add_candidates(const std::vector<double>& z) {
   return first;
 }
 
-void ExtractionJob::ensure_embedding_candidates(std::vector<std::size_t>& per_weight, std::uint64_t&) {
+void ExtractionJob::ensure_embedding_candidates(std::vector<std::size_t>& per_weight) {
   const std::size_t d = agent_.z_dim();
   std::vector<double> z(d);
   for (std::size_t w = 0; w < weights_.size(); ++w) {
@@ -459,6 +472,83 @@ void ExtractionJob::ensure_embedding_candidates(std::vector<std::size_t>& per_we
     per_weight[w] = add_candidates(z);
     embedding_candidate_.emplace(std::move(key), per_weight[w]);
   }
+}
+
+std::vector<std::vector<std::size_t>> ExtractionJob::candidate_lists(
+    std::size_t base, const std::vector<std::size_t>& embedding_of) const {
+  const bool uses_pool = config_.strategy != CandidateStrategy::embedding_only;
+  std::vector<std::vector<std::size_t>> lists(weights_.size());
+  for (std::size_t w = 0; w < weights_.size(); ++w) {
+    std::vector<std::size_t>& c = lists[w];
+    if (uses_pool) {
+      c.resize(base);
+      for (std::size_t i = 0; i < base; ++i) c[i] = i;
+    }
+    if (embedding_of[w] != kNone) c.push_back(embedding_of[w]);
+    if (config_.subset_size == 0 || c.size() <= config_.subset_size) continue;
+    // A partial Fisher-Yates shuffle: the first subset_size entries become a uniform subset.
+    RandomStream stream(config_.seed, kPurposeSelectionSubset, w);
+    for (std::size_t k = 0; k < config_.subset_size; ++k) {
+      std::swap(c[k], c[k + stream.below(c.size() - k)]);
+    }
+    c.resize(config_.subset_size);
+    std::sort(c.begin(), c.end());
+  }
+  return lists;
+}
+
+std::vector<std::size_t> ExtractionJob::select(
+    const std::vector<std::vector<std::size_t>>& choose_from) const {
+  // Near ties: utilities within this fraction of the best (or of 1, if the best is smaller)
+  // are ties, so that rounding in a utility's arithmetic does not pick a dominated candidate.
+  constexpr double kTieTolerance = 1e-9;
+  const std::size_t dim = objectives_.size();
+  // The archive's non-dominated returns, built on the first tie.
+  bool have_front = false;
+  PointSet front(dim);
+  auto nondominated_candidate = [&](std::size_t i) {
+    if (!have_front) {
+      PointSet all(dim);
+      for (std::size_t c = 0; c < num_candidates(); ++c) {
+        if (estimates_[c].full) all.push_back(project(estimates_[c].undiscounted, objectives_).data());
+      }
+      front = nondominated(all);
+      have_front = true;
+    }
+    const std::vector<double> p = project(estimates_[i].undiscounted, objectives_);
+    for (std::size_t f = 0; f < front.size(); ++f) {
+      if (dominates(front.point(f), p.data(), dim)) return false;
+    }
+    return true;
+  };
+  std::vector<std::size_t> selected;
+  std::vector<double> value;
+  for (std::size_t w = 0; w < choose_from.size(); ++w) {
+    const std::vector<std::size_t>& c = choose_from[w];
+    value.resize(c.size());
+    double best_value = -std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < c.size(); ++k) {
+      value[k] = utility_of(estimates_[c[k]].undiscounted, w);
+      best_value = std::max(best_value, value[k]);
+    }
+    const double tie = best_value - kTieTolerance * std::max(1.0, std::abs(best_value));
+    std::size_t best = kNone, ties = 0;
+    for (std::size_t k = 0; k < c.size(); ++k) {
+      if (value[k] < tie) continue;
+      if (best == kNone) best = c[k];
+      ++ties;
+    }
+    if (ties > 1) {
+      for (std::size_t k = 0; k < c.size(); ++k) {
+        if (value[k] >= tie && nondominated_candidate(c[k])) {
+          best = c[k];
+          break;
+        }
+      }
+    }
+    selected.push_back(best);
+  }
+  return selected;
 }
 
 RolloutReturns ExtractionJob::roll_out(const std::vector<std::size_t>& which, std::size_t episodes,

@@ -35,6 +35,25 @@
 
 namespace mofb::core {
 
+// The adaptive strategy's search (docs/extraction.md): after the pool and Gaussian candidates
+// are estimated, generations of new latents are drawn around each weight's best candidates so
+// far and rolled out, until the run has taken `budget` environment steps. Each weight's
+// parents are its `parents` best candidates with distinct returns; each parent gets
+// `children` perturbed latents (perturbed_latent) at its own step size, which starts at
+// `initial_step`, grows by `grow` after a generation in which one of its children improved
+// the utility of a weight it was a parent for, and shrinks by `shrink` otherwise; a parent
+// whose step falls below `min_step` has converged and is passed over.
+struct AdaptiveSearchSpec {
+  std::uint64_t budget = 100000;  // environment steps of the first run, pool included
+  std::size_t parents = 2;
+  std::size_t children = 8;
+  double initial_step = 1.0;
+  double min_step = 0.02;
+  double grow = 1.5;
+  double shrink = 0.6;
+  std::size_t max_generations = 200;
+};
+
 struct ExtractionConfig {
   CandidateStrategy strategy = CandidateStrategy::pool_plus_gaussian;
   PoolSpec pool;                       // its horizon and seed are taken from below
@@ -53,6 +72,12 @@ struct ExtractionConfig {
   // every candidate's estimate (1.0's behaviour), which dominated candidates, such as policies
   // that never reach a treasure, stretch.
   ChebyshevNormalisation normalisation = ChebyshevNormalisation::archive;
+  // > 0: each weight chooses from its own seeded random subset of this many candidates (all of
+  // them if there are fewer), drawn from (seed, weight index): the paper's protocol, with a
+  // subset of 96 and the linear utility. Only candidates in some subset are rolled out.
+  // 0 = every weight chooses from every candidate.
+  std::size_t subset_size = 0;
+  AdaptiveSearchSpec search;  // the adaptive strategy's search (ignored by the others)
 };
 
 // Quality of one front against the environment's reference front (undiscounted returns for
@@ -69,7 +94,8 @@ struct FrontMetrics {
   double sparsity = 0.0;
 };
 
-enum class JobPhase { idle, pool, prescore, estimate, evaluate, done };
+// The values are those of the C API's mofb_job_phase (search was added after done).
+enum class JobPhase { idle, pool, prescore, estimate, evaluate, done, search };
 
 struct JobProgress {
   JobPhase phase = JobPhase::idle;
@@ -110,6 +136,13 @@ class ExtractionJob {
   // num_objectives() values, or empty for the default (the environment's, else the
   // coordinate-wise minimum of all evaluated returns minus 1).
   void set_hv_reference(std::vector<double> reference);
+  // The adaptive strategy: the environment steps the next run may take, counted from the
+  // run's start (pool included), searching around its weights. The first run's budget is
+  // config().search.budget; every successful run resets it to 0, so that a later run with new
+  // preferences selects from the cache with no environment step unless a budget is set
+  // again (a refinement run). Error(invalid_argument) for the other strategies.
+  void set_search_budget(std::uint64_t env_steps);
+  std::uint64_t search_budget() const { return search_budget_; }
 
   // --- Running ---
   // progress (optional) is called on the running thread; returning false cancels.
@@ -151,6 +184,8 @@ class ExtractionJob {
   }
   std::size_t num_pool_candidates() const { return num_pool_candidates_; }
   std::uint64_t total_env_steps() const { return total_env_steps_; }
+  // Adaptive search generations over the job's life.
+  std::size_t search_generations() const { return search_generations_; }
 
  private:
   struct Estimate {
@@ -182,6 +217,9 @@ class ExtractionJob {
   std::map<std::vector<double>, std::size_t> embedding_candidate_;  // (objectives, weight) -> index
   std::uint64_t total_env_steps_ = 0;
   std::size_t num_pool_candidates_ = 0;
+  std::vector<double> search_step_;  // per candidate: its step size as a search parent
+  std::uint64_t search_budget_ = 0;
+  std::size_t search_generations_ = 0;
 
   // Run state.
   std::atomic<JobState> state_{JobState::idle};
@@ -199,13 +237,23 @@ class ExtractionJob {
   void report(const ProgressFn& progress, JobPhase phase, std::size_t done, std::size_t total,
               std::uint64_t steps, double seconds);
   std::size_t add_candidates(const std::vector<double>& z);
-  void ensure_embedding_candidates(std::vector<std::size_t>& per_weight, std::uint64_t& steps);
+  void ensure_embedding_candidates(std::vector<std::size_t>& per_weight);
   // Rolls out the candidates `which` and adds their env steps to `steps` and the lifetime count.
   RolloutReturns roll_out(const std::vector<std::size_t>& which, std::size_t episodes,
                           std::uint64_t horizon, std::uint64_t seeds,
                           const RolloutProgressFn& progress, std::uint64_t& steps);
   void estimate(const std::vector<std::size_t>& which, std::uint64_t horizon, bool prescore,
                 std::uint64_t& steps, const ProgressFn& progress, JobPhase phase, double start);
+  // The adaptive search (job_search.cpp): adds and estimates candidates until the run has
+  // taken search_budget_ steps.
+  void search(std::uint64_t& steps, const ProgressFn& progress, double start);
+  // The candidates each weight chooses from (per-weight subsets when config().subset_size).
+  std::vector<std::vector<std::size_t>> candidate_lists(std::size_t base,
+                                                        const std::vector<std::size_t>& embedding_of) const;
+  // Per weight, the index in `choose_from` of the best utility; exact and near ties (within
+  // kTieTolerance of the best, relative) go to a candidate that no estimated candidate
+  // dominates over the objectives, then to the lower index.
+  std::vector<std::size_t> select(const std::vector<std::vector<std::size_t>>& choose_from) const;
   void resolve_utility(const std::vector<std::vector<std::size_t>>& choose_from, bool prescores);
   double utility_of(const std::vector<double>& returns, std::size_t weight) const;
   FrontMetrics metrics(const PointSet& front, const PointSet& discounted) const;

@@ -4,7 +4,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-
 namespace mofb::core {
 namespace {
 
@@ -40,6 +39,7 @@ const char* strategy_name(CandidateStrategy s) {
     case CandidateStrategy::pool_plus_gaussian: return "pool_plus_gaussian";
     case CandidateStrategy::pool_plus_embedding: return "pool_plus_embedding";
     case CandidateStrategy::embedding_only: return "embedding_only";
+    case CandidateStrategy::adaptive: return "adaptive";
   }
   return "?";
 }
@@ -83,7 +83,15 @@ std::string results_to_json(const ExtractionJob& job, const std::string& library
         {"gamma", c.gamma},
         {"match_tolerance", c.tolerance},
         {"chebyshev_normalisation",
-         c.normalisation == ChebyshevNormalisation::archive ? "archive" : "all_candidates"}}},
+         c.normalisation == ChebyshevNormalisation::archive ? "archive" : "all_candidates"},
+        {"subset_size", c.subset_size},
+        {"search",
+         {{"budget", c.search.budget},
+          {"parents", c.search.parents},
+          {"children", c.search.children},
+          {"initial_step", c.search.initial_step},
+          {"min_step", c.search.min_step},
+          {"generations", job.search_generations()}}}}},
       {"objectives", r.objectives},
       {"weights", rows(r.weights.values, r.weights.dim)},
       {"selections", selections},

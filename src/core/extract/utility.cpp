@@ -97,4 +97,10 @@ double Utility::operator()(const double* returns, const double* weight, std::siz
   throw Error(ErrorKind::internal, "unknown utility kind");
 }
 
+std::vector<double> project(const std::vector<double>& returns, const std::vector<std::size_t>& objectives) {
+  std::vector<double> out(objectives.size());
+  for (std::size_t k = 0; k < objectives.size(); ++k) out[k] = returns[objectives[k]];
+  return out;
+}
+
 }  // namespace mofb::core

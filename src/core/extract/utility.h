@@ -22,6 +22,10 @@ enum class ChebyshevNormalisation {
   all_candidates  // the best and worst of every return (1.0)
 };
 
+// returns[objectives[k]] for each k: a return over every reward component, seen over the
+// objectives a job scores.
+std::vector<double> project(const std::vector<double>& returns, const std::vector<std::size_t>& objectives);
+
 // The per-objective best and worst values that Utility::resolved normalises with, over the
 // returns (one row per candidate, duplicates allowed) by `normalisation`.
 void normalisation_bounds(const PointSet& returns, ChebyshevNormalisation normalisation,

@@ -67,6 +67,8 @@ enum RandomPurpose : std::uint64_t {
   kPurposePoolRollout = 6,     // index: pool rollout episode
   kPurposeGaussianCandidate = 7,  // index: 0
   kPurposeEpisodeSeed = 8,     // index: 0 estimation, 1 evaluation, 2 prescoring
+  kPurposeSelectionSubset = 9,  // index: weight (the paper's per-weight candidate subsets)
+  kPurposeAdaptiveSearch = 10,  // index: search generation
 };
 
 }  // namespace mofb::core

@@ -102,7 +102,7 @@ static void options_init_and_create(void **state) {
   } while (0)
   BAD_OPTION(MISUSE_VERSION, struct_size, 0u, MOFB_EVERSION, "struct_size");
   BAD_OPTION(MISUSE_VERSION, struct_size, 4u, MOFB_EVERSION, "struct_size");
-  BAD_OPTION(MISUSE_VALUE, strategy, 4, MOFB_EINVAL, "strategy");
+  BAD_OPTION(MISUSE_VALUE, strategy, 5, MOFB_EINVAL, "strategy");
   BAD_OPTION(MISUSE_VALUE, strategy, -1, MOFB_EINVAL, "strategy");
   BAD_OPTION(MISUSE_LENGTH, pool_size, 0u, MOFB_ERANGE, "pool_size is 0");
   BAD_OPTION(MISUSE_LENGTH, pool_size, 0xFFFFFFFFu, MOFB_ERANGE, "above the limit");
@@ -131,6 +131,21 @@ static void options_init_and_create(void **state) {
   BAD_OPTION(MISUSE_NUMBER, match_tolerance, NAN, MOFB_EINVAL, "match_tolerance");
   BAD_OPTION(MISUSE_NUMBER, match_tolerance, INFINITY, MOFB_EINVAL, "match_tolerance");
   BAD_OPTION(MISUSE_NUMBER, num_threads, 1025u, MOFB_ERANGE, "num_threads");
+  /* The 1.1 fields: the search's settings are checked whatever the strategy. */
+  BAD_OPTION(MISUSE_NUMBER, search_initial_step, NAN, MOFB_EINVAL, "search_initial_step");
+  BAD_OPTION(MISUSE_NUMBER, search_min_step, INFINITY, MOFB_EINVAL, "search_min_step");
+  BAD_OPTION(MISUSE_NUMBER, search_min_step, -0.5, MOFB_EINVAL, "search_min_step");
+  BAD_OPTION(MISUSE_NUMBER, search_min_step, 3.0, MOFB_EINVAL, "min_step <= initial_step");
+  BAD_OPTION(MISUSE_LENGTH, search_children, 0xFFFFFFFFu, MOFB_ERANGE, "search_children");
+  BAD_OPTION(MISUSE_LENGTH, search_parents, 0xFFFFFFFFu, MOFB_ERANGE, "search_parents");
+  o = small_options();
+  o.strategy = MOFB_CANDIDATES_ADAPTIVE;
+  o.subset_size = 96;
+  MISUSE(MISUSE_VALUE, mofb_job_create(&job, g_agent, g_env, &o), MOFB_EINVAL, "subset_size");
+  o.subset_size = 0;
+  o.prescore_horizon = 5;
+  MISUSE(MISUSE_VALUE, mofb_job_create(&job, g_agent, g_env, &o), MOFB_EINVAL,
+         "prescore_horizon");
 #undef BAD_OPTION
   assert_null(job);
   mofb_env_destroy(ftn);
@@ -206,6 +221,8 @@ static void preferences(void **state) {
   MISUSE(MISUSE_NULL, mofb_job_set_utility_fn(NULL, NULL, NULL), MOFB_EINVAL, "job is NULL");
   MISUSE(MISUSE_NULL, mofb_job_set_utility_fn(job, NULL, NULL), MOFB_EINVAL, "fn is NULL");
 
+  MISUSE(MISUSE_NULL, mofb_job_set_search_budget(NULL, 1000), MOFB_EINVAL, "job is NULL");
+  MISUSE(MISUSE_VALUE, mofb_job_set_search_budget(job, 1000), MOFB_EINVAL, "adaptive strategy");
   MISUSE(MISUSE_NULL, mofb_job_set_hv_reference(NULL, ref, 2), MOFB_EINVAL, "job is NULL");
   MISUSE(MISUSE_NULL, mofb_job_set_hv_reference(job, NULL, 2), MOFB_EINVAL, "ref is NULL");
   MISUSE(MISUSE_LENGTH, mofb_job_set_hv_reference(job, ref, 1), MOFB_ERANGE, "len is 1");
@@ -400,6 +417,7 @@ static void while_running(void **state) {
   MISUSE(MISUSE_ORDER, mofb_job_set_utility_fn(job, linear_utility, NULL), MOFB_ESTATE,
          "running");
   MISUSE(MISUSE_ORDER, mofb_job_set_hv_reference(job, ref, 2), MOFB_ESTATE, "running");
+  MISUSE(MISUSE_ORDER, mofb_job_set_search_budget(job, 1000), MOFB_ESTATE, "running");
   MISUSE(MISUSE_ORDER, mofb_job_get_objectives(out_objectives, 2, job), MOFB_ESTATE, "running");
   MISUSE(MISUSE_ORDER, mofb_job_get_weights(values, 22, job), MOFB_ESTATE, "running");
   MISUSE(MISUSE_ORDER, mofb_job_get_selection(NULL, 0, NULL, 0, NULL, 0, job), MOFB_ESTATE,
