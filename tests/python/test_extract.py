@@ -41,6 +41,43 @@ def test_chebyshev_normalisation_by_name(dst_agent):
     assert runs["archive"].metrics["selected"]["recovered"] >= runs["all"].metrics["selected"]["recovered"]
 
 
+def test_paper_protocol_and_subsets(dst_agent):
+    env = mofb.make("dst-concave")
+    many = dict(pool_episodes=16, gaussians=4096)
+    whole = mofb.extract(dst_agent, env, weights=41, **many)
+    paper = mofb.extract(dst_agent, env, weights=41, protocol="paper", **many)
+    # Each weight chooses from 96 of the candidates: fewer rollouts, never a better linear value.
+    assert paper.info["env_steps"] < whole.info["env_steps"]
+    values = lambda r: (r.weights * r.estimated).sum(axis=1)
+    assert np.all(values(paper) <= values(whole) + 1e-9)
+    again = mofb.extract(dst_agent, env, weights=41, protocol="paper", subset_size=96, **many)
+    assert np.array_equal(again.latents, paper.latents)
+    with pytest.raises(ValueError, match="protocol"):
+        mofb.Job(dst_agent, env, protocol="papers")
+
+
+def test_adaptive_search_budget_and_refinement(dst_agent):
+    env = mofb.make("dst-convex")
+    phases = set()
+    with mofb.Job(dst_agent, env, strategy="adaptive", search_budget=40000, pool_episodes=16,
+                  gaussians=64) as job:
+        job.generate_weights(21)
+        first = job.run(progress=lambda p: phases.add(p["phase"]))
+        assert mofb.capi.MOFB_PHASE_SEARCH in phases
+        assert 36000 <= first.info["env_steps"] <= 41000
+        job.generate_weights(41)
+        assert job.run().info["env_steps"] == 0  # late binding: selected from the cache
+        job.set_search_budget(4000)
+        refined = job.run()
+        assert 0 < refined.info["env_steps"] <= 5000
+        assert refined.info["num_candidates"] > first.info["num_candidates"]
+    with mofb.Job(dst_agent, env, **FAST) as plain:
+        with pytest.raises(mofb.InvalidArgumentError, match="adaptive"):
+            plain.set_search_budget(1000)
+    with pytest.raises(mofb.InvalidArgumentError, match="subset_size"):
+        mofb.Job(dst_agent, env, strategy="adaptive", protocol="paper")
+
+
 def test_result_arrays_and_dict(dst_agent):
     result = mofb.extract(dst_agent, mofb.make("dst-convex"), weights=11, **FAST)
     assert result.weights.shape == (11, 2)

@@ -19,13 +19,15 @@ from .env import Env
 STRATEGIES = {"pool": capi.MOFB_CANDIDATES_POOL_ONLY,
               "pool+gaussian": capi.MOFB_CANDIDATES_POOL_PLUS_GAUSSIAN,
               "pool+embedding": capi.MOFB_CANDIDATES_POOL_PLUS_EMBEDDING,
-              "embedding": capi.MOFB_CANDIDATES_EMBEDDING_ONLY}
+              "embedding": capi.MOFB_CANDIDATES_EMBEDDING_ONLY,
+              "adaptive": capi.MOFB_CANDIDATES_ADAPTIVE}
 WEIGHT_SCHEMES = {"even": capi.MOFB_WEIGHTS_EVENLY_SPACED,
                   "lattice": capi.MOFB_WEIGHTS_SIMPLEX_LATTICE,
                   "random": capi.MOFB_WEIGHTS_RANDOM}
 PHASES = {capi.MOFB_PHASE_IDLE: "idle", capi.MOFB_PHASE_POOL: "pool",
           capi.MOFB_PHASE_PRESCORE: "prescore", capi.MOFB_PHASE_ESTIMATE: "estimate",
-          capi.MOFB_PHASE_EVALUATE: "evaluate", capi.MOFB_PHASE_DONE: "done"}
+          capi.MOFB_PHASE_EVALUATE: "evaluate", capi.MOFB_PHASE_DONE: "done",
+          capi.MOFB_PHASE_SEARCH: "search"}
 STATES = {capi.MOFB_JOB_IDLE: "idle", capi.MOFB_JOB_RUNNING: "running",
           capi.MOFB_JOB_SUCCEEDED: "succeeded", capi.MOFB_JOB_FAILED: "failed",
           capi.MOFB_JOB_CANCELED: "canceled"}
@@ -41,9 +43,16 @@ _OPTION_FIELDS = {
     "episodes_per_candidate": "episodes_per_candidate", "horizon": "horizon",
     "prescore_horizon": "prescore_horizon", "top_k": "top_k", "eval_episodes": "eval_episodes",
     "threads": "num_threads", "seed": "seed", "gamma": "gamma",
-    "match_tolerance": "match_tolerance",
+    "match_tolerance": "match_tolerance", "subset_size": "subset_size",
+    "search_budget": "search_budget", "search_parents": "search_parents",
+    "search_children": "search_children", "search_max_generations": "search_max_generations",
+    "search_initial_step": "search_initial_step", "search_min_step": "search_min_step",
 }
-_FLOAT_OPTIONS = {"pool_epsilon", "gamma", "match_tolerance"}
+_FLOAT_OPTIONS = {"pool_epsilon", "gamma", "match_tolerance", "search_initial_step", "search_min_step"}
+_WIDE_OPTIONS = {"horizon", "prescore_horizon", "seed", "search_budget"}  # uint64_t fields
+# The paper's protocol (docs/extraction.md): per weight a random subset of 96 candidates, 3
+# estimation and 20 evaluation episodes; options given explicitly win.
+_PAPER_PROTOCOL = {"subset_size": 96, "episodes_per_candidate": 3, "eval_episodes": 20}
 
 
 def _job_options(strategy: str, options: Dict[str, Any]) -> Any:
@@ -51,6 +60,11 @@ def _job_options(strategy: str, options: Dict[str, Any]) -> Any:
         raise ValueError(f"strategy is {strategy!r}, expected one of {sorted(STRATEGIES)}")
     o = capi.mofb_job_options()
     o.strategy = STRATEGIES[strategy]
+    protocol = options.pop("protocol", "whole-pool")
+    if protocol == "paper":
+        options = {**_PAPER_PROTOCOL, **options}
+    elif protocol != "whole-pool":
+        raise ValueError(f"protocol is {protocol!r}, expected 'whole-pool' or 'paper'")
     for name, value in options.items():
         if name == "allow_untrained":
             if not isinstance(value, (bool, np.bool_)):
@@ -65,12 +79,12 @@ def _job_options(strategy: str, options: Dict[str, Any]) -> Any:
                 o.flags |= capi.MOFB_JOB_NORMALISE_OVER_ALL_CANDIDATES
             continue
         if name not in _OPTION_FIELDS:
-            known = sorted(list(_OPTION_FIELDS) + ["allow_untrained", "normalisation"])
+            known = sorted(list(_OPTION_FIELDS) + ["allow_untrained", "normalisation", "protocol"])
             raise TypeError(f"unknown extraction option {name!r}; known: {known}")
         if name in _FLOAT_OPTIONS:
             setattr(o, _OPTION_FIELDS[name], float(value))
         else:
-            bits = 64 if name in ("horizon", "prescore_horizon", "seed") else 32
+            bits = 64 if name in _WIDE_OPTIONS else 32
             v = _arrays.count(value, name)
             if v >= 1 << bits:
                 raise ValueError(f"{name} is {v}, above the limit {(1 << bits) - 1}")
@@ -151,6 +165,12 @@ class Job(HandleOwner):
 
     normalisation="archive" (default) normalises the automatic Chebyshev utility over the ideal
     and nadir of the non-dominated candidates; "all" over every candidate's estimate (1.0).
+
+    protocol="paper" selects as the paper does: each weight from its own seeded random subset of
+    96 candidates (subset_size), with 3 estimation and 20 evaluation episodes; pair it with the
+    linear utility (the default). strategy="adaptive" searches around each weight's best
+    candidates until the first run has taken search_budget environment steps (default 100000);
+    later runs select from the cache unless set_search_budget() asks for a refinement.
     """
 
     _kind = "job"
@@ -222,6 +242,14 @@ class Job(HandleOwner):
         ref = None if reference is None else _arrays.floats(reference, "reference", (None,))
         capi.mofb_job_set_utility(self._live(), kinds[utility], ref)
         self._utility_fn = None
+
+    def set_search_budget(self, env_steps: int) -> None:
+        """strategy="adaptive": the environment steps the next run may take searching around
+        the current weights (a refinement run); every successful run resets it to 0."""
+        steps = _arrays.count(env_steps, "env_steps")
+        if steps >= 1 << 64:
+            raise ValueError(f"env_steps is {steps}, above the limit {(1 << 64) - 1}")
+        capi.mofb_job_set_search_budget(self._live(), steps)
 
     def set_hv_reference(self, reference: Optional[Sequence[float]]) -> None:
         """The hypervolume reference point (None = the environment's default)."""
