@@ -30,3 +30,7 @@ target_compile_options(mofb_bench_fb_ground_truth PRIVATE -Wall -Wextra)
 add_executable(mofb_bench_env_steps env_steps.cpp)
 target_link_libraries(mofb_bench_env_steps PRIVATE mofb_core)
 target_compile_options(mofb_bench_env_steps PRIVATE -Wall -Wextra)
+
+add_executable(mofb_bench_rollouts rollouts.cpp)
+target_link_libraries(mofb_bench_rollouts PRIVATE mofb_core)
+target_compile_options(mofb_bench_rollouts PRIVATE -Wall -Wextra)

@@ -15,9 +15,17 @@ constexpr std::size_t kChunksPerWave = 8;
 
 }  // namespace
 
+std::size_t chunk_size_for(std::size_t count) {
+  return std::clamp<std::size_t>((count + 7) / 8, 32, 256);
+}
+
 RolloutEngine::RolloutEngine(const FbAgent& agent, Environment& prototype, int threads,
-                             const std::atomic<bool>* cancel)
-    : agent_(agent), prototype_(prototype), threads_(threads < 1 ? 1 : threads), cancel_(cancel) {
+                             const std::atomic<bool>* cancel, std::size_t chunk_size)
+    : agent_(agent),
+      prototype_(prototype),
+      threads_(threads < 1 ? 1 : threads),
+      cancel_(cancel),
+      chunk_size_(chunk_size) {
   try {
     (void)prototype_.clone();
   } catch (const Error& e) {
@@ -102,7 +110,7 @@ RolloutReturns RolloutEngine::evaluate(const double* z, std::size_t count, const
   RandomStream seeds(spec.seed, kPurposeEpisodeSeed, spec.seed_purpose_index);
   for (auto& s : episode_seeds) s = seeds.next_u64();
 
-  const std::size_t per_chunk = clonable_ ? kCandidatesPerChunk : 1;
+  const std::size_t per_chunk = !clonable_ ? 1 : chunk_size_ != 0 ? chunk_size_ : chunk_size_for(count);
   const std::size_t chunks = (count + per_chunk - 1) / per_chunk;
   std::vector<std::uint64_t> chunk_steps(chunks, 0);
   const ScopedParallelism parallel(clonable_ ? threads_ : 1);

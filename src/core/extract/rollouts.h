@@ -1,9 +1,9 @@
 // Batched rollouts of many frozen policies pi_z at once: the hot path of extraction.
 //
-// Candidates are cut into fixed chunks of kCandidatesPerChunk. A chunk steps one environment
-// copy per candidate in lockstep and asks the agent for all of its greedy actions in one
-// batched forward pass. Chunks run on the job's threads (util/parallel.h); their composition
-// depends only on the candidate list, so the returns are bit-identical for any thread count.
+// Candidates are cut into chunks. A chunk steps one environment copy per candidate in lockstep
+// and asks the agent for all of its greedy actions in one batched forward pass. Chunks run on
+// the job's threads (util/parallel.h); their size and composition depend only on the
+// candidate list, so the returns are bit-identical for any thread count.
 // Every candidate's episode e starts from the same reset seed (common random numbers), which
 // makes comparisons between candidates less noisy on stochastic environments.
 #pragma once
@@ -19,7 +19,11 @@
 
 namespace mofb::core {
 
-constexpr std::size_t kCandidatesPerChunk = 32;
+// The chunk size for `count` candidates: ceil(count / 8) within [32, 256]. Larger chunks keep
+// the batched products large as episodes end (on DST with the default architecture, 1 thread:
+// 107k env steps/s at 32, 160k at 256, 165k at 512; bench/rollouts.cpp), and at least 8 chunks,
+// when there are 256 candidates or more, keep up to 8 threads busy.
+std::size_t chunk_size_for(std::size_t count);
 
 struct RolloutSpec {
   std::size_t episodes = 1;     // per candidate; 1 suffices on a deterministic environment
@@ -47,8 +51,11 @@ class RolloutEngine {
   // `prototype` is cloned once per candidate of a chunk; if it cannot be cloned, candidates
   // run one after another on `prototype` itself (then on one thread). `cancel`, if given, is
   // polled between steps.
+  // `chunk_size` candidates step in lockstep (one batched forward per step); 0 = by
+  // chunk_size_for(count). Results can depend on it through the float rounding of the batched
+  // products, never on the thread count.
   RolloutEngine(const FbAgent& agent, Environment& prototype, int threads,
-                const std::atomic<bool>* cancel);
+                const std::atomic<bool>* cancel, std::size_t chunk_size = 0);
 
   // Runs the greedy policy of each latent (z: count x d, row-major).
   RolloutReturns evaluate(const double* z, std::size_t count, const RolloutSpec& spec,
@@ -61,6 +68,7 @@ class RolloutEngine {
   Environment& prototype_;
   int threads_;
   const std::atomic<bool>* cancel_;
+  std::size_t chunk_size_;
   bool clonable_ = true;
 
   void run_chunk(const double* z, std::size_t first, std::size_t count, const RolloutSpec& spec,
