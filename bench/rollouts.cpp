@@ -26,6 +26,8 @@
 
 #include "core/env/registry.h"
 #include "core/extract/candidates.h"
+#include "core/extract/job.h"
+#include "core/pareto/weights.h"
 #include "core/extract/rollouts.h"
 #include "core/fb/checkpoint.h"
 #include "core/fb/fb_agent.h"
@@ -167,6 +169,40 @@ int main(int argc, char** argv) {
                   rate, rate / threads, best);
       std::printf("RESULT rollouts chunk=%zu threads=%d env_steps=%llu env_steps_per_s=%.0f seconds=%.4f\n",
                   chunk, threads, static_cast<unsigned long long>(steps), rate, best);
+    }
+
+    // (3) Re-weighting from the cache.
+    std::printf("\n(3) re-weighting from the cache, %d thread%s\n", threads, threads == 1 ? "" : "s");
+    for (const bool adaptive : {false, true}) {
+      ExtractionConfig config;
+      config.threads = threads;
+      if (adaptive) {
+        config.strategy = CandidateStrategy::adaptive;
+        config.pool.episodes = 128;
+        config.pool.pool_size = 256;
+      } else {
+        config.pool.episodes = 512;
+        config.pool.pool_size = 1000;
+        config.gaussian_count = 16384;
+      }
+      ExtractionJob job(*agent, *env, config);
+      job.set_utility(Utility::chebyshev({}));
+      job.set_weights(evenly_spaced_weights(121));
+      job.run(nullptr);
+      std::vector<double> ms;
+      for (int rep = 0; rep < 9; ++rep) {
+        job.set_weights(random_weights(121, 2, static_cast<std::uint64_t>(rep)));
+        const double start = now();
+        job.run(nullptr);
+        ms.push_back(1e3 * (now() - start));
+        if (job.results().env_steps != 0) throw std::runtime_error("a re-selection took env steps");
+      }
+      std::sort(ms.begin(), ms.end());
+      const char* name = adaptive ? "adaptive" : "pool+16384";
+      std::printf("  %-12s %6zu candidates: 121 weights re-selected in %.2f ms (median of 9)\n", name,
+                  job.num_candidates(), ms[4]);
+      std::printf("RESULT reweight strategy=%s candidates=%zu weights=121 ms=%.3f\n", name, job.num_candidates(),
+                  ms[4]);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "mofb_bench_rollouts: %s\n", e.what());

@@ -288,7 +288,7 @@ void ExtractionJob::execute(const ProgressFn& progress) {
     require(num_candidates() > 0, ErrorKind::bad_state, "the candidate pool is empty");
 
     // (ii) Estimates, optionally two-stage.
-    std::vector<std::vector<std::size_t>> choose_from = candidate_lists(base, embedding_of);
+    CandidateLists choose_from = candidate_lists(base, embedding_of);
     if (config_.prescore_horizon > 0 && config_.prescore_horizon < horizon_) {
       std::vector<std::size_t> need;
       for (std::size_t i = 0; i < num_candidates(); ++i) {
@@ -298,8 +298,9 @@ void ExtractionJob::execute(const ProgressFn& progress) {
       std::vector<std::size_t> all(num_candidates());
       for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
       resolve_utility({all}, /*prescores=*/true);
+      std::vector<std::vector<std::size_t>> top(num_weights);
       for (std::size_t w = 0; w < num_weights; ++w) {
-        const std::vector<std::size_t> c = std::move(choose_from[w]);
+        const std::vector<std::size_t>& c = choose_from.of(w);
         std::vector<double> score(c.size());
         for (std::size_t k = 0; k < c.size(); ++k) score[k] = utility_of(estimates_[c[k]].prescore, w);
         std::vector<std::size_t> order(c.size());
@@ -309,14 +310,15 @@ void ExtractionJob::execute(const ProgressFn& progress) {
                           [&](std::size_t a, std::size_t b) {
                             return score[a] > score[b] || (score[a] == score[b] && c[a] < c[b]);
                           });
-        choose_from[w].clear();
-        for (std::size_t k = 0; k < keep; ++k) choose_from[w].push_back(c[order[k]]);
-        std::sort(choose_from[w].begin(), choose_from[w].end());
+        for (std::size_t k = 0; k < keep; ++k) top[w].push_back(c[order[k]]);
+        std::sort(top[w].begin(), top[w].end());
       }
+      choose_from.shared = false;
+      choose_from.lists = std::move(top);
     }
     {
       std::vector<bool> wanted(num_candidates(), false);
-      for (const auto& c : choose_from) {
+      for (const auto& c : choose_from.lists) {
         for (std::size_t i : c) wanted[i] = true;
       }
       std::vector<std::size_t> need;
@@ -333,7 +335,10 @@ void ExtractionJob::execute(const ProgressFn& progress) {
       choose_from = candidate_lists(num_candidates(), embedding_of);
     }
 
-    resolve_utility(choose_from, /*prescores=*/false);
+    // Candidates with equal returns are interchangeable for every weight: a shared list is
+    // reduced to one candidate per distinct return (the lowest index, as the tie rule picks).
+    if (choose_from.shared) choose_from.lists[0] = distinct_candidates(choose_from.lists[0].size());
+    resolve_utility(choose_from.lists, /*prescores=*/false);
 
     Results r;
     r.weights = weights_;
@@ -381,7 +386,13 @@ void ExtractionJob::execute(const ProgressFn& progress) {
       selected_discounted.push_back(project(e.eval_discounted, objectives_).data());
     }
     PointSet archive_all(objectives_.size()), archive_discounted(objectives_.size());
-    for (std::size_t i = 0; i < num_candidates(); ++i) {
+    // With a shared list every candidate is estimated, and its distinct returns are the archive's.
+    std::vector<std::size_t> every;
+    if (!choose_from.shared) {
+      every.resize(num_candidates());
+      for (std::size_t i = 0; i < every.size(); ++i) every[i] = i;
+    }
+    for (std::size_t i : choose_from.shared ? choose_from.lists[0] : every) {
       if (!estimates_[i].full) continue;
       archive_all.push_back(project(estimates_[i].undiscounted, objectives_).data());
       archive_discounted.push_back(project(estimates_[i].discounted, objectives_).data());
@@ -474,16 +485,26 @@ void ExtractionJob::ensure_embedding_candidates(std::vector<std::size_t>& per_we
   }
 }
 
-std::vector<std::vector<std::size_t>> ExtractionJob::candidate_lists(
+ExtractionJob::CandidateLists ExtractionJob::candidate_lists(
     std::size_t base, const std::vector<std::size_t>& embedding_of) const {
   const bool uses_pool = config_.strategy != CandidateStrategy::embedding_only;
-  std::vector<std::vector<std::size_t>> lists(weights_.size());
+  CandidateLists out;
+  std::vector<std::size_t> all;
+  if (uses_pool) {
+    all.resize(base);
+    for (std::size_t i = 0; i < base; ++i) all[i] = i;
+  }
+  const bool per_weight_embedding =
+      std::any_of(embedding_of.begin(), embedding_of.end(), [](std::size_t i) { return i != kNone; });
+  if (!per_weight_embedding && (config_.subset_size == 0 || all.size() <= config_.subset_size)) {
+    out.shared = true;
+    out.lists.push_back(std::move(all));
+    return out;
+  }
+  out.lists.resize(weights_.size());
   for (std::size_t w = 0; w < weights_.size(); ++w) {
-    std::vector<std::size_t>& c = lists[w];
-    if (uses_pool) {
-      c.resize(base);
-      for (std::size_t i = 0; i < base; ++i) c[i] = i;
-    }
+    std::vector<std::size_t>& c = out.lists[w];
+    c = all;
     if (embedding_of[w] != kNone) c.push_back(embedding_of[w]);
     if (config_.subset_size == 0 || c.size() <= config_.subset_size) continue;
     // A partial Fisher-Yates shuffle: the first subset_size entries become a uniform subset.
@@ -494,11 +515,44 @@ std::vector<std::vector<std::size_t>> ExtractionJob::candidate_lists(
     c.resize(config_.subset_size);
     std::sort(c.begin(), c.end());
   }
-  return lists;
+  return out;
 }
 
-std::vector<std::size_t> ExtractionJob::select(
-    const std::vector<std::vector<std::size_t>>& choose_from) const {
+const std::vector<std::size_t>& ExtractionJob::distinct_candidates(std::size_t n) {
+  DistinctCache& cache = distinct_cache_;
+  if (cache.objectives == objectives_ && cache.candidates == n) return cache.representatives;
+  const std::size_t dim = objectives_.size();
+  auto value = [&](std::size_t i, std::size_t k) {
+    return k < dim ? estimates_[i].undiscounted[objectives_[k]] : estimates_[i].discounted[objectives_[k - dim]];
+  };
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (estimates_[i].full) order.push_back(i);
+  }
+  auto same = [&](std::size_t a, std::size_t b) {
+    for (std::size_t k = 0; k < 2 * dim; ++k) {
+      if (value(a, k) != value(b, k)) return false;
+    }
+    return true;
+  };
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    for (std::size_t k = 0; k < 2 * dim; ++k) {
+      const double x = value(a, k), y = value(b, k);
+      if (x != y) return x < y;
+    }
+    return a < b;  // the lowest index first within a group
+  });
+  cache.representatives.clear();
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    if (k == 0 || !same(order[k - 1], order[k])) cache.representatives.push_back(order[k]);
+  }
+  std::sort(cache.representatives.begin(), cache.representatives.end());
+  cache.objectives = objectives_;
+  cache.candidates = n;
+  return cache.representatives;
+}
+
+std::vector<std::size_t> ExtractionJob::select(const CandidateLists& choose_from) const {
   // Near ties: utilities within this fraction of the best (or of 1, if the best is smaller)
   // are ties, so that rounding in a utility's arithmetic does not pick a dominated candidate.
   constexpr double kTieTolerance = 1e-9;
@@ -523,8 +577,8 @@ std::vector<std::size_t> ExtractionJob::select(
   };
   std::vector<std::size_t> selected;
   std::vector<double> value;
-  for (std::size_t w = 0; w < choose_from.size(); ++w) {
-    const std::vector<std::size_t>& c = choose_from[w];
+  for (std::size_t w = 0; w < weights_.size(); ++w) {
+    const std::vector<std::size_t>& c = choose_from.of(w);
     value.resize(c.size());
     double best_value = -std::numeric_limits<double>::infinity();
     for (std::size_t k = 0; k < c.size(); ++k) {

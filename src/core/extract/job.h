@@ -218,6 +218,11 @@ class ExtractionJob {
   std::uint64_t total_env_steps_ = 0;
   std::size_t num_pool_candidates_ = 0;
   std::vector<double> search_step_;  // per candidate: its step size as a search parent
+  struct DistinctCache {
+    std::vector<std::size_t> objectives;
+    std::size_t candidates = 0;
+    std::vector<std::size_t> representatives;
+  } distinct_cache_;
   std::uint64_t search_budget_ = 0;
   std::size_t search_generations_ = 0;
 
@@ -247,13 +252,22 @@ class ExtractionJob {
   // The adaptive search (job_search.cpp): adds and estimates candidates until the run has
   // taken search_budget_ steps.
   void search(std::uint64_t& steps, const ProgressFn& progress, double start);
-  // The candidates each weight chooses from (per-weight subsets when config().subset_size).
-  std::vector<std::vector<std::size_t>> candidate_lists(std::size_t base,
-                                                        const std::vector<std::size_t>& embedding_of) const;
-  // Per weight, the index in `choose_from` of the best utility; exact and near ties (within
-  // kTieTolerance of the best, relative) go to a candidate that no estimated candidate
-  // dominates over the objectives, then to the lower index.
-  std::vector<std::size_t> select(const std::vector<std::vector<std::size_t>>& choose_from) const;
+  // The candidates each weight chooses from: one list shared by every weight (the candidates
+  // 0 .. n-1), or one per weight (subsets, reward embeddings, two-stage top k).
+  struct CandidateLists {
+    bool shared = false;
+    std::vector<std::vector<std::size_t>> lists;
+    const std::vector<std::size_t>& of(std::size_t w) const { return lists[shared ? 0 : w]; }
+  };
+  CandidateLists candidate_lists(std::size_t base, const std::vector<std::size_t>& embedding_of) const;
+  // The lowest-index candidate of each distinct pair of estimated returns (undiscounted and
+  // discounted, over the objectives) among the candidates 0 .. n-1, ascending; cached between
+  // runs, so that re-weighting a large cache costs in proportion to its distinct returns.
+  const std::vector<std::size_t>& distinct_candidates(std::size_t n);
+  // Per weight, the candidate of the best utility; exact and near ties (within kTieTolerance of
+  // the best, relative) go to a candidate that no estimated candidate dominates over the
+  // objectives, then to the lower index.
+  std::vector<std::size_t> select(const CandidateLists& choose_from) const;
   void resolve_utility(const std::vector<std::vector<std::size_t>>& choose_from, bool prescores);
   double utility_of(const std::vector<double>& returns, std::size_t weight) const;
   FrontMetrics metrics(const PointSet& front, const PointSet& discounted) const;
