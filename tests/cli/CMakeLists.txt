@@ -66,6 +66,18 @@ mofb_cli_error_test(extract_bad_normalisation "--normalisation must be archive o
 mofb_cli_test(extract_normalisation_all "dst-convex +selected"
   extract --agent ${MOFB_CLI_CHECKPOINT} --env dst-convex --utility chebyshev --normalisation all
   --weights 11 --pool-episodes 4 --gaussians 16 --quiet)
+mofb_cli_test(extract_adaptive "dst-convex +selected"
+  extract --agent ${MOFB_CLI_CHECKPOINT} --env dst-convex --strategy adaptive --search-budget 3000
+  --utility chebyshev --weights 11 --pool-episodes 4 --gaussians 8 --quiet)
+set_tests_properties(cli_extract_adaptive PROPERTIES DEPENDS cli_pretrain)
+mofb_cli_test(extract_paper_protocol "dst-convex +selected"
+  extract --agent ${MOFB_CLI_CHECKPOINT} --env dst-convex --protocol paper --weights 11
+  --pool-episodes 4 --gaussians 200 --quiet)
+set_tests_properties(cli_extract_paper_protocol PROPERTIES DEPENDS cli_pretrain)
+mofb_cli_error_test(extract_bad_protocol "--protocol must be whole-pool or paper"
+  extract --agent ${MOFB_CLI_CHECKPOINT} --env dst-convex --protocol fast --quiet)
+mofb_cli_error_test(extract_adaptive_with_subsets "subset_size .* does not combine with the adaptive"
+  extract --agent ${MOFB_CLI_CHECKPOINT} --env dst-convex --strategy adaptive --protocol paper --quiet)
 # The reproduce protocol at a toy budget: its table and files (the figures are in docs/RESULTS.md).
 mofb_cli_test(reproduce_tiny "DST convex, 121 weights.*FTN-6, all 6 objectives at once"
   reproduce --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_tiny --seeds 1 --dst-steps 300 --ftn-steps 300
@@ -73,3 +85,12 @@ mofb_cli_test(reproduce_tiny "DST convex, 121 weights.*FTN-6, all 6 objectives a
 mofb_cli_test(reproduce_budget_curve_tiny "dst-mirrored, 41 weights \\| pool \\+ 16.*ftn-6, all six objectives \\| pool only"
   reproduce --budget-curve --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_curve_tiny --seeds 1 --dst-steps 300
   --ftn-steps 300 --budgets 0,16 --curve-pool-episodes 2 --no-plots --quiet)
+mofb_cli_test(reproduce_paper_tiny "pretrained, better.*DST concave, 121 weights.*FTN-6, all 6 objectives"
+  reproduce --protocol paper --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_paper_tiny --seeds 1 --dst-steps 300
+  --ftn-steps 300 --gaussians 16 --pool-episodes 2 --no-plots --quiet)
+mofb_cli_test(reproduce_adaptive_tiny "DST mirrored, 121 weights.*FTN-6, all 6 objectives"
+  reproduce --protocol adaptive --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_adaptive_tiny --seeds 1
+  --dst-steps 300 --ftn-steps 300 --curve-pool-episodes 2 --search-budget 2000 --ftn-search-budget 500
+  --no-plots --quiet)
+mofb_cli_error_test(reproduce_bad_protocol "--protocol must be whole-pool, paper or adaptive"
+  reproduce --protocol fast --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_bad --quiet)

@@ -155,10 +155,15 @@ std::vector<Recipe> protocol_recipes(const ReproduceOptions& o, uint64_t search_
     return recipes;
   }
   if (o.protocol == "adaptive") {
+    // The best of the settings measured for the pretrained agent (docs/RESULTS.md, "Adaptive
+    // search"): a uniform-random pool (epsilon 1, wider coverage than the agent's own
+    // policies) and a first step of 0.6.
     Recipe r = whole_pool_recipe(o.curve_pool_episodes, o.curve_pool_size, 256);
     r.name = "adaptive";
     r.options.strategy = MOFB_CANDIDATES_ADAPTIVE;
     r.options.search_budget = search_budget;
+    r.options.pool_epsilon = 1.0;
+    r.options.search_initial_step = 0.6;
     return {r};
   }
   throw std::runtime_error("--protocol must be whole-pool, paper or adaptive, not '" + o.protocol + "'");

@@ -95,7 +95,7 @@ Recipe whole_pool_recipe(uint32_t pool_episodes, uint32_t pool_size, uint32_t ga
 // The recipes of o.protocol for a job whose adaptive search may take `search_budget` steps:
 // whole-pool: one; paper: pool only and pool + o.gaussians, each with per-weight subsets of
 // 96 candidates, 3 estimation and 20 evaluation episodes and the linear utility; adaptive: the
-// curve's small pool, 256 Gaussians and the search.
+// curve's small pool (uniform-random actions), 256 Gaussians and the search (first step 0.6).
 std::vector<Recipe> protocol_recipes(const ReproduceOptions& o, uint64_t search_budget);
 
 // A job of `agent` on env_id by `recipe`; the control's agent is allowed untrained.
