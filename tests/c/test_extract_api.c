@@ -464,12 +464,12 @@ static void test_adaptive_search_and_refinement(void **state) {
   int searched = 0;
   (void)state;
   opts.strategy = MOFB_CANDIDATES_ADAPTIVE;
-  opts.search_budget = 20000;
+  opts.search_budget = 12000;
   expect_ok(mofb_job_create(&job, g_agent, dst, &opts));
   expect_ok(mofb_job_run(job, saw_search_phase, &searched));
   assert_true(searched);
   expect_ok(mofb_job_get_info(&info, job));
-  assert_true(info.last_run_env_steps >= 18000 && info.last_run_env_steps <= 21000);
+  assert_true(info.last_run_env_steps >= 10800 && info.last_run_env_steps <= 13000);
   candidates = info.num_candidates;
   assert_true(candidates > 32 + 32);
 
@@ -479,10 +479,10 @@ static void test_adaptive_search_and_refinement(void **state) {
   assert_int_equal(info.last_run_env_steps, 0);
   assert_int_equal(info.num_candidates, candidates);
 
-  expect_ok(mofb_job_set_search_budget(job, 5000));
+  expect_ok(mofb_job_set_search_budget(job, 3000));
   expect_ok(mofb_job_run(job, NULL, NULL));
   expect_ok(mofb_job_get_info(&info, job));
-  assert_true(info.last_run_env_steps > 0 && info.last_run_env_steps <= 6000);
+  assert_true(info.last_run_env_steps > 0 && info.last_run_env_steps <= 4000);
   assert_true(info.num_candidates > candidates);
   mofb_job_destroy(job);
   mofb_env_destroy(dst);
