@@ -232,6 +232,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         o->prescore_horizon %= 64;
         o->top_k %= 8;
         o->num_threads %= 3;
+        o->subset_size %= 32;
+        o->search_budget %= 2000;
+        o->search_parents %= 4;
+        o->search_children %= 8;
+        o->search_max_generations %= 8;
       }
       if (mofb_job_create(&job, g_agent, g_env, o) == MOFB_OK) {
         na = take_doubles(&in, a, 32);
@@ -243,6 +248,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         nc = take_doubles(&in, c, 3);
         mofb_job_set_utility(job, take_byte(&in) % 3, c, nc);
         mofb_job_set_hv_reference(job, c, take_byte(&in) % 2 ? nc : 0);
+        mofb_job_set_search_budget(job, (uint64_t)take_byte(&in) * 8u);
         if (mofb_job_run(job, NULL, NULL) == MOFB_OK) {
           mofb_front_metrics m = MOFB_FRONT_METRICS_INIT;
           mofb_job_get_front(out, take_byte(&in) % (4 * MAX_VALUES), &count, job, take_byte(&in) % 3);
