@@ -221,6 +221,40 @@ TEST(MlpGradientCheck, BackwardMapStack) {
   expect_gradients_match("B", net, x, c);
 }
 
+// infer() on the first rows of a batch equals forward() on those rows bit for bit, for float
+// (the rollouts' type) and batches that shrink, grow and shrink again, and its cache keeps its
+// storage once it has seen the largest batch.
+TEST(MlpInfer, FirstRowsEqualForwardBitForBitWithACacheThatOnlyGrows) {
+  RandomStream stream(8, 100);
+  Mlp<float> net(6, forward_map_layers(40, 12));
+  {
+    Mlp<double> reference(6, forward_map_layers(40, 12));
+    randomize_parameters(reference, stream, 0.4);
+    for (std::size_t k = 0; k < net.num_parameters(); ++k) {
+      net.parameters()[k] = static_cast<float>(reference.parameters()[k]);
+    }
+  }
+  const MatrixF all = random_matrix(stream, 300, 6).cast<float>();
+  MlpCache<float> infer_cache;
+  const float* storage = nullptr;
+  for (const int rows : {300, 257, 64, 31, 1, 120, 299}) {
+    const MatrixF x = all.topRows(rows);
+    MlpCache<float> fresh;
+    const MatrixF expected = net.forward(x, fresh);
+    const MatrixF& got = net.infer(all, rows, infer_cache);
+    ASSERT_GE(got.rows(), rows);
+    EXPECT_EQ(got.rows(), 300) << "the cache shrank";
+    for (int j = 0; j < expected.cols(); ++j) {
+      for (int i = 0; i < rows; ++i) {
+        ASSERT_EQ(got(i, j), expected(i, j)) << "rows " << rows << ", element (" << i << ", " << j << ")";
+      }
+    }
+    if (storage == nullptr) storage = got.data();
+    EXPECT_EQ(got.data(), storage) << "the output was reallocated at " << rows << " rows";
+  }
+  EXPECT_THROW(net.infer(all, 301, infer_cache), Error);
+}
+
 // --- Forward formulas, against direct implementations ---------------------------------------
 
 TEST(MlpForward, LinearComputesXTimesWTransposePlusBias) {

@@ -247,7 +247,7 @@ int FbAgent::collection_action(const double* obs) {
   if (warming_up || explore < hp_.epsilon) return random_action;
   // The collection workspace is kept, so acting allocates nothing once warmed up.
   compute_q(obs, collection_z_.data(), 1, collection_work_);
-  argmax_rows(collection_work_.q, collection_work_.best);
+  argmax_rows(collection_work_.q, 1, collection_work_.best);
   return collection_work_.best[0];
 }
 
@@ -347,20 +347,22 @@ void FbAgent::train_offline(std::uint64_t updates, const ProgressFn& progress,
 
 std::array<const Mat<float>*, 2> FbAgent::forward_f(const double* obs, const double* z,
                                                     std::size_t count, QueryWorkspace& work) const {
+  // The workspace only grows (nn::grow_rows): batches that shrink reuse its storage.
   const auto n = static_cast<Eigen::Index>(count);
-  work.input.resize(n, static_cast<Eigen::Index>(encoder_.output_dim()));
+  nn::grow_rows(work.input, n, static_cast<Eigen::Index>(encoder_.output_dim()));
   encoder_.encode(obs, count, work.input);
-  work.latents = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-                     z, n, static_cast<Eigen::Index>(arch_.z_dim))
-                     .cast<float>();
-  return forward_heads(online_, work.input, work.latents, work.cache);
+  nn::grow_rows(work.latents, n, static_cast<Eigen::Index>(arch_.z_dim));
+  work.latents.topRows(n) = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+                                z, n, static_cast<Eigen::Index>(arch_.z_dim))
+                                .cast<float>();
+  return infer_heads(online_, work.input, work.latents, n, work.cache);
 }
 
 void FbAgent::compute_q(const double* obs, const double* z, std::size_t count,
                         QueryWorkspace& work) const {
   const ComputeScope compute(threads_);
-  core::q_values(forward_f(obs, z, count, work), work.latents, arch_.num_actions,
-                 hp_.target_reduction, work.q);
+  core::q_values_of_rows(forward_f(obs, z, count, work), work.latents, static_cast<Eigen::Index>(count),
+                         arch_.num_actions, hp_.target_reduction, work.q);
 }
 
 void FbAgent::greedy_actions(const double* obs, const double* z, std::size_t count,
@@ -372,15 +374,16 @@ void FbAgent::greedy_actions(const double* obs, const double* z, std::size_t cou
 void FbAgent::greedy_actions(const double* obs, const double* z, std::size_t count, int* actions,
                              QueryWorkspace& work) const {
   compute_q(obs, z, count, work);
-  argmax_rows(work.q, work.best);
+  argmax_rows(work.q, static_cast<Eigen::Index>(count), work.best);
   std::copy(work.best.begin(), work.best.end(), actions);
 }
 
 void FbAgent::q_values(const double* obs, const double* z, std::size_t count, double* q_out) const {
   QueryWorkspace work;
   compute_q(obs, z, count, work);
+  const auto n = static_cast<Eigen::Index>(count);
   Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-      q_out, work.q.rows(), work.q.cols()) = work.q.cast<double>();
+      q_out, n, work.q.cols()) = work.q.topRows(n).cast<double>();
 }
 
 void FbAgent::embed(const double* obs, std::size_t count, double* z_out) const {
@@ -410,9 +413,9 @@ void FbAgent::forward_measure(const double* obs, const double* z, std::size_t co
   QueryWorkspace work;
   const ComputeScope compute(threads_);
   const auto heads = forward_f(obs, z, count, work);
+  const auto n = static_cast<Eigen::Index>(count);
   Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-      f_out, static_cast<Eigen::Index>(count), heads[0]->cols()) =
-      ((*heads[0] + *heads[1]) * 0.5f).cast<double>();
+      f_out, n, heads[0]->cols()) = ((heads[0]->topRows(n) + heads[1]->topRows(n)) * 0.5f).cast<double>();
 }
 
 std::vector<double> FbAgent::transition_weights() const {

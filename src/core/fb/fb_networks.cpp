@@ -115,12 +115,25 @@ std::array<const Mat<Scalar>*, 2> forward_heads(const FbNetworks<Scalar>& net,
 }
 
 template <typename Scalar>
-void q_values(const std::array<const Mat<Scalar>*, 2>& heads, const Mat<Scalar>& z,
-              std::size_t num_actions, TwinReduction reduction, Mat<Scalar>& q) {
-  const Eigen::Index n = z.rows(), d = z.cols();
+std::array<const Mat<Scalar>*, 2> infer_heads(const FbNetworks<Scalar>& net, const Mat<Scalar>& encoded_obs,
+                                              const Mat<Scalar>& z, Eigen::Index rows,
+                                              FbQueryCache<Scalar>& cache) {
+  nn::grow_rows(cache.trunk_input, rows, encoded_obs.cols() + z.cols());
+  auto input = cache.trunk_input.topRows(rows);
+  input.leftCols(encoded_obs.cols()) = encoded_obs.topRows(rows);
+  input.rightCols(z.cols()) = z.topRows(rows) / std::sqrt(static_cast<Scalar>(z.cols()));  // as forward_heads
+  const Mat<Scalar>& features = net.f_trunk.infer(cache.trunk_input, rows, cache.trunk);
+  return {&net.f_heads[0].infer(features, rows, cache.head[0]),
+          &net.f_heads[1].infer(features, rows, cache.head[1])};
+}
+
+template <typename Scalar>
+void q_values_of_rows(const std::array<const Mat<Scalar>*, 2>& heads, const Mat<Scalar>& z, Eigen::Index rows,
+                      std::size_t num_actions, TwinReduction reduction, Mat<Scalar>& q) {
+  const Eigen::Index d = z.cols();
   const auto actions = static_cast<Eigen::Index>(num_actions);
-  q.resize(n, actions);
-  for (Eigen::Index i = 0; i < n; ++i) {
+  nn::grow_rows(q, rows, actions);
+  for (Eigen::Index i = 0; i < rows; ++i) {
     for (Eigen::Index a = 0; a < actions; ++a) {
       Scalar q0 = 0, q1 = 0;
       for (Eigen::Index c = 0; c < d; ++c) {
@@ -133,15 +146,27 @@ void q_values(const std::array<const Mat<Scalar>*, 2>& heads, const Mat<Scalar>&
 }
 
 template <typename Scalar>
-void argmax_rows(const Mat<Scalar>& q, std::vector<int>& actions) {
-  actions.resize(static_cast<std::size_t>(q.rows()));
-  for (Eigen::Index i = 0; i < q.rows(); ++i) {
+void q_values(const std::array<const Mat<Scalar>*, 2>& heads, const Mat<Scalar>& z,
+              std::size_t num_actions, TwinReduction reduction, Mat<Scalar>& q) {
+  q.resize(z.rows(), static_cast<Eigen::Index>(num_actions));
+  q_values_of_rows(heads, z, z.rows(), num_actions, reduction, q);
+}
+
+template <typename Scalar>
+void argmax_rows(const Mat<Scalar>& q, Eigen::Index rows, std::vector<int>& actions) {
+  actions.resize(static_cast<std::size_t>(rows));
+  for (Eigen::Index i = 0; i < rows; ++i) {
     Eigen::Index best = 0;
     for (Eigen::Index a = 1; a < q.cols(); ++a) {
       if (q(i, a) > q(i, best)) best = a;
     }
     actions[static_cast<std::size_t>(i)] = static_cast<int>(best);
   }
+}
+
+template <typename Scalar>
+void argmax_rows(const Mat<Scalar>& q, std::vector<int>& actions) {
+  argmax_rows(q, q.rows(), actions);
 }
 
 template <typename Scalar>
@@ -163,7 +188,13 @@ void embed(const FbNetworks<Scalar>& net, const Mat<Scalar>& encoded_obs, Mat<Sc
                                                          const Mat<S>&, FbQueryCache<S>&);    \
   template void q_values<S>(const std::array<const Mat<S>*, 2>&, const Mat<S>&, std::size_t,  \
                             TwinReduction, Mat<S>&);                                          \
+  template void q_values_of_rows<S>(const std::array<const Mat<S>*, 2>&, const Mat<S>&,       \
+                                    Eigen::Index, std::size_t, TwinReduction, Mat<S>&);       \
+  template std::array<const Mat<S>*, 2> infer_heads<S>(const FbNetworks<S>&, const Mat<S>&,   \
+                                                       const Mat<S>&, Eigen::Index,           \
+                                                       FbQueryCache<S>&);                     \
   template void argmax_rows<S>(const Mat<S>&, std::vector<int>&);                             \
+  template void argmax_rows<S>(const Mat<S>&, Eigen::Index, std::vector<int>&);               \
   template void embed<S>(const FbNetworks<S>&, const Mat<S>&, Mat<S>&, FbQueryCache<S>&);
 MOFB_INSTANTIATE(float)
 MOFB_INSTANTIATE(double)

@@ -54,14 +54,28 @@ std::array<const Mat<Scalar>*, 2> forward_heads(const FbNetworks<Scalar>& net,
                                                 const Mat<Scalar>& encoded_obs,
                                                 const Mat<Scalar>& z, FbQueryCache<Scalar>& cache);
 
+// forward_heads() for inference on the first `rows` rows of encoded_obs and z (Mlp::infer):
+// the heads' first `rows` rows, bit for bit the same, with a cache that only grows.
+template <typename Scalar>
+std::array<const Mat<Scalar>*, 2> infer_heads(const FbNetworks<Scalar>& net, const Mat<Scalar>& encoded_obs,
+                                              const Mat<Scalar>& z, Eigen::Index rows,
+                                              FbQueryCache<Scalar>& cache);
+
 // Q(s, a, z) = reduce_k F_k(s, a, z)^T z for every row and action: N x A.
 template <typename Scalar>
 void q_values(const std::array<const Mat<Scalar>*, 2>& heads, const Mat<Scalar>& z,
               std::size_t num_actions, TwinReduction reduction, Mat<Scalar>& q);
+// The same for the first `rows` rows, into the first rows of q, which only grows.
+template <typename Scalar>
+void q_values_of_rows(const std::array<const Mat<Scalar>*, 2>& heads, const Mat<Scalar>& z, Eigen::Index rows,
+                      std::size_t num_actions, TwinReduction reduction, Mat<Scalar>& q);
 
-// Index of the largest entry of each row; ties go to the lowest action.
+// Index of the largest entry of each row (of the first `rows`, if given); ties go to the
+// lowest action.
 template <typename Scalar>
 void argmax_rows(const Mat<Scalar>& q, std::vector<int>& actions);
+template <typename Scalar>
+void argmax_rows(const Mat<Scalar>& q, Eigen::Index rows, std::vector<int>& actions);
 
 // B(obs), rescaled to norm sqrt(d) unless the networks leave B unnormalised: N x d.
 template <typename Scalar>

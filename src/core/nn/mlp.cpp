@@ -86,14 +86,12 @@ void linear_input_gradient(const Scalar* params, int in, int out, const ConstMat
 
 // --- LayerNorm over the features of each row: gain {width} followed by offset {width}. -------
 
-template <typename Scalar>
-void layer_norm_forward(const Scalar* params, int width, const Matrix<Scalar>& x,
-                        Matrix<Scalar>& x_hat, Vector<Scalar>& inv_std, Matrix<Scalar>& y) {
+// LayerNorm of the rows of x into y, recording x_hat and 1/sigma: on matrices or on blocks of
+// their first rows (Mlp::infer), with the same arithmetic.
+template <typename Scalar, typename X, typename XHat, typename InvStd, typename Y>
+void layer_norm_rows(const Scalar* params, int width, const X& x, XHat&& x_hat, InvStd&& inv_std, Y&& y) {
   const ConstVectorMap<Scalar> gain(params, width);
   const ConstVectorMap<Scalar> offset(params + width, width);
-  x_hat.resize(x.rows(), width);
-  inv_std.resize(x.rows());
-  y.resize(x.rows(), width);
   // Rows are independent: blocks of them run in parallel.
   for_each_row_block(x.rows(), width, [&](Eigen::Index begin, Eigen::Index count) {
     const auto xb = x.middleRows(begin, count);
@@ -109,6 +107,15 @@ void layer_norm_forward(const Scalar* params, int width, const Matrix<Scalar>& x
     y.middleRows(begin, count).array() =
         (x_hat_b.array().rowwise() * gain.transpose().array()).rowwise() + offset.transpose().array();
   });
+}
+
+template <typename Scalar>
+void layer_norm_forward(const Scalar* params, int width, const Matrix<Scalar>& x,
+                        Matrix<Scalar>& x_hat, Vector<Scalar>& inv_std, Matrix<Scalar>& y) {
+  x_hat.resize(x.rows(), width);
+  inv_std.resize(x.rows());
+  y.resize(x.rows(), width);
+  layer_norm_rows(params, width, x, x_hat, inv_std, y);
 }
 
 template <typename Scalar>
@@ -299,6 +306,60 @@ const Matrix<Scalar>& Mlp<Scalar>::forward(const Matrix<Scalar>& x, MlpCache<Sca
               ConstFlatMap<Scalar>(in.data() + begin, count).max(Scalar(0));
         });
         break;
+    }
+  }
+  return cache.activations.back();
+}
+
+template <typename Scalar>
+const Matrix<Scalar>& Mlp<Scalar>::infer(const Matrix<Scalar>& x, Eigen::Index rows,
+                                         MlpCache<Scalar>& cache) const {
+  if (layers_.empty()) throw Error(ErrorKind::bad_state, "Mlp::infer: the Mlp has no layers");
+  if (x.cols() != in_features_ || rows > x.rows() || rows < 0) {
+    throw Error(ErrorKind::out_of_range, "Mlp::infer: x is " + std::to_string(x.rows()) + " x " +
+                                             std::to_string(x.cols()) + " for " + std::to_string(rows) +
+                                             " rows of " + std::to_string(in_features_) + " columns");
+  }
+  prepare_cache(cache);
+  for (std::size_t i = 0; i < layers_.size(); ++i) {
+    const Matrix<Scalar>& in = i == 0 ? x : cache.activations[i];
+    Matrix<Scalar>& out = cache.activations[i + 1];
+    const Scalar* params = parameters_.data() + layer_offset_[i];
+    const int width_in = widths_[i], width_out = widths_[i + 1];
+    switch (layers_[i].kind) {
+      case LayerKind::linear: {
+        // As linear_forward, on the first rows.
+        const Eigen::Map<const RowMajorMatrix<Scalar>> weight(params, width_out, width_in);
+        const ConstVectorMap<Scalar> bias(params + static_cast<std::size_t>(width_out) * width_in, width_out);
+        grow_rows(out, rows, width_out);
+        auto y = out.topRows(rows);
+        for (int j = 0; j < width_out; ++j) y.col(j).setConstant(bias(j));
+        product_by_rows(y, in.topRows(rows), weight.transpose(), /*accumulate=*/true);
+        break;
+      }
+      case LayerKind::layer_norm:
+        grow_rows(cache.normalized[i], rows, width_in);
+        if (cache.inv_std[i].size() < rows) cache.inv_std[i].resize(rows);
+        grow_rows(out, rows, width_in);
+        layer_norm_rows(params, width_in, in.topRows(rows), cache.normalized[i].topRows(rows),
+                        cache.inv_std[i].head(rows), out.topRows(rows));
+        break;
+      case LayerKind::tanh:
+      case LayerKind::relu: {
+        // Column by column: each column's first rows are contiguous.
+        grow_rows(out, rows, width_in);
+        const bool tanh = layers_[i].kind == LayerKind::tanh;
+        for (Eigen::Index j = 0; j < width_in; ++j) {
+          const ConstFlatMap<Scalar> a(in.col(j).data(), rows);
+          FlatMap<Scalar> b(out.col(j).data(), rows);
+          if (tanh) {
+            b = a.tanh();
+          } else {
+            b = a.max(Scalar(0));
+          }
+        }
+        break;
+      }
     }
   }
   return cache.activations.back();

@@ -44,6 +44,13 @@ using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
 // its storage between calls and is resized only when the batch size changes, so once warmed up
 // a forward/backward pair at a fixed batch size allocates nothing. One cache per concurrent
 // caller; a cache may move between Mlps of different shapes (it is rebuilt on first use).
+// Makes m at least `rows` x `cols` without shrinking it: it is reallocated only when it has
+// too few rows or other columns. The caller uses m.topRows(rows).
+template <typename Scalar>
+void grow_rows(Matrix<Scalar>& m, Eigen::Index rows, Eigen::Index cols) {
+  if (m.cols() != cols || m.rows() < rows) m.resize(rows, cols);
+}
+
 template <typename Scalar>
 struct MlpCache {
   // activations[0] is a copy of the input, so backward() does not depend on the caller keeping
@@ -95,6 +102,13 @@ class Mlp {
   // Error(out_of_range) if x does not have in_features columns, Error(bad_state) for a
   // default-constructed Mlp.
   const Matrix<Scalar>& forward(const Matrix<Scalar>& x, MlpCache<Scalar>& cache) const;
+
+  // Inference on the first `rows` rows of x (x may have more): the same arithmetic as
+  // forward(), bit for bit, without recording the input for backward(). The cache's matrices
+  // only grow (grow_rows), so a caller whose batch shrinks from call to call, as lockstep
+  // rollouts do when episodes end, allocates nothing once it has seen its largest batch. The
+  // output is the first `rows` rows of the returned matrix; the rows below are stale.
+  const Matrix<Scalar>& infer(const Matrix<Scalar>& x, Eigen::Index rows, MlpCache<Scalar>& cache) const;
 
   // Backpropagates dL/dy (same shape as the last forward output) through the pass recorded in
   // `cache`: ADDS the parameter gradients into `grad` (num_parameters() values, same layout
