@@ -2,8 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <string>
-#include <unordered_set>
+#include <unordered_map>
 
 #include "core/util/error.h"
 #include "core/util/random.h"
@@ -34,11 +35,24 @@ PoolData collect_pool(const FbAgent& agent, Environment& env, const PoolSpec& sp
   pool.reward_dim = s.reward_dim;
   const std::size_t d = agent.z_dim();
   std::vector<double> obs(s.obs_dim), next(s.obs_dim), reward(s.reward_dim), z(d);
-  // Byte keys: observations are compared exactly, as the replay buffer groups them.
-  std::unordered_set<std::string> seen;
+  // Observations are compared exactly (bit for bit), as the replay buffer groups them. A hash
+  // of their bits finds the candidates among those seen, so a step that revisits an
+  // observation allocates nothing.
+  std::unordered_multimap<std::uint64_t, std::size_t> seen;  // hash -> index in distinct_obs
   auto remember = [&](const double* o) {
-    std::string key(reinterpret_cast<const char*>(o), s.obs_dim * sizeof(double));
-    if (seen.insert(std::move(key)).second) pool.distinct_obs.insert(pool.distinct_obs.end(), o, o + s.obs_dim);
+    if (s.obs_dim == 0) return;
+    std::uint64_t hash = 0;
+    for (std::size_t i = 0; i < s.obs_dim; ++i) {
+      std::uint64_t bits;
+      std::memcpy(&bits, o + i, sizeof bits);
+      hash = mix64(hash ^ bits);
+    }
+    const auto range = seen.equal_range(hash);
+    for (auto it = range.first; it != range.second; ++it) {
+      if (std::memcmp(pool.distinct_obs.data() + it->second * s.obs_dim, o, s.obs_dim * sizeof(double)) == 0) return;
+    }
+    seen.emplace(hash, pool.distinct_obs.size() / s.obs_dim);
+    pool.distinct_obs.insert(pool.distinct_obs.end(), o, o + s.obs_dim);
   };
   FbAgent::QueryWorkspace work;
   for (std::size_t e = 0; e < spec.episodes; ++e) {
