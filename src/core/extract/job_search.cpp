@@ -54,6 +54,7 @@ void ExtractionJob::search(std::uint64_t& steps, const ProgressFn& progress, dou
     estimated.push_back(i);
     add_to_groups(i);
   }
+  if (groups.empty()) return;  // nothing estimated to search around
   // Mean episode length so far, for fitting the last generation into the budget.
   double steps_per_rollout = estimated.empty() ? static_cast<double>(horizon_)
                                                : static_cast<double>(steps) / static_cast<double>(estimated.size());
