@@ -55,9 +55,10 @@ void ExtractionJob::search(std::uint64_t& steps, const ProgressFn& progress, dou
     add_to_groups(i);
   }
   if (groups.empty()) return;  // nothing estimated to search around
-  // Mean episode length so far, for fitting the last generation into the budget.
-  double steps_per_rollout = estimated.empty() ? static_cast<double>(horizon_)
-                                               : static_cast<double>(steps) / static_cast<double>(estimated.size());
+  // Mean episode length so far, for fitting the last generation into the budget: over the
+  // job's life, since a refinement run starts with no step of its own (at least 1 step).
+  double steps_per_rollout =
+      std::max(1.0, static_cast<double>(total_env_steps_) / static_cast<double>(estimated.size()));
 
   std::vector<double> group_utility, best_value(num_weights);
   std::vector<std::size_t> order;
@@ -127,7 +128,7 @@ void ExtractionJob::search(std::uint64_t& steps, const ProgressFn& progress, dou
     const std::uint64_t before = steps;
     estimate(children, horizon_, false, steps, progress, JobPhase::search, start);
     ++search_generations_;
-    steps_per_rollout = static_cast<double>(steps - before) / static_cast<double>(children.size());
+    steps_per_rollout = std::max(1.0, static_cast<double>(steps - before) / static_cast<double>(children.size()));
 
     // Step sizes: a parent whose children improved one of its weights grows its step, and
     // passes it on; otherwise it shrinks. Children join the groups of their returns.
