@@ -21,7 +21,9 @@ namespace {
 // (relative to the best, or to 1 if the best is smaller): rounding is not progress.
 constexpr double kImprovement = 1e-9;
 
-double improvement_threshold(double best) { return best + kImprovement * std::max(1.0, std::abs(best)); }
+double improvement_threshold(double best) {
+  return best + kImprovement * std::max(1.0, std::abs(best));
+}
 
 }  // namespace
 
@@ -36,7 +38,6 @@ void ExtractionJob::search(std::uint64_t& steps, const ProgressFn& progress, dou
   // Groups of candidates with equal returns over the objectives, in order of first member.
   std::map<std::vector<double>, std::size_t> group_of_return;
   std::vector<std::vector<std::size_t>> groups;
-  std::vector<std::vector<double>> group_return;
   auto add_to_groups = [&](std::size_t i) {
     std::vector<double> key = project(estimates_[i].undiscounted, objectives_);
     const auto it = group_of_return.find(key);
@@ -44,9 +45,8 @@ void ExtractionJob::search(std::uint64_t& steps, const ProgressFn& progress, dou
       groups[it->second].push_back(i);
       return;
     }
-    group_of_return.emplace(key, groups.size());
+    group_of_return.emplace(std::move(key), groups.size());
     groups.push_back({i});
-    group_return.push_back(std::move(key));
   };
   std::vector<std::size_t> estimated;
   for (std::size_t i = 0; i < num_candidates(); ++i) {
@@ -62,7 +62,8 @@ void ExtractionJob::search(std::uint64_t& steps, const ProgressFn& progress, dou
 
   std::vector<double> group_utility, best_value(num_weights);
   std::vector<std::size_t> order;
-  for (std::size_t generation = 0; generation < spec.max_generations && steps < search_budget_; ++generation) {
+  for (std::size_t generation = 0; generation < spec.max_generations && steps < search_budget_;
+       ++generation) {
     resolve_utility({estimated}, /*prescores=*/false);
     // Parents: each weight's `parents` best groups that still have an unconverged member, in
     // order of rank (every weight's best first), without repeats; served[p] lists the weights
@@ -73,11 +74,14 @@ void ExtractionJob::search(std::uint64_t& steps, const ProgressFn& progress, dou
     std::vector<std::vector<std::size_t>> ranked(num_weights);
     group_utility.resize(groups.size());
     for (std::size_t w = 0; w < num_weights; ++w) {
-      for (std::size_t g = 0; g < groups.size(); ++g) group_utility[g] = utility_of(estimates_[groups[g][0]].undiscounted, w);
+      for (std::size_t g = 0; g < groups.size(); ++g) {
+        group_utility[g] = utility_of(estimates_[groups[g][0]].undiscounted, w);
+      }
       order.resize(groups.size());
       for (std::size_t g = 0; g < groups.size(); ++g) order[g] = g;
-      std::stable_sort(order.begin(), order.end(),
-                       [&](std::size_t a, std::size_t b) { return group_utility[a] > group_utility[b]; });
+      std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+        return group_utility[a] > group_utility[b];
+      });
       best_value[w] = group_utility[order[0]];
       for (std::size_t g : order) {
         if (ranked[w].size() == spec.parents) break;
@@ -105,7 +109,8 @@ void ExtractionJob::search(std::uint64_t& steps, const ProgressFn& progress, dou
 
     // Children, fitted into the rest of the budget by the mean episode length so far.
     const double remaining = static_cast<double>(search_budget_ - steps);
-    const auto affordable = static_cast<std::size_t>(std::max(1.0, std::floor(remaining / steps_per_rollout)));
+    const auto affordable =
+        static_cast<std::size_t>(std::max(1.0, std::floor(remaining / steps_per_rollout)));
     std::size_t per_parent = spec.children;
     if (parents.size() * per_parent > affordable) {
       per_parent = std::max<std::size_t>(1, affordable / parents.size());
@@ -128,7 +133,8 @@ void ExtractionJob::search(std::uint64_t& steps, const ProgressFn& progress, dou
     const std::uint64_t before = steps;
     estimate(children, horizon_, false, steps, progress, JobPhase::search, start);
     ++search_generations_;
-    steps_per_rollout = std::max(1.0, static_cast<double>(steps - before) / static_cast<double>(children.size()));
+    steps_per_rollout =
+        std::max(1.0, static_cast<double>(steps - before) / static_cast<double>(children.size()));
 
     // Step sizes: a parent whose children improved one of its weights grows its step, and
     // passes it on; otherwise it shrinks. Children join the groups of their returns.
