@@ -85,12 +85,14 @@ mofb_cli_test(reproduce_tiny "DST convex, 121 weights.*FTN-6, all 6 objectives a
 mofb_cli_test(reproduce_budget_curve_tiny "dst-mirrored, 41 weights \\| pool \\+ 16.*ftn-6, all six objectives \\| pool only"
   reproduce --budget-curve --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_curve_tiny --seeds 1 --dst-steps 300
   --ftn-steps 300 --budgets 0,16 --curve-pool-episodes 2 --no-plots --quiet)
+# The other protocols on reproduce_tiny's checkpoints (--reuse-agents: no second pretraining).
 mofb_cli_test(reproduce_paper_tiny "pretrained, better.*DST concave, 121 weights.*FTN-6, all 6 objectives"
-  reproduce --protocol paper --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_paper_tiny --seeds 1 --dst-steps 300
-  --ftn-steps 300 --gaussians 16 --pool-episodes 2 --no-plots --quiet)
+  reproduce --protocol paper --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_tiny --reuse-agents --seeds 1
+  --dst-steps 300 --ftn-steps 300 --gaussians 16 --pool-episodes 2 --no-plots --quiet)
 mofb_cli_test(reproduce_adaptive_tiny "DST mirrored, 121 weights.*FTN-6, all 6 objectives"
-  reproduce --protocol adaptive --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_adaptive_tiny --seeds 1
+  reproduce --protocol adaptive --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_tiny --reuse-agents --seeds 1
   --dst-steps 300 --ftn-steps 300 --curve-pool-episodes 2 --search-budget 2000 --ftn-search-budget 500
   --no-plots --quiet)
+set_tests_properties(cli_reproduce_paper_tiny cli_reproduce_adaptive_tiny PROPERTIES DEPENDS cli_reproduce_tiny)
 mofb_cli_error_test(reproduce_bad_protocol "--protocol must be whole-pool, paper or adaptive"
   reproduce --protocol fast --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_bad --quiet)
