@@ -247,7 +247,7 @@ int FbAgent::collection_action(const double* obs) {
   if (warming_up || explore < hp_.epsilon) return random_action;
   // The collection workspace is kept, so acting allocates nothing once warmed up.
   compute_q(obs, collection_z_.data(), 1, collection_work_);
-  argmax_rows(collection_work_.q, 1, collection_work_.best);
+  argmax_rows(collection_work_.q, 1, static_cast<Eigen::Index>(arch_.num_actions), collection_work_.best);
   return collection_work_.best[0];
 }
 
@@ -374,7 +374,7 @@ void FbAgent::greedy_actions(const double* obs, const double* z, std::size_t cou
 void FbAgent::greedy_actions(const double* obs, const double* z, std::size_t count, int* actions,
                              QueryWorkspace& work) const {
   compute_q(obs, z, count, work);
-  argmax_rows(work.q, static_cast<Eigen::Index>(count), work.best);
+  argmax_rows(work.q, static_cast<Eigen::Index>(count), static_cast<Eigen::Index>(arch_.num_actions), work.best);
   std::copy(work.best.begin(), work.best.end(), actions);
 }
 
@@ -383,7 +383,8 @@ void FbAgent::q_values(const double* obs, const double* z, std::size_t count, do
   compute_q(obs, z, count, work);
   const auto n = static_cast<Eigen::Index>(count);
   Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-      q_out, n, work.q.cols()) = work.q.topRows(n).cast<double>();
+      q_out, n, static_cast<Eigen::Index>(arch_.num_actions)) =
+      work.q.topLeftCorner(n, static_cast<Eigen::Index>(arch_.num_actions)).cast<double>();
 }
 
 void FbAgent::embed(const double* obs, std::size_t count, double* z_out) const {

@@ -132,8 +132,34 @@ void q_values_of_rows(const std::array<const Mat<Scalar>*, 2>& heads, const Mat<
                       std::size_t num_actions, TwinReduction reduction, Mat<Scalar>& q) {
   const Eigen::Index d = z.cols();
   const auto actions = static_cast<Eigen::Index>(num_actions);
-  nn::grow_rows(q, rows, actions);
-  for (Eigen::Index i = 0; i < rows; ++i) {
+  nn::grow_rows(q, rows, 2 * actions);  // head 0's values in the first A columns, head 1's next
+  // Column by column, so that every access runs down contiguous rows; each (row, action) still
+  // sums its d products in the order c = 0, 1, ..., as the row-by-row loop did.
+  auto q0 = q.topRows(rows).leftCols(actions);
+  auto q1 = q.topRows(rows).rightCols(actions);
+  q0.setZero();
+  q1.setZero();
+  for (Eigen::Index c = 0; c < d; ++c) {
+    const auto zc = z.col(c).head(rows).array();
+    for (Eigen::Index a = 0; a < actions; ++a) {
+      q0.col(a).array() += heads[0]->col(c * actions + a).head(rows).array() * zc;
+      q1.col(a).array() += heads[1]->col(c * actions + a).head(rows).array() * zc;
+    }
+  }
+  if (reduction == TwinReduction::min) {
+    q0 = q0.cwiseMin(q1);
+  } else {
+    q0 = (q0 + q1) / Scalar(2);
+  }
+}
+
+template <typename Scalar>
+void q_values(const std::array<const Mat<Scalar>*, 2>& heads, const Mat<Scalar>& z,
+              std::size_t num_actions, TwinReduction reduction, Mat<Scalar>& q) {
+  const Eigen::Index n = z.rows(), d = z.cols();
+  const auto actions = static_cast<Eigen::Index>(num_actions);
+  q.resize(n, actions);
+  for (Eigen::Index i = 0; i < n; ++i) {
     for (Eigen::Index a = 0; a < actions; ++a) {
       Scalar q0 = 0, q1 = 0;
       for (Eigen::Index c = 0; c < d; ++c) {
@@ -146,18 +172,11 @@ void q_values_of_rows(const std::array<const Mat<Scalar>*, 2>& heads, const Mat<
 }
 
 template <typename Scalar>
-void q_values(const std::array<const Mat<Scalar>*, 2>& heads, const Mat<Scalar>& z,
-              std::size_t num_actions, TwinReduction reduction, Mat<Scalar>& q) {
-  q.resize(z.rows(), static_cast<Eigen::Index>(num_actions));
-  q_values_of_rows(heads, z, z.rows(), num_actions, reduction, q);
-}
-
-template <typename Scalar>
-void argmax_rows(const Mat<Scalar>& q, Eigen::Index rows, std::vector<int>& actions) {
+void argmax_rows(const Mat<Scalar>& q, Eigen::Index rows, Eigen::Index columns, std::vector<int>& actions) {
   actions.resize(static_cast<std::size_t>(rows));
   for (Eigen::Index i = 0; i < rows; ++i) {
     Eigen::Index best = 0;
-    for (Eigen::Index a = 1; a < q.cols(); ++a) {
+    for (Eigen::Index a = 1; a < columns; ++a) {
       if (q(i, a) > q(i, best)) best = a;
     }
     actions[static_cast<std::size_t>(i)] = static_cast<int>(best);
@@ -166,7 +185,7 @@ void argmax_rows(const Mat<Scalar>& q, Eigen::Index rows, std::vector<int>& acti
 
 template <typename Scalar>
 void argmax_rows(const Mat<Scalar>& q, std::vector<int>& actions) {
-  argmax_rows(q, q.rows(), actions);
+  argmax_rows(q, q.rows(), q.cols(), actions);
 }
 
 template <typename Scalar>
@@ -194,7 +213,7 @@ void embed(const FbNetworks<Scalar>& net, const Mat<Scalar>& encoded_obs, Mat<Sc
                                                        const Mat<S>&, Eigen::Index,           \
                                                        FbQueryCache<S>&);                     \
   template void argmax_rows<S>(const Mat<S>&, std::vector<int>&);                             \
-  template void argmax_rows<S>(const Mat<S>&, Eigen::Index, std::vector<int>&);               \
+  template void argmax_rows<S>(const Mat<S>&, Eigen::Index, Eigen::Index, std::vector<int>&); \
   template void embed<S>(const FbNetworks<S>&, const Mat<S>&, Mat<S>&, FbQueryCache<S>&);
 MOFB_INSTANTIATE(float)
 MOFB_INSTANTIATE(double)

@@ -65,17 +65,19 @@ std::array<const Mat<Scalar>*, 2> infer_heads(const FbNetworks<Scalar>& net, con
 template <typename Scalar>
 void q_values(const std::array<const Mat<Scalar>*, 2>& heads, const Mat<Scalar>& z,
               std::size_t num_actions, TwinReduction reduction, Mat<Scalar>& q);
-// The same for the first `rows` rows, into the first rows of q, which only grows.
+// The same for the first `rows` rows, bit for bit, into the first `rows` rows and num_actions
+// columns of q, which only grows (it holds 2 x num_actions columns: the second head's values
+// are accumulated beside the first's, column by column).
 template <typename Scalar>
 void q_values_of_rows(const std::array<const Mat<Scalar>*, 2>& heads, const Mat<Scalar>& z, Eigen::Index rows,
                       std::size_t num_actions, TwinReduction reduction, Mat<Scalar>& q);
 
-// Index of the largest entry of each row (of the first `rows`, if given); ties go to the
-// lowest action.
+// Index of the largest entry of each row (of the first `rows` rows and `columns` columns, if
+// given); ties go to the lowest action.
 template <typename Scalar>
 void argmax_rows(const Mat<Scalar>& q, std::vector<int>& actions);
 template <typename Scalar>
-void argmax_rows(const Mat<Scalar>& q, Eigen::Index rows, std::vector<int>& actions);
+void argmax_rows(const Mat<Scalar>& q, Eigen::Index rows, Eigen::Index columns, std::vector<int>& actions);
 
 // B(obs), rescaled to norm sqrt(d) unless the networks leave B unnormalised: N x d.
 template <typename Scalar>
