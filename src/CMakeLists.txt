@@ -10,6 +10,10 @@ add_library(mofb_core OBJECT
   core/env/deep_sea_treasure.cpp
   core/env/fruit_tree.cpp
   core/env/fruit_tree_leaves.cpp
+  core/env/four_room.cpp
+  core/env/grid_front.cpp
+  core/env/grid_world.cpp
+  core/env/maze.cpp
   core/env/registry.cpp
   core/env/reference_front.cpp
   core/pareto/dominance.cpp

@@ -2,8 +2,9 @@
  * libmofb — multi-objective environments.
  *
  * A mofb_env is one episodic environment with a continuous observation vector, a discrete
- * action set and a vector reward. libmofb ships the Deep Sea Treasure and Fruit Tree Navigation
- * benchmarks (MO-Gymnasium 1.3.2 semantics); users add their own through the callback table in
+ * action set and a vector reward. libmofb ships the Deep Sea Treasure, Fruit Tree Navigation
+ * and Four-Room benchmarks (MO-Gymnasium 1.3.2 semantics) and procedural multi-objective mazes
+ * with exact Pareto fronts (docs/environments.md); users add their own through the callback table in
  * <mofb/sys/env_impl.h>, and such an environment works everywhere a built-in one does.
  *
  * Episodes: mofb_env_reset() starts one; mofb_env_step() advances it. An episode ends when a
@@ -34,7 +35,8 @@ typedef enum mofb_obs_mode {
   /* Raw grid coordinates, e.g. DST [row, col] and Fruit Tree [row, position]. */
   MOFB_OBS_RAW = 0,
   /* Coordinates scaled to about [0, 1]: DST [row, col] * 0.1 (MO-Gymnasium's float_state, so
-   * the mirrored map's column reaches 1.9); Fruit Tree [row / depth, position / (2^depth - 1)]. */
+   * the mirrored map's column reaches 1.9); Fruit Tree [row / depth, position / (2^depth - 1)];
+   * four-room and mazes [row / (rows - 1), col / (cols - 1)] (four-room's item flags stay 0/1). */
   MOFB_OBS_SCALED = 1
 } mofb_obs_mode;
 
@@ -43,7 +45,8 @@ typedef enum mofb_obs_mode {
 typedef struct mofb_env_options {
   uint32_t struct_size; /* sizeof(mofb_env_options) as compiled by the caller           */
   int32_t obs_mode;     /* a mofb_obs_mode; default MOFB_OBS_RAW                          */
-  uint32_t max_steps;   /* episode step limit; 0 = the registered one (DST 100, FTN none) */
+  uint32_t max_steps;   /* episode step limit; 0 = the registered one (DST 100, FTN none,
+                         * four-room 200, mazes their h)                                 */
 } mofb_env_options;
 
 #define MOFB_ENV_OPTIONS_INIT { (uint32_t)sizeof(mofb_env_options), MOFB_OBS_RAW, 0u }
@@ -74,7 +77,8 @@ MOFB_API mofb_status mofb_env_spec_init(mofb_env_spec *spec, size_t struct_size)
 /* --- Built-in environments --------------------------------------------------------------- */
 
 /* Number of built-in environment ids ("dst-convex", "dst-concave", "dst-mirrored", "ftn-5",
- * "ftn-6", "ftn-7"). Thread-safe. */
+ * "ftn-6", "ftn-7", "four-room"; later versions may append more). The procedural mazes are a
+ * family of ids, not listed here (see mofb_env_create). Thread-safe. */
 MOFB_API size_t mofb_env_builtin_count(void);
 
 /* The index-th built-in id, in the order above. *out is static storage. Fails with
@@ -83,8 +87,19 @@ MOFB_API mofb_status mofb_env_builtin_id(const char **out, size_t index);
 
 /* Creates a built-in environment by id. The MO-Gymnasium ids are accepted as aliases:
  * "deep-sea-treasure-v0" (dst-convex), "deep-sea-treasure-concave-v0",
- * "deep-sea-treasure-mirrored-v0" and "fruit-tree-v0" (ftn-6). `opts` may be NULL for the
- * defaults. Unknown ids fail with MOFB_ENOTFOUND. On failure *out is set to NULL. */
+ * "deep-sea-treasure-mirrored-v0", "fruit-tree-v0" (ftn-6) and "four-room-v0" (four-room).
+ *
+ * Procedural mazes are created from ids of the form
+ * "maze-<rows>x<cols>-k<objectives>[-n<treasures>][-w<wall %>][-h<horizon>]-s<seed>", e.g.
+ * "maze-16x16-k3-s7": rows and cols in [3, 128], 2 to 6 objectives (k - 1 treasure objectives
+ * and time), 1 to 32 treasures (default min(10, the farthest walking distance)), walls 0 to 70 %
+ * (default 20), a step limit in [1, 100000] (default 2 * (rows + cols)), any 64-bit seed. The
+ * same id always gives the same maze. A malformed maze id fails with MOFB_EINVAL, a parameter
+ * out of range with MOFB_ERANGE, and a seed whose layouts cannot hold the treasures with
+ * MOFB_EINVAL; each message names the parameter.
+ *
+ * `opts` may be NULL for the defaults. Unknown ids fail with MOFB_ENOTFOUND. On failure *out
+ * is set to NULL. */
 MOFB_API mofb_status mofb_env_create(mofb_env **out, const char *id,
                                      const mofb_env_options *opts);
 

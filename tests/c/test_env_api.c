@@ -215,7 +215,8 @@ static void test_init_padding_bytes(void **state) {
 
 static void test_builtin_ids(void **state) {
   static const char *const expected[] = {"dst-convex", "dst-concave", "dst-mirrored",
-                                         "ftn-5",      "ftn-6",       "ftn-7"};
+                                         "ftn-5",      "ftn-6",       "ftn-7",
+                                         "four-room"};
   const char *id = SENTINEL_STR;
   size_t i;
   (void)state;
@@ -343,6 +344,7 @@ static void test_create_aliases(void **state) {
       {"deep-sea-treasure-concave-v0", "dst-concave", 2},
       {"deep-sea-treasure-mirrored-v0", "dst-mirrored", 2},
       {"fruit-tree-v0", "ftn-6", 6},
+      {"four-room-v0", "four-room", 3},
   };
   size_t i;
   (void)state;
@@ -354,6 +356,44 @@ static void test_create_aliases(void **state) {
     assert_int_equal(spec.reward_dim, aliases[i].reward_dim);
     mofb_env_destroy(env);
   }
+}
+
+/* Procedural mazes: a family of ids parsed on creation. Malformed ids, parameters out of range
+ * and seeds that cannot produce a maze each fail with a message naming the parameter, and the
+ * same id always gives the same maze (and front). */
+static void test_maze_ids(void **state) {
+  static const struct {
+    const char *id;
+    mofb_status status;
+    const char *needle;
+  } bad[] = {
+      {"maze-16x16-k3", MOFB_EINVAL, "s (seed) is missing"},
+      {"maze-16x16-k9-s1", MOFB_ERANGE, "k (objectives) must be in [2, 6]"},
+      {"maze-200x16-k3-s1", MOFB_ERANGE, "rows must be in [3, 128]"},
+      {"maze-16x16-k3-w90-s1", MOFB_ERANGE, "w (wall percent)"},
+      {"maze-16by16-k3-s1", MOFB_EINVAL, "size"},
+      {"maze-3x3-k2-n8-s0", MOFB_EINVAL, "seed 0 cannot produce"},
+      {"mazes-16x16-k3-s1", MOFB_ENOTFOUND, "unknown environment id"},
+  };
+  size_t i, n1 = 0, n2 = 0;
+  mofb_env *env = SENTINEL_ENV;
+  mofb_env *again;
+  double first[64], second[64];
+  (void)state;
+  for (i = 0; i < ARRAY_LEN(bad); ++i) {
+    env = SENTINEL_ENV;
+    expect_error(mofb_env_create(&env, bad[i].id, NULL), bad[i].status, bad[i].needle);
+    assert_null(env);
+  }
+  env = make_env("maze-12x10-k2-n6-s3");
+  again = make_env("maze-12x10-k2-n6-s3");
+  expect_ok(mofb_env_reference_front(first, ARRAY_LEN(first), &n1, env, 0.99, NULL, 0, 0));
+  expect_ok(mofb_env_reference_front(second, ARRAY_LEN(second), &n2, again, 0.99, NULL, 0, 0));
+  assert_true(n1 >= 1 && n1 <= 6);
+  assert_int_equal(n1, n2);
+  assert_memory_equal(first, second, n1 * 2 * sizeof(double));
+  mofb_env_destroy(env);
+  mofb_env_destroy(again);
 }
 
 static void test_destroy_null(void **state) {
@@ -392,6 +432,8 @@ static void test_get_spec_values(void **state) {
   static const char *const dst_names[] = {"treasure", "time"};
   static const char *const ftn_names[] = {"Protein", "Carbs",    "Fats",
                                           "Vitamins", "Minerals", "Water"};
+  static const char *const four_room_names[] = {"blue_square", "green_triangle", "red_circle"};
+  static const char *const maze_names[] = {"treasure_1", "treasure_2", "time"};
   (void)state;
   check_spec("dst-convex", 2, 4, 2, 100, dst_names);
   check_spec("dst-concave", 2, 4, 2, 100, dst_names);
@@ -399,6 +441,8 @@ static void test_get_spec_values(void **state) {
   check_spec("ftn-5", 2, 2, 6, 0, ftn_names);
   check_spec("ftn-6", 2, 2, 6, 0, ftn_names);
   check_spec("ftn-7", 2, 2, 6, 0, ftn_names);
+  check_spec("four-room", 14, 4, 3, 200, four_room_names);
+  check_spec("maze-16x16-k3-s7", 2, 4, 3, 64, maze_names);
 }
 
 typedef struct {
@@ -1463,6 +1507,7 @@ int main(void) {
       cmocka_unit_test(test_create_bad_arguments),
       cmocka_unit_test(test_create_options_struct_size),
       cmocka_unit_test(test_create_aliases),
+      cmocka_unit_test(test_maze_ids),
       cmocka_unit_test(test_destroy_null),
       cmocka_unit_test(test_get_spec_values),
       cmocka_unit_test(test_get_spec_struct_size),

@@ -7,6 +7,9 @@ add_executable(mofb_core_tests
   refdata.cpp
   test_deep_sea_treasure.cpp
   test_fruit_tree.cpp
+  test_four_room.cpp
+  test_maze.cpp
+  test_grid_front.cpp
   test_environment.cpp
   test_reference_front.cpp
   test_hypervolume_ceilings.cpp

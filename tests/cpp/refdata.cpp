@@ -21,6 +21,11 @@ const nlohmann::json& dst_refdata() {
   return data;
 }
 
+const nlohmann::json& four_room_refdata() {
+  static const nlohmann::json data = load("four_room.json");
+  return data;
+}
+
 const nlohmann::json& fruit_tree_refdata() {
   static const nlohmann::json data = load("fruit_tree.json");
   return data;

@@ -8,5 +8,6 @@ namespace mofb::test {
 
 const nlohmann::json& dst_refdata();
 const nlohmann::json& fruit_tree_refdata();
+const nlohmann::json& four_room_refdata();
 
 }  // namespace mofb::test

@@ -133,10 +133,10 @@ TEST(Environment, CompleteSpecFillsDefaultsAndValidates) {
   EXPECT_EQ(kind_of([&] { complete_spec(bad); }), ErrorKind::invalid_argument);
 }
 
-TEST(Registry, ListsSixEnvironmentsInOrder) {
+TEST(Registry, ListsSevenEnvironmentsInOrder) {
   const auto& list = builtin_environments();
-  ASSERT_EQ(list.size(), 6u);
-  const char* expected[] = {"dst-convex", "dst-concave", "dst-mirrored", "ftn-5", "ftn-6", "ftn-7"};
+  ASSERT_EQ(list.size(), 7u);
+  const char* expected[] = {"dst-convex", "dst-concave", "dst-mirrored", "ftn-5", "ftn-6", "ftn-7", "four-room"};
   for (std::size_t i = 0; i < list.size(); ++i) EXPECT_STREQ(list[i].id, expected[i]);
 }
 

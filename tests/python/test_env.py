@@ -11,9 +11,37 @@ from conftest import REFDATA, Corridor
 
 
 def test_builtin_ids_and_aliases():
-    assert mofb.builtin_ids() == ["dst-convex", "dst-concave", "dst-mirrored", "ftn-5", "ftn-6", "ftn-7"]
+    assert mofb.builtin_ids() == ["dst-convex", "dst-concave", "dst-mirrored", "ftn-5", "ftn-6", "ftn-7",
+                                  "four-room"]
     assert mofb.make("deep-sea-treasure-v0").name == "dst-convex"
     assert mofb.make("fruit-tree-v0").reward_dim == 6
+    assert mofb.make("four-room-v0").name == "four-room"
+
+
+def test_four_room_episode_and_exact_front():
+    env = mofb.make("four-room")
+    obs, info = env.reset()
+    np.testing.assert_array_equal(obs, [12, 0] + [0] * 12)
+    # LEFT into the border, then RIGHT: positions follow MO-Gymnasium's action order.
+    obs, reward, terminated, truncated, info = env.step(0)
+    np.testing.assert_array_equal(obs[:2], [12, 0])
+    obs, reward, terminated, truncated, info = env.step(2)
+    np.testing.assert_array_equal(obs[:2], [12, 1])
+    np.testing.assert_array_equal(env.pareto_front(), [[5, 5, 5]])
+    assert len(env.pareto_front(gamma=0.99)) > 10
+
+
+def test_procedural_mazes():
+    env = mofb.make("maze-16x16-k3-s7")
+    assert (env.obs_dim, env.num_actions, env.reward_dim, env.max_steps) == (2, 4, 3, 64)
+    assert env.objective_names == ("treasure_1", "treasure_2", "time")
+    front = env.pareto_front()
+    assert 1 <= len(front) <= 10
+    np.testing.assert_array_equal(front, mofb.make("maze-16x16-k3-s7").pareto_front())
+    with pytest.raises(mofb.RangeError, match="k \\(objectives\\) must be in"):
+        mofb.make("maze-16x16-k9-s7")
+    with pytest.raises(mofb.Error, match="seed 0 cannot produce"):
+        mofb.make("maze-3x3-k2-n8-s0")
 
 
 def test_spec_and_repr():

@@ -32,10 +32,19 @@ std::string join(const std::vector<std::string>& parts, const char* separator) {
   return out;
 }
 
+// "Box[0,12]x[0,12]x[0,1]^12": runs of equal intervals are written once with their count.
 std::string box(const std::vector<double>& low, const std::vector<double>& high) {
   std::vector<std::string> parts;
-  for (std::size_t i = 0; i < low.size(); ++i) {
-    parts.push_back("[" + format_number(low[i]) + "," + format_number(high[i]) + "]");
+  for (std::size_t i = 0; i < low.size();) {
+    std::size_t run = 1;
+    while (i + run < low.size() && low[i + run] == low[i] && high[i + run] == high[i]) ++run;
+    const std::string interval = "[" + format_number(low[i]) + "," + format_number(high[i]) + "]";
+    if (run > 2) {
+      parts.push_back(interval + "^" + std::to_string(run));
+    } else {
+      for (std::size_t k = 0; k < run; ++k) parts.push_back(interval);
+    }
+    i += run;
   }
   return "Box" + join(parts, "x");
 }
@@ -64,10 +73,13 @@ void add_version_command(CLI::App& app) {
 void add_envs_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("envs", "List the built-in environments, their spaces and objectives");
   auto json = std::make_shared<bool>(false);
+  auto ids = std::make_shared<std::vector<std::string>>();
   cmd->add_flag("--json", *json, "Print JSON");
-  cmd->callback([json] {
+  cmd->add_option("ID", *ids,
+                  "Describe these ids instead (any id mofb_env_create accepts, e.g. maze-16x16-k3-s7)");
+  cmd->callback([json, ids] {
     nlohmann::json all = nlohmann::json::array();
-    for (const std::string& id : builtin_ids()) all.push_back(describe_env(id));
+    for (const std::string& id : ids->empty() ? builtin_ids() : *ids) all.push_back(describe_env(id));
     if (*json) {
       std::cout << all.dump(2) << '\n';
       return;
@@ -82,6 +94,10 @@ void add_envs_command(CLI::App& app) {
                       join(e["objectives"].get<std::vector<std::string>>(), ",")});
     }
     print_table({"id", "observation", "actions", "max_steps", "objectives"}, rows);
+    if (ids->empty()) {
+      std::cout << "\nprocedural mazes: maze-<rows>x<cols>-k<objectives>[-n<treasures>][-w<wall %>][-h<horizon>]-s<seed>,"
+                   " e.g. maze-16x16-k3-s7 (docs/environments.md)\n";
+    }
   });
 }
 

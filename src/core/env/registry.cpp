@@ -1,7 +1,9 @@
 #include "core/env/registry.h"
 
 #include "core/env/deep_sea_treasure.h"
+#include "core/env/four_room.h"
 #include "core/env/fruit_tree.h"
+#include "core/env/maze.h"
 #include "core/util/error.h"
 
 namespace mofb::core {
@@ -14,6 +16,7 @@ const std::vector<BuiltinInfo>& builtin_environments() {
       {"ftn-5", nullptr, "Fruit Tree Navigation, depth 5 (32 leaves)"},
       {"ftn-6", "fruit-tree-v0", "Fruit Tree Navigation, depth 6 (64 leaves)"},
       {"ftn-7", nullptr, "Fruit Tree Navigation, depth 7 (128 leaves)"},
+      {"four-room", "four-room-v0", "Four-Room item collection (Barreto et al. 2017), 13x13, 3 objectives"},
   };
   return list;
 }
@@ -29,10 +32,14 @@ const char* canonical_builtin_id(const std::string& id_or_alias) {
 
 std::unique_ptr<Environment> make_builtin(const std::string& id_or_alias,
                                           const BuiltinOptions& options) {
+  if (is_maze_id(id_or_alias)) {
+    return std::make_unique<GridWorld>(make_maze(parse_maze_id(id_or_alias)), options);
+  }
   const char* id = canonical_builtin_id(id_or_alias);
   if (id == nullptr) {
     throw Error(ErrorKind::not_found, "unknown environment id '" + id_or_alias +
-                                          "' (see mofb_env_builtin_id for the list)");
+                                          "' (see mofb_env_builtin_id for the list; procedural mazes are "
+                                          "'maze-<rows>x<cols>-k<objectives>-s<seed>')");
   }
   const std::string canonical = id;
   if (canonical == "dst-convex") return std::make_unique<DeepSeaTreasure>(DstVariant::convex, options);
@@ -40,6 +47,7 @@ std::unique_ptr<Environment> make_builtin(const std::string& id_or_alias,
   if (canonical == "dst-mirrored") return std::make_unique<DeepSeaTreasure>(DstVariant::mirrored, options);
   if (canonical == "ftn-5") return std::make_unique<FruitTree>(5, options);
   if (canonical == "ftn-6") return std::make_unique<FruitTree>(6, options);
+  if (canonical == "four-room") return std::make_unique<GridWorld>(four_room_map(), options);
   return std::make_unique<FruitTree>(7, options);
 }
 

@@ -22,7 +22,8 @@ const std::vector<BuiltinInfo>& builtin_environments();
 // The canonical id for an id or alias, or nullptr if unknown.
 const char* canonical_builtin_id(const std::string& id_or_alias);
 
-// Creates a built-in environment; throws Error(not_found) for an unknown id.
+// Creates a built-in environment, or a procedural maze for a "maze-..." id (core/env/maze.h);
+// throws Error(not_found) for an unknown id and the maze parser's errors for a bad maze id.
 std::unique_ptr<Environment> make_builtin(const std::string& id_or_alias,
                                           const BuiltinOptions& options);
 

@@ -69,6 +69,7 @@ enum RandomPurpose : std::uint64_t {
   kPurposeEpisodeSeed = 8,     // index: 0 estimation, 1 evaluation, 2 prescoring
   kPurposeSelectionSubset = 9,  // index: weight (the paper's per-weight candidate subsets)
   kPurposeAdaptiveSearch = 10,  // index: search generation
+  kPurposeMazeLayout = 11,      // index: generation attempt (core/env/maze.h)
 };
 
 }  // namespace mofb::core

@@ -1,0 +1,181 @@
+#include "core/env/grid_front.h"
+
+#include <algorithm>
+#include <deque>
+#include <map>
+#include <numeric>
+#include <string>
+
+#include "core/env/reference_front.h"
+#include "core/util/error.h"
+
+namespace mofb::core {
+namespace {
+
+constexpr std::size_t kMaxSolverItems = 20;
+
+// The non-dominated rows of `points` (maximising every coordinate), duplicates removed, in
+// lexicographically decreasing order. A row can only be dominated by a row that is
+// lexicographically larger, so after sorting each row is compared with the kept rows only
+// (the library's nondominated() keeps input order and compares all pairs, too slow for the
+// hundred thousands of labels a node can receive).
+PointSet prune_dominated(const PointSet& points) {
+  const std::size_t dim = points.dim;
+  std::vector<std::size_t> order(points.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return std::lexicographical_compare(points.point(b), points.point(b) + dim, points.point(a),
+                                        points.point(a) + dim);
+  });
+  PointSet kept(dim);
+  for (std::size_t index : order) {
+    const double* p = points.point(index);
+    bool dominated = false;
+    for (std::size_t k = kept.size(); k-- > 0 && !dominated;) {
+      const double* q = kept.point(k);
+      bool all_ge = true;
+      for (std::size_t j = 0; j < dim && all_ge; ++j) all_ge = q[j] >= p[j];
+      dominated = all_ge;  // q >= p everywhere: p is dominated or a duplicate of q
+    }
+    if (!dominated) kept.push_back(p);
+  }
+  return kept;
+}
+
+// The labels a node has received, pruned whenever they have doubled since the last pruning so
+// that memory stays proportional to the non-dominated labels.
+struct Inbox {
+  PointSet labels;
+  std::size_t pruned_size;
+
+  void add(const double* label) {
+    labels.push_back(label);
+    if (labels.size() > 2 * pruned_size + 1024) {
+      labels = prune_dominated(labels);
+      pruned_size = labels.size();
+    }
+  }
+};
+
+struct Event {
+  int object;  // index into map.objects
+  int steps;   // shortest walk to it
+};
+
+// Shortest walks from `from` to every event reachable without passing through another one:
+// uncollected items and terminal cells absorb, walls block.
+std::vector<Event> next_events(const GridMap& map, std::size_t from, std::uint64_t collected,
+                               std::uint32_t max_steps, std::vector<int>& distance) {
+  std::fill(distance.begin(), distance.end(), -1);
+  std::deque<std::size_t> queue{from};
+  distance[from] = 0;
+  std::vector<Event> events;
+  while (!queue.empty()) {
+    const std::size_t cell = queue.front();
+    queue.pop_front();
+    const int row = static_cast<int>(cell / map.cols), col = static_cast<int>(cell % map.cols);
+    if (distance[cell] >= static_cast<int>(max_steps)) continue;
+    for (const auto& move : map.moves) {
+      const int r = row + move[0], c = col + move[1];
+      if (!map.inside(r, c) || map.is_wall(r, c)) continue;
+      const std::size_t next = map.cell(r, c);
+      if (distance[next] >= 0) continue;
+      distance[next] = distance[cell] + 1;
+      const int object = map.object_at[next];
+      const bool absorbs = object >= 0 && (map.objects[object].terminal ||
+                                           ((collected >> map.item_slot[object]) & 1U) == 0);
+      if (absorbs) {
+        events.push_back({object, distance[next]});
+      } else {
+        queue.push_back(next);
+      }
+    }
+  }
+  return events;
+}
+
+}  // namespace
+
+PointSet exact_grid_front(const GridMap& map, double gamma, std::uint32_t horizon) {
+  check_discount(gamma);
+  require(horizon >= 1, ErrorKind::invalid_argument, "horizon must be >= 1");
+  const std::size_t dim = map.reward_dim();
+  const std::size_t items = map.num_items();
+  const bool step_free = std::all_of(map.step_reward.begin(), map.step_reward.end(),
+                                     [](double r) { return r == 0.0; });
+  const bool step_cost = std::all_of(map.step_reward.begin(), map.step_reward.end(),
+                                     [](double r) { return r <= 0.0; });
+  require(step_cost, ErrorKind::not_supported,
+          "grid '" + map.name + "': the exact front needs per-step rewards <= 0");
+  require(items == 0 || step_free, ErrorKind::not_supported,
+          "grid '" + map.name + "': the exact front of a world with items needs a zero per-step reward");
+  require(items <= kMaxSolverItems, ErrorKind::not_supported,
+          "grid '" + map.name + "': the exact front supports at most " +
+              std::to_string(kMaxSolverItems) + " items, the world has " + std::to_string(items));
+
+  std::vector<double> power(horizon + 1);  // gamma^t
+  std::vector<double> partial(horizon + 1);  // 1 + gamma + ... + gamma^(t-1)
+  power[0] = 1.0;
+  partial[0] = 0.0;
+  for (std::uint32_t t = 1; t <= horizon; ++t) {
+    power[t] = power[t - 1] * gamma;
+    partial[t] = partial[t - 1] + power[t - 1];
+  }
+
+  // Labels are rows [return..., -time], so that label dominance is plain dominance.
+  // layers[k] holds the nodes with k items collected, keyed by (cell, collected); std::map
+  // keeps the processing order, and so the output, deterministic.
+  using NodeKey = std::pair<std::size_t, std::uint64_t>;
+  std::vector<std::map<NodeKey, Inbox>> layers(items + 1);
+  {
+    Inbox root{PointSet(dim + 1), 0};
+    root.labels.values.assign(dim + 1, 0.0);
+    layers[0].emplace(NodeKey{map.cell(map.start_row, map.start_col), 0}, std::move(root));
+  }
+  PointSet finals(dim);
+  std::size_t finals_pruned = 0;
+  std::vector<int> distance(map.walls.size());
+  std::vector<double> row(dim + 1);
+  for (std::size_t k = 0; k <= items; ++k) {
+    for (auto& [key, inbox] : layers[k]) {
+      const PointSet labels = prune_dominated(inbox.labels);
+      inbox.labels = PointSet(dim + 1);  // release the memory
+      const std::vector<Event> events = next_events(map, key.first, key.second, horizon, distance);
+      for (std::size_t l = 0; l < labels.size(); ++l) {
+        const double* label = labels.point(l);
+        const auto t = static_cast<std::uint32_t>(-label[dim]);
+        // Ending here: walk without events until the step limit.
+        for (std::size_t j = 0; j < dim; ++j) {
+          row[j] = label[j] + map.step_reward[j] * (partial[horizon] - partial[t]);
+        }
+        finals.push_back(row.data());
+        for (const Event& event : events) {
+          const std::uint32_t arrival = t + static_cast<std::uint32_t>(event.steps);
+          if (arrival > horizon) continue;
+          const GridObject& object = map.objects[event.object];
+          for (std::size_t j = 0; j < dim; ++j) {
+            row[j] = label[j] + map.step_reward[j] * (partial[arrival] - partial[t]) +
+                     power[arrival - 1] * object.reward[j];
+          }
+          if (object.terminal) {
+            finals.push_back(row.data());
+            continue;
+          }
+          row[dim] = -static_cast<double>(arrival);
+          const std::uint64_t collected = key.second | (std::uint64_t{1} << map.item_slot[event.object]);
+          auto [it, inserted] = layers[k + 1].try_emplace(
+              NodeKey{map.cell(object.row, object.col), collected}, Inbox{PointSet(dim + 1), 0});
+          it->second.add(row.data());
+        }
+      }
+    }
+    layers[k].clear();
+    if (finals.size() > 2 * finals_pruned + 4096) {
+      finals = prune_dominated(finals);
+      finals_pruned = finals.size();
+    }
+  }
+  return prune_dominated(finals);
+}
+
+}  // namespace mofb::core
