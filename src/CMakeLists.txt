@@ -14,6 +14,8 @@ add_library(mofb_core OBJECT
   core/env/grid_front.cpp
   core/env/grid_world.cpp
   core/env/maze.cpp
+  core/env/mountain_car.cpp
+  core/env/resource_gathering.cpp
   core/env/registry.cpp
   core/env/reference_front.cpp
   core/pareto/dominance.cpp

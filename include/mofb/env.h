@@ -2,8 +2,8 @@
  * libmofb — multi-objective environments.
  *
  * A mofb_env is one episodic environment with a continuous observation vector, a discrete
- * action set and a vector reward. libmofb ships the Deep Sea Treasure, Fruit Tree Navigation
- * and Four-Room benchmarks (MO-Gymnasium 1.3.2 semantics) and procedural multi-objective mazes
+ * action set and a vector reward. libmofb ships the Deep Sea Treasure, Fruit Tree Navigation,
+ * Four-Room, Resource Gathering and Mountain Car benchmarks (MO-Gymnasium 1.3.2 semantics) and procedural multi-objective mazes
  * with exact Pareto fronts (docs/environments.md); users add their own through the callback table in
  * <mofb/sys/env_impl.h>, and such an environment works everywhere a built-in one does.
  *
@@ -36,7 +36,8 @@ typedef enum mofb_obs_mode {
   MOFB_OBS_RAW = 0,
   /* Coordinates scaled to about [0, 1]: DST [row, col] * 0.1 (MO-Gymnasium's float_state, so
    * the mirrored map's column reaches 1.9); Fruit Tree [row / depth, position / (2^depth - 1)];
-   * four-room and mazes [row / (rows - 1), col / (cols - 1)] (four-room's item flags stay 0/1). */
+   * four-room and mazes [row / (rows - 1), col / (cols - 1)] and resource-gathering [row / 4,
+   * col / 4] (their flags stay 0/1); mo-mountaincar its box mapped onto [0, 1]^2. */
   MOFB_OBS_SCALED = 1
 } mofb_obs_mode;
 
@@ -46,7 +47,8 @@ typedef struct mofb_env_options {
   uint32_t struct_size; /* sizeof(mofb_env_options) as compiled by the caller           */
   int32_t obs_mode;     /* a mofb_obs_mode; default MOFB_OBS_RAW                          */
   uint32_t max_steps;   /* episode step limit; 0 = the registered one (DST 100, FTN none,
-                         * four-room 200, mazes their h)                                 */
+                         * four-room 200, resource-gathering 100, mo-mountaincar 200,
+                         * mazes their h)                                                */
 } mofb_env_options;
 
 #define MOFB_ENV_OPTIONS_INIT { (uint32_t)sizeof(mofb_env_options), MOFB_OBS_RAW, 0u }
@@ -77,7 +79,8 @@ MOFB_API mofb_status mofb_env_spec_init(mofb_env_spec *spec, size_t struct_size)
 /* --- Built-in environments --------------------------------------------------------------- */
 
 /* Number of built-in environment ids ("dst-convex", "dst-concave", "dst-mirrored", "ftn-5",
- * "ftn-6", "ftn-7", "four-room"; later versions may append more). The procedural mazes are a
+ * "ftn-6", "ftn-7", "four-room", "resource-gathering", "mo-mountaincar"; later versions may
+ * append more). The procedural mazes are a
  * family of ids, not listed here (see mofb_env_create). Thread-safe. */
 MOFB_API size_t mofb_env_builtin_count(void);
 
@@ -87,7 +90,8 @@ MOFB_API mofb_status mofb_env_builtin_id(const char **out, size_t index);
 
 /* Creates a built-in environment by id. The MO-Gymnasium ids are accepted as aliases:
  * "deep-sea-treasure-v0" (dst-convex), "deep-sea-treasure-concave-v0",
- * "deep-sea-treasure-mirrored-v0", "fruit-tree-v0" (ftn-6) and "four-room-v0" (four-room).
+ * "deep-sea-treasure-mirrored-v0", "fruit-tree-v0" (ftn-6), "four-room-v0",
+ * "resource-gathering-v0" and "mo-mountaincar-v0".
  *
  * Procedural mazes are created from ids of the form
  * "maze-<rows>x<cols>-k<objectives>[-n<treasures>][-w<wall %>][-h<horizon>]-s<seed>", e.g.

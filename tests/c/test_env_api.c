@@ -216,7 +216,7 @@ static void test_init_padding_bytes(void **state) {
 static void test_builtin_ids(void **state) {
   static const char *const expected[] = {"dst-convex", "dst-concave", "dst-mirrored",
                                          "ftn-5",      "ftn-6",       "ftn-7",
-                                         "four-room"};
+                                         "four-room",  "resource-gathering", "mo-mountaincar"};
   const char *id = SENTINEL_STR;
   size_t i;
   (void)state;
@@ -345,6 +345,8 @@ static void test_create_aliases(void **state) {
       {"deep-sea-treasure-mirrored-v0", "dst-mirrored", 2},
       {"fruit-tree-v0", "ftn-6", 6},
       {"four-room-v0", "four-room", 3},
+      {"resource-gathering-v0", "resource-gathering", 3},
+      {"mo-mountaincar-v0", "mo-mountaincar", 3},
   };
   size_t i;
   (void)state;
@@ -434,6 +436,8 @@ static void test_get_spec_values(void **state) {
                                           "Vitamins", "Minerals", "Water"};
   static const char *const four_room_names[] = {"blue_square", "green_triangle", "red_circle"};
   static const char *const maze_names[] = {"treasure_1", "treasure_2", "time"};
+  static const char *const resource_names[] = {"enemy", "gold", "gem"};
+  static const char *const mountain_car_names[] = {"time", "reverse", "forward"};
   (void)state;
   check_spec("dst-convex", 2, 4, 2, 100, dst_names);
   check_spec("dst-concave", 2, 4, 2, 100, dst_names);
@@ -442,6 +446,8 @@ static void test_get_spec_values(void **state) {
   check_spec("ftn-6", 2, 2, 6, 0, ftn_names);
   check_spec("ftn-7", 2, 2, 6, 0, ftn_names);
   check_spec("four-room", 14, 4, 3, 200, four_room_names);
+  check_spec("resource-gathering", 4, 4, 3, 100, resource_names);
+  check_spec("mo-mountaincar", 2, 3, 3, 200, mountain_car_names);
   check_spec("maze-16x16-k3-s7", 2, 4, 3, 64, maze_names);
 }
 

@@ -93,6 +93,13 @@ mofb_cli_test(reproduce_tiny "DST convex, 121 weights.*FTN-6, all 6 objectives a
 mofb_cli_test(reproduce_budget_curve_tiny "dst-mirrored, 41 weights \\| pool \\+ 16.*ftn-6, all six objectives \\| pool only"
   reproduce --budget-curve --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_curve_tiny --seeds 1 --dst-steps 300
   --ftn-steps 300 --budgets 0,16 --curve-pool-episodes 2 --no-plots --quiet)
+# The harder benchmarks, tiny: Four-Room and a small maze, one seed, pool only and + 16.
+mofb_cli_test(reproduce_harder_tiny "four-room \\| pool \\+ 16 .*maze-6x6-k2-s1 \\| pool only \\([0-9]+\\) \\| [01]\\.[0-9]+ ± 0\\.000"
+  reproduce --harder --harder-envs four-room,maze-6x6-k2-s1 --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_harder_tiny
+  --seeds 1 --harder-steps 300 --budgets 0,16 --curve-pool-episodes 2 --no-plots --quiet)
+mofb_cli_error_test(reproduce_harder_bad_env "maze id 'maze-6x6-k9-s1': k \\(objectives\\)"
+  reproduce --harder --harder-envs maze-6x6-k9-s1 --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_harder_bad --seeds 1
+  --harder-steps 300 --no-plots --quiet)
 # The other protocols on reproduce_tiny's checkpoints (--reuse-agents: no second pretraining).
 mofb_cli_test(reproduce_paper_tiny "pretrained, better.*DST concave, 121 weights.*FTN-6, all 6 objectives"
   reproduce --protocol paper --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_tiny --reuse-agents --seeds 1

@@ -7,10 +7,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <numeric>
 #include <vector>
 
 #include "core/env/environment.h"
+#include "core/pareto/dominance.h"
 #include "core/pareto/point_set.h"
 
 namespace mofb::test {
@@ -36,25 +36,7 @@ inline core::PointSet brute_force_front(core::Environment& env, double gamma, in
     }
     returns.push_back(total.data());
   }
-  // Sorted in decreasing lexicographic order, a point can only be dominated by (or repeat) a
-  // point before it; the library's nondominated() compares all pairs, too slow for 4^8 rows.
-  const std::size_t dim = returns.dim;
-  std::vector<std::size_t> order(returns.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return std::lexicographical_compare(returns.point(b), returns.point(b) + dim,
-                                        returns.point(a), returns.point(a) + dim);
-  });
-  core::PointSet front(dim);
-  for (std::size_t index : order) {
-    const double* p = returns.point(index);
-    bool covered = false;
-    for (std::size_t k = 0; k < front.size() && !covered; ++k) {
-      covered = std::equal(p, p + dim, front.point(k), [](double a, double b) { return a <= b; });
-    }
-    if (!covered) front.push_back(p);
-  }
-  return front;
+  return core::nondominated_sorted(returns);
 }
 
 // Whether two fronts hold the same points up to `tolerance` in every coordinate.

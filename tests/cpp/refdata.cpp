@@ -26,6 +26,16 @@ const nlohmann::json& four_room_refdata() {
   return data;
 }
 
+const nlohmann::json& mountain_car_refdata() {
+  static const nlohmann::json data = load("mountain_car.json");
+  return data;
+}
+
+const nlohmann::json& resource_gathering_refdata() {
+  static const nlohmann::json data = load("resource_gathering.json");
+  return data;
+}
+
 const nlohmann::json& fruit_tree_refdata() {
   static const nlohmann::json data = load("fruit_tree.json");
   return data;

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace mofb::core {
@@ -90,6 +92,43 @@ TEST(Nondominated, AllMutuallyIncomparableAreKept) {
   const PointSet points(3, {3.0, 0.0, 0.0, 0.0, 3.0, 0.0, 0.0, 0.0, 3.0, 1.0, 1.0, 1.0});
   const PointSet front = nondominated(points);
   EXPECT_EQ(front.values, points.values);
+}
+
+}  // namespace
+}  // namespace mofb::core
+
+namespace mofb::core {
+namespace {
+
+// The sorted filter keeps the same set as the order-keeping one, on random sets with many
+// duplicates and ties (coordinates drawn from a few values), in 1 to 5 dimensions.
+TEST(NondominatedSorted, SameSetAsNondominatedInDecreasingOrder) {
+  std::uint64_t state = 12345;
+  const auto next = [&] { state = state * 6364136223846793005ULL + 1442695040888963407ULL; return state >> 33; };
+  for (std::size_t dim = 1; dim <= 5; ++dim) {
+    for (int trial = 0; trial < 20; ++trial) {
+      PointSet points(dim);
+      for (int i = 0; i < 200; ++i) {
+        std::vector<double> p(dim);
+        for (double& x : p) x = static_cast<double>(next() % 6) - 2.0;
+        points.push_back(p.data());
+      }
+      const PointSet expected = nondominated(points);
+      const PointSet got = nondominated_sorted(points);
+      ASSERT_EQ(got.size(), expected.size()) << "dim " << dim << " trial " << trial;
+      for (std::size_t i = 0; i < got.size(); ++i) {
+        bool found = false;
+        for (std::size_t j = 0; j < expected.size() && !found; ++j) {
+          found = std::equal(got.point(i), got.point(i) + dim, expected.point(j));
+        }
+        EXPECT_TRUE(found);
+        if (i > 0) {
+          EXPECT_TRUE(std::lexicographical_compare(got.point(i), got.point(i) + dim, got.point(i - 1),
+                                                   got.point(i - 1) + dim));
+        }
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 // The episode protocol that Environment enforces for every implementation, and the registry.
 #include <gtest/gtest.h>
 
+#include <iterator>
+
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -133,10 +135,12 @@ TEST(Environment, CompleteSpecFillsDefaultsAndValidates) {
   EXPECT_EQ(kind_of([&] { complete_spec(bad); }), ErrorKind::invalid_argument);
 }
 
-TEST(Registry, ListsSevenEnvironmentsInOrder) {
+TEST(Registry, ListsTheBuiltInsInOrder) {
   const auto& list = builtin_environments();
-  ASSERT_EQ(list.size(), 7u);
-  const char* expected[] = {"dst-convex", "dst-concave", "dst-mirrored", "ftn-5", "ftn-6", "ftn-7", "four-room"};
+  const char* expected[] = {"dst-convex", "dst-concave", "dst-mirrored",       "ftn-5",
+                            "ftn-6",      "ftn-7",       "four-room",          "resource-gathering",
+                            "mo-mountaincar"};
+  ASSERT_EQ(list.size(), std::size(expected));
   for (std::size_t i = 0; i < list.size(); ++i) EXPECT_STREQ(list[i].id, expected[i]);
 }
 

@@ -12,10 +12,12 @@ from conftest import REFDATA, Corridor
 
 def test_builtin_ids_and_aliases():
     assert mofb.builtin_ids() == ["dst-convex", "dst-concave", "dst-mirrored", "ftn-5", "ftn-6", "ftn-7",
-                                  "four-room"]
+                                  "four-room", "resource-gathering", "mo-mountaincar"]
     assert mofb.make("deep-sea-treasure-v0").name == "dst-convex"
     assert mofb.make("fruit-tree-v0").reward_dim == 6
     assert mofb.make("four-room-v0").name == "four-room"
+    assert mofb.make("resource-gathering-v0").name == "resource-gathering"
+    assert mofb.make("mo-mountaincar-v0").name == "mo-mountaincar"
 
 
 def test_four_room_episode_and_exact_front():

@@ -11,6 +11,7 @@ add_executable(mofb_cli
   commands_extract.cpp
   commands_reproduce.cpp
   reproduce_budget.cpp
+  reproduce_harder.cpp
   reproduce_common.cpp
   output.cpp
 )
@@ -23,11 +24,13 @@ if(MOFB_SANITIZE)
   # library: a static link could pick unoptimised copies of the core's inline functions.)
   target_compile_options(mofb_cli PRIVATE -O0)
 endif()
-# `mofb reproduce` draws its plots with scripts/plot_fronts.py and scripts/plot_budget_curve.py
+# `mofb reproduce` draws its plots with scripts/plot_fronts.py, scripts/plot_budget_curve.py and
+# scripts/plot_harder.py
 # (Python + matplotlib), found next to the sources or where they are installed.
 target_compile_definitions(mofb_cli PRIVATE
   MOFB_SOURCE_SCRIPT_DIR="${PROJECT_SOURCE_DIR}/scripts"
   MOFB_INSTALLED_SCRIPT_DIR="${CMAKE_INSTALL_FULL_DATADIR}/mofb")
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/plot_fronts.py ${PROJECT_SOURCE_DIR}/scripts/plot_budget_curve.py
+  ${PROJECT_SOURCE_DIR}/scripts/plot_harder.py
         DESTINATION ${CMAKE_INSTALL_DATADIR}/mofb)
 install(TARGETS mofb_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

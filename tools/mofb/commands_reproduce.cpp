@@ -239,6 +239,10 @@ std::string results_table(const ReproduceOptions& o, const std::vector<Row>& row
 }
 
 void run_reproduce(const ReproduceOptions& o) {
+  if (o.harder) {
+    run_harder(o);
+    return;
+  }
   if (o.budget_curve) {
     run_budget_curve(o);
     return;
@@ -298,6 +302,15 @@ void add_reproduce_command(CLI::App& app) {
   cmd->add_flag("--budget-curve", o->budget_curve,
                 "Recovery and hypervolume against the number of candidates (pool only, then + each of "
                 "--budgets Gaussian latents), pretrained against control; writes budget_curve.{md,json,png}");
+  cmd->add_flag("--harder", o->harder,
+                "The harder benchmarks instead: --harder-envs (Four-Room and a ladder of procedural mazes), "
+                "pretrained against control at each of --budgets, hypervolume as a fraction of the exact "
+                "front's; writes results_harder.{md,json,png}");
+  cmd->add_option("--harder-envs", o->harder_envs, "Environments of --harder (any ids, e.g. maze-24x24-k3-s2)")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--harder-steps", o->harder_steps, "Pretraining env steps per seed of --harder")
+      ->capture_default_str();
   cmd->add_option("--budgets", o->budgets, "Gaussian latents added to the pool at each point of the budget curve")
       ->delimiter(',')
       ->capture_default_str();

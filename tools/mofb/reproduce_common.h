@@ -28,6 +28,11 @@ struct ReproduceOptions {
   std::vector<std::string> only = {"dst", "ftn"};
   bool control = true;        // the untrained-network control beside every pretrained row
   bool budget_curve = false;  // recovery against the number of candidates instead
+  bool harder = false;        // the harder benchmarks (reproduce_harder.cpp) instead
+  std::vector<std::string> harder_envs = {"four-room",        "resource-gathering", "mo-mountaincar",
+                                          "maze-8x8-k2-s1",   "maze-16x16-k2-s1",   "maze-32x32-k2-s1",
+                                          "maze-64x64-k2-s1"};
+  uint64_t harder_steps = 100000;  // pretraining env steps per seed of the harder benchmarks
   std::vector<uint32_t> budgets = {0, 256, 1024, 4096, 16384};  // Gaussian latents added
   uint32_t curve_pool_episodes = 128;  // the budget curve's pool: small on purpose
   uint32_t curve_pool_size = 256;
@@ -126,5 +131,8 @@ void finish_results(const ReproduceOptions& o, const std::string& stem, nlohmann
 
 // The budget curve (reproduce_budget.cpp).
 void run_budget_curve(const ReproduceOptions& o);
+
+// The harder benchmarks: Four-Room and the maze ladder (reproduce_harder.cpp).
+void run_harder(const ReproduceOptions& o);
 
 }  // namespace mofb_cli

@@ -29,7 +29,9 @@ GridMap make_four_room() {
     map.moves[a][1] = moves[a][1];
   }
   map.max_steps = 200;
-  map.hypervolume_reference = {0.0, 0.0, 0.0};
+  // Below zero, so that a front that collects some shapes but not all three kinds still has a
+  // volume (with [0, 0, 0] any point with a zero coordinate counts for nothing).
+  map.hypervolume_reference = {-1.0, -1.0, -1.0};
   map.row_scale = 12.0;
   map.col_scale = 12.0;
   // MO-Gymnasium numbers the shapes column by column (its scan is `for c: for r:`), and the

@@ -1,46 +1,19 @@
 #include "core/env/grid_front.h"
 
 #include <algorithm>
+#include <cmath>
 #include <deque>
 #include <map>
-#include <numeric>
 #include <string>
 
 #include "core/env/reference_front.h"
+#include "core/pareto/dominance.h"
 #include "core/util/error.h"
 
 namespace mofb::core {
 namespace {
 
 constexpr std::size_t kMaxSolverItems = 20;
-
-// The non-dominated rows of `points` (maximising every coordinate), duplicates removed, in
-// lexicographically decreasing order. A row can only be dominated by a row that is
-// lexicographically larger, so after sorting each row is compared with the kept rows only
-// (the library's nondominated() keeps input order and compares all pairs, too slow for the
-// hundred thousands of labels a node can receive).
-PointSet prune_dominated(const PointSet& points) {
-  const std::size_t dim = points.dim;
-  std::vector<std::size_t> order(points.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return std::lexicographical_compare(points.point(b), points.point(b) + dim, points.point(a),
-                                        points.point(a) + dim);
-  });
-  PointSet kept(dim);
-  for (std::size_t index : order) {
-    const double* p = points.point(index);
-    bool dominated = false;
-    for (std::size_t k = kept.size(); k-- > 0 && !dominated;) {
-      const double* q = kept.point(k);
-      bool all_ge = true;
-      for (std::size_t j = 0; j < dim && all_ge; ++j) all_ge = q[j] >= p[j];
-      dominated = all_ge;  // q >= p everywhere: p is dominated or a duplicate of q
-    }
-    if (!dominated) kept.push_back(p);
-  }
-  return kept;
-}
 
 // The labels a node has received, pruned whenever they have doubled since the last pruning so
 // that memory stays proportional to the non-dominated labels.
@@ -51,7 +24,7 @@ struct Inbox {
   void add(const double* label) {
     labels.push_back(label);
     if (labels.size() > 2 * pruned_size + 1024) {
-      labels = prune_dominated(labels);
+      labels = nondominated_sorted(labels);
       pruned_size = labels.size();
     }
   }
@@ -113,14 +86,12 @@ PointSet exact_grid_front(const GridMap& map, double gamma, std::uint32_t horizo
           "grid '" + map.name + "': the exact front supports at most " +
               std::to_string(kMaxSolverItems) + " items, the world has " + std::to_string(items));
 
-  std::vector<double> power(horizon + 1);  // gamma^t
-  std::vector<double> partial(horizon + 1);  // 1 + gamma + ... + gamma^(t-1)
-  power[0] = 1.0;
-  partial[0] = 0.0;
-  for (std::uint32_t t = 1; t <= horizon; ++t) {
-    power[t] = power[t - 1] * gamma;
-    partial[t] = partial[t - 1] + power[t - 1];
-  }
+  // gamma^t and gamma^t + ... + gamma^(u-1) in closed form, so that a huge step limit costs
+  // nothing (no table of horizon entries).
+  const auto power = [gamma](std::uint32_t t) { return std::pow(gamma, static_cast<double>(t)); };
+  const auto steps_between = [gamma, &power](std::uint32_t t, std::uint32_t u) {
+    return gamma == 1.0 ? static_cast<double>(u - t) : (power(t) - power(u)) / (1.0 - gamma);
+  };
 
   // Labels are rows [return..., -time], so that label dominance is plain dominance.
   // layers[k] holds the nodes with k items collected, keyed by (cell, collected); std::map
@@ -138,7 +109,7 @@ PointSet exact_grid_front(const GridMap& map, double gamma, std::uint32_t horizo
   std::vector<double> row(dim + 1);
   for (std::size_t k = 0; k <= items; ++k) {
     for (auto& [key, inbox] : layers[k]) {
-      const PointSet labels = prune_dominated(inbox.labels);
+      const PointSet labels = nondominated_sorted(inbox.labels);
       inbox.labels = PointSet(dim + 1);  // release the memory
       const std::vector<Event> events = next_events(map, key.first, key.second, horizon, distance);
       for (std::size_t l = 0; l < labels.size(); ++l) {
@@ -146,7 +117,7 @@ PointSet exact_grid_front(const GridMap& map, double gamma, std::uint32_t horizo
         const auto t = static_cast<std::uint32_t>(-label[dim]);
         // Ending here: walk without events until the step limit.
         for (std::size_t j = 0; j < dim; ++j) {
-          row[j] = label[j] + map.step_reward[j] * (partial[horizon] - partial[t]);
+          row[j] = label[j] + map.step_reward[j] * steps_between(t, horizon);
         }
         finals.push_back(row.data());
         for (const Event& event : events) {
@@ -154,8 +125,8 @@ PointSet exact_grid_front(const GridMap& map, double gamma, std::uint32_t horizo
           if (arrival > horizon) continue;
           const GridObject& object = map.objects[event.object];
           for (std::size_t j = 0; j < dim; ++j) {
-            row[j] = label[j] + map.step_reward[j] * (partial[arrival] - partial[t]) +
-                     power[arrival - 1] * object.reward[j];
+            row[j] = label[j] + map.step_reward[j] * steps_between(t, arrival) +
+                     power(arrival - 1) * object.reward[j];
           }
           if (object.terminal) {
             finals.push_back(row.data());
@@ -171,11 +142,11 @@ PointSet exact_grid_front(const GridMap& map, double gamma, std::uint32_t horizo
     }
     layers[k].clear();
     if (finals.size() > 2 * finals_pruned + 4096) {
-      finals = prune_dominated(finals);
+      finals = nondominated_sorted(finals);
       finals_pruned = finals.size();
     }
   }
-  return prune_dominated(finals);
+  return nondominated_sorted(finals);
 }
 
 }  // namespace mofb::core

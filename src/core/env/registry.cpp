@@ -4,6 +4,8 @@
 #include "core/env/four_room.h"
 #include "core/env/fruit_tree.h"
 #include "core/env/maze.h"
+#include "core/env/mountain_car.h"
+#include "core/env/resource_gathering.h"
 #include "core/util/error.h"
 
 namespace mofb::core {
@@ -17,6 +19,8 @@ const std::vector<BuiltinInfo>& builtin_environments() {
       {"ftn-6", "fruit-tree-v0", "Fruit Tree Navigation, depth 6 (64 leaves)"},
       {"ftn-7", nullptr, "Fruit Tree Navigation, depth 7 (128 leaves)"},
       {"four-room", "four-room-v0", "Four-Room item collection (Barreto et al. 2017), 13x13, 3 objectives"},
+      {"resource-gathering", "resource-gathering-v0", "Resource Gathering (Barrett & Narayanan 2008), 5x5, stochastic enemies"},
+      {"mo-mountaincar", "mo-mountaincar-v0", "Mountain Car with time, reverse and forward penalties, continuous state"},
   };
   return list;
 }
@@ -48,6 +52,8 @@ std::unique_ptr<Environment> make_builtin(const std::string& id_or_alias,
   if (canonical == "ftn-5") return std::make_unique<FruitTree>(5, options);
   if (canonical == "ftn-6") return std::make_unique<FruitTree>(6, options);
   if (canonical == "four-room") return std::make_unique<GridWorld>(four_room_map(), options);
+  if (canonical == "resource-gathering") return std::make_unique<ResourceGathering>(options);
+  if (canonical == "mo-mountaincar") return std::make_unique<MountainCar>(options);
   return std::make_unique<FruitTree>(7, options);
 }
 

@@ -1,5 +1,8 @@
 #include "core/pareto/dominance.h"
 
+#include <algorithm>
+#include <numeric>
+
 namespace mofb::core {
 
 namespace {
@@ -48,6 +51,26 @@ PointSet nondominated(const PointSet& points) {
   PointSet result(points.dim);
   for (std::size_t i : nondominated_indices(points)) result.push_back(points.point(i));
   return result;
+}
+
+PointSet nondominated_sorted(const PointSet& points) {
+  const std::size_t dim = points.dim;
+  std::vector<std::size_t> order(points.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return std::lexicographical_compare(points.point(b), points.point(b) + dim, points.point(a),
+                                        points.point(a) + dim);
+  });
+  PointSet kept(dim);
+  for (std::size_t index : order) {
+    const double* p = points.point(index);
+    bool covered = false;  // some kept point is >= p everywhere: p is dominated or a repeat
+    for (std::size_t k = kept.size(); k-- > 0 && !covered;) {
+      covered = std::equal(p, p + dim, kept.point(k), [](double a, double b) { return a <= b; });
+    }
+    if (!covered) kept.push_back(p);
+  }
+  return kept;
 }
 
 }  // namespace mofb::core

@@ -18,4 +18,10 @@ std::vector<std::size_t> nondominated_indices(const PointSet& points);
 // The non-dominated subset, duplicates removed, in input order.
 PointSet nondominated(const PointSet& points);
 
+// The same set in decreasing lexicographic order, for large inputs: after sorting, a point can
+// only be dominated by (or repeat) a point before it, so each point is compared with the kept
+// points only, O(n log n + n * kept) against nondominated()'s O(n^2). The exact fronts' solvers
+// filter hundreds of thousands of candidate returns with it.
+PointSet nondominated_sorted(const PointSet& points);
+
 }  // namespace mofb::core

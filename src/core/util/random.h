@@ -70,6 +70,8 @@ enum RandomPurpose : std::uint64_t {
   kPurposeSelectionSubset = 9,  // index: weight (the paper's per-weight candidate subsets)
   kPurposeAdaptiveSearch = 10,  // index: search generation
   kPurposeMazeLayout = 11,      // index: generation attempt (core/env/maze.h)
+  kPurposeEnvReset = 12,        // seed: the reset's; index 0 Mountain Car's start, 1 Resource
+                                // Gathering's enemy encounters
 };
 
 }  // namespace mofb::core

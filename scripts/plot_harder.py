@@ -1,0 +1,74 @@
+#!/usr/bin/python3
+"""The plot of `mofb reproduce --harder`.
+
+Usage: /usr/bin/python3 scripts/plot_harder.py RESULTS_HARDER_JSON [OUT_PNG]
+
+One panel per environment: the hypervolume of the selected front as a fraction of the exact
+front's (mean over seeds, bars one standard deviation) against the number of candidate latents,
+for the pretrained agent and the untrained-network control; solid lines the selected front,
+dashed the archive. Writes OUT_PNG (default: the JSON's name with .png). Needs Debian's
+python3-matplotlib.
+"""
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def mean_std(values):
+    mean = sum(values) / len(values)
+    var = sum((v - mean) ** 2 for v in values) / (len(values) - 1) if len(values) > 1 else 0.0
+    return mean, math.sqrt(var)
+
+
+def main(path, out):
+    with open(path) as f:
+        doc = json.load(f)
+    if doc.get("format") != "mofb-harder-benchmarks":
+        raise SystemExit(f"{path}: not mofb harder-benchmark results")
+    rows = doc["rows"]
+    columns = 3 if len(rows) > 4 else 2
+    lines = (len(rows) + columns - 1) // columns
+    fig, axes = plt.subplots(lines, columns, figsize=(5 * columns, 3.6 * lines), squeeze=False)
+    styles = {"pretrained": "tab:blue", "control": "tab:red"}
+    for ax, row in zip(axes.flat, rows):
+        points = row["points"]
+        if row["reference_hypervolume"] is None:  # no reference front: nothing to divide by
+            ax.set_title(f"{row['environment']} (no reference front)", fontsize=10)
+            ax.axis("off")
+            continue
+        for role, color in styles.items():
+            x = [mean_std([s["candidates"] for s in p[role]])[0] for p in points]
+            for key, line, label in (("hypervolume_ratio", "-", "selected"),
+                                     ("archive_hypervolume_ratio", "--", "archive")):
+                stats = [mean_std([s[key] for s in p[role]]) for p in points]
+                ax.errorbar(x, [m for m, _ in stats], yerr=[s for _, s in stats], fmt=line, marker="o",
+                            color=color, capsize=3, markersize=4, label=f"{role}, {label}")
+        ax.set_xscale("log")
+        ax.set_ylim(-0.05, 1.05)
+        ax.axhline(1.0, color="gray", linewidth=0.8, linestyle=":")
+        ax.set_title(row["environment"], fontsize=10)
+        ax.set_xlabel("candidate latents (pool, then + Gaussians)")
+        ax.set_ylabel("HV / HV(exact front)")
+        ax.grid(True, which="both", alpha=0.3)
+    for ax in list(axes.flat)[len(rows):]:
+        ax.axis("off")
+    axes.flat[0].legend(fontsize=7, loc="lower right")
+    fig.suptitle(f"Harder benchmarks: hypervolume ratio against candidate budget, pretrained vs untrained "
+                 f"control ({doc['seeds']} seeds, {doc['pretraining_steps']} pretraining steps, "
+                 f"gamma {doc['gamma']})", fontsize=11)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    print(out)
+
+
+if __name__ == "__main__":
+    if len(sys.argv) < 2:
+        raise SystemExit(__doc__)
+    source = sys.argv[1]
+    main(source, sys.argv[2] if len(sys.argv) > 2 else os.path.splitext(source)[0] + ".png")

@@ -1,0 +1,206 @@
+// `mofb reproduce --harder`: the benchmarks random search cannot solve (docs/RESULTS.md,
+// "Harder benchmarks"). For every environment of --harder-envs (Four-Room and a ladder of
+// procedural mazes by default) and every seed: one reward-free pretraining of
+// --harder-steps env steps and the untrained-network control of the same architecture and
+// seed; then zero-shot extraction at each candidate budget of --budgets (the pool of the
+// agent's own rollouts, then the pool plus that many Gaussian latents), with the same
+// candidates and weights for both agents. Reported per budget: the hypervolume of the
+// selected front as a fraction of the exact reference front's (both discounted by the job's
+// gamma, the same reference point), the recovered reference points (undiscounted), the
+// candidate count and the wall times. Writes results_harder.{json,md} and
+// results_harder.png (scripts/plot_harder.py).
+#include <cmath>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "reproduce_common.h"
+
+namespace mofb_cli {
+namespace {
+
+const std::vector<AgentRole> kBothRoles = {AgentRole::pretrained, AgentRole::control};
+
+// The one-hot encoding when the observation box is a grid of at most 4096 integer cells (the
+// mazes), else the scaled one (Four-Room's 2^12 item flags make 692,224 cells).
+int32_t encoding_for(const Env& env) {
+  const mofb_env_spec spec = env.spec();
+  std::vector<double> low(spec.obs_dim), high(spec.obs_dim);
+  check(mofb_env_obs_bounds(low.data(), high.data(), low.size(), env.get()));
+  double cells = 1.0;
+  for (std::size_t i = 0; i < low.size(); ++i) {
+    if (!std::isfinite(low[i]) || !std::isfinite(high[i])) return MOFB_ENCODING_SCALED;
+    cells *= high[i] - low[i] + 1.0;
+  }
+  return cells <= 4096.0 ? MOFB_ENCODING_ONE_HOT : MOFB_ENCODING_SCALED;
+}
+
+// Weights: 121 evenly spaced for two objectives, else the simplex lattice with the most
+// divisions that keeps it at or under 200 weights.
+void set_weights(Job& job, uint32_t objectives) {
+  if (objectives == 2) {
+    check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_EVENLY_SPACED, 121, 0));
+    return;
+  }
+  uint32_t divisions = 1;
+  for (uint32_t d = 2; d <= 64; ++d) {
+    size_t count = 0;
+    check(mofb_weights_simplex_lattice_count(&count, objectives, d));
+    if (count > 200) break;
+    divisions = d;
+  }
+  check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_SIMPLEX_LATTICE, divisions, 0));
+}
+
+// The hypervolume of the environment's exact front discounted by the job's gamma, with the
+// job's reference point: the denominator of every ratio.
+// NaN for an environment without a reference front (mo-mountaincar).
+double reference_hypervolume(const Job& job, const std::string& env_id, double gamma, uint32_t dim) {
+  Env env(env_id);
+  size_t count = 0;
+  const mofb_status status =
+      mofb_env_reference_front(nullptr, 0, &count, env.get(), gamma, nullptr, 0, MOFB_FRONT_NONDOMINATED);
+  if (status == MOFB_ENOTSUP) return std::nan("");
+  check(status);
+  std::vector<double> points(count * dim);
+  check(mofb_env_reference_front(points.data(), points.size(), &count, env.get(), gamma, nullptr, 0,
+                                 MOFB_FRONT_NONDOMINATED));
+  std::vector<double> ref(dim);
+  check(mofb_job_get_hv_reference(ref.data(), ref.size(), job.handle));
+  double hv = 0.0;
+  check(mofb_pareto_hypervolume(&hv, points.data(), count, dim, ref.data(), ref.size()));
+  return hv;
+}
+
+struct Row {
+  std::string env;
+  uint32_t objectives = 0;
+  int32_t encoding = 0;
+  double reference_hv = 0.0;  // NaN: no reference front
+  bool has_reference_hv = false;
+  std::map<uint32_t, std::map<AgentRole, std::vector<Outcome>>> by_budget;
+  std::vector<double> pretrain_seconds;
+};
+
+// The hypervolume ratio, or the hypervolume itself where there is no reference front.
+std::string ratio_cell(const std::vector<Outcome>& outcomes, double reference_hv, bool archive) {
+  const bool ratio = !std::isnan(reference_hv);
+  std::vector<double> v;
+  for (const Outcome& out : outcomes) {
+    const double hv = archive ? out.archive_hypervolume : out.hypervolume;
+    v.push_back(ratio ? hv / reference_hv : hv);
+  }
+  const auto [m, s] = mean_std(v);
+  return (ratio ? "" : "HV ") + fixed(m, 3) + " ± " + fixed(s, 3);
+}
+
+std::string recovered_cell(const std::vector<Outcome>& outcomes) {
+  if (outcomes.front().reference_size == 0) return "—";
+  std::vector<double> v;
+  for (const Outcome& out : outcomes) v.push_back(double(out.recovered));
+  return fixed(mean_std(v).first, 1) + " / " + std::to_string(outcomes.front().reference_size);
+}
+
+std::string subdir_of(const std::string& env_id) { return "harder/" + env_id; }
+
+}  // namespace
+
+void run_harder(const ReproduceOptions& o) {
+  make_dir(o.out);
+  make_dir(o.out + "/harder");
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<Row> rows;
+  for (const std::string& env_id : o.harder_envs) {
+    Row row;
+    row.env = env_id;
+    {
+      const Env env(env_id);
+      row.objectives = env.spec().reward_dim;
+      row.encoding = encoding_for(env);
+    }
+    for_each_seed_agent(o, kBothRoles, subdir_of(env_id), env_id, row.encoding, o.harder_steps,
+                        [&](uint32_t seed, AgentRole role, const Agent& agent, const std::string&, double seconds) {
+      if (role == AgentRole::pretrained) row.pretrain_seconds.push_back(seconds);
+      for (const uint32_t budget : o.budgets) {
+        Job job;
+        Recipe recipe = whole_pool_recipe(o.curve_pool_episodes, o.curve_pool_size, budget);
+        // Stochastic environments (Resource Gathering, Mountain Car's start) average episodes;
+        // the job uses one for deterministic ones whatever is asked.
+        recipe.options.episodes_per_candidate = 4;
+        recipe.options.eval_episodes = 16;
+        create_job(job, agent, role, env_id, seed, recipe, o.threads);
+        set_weights(job, row.objectives);
+        row.by_budget[budget][role].push_back(run_job(job, ""));
+        if (!row.has_reference_hv) {  // the job's reference point is known once it has run
+          row.has_reference_hv = true;
+          const mofb_job_options defaults = MOFB_JOB_OPTIONS_INIT;
+          row.reference_hv = reference_hypervolume(job, env_id, defaults.gamma, row.objectives);
+        }
+      }
+      o.log("  seed " + std::to_string(seed) + " " + role_name(role) + " " + env_id + " done");
+    });
+    rows.push_back(std::move(row));
+  }
+
+  const mofb_job_options defaults = MOFB_JOB_OPTIONS_INIT;
+  nlohmann::json doc = {{"format", "mofb-harder-benchmarks"},
+                        {"library_version", mofb_version_string()},
+                        {"seeds", o.seeds},
+                        {"pretraining_steps", o.harder_steps},
+                        {"pool_episodes", o.curve_pool_episodes},
+                        {"pool_size", o.curve_pool_size},
+                        {"budgets", o.budgets},
+                        {"gamma", defaults.gamma},
+                        {"utility", "chebyshev (automatic utopia reference)"},
+                        {"rows", nlohmann::json::array()}};
+  std::ostringstream md;
+  md << "Pretraining " << o.harder_steps << " env steps per seed, " << o.seeds
+     << " seeds; hypervolume ratio = HV(selected front) / HV(exact front), both discounted by gamma = "
+     << fixed(defaults.gamma, 2) << " with the environment's reference point.\n\n"
+     << "| environment | candidates | pretrained: HV ratio | archive | recovered | control: HV ratio | archive | "
+        "recovered | pretraining s | extraction s |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const Row& row : rows) {
+    nlohmann::json entry = {{"environment", row.env},
+                            {"objectives", row.objectives},
+                            {"encoding", row.encoding == MOFB_ENCODING_ONE_HOT ? "one_hot" : "scaled"},
+                            {"reference_hypervolume", std::isnan(row.reference_hv) ? nlohmann::json(nullptr)
+                                                                                   : nlohmann::json(row.reference_hv)},
+                            {"pretrain_seconds", row.pretrain_seconds},
+                            {"points", nlohmann::json::array()}};
+    const double pretrain_mean = mean_std(row.pretrain_seconds).first;
+    for (const uint32_t budget : o.budgets) {
+      const auto& p = row.by_budget.at(budget).at(AgentRole::pretrained);
+      const auto& c = row.by_budget.at(budget).at(AgentRole::control);
+      nlohmann::json point = {{"gaussians", budget}};
+      for (const auto& [role, outcomes] : {std::pair{AgentRole::pretrained, &p}, std::pair{AgentRole::control, &c}}) {
+        nlohmann::json seeds = nlohmann::json::array();
+        for (const Outcome& out : *outcomes) {
+          nlohmann::json j = outcome_json(out);
+          if (!std::isnan(row.reference_hv)) {
+            j["hypervolume_ratio"] = out.hypervolume / row.reference_hv;
+            j["archive_hypervolume_ratio"] = out.archive_hypervolume / row.reference_hv;
+          }
+          seeds.push_back(j);
+        }
+        point[role_name(role)] = seeds;
+      }
+      entry["points"].push_back(point);
+      std::vector<double> candidates, seconds;
+      for (const Outcome& out : p) {
+        candidates.push_back(double(out.candidates));
+        seconds.push_back(out.seconds);
+      }
+      md << "| " << row.env << " | " << (budget == 0 ? "pool only" : "pool + " + std::to_string(budget)) << " ("
+         << fixed(mean_std(candidates).first, 0) << ") | " << ratio_cell(p, row.reference_hv, false) << " | "
+         << ratio_cell(p, row.reference_hv, true) << " | " << recovered_cell(p) << " | "
+         << ratio_cell(c, row.reference_hv, false) << " | " << ratio_cell(c, row.reference_hv, true) << " | "
+         << recovered_cell(c) << " | " << fixed(pretrain_mean, 0) << " | " << fixed(mean_std(seconds).first, 2)
+         << " |\n";
+    }
+    doc["rows"].push_back(entry);
+  }
+  finish_results(o, "results_harder", doc, md.str(), "plot_harder.py", "'" + o.out + "/results_harder.json'",
+                 ",png}", start);
+}
+
+}  // namespace mofb_cli
