@@ -10,20 +10,12 @@ dashed the archive. Writes OUT_PNG (default: the JSON's name with .png). Needs D
 python3-matplotlib.
 """
 import json
-import math
 import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-
-def mean_std(values):
-    mean = sum(values) / len(values)
-    var = sum((v - mean) ** 2 for v in values) / (len(values) - 1) if len(values) > 1 else 0.0
-    return mean, math.sqrt(var)
+# plot_budget_curve.py lies next to this script (in the sources and where it is installed)
+# and also selects the Agg backend.
+from plot_budget_curve import mean_std, plt
 
 
 def main(path, out):
@@ -59,7 +51,7 @@ def main(path, out):
     for ax in list(axes.flat)[len(rows):]:
         ax.axis("off")
     axes.flat[0].legend(fontsize=7, loc="lower right")
-    fig.suptitle(f"Harder benchmarks: hypervolume ratio against candidate budget, pretrained vs untrained "
+    fig.suptitle(f"Harder benchmarks: hypervolume ratio against candidate budget, pretrained vs untrained\n"
                  f"control ({doc['seeds']} seeds, {doc['pretraining_steps']} pretraining steps, "
                  f"gamma {doc['gamma']})", fontsize=11)
     fig.tight_layout()

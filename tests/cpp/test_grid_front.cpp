@@ -61,10 +61,7 @@ std::shared_ptr<const GridMap> random_item_world(std::uint64_t seed) {
   map.step_reward = {0.0, 0.0, 0.0};
   map.objective_names = {"a", "b", "c"};
   const int moves[4][2] = {{0, -1}, {-1, 0}, {0, 1}, {1, 0}};
-  for (int a = 0; a < 4; ++a) {
-    map.moves[a][0] = moves[a][0];
-    map.moves[a][1] = moves[a][1];
-  }
+  map.set_moves(moves);
   map.max_steps = 8;
   map.start_row = static_cast<int>(stream.below(3));
   map.start_col = static_cast<int>(stream.below(4));

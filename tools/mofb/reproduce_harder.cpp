@@ -22,14 +22,16 @@ namespace {
 const std::vector<AgentRole> kBothRoles = {AgentRole::pretrained, AgentRole::control};
 
 // The one-hot encoding when the observation box is a grid of at most 4096 integer cells (the
-// mazes), else the scaled one (Four-Room's 2^12 item flags make 692,224 cells).
+// mazes, Resource Gathering), else the scaled one (Four-Room's 2^12 item flags make 692,224 cells).
 int32_t encoding_for(const Env& env) {
   const mofb_env_spec spec = env.spec();
   std::vector<double> low(spec.obs_dim), high(spec.obs_dim);
   check(mofb_env_obs_bounds(low.data(), high.data(), low.size(), env.get()));
   double cells = 1.0;
   for (std::size_t i = 0; i < low.size(); ++i) {
-    if (!std::isfinite(low[i]) || !std::isfinite(high[i])) return MOFB_ENCODING_SCALED;
+    const bool grid = std::isfinite(low[i]) && std::isfinite(high[i]) && low[i] == std::floor(low[i]) &&
+                      high[i] == std::floor(high[i]);
+    if (!grid) return MOFB_ENCODING_SCALED;  // continuous (Mountain Car) or unbounded
     cells *= high[i] - low[i] + 1.0;
   }
   return cells <= 4096.0 ? MOFB_ENCODING_ONE_HOT : MOFB_ENCODING_SCALED;

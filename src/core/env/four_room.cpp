@@ -24,10 +24,7 @@ GridMap make_four_room() {
   map.objective_names = {"blue_square", "green_triangle", "red_circle"};
   // LEFT, UP, RIGHT, DOWN.
   const int moves[4][2] = {{0, -1}, {-1, 0}, {0, 1}, {1, 0}};
-  for (int a = 0; a < 4; ++a) {
-    map.moves[a][0] = moves[a][0];
-    map.moves[a][1] = moves[a][1];
-  }
+  map.set_moves(moves);
   map.max_steps = 200;
   // Below zero, so that a front that collects some shapes but not all three kinds still has a
   // volume (with [0, 0, 0] any point with a zero coordinate counts for nothing).

@@ -47,6 +47,12 @@ struct GridMap {
   bool inside(int row, int col) const { return row >= 0 && row < rows && col >= 0 && col < cols; }
   bool is_wall(int row, int col) const { return walls[cell(row, col)] != 0; }
   std::size_t num_items() const;
+  void set_moves(const int (&deltas)[4][2]) {
+    for (int a = 0; a < 4; ++a) {
+      moves[a][0] = deltas[a][0];
+      moves[a][1] = deltas[a][1];
+    }
+  }
 
   // Checks the invariants above (sizes, start and objects on open cells, distinct object
   // cells, nonnegative object rewards, at most 64 items) and builds the lookup tables.

@@ -79,10 +79,7 @@ GridMap empty_maze(const MazeParams& params) {
   map.objective_names.push_back("time");
   // Up, down, left, right, as in Deep Sea Treasure.
   const int moves[4][2] = {{-1, 0}, {1, 0}, {0, -1}, {0, 1}};
-  for (int a = 0; a < 4; ++a) {
-    map.moves[a][0] = moves[a][0];
-    map.moves[a][1] = moves[a][1];
-  }
+  map.set_moves(moves);
   map.max_steps = params.horizon != 0 ? params.horizon : default_horizon(params);
   map.hypervolume_reference.assign(params.objectives, 0.0);
   map.hypervolume_reference.back() = -static_cast<double>(map.max_steps);
