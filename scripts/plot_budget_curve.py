@@ -25,25 +25,38 @@ def mean_std(values):
     return mean, math.sqrt(var)
 
 
+STYLES = {"pretrained": "tab:blue", "control": "tab:red"}
+
+
+def panels(count):
+    """A figure with `count` panels, 2 or 3 to a line (the spares are switched off by finish)."""
+    columns = 3 if count > 4 else 2
+    lines = (count + columns - 1) // columns
+    return plt.subplots(lines, columns, figsize=(5 * columns, 3.6 * lines), squeeze=False)
+
+
+def draw_roles(ax, points, keys):
+    """For each agent role, each (key, line style, label) of `keys` against the candidate count:
+    the mean over seeds with bars of one standard deviation."""
+    for role, color in STYLES.items():
+        x = [mean_std([s["candidates"] for s in p[role]])[0] for p in points]
+        for key, line, label in keys:
+            stats = [mean_std([s[key] for s in p[role]]) for p in points]
+            ax.errorbar(x, [m for m, _ in stats], yerr=[s for _, s in stats], fmt=line, marker="o",
+                        color=color, capsize=3, markersize=4, label=f"{role}, {label}")
+
+
 def main(path, out):
     with open(path) as f:
         doc = json.load(f)
     if doc.get("format") != "mofb-budget-curve":
         raise SystemExit(f"{path}: not a mofb budget curve")
     curves = doc["curves"]
-    columns = 3 if len(curves) > 4 else 2
-    rows = (len(curves) + columns - 1) // columns
-    fig, axes = plt.subplots(rows, columns, figsize=(5 * columns, 3.6 * rows), squeeze=False)
-    styles = {"pretrained": "tab:blue", "control": "tab:red"}
+    fig, axes = panels(len(curves))
     for ax, curve in zip(axes.flat, curves):
         points = curve["points"]
         size = points[0]["reference_size"]
-        for role, color in styles.items():
-            x = [mean_std([s["candidates"] for s in p[role]])[0] for p in points]
-            for key, line, label in (("recovered", "-", "selected"), ("archive_recovered", "--", "archive")):
-                stats = [mean_std([s[key] for s in p[role]]) for p in points]
-                ax.errorbar(x, [m for m, _ in stats], yerr=[s for _, s in stats], fmt=line, marker="o",
-                            color=color, capsize=3, markersize=4, label=f"{role}, {label}")
+        draw_roles(ax, points, (("recovered", "-", "selected"), ("archive_recovered", "--", "archive")))
         ax.set_xscale("log")
         ax.set_ylim(-0.3, size + 0.5)
         ax.axhline(size, color="gray", linewidth=0.8, linestyle=":")

@@ -15,7 +15,7 @@ import sys
 
 # plot_budget_curve.py lies next to this script (in the sources and where it is installed)
 # and also selects the Agg backend.
-from plot_budget_curve import mean_std, plt
+from plot_budget_curve import draw_roles, panels
 
 
 def main(path, out):
@@ -24,23 +24,17 @@ def main(path, out):
     if doc.get("format") != "mofb-harder-benchmarks":
         raise SystemExit(f"{path}: not mofb harder-benchmark results")
     rows = doc["rows"]
-    columns = 3 if len(rows) > 4 else 2
-    lines = (len(rows) + columns - 1) // columns
-    fig, axes = plt.subplots(lines, columns, figsize=(5 * columns, 3.6 * lines), squeeze=False)
-    styles = {"pretrained": "tab:blue", "control": "tab:red"}
+    fig, axes = panels(len(rows))
+    drawn = []
     for ax, row in zip(axes.flat, rows):
         points = row["points"]
         if row["reference_hypervolume"] is None:  # no reference front: nothing to divide by
             ax.set_title(f"{row['environment']} (no reference front)", fontsize=10)
             ax.axis("off")
             continue
-        for role, color in styles.items():
-            x = [mean_std([s["candidates"] for s in p[role]])[0] for p in points]
-            for key, line, label in (("hypervolume_ratio", "-", "selected"),
-                                     ("archive_hypervolume_ratio", "--", "archive")):
-                stats = [mean_std([s[key] for s in p[role]]) for p in points]
-                ax.errorbar(x, [m for m, _ in stats], yerr=[s for _, s in stats], fmt=line, marker="o",
-                            color=color, capsize=3, markersize=4, label=f"{role}, {label}")
+        draw_roles(ax, points, (("hypervolume_ratio", "-", "selected"),
+                                ("archive_hypervolume_ratio", "--", "archive")))
+        drawn.append(ax)
         ax.set_xscale("log")
         ax.set_ylim(-0.05, 1.05)
         ax.axhline(1.0, color="gray", linewidth=0.8, linestyle=":")
@@ -50,7 +44,8 @@ def main(path, out):
         ax.grid(True, which="both", alpha=0.3)
     for ax in list(axes.flat)[len(rows):]:
         ax.axis("off")
-    axes.flat[0].legend(fontsize=7, loc="lower right")
+    if drawn:
+        drawn[0].legend(fontsize=7, loc="lower right")
     fig.suptitle(f"Harder benchmarks: hypervolume ratio against candidate budget, pretrained vs untrained\n"
                  f"control ({doc['seeds']} seeds, {doc['pretraining_steps']} pretraining steps, "
                  f"gamma {doc['gamma']})", fontsize=11)
