@@ -165,10 +165,26 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
       mofb_weights_random(out, take_byte(&in) % 64, take_byte(&in) % 16, dim, take_u64(&in));
       break;
     case 5: {
+      /* A built-in, or a maze id spelled from the input (the id parser and the generator). */
+      static const char *const ids[] = {"ftn-5", "dst-mirrored", "four-room", "resource-gathering",
+                                        "mo-mountaincar"};
+      static const char alphabet[] = "0123456789xknwhs-";
+      char maze[40] = "maze-";
       uint8_t raw[64];
       mofb_env *env = NULL;
+      const char *id;
+      size_t k, len;
       take_struct(&in, raw, sizeof raw);
-      mofb_env_create(&env, take_byte(&in) % 2 ? "ftn-5" : "dst-mirrored", (const mofb_env_options *)raw);
+      k = take_byte(&in) % 6;
+      if (k < 5) {
+        id = ids[k];
+      } else {
+        len = 5 + take_byte(&in) % 24;
+        for (k = 5; k < len; ++k) maze[k] = alphabet[take_byte(&in) % (sizeof alphabet - 1)];
+        maze[len] = '\0';
+        id = maze;
+      }
+      mofb_env_create(&env, id, (const mofb_env_options *)raw);
       if (env != NULL) {
         int32_t t = 0, u = 0;
         int steps = take_byte(&in) % 40, i;
