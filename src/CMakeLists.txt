@@ -14,6 +14,7 @@ add_library(mofb_core OBJECT
   core/env/grid_front.cpp
   core/env/grid_world.cpp
   core/env/maze.cpp
+  core/env/minecart.cpp
   core/env/mountain_car.cpp
   core/env/resource_gathering.cpp
   core/env/registry.cpp

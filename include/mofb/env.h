@@ -37,7 +37,8 @@ typedef enum mofb_obs_mode {
   /* Coordinates scaled to about [0, 1]: DST [row, col] * 0.1 (MO-Gymnasium's float_state, so
    * the mirrored map's column reaches 1.9); Fruit Tree [row / depth, position / (2^depth - 1)];
    * four-room and mazes [row / (rows - 1), col / (cols - 1)] and resource-gathering [row / 4,
-   * col / 4] (their flags stay 0/1); mo-mountaincar its box mapped onto [0, 1]^2. */
+   * col / 4] (their flags stay 0/1); mo-mountaincar its box mapped onto [0, 1]^2;
+   * minecart-deterministic [x, y, speed, (sin + 1) / 2, (cos + 1) / 2, content / 1.5]. */
   MOFB_OBS_SCALED = 1
 } mofb_obs_mode;
 
@@ -48,7 +49,7 @@ typedef struct mofb_env_options {
   int32_t obs_mode;     /* a mofb_obs_mode; default MOFB_OBS_RAW                          */
   uint32_t max_steps;   /* episode step limit; 0 = the registered one (DST 100, FTN none,
                          * four-room 200, resource-gathering 100, mo-mountaincar 200,
-                         * mazes their h)                                                */
+                         * minecart-deterministic 1000, mazes their h)                   */
 } mofb_env_options;
 
 #define MOFB_ENV_OPTIONS_INIT { (uint32_t)sizeof(mofb_env_options), MOFB_OBS_RAW, 0u }
@@ -79,8 +80,8 @@ MOFB_API mofb_status mofb_env_spec_init(mofb_env_spec *spec, size_t struct_size)
 /* --- Built-in environments --------------------------------------------------------------- */
 
 /* Number of built-in environment ids ("dst-convex", "dst-concave", "dst-mirrored", "ftn-5",
- * "ftn-6", "ftn-7", "four-room", "resource-gathering", "mo-mountaincar"; later versions may
- * append more). The procedural mazes are a
+ * "ftn-6", "ftn-7", "four-room", "resource-gathering", "mo-mountaincar",
+ * "minecart-deterministic"; later versions may append more). The procedural mazes are a
  * family of ids, not listed here (see mofb_env_create). Thread-safe. */
 MOFB_API size_t mofb_env_builtin_count(void);
 
@@ -91,7 +92,7 @@ MOFB_API mofb_status mofb_env_builtin_id(const char **out, size_t index);
 /* Creates a built-in environment by id. The MO-Gymnasium ids are accepted as aliases:
  * "deep-sea-treasure-v0" (dst-convex), "deep-sea-treasure-concave-v0",
  * "deep-sea-treasure-mirrored-v0", "fruit-tree-v0" (ftn-6), "four-room-v0",
- * "resource-gathering-v0" and "mo-mountaincar-v0".
+ * "resource-gathering-v0", "mo-mountaincar-v0" and "minecart-deterministic-v0".
  *
  * Procedural mazes are created from ids of the form
  * "maze-<rows>x<cols>-k<objectives>[-n<treasures>][-w<wall %>][-h<horizon>]-s<seed>", e.g.

@@ -216,7 +216,8 @@ static void test_init_padding_bytes(void **state) {
 static void test_builtin_ids(void **state) {
   static const char *const expected[] = {"dst-convex", "dst-concave", "dst-mirrored",
                                          "ftn-5",      "ftn-6",       "ftn-7",
-                                         "four-room",  "resource-gathering", "mo-mountaincar"};
+                                         "four-room",  "resource-gathering", "mo-mountaincar",
+                                         "minecart-deterministic"};
   const char *id = SENTINEL_STR;
   size_t i;
   (void)state;
@@ -347,6 +348,7 @@ static void test_create_aliases(void **state) {
       {"four-room-v0", "four-room", 3},
       {"resource-gathering-v0", "resource-gathering", 3},
       {"mo-mountaincar-v0", "mo-mountaincar", 3},
+      {"minecart-deterministic-v0", "minecart-deterministic", 3},
   };
   size_t i;
   (void)state;
@@ -438,6 +440,7 @@ static void test_get_spec_values(void **state) {
   static const char *const maze_names[] = {"treasure_1", "treasure_2", "time"};
   static const char *const resource_names[] = {"enemy", "gold", "gem"};
   static const char *const mountain_car_names[] = {"time", "reverse", "forward"};
+  static const char *const minecart_names[] = {"ore_1", "ore_2", "fuel"};
   (void)state;
   check_spec("dst-convex", 2, 4, 2, 100, dst_names);
   check_spec("dst-concave", 2, 4, 2, 100, dst_names);
@@ -448,6 +451,7 @@ static void test_get_spec_values(void **state) {
   check_spec("four-room", 14, 4, 3, 200, four_room_names);
   check_spec("resource-gathering", 4, 4, 3, 100, resource_names);
   check_spec("mo-mountaincar", 2, 3, 3, 200, mountain_car_names);
+  check_spec("minecart-deterministic", 7, 6, 3, 1000, minecart_names);
   check_spec("maze-16x16-k3-s7", 2, 4, 3, 64, maze_names);
 }
 

@@ -9,6 +9,7 @@ add_executable(mofb_core_tests
   test_fruit_tree.cpp
   test_four_room.cpp
   test_maze.cpp
+  test_minecart.cpp
   test_mountain_car.cpp
   test_resource_gathering.cpp
   test_grid_front.cpp

@@ -26,6 +26,11 @@ const nlohmann::json& four_room_refdata() {
   return data;
 }
 
+const nlohmann::json& minecart_refdata() {
+  static const nlohmann::json data = load("minecart.json");
+  return data;
+}
+
 const nlohmann::json& mountain_car_refdata() {
   static const nlohmann::json data = load("mountain_car.json");
   return data;

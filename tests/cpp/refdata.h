@@ -9,6 +9,7 @@ namespace mofb::test {
 const nlohmann::json& dst_refdata();
 const nlohmann::json& fruit_tree_refdata();
 const nlohmann::json& four_room_refdata();
+const nlohmann::json& minecart_refdata();
 const nlohmann::json& mountain_car_refdata();
 const nlohmann::json& resource_gathering_refdata();
 

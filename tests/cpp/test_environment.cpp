@@ -139,7 +139,7 @@ TEST(Registry, ListsTheBuiltInsInOrder) {
   const auto& list = builtin_environments();
   const char* expected[] = {"dst-convex", "dst-concave", "dst-mirrored",       "ftn-5",
                             "ftn-6",      "ftn-7",       "four-room",          "resource-gathering",
-                            "mo-mountaincar"};
+                            "mo-mountaincar", "minecart-deterministic"};
   ASSERT_EQ(list.size(), std::size(expected));
   for (std::size_t i = 0; i < list.size(); ++i) EXPECT_STREQ(list[i].id, expected[i]);
 }

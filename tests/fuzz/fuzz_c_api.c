@@ -167,7 +167,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     case 5: {
       /* A built-in, or a maze id spelled from the input (the id parser and the generator). */
       static const char *const ids[] = {"ftn-5", "dst-mirrored", "four-room", "resource-gathering",
-                                        "mo-mountaincar"};
+                                        "mo-mountaincar", "minecart-deterministic"};
       static const char alphabet[] = "0123456789xknwhs-";
       char maze[40] = "maze-";
       uint8_t raw[64];

@@ -12,12 +12,14 @@ from conftest import REFDATA, Corridor
 
 def test_builtin_ids_and_aliases():
     assert mofb.builtin_ids() == ["dst-convex", "dst-concave", "dst-mirrored", "ftn-5", "ftn-6", "ftn-7",
-                                  "four-room", "resource-gathering", "mo-mountaincar"]
+                                  "four-room", "resource-gathering", "mo-mountaincar",
+                                  "minecart-deterministic"]
     assert mofb.make("deep-sea-treasure-v0").name == "dst-convex"
     assert mofb.make("fruit-tree-v0").reward_dim == 6
     assert mofb.make("four-room-v0").name == "four-room"
     assert mofb.make("resource-gathering-v0").name == "resource-gathering"
     assert mofb.make("mo-mountaincar-v0").name == "mo-mountaincar"
+    assert mofb.make("minecart-deterministic-v0").name == "minecart-deterministic"
 
 
 def test_four_room_episode_and_exact_front():

@@ -30,7 +30,7 @@ struct ReproduceOptions {
   bool budget_curve = false;  // recovery against the number of candidates instead
   bool harder = false;        // the harder benchmarks (reproduce_harder.cpp) instead
   std::vector<std::string> harder_envs = {"four-room",        "resource-gathering", "mo-mountaincar",
-                                          "maze-8x8-k2-s1",   "maze-16x16-k2-s1",   "maze-32x32-k2-s1",
+                                          "minecart-deterministic", "maze-8x8-k2-s1",   "maze-16x16-k2-s1",   "maze-32x32-k2-s1",
                                           "maze-64x64-k2-s1"};
   uint64_t harder_steps = 100000;  // pretraining env steps per seed of the harder benchmarks
   std::vector<uint32_t> budgets = {0, 256, 1024, 4096, 16384};  // Gaussian latents added

@@ -4,6 +4,7 @@
 #include "core/env/four_room.h"
 #include "core/env/fruit_tree.h"
 #include "core/env/maze.h"
+#include "core/env/minecart.h"
 #include "core/env/mountain_car.h"
 #include "core/env/resource_gathering.h"
 #include "core/util/error.h"
@@ -21,6 +22,7 @@ const std::vector<BuiltinInfo>& builtin_environments() {
       {"four-room", "four-room-v0", "Four-Room item collection (Barreto et al. 2017), 13x13, 3 objectives"},
       {"resource-gathering", "resource-gathering-v0", "Resource Gathering (Barrett & Narayanan 2008), 5x5, stochastic enemies"},
       {"mo-mountaincar", "mo-mountaincar-v0", "Mountain Car with time, reverse and forward penalties, continuous state"},
+      {"minecart-deterministic", "minecart-deterministic-v0", "Minecart (Abels et al. 2019), deterministic mines: 2 ores and fuel, continuous state"},
   };
   return list;
 }
@@ -54,6 +56,7 @@ std::unique_ptr<Environment> make_builtin(const std::string& id_or_alias,
   if (canonical == "four-room") return std::make_unique<GridWorld>(four_room_map(), options);
   if (canonical == "resource-gathering") return std::make_unique<ResourceGathering>(options);
   if (canonical == "mo-mountaincar") return std::make_unique<MountainCar>(options);
+  if (canonical == "minecart-deterministic") return std::make_unique<Minecart>(options);
   return std::make_unique<FruitTree>(7, options);
 }
 

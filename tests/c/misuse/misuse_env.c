@@ -45,9 +45,9 @@ static void builtin_ids(void **state) {
   /* No arguments to get wrong; the count is fixed, whatever happened before. */
   MISUSE_SAFE(MISUSE_ORDER, mofb_env_builtin_count(),
               (mofb_env_builtin_id(&id, HUGE_LEN), mofb_env_builtin_count() == count &&
-                                                       count == 9));
+                                                       count == 10));
   MISUSE(MISUSE_NULL, mofb_env_builtin_id(NULL, 0), MOFB_EINVAL, "out is NULL");
-  MISUSE(MISUSE_VALUE, mofb_env_builtin_id(&id, count), MOFB_ERANGE, "index 9");
+  MISUSE(MISUSE_VALUE, mofb_env_builtin_id(&id, count), MOFB_ERANGE, "index 10");
   MISUSE(MISUSE_VALUE, mofb_env_builtin_id(&id, HUGE_LEN), MOFB_ERANGE, "out of range");
   assert_null(id); /* a failed call sets *out to NULL */
 }
