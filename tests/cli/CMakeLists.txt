@@ -94,9 +94,13 @@ mofb_cli_test(reproduce_budget_curve_tiny "dst-mirrored, 41 weights \\| pool \\+
   reproduce --budget-curve --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_curve_tiny --seeds 1 --dst-steps 300
   --ftn-steps 300 --budgets 0,16 --curve-pool-episodes 2 --no-plots --quiet)
 # The harder benchmarks, tiny: Four-Room and a small maze, one seed, pool only and + 16.
-mofb_cli_test(reproduce_harder_tiny "four-room \\| pool \\+ 16 .*maze-6x6-k2-s1 \\| pool only \\([0-9]+\\) \\| [01]\\.[0-9]+ ± 0\\.000"
-  reproduce --harder --harder-envs four-room,maze-6x6-k2-s1 --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_harder_tiny
+mofb_cli_test(reproduce_harder_tiny "steps per seed \\(gamma=0.95\\).*four-room \\| pool \\+ 16 .*minecart-deterministic \\| pool only .*maze-6x6-k2-s1 \\| pool only \\([0-9]+\\) \\| [01]\\.[0-9]+ ± 0\\.000"
+  reproduce --harder --harder-envs four-room,minecart-deterministic,maze-6x6-k2-s1
+  --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_harder_tiny --set gamma=0.95
   --seeds 1 --harder-steps 300 --budgets 0,16 --curve-pool-episodes 2 --no-plots --quiet)
+mofb_cli_error_test(reproduce_harder_bad_param "unknown hyperparameter 'nope'"
+  reproduce --harder --harder-envs maze-6x6-k2-s1 --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_harder_bad --seeds 1
+  --harder-steps 300 --set nope=1 --no-plots --quiet)
 mofb_cli_error_test(reproduce_harder_bad_env "maze id 'maze-6x6-k9-s1': k \\(objectives\\)"
   reproduce --harder --harder-envs maze-6x6-k9-s1 --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_harder_bad --seeds 1
   --harder-steps 300 --no-plots --quiet)

@@ -83,18 +83,7 @@ void run_pretrain(const PretrainOptions& o) {
   options.num_threads = o.threads;
   Agent agent;
   check(mofb_agent_create(&agent.handle, env.get(), &options));
-  for (const std::string& assignment : o.params) {
-    const auto eq = assignment.find('=');
-    if (eq == std::string::npos) throw std::runtime_error("--set expects name=value, got '" + assignment + "'");
-    const std::string name = assignment.substr(0, eq);
-    double value = 0;
-    try {
-      value = std::stod(assignment.substr(eq + 1));
-    } catch (const std::exception&) {
-      throw std::runtime_error("--set " + name + ": '" + assignment.substr(eq + 1) + "' is not a number");
-    }
-    check(mofb_agent_set_param(agent.handle, name.c_str(), value));
-  }
+  set_agent_params(agent.handle, o.params);
   // --steps 0 saves the initial networks: the untrained-network control of this architecture
   // and seed.
   if (o.steps > 0) {

@@ -327,8 +327,11 @@ void add_reproduce_command(CLI::App& app) {
   cmd->add_option("--search-budget", o->search_budget, "adaptive: env steps per DST job")->capture_default_str();
   cmd->add_option("--ftn-search-budget", o->ftn_search_budget, "adaptive: env steps per Fruit Tree job")
       ->capture_default_str();
+  cmd->add_option("--set", o->agent_params,
+                  "Hyperparameters name=value for every pretraining and its control, e.g. gamma=0.98 "
+                  "(see `mofb pretrain --help`)");
   cmd->add_flag("--reuse-agents", o->reuse_agents,
-                "Load each seed's checkpoints from --out when a previous run left them (same budget)");
+                "Load each seed's checkpoints from --out when a previous run left them (same budget and --set)");
   cmd->add_flag("-q,--quiet", o->quiet, "No per-seed log");
   cmd->add_flag("!--no-plots", o->plots, "Do not draw the PNG plots");
   cmd->callback([o] { run_reproduce(*o); });

@@ -13,6 +13,38 @@ void check(mofb_status status) {
   if (status != MOFB_OK) throw ApiError(status, mofb_last_error());
 }
 
+namespace {
+
+std::pair<std::string, double> parse_assignment(const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos) throw std::runtime_error("--set expects name=value, got '" + assignment + "'");
+  const std::string name = assignment.substr(0, eq);
+  try {
+    return {name, std::stod(assignment.substr(eq + 1))};
+  } catch (const std::exception&) {
+    throw std::runtime_error("--set " + name + ": '" + assignment.substr(eq + 1) + "' is not a number");
+  }
+}
+
+}  // namespace
+
+void set_agent_params(mofb_agent* agent, const std::vector<std::string>& assignments) {
+  for (const std::string& assignment : assignments) {
+    const auto [name, value] = parse_assignment(assignment);
+    check(mofb_agent_set_param(agent, name.c_str(), value));
+  }
+}
+
+bool agent_params_match(mofb_agent* agent, const std::vector<std::string>& assignments) {
+  for (const std::string& assignment : assignments) {
+    const auto [name, value] = parse_assignment(assignment);
+    double current = 0.0;
+    check(mofb_agent_get_param(&current, agent, name.c_str()));
+    if (current != value) return false;
+  }
+  return true;
+}
+
 Env::Env(const std::string& id) { check(mofb_env_create(&env_, id.c_str(), nullptr)); }
 
 mofb_env_spec Env::spec() const {

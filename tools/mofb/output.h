@@ -53,6 +53,14 @@ struct Job {
   mofb_job* handle = nullptr;
 };
 
+// Applies --set assignments "name=value" with mofb_agent_set_param. Throws std::runtime_error
+// on a malformed assignment and ApiError on an unknown name or a value out of range.
+void set_agent_params(mofb_agent* agent, const std::vector<std::string>& assignments);
+
+// True if every assignment's parameter already has that value in `agent` (a checkpoint that
+// was trained with them).
+bool agent_params_match(mofb_agent* agent, const std::vector<std::string>& assignments);
+
 // Every built-in id, in library order.
 std::vector<std::string> builtin_ids();
 

@@ -27,14 +27,14 @@ bool file_exists(const std::string& path) {
   return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
 }
 
-// A checkpoint at `path` that a previous run wrote for the same role and budget.
-bool load_matching(Agent& agent, const std::string& path, uint64_t steps) {
+// A checkpoint at `path` that a previous run wrote for the same role, budget and --set values.
+bool load_matching(Agent& agent, const std::string& path, uint64_t steps, const std::vector<std::string>& params) {
   if (!file_exists(path)) return false;
   Agent loaded;
   if (mofb_agent_load(&loaded.handle, path.c_str()) != MOFB_OK) return false;
   mofb_agent_info info = MOFB_AGENT_INFO_INIT;
   check(mofb_agent_get_info(&info, loaded.handle));
-  if (info.env_steps != steps) return false;
+  if (info.env_steps != steps || !agent_params_match(loaded.handle, params)) return false;
   std::swap(agent.handle, loaded.handle);
   return true;
 }
@@ -44,7 +44,7 @@ bool load_matching(Agent& agent, const std::string& path, uint64_t steps) {
 double make_agent(Agent& agent, AgentRole role, const std::string& env_id, int32_t encoding,
                   uint64_t steps, uint64_t seed, const std::string& path, const ReproduceOptions& o) {
   const uint64_t budget = role == AgentRole::pretrained ? steps : 0;
-  if (o.reuse_agents && load_matching(agent, path, budget)) {
+  if (o.reuse_agents && load_matching(agent, path, budget, o.agent_params)) {
     check(mofb_agent_set_threads(agent.handle, o.threads));
     o.log(env_id + " seed " + std::to_string(seed) + ": " + role_name(role) + " agent loaded from " + path);
     return 0.0;
@@ -55,6 +55,7 @@ double make_agent(Agent& agent, AgentRole role, const std::string& env_id, int32
   options.seed = seed;
   options.num_threads = o.threads;
   check(mofb_agent_create(&agent.handle, env.get(), &options));
+  set_agent_params(agent.handle, o.agent_params);  // both roles: the same architecture and settings
   double seconds = 0.0;
   if (budget != 0) {
     // The random warm-up takes at most a fifth of a budget, so that even a toy budget trains

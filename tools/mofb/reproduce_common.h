@@ -36,6 +36,7 @@ struct ReproduceOptions {
   std::vector<uint32_t> budgets = {0, 256, 1024, 4096, 16384};  // Gaussian latents added
   uint32_t curve_pool_episodes = 128;  // the budget curve's pool: small on purpose
   uint32_t curve_pool_size = 256;
+  std::vector<std::string> agent_params;  // --set name=value for every agent (both roles)
   bool reuse_agents = false;  // load a seed's checkpoint from --out when it is there
   // How rows extract: whole-pool (Chebyshev over the pool and `gaussians` Gaussians), paper
   // (per-weight subsets of 96, linear, pool only and pool + Gaussians) or adaptive.

@@ -21,8 +21,31 @@ namespace {
 
 const std::vector<AgentRole> kBothRoles = {AgentRole::pretrained, AgentRole::control};
 
-// The one-hot encoding when the observation box is a grid of at most 4096 integer cells (the
-// mazes, Resource Gathering), else the scaled one (Four-Room's 2^12 item flags make 692,224 cells).
+// True if 200 steps of a fixed action cycle from reset seed 0 show only integer observations:
+// integer bounds alone do not make a grid (Minecart's box is [0, 1]^3 x [-1, 1]^2 x [0, 1]^2).
+bool observations_look_integer(const Env& env) {
+  const mofb_env_spec spec = env.spec();
+  std::vector<double> obs(spec.obs_dim), reward(spec.reward_dim);
+  const auto integer = [&] {
+    for (double v : obs) {
+      if (v != std::floor(v)) return false;
+    }
+    return true;
+  };
+  check(mofb_env_reset(obs.data(), obs.size(), env.get(), 0));
+  for (int t = 0; t < 200; ++t) {
+    if (!integer()) return false;
+    int32_t terminated = 0, truncated = 0;
+    check(mofb_env_step(obs.data(), obs.size(), reward.data(), reward.size(), &terminated, &truncated, env.get(),
+                        static_cast<int32_t>((t / 3) % spec.num_actions)));
+    if (terminated || truncated) check(mofb_env_reset(obs.data(), obs.size(), env.get(), t + 1));
+  }
+  return integer();
+}
+
+// The one-hot encoding when the observations are integer cells of a box of at most 4096 (the
+// mazes, Resource Gathering), else the scaled one (continuous states: Mountain Car, Minecart;
+// Four-Room's 2^12 item flags make 692,224 cells).
 int32_t encoding_for(const Env& env) {
   const mofb_env_spec spec = env.spec();
   std::vector<double> low(spec.obs_dim), high(spec.obs_dim);
@@ -31,10 +54,10 @@ int32_t encoding_for(const Env& env) {
   for (std::size_t i = 0; i < low.size(); ++i) {
     const bool grid = std::isfinite(low[i]) && std::isfinite(high[i]) && low[i] == std::floor(low[i]) &&
                       high[i] == std::floor(high[i]);
-    if (!grid) return MOFB_ENCODING_SCALED;  // continuous (Mountain Car) or unbounded
+    if (!grid) return MOFB_ENCODING_SCALED;  // unbounded or fractional bounds
     cells *= high[i] - low[i] + 1.0;
   }
-  return cells <= 4096.0 ? MOFB_ENCODING_ONE_HOT : MOFB_ENCODING_SCALED;
+  return cells <= 4096.0 && observations_look_integer(env) ? MOFB_ENCODING_ONE_HOT : MOFB_ENCODING_SCALED;
 }
 
 // Weights: 121 evenly spaced for two objectives, else the simplex lattice with the most
@@ -149,6 +172,7 @@ void run_harder(const ReproduceOptions& o) {
                         {"library_version", mofb_version_string()},
                         {"seeds", o.seeds},
                         {"pretraining_steps", o.harder_steps},
+                        {"agent_params", o.agent_params},
                         {"pool_episodes", o.curve_pool_episodes},
                         {"pool_size", o.curve_pool_size},
                         {"budgets", o.budgets},
@@ -156,9 +180,13 @@ void run_harder(const ReproduceOptions& o) {
                         {"utility", "chebyshev (automatic utopia reference)"},
                         {"rows", nlohmann::json::array()}};
   std::ostringstream md;
-  md << "Pretraining " << o.harder_steps << " env steps per seed, " << o.seeds
-     << " seeds; hypervolume ratio = HV(selected front) / HV(exact front), both discounted by gamma = "
-     << fixed(defaults.gamma, 2) << " with the environment's reference point.\n\n"
+  std::string settings;
+  for (const std::string& assignment : o.agent_params) settings += (settings.empty() ? " (" : ", ") + assignment;
+  if (!settings.empty()) settings += ")";
+  md << "Pretraining " << o.harder_steps << " env steps per seed" << settings << ", " << o.seeds
+     << " seeds; hypervolume ratio = HV(selected front) / HV(reference front), both discounted by gamma = "
+     << fixed(defaults.gamma, 2) << " with the environment's reference point (the reference front is exact "
+     << "except minecart's, MO-Gymnasium's approximation, which extraction can exceed).\n\n"
      << "| environment | candidates | pretrained: HV ratio | archive | recovered | control: HV ratio | archive | "
         "recovered | pretraining s | extraction s |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Row& row : rows) {
