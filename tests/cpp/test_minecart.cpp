@@ -163,7 +163,7 @@ TEST(Minecart, ATripToTheCornerMineBringsHomeAFullCart) {
   // Accelerate twice, coast 4 steps, brake 0.87 along the diagonal, mine twice (1.6 units per
   // step: the first already fills the cart, the second mines nothing), turn left 4 x 40 degrees
   // to 245 (20 degrees off the way home, 225) and accelerate 3 times: the cart hits the top
-  // border, slides along it and creeps into the base.
+  // border (y = 0), slides along it and creeps into the base.
   const std::vector<int> plan = {kAccelerate, kAccelerate, kNone, kNone, kNone, kNone, kBrake, kMine, kMine,
                                  kLeft,       kLeft,       kLeft, kLeft, kAccelerate, kAccelerate, kAccelerate};
   double ore[2] = {0, 0};
