@@ -40,7 +40,7 @@ def main(path, out):
         ax.axhline(1.0, color="gray", linewidth=0.8, linestyle=":")
         ax.set_title(row["environment"], fontsize=10)
         ax.set_xlabel("candidate latents (pool, then + Gaussians)")
-        ax.set_ylabel("HV / HV(exact front)")
+        ax.set_ylabel("HV / HV(reference front)")
         ax.grid(True, which="both", alpha=0.3)
     for ax in list(axes.flat)[len(rows):]:
         ax.axis("off")
