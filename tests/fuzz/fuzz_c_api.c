@@ -175,8 +175,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
       const char *id;
       size_t k, len;
       take_struct(&in, raw, sizeof raw);
-      k = take_byte(&in) % 6;
-      if (k < 5) {
+      k = take_byte(&in) % (sizeof ids / sizeof ids[0] + 1);
+      if (k < sizeof ids / sizeof ids[0]) {
         id = ids[k];
       } else {
         len = 5 + take_byte(&in) % 24;
@@ -188,9 +188,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
       if (env != NULL) {
         int32_t t = 0, u = 0;
         int steps = take_byte(&in) % 40, i;
-        mofb_env_reset(out, take_byte(&in) % 4, env, 0);
+        mofb_env_reset(out, take_byte(&in) % 16, env, 0); /* obs_dim 2 .. 14 */
         for (i = 0; i < steps; ++i) {
-          mofb_env_step(out, take_byte(&in) % 4, b, take_byte(&in) % 8, &t, &u, env,
+          mofb_env_step(out, take_byte(&in) % 16, b, take_byte(&in) % 8, &t, &u, env,
                         (int32_t)(int8_t)take_byte(&in));
         }
         mofb_env_destroy(env);
