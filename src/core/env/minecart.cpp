@@ -299,11 +299,11 @@ bool repeat(Branch& branch, int action, int times, double gamma, std::uint32_t h
   return true;
 }
 
-// Coasts until the episode ends; the return counts only if the cart came home.
-void finish(Branch branch, double gamma, std::uint32_t horizon, PointSet& out) {
+// Coasts until the episode ends or runs out of steps; true if the cart came home.
+bool coast_home(Branch& branch, double gamma, std::uint32_t horizon) {
   while (advance(branch, kNone, gamma, horizon)) {
   }
-  if (branch.cart.ended) out.push_back(branch.value);
+  return branch.cart.ended;
 }
 
 // True if the cart stands still within reach of a mine (mining would fill it).
@@ -395,7 +395,9 @@ PointSet minecart_searched_front(double gamma, std::uint32_t horizon) {
     Branch back = moving;
     if (!advance(back, kBrake, gamma, horizon)) return;
     drive_legs(back, 4, 5, 2, false, gamma, horizon,
-               [&](const Branch& returning) { finish(returning, gamma, horizon, returns); });
+               [&](Branch returning) {
+                 if (coast_home(returning, gamma, horizon)) returns.push_back(returning.value);
+               });
   });
   for (const Branch& stop : stops) {
     // Mining leaves the cart where it stands, so the ways home are those of the stop itself:
@@ -405,9 +407,7 @@ PointSet minecart_searched_front(double gamma, std::uint32_t horizon) {
     start.cart = stop.cart;
     std::vector<std::pair<std::uint32_t, double>> ways_home;
     drive_legs(start, 3, 5, kMaxCoast, false, gamma, horizon, [&](Branch returning) {
-      while (advance(returning, kNone, gamma, horizon)) {
-      }
-      if (returning.cart.ended) ways_home.emplace_back(returning.steps, returning.value[2]);
+      if (coast_home(returning, gamma, horizon)) ways_home.emplace_back(returning.steps, returning.value[2]);
     });
     for (int mining = 1; mining <= kMaxMining; ++mining) {
       Branch loaded = stop;

@@ -91,9 +91,12 @@ PointSet minecart_source_front(double gamma);
 
 // The non-dominated returns, at gamma, of a family of open-loop action sequences actually run
 // in the port, each continued with "none" until the episode ends or reaches `horizon` steps:
-// turn (left or right, 0-3 steps), accelerate a times, coast b steps, brake, turn back (3-5
-// steps either way), mine m times, accelerate c times. Only episodes that return to the base
-// count. Every point is the return of a policy, so it is a lower bound on the true front.
+// out: turn (0-3 steps either way), accelerate 1-10 times, coast 0-25 steps with an optional
+// one-step heading correction, brake where a mine is in reach; mine 1-3 times; back: turn (3-5
+// steps either way), accelerate, an optional correction, coast home. Stops in the same
+// 0.05-wide square that are both later and costlier than another are pruned. Only episodes
+// that return to the base count. Every point is the return of a policy: a lower bound on the
+// true front.
 PointSet minecart_searched_front(double gamma, std::uint32_t horizon);
 
 }  // namespace mofb::core
