@@ -49,7 +49,6 @@ void write_flag(int32_t* out, bool value) {
   if (out != nullptr) *out = value ? 1 : 0;
 }
 
-// Validates the handles of a batch call; all must share the first one's dimensions.
 // The spec every environment of a batch must share, read from envs[0] alone: callers check
 // their array lengths against it before check_batch walks envs, so that a num_envs larger than
 // the caller's arrays is refused before anything past envs[0] is read.

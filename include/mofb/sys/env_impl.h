@@ -12,9 +12,11 @@
  * (truncation), and rejects observations or rewards that are NaN or infinite
  * (MOFB_ECALLBACK) so that they never reach training.
  *
- * Threads: the callbacks of one environment run only on the thread that is calling into
- * libmofb with that environment (or, for later APIs that run work in the background, the
- * worker thread that owns the environment); one environment never runs two callbacks at once.
+ * Threads: the callbacks of one environment (one user_data) never run two at once. They run
+ * on the thread that calls into libmofb with that environment, or on an extraction job's
+ * threads: a job's background thread after mofb_job_start, and its rollout threads, each of
+ * which steps its own clone (so callbacks of different clones may run concurrently, and any
+ * state the clones share must be synchronised by the callbacks; see extract.h).
  */
 #ifndef MOFB_SYS_ENV_IMPL_H
 #define MOFB_SYS_ENV_IMPL_H

@@ -229,7 +229,9 @@ class ExtractionJob {
   // Run state.
   std::atomic<JobState> state_{JobState::idle};
   std::atomic<bool> cancel_{false};
-  mutable std::mutex mutex_;  // guards progress_, error_, and the worker handle
+  // Guards progress_, error_kind_, error_message_ and worker_ (state_ and cancel_ are atomic):
+  // progress() and the error getters read them from other threads during a background run.
+  mutable std::mutex mutex_;
   JobProgress progress_;
   ErrorKind error_kind_ = ErrorKind::internal;
   std::string error_message_;

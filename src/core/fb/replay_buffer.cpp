@@ -59,7 +59,6 @@ void ReplayBuffer::add(const double* obs, int action, const double* next_obs, bo
   }
   join_group(next_);
   next_ = (next_ + 1) % capacity_;
-  ++total_added_;
 }
 
 }  // namespace mofb::core

@@ -20,7 +20,6 @@ class ReplayBuffer {
   std::size_t capacity() const { return capacity_; }
   std::size_t obs_dim() const { return obs_dim_; }
   std::size_t reward_dim() const { return reward_dim_; }
-  std::uint64_t total_added() const { return total_added_; }
 
   // Appends one transition, overwriting the oldest once full. `reward` may be null when
   // reward_dim is 0.
@@ -42,7 +41,6 @@ class ReplayBuffer {
  private:
   std::size_t capacity_ = 0, obs_dim_ = 0, reward_dim_ = 0;
   std::size_t size_ = 0, next_ = 0;
-  std::uint64_t total_added_ = 0;
   std::vector<double> obs_, next_obs_, rewards_;
   std::vector<int> actions_;
   std::vector<unsigned char> terminals_;
