@@ -6,6 +6,7 @@ set(MOFB_PUBLIC_INCLUDE_DIRS ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}
 
 # --- The C++ core: knows nothing of the C ABI. Tests link these objects directly. ----------
 add_library(mofb_core OBJECT
+  core/env/batch.cpp
   core/env/environment.cpp
   core/env/deep_sea_treasure.cpp
   core/env/fruit_tree.cpp

@@ -6,7 +6,7 @@
 
 #include "capi/agent_handle.h"
 #include "capi/env_handle.h"
-#include "capi/guard.h"
+#include "capi/marshal.h"
 #include "core/fb/checkpoint.h"
 #include "core/fb/hyperparameters.h"
 
@@ -18,10 +18,6 @@ using mofb::capi::require_array;
 using mofb::capi::require_finite;
 
 namespace {
-
-constexpr std::size_t kAgentOptionsSize10 = sizeof(mofb_agent_options);
-constexpr std::size_t kParamInfoSize10 = sizeof(mofb_param_info);
-constexpr std::size_t kAgentInfoSize10 = sizeof(mofb_agent_info);
 
 const mofb::core::FbAgent& agent_ref(const mofb_agent* agent) {
   require_arg(agent, "agent");
@@ -76,7 +72,7 @@ mofb_status create_agent(mofb_agent** out, const mofb::core::FbArchitecture& arc
 
 mofb_agent_options read_agent_options(const mofb_agent_options* opts) {
   mofb_agent_options options = MOFB_AGENT_OPTIONS_INIT;
-  mofb::capi::read_versioned(options, opts, kAgentOptionsSize10, "opts");
+  mofb::capi::read_versioned(options, opts, mofb::capi::abi10::kAgentOptions, "opts");
   return options;
 }
 
@@ -123,7 +119,7 @@ extern "C" {
 mofb_status mofb_agent_options_init(mofb_agent_options* opts, size_t struct_size) {
   return guarded(__func__, [&] {
     static const mofb_agent_options defaults = MOFB_AGENT_OPTIONS_INIT;
-    mofb::capi::init_versioned(opts, struct_size, defaults, kAgentOptionsSize10, "opts");
+    mofb::capi::init_versioned(opts, struct_size, defaults, mofb::capi::abi10::kAgentOptions, "opts");
     return MOFB_OK;
   });
 }
@@ -179,10 +175,6 @@ size_t mofb_agent_param_count(void) { return mofb::core::hyperparameter_table().
 mofb_status mofb_agent_param_info(mofb_param_info* out, size_t index) {
   return guarded(__func__, [&] {
     require_arg(out, "out");
-    if (out->struct_size < kParamInfoSize10) {
-      fail(MOFB_EVERSION, "out->struct_size " + std::to_string(out->struct_size) +
-                              " unsupported; initialise it with MOFB_PARAM_INFO_INIT");
-    }
     const auto& table = mofb::core::hyperparameter_table();
     if (index >= table.size()) {
       fail(MOFB_ERANGE, "index " + std::to_string(index) + " is out of range [0, " +
@@ -190,15 +182,14 @@ mofb_status mofb_agent_param_info(mofb_param_info* out, size_t index) {
     }
     const auto& e = table[index];
     mofb_param_info info;
-    std::memset(&info, 0, sizeof info);
-    info.struct_size = out->struct_size;
+    std::memset(&info, 0, sizeof info);  // no uninitialised padding reaches the caller
     info.name = e.name;
     info.default_value = e.default_value;
     info.min_value = e.min_value;
     info.max_value = e.max_value;
     info.integer = e.integer ? 1 : 0;
     info.description = e.description;
-    std::memcpy(out, &info, std::min<std::size_t>(out->struct_size, sizeof info));
+    mofb::capi::write_versioned(out, info, mofb::capi::abi10::kParamInfo, "MOFB_PARAM_INFO_INIT");
     return MOFB_OK;
   });
 }
@@ -217,16 +208,7 @@ mofb_status mofb_agent_set_param(mofb_agent* agent, const char* name, double val
   return guarded(__func__, [&] {
     auto& a = mutable_agent(agent);
     require_arg(name, "name");
-    mofb::core::FbHyperparameters validated = a.hyperparameters();
-    mofb::core::set_hyperparameter(validated, name, value);  // validates before the state check
-    if (std::string(name) == "replay_capacity" && a.buffer().size() != 0) {
-      fail(MOFB_ESTATE, "replay_capacity cannot change once the agent holds transitions");
-    }
-    mofb::core::set_hyperparameter(a.hyperparameters(), name, value);
-    if (std::string(name) == "replay_capacity") {
-      a.buffer() = mofb::core::ReplayBuffer(a.hyperparameters().replay_capacity,
-                                            a.architecture().obs_dim, a.buffer().reward_dim());
-    }
+    a.set_param(name, value);
     return MOFB_OK;
   });
 }
@@ -420,14 +402,9 @@ mofb_status mofb_agent_get_info(mofb_agent_info* out, const mofb_agent* agent) {
   return guarded(__func__, [&] {
     require_arg(out, "out");
     const auto& a = agent_ref(agent);
-    if (out->struct_size < kAgentInfoSize10) {
-      fail(MOFB_EVERSION, "out->struct_size " + std::to_string(out->struct_size) +
-                              " unsupported; initialise it with MOFB_AGENT_INFO_INIT");
-    }
     const auto& arch = a.architecture();
     mofb_agent_info info;
-    std::memset(&info, 0, sizeof info);
-    info.struct_size = out->struct_size;
+    std::memset(&info, 0, sizeof info);  // no uninitialised padding reaches the caller
     info.obs_dim = static_cast<uint32_t>(arch.obs_dim);
     info.num_actions = static_cast<uint32_t>(arch.num_actions);
     info.reward_dim = static_cast<uint32_t>(a.buffer().reward_dim());
@@ -440,7 +417,7 @@ mofb_status mofb_agent_get_info(mofb_agent_info* out, const mofb_agent* agent) {
     info.updates = a.updates();
     info.episodes = a.episodes();
     info.transitions = a.buffer().size();
-    std::memcpy(out, &info, std::min<std::size_t>(out->struct_size, sizeof info));
+    mofb::capi::write_versioned(out, info, mofb::capi::abi10::kAgentInfo, "MOFB_AGENT_INFO_INIT");
     return MOFB_OK;
   });
 }

@@ -4,15 +4,15 @@
 #include <vector>
 
 #include "capi/env_handle.h"
-#include "capi/guard.h"
+#include "capi/marshal.h"
 
 namespace {
 
 using mofb::core::Error;
 using mofb::core::ErrorKind;
 
-constexpr std::size_t kCallbacksSize10 = sizeof(mofb_env_callbacks);
-constexpr std::size_t kEnvSpecSize10 = sizeof(mofb_env_spec);
+constexpr std::size_t kCallbacksSize10 = mofb::capi::abi10::kEnvCallbacks;
+constexpr std::size_t kEnvSpecSize10 = mofb::capi::abi10::kEnvSpec;
 
 // Owns one user_data pointer and calls the user's destroy exactly once.
 class UserData {

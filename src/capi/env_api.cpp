@@ -5,7 +5,8 @@
 #include <vector>
 
 #include "capi/env_handle.h"
-#include "capi/guard.h"
+#include "capi/marshal.h"
+#include "core/env/batch.h"
 #include "core/env/reference_front.h"
 #include "core/env/registry.h"
 
@@ -13,6 +14,7 @@ using mofb::capi::fail;
 using mofb::capi::guarded;
 using mofb::capi::require_arg;
 using mofb::capi::require_array;
+using mofb::capi::write_flag;
 
 mofb_env::mofb_env(std::unique_ptr<mofb::core::Environment> environment)
     : impl(std::move(environment)) {
@@ -31,9 +33,8 @@ void publish_env(mofb_env** out, std::unique_ptr<core::Environment> environment)
 
 namespace {
 
-// The first published layouts (libmofb 1.0).
-constexpr std::size_t kEnvOptionsSize10 = sizeof(mofb_env_options);
-constexpr std::size_t kEnvSpecSize10 = sizeof(mofb_env_spec);
+constexpr std::size_t kEnvOptionsSize10 = mofb::capi::abi10::kEnvOptions;
+constexpr std::size_t kEnvSpecSize10 = mofb::capi::abi10::kEnvSpec;
 
 const mofb::core::Environment& env_ref(const mofb_env* env, const char* name = "env") {
   require_arg(env, name);
@@ -45,12 +46,8 @@ mofb::core::Environment& env_ref(mofb_env* env, const char* name = "env") {
   return *env->impl;
 }
 
-void write_flag(int32_t* out, bool value) {
-  if (out != nullptr) *out = value ? 1 : 0;
-}
-
 // The spec every environment of a batch must share, read from envs[0] alone: callers check
-// their array lengths against it before check_batch walks envs, so that a num_envs larger than
+// their array lengths against it before anything walks envs, so that a num_envs larger than
 // the caller's arrays is refused before anything past envs[0] is read.
 const mofb::core::EnvSpec& first_spec(mofb_env* const* envs, std::size_t num_envs) {
   require_arg(envs, "envs");
@@ -59,27 +56,15 @@ const mofb::core::EnvSpec& first_spec(mofb_env* const* envs, std::size_t num_env
   return envs[0]->impl->spec();
 }
 
-// Every environment is non-NULL, has envs[0]'s dimensions, and appears once (found by sorting
-// a copy of the pointers: O(n log n) for any batch size).
-void check_batch(mofb_env* const* envs, std::size_t num_envs, const mofb::core::EnvSpec& first) {
-  for (std::size_t i = 1; i < num_envs; ++i) {
+// The core environments behind a batch's handles, every one non-NULL (the core checks that
+// they match and appear once: core/env/batch.h).
+std::vector<mofb::core::Environment*> batch_impls(mofb_env* const* envs, std::size_t num_envs) {
+  std::vector<mofb::core::Environment*> impls(num_envs);
+  for (std::size_t i = 0; i < num_envs; ++i) {
     if (envs[i] == nullptr) fail(MOFB_EINVAL, "envs[" + std::to_string(i) + "] is NULL");
-    const mofb::core::EnvSpec& other = envs[i]->impl->spec();
-    if (other.obs_dim != first.obs_dim || other.reward_dim != first.reward_dim ||
-        other.num_actions != first.num_actions) {
-      fail(MOFB_EINVAL, "envs[" + std::to_string(i) + "] has different dimensions from envs[0]");
-    }
+    impls[i] = envs[i]->impl.get();
   }
-  std::vector<std::pair<const mofb_env*, std::size_t>> sorted(num_envs);
-  for (std::size_t i = 0; i < num_envs; ++i) sorted[i] = {envs[i], i};
-  std::sort(sorted.begin(), sorted.end());
-  for (std::size_t k = 1; k < num_envs; ++k) {
-    if (sorted[k].first == sorted[k - 1].first) {
-      const std::size_t i = std::max(sorted[k].second, sorted[k - 1].second);
-      const std::size_t j = std::min(sorted[k].second, sorted[k - 1].second);
-      fail(MOFB_EINVAL, "envs[" + std::to_string(i) + "] repeats envs[" + std::to_string(j) + "]");
-    }
-  }
+  return impls;
 }
 
 }  // namespace
@@ -156,24 +141,15 @@ mofb_status mofb_env_get_spec(mofb_env_spec* out, const mofb_env* env) {
   return guarded(__func__, [&] {
     require_arg(out, "out");
     const mofb::core::EnvSpec& spec = env_ref(env).spec();
-    if (out->struct_size < kEnvSpecSize10) {
-      fail(MOFB_EVERSION, "out->struct_size " + std::to_string(out->struct_size) +
-                              " unsupported (min " + std::to_string(kEnvSpecSize10) +
-                              "); initialise it with MOFB_ENV_SPEC_INIT");
-    }
     mofb_env_spec full;
     std::memset(&full, 0, sizeof full);  // no uninitialised padding reaches the caller
-    full.struct_size = static_cast<uint32_t>(sizeof full);
     full.obs_dim = static_cast<uint32_t>(spec.obs_dim);
     full.num_actions = static_cast<uint32_t>(spec.num_actions);
     full.reward_dim = static_cast<uint32_t>(spec.reward_dim);
     full.max_steps = spec.max_steps;
     full.name = spec.name.c_str();
     full.objective_names = env->objective_name_ptrs.data();
-    // A caller compiled against a newer header keeps its own struct_size and unknown tail.
-    const uint32_t caller_size = out->struct_size;
-    std::memcpy(out, &full, caller_size < sizeof(full) ? caller_size : sizeof(full));
-    out->struct_size = caller_size;
+    mofb::capi::write_versioned(out, full, kEnvSpecSize10, "MOFB_ENV_SPEC_INIT");
     return MOFB_OK;
   });
 }
@@ -245,10 +221,7 @@ mofb_status mofb_env_reset_batch(double* obs_out, size_t obs_len, mofb_env* cons
     const mofb::core::EnvSpec& spec = first_spec(envs, num_envs);
     require_array(obs_out, obs_len, mofb::capi::checked_product(num_envs, spec.obs_dim, "obs_len"),
                   "obs_out", "obs_len");
-    check_batch(envs, num_envs, spec);
-    for (std::size_t i = 0; i < num_envs; ++i) {
-      envs[i]->impl->reset(seed + i, obs_out + i * spec.obs_dim);
-    }
+    mofb::core::reset_batch(batch_impls(envs, num_envs), seed, obs_out);
     return MOFB_OK;
   });
 }
@@ -269,22 +242,11 @@ mofb_status mofb_env_step_batch(double* obs_out, size_t obs_len, double* reward_
       fail(MOFB_ERANGE, "flags_len is " + std::to_string(flags_len) + ", expected " +
                             std::to_string(num_envs));
     }
-    check_batch(envs, num_envs, spec);
+    std::vector<mofb::core::StepOutcome> outcomes;
+    mofb::core::step_batch(batch_impls(envs, num_envs), actions, obs_out, reward_out, outcomes);
     for (std::size_t i = 0; i < num_envs; ++i) {
-      const mofb::core::Environment& e = *envs[i]->impl;
-      if (!e.episode_running()) {
-        fail(MOFB_ESTATE, "envs[" + std::to_string(i) + "] has no running episode; reset it first");
-      }
-      if (actions[i] < 0 || static_cast<std::size_t>(actions[i]) >= spec.num_actions) {
-        fail(MOFB_ERANGE, "actions[" + std::to_string(i) + "] = " + std::to_string(actions[i]) +
-                              " is out of range [0, " + std::to_string(spec.num_actions) + ")");
-      }
-    }
-    for (std::size_t i = 0; i < num_envs; ++i) {
-      const mofb::core::StepOutcome outcome = envs[i]->impl->step(
-          actions[i], obs_out + i * spec.obs_dim, reward_out + i * spec.reward_dim);
-      if (terminated_out != nullptr) write_flag(terminated_out + i, outcome.terminated);
-      if (truncated_out != nullptr) write_flag(truncated_out + i, outcome.truncated);
+      if (terminated_out != nullptr) write_flag(terminated_out + i, outcomes[i].terminated);
+      if (truncated_out != nullptr) write_flag(truncated_out + i, outcomes[i].truncated);
     }
     return MOFB_OK;
   });
@@ -319,16 +281,8 @@ mofb_status mofb_env_reference_front(double* points_out, size_t points_len,
     std::vector<std::size_t> selection(objectives, objectives + num_objectives);
     const mofb::core::PointSet front = mofb::core::reference_front(
         e, gamma, selection, (flags & MOFB_FRONT_NONDOMINATED) != 0);
-    *num_points_out = front.size();
-    if (points_out == nullptr && points_len == 0) return MOFB_OK;
-    require_arg(points_out, "points_out");
-    if (points_len < front.values.size()) {
-      fail(MOFB_ERANGE, "points_len is " + std::to_string(points_len) + ", need " +
-                            std::to_string(front.values.size()) + " (" +
-                            std::to_string(front.size()) + " points of dimension " +
-                            std::to_string(front.dim) + ")");
-    }
-    std::copy(front.values.begin(), front.values.end(), points_out);
+    mofb::capi::write_points(points_out, points_len, num_points_out, front.values, front.dim,
+                             "points_out", "points_len");
     return MOFB_OK;
   });
 }

@@ -9,7 +9,7 @@
 
 #include "capi/agent_handle.h"
 #include "capi/env_handle.h"
-#include "capi/guard.h"
+#include "capi/marshal.h"
 #include "capi/job_handle.h"
 #include "core/extract/report.h"
 #include "core/io/atomic_file.h"
@@ -20,17 +20,15 @@ using mofb::capi::fail;
 using mofb::capi::guarded;
 using mofb::capi::require_arg;
 using mofb::capi::require_array;
-using mofb::capi::require_finite;
 using mofb::core::ExtractionJob;
 
 namespace {
 
-// The 1.0 size of mofb_job_options: everything before the 1.1 field `flags`.
-constexpr std::size_t kJobOptionsSize10 = offsetof(mofb_job_options, flags);
-static_assert(kJobOptionsSize10 == 96, "mofb_job_options 1.0 layout changed");
-constexpr std::size_t kJobProgressSize10 = sizeof(mofb_job_progress);
-constexpr std::size_t kJobInfoSize10 = sizeof(mofb_job_info);
-constexpr std::size_t kFrontMetricsSize10 = sizeof(mofb_front_metrics);
+// The 1.0 sizes (mofb_job_options': everything before the 1.1 field `flags`).
+constexpr std::size_t kJobOptionsSize10 = mofb::capi::abi10::kJobOptions;
+constexpr std::size_t kJobProgressSize10 = mofb::capi::abi10::kJobProgress;
+constexpr std::size_t kJobInfoSize10 = mofb::capi::abi10::kJobInfo;
+constexpr std::size_t kFrontMetricsSize10 = mofb::capi::abi10::kFrontMetrics;
 
 // Guards against requests that would thrash the machine rather than fail: beyond these the
 // job refuses at once (MOFB_ERANGE) instead of allocating or stepping for hours.
@@ -216,10 +214,6 @@ mofb_status mofb_job_set_weights(mofb_job* job, const double* weights, size_t we
     const std::size_t dim = j.num_objectives();
     require_array(weights, weights_len, checked_product(num_weights, dim, "num_weights * num_objectives"),
                   "weights", "weights_len");
-    require_finite(weights, weights_len, "weights");
-    for (std::size_t i = 0; i < weights_len; ++i) {
-      if (weights[i] < 0) fail(MOFB_EINVAL, "weights[" + std::to_string(i) + "] is negative");
-    }
     j.set_weights(mofb::core::PointSet(dim, std::vector<double>(weights, weights + weights_len)));
     return MOFB_OK;
   });
@@ -270,7 +264,6 @@ mofb_status mofb_job_set_utility(mofb_job* job, int32_t kind, const double* refe
           break;
         }
         require_array(reference, reference_len, j.num_objectives(), "reference", "reference_len");
-        require_finite(reference, reference_len, "reference");
         j.set_utility(mofb::core::Utility::chebyshev(std::vector<double>(reference, reference + reference_len)));
         break;
       default:
@@ -307,7 +300,6 @@ mofb_status mofb_job_set_hv_reference(mofb_job* job, const double* ref, size_t l
       return MOFB_OK;
     }
     require_array(ref, len, j.num_objectives(), "ref", "len");
-    require_finite(ref, len, "ref");
     j.set_hv_reference(std::vector<double>(ref, ref + len));
     return MOFB_OK;
   });
@@ -434,14 +426,7 @@ mofb_status mofb_job_get_front(double* out, size_t out_len, size_t* num_points, 
     require_arg(num_points, "num_points");
     const auto& r = job_ref(job).results();
     const mofb::core::PointSet& front = front_of(r, which);
-    *num_points = front.size();
-    if (out == nullptr && out_len == 0) return MOFB_OK;
-    require_arg(out, "out");
-    if (out_len < front.values.size()) {
-      fail(MOFB_ERANGE, "out_len is " + std::to_string(out_len) + ", the front needs " +
-                            std::to_string(front.values.size()));
-    }
-    std::copy(front.values.begin(), front.values.end(), out);
+    mofb::capi::write_points(out, out_len, num_points, front.values, front.dim, "out", "out_len");
     return MOFB_OK;
   });
 }

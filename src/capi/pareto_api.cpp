@@ -3,7 +3,7 @@
 #include <limits>
 #include <string>
 
-#include "capi/guard.h"
+#include "capi/marshal.h"
 #include "core/pareto/dominance.h"
 #include "core/pareto/hypervolume.h"
 #include "core/pareto/indicators.h"
@@ -27,17 +27,9 @@ PointSet read_points(const double* data, std::size_t count, std::size_t dim, con
   return PointSet(dim, std::vector<double>(data, data + n));
 }
 
-// Writes a point set to a caller's buffer with the count-query convention: out = NULL with
-// out_len = 0 asks for the count only; a too-small buffer fails with MOFB_ERANGE.
+// A point set to a caller's buffer (out, out_len), its count to *num_out (capi/marshal.h).
 void write_points(double* out, std::size_t out_len, std::size_t* num_out, const PointSet& points) {
-  *num_out = points.size();
-  if (out == nullptr && out_len == 0) return;
-  require_arg(out, "out");
-  if (out_len < points.values.size()) {
-    fail(MOFB_ERANGE, "out_len is " + std::to_string(out_len) + ", need " +
-                          std::to_string(points.values.size()));
-  }
-  std::copy(points.values.begin(), points.values.end(), out);
+  mofb::capi::write_points(out, out_len, num_out, points.values, points.dim, "out", "out_len");
 }
 
 void require_weights_valid(const PointSet& weights) {

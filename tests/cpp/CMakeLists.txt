@@ -37,7 +37,7 @@ target_link_libraries(mofb_core_tests PRIVATE mofb_core GTest::gtest_main nlohma
 target_compile_definitions(mofb_core_tests PRIVATE
   MOFB_REFDATA_DIR="${PROJECT_SOURCE_DIR}/tests/data/refdata")
 target_compile_options(mofb_core_tests PRIVATE -Wall -Wextra)
-# test_versioned_structs.cpp tests the C shims' struct_size rules (capi/guard.h), which use
+# test_versioned_structs.cpp tests the C shims' struct_size rules (capi/marshal.h), which use
 # the public header's status codes.
 target_include_directories(mofb_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/include
                            ${PROJECT_BINARY_DIR}/include)

@@ -7,8 +7,10 @@
 #include <functional>
 #include <limits>
 
+#include "core/env/batch.h"
 #include "core/env/registry.h"
 #include "core/util/error.h"
+#include "core_errors.h"
 
 namespace mofb::core {
 namespace {
@@ -163,4 +165,42 @@ TEST(Registry, ClonesAreIndependent) {
 }
 
 }  // namespace
+// A bad argument anywhere in a batch is refused before any environment steps, naming it.
+TEST(EnvironmentBatch, BadArgumentsChangeNoEnvironment) {
+  auto a = make_builtin("dst-convex", {});
+  auto b = make_builtin("dst-convex", {});
+  auto other = make_builtin("ftn-5", {});
+  double obs[4], rewards[4];
+  std::vector<StepOutcome> outcomes;
+  reset_batch({a.get(), b.get()}, 7, obs);
+  EXPECT_EQ(a->episode_steps(), 0u);
+
+  const std::int32_t bad_action[2] = {1, 4};
+  EXPECT_NE(error_message(ErrorKind::out_of_range,
+                          [&] { step_batch({a.get(), b.get()}, bad_action, obs, rewards, outcomes); })
+                .find("actions[1] = 4"),
+            std::string::npos);
+  EXPECT_EQ(a->episode_steps(), 0u) << "envs[0] stepped before envs[1]'s action was checked";
+  const std::int32_t good[2] = {1, 1};
+  EXPECT_NE(error_message(ErrorKind::invalid_argument,
+                          [&] { step_batch({a.get(), a.get()}, good, obs, rewards, outcomes); })
+                .find("envs[1] repeats envs[0]"),
+            std::string::npos);
+  EXPECT_NE(error_message(ErrorKind::invalid_argument,
+                          [&] { step_batch({a.get(), other.get()}, good, obs, rewards, outcomes); })
+                .find("envs[1] has different dimensions"),
+            std::string::npos);
+  auto fresh = make_builtin("dst-convex", {});
+  EXPECT_NE(error_message(ErrorKind::bad_state,
+                          [&] { step_batch({a.get(), fresh.get()}, good, obs, rewards, outcomes); })
+                .find("envs[1] has no running episode"),
+            std::string::npos);
+  EXPECT_EQ(a->episode_steps(), 0u);
+
+  step_batch({a.get(), b.get()}, good, obs, rewards, outcomes);
+  ASSERT_EQ(outcomes.size(), 2u);
+  EXPECT_EQ(a->episode_steps(), 1u);
+  EXPECT_EQ(b->episode_steps(), 1u);
+}
+
 }  // namespace mofb::core

@@ -13,6 +13,7 @@
 #include "core/io/atomic_file.h"
 #include "core/util/blas_threads.h"
 #include "core/util/error.h"
+#include "core_errors.h"
 #include "env_architecture.h"
 
 namespace mofb::core {
@@ -203,4 +204,25 @@ TEST(FbDeterminism, ChunkedTrainingEqualsOneCall) {
 }
 
 }  // namespace
+// set_param validates before it changes anything, and refuses a new replay capacity once the
+// buffer holds transitions (the rules the C API's mofb_agent_set_param relies on).
+TEST(FbAgentParams, SetParamValidatesAndGuardsTheReplayCapacity) {
+  auto env = make_builtin("dst-convex", {});
+  FbAgent agent(architecture_for(*env, 16, 32, 1), FbHyperparameters{}, 2);
+  const double gamma = agent.hyperparameters().gamma;
+  EXPECT_NE(error_message(ErrorKind::out_of_range, [&] { agent.set_param("gamma", 1.5); })
+                .find("gamma"),
+            std::string::npos);
+  EXPECT_EQ(agent.hyperparameters().gamma, gamma);
+  expect_error(ErrorKind::not_found, [&] { agent.set_param("no_such_param", 1.0); });
+  agent.set_param("replay_capacity", 5000);
+  EXPECT_EQ(agent.buffer().capacity(), 5000u);
+  agent.set_param("random_steps", 50);
+  agent.train_online(*env, 60, nullptr, 0);
+  EXPECT_NE(error_message(ErrorKind::bad_state, [&] { agent.set_param("replay_capacity", 6000); })
+                .find("replay_capacity"),
+            std::string::npos);
+  EXPECT_EQ(agent.buffer().capacity(), 5000u);
+}
+
 }  // namespace mofb::core

@@ -8,7 +8,7 @@
 #include <cstddef>
 #include <cstring>
 
-#include "capi/guard.h"
+#include "capi/marshal.h"
 
 namespace {
 
@@ -58,6 +58,37 @@ TEST(VersionedStructs, OlderSmallerOutputStructIsWrittenWithoutOverrun) {
   EXPECT_EQ(out.options.b, 5u);
   EXPECT_EQ(out.options.struct_size, kVersion1Size);
   for (unsigned char byte : out.after) EXPECT_EQ(byte, 0xCD);
+}
+
+// A version-3 caller's output struct: the known part is written, its struct_size and the
+// tail it initialised are left as they were (the rule every versioned output follows).
+TEST(VersionedStructs, NewerLargerOutputStructKeepsItsSizeAndTail) {
+  struct Version3Caller {
+    Options options;
+    unsigned char tail[16];
+  } out{};
+  std::memset(&out, 0xEF, sizeof out);
+  out.options.struct_size = static_cast<std::uint32_t>(sizeof out);
+  mofb::capi::write_versioned(&out.options, Options{0, 4, 5, 6.0}, kVersion1Size, "INIT");
+  EXPECT_EQ(out.options.struct_size, sizeof out);
+  EXPECT_EQ(out.options.a, 4);
+  EXPECT_EQ(out.options.c, 6.0);
+  for (unsigned char byte : out.tail) EXPECT_EQ(byte, 0xEF);
+}
+
+// A refused write leaves the caller's struct as it was.
+TEST(VersionedStructs, OutputStructBelowTheFirstPublishedSizeIsRefusedUntouched) {
+  Version1Caller out{{4, 11, 12}, {}};
+  try {
+    mofb::capi::write_versioned(reinterpret_cast<Options*>(&out), Options{0, 4, 5, 6.0},
+                                kVersion1Size, "OPTIONS_INIT");
+    FAIL() << "a struct_size below the first published size was accepted";
+  } catch (const ArgumentError& e) {
+    EXPECT_EQ(e.status, MOFB_EVERSION);
+    EXPECT_NE(e.message.find("OPTIONS_INIT"), std::string::npos) << e.message;
+  }
+  EXPECT_EQ(out.options.struct_size, 4u);
+  EXPECT_EQ(out.options.a, 11);
 }
 
 TEST(VersionedStructs, SizeBelowTheFirstPublishedOneIsRefused) {

@@ -130,9 +130,12 @@ void ExtractionJob::set_weights(PointSet weights) {
     double sum = 0.0;
     for (std::size_t k = 0; k < weights.dim; ++k) {
       const double w = weights.point(i)[k];
-      require(std::isfinite(w) && w >= 0.0, ErrorKind::invalid_argument,
-              "weight " + std::to_string(i) + ", objective " + std::to_string(k) + " is " +
-                  std::to_string(w) + ": weights must be finite and >= 0");
+      if (!std::isfinite(w) || w < 0.0) {
+        throw Error(ErrorKind::invalid_argument,
+                    "weights[" + std::to_string(i * weights.dim + k) + "] is " +
+                        (std::isfinite(w) ? "negative" : "not finite") + " (weight " +
+                        std::to_string(i) + ", objective " + std::to_string(k) + ")");
+      }
       sum += w;
     }
     require(sum > 0.0, ErrorKind::invalid_argument, "weight " + std::to_string(i) + " is all zeros");
@@ -145,12 +148,13 @@ void ExtractionJob::set_utility(Utility utility) {
   utility_ = std::move(utility);
 }
 
-void ExtractionJob::set_hv_reference(std::vector<double> reference) {
+void ExtractionJob::set_hv_reference(std::vector<double> ref) {
   require_not_running("set_hv_reference");
-  for (double v : reference) {
-    require(std::isfinite(v), ErrorKind::invalid_argument, "the hypervolume reference point must be finite");
+  for (std::size_t i = 0; i < ref.size(); ++i) {
+    require(std::isfinite(ref[i]), ErrorKind::invalid_argument,
+            "ref[" + std::to_string(i) + "] is not finite (the hypervolume reference point)");
   }
-  hv_reference_ = std::move(reference);
+  hv_reference_ = std::move(ref);
 }
 
 void ExtractionJob::set_search_budget(std::uint64_t env_steps) {

@@ -134,8 +134,9 @@ class ExtractionJob {
   const PointSet& weights() const { return weights_; }
   void set_utility(Utility utility);
   // num_objectives() values, or empty for the default (the environment's, else the
-  // coordinate-wise minimum of all evaluated returns minus 1).
-  void set_hv_reference(std::vector<double> reference);
+  // coordinate-wise minimum of all evaluated returns minus 1). Every value must be finite
+  // (Error invalid_argument naming ref[i]).
+  void set_hv_reference(std::vector<double> ref);
   // The adaptive strategy: the environment steps the next run may take, counted from the
   // run's start (pool included), searching around its weights. The first run's budget is
   // config().search.budget; every successful run resets it to 0, so that a later run with new

@@ -13,6 +13,10 @@ namespace mofb::core {
 Utility Utility::linear() { return Utility(); }
 
 Utility Utility::chebyshev(std::vector<double> reference) {
+  for (std::size_t i = 0; i < reference.size(); ++i) {
+    require(std::isfinite(reference[i]), ErrorKind::invalid_argument,
+            "reference[" + std::to_string(i) + "] is not finite");
+  }
   Utility u;
   u.kind_ = UtilityKind::chebyshev;
   u.reference_ = std::move(reference);
@@ -28,7 +32,9 @@ Utility Utility::callback(UtilityFn fn) {
 
 Utility Utility::resolved(const std::vector<double>& best, const std::vector<double>& worst) const {
   if (kind_ != UtilityKind::chebyshev || !reference_.empty()) return *this;
-  Utility u = chebyshev(best);
+  Utility u;  // not chebyshev(best): that checks a caller's point, this one is derived
+  u.kind_ = UtilityKind::chebyshev;
+  u.reference_ = best;
   u.scale_.resize(best.size());
   for (std::size_t i = 0; i < best.size(); ++i) {
     const double range = best[i] - worst[i];

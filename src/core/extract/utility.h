@@ -41,7 +41,8 @@ class Utility {
   Utility() = default;  // linear
   static Utility linear();
   // reference.size() must be the number of objectives scored, or 0 for the automatic
-  // reference: the utopia point of the candidates (see resolved()).
+  // reference: the utopia point of the candidates (see resolved()). Every value must be finite
+  // (Error invalid_argument naming reference[i]).
   static Utility chebyshev(std::vector<double> reference);
   static Utility callback(UtilityFn fn);
 

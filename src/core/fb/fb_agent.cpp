@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "core/fb/hyperparameters.h"
 #include "core/util/blas_threads.h"
 #include "core/util/error.h"
 #include "core/util/parallel.h"
@@ -101,6 +102,16 @@ FbAgent::FbAgent(const FbArchitecture& arch, const FbHyperparameters& hp, std::s
   grads_.resize_like(online_);
   buffer_ = ReplayBuffer(hp_.replay_capacity, arch_.obs_dim, reward_dim);
   collection_z_.assign(arch_.z_dim, 0.0);
+}
+
+void FbAgent::set_param(const std::string& name, double value) {
+  FbHyperparameters validated = hp_;
+  set_hyperparameter(validated, name, value);  // the name and range, before the state check
+  const bool capacity = name == "replay_capacity";
+  require(!capacity || buffer_.size() == 0, ErrorKind::bad_state,
+          "replay_capacity cannot change once the agent holds transitions");
+  hp_ = validated;
+  if (capacity) buffer_ = ReplayBuffer(hp_.replay_capacity, arch_.obs_dim, buffer_.reward_dim());
 }
 
 void FbAgent::set_counters(std::uint64_t env_steps, std::uint64_t updates, std::uint64_t episodes) {

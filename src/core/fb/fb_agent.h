@@ -47,6 +47,10 @@ class FbAgent {
   const FbArchitecture& architecture() const { return arch_; }
   FbHyperparameters& hyperparameters() { return hp_; }
   const FbHyperparameters& hyperparameters() const { return hp_; }
+  // Sets one hyperparameter by name (hyperparameters.h): an unknown name or a value out of its
+  // range throws Error naming it and changes nothing. replay_capacity rebuilds the (empty)
+  // buffer, and cannot change once it holds transitions (Error bad_state).
+  void set_param(const std::string& name, double value);
   const ReplayBuffer& buffer() const { return buffer_; }
   ReplayBuffer& buffer() { return buffer_; }
   std::uint64_t env_steps() const { return env_steps_; }

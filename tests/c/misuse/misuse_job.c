@@ -310,7 +310,7 @@ static void results_after_a_run(void **state) {
   MISUSE(MISUSE_NULL, mofb_job_get_front(NULL, 64, &n, job, MOFB_FRONT_SELECTED), MOFB_EINVAL,
          "out is NULL");
   MISUSE(MISUSE_LENGTH, mofb_job_get_front(values, 1, &n, job, MOFB_FRONT_ARCHIVE), MOFB_ERANGE,
-         "the front needs");
+         "out_len is 1, need");
   assert_true(n >= 1); /* the count is reported even so */
   MISUSE(MISUSE_VALUE, mofb_job_get_front(values, 64, &n, job, 2), MOFB_EINVAL,
          "not a mofb_front_kind");

@@ -1,0 +1,62 @@
+#include "core/env/batch.h"
+
+#include <algorithm>
+#include <string>
+#include <utility>
+
+#include "core/util/error.h"
+
+namespace mofb::core {
+
+void check_batch(const std::vector<Environment*>& envs) {
+  require(!envs.empty(), ErrorKind::out_of_range, "the batch is empty");
+  const EnvSpec& first = envs[0]->spec();
+  for (std::size_t i = 1; i < envs.size(); ++i) {
+    const EnvSpec& other = envs[i]->spec();
+    if (other.obs_dim != first.obs_dim || other.reward_dim != first.reward_dim ||
+        other.num_actions != first.num_actions) {
+      throw Error(ErrorKind::invalid_argument,
+                  "envs[" + std::to_string(i) + "] has different dimensions from envs[0]");
+    }
+  }
+  std::vector<std::pair<const Environment*, std::size_t>> sorted(envs.size());
+  for (std::size_t i = 0; i < envs.size(); ++i) sorted[i] = {envs[i], i};
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t k = 1; k < sorted.size(); ++k) {
+    if (sorted[k].first == sorted[k - 1].first) {
+      const std::size_t i = std::max(sorted[k].second, sorted[k - 1].second);
+      const std::size_t j = std::min(sorted[k].second, sorted[k - 1].second);
+      throw Error(ErrorKind::invalid_argument,
+                  "envs[" + std::to_string(i) + "] repeats envs[" + std::to_string(j) + "]");
+    }
+  }
+}
+
+void reset_batch(const std::vector<Environment*>& envs, std::uint64_t seed, double* obs) {
+  check_batch(envs);
+  const std::size_t obs_dim = envs[0]->spec().obs_dim;
+  for (std::size_t i = 0; i < envs.size(); ++i) envs[i]->reset(seed + i, obs + i * obs_dim);
+}
+
+void step_batch(const std::vector<Environment*>& envs, const std::int32_t* actions, double* obs,
+                double* rewards, std::vector<StepOutcome>& outcomes) {
+  check_batch(envs);
+  const EnvSpec& spec = envs[0]->spec();
+  for (std::size_t i = 0; i < envs.size(); ++i) {
+    if (!envs[i]->episode_running()) {
+      throw Error(ErrorKind::bad_state,
+                  "envs[" + std::to_string(i) + "] has no running episode; reset it first");
+    }
+    if (actions[i] < 0 || static_cast<std::size_t>(actions[i]) >= spec.num_actions) {
+      throw Error(ErrorKind::out_of_range,
+                  "actions[" + std::to_string(i) + "] = " + std::to_string(actions[i]) +
+                      " is out of range [0, " + std::to_string(spec.num_actions) + ")");
+    }
+  }
+  outcomes.resize(envs.size());
+  for (std::size_t i = 0; i < envs.size(); ++i) {
+    outcomes[i] = envs[i]->step(actions[i], obs + i * spec.obs_dim, rewards + i * spec.reward_dim);
+  }
+}
+
+}  // namespace mofb::core
