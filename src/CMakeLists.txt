@@ -34,6 +34,7 @@ add_library(mofb_core OBJECT
   core/fb/fb_loss.cpp
   core/fb/replay_buffer.cpp
   core/fb/fb_agent.cpp
+  core/fb/fb_agent_inputs.cpp
   core/fb/goal_reaching.cpp
   core/fb/checkpoint.cpp
   core/analysis/tabular_model.cpp

@@ -142,8 +142,7 @@ mofb_status mofb_agent_create_for_spaces(mofb_agent** out, uint32_t obs_dim, uin
   return guarded(__func__, [&] {
     require_arg(out, "out");
     *out = nullptr;
-    if (obs_dim == 0) fail(MOFB_EINVAL, "obs_dim must be >= 1");
-    if (num_actions == 0) fail(MOFB_EINVAL, "num_actions must be >= 1");
+    mofb::core::validate_spaces(obs_dim, num_actions);  // before reading bounds of obs_dim values
     const mofb_agent_options o = read_agent_options(opts);
     std::vector<double> low, high;
     if (bounds_len != 0 || obs_low != nullptr || obs_high != nullptr) {
@@ -239,29 +238,7 @@ mofb_status mofb_agent_add_transitions(mofb_agent* agent, const double* obs, siz
       require_arg(actions, "actions");
       require_arg(terminals, "terminals");
     }
-    require_finite(obs, values, "obs");
-    require_finite(next_obs, values, "next_obs");
-    for (std::size_t i = 0; i < num_transitions; ++i) {
-      if (actions[i] < 0 || static_cast<std::size_t>(actions[i]) >= a.architecture().num_actions) {
-        fail(MOFB_ERANGE, "actions[" + std::to_string(i) + "] = " + std::to_string(actions[i]) +
-                              " is out of range [0, " + std::to_string(a.architecture().num_actions) + ")");
-      }
-      if (terminals[i] != 0 && terminals[i] != 1) {
-        fail(MOFB_EINVAL, "terminals[" + std::to_string(i) + "] must be 0 or 1");
-      }
-    }
-    // Check the layout up front so that an error is reported before anything is stored.
-    a.encoder().check(obs, num_transitions, "obs");
-    a.encoder().check(next_obs, num_transitions, "next_obs");
-    if (a.buffer().reward_dim() != 0 && num_transitions != 0) {
-      fail(MOFB_ESTATE, "this agent stores reward vectors (it was created for an environment with " +
-                            std::to_string(a.buffer().reward_dim()) +
-                            " objectives), so reward-free transitions cannot be added; create it "
-                            "with mofb_agent_create_for_spaces for a reward-free dataset");
-    }
-    for (std::size_t i = 0; i < num_transitions; ++i) {
-      a.buffer().add(obs + i * d, actions[i], next_obs + i * d, terminals[i] != 0, nullptr);
-    }
+    a.add_transitions(obs, actions, next_obs, terminals, num_transitions);
     return MOFB_OK;
   });
 }
@@ -285,9 +262,8 @@ mofb_status mofb_agent_act(int32_t* actions_out, size_t count, const mofb_agent*
     require_arg(actions_out, "actions_out");
     require_array(obs, obs_len, checked_product(count, a.architecture().obs_dim, "obs_len"), "obs", "obs_len");
     require_array(z, z_len, checked_product(count, a.z_dim(), "z_len"), "z", "z_len");
-    require_finite(obs, obs_len, "obs");
-    require_finite(z, z_len, "z");
-    a.encoder().check(obs, count, "obs");
+    a.check_observations(obs, count, "obs");
+    a.check_latents(z, count, "z");
     std::vector<int> actions(count);
     a.greedy_actions(obs, z, count, actions.data());
     for (std::size_t i = 0; i < count; ++i) actions_out[i] = actions[i];
@@ -304,9 +280,8 @@ mofb_status mofb_agent_q_values(double* q_out, size_t q_len, const mofb_agent* a
     require_array(q_out, q_len, checked_product(count, a.architecture().num_actions, "q_len"), "q_out", "q_len");
     require_array(obs, obs_len, checked_product(count, a.architecture().obs_dim, "obs_len"), "obs", "obs_len");
     require_array(z, z_len, checked_product(count, a.z_dim(), "z_len"), "z", "z_len");
-    require_finite(obs, obs_len, "obs");
-    require_finite(z, z_len, "z");
-    a.encoder().check(obs, count, "obs");
+    a.check_observations(obs, count, "obs");
+    a.check_latents(z, count, "z");
     a.q_values(obs, z, count, q_out);
     return MOFB_OK;
   });
@@ -319,8 +294,7 @@ mofb_status mofb_agent_embed(double* z_out, size_t z_len, const mofb_agent* agen
     if (count == 0) fail(MOFB_ERANGE, "count is 0");
     require_array(z_out, z_len, checked_product(count, a.z_dim(), "z_len"), "z_out", "z_len");
     require_array(obs, obs_len, checked_product(count, a.architecture().obs_dim, "obs_len"), "obs", "obs_len");
-    require_finite(obs, obs_len, "obs");
-    a.encoder().check(obs, count, "obs");
+    a.check_observations(obs, count, "obs");
     a.embed(obs, count, z_out);
     return MOFB_OK;
   });
@@ -331,24 +305,11 @@ mofb_status mofb_agent_reward_latent(double* z_out, size_t z_len, const mofb_age
   return guarded(__func__, [&] {
     const auto& a = agent_ref(agent);
     require_array(z_out, z_len, a.z_dim(), "z_out", "z_len");
+    // The weights' length is the agent's reward_dim; 0 (a reward-free agent) is the core's
+    // state error, so an empty weights array is passed through for it to report.
     const std::size_t reward_dim = a.buffer().reward_dim();
-    if (reward_dim == 0) {
-      fail(MOFB_ESTATE, "the agent's transitions carry no reward vectors (reward-free dataset); "
-                        "use mofb_agent_reward_latent_fn");
-    }
-    require_array(weights, num_weights, reward_dim, "weights", "num_weights");
-    require_finite(weights, num_weights, "weights");
-    if (std::all_of(weights, weights + num_weights, [](double w) { return w == 0.0; })) {
-      fail(MOFB_EINVAL, "weights are all zero: the reward is zero everywhere and has no latent");
-    }
-    std::vector<double> rewards(a.buffer().size());
-    for (std::size_t i = 0; i < rewards.size(); ++i) {
-      const double* r = a.buffer().reward(i);
-      double total = 0.0;
-      for (std::size_t j = 0; j < reward_dim; ++j) total += weights[j] * r[j];
-      rewards[i] = total;
-    }
-    a.reward_latent(rewards.data(), z_out);
+    if (reward_dim != 0) require_array(weights, num_weights, reward_dim, "weights", "num_weights");
+    a.reward_latent_for_weights(weights, z_out);
     return MOFB_OK;
   });
 }

@@ -21,15 +21,19 @@ std::size_t encoded_dim(const FbArchitecture& arch) {
   return cells;
 }
 
-void validate(const FbArchitecture& arch) {
-  require(arch.obs_dim >= 1, ErrorKind::invalid_argument, "obs_dim must be >= 1");
+void validate_spaces(std::size_t obs_dim, std::size_t num_actions) {
+  require(obs_dim >= 1, ErrorKind::invalid_argument, "obs_dim must be >= 1");
   // The networks' input width is an int in the MLP code; far below that, 2^20 inputs already
   // mean gigabytes of weights.
   constexpr std::size_t kMaxObsDim = std::size_t{1} << 20;
-  require(arch.obs_dim <= kMaxObsDim, ErrorKind::out_of_range,
-          "obs_dim is " + std::to_string(arch.obs_dim) + ", above the limit 2^20");
-  require(arch.num_actions >= 1 && arch.num_actions <= 4096, ErrorKind::out_of_range,
-          "num_actions must be in [1, 4096]");
+  require(obs_dim <= kMaxObsDim, ErrorKind::out_of_range,
+          "obs_dim is " + std::to_string(obs_dim) + ", above the limit 2^20");
+  require(num_actions >= 1, ErrorKind::invalid_argument, "num_actions must be >= 1");
+  require(num_actions <= 4096, ErrorKind::out_of_range, "num_actions must be in [1, 4096]");
+}
+
+void validate(const FbArchitecture& arch) {
+  validate_spaces(arch.obs_dim, arch.num_actions);
   require(arch.z_dim >= 1 && arch.z_dim <= 4096, ErrorKind::out_of_range, "z_dim must be in [1, 4096]");
   require(arch.f_hidden >= 1 && arch.f_hidden <= kMaxWidth, ErrorKind::out_of_range,
           "f_hidden must be in [1, " + std::to_string(kMaxWidth) + "]");

@@ -97,6 +97,10 @@ std::size_t encoded_dim(const FbArchitecture& arch);
 
 // Throws Error(invalid_argument / out_of_range) naming the first bad field.
 void validate(const FbArchitecture& arch);
+// The part of validate(arch) that sizes everything else, for callers that check it before
+// reading arrays of obs_dim values: obs_dim >= 1 (invalid_argument) and <= 2^20, num_actions
+// >= 1 (invalid_argument) and <= 4096 (out_of_range).
+void validate_spaces(std::size_t obs_dim, std::size_t num_actions);
 void validate(const FbHyperparameters& hp);
 
 }  // namespace mofb::core

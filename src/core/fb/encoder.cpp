@@ -24,6 +24,12 @@ ObsEncoder::ObsEncoder(const FbArchitecture& arch)
 // `what` is a plain label so that the per-step check in training builds no string unless it
 // fails.
 void ObsEncoder::check(const double* obs, std::size_t count, const char* what) const {
+  for (std::size_t i = 0; i < count * raw_dim_; ++i) {
+    if (!std::isfinite(obs[i])) {
+      throw Error(ErrorKind::invalid_argument,
+                  std::string(what) + "[" + std::to_string(i) + "] is not finite");
+    }
+  }
   if (encoding_ != ObsEncoding::one_hot) return;
   for (std::size_t r = 0; r < count; ++r) {
     for (std::size_t i = 0; i < raw_dim_; ++i) {

@@ -24,8 +24,9 @@ class ObsEncoder {
   void encode(const double* obs, std::size_t count, nn::Matrix<float>& out,
               std::size_t first_row = 0) const;
 
-  // Throws Error(out_of_range) naming `what`[row] if a row of `obs` cannot be encoded (a
-  // one-hot coordinate outside the layout); writes nothing.
+  // Throws Error naming the value if a row of `obs` cannot be encoded: invalid_argument for a
+  // value that is not finite (`what`[i], i the flat index), out_of_range for a one-hot
+  // coordinate outside the layout (`what`[row]); writes nothing.
   void check(const double* obs, std::size_t count, const char* what) const;
 
   // Whether every observation inside the box [low, high] can be encoded.

@@ -101,6 +101,22 @@ class FbAgent {
   // rewards[i] the reward of transition i (buffer().size() values).
   void reward_latent(const double* rewards, double* z_out) const;
 
+  // Checked entry points for callers outside the library's hot paths (the C API): every rule
+  // about the values of the arguments is checked here, before anything changes, with an Error
+  // naming the argument (fb_agent_inputs.cpp).
+  //
+  // Observations (count rows) the agent can encode: finite, and inside the one-hot layout.
+  void check_observations(const double* obs, std::size_t count, const char* name) const;
+  // Latents (count rows of z_dim values): finite.
+  void check_latents(const double* z, std::size_t count, const char* name) const;
+  // Appends reward-free transitions (an agent created for spaces, not for an environment with
+  // rewards): finite observations the encoding covers, actions in range, terminals 0 or 1.
+  void add_transitions(const double* obs, const std::int32_t* actions, const double* next_obs,
+                       const std::int32_t* terminals, std::size_t count);
+  // reward_latent() for the linear reward weights . r of the buffer's reward vectors
+  // (reward_dim() finite weights, not all zero).
+  void reward_latent_for_weights(const double* weights, double* z_out) const;
+
   // Parameters, for checkpoints.
   FbNetworks<float>& online() { return online_; }
   const FbNetworks<float>& online() const { return online_; }
