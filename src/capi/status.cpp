@@ -42,6 +42,7 @@ mofb_status status_for(core::ErrorKind kind) {
     case core::ErrorKind::callback: return MOFB_ECALLBACK;
     case core::ErrorKind::canceled: return MOFB_ECANCELED;
     case core::ErrorKind::not_found: return MOFB_ENOTFOUND;
+    case core::ErrorKind::out_of_memory: return MOFB_ENOMEM;
     case core::ErrorKind::internal: return MOFB_EINTERNAL;
   }
   return MOFB_EINTERNAL;

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cmath>
 #include <memory>
+#include <new>
 
 #include "core/env/registry.h"
 #include "core/extract/job.h"
@@ -124,6 +125,34 @@ TEST(ExtractionJob, CancelFromProgressAndFromAnotherThread) {
     EXPECT_EQ(e.kind(), ErrorKind::canceled);
   }
   // Runs again after a cancellation.
+  job.run(nullptr);
+  EXPECT_EQ(job.state(), JobState::succeeded);
+}
+
+// An allocation failure inside a run is the same error, out_of_memory, whether the run is
+// run() or start() + wait() (the C API maps it to MOFB_ENOMEM on both paths); the job then
+// runs again. The failure is injected by a progress callback that throws std::bad_alloc.
+TEST(ExtractionJob, OutOfMemoryIsOneErrorKindOnBothPaths) {
+  auto env = make_builtin("dst-convex", {});
+  ExtractionJob job(dst_agent(), *env, small_config());
+  const auto fail_allocation = [](const JobProgress&) -> bool { throw std::bad_alloc(); };
+  try {
+    job.run(fail_allocation);
+    FAIL() << "run() did not report the allocation failure";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::out_of_memory);
+  }
+  EXPECT_EQ(job.state(), JobState::failed);
+  EXPECT_EQ(job.error_kind(), ErrorKind::out_of_memory);
+  job.start(fail_allocation);
+  try {
+    job.wait();
+    FAIL() << "wait() did not report the allocation failure";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::out_of_memory);
+    EXPECT_STREQ(e.what(), "out of memory");
+  }
+  EXPECT_EQ(job.error_kind(), ErrorKind::out_of_memory);
   job.run(nullptr);
   EXPECT_EQ(job.state(), JobState::succeeded);
 }

@@ -249,219 +249,253 @@ void ExtractionJob::wait() {
   }
 }
 
+// The runner: one run of the pipeline below, with every failure recorded (kind and message)
+// for error_kind()/error_message() and rethrown as an Error of that kind, so that run() and
+// start() + wait() report the same failure the same way.
 void ExtractionJob::execute(const ProgressFn& progress) {
-  const double start = now_seconds();
-  std::uint64_t steps = 0;
   try {
+    RunContext run{progress, now_seconds()};
     has_results_ = false;
-    utility_.check(objectives_.size());
-    require(!weights_.empty(), ErrorKind::bad_state, "no weights");
-    const std::size_t d = agent_.z_dim();
-    const bool uses_pool = config_.strategy != CandidateStrategy::embedding_only;
-    const bool uses_embedding = config_.strategy == CandidateStrategy::pool_plus_embedding ||
-                                config_.strategy == CandidateStrategy::embedding_only;
-    const bool adaptive = config_.strategy == CandidateStrategy::adaptive;
-
-    // (i) Candidates: built once, on the first run.
-    if (!pool_built_) {
-      report(progress, JobPhase::pool, 0, config_.pool.episodes, steps, start);
-      pool_ = collect_pool(agent_, *env_, config_.pool);
-      steps += pool_.env_steps;
-      total_env_steps_ += pool_.env_steps;
-      if (uses_embedding) pool_embeddings_ = embed_transitions(agent_, pool_);
-      if (uses_pool) {
-        add_candidates(pool_latents(agent_, pool_, config_.pool));
-        num_pool_candidates_ = num_candidates();
-      }
-      if (config_.strategy == CandidateStrategy::pool_plus_gaussian || adaptive) {
-        add_candidates(gaussian_latents(config_.gaussian_count, d, config_.seed));
-      }
-      pool_built_ = true;
-      report(progress, JobPhase::pool, config_.pool.episodes, config_.pool.episodes, steps, start);
-    }
-    const std::size_t base = uses_pool ? num_candidates() - embedding_candidate_.size() : 0;
-    std::vector<std::size_t> embedding_of(weights_.size(), kNone);
-    if (uses_embedding) ensure_embedding_candidates(embedding_of);
-
-    const std::size_t num_weights = weights_.size();
-    for (std::size_t w = 0; w < num_weights; ++w) {
-      require(uses_pool || embedding_of[w] != kNone, ErrorKind::bad_state,
-              "weight " + std::to_string(w) + " has no candidate: its weighted reward is zero on "
-              "every pool transition, so its reward embedding is undefined");
-    }
-    require(num_candidates() > 0, ErrorKind::bad_state, "the candidate pool is empty");
-
-    // (ii) Estimates, optionally two-stage.
-    CandidateLists choose_from = candidate_lists(base, embedding_of);
-    if (config_.prescore_horizon > 0 && config_.prescore_horizon < horizon_) {
-      std::vector<std::size_t> need;
-      for (std::size_t i = 0; i < num_candidates(); ++i) {
-        if (!estimates_[i].prescored) need.push_back(i);
-      }
-      estimate(need, config_.prescore_horizon, true, steps, progress, JobPhase::prescore, start);
-      std::vector<std::size_t> all(num_candidates());
-      for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
-      resolve_utility({all}, /*prescores=*/true);
-      std::vector<std::vector<std::size_t>> top(num_weights);
-      for (std::size_t w = 0; w < num_weights; ++w) {
-        const std::vector<std::size_t>& c = choose_from.of(w);
-        std::vector<double> score(c.size());
-        for (std::size_t k = 0; k < c.size(); ++k) score[k] = utility_of(estimates_[c[k]].prescore, w);
-        std::vector<std::size_t> order(c.size());
-        for (std::size_t k = 0; k < c.size(); ++k) order[k] = k;
-        const std::size_t keep = std::min(config_.top_k, c.size());
-        std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(keep), order.end(),
-                          [&](std::size_t a, std::size_t b) {
-                            return score[a] > score[b] || (score[a] == score[b] && c[a] < c[b]);
-                          });
-        for (std::size_t k = 0; k < keep; ++k) top[w].push_back(c[order[k]]);
-        std::sort(top[w].begin(), top[w].end());
-      }
-      choose_from.shared = false;
-      choose_from.lists = std::move(top);
-    }
-    {
-      std::vector<bool> wanted(num_candidates(), false);
-      for (const auto& c : choose_from.lists) {
-        for (std::size_t i : c) wanted[i] = true;
-      }
-      std::vector<std::size_t> need;
-      for (std::size_t i = 0; i < num_candidates(); ++i) {
-        if (wanted[i] && !estimates_[i].full) need.push_back(i);
-      }
-      estimate(need, horizon_, false, steps, progress, JobPhase::estimate, start);
-    }
-
-    // The adaptive search adds candidates around the weights' best; every weight then chooses
-    // from all of them.
-    if (adaptive && search_budget_ > steps) {
-      search(steps, progress, start);
-      choose_from = candidate_lists(num_candidates(), embedding_of);
-    }
-
-    // Candidates with equal returns are interchangeable for every weight: a shared list is
-    // reduced to one candidate per distinct return (the lowest index, as the tie rule picks).
-    if (choose_from.shared) choose_from.lists[0] = distinct_candidates(choose_from.lists[0].size());
-    resolve_utility(choose_from.lists, /*prescores=*/false);
-
-    Results r;
-    r.weights = weights_;
-    r.objectives = objectives_;
-    r.selected = select(choose_from);
-
-    // (iii) Evaluation with fresh episodes. On a deterministic environment a fresh episode of a
-    // greedy policy repeats its estimate exactly, so the estimate is reused.
-    {
-      std::vector<std::size_t> need;
-      for (std::size_t i : r.selected) {
-        if (!estimates_[i].evaluated && std::find(need.begin(), need.end(), i) == need.end()) need.push_back(i);
-      }
-      std::sort(need.begin(), need.end());
-      if (env_->deterministic()) {
-        for (std::size_t i : need) {
-          estimates_[i].eval = estimates_[i].undiscounted;
-          estimates_[i].eval_discounted = estimates_[i].discounted;
-          estimates_[i].evaluated = true;
-        }
-      } else if (!need.empty()) {
-        report(progress, JobPhase::evaluate, 0, need.size(), steps, start);
-        const RolloutReturns out =
-            roll_out(need, config_.eval_episodes, horizon_, kEvaluationSeeds, nullptr, steps);
-        for (std::size_t k = 0; k < need.size(); ++k) {
-          Estimate& e = estimates_[need[k]];
-          e.eval.assign(out.undiscounted.begin() + k * reward_dim_, out.undiscounted.begin() + (k + 1) * reward_dim_);
-          e.eval_discounted.assign(out.discounted.begin() + k * reward_dim_, out.discounted.begin() + (k + 1) * reward_dim_);
-          e.evaluated = true;
-        }
-        report(progress, JobPhase::evaluate, need.size(), need.size(), steps, start);
-      }
-    }
-
-    // (iv) Fronts and metrics.
-    PointSet selected_all(objectives_.size()), selected_discounted(objectives_.size());
-    for (std::size_t w = 0; w < num_weights; ++w) {
-      const Estimate& e = estimates_[r.selected[w]];
-      r.latents.insert(r.latents.end(), candidates_.begin() + r.selected[w] * d,
-                       candidates_.begin() + (r.selected[w] + 1) * d);
-      r.estimated.insert(r.estimated.end(), e.undiscounted.begin(), e.undiscounted.end());
-      r.evaluated.insert(r.evaluated.end(), e.eval.begin(), e.eval.end());
-      r.evaluated_discounted.insert(r.evaluated_discounted.end(), e.eval_discounted.begin(), e.eval_discounted.end());
-      selected_all.push_back(project(e.eval, objectives_).data());
-      selected_discounted.push_back(project(e.eval_discounted, objectives_).data());
-    }
-    PointSet archive_all(objectives_.size()), archive_discounted(objectives_.size());
-    // With a shared list every candidate is estimated, and its distinct returns are the archive's.
-    std::vector<std::size_t> every;
-    if (!choose_from.shared) {
-      every.resize(num_candidates());
-      for (std::size_t i = 0; i < every.size(); ++i) every[i] = i;
-    }
-    for (std::size_t i : choose_from.shared ? choose_from.lists[0] : every) {
-      if (!estimates_[i].full) continue;
-      archive_all.push_back(project(estimates_[i].undiscounted, objectives_).data());
-      archive_discounted.push_back(project(estimates_[i].discounted, objectives_).data());
-    }
-    // The hypervolume reference point: the caller's, else the environment's, else just below
-    // every evaluated return.
-    r.hv_reference = hv_reference_;
-    if (r.hv_reference.empty()) {
-      const std::vector<double> env_ref = env_->hypervolume_reference();
-      if (env_ref.size() == reward_dim_) {
-        r.hv_reference = project(env_ref, objectives_);
-      } else {
-        r.hv_reference.assign(objectives_.size(), std::numeric_limits<double>::infinity());
-        for (std::size_t i = 0; i < archive_discounted.size(); ++i) {
-          for (std::size_t k = 0; k < objectives_.size(); ++k) {
-            r.hv_reference[k] = std::min(r.hv_reference[k], archive_discounted.point(i)[k] - 1.0);
-          }
-        }
-      }
-    }
-    require(r.hv_reference.size() == objectives_.size(), ErrorKind::out_of_range,
-            "the hypervolume reference point has " + std::to_string(r.hv_reference.size()) +
-                " values for " + std::to_string(objectives_.size()) + " objectives");
-    if (env_->has_reference_front()) r.reference_front = reference_front(*env_, 1.0, objectives_, true);
-    r.selected_front = nondominated(selected_all);
-    r.archive_front = nondominated(archive_all);
-    results_ = std::move(r);
-    results_.selected_metrics = metrics(results_.selected_front, nondominated(selected_discounted));
-    results_.archive_metrics = metrics(results_.archive_front, nondominated(archive_discounted));
-    results_.env_steps = steps;
-    results_.seconds = now_seconds() - start;
-    has_results_ = true;
-    search_budget_ = 0;
+    run_pipeline(run);
     {
       const std::lock_guard<std::mutex> lock(mutex_);
       progress_.phase = JobPhase::done;
-      progress_.env_steps = steps;
+      progress_.env_steps = run.steps;
       progress_.elapsed_seconds = results_.seconds;
     }
     state_.store(JobState::succeeded);
   } catch (const Error& e) {
-    {
-      const std::lock_guard<std::mutex> lock(mutex_);
-      error_kind_ = e.kind();
-      error_message_ = e.what();
-    }
-    state_.store(e.kind() == ErrorKind::canceled ? JobState::canceled : JobState::failed);
+    record_failure(e.kind(), e.what());
     throw;
   } catch (const std::bad_alloc&) {
-    {
-      const std::lock_guard<std::mutex> lock(mutex_);
-      error_kind_ = ErrorKind::internal;
-      error_message_ = "out of memory";
-    }
-    state_.store(JobState::failed);
-    throw;
+    record_failure(ErrorKind::out_of_memory, "out of memory");
+    throw Error(ErrorKind::out_of_memory, "out of memory");
   } catch (const std::exception& e) {
-    {
-      const std::lock_guard<std::mutex> lock(mutex_);
-      error_kind_ = ErrorKind::internal;
-      error_message_ = e.what();
-    }
-    state_.store(JobState::failed);
+    record_failure(ErrorKind::internal, e.what());
     throw Error(ErrorKind::internal, e.what());
   }
+}
+
+void ExtractionJob::record_failure(ErrorKind kind, const std::string& message) {
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    error_kind_ = kind;
+    error_message_ = message;
+  }
+  state_.store(kind == ErrorKind::canceled ? JobState::canceled : JobState::failed);
+}
+
+// The pipeline: candidates -> estimates -> selection -> evaluation -> fronts and metrics.
+void ExtractionJob::run_pipeline(RunContext& run) {
+  utility_.check(objectives_.size());
+  require(!weights_.empty(), ErrorKind::bad_state, "no weights");
+  const std::vector<std::size_t> embedding_of = build_candidates(run);
+  CandidateLists choose_from = estimate_candidates(run, embedding_of);
+  // Candidates with equal returns are interchangeable for every weight: a shared list is
+  // reduced to one candidate per distinct return (the lowest index, as the tie rule picks).
+  if (choose_from.shared) choose_from.lists[0] = distinct_candidates(choose_from.lists[0].size());
+  resolve_utility(choose_from.lists, /*prescores=*/false);
+  std::vector<std::size_t> selected = select(choose_from);
+  evaluate_selected(run, selected);
+  results_ = assemble_results(choose_from, std::move(selected));
+  results_.env_steps = run.steps;
+  results_.seconds = now_seconds() - run.start;
+  has_results_ = true;
+  search_budget_ = 0;
+}
+
+// (i) Candidates: the pool's, the Gaussians and the adaptive search's seeds on the first run;
+// the reward embeddings of new weights on every run. Returns each weight's embedding
+// candidate (kNone without one).
+std::vector<std::size_t> ExtractionJob::build_candidates(RunContext& run) {
+  const bool uses_pool = config_.strategy != CandidateStrategy::embedding_only;
+  const bool uses_embedding = config_.strategy == CandidateStrategy::pool_plus_embedding ||
+                              config_.strategy == CandidateStrategy::embedding_only;
+  const bool adaptive = config_.strategy == CandidateStrategy::adaptive;
+  if (!pool_built_) {
+    report(run.progress, JobPhase::pool, 0, config_.pool.episodes, run.steps, run.start);
+    pool_ = collect_pool(agent_, *env_, config_.pool);
+    run.steps += pool_.env_steps;
+    total_env_steps_ += pool_.env_steps;
+    if (uses_embedding) pool_embeddings_ = embed_transitions(agent_, pool_);
+    if (uses_pool) {
+      add_candidates(pool_latents(agent_, pool_, config_.pool));
+      num_pool_candidates_ = num_candidates();
+    }
+    if (config_.strategy == CandidateStrategy::pool_plus_gaussian || adaptive) {
+      add_candidates(gaussian_latents(config_.gaussian_count, agent_.z_dim(), config_.seed));
+    }
+    pool_built_ = true;
+    report(run.progress, JobPhase::pool, config_.pool.episodes, config_.pool.episodes, run.steps,
+           run.start);
+  }
+  std::vector<std::size_t> embedding_of(weights_.size(), kNone);
+  if (uses_embedding) ensure_embedding_candidates(embedding_of);
+  for (std::size_t w = 0; w < weights_.size(); ++w) {
+    require(uses_pool || embedding_of[w] != kNone, ErrorKind::bad_state,
+            "weight " + std::to_string(w) + " has no candidate: its weighted reward is zero on "
+            "every pool transition, so its reward embedding is undefined");
+  }
+  require(num_candidates() > 0, ErrorKind::bad_state, "the candidate pool is empty");
+  return embedding_of;
+}
+
+// (ii) Estimates of the candidates the weights choose from (optionally two-stage: every
+// candidate prescored at a short horizon, each weight's top k estimated in full), then the
+// adaptive search. Returns the lists the selection chooses from.
+ExtractionJob::CandidateLists ExtractionJob::estimate_candidates(
+    RunContext& run, const std::vector<std::size_t>& embedding_of) {
+  const bool uses_pool = config_.strategy != CandidateStrategy::embedding_only;
+  const std::size_t base = uses_pool ? num_candidates() - embedding_candidate_.size() : 0;
+  CandidateLists choose_from = candidate_lists(base, embedding_of);
+  if (config_.prescore_horizon > 0 && config_.prescore_horizon < horizon_) {
+    std::vector<std::size_t> need;
+    for (std::size_t i = 0; i < num_candidates(); ++i) {
+      if (!estimates_[i].prescored) need.push_back(i);
+    }
+    estimate(need, config_.prescore_horizon, true, run.steps, run.progress, JobPhase::prescore,
+             run.start);
+    choose_from = top_k_by_prescore(choose_from);
+  }
+  std::vector<bool> wanted(num_candidates(), false);
+  for (const auto& c : choose_from.lists) {
+    for (std::size_t i : c) wanted[i] = true;
+  }
+  std::vector<std::size_t> need;
+  for (std::size_t i = 0; i < num_candidates(); ++i) {
+    if (wanted[i] && !estimates_[i].full) need.push_back(i);
+  }
+  estimate(need, horizon_, false, run.steps, run.progress, JobPhase::estimate, run.start);
+  // The adaptive search adds candidates around the weights' best; every weight then chooses
+  // from all of them.
+  if (config_.strategy == CandidateStrategy::adaptive && search_budget_ > run.steps) {
+    search(run.steps, run.progress, run.start);
+    choose_from = candidate_lists(num_candidates(), embedding_of);
+  }
+  return choose_from;
+}
+
+// Each weight's top_k candidates by prescore utility (ties to the lower index), ascending.
+ExtractionJob::CandidateLists ExtractionJob::top_k_by_prescore(const CandidateLists& lists) {
+  std::vector<std::size_t> all(num_candidates());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  resolve_utility({all}, /*prescores=*/true);
+  CandidateLists top;
+  top.lists.resize(weights_.size());
+  for (std::size_t w = 0; w < weights_.size(); ++w) {
+    const std::vector<std::size_t>& c = lists.of(w);
+    std::vector<double> score(c.size());
+    for (std::size_t k = 0; k < c.size(); ++k) score[k] = utility_of(estimates_[c[k]].prescore, w);
+    std::vector<std::size_t> order(c.size());
+    for (std::size_t k = 0; k < c.size(); ++k) order[k] = k;
+    const std::size_t keep = std::min(config_.top_k, c.size());
+    std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(keep), order.end(),
+                      [&](std::size_t a, std::size_t b) {
+                        return score[a] > score[b] || (score[a] == score[b] && c[a] < c[b]);
+                      });
+    for (std::size_t k = 0; k < keep; ++k) top.lists[w].push_back(c[order[k]]);
+    std::sort(top.lists[w].begin(), top.lists[w].end());
+  }
+  return top;
+}
+
+// (iii) Evaluation of the selected candidates with fresh episodes. On a deterministic
+// environment a fresh episode of a greedy policy repeats its estimate exactly, so the
+// estimate is reused.
+void ExtractionJob::evaluate_selected(RunContext& run, const std::vector<std::size_t>& selected) {
+  std::vector<std::size_t> need;
+  for (std::size_t i : selected) {
+    if (!estimates_[i].evaluated && std::find(need.begin(), need.end(), i) == need.end()) {
+      need.push_back(i);
+    }
+  }
+  std::sort(need.begin(), need.end());
+  if (env_->deterministic()) {
+    for (std::size_t i : need) {
+      estimates_[i].eval = estimates_[i].undiscounted;
+      estimates_[i].eval_discounted = estimates_[i].discounted;
+      estimates_[i].evaluated = true;
+    }
+    return;
+  }
+  if (need.empty()) return;
+  report(run.progress, JobPhase::evaluate, 0, need.size(), run.steps, run.start);
+  const RolloutReturns out =
+      roll_out(need, config_.eval_episodes, horizon_, kEvaluationSeeds, nullptr, run.steps);
+  const auto row = [&](const std::vector<double>& v, std::size_t k) {
+    return std::vector<double>(v.begin() + k * reward_dim_, v.begin() + (k + 1) * reward_dim_);
+  };
+  for (std::size_t k = 0; k < need.size(); ++k) {
+    Estimate& e = estimates_[need[k]];
+    e.eval = row(out.undiscounted, k);
+    e.eval_discounted = row(out.discounted, k);
+    e.evaluated = true;
+  }
+  report(run.progress, JobPhase::evaluate, need.size(), need.size(), run.steps, run.start);
+}
+
+// (iv) Fronts and metrics: the selected candidates' evaluations, the archive of every
+// estimated candidate, the hypervolume reference and the environment's reference front.
+ExtractionJob::Results ExtractionJob::assemble_results(const CandidateLists& choose_from,
+                                                       std::vector<std::size_t> selected) const {
+  const std::size_t d = agent_.z_dim(), k = objectives_.size();
+  Results r;
+  r.weights = weights_;
+  r.objectives = objectives_;
+  r.selected = std::move(selected);
+  PointSet selected_all(k), selected_discounted(k);
+  for (std::size_t i : r.selected) {
+    const Estimate& e = estimates_[i];
+    r.latents.insert(r.latents.end(), candidates_.begin() + i * d, candidates_.begin() + (i + 1) * d);
+    r.estimated.insert(r.estimated.end(), e.undiscounted.begin(), e.undiscounted.end());
+    r.evaluated.insert(r.evaluated.end(), e.eval.begin(), e.eval.end());
+    r.evaluated_discounted.insert(r.evaluated_discounted.end(), e.eval_discounted.begin(),
+                                  e.eval_discounted.end());
+    selected_all.push_back(project(e.eval, objectives_).data());
+    selected_discounted.push_back(project(e.eval_discounted, objectives_).data());
+  }
+  PointSet archive_all(k), archive_discounted(k);
+  // With a shared list every candidate is estimated, and its distinct returns are the archive's.
+  std::vector<std::size_t> every;
+  if (!choose_from.shared) {
+    every.resize(num_candidates());
+    for (std::size_t i = 0; i < every.size(); ++i) every[i] = i;
+  }
+  for (std::size_t i : choose_from.shared ? choose_from.lists[0] : every) {
+    if (!estimates_[i].full) continue;
+    archive_all.push_back(project(estimates_[i].undiscounted, objectives_).data());
+    archive_discounted.push_back(project(estimates_[i].discounted, objectives_).data());
+  }
+  r.hv_reference = hv_reference_for(archive_discounted);
+  if (env_->has_reference_front()) r.reference_front = reference_front(*env_, 1.0, objectives_, true);
+  r.selected_front = nondominated(selected_all);
+  r.archive_front = nondominated(archive_all);
+  r.selected_metrics = metrics(r.selected_front, nondominated(selected_discounted), r);
+  r.archive_metrics = metrics(r.archive_front, nondominated(archive_discounted), r);
+  return r;
+}
+
+// The hypervolume reference point: the caller's, else the environment's, else just below
+// every (discounted) archive return.
+std::vector<double> ExtractionJob::hv_reference_for(const PointSet& archive_discounted) const {
+  std::vector<double> ref = hv_reference_;
+  if (ref.empty()) {
+    const std::vector<double> env_ref = env_->hypervolume_reference();
+    if (env_ref.size() == reward_dim_) {
+      ref = project(env_ref, objectives_);
+    } else {
+      ref.assign(objectives_.size(), std::numeric_limits<double>::infinity());
+      for (std::size_t i = 0; i < archive_discounted.size(); ++i) {
+        for (std::size_t k = 0; k < objectives_.size(); ++k) {
+          ref[k] = std::min(ref[k], archive_discounted.point(i)[k] - 1.0);
+        }
+      }
+    }
+  }
+  require(ref.size() == objectives_.size(), ErrorKind::out_of_range,
+          "the hypervolume reference point has " + std::to_string(ref.size()) + " values for " +
+              std::to_string(objectives_.size()) + " objectives");
+  return ref;
 }
 
 std::size_t ExtractionJob::add_candidates(const std::vector<double>& z) {
@@ -696,15 +730,16 @@ double ExtractionJob::utility_of(const std::vector<double>& returns, std::size_t
   return active_utility_(p, weights_.point(weight), objectives_.size());
 }
 
-FrontMetrics ExtractionJob::metrics(const PointSet& front, const PointSet& discounted) const {
+FrontMetrics ExtractionJob::metrics(const PointSet& front, const PointSet& discounted,
+                                    const Results& r) const {
   FrontMetrics m;
   m.points = front.size();
-  m.hypervolume = hypervolume(discounted, results_.hv_reference);
+  m.hypervolume = hypervolume(discounted, r.hv_reference);
   m.eum = front.empty() ? 0.0 : expected_utility(front, weights_);
   m.sparsity = sparsity(front);
   m.igd = m.igd_plus = m.mul = std::numeric_limits<double>::quiet_NaN();
   if (env_->has_reference_front()) {
-    const PointSet& reference = results_.reference_front;
+    const PointSet& reference = r.reference_front;
     m.has_reference = true;
     m.reference_size = reference.size();
     m.recovered = recovered_count(front, reference, config_.tolerance);

@@ -241,7 +241,22 @@ class ExtractionJob {
   Results results_;
 
   void require_not_running(const char* what) const;
+  // One run: the runner (execute: state, failures) around the pipeline's phases.
+  struct RunContext {
+    const ProgressFn& progress;
+    double start;
+    std::uint64_t steps = 0;  // env steps of this run so far
+  };
   void execute(const ProgressFn& progress);
+  void record_failure(ErrorKind kind, const std::string& message);
+  void run_pipeline(RunContext& run);
+  std::vector<std::size_t> build_candidates(RunContext& run);
+  struct CandidateLists;
+  CandidateLists estimate_candidates(RunContext& run, const std::vector<std::size_t>& embedding_of);
+  CandidateLists top_k_by_prescore(const CandidateLists& lists);
+  void evaluate_selected(RunContext& run, const std::vector<std::size_t>& selected);
+  Results assemble_results(const CandidateLists& choose_from, std::vector<std::size_t> selected) const;
+  std::vector<double> hv_reference_for(const PointSet& archive_discounted) const;
   void report(const ProgressFn& progress, JobPhase phase, std::size_t done, std::size_t total,
               std::uint64_t steps, double seconds);
   std::size_t add_candidates(const std::vector<double>& z);
@@ -255,6 +270,10 @@ class ExtractionJob {
   // The adaptive search (job_search.cpp): adds and estimates candidates until the run has
   // taken search_budget_ steps.
   void search(std::uint64_t& steps, const ProgressFn& progress, double start);
+  void update_search_steps(const std::vector<std::size_t>& parents,
+                           const std::vector<std::vector<std::size_t>>& served,
+                           const std::vector<double>& best_value, std::size_t first_child,
+                           std::size_t per_parent);
   // The candidates each weight chooses from: one list shared by every weight (the candidates
   // 0 .. n-1), or one per weight (subsets, reward embeddings, two-stage top k).
   struct CandidateLists {
@@ -273,7 +292,8 @@ class ExtractionJob {
   std::vector<std::size_t> select(const CandidateLists& choose_from) const;
   void resolve_utility(const std::vector<std::vector<std::size_t>>& choose_from, bool prescores);
   double utility_of(const std::vector<double>& returns, std::size_t weight) const;
-  FrontMetrics metrics(const PointSet& front, const PointSet& discounted) const;
+  // The metrics of a front against r's hypervolume reference and reference front.
+  FrontMetrics metrics(const PointSet& front, const PointSet& discounted, const Results& r) const;
 };
 
 }  // namespace mofb::core

@@ -25,105 +25,133 @@ double improvement_threshold(double best) {
   return best + kImprovement * std::max(1.0, std::abs(best));
 }
 
+// Candidates grouped by their return over the objectives, groups in order of first member.
+struct ReturnGroups {
+  std::map<std::vector<double>, std::size_t> index_of_return;
+  std::vector<std::vector<std::size_t>> members;
+
+  void add(std::vector<double> key, std::size_t candidate) {
+    const auto it = index_of_return.find(key);
+    if (it != index_of_return.end()) {
+      members[it->second].push_back(candidate);
+      return;
+    }
+    index_of_return.emplace(std::move(key), members.size());
+    members.push_back({candidate});
+  }
+};
+
+// A generation's parents: candidate indices, the weights each one searches for, and each
+// weight's best group utility (what a child must beat to improve it).
+struct Parents {
+  std::vector<std::size_t> candidates;
+  std::vector<std::vector<std::size_t>> served;
+  std::vector<double> best_value;
+};
+
+// Each weight's `spec.parents` best groups that still have an unconverged member (step >=
+// min_step), in order of rank (every weight's best first), without repeats.
+// utility_of(candidate, weight) scores a candidate's estimate.
+template <typename UtilityOf>
+Parents choose_parents(const ReturnGroups& groups, std::size_t num_weights,
+                       const AdaptiveSearchSpec& spec, const std::vector<double>& step,
+                       const UtilityOf& utility_of) {
+  Parents out;
+  out.best_value.resize(num_weights);
+  std::vector<std::vector<std::size_t>> ranked(num_weights);
+  std::vector<double> group_utility(groups.members.size());
+  std::vector<std::size_t> order(groups.members.size());
+  for (std::size_t w = 0; w < num_weights; ++w) {
+    for (std::size_t g = 0; g < groups.members.size(); ++g) {
+      group_utility[g] = utility_of(groups.members[g][0], w);
+      order[g] = g;
+    }
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return group_utility[a] > group_utility[b];
+    });
+    out.best_value[w] = group_utility[order[0]];
+    for (std::size_t g : order) {
+      if (ranked[w].size() == spec.parents) break;
+      for (std::size_t i : groups.members[g]) {
+        if (step[i] >= spec.min_step) {
+          ranked[w].push_back(i);
+          break;
+        }
+      }
+    }
+  }
+  std::map<std::size_t, std::size_t> slot_of_parent;
+  for (std::size_t rank = 0; rank < spec.parents; ++rank) {
+    for (std::size_t w = 0; w < num_weights; ++w) {
+      if (rank >= ranked[w].size()) continue;
+      const std::size_t p = ranked[w][rank];
+      auto [it, added] = slot_of_parent.emplace(p, out.candidates.size());
+      if (added) {
+        out.candidates.push_back(p);
+        out.served.emplace_back();
+      }
+      out.served[it->second].push_back(w);
+    }
+  }
+  return out;
+}
+
+// Children per parent, fitted into the `remaining` steps of the budget by the mean episode
+// length so far: fewer children per parent, then fewer parents (the last ones dropped).
+std::size_t fit_children(Parents& parents, std::size_t children, double remaining,
+                         double steps_per_rollout) {
+  const auto affordable =
+      static_cast<std::size_t>(std::max(1.0, std::floor(remaining / steps_per_rollout)));
+  const std::size_t n = parents.candidates.size();
+  if (n * children <= affordable) return children;
+  if (n > affordable) {
+    parents.candidates.resize(affordable);
+    parents.served.resize(affordable);
+  }
+  return std::max<std::size_t>(1, affordable / n);
+}
+
 }  // namespace
 
 void ExtractionJob::search(std::uint64_t& steps, const ProgressFn& progress, double start) {
   const AdaptiveSearchSpec& spec = config_.search;
   const std::size_t d = agent_.z_dim();
-  const std::size_t num_weights = weights_.size();
   search_step_.resize(num_candidates(), 0.0);
   for (double& s : search_step_) {
     if (s == 0.0) s = spec.initial_step;
   }
-  // Groups of candidates with equal returns over the objectives, in order of first member.
-  std::map<std::vector<double>, std::size_t> group_of_return;
-  std::vector<std::vector<std::size_t>> groups;
-  auto add_to_groups = [&](std::size_t i) {
-    std::vector<double> key = project(estimates_[i].undiscounted, objectives_);
-    const auto it = group_of_return.find(key);
-    if (it != group_of_return.end()) {
-      groups[it->second].push_back(i);
-      return;
-    }
-    group_of_return.emplace(std::move(key), groups.size());
-    groups.push_back({i});
-  };
+  ReturnGroups groups;
   std::vector<std::size_t> estimated;
   for (std::size_t i = 0; i < num_candidates(); ++i) {
     if (!estimates_[i].full) continue;
     estimated.push_back(i);
-    add_to_groups(i);
+    groups.add(project(estimates_[i].undiscounted, objectives_), i);
   }
-  if (groups.empty()) return;  // nothing estimated to search around
+  if (groups.members.empty()) return;  // nothing estimated to search around
   // Mean episode length so far, for fitting the last generation into the budget: over the
   // job's life, since a refinement run starts with no step of its own (at least 1 step).
   double steps_per_rollout =
       std::max(1.0, static_cast<double>(total_env_steps_) / static_cast<double>(estimated.size()));
+  const auto utility_of_candidate = [&](std::size_t i, std::size_t w) {
+    return utility_of(estimates_[i].undiscounted, w);
+  };
 
-  std::vector<double> group_utility, best_value(num_weights);
-  std::vector<std::size_t> order;
   for (std::size_t generation = 0; generation < spec.max_generations && steps < search_budget_;
        ++generation) {
     resolve_utility({estimated}, /*prescores=*/false);
-    // Parents: each weight's `parents` best groups that still have an unconverged member, in
-    // order of rank (every weight's best first), without repeats; served[p] lists the weights
-    // parent p searches for.
-    std::vector<std::size_t> parents;
-    std::vector<std::vector<std::size_t>> served;
-    std::map<std::size_t, std::size_t> parent_slot;
-    std::vector<std::vector<std::size_t>> ranked(num_weights);
-    group_utility.resize(groups.size());
-    for (std::size_t w = 0; w < num_weights; ++w) {
-      for (std::size_t g = 0; g < groups.size(); ++g) {
-        group_utility[g] = utility_of(estimates_[groups[g][0]].undiscounted, w);
-      }
-      order.resize(groups.size());
-      for (std::size_t g = 0; g < groups.size(); ++g) order[g] = g;
-      std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-        return group_utility[a] > group_utility[b];
-      });
-      best_value[w] = group_utility[order[0]];
-      for (std::size_t g : order) {
-        if (ranked[w].size() == spec.parents) break;
-        for (std::size_t i : groups[g]) {
-          if (search_step_[i] >= spec.min_step) {
-            ranked[w].push_back(i);
-            break;
-          }
-        }
-      }
-    }
-    for (std::size_t rank = 0; rank < spec.parents; ++rank) {
-      for (std::size_t w = 0; w < num_weights; ++w) {
-        if (rank >= ranked[w].size()) continue;
-        const std::size_t p = ranked[w][rank];
-        auto [it, added] = parent_slot.emplace(p, parents.size());
-        if (added) {
-          parents.push_back(p);
-          served.emplace_back();
-        }
-        served[it->second].push_back(w);
-      }
-    }
-    if (parents.empty()) break;  // every good group has converged
+    Parents parents =
+        choose_parents(groups, weights_.size(), spec, search_step_, utility_of_candidate);
+    if (parents.candidates.empty()) break;  // every good group has converged
+    const std::size_t per_parent =
+        fit_children(parents, spec.children, static_cast<double>(search_budget_ - steps),
+                     steps_per_rollout);
 
-    // Children, fitted into the rest of the budget by the mean episode length so far.
-    const double remaining = static_cast<double>(search_budget_ - steps);
-    const auto affordable =
-        static_cast<std::size_t>(std::max(1.0, std::floor(remaining / steps_per_rollout)));
-    std::size_t per_parent = spec.children;
-    if (parents.size() * per_parent > affordable) {
-      per_parent = std::max<std::size_t>(1, affordable / parents.size());
-      if (parents.size() > affordable) {
-        parents.resize(affordable);
-        served.resize(affordable);
-      }
-    }
     RandomStream stream(config_.seed, kPurposeAdaptiveSearch, search_generations_);
-    std::vector<double> z(parents.size() * per_parent * d);
-    for (std::size_t p = 0; p < parents.size(); ++p) {
+    std::vector<double> z(parents.candidates.size() * per_parent * d);
+    for (std::size_t p = 0; p < parents.candidates.size(); ++p) {
+      const std::size_t parent = parents.candidates[p];
       for (std::size_t c = 0; c < per_parent; ++c) {
-        perturbed_latent(candidates_.data() + parents[p] * d, d, search_step_[parents[p]], stream,
+        perturbed_latent(candidates_.data() + parent * d, d, search_step_[parent], stream,
                          z.data() + (p * per_parent + c) * d);
       }
     }
@@ -135,28 +163,37 @@ void ExtractionJob::search(std::uint64_t& steps, const ProgressFn& progress, dou
     ++search_generations_;
     steps_per_rollout =
         std::max(1.0, static_cast<double>(steps - before) / static_cast<double>(children.size()));
-
-    // Step sizes: a parent whose children improved one of its weights grows its step, and
-    // passes it on; otherwise it shrinks. Children join the groups of their returns.
-    search_step_.resize(num_candidates(), 0.0);
-    for (std::size_t p = 0; p < parents.size(); ++p) {
-      bool improved = false;
-      for (std::size_t c = 0; c < per_parent && !improved; ++c) {
-        const std::vector<double>& child = estimates_[first + p * per_parent + c].undiscounted;
-        for (std::size_t w : served[p]) {
-          if (utility_of(child, w) > improvement_threshold(best_value[w])) {
-            improved = true;
-            break;
-          }
-        }
-      }
-      double& step = search_step_[parents[p]];
-      step *= improved ? spec.grow : spec.shrink;
-      for (std::size_t c = 0; c < per_parent; ++c) search_step_[first + p * per_parent + c] = step;
-    }
+    update_search_steps(parents.candidates, parents.served, parents.best_value, first, per_parent);
     for (std::size_t i : children) {
       estimated.push_back(i);
-      add_to_groups(i);
+      groups.add(project(estimates_[i].undiscounted, objectives_), i);
+    }
+  }
+}
+
+// Step sizes: a parent whose children improved one of its weights grows its step and passes
+// it on to its children; otherwise it shrinks.
+void ExtractionJob::update_search_steps(const std::vector<std::size_t>& parents,
+                                        const std::vector<std::vector<std::size_t>>& served,
+                                        const std::vector<double>& best_value,
+                                        std::size_t first_child, std::size_t per_parent) {
+  const AdaptiveSearchSpec& spec = config_.search;
+  search_step_.resize(num_candidates(), 0.0);
+  for (std::size_t p = 0; p < parents.size(); ++p) {
+    bool improved = false;
+    for (std::size_t c = 0; c < per_parent && !improved; ++c) {
+      const std::vector<double>& child = estimates_[first_child + p * per_parent + c].undiscounted;
+      for (std::size_t w : served[p]) {
+        if (utility_of(child, w) > improvement_threshold(best_value[w])) {
+          improved = true;
+          break;
+        }
+      }
+    }
+    double& step = search_step_[parents[p]];
+    step *= improved ? spec.grow : spec.shrink;
+    for (std::size_t c = 0; c < per_parent; ++c) {
+      search_step_[first_child + p * per_parent + c] = step;
     }
   }
 }

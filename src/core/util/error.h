@@ -21,6 +21,7 @@ enum class ErrorKind {
   callback,          // a user callback failed or returned invalid data
   canceled,          // the operation was cancelled
   not_found,         // a named object does not exist
+  out_of_memory,     // an allocation failed
   internal           // a broken invariant
 };
 
