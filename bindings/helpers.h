@@ -4,9 +4,9 @@
  * only two array conversions (an input array and an output array of a given length).
  *
  * A helper validates the lengths it adds and then calls the public function, which validates
- * everything else. A helper's own failure is recorded in a binding-level thread-local message
- * (mofb_bind_error_message() returns it, or else mofb_last_error()), because the library's
- * last-error slot has no public setter. Uses only the public C API.
+ * everything else. A helper's own failure is recorded as the thread's last error with
+ * mofb_error_set(), so that mofb_last_error() describes every failure alike. Uses only the
+ * public C API.
  */
 #ifndef MOFB_BINDINGS_HELPERS_H
 #define MOFB_BINDINGS_HELPERS_H
@@ -18,16 +18,8 @@
 
 namespace mofb_bind {
 
-// The message of the last helper failure on this thread (empty when the last failure came
-// from the library itself).
-inline std::string& error_slot() {
-  static thread_local std::string message;
-  return message;
-}
-
 inline mofb_status fail(mofb_status status, const std::string& message) {
-  error_slot() = message;
-  return status;
+  return mofb_error_set(status, message.c_str());
 }
 
 // Rows of a row-major array of `len` values with `dim` columns; false (and a message) when
@@ -62,17 +54,6 @@ mofb_status front_against_reference(Indicator indicator, double* out, const doub
 }  // namespace mofb_bind
 #endif /* SWIG */
 
-#ifndef SWIG
-/* The message describing the last failure on this thread: a helper's own, else the library's. */
-inline const char* mofb_bind_error_message(void) {
-  const std::string& own = mofb_bind::error_slot();
-  return own.empty() ? mofb_last_error() : own.c_str();
-}
-
-/* Forgets a helper failure's message (called by each helper on entry and by the bindings once
- * they have reported an error). */
-inline void mofb_bind_clear_error(void) { mofb_bind::error_slot().clear(); }
-#endif /* SWIG */
 
 /* --- Pareto toolkit: point sets as (values, values_len, dim) ------------------------------- */
 
@@ -82,7 +63,7 @@ mofb_status mofb_bind::front_against_reference(Indicator indicator, double* out,
                                                const double* front, size_t front_len,
                                                const double* reference, size_t reference_len,
                                                size_t dim) {
-  mofb_bind_clear_error();
+  mofb_clear_error();
   size_t nf = 0, nr = 0;
   if (!rows_of(&nf, front_len, dim, "front") ||
       !rows_of(&nr, reference_len, dim, "reference")) {
@@ -94,7 +75,7 @@ mofb_status mofb_bind::front_against_reference(Indicator indicator, double* out,
 
 inline mofb_status mofb_bind_pareto_filter(double* out, size_t out_len, size_t* num_out,
                                            const double* points, size_t points_len, size_t dim) {
-  mofb_bind_clear_error();
+  mofb_clear_error();
   size_t n = 0;
   if (!mofb_bind::rows_of(&n, points_len, dim, "points")) return MOFB_ERANGE;
   return mofb_pareto_filter(out, out_len, num_out, points, n, dim);
@@ -103,7 +84,7 @@ inline mofb_status mofb_bind_pareto_filter(double* out, size_t out_len, size_t* 
 inline mofb_status mofb_bind_pareto_hypervolume(double* out, const double* points,
                                                 size_t points_len, size_t dim, const double* ref,
                                                 size_t ref_len) {
-  mofb_bind_clear_error();
+  mofb_clear_error();
   size_t n = 0;
   if (!mofb_bind::rows_of(&n, points_len, dim, "points")) return MOFB_ERANGE;
   return mofb_pareto_hypervolume(out, points, n, dim, ref, ref_len);
@@ -125,7 +106,7 @@ inline mofb_status mofb_bind_pareto_igd_plus(double* out, const double* front, s
 
 inline mofb_status mofb_bind_pareto_eum(double* out, const double* front, size_t front_len,
                                         const double* weights, size_t weights_len, size_t dim) {
-  mofb_bind_clear_error();
+  mofb_clear_error();
   size_t nf = 0, nw = 0;
   if (!mofb_bind::rows_of(&nf, front_len, dim, "front") ||
       !mofb_bind::rows_of(&nw, weights_len, dim, "weights")) {
@@ -137,7 +118,7 @@ inline mofb_status mofb_bind_pareto_eum(double* out, const double* front, size_t
 inline mofb_status mofb_bind_pareto_mul(double* out, const double* front, size_t front_len,
                                         const double* reference, size_t reference_len,
                                         const double* weights, size_t weights_len, size_t dim) {
-  mofb_bind_clear_error();
+  mofb_clear_error();
   size_t nf = 0, nr = 0, nw = 0;
   if (!mofb_bind::rows_of(&nf, front_len, dim, "front") ||
       !mofb_bind::rows_of(&nr, reference_len, dim, "reference") ||
@@ -149,7 +130,7 @@ inline mofb_status mofb_bind_pareto_mul(double* out, const double* front, size_t
 
 inline mofb_status mofb_bind_pareto_sparsity(double* out, const double* points,
                                              size_t points_len, size_t dim) {
-  mofb_bind_clear_error();
+  mofb_clear_error();
   size_t n = 0;
   if (!mofb_bind::rows_of(&n, points_len, dim, "points")) return MOFB_ERANGE;
   return mofb_pareto_sparsity(out, points, n, dim);
@@ -157,7 +138,7 @@ inline mofb_status mofb_bind_pareto_sparsity(double* out, const double* points,
 
 inline mofb_status mofb_bind_pareto_cardinality(size_t* out, const double* points,
                                                 size_t points_len, size_t dim) {
-  mofb_bind_clear_error();
+  mofb_clear_error();
   size_t n = 0;
   if (!mofb_bind::rows_of(&n, points_len, dim, "points")) return MOFB_ERANGE;
   return mofb_pareto_cardinality(out, points, n, dim);
@@ -166,7 +147,7 @@ inline mofb_status mofb_bind_pareto_cardinality(size_t* out, const double* point
 inline mofb_status mofb_bind_pareto_recovered(size_t* out, const double* front, size_t front_len,
                                               const double* reference, size_t reference_len,
                                               size_t dim, double tolerance) {
-  mofb_bind_clear_error();
+  mofb_clear_error();
   size_t nf = 0, nr = 0;
   if (!mofb_bind::rows_of(&nf, front_len, dim, "front") ||
       !mofb_bind::rows_of(&nr, reference_len, dim, "reference")) {
@@ -179,14 +160,14 @@ inline mofb_status mofb_bind_pareto_recovered(size_t* out, const double* front, 
 
 inline mofb_status mofb_bind_env_obs_bounds(double* low_out, size_t low_len, double* high_out,
                                             size_t high_len, const mofb_env* env) {
-  mofb_bind_clear_error();
+  mofb_clear_error();
   if (!mofb_bind::same_length(low_len, "low_out", high_len, "high_out")) return MOFB_ERANGE;
   return mofb_env_obs_bounds(low_out, high_out, low_len, env);
 }
 
 inline mofb_status mofb_bind_env_reward_bounds(double* low_out, size_t low_len, double* high_out,
                                                size_t high_len, const mofb_env* env) {
-  mofb_bind_clear_error();
+  mofb_clear_error();
   if (!mofb_bind::same_length(low_len, "low_out", high_len, "high_out")) return MOFB_ERANGE;
   return mofb_env_reward_bounds(low_out, high_out, low_len, env);
 }
@@ -196,7 +177,7 @@ inline mofb_status mofb_bind_agent_create_for_spaces(mofb_agent** out, uint32_t 
                                                      size_t low_len, const double* obs_high,
                                                      size_t high_len,
                                                      const mofb_agent_options* opts) {
-  mofb_bind_clear_error();
+  mofb_clear_error();
   if (!mofb_bind::same_length(low_len, "obs_low", high_len, "obs_high")) return MOFB_ERANGE;
   return mofb_agent_create_for_spaces(out, obs_dim, num_actions, obs_low, obs_high, low_len, opts);
 }
@@ -206,7 +187,7 @@ inline mofb_status mofb_bind_agent_add_transitions(mofb_agent* agent, const doub
                                                    size_t actions_len, const double* next_obs,
                                                    size_t next_obs_len, const int32_t* terminals,
                                                    size_t terminals_len) {
-  mofb_bind_clear_error();
+  mofb_clear_error();
   if (!mofb_bind::same_length(actions_len, "actions", terminals_len, "terminals")) {
     return MOFB_ERANGE;
   }
@@ -217,7 +198,7 @@ inline mofb_status mofb_bind_agent_add_transitions(mofb_agent* agent, const doub
 /* mofb_job_start without callbacks: a binding runs its own callbacks only on threads its
  * language runtime knows, so background runs report progress by mofb_job_get_progress. */
 inline mofb_status mofb_bind_job_start(mofb_job* job) {
-  mofb_bind_clear_error();
+  mofb_clear_error();
   return mofb_job_start(job, NULL, NULL);
 }
 

@@ -15,7 +15,7 @@
  *   MOFB_OUT_STRUCT(type, init)              `type *out` returned as a new struct, pre-set with init
  *   const char **out                         a returned string (owned by the library)
  *   mofb_status (return)                     MOFB_OK, or the language's error with
- *                                            mofb_bind_error_message()
+ *                                            mofb_last_error()
  *   (mofb_progress_fn, void *), (mofb_job_progress_fn, void *), (mofb_reward_fn, void *),
  *   (mofb_utility_fn, void *)                the language's callables
  * plus its own way to create a user-defined environment (the callback table is not wrapped).
@@ -158,8 +158,6 @@ MOFB_RESULT_STRUCT(mofb_front_metrics, MOFB_FRONT_METRICS_INIT)
 /* The status of the last failure is carried by the language's error. */
 %ignore mofb_last_status;
 %ignore mofb_clear_error;
-%ignore mofb_bind_error_message;
-%ignore mofb_bind_clear_error;
 
 %include "mofb/common.h"
 %include "mofb/version.h"

@@ -98,7 +98,7 @@ static void env_destroy(void* user_data) {
 mofb_status mofb_py_env_create(mofb_env **out, PyObject *adapter, uint32_t obs_dim,
                                uint32_t num_actions, uint32_t reward_dim, uint32_t max_steps,
                                const char *name, PyObject *objective_names) {
-  mofb_bind_clear_error();
+  mofb_clear_error();
   if (!PyObject_HasAttrString(adapter, "reset") || !PyObject_HasAttrString(adapter, "step")) {
     mofb_bind::fail(MOFB_EINVAL, "adapter has no reset and step methods");
     return MOFB_EINVAL;

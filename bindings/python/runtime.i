@@ -127,8 +127,8 @@ static PyObject* class_of(int status) {
 // Raises the error of a failed call: the exception a callback raised during it (with a note
 // carrying the library's message), else the status's class with the library's message.
 static void raise_status(int status) {
-  const std::string message = mofb_bind_error_message();
-  mofb_bind_clear_error();
+  const std::string message = mofb_last_error();
+  mofb_clear_error();
   if (has_pending_exception()) {
     PyObject* value = t_pending_value;
     if (!message.empty()) {

@@ -32,6 +32,20 @@
 #  define MOFB_API
 #endif
 
+/* Marks a function that a later release will remove; the message names its replacement.
+ * It goes first in the declaration, before MOFB_API. A deprecated function keeps working
+ * until the next soversion (docs/api-stability.md). Declarations added after 1.0 say
+ * "Since 1.x." in their comment. */
+#if defined(SWIG)
+#  define MOFB_DEPRECATED(msg)
+#elif defined(__GNUC__) || defined(__clang__)
+#  define MOFB_DEPRECATED(msg) __attribute__((deprecated(msg)))
+#elif defined(_MSC_VER)
+#  define MOFB_DEPRECATED(msg) __declspec(deprecated(msg))
+#else
+#  define MOFB_DEPRECATED(msg)
+#endif
+
 /* Declares a callback pointer member or parameter: MOFB_CALLBACK(name)(args). */
 #if defined(_WIN32) && !defined(SWIG)
 #  define MOFB_CALLBACK(name) (__cdecl *name)

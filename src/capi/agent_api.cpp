@@ -323,10 +323,12 @@ mofb_status mofb_agent_reward_latent_fn(double* z_out, size_t z_len, const mofb_
     const std::size_t d = a.architecture().obs_dim;
     std::vector<double> rewards(a.buffer().size());
     for (std::size_t i = 0; i < rewards.size(); ++i) {
+      const std::uint64_t errors_before = mofb::capi::error_count();
       const int code = reward(&rewards[i], a.buffer().next_obs(i), d, user_data);
       if (code != 0) {
         fail(MOFB_ECALLBACK, "reward callback failed with code " + std::to_string(code) +
-                                 " on transition " + std::to_string(i));
+                                 " on transition " + std::to_string(i) +
+                                 mofb::capi::callback_message(errors_before));
       }
       if (!std::isfinite(rewards[i])) {
         fail(MOFB_ECALLBACK, "reward callback returned a non-finite reward on transition " +

@@ -42,16 +42,18 @@ class CallbackEnvironment final : public mofb::core::Environment {
                                                 "' cannot be cloned: it has no clone callback");
     }
     void* copy = nullptr;
+    const std::uint64_t errors_before = mofb::capi::error_count();
     const int code = callbacks_.clone(user_data_->get(), &copy);
     // Own the copy before anything else can fail, so that destroy runs exactly once.
     auto copy_owner = std::make_unique<UserData>(copy, code == 0 ? callbacks_.destroy : nullptr);
-    check(code, "clone");
+    check(code, "clone", errors_before);
     return std::make_unique<CallbackEnvironment>(spec(), callbacks_, std::move(copy_owner));
   }
 
  protected:
   void do_reset(std::uint64_t seed, double* obs) override {
-    check(callbacks_.reset(user_data_->get(), seed, obs, spec().obs_dim), "reset");
+    const std::uint64_t errors_before = mofb::capi::error_count();
+    check(callbacks_.reset(user_data_->get(), seed, obs, spec().obs_dim), "reset", errors_before);
   }
 
   mofb::core::StepOutcome do_step(int action, double* obs, double* reward) override {
@@ -59,9 +61,10 @@ class CallbackEnvironment final : public mofb::core::Environment {
     // A step that pays only some objectives may write only those: the others are zero.
     std::fill(reward, reward + spec().reward_dim, 0.0);
     int32_t truncated = 0;
+    const std::uint64_t errors_before = mofb::capi::error_count();
     check(callbacks_.step(user_data_->get(), action, obs, spec().obs_dim, reward,
                           spec().reward_dim, &terminated, &truncated),
-          "step");
+          "step", errors_before);
     mofb::core::StepOutcome outcome;
     outcome.terminated = terminated != 0;
     outcome.truncated = truncated != 0;
@@ -69,12 +72,14 @@ class CallbackEnvironment final : public mofb::core::Environment {
   }
 
  private:
-  void check(int code, const char* callback) const {
-    if (code != 0) {
-      throw Error(ErrorKind::callback, "callback '" + std::string(callback) +
-                                           "' of environment '" + spec().name +
-                                           "' failed with code " + std::to_string(code));
-    }
+  // A non-zero code fails the call, with the callback's own message if it recorded one
+  // (mofb_error_set) since errors_before was read.
+  void check(int code, const char* callback, std::uint64_t errors_before) const {
+    if (code == 0) return;
+    throw Error(ErrorKind::callback, "callback '" + std::string(callback) + "' of environment '" +
+                                         spec().name + "' failed with code " +
+                                         std::to_string(code) +
+                                         mofb::capi::callback_message(errors_before));
   }
 
   mofb_env_callbacks callbacks_;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <new>
 #include <string>
 
@@ -13,6 +14,16 @@ namespace mofb::capi {
 
 // Records a failure on the calling thread and returns `status`.
 mofb_status set_error(mofb_status status, const std::string& message);
+
+// How many errors the calling thread has recorded (set_error, mofb_error_set): a bridge to a
+// user callback compares it before and after the call to learn whether the callback recorded
+// its own message (last_error_message()) with mofb_error_set.
+std::uint64_t error_count();
+std::string last_error_message();
+// ": <message>" when the thread recorded an error since error_count() was `before`, else "".
+inline std::string callback_message(std::uint64_t before) {
+  return error_count() != before ? ": " + last_error_message() : std::string();
+}
 
 // The public status for a core error kind.
 mofb_status status_for(core::ErrorKind kind);

@@ -1,4 +1,5 @@
 // Status strings and the thread-local last error.
+#include <cstdint>
 #include <cstring>
 #include <string>
 
@@ -10,6 +11,7 @@ namespace {
 struct LastError {
   mofb_status status = MOFB_OK;
   std::string message;
+  std::uint64_t records = 0;  // how many errors the thread has recorded: see error_count()
 };
 
 LastError& last_error() {
@@ -22,6 +24,7 @@ LastError& last_error() {
 mofb_status set_error(mofb_status status, const std::string& message) {
   LastError& error = last_error();
   error.status = status;
+  ++error.records;
   try {
     error.message = message;
   } catch (...) {
@@ -47,6 +50,10 @@ mofb_status status_for(core::ErrorKind kind) {
   }
   return MOFB_EINTERNAL;
 }
+
+std::uint64_t error_count() { return last_error().records; }
+
+std::string last_error_message() { return last_error().message; }
 
 }  // namespace mofb::capi
 
@@ -77,6 +84,19 @@ const char* mofb_status_str(mofb_status status) {
 const char* mofb_last_error(void) { return mofb::capi::last_error().message.c_str(); }
 
 mofb_status mofb_last_status(void) { return mofb::capi::last_error().status; }
+
+mofb_status mofb_error_set(mofb_status status, const char* message) {
+  int code = 0;  // as in mofb_status_str: a C caller may pass any int
+  std::memcpy(&code, &status, sizeof code);
+  if (code == MOFB_OK || std::strcmp(mofb_status_str(status), "unknown status") == 0) {
+    status = MOFB_EINVAL;
+  }
+  try {
+    return mofb::capi::set_error(status, message != nullptr ? message : mofb_status_str(status));
+  } catch (...) {
+    return status;  // no exception crosses the ABI (set_error keeps the status on failure)
+  }
+}
 
 void mofb_clear_error(void) {
   mofb::capi::LastError& error = mofb::capi::last_error();

@@ -13,7 +13,12 @@ if(MOFB_ABIDIFF AND MOFB_ABIDW)
   add_test(NAME abi_abidiff_baseline
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_abidiff.sh $<TARGET_FILE:mofb> ${PROJECT_SOURCE_DIR}
             ${PROJECT_BINARY_DIR})
-  set_tests_properties(abi_abidiff_baseline PROPERTIES PASS_REGULAR_EXPRESSION "^PASS|\nPASS")
+  # And against the 1.1 release's baseline: what 1.1 added is frozen too.
+  add_test(NAME abi_abidiff_baseline_1_1
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_abidiff.sh $<TARGET_FILE:mofb> ${PROJECT_SOURCE_DIR}
+            ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/libmofb.so.1.1.abi)
+  set_tests_properties(abi_abidiff_baseline abi_abidiff_baseline_1_1 PROPERTIES
+    PASS_REGULAR_EXPRESSION "^PASS|\nPASS")
   if(MOFB_PYTHON_EXECUTABLE)
     add_test(NAME abi_gate_catches_breaks
       COMMAND ${MOFB_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_gate_catches_breaks.py

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Regenerates the committed ABI baseline from a build (only on a release: see
-# docs/api-stability.md). Usage: tests/abi/update_baseline.sh [BUILD_DIR]
+# Writes an ABI baseline from a build, once per release (docs/api-stability.md): the 1.0
+# baseline libmofb.so.1.abi is frozen; later releases add their own file.
+# Usage: tests/abi/update_baseline.sh [BUILD_DIR [OUTPUT]]  (default output: libmofb.so.1.abi)
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 source "$here/abi_common.sh"
@@ -10,5 +11,6 @@ headers=$(mktemp -d)
 trap 'rm -rf "$headers"' EXIT
 stage_headers "$here/../.." "$build_dir" "$headers"
 require_dwarf "$lib"
-abi_corpus "$lib" "$headers" "$here/libmofb.so.1.abi"
-echo "wrote $here/libmofb.so.1.abi from $lib ($(grep -c '<function-decl' "$here/libmofb.so.1.abi") functions)"
+out=${2:-$here/libmofb.so.1.abi}
+abi_corpus "$lib" "$headers" "$out"
+echo "wrote $out from $lib ($(grep -c '<function-decl' "$out") functions)"

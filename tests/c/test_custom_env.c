@@ -147,6 +147,16 @@ static int always_fails_step(void *user_data, int32_t action, double *obs, size_
   return 99;
 }
 
+/* A step that fails with its own message (mofb_error_set), as a callback author would. */
+static int step_fails_with_message(void *user_data, int32_t action, double *obs, size_t obs_len,
+                                   double *reward, size_t reward_len, int32_t *terminated,
+                                   int32_t *truncated) {
+  (void)user_data, (void)action, (void)obs, (void)obs_len, (void)reward, (void)reward_len;
+  (void)terminated, (void)truncated;
+  assert_int_equal(mofb_error_set(MOFB_EIO, "sensor offline"), MOFB_EIO);
+  return 2;
+}
+
 static mofb_env_callbacks model_callbacks(int with_clone) {
   mofb_env_callbacks cb = MOFB_ENV_CALLBACKS_INIT;
   cb.reset = model_reset;
@@ -394,6 +404,51 @@ static void test_failing_reset(void **state) {
   expect_error(step3(env, 0, obs, reward, NULL, NULL), MOFB_ESTATE, "ended");
   mofb_env_destroy(env);
   assert_int_equal(tracker.destroyed, 1);
+}
+
+/* A callback's own message (mofb_error_set) reaches the caller after the library's; a callback
+ * that fails without one gets none, even when the thread recorded an older error. */
+static void test_callback_message(void **state) {
+  Tracker tracker = {0, 0};
+  Model *m = model_new(&tracker, 0);
+  mofb_env_spec spec = model_spec();
+  mofb_env_callbacks cb = model_callbacks(0);
+  mofb_env *env = NULL;
+  double obs[3], reward[2];
+  (void)state;
+  cb.step = step_fails_with_message;
+  expect_ok(mofb_env_create_custom(&env, &spec, &cb, m));
+  expect_ok(mofb_env_reset(obs, 3, env, 0));
+  expect_error(step3(env, 0, obs, reward, NULL, NULL), MOFB_ECALLBACK,
+               "'step' of environment 'custom' failed with code 2: sensor offline");
+  mofb_env_destroy(env);
+
+  m = model_new(&tracker, 1);
+  env = make_model_env(m, 0, 0);
+  expect_ok(mofb_env_reset(obs, 3, env, 0));
+  expect_error(mofb_env_reset(obs, 2, env, 0), MOFB_ERANGE, "obs_len"); /* an older error */
+  expect_ok(mofb_env_reset(obs, 3, env, 0));
+  m->step_code = 7;
+  expect_error(step3(env, 0, obs, reward, NULL, NULL), MOFB_ECALLBACK, "failed with code 7");
+  assert_null(strstr(mofb_last_error(), "code 7:"));
+  mofb_env_destroy(env);
+  assert_int_equal(tracker.destroyed, 2);
+}
+
+/* mofb_error_set records what a failing call records, and refuses to record success. */
+static void test_error_set(void **state) {
+  (void)state;
+  mofb_clear_error();
+  assert_int_equal(mofb_error_set(MOFB_ERANGE, "len is 3, expected 4"), MOFB_ERANGE);
+  assert_int_equal(mofb_last_status(), MOFB_ERANGE);
+  assert_string_equal(mofb_last_error(), "len is 3, expected 4");
+  assert_int_equal(mofb_error_set(MOFB_EIO, NULL), MOFB_EIO);
+  assert_string_equal(mofb_last_error(), mofb_status_str(MOFB_EIO));
+  assert_int_equal(mofb_error_set(MOFB_OK, "not an error"), MOFB_EINVAL);
+  assert_int_equal(mofb_last_status(), MOFB_EINVAL);
+  assert_int_equal(mofb_error_set((mofb_status)12345, "x"), MOFB_EINVAL);
+  mofb_clear_error();
+  assert_int_equal(mofb_last_status(), MOFB_OK);
 }
 
 static void test_failing_step(void **state) {
@@ -908,6 +963,8 @@ int main(void) {
       cmocka_unit_test(test_max_steps_truncation),
       cmocka_unit_test(test_failing_reset),
       cmocka_unit_test(test_failing_step),
+      cmocka_unit_test(test_callback_message),
+      cmocka_unit_test(test_error_set),
       cmocka_unit_test(test_non_finite_outputs),
       cmocka_unit_test(test_destroy_once_on_failed_create),
       cmocka_unit_test(test_destroy_once_on_env_destroy),

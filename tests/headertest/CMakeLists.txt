@@ -14,3 +14,12 @@ add_test(NAME header_cxx11
 add_test(NAME header_cxx17
   COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -Wall -Wextra -Werror -pedantic -fsyntax-only
           ${MOFB_HEADER_INCLUDES} -x c++ ${CMAKE_CURRENT_SOURCE_DIR}/header.c)
+# MOFB_DEPRECATED warns at a call, with its message, in C and in C++.
+add_test(NAME header_deprecated_warns_c
+  COMMAND ${CMAKE_C_COMPILER} -std=c99 -Wall -fsyntax-only ${MOFB_HEADER_INCLUDES}
+          ${CMAKE_CURRENT_SOURCE_DIR}/deprecated.c)
+add_test(NAME header_deprecated_warns_cxx
+  COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -Wall -fsyntax-only ${MOFB_HEADER_INCLUDES}
+          -x c++ ${CMAKE_CURRENT_SOURCE_DIR}/deprecated.c)
+set_tests_properties(header_deprecated_warns_c header_deprecated_warns_cxx PROPERTIES
+  PASS_REGULAR_EXPRESSION "deprecated.*use mofb_replacement_for_this_test")

@@ -4,7 +4,8 @@
  * A user-defined environment is a table of C callbacks plus a user_data pointer. The table is
  * copied on creation, so it may live on the caller's stack. Every callback takes user_data
  * first and returns 0 on success; any other value aborts the libmofb call that invoked it with
- * MOFB_ECALLBACK and a message naming the callback and the returned code. libmofb never
+ * MOFB_ECALLBACK and a message naming the callback and the returned code, followed by the
+ * callback's own message if it recorded one with mofb_error_set() (below). libmofb never
  * interprets the code further, so a language binding can round-trip its own error.
  *
  * libmofb keeps the episode bookkeeping for the callbacks: it refuses to step before reset or
@@ -69,6 +70,20 @@ MOFB_API mofb_status mofb_env_callbacks_init(mofb_env_callbacks *callbacks, size
 MOFB_API mofb_status mofb_env_create_custom(mofb_env **out, const mofb_env_spec *spec,
                                             const mofb_env_callbacks *callbacks,
                                             void *user_data);
+
+/*
+ * Records `status` and a copy of `message` as the calling thread's last error, as a failing
+ * libmofb call does (mofb_last_status(), mofb_last_error()), and returns `status`. For the
+ * authors of callbacks and of language bindings, whose failures should read like libmofb's:
+ *  - a callback that fails (an environment's reset, step or clone, a mofb_reward_fn) calls it
+ *    just before returning its non-zero code; the libmofb call that invoked the callback then
+ *    fails with MOFB_ECALLBACK and a message ending in the callback's ("callback 'step' of
+ *    environment 'grid' failed with code 2: sensor offline");
+ *  - a binding's own argument check reports through mofb_last_error() like libmofb's checks.
+ * `status` MOFB_OK or outside mofb_status is recorded as MOFB_EINVAL; a NULL `message` records
+ * mofb_status_str(status). Each thread has its own last error. Since 1.1.
+ */
+MOFB_API mofb_status mofb_error_set(mofb_status status, const char *message);
 
 MOFB_END_DECL
 

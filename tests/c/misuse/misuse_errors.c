@@ -45,6 +45,20 @@ static void last_error_in_every_state(void **state) {
                                        mofb_last_status() == MOFB_OK));
 }
 
+/* mofb_error_set (for callbacks and bindings) with a status that is not an error, one outside
+ * mofb_status, and a NULL message: recorded as MOFB_EINVAL, and with the status's name. */
+static void error_set_with_bad_arguments(void **state) {
+  (void)state;
+  MISUSE_SAFE(MISUSE_VALUE, mofb_error_set(MOFB_OK, "x"),
+              mofb_error_set(MOFB_OK, "x") == MOFB_EINVAL && mofb_last_status() == MOFB_EINVAL);
+  MISUSE_SAFE(MISUSE_VALUE, mofb_error_set((mofb_status)INT_MIN, "x"),
+              mofb_error_set((mofb_status)INT_MIN, "x") == MOFB_EINVAL);
+  MISUSE_SAFE(MISUSE_NULL, mofb_error_set(MOFB_EIO, NULL),
+              mofb_error_set(MOFB_EIO, NULL) == MOFB_EIO &&
+                  strcmp(mofb_last_error(), mofb_status_str(MOFB_EIO)) == 0);
+  mofb_clear_error();
+}
+
 static void version_matches_the_headers(void **state) {
   (void)state;
   /* A client compiled against other headers detects the mismatch with these. */
@@ -58,6 +72,7 @@ static void version_matches_the_headers(void **state) {
 static const struct CMUnitTest tests[] = {
     cmocka_unit_test(status_str_of_any_int),
     cmocka_unit_test(last_error_in_every_state),
+    cmocka_unit_test(error_set_with_bad_arguments),
     cmocka_unit_test(version_matches_the_headers),
 };
 
