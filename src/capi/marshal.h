@@ -39,6 +39,10 @@ inline constexpr std::size_t kFrontMetrics = 88;
 }  // namespace abi10
 
 static_assert(sizeof(void*) == 8, "the pinned 1.0 struct sizes are those of LP64 targets");
+// Compile-time layout checks. tests/abi/check_gate_catches_breaks.py builds deliberately broken
+// layouts to prove that abidiff flags them, and defines MOFB_ABI_GATE_BROKEN_LAYOUT to get past
+// these checks, which would stop such a build first.
+#ifndef MOFB_ABI_GATE_BROKEN_LAYOUT
 static_assert(sizeof(mofb_env_options) == abi10::kEnvOptions, "mofb_env_options grew: see abi10");
 static_assert(sizeof(mofb_env_spec) == abi10::kEnvSpec, "mofb_env_spec grew: see abi10");
 static_assert(sizeof(mofb_env_callbacks) == abi10::kEnvCallbacks,
@@ -56,6 +60,7 @@ static_assert(sizeof(mofb_job_progress) == abi10::kJobProgress,
 static_assert(sizeof(mofb_job_info) == abi10::kJobInfo, "mofb_job_info grew: see abi10");
 static_assert(sizeof(mofb_front_metrics) == abi10::kFrontMetrics,
               "mofb_front_metrics grew: see abi10");
+#endif
 
 inline void require_arg(const void* pointer, const char* name) {
   if (pointer == nullptr) fail(MOFB_EINVAL, std::string(name) + " is NULL");

@@ -73,6 +73,9 @@ def recompile(entry, source: pathlib.Path, include_dir: pathlib.Path, out: pathl
         i = args.index("-MT")
         del args[i:i + 2]
     args.insert(1, f"-I{include_dir}")
+    # The broken layouts would stop at capi/marshal.h's compile-time size checks, which catch
+    # them first in a real build; this test is about what abidiff catches, so it skips them.
+    args.insert(1, "-DMOFB_ABI_GATE_BROKEN_LAYOUT")
     subprocess.run(args, check=True, cwd=entry["directory"], stderr=subprocess.DEVNULL)
 
 
