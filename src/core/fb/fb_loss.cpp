@@ -203,31 +203,41 @@ FbLossTerms FbLoss<Scalar>::compute(const FbNetworks<Scalar>& online,
   }
   online.f_trunk.backward(online_cache_.trunk, d_trunk_, grads.f_trunk.data(), nullptr);
 
-  // Orthonormality: lambda (mean_{i!=j} C_ij^2 - 2 mean_i C_ii), dL/dB = 2 H B.
-  if (options.ortho_coef != 0) {
-    const Scalar lambda = static_cast<Scalar>(options.ortho_coef);
-    c_.resize(n, n);
-    product_by_rows(c_, b_, b_.transpose(), false);
-    const Scalar trace = c_.trace();
-    h_ = c_;
-    h_.diagonal().setZero();
-    terms.ortho = static_cast<double>(lambda) *
-                  (static_cast<double>(h_.squaredNorm()) / static_cast<double>(off_count) -
-                   2.0 * static_cast<double>(trace) / static_cast<double>(n));
-    // H carries the factor 2 of dL/dB = 2 H B.
-    h_ *= Scalar(4) * lambda / off_count;
-    h_.diagonal().setConstant(Scalar(-4) * lambda / static_cast<Scalar>(n));
-    product_by_rows(d_b_, h_, b_, true);
-  }
-
+  if (options.ortho_coef != 0) add_orthonormality(options.ortho_coef, off_count, terms);
   {
     const Eigen::Index d = b_.cols();
     Mat<Scalar> covariance = b_.transpose() * b_ / static_cast<Scalar>(n);
     covariance.diagonal().array() -= Scalar(1);
     terms.ortho_error = static_cast<double>(covariance.norm()) / std::sqrt(static_cast<double>(d));
   }
+  backward_b(online, b_raw, grads);
+  return terms;
+}
 
-  // Back through y = sqrt(d) x / |x|: dx = (sqrt(d) / |x|) (g - (g.u) u), u = x / |x|.
+// Orthonormality: lambda (mean_{i!=j} C_ij^2 - 2 mean_i C_ii), dL/dB = 2 H B.
+template <typename Scalar>
+void FbLoss<Scalar>::add_orthonormality(double coef, Scalar off_count, FbLossTerms& terms) {
+  const Eigen::Index n = b_.rows();
+  const Scalar lambda = static_cast<Scalar>(coef);
+  c_.resize(n, n);
+  product_by_rows(c_, b_, b_.transpose(), false);
+  const Scalar trace = c_.trace();
+  h_ = c_;
+  h_.diagonal().setZero();
+  terms.ortho = static_cast<double>(lambda) *
+                (static_cast<double>(h_.squaredNorm()) / static_cast<double>(off_count) -
+                 2.0 * static_cast<double>(trace) / static_cast<double>(n));
+  // H carries the factor 2 of dL/dB = 2 H B.
+  h_ *= Scalar(4) * lambda / off_count;
+  h_.diagonal().setConstant(Scalar(-4) * lambda / static_cast<Scalar>(n));
+  product_by_rows(d_b_, h_, b_, true);
+}
+
+// Back through y = sqrt(d) x / |x|: dx = (sqrt(d) / |x|) (g - (g.u) u), u = x / |x|.
+template <typename Scalar>
+void FbLoss<Scalar>::backward_b(const FbNetworks<Scalar>& online, const Mat<Scalar>& b_raw,
+                                FbGradients<Scalar>& grads) {
+  const Eigen::Index n = b_.rows();
   const Scalar scale = std::sqrt(static_cast<Scalar>(b_.cols()));
   d_b_raw_.resize(n, b_.cols());
   if (!online.normalize_b) d_b_raw_ = d_b_;
@@ -238,7 +248,6 @@ FbLossTerms FbLoss<Scalar>::compute(const FbNetworks<Scalar>& online,
     d_b_raw_.row(i) = (d_b_.row(i) - along * u) * (scale / norm);
   }
   online.b.backward(online_cache_.b, d_b_raw_, grads.b.data(), nullptr);
-  return terms;
 }
 
 template struct FbGradients<float>;

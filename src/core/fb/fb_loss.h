@@ -77,6 +77,12 @@ class FbLoss {
                      const FbBatch<Scalar>& batch, std::size_t num_actions, const FbLossOptions& options);
   // The Q-loss targets r_i + g_i Vbar_i from b_ (online B(s')) and v_bar_.
   void q_targets(const FbBatch<Scalar>& batch);
+  // The orthonormality penalty's value into terms and its gradient into d_b_; off_count =
+  // N(N - 1).
+  void add_orthonormality(double coef, Scalar off_count, FbLossTerms& terms);
+  // d_b_ back through B's row normalisation (when the networks normalise B) into B's weights.
+  void backward_b(const FbNetworks<Scalar>& online, const Mat<Scalar>& b_raw,
+                  FbGradients<Scalar>& grads);
 
   FbQueryCache<Scalar> target_cache_, online_cache_, chooser_cache_;
   Mat<Scalar> q_, q_chooser_, f_bar_[2], b_bar_, t_heads_[2], t_;
