@@ -53,17 +53,19 @@ mofb_status status_for(core::ErrorKind kind) {
 
 std::uint64_t error_count() { return last_error().records; }
 
-std::string last_error_message() { return last_error().message; }
+namespace {
 
-}  // namespace mofb::capi
-
-extern "C" {
-
-const char* mofb_status_str(mofb_status status) {
-  // A C caller may pass any int (C enums are ints), but in C++ loading a mofb_status outside
-  // its enumerators' range is undefined (UBSan: -fsanitize=enum), so read the bytes instead.
+// A C caller may pass any int as a mofb_status (C enums are ints), but in C++ loading a
+// mofb_status outside its enumerators' range is undefined (UBSan: -fsanitize=enum), so the
+// value is read as bytes.
+int status_code(const mofb_status& status) {
   int code = 0;
   std::memcpy(&code, &status, sizeof code);
+  return code;
+}
+
+// The text of a known status code, or nullptr.
+const char* status_text(int code) {
   switch (code) {
     case MOFB_OK: return "success";
     case MOFB_EINVAL: return "invalid argument";
@@ -78,7 +80,20 @@ const char* mofb_status_str(mofb_status status) {
     case MOFB_EINTERNAL: return "internal error";
     case MOFB_ENOTFOUND: return "not found";
   }
-  return "unknown status";
+  return nullptr;
+}
+
+}  // namespace
+
+std::string last_error_message() { return last_error().message; }
+
+}  // namespace mofb::capi
+
+extern "C" {
+
+const char* mofb_status_str(mofb_status status) {
+  const char* text = mofb::capi::status_text(mofb::capi::status_code(status));
+  return text != nullptr ? text : "unknown status";
 }
 
 const char* mofb_last_error(void) { return mofb::capi::last_error().message.c_str(); }
@@ -86,15 +101,15 @@ const char* mofb_last_error(void) { return mofb::capi::last_error().message.c_st
 mofb_status mofb_last_status(void) { return mofb::capi::last_error().status; }
 
 mofb_status mofb_error_set(mofb_status status, const char* message) {
-  int code = 0;  // as in mofb_status_str: a C caller may pass any int
-  std::memcpy(&code, &status, sizeof code);
-  if (code == MOFB_OK || std::strcmp(mofb_status_str(status), "unknown status") == 0) {
-    status = MOFB_EINVAL;
-  }
+  const int code = mofb::capi::status_code(status);
+  const char* text = mofb::capi::status_text(code);
+  // Built from the code, so that no value outside the enumerators is ever loaded as one.
+  const mofb_status recorded =
+      code == MOFB_OK || text == nullptr ? MOFB_EINVAL : static_cast<mofb_status>(code);
   try {
-    return mofb::capi::set_error(status, message != nullptr ? message : mofb_status_str(status));
+    return mofb::capi::set_error(recorded, message != nullptr ? message : mofb_status_str(recorded));
   } catch (...) {
-    return status;  // no exception crosses the ABI (set_error keeps the status on failure)
+    return recorded;  // no exception crosses the ABI (set_error keeps the status on failure)
   }
 }
 
