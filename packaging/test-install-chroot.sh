@@ -53,11 +53,11 @@ in_root sh -c 'apt-get install -y -qq --no-install-recommends /tmp/debs/*.deb' >
   { tail -30 "$work/apt.log"; exit 1; }
 in_root dpkg-query -W -f='${Package} ${Version} ${Status}\n' libmofb1 libmofb-dev python3-mofb mofb-tools
 
-step "a compiler, pkg-config and CMake for the C example (not dependencies of ours)"
-in_root apt-get install -y -qq --no-install-recommends gcc libc6-dev pkg-config cmake make \
+step "compilers, pkg-config and CMake for the C and C++ examples (not dependencies of ours)"
+in_root apt-get install -y -qq --no-install-recommends gcc g++ libc6-dev pkg-config cmake make \
   > "$work/apt-tools.log" 2>&1 || { tail -30 "$work/apt-tools.log"; exit 1; }
 mkdir -p "$root/tmp/example"
-cp "$repo/examples/c/extract_custom_env.c" "$root/tmp/example/"
+cp "$repo/examples/c/extract_custom_env.c" "$repo/examples/cpp/extract_custom_env.cpp" "$root/tmp/example/"
 cat > "$root/tmp/example/CMakeLists.txt" <<'CMAKE'
 cmake_minimum_required(VERSION 3.16)
 project(extract_custom_env C)
@@ -71,6 +71,11 @@ step "the C example through pkg-config"
 in_root sh -c 'cd /tmp/example && echo "pkg-config: $(pkg-config --modversion mofb): $(pkg-config --cflags --libs mofb)" &&
   cc -std=c99 -Wall -Wextra -Werror extract_custom_env.c $(pkg-config --cflags --libs mofb) -o by-pkg-config &&
   ./by-pkg-config 3000'
+
+step "the C++ example (<mofb.hpp>) through pkg-config"
+in_root sh -c 'cd /tmp/example &&
+  c++ -std=c++17 -Wall -Wextra -Werror extract_custom_env.cpp $(pkg-config --cflags --libs mofb) -o cpp-by-pkg-config &&
+  ./cpp-by-pkg-config 3000 | grep "recovered"'
 
 step "the C example through CMake find_package(mofb)"
 in_root sh -c 'cd /tmp/example && cmake -S . -B build > cmake.log && grep "found mofb" cmake.log &&

@@ -1,5 +1,6 @@
 add_subdirectory(cpp)
 add_subdirectory(c)
+add_subdirectory(cxx)
 add_subdirectory(headertest)
 add_subdirectory(abi)
 if(MOFB_BUILD_TOOLS)
@@ -16,6 +17,9 @@ if(MOFB_BUILD_EXAMPLES)
   add_test(NAME example_c_extract_custom_env COMMAND mofb_example_extract_custom_env 3000)
   set_tests_properties(example_c_extract_custom_env PROPERTIES PASS_REGULAR_EXPRESSION
     "selected front \\(8 points\\).*recovered 8 of the 8 Pareto-optimal trade-offs")
+  add_test(NAME example_cpp_extract_custom_env COMMAND mofb_example_cpp_extract_custom_env 3000)
+  set_tests_properties(example_cpp_extract_custom_env PROPERTIES PASS_REGULAR_EXPRESSION
+    "pretrained: recovered 8 of the 8 Pareto-optimal trade-offs.*untrained control: recovered")
 endif()
 if(MOFB_BUILD_FUZZERS)
   add_subdirectory(fuzz)

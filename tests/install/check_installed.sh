@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs the build into a temporary prefix and uses it the way a user of the installed
-# library does: the C example compiled through pkg-config and run, and the Python package
+# library does: the C and C++ examples compiled through pkg-config and run, and the Python package
 # imported from the prefix's dist-packages with Debian's /usr/bin/python3.
 # Usage: check_installed.sh BUILD_DIR SOURCE_DIR PYTHON
 set -euo pipefail
@@ -21,6 +21,10 @@ cc -std=c99 -Wall -Wextra -Werror -pedantic "$source/examples/c/extract_custom_e
    -o "$prefix/extract_custom_env"
 LD_LIBRARY_PATH=$libdir "$prefix/extract_custom_env" 3000 | tee "$prefix/example.out"
 grep -q "recovered 8 of the 8 Pareto-optimal trade-offs" "$prefix/example.out"
+c++ -std=c++17 -Wall -Wextra -Werror -pedantic "$source/examples/cpp/extract_custom_env.cpp" $flags \
+   -o "$prefix/extract_custom_env_cpp"
+LD_LIBRARY_PATH=$libdir "$prefix/extract_custom_env_cpp" 3000 | tee "$prefix/example_cpp.out"
+grep -q "pretrained: recovered 8 of the 8 Pareto-optimal trade-offs" "$prefix/example_cpp.out"
 
 site=$(dirname "$(find "$prefix" -path '*dist-packages/mofb/__init__.py')")
 [ -n "$site" ] || { echo "FAIL: the mofb package was not installed"; exit 1; }
@@ -30,4 +34,4 @@ assert mofb.__file__.startswith('$prefix'), mofb.__file__
 env = mofb.make('dst-convex')
 print('python:', mofb.__version__, 'from', mofb.__file__, '-', env)
 "
-echo "installed library, C example and Python package: OK"
+echo "installed library, C and C++ examples and Python package: OK"

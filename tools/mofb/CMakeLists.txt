@@ -1,5 +1,5 @@
-# The mofb command-line tool: a client of the public C API only (it links the shared library
-# and includes nothing but <mofb.h>).
+# The mofb command-line tool: a client of the public API only (it links the shared library and
+# includes nothing but <mofb.hpp>, the header-only C++ layer over <mofb.h>).
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.2 REQUIRED)
 

@@ -24,9 +24,9 @@ struct PretrainOptions {
   std::string output;
   std::string encoding = "one_hot";
   // The library's defaults, so `--help` shows what an agent gets when nothing is given.
-  uint32_t z_dim = mofb_agent_options(MOFB_AGENT_OPTIONS_INIT).z_dim;
-  uint32_t f_hidden = mofb_agent_options(MOFB_AGENT_OPTIONS_INIT).f_hidden;
-  uint32_t b_hidden = mofb_agent_options(MOFB_AGENT_OPTIONS_INIT).b_hidden;
+  uint32_t z_dim = mofb::agent_options().z_dim;
+  uint32_t f_hidden = mofb::agent_options().f_hidden;
+  uint32_t b_hidden = mofb::agent_options().b_hidden;
   std::vector<std::string> params;  // name=value
   bool quiet = false;
   bool json = false;
@@ -55,47 +55,45 @@ struct ProgressState {
   uint64_t next_milestone = 0;
 };
 
-int print_progress(const mofb_train_progress* p, void* user_data) {
-  ProgressState& state = *static_cast<ProgressState*>(user_data);
-  const bool milestone = p->done >= state.next_milestone || p->done == p->total;
-  if (!milestone && p->elapsed_seconds - state.last_draw < 0.2) return 0;
-  if (milestone) state.next_milestone = p->done + std::max<uint64_t>(1, p->total / 10);
-  state.last_draw = p->elapsed_seconds;
-  const double rate = p->elapsed_seconds > 0 ? p->done / p->elapsed_seconds : 0;
-  const double eta = rate > 0 ? (p->total - p->done) / rate : 0;
+bool print_progress(const mofb_train_progress& p, ProgressState& state) {
+  const bool milestone = p.done >= state.next_milestone || p.done == p.total;
+  if (!milestone && p.elapsed_seconds - state.last_draw < 0.2) return true;
+  if (milestone) state.next_milestone = p.done + std::max<uint64_t>(1, p.total / 10);
+  state.last_draw = p.elapsed_seconds;
+  const double rate = p.elapsed_seconds > 0 ? p.done / p.elapsed_seconds : 0;
+  const double eta = rate > 0 ? (p.total - p.done) / rate : 0;
   char line[256];
   std::snprintf(line, sizeof line,
                 "%10llu/%llu steps  %7.0f steps/s  %8llu updates  fb %.3g %+.3g  ortho %.3g  ETA %4.0fs ",
-                (unsigned long long)p->done, (unsigned long long)p->total, rate,
-                (unsigned long long)p->updates, p->loss_fb_offdiag, p->loss_fb_diag, p->ortho_error, eta);
+                (unsigned long long)p.done, (unsigned long long)p.total, rate,
+                (unsigned long long)p.updates, p.loss_fb_offdiag, p.loss_fb_diag, p.ortho_error, eta);
   progress_line(line, milestone);
-  return 0;
+  return true;
 }
 
 void run_pretrain(const PretrainOptions& o) {
   Env env(o.env);
-  mofb_agent_options options = MOFB_AGENT_OPTIONS_INIT;
+  mofb_agent_options options = mofb::agent_options();
   options.encoding = encoding_from(o.encoding);
   options.z_dim = o.z_dim;
   options.f_hidden = o.f_hidden;
   options.b_hidden = o.b_hidden;
   options.seed = o.seed;
   options.num_threads = o.threads;
-  Agent agent;
-  check(mofb_agent_create(&agent.handle, env.get(), &options));
-  set_agent_params(agent.handle, o.params);
+  Agent agent(env, options);
+  set_agent_params(agent, o.params);
   // --steps 0 saves the initial networks: the untrained-network control of this architecture
   // and seed.
   if (o.steps > 0) {
     const uint64_t report_every = o.steps >= 200 ? o.steps / 200 : 1;
     ProgressState progress;
-    check(mofb_agent_train(agent.handle, env.get(), o.steps, report_every,
-                           o.quiet ? nullptr : print_progress, &progress));
+    mofb::TrainProgressFn show;
+    if (!o.quiet) show = [&progress](const mofb_train_progress& p) { return print_progress(p, progress); };
+    agent.train(env, o.steps, report_every, show);
     if (!o.quiet) end_progress();
   }
-  check(mofb_agent_save(agent.handle, o.output.c_str()));
-  mofb_agent_info info = MOFB_AGENT_INFO_INIT;
-  check(mofb_agent_get_info(&info, agent.handle));
+  agent.save(o.output);
+  const mofb_agent_info info = agent.info();
   if (o.json) {
     std::cout << nlohmann::json{{"checkpoint", o.output}, {"env", o.env}, {"env_steps", info.env_steps},
                                 {"updates", info.updates}, {"episodes", info.episodes}}
@@ -108,18 +106,10 @@ void run_pretrain(const PretrainOptions& o) {
 }
 
 void run_info(const std::string& path, bool json) {
-  Agent agent;
-  check(mofb_agent_load(&agent.handle, path.c_str()));
-  mofb_agent_info info = MOFB_AGENT_INFO_INIT;
-  check(mofb_agent_get_info(&info, agent.handle));
+  const Agent agent = Agent::load(path);
+  const mofb_agent_info info = agent.info();
   nlohmann::json params = nlohmann::json::object();
-  for (size_t i = 0; i < mofb_agent_param_count(); ++i) {
-    mofb_param_info p = MOFB_PARAM_INFO_INIT;
-    check(mofb_agent_param_info(&p, i));
-    double value = 0;
-    check(mofb_agent_get_param(&value, agent.handle, p.name));
-    params[p.name] = value;
-  }
+  for (const mofb_param_info& p : Agent::params()) params[p.name] = agent.param(p.name);
   nlohmann::json out = {{"checkpoint", path},
                         {"obs_dim", info.obs_dim},
                         {"num_actions", info.num_actions},
@@ -152,9 +142,7 @@ void run_info(const std::string& path, bool json) {
 
 std::string parameter_help() {
   std::string help = "Set a hyperparameter, name=value (repeatable). Names, defaults and bounds:\n";
-  for (size_t i = 0; i < mofb_agent_param_count(); ++i) {
-    mofb_param_info p = MOFB_PARAM_INFO_INIT;
-    if (mofb_agent_param_info(&p, i) != MOFB_OK) continue;
+  for (const mofb_param_info& p : Agent::params()) {
     help += std::string("  ") + p.name + " = " + format_number(p.default_value) + " in [" +
             format_number(p.min_value) + ", " + format_number(p.max_value) + "]: " + p.description + "\n";
   }

@@ -24,7 +24,7 @@ struct ExtractOptions {
   std::vector<uint32_t> objectives;
   std::string utility = "linear";
   std::vector<double> chebyshev_reference;
-  mofb_job_options job = MOFB_JOB_OPTIONS_INIT;
+  mofb_job_options job = mofb::job_options();
   std::string json_path, csv_path;
   bool show_fronts = false;
   bool quiet = false;
@@ -61,13 +61,13 @@ const char* phase_name(int32_t phase) {
 }
 
 // The progress line of a job; the end of each phase is a milestone (a line of its own in a log).
-int print_progress(const mofb_job_progress* p, void*) {
+bool print_progress(const mofb_job_progress& p) {
   char line[160];
-  std::snprintf(line, sizeof line, "  %-18s %8llu/%-8llu  %10llu env steps  %6.1fs ", phase_name(p->phase),
-                (unsigned long long)p->done, (unsigned long long)p->total,
-                (unsigned long long)p->env_steps, p->elapsed_seconds);
-  progress_line(line, p->done == p->total);
-  return 0;
+  std::snprintf(line, sizeof line, "  %-18s %8llu/%-8llu  %10llu env steps  %6.1fs ", phase_name(p.phase),
+                (unsigned long long)p.done, (unsigned long long)p.total,
+                (unsigned long long)p.env_steps, p.elapsed_seconds);
+  progress_line(line, p.done == p.total);
+  return true;
 }
 
 // Output files of one run when several are extracted: NAME.json -> NAME.TAG.json.
@@ -85,15 +85,6 @@ std::string agent_label(const std::string& path) {
   std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
   const auto dot = name.find_last_of('.');
   return dot == std::string::npos || dot == 0 ? name : name.substr(0, dot);
-}
-
-std::vector<double> front_points(const mofb_job* job, int32_t which, size_t* count) {
-  check(mofb_job_get_front(nullptr, 0, count, job, which));
-  mofb_job_info info = MOFB_JOB_INFO_INIT;
-  check(mofb_job_get_info(&info, job));
-  std::vector<double> points(*count * info.num_objectives);
-  if (!points.empty()) check(mofb_job_get_front(points.data(), points.size(), count, job, which));
-  return points;
 }
 
 nlohmann::json metrics_json(const mofb_front_metrics& m) {
@@ -116,54 +107,49 @@ void run_extract(const ExtractOptions& o) {
   std::vector<std::vector<std::string>> rows;
   nlohmann::json summary = nlohmann::json::array();
   for (const std::string& agent_path : o.agents) {
-    Agent agent;
-    check(mofb_agent_load(&agent.handle, agent_path.c_str()));
-    check(mofb_agent_set_threads(agent.handle, 1));
+    Agent agent = Agent::load(agent_path);
+    agent.set_threads(1);
     const std::string label = agent_label(agent_path);
     for (const std::string& id : o.envs) {
       Env env(id);
-      Job job;
-      check(mofb_job_create(&job.handle, agent.handle, env.get(), &options));
-      if (!o.objectives.empty()) check(mofb_job_set_objectives(job.handle, o.objectives.data(), o.objectives.size()));
-      mofb_job_info info = MOFB_JOB_INFO_INIT;
-      check(mofb_job_get_info(&info, job.handle));
+      Job job(agent, env, options);
+      if (!o.objectives.empty()) job.set_objectives(o.objectives);
+      mofb_job_info info = job.info();
       const uint32_t dim = info.num_objectives;
       std::string scheme = o.scheme;
       if (scheme == "auto") scheme = dim == 2 ? "even" : "lattice";
       if (scheme == "even") {
-        check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_EVENLY_SPACED, o.weights != 0 ? o.weights : 121, 0));
+        job.generate_weights(MOFB_WEIGHTS_EVENLY_SPACED, o.weights != 0 ? o.weights : 121);
       } else if (scheme == "lattice") {
-        check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_SIMPLEX_LATTICE, o.weights != 0 ? o.weights : 4, 0));
+        job.generate_weights(MOFB_WEIGHTS_SIMPLEX_LATTICE, o.weights != 0 ? o.weights : 4);
       } else if (scheme == "random") {
-        check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_RANDOM, o.weights != 0 ? o.weights : 121, o.job.seed));
+        job.generate_weights(MOFB_WEIGHTS_RANDOM, o.weights != 0 ? o.weights : 121, o.job.seed);
       } else {
         throw std::runtime_error("--scheme must be auto, even, lattice or random, not '" + scheme + "'");
       }
       if (o.utility == "chebyshev") {
-        check(mofb_job_set_utility(job.handle, MOFB_UTILITY_CHEBYSHEV, o.chebyshev_reference.data(),
-                                   o.chebyshev_reference.size()));
+        job.set_utility(MOFB_UTILITY_CHEBYSHEV, o.chebyshev_reference);
       } else if (o.utility != "linear") {
         throw std::runtime_error("--utility must be linear or chebyshev, not '" + o.utility + "'");
       }
       if (!o.quiet) std::fprintf(stderr, "%s%s:\n", several_agents ? (label + " on ").c_str() : "", id.c_str());
-      check(mofb_job_run(job.handle, o.quiet ? nullptr : print_progress, nullptr));
+      job.run(o.quiet ? mofb::JobProgressFn() : print_progress);
       if (!o.quiet) end_progress();
-      check(mofb_job_get_info(&info, job.handle));
+      info = job.info();
       const std::string tag = std::string(several_agents ? label : "") + (several_agents && several_envs ? "." : "") +
                               (several_envs ? id : "");
       const std::string json_path = tagged_path(o.json_path, tag);
       const std::string csv_path = tagged_path(o.csv_path, tag);
-      if (!json_path.empty()) check(mofb_job_export(job.handle, json_path.c_str(), MOFB_EXPORT_JSON));
-      if (!csv_path.empty()) check(mofb_job_export(job.handle, csv_path.c_str(), MOFB_EXPORT_CSV));
+      if (!json_path.empty()) job.export_to(json_path, MOFB_EXPORT_JSON);
+      if (!csv_path.empty()) job.export_to(csv_path, MOFB_EXPORT_CSV);
       nlohmann::json entry = {{"agent", agent_path},
                               {"env", id},
                               {"weights", info.num_weights},
                               {"candidates", info.num_candidates},
                               {"env_steps", info.last_run_env_steps},
                               {"seconds", info.last_run_seconds}};
-      for (const int32_t which : {MOFB_FRONT_SELECTED, MOFB_FRONT_ARCHIVE}) {
-        mofb_front_metrics m = MOFB_FRONT_METRICS_INIT;
-        check(mofb_job_get_metrics(&m, job.handle, which));
+      for (const mofb_front_kind which : {MOFB_FRONT_SELECTED, MOFB_FRONT_ARCHIVE}) {
+        const mofb_front_metrics m = job.metrics(which);
         const char* kind = which == MOFB_FRONT_SELECTED ? "selected" : "archive";
         entry[kind] = metrics_json(m);
         std::vector<std::string> row;
@@ -176,13 +162,12 @@ void run_extract(const ExtractOptions& o) {
         row.insert(row.end(), cells.begin(), cells.end());
         rows.push_back(row);
         if (o.show_fronts && !o.json) {
-          size_t count = 0;
-          const std::vector<double> points = front_points(job.handle, which, &count);
+          const mofb::Points points = job.front(which);
           std::ostringstream line;
           line << id << " " << kind << " front:";
-          for (size_t i = 0; i < count; ++i) {
+          for (size_t i = 0; i < points.size(); ++i) {
             line << " (";
-            for (uint32_t k = 0; k < dim; ++k) line << (k ? "," : "") << format_number(points[i * dim + k]);
+            for (uint32_t k = 0; k < dim; ++k) line << (k ? "," : "") << format_number(points[i][k]);
             line << ")";
           }
           std::cerr << line.str() << '\n';

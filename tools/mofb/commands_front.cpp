@@ -22,33 +22,24 @@ struct FrontOptions {
 };
 
 void run_front(const FrontOptions& o) {
-  Env env(o.env);
-  const uint32_t flags = o.all ? 0u : MOFB_FRONT_NONDOMINATED;
-  size_t count = 0;
-  check(mofb_env_reference_front(nullptr, 0, &count, env.get(), o.gamma, o.objectives.data(),
-                                 o.objectives.size(), flags));
-  const std::vector<std::string> all_names = env.objective_names();
+  const Env env(o.env);
+  const mofb::Points points = env.reference_front(o.gamma, o.objectives, o.all ? 0u : MOFB_FRONT_NONDOMINATED);
+  const std::vector<std::string> all_names = env.spec().objective_names;
   std::vector<std::string> names;
   if (o.objectives.empty()) {
     names = all_names;
   } else {
     for (uint32_t i : o.objectives) names.push_back(all_names.at(i));
   }
-  const size_t dim = names.size();
-  std::vector<double> points(count * dim);
-  check(mofb_env_reference_front(points.data(), points.size(), &count, env.get(), o.gamma,
-                                 o.objectives.data(), o.objectives.size(), flags));
-
+  const size_t count = points.size();
   nlohmann::json out = {{"env", o.env}, {"gamma", o.gamma}, {"objectives", names},
                         {"nondominated_only", !o.all}, {"num_points", count}};
   nlohmann::json rows = nlohmann::json::array();
-  for (size_t i = 0; i < count; ++i) {
-    rows.push_back(std::vector<double>(points.begin() + i * dim, points.begin() + (i + 1) * dim));
-  }
+  for (size_t i = 0; i < count; ++i) rows.push_back(std::vector<double>(points[i].begin(), points[i].end()));
   out["points"] = rows;
   double hv = 0.0;
   if (!o.ref.empty()) {
-    check(mofb_pareto_hypervolume(&hv, points.data(), count, dim, o.ref.data(), o.ref.size()));
+    hv = mofb::pareto::hypervolume(points, o.ref);
     out["hypervolume"] = {{"value", hv}, {"ref", o.ref}};
   }
   if (o.json) {
@@ -62,7 +53,7 @@ void run_front(const FrontOptions& o) {
   std::vector<std::vector<std::string>> table;
   for (size_t i = 0; i < count; ++i) {
     std::vector<std::string> row = {std::to_string(i)};
-    for (size_t j = 0; j < dim; ++j) row.push_back(format_number(points[i * dim + j]));
+    for (const double v : points[i]) row.push_back(format_number(v));
     table.push_back(row);
   }
   print_table(header, table);

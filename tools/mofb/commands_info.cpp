@@ -12,18 +12,17 @@ namespace mofb_cli {
 namespace {
 
 nlohmann::json describe_env(const std::string& id) {
-  Env env(id);
-  const mofb_env_spec spec = env.spec();
-  std::vector<double> low(spec.obs_dim), high(spec.obs_dim);
-  check(mofb_env_obs_bounds(low.data(), high.data(), low.size(), env.get()));
+  const Env env(id);
+  const mofb::EnvSpec spec = env.spec();
+  const mofb::Bounds bounds = env.obs_bounds();
   return {{"id", id},
           {"obs_dim", spec.obs_dim},
-          {"obs_low", low},
-          {"obs_high", high},
+          {"obs_low", bounds.low},
+          {"obs_high", bounds.high},
           {"num_actions", spec.num_actions},
           {"reward_dim", spec.reward_dim},
           {"max_steps", spec.max_steps},
-          {"objectives", env.objective_names()}};
+          {"objectives", spec.objective_names}};
 }
 
 std::string join(const std::vector<std::string>& parts, const char* separator) {
@@ -79,7 +78,7 @@ void add_envs_command(CLI::App& app) {
                   "Describe these ids instead (any id mofb_env_create accepts, e.g. maze-16x16-k3-s7)");
   cmd->callback([json, ids] {
     nlohmann::json all = nlohmann::json::array();
-    for (const std::string& id : ids->empty() ? builtin_ids() : *ids) all.push_back(describe_env(id));
+    for (const std::string& id : ids->empty() ? Env::builtin_ids() : *ids) all.push_back(describe_env(id));
     if (*json) {
       std::cout << all.dump(2) << '\n';
       return;

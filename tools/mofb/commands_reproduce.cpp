@@ -124,10 +124,9 @@ void run_dst(const ReproduceOptions& o, std::vector<Row>& rows, nlohmann::json& 
     if (role == AgentRole::pretrained) pretrain_seconds.push_back(seconds);
     for (const auto& [variant, paper] : variants) {
       for (std::size_t k = 0; k < recipes.size(); ++k) {
-        Job job;
-        create_job(job, agent, role, variant, seed, recipes[k], o.threads);
+        Job job = create_job(agent, role, variant, seed, recipes[k], o.threads);
         for (const uint32_t count : {121u, 41u}) {
-          check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_EVENLY_SPACED, count, 0));
+          job.generate_weights(MOFB_WEIGHTS_EVENLY_SPACED, count);
           const std::string suffix = file_suffix(o, recipes, k, role);
           const Outcome out =
               run_job(job, dir + "/" + variant + "_w" + std::to_string(count) + suffix + ".json");
@@ -164,9 +163,8 @@ void run_ftn(const ReproduceOptions& o, std::vector<Row>& rows, nlohmann::json& 
       // The all-six job runs first on a fresh job, so that an adaptive search is spent on its
       // weights; the pairs then select from its cache (late binding, no env steps), except
       // under the paper's protocol, where each pair has its own subsets.
-      Job job;
-      create_job(job, agent, role, "ftn-6", seed, recipes[k], o.threads);
-      check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_SIMPLEX_LATTICE, 8, 0));
+      Job job = create_job(agent, role, "ftn-6", seed, recipes[k], o.threads);
+      job.generate_weights(MOFB_WEIGHTS_SIMPLEX_LATTICE, 8);
       const Outcome six = run_job(job, dir + "/all_six" + suffix + ".json");
       all_six.per_seed[{k, role}].push_back(six);
       log_outcome(o, "all six" + recipe_note(recipes, k), role, six);

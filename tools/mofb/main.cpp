@@ -1,4 +1,4 @@
-// mofb: the libmofb command-line tool. Built on the public C API only.
+// mofb: the libmofb command-line tool. Built on the public API only (<mofb.hpp> over <mofb.h>).
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -21,8 +21,8 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
-  } catch (const mofb_cli::ApiError& e) {
-    std::cerr << "mofb: error: " << e.what() << " (" << mofb_status_str(e.status) << ")\n";
+  } catch (const mofb::Error& e) {
+    std::cerr << "mofb: error: " << e.what() << " (" << mofb_status_str(e.status()) << ")\n";
     return 1;
   } catch (const std::exception& e) {
     std::cerr << "mofb: error: " << e.what() << '\n';

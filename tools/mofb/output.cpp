@@ -3,15 +3,12 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <stdexcept>
 #include <iostream>
 
 #include <unistd.h>
 
 namespace mofb_cli {
-
-void check(mofb_status status) {
-  if (status != MOFB_OK) throw ApiError(status, mofb_last_error());
-}
 
 namespace {
 
@@ -28,46 +25,19 @@ std::pair<std::string, double> parse_assignment(const std::string& assignment) {
 
 }  // namespace
 
-void set_agent_params(mofb_agent* agent, const std::vector<std::string>& assignments) {
+void set_agent_params(Agent& agent, const std::vector<std::string>& assignments) {
   for (const std::string& assignment : assignments) {
     const auto [name, value] = parse_assignment(assignment);
-    check(mofb_agent_set_param(agent, name.c_str(), value));
+    agent.set_param(name, value);
   }
 }
 
-bool agent_params_match(mofb_agent* agent, const std::vector<std::string>& assignments) {
+bool agent_params_match(const Agent& agent, const std::vector<std::string>& assignments) {
   for (const std::string& assignment : assignments) {
     const auto [name, value] = parse_assignment(assignment);
-    double current = 0.0;
-    check(mofb_agent_get_param(&current, agent, name.c_str()));
-    if (current != value) return false;
+    if (agent.param(name) != value) return false;
   }
   return true;
-}
-
-Env::Env(const std::string& id) { check(mofb_env_create(&env_, id.c_str(), nullptr)); }
-
-mofb_env_spec Env::spec() const {
-  mofb_env_spec spec = MOFB_ENV_SPEC_INIT;
-  check(mofb_env_get_spec(&spec, env_));
-  return spec;
-}
-
-std::vector<std::string> Env::objective_names() const {
-  const mofb_env_spec s = spec();
-  std::vector<std::string> names;
-  for (uint32_t i = 0; i < s.reward_dim; ++i) names.emplace_back(s.objective_names[i]);
-  return names;
-}
-
-std::vector<std::string> builtin_ids() {
-  std::vector<std::string> ids;
-  for (size_t i = 0; i < mofb_env_builtin_count(); ++i) {
-    const char* id = nullptr;
-    check(mofb_env_builtin_id(&id, i));
-    ids.emplace_back(id);
-  }
-  return ids;
 }
 
 std::string format_number(double value) {

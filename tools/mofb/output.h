@@ -1,68 +1,26 @@
-// Helpers shared by the CLI's commands: C API error handling and table output.
+// Helpers shared by the CLI's commands: hyperparameter assignments, tables, files, progress.
 #pragma once
 
-#include <stdexcept>
 #include <string>
 #include <vector>
 
-#include <mofb.h>
+#include <mofb.hpp>
 
 namespace mofb_cli {
 
-// A failed libmofb call, carrying the library's message.
-class ApiError : public std::runtime_error {
- public:
-  ApiError(mofb_status status, const std::string& message)
-      : std::runtime_error(message), status(status) {}
-  mofb_status status;
-};
-
-// Throws ApiError with mofb_last_error() unless status is MOFB_OK.
-void check(mofb_status status);
-
-// Owns a mofb_env handle.
-class Env {
- public:
-  explicit Env(const std::string& id);
-  ~Env() { mofb_env_destroy(env_); }
-  Env(const Env&) = delete;
-  Env& operator=(const Env&) = delete;
-  mofb_env* get() const { return env_; }
-  mofb_env_spec spec() const;
-  std::vector<std::string> objective_names() const;
-
- private:
-  mofb_env* env_ = nullptr;
-};
-
-// Owns a mofb_agent handle.
-struct Agent {
-  Agent() = default;
-  ~Agent() { mofb_agent_destroy(handle); }
-  Agent(const Agent&) = delete;
-  Agent& operator=(const Agent&) = delete;
-  mofb_agent* handle = nullptr;
-};
-
-// Owns a mofb_job handle.
-struct Job {
-  Job() = default;
-  ~Job() { mofb_job_destroy(handle); }
-  Job(const Job&) = delete;
-  Job& operator=(const Job&) = delete;
-  mofb_job* handle = nullptr;
-};
+// The library's C++ layer: handles that own their C handle, calls that throw mofb::Error.
+using mofb::Agent;
+using mofb::check;
+using mofb::Env;
+using mofb::Job;
 
 // Applies --set assignments "name=value" with mofb_agent_set_param. Throws std::runtime_error
-// on a malformed assignment and ApiError on an unknown name or a value out of range.
-void set_agent_params(mofb_agent* agent, const std::vector<std::string>& assignments);
+// on a malformed assignment and mofb::Error on an unknown name or a value out of range.
+void set_agent_params(Agent& agent, const std::vector<std::string>& assignments);
 
 // True if every assignment's parameter already has that value in `agent` (a checkpoint that
 // was trained with them).
-bool agent_params_match(mofb_agent* agent, const std::vector<std::string>& assignments);
-
-// Every built-in id, in library order.
-std::vector<std::string> builtin_ids();
+bool agent_params_match(const Agent& agent, const std::vector<std::string>& assignments);
 
 // Formats a number compactly for a table (shortest round-trip up to 10 significant digits).
 std::string format_number(double value);

@@ -42,11 +42,10 @@ void dst_curves(const ReproduceOptions& o, Curves& curves) {
                       [&](uint32_t seed, AgentRole role, const Agent& agent, const std::string&, double) {
     for (const char* variant : {"dst-convex", "dst-concave", "dst-mirrored"}) {
       for (const uint32_t budget : o.budgets) {
-        Job job;
-        create_job(job, agent, role, variant, seed,
-                   whole_pool_recipe(o.curve_pool_episodes, o.curve_pool_size, budget), o.threads);
+        Job job = create_job(agent, role, variant, seed,
+                             whole_pool_recipe(o.curve_pool_episodes, o.curve_pool_size, budget), o.threads);
         for (const uint32_t count : {121u, 41u}) {
-          check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_EVENLY_SPACED, count, 0));
+          job.generate_weights(MOFB_WEIGHTS_EVENLY_SPACED, count);
           const Outcome out = run_job(job, "");
           curves.add(std::string(variant) + ", " + std::to_string(count) + " weights", role, budget, out);
         }
@@ -60,14 +59,13 @@ void ftn_curves(const ReproduceOptions& o, Curves& curves) {
   for_each_seed_agent(o, kBothRoles, "ftn6", "ftn-6", MOFB_ENCODING_ONE_HOT, o.ftn_steps,
                       [&](uint32_t seed, AgentRole role, const Agent& agent, const std::string&, double) {
     for (const uint32_t budget : o.budgets) {
-      Job job;
-      create_job(job, agent, role, "ftn-6", seed,
-                 whole_pool_recipe(o.curve_pool_episodes, o.curve_pool_size, budget), o.threads);
+      Job job = create_job(agent, role, "ftn-6", seed,
+                           whole_pool_recipe(o.curve_pool_episodes, o.curve_pool_size, budget), o.threads);
       Outcome pairs;
       for_each_objective_pair(job, 6, 61, [&](uint32_t, uint32_t) { pairs += run_job(job, ""); });
       curves.add("ftn-6, 15 pairs, 61 weights", role, budget, pairs);
-      check(mofb_job_set_objectives(job.handle, nullptr, 0));
-      check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_SIMPLEX_LATTICE, 8, 0));
+      job.set_objectives({});
+      job.generate_weights(MOFB_WEIGHTS_SIMPLEX_LATTICE, 8);
       curves.add("ftn-6, all six objectives", role, budget, run_job(job, ""));
     }
     o.log("  seed " + std::to_string(seed) + " " + role_name(role) + " ftn-6 done");

@@ -31,11 +31,13 @@ bool file_exists(const std::string& path) {
 bool load_matching(Agent& agent, const std::string& path, uint64_t steps, const std::vector<std::string>& params) {
   if (!file_exists(path)) return false;
   Agent loaded;
-  if (mofb_agent_load(&loaded.handle, path.c_str()) != MOFB_OK) return false;
-  mofb_agent_info info = MOFB_AGENT_INFO_INIT;
-  check(mofb_agent_get_info(&info, loaded.handle));
-  if (info.env_steps != steps || !agent_params_match(loaded.handle, params)) return false;
-  std::swap(agent.handle, loaded.handle);
+  try {
+    loaded = Agent::load(path);
+  } catch (const mofb::Error&) {
+    return false;  // unreadable or from another version: trained afresh and overwritten
+  }
+  if (loaded.info().env_steps != steps || !agent_params_match(loaded, params)) return false;
+  agent = std::move(loaded);
   return true;
 }
 
@@ -45,33 +47,31 @@ double make_agent(Agent& agent, AgentRole role, const std::string& env_id, int32
                   uint64_t steps, uint64_t seed, const std::string& path, const ReproduceOptions& o) {
   const uint64_t budget = role == AgentRole::pretrained ? steps : 0;
   if (o.reuse_agents && load_matching(agent, path, budget, o.agent_params)) {
-    check(mofb_agent_set_threads(agent.handle, o.threads));
+    agent.set_threads(o.threads);
     o.log(env_id + " seed " + std::to_string(seed) + ": " + role_name(role) + " agent loaded from " + path);
     return 0.0;
   }
   Env env(env_id);
-  mofb_agent_options options = MOFB_AGENT_OPTIONS_INIT;
+  mofb_agent_options options = mofb::agent_options();
   options.encoding = encoding;
   options.seed = seed;
   options.num_threads = o.threads;
-  check(mofb_agent_create(&agent.handle, env.get(), &options));
-  set_agent_params(agent.handle, o.agent_params);  // both roles: the same architecture and settings
+  agent = Agent(env, options);
+  set_agent_params(agent, o.agent_params);  // both roles: the same architecture and settings
   double seconds = 0.0;
   if (budget != 0) {
     // The random warm-up takes at most a fifth of a budget, so that even a toy budget trains
     // (the default budgets are far above five warm-ups and keep the default warm-up).
-    double warmup = 0.0;
-    check(mofb_agent_get_param(&warmup, agent.handle, "random_steps"));
-    if (warmup > static_cast<double>(budget / 5)) {
-      check(mofb_agent_set_param(agent.handle, "random_steps", static_cast<double>(budget / 5)));
+    if (agent.param("random_steps") > static_cast<double>(budget / 5)) {
+      agent.set_param("random_steps", static_cast<double>(budget / 5));
     }
     const auto start = std::chrono::steady_clock::now();
-    check(mofb_agent_train(agent.handle, env.get(), budget, 0, nullptr, nullptr));
+    agent.train(env, budget);
     seconds = seconds_since(start);
     o.log(env_id + " seed " + std::to_string(seed) + ": pretrained " + std::to_string(budget) +
           " steps in " + fixed(seconds, 1) + " s");
   }
-  check(mofb_agent_save(agent.handle, path.c_str()));
+  agent.save(path);
   return seconds;
 }
 
@@ -99,9 +99,8 @@ void for_each_objective_pair(Job& job, uint32_t num_objectives, uint32_t num_wei
                              const std::function<void(uint32_t i, uint32_t j)>& body) {
   for (uint32_t i = 0; i < num_objectives; ++i) {
     for (uint32_t j = i + 1; j < num_objectives; ++j) {
-      const uint32_t pair[2] = {i, j};
-      check(mofb_job_set_objectives(job.handle, pair, 2));
-      check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_EVENLY_SPACED, num_weights, 0));
+      job.set_objectives({i, j});
+      job.generate_weights(MOFB_WEIGHTS_EVENLY_SPACED, num_weights);
       body(i, j);
     }
   }
@@ -170,25 +169,24 @@ std::vector<Recipe> protocol_recipes(const ReproduceOptions& o, uint64_t search_
   throw std::runtime_error("--protocol must be whole-pool, paper or adaptive, not '" + o.protocol + "'");
 }
 
-void create_job(Job& job, const Agent& agent, AgentRole role, const std::string& env_id, uint64_t seed,
-                const Recipe& recipe, uint32_t threads) {
+Job create_job(const Agent& agent, AgentRole role, const std::string& env_id, uint64_t seed,
+               const Recipe& recipe, uint32_t threads) {
   Env env(env_id);
   mofb_job_options jo = recipe.options;
   jo.seed = seed;
   jo.num_threads = threads;
   if (role == AgentRole::control) jo.flags |= MOFB_JOB_ALLOW_UNTRAINED;
-  check(mofb_job_create(&job.handle, agent.handle, env.get(), &jo));
-  if (recipe.chebyshev) check(mofb_job_set_utility(job.handle, MOFB_UTILITY_CHEBYSHEV, nullptr, 0));
+  Job job(agent, env, jo);
+  if (recipe.chebyshev) job.set_utility(MOFB_UTILITY_CHEBYSHEV);
+  return job;
 }
 
 Outcome run_job(Job& job, const std::string& export_path) {
-  check(mofb_job_run(job.handle, nullptr, nullptr));
-  mofb_front_metrics selected = MOFB_FRONT_METRICS_INIT, archive = MOFB_FRONT_METRICS_INIT;
-  check(mofb_job_get_metrics(&selected, job.handle, MOFB_FRONT_SELECTED));
-  check(mofb_job_get_metrics(&archive, job.handle, MOFB_FRONT_ARCHIVE));
-  mofb_job_info info = MOFB_JOB_INFO_INIT;
-  check(mofb_job_get_info(&info, job.handle));
-  if (!export_path.empty()) check(mofb_job_export(job.handle, export_path.c_str(), MOFB_EXPORT_JSON));
+  job.run();
+  const mofb_front_metrics selected = job.metrics(MOFB_FRONT_SELECTED);
+  const mofb_front_metrics archive = job.metrics(MOFB_FRONT_ARCHIVE);
+  const mofb_job_info info = job.info();
+  if (!export_path.empty()) job.export_to(export_path, MOFB_EXPORT_JSON);
   Outcome out;
   out.recovered = selected.recovered;
   out.archive_recovered = archive.recovered;

@@ -97,7 +97,7 @@ struct Outcome {
 // seed, the threads and the control's flag are set per job by create_job.
 struct Recipe {
   std::string name;  // a column label
-  mofb_job_options options = MOFB_JOB_OPTIONS_INIT;
+  mofb_job_options options = mofb::job_options();
   bool chebyshev = true;  // the automatic Chebyshev utility, else the linear one
 };
 
@@ -112,8 +112,8 @@ Recipe whole_pool_recipe(uint32_t pool_episodes, uint32_t pool_size, uint32_t ga
 std::vector<Recipe> protocol_recipes(const ReproduceOptions& o, uint64_t search_budget);
 
 // A job of `agent` on env_id by `recipe`; the control's agent is allowed untrained.
-void create_job(Job& job, const Agent& agent, AgentRole role, const std::string& env_id, uint64_t seed,
-                const Recipe& recipe, uint32_t threads);
+Job create_job(const Agent& agent, AgentRole role, const std::string& env_id, uint64_t seed,
+               const Recipe& recipe, uint32_t threads);
 
 // Runs the job's current preferences; writes its JSON to export_path unless empty.
 Outcome run_job(Job& job, const std::string& export_path);

@@ -23,22 +23,19 @@ const std::vector<AgentRole> kBothRoles = {AgentRole::pretrained, AgentRole::con
 
 // True if 200 steps of a fixed action cycle from reset seed 0 show only integer observations:
 // integer bounds alone do not make a grid (Minecart's box is [0, 1]^3 x [-1, 1]^2 x [0, 1]^2).
-bool observations_look_integer(const Env& env) {
-  const mofb_env_spec spec = env.spec();
-  std::vector<double> obs(spec.obs_dim), reward(spec.reward_dim);
+bool observations_look_integer(Env& env) {
+  const uint32_t num_actions = env.spec().num_actions;
+  std::vector<double> obs = env.reset(0);
   const auto integer = [&] {
     for (double v : obs) {
       if (v != std::floor(v)) return false;
     }
     return true;
   };
-  check(mofb_env_reset(obs.data(), obs.size(), env.get(), 0));
   for (int t = 0; t < 200; ++t) {
     if (!integer()) return false;
-    int32_t terminated = 0, truncated = 0;
-    check(mofb_env_step(obs.data(), obs.size(), reward.data(), reward.size(), &terminated, &truncated, env.get(),
-                        static_cast<int32_t>((t / 3) % spec.num_actions)));
-    if (terminated || truncated) check(mofb_env_reset(obs.data(), obs.size(), env.get(), t + 1));
+    mofb::Step step = env.step(static_cast<int32_t>((t / 3) % num_actions));
+    obs = step.terminated || step.truncated ? env.reset(t + 1) : std::move(step.obs);
   }
   return integer();
 }
@@ -46,10 +43,10 @@ bool observations_look_integer(const Env& env) {
 // The one-hot encoding when the observations are integer cells of a box of at most 4096 (the
 // mazes, Resource Gathering), else the scaled one (continuous states: Mountain Car, Minecart;
 // Four-Room's 2^12 item flags make 692,224 cells).
-int32_t encoding_for(const Env& env) {
-  const mofb_env_spec spec = env.spec();
-  std::vector<double> low(spec.obs_dim), high(spec.obs_dim);
-  check(mofb_env_obs_bounds(low.data(), high.data(), low.size(), env.get()));
+int32_t encoding_for(Env& env) {
+  const mofb::Bounds bounds = env.obs_bounds();
+  const std::vector<double>& low = bounds.low;
+  const std::vector<double>& high = bounds.high;
   double cells = 1.0;
   for (std::size_t i = 0; i < low.size(); ++i) {
     const bool grid = std::isfinite(low[i]) && std::isfinite(high[i]) && low[i] == std::floor(low[i]) &&
@@ -64,37 +61,32 @@ int32_t encoding_for(const Env& env) {
 // divisions that keeps it at or under 200 weights.
 void set_weights(Job& job, uint32_t objectives) {
   if (objectives == 2) {
-    check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_EVENLY_SPACED, 121, 0));
+    job.generate_weights(MOFB_WEIGHTS_EVENLY_SPACED, 121);
     return;
   }
   uint32_t divisions = 1;
   for (uint32_t d = 2; d <= 64; ++d) {
     size_t count = 0;
-    check(mofb_weights_simplex_lattice_count(&count, objectives, d));
+    check(mofb_weights_simplex_lattice_count(&count, objectives, d));  // no Points needed
     if (count > 200) break;
     divisions = d;
   }
-  check(mofb_job_generate_weights(job.handle, MOFB_WEIGHTS_SIMPLEX_LATTICE, divisions, 0));
+  job.generate_weights(MOFB_WEIGHTS_SIMPLEX_LATTICE, divisions);
 }
 
 // The hypervolume of the environment's exact front discounted by the job's gamma, with the
 // job's reference point: the denominator of every ratio.
 // NaN for an environment without a reference front (mo-mountaincar).
-double reference_hypervolume(const Job& job, const std::string& env_id, double gamma, uint32_t dim) {
-  Env env(env_id);
-  size_t count = 0;
-  const mofb_status status =
-      mofb_env_reference_front(nullptr, 0, &count, env.get(), gamma, nullptr, 0, MOFB_FRONT_NONDOMINATED);
-  if (status == MOFB_ENOTSUP) return std::nan("");
-  check(status);
-  std::vector<double> points(count * dim);
-  check(mofb_env_reference_front(points.data(), points.size(), &count, env.get(), gamma, nullptr, 0,
-                                 MOFB_FRONT_NONDOMINATED));
-  std::vector<double> ref(dim);
-  check(mofb_job_get_hv_reference(ref.data(), ref.size(), job.handle));
-  double hv = 0.0;
-  check(mofb_pareto_hypervolume(&hv, points.data(), count, dim, ref.data(), ref.size()));
-  return hv;
+double reference_hypervolume(const Job& job, const std::string& env_id, double gamma) {
+  const Env env(env_id);
+  mofb::Points front;
+  try {
+    front = env.reference_front(gamma);
+  } catch (const mofb::Error& e) {
+    if (e.status() == MOFB_ENOTSUP) return std::nan("");
+    throw;
+  }
+  return mofb::pareto::hypervolume(front, job.hv_reference());
 }
 
 struct Row {
@@ -139,7 +131,7 @@ void run_harder(const ReproduceOptions& o) {
     Row row;
     row.env = env_id;
     {
-      const Env env(env_id);
+      Env env(env_id);
       row.objectives = env.spec().reward_dim;
       row.encoding = encoding_for(env);
     }
@@ -147,19 +139,17 @@ void run_harder(const ReproduceOptions& o) {
                         [&](uint32_t seed, AgentRole role, const Agent& agent, const std::string&, double seconds) {
       if (role == AgentRole::pretrained) row.pretrain_seconds.push_back(seconds);
       for (const uint32_t budget : o.budgets) {
-        Job job;
         Recipe recipe = whole_pool_recipe(o.curve_pool_episodes, o.curve_pool_size, budget);
         // Stochastic environments (Resource Gathering, Mountain Car's start) average episodes;
         // the job uses one for deterministic ones whatever is asked.
         recipe.options.episodes_per_candidate = o.harder_episodes;
         recipe.options.eval_episodes = kHarderEvalEpisodes;
-        create_job(job, agent, role, env_id, seed, recipe, o.threads);
+        Job job = create_job(agent, role, env_id, seed, recipe, o.threads);
         set_weights(job, row.objectives);
         row.by_budget[budget][role].push_back(run_job(job, ""));
         if (!row.has_reference_hv) {  // the job's reference point is known once it has run
           row.has_reference_hv = true;
-          const mofb_job_options defaults = MOFB_JOB_OPTIONS_INIT;
-          row.reference_hv = reference_hypervolume(job, env_id, defaults.gamma, row.objectives);
+          row.reference_hv = reference_hypervolume(job, env_id, mofb::job_options().gamma);
         }
       }
       o.log("  seed " + std::to_string(seed) + " " + role_name(role) + " " + env_id + " done");
@@ -167,7 +157,7 @@ void run_harder(const ReproduceOptions& o) {
     rows.push_back(std::move(row));
   }
 
-  const mofb_job_options defaults = MOFB_JOB_OPTIONS_INIT;
+  const mofb_job_options defaults = mofb::job_options();
   nlohmann::json doc = {{"format", "mofb-harder-benchmarks"},
                         {"library_version", mofb_version_string()},
                         {"seeds", o.seeds},

@@ -1,0 +1,891 @@
+/*
+ * libmofb — the C++17 layer over the C API of <mofb.h>. Header-only.
+ *
+ * Everything here is inline and calls only the public C functions, so it adds no symbol to
+ * libmofb.so.1 and no ABI: it compiles into the program that includes it, against whatever
+ * libmofb.so.1 (1.1 or later) that program runs with.
+ *
+ *  - Handles: mofb::Env, mofb::Agent and mofb::Job own their C handle the way std::unique_ptr
+ *    owns a pointer: movable, not copyable (Env::clone copies explicitly), destroyed with the
+ *    object. get() lends the C handle to a C call; release() hands it back to the caller.
+ *  - Errors: a failing call throws mofb::Error, which carries the mofb_status and the library's
+ *    message (mofb_last_error() of that call).
+ *  - Arrays go in as mofb::span<const T> (a pointer and a length, from a std::vector, a
+ *    std::array, a C array or a braced list) and come out as std::vector or mofb::Points.
+ *  - Callbacks are std::function or, for environments, any class with reset() and step().
+ *    No exception crosses libmofb: one thrown by a progress, utility or reward callback is
+ *    caught at the C boundary, the call is cancelled, and the same exception is rethrown to the
+ *    caller of the call that ran the callback; one thrown by an environment becomes the message
+ *    of the MOFB_ECALLBACK error (environment callbacks may run on a job's worker threads).
+ *
+ * Thread-safety and ownership are the C API's (the headers under include/mofb/): one thread at
+ * a time per handle unless extract.h says otherwise; a Job shares its Agent and keeps it alive.
+ */
+#ifndef MOFB_HPP
+#define MOFB_HPP
+
+#include <mofb.h>
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <exception>
+#include <functional>
+#include <initializer_list>
+#include <iterator>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+namespace mofb {
+
+/* --- Errors ------------------------------------------------------------------------------ */
+
+/* A failed libmofb call: its status and the library's message, which names the argument. */
+class Error : public std::runtime_error {
+ public:
+  Error(mofb_status status, const std::string& message)
+      : std::runtime_error(message), status_(status) {}
+  mofb_status status() const noexcept { return status_; }
+
+ private:
+  mofb_status status_;
+};
+
+/* Throws Error with this thread's mofb_last_error() unless status is MOFB_OK. */
+inline void check(mofb_status status) {
+  if (status != MOFB_OK) throw Error(status, mofb_last_error());
+}
+
+/* The C options structs with their defaults (what the C *_INIT macros give), to adjust and
+ * pass on: auto options = mofb::agent_options(); options.z_dim = 32; */
+inline mofb_env_options env_options() {
+  mofb_env_options options{};
+  check(mofb_env_options_init(&options, sizeof options));
+  return options;
+}
+inline mofb_agent_options agent_options() {
+  mofb_agent_options options{};
+  check(mofb_agent_options_init(&options, sizeof options));
+  return options;
+}
+inline mofb_job_options job_options() {
+  mofb_job_options options{};
+  check(mofb_job_options_init(&options, sizeof options));
+  return options;
+}
+
+namespace detail {
+
+/* An output struct of the C API, zeroed, with its struct_size set (the C *_INIT macros, whose C
+ * casts would warn under -Wold-style-cast). */
+template <class Struct>
+Struct sized() {
+  Struct value{};
+  value.struct_size = static_cast<std::uint32_t>(sizeof(Struct));
+  return value;
+}
+
+}  // namespace detail
+
+/* --- Arrays ------------------------------------------------------------------------------ */
+
+/* A non-owning view of `size` contiguous T: the C++20 std::span this C++17 layer cannot use. */
+template <class T>
+class span {
+ public:
+  using element_type = T;
+  using value_type = std::remove_cv_t<T>;
+
+  constexpr span() noexcept = default;
+  constexpr span(T* data, std::size_t size) noexcept : data_(data), size_(size) {}
+  template <std::size_t N>
+  constexpr span(T (&array)[N]) noexcept : data_(array), size_(N) {}
+  template <class Container,
+            class = std::enable_if_t<std::is_convertible_v<
+                decltype(std::data(std::declval<Container&>())), T*>>>
+  constexpr span(Container& c) noexcept : data_(std::data(c)), size_(std::size(c)) {}
+  /* Views of const elements also bind to temporaries and braced lists: valid for the call
+   * they are passed to, like any temporary. */
+  template <class Container, class U = T,
+            class = std::enable_if_t<std::is_const_v<U> &&
+                                     std::is_convertible_v<
+                                         decltype(std::data(std::declval<const Container&>())),
+                                         T*>>>
+  constexpr span(const Container& c) noexcept : data_(std::data(c)), size_(std::size(c)) {}
+#if defined(__GNUC__) && !defined(__clang__)
+  // A span made from a braced list in a call's argument lives no longer than the list (the
+  // full expression), which is what GCC's warning is about; storing one is the caller's bug.
+#  pragma GCC diagnostic push
+#  pragma GCC diagnostic ignored "-Winit-list-lifetime"
+#endif
+  template <class U = T, class = std::enable_if_t<std::is_const_v<U>>>
+  constexpr span(std::initializer_list<value_type> list) noexcept
+      : data_(list.begin()), size_(list.size()) {}
+#if defined(__GNUC__) && !defined(__clang__)
+#  pragma GCC diagnostic pop
+#endif
+
+  constexpr T* data() const noexcept { return data_; }
+  constexpr std::size_t size() const noexcept { return size_; }
+  constexpr bool empty() const noexcept { return size_ == 0; }
+  constexpr T& operator[](std::size_t i) const noexcept { return data_[i]; }
+  constexpr T* begin() const noexcept { return data_; }
+  constexpr T* end() const noexcept { return data_ + size_; }
+
+ private:
+  T* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
+/* A set of points (returns, weights, latents): size() rows of `dim` values, row-major. */
+struct Points {
+  std::size_t dim = 0;
+  std::vector<double> values;
+
+  std::size_t size() const noexcept { return dim == 0 ? 0 : values.size() / dim; }
+  bool empty() const noexcept { return size() == 0; }
+  span<const double> operator[](std::size_t row) const noexcept {
+    return {values.data() + row * dim, dim};
+  }
+};
+
+namespace detail {
+
+/* Asks a C function with a "NULL buffer returns the count" output for its count, then for the
+ * points: query(out, out_len, &count) is called once or twice. */
+template <class Query>
+Points query_points(std::size_t dim, Query query) {
+  Points points;
+  points.dim = dim;
+  std::size_t count = 0;
+  check(query(nullptr, std::size_t{0}, &count));
+  points.values.resize(count * dim);
+  if (!points.values.empty()) check(query(points.values.data(), points.values.size(), &count));
+  return points;
+}
+
+/* Points of the same dimension, for the functions that compare two sets. */
+inline std::size_t common_dim(const char* function, const Points& a, const Points& b) {
+  if (a.dim != b.dim) {
+    throw Error(MOFB_ERANGE, std::string(function) + ": the point sets have " +
+                                 std::to_string(a.dim) + " and " + std::to_string(b.dim) +
+                                 " objectives");
+  }
+  return a.dim;
+}
+
+/* The exception a callback threw, kept until the C call that ran it returns. */
+struct CallbackError {
+  std::exception_ptr error;
+
+  template <class Body>
+  int guard(Body body) noexcept {
+    try {
+      return body() ? 0 : 1;
+    } catch (...) {
+      error = std::current_exception();
+      return 1;
+    }
+  }
+  /* Rethrows the callback's exception if there was one, else checks the status. */
+  void finish(mofb_status status) {
+    if (error) std::rethrow_exception(std::exchange(error, nullptr));
+    check(status);
+  }
+};
+
+}  // namespace detail
+
+/* --- Library ------------------------------------------------------------------------------ */
+
+/* The version of the libmofb.so the program runs with ("1.1.0"). */
+inline std::string version_string() { return mofb_version_string(); }
+
+/* --- Environments -------------------------------------------------------------------------- */
+
+/* The shape of an environment (mofb_env_spec with owned strings). */
+struct EnvSpec {
+  std::uint32_t obs_dim = 0;
+  std::uint32_t num_actions = 0;
+  std::uint32_t reward_dim = 0;
+  std::uint32_t max_steps = 0;                /* 0 = no step limit */
+  std::string name;                           /* empty for a user environment: "custom" */
+  std::vector<std::string> objective_names;   /* empty: "objective_0", ... */
+};
+
+/* The flags a step returns. */
+struct StepFlags {
+  bool terminated = false;
+  bool truncated = false;
+};
+
+/* One step's outcome. */
+struct Step {
+  std::vector<double> obs;
+  std::vector<double> reward;
+  bool terminated = false;
+  bool truncated = false;
+};
+
+/* A box: low and high, one value per coordinate (+/- infinity where unbounded). */
+struct Bounds {
+  std::vector<double> low;
+  std::vector<double> high;
+};
+
+namespace detail {
+
+struct EnvDeleter {
+  void operator()(mofb_env* env) const noexcept { mofb_env_destroy(env); }
+};
+
+/* The C callback table of a C++ environment class (see Env::custom). */
+template <class Impl>
+struct CustomEnvCallbacks {
+  static int fail(const char* what) noexcept {
+    mofb_error_set(MOFB_ECALLBACK, what);
+    return 1;
+  }
+  template <class Body>
+  static int guard(Body body) noexcept {
+    try {
+      body();
+      return 0;
+    } catch (const std::exception& e) {
+      return fail(e.what());
+    } catch (...) {
+      return fail("a C++ exception that is not a std::exception");
+    }
+  }
+  static int reset(void* self, std::uint64_t seed, double* obs, std::size_t obs_len) {
+    return guard([&] { static_cast<Impl*>(self)->reset(seed, span<double>(obs, obs_len)); });
+  }
+  static int step(void* self, std::int32_t action, double* obs, std::size_t obs_len,
+                  double* reward, std::size_t reward_len, std::int32_t* terminated,
+                  std::int32_t* truncated) {
+    return guard([&] {
+      const StepFlags flags = static_cast<Impl*>(self)->step(
+          action, span<double>(obs, obs_len), span<double>(reward, reward_len));
+      *terminated = flags.terminated ? 1 : 0;
+      *truncated = flags.truncated ? 1 : 0;
+    });
+  }
+  static int clone(void* self, void** out) {
+    return guard([&] { *out = new Impl(*static_cast<const Impl*>(self)); });
+  }
+  static void destroy(void* self) { delete static_cast<Impl*>(self); }
+};
+
+}  // namespace detail
+
+/* An environment: a built-in one by id, or a C++ class of the caller's. */
+class Env {
+ public:
+  /* Adopts a C handle (NULL makes an empty Env). */
+  explicit Env(mofb_env* handle = nullptr) noexcept : handle_(handle) {}
+
+  /* A built-in environment by id (`mofb envs` lists them), with mofb::env_options()'s
+   * defaults unless `options` says otherwise. */
+  explicit Env(const std::string& id, const mofb_env_options& options = env_options()) {
+    mofb_env* env = nullptr;
+    check(mofb_env_create(&env, id.c_str(), &options));
+    handle_.reset(env);
+  }
+
+  /* Every built-in id, in the library's order. */
+  static std::vector<std::string> builtin_ids() {
+    std::vector<std::string> ids;
+    for (std::size_t i = 0; i < mofb_env_builtin_count(); ++i) {
+      const char* id = nullptr;
+      check(mofb_env_builtin_id(&id, i));
+      ids.emplace_back(id);
+    }
+    return ids;
+  }
+
+  /*
+   * An environment backed by `impl`, an object of a class with
+   *     void reset(uint64_t seed, mofb::span<double> obs);
+   *     mofb::StepFlags step(int32_t action, mofb::span<double> obs, mofb::span<double> reward);
+   * (obs has spec.obs_dim values, reward spec.reward_dim, already zero). A copy-constructible
+   * class is cloned by copying, so extraction jobs run it on several threads at once, one copy
+   * per thread; any other is used in place. An exception thrown by reset or step fails the
+   * library call that stepped the environment with MOFB_ECALLBACK and the exception's what().
+   */
+  template <class Impl>
+  static Env custom(const EnvSpec& spec, Impl impl) {
+    using Callbacks = detail::CustomEnvCallbacks<Impl>;
+    if (!spec.objective_names.empty() && spec.objective_names.size() != spec.reward_dim) {
+      throw Error(MOFB_ERANGE, "mofb::Env::custom: " +
+                                   std::to_string(spec.objective_names.size()) +
+                                   " objective names for reward_dim " +
+                                   std::to_string(spec.reward_dim));
+    }
+    std::vector<const char*> names;
+    for (const std::string& name : spec.objective_names) names.push_back(name.c_str());
+    mofb_env_spec c_spec = detail::sized<mofb_env_spec>();
+    c_spec.obs_dim = spec.obs_dim;
+    c_spec.num_actions = spec.num_actions;
+    c_spec.reward_dim = spec.reward_dim;
+    c_spec.max_steps = spec.max_steps;
+    c_spec.name = spec.name.empty() ? nullptr : spec.name.c_str();
+    c_spec.objective_names = names.empty() ? nullptr : names.data();
+    mofb_env_callbacks callbacks = detail::sized<mofb_env_callbacks>();
+    callbacks.reset = &Callbacks::reset;
+    callbacks.step = &Callbacks::step;
+    if constexpr (std::is_copy_constructible_v<Impl>) callbacks.clone = &Callbacks::clone;
+    callbacks.destroy = &Callbacks::destroy;
+    mofb_env* env = nullptr;
+    // The library owns the copy from here on: it calls destroy, even when creation fails.
+    check(mofb_env_create_custom(&env, &c_spec, &callbacks, new Impl(std::move(impl))));
+    return Env(env);
+  }
+
+  mofb_env* get() const noexcept { return handle_.get(); }
+  mofb_env* release() noexcept { return handle_.release(); }
+  explicit operator bool() const noexcept { return handle_ != nullptr; }
+
+  /* An independent copy in its initial state (MOFB_ENOTSUP for a user environment that
+   * cannot be cloned). */
+  Env clone() const {
+    mofb_env* copy = nullptr;
+    check(mofb_env_clone(&copy, get()));
+    return Env(copy);
+  }
+
+  EnvSpec spec() const {
+    mofb_env_spec c_spec = detail::sized<mofb_env_spec>();
+    check(mofb_env_get_spec(&c_spec, get()));
+    EnvSpec spec;
+    spec.obs_dim = c_spec.obs_dim;
+    spec.num_actions = c_spec.num_actions;
+    spec.reward_dim = c_spec.reward_dim;
+    spec.max_steps = c_spec.max_steps;
+    if (c_spec.name != nullptr) spec.name = c_spec.name;
+    for (std::uint32_t i = 0; i < c_spec.reward_dim && c_spec.objective_names != nullptr; ++i) {
+      spec.objective_names.emplace_back(c_spec.objective_names[i]);
+    }
+    return spec;
+  }
+
+  Bounds obs_bounds() const {
+    Bounds bounds;
+    bounds.low.resize(spec().obs_dim);
+    bounds.high.resize(bounds.low.size());
+    check(mofb_env_obs_bounds(bounds.low.data(), bounds.high.data(), bounds.low.size(), get()));
+    return bounds;
+  }
+
+  Bounds reward_bounds() const {
+    Bounds bounds;
+    bounds.low.resize(spec().reward_dim);
+    bounds.high.resize(bounds.low.size());
+    check(mofb_env_reward_bounds(bounds.low.data(), bounds.high.data(), bounds.low.size(),
+                                 get()));
+    return bounds;
+  }
+
+  /* Starts an episode; returns the first observation. */
+  std::vector<double> reset(std::uint64_t seed) {
+    std::vector<double> obs(spec().obs_dim);
+    check(mofb_env_reset(obs.data(), obs.size(), get(), seed));
+    return obs;
+  }
+
+  Step step(std::int32_t action) {
+    const EnvSpec s = spec();
+    Step out;
+    out.obs.resize(s.obs_dim);
+    out.reward.resize(s.reward_dim);
+    std::int32_t terminated = 0, truncated = 0;
+    check(mofb_env_step(out.obs.data(), out.obs.size(), out.reward.data(), out.reward.size(),
+                        &terminated, &truncated, get(), action));
+    out.terminated = terminated != 0;
+    out.truncated = truncated != 0;
+    return out;
+  }
+
+  std::uint64_t episode_steps() const {
+    std::uint64_t steps = 0;
+    check(mofb_env_episode_steps(&steps, get()));
+    return steps;
+  }
+
+  /* The reference Pareto front of gamma-discounted returns over `objectives` (all when
+   * empty); MOFB_ENOTSUP for a user environment. */
+  Points reference_front(double gamma = 1.0, span<const std::uint32_t> objectives = {},
+                         std::uint32_t flags = MOFB_FRONT_NONDOMINATED) const {
+    const std::size_t dim = objectives.empty() ? spec().reward_dim : objectives.size();
+    return detail::query_points(dim, [&](double* out, std::size_t len, std::size_t* count) {
+      return mofb_env_reference_front(out, len, count, get(), gamma, objectives.data(),
+                                      objectives.size(), flags);
+    });
+  }
+
+ private:
+  std::unique_ptr<mofb_env, detail::EnvDeleter> handle_;
+};
+
+/* --- Agents -------------------------------------------------------------------------------- */
+
+/* Called during training; return false to stop (the call then throws MOFB_ECANCELED). */
+using TrainProgressFn = std::function<bool(const mofb_train_progress&)>;
+
+/* A reward given as a function of the next observation. */
+using RewardFn = std::function<double(span<const double> next_obs)>;
+
+namespace detail {
+
+struct AgentDeleter {
+  void operator()(mofb_agent* agent) const noexcept { mofb_agent_destroy(agent); }
+};
+
+struct TrainProgress : CallbackError {
+  const TrainProgressFn* fn = nullptr;
+  static int call(const mofb_train_progress* progress, void* self) {
+    auto* state = static_cast<TrainProgress*>(self);
+    return state->guard([&] { return (*state->fn)(*progress); });
+  }
+  mofb_progress_fn callback() const { return fn != nullptr && *fn ? &call : nullptr; }
+};
+
+}  // namespace detail
+
+/* A Forward-Backward agent. */
+class Agent {
+ public:
+  /* Adopts a C handle (NULL makes an empty Agent). */
+  explicit Agent(mofb_agent* handle = nullptr) noexcept : handle_(handle) {}
+
+  /* An untrained agent for environments with env's spaces. */
+  explicit Agent(const Env& env, const mofb_agent_options& options = agent_options()) {
+    mofb_agent* agent = nullptr;
+    check(mofb_agent_create(&agent, env.get(), &options));
+    handle_.reset(agent);
+  }
+
+  /* An untrained agent from explicit spaces, for offline training (bounds: obs_dim values
+   * each, or both empty). */
+  static Agent for_spaces(std::uint32_t obs_dim, std::uint32_t num_actions,
+                          span<const double> obs_low = {}, span<const double> obs_high = {},
+                          const mofb_agent_options& options = agent_options()) {
+    if (obs_low.size() != obs_high.size()) {
+      throw Error(MOFB_ERANGE, "mofb::Agent::for_spaces: obs_low has " +
+                                   std::to_string(obs_low.size()) + " values, obs_high " +
+                                   std::to_string(obs_high.size()));
+    }
+    mofb_agent* agent = nullptr;
+    check(mofb_agent_create_for_spaces(&agent, obs_dim, num_actions, obs_low.data(),
+                                       obs_high.data(), obs_low.size(), &options));
+    return Agent(agent);
+  }
+
+  /* An agent saved by save(). */
+  static Agent load(const std::string& path) {
+    mofb_agent* agent = nullptr;
+    check(mofb_agent_load(&agent, path.c_str()));
+    return Agent(agent);
+  }
+
+  /* The named hyperparameters, their defaults and bounds (static strings). */
+  static std::vector<mofb_param_info> params() {
+    std::vector<mofb_param_info> infos;
+    for (std::size_t i = 0; i < mofb_agent_param_count(); ++i) {
+      mofb_param_info info = detail::sized<mofb_param_info>();
+      check(mofb_agent_param_info(&info, i));
+      infos.push_back(info);
+    }
+    return infos;
+  }
+
+  mofb_agent* get() const noexcept { return handle_.get(); }
+  mofb_agent* release() noexcept { return handle_.release(); }
+  explicit operator bool() const noexcept { return handle_ != nullptr; }
+
+  /* Saves atomically: a crash mid-write leaves any previous file intact. */
+  void save(const std::string& path) const { check(mofb_agent_save(get(), path.c_str())); }
+
+  mofb_agent_info info() const {
+    mofb_agent_info info = detail::sized<mofb_agent_info>();
+    check(mofb_agent_get_info(&info, get()));
+    return info;
+  }
+
+  void set_threads(std::uint32_t num_threads) {
+    check(mofb_agent_set_threads(get(), num_threads));
+  }
+  double param(const std::string& name) const {
+    double value = 0.0;
+    check(mofb_agent_get_param(&value, get(), name.c_str()));
+    return value;
+  }
+  void set_param(const std::string& name, double value) {
+    check(mofb_agent_set_param(get(), name.c_str(), value));
+  }
+
+  /* Collects env_steps steps from env and trains as it goes; `progress` (may be empty) is
+   * called about every report_every steps (0 = only at the end). */
+  void train(Env& env, std::uint64_t env_steps, std::uint64_t report_every = 0,
+             const TrainProgressFn& progress = {}) {
+    detail::TrainProgress state;
+    state.fn = &progress;
+    state.finish(mofb_agent_train(get(), env.get(), env_steps, report_every, state.callback(),
+                                  &state));
+  }
+
+  /* Appends reward-free transitions: obs and next_obs hold actions.size() rows of obs_dim
+   * values; terminals one 0/1 per transition. */
+  void add_transitions(span<const double> obs, span<const std::int32_t> actions,
+                       span<const double> next_obs, span<const std::int32_t> terminals) {
+    if (terminals.size() != actions.size()) {
+      throw Error(MOFB_ERANGE, "mofb::Agent::add_transitions: " +
+                                   std::to_string(actions.size()) + " actions but " +
+                                   std::to_string(terminals.size()) + " terminals");
+    }
+    check(mofb_agent_add_transitions(get(), obs.data(), obs.size(), actions.data(),
+                                     next_obs.data(), next_obs.size(), terminals.data(),
+                                     actions.size()));
+  }
+
+  void train_offline(std::uint64_t updates, std::uint64_t report_every = 0,
+                     const TrainProgressFn& progress = {}) {
+    detail::TrainProgress state;
+    state.fn = &progress;
+    state.finish(mofb_agent_train_offline(get(), updates, report_every, state.callback(), &state));
+  }
+
+  /* The greedy actions of pi_z for `count` (observation, latent) rows. */
+  std::vector<std::int32_t> act(span<const double> obs, span<const double> z,
+                                std::size_t count = 1) const {
+    std::vector<std::int32_t> actions(count);
+    check(mofb_agent_act(actions.data(), count, get(), obs.data(), obs.size(), z.data(),
+                         z.size()));
+    return actions;
+  }
+
+  /* Q(s, ., z) for `count` rows: count * num_actions values. */
+  std::vector<double> q_values(span<const double> obs, span<const double> z,
+                               std::size_t count = 1) const {
+    std::vector<double> q(count * info().num_actions);
+    check(mofb_agent_q_values(q.data(), q.size(), get(), obs.data(), obs.size(), z.data(),
+                              z.size(), count));
+    return q;
+  }
+
+  /* B(obs) rescaled to norm sqrt(z_dim) for `count` observations: count * z_dim values. */
+  std::vector<double> embed(span<const double> obs, std::size_t count = 1) const {
+    std::vector<double> z(count * info().z_dim);
+    check(mofb_agent_embed(z.data(), z.size(), get(), obs.data(), obs.size(), count));
+    return z;
+  }
+
+  /* The reward latent of the linear reward weights . r over the stored transitions. */
+  std::vector<double> reward_latent(span<const double> weights) const {
+    std::vector<double> z(info().z_dim);
+    check(mofb_agent_reward_latent(z.data(), z.size(), get(), weights.data(), weights.size()));
+    return z;
+  }
+
+  /* The reward latent of a reward given as a function of the next observation. */
+  std::vector<double> reward_latent(const RewardFn& reward) const {
+    struct State : detail::CallbackError {
+      const RewardFn* fn;
+      static int call(double* out, const double* next_obs, std::size_t obs_len, void* self) {
+        auto* state = static_cast<State*>(self);
+        return state->guard([&] {
+          *out = (*state->fn)(span<const double>(next_obs, obs_len));
+          return true;
+        });
+      }
+    } state;
+    state.fn = &reward;
+    std::vector<double> z(info().z_dim);
+    state.finish(mofb_agent_reward_latent_fn(z.data(), z.size(), get(), &State::call, &state));
+    return z;
+  }
+
+ private:
+  std::unique_ptr<mofb_agent, detail::AgentDeleter> handle_;
+};
+
+/* --- Extraction jobs ----------------------------------------------------------------------- */
+
+/* Called between batches of rollouts; return false to cancel (MOFB_ECANCELED). */
+using JobProgressFn = std::function<bool(const mofb_job_progress&)>;
+
+/* A utility of a vector return under a weight (both num_objectives values); must be finite. */
+using UtilityFn = std::function<double(span<const double> returns, span<const double> weight)>;
+
+/* Per weight: the selected latent and its estimated and evaluated returns (all objectives). */
+struct Selection {
+  Points latents;
+  Points estimated;
+  Points evaluated;
+};
+
+namespace detail {
+
+struct JobDeleter {
+  void operator()(mofb_job* job) const noexcept { mofb_job_destroy(job); }
+};
+
+/* What a job's callbacks need for as long as the job may call them: held at a fixed address,
+ * so that a Job can move while its C job keeps the pointer. */
+struct JobCallbacks : CallbackError {
+  JobProgressFn progress;
+  UtilityFn utility;
+
+  static int call_progress(const mofb_job_progress* p, void* self) {
+    auto* state = static_cast<JobCallbacks*>(self);
+    return state->guard([&] { return state->progress(*p); });
+  }
+  static double call_utility(const double* returns, const double* weight, std::size_t dim,
+                             void* self) {
+    auto* state = static_cast<JobCallbacks*>(self);
+    double value = NAN;  // a non-finite utility fails the run, which then rethrows
+    state->guard([&] {
+      value = state->utility(span<const double>(returns, dim), span<const double>(weight, dim));
+      return true;
+    });
+    return value;
+  }
+  mofb_job_progress_fn progress_callback() const { return progress ? &call_progress : nullptr; }
+};
+
+}  // namespace detail
+
+/* An extraction job: one frozen agent, one environment, late-bound preferences. */
+class Job {
+ public:
+  Job() = default;
+
+  /* A job for `agent` on `env` (docs/extraction.md). The job shares the agent; env is cloned
+   * when it can be (else used in place and kept alive by the job). */
+  Job(const Agent& agent, Env& env, const mofb_job_options& options = job_options())
+      : callbacks_(std::make_unique<detail::JobCallbacks>()) {
+    mofb_job* job = nullptr;
+    check(mofb_job_create(&job, agent.get(), env.get(), &options));
+    handle_.reset(job);
+  }
+
+  mofb_job* get() const noexcept { return handle_.get(); }
+  explicit operator bool() const noexcept { return handle_ != nullptr; }
+
+  /* --- Preferences --- */
+  void set_objectives(span<const std::uint32_t> indices) {
+    check(mofb_job_set_objectives(get(), indices.data(), indices.size()));
+  }
+  /* num_weights rows of num_objectives values, row-major. */
+  void set_weights(span<const double> weights, std::size_t num_weights) {
+    check(mofb_job_set_weights(get(), weights.data(), weights.size(), num_weights));
+  }
+  void set_weights(const Points& weights) { set_weights(weights.values, weights.size()); }
+  void generate_weights(mofb_weight_scheme scheme, std::uint32_t count, std::uint64_t seed = 0) {
+    check(mofb_job_generate_weights(get(), scheme, count, seed));
+  }
+  /* A built-in utility; Chebyshev with an empty reference is normalised automatically. */
+  void set_utility(mofb_utility_kind kind, span<const double> reference = {}) {
+    check(mofb_job_set_utility(get(), kind, reference.data(), reference.size()));
+  }
+  /* The caller's utility; it runs on the thread that runs the job. */
+  void set_utility(UtilityFn utility) {
+    callbacks()->utility = std::move(utility);
+    check(mofb_job_set_utility_fn(get(), &detail::JobCallbacks::call_utility, callbacks()));
+  }
+  void set_search_budget(std::uint64_t env_steps) {
+    check(mofb_job_set_search_budget(get(), env_steps));
+  }
+  /* Empty restores the default reference point. */
+  void set_hv_reference(span<const double> ref) {
+    check(mofb_job_set_hv_reference(get(), ref.data(), ref.size()));
+  }
+
+  /* --- Running --- */
+  /* Runs on this thread. A cancelled run throws Error(MOFB_ECANCELED); the job keeps what it
+   * computed and can run again. */
+  void run(JobProgressFn progress = {}) {
+    callbacks()->progress = std::move(progress);
+    callbacks()->finish(
+        mofb_job_run(get(), callbacks()->progress_callback(), callbacks()));
+  }
+  /* Runs on a background thread (progress and utility callbacks run there); wait() returns
+   * its outcome. */
+  void start(JobProgressFn progress = {}) {
+    callbacks()->progress = std::move(progress);
+    check(mofb_job_start(get(), callbacks()->progress_callback(), callbacks()));
+  }
+  void wait() { callbacks()->finish(mofb_job_wait(get())); }
+  void cancel() { check(mofb_job_cancel(get())); }
+
+  mofb_job_progress progress() const {
+    mofb_job_progress progress = detail::sized<mofb_job_progress>();
+    check(mofb_job_get_progress(&progress, get()));
+    return progress;
+  }
+  mofb_job_info info() const {
+    mofb_job_info info = detail::sized<mofb_job_info>();
+    check(mofb_job_get_info(&info, get()));
+    return info;
+  }
+
+  /* --- Results of the last successful run --- */
+  std::vector<std::uint32_t> objectives() const {
+    std::vector<std::uint32_t> out(info().num_objectives);
+    check(mofb_job_get_objectives(out.data(), out.size(), get()));
+    return out;
+  }
+  Points weights() const {
+    const mofb_job_info i = info();
+    Points out{i.num_objectives, std::vector<double>(i.num_weights * i.num_objectives)};
+    check(mofb_job_get_weights(out.values.data(), out.values.size(), get()));
+    return out;
+  }
+  Selection selection() const {
+    const mofb_job_info i = info();
+    Selection s{{i.z_dim, std::vector<double>(i.num_weights * i.z_dim)},
+                {i.reward_dim, std::vector<double>(i.num_weights * i.reward_dim)},
+                {i.reward_dim, std::vector<double>(i.num_weights * i.reward_dim)}};
+    check(mofb_job_get_selection(s.latents.values.data(), s.latents.values.size(),
+                                 s.estimated.values.data(), s.estimated.values.size(),
+                                 s.evaluated.values.data(), s.evaluated.values.size(), get()));
+    return s;
+  }
+  Points front(mofb_front_kind which = MOFB_FRONT_SELECTED) const {
+    return detail::query_points(info().num_objectives,
+                                [&](double* out, std::size_t len, std::size_t* count) {
+                                  return mofb_job_get_front(out, len, count, get(), which);
+                                });
+  }
+  mofb_front_metrics metrics(mofb_front_kind which = MOFB_FRONT_SELECTED) const {
+    mofb_front_metrics metrics = detail::sized<mofb_front_metrics>();
+    check(mofb_job_get_metrics(&metrics, get(), which));
+    return metrics;
+  }
+  std::vector<double> hv_reference() const {
+    std::vector<double> ref(info().num_objectives);
+    check(mofb_job_get_hv_reference(ref.data(), ref.size(), get()));
+    return ref;
+  }
+  /* Writes the last run's results atomically (MOFB_EXPORT_JSON or MOFB_EXPORT_CSV). */
+  void export_to(const std::string& path, mofb_export_format format) const {
+    check(mofb_job_export(get(), path.c_str(), format));
+  }
+
+ private:
+  detail::JobCallbacks* callbacks() const {
+    if (!callbacks_) throw Error(MOFB_ESTATE, "mofb::Job: an empty job (default-constructed or moved from)");
+    return callbacks_.get();
+  }
+
+  // Declared before the handle so that it outlives it: destroying the C job (which cancels
+  // and joins a background run) happens first.
+  std::unique_ptr<detail::JobCallbacks> callbacks_;
+  std::unique_ptr<mofb_job, detail::JobDeleter> handle_;
+};
+
+/* --- The Pareto toolkit (<mofb/pareto.h>; every objective maximised) ----------------------- */
+namespace pareto {
+
+/* The non-dominated subset, duplicates removed, in input order. */
+inline Points filter(const Points& points) {
+  return detail::query_points(points.dim, [&](double* out, std::size_t len, std::size_t* count) {
+    return mofb_pareto_filter(out, len, count, points.values.data(), points.size(), points.dim);
+  });
+}
+
+inline double hypervolume(const Points& points, span<const double> ref) {
+  double out = 0.0;
+  check(mofb_pareto_hypervolume(&out, points.values.data(), points.size(), points.dim,
+                                ref.data(), ref.size()));
+  return out;
+}
+
+inline double igd(const Points& front, const Points& reference) {
+  const std::size_t dim = detail::common_dim("mofb::pareto::igd", front, reference);
+  double out = 0.0;
+  check(mofb_pareto_igd(&out, front.values.data(), front.size(), reference.values.data(),
+                        reference.size(), dim));
+  return out;
+}
+
+inline double igd_plus(const Points& front, const Points& reference) {
+  const std::size_t dim = detail::common_dim("mofb::pareto::igd_plus", front, reference);
+  double out = 0.0;
+  check(mofb_pareto_igd_plus(&out, front.values.data(), front.size(), reference.values.data(),
+                             reference.size(), dim));
+  return out;
+}
+
+inline double eum(const Points& front, const Points& weights) {
+  const std::size_t dim = detail::common_dim("mofb::pareto::eum", front, weights);
+  double out = 0.0;
+  check(mofb_pareto_eum(&out, front.values.data(), front.size(), weights.values.data(),
+                        weights.size(), dim));
+  return out;
+}
+
+inline double mul(const Points& front, const Points& reference, const Points& weights) {
+  const std::size_t dim = detail::common_dim("mofb::pareto::mul", front, reference);
+  detail::common_dim("mofb::pareto::mul", front, weights);
+  double out = 0.0;
+  check(mofb_pareto_mul(&out, front.values.data(), front.size(), reference.values.data(),
+                        reference.size(), weights.values.data(), weights.size(), dim));
+  return out;
+}
+
+inline double sparsity(const Points& points) {
+  double out = 0.0;
+  check(mofb_pareto_sparsity(&out, points.values.data(), points.size(), points.dim));
+  return out;
+}
+
+inline std::size_t cardinality(const Points& points) {
+  std::size_t out = 0;
+  check(mofb_pareto_cardinality(&out, points.values.data(), points.size(), points.dim));
+  return out;
+}
+
+/* Reference points matched by a front point within `tolerance` in every objective. */
+inline std::size_t recovered(const Points& front, const Points& reference,
+                             double tolerance = 1e-4) {
+  const std::size_t dim = detail::common_dim("mofb::pareto::recovered", front, reference);
+  std::size_t out = 0;
+  check(mofb_pareto_recovered(&out, front.values.data(), front.size(), reference.values.data(),
+                              reference.size(), dim, tolerance));
+  return out;
+}
+
+}  // namespace pareto
+
+/* --- Weight generators --------------------------------------------------------------------- */
+namespace weights {
+
+inline Points evenly_spaced(std::size_t num_weights) {
+  Points out{2, std::vector<double>(2 * num_weights)};
+  check(mofb_weights_evenly_spaced(out.values.data(), out.values.size(), num_weights));
+  return out;
+}
+
+inline Points simplex_lattice(std::size_t dim, std::uint32_t divisions) {
+  std::size_t count = 0;
+  check(mofb_weights_simplex_lattice_count(&count, dim, divisions));
+  Points out{dim, std::vector<double>(count * dim)};
+  check(mofb_weights_simplex_lattice(out.values.data(), out.values.size(), dim, divisions));
+  return out;
+}
+
+inline Points random(std::size_t num_weights, std::size_t dim, std::uint64_t seed) {
+  Points out{dim, std::vector<double>(num_weights * dim)};
+  check(mofb_weights_random(out.values.data(), out.values.size(), num_weights, dim, seed));
+  return out;
+}
+
+}  // namespace weights
+
+}  // namespace mofb
+
+#endif /* MOFB_HPP */

@@ -1,0 +1,355 @@
+// The C++ layer (include/mofb.hpp) as a C++ user sees it: it links only the shared library and
+// includes only <mofb.hpp>. Each test checks what the layer adds to the C API: ownership,
+// errors as exceptions with the library's status and message, spans and vectors, callbacks
+// whose exceptions come back to the caller, and C++ classes as environments.
+#include <mofb.hpp>
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace {
+
+// A corridor of kLength cells: action 1 walks right (reward (0, -1)), action 0 stops and is
+// paid the cell's index as treasure (reward (cell, 0)); the episode ends there or at the far
+// end. Copyable, so mofb::Env::custom clones it for the job's threads.
+struct Corridor {
+  static constexpr int kLength = 6;
+  int cell = 0;
+  int resets = 0;
+
+  void reset(std::uint64_t, mofb::span<double> obs) {
+    cell = 0;
+    ++resets;
+    obs[0] = cell;
+  }
+  mofb::StepFlags step(std::int32_t action, mofb::span<double> obs, mofb::span<double> reward) {
+    mofb::StepFlags flags;
+    if (action == 1 && cell + 1 < kLength) {
+      ++cell;
+      reward[1] = -1.0;
+    } else {
+      reward[0] = cell;
+      flags.terminated = true;
+    }
+    obs[0] = cell;
+    return flags;
+  }
+};
+
+// The same corridor, but not copyable: the library must use it in place.
+struct CorridorInPlace : Corridor {
+  CorridorInPlace() = default;
+  CorridorInPlace(const CorridorInPlace&) = delete;
+  CorridorInPlace(CorridorInPlace&&) = default;
+};
+
+// A corridor whose step throws.
+struct BrokenSensor : Corridor {
+  mofb::StepFlags step(std::int32_t, mofb::span<double>, mofb::span<double>) {
+    throw std::runtime_error("sensor offline");
+  }
+};
+
+mofb::EnvSpec corridor_spec() {
+  mofb::EnvSpec spec;
+  spec.obs_dim = 1;
+  spec.num_actions = 2;
+  spec.reward_dim = 2;
+  spec.max_steps = 20;
+  spec.name = "corridor";
+  spec.objective_names = {"treasure", "time"};
+  return spec;
+}
+
+mofb_agent_options small_agent(mofb_obs_encoding encoding) {
+  mofb_agent_options options = MOFB_AGENT_OPTIONS_INIT;
+  options.encoding = encoding;
+  options.z_dim = 8;
+  options.f_hidden = 32;
+  options.b_hidden = 32;
+  return options;
+}
+
+mofb_job_options small_job(std::uint32_t threads) {
+  mofb_job_options options = MOFB_JOB_OPTIONS_INIT;
+  options.flags |= MOFB_JOB_ALLOW_UNTRAINED;
+  options.pool_episodes = 16;
+  options.pool_size = 32;
+  options.gaussian_count = 64;
+  options.num_threads = threads;
+  return options;
+}
+
+// A distinct exception type, to check that the caller gets back the very exception thrown.
+struct StopRequested : std::exception {
+  const char* what() const noexcept override { return "stop requested"; }
+};
+
+TEST(CxxErrors, AFailedCallThrowsTheStatusAndTheLibrarysMessage) {
+  try {
+    mofb::Env env("no-such-environment");
+    FAIL() << "no exception";
+  } catch (const mofb::Error& e) {
+    EXPECT_EQ(e.status(), MOFB_ENOTFOUND);
+    EXPECT_NE(std::string(e.what()).find("no-such-environment"), std::string::npos) << e.what();
+  }
+}
+
+TEST(CxxErrors, AnEmptyHandleIsRefusedByTheLibraryNotDereferenced) {
+  mofb::Env empty;
+  EXPECT_FALSE(empty);
+  try {
+    empty.spec();
+    FAIL() << "no exception";
+  } catch (const mofb::Error& e) {
+    EXPECT_EQ(e.status(), MOFB_EINVAL);
+  }
+  mofb::Job job;
+  EXPECT_THROW(job.run(), mofb::Error);
+}
+
+TEST(CxxEnv, BuiltinStepsMatchTheCApi) {
+  mofb::Env env("dst-convex");
+  const mofb::EnvSpec spec = env.spec();
+  EXPECT_EQ(spec.name, "dst-convex");
+  ASSERT_EQ(spec.objective_names.size(), 2u);
+  const std::vector<double> first = env.reset(0);
+  ASSERT_EQ(first.size(), spec.obs_dim);
+
+  mofb_env* c_env = nullptr;
+  ASSERT_EQ(mofb_env_create(&c_env, "dst-convex", nullptr), MOFB_OK);
+  std::vector<double> obs(spec.obs_dim), reward(spec.reward_dim);
+  ASSERT_EQ(mofb_env_reset(obs.data(), obs.size(), c_env, 0), MOFB_OK);
+  EXPECT_EQ(obs, first);
+  for (const std::int32_t action : {3, 3, 1}) {  // right, right, down: no treasure yet
+    const mofb::Step step = env.step(action);
+    std::int32_t terminated = 0, truncated = 0;
+    ASSERT_EQ(mofb_env_step(obs.data(), obs.size(), reward.data(), reward.size(), &terminated,
+                            &truncated, c_env, action),
+              MOFB_OK);
+    EXPECT_EQ(step.obs, obs);
+    EXPECT_EQ(step.reward, reward);
+    EXPECT_EQ(step.terminated, terminated != 0);
+  }
+  EXPECT_EQ(env.episode_steps(), 3u);
+  mofb_env_destroy(c_env);
+}
+
+TEST(CxxEnv, HandlesMoveAndReleaseLikeUniquePtr) {
+  mofb::Env env("dst-convex");
+  mofb_env* raw = env.get();
+  mofb::Env moved = std::move(env);
+  EXPECT_FALSE(env);  // NOLINT(bugprone-use-after-move): the moved-from state is the test
+  EXPECT_EQ(moved.get(), raw);
+  mofb_env* released = moved.release();
+  EXPECT_FALSE(moved);
+  EXPECT_EQ(released, raw);
+  mofb::Env adopted(released);
+  EXPECT_EQ(adopted.spec().reward_dim, 2u);
+  EXPECT_NE(adopted.clone().get(), adopted.get());
+}
+
+TEST(CxxEnv, ReferenceFrontOfASubsetAndTheParetoToolkitAgree) {
+  const mofb::Env env("ftn-5");
+  const mofb::Points all = env.reference_front();
+  EXPECT_EQ(all.dim, 6u);
+  EXPECT_FALSE(all.empty());
+  const mofb::Points pair = env.reference_front(1.0, {0, 1});
+  EXPECT_EQ(pair.dim, 2u);
+  EXPECT_EQ(mofb::pareto::filter(pair).size(), pair.size());
+  EXPECT_EQ(mofb::pareto::recovered(pair, pair), pair.size());
+  EXPECT_EQ(mofb::pareto::cardinality(pair), pair.size());
+  EXPECT_GT(mofb::pareto::hypervolume(pair, {0.0, 0.0}), 0.0);
+  EXPECT_DOUBLE_EQ(mofb::pareto::igd(pair, pair), 0.0);
+  try {
+    mofb::pareto::igd(all, pair);
+    FAIL() << "no exception";
+  } catch (const mofb::Error& e) {
+    EXPECT_EQ(e.status(), MOFB_ERANGE);
+  }
+}
+
+TEST(CxxWeights, GeneratorsReturnRowsOfTheirDimension) {
+  const mofb::Points even = mofb::weights::evenly_spaced(5);
+  EXPECT_EQ(even.size(), 5u);
+  EXPECT_DOUBLE_EQ(even[4][0], 1.0);
+  const mofb::Points lattice = mofb::weights::simplex_lattice(3, 4);
+  EXPECT_EQ(lattice.size(), 15u);
+  EXPECT_EQ(mofb::weights::random(7, 4, 1).values.size(), 28u);
+  EXPECT_THROW(mofb::weights::evenly_spaced(1), mofb::Error);
+}
+
+TEST(CxxAgent, TrainingReportsProgressAndAProgressExceptionComesBackToTheCaller) {
+  mofb::Env env("dst-convex");
+  mofb::Agent agent(env, small_agent(MOFB_ENCODING_ONE_HOT));
+  agent.set_param("random_steps", 100);
+  EXPECT_EQ(agent.param("random_steps"), 100.0);
+  int reports = 0;
+  agent.train(env, 400, 100, [&](const mofb_train_progress& p) {
+    ++reports;
+    EXPECT_LE(p.done, p.total);
+    return true;
+  });
+  EXPECT_GE(reports, 4);
+  EXPECT_EQ(agent.info().env_steps, 400u);
+
+  try {
+    agent.train(env, 400, 100, [](const mofb_train_progress&) { return false; });
+    FAIL() << "no exception";
+  } catch (const mofb::Error& e) {
+    EXPECT_EQ(e.status(), MOFB_ECANCELED);
+  }
+  EXPECT_THROW(agent.train(env, 400, 100,
+                           [](const mofb_train_progress&) -> bool { throw StopRequested(); }),
+               StopRequested);
+  // The agent stays usable after both.
+  const std::vector<double> obs = env.reset(0);
+  const std::vector<double> z = agent.embed(obs);
+  EXPECT_EQ(z.size(), 8u);
+  EXPECT_EQ(agent.act(obs, z).size(), 1u);
+  EXPECT_EQ(agent.q_values(obs, z).size(), 4u);
+  EXPECT_EQ(agent.reward_latent({1.0, 0.0}).size(), 8u);
+  EXPECT_EQ(agent.reward_latent([](mofb::span<const double> next_obs) { return next_obs[0]; })
+                .size(),
+            8u);
+  EXPECT_THROW(agent.reward_latent([](mofb::span<const double>) -> double {
+    throw StopRequested();
+  }),
+               StopRequested);
+}
+
+TEST(CxxAgent, SaveAndLoadRoundTrip) {
+  mofb::Env env("dst-convex");
+  const mofb::Agent agent(env, small_agent(MOFB_ENCODING_ONE_HOT));
+  const std::string path = ::testing::TempDir() + "cxx_roundtrip.mofb";
+  agent.save(path);
+  const mofb::Agent loaded = mofb::Agent::load(path);
+  const std::vector<double> obs = env.reset(0);
+  EXPECT_EQ(loaded.embed(obs), agent.embed(obs));
+  EXPECT_EQ(mofb::Agent::params().size(), mofb_agent_param_count());
+  try {
+    mofb::Agent::load(path + ".missing");
+    FAIL() << "no exception";
+  } catch (const mofb::Error& e) {
+    EXPECT_EQ(e.status(), MOFB_EIO);
+  }
+}
+
+TEST(CxxAgent, OfflineTrainingOnTransitionsOfTheCallers) {
+  EXPECT_THROW(mofb::Agent::for_spaces(1, 2, {0.0}, {}), mofb::Error);
+  mofb::Agent agent = mofb::Agent::for_spaces(1, 2, {}, {}, small_agent(MOFB_ENCODING_RAW));
+  const std::vector<double> obs = {0, 1, 2, 3}, next = {1, 2, 3, 3};
+  const std::vector<std::int32_t> actions = {1, 1, 1, 0}, terminals = {0, 0, 0, 1};
+  try {
+    agent.train_offline(1);
+    FAIL() << "no exception";
+  } catch (const mofb::Error& e) {
+    EXPECT_EQ(e.status(), MOFB_ESTATE);  // no transitions yet
+  }
+  agent.add_transitions(obs, actions, next, terminals);
+  EXPECT_EQ(agent.info().transitions, 4u);
+  EXPECT_THROW(agent.add_transitions(obs, actions, next, {0, 0}), mofb::Error);
+  agent.train_offline(20);
+  EXPECT_EQ(agent.info().updates, 20u);
+}
+
+TEST(CxxCustomEnv, ACopyableClassIsClonedAndMatchesTheSameClassInPlace) {
+  mofb::Env cloned = mofb::Env::custom(corridor_spec(), Corridor{});
+  mofb::Env in_place = mofb::Env::custom(corridor_spec(), CorridorInPlace{});
+  EXPECT_NO_THROW(cloned.clone());
+  try {
+    in_place.clone();
+    FAIL() << "no exception";
+  } catch (const mofb::Error& e) {
+    EXPECT_EQ(e.status(), MOFB_ENOTSUP);
+  }
+  EXPECT_EQ(cloned.spec().objective_names, corridor_spec().objective_names);
+
+  const mofb::Agent agent(cloned, small_agent(MOFB_ENCODING_RAW));
+  mofb::Job threaded(agent, cloned, small_job(2));
+  mofb::Job single(agent, in_place, small_job(1));
+  threaded.run();
+  single.run();
+  const mofb::Points a = threaded.front(MOFB_FRONT_ARCHIVE);
+  EXPECT_FALSE(a.empty());
+  EXPECT_EQ(a.values, single.front(MOFB_FRONT_ARCHIVE).values);
+  EXPECT_EQ(threaded.selection().evaluated.values, single.selection().evaluated.values);
+}
+
+TEST(CxxCustomEnv, AnExceptionInStepBecomesTheCallbackErrorsMessage) {
+  mofb::Env env = mofb::Env::custom(corridor_spec(), BrokenSensor{});
+  env.reset(0);
+  try {
+    env.step(1);
+    FAIL() << "no exception";
+  } catch (const mofb::Error& e) {
+    EXPECT_EQ(e.status(), MOFB_ECALLBACK);
+    EXPECT_NE(std::string(e.what()).find("sensor offline"), std::string::npos) << e.what();
+  }
+  mofb::EnvSpec bad = corridor_spec();
+  bad.objective_names.pop_back();
+  EXPECT_THROW(mofb::Env::custom(bad, Corridor{}), mofb::Error);
+}
+
+TEST(CxxJob, PreferencesResultsAndCallbacks) {
+  mofb::Env env = mofb::Env::custom(corridor_spec(), Corridor{});
+  const mofb::Agent agent(env, small_agent(MOFB_ENCODING_RAW));
+  mofb::Job job(agent, env, small_job(2));
+  job.set_weights({1.0, 0.0, 0.5, 0.5, 0.0, 1.0}, 3);
+  int progress_calls = 0;
+  job.run([&](const mofb_job_progress&) {
+    ++progress_calls;
+    return true;
+  });
+  EXPECT_GT(progress_calls, 0);
+  EXPECT_EQ(job.weights().size(), 3u);
+  EXPECT_EQ(job.objectives(), (std::vector<std::uint32_t>{0, 1}));
+  EXPECT_EQ(job.selection().latents.dim, 8u);
+  EXPECT_EQ(job.hv_reference().size(), 2u);
+  const mofb_front_metrics m = job.metrics(MOFB_FRONT_ARCHIVE);
+  EXPECT_EQ(m.points, job.front(MOFB_FRONT_ARCHIVE).size());
+
+  // A utility of the caller's, and the exception it throws coming back from run().
+  int utility_calls = 0;
+  job.set_utility([&](mofb::span<const double> returns, mofb::span<const double> weight) {
+    ++utility_calls;
+    return returns[0] * weight[0] + returns[1] * weight[1];
+  });
+  job.run();
+  EXPECT_GT(utility_calls, 0);
+  job.set_utility([](mofb::span<const double>, mofb::span<const double>) -> double {
+    throw StopRequested();
+  });
+  EXPECT_THROW(job.run(), StopRequested);
+  job.set_utility(MOFB_UTILITY_LINEAR);
+  job.run();
+
+  // In the background: a progress callback that cancels, then one that throws.
+  job.set_objectives({1, 0});
+  EXPECT_THROW(job.set_search_budget(0), mofb::Error);  // only the adaptive strategy has one
+  mofb::Job fresh(agent, env, small_job(1));
+  fresh.start([](const mofb_job_progress&) { return false; });
+  try {
+    fresh.wait();
+    FAIL() << "no exception";
+  } catch (const mofb::Error& e) {
+    EXPECT_EQ(e.status(), MOFB_ECANCELED);
+  }
+  fresh.start([](const mofb_job_progress&) -> bool { throw StopRequested(); });
+  EXPECT_THROW(fresh.wait(), StopRequested);
+  fresh.start();
+  fresh.wait();
+  EXPECT_EQ(fresh.info().state, MOFB_JOB_SUCCEEDED);
+
+  const std::string path = ::testing::TempDir() + "cxx_job.json";
+  fresh.export_to(path, MOFB_EXPORT_JSON);
+  mofb::Job moved = std::move(fresh);
+  EXPECT_FALSE(fresh);  // NOLINT(bugprone-use-after-move)
+  EXPECT_EQ(moved.front().dim, 2u);
+}
+
+}  // namespace
