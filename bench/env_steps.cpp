@@ -45,21 +45,25 @@ int main(int argc, char** argv) {
   int reps = 5;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
-    if (arg.rfind("steps=", 0) == 0) steps = std::strtoull(arg.c_str() + 6, nullptr, 10);
-    else if (arg.rfind("reps=", 0) == 0) reps = std::atoi(arg.c_str() + 5);
-    else ids.push_back(arg);
+    if (arg.rfind("steps=", 0) == 0)
+      steps = std::strtoull(arg.c_str() + 6, nullptr, 10);
+    else if (arg.rfind("reps=", 0) == 0)
+      reps = std::atoi(arg.c_str() + 5);
+    else
+      ids.push_back(arg);
   }
   if (ids.empty()) ids = {"dst-convex", "dst-mirrored", "ftn-6"};
   if (steps == 0 || reps < 1) {
     std::fprintf(stderr, "steps and reps must be >= 1\n");
     return 2;
   }
-  std::printf("%-14s %12s %14s   (median of %d x %llu steps, 1 thread)\n", "env", "ns/step", "steps/s", reps,
-              static_cast<unsigned long long>(steps));
+  std::printf("%-14s %12s %14s   (median of %d x %llu steps, 1 thread)\n", "env", "ns/step",
+              "steps/s", reps, static_cast<unsigned long long>(steps));
   for (const std::string& id : ids) {
     auto env = mofb::core::make_builtin(id, {});
     std::vector<double> ns;
-    for (int r = 0; r < reps; ++r) ns.push_back(ns_per_step(*env, steps, static_cast<std::uint64_t>(r)));
+    for (int r = 0; r < reps; ++r)
+      ns.push_back(ns_per_step(*env, steps, static_cast<std::uint64_t>(r)));
     std::sort(ns.begin(), ns.end());
     const double median = ns[ns.size() / 2];
     std::printf("%-14s %12.1f %14.0f\n", id.c_str(), median, 1e9 / median);

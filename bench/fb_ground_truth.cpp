@@ -40,10 +40,11 @@ void print_summary(const char* unit, std::uint64_t done, const FbAgent& agent,
     bleed = std::max(bleed, g.bleed);
   }
   accuracy /= static_cast<double>(r.goals.size());
-  std::printf("%9llu %s  %7llu updates  shortest %2zu/%zu  planning %2zu/%zu  policy-acc %.3f  "
-              "max-bleed %.3f  %.0fs\n",
-              (unsigned long long)done, unit, (unsigned long long)agent.updates(), r.shortest,
-              r.goals.size(), r.planning_shortest, r.goals.size(), accuracy, bleed, seconds);
+  std::printf(
+      "%9llu %s  %7llu updates  shortest %2zu/%zu  planning %2zu/%zu  policy-acc %.3f  "
+      "max-bleed %.3f  %.0fs\n",
+      (unsigned long long)done, unit, (unsigned long long)agent.updates(), r.shortest,
+      r.goals.size(), r.planning_shortest, r.goals.size(), accuracy, bleed, seconds);
   std::fflush(stdout);
 }
 
@@ -53,18 +54,24 @@ void print_report(const GroundTruthReport& r, const TabularModel& model, const F
   for (std::size_t i = 0; i < agent.buffer().size(); ++i) {
     if (const auto s = model.find(agent.buffer().next_obs(i))) ++visits[*s];
   }
-  std::printf("\nper goal (gamma %.3g; measures at the start state, optimal first action):\n", r.gamma);
-  std::printf("%-14s %5s %7s %8s %6s %5s %8s %7s %8s %9s %8s %8s\n", "goal", "dist", "visits", "rho",
-              "steps", "short", "planning", "bleed", "pol-acc", "learned", "exact", "optimal");
+  std::printf("\nper goal (gamma %.3g; measures at the start state, optimal first action):\n",
+              r.gamma);
+  std::printf("%-14s %5s %7s %8s %6s %5s %8s %7s %8s %9s %8s %8s\n", "goal", "dist", "visits",
+              "rho", "steps", "short", "planning", "bleed", "pol-acc", "learned", "exact",
+              "optimal");
   for (const GoalDiagnosis& g : r.goals) {
     std::string name;
-    for (double v : model.observations[g.goal]) name += (name.empty() ? "(" : ",") + std::to_string(static_cast<long long>(v));
+    for (double v : model.observations[g.goal])
+      name += (name.empty() ? "(" : ",") + std::to_string(static_cast<long long>(v));
     name += ")";
     std::printf("%-14s %5d %7zu %8.5f %6d %5s %8s %7.3f %8.3f %9.4f %8.4f %8.4f\n", name.c_str(),
-                g.distance, visits[g.goal], g.rho, g.steps, g.shortest ? "yes" : "no", g.planning_shortest ? "yes" : "no",
-                g.bleed, g.policy_accuracy, g.start_learned, g.start_exact, g.start_optimal);
+                g.distance, visits[g.goal], g.rho, g.steps, g.shortest ? "yes" : "no",
+                g.planning_shortest ? "yes" : "no", g.bleed, g.policy_accuracy, g.start_learned,
+                g.start_exact, g.start_optimal);
   }
-  std::printf("\nper shortest distance (means over (state, goal) pairs; measures at the optimal action):\n");
+  std::printf(
+      "\nper shortest distance (means over (state, goal) pairs; measures at the optimal "
+      "action):\n");
   std::printf("%5s %6s %8s %9s %9s %9s %9s %9s %10s %10s\n", "dist", "pairs", "pol-acc", "optimal",
               "learned", "other-z", "exact", "opt-gap", "rms-exact", "rms-opt");
   for (const DistanceDiagnosis& d : r.by_distance) {
@@ -94,17 +101,26 @@ void print_first_mistakes(const FbAgent& agent, const TabularModel& environment,
       int action = 0;
       agent.greedy_actions(model.observations[s].data(), z.data(), 1, &action);
       double best = 0;
-      for (std::size_t a = 0; a < A; ++a) best = std::max(best, star(static_cast<Eigen::Index>(s * A + a), static_cast<Eigen::Index>(g.goal)));
-      if (star(static_cast<Eigen::Index>(s * A + action), static_cast<Eigen::Index>(g.goal)) < best - 1e-9) {
-        if (!header) std::printf("\nfirst mistake on the greedy path of each goal missed (learned / optimal measure per action):\n");
+      for (std::size_t a = 0; a < A; ++a)
+        best = std::max(
+            best, star(static_cast<Eigen::Index>(s * A + a), static_cast<Eigen::Index>(g.goal)));
+      if (star(static_cast<Eigen::Index>(s * A + action), static_cast<Eigen::Index>(g.goal)) <
+          best - 1e-9) {
+        if (!header)
+          std::printf(
+              "\nfirst mistake on the greedy path of each goal missed (learned / optimal measure "
+              "per action):\n");
         header = true;
         agent.forward_measure(model.observations[s].data(), z.data(), 1, f.data());
         std::printf("goal (%g,%g) at (%g,%g), step %zu, took %d:", model.observations[g.goal][0],
-                    model.observations[g.goal][1], model.observations[s][0], model.observations[s][1], step, action);
+                    model.observations[g.goal][1], model.observations[s][0],
+                    model.observations[s][1], step, action);
         for (std::size_t a = 0; a < A; ++a) {
           double m = 0;
           for (std::size_t c = 0; c < d; ++c) m += f[c * A + a] * goal_b[c];
-          std::printf("  a%zu %.3f/%.3f", a, m * rho[g.goal], star(static_cast<Eigen::Index>(s * A + a), static_cast<Eigen::Index>(g.goal)));
+          std::printf(
+              "  a%zu %.3f/%.3f", a, m * rho[g.goal],
+              star(static_cast<Eigen::Index>(s * A + a), static_cast<Eigen::Index>(g.goal)));
         }
         std::printf("\n");
         break;
@@ -138,36 +154,50 @@ int main(int argc, char** argv) {
       const std::string arg = argv[i];
       const auto eq = arg.find('=');
       const std::string key = arg.substr(0, eq), value = arg.substr(eq + 1);
-      if (key == "z_dim") arch.z_dim = std::stoul(value);
-      else if (key == "f_hidden") arch.f_hidden = std::stoul(value);
-      else if (key == "b_hidden") arch.b_hidden = std::stoul(value);
-      else if (key == "dataset") uniform = value == "uniform";
-      else if (key == "repeats") repeats = std::stoi(value);
-      else if (key == "threads") threads = std::stoi(value);
-      else if (key == "every") every = std::stoull(value);
-      else if (key == "goals") all_goals = value == "all";
-      else if (key == "agent") checkpoint = value;
+      if (key == "z_dim")
+        arch.z_dim = std::stoul(value);
+      else if (key == "f_hidden")
+        arch.f_hidden = std::stoul(value);
+      else if (key == "b_hidden")
+        arch.b_hidden = std::stoul(value);
+      else if (key == "dataset")
+        uniform = value == "uniform";
+      else if (key == "repeats")
+        repeats = std::stoi(value);
+      else if (key == "threads")
+        threads = std::stoi(value);
+      else if (key == "every")
+        every = std::stoull(value);
+      else if (key == "goals")
+        all_goals = value == "all";
+      else if (key == "agent")
+        checkpoint = value;
       else if (key == "variant") {
         // at: the [AT] network variant (no LayerNorm, unnormalised B, one F head).
         const bool ca = value != "at";
         arch.layer_norm = arch.normalize_b = arch.twin_heads = ca;
-      }
-      else if (key == "encoding") {
-        arch.encoding = value == "raw" ? ObsEncoding::raw
+      } else if (key == "encoding") {
+        arch.encoding = value == "raw"      ? ObsEncoding::raw
                         : value == "scaled" ? ObsEncoding::scaled
                                             : ObsEncoding::one_hot;
-      } else set_hyperparameter(hp, key, std::stod(value));
+      } else
+        set_hyperparameter(hp, key, std::stod(value));
     }
     std::vector<std::size_t> goals;
     for (std::size_t s = 0; s < model.num_states(); ++s) {
       if ((all_goals && s != model.start) || model.terminal[s]) goals.push_back(s);
     }
-    std::printf("%s: %zu states (%zu terminal), %zu goals\n", env_id.c_str(), model.num_states(),
-                [&] { std::size_t t = 0; for (auto x : model.terminal) t += x; return t; }(),
-                goals.size());
-    std::unique_ptr<FbAgent> owned = checkpoint.empty()
-                                         ? std::make_unique<FbAgent>(arch, hp, env->spec().reward_dim)
-                                         : load_agent(checkpoint);
+    std::printf(
+        "%s: %zu states (%zu terminal), %zu goals\n", env_id.c_str(), model.num_states(),
+        [&] {
+          std::size_t t = 0;
+          for (auto x : model.terminal) t += x;
+          return t;
+        }(),
+        goals.size());
+    std::unique_ptr<FbAgent> owned =
+        checkpoint.empty() ? std::make_unique<FbAgent>(arch, hp, env->spec().reward_dim)
+                           : load_agent(checkpoint);
     FbAgent& agent = *owned;
     agent.set_threads(threads);
     const auto start = std::chrono::steady_clock::now();
@@ -181,8 +211,8 @@ int main(int argc, char** argv) {
     };
     const ProgressFn progress = [&](const TrainProgress& p) {
       summarise(uniform ? "updates" : "steps", p.chunk_done);
-      std::printf("          loss: offdiag %.4g diag %.4g q %.4g ortho_err %.3f\n", p.loss.fb_offdiag,
-                  p.loss.fb_diag, p.loss.q_loss, p.loss.ortho_error);
+      std::printf("          loss: offdiag %.4g diag %.4g q %.4g ortho_err %.3f\n",
+                  p.loss.fb_offdiag, p.loss.fb_diag, p.loss.q_loss, p.loss.ortho_error);
       return true;
     };
     if (!checkpoint.empty()) {
@@ -208,20 +238,25 @@ int main(int argc, char** argv) {
     }
     const GroundTruthReport r =
         diagnose_goal_latents(agent, model, goals, replay_state_distribution(agent, model));
-    std::printf("\n%s: %llu %s, %llu updates in %.1f s\n", env_id.c_str(), (unsigned long long)steps,
-                uniform ? "offline updates" : "env steps", (unsigned long long)agent.updates(), seconds());
+    std::printf("\n%s: %llu %s, %llu updates in %.1f s\n", env_id.c_str(),
+                (unsigned long long)steps, uniform ? "offline updates" : "env steps",
+                (unsigned long long)agent.updates(), seconds());
     print_report(r, model, agent);
     print_first_mistakes(agent, model, r, replay_state_distribution(agent, model));
-    std::printf("\ngoals reached by their shortest path: %zu/%zu (exact planning on the implied "
-                "reward: %zu/%zu)\n", r.shortest, r.goals.size(), r.planning_shortest, r.goals.size());
+    std::printf(
+        "\ngoals reached by their shortest path: %zu/%zu (exact planning on the implied "
+        "reward: %zu/%zu)\n",
+        r.shortest, r.goals.size(), r.planning_shortest, r.goals.size());
     // The untrained-network control: the same architecture and seed, no training.
     const FbAgent control(agent.architecture(), agent.hyperparameters(), env->spec().reward_dim);
     const GroundTruthReport c =
         diagnose_goal_latents(control, model, goals, replay_state_distribution(control, model));
     double accuracy = 0;
-    for (const GoalDiagnosis& g : c.goals) accuracy += g.policy_accuracy / static_cast<double>(c.goals.size());
-    std::printf("untrained control (same architecture and seed): %zu/%zu goals, policy optimal %.3f\n",
-                c.shortest, c.goals.size(), accuracy);
+    for (const GoalDiagnosis& g : c.goals)
+      accuracy += g.policy_accuracy / static_cast<double>(c.goals.size());
+    std::printf(
+        "untrained control (same architecture and seed): %zu/%zu goals, policy optimal %.3f\n",
+        c.shortest, c.goals.size(), accuracy);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

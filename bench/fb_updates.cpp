@@ -171,18 +171,23 @@ double time_updates(FbAgent& agent, int threads, double seconds, std::uint64_t m
 // given) and hyperparameter names.
 void apply_overrides(const Options& opt, FbArchitecture* arch, FbHyperparameters& hp) {
   for (const auto& [key, value] : opt.values) {
-    static const char* ours[] = {"peak1", "peak2", "only", "seconds", "reps", "min_updates", "fill",
-                                 "threads", "loop_threads", "loop_steps", "loop_reps"};
+    static const char* ours[] = {"peak1",        "peak2",       "only",     "seconds",
+                                 "reps",         "min_updates", "fill",     "threads",
+                                 "loop_threads", "loop_steps",  "loop_reps"};
     if (std::find_if(std::begin(ours), std::end(ours), [&](const char* k) { return key == k; }) !=
         std::end(ours)) {
       continue;
     }
     const bool arch_key = key == "z_dim" || key == "f_hidden" || key == "b_hidden";
     if (arch_key && arch == nullptr) continue;
-    if (key == "z_dim") arch->z_dim = std::stoul(value);
-    else if (key == "f_hidden") arch->f_hidden = std::stoul(value);
-    else if (key == "b_hidden") arch->b_hidden = std::stoul(value);
-    else set_hyperparameter(hp, key, std::stod(value));
+    if (key == "z_dim")
+      arch->z_dim = std::stoul(value);
+    else if (key == "f_hidden")
+      arch->f_hidden = std::stoul(value);
+    else if (key == "b_hidden")
+      arch->b_hidden = std::stoul(value);
+    else
+      set_hyperparameter(hp, key, std::stod(value));
   }
 }
 
@@ -199,21 +204,25 @@ void run_updates(const Shape& shape, const Options& opt, double peak1, double pe
   hp.random_steps = fill + 1;  // a random-policy collection: no update during the fill
   FbAgent agent(arch, hp, env->spec().reward_dim);
   const std::size_t in = agent.encoder().output_dim();
-  const FlopCount flops = count_flops(in, arch.num_actions, shape, hp.mix_ratio, hp.target_reduction);
-  std::printf("\n== (%s) one-hot %zu inputs, %zu actions, F hidden %zu, B hidden %zu, d %zu, batch %zu ==\n",
-              shape.name, in, arch.num_actions, shape.f_hidden, shape.b_hidden, shape.z_dim,
-              shape.batch);
-  std::printf("parameters: F trunk %zu, heads 2 x %zu, B %zu\n", agent.online().f_trunk.num_parameters(),
-              agent.online().f_heads[0].num_parameters(), agent.online().b.num_parameters());
-  std::printf("FLOP per update: online fwd+bwd %.3f G, target fwd %.3f G, z mixing %.3f G, NxN %.3f G"
-              " = total %.3f GFLOP (executed, without the first layers' unused input gradient: %.3f)\n",
-              flops.online / 1e9, flops.target / 1e9, flops.mixing / 1e9, flops.nxn / 1e9,
-              flops.total / 1e9, flops.executed / 1e9);
+  const FlopCount flops =
+      count_flops(in, arch.num_actions, shape, hp.mix_ratio, hp.target_reduction);
+  std::printf(
+      "\n== (%s) one-hot %zu inputs, %zu actions, F hidden %zu, B hidden %zu, d %zu, batch %zu "
+      "==\n",
+      shape.name, in, arch.num_actions, shape.f_hidden, shape.b_hidden, shape.z_dim, shape.batch);
+  std::printf("parameters: F trunk %zu, heads 2 x %zu, B %zu\n",
+              agent.online().f_trunk.num_parameters(), agent.online().f_heads[0].num_parameters(),
+              agent.online().b.num_parameters());
+  std::printf(
+      "FLOP per update: online fwd+bwd %.3f G, target fwd %.3f G, z mixing %.3f G, NxN %.3f G"
+      " = total %.3f GFLOP (executed, without the first layers' unused input gradient: %.3f)\n",
+      flops.online / 1e9, flops.target / 1e9, flops.mixing / 1e9, flops.nxn / 1e9,
+      flops.total / 1e9, flops.executed / 1e9);
   std::fflush(stdout);
   const auto fill_start = Clock::now();
   agent.train_online(*env, fill, nullptr, 0);
-  std::printf("filled the buffer with %zu random-policy transitions in %.2f s\n", agent.buffer().size(),
-              since(fill_start));
+  std::printf("filled the buffer with %zu random-policy transitions in %.2f s\n",
+              agent.buffer().size(), since(fill_start));
   const double seconds = opt.num("seconds", 5);
   const int reps = static_cast<int>(opt.num("reps", 3));
   const auto min_updates = static_cast<std::uint64_t>(opt.num("min_updates", 20));
@@ -222,7 +231,8 @@ void run_updates(const Shape& shape, const Options& opt, double peak1, double pe
   std::vector<int> thread_counts;
   {
     const std::string list = opt.get("threads", "1,2") + ",";
-    for (std::size_t begin = 0, end; (end = list.find(',', begin)) != std::string::npos; begin = end + 1) {
+    for (std::size_t begin = 0, end; (end = list.find(',', begin)) != std::string::npos;
+         begin = end + 1) {
       if (end > begin) thread_counts.push_back(std::atoi(list.substr(begin, end - begin).c_str()));
     }
   }
@@ -230,20 +240,22 @@ void run_updates(const Shape& shape, const Options& opt, double peak1, double pe
     std::vector<double> rates;
     for (int r = 0; r < reps; ++r) {
       rates.push_back(time_updates(agent, threads, seconds, min_updates));
-      std::printf("  rep %d, %d thread%s: %.2f updates/s\n", r + 1, threads, threads == 1 ? "" : "s",
-                  rates.back());
+      std::printf("  rep %d, %d thread%s: %.2f updates/s\n", r + 1, threads,
+                  threads == 1 ? "" : "s", rates.back());
       std::fflush(stdout);
     }
     const double ups = median(rates);
     const double gflops = ups * flops.total / 1e9;
     const double peak = threads == 1 ? peak1 : peak2;
-    std::printf("(%s) %d thread%s: %.2f updates/s (median of %d), %.1f GFLOP/s = %.0f%% of the "
-                "%d-thread sgemm peak (%.1f), %.0f%% of the 2-thread peak (%.1f)\n",
-                shape.name, threads, threads == 1 ? " " : "s", ups, reps, gflops, 100 * gflops / peak,
-                threads == 1 ? 1 : 2, peak, 100 * gflops / peak2, peak2);
-    std::printf("RESULT impl=libmofb part=%s threads=%d updates_per_s=%.4f gflop_per_update=%.4f "
-                "gflops=%.2f peak_same_threads=%.2f peak_2threads=%.2f\n",
-                shape.name, threads, ups, flops.total / 1e9, gflops, peak, peak2);
+    std::printf(
+        "(%s) %d thread%s: %.2f updates/s (median of %d), %.1f GFLOP/s = %.0f%% of the "
+        "%d-thread sgemm peak (%.1f), %.0f%% of the 2-thread peak (%.1f)\n",
+        shape.name, threads, threads == 1 ? " " : "s", ups, reps, gflops, 100 * gflops / peak,
+        threads == 1 ? 1 : 2, peak, 100 * gflops / peak2, peak2);
+    std::printf(
+        "RESULT impl=libmofb part=%s threads=%d updates_per_s=%.4f gflop_per_update=%.4f "
+        "gflops=%.2f peak_same_threads=%.2f peak_2threads=%.2f\n",
+        shape.name, threads, ups, flops.total / 1e9, gflops, peak, peak2);
     std::fflush(stdout);
   }
 }
@@ -255,11 +267,13 @@ void run_loop(const Options& opt) {
   apply_overrides(opt, &arch, hp);
   FbAgent agent(arch, hp, env->spec().reward_dim);
   agent.set_threads(static_cast<int>(opt.num("loop_threads", 2)));
-  std::printf("\n== whole loop (%d threads): train_online on dst-convex, d %zu, F hidden %zu, B hidden %zu, batch %zu, "
-              "1 update per %llu steps, %llu random steps first, epsilon %.2g, z every %llu steps ==\n",
-              agent.threads(), arch.z_dim, arch.f_hidden, arch.b_hidden, hp.batch_size,
-              (unsigned long long)hp.update_every, (unsigned long long)hp.random_steps, hp.epsilon,
-              (unsigned long long)hp.z_resample_every);
+  std::printf(
+      "\n== whole loop (%d threads): train_online on dst-convex, d %zu, F hidden %zu, B hidden "
+      "%zu, batch %zu, "
+      "1 update per %llu steps, %llu random steps first, epsilon %.2g, z every %llu steps ==\n",
+      agent.threads(), arch.z_dim, arch.f_hidden, arch.b_hidden, hp.batch_size,
+      (unsigned long long)hp.update_every, (unsigned long long)hp.random_steps, hp.epsilon,
+      (unsigned long long)hp.z_resample_every);
   const auto warm_start = Clock::now();
   agent.train_online(*env, hp.random_steps, nullptr, 0);
   const double warm_seconds = since(warm_start);
@@ -277,20 +291,22 @@ void run_loop(const Options& opt) {
     learn_seconds += s;
     rates.push_back(steps / s);
     std::printf("  rep %d: %llu steps, %llu updates in %.2f s = %.1f env steps/s\n", r + 1,
-                (unsigned long long)steps, (unsigned long long)(agent.updates() - updates_before), s,
-                rates.back());
+                (unsigned long long)steps, (unsigned long long)(agent.updates() - updates_before),
+                s, rates.back());
     std::fflush(stdout);
   }
   const double sps = median(rates);
   const double total_steps = static_cast<double>(hp.random_steps + steps * reps);
-  std::printf("whole loop, learning phase: %.1f env steps/s (median of %d x %llu steps); including the "
-              "warm-up: %.1f env steps/s over %.0f steps\n",
-              sps, reps, (unsigned long long)steps, total_steps / (warm_seconds + learn_seconds),
-              total_steps);
-  std::printf("RESULT impl=libmofb part=loop env_steps_per_s=%.2f with_warmup_env_steps_per_s=%.2f "
-              "z_dim=%zu f_hidden=%zu b_hidden=%zu batch=%zu\n",
-              sps, total_steps / (warm_seconds + learn_seconds), arch.z_dim, arch.f_hidden,
-              arch.b_hidden, hp.batch_size);
+  std::printf(
+      "whole loop, learning phase: %.1f env steps/s (median of %d x %llu steps); including the "
+      "warm-up: %.1f env steps/s over %.0f steps\n",
+      sps, reps, (unsigned long long)steps, total_steps / (warm_seconds + learn_seconds),
+      total_steps);
+  std::printf(
+      "RESULT impl=libmofb part=loop env_steps_per_s=%.2f with_warmup_env_steps_per_s=%.2f "
+      "z_dim=%zu f_hidden=%zu b_hidden=%zu batch=%zu\n",
+      sps, total_steps / (warm_seconds + learn_seconds), arch.z_dim, arch.f_hidden, arch.b_hidden,
+      hp.batch_size);
 }
 
 }  // namespace
@@ -308,14 +324,17 @@ int main(int argc, char** argv) {
   }
   try {
     const std::string only = "," + opt.get("only", "a,b,loop") + ",";
-    const bool want_updates = only.find(",a,") != std::string::npos || only.find(",b,") != std::string::npos;
+    const bool want_updates =
+        only.find(",a,") != std::string::npos || only.find(",b,") != std::string::npos;
     double peak1 = opt.num("peak1", 0), peak2 = opt.num("peak2", 0);
-    std::printf("OpenBLAS core %s, default threads %d\n", openblas_get_corename(), openblas_get_num_threads());
+    std::printf("OpenBLAS core %s, default threads %d\n", openblas_get_corename(),
+                openblas_get_num_threads());
     if (want_updates && (peak1 <= 0 || peak2 <= 0)) {
       peak1 = quick_peak(1);
       peak2 = quick_peak(2);
-      std::printf("sgemm peak measured here (1024^2, 2048^2): %.1f GFLOP/s (1 thread), %.1f (2 threads)\n",
-                  peak1, peak2);
+      std::printf(
+          "sgemm peak measured here (1024^2, 2048^2): %.1f GFLOP/s (1 thread), %.1f (2 threads)\n",
+          peak1, peak2);
     } else if (want_updates) {
       std::printf("sgemm peak given: %.1f GFLOP/s (1 thread), %.1f (2 threads)\n", peak1, peak2);
     }

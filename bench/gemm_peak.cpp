@@ -69,8 +69,9 @@ int main(int argc, char** argv) {
   const int previous = openblas_get_num_threads();
   std::printf("OpenBLAS: %s (core %s), default threads %d\n", openblas_get_config(),
               openblas_get_corename(), previous);
-  std::printf("sgemm through Eigen (EIGEN_USE_BLAS), GFLOP/s, median / best of %d batches of >= %.2f s\n",
-              batches, seconds);
+  std::printf(
+      "sgemm through Eigen (EIGEN_USE_BLAS), GFLOP/s, median / best of %d batches of >= %.2f s\n",
+      batches, seconds);
   std::printf("%6s %20s %20s\n", "n", "1 thread", "2 threads");
   double peak[3] = {0, 0, 0};
   int peak_size[3] = {0, 0, 0};
@@ -90,7 +91,8 @@ int main(int argc, char** argv) {
   }
   openblas_set_num_threads(previous);
   for (int threads = 1; threads <= 2; ++threads) {
-    std::printf("peak threads=%d gflops=%.1f size=%d\n", threads, peak[threads], peak_size[threads]);
+    std::printf("peak threads=%d gflops=%.1f size=%d\n", threads, peak[threads],
+                peak_size[threads]);
   }
   return 0;
 }

@@ -13,8 +13,9 @@
 //     from resets and random steps, Gaussian latents): evaluations/s, GFLOP/s (2 x the
 //     multiply-adds of F's trunk, both heads and Q = F z per pair), share of the peak.
 // (2) rollouts: RolloutEngine::evaluate of `candidates` Gaussian latents at chunk sizes
-//     16 ... 512 and the library's own choice (chunk_size_for) on `threads` threads: env steps/s, forward evaluations/s per core (one per
-//     env step), wall time. The last lines are machine-readable RESULT lines.
+//     16 ... 512 and the library's own choice (chunk_size_for) on `threads` threads: env steps/s,
+//     forward evaluations/s per core (one per env step), wall time. The last lines are
+//     machine-readable RESULT lines.
 #include <Eigen/Core>
 #include <algorithm>
 #include <chrono>
@@ -27,10 +28,10 @@
 #include "core/env/registry.h"
 #include "core/extract/candidates.h"
 #include "core/extract/job.h"
-#include "core/pareto/weights.h"
 #include "core/extract/rollouts.h"
 #include "core/fb/checkpoint.h"
 #include "core/fb/fb_agent.h"
+#include "core/pareto/weights.h"
 #include "core/util/random.h"
 
 using namespace mofb::core;
@@ -45,7 +46,8 @@ double now() {
 // and Q(s, a, z) = F(s, a, z)^T z for every action.
 double forward_macs(const FbAgent& agent) {
   const FbArchitecture& a = agent.architecture();
-  const double x = static_cast<double>(agent.encoder().output_dim()), d = static_cast<double>(a.z_dim);
+  const double x = static_cast<double>(agent.encoder().output_dim()),
+               d = static_cast<double>(a.z_dim);
   const double h = static_cast<double>(a.f_hidden), actions = static_cast<double>(a.num_actions);
   const double trunk = (x + d) * h + 2 * h * h;
   const double head = h * h + h * d * actions;
@@ -78,7 +80,8 @@ int main(int argc, char** argv) {
     const std::string arg = argv[i];
     const auto eq = arg.find('=');
     if (eq == std::string::npos || !args.count(arg.substr(0, eq))) {
-      std::fprintf(stderr, "unknown argument '%s' (see the header of bench/rollouts.cpp)\n", arg.c_str());
+      std::fprintf(stderr, "unknown argument '%s' (see the header of bench/rollouts.cpp)\n",
+                   arg.c_str());
       return 2;
     }
     args[arg.substr(0, eq)] = arg.substr(eq + 1);
@@ -103,10 +106,11 @@ int main(int argc, char** argv) {
     if (peak <= 0) peak = measure_sgemm_peak(seconds);
     const double macs = forward_macs(*agent);
     const std::size_t d = agent->z_dim(), obs_dim = env->spec().obs_dim;
-    std::printf("env %s, d %zu, F hidden %zu, encoded input %zu, %zu actions: %.0f multiply-adds per "
-                "(s, z) evaluation; sgemm peak (1 thread) %.1f GFLOP/s\n",
-                args["env"].c_str(), d, agent->architecture().f_hidden, agent->encoder().output_dim(),
-                agent->architecture().num_actions, macs, peak);
+    std::printf(
+        "env %s, d %zu, F hidden %zu, encoded input %zu, %zu actions: %.0f multiply-adds per "
+        "(s, z) evaluation; sgemm peak (1 thread) %.1f GFLOP/s\n",
+        args["env"].c_str(), d, agent->architecture().f_hidden, agent->encoder().output_dim(),
+        agent->architecture().num_actions, macs, peak);
 
     // (1) The batched forward alone.
     const std::size_t max_batch = 1024;
@@ -116,8 +120,8 @@ int main(int argc, char** argv) {
       env->reset(i, obs.data() + i * obs_dim);
       for (std::size_t t = 0; t < i % 8; ++t) {
         std::vector<double> next(obs_dim);
-        const StepOutcome o = env->step(static_cast<int>(stream.below(env->spec().num_actions)), next.data(),
-                                        reward.data());
+        const StepOutcome o = env->step(static_cast<int>(stream.below(env->spec().num_actions)),
+                                        next.data(), reward.data());
         if (o.terminated || o.truncated) break;
         std::copy(next.begin(), next.end(), obs.begin() + static_cast<std::ptrdiff_t>(i * obs_dim));
       }
@@ -125,8 +129,8 @@ int main(int argc, char** argv) {
     const std::vector<double> z = gaussian_latents(max_batch, d, 7);
     std::vector<int> actions(max_batch);
     FbAgent::QueryWorkspace work;
-    std::printf("\n(1) batched forward, 1 thread\n%8s %16s %10s %8s\n", "batch", "evaluations/s", "GFLOP/s",
-                "of peak");
+    std::printf("\n(1) batched forward, 1 thread\n%8s %16s %10s %8s\n", "batch", "evaluations/s",
+                "GFLOP/s", "of peak");
     for (std::size_t batch : {16, 32, 64, 128, 256, 512, 1024}) {
       agent->greedy_actions(obs.data(), z.data(), batch, actions.data(), work);  // warm up
       double best = 0;
@@ -141,8 +145,8 @@ int main(int argc, char** argv) {
       }
       const double gflops = best * 2 * macs / 1e9;
       std::printf("%8zu %16.0f %10.1f %7.0f%%\n", batch, best, gflops, 100 * gflops / peak);
-      std::printf("RESULT forward batch=%zu evals_per_s=%.0f gflops=%.2f share_of_peak=%.3f\n", batch, best,
-                  gflops, gflops / peak);
+      std::printf("RESULT forward batch=%zu evals_per_s=%.0f gflops=%.2f share_of_peak=%.3f\n",
+                  batch, best, gflops, gflops / peak);
     }
 
     // (2) Whole rollouts.
@@ -151,9 +155,10 @@ int main(int argc, char** argv) {
     RolloutSpec spec;
     spec.horizon = env->spec().max_steps != 0 ? env->spec().max_steps : 1000;
     spec.gamma = 0.99;
-    std::printf("\n(2) rollouts of %zu candidates, horizon %llu, %d thread%s\n%8s %12s %14s %18s %10s\n", count,
-                static_cast<unsigned long long>(spec.horizon), threads, threads == 1 ? "" : "s", "chunk",
-                "env steps", "env steps/s", "evaluations/s/core", "seconds");
+    std::printf(
+        "\n(2) rollouts of %zu candidates, horizon %llu, %d thread%s\n%8s %12s %14s %18s %10s\n",
+        count, static_cast<unsigned long long>(spec.horizon), threads, threads == 1 ? "" : "s",
+        "chunk", "env steps", "env steps/s", "evaluations/s/core", "seconds");
     for (std::size_t chunk : {16, 32, 64, 128, 256, 512, 0}) {  // 0: the library's choice
       const RolloutEngine engine(*agent, *env, threads, nullptr, chunk);
       double best = 1e30;
@@ -164,15 +169,18 @@ int main(int argc, char** argv) {
         best = std::min(best, now() - start);
       }
       const double rate = static_cast<double>(steps) / best;
-      const std::string label = chunk != 0 ? std::to_string(chunk) : "auto " + std::to_string(chunk_size_for(count));
-      std::printf("%8s %12llu %14.0f %18.0f %10.3f\n", label.c_str(), static_cast<unsigned long long>(steps),
-                  rate, rate / threads, best);
-      std::printf("RESULT rollouts chunk=%zu threads=%d env_steps=%llu env_steps_per_s=%.0f seconds=%.4f\n",
-                  chunk, threads, static_cast<unsigned long long>(steps), rate, best);
+      const std::string label =
+          chunk != 0 ? std::to_string(chunk) : "auto " + std::to_string(chunk_size_for(count));
+      std::printf("%8s %12llu %14.0f %18.0f %10.3f\n", label.c_str(),
+                  static_cast<unsigned long long>(steps), rate, rate / threads, best);
+      std::printf(
+          "RESULT rollouts chunk=%zu threads=%d env_steps=%llu env_steps_per_s=%.0f seconds=%.4f\n",
+          chunk, threads, static_cast<unsigned long long>(steps), rate, best);
     }
 
     // (3) Re-weighting from the cache.
-    std::printf("\n(3) re-weighting from the cache, %d thread%s\n", threads, threads == 1 ? "" : "s");
+    std::printf("\n(3) re-weighting from the cache, %d thread%s\n", threads,
+                threads == 1 ? "" : "s");
     for (const bool adaptive : {false, true}) {
       ExtractionConfig config;
       config.threads = threads;
@@ -199,10 +207,10 @@ int main(int argc, char** argv) {
       }
       std::sort(ms.begin(), ms.end());
       const char* name = adaptive ? "adaptive" : "pool+16384";
-      std::printf("  %-12s %6zu candidates: 121 weights re-selected in %.2f ms (median of 9)\n", name,
+      std::printf("  %-12s %6zu candidates: 121 weights re-selected in %.2f ms (median of 9)\n",
+                  name, job.num_candidates(), ms[4]);
+      std::printf("RESULT reweight strategy=%s candidates=%zu weights=121 ms=%.3f\n", name,
                   job.num_candidates(), ms[4]);
-      std::printf("RESULT reweight strategy=%s candidates=%zu weights=121 ms=%.3f\n", name, job.num_candidates(),
-                  ms[4]);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "mofb_bench_rollouts: %s\n", e.what());

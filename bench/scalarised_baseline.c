@@ -21,12 +21,12 @@
 
 #include <mofb.h>
 
-#define CHECK(call)                                                                 \
-  do {                                                                              \
-    if ((call) != MOFB_OK) {                                                        \
-      fprintf(stderr, "%s: %s\n", #call, mofb_last_error());                        \
-      exit(1);                                                                      \
-    }                                                                               \
+#define CHECK(call)                                          \
+  do {                                                       \
+    if ((call) != MOFB_OK) {                                 \
+      fprintf(stderr, "%s: %s\n", #call, mofb_last_error()); \
+      exit(1);                                               \
+    }                                                        \
   } while (0)
 
 static double now(void) {
@@ -156,21 +156,24 @@ int main(int argc, char **argv) {
     int recovered = 0, p;
     for (k = 0; k < num_points; ++k) {
       for (p = 0; p < distinct; ++p) {
-        if (fabs(found[p][0] - front[2 * k]) <= 1e-4 && fabs(found[p][1] - front[2 * k + 1]) <= 1e-4) {
+        if (fabs(found[p][0] - front[2 * k]) <= 1e-4 &&
+            fabs(found[p][1] - front[2 * k + 1]) <= 1e-4) {
           ++recovered;
           break;
         }
       }
     }
-    printf("%s: %d weights, tabular Q-learning per weight (optimistic init, alpha %.2g, epsilon %.2g)\n",
-           id, num_weights, alpha, epsilon);
-    printf("converged to the optimal scalarised return: %d/%d weights (cap %ld steps each)\n", converged,
-           num_weights, cap);
+    printf(
+        "%s: %d weights, tabular Q-learning per weight (optimistic init, alpha %.2g, epsilon "
+        "%.2g)\n",
+        id, num_weights, alpha, epsilon);
+    printf("converged to the optimal scalarised return: %d/%d weights (cap %ld steps each)\n",
+           converged, num_weights, cap);
     printf("env steps: %ld in total, %.0f per weight; wall time %.2f s\n", total_steps,
            (double)total_steps / num_weights, seconds);
     printf("Pareto points found by the %d policies: %d/%zu\n", num_weights, recovered, num_points);
-    printf("RESULT env=%s weights=%d env_steps=%ld seconds=%.3f converged=%d recovered=%d of=%zu\n", id,
-           num_weights, total_steps, seconds, converged, recovered, num_points);
+    printf("RESULT env=%s weights=%d env_steps=%ld seconds=%.3f converged=%d recovered=%d of=%zu\n",
+           id, num_weights, total_steps, seconds, converged, recovered, num_points);
   }
   free(front);
   free(weights);

@@ -48,12 +48,11 @@ inline bool same_length(size_t a_len, const char* a, size_t b_len, const char* b
 // Calls a distance indicator of (front, reference) with row counts derived from lengths.
 template <typename Indicator>
 mofb_status front_against_reference(Indicator indicator, double* out, const double* front,
-                                    size_t front_len, const double* reference,
-                                    size_t reference_len, size_t dim);
+                                    size_t front_len, const double* reference, size_t reference_len,
+                                    size_t dim);
 
 }  // namespace mofb_bind
 #endif /* SWIG */
-
 
 /* --- Pareto toolkit: point sets as (values, values_len, dim) ------------------------------- */
 
@@ -65,8 +64,7 @@ mofb_status mofb_bind::front_against_reference(Indicator indicator, double* out,
                                                size_t dim) {
   mofb_clear_error();
   size_t nf = 0, nr = 0;
-  if (!rows_of(&nf, front_len, dim, "front") ||
-      !rows_of(&nr, reference_len, dim, "reference")) {
+  if (!rows_of(&nf, front_len, dim, "front") || !rows_of(&nr, reference_len, dim, "reference")) {
     return MOFB_ERANGE;
   }
   return indicator(out, front, nf, reference, nr, dim);
@@ -91,8 +89,7 @@ inline mofb_status mofb_bind_pareto_hypervolume(double* out, const double* point
 }
 
 inline mofb_status mofb_bind_pareto_igd(double* out, const double* front, size_t front_len,
-                                        const double* reference, size_t reference_len,
-                                        size_t dim) {
+                                        const double* reference, size_t reference_len, size_t dim) {
   return mofb_bind::front_against_reference(mofb_pareto_igd, out, front, front_len, reference,
                                             reference_len, dim);
 }
@@ -100,8 +97,8 @@ inline mofb_status mofb_bind_pareto_igd(double* out, const double* front, size_t
 inline mofb_status mofb_bind_pareto_igd_plus(double* out, const double* front, size_t front_len,
                                              const double* reference, size_t reference_len,
                                              size_t dim) {
-  return mofb_bind::front_against_reference(mofb_pareto_igd_plus, out, front, front_len,
-                                            reference, reference_len, dim);
+  return mofb_bind::front_against_reference(mofb_pareto_igd_plus, out, front, front_len, reference,
+                                            reference_len, dim);
 }
 
 inline mofb_status mofb_bind_pareto_eum(double* out, const double* front, size_t front_len,
@@ -128,8 +125,8 @@ inline mofb_status mofb_bind_pareto_mul(double* out, const double* front, size_t
   return mofb_pareto_mul(out, front, nf, reference, nr, weights, nw, dim);
 }
 
-inline mofb_status mofb_bind_pareto_sparsity(double* out, const double* points,
-                                             size_t points_len, size_t dim) {
+inline mofb_status mofb_bind_pareto_sparsity(double* out, const double* points, size_t points_len,
+                                             size_t dim) {
   mofb_clear_error();
   size_t n = 0;
   if (!mofb_bind::rows_of(&n, points_len, dim, "points")) return MOFB_ERANGE;
@@ -191,8 +188,8 @@ inline mofb_status mofb_bind_agent_add_transitions(mofb_agent* agent, const doub
   if (!mofb_bind::same_length(actions_len, "actions", terminals_len, "terminals")) {
     return MOFB_ERANGE;
   }
-  return mofb_agent_add_transitions(agent, obs, obs_len, actions, next_obs, next_obs_len,
-                                    terminals, actions_len);
+  return mofb_agent_add_transitions(agent, obs, obs_len, actions, next_obs, next_obs_len, terminals,
+                                    actions_len);
 }
 
 /* mofb_job_start without callbacks: a binding runs its own callbacks only on threads its

@@ -18,13 +18,13 @@
 #ifndef MOFB_H
 #define MOFB_H
 
-#include "mofb/common.h"
-#include "mofb/version.h"
-#include "mofb/errors.h"
-#include "mofb/env.h"
-#include "mofb/pareto.h"
 #include "mofb/agent.h"
+#include "mofb/common.h"
+#include "mofb/env.h"
+#include "mofb/errors.h"
 #include "mofb/extract.h"
+#include "mofb/pareto.h"
 #include "mofb/sys/env_impl.h"
+#include "mofb/version.h"
 
 #endif /* MOFB_H */

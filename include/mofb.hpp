@@ -104,29 +104,27 @@ class span {
   constexpr span(T* data, std::size_t size) noexcept : data_(data), size_(size) {}
   template <std::size_t N>
   constexpr span(T (&array)[N]) noexcept : data_(array), size_(N) {}
-  template <class Container,
-            class = std::enable_if_t<std::is_convertible_v<
-                decltype(std::data(std::declval<Container&>())), T*>>>
+  template <class Container, class = std::enable_if_t<std::is_convertible_v<
+                                 decltype(std::data(std::declval<Container&>())), T*>>>
   constexpr span(Container& c) noexcept : data_(std::data(c)), size_(std::size(c)) {}
   /* Views of const elements also bind to temporaries and braced lists: valid for the call
    * they are passed to, like any temporary. */
   template <class Container, class U = T,
-            class = std::enable_if_t<std::is_const_v<U> &&
-                                     std::is_convertible_v<
-                                         decltype(std::data(std::declval<const Container&>())),
-                                         T*>>>
+            class = std::enable_if_t<
+                std::is_const_v<U> &&
+                std::is_convertible_v<decltype(std::data(std::declval<const Container&>())), T*>>>
   constexpr span(const Container& c) noexcept : data_(std::data(c)), size_(std::size(c)) {}
 #if defined(__GNUC__) && !defined(__clang__)
   // A span made from a braced list in a call's argument lives no longer than the list (the
   // full expression), which is what GCC's warning is about; storing one is the caller's bug.
-#  pragma GCC diagnostic push
-#  pragma GCC diagnostic ignored "-Winit-list-lifetime"
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Winit-list-lifetime"
 #endif
   template <class U = T, class = std::enable_if_t<std::is_const_v<U>>>
   constexpr span(std::initializer_list<value_type> list) noexcept
       : data_(list.begin()), size_(list.size()) {}
 #if defined(__GNUC__) && !defined(__clang__)
-#  pragma GCC diagnostic pop
+#pragma GCC diagnostic pop
 #endif
 
   constexpr T* data() const noexcept { return data_; }
@@ -212,9 +210,9 @@ struct EnvSpec {
   std::uint32_t obs_dim = 0;
   std::uint32_t num_actions = 0;
   std::uint32_t reward_dim = 0;
-  std::uint32_t max_steps = 0;                /* 0 = no step limit */
-  std::string name;                           /* empty for a user environment: "custom" */
-  std::vector<std::string> objective_names;   /* empty: "objective_0", ... */
+  std::uint32_t max_steps = 0;              /* 0 = no step limit */
+  std::string name;                         /* empty for a user environment: "custom" */
+  std::vector<std::string> objective_names; /* empty: "objective_0", ... */
 };
 
 /* The flags a step returns. */
@@ -264,12 +262,11 @@ struct CustomEnvCallbacks {
   static int reset(void* self, std::uint64_t seed, double* obs, std::size_t obs_len) {
     return guard([&] { static_cast<Impl*>(self)->reset(seed, span<double>(obs, obs_len)); });
   }
-  static int step(void* self, std::int32_t action, double* obs, std::size_t obs_len,
-                  double* reward, std::size_t reward_len, std::int32_t* terminated,
-                  std::int32_t* truncated) {
+  static int step(void* self, std::int32_t action, double* obs, std::size_t obs_len, double* reward,
+                  std::size_t reward_len, std::int32_t* terminated, std::int32_t* truncated) {
     return guard([&] {
-      const StepFlags flags = static_cast<Impl*>(self)->step(
-          action, span<double>(obs, obs_len), span<double>(reward, reward_len));
+      const StepFlags flags = static_cast<Impl*>(self)->step(action, span<double>(obs, obs_len),
+                                                             span<double>(reward, reward_len));
       *terminated = flags.terminated ? 1 : 0;
       *truncated = flags.truncated ? 1 : 0;
     });
@@ -320,8 +317,7 @@ class Env {
   static Env custom(const EnvSpec& spec, Impl impl) {
     using Callbacks = detail::CustomEnvCallbacks<Impl>;
     if (!spec.objective_names.empty() && spec.objective_names.size() != spec.reward_dim) {
-      throw Error(MOFB_ERANGE, "mofb::Env::custom: " +
-                                   std::to_string(spec.objective_names.size()) +
+      throw Error(MOFB_ERANGE, "mofb::Env::custom: " + std::to_string(spec.objective_names.size()) +
                                    " objective names for reward_dim " +
                                    std::to_string(spec.reward_dim));
     }
@@ -384,8 +380,7 @@ class Env {
     Bounds bounds;
     bounds.low.resize(spec().reward_dim);
     bounds.high.resize(bounds.low.size());
-    check(mofb_env_reward_bounds(bounds.low.data(), bounds.high.data(), bounds.low.size(),
-                                 get()));
+    check(mofb_env_reward_bounds(bounds.low.data(), bounds.high.data(), bounds.low.size(), get()));
     return bounds;
   }
 
@@ -515,9 +510,7 @@ class Agent {
     return info;
   }
 
-  void set_threads(std::uint32_t num_threads) {
-    check(mofb_agent_set_threads(get(), num_threads));
-  }
+  void set_threads(std::uint32_t num_threads) { check(mofb_agent_set_threads(get(), num_threads)); }
   double param(const std::string& name) const {
     double value = 0.0;
     check(mofb_agent_get_param(&value, get(), name.c_str()));
@@ -533,8 +526,8 @@ class Agent {
              const TrainProgressFn& progress = {}) {
     detail::TrainProgress state;
     state.fn = &progress;
-    state.finish(mofb_agent_train(get(), env.get(), env_steps, report_every, state.callback(),
-                                  &state));
+    state.finish(
+        mofb_agent_train(get(), env.get(), env_steps, report_every, state.callback(), &state));
   }
 
   /* Appends reward-free transitions: obs and next_obs hold actions.size() rows of obs_dim
@@ -542,13 +535,12 @@ class Agent {
   void add_transitions(span<const double> obs, span<const std::int32_t> actions,
                        span<const double> next_obs, span<const std::int32_t> terminals) {
     if (terminals.size() != actions.size()) {
-      throw Error(MOFB_ERANGE, "mofb::Agent::add_transitions: " +
-                                   std::to_string(actions.size()) + " actions but " +
-                                   std::to_string(terminals.size()) + " terminals");
+      throw Error(MOFB_ERANGE, "mofb::Agent::add_transitions: " + std::to_string(actions.size()) +
+                                   " actions but " + std::to_string(terminals.size()) +
+                                   " terminals");
     }
-    check(mofb_agent_add_transitions(get(), obs.data(), obs.size(), actions.data(),
-                                     next_obs.data(), next_obs.size(), terminals.data(),
-                                     actions.size()));
+    check(mofb_agent_add_transitions(get(), obs.data(), obs.size(), actions.data(), next_obs.data(),
+                                     next_obs.size(), terminals.data(), actions.size()));
   }
 
   void train_offline(std::uint64_t updates, std::uint64_t report_every = 0,
@@ -562,8 +554,7 @@ class Agent {
   std::vector<std::int32_t> act(span<const double> obs, span<const double> z,
                                 std::size_t count = 1) const {
     std::vector<std::int32_t> actions(count);
-    check(mofb_agent_act(actions.data(), count, get(), obs.data(), obs.size(), z.data(),
-                         z.size()));
+    check(mofb_agent_act(actions.data(), count, get(), obs.data(), obs.size(), z.data(), z.size()));
     return actions;
   }
 
@@ -571,8 +562,8 @@ class Agent {
   std::vector<double> q_values(span<const double> obs, span<const double> z,
                                std::size_t count = 1) const {
     std::vector<double> q(count * info().num_actions);
-    check(mofb_agent_q_values(q.data(), q.size(), get(), obs.data(), obs.size(), z.data(),
-                              z.size(), count));
+    check(mofb_agent_q_values(q.data(), q.size(), get(), obs.data(), obs.size(), z.data(), z.size(),
+                              count));
     return q;
   }
 
@@ -709,8 +700,7 @@ class Job {
    * computed and can run again. */
   void run(JobProgressFn progress = {}) {
     callbacks()->progress = std::move(progress);
-    callbacks()->finish(
-        mofb_job_run(get(), callbacks()->progress_callback(), callbacks()));
+    callbacks()->finish(mofb_job_run(get(), callbacks()->progress_callback(), callbacks()));
   }
   /* Runs on a background thread (progress and utility callbacks run there); wait() returns
    * its outcome. */
@@ -777,7 +767,8 @@ class Job {
 
  private:
   detail::JobCallbacks* callbacks() const {
-    if (!callbacks_) throw Error(MOFB_ESTATE, "mofb::Job: an empty job (default-constructed or moved from)");
+    if (!callbacks_)
+      throw Error(MOFB_ESTATE, "mofb::Job: an empty job (default-constructed or moved from)");
     return callbacks_.get();
   }
 
@@ -799,8 +790,8 @@ inline Points filter(const Points& points) {
 
 inline double hypervolume(const Points& points, span<const double> ref) {
   double out = 0.0;
-  check(mofb_pareto_hypervolume(&out, points.values.data(), points.size(), points.dim,
-                                ref.data(), ref.size()));
+  check(mofb_pareto_hypervolume(&out, points.values.data(), points.size(), points.dim, ref.data(),
+                                ref.size()));
   return out;
 }
 

@@ -16,6 +16,7 @@ packages=(
   debootstrap                              # their install test in a fresh root
   clang libclang-rt-14-dev libomp-14-dev   # sanitizer and libFuzzer builds (test-sanitizers.sh)
   llvm valgrind                            # llvm-symbolizer for sanitizer reports; memcheck
+  clang-format-14                          # the format check (scripts/check-format.sh)
 )
 
 missing=()

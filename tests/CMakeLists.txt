@@ -25,3 +25,6 @@ if(MOFB_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
 add_subdirectory(sanitizers)
+# Every C and C++ source formatted as .clang-format says (skipped without clang-format 14).
+add_test(NAME format_check COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(format_check PROPERTIES SKIP_RETURN_CODE 77)

@@ -75,9 +75,20 @@ static int run_episode(mofb_env *env, const char *label, int (*policy)(double ob
   return 0;
 }
 
-static int go_left(double obs, int t) { (void)obs; (void)t; return 0; }
-static int go_right(double obs, int t) { (void)obs; (void)t; return 1; }
-static int dither(double obs, int t) { (void)obs; return t % 2; }
+static int go_left(double obs, int t) {
+  (void)obs;
+  (void)t;
+  return 0;
+}
+static int go_right(double obs, int t) {
+  (void)obs;
+  (void)t;
+  return 1;
+}
+static int dither(double obs, int t) {
+  (void)obs;
+  return t % 2;
+}
 
 int main(void) {
   static const char *const names[3] = {"fish", "wood", "fuel"};
@@ -108,15 +119,15 @@ int main(void) {
     mofb_env_destroy(env);
     return 1;
   }
-  printf("libmofb %s: environment '%s', obs_dim %u, %u actions, %u objectives (%s, %s, %s), "
-         "max %u steps\n",
-         mofb_version_string(), reported.name, reported.obs_dim, reported.num_actions,
-         reported.reward_dim, reported.objective_names[0], reported.objective_names[1],
-         reported.objective_names[2], reported.max_steps);
+  printf(
+      "libmofb %s: environment '%s', obs_dim %u, %u actions, %u objectives (%s, %s, %s), "
+      "max %u steps\n",
+      mofb_version_string(), reported.name, reported.obs_dim, reported.num_actions,
+      reported.reward_dim, reported.objective_names[0], reported.objective_names[1],
+      reported.objective_names[2], reported.max_steps);
 
   if (run_episode(env, "always-left", go_left) != 0 ||
-      run_episode(env, "always-right", go_right) != 0 ||
-      run_episode(env, "dither", dither) != 0) {
+      run_episode(env, "always-right", go_right) != 0 || run_episode(env, "dither", dither) != 0) {
     fprintf(stderr, "episode failed: %s\n", mofb_last_error());
     mofb_env_destroy(env);
     return 1;

@@ -29,7 +29,7 @@ typedef struct shaft {
 
 static int shaft_reset(void *user_data, uint64_t seed, double *obs_out, size_t obs_len) {
   shaft *s = (shaft *)user_data;
-  (void)seed; /* deterministic */
+  (void)seed;    /* deterministic */
   (void)obs_len; /* libmofb checks lengths against the spec */
   s->depth = 0;
   obs_out[0] = 0.0;

@@ -64,8 +64,7 @@ mofb::EnvSpec shaft_spec() {
 }
 
 // Extracts the front of `agent` on `env` and prints it; returns the Pareto-optimal points found.
-int extract_and_print(const char* label, const mofb::Agent& agent, mofb::Env& env,
-                      bool untrained) {
+int extract_and_print(const char* label, const mofb::Agent& agent, mofb::Env& env, bool untrained) {
   mofb_job_options options = mofb::job_options();
   options.pool_episodes = 32;
   options.gaussian_count = 1024;
@@ -84,8 +83,8 @@ int extract_and_print(const char* label, const mofb::Agent& agent, mofb::Env& en
   int recovered = 0;
   for (std::size_t i = 0; i < front.size(); ++i) {
     const double ore = front[i][0], hours = 0.0 - front[i][1];
-    const bool optimal = hours >= 0 && hours <= kDepth &&
-                         kOre[static_cast<std::size_t>(hours)] == ore;
+    const bool optimal =
+        hours >= 0 && hours <= kDepth && kOre[static_cast<std::size_t>(hours)] == ore;
     recovered += optimal ? 1 : 0;
     std::printf("  ore %4.0f  time %3.0f h  %s\n", ore, hours, optimal ? "Pareto-optimal" : "");
   }
@@ -114,9 +113,10 @@ int main(int argc, char** argv) {
     const int pretrained = extract_and_print("pretrained", agent, env, false);
     const int by_control = extract_and_print("untrained control", control, env, true);
     if (by_control >= pretrained) {
-      std::printf("the control does as well: this small front is within reach of random latents, so "
-                  "it shows the API, not what pretraining adds (docs/RESULTS.md has benchmarks "
-                  "where the control falls short)\n");
+      std::printf(
+          "the control does as well: this small front is within reach of random latents, so "
+          "it shows the API, not what pretraining adds (docs/RESULTS.md has benchmarks "
+          "where the control falls short)\n");
     }
     return pretrained > 0 ? 0 : 1;
   } catch (const mofb::Error& e) {

@@ -25,8 +25,8 @@
 #define MOFB_AGENT_H
 
 #include "common.h"
-#include "errors.h"
 #include "env.h"
+#include "errors.h"
 
 MOFB_BEGIN_DECL
 
@@ -35,22 +35,22 @@ typedef struct mofb_agent mofb_agent;
 
 /* How observations become network inputs. */
 typedef enum mofb_obs_encoding {
-  MOFB_ENCODING_RAW = 0,     /* the observation as it is                                      */
-  MOFB_ENCODING_SCALED = 1,  /* (obs - low) / (high - low) with the training env's bounds      */
-  MOFB_ENCODING_ONE_HOT = 2  /* integer grid cells within the bounds, one-hot (fixed layouts)  */
+  MOFB_ENCODING_RAW = 0,    /* the observation as it is                                      */
+  MOFB_ENCODING_SCALED = 1, /* (obs - low) / (high - low) with the training env's bounds      */
+  MOFB_ENCODING_ONE_HOT = 2 /* integer grid cells within the bounds, one-hot (fixed layouts)  */
 } mofb_obs_encoding;
 
 /* What is fixed when an agent is created. Initialise with MOFB_AGENT_OPTIONS_INIT or
  * mofb_agent_options_init(); fields are only ever appended. */
 typedef struct mofb_agent_options {
-  uint32_t struct_size;  /* sizeof(mofb_agent_options) as compiled by the caller        */
-  int32_t encoding;      /* a mofb_obs_encoding; default MOFB_ENCODING_ONE_HOT           */
-  uint32_t z_dim;        /* latent dimension d; default 100                              */
-  uint32_t f_hidden;     /* width of F's layers; default 128                             */
-  uint32_t b_hidden;     /* width of B's layers; default 128                             */
-  uint64_t seed;         /* every random choice derives from it; default 0               */
-  uint32_t num_threads;  /* threads for training and queries; 0 = one per online CPU;   *
-                          * default 1. Results are bit-identical for any value.         */
+  uint32_t struct_size; /* sizeof(mofb_agent_options) as compiled by the caller        */
+  int32_t encoding;     /* a mofb_obs_encoding; default MOFB_ENCODING_ONE_HOT           */
+  uint32_t z_dim;       /* latent dimension d; default 100                              */
+  uint32_t f_hidden;    /* width of F's layers; default 128                             */
+  uint32_t b_hidden;    /* width of B's layers; default 128                             */
+  uint64_t seed;        /* every random choice derives from it; default 0               */
+  uint32_t num_threads; /* threads for training and queries; 0 = one per online CPU;   *
+                         * default 1. Results are bit-identical for any value.         */
 } mofb_agent_options;
 
 #define MOFB_AGENT_OPTIONS_INIT \
@@ -84,8 +84,8 @@ MOFB_API mofb_status mofb_agent_set_threads(mofb_agent *agent, uint32_t num_thre
 
 /* A named hyperparameter, its default and its inclusive bounds. */
 typedef struct mofb_param_info {
-  uint32_t struct_size;    /* sizeof(mofb_param_info) as compiled by the caller */
-  const char *name;        /* static storage                                    */
+  uint32_t struct_size; /* sizeof(mofb_param_info) as compiled by the caller */
+  const char *name;     /* static storage                                    */
   double default_value;
   double min_value;
   double max_value;
@@ -93,7 +93,8 @@ typedef struct mofb_param_info {
   const char *description; /* static storage                                    */
 } mofb_param_info;
 
-#define MOFB_PARAM_INFO_INIT { (uint32_t)sizeof(mofb_param_info), NULL, 0.0, 0.0, 0.0, 0, NULL }
+#define MOFB_PARAM_INFO_INIT \
+  { (uint32_t)sizeof(mofb_param_info), NULL, 0.0, 0.0, 0.0, 0, NULL }
 
 /* Number of named hyperparameters. Thread-safe. */
 MOFB_API size_t mofb_agent_param_count(void);
@@ -103,8 +104,7 @@ MOFB_API size_t mofb_agent_param_count(void);
 MOFB_API mofb_status mofb_agent_param_info(mofb_param_info *out, size_t index);
 
 /* Reads a hyperparameter by name (MOFB_ENOTFOUND for an unknown name). */
-MOFB_API mofb_status mofb_agent_get_param(double *out, const mofb_agent *agent,
-                                          const char *name);
+MOFB_API mofb_status mofb_agent_get_param(double *out, const mofb_agent *agent, const char *name);
 
 /* Sets a hyperparameter by name; out-of-bounds values fail with MOFB_ERANGE, NaN or a
  * fraction for a whole-number parameter with MOFB_EINVAL. Takes effect at the next update. */
@@ -114,17 +114,17 @@ MOFB_API mofb_status mofb_agent_set_param(mofb_agent *agent, const char *name, d
 
 /* Progress of a training call, passed to the progress callback. */
 typedef struct mofb_train_progress {
-  uint32_t struct_size;     /* sizeof(mofb_train_progress) of the library            */
-  uint64_t env_steps;       /* environment steps over the agent's life               */
-  uint64_t updates;         /* gradient updates over the agent's life                */
-  uint64_t episodes;        /* finished collection episodes over the agent's life    */
-  uint64_t done;            /* steps (online) or updates (offline) done in this call */
-  uint64_t total;           /* steps or updates asked for in this call               */
-  double elapsed_seconds;   /* wall time of this call so far                         */
-  double loss_fb_offdiag;   /* mean loss terms over the updates since the last report */
+  uint32_t struct_size;   /* sizeof(mofb_train_progress) of the library            */
+  uint64_t env_steps;     /* environment steps over the agent's life               */
+  uint64_t updates;       /* gradient updates over the agent's life                */
+  uint64_t episodes;      /* finished collection episodes over the agent's life    */
+  uint64_t done;          /* steps (online) or updates (offline) done in this call */
+  uint64_t total;         /* steps or updates asked for in this call               */
+  double elapsed_seconds; /* wall time of this call so far                         */
+  double loss_fb_offdiag; /* mean loss terms over the updates since the last report */
   double loss_fb_diag;
   double loss_ortho;
-  double ortho_error;       /* ||B^T B / N - I||_F / sqrt(d), mean since the last report */
+  double ortho_error; /* ||B^T B / N - I||_F / sqrt(d), mean since the last report */
 } mofb_train_progress;
 
 /* Called during training; return 0 to continue, non-zero to stop early (the training call
@@ -149,8 +149,7 @@ MOFB_API mofb_status mofb_agent_train(mofb_agent *agent, mofb_env *env, uint64_t
 MOFB_API mofb_status mofb_agent_add_transitions(mofb_agent *agent, const double *obs,
                                                 size_t obs_len, const int32_t *actions,
                                                 const double *next_obs, size_t next_obs_len,
-                                                const int32_t *terminals,
-                                                size_t num_transitions);
+                                                const int32_t *terminals, size_t num_transitions);
 
 /* Takes `updates` gradient updates on the agent's dataset (MOFB_ESTATE if it is empty). An
  * agent made with mofb_agent_create stores reward vectors: reward-free transitions go to an
@@ -180,9 +179,8 @@ MOFB_API mofb_status mofb_agent_embed(double *z_out, size_t z_len, const mofb_ag
 /* The reward latent z_r = sqrt(d) normalise(mean_i r(s'_i) B(s'_i)) over the agent's stored
  * transitions, for the linear reward r = weights . (reward vector of the transition)
  * (num_weights == reward_dim; needs transitions collected from an environment). */
-MOFB_API mofb_status mofb_agent_reward_latent(double *z_out, size_t z_len,
-                                              const mofb_agent *agent, const double *weights,
-                                              size_t num_weights);
+MOFB_API mofb_status mofb_agent_reward_latent(double *z_out, size_t z_len, const mofb_agent *agent,
+                                              const double *weights, size_t num_weights);
 
 /* Computes the reward of one next observation: writes *reward_out, returns 0 on success. */
 typedef int MOFB_CALLBACK(mofb_reward_fn)(double *reward_out, const double *next_obs,
@@ -210,10 +208,10 @@ MOFB_API mofb_status mofb_agent_load(mofb_agent **out, const char *path);
 
 /* What an agent is. */
 typedef struct mofb_agent_info {
-  uint32_t struct_size;  /* set by the caller (MOFB_AGENT_INFO_INIT) */
+  uint32_t struct_size; /* set by the caller (MOFB_AGENT_INFO_INIT) */
   uint32_t obs_dim;
   uint32_t num_actions;
-  uint32_t reward_dim;   /* of the stored transitions; 0 for a reward-free dataset */
+  uint32_t reward_dim; /* of the stored transitions; 0 for a reward-free dataset */
   uint32_t z_dim;
   uint32_t f_hidden;
   uint32_t b_hidden;
@@ -222,7 +220,7 @@ typedef struct mofb_agent_info {
   uint64_t env_steps;
   uint64_t updates;
   uint64_t episodes;
-  uint64_t transitions;  /* transitions stored for training and reward inference */
+  uint64_t transitions; /* transitions stored for training and reward inference */
 } mofb_agent_info;
 
 #define MOFB_AGENT_INFO_INIT \

@@ -17,19 +17,19 @@
 #include <stdint.h>
 
 #if defined(SWIG)
-#  define MOFB_API
+#define MOFB_API
 #elif defined(_WIN32)
-#  if defined(MOFB_BUILDING_LIBRARY)
-#    define MOFB_API __declspec(dllexport)
-#  elif defined(MOFB_STATIC)
-#    define MOFB_API
-#  else
-#    define MOFB_API __declspec(dllimport)
-#  endif
-#elif defined(__GNUC__) && __GNUC__ >= 4
-#  define MOFB_API __attribute__((visibility("default")))
+#if defined(MOFB_BUILDING_LIBRARY)
+#define MOFB_API __declspec(dllexport)
+#elif defined(MOFB_STATIC)
+#define MOFB_API
 #else
-#  define MOFB_API
+#define MOFB_API __declspec(dllimport)
+#endif
+#elif defined(__GNUC__) && __GNUC__ >= 4
+#define MOFB_API __attribute__((visibility("default")))
+#else
+#define MOFB_API
 #endif
 
 /* Marks a function that a later release will remove; the message names its replacement.
@@ -37,28 +37,28 @@
  * until the next soversion (docs/api-stability.md). Declarations added after 1.0 say
  * "Since 1.x." in their comment. */
 #if defined(SWIG)
-#  define MOFB_DEPRECATED(msg)
+#define MOFB_DEPRECATED(msg)
 #elif defined(__GNUC__) || defined(__clang__)
-#  define MOFB_DEPRECATED(msg) __attribute__((deprecated(msg)))
+#define MOFB_DEPRECATED(msg) __attribute__((deprecated(msg)))
 #elif defined(_MSC_VER)
-#  define MOFB_DEPRECATED(msg) __declspec(deprecated(msg))
+#define MOFB_DEPRECATED(msg) __declspec(deprecated(msg))
 #else
-#  define MOFB_DEPRECATED(msg)
+#define MOFB_DEPRECATED(msg)
 #endif
 
 /* Declares a callback pointer member or parameter: MOFB_CALLBACK(name)(args). */
 #if defined(_WIN32) && !defined(SWIG)
-#  define MOFB_CALLBACK(name) (__cdecl *name)
+#define MOFB_CALLBACK(name) (__cdecl * name)
 #else
-#  define MOFB_CALLBACK(name) (*name)
+#define MOFB_CALLBACK(name) (*name)
 #endif
 
 #ifdef __cplusplus
-#  define MOFB_BEGIN_DECL extern "C" {
-#  define MOFB_END_DECL }
+#define MOFB_BEGIN_DECL extern "C" {
+#define MOFB_END_DECL }
 #else
-#  define MOFB_BEGIN_DECL
-#  define MOFB_END_DECL
+#define MOFB_BEGIN_DECL
+#define MOFB_END_DECL
 #endif
 
 #endif /* MOFB_COMMON_H */

@@ -3,9 +3,10 @@
  *
  * A mofb_env is one episodic environment with a continuous observation vector, a discrete
  * action set and a vector reward. libmofb ships the Deep Sea Treasure, Fruit Tree Navigation,
- * Four-Room, Resource Gathering and Mountain Car benchmarks (MO-Gymnasium 1.3.2 semantics) and procedural multi-objective mazes
- * with exact Pareto fronts (docs/environments.md); users add their own through the callback table in
- * <mofb/sys/env_impl.h>, and such an environment works everywhere a built-in one does.
+ * Four-Room, Resource Gathering and Mountain Car benchmarks (MO-Gymnasium 1.3.2 semantics) and
+ * procedural multi-objective mazes with exact Pareto fronts (docs/environments.md); users add their
+ * own through the callback table in <mofb/sys/env_impl.h>, and such an environment works everywhere
+ * a built-in one does.
  *
  * Episodes: mofb_env_reset() starts one; mofb_env_step() advances it. An episode ends when a
  * step reports terminated (a true terminal state) or truncated (the step limit was reached);
@@ -52,7 +53,8 @@ typedef struct mofb_env_options {
                          * minecart-deterministic 1000, mazes their h)                   */
 } mofb_env_options;
 
-#define MOFB_ENV_OPTIONS_INIT { (uint32_t)sizeof(mofb_env_options), MOFB_OBS_RAW, 0u }
+#define MOFB_ENV_OPTIONS_INIT \
+  { (uint32_t)sizeof(mofb_env_options), MOFB_OBS_RAW, 0u }
 
 /* Fills `opts` with the defaults. struct_size must be the caller's sizeof(mofb_env_options);
  * older (smaller) published sizes are accepted. */
@@ -61,18 +63,19 @@ MOFB_API mofb_status mofb_env_options_init(mofb_env_options *opts, size_t struct
 /* The shape of an environment. Returned by mofb_env_get_spec() and used to declare a
  * user-defined environment (see <mofb/sys/env_impl.h>). Fields are only ever appended. */
 typedef struct mofb_env_spec {
-  uint32_t struct_size;  /* sizeof(mofb_env_spec) as compiled by the caller                  */
-  uint32_t obs_dim;      /* length of an observation vector (>= 1)                           */
-  uint32_t num_actions;  /* actions are 0 .. num_actions - 1 (>= 1)                          */
-  uint32_t reward_dim;   /* number of objectives (>= 1)                                      */
-  uint32_t max_steps;    /* step limit after which an episode is truncated; 0 = no limit     */
-  const char *name;      /* environment id; may be NULL for a user-defined one ("custom")    */
+  uint32_t struct_size; /* sizeof(mofb_env_spec) as compiled by the caller                  */
+  uint32_t obs_dim;     /* length of an observation vector (>= 1)                           */
+  uint32_t num_actions; /* actions are 0 .. num_actions - 1 (>= 1)                          */
+  uint32_t reward_dim;  /* number of objectives (>= 1)                                      */
+  uint32_t max_steps;   /* step limit after which an episode is truncated; 0 = no limit     */
+  const char *name;     /* environment id; may be NULL for a user-defined one ("custom")    */
   /* reward_dim objective names; may be NULL for a user-defined one ("objective_0", ...).
    * Copied by mofb_env_create_custom(); borrowed from the environment in mofb_env_get_spec(). */
   const char *const *objective_names;
 } mofb_env_spec;
 
-#define MOFB_ENV_SPEC_INIT { (uint32_t)sizeof(mofb_env_spec), 0u, 0u, 0u, 0u, NULL, NULL }
+#define MOFB_ENV_SPEC_INIT \
+  { (uint32_t)sizeof(mofb_env_spec), 0u, 0u, 0u, 0u, NULL, NULL }
 
 /* Fills `spec` with zero dimensions and NULL names. */
 MOFB_API mofb_status mofb_env_spec_init(mofb_env_spec *spec, size_t struct_size);
@@ -105,8 +108,7 @@ MOFB_API mofb_status mofb_env_builtin_id(const char **out, size_t index);
  *
  * `opts` may be NULL for the defaults. Unknown ids fail with MOFB_ENOTFOUND. On failure *out
  * is set to NULL. */
-MOFB_API mofb_status mofb_env_create(mofb_env **out, const char *id,
-                                     const mofb_env_options *opts);
+MOFB_API mofb_status mofb_env_create(mofb_env **out, const char *id, const mofb_env_options *opts);
 
 /* Creates an independent copy of `env` in its initial (not yet reset) state. A user-defined
  * environment can be cloned only when it provides the `clone` callback (else MOFB_ENOTSUP). */
@@ -123,8 +125,7 @@ MOFB_API void mofb_env_destroy(mofb_env *env);
 MOFB_API mofb_status mofb_env_get_spec(mofb_env_spec *out, const mofb_env *env);
 
 /* Writes the name of objective `index` (0-based, < reward_dim) into *out (borrowed). */
-MOFB_API mofb_status mofb_env_objective_name(const char **out, const mofb_env *env,
-                                             size_t index);
+MOFB_API mofb_status mofb_env_objective_name(const char **out, const mofb_env *env, size_t index);
 
 /* Writes the observation box bounds: obs_dim values into each of low_out and high_out
  * (len must equal obs_dim). Unbounded coordinates are -/+ infinity (user-defined
@@ -140,8 +141,7 @@ MOFB_API mofb_status mofb_env_reward_bounds(double *low_out, double *high_out, s
 
 /* Starts an episode and writes the first observation (obs_len must equal obs_dim). The seed
  * is passed to a user-defined environment's reset; the built-ins are deterministic. */
-MOFB_API mofb_status mofb_env_reset(double *obs_out, size_t obs_len, mofb_env *env,
-                                    uint64_t seed);
+MOFB_API mofb_status mofb_env_reset(double *obs_out, size_t obs_len, mofb_env *env, uint64_t seed);
 
 /* Applies `action` (0 .. num_actions - 1) and writes the next observation (obs_len ==
  * obs_dim), the vector reward (reward_len == reward_dim), and whether the episode terminated
@@ -156,9 +156,8 @@ MOFB_API mofb_status mofb_env_step(double *obs_out, size_t obs_len, double *rewa
  * gets seed `seed + i` and writes its observation at obs_out[i * obs_dim]. obs_len must equal
  * num_envs * obs_dim. Arguments are validated before any environment is reset; if a reset
  * then fails, the earlier environments have already been reset. */
-MOFB_API mofb_status mofb_env_reset_batch(double *obs_out, size_t obs_len,
-                                          mofb_env *const *envs, size_t num_envs,
-                                          uint64_t seed);
+MOFB_API mofb_status mofb_env_reset_batch(double *obs_out, size_t obs_len, mofb_env *const *envs,
+                                          size_t num_envs, uint64_t seed);
 
 /* Steps num_envs environments with the same dimensions (else MOFB_EINVAL), each listed once
  * and each with a running episode, environment i with actions[i]. Outputs are

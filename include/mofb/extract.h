@@ -40,10 +40,10 @@
 #ifndef MOFB_EXTRACT_H
 #define MOFB_EXTRACT_H
 
-#include "mofb/common.h"
-#include "mofb/errors.h"
-#include "mofb/env.h"
 #include "mofb/agent.h"
+#include "mofb/common.h"
+#include "mofb/env.h"
+#include "mofb/errors.h"
 
 MOFB_BEGIN_DECL
 
@@ -117,18 +117,20 @@ typedef enum mofb_job_flag {
   MOFB_JOB_NORMALISE_OVER_ALL_CANDIDATES = 2
 } mofb_job_flag;
 
-#define MOFB_JOB_OPTIONS_INIT                                                                  \
-  { (uint32_t)sizeof(mofb_job_options), MOFB_CANDIDATES_POOL_PLUS_GAUSSIAN, 256u, 64u, 0u, 0.2, \
-    256u, 1u, 0u, 0u, 8u, 1u, 1u, 0u, 0.99, 1e-4, 0u, 0u, 0u, 100000u, 0u, 0u, 0.0, 0.0 }
+#define MOFB_JOB_OPTIONS_INIT                                                                   \
+  {                                                                                             \
+    (uint32_t)sizeof(mofb_job_options), MOFB_CANDIDATES_POOL_PLUS_GAUSSIAN, 256u, 64u, 0u, 0.2, \
+        256u, 1u, 0u, 0u, 8u, 1u, 1u, 0u, 0.99, 1e-4, 0u, 0u, 0u, 100000u, 0u, 0u, 0.0, 0.0     \
+  }
 
 MOFB_API mofb_status mofb_job_options_init(mofb_job_options *opts, size_t struct_size);
 
 /* Creates a job for `agent` on `env` (opts NULL for the defaults). MOFB_EINVAL if env's
  * observation or action space differs from the agent's, or (one-hot agents) if env's
  * observations leave the agent's layout; MOFB_ESTATE if the agent is untrained (no gradient
- * update yet) and opts->flags lacks MOFB_JOB_ALLOW_UNTRAINED. The objectives start as all of env's, the weights as
- * their default (11 evenly spaced for 2 objectives; the simplex lattice with 4 divisions for
- * more; weight (1) for one), the utility as linear. */
+ * update yet) and opts->flags lacks MOFB_JOB_ALLOW_UNTRAINED. The objectives start as all of env's,
+ * the weights as their default (11 evenly spaced for 2 objectives; the simplex lattice with 4
+ * divisions for more; weight (1) for one), the utility as linear. */
 MOFB_API mofb_status mofb_job_create(mofb_job **out, const mofb_agent *agent, mofb_env *env,
                                      const mofb_job_options *opts);
 
@@ -140,17 +142,16 @@ MOFB_API void mofb_job_destroy(mofb_job *job);
 /* The objectives (reward indices) that weights, utilities and fronts refer to, in this order;
  * count 0 (indices may be NULL) selects all. Each index < reward_dim, no repeats. If the
  * number of objectives changes, the weights are reset to the default for the new number. */
-MOFB_API mofb_status mofb_job_set_objectives(mofb_job *job, const uint32_t *indices,
-                                             size_t count);
+MOFB_API mofb_status mofb_job_set_objectives(mofb_job *job, const uint32_t *indices, size_t count);
 
 /* The caller's weights: num_weights rows of num_objectives values, row-major
  * (weights_len == num_weights * num_objectives). Finite, >= 0, no row all zero; they need not
  * sum to 1. */
-MOFB_API mofb_status mofb_job_set_weights(mofb_job *job, const double *weights,
-                                          size_t weights_len, size_t num_weights);
+MOFB_API mofb_status mofb_job_set_weights(mofb_job *job, const double *weights, size_t weights_len,
+                                          size_t num_weights);
 
 typedef enum mofb_weight_scheme {
-  MOFB_WEIGHTS_EVENLY_SPACED = 0,  /* `count` weights; 2 objectives only                 */
+  MOFB_WEIGHTS_EVENLY_SPACED = 0,   /* `count` weights; 2 objectives only                 */
   MOFB_WEIGHTS_SIMPLEX_LATTICE = 1, /* the lattice with `count` divisions per objective   */
   MOFB_WEIGHTS_RANDOM = 2           /* `count` Dirichlet(1) weights from `seed`            */
 } mofb_weight_scheme;
@@ -160,8 +161,8 @@ MOFB_API mofb_status mofb_job_generate_weights(mofb_job *job, int32_t scheme, ui
                                                uint64_t seed);
 
 typedef enum mofb_utility_kind {
-  MOFB_UTILITY_LINEAR = 0,    /* w . R                                                     */
-  MOFB_UTILITY_CHEBYSHEV = 1  /* -max_i w_i |z*_i - R_i| with the reference point z*        */
+  MOFB_UTILITY_LINEAR = 0,   /* w . R                                                     */
+  MOFB_UTILITY_CHEBYSHEV = 1 /* -max_i w_i |z*_i - R_i| with the reference point z*        */
 } mofb_utility_kind;
 
 /* A built-in utility: linear (reference NULL, reference_len 0) or Chebyshev with a reference
@@ -197,45 +198,44 @@ MOFB_API mofb_status mofb_job_set_hv_reference(mofb_job *job, const double *ref,
 
 typedef enum mofb_job_phase {
   MOFB_PHASE_IDLE = 0,
-  MOFB_PHASE_POOL = 1,      /* reward-free pool rollouts                    */
-  MOFB_PHASE_PRESCORE = 2,  /* short rollouts of every candidate (two-stage) */
-  MOFB_PHASE_ESTIMATE = 3,  /* candidate rollouts                           */
-  MOFB_PHASE_EVALUATE = 4,  /* fresh episodes of the selections             */
+  MOFB_PHASE_POOL = 1,     /* reward-free pool rollouts                    */
+  MOFB_PHASE_PRESCORE = 2, /* short rollouts of every candidate (two-stage) */
+  MOFB_PHASE_ESTIMATE = 3, /* candidate rollouts                           */
+  MOFB_PHASE_EVALUATE = 4, /* fresh episodes of the selections             */
   MOFB_PHASE_DONE = 5,
-  MOFB_PHASE_SEARCH = 6     /* since 1.1: the adaptive strategy's search; done and total count
-                             * the current generation's candidates          */
+  MOFB_PHASE_SEARCH = 6 /* since 1.1: the adaptive strategy's search; done and total count
+                         * the current generation's candidates          */
 } mofb_job_phase;
 
 typedef enum mofb_job_state {
-  MOFB_JOB_IDLE = 0,       /* never run                                    */
+  MOFB_JOB_IDLE = 0, /* never run                                    */
   MOFB_JOB_RUNNING = 1,
-  MOFB_JOB_SUCCEEDED = 2,  /* results are available                        */
-  MOFB_JOB_FAILED = 3,     /* mofb_job_error() says why                    */
+  MOFB_JOB_SUCCEEDED = 2, /* results are available                        */
+  MOFB_JOB_FAILED = 3,    /* mofb_job_error() says why                    */
   MOFB_JOB_CANCELED = 4
 } mofb_job_state;
 
 typedef struct mofb_job_progress {
-  uint32_t struct_size;  /* sizeof(mofb_job_progress) as compiled by the caller / library */
-  int32_t phase;         /* a mofb_job_phase                                     */
-  uint64_t done;         /* candidates (or pool episodes) done in this phase     */
+  uint32_t struct_size; /* sizeof(mofb_job_progress) as compiled by the caller / library */
+  int32_t phase;        /* a mofb_job_phase                                     */
+  uint64_t done;        /* candidates (or pool episodes) done in this phase     */
   uint64_t total;
-  uint64_t env_steps;    /* environment steps of this run so far                 */
+  uint64_t env_steps; /* environment steps of this run so far                 */
   double elapsed_seconds;
 } mofb_job_progress;
 
-#define MOFB_JOB_PROGRESS_INIT { (uint32_t)sizeof(mofb_job_progress), 0, 0u, 0u, 0u, 0.0 }
+#define MOFB_JOB_PROGRESS_INIT \
+  { (uint32_t)sizeof(mofb_job_progress), 0, 0u, 0u, 0u, 0.0 }
 
 /* Called between batches of rollouts; return 0 to continue, non-zero to cancel. */
-typedef int MOFB_CALLBACK(mofb_job_progress_fn)(const mofb_job_progress *progress,
-                                                void *user_data);
+typedef int MOFB_CALLBACK(mofb_job_progress_fn)(const mofb_job_progress *progress, void *user_data);
 
 /* Runs the job on the calling thread (progress may be NULL). MOFB_ECANCELED if cancelled; the
  * job keeps every candidate return it computed, and can run again. */
 MOFB_API mofb_status mofb_job_run(mofb_job *job, mofb_job_progress_fn progress, void *user_data);
 
 /* Runs the job on a background thread and returns at once. MOFB_ESTATE if it is running. */
-MOFB_API mofb_status mofb_job_start(mofb_job *job, mofb_job_progress_fn progress,
-                                    void *user_data);
+MOFB_API mofb_status mofb_job_start(mofb_job *job, mofb_job_progress_fn progress, void *user_data);
 
 /* Waits for a background run and returns its status (MOFB_OK if none was started); a failure's
  * message is both mofb_job_error(job) and this thread's mofb_last_error(). */
@@ -254,16 +254,16 @@ MOFB_API mofb_status mofb_job_get_progress(mofb_job_progress *out, const mofb_jo
 MOFB_API const char *mofb_job_error(const mofb_job *job);
 
 typedef struct mofb_job_info {
-  uint32_t struct_size;         /* set by the caller                                     */
-  int32_t state;                /* a mofb_job_state                                      */
-  uint32_t reward_dim;          /* objectives of the environment                         */
-  uint32_t num_objectives;      /* objectives selected                                   */
+  uint32_t struct_size;    /* set by the caller                                     */
+  int32_t state;           /* a mofb_job_state                                      */
+  uint32_t reward_dim;     /* objectives of the environment                         */
+  uint32_t num_objectives; /* objectives selected                                   */
   uint64_t num_weights;
   uint32_t z_dim;
-  uint64_t num_candidates;      /* in the cache                                          */
-  uint64_t pool_observations;   /* distinct observations the pool rollouts visited       */
-  uint64_t total_env_steps;     /* over the job's life                                   */
-  uint64_t last_run_env_steps;  /* of the last successful run                            */
+  uint64_t num_candidates;     /* in the cache                                          */
+  uint64_t pool_observations;  /* distinct observations the pool rollouts visited       */
+  uint64_t total_env_steps;    /* over the job's life                                   */
+  uint64_t last_run_env_steps; /* of the last successful run                            */
   double last_run_seconds;
 } mofb_job_info;
 
@@ -287,9 +287,9 @@ MOFB_API mofb_status mofb_job_get_selection(double *latents_out, size_t latents_
                                             const mofb_job *job);
 
 typedef enum mofb_front_kind {
-  MOFB_FRONT_SELECTED = 0,  /* non-dominated per-weight selections (the seed paper's
-                             * front, docs/extraction.md)                              */
-  MOFB_FRONT_ARCHIVE = 1    /* non-dominated over every evaluated candidate            */
+  MOFB_FRONT_SELECTED = 0, /* non-dominated per-weight selections (the seed paper's
+                            * front, docs/extraction.md)                              */
+  MOFB_FRONT_ARCHIVE = 1   /* non-dominated over every evaluated candidate            */
 } mofb_front_kind;
 
 /* A front's points (undiscounted returns over the objectives): *num_points receives their
@@ -299,15 +299,15 @@ MOFB_API mofb_status mofb_job_get_front(double *out, size_t out_len, size_t *num
                                         const mofb_job *job, int32_t which);
 
 typedef struct mofb_front_metrics {
-  uint32_t struct_size;     /* set by the caller                                         */
-  uint64_t points;          /* the front's cardinality                                   */
-  int32_t has_reference;    /* 1 if the environment has a reference front                */
-  uint64_t reference_size;  /* its non-dominated points over the objectives              */
-  uint64_t recovered;       /* reference points matched within match_tolerance           */
-  double hypervolume;       /* of the gamma-discounted front, w.r.t. the reference point */
-  double igd, igd_plus;     /* against the reference front (NaN without one)              */
-  double eum;               /* mean over the weights of max over the front of w . R      */
-  double mul;               /* maximum utility loss against the reference (NaN without)  */
+  uint32_t struct_size;    /* set by the caller                                         */
+  uint64_t points;         /* the front's cardinality                                   */
+  int32_t has_reference;   /* 1 if the environment has a reference front                */
+  uint64_t reference_size; /* its non-dominated points over the objectives              */
+  uint64_t recovered;      /* reference points matched within match_tolerance           */
+  double hypervolume;      /* of the gamma-discounted front, w.r.t. the reference point */
+  double igd, igd_plus;    /* against the reference front (NaN without one)              */
+  double eum;              /* mean over the weights of max over the front of w . R      */
+  double mul;              /* maximum utility loss against the reference (NaN without)  */
   double sparsity;
 } mofb_front_metrics;
 
@@ -321,8 +321,8 @@ MOFB_API mofb_status mofb_job_get_metrics(mofb_front_metrics *out, const mofb_jo
 MOFB_API mofb_status mofb_job_get_hv_reference(double *out, size_t out_len, const mofb_job *job);
 
 typedef enum mofb_export_format {
-  MOFB_EXPORT_JSON = 0,  /* everything: options, preferences, selections, fronts, metrics */
-  MOFB_EXPORT_CSV = 1    /* one row per weight                                            */
+  MOFB_EXPORT_JSON = 0, /* everything: options, preferences, selections, fronts, metrics */
+  MOFB_EXPORT_CSV = 1   /* one row per weight                                            */
 } mofb_export_format;
 
 /* Writes the last run's results to `path`, atomically (a temporary file renamed over it: a

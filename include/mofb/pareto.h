@@ -13,10 +13,9 @@
  *   IGD+              (1/|R|) sum_{r in R} min_{a in F} sqrt(sum_i max(r_i - a_i, 0)^2)
  *   EUM               mean_{w in W} max_{a in F} w . a
  *   MUL               max_{w in W} [ max_{r in R} w . r - max_{a in F} w . a ]
- *   sparsity          (PGMORL) sum_j sum_k (sorted_j[k+1] - sorted_j[k])^2 / (|F| - 1); 0 if |F| < 2
- *   cardinality       number of distinct non-dominated points
- *   recovered         number of reference points r with some a in F such that
- *                     |a_i - r_i| <= tolerance in every objective
+ *   sparsity          (PGMORL) sum_j sum_k (sorted_j[k+1] - sorted_j[k])^2 / (|F| - 1); 0 if |F| <
+ * 2 cardinality       number of distinct non-dominated points recovered         number of reference
+ * points r with some a in F such that |a_i - r_i| <= tolerance in every objective
  *
  * All functions are pure and thread-safe; inputs are only read during the call.
  */
@@ -38,9 +37,8 @@ MOFB_API mofb_status mofb_pareto_filter(double *out, size_t out_len, size_t *num
 /* Exact hypervolume (the WFG algorithm) of `points` against the reference point `ref`
  * (ref_len == dim). Any dim >= 1 is accepted; the cost grows quickly beyond 6 objectives.
  * An empty set has hypervolume 0. */
-MOFB_API mofb_status mofb_pareto_hypervolume(double *out, const double *points,
-                                             size_t num_points, size_t dim, const double *ref,
-                                             size_t ref_len);
+MOFB_API mofb_status mofb_pareto_hypervolume(double *out, const double *points, size_t num_points,
+                                             size_t dim, const double *ref, size_t ref_len);
 
 /* Inverted generational distance of `front` to `reference` (both with `dim` objectives,
  * reference non-empty; an empty front gives +infinity). */
@@ -68,8 +66,8 @@ MOFB_API mofb_status mofb_pareto_sparsity(double *out, const double *points, siz
                                           size_t dim);
 
 /* Number of distinct non-dominated points. */
-MOFB_API mofb_status mofb_pareto_cardinality(size_t *out, const double *points,
-                                             size_t num_points, size_t dim);
+MOFB_API mofb_status mofb_pareto_cardinality(size_t *out, const double *points, size_t num_points,
+                                             size_t dim);
 
 /* Number of reference points matched by some front point within `tolerance` (>= 0) in every
  * objective (the seed paper's recovery count k of N, docs/extraction.md, uses tolerance

@@ -43,11 +43,18 @@ mofb::core::FbArchitecture architecture(const mofb_agent_options& o, std::size_t
                                         std::vector<double> high) {
   mofb::core::FbArchitecture arch;
   switch (o.encoding) {
-    case MOFB_ENCODING_RAW: arch.encoding = mofb::core::ObsEncoding::raw; break;
-    case MOFB_ENCODING_SCALED: arch.encoding = mofb::core::ObsEncoding::scaled; break;
-    case MOFB_ENCODING_ONE_HOT: arch.encoding = mofb::core::ObsEncoding::one_hot; break;
+    case MOFB_ENCODING_RAW:
+      arch.encoding = mofb::core::ObsEncoding::raw;
+      break;
+    case MOFB_ENCODING_SCALED:
+      arch.encoding = mofb::core::ObsEncoding::scaled;
+      break;
+    case MOFB_ENCODING_ONE_HOT:
+      arch.encoding = mofb::core::ObsEncoding::one_hot;
+      break;
     default:
-      fail(MOFB_EINVAL, "opts->encoding " + std::to_string(o.encoding) + " is not a mofb_obs_encoding");
+      fail(MOFB_EINVAL,
+           "opts->encoding " + std::to_string(o.encoding) + " is not a mofb_obs_encoding");
   }
   arch.obs_dim = obs_dim;
   arch.num_actions = num_actions;
@@ -64,7 +71,8 @@ mofb_status create_agent(mofb_agent** out, const mofb::core::FbArchitecture& arc
                          std::size_t reward_dim, uint32_t num_threads) {
   const int threads = mofb::capi::thread_count(num_threads, "opts->num_threads");
   auto agent = std::make_unique<mofb_agent>();
-  agent->impl = std::make_unique<mofb::core::FbAgent>(arch, mofb::core::FbHyperparameters{}, reward_dim);
+  agent->impl =
+      std::make_unique<mofb::core::FbAgent>(arch, mofb::core::FbHyperparameters{}, reward_dim);
   agent->impl->set_threads(threads);
   *out = agent.release();
   return MOFB_OK;
@@ -119,20 +127,23 @@ extern "C" {
 mofb_status mofb_agent_options_init(mofb_agent_options* opts, size_t struct_size) {
   return guarded(__func__, [&] {
     static const mofb_agent_options defaults = MOFB_AGENT_OPTIONS_INIT;
-    mofb::capi::init_versioned(opts, struct_size, defaults, mofb::capi::abi10::kAgentOptions, "opts");
+    mofb::capi::init_versioned(opts, struct_size, defaults, mofb::capi::abi10::kAgentOptions,
+                               "opts");
     return MOFB_OK;
   });
 }
 
-mofb_status mofb_agent_create(mofb_agent** out, const mofb_env* env, const mofb_agent_options* opts) {
+mofb_status mofb_agent_create(mofb_agent** out, const mofb_env* env,
+                              const mofb_agent_options* opts) {
   return guarded(__func__, [&] {
     require_arg(out, "out");
     *out = nullptr;
     require_arg(env, "env");
     const mofb_agent_options o = read_agent_options(opts);
     const mofb::core::EnvSpec& spec = env->impl->spec();
-    return create_agent(out, architecture(o, spec.obs_dim, spec.num_actions, spec.obs_low, spec.obs_high),
-                        spec.reward_dim, o.num_threads);
+    return create_agent(
+        out, architecture(o, spec.obs_dim, spec.num_actions, spec.obs_low, spec.obs_high),
+        spec.reward_dim, o.num_threads);
   });
 }
 
@@ -260,7 +271,8 @@ mofb_status mofb_agent_act(int32_t* actions_out, size_t count, const mofb_agent*
     const auto& a = agent_ref(agent);
     if (count == 0) fail(MOFB_ERANGE, "count is 0");
     require_arg(actions_out, "actions_out");
-    require_array(obs, obs_len, checked_product(count, a.architecture().obs_dim, "obs_len"), "obs", "obs_len");
+    require_array(obs, obs_len, checked_product(count, a.architecture().obs_dim, "obs_len"), "obs",
+                  "obs_len");
     require_array(z, z_len, checked_product(count, a.z_dim(), "z_len"), "z", "z_len");
     a.check_observations(obs, count, "obs");
     a.check_latents(z, count, "z");
@@ -277,8 +289,10 @@ mofb_status mofb_agent_q_values(double* q_out, size_t q_len, const mofb_agent* a
   return guarded(__func__, [&] {
     const auto& a = agent_ref(agent);
     if (count == 0) fail(MOFB_ERANGE, "count is 0");
-    require_array(q_out, q_len, checked_product(count, a.architecture().num_actions, "q_len"), "q_out", "q_len");
-    require_array(obs, obs_len, checked_product(count, a.architecture().obs_dim, "obs_len"), "obs", "obs_len");
+    require_array(q_out, q_len, checked_product(count, a.architecture().num_actions, "q_len"),
+                  "q_out", "q_len");
+    require_array(obs, obs_len, checked_product(count, a.architecture().obs_dim, "obs_len"), "obs",
+                  "obs_len");
     require_array(z, z_len, checked_product(count, a.z_dim(), "z_len"), "z", "z_len");
     a.check_observations(obs, count, "obs");
     a.check_latents(z, count, "z");
@@ -293,7 +307,8 @@ mofb_status mofb_agent_embed(double* z_out, size_t z_len, const mofb_agent* agen
     const auto& a = agent_ref(agent);
     if (count == 0) fail(MOFB_ERANGE, "count is 0");
     require_array(z_out, z_len, checked_product(count, a.z_dim(), "z_len"), "z_out", "z_len");
-    require_array(obs, obs_len, checked_product(count, a.architecture().obs_dim, "obs_len"), "obs", "obs_len");
+    require_array(obs, obs_len, checked_product(count, a.architecture().obs_dim, "obs_len"), "obs",
+                  "obs_len");
     a.check_observations(obs, count, "obs");
     a.embed(obs, count, z_out);
     return MOFB_OK;
@@ -331,8 +346,8 @@ mofb_status mofb_agent_reward_latent_fn(double* z_out, size_t z_len, const mofb_
                                  mofb::capi::callback_message(errors_before));
       }
       if (!std::isfinite(rewards[i])) {
-        fail(MOFB_ECALLBACK, "reward callback returned a non-finite reward on transition " +
-                                 std::to_string(i));
+        fail(MOFB_ECALLBACK,
+             "reward callback returned a non-finite reward on transition " + std::to_string(i));
       }
     }
     a.reward_latent(rewards.data(), z_out);

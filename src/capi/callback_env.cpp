@@ -38,8 +38,8 @@ class CallbackEnvironment final : public mofb::core::Environment {
 
   std::unique_ptr<Environment> clone() const override {
     if (callbacks_.clone == nullptr) {
-      throw Error(ErrorKind::not_supported, "environment '" + spec().name +
-                                                "' cannot be cloned: it has no clone callback");
+      throw Error(ErrorKind::not_supported,
+                  "environment '" + spec().name + "' cannot be cloned: it has no clone callback");
     }
     void* copy = nullptr;
     const std::uint64_t errors_before = mofb::capi::error_count();
@@ -62,8 +62,8 @@ class CallbackEnvironment final : public mofb::core::Environment {
     std::fill(reward, reward + spec().reward_dim, 0.0);
     int32_t truncated = 0;
     const std::uint64_t errors_before = mofb::capi::error_count();
-    check(callbacks_.step(user_data_->get(), action, obs, spec().obs_dim, reward,
-                          spec().reward_dim, &terminated, &truncated),
+    check(callbacks_.step(user_data_->get(), action, obs, spec().obs_dim, reward, spec().reward_dim,
+                          &terminated, &truncated),
           "step", errors_before);
     mofb::core::StepOutcome outcome;
     outcome.terminated = terminated != 0;
@@ -96,8 +96,8 @@ mofb::core::EnvSpec core_spec(const mofb_env_spec& spec) {
   constexpr std::uint32_t kMaxObsDim = 1u << 20, kMaxActions = 1u << 20, kMaxObjectives = 1024;
   const auto require_at_most = [](std::uint32_t value, std::uint32_t limit, const char* name) {
     if (value > limit) {
-      fail(MOFB_ERANGE, std::string(name) + " is " + std::to_string(value) +
-                            ", above the limit " + std::to_string(limit));
+      fail(MOFB_ERANGE, std::string(name) + " is " + std::to_string(value) + ", above the limit " +
+                            std::to_string(limit));
     }
   };
   require_at_most(spec.obs_dim, kMaxObsDim, "spec->obs_dim");

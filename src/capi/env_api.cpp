@@ -114,11 +114,15 @@ mofb_status mofb_env_create(mofb_env** out, const char* id, const mofb_env_optio
     mofb::capi::read_versioned(options, opts, kEnvOptionsSize10, "opts");
     mofb::core::BuiltinOptions builtin;
     switch (options.obs_mode) {
-      case MOFB_OBS_RAW: builtin.obs_mode = mofb::core::ObsMode::raw; break;
-      case MOFB_OBS_SCALED: builtin.obs_mode = mofb::core::ObsMode::scaled; break;
+      case MOFB_OBS_RAW:
+        builtin.obs_mode = mofb::core::ObsMode::raw;
+        break;
+      case MOFB_OBS_SCALED:
+        builtin.obs_mode = mofb::core::ObsMode::scaled;
+        break;
       default:
-        fail(MOFB_EINVAL, "opts->obs_mode " + std::to_string(options.obs_mode) +
-                              " is not a mofb_obs_mode");
+        fail(MOFB_EINVAL,
+             "opts->obs_mode " + std::to_string(options.obs_mode) + " is not a mofb_obs_mode");
     }
     builtin.max_steps = options.max_steps;
     mofb::capi::publish_env(out, mofb::core::make_builtin(id, builtin));
@@ -201,9 +205,9 @@ mofb_status mofb_env_reset(double* obs_out, size_t obs_len, mofb_env* env, uint6
   });
 }
 
-mofb_status mofb_env_step(double* obs_out, size_t obs_len, double* reward_out,
-                          size_t reward_len, int32_t* terminated_out, int32_t* truncated_out,
-                          mofb_env* env, int32_t action) {
+mofb_status mofb_env_step(double* obs_out, size_t obs_len, double* reward_out, size_t reward_len,
+                          int32_t* terminated_out, int32_t* truncated_out, mofb_env* env,
+                          int32_t action) {
   return guarded(__func__, [&] {
     mofb::core::Environment& e = env_ref(env);
     require_array(obs_out, obs_len, e.spec().obs_dim, "obs_out", "obs_len");
@@ -227,20 +231,20 @@ mofb_status mofb_env_reset_batch(double* obs_out, size_t obs_len, mofb_env* cons
 }
 
 mofb_status mofb_env_step_batch(double* obs_out, size_t obs_len, double* reward_out,
-                                size_t reward_len, int32_t* terminated_out,
-                                int32_t* truncated_out, size_t flags_len, mofb_env* const* envs,
-                                size_t num_envs, const int32_t* actions, size_t actions_len) {
+                                size_t reward_len, int32_t* terminated_out, int32_t* truncated_out,
+                                size_t flags_len, mofb_env* const* envs, size_t num_envs,
+                                const int32_t* actions, size_t actions_len) {
   return guarded(__func__, [&] {
     const mofb::core::EnvSpec& spec = first_spec(envs, num_envs);
     using mofb::capi::checked_product;
-    require_array(obs_out, obs_len, checked_product(num_envs, spec.obs_dim, "obs_len"),
-                  "obs_out", "obs_len");
+    require_array(obs_out, obs_len, checked_product(num_envs, spec.obs_dim, "obs_len"), "obs_out",
+                  "obs_len");
     require_array(reward_out, reward_len, checked_product(num_envs, spec.reward_dim, "reward_len"),
                   "reward_out", "reward_len");
     require_array(actions, actions_len, num_envs, "actions", "actions_len");
     if ((terminated_out != nullptr || truncated_out != nullptr) && flags_len != num_envs) {
-      fail(MOFB_ERANGE, "flags_len is " + std::to_string(flags_len) + ", expected " +
-                            std::to_string(num_envs));
+      fail(MOFB_ERANGE,
+           "flags_len is " + std::to_string(flags_len) + ", expected " + std::to_string(num_envs));
     }
     std::vector<mofb::core::StepOutcome> outcomes;
     mofb::core::step_batch(batch_impls(envs, num_envs), actions, obs_out, reward_out, outcomes);
@@ -260,10 +264,9 @@ mofb_status mofb_env_episode_steps(uint64_t* out, const mofb_env* env) {
   });
 }
 
-mofb_status mofb_env_reference_front(double* points_out, size_t points_len,
-                                     size_t* num_points_out, const mofb_env* env, double gamma,
-                                     const uint32_t* objectives, size_t num_objectives,
-                                     uint32_t flags) {
+mofb_status mofb_env_reference_front(double* points_out, size_t points_len, size_t* num_points_out,
+                                     const mofb_env* env, double gamma, const uint32_t* objectives,
+                                     size_t num_objectives, uint32_t flags) {
   return guarded(__func__, [&] {
     require_arg(num_points_out, "num_points_out");
     *num_points_out = 0;
@@ -275,12 +278,12 @@ mofb_status mofb_env_reference_front(double* points_out, size_t points_len,
                             ", the environment has " + std::to_string(e.spec().reward_dim));
     }
     if ((flags & ~MOFB_FRONT_NONDOMINATED) != 0) {
-      fail(MOFB_EINVAL, "flags has unknown bits " +
-                            std::to_string(flags & ~MOFB_FRONT_NONDOMINATED));
+      fail(MOFB_EINVAL,
+           "flags has unknown bits " + std::to_string(flags & ~MOFB_FRONT_NONDOMINATED));
     }
     std::vector<std::size_t> selection(objectives, objectives + num_objectives);
-    const mofb::core::PointSet front = mofb::core::reference_front(
-        e, gamma, selection, (flags & MOFB_FRONT_NONDOMINATED) != 0);
+    const mofb::core::PointSet front =
+        mofb::core::reference_front(e, gamma, selection, (flags & MOFB_FRONT_NONDOMINATED) != 0);
     mofb::capi::write_points(points_out, points_len, num_points_out, front.values, front.dim,
                              "points_out", "points_len");
     return MOFB_OK;

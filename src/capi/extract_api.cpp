@@ -9,8 +9,8 @@
 
 #include "capi/agent_handle.h"
 #include "capi/env_handle.h"
-#include "capi/marshal.h"
 #include "capi/job_handle.h"
+#include "capi/marshal.h"
 #include "core/extract/report.h"
 #include "core/io/atomic_file.h"
 #include "core/pareto/weights.h"
@@ -32,9 +32,9 @@ constexpr std::size_t kFrontMetricsSize10 = mofb::capi::abi10::kFrontMetrics;
 
 // Guards against requests that would thrash the machine rather than fail: beyond these the
 // job refuses at once (MOFB_ERANGE) instead of allocating or stepping for hours.
-constexpr std::uint64_t kMaxCandidates = 1u << 22;       // pool + Gaussian latents
-constexpr std::uint64_t kMaxEpisodes = 1u << 20;         // per candidate, per pool, per evaluation
-constexpr std::uint64_t kMaxHorizon = 100000000;         // steps per episode
+constexpr std::uint64_t kMaxCandidates = 1u << 22;  // pool + Gaussian latents
+constexpr std::uint64_t kMaxEpisodes = 1u << 20;    // per candidate, per pool, per evaluation
+constexpr std::uint64_t kMaxHorizon = 100000000;    // steps per episode
 
 ExtractionJob& job_ref(mofb_job* job) {
   require_arg(job, "job");
@@ -56,20 +56,33 @@ void require_at_most(std::uint64_t value, std::uint64_t limit, const char* name)
 mofb::core::ExtractionConfig config_from(const mofb_job_options& o) {
   mofb::core::ExtractionConfig c;
   switch (o.strategy) {
-    case MOFB_CANDIDATES_POOL_ONLY: c.strategy = mofb::core::CandidateStrategy::pool_only; break;
-    case MOFB_CANDIDATES_POOL_PLUS_GAUSSIAN: c.strategy = mofb::core::CandidateStrategy::pool_plus_gaussian; break;
-    case MOFB_CANDIDATES_POOL_PLUS_EMBEDDING: c.strategy = mofb::core::CandidateStrategy::pool_plus_embedding; break;
-    case MOFB_CANDIDATES_EMBEDDING_ONLY: c.strategy = mofb::core::CandidateStrategy::embedding_only; break;
-    case MOFB_CANDIDATES_ADAPTIVE: c.strategy = mofb::core::CandidateStrategy::adaptive; break;
+    case MOFB_CANDIDATES_POOL_ONLY:
+      c.strategy = mofb::core::CandidateStrategy::pool_only;
+      break;
+    case MOFB_CANDIDATES_POOL_PLUS_GAUSSIAN:
+      c.strategy = mofb::core::CandidateStrategy::pool_plus_gaussian;
+      break;
+    case MOFB_CANDIDATES_POOL_PLUS_EMBEDDING:
+      c.strategy = mofb::core::CandidateStrategy::pool_plus_embedding;
+      break;
+    case MOFB_CANDIDATES_EMBEDDING_ONLY:
+      c.strategy = mofb::core::CandidateStrategy::embedding_only;
+      break;
+    case MOFB_CANDIDATES_ADAPTIVE:
+      c.strategy = mofb::core::CandidateStrategy::adaptive;
+      break;
     default:
-      fail(MOFB_EINVAL, "opts->strategy " + std::to_string(o.strategy) + " is not a mofb_candidate_strategy");
+      fail(MOFB_EINVAL,
+           "opts->strategy " + std::to_string(o.strategy) + " is not a mofb_candidate_strategy");
   }
   const bool uses_pool = o.strategy != MOFB_CANDIDATES_EMBEDDING_ONLY;
-  if (uses_pool && o.pool_size == 0) fail(MOFB_ERANGE, "opts->pool_size is 0: the candidate pool would be empty");
+  if (uses_pool && o.pool_size == 0)
+    fail(MOFB_ERANGE, "opts->pool_size is 0: the candidate pool would be empty");
   if (o.pool_episodes == 0) fail(MOFB_ERANGE, "opts->pool_episodes is 0");
   if (o.episodes_per_candidate == 0) fail(MOFB_ERANGE, "opts->episodes_per_candidate is 0");
   if (o.eval_episodes == 0) fail(MOFB_ERANGE, "opts->eval_episodes is 0");
-  if (o.prescore_horizon != 0 && o.top_k == 0) fail(MOFB_ERANGE, "opts->top_k is 0 with two-stage prescoring");
+  if (o.prescore_horizon != 0 && o.top_k == 0)
+    fail(MOFB_ERANGE, "opts->top_k is 0 with two-stage prescoring");
   require_at_most(static_cast<std::uint64_t>(o.pool_size) + o.gaussian_count, kMaxCandidates,
                   "opts->pool_size + opts->gaussian_count");
   require_at_most(o.pool_episodes, kMaxEpisodes, "opts->pool_episodes");
@@ -176,9 +189,10 @@ mofb_status mofb_job_create(mofb_job** out, const mofb_agent* agent, mofb_env* e
     // usually a mistake (before pretraining or loading), unless the caller asks for exactly
     // that, as the untrained-network control.
     if (agent->impl->updates() == 0 && (o.flags & MOFB_JOB_ALLOW_UNTRAINED) == 0) {
-      fail(MOFB_ESTATE, "the agent is untrained (0 gradient updates): pretrain it with "
-                        "mofb_agent_train / mofb_agent_train_offline or load a checkpoint first "
-                        "(or set MOFB_JOB_ALLOW_UNTRAINED in opts->flags for the untrained control)");
+      fail(MOFB_ESTATE,
+           "the agent is untrained (0 gradient updates): pretrain it with "
+           "mofb_agent_train / mofb_agent_train_offline or load a checkpoint first "
+           "(or set MOFB_JOB_ALLOW_UNTRAINED in opts->flags for the untrained control)");
     }
     auto job = std::make_unique<mofb_job>();
     job->agent = agent->impl;
@@ -212,14 +226,16 @@ mofb_status mofb_job_set_weights(mofb_job* job, const double* weights, size_t we
     if (num_weights == 0) fail(MOFB_ERANGE, "num_weights is 0");
     require_at_most(num_weights, mofb::core::kMaxWeights, "num_weights");
     const std::size_t dim = j.num_objectives();
-    require_array(weights, weights_len, checked_product(num_weights, dim, "num_weights * num_objectives"),
-                  "weights", "weights_len");
+    require_array(weights, weights_len,
+                  checked_product(num_weights, dim, "num_weights * num_objectives"), "weights",
+                  "weights_len");
     j.set_weights(mofb::core::PointSet(dim, std::vector<double>(weights, weights + weights_len)));
     return MOFB_OK;
   });
 }
 
-mofb_status mofb_job_generate_weights(mofb_job* job, int32_t scheme, uint32_t count, uint64_t seed) {
+mofb_status mofb_job_generate_weights(mofb_job* job, int32_t scheme, uint32_t count,
+                                      uint64_t seed) {
   return guarded(__func__, [&] {
     ExtractionJob& j = job_ref(job);
     const std::size_t dim = j.num_objectives();
@@ -264,7 +280,8 @@ mofb_status mofb_job_set_utility(mofb_job* job, int32_t kind, const double* refe
           break;
         }
         require_array(reference, reference_len, j.num_objectives(), "reference", "reference_len");
-        j.set_utility(mofb::core::Utility::chebyshev(std::vector<double>(reference, reference + reference_len)));
+        j.set_utility(mofb::core::Utility::chebyshev(
+            std::vector<double>(reference, reference + reference_len)));
         break;
       default:
         fail(MOFB_EINVAL, "kind " + std::to_string(kind) + " is not a mofb_utility_kind");
@@ -394,7 +411,8 @@ mofb_status mofb_job_get_objectives(uint32_t* out, size_t out_len, const mofb_jo
   return guarded(__func__, [&] {
     const auto& r = job_ref(job).results();
     require_array(out, out_len, r.objectives.size(), "out", "out_len");
-    for (std::size_t k = 0; k < r.objectives.size(); ++k) out[k] = static_cast<uint32_t>(r.objectives[k]);
+    for (std::size_t k = 0; k < r.objectives.size(); ++k)
+      out[k] = static_cast<uint32_t>(r.objectives[k]);
     return MOFB_OK;
   });
 }
@@ -409,8 +427,8 @@ mofb_status mofb_job_get_weights(double* out, size_t out_len, const mofb_job* jo
 }
 
 mofb_status mofb_job_get_selection(double* latents_out, size_t latents_len, double* estimated_out,
-                                   size_t estimated_len, double* evaluated_out, size_t evaluated_len,
-                                   const mofb_job* job) {
+                                   size_t estimated_len, double* evaluated_out,
+                                   size_t evaluated_len, const mofb_job* job) {
   return guarded(__func__, [&] {
     const auto& r = job_ref(job).results();
     copy_out(latents_out, latents_len, r.latents, "latents_out", "latents_len");
@@ -436,7 +454,8 @@ mofb_status mofb_job_get_metrics(mofb_front_metrics* out, const mofb_job* job, i
     require_arg(out, "out");
     const auto& r = job_ref(job).results();
     front_of(r, which);
-    const mofb::core::FrontMetrics& m = which == MOFB_FRONT_SELECTED ? r.selected_metrics : r.archive_metrics;
+    const mofb::core::FrontMetrics& m =
+        which == MOFB_FRONT_SELECTED ? r.selected_metrics : r.archive_metrics;
     mofb_front_metrics c;
     std::memset(&c, 0, sizeof c);
     c.points = m.points;
@@ -470,9 +489,14 @@ mofb_status mofb_job_export(const mofb_job* job, const char* path, int32_t forma
     if (*path == '\0') fail(MOFB_EINVAL, "path is empty");
     std::string text;
     switch (format) {
-      case MOFB_EXPORT_JSON: text = mofb::core::results_to_json(j, MOFB_VERSION_STRING); break;
-      case MOFB_EXPORT_CSV: text = mofb::core::results_to_csv(j); break;
-      default: fail(MOFB_EINVAL, "format " + std::to_string(format) + " is not a mofb_export_format");
+      case MOFB_EXPORT_JSON:
+        text = mofb::core::results_to_json(j, MOFB_VERSION_STRING);
+        break;
+      case MOFB_EXPORT_CSV:
+        text = mofb::core::results_to_csv(j);
+        break;
+      default:
+        fail(MOFB_EINVAL, "format " + std::to_string(format) + " is not a mofb_export_format");
     }
     mofb::core::io::write_file_atomically(path, text);
     return MOFB_OK;

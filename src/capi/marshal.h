@@ -99,8 +99,8 @@ inline std::size_t checked_product(std::size_t a, std::size_t b, const char* wha
 inline int thread_count(std::uint32_t requested, const char* name) {
   constexpr std::uint32_t kMaxThreads = 1024;
   if (requested > kMaxThreads) {
-    fail(MOFB_ERANGE, std::string(name) + " is " + std::to_string(requested) + ", above the limit " +
-                          std::to_string(kMaxThreads));
+    fail(MOFB_ERANGE, std::string(name) + " is " + std::to_string(requested) +
+                          ", above the limit " + std::to_string(kMaxThreads));
   }
   if (requested != 0) return static_cast<int>(requested);
   const unsigned online = std::thread::hardware_concurrency();

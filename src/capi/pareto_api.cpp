@@ -46,9 +46,8 @@ void write_weights(double* out, std::size_t out_len, const PointSet& weights) {
 // IGD and IGD+: a possibly empty front against a non-empty reference front.
 mofb_status distance_indicator(const char* function,
                                double (*indicator)(const PointSet&, const PointSet&), double* out,
-                               const double* front, std::size_t num_front,
-                               const double* reference, std::size_t num_reference,
-                               std::size_t dim) {
+                               const double* front, std::size_t num_front, const double* reference,
+                               std::size_t num_reference, std::size_t dim) {
   return guarded(function, [&] {
     require_arg(out, "out");
     const PointSet f = read_points(front, num_front, dim, "front", true);
@@ -123,8 +122,7 @@ mofb_status mofb_pareto_mul(double* out, const double* front, size_t num_front,
   });
 }
 
-mofb_status mofb_pareto_sparsity(double* out, const double* points, size_t num_points,
-                                 size_t dim) {
+mofb_status mofb_pareto_sparsity(double* out, const double* points, size_t num_points, size_t dim) {
   return guarded(__func__, [&] {
     require_arg(out, "out");
     *out = mofb::core::sparsity(read_points(points, num_points, dim, "points", true));
@@ -201,9 +199,8 @@ mofb_status mofb_weights_random(double* out, size_t out_len, size_t num_weights,
     if (num_weights > mofb::core::kMaxWeights) {
       fail(MOFB_ERANGE, "num_weights exceeds " + std::to_string(mofb::core::kMaxWeights));
     }
-    mofb::capi::require_array(out, out_len,
-                              mofb::capi::checked_product(num_weights, dim, "out_len"), "out",
-                              "out_len");
+    mofb::capi::require_array(
+        out, out_len, mofb::capi::checked_product(num_weights, dim, "out_len"), "out", "out_len");
     write_weights(out, out_len, mofb::core::random_weights(num_weights, dim, seed));
     return MOFB_OK;
   });

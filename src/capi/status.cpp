@@ -36,17 +36,28 @@ mofb_status set_error(mofb_status status, const std::string& message) {
 
 mofb_status status_for(core::ErrorKind kind) {
   switch (kind) {
-    case core::ErrorKind::invalid_argument: return MOFB_EINVAL;
-    case core::ErrorKind::out_of_range: return MOFB_ERANGE;
-    case core::ErrorKind::bad_state: return MOFB_ESTATE;
-    case core::ErrorKind::version: return MOFB_EVERSION;
-    case core::ErrorKind::not_supported: return MOFB_ENOTSUP;
-    case core::ErrorKind::io: return MOFB_EIO;
-    case core::ErrorKind::callback: return MOFB_ECALLBACK;
-    case core::ErrorKind::canceled: return MOFB_ECANCELED;
-    case core::ErrorKind::not_found: return MOFB_ENOTFOUND;
-    case core::ErrorKind::out_of_memory: return MOFB_ENOMEM;
-    case core::ErrorKind::internal: return MOFB_EINTERNAL;
+    case core::ErrorKind::invalid_argument:
+      return MOFB_EINVAL;
+    case core::ErrorKind::out_of_range:
+      return MOFB_ERANGE;
+    case core::ErrorKind::bad_state:
+      return MOFB_ESTATE;
+    case core::ErrorKind::version:
+      return MOFB_EVERSION;
+    case core::ErrorKind::not_supported:
+      return MOFB_ENOTSUP;
+    case core::ErrorKind::io:
+      return MOFB_EIO;
+    case core::ErrorKind::callback:
+      return MOFB_ECALLBACK;
+    case core::ErrorKind::canceled:
+      return MOFB_ECANCELED;
+    case core::ErrorKind::not_found:
+      return MOFB_ENOTFOUND;
+    case core::ErrorKind::out_of_memory:
+      return MOFB_ENOMEM;
+    case core::ErrorKind::internal:
+      return MOFB_EINTERNAL;
   }
   return MOFB_EINTERNAL;
 }
@@ -67,18 +78,30 @@ int status_code(const mofb_status& status) {
 // The text of a known status code, or nullptr.
 const char* status_text(int code) {
   switch (code) {
-    case MOFB_OK: return "success";
-    case MOFB_EINVAL: return "invalid argument";
-    case MOFB_ENOMEM: return "out of memory";
-    case MOFB_ERANGE: return "length or index out of range";
-    case MOFB_ESTATE: return "invalid call order";
-    case MOFB_EVERSION: return "unsupported version or struct size";
-    case MOFB_ENOTSUP: return "operation not supported";
-    case MOFB_EIO: return "input/output error";
-    case MOFB_ECALLBACK: return "user callback failed";
-    case MOFB_ECANCELED: return "operation cancelled";
-    case MOFB_EINTERNAL: return "internal error";
-    case MOFB_ENOTFOUND: return "not found";
+    case MOFB_OK:
+      return "success";
+    case MOFB_EINVAL:
+      return "invalid argument";
+    case MOFB_ENOMEM:
+      return "out of memory";
+    case MOFB_ERANGE:
+      return "length or index out of range";
+    case MOFB_ESTATE:
+      return "invalid call order";
+    case MOFB_EVERSION:
+      return "unsupported version or struct size";
+    case MOFB_ENOTSUP:
+      return "operation not supported";
+    case MOFB_EIO:
+      return "input/output error";
+    case MOFB_ECALLBACK:
+      return "user callback failed";
+    case MOFB_ECANCELED:
+      return "operation cancelled";
+    case MOFB_EINTERNAL:
+      return "internal error";
+    case MOFB_ENOTFOUND:
+      return "not found";
   }
   return nullptr;
 }
@@ -107,7 +130,8 @@ mofb_status mofb_error_set(mofb_status status, const char* message) {
   const mofb_status recorded =
       code == MOFB_OK || text == nullptr ? MOFB_EINVAL : static_cast<mofb_status>(code);
   try {
-    return mofb::capi::set_error(recorded, message != nullptr ? message : mofb_status_str(recorded));
+    return mofb::capi::set_error(recorded,
+                                 message != nullptr ? message : mofb_status_str(recorded));
   } catch (...) {
     return recorded;  // no exception crosses the ABI (set_error keeps the status on failure)
   }

@@ -16,14 +16,14 @@
 
 static int checks = 0;
 
-#define CHECK(cond)                                                                   \
-  do {                                                                                \
-    ++checks;                                                                         \
-    if (!(cond)) {                                                                    \
-      fprintf(stderr, "%s:%d: check failed: %s (last error: %s)\n", __FILE__, __LINE__, \
-              #cond, mofb_last_error());                                              \
-      exit(1);                                                                        \
-    }                                                                                 \
+#define CHECK(cond)                                                                            \
+  do {                                                                                         \
+    ++checks;                                                                                  \
+    if (!(cond)) {                                                                             \
+      fprintf(stderr, "%s:%d: check failed: %s (last error: %s)\n", __FILE__, __LINE__, #cond, \
+              mofb_last_error());                                                              \
+      exit(1);                                                                                 \
+    }                                                                                          \
   } while (0)
 
 #define OK(call) CHECK((call) == MOFB_OK)

@@ -6,23 +6,25 @@
  *                            .steps = 2000};
  *   mofb_agent *agent = agent_fixture_train(&f);
  *
- * Include after expect.h.
+ * Include after <cmocka.h> (as expect.h, which it includes).
  */
 #ifndef MOFB_TESTS_C_AGENT_FIXTURE_H
 #define MOFB_TESTS_C_AGENT_FIXTURE_H
 
 #include <mofb.h>
 
+#include "expect.h"
+
 typedef struct agent_fixture {
-  const char *env_id;    /* NULL: "dst-convex"                                  */
-  int32_t encoding;      /* a mofb_obs_encoding (0: raw)                         */
-  uint32_t z_dim;        /* 0: the library's default                             */
-  uint32_t hidden;       /* width of F and B; 0: the library's default           */
-  uint32_t num_threads;  /* 0: 1                                                 */
+  const char *env_id;   /* NULL: "dst-convex"                                  */
+  int32_t encoding;     /* a mofb_obs_encoding (0: raw)                         */
+  uint32_t z_dim;       /* 0: the library's default                             */
+  uint32_t hidden;      /* width of F and B; 0: the library's default           */
+  uint32_t num_threads; /* 0: 1                                                 */
   uint64_t seed;
-  double batch_size;     /* 0: the library's default                             */
-  double random_steps;   /* 0: the library's default                             */
-  uint64_t steps;        /* environment steps of training                        */
+  double batch_size;   /* 0: the library's default                             */
+  double random_steps; /* 0: the library's default                             */
+  uint64_t steps;      /* environment steps of training                        */
 } agent_fixture;
 
 static inline mofb_agent *agent_fixture_train(const agent_fixture *f) {

@@ -30,8 +30,8 @@ static inline void expect_error_at(mofb_status got, mofb_status want, const char
   const mofb_status last = mofb_last_status();
   ++expect_bad_input_cases;
   if (got != want) {
-    print_error("%s:%d: %s\n  returned %d (%s), expected %d (%s); last error: \"%s\"\n", file,
-                line, call, (int)got, mofb_status_str(got), (int)want, mofb_status_str(want),
+    print_error("%s:%d: %s\n  returned %d (%s), expected %d (%s); last error: \"%s\"\n", file, line,
+                call, (int)got, mofb_status_str(got), (int)want, mofb_status_str(want),
                 message != NULL ? message : "(NULL)");
     _fail(file, line);
   }
@@ -40,8 +40,8 @@ static inline void expect_error_at(mofb_status got, mofb_status want, const char
     _fail(file, line);
   }
   if (last != want) {
-    print_error("%s:%d: %s\n  mofb_last_status() is %d (%s), expected %d (%s)\n", file, line,
-                call, (int)last, mofb_status_str(last), (int)want, mofb_status_str(want));
+    print_error("%s:%d: %s\n  mofb_last_status() is %d (%s), expected %d (%s)\n", file, line, call,
+                (int)last, mofb_status_str(last), (int)want, mofb_status_str(want));
     _fail(file, line);
   }
   if (strstr(message, needle) == NULL) {
@@ -51,13 +51,12 @@ static inline void expect_error_at(mofb_status got, mofb_status want, const char
   }
 }
 
-#define expect_error(call, expected_status, substring)                                    \
-  do {                                                                                    \
-    mofb_status expect_status_;                                                           \
-    mofb_clear_error();                                                                   \
-    expect_status_ = (call);                                                              \
-    expect_error_at(expect_status_, (expected_status), (substring), #call, __FILE__,      \
-                    __LINE__);                                                            \
+#define expect_error(call, expected_status, substring)                                          \
+  do {                                                                                          \
+    mofb_status expect_status_;                                                                 \
+    mofb_clear_error();                                                                         \
+    expect_status_ = (call);                                                                    \
+    expect_error_at(expect_status_, (expected_status), (substring), #call, __FILE__, __LINE__); \
   } while (0)
 
 static inline void expect_ok_at(mofb_status got, const char *call, const char *file, int line) {

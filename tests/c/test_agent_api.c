@@ -4,14 +4,14 @@
  * file runs in seconds, and in a few minutes under valgrind. */
 #define _POSIX_C_SOURCE 200809L
 
+#include <math.h>
+#include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
-#include <setjmp.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <math.h>
 
 #include <dirent.h>
 #include <sys/stat.h>
@@ -87,8 +87,8 @@ static mofb_agent *make_spaces_agent(uint32_t obs_dim, uint32_t num_actions, con
                                      uint64_t seed) {
   mofb_agent_options opts = small_options(encoding, seed);
   mofb_agent *agent = SENTINEL_AGENT;
-  expect_ok(mofb_agent_create_for_spaces(&agent, obs_dim, num_actions, low, high, bounds_len,
-                                         &opts));
+  expect_ok(
+      mofb_agent_create_for_spaces(&agent, obs_dim, num_actions, low, high, bounds_len, &opts));
   assert_non_null(agent);
   assert_true(agent != SENTINEL_AGENT);
   set_small_params(agent);
@@ -166,13 +166,13 @@ static void dst_answers(DstAnswers *out, const mofb_agent *agent) {
     for (k = 0; k < DST_CELLS; ++k) {
       for (c = 0; c < Z_DIM; ++c) zs[k * Z_DIM + c] = z[i * Z_DIM + c];
     }
-    expect_ok(mofb_agent_act(out->actions[i], DST_CELLS, agent, obs, ARRAY_LEN(obs), zs,
-                             ARRAY_LEN(zs)));
-    expect_ok(mofb_agent_q_values(out->q[i], ARRAY_LEN(out->q[i]), agent, obs, ARRAY_LEN(obs),
-                                  zs, ARRAY_LEN(zs), DST_CELLS));
+    expect_ok(
+        mofb_agent_act(out->actions[i], DST_CELLS, agent, obs, ARRAY_LEN(obs), zs, ARRAY_LEN(zs)));
+    expect_ok(mofb_agent_q_values(out->q[i], ARRAY_LEN(out->q[i]), agent, obs, ARRAY_LEN(obs), zs,
+                                  ARRAY_LEN(zs), DST_CELLS));
   }
-  expect_ok(mofb_agent_embed(out->embedded, ARRAY_LEN(out->embedded), agent, obs,
-                             ARRAY_LEN(obs), DST_CELLS));
+  expect_ok(mofb_agent_embed(out->embedded, ARRAY_LEN(out->embedded), agent, obs, ARRAY_LEN(obs),
+                             DST_CELLS));
 }
 
 /* --- Files ------------------------------------------------------------------------------- */
@@ -268,9 +268,8 @@ static int walk_reset(void *user_data, uint64_t seed, double *obs, size_t obs_le
   return 0;
 }
 
-static int walk_step(void *user_data, int32_t action, double *obs, size_t obs_len,
-                     double *reward, size_t reward_len, int32_t *terminated,
-                     int32_t *truncated) {
+static int walk_step(void *user_data, int32_t action, double *obs, size_t obs_len, double *reward,
+                     size_t reward_len, int32_t *terminated, int32_t *truncated) {
   Walk *w = (Walk *)user_data;
   size_t i;
   (void)truncated;
@@ -299,9 +298,9 @@ static mofb_env *make_walk_env(Walk *walk, uint32_t obs_dim) {
 
 typedef struct {
   int calls;
-  int stop_at_call;     /* return non-zero at this call (1-based); 0 = never */
-  uint64_t total;       /* expected progress->total */
-  uint64_t base_steps;  /* env_steps before the call (online: done == env_steps - base) */
+  int stop_at_call;    /* return non-zero at this call (1-based); 0 = never */
+  uint64_t total;      /* expected progress->total */
+  uint64_t base_steps; /* env_steps before the call (online: done == env_steps - base) */
   int online;
   uint64_t last_done, last_env_steps, last_updates, last_episodes;
   double last_elapsed;
@@ -410,8 +409,8 @@ static void test_options_struct_size(void **state) {
   agent = SENTINEL_AGENT;
   expect_error(mofb_agent_create(&agent, env, &newer.base), MOFB_EVERSION, "opts");
   assert_null(agent);
-  expect_error(mofb_agent_create_for_spaces(&agent, 2, 4, low, high, 2, &newer.base),
-               MOFB_EVERSION, "opts");
+  expect_error(mofb_agent_create_for_spaces(&agent, 2, 4, low, high, 2, &newer.base), MOFB_EVERSION,
+               "opts");
   newer.tail[15] = 0;
   newer.tail[0] = 0x80;
   expect_error(mofb_agent_create(&agent, env, &newer.base), MOFB_EVERSION, "opts");
@@ -524,8 +523,8 @@ static void test_create_for_spaces_bad_arguments(void **state) {
   assert_null(agent);
   expect_error(mofb_agent_create_for_spaces(&agent, 2, 0, low, high, 2, &one_hot), MOFB_EINVAL,
                "num_actions");
-  expect_error(mofb_agent_create_for_spaces(&agent, 2, 5000, low, high, 2, &one_hot),
-               MOFB_ERANGE, "num_actions");
+  expect_error(mofb_agent_create_for_spaces(&agent, 2, 5000, low, high, 2, &one_hot), MOFB_ERANGE,
+               "num_actions");
   one_hot.encoding = 9;
   expect_error(mofb_agent_create_for_spaces(&agent, 2, 4, low, high, 2, &one_hot), MOFB_EINVAL,
                "encoding");
@@ -543,25 +542,25 @@ static void test_create_for_spaces_bad_arguments(void **state) {
   expect_error(mofb_agent_create_for_spaces(&agent, 2, 4, low, NULL, 2, &one_hot), MOFB_EINVAL,
                "obs_high");
   /* NaN and infinite bounds, whatever the encoding. */
-  expect_error(mofb_agent_create_for_spaces(&agent, 2, 4, nan_low, high, 2, &one_hot),
-               MOFB_EINVAL, "obs_low[1]");
-  expect_error(mofb_agent_create_for_spaces(&agent, 2, 4, low, inf_high, 2, &one_hot),
-               MOFB_EINVAL, "obs_high[0]");
-  expect_error(mofb_agent_create_for_spaces(&agent, 2, 4, inf_low, high, 2, &one_hot),
-               MOFB_EINVAL, "obs_low[0]");
+  expect_error(mofb_agent_create_for_spaces(&agent, 2, 4, nan_low, high, 2, &one_hot), MOFB_EINVAL,
+               "obs_low[1]");
+  expect_error(mofb_agent_create_for_spaces(&agent, 2, 4, low, inf_high, 2, &one_hot), MOFB_EINVAL,
+               "obs_high[0]");
+  expect_error(mofb_agent_create_for_spaces(&agent, 2, 4, inf_low, high, 2, &one_hot), MOFB_EINVAL,
+               "obs_low[0]");
   expect_error(mofb_agent_create_for_spaces(&agent, 2, 4, nan_low, high, 2, &raw), MOFB_EINVAL,
                "obs_low[1]");
-  expect_error(mofb_agent_create_for_spaces(&agent, 2, 4, low, inf_high, 2, &scaled),
-               MOFB_EINVAL, "obs_high[0]");
+  expect_error(mofb_agent_create_for_spaces(&agent, 2, 4, low, inf_high, 2, &scaled), MOFB_EINVAL,
+               "obs_high[0]");
   /* The one-hot layout needs integer bounds; scaled and one-hot need high > low. */
-  expect_error(mofb_agent_create_for_spaces(&agent, 2, 4, low, frac_high, 2, &one_hot),
-               MOFB_EINVAL, "integer");
-  expect_error(mofb_agent_create_for_spaces(&agent, 2, 4, low, flat_high, 2, &one_hot),
-               MOFB_EINVAL, "bounds");
-  expect_error(mofb_agent_create_for_spaces(&agent, 2, 4, low, flat_high, 2, &scaled),
-               MOFB_EINVAL, "bounds");
-  expect_error(mofb_agent_create_for_spaces(&agent, 2, 4, low, wide_high, 2, &one_hot),
-               MOFB_ERANGE, "cells");
+  expect_error(mofb_agent_create_for_spaces(&agent, 2, 4, low, frac_high, 2, &one_hot), MOFB_EINVAL,
+               "integer");
+  expect_error(mofb_agent_create_for_spaces(&agent, 2, 4, low, flat_high, 2, &one_hot), MOFB_EINVAL,
+               "bounds");
+  expect_error(mofb_agent_create_for_spaces(&agent, 2, 4, low, flat_high, 2, &scaled), MOFB_EINVAL,
+               "bounds");
+  expect_error(mofb_agent_create_for_spaces(&agent, 2, 4, low, wide_high, 2, &one_hot), MOFB_ERANGE,
+               "cells");
   /* Without bounds only the raw encoding works. */
   expect_error(mofb_agent_create_for_spaces(&agent, 2, 4, NULL, NULL, 0, &one_hot), MOFB_EINVAL,
                "bounds");
@@ -722,8 +721,7 @@ static void test_param_get_set_errors(void **state) {
 
   expect_error(mofb_agent_set_param(NULL, "gamma", 0.9), MOFB_EINVAL, "agent");
   expect_error(mofb_agent_set_param(agent, NULL, 0.9), MOFB_EINVAL, "name");
-  expect_error(mofb_agent_set_param(agent, "no_such_param", 0.9), MOFB_ENOTFOUND,
-               "no_such_param");
+  expect_error(mofb_agent_set_param(agent, "no_such_param", 0.9), MOFB_ENOTFOUND, "no_such_param");
   expect_error(mofb_agent_set_param(agent, "gamma", 1.5), MOFB_ERANGE, "gamma");
   expect_error(mofb_agent_set_param(agent, "gamma", -0.1), MOFB_ERANGE, "gamma");
   expect_error(mofb_agent_set_param(agent, "gamma", NAN), MOFB_EINVAL, "gamma");
@@ -733,8 +731,7 @@ static void test_param_get_set_errors(void **state) {
   expect_error(mofb_agent_set_param(agent, "batch_size", -INFINITY), MOFB_EINVAL, "batch_size");
   expect_error(mofb_agent_set_param(agent, "target_reduction_mean", 0.5), MOFB_EINVAL,
                "target_reduction_mean");
-  expect_error(mofb_agent_set_param(agent, "learning_rate_f", 0.0), MOFB_ERANGE,
-               "learning_rate_f");
+  expect_error(mofb_agent_set_param(agent, "learning_rate_f", 0.0), MOFB_ERANGE, "learning_rate_f");
 
   /* Failed sets change nothing; a successful one is read back. */
   expect_ok(mofb_agent_get_param(&value, agent, "gamma"));
@@ -809,10 +806,8 @@ static void test_replay_capacity(void **state) {
   expect_ok(mofb_agent_add_transitions(agent, obs, 40, actions, next_obs, 40, terminals, 20));
   /* The oldest transitions are dropped beyond the capacity. */
   assert_int_equal(transitions_of(agent), 16);
-  expect_error(mofb_agent_set_param(agent, "replay_capacity", 100), MOFB_ESTATE,
-               "replay_capacity");
-  expect_error(mofb_agent_set_param(agent, "replay_capacity", 16), MOFB_ESTATE,
-               "replay_capacity");
+  expect_error(mofb_agent_set_param(agent, "replay_capacity", 100), MOFB_ESTATE, "replay_capacity");
+  expect_error(mofb_agent_set_param(agent, "replay_capacity", 16), MOFB_ESTATE, "replay_capacity");
   expect_ok(mofb_agent_get_param(&value, agent, "replay_capacity"));
   expect_double_eq(value, 16.0);
   assert_int_equal(transitions_of(agent), 16);
@@ -874,10 +869,10 @@ static void test_train_rejects_env_outside_one_hot_layout(void **state) {
   names_environment = strstr(mofb_last_error(), "environment") != NULL;
   transitions = transitions_of(agent);
   if (status != MOFB_EINVAL || !names_environment || transitions != 100) {
-    print_error("training a dst-convex one-hot agent on dst-mirrored returned %d (%s): \"%s\"; "
-                "stored transitions 100 -> %llu\n",
-                (int)status, mofb_status_str(status), mofb_last_error(),
-                (unsigned long long)transitions);
+    print_error(
+        "training a dst-convex one-hot agent on dst-mirrored returned %d (%s): \"%s\"; "
+        "stored transitions 100 -> %llu\n",
+        (int)status, mofb_status_str(status), mofb_last_error(), (unsigned long long)transitions);
   }
   /* The agent stays usable on its own environment. */
   again_online = mofb_agent_train(agent, convex, 100, 0, NULL, NULL);
@@ -1105,8 +1100,7 @@ static void test_add_transitions_errors(void **state) {
   expect_error(ADD(obs, 6, actions, next_obs, 4, terminals, 3), MOFB_ERANGE, "next_obs_len");
   expect_error(ADD(obs, 6, actions, next_obs, 6, terminals, 2), MOFB_ERANGE, "obs_len");
   expect_error(ADD(obs, 0, actions, next_obs, 0, terminals, 3), MOFB_ERANGE, "obs_len");
-  expect_error(ADD(obs, 6, actions, next_obs, 6, terminals, (size_t)-1), MOFB_ERANGE,
-               "overflow");
+  expect_error(ADD(obs, 6, actions, next_obs, 6, terminals, (size_t)-1), MOFB_ERANGE, "overflow");
   assert_int_equal(transitions_of(agent), 0);
   /* NaN and infinities, also in a later transition of a batch whose first one is fine. */
   obs[3] = NAN;
@@ -1191,8 +1185,7 @@ static void test_reward_free_into_online_agent(void **state) {
   mofb_agent_destroy(agent);
 }
 
-static int reward_row(double *reward_out, const double *next_obs, size_t obs_len,
-                      void *user_data) {
+static int reward_row(double *reward_out, const double *next_obs, size_t obs_len, void *user_data) {
   size_t *calls = (size_t *)user_data;
   if (obs_len != 2) return 77;
   ++*calls;
@@ -1275,8 +1268,7 @@ static void test_query_errors(void **state) {
   expect_error(mofb_agent_act(actions, 2, agent, obs, 4, NULL, 16), MOFB_EINVAL, "z");
   expect_error(mofb_agent_act(actions, 2, agent, obs, 4, z, 8), MOFB_ERANGE, "z_len");
   expect_error(mofb_agent_act(actions, 1, agent, obs, 4, z, 8), MOFB_ERANGE, "obs_len");
-  expect_error(mofb_agent_act(actions, (size_t)-1, agent, obs, 4, z, 16), MOFB_ERANGE,
-               "overflow");
+  expect_error(mofb_agent_act(actions, (size_t)-1, agent, obs, 4, z, 16), MOFB_ERANGE, "overflow");
   obs[3] = NAN;
   expect_error(mofb_agent_act(actions, 2, agent, obs, 4, z, 16), MOFB_EINVAL, "obs[3]");
   obs[3] = INFINITY;
@@ -1429,8 +1421,7 @@ typedef struct {
   size_t bad_len;
 } RewardState;
 
-static int reward_cb(double *reward_out, const double *next_obs, size_t obs_len,
-                     void *user_data) {
+static int reward_cb(double *reward_out, const double *next_obs, size_t obs_len, void *user_data) {
   RewardState *s = (RewardState *)user_data;
   if (obs_len != 2 || next_obs == NULL) s->bad_len++;
   s->calls++;
@@ -1493,16 +1484,14 @@ static void test_reward_latent(void **state) {
   }
 
   /* The function form. */
-  expect_error(mofb_agent_reward_latent_fn(z, Z_DIM, NULL, reward_cb, &rs), MOFB_EINVAL,
-               "agent");
+  expect_error(mofb_agent_reward_latent_fn(z, Z_DIM, NULL, reward_cb, &rs), MOFB_EINVAL, "agent");
   expect_error(mofb_agent_reward_latent_fn(NULL, Z_DIM, agent, reward_cb, &rs), MOFB_EINVAL,
                "z_out");
   expect_error(mofb_agent_reward_latent_fn(z, 3, agent, reward_cb, &rs), MOFB_ERANGE, "z_len");
   expect_error(mofb_agent_reward_latent_fn(z, Z_DIM, agent, NULL, &rs), MOFB_EINVAL, "reward");
   memset(&rs, 0, sizeof rs);
   rs.mode = 1;
-  expect_error(mofb_agent_reward_latent_fn(z, Z_DIM, agent, reward_cb, &rs), MOFB_ECALLBACK,
-               "42");
+  expect_error(mofb_agent_reward_latent_fn(z, Z_DIM, agent, reward_cb, &rs), MOFB_ECALLBACK, "42");
   assert_int_equal(rs.calls, 3);
   memset(&rs, 0, sizeof rs);
   rs.mode = 2;

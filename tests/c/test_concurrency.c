@@ -1,6 +1,6 @@
 /*
- * What is safe to do from several threads (docs/conventions.md, "Threads"), exercised with real threads so
- * that ThreadSanitizer (scripts/test-sanitizers.sh) can check it:
+ * What is safe to do from several threads (docs/conventions.md, "Threads"), exercised with real
+ * threads so that ThreadSanitizer (scripts/test-sanitizers.sh) can check it:
  *  - many extraction jobs on one shared agent, each job and environment used by one thread,
  *    give the same results as the same jobs run one after another;
  *  - queries (act, q_values, embed) on that agent from several threads while jobs run;
@@ -10,9 +10,9 @@
  */
 #define _POSIX_C_SOURCE 200809L
 
+#include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
-#include <setjmp.h>
 #include <stdint.h>
 #include <cmocka.h>
 
@@ -20,8 +20,8 @@
 #include <stdlib.h>
 #include <time.h>
 
-#include "expect.h"
 #include "agent_fixture.h"
+#include "expect.h"
 
 #define JOBS 4
 #define WEIGHTS 11
@@ -30,8 +30,13 @@
 static mofb_agent *g_agent;
 
 static int setup(void **state) {
-  const agent_fixture f = {.encoding = MOFB_ENCODING_SCALED, .z_dim = 16, .hidden = 32,
-                           .seed = 3, .batch_size = 32, .random_steps = 500, .steps = 2000};
+  const agent_fixture f = {.encoding = MOFB_ENCODING_SCALED,
+                           .z_dim = 16,
+                           .hidden = 32,
+                           .seed = 3,
+                           .batch_size = 32,
+                           .random_steps = 500,
+                           .steps = 2000};
   (void)state;
   g_agent = agent_fixture_train(&f);
   return 0;
@@ -43,7 +48,8 @@ static int teardown(void **state) {
   return 0;
 }
 
-static const char *const kLayouts[JOBS] = {"dst-convex", "dst-concave", "dst-mirrored", "dst-concave"};
+static const char *const kLayouts[JOBS] = {"dst-convex", "dst-concave", "dst-mirrored",
+                                           "dst-concave"};
 
 typedef struct job_run {
   const char *layout;
@@ -66,7 +72,8 @@ static void *run_job(void *arg) {
   opts.num_threads = r->threads;
   r->status = mofb_env_create(&env, r->layout, NULL);
   if (r->status == MOFB_OK) r->status = mofb_job_create(&job, g_agent, env, &opts);
-  if (r->status == MOFB_OK) r->status = mofb_job_generate_weights(job, MOFB_WEIGHTS_EVENLY_SPACED, WEIGHTS, 0);
+  if (r->status == MOFB_OK)
+    r->status = mofb_job_generate_weights(job, MOFB_WEIGHTS_EVENLY_SPACED, WEIGHTS, 0);
   if (r->status == MOFB_OK) r->status = mofb_job_run(job, NULL, NULL);
   if (r->status == MOFB_OK) {
     r->status = mofb_job_get_front(r->front, 2 * MAX_POINTS, &r->points, job, MOFB_FRONT_ARCHIVE);
@@ -117,7 +124,8 @@ static void test_jobs_on_a_shared_agent_match_sequential_runs(void **state) {
     memset(&load[i], 0, sizeof load[i]);
     assert_int_equal(pthread_create(&queriers[i], NULL, query_agent, &load[i]), 0);
   }
-  for (i = 0; i < JOBS; ++i) assert_int_equal(pthread_create(&threads[i], NULL, run_job, &parallel[i]), 0);
+  for (i = 0; i < JOBS; ++i)
+    assert_int_equal(pthread_create(&threads[i], NULL, run_job, &parallel[i]), 0);
   for (i = 0; i < JOBS; ++i) assert_int_equal(pthread_join(threads[i], NULL), 0);
   for (i = 0; i < 2; ++i) {
     __atomic_store_n(&load[i].stop, 1, __ATOMIC_RELEASE);
@@ -128,10 +136,13 @@ static void test_jobs_on_a_shared_agent_match_sequential_runs(void **state) {
   for (i = 0; i < JOBS; ++i) {
     expect_ok(parallel[i].status);
     assert_int_equal(parallel[i].points, sequential[i].points);
-    assert_memory_equal(parallel[i].front, sequential[i].front, 2 * sequential[i].points * sizeof(double));
+    assert_memory_equal(parallel[i].front, sequential[i].front,
+                        2 * sequential[i].points * sizeof(double));
   }
-  printf("concurrency: %d jobs on one agent in parallel with %lu + %lu queries: identical to "
-         "sequential runs\n", JOBS, load[0].queries, load[1].queries);
+  printf(
+      "concurrency: %d jobs on one agent in parallel with %lu + %lu queries: identical to "
+      "sequential runs\n",
+      JOBS, load[0].queries, load[1].queries);
 }
 
 static void test_cancel_races_completion(void **state) {
@@ -174,15 +185,20 @@ static void test_cancel_races_completion(void **state) {
     assert_true(status == MOFB_OK || status == MOFB_ECANCELED);
     expect_ok(mofb_job_get_info(&info, job));
     assert_int_equal(info.state, status == MOFB_OK ? MOFB_JOB_SUCCEEDED : MOFB_JOB_CANCELED);
-    if (status == MOFB_OK) ++ok; else ++canceled;
-    expect_ok(mofb_job_cancel(job)); /* nothing running: a no-op */
-    if (round % 5 == 0) expect_ok(mofb_job_run(job, NULL, NULL)); /* still usable */
+    if (status == MOFB_OK)
+      ++ok;
+    else
+      ++canceled;
+    expect_ok(mofb_job_cancel(job));                                /* nothing running: a no-op */
+    if (round % 5 == 0) expect_ok(mofb_job_run(job, NULL, NULL));   /* still usable */
     if (round % 7 == 0) expect_ok(mofb_job_start(job, NULL, NULL)); /* destroyed running */
     mofb_job_destroy(job);
   }
   mofb_env_destroy(env);
-  printf("concurrency: cancel raced 60 background runs of about %ld us: %u completed first, %u "
-         "were cancelled\n", run_us, ok, canceled);
+  printf(
+      "concurrency: cancel raced 60 background runs of about %ld us: %u completed first, %u "
+      "were cancelled\n",
+      run_us, ok, canceled);
 }
 
 typedef struct reentrant {
@@ -211,7 +227,8 @@ static int reentrant_progress(const mofb_job_progress *p, void *user_data) {
   if (r->status == MOFB_OK) r->status = mofb_env_create(&other, "ftn-5", NULL);
   mofb_env_destroy(other);
   /* Changing the running job's preferences is refused, not a deadlock. */
-  if (r->status == MOFB_OK && mofb_job_generate_weights(r->job, MOFB_WEIGHTS_EVENLY_SPACED, 3, 0) != MOFB_ESTATE) {
+  if (r->status == MOFB_OK &&
+      mofb_job_generate_weights(r->job, MOFB_WEIGHTS_EVENLY_SPACED, 3, 0) != MOFB_ESTATE) {
     r->status = MOFB_EINTERNAL;
   }
   if (r->cancel_at > 0 && (int)r->calls == r->cancel_at) mofb_job_cancel(r->job);
@@ -245,9 +262,14 @@ static void test_progress_callback_calls_into_the_library(void **state) {
 
 /* An agent wide enough that its products are split into chunks across threads. */
 static mofb_agent *wide_agent_trained(uint32_t threads) {
-  const agent_fixture f = {.encoding = MOFB_ENCODING_SCALED, .z_dim = 32, .hidden = 256,
-                           .num_threads = threads, .seed = 11, .batch_size = 64,
-                           .random_steps = 100, .steps = 300};
+  const agent_fixture f = {.encoding = MOFB_ENCODING_SCALED,
+                           .z_dim = 32,
+                           .hidden = 256,
+                           .num_threads = threads,
+                           .seed = 11,
+                           .batch_size = 64,
+                           .random_steps = 100,
+                           .steps = 300};
   return agent_fixture_train(&f);
 }
 

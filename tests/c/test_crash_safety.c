@@ -10,9 +10,9 @@
  */
 #define _XOPEN_SOURCE 700
 
+#include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
-#include <setjmp.h>
 #include <stdint.h>
 #include <cmocka.h>
 
@@ -152,17 +152,19 @@ static void test_sigkill_during_saves_never_corrupts_the_checkpoint(void **state
     assert_int_equal(waitpid(pid, &child_status, 0), pid);
     assert_true(WIFSIGNALED(child_status) && WTERMSIG(child_status) == SIGKILL);
     seed = seed_of(target, &status);
-    if (status != MOFB_OK) fail_msg("after kill %u the checkpoint does not load: %s", kills, mofb_last_error());
+    if (status != MOFB_OK)
+      fail_msg("after kill %u the checkpoint does not load: %s", kills, mofb_last_error());
     assert_true(seed == 7 || seed == 101 || seed == 202);
     versions[seed == 7 ? 0 : seed == 101 ? 1 : 2] += 1;
   }
   left = count_temporaries();
   /* The next save removes what killed writers left behind. */
   write_checkpoint(target, 7);
-  printf("crash safety: %u SIGKILLs during saves; the checkpoint loaded every time "
-         "(%u x agent 101, %u x agent 202, %u x the version before); %u temporary file(s) of "
-         "killed writers, removed by the next save\n", kills, versions[1], versions[2],
-         versions[0], left);
+  printf(
+      "crash safety: %u SIGKILLs during saves; the checkpoint loaded every time "
+      "(%u x agent 101, %u x agent 202, %u x the version before); %u temporary file(s) of "
+      "killed writers, removed by the next save\n",
+      kills, versions[1], versions[2], versions[0], left);
   assert_true(versions[1] + versions[2] > 0);
   assert_true(left <= 1); /* each save removes those of earlier killed writers */
   assert_int_equal(count_temporaries(), 0);

@@ -1,12 +1,12 @@
 /* User-defined environments (<mofb/sys/env_impl.h>): callbacks, ownership of user_data,
  * the episode bookkeeping libmofb does for them, clone, and their use in batches. */
+#include <math.h>
+#include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
-#include <setjmp.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
-#include <math.h>
 
 #include <cmocka.h>
 
@@ -51,7 +51,7 @@ typedef struct {
   int clone_code; /* returned by clone */
   int bad;        /* a BAD_* mode */
   int truncate_at;
-  int terminated_value; /* written for action 2 */
+  int terminated_value;  /* written for action 2 */
   int flags_were_preset; /* step saw *terminated == *truncated == 0 every time */
   size_t seen_obs_len, seen_reward_len;
 } Model;
@@ -81,9 +81,8 @@ static int model_reset(void *user_data, uint64_t seed, double *obs, size_t obs_l
   return 0;
 }
 
-static int model_step(void *user_data, int32_t action, double *obs, size_t obs_len,
-                      double *reward, size_t reward_len, int32_t *terminated,
-                      int32_t *truncated) {
+static int model_step(void *user_data, int32_t action, double *obs, size_t obs_len, double *reward,
+                      size_t reward_len, int32_t *terminated, int32_t *truncated) {
   Model *m = (Model *)user_data;
   m->step_calls++;
   m->seen_obs_len = obs_len;
@@ -99,12 +98,23 @@ static int model_step(void *user_data, int32_t action, double *obs, size_t obs_l
   reward[0] = 1.5 * action;
   reward[1] = -(double)m->t;
   switch (m->bad) {
-    case BAD_OBS_NAN_ON_STEP: obs[2] = NAN; break;
-    case BAD_OBS_INF_ON_STEP: obs[0] = INFINITY; break;
-    case BAD_REWARD_NAN: reward[1] = NAN; break;
-    case BAD_REWARD_INF: reward[0] = INFINITY; break;
-    case BAD_REWARD_NEG_INF: reward[1] = -INFINITY; break;
-    default: break;
+    case BAD_OBS_NAN_ON_STEP:
+      obs[2] = NAN;
+      break;
+    case BAD_OBS_INF_ON_STEP:
+      obs[0] = INFINITY;
+      break;
+    case BAD_REWARD_NAN:
+      reward[1] = NAN;
+      break;
+    case BAD_REWARD_INF:
+      reward[0] = INFINITY;
+      break;
+    case BAD_REWARD_NEG_INF:
+      reward[1] = -INFINITY;
+      break;
+    default:
+      break;
   }
   if (action == 2) *terminated = m->terminated_value;
   if (m->truncate_at > 0 && m->t == m->truncate_at) *truncated = 1;
@@ -321,8 +331,7 @@ static void test_library_guards_the_callbacks(void **state) {
   expect_ok(mofb_env_reset(obs, 3, env, 0));
   expect_error(step3(env, -1, obs, reward, NULL, NULL), MOFB_ERANGE, "action -1");
   expect_error(step3(env, 3, obs, reward, NULL, NULL), MOFB_ERANGE, "[0, 3)");
-  expect_error(mofb_env_step(obs, 3, reward, 3, NULL, NULL, env, 0), MOFB_ERANGE,
-               "reward_len");
+  expect_error(mofb_env_step(obs, 3, reward, 3, NULL, NULL, env, 0), MOFB_ERANGE, "reward_len");
   expect_error(mofb_env_step(obs, 4, reward, 2, NULL, NULL, env, 0), MOFB_ERANGE, "obs_len");
   assert_int_equal(m->step_calls, 0);
   /* The episode survived the rejected calls. */
@@ -540,15 +549,14 @@ static void test_destroy_once_on_failed_create(void **state) {
   names_with_null[0] = "ok";
   names_with_null[1] = NULL;
 
-#define CREATE_FAILS(out_ptr, spec_ptr, cb_ptr, status, text)                         \
-  do {                                                                                \
-    env = SENTINEL_ENV;                                                               \
-    expect_error(mofb_env_create_custom((out_ptr), (spec_ptr), (cb_ptr),              \
-                                        model_new(&tracker, 0)),                      \
-                 (status), (text));                                                   \
-    assert_null(env);                                                                 \
-    ++expected;                                                                       \
-    assert_int_equal(tracker.destroyed, expected);                                    \
+#define CREATE_FAILS(out_ptr, spec_ptr, cb_ptr, status, text)                                     \
+  do {                                                                                            \
+    env = SENTINEL_ENV;                                                                           \
+    expect_error(mofb_env_create_custom((out_ptr), (spec_ptr), (cb_ptr), model_new(&tracker, 0)), \
+                 (status), (text));                                                               \
+    assert_null(env);                                                                             \
+    ++expected;                                                                                   \
+    assert_int_equal(tracker.destroyed, expected);                                                \
   } while (0)
 
   spec = model_spec();
@@ -652,8 +660,7 @@ static void test_destroy_once_on_failed_create(void **state) {
     cb.destroy = count_only_destroy;
     cb.struct_size = 4;
     env = SENTINEL_ENV;
-    expect_error(mofb_env_create_custom(&env, &spec, &cb, &local), MOFB_EVERSION,
-                 "struct_size");
+    expect_error(mofb_env_create_custom(&env, &spec, &cb, &local), MOFB_EVERSION, "struct_size");
     assert_null(env);
     assert_int_equal(tracker.destroyed, expected);
   }
@@ -796,9 +803,9 @@ static void test_reference_front_not_supported(void **state) {
   expect_error(mofb_env_reference_front(NULL, 0, &num, env, 1.0, NULL, 0, 0), MOFB_ENOTSUP,
                "reference front");
   assert_int_equal(num, 0);
-  expect_error(mofb_env_reference_front(points, 4, &num, env, 0.99, one, 1,
-                                        MOFB_FRONT_NONDOMINATED),
-               MOFB_ENOTSUP, "custom");
+  expect_error(
+      mofb_env_reference_front(points, 4, &num, env, 0.99, one, 1, MOFB_FRONT_NONDOMINATED),
+      MOFB_ENOTSUP, "custom");
   /* Argument errors are still reported as such. */
   expect_error(mofb_env_reference_front(points, 4, &num, env, 1.0, NULL, 1, 0), MOFB_EINVAL,
                "objectives");
@@ -904,9 +911,8 @@ static int walker_reset(void *user_data, uint64_t seed, double *obs, size_t obs_
   return 0;
 }
 
-static int walker_step(void *user_data, int32_t action, double *obs, size_t obs_len,
-                       double *reward, size_t reward_len, int32_t *terminated,
-                       int32_t *truncated) {
+static int walker_step(void *user_data, int32_t action, double *obs, size_t obs_len, double *reward,
+                       size_t reward_len, int32_t *terminated, int32_t *truncated) {
   Walker *w = (Walker *)user_data;
   (void)obs_len, (void)reward_len, (void)terminated, (void)truncated;
   w->t++;

@@ -1,12 +1,12 @@
 /* The environment API (env.h) with the built-in environments: argument validation, versioned
  * structs, episodes, batches and reference fronts. */
+#include <math.h>
+#include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
-#include <setjmp.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
-#include <math.h>
 
 #include <cmocka.h>
 
@@ -26,24 +26,22 @@ static const int32_t kPathTo124[19] = {3, 1, 3, 1, 3, 1, 3, 3, 3, 1, 1, 1, 3, 3,
 static const int kMoveRow[4] = {-1, 1, 0, 0};
 static const int kMoveCol[4] = {0, 0, -1, 1};
 
-static const double kConcaveFront[10][2] = {{1, -1},   {2, -3},   {3, -5},   {5, -7},
-                                            {8, -8},   {16, -9},  {24, -13}, {50, -14},
-                                            {74, -17}, {124, -19}};
-static const double kConvexFront[10][2] = {{0.7, -1},   {8.2, -3},   {11.5, -5},  {14.0, -7},
-                                           {15.1, -8},  {16.1, -9},  {19.6, -13}, {20.3, -14},
+static const double kConcaveFront[10][2] = {{1, -1},  {2, -3},   {3, -5},   {5, -7},   {8, -8},
+                                            {16, -9}, {24, -13}, {50, -14}, {74, -17}, {124, -19}};
+static const double kConvexFront[10][2] = {{0.7, -1},   {8.2, -3},  {11.5, -5},  {14.0, -7},
+                                           {15.1, -8},  {16.1, -9}, {19.6, -13}, {20.3, -14},
                                            {22.4, -17}, {23.7, -19}};
 /* dst.json "pareto_front_gamma_0.99_derived" for the concave map. */
-static const double kConcaveFront099[10][2] = {
-    {1.0, -1.0},
-    {1.9602, -2.9701},
-    {2.88178803, -4.90099501},
-    {4.707400747005, -6.793465209301},
-    {7.456522783256, -7.725530557208},
-    {14.763915110847, -8.648275251636},
-    {21.273236921187, -12.247897700103},
-    {43.876051149948, -13.125418723102},
-    {63.007875061021, -15.705680661607},
-    {103.479706419811, -17.383137616441}};
+static const double kConcaveFront099[10][2] = {{1.0, -1.0},
+                                               {1.9602, -2.9701},
+                                               {2.88178803, -4.90099501},
+                                               {4.707400747005, -6.793465209301},
+                                               {7.456522783256, -7.725530557208},
+                                               {14.763915110847, -8.648275251636},
+                                               {21.273236921187, -12.247897700103},
+                                               {43.876051149948, -13.125418723102},
+                                               {63.007875061021, -15.705680661607},
+                                               {103.479706419811, -17.383137616441}};
 
 /* fruit_tree.json: leaves 0, 5 and 63 of depth 6. */
 static const double kFtn6Leaf0[6] = {0.26745039, 3.54435815, 4.39088762,
@@ -54,11 +52,11 @@ static const double kFtn6Leaf63[6] = {4.72502594, 5.38532887, 5.40386645,
                                       1.57883722, 0.24912224, 4.11288237};
 
 /* The non-dominated set of ftn-6's leaves projected on (Fats, Vitamins), in leaf order. */
-static const double kFtn6FatsVitamins[10][2] = {
-    {7.9499714, 3.6379799},   {2.79799651, 7.20950623}, {3.9988045, 6.9335196},
-    {9.17490044, 2.28211094}, {4.87857435, 6.41971655}, {0.72667245, 9.06686254},
-    {3.84351994, 7.19938601}, {5.27541783, 5.03273808}, {6.72110624, 4.75666122},
-    {2.28343938, 8.50777354}};
+static const double kFtn6FatsVitamins[10][2] = {{7.9499714, 3.6379799},   {2.79799651, 7.20950623},
+                                                {3.9988045, 6.9335196},   {9.17490044, 2.28211094},
+                                                {4.87857435, 6.41971655}, {0.72667245, 9.06686254},
+                                                {3.84351994, 7.19938601}, {5.27541783, 5.03273808},
+                                                {6.72110624, 4.75666122}, {2.28343938, 8.50777354}};
 
 static mofb_env *make_env_opts(const char *id, const mofb_env_options *opts) {
   mofb_env *env = SENTINEL_ENV;
@@ -215,10 +213,11 @@ static void test_init_padding_bytes(void **state) {
 /* --- Built-in ids and creation ------------------------------------------------------------- */
 
 static void test_builtin_ids(void **state) {
-  static const char *const expected[] = {"dst-convex", "dst-concave", "dst-mirrored",
-                                         "ftn-5",      "ftn-6",       "ftn-7",
-                                         "four-room",  "resource-gathering", "mo-mountaincar",
-                                         "minecart-deterministic"};
+  static const char *const expected[] = {"dst-convex",     "dst-concave",
+                                         "dst-mirrored",   "ftn-5",
+                                         "ftn-6",          "ftn-7",
+                                         "four-room",      "resource-gathering",
+                                         "mo-mountaincar", "minecart-deterministic"};
   const char *id = SENTINEL_STR;
   size_t i;
   (void)state;
@@ -322,8 +321,7 @@ static void test_create_options_struct_size(void **state) {
   assert_null(env);
   big.future[2] = 0;
   big.future[0] = 0x80000000u;
-  expect_error(mofb_env_create(&env, "dst-convex", &big.base), MOFB_EVERSION,
-               "unknown fields");
+  expect_error(mofb_env_create(&env, "dst-convex", &big.base), MOFB_EVERSION, "unknown fields");
   big.future[0] = 0;
 
   /* struct_size larger by one byte, that byte zero: accepted. */
@@ -409,8 +407,8 @@ static void test_destroy_null(void **state) {
 
 /* --- Description --------------------------------------------------------------------------- */
 
-static void check_spec(const char *id, uint32_t obs_dim, uint32_t num_actions,
-                       uint32_t reward_dim, uint32_t max_steps, const char *const *names) {
+static void check_spec(const char *id, uint32_t obs_dim, uint32_t num_actions, uint32_t reward_dim,
+                       uint32_t max_steps, const char *const *names) {
   mofb_env *env = make_env(id);
   mofb_env_spec spec = MOFB_ENV_SPEC_INIT;
   uint32_t i;
@@ -435,7 +433,7 @@ static void check_spec(const char *id, uint32_t obs_dim, uint32_t num_actions,
 
 static void test_get_spec_values(void **state) {
   static const char *const dst_names[] = {"treasure", "time"};
-  static const char *const ftn_names[] = {"Protein", "Carbs",    "Fats",
+  static const char *const ftn_names[] = {"Protein",  "Carbs",    "Fats",
                                           "Vitamins", "Minerals", "Water"};
   static const char *const four_room_names[] = {"blue_square", "green_triangle", "red_circle"};
   static const char *const maze_names[] = {"treasure_1", "treasure_2", "time"};
@@ -636,19 +634,15 @@ static void test_step_errors(void **state) {
   expect_error(mofb_env_step(obs, 1, reward, 2, NULL, NULL, env, 0), MOFB_ERANGE, "obs_len");
   expect_error(mofb_env_step(obs, 3, reward, 2, NULL, NULL, env, 0), MOFB_ERANGE, "obs_len");
   expect_error(mofb_env_step(obs, 2, NULL, 2, NULL, NULL, env, 0), MOFB_EINVAL, "reward_out");
-  expect_error(mofb_env_step(obs, 2, reward, 1, NULL, NULL, env, 0), MOFB_ERANGE,
-               "reward_len");
+  expect_error(mofb_env_step(obs, 2, reward, 1, NULL, NULL, env, 0), MOFB_ERANGE, "reward_len");
   expect_error(mofb_env_step(obs, 2, reward, 6, NULL, NULL, env, 0), MOFB_ERANGE,
                "reward_len is 6, expected 2");
-  expect_error(mofb_env_step(obs, 2, reward, 0, NULL, NULL, env, 0), MOFB_ERANGE,
-               "reward_len");
+  expect_error(mofb_env_step(obs, 2, reward, 0, NULL, NULL, env, 0), MOFB_ERANGE, "reward_len");
   expect_error(mofb_env_step(obs, 2, reward, 2, NULL, NULL, env, -1), MOFB_ERANGE, "action");
   expect_error(mofb_env_step(obs, 2, reward, 2, NULL, NULL, env, 4), MOFB_ERANGE,
                "action 4 is out of range [0, 4)");
-  expect_error(mofb_env_step(obs, 2, reward, 2, NULL, NULL, env, INT32_MIN), MOFB_ERANGE,
-               "action");
-  expect_error(mofb_env_step(obs, 2, reward, 2, NULL, NULL, env, INT32_MAX), MOFB_ERANGE,
-               "action");
+  expect_error(mofb_env_step(obs, 2, reward, 2, NULL, NULL, env, INT32_MIN), MOFB_ERANGE, "action");
+  expect_error(mofb_env_step(obs, 2, reward, 2, NULL, NULL, env, INT32_MAX), MOFB_ERANGE, "action");
   /* Rejected arguments do not advance or end the episode. */
   assert_int_equal(steps_of(env), 0);
   terminated = truncated = 7;
@@ -751,7 +745,7 @@ static void test_dst_bumping_rocks_and_edges(void **state) {
   expect_ok(mofb_env_step(obs, 2, reward, 2, NULL, NULL, env, 3));
   expect_ok(mofb_env_step(obs, 2, reward, 2, NULL, NULL, env, 3));
   expect_ok(mofb_env_step(obs, 2, reward, 2, NULL, NULL, env, 1));
-  expect_ok(mofb_env_step(obs, 2, reward, 2, NULL, NULL, env, 1)); /* (2, 2) */
+  expect_ok(mofb_env_step(obs, 2, reward, 2, NULL, NULL, env, 1));        /* (2, 2) */
   expect_ok(mofb_env_step(obs, 2, reward, 2, &terminated, NULL, env, 1)); /* (3, 2) */
   expect_double_eq(obs[0], 3.0);
   expect_double_eq(obs[1], 2.0);
@@ -1116,22 +1110,19 @@ static void test_step_batch_errors(void **state) {
 #define STEP_B(o, ol, r, rl, t, u, fl, envs, n, a, al) \
   mofb_env_step_batch((o), (ol), (r), (rl), (t), (u), (fl), (envs), (n), (a), (al))
 
-  expect_error(STEP_B(obs, 6, reward, 6, term, trunc, 3, NULL, 3, actions, 3), MOFB_EINVAL,
-               "envs");
-  expect_error(STEP_B(obs, 0, reward, 0, NULL, NULL, 0, e, 0, actions, 0), MOFB_ERANGE,
-               "num_envs");
-  expect_error(STEP_B(obs, 6, reward, 6, term, trunc, 3, with_null, 3, actions, 3),
-               MOFB_EINVAL, "envs[2] is NULL");
+  expect_error(STEP_B(obs, 6, reward, 6, term, trunc, 3, NULL, 3, actions, 3), MOFB_EINVAL, "envs");
+  expect_error(STEP_B(obs, 0, reward, 0, NULL, NULL, 0, e, 0, actions, 0), MOFB_ERANGE, "num_envs");
+  expect_error(STEP_B(obs, 6, reward, 6, term, trunc, 3, with_null, 3, actions, 3), MOFB_EINVAL,
+               "envs[2] is NULL");
   expect_error(STEP_B(obs, 6, reward, 6, term, trunc, 3, twice, 3, actions, 3), MOFB_EINVAL,
                "envs[2] repeats envs[1]");
-  expect_error(STEP_B(obs, 4, reward, 4, NULL, NULL, 0, mixed, 2, actions, 2),
-               MOFB_EINVAL, "envs[1] has different dimensions");
+  expect_error(STEP_B(obs, 4, reward, 4, NULL, NULL, 0, mixed, 2, actions, 2), MOFB_EINVAL,
+               "envs[1] has different dimensions");
   /* A num_envs beyond the caller's arrays is refused by the lengths before envs[1..] is read
    * (found by tests/c/test_resource_limits.c: it used to walk envs first). */
   expect_error(STEP_B(obs, 6, reward, 6, term, trunc, 3, e, (size_t)1 << 40, actions, 3),
                MOFB_ERANGE, "obs_len");
-  expect_error(STEP_B(obs, 5, reward, 6, term, trunc, 3, e, 3, actions, 3), MOFB_ERANGE,
-               "obs_len");
+  expect_error(STEP_B(obs, 5, reward, 6, term, trunc, 3, e, 3, actions, 3), MOFB_ERANGE, "obs_len");
   expect_error(STEP_B(obs, 2, reward, 6, term, trunc, 3, e, 3, actions, 3), MOFB_ERANGE,
                "obs_len is 2, expected 6");
   expect_error(STEP_B(NULL, 6, reward, 6, term, trunc, 3, e, 3, actions, 3), MOFB_EINVAL,
@@ -1140,8 +1131,7 @@ static void test_step_batch_errors(void **state) {
                "reward_len");
   expect_error(STEP_B(obs, 6, NULL, 6, term, trunc, 3, e, 3, actions, 3), MOFB_EINVAL,
                "reward_out");
-  expect_error(STEP_B(obs, 6, reward, 6, term, trunc, 3, e, 3, NULL, 3), MOFB_EINVAL,
-               "actions");
+  expect_error(STEP_B(obs, 6, reward, 6, term, trunc, 3, e, 3, NULL, 3), MOFB_EINVAL, "actions");
   expect_error(STEP_B(obs, 6, reward, 6, term, trunc, 3, e, 3, actions, 2), MOFB_ERANGE,
                "actions_len");
   expect_error(STEP_B(obs, 6, reward, 6, term, trunc, 3, e, 3, actions, 4), MOFB_ERANGE,
@@ -1152,8 +1142,8 @@ static void test_step_batch_errors(void **state) {
                "flags_len is 0, expected 3");
   expect_error(STEP_B(obs, 6, reward, 6, NULL, trunc, 4, e, 3, actions, 3), MOFB_ERANGE,
                "flags_len");
-  expect_error(STEP_B(obs, 6, reward, 6, term, trunc, 3, not_reset, 3, actions, 3),
-               MOFB_ESTATE, "envs[2]");
+  expect_error(STEP_B(obs, 6, reward, 6, term, trunc, 3, not_reset, 3, actions, 3), MOFB_ESTATE,
+               "envs[2]");
   expect_error(STEP_B(obs, 6, reward, 6, term, trunc, 3, e, 3, bad_low, 3), MOFB_ERANGE,
                "actions[2] = -1");
   expect_error(STEP_B(obs, 6, reward, 6, term, trunc, 3, e, 3, bad_high, 3), MOFB_ERANGE,
@@ -1316,22 +1306,22 @@ static void test_reference_front_errors(void **state) {
                "gamma");
   expect_error(mofb_env_reference_front(points, 20, &num, env, -0.0, NULL, 0, 0), MOFB_EINVAL,
                "gamma");
-  expect_error(mofb_env_reference_front(points, 20, &num, env, 1.0000001, NULL, 0, 0),
-               MOFB_EINVAL, "gamma");
+  expect_error(mofb_env_reference_front(points, 20, &num, env, 1.0000001, NULL, 0, 0), MOFB_EINVAL,
+               "gamma");
   expect_error(mofb_env_reference_front(points, 20, &num, env, 2.0, NULL, 0, 0), MOFB_EINVAL,
                "gamma");
   expect_error(mofb_env_reference_front(points, 20, &num, env, NAN, NULL, 0, 0), MOFB_EINVAL,
                "gamma");
-  expect_error(mofb_env_reference_front(points, 20, &num, env, INFINITY, NULL, 0, 0),
-               MOFB_EINVAL, "gamma");
-  expect_error(mofb_env_reference_front(points, 20, &num, env, -INFINITY, NULL, 0, 0),
-               MOFB_EINVAL, "gamma");
+  expect_error(mofb_env_reference_front(points, 20, &num, env, INFINITY, NULL, 0, 0), MOFB_EINVAL,
+               "gamma");
+  expect_error(mofb_env_reference_front(points, 20, &num, env, -INFINITY, NULL, 0, 0), MOFB_EINVAL,
+               "gamma");
   expect_error(mofb_env_reference_front(points, 20, &num, env, 1.0, out_of_range, 1, 0),
                MOFB_ERANGE, "objectives");
   expect_error(mofb_env_reference_front(points, 20, &num, env, 1.0, huge, 1, 0), MOFB_ERANGE,
                "objectives");
-  expect_error(mofb_env_reference_front(points, 20, &num, env, 1.0, repeated, 2, 0),
-               MOFB_EINVAL, "repeated");
+  expect_error(mofb_env_reference_front(points, 20, &num, env, 1.0, repeated, 2, 0), MOFB_EINVAL,
+               "repeated");
   expect_error(mofb_env_reference_front(points, 20, &num, env, 1.0, NULL, 1, 0), MOFB_EINVAL,
                "objectives");
   expect_error(mofb_env_reference_front(points, 20, &num, env, 1.0, NULL, 2, 0), MOFB_EINVAL,
@@ -1383,15 +1373,13 @@ static void test_reference_front_counts(void **state) {
     expect_ok(mofb_env_reference_front(NULL, 0, &num, env, 1.0, NULL, 0, 0));
     assert_int_equal(num, cases[i].count);
     num = 0;
-    expect_ok(mofb_env_reference_front(NULL, 0, &num, env, 1.0, NULL, 0,
-                                       MOFB_FRONT_NONDOMINATED));
+    expect_ok(mofb_env_reference_front(NULL, 0, &num, env, 1.0, NULL, 0, MOFB_FRONT_NONDOMINATED));
     assert_int_equal(num, cases[i].count); /* every stored point is non-dominated */
     num = 0;
     expect_ok(mofb_env_reference_front(NULL, 0, &num, env, 0.9, NULL, 0, 0));
     assert_int_equal(num, cases[i].count);
     num = 0;
-    expect_ok(mofb_env_reference_front(NULL, 0, &num, env, 0.9, NULL, 0,
-                                       MOFB_FRONT_NONDOMINATED));
+    expect_ok(mofb_env_reference_front(NULL, 0, &num, env, 0.9, NULL, 0, MOFB_FRONT_NONDOMINATED));
     assert_int_equal(num, cases[i].nondominated_at_09);
     mofb_env_destroy(env);
   }
@@ -1480,8 +1468,8 @@ static void test_ftn_front_projection(void **state) {
   double points[128];
   size_t num = 0, i;
   (void)state;
-  expect_ok(mofb_env_reference_front(NULL, 0, &num, env, 1.0, fats_vitamins, 2,
-                                     MOFB_FRONT_NONDOMINATED));
+  expect_ok(
+      mofb_env_reference_front(NULL, 0, &num, env, 1.0, fats_vitamins, 2, MOFB_FRONT_NONDOMINATED));
   assert_int_equal(num, 10);
   num = 0;
   expect_error(mofb_env_reference_front(points, 19, &num, env, 1.0, fats_vitamins, 2,

@@ -1,13 +1,13 @@
 /* Status codes, status strings, the thread-local last error and the version macros. */
 #define _POSIX_C_SOURCE 200809L
 
+#include <pthread.h>
+#include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
-#include <setjmp.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
-#include <pthread.h>
 
 #include <cmocka.h>
 
@@ -16,8 +16,8 @@
 #include "expect.h"
 
 static const mofb_status kAllStatuses[] = {
-    MOFB_OK,      MOFB_EINVAL,    MOFB_ENOMEM,   MOFB_ERANGE,    MOFB_ESTATE,   MOFB_EVERSION,
-    MOFB_ENOTSUP, MOFB_EIO,       MOFB_ECALLBACK, MOFB_ECANCELED, MOFB_EINTERNAL, MOFB_ENOTFOUND,
+    MOFB_OK,      MOFB_EINVAL, MOFB_ENOMEM,    MOFB_ERANGE,    MOFB_ESTATE,    MOFB_EVERSION,
+    MOFB_ENOTSUP, MOFB_EIO,    MOFB_ECALLBACK, MOFB_ECANCELED, MOFB_EINTERNAL, MOFB_ENOTFOUND,
 };
 #define NUM_STATUSES (sizeof(kAllStatuses) / sizeof(kAllStatuses[0]))
 
@@ -55,8 +55,7 @@ static void test_status_str_every_code(void **state) {
 }
 
 static void test_status_str_unknown(void **state) {
-  static const int unknown[] = {1, 2, -12, -13, -99, -100, 100, 12345, -2147483647 - 1,
-                                2147483647};
+  static const int unknown[] = {1, 2, -12, -13, -99, -100, 100, 12345, -2147483647 - 1, 2147483647};
   size_t i;
   (void)state;
   for (i = 0; i < sizeof(unknown) / sizeof(unknown[0]); ++i) {
@@ -120,9 +119,8 @@ static int tiny_reset(void *user_data, uint64_t seed, double *obs, size_t obs_le
   return *(int *)user_data;
 }
 
-static int tiny_step(void *user_data, int32_t action, double *obs, size_t obs_len,
-                     double *reward, size_t reward_len, int32_t *terminated,
-                     int32_t *truncated) {
+static int tiny_step(void *user_data, int32_t action, double *obs, size_t obs_len, double *reward,
+                     size_t reward_len, int32_t *terminated, int32_t *truncated) {
   (void)user_data, (void)action, (void)obs_len, (void)reward_len, (void)truncated;
   obs[0] = 1.0;
   reward[0] = 1.0;
@@ -215,8 +213,7 @@ typedef struct {
 static void *thread_fails_differently(void *arg) {
   ThreadReport *report = (ThreadReport *)arg;
   size_t count = 0;
-  report->saw_clean_start =
-      strcmp(mofb_last_error(), "") == 0 && mofb_last_status() == MOFB_OK;
+  report->saw_clean_start = strcmp(mofb_last_error(), "") == 0 && mofb_last_status() == MOFB_OK;
   report->main_error_invisible = strstr(mofb_last_error(), "no-such-env") == NULL;
   report->own_error_ok = mofb_weights_simplex_lattice_count(&count, 2, 0) == MOFB_EINVAL &&
                          mofb_last_status() == MOFB_EINVAL &&

@@ -9,14 +9,14 @@
  * measured value, for CPUs whose BLAS kernels round differently. */
 #define _POSIX_C_SOURCE 200809L
 
+#include <math.h>
+#include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
-#include <setjmp.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <math.h>
 
 #include <unistd.h>
 
@@ -24,8 +24,8 @@
 
 #include <mofb.h>
 
-#include "expect.h"
 #include "agent_fixture.h"
+#include "expect.h"
 
 #define SENTINEL_JOB ((mofb_job *)(uintptr_t)0x1)
 
@@ -37,8 +37,12 @@ static mofb_env *make_env(const char *id) {
 
 /* A small agent trained briefly on dst-convex: enough for the API tests (not for quality). */
 static mofb_agent *small_agent(uint64_t steps, int32_t encoding) {
-  const agent_fixture f = {.encoding = encoding, .z_dim = 16, .hidden = 32, .batch_size = 32,
-                           .random_steps = 200, .steps = steps};
+  const agent_fixture f = {.encoding = encoding,
+                           .z_dim = 16,
+                           .hidden = 32,
+                           .batch_size = 32,
+                           .random_steps = 200,
+                           .steps = steps};
   return agent_fixture_train(&f);
 }
 
@@ -184,11 +188,14 @@ static void test_preferences_bad_input(void **state) {
   expect_error(mofb_job_set_objectives(job, repeated, 2), MOFB_EINVAL, "repeated");
   expect_error(mofb_job_set_objectives(job, NULL, 1), MOFB_EINVAL, "indices");
   expect_error(mofb_job_generate_weights(job, 7, 10, 0), MOFB_EINVAL, "scheme");
-  expect_error(mofb_job_generate_weights(job, MOFB_WEIGHTS_EVENLY_SPACED, 1, 0), MOFB_ERANGE, "count");
+  expect_error(mofb_job_generate_weights(job, MOFB_WEIGHTS_EVENLY_SPACED, 1, 0), MOFB_ERANGE,
+               "count");
   expect_error(mofb_job_generate_weights(job, MOFB_WEIGHTS_RANDOM, 0, 0), MOFB_ERANGE, "count");
   expect_error(mofb_job_set_utility(job, 5, NULL, 0), MOFB_EINVAL, "kind");
-  expect_error(mofb_job_set_utility(job, MOFB_UTILITY_CHEBYSHEV, ref3, 3), MOFB_ERANGE, "reference_len");
-  expect_error(mofb_job_set_utility(job, MOFB_UTILITY_LINEAR, ref3, 2), MOFB_EINVAL, "reference_len");
+  expect_error(mofb_job_set_utility(job, MOFB_UTILITY_CHEBYSHEV, ref3, 3), MOFB_ERANGE,
+               "reference_len");
+  expect_error(mofb_job_set_utility(job, MOFB_UTILITY_LINEAR, ref3, 2), MOFB_EINVAL,
+               "reference_len");
   expect_error(mofb_job_set_utility_fn(job, NULL, NULL), MOFB_EINVAL, "fn");
   expect_error(mofb_job_set_hv_reference(job, ref3, 3), MOFB_ERANGE, "len");
   expect_error(mofb_job_set_hv_reference(job, nan_weights, 2), MOFB_EINVAL, "ref[1]");
@@ -204,7 +211,8 @@ static void test_results_before_a_run(void **state) {
   mofb_job_info info = MOFB_JOB_INFO_INIT;
   (void)state;
   expect_error(mofb_job_get_weights(buffer, 8, job), MOFB_ESTATE, "not run");
-  expect_error(mofb_job_get_front(NULL, 0, &count, job, MOFB_FRONT_ARCHIVE), MOFB_ESTATE, "not run");
+  expect_error(mofb_job_get_front(NULL, 0, &count, job, MOFB_FRONT_ARCHIVE), MOFB_ESTATE,
+               "not run");
   expect_error(mofb_job_get_metrics(&m, job, MOFB_FRONT_SELECTED), MOFB_ESTATE, "not run");
   expect_error(mofb_job_export(job, "/tmp/never.json", MOFB_EXPORT_JSON), MOFB_ESTATE, "not run");
   expect_ok(mofb_job_get_info(&info, job));
@@ -212,7 +220,7 @@ static void test_results_before_a_run(void **state) {
   assert_int_equal(info.num_weights, 11);
   assert_string_equal(mofb_job_error(job), "");
   assert_string_equal(mofb_job_error(NULL), "");
-  expect_ok(mofb_job_wait(job)); /* nothing started */
+  expect_ok(mofb_job_wait(job));   /* nothing started */
   expect_ok(mofb_job_cancel(job)); /* not running: a no-op */
   expect_error(mofb_job_cancel(NULL), MOFB_EINVAL, "job");
   info.struct_size = 4;
@@ -289,13 +297,16 @@ static void test_run_results_and_late_binding(void **state) {
   expect_error(mofb_job_get_weights(weights, 21, job), MOFB_ERANGE, "out_len");
   expect_ok(mofb_job_get_selection(latents, 11 * 16, estimated, 22, evaluated, 22, job));
   expect_ok(mofb_job_get_selection(NULL, 0, NULL, 0, evaluated, 22, job));
-  expect_error(mofb_job_get_selection(latents, 5, NULL, 0, NULL, 0, job), MOFB_ERANGE, "latents_len");
+  expect_error(mofb_job_get_selection(latents, 5, NULL, 0, NULL, 0, job), MOFB_ERANGE,
+               "latents_len");
   expect_ok(mofb_job_get_front(NULL, 0, &count, job, MOFB_FRONT_ARCHIVE));
   assert_true(count >= 1 && count <= 10);
   expect_ok(mofb_job_get_front(front, 20, &count, job, MOFB_FRONT_ARCHIVE));
   expect_error(mofb_job_get_front(front, 20, &count, job, 3), MOFB_EINVAL, "which");
   expect_error(mofb_job_get_front(front, 20, NULL, job, 0), MOFB_EINVAL, "num_points");
-  if (count > 1) expect_error(mofb_job_get_front(front, 1, &count, job, MOFB_FRONT_ARCHIVE), MOFB_ERANGE, "out_len");
+  if (count > 1)
+    expect_error(mofb_job_get_front(front, 1, &count, job, MOFB_FRONT_ARCHIVE), MOFB_ERANGE,
+                 "out_len");
   expect_ok(mofb_job_get_metrics(&m, job, MOFB_FRONT_ARCHIVE));
   assert_int_equal(m.has_reference, 1);
   assert_int_equal(m.reference_size, 10);
@@ -379,7 +390,8 @@ static void test_export(void **state) {
   expect_error(mofb_job_export(job, csv_path, 4), MOFB_EINVAL, "format");
   expect_error(mofb_job_export(job, NULL, MOFB_EXPORT_CSV), MOFB_EINVAL, "path");
   expect_error(mofb_job_export(job, "", MOFB_EXPORT_CSV), MOFB_EINVAL, "path");
-  expect_error(mofb_job_export(job, "/nonexistent-dir/x.json", MOFB_EXPORT_JSON), MOFB_EIO, "nonexistent");
+  expect_error(mofb_job_export(job, "/nonexistent-dir/x.json", MOFB_EXPORT_JSON), MOFB_EIO,
+               "nonexistent");
   f = fopen(csv_path, "r");
   assert_non_null(f);
   assert_non_null(fgets(line, sizeof line, f));

@@ -1,12 +1,12 @@
 /* The Pareto toolkit (pareto.h): argument validation, hand-computed values, and brute-force
  * cross-checks of the non-dominated filter and the hypervolume on small random sets. */
+#include <math.h>
+#include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
-#include <setjmp.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
-#include <math.h>
 
 #include <cmocka.h>
 
@@ -65,15 +65,15 @@ static void test_filter_errors(void **state) {
 static void test_filter_values(void **state) {
   /* Duplicates, dominated points, weak dominance and a point on an axis. */
   static const double pts[] = {
-      1, 2, /* kept */
-      2, 1, /* kept */
-      1, 2, /* duplicate of 0 */
-      0, 0, /* dominated */
-      2, 1, /* duplicate of 1 */
-      1, 1, /* dominated by 0 and 1 */
-      3, 0, /* kept */
+      1, 2,   /* kept */
+      2, 1,   /* kept */
+      1, 2,   /* duplicate of 0 */
+      0, 0,   /* dominated */
+      2, 1,   /* duplicate of 1 */
+      1, 1,   /* dominated by 0 and 1 */
+      3, 0,   /* kept */
       1, 1.5, /* dominated by 0 */
-      0, 2, /* weakly dominated by 0 */
+      0, 2,   /* weakly dominated by 0 */
   };
   static const double expected[] = {1, 2, 2, 1, 3, 0};
   double out[18];
@@ -194,8 +194,7 @@ static void test_hypervolume_errors(void **state) {
   expect_error(mofb_pareto_hypervolume(&hv, pts, 2, 2, NULL, 0), MOFB_ERANGE, "ref_len");
   expect_error(mofb_pareto_hypervolume(&hv, pts, 2, 2, ref_nan, 2), MOFB_EINVAL, "ref[1]");
   expect_error(mofb_pareto_hypervolume(&hv, pts, 2, 2, ref_inf, 2), MOFB_EINVAL, "ref[0]");
-  expect_error(mofb_pareto_hypervolume(&hv, NULL, 0, 2, ref_nan, 2), MOFB_EINVAL,
-               "not finite");
+  expect_error(mofb_pareto_hypervolume(&hv, NULL, 0, 2, ref_nan, 2), MOFB_EINVAL, "not finite");
   expect_error(mofb_pareto_hypervolume(&hv, pts, ((size_t)-1) / 2 + 1, 2, ref, 2), MOFB_ERANGE,
                "points");
   expect_double_eq(hv, -1.0); /* never written by a failing call */
@@ -252,8 +251,8 @@ static void test_hypervolume_values(void **state) {
   }
   /* The concave Deep Sea Treasure front against [0, -25] (NOTES.md): 1155. */
   {
-    const double dst[20] = {1,  -1,  2,  -3,  3,  -5,  5,  -7,  8,   -8,
-                            16, -9,  24, -13, 50, -14, 74, -17, 124, -19};
+    const double dst[20] = {1,  -1, 2,  -3,  3,  -5,  5,  -7,  8,   -8,
+                            16, -9, 24, -13, 50, -14, 74, -17, 124, -19};
     const double ref[2] = {0, -25};
     expect_ok(mofb_pareto_hypervolume(&hv, dst, 10, 2, ref, 2));
     expect_double_eq(hv, 1155.0);
@@ -261,8 +260,7 @@ static void test_hypervolume_values(void **state) {
 }
 
 /* Exact hypervolume by inclusion-exclusion over all non-empty subsets (small n only). */
-static double hv_inclusion_exclusion(const double *pts, size_t n, size_t dim,
-                                     const double *ref) {
+static double hv_inclusion_exclusion(const double *pts, size_t n, size_t dim, const double *ref) {
   double total = 0.0;
   unsigned long mask;
   for (mask = 1; mask < (1ul << n); ++mask) {
@@ -345,8 +343,7 @@ static void test_utility_indicator_errors(void **state) {
   expect_error(mofb_pareto_mul(&v, kF, 3, kR, 0, kW, 3, 2), MOFB_ERANGE, "reference");
   expect_error(mofb_pareto_mul(&v, kF, 3, kR, 3, kW, 0, 2), MOFB_ERANGE, "weights");
   expect_error(mofb_pareto_mul(&v, NULL, 3, kR, 3, kW, 3, 2), MOFB_EINVAL, "front is NULL");
-  expect_error(mofb_pareto_mul(&v, kF, 3, NULL, 3, kW, 3, 2), MOFB_EINVAL,
-               "reference is NULL");
+  expect_error(mofb_pareto_mul(&v, kF, 3, NULL, 3, kW, 3, 2), MOFB_EINVAL, "reference is NULL");
   expect_error(mofb_pareto_mul(&v, kF, 3, kR, 3, NULL, 3, 2), MOFB_EINVAL, "weights is NULL");
   expect_error(mofb_pareto_mul(&v, kF, 3, kR, 3, kW, 3, 0), MOFB_EINVAL, "dim");
   expect_error(mofb_pareto_mul(&v, kF, 3, kR, 3, negative, 2, 2), MOFB_EINVAL, "negative");
@@ -376,16 +373,13 @@ static void test_set_indicator_errors(void **state) {
   expect_error(mofb_pareto_recovered(&n, kF, 3, kR, 3, 2, -1e-9), MOFB_EINVAL, "tolerance");
   expect_error(mofb_pareto_recovered(&n, kF, 3, kR, 3, 2, -1.0), MOFB_EINVAL, "tolerance");
   expect_error(mofb_pareto_recovered(&n, kF, 3, kR, 3, 2, NAN), MOFB_EINVAL, "tolerance");
-  expect_error(mofb_pareto_recovered(&n, kF, 3, kR, 3, 2, INFINITY), MOFB_EINVAL,
-               "tolerance");
-  expect_error(mofb_pareto_recovered(&n, kF, 3, kR, 3, 2, -INFINITY), MOFB_EINVAL,
-               "tolerance");
+  expect_error(mofb_pareto_recovered(&n, kF, 3, kR, 3, 2, INFINITY), MOFB_EINVAL, "tolerance");
+  expect_error(mofb_pareto_recovered(&n, kF, 3, kR, 3, 2, -INFINITY), MOFB_EINVAL, "tolerance");
   expect_error(mofb_pareto_recovered(&n, NULL, 3, kR, 3, 2, 0.0), MOFB_EINVAL, "front");
   expect_error(mofb_pareto_recovered(&n, kF, 3, NULL, 3, 2, 0.0), MOFB_EINVAL, "reference");
   expect_error(mofb_pareto_recovered(&n, kF, 3, kR, 3, 0, 0.0), MOFB_EINVAL, "dim");
   expect_error(mofb_pareto_recovered(&n, kNan, 2, kR, 3, 2, 0.0), MOFB_EINVAL, "front[1]");
-  expect_error(mofb_pareto_recovered(&n, kF, 3, kInf, 2, 2, 0.0), MOFB_EINVAL,
-               "reference[2]");
+  expect_error(mofb_pareto_recovered(&n, kF, 3, kInf, 2, 2, 0.0), MOFB_EINVAL, "reference[2]");
   expect_double_eq(v, -1.0);
   assert_int_equal(n, 99);
 }
@@ -524,8 +518,7 @@ static void test_simplex_lattice_count(void **state) {
   assert_int_equal(n, 0);
   expect_error(mofb_weights_simplex_lattice_count(&n, 2, UINT32_MAX), MOFB_ERANGE,
                "simplex_lattice");
-  expect_error(mofb_weights_simplex_lattice_count(&n, 2, 100000000u), MOFB_ERANGE,
-               "more than");
+  expect_error(mofb_weights_simplex_lattice_count(&n, 2, 100000000u), MOFB_ERANGE, "more than");
   expect_error(mofb_weights_simplex_lattice_count(&n, 1000, 1000), MOFB_ERANGE, "more than");
 
   expect_ok(mofb_weights_simplex_lattice_count(&n, 6, 10));
@@ -559,8 +552,8 @@ static void test_simplex_lattice(void **state) {
   /* (3, 2) in lexicographic order from (0, 0, 2). */
   expect_ok(mofb_weights_simplex_lattice(small, 18, 3, 2));
   {
-    static const double expected[18] = {0, 0,   1,   0,   0.5, 0.5, 0,   1, 0,
-                                        0.5, 0, 0.5, 0.5, 0.5, 0,   1,   0, 0};
+    static const double expected[18] = {0,   0, 1,   0,   0.5, 0.5, 0, 1, 0,
+                                        0.5, 0, 0.5, 0.5, 0.5, 0,   1, 0, 0};
     for (i = 0; i < 18; ++i) expect_double_eq(small[i], expected[i]);
   }
   expect_ok(mofb_weights_simplex_lattice(small, 1, 1, 0));
@@ -656,7 +649,7 @@ static void test_random_weights(void **state) {
   {
     static const double golden[6] = {0x1.a27b96dbda8fcp-2, 0x1.69a82fbf6724cp-3,
                                      0x1.a8b0514471ddep-2, 0x1.ed88f49e2677p-3,
-                                     0x1.7aa707546e84p-3, 0x1.25f401035ac14p-1};
+                                     0x1.7aa707546e84p-3,  0x1.25f401035ac14p-1};
     double w[6];
     expect_ok(mofb_weights_random(w, 6, 2, 3, 42));
     for (i = 0; i < 6; ++i) expect_double_eq(w[i], golden[i]);

@@ -5,9 +5,9 @@
  */
 #define _POSIX_C_SOURCE 200809L
 
+#include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
-#include <setjmp.h>
 #include <stdint.h>
 #include <cmocka.h>
 
@@ -25,15 +25,15 @@ static double now_ms(void) {
 }
 
 /* Evaluates `call` and requires MOFB_ERANGE naming `what`, within 100 ms. */
-#define expect_refused_fast(call, what)                   \
-  do {                                                    \
-    const double start_ = now_ms();                       \
-    double elapsed_;                                      \
-    expect_error((call), MOFB_ERANGE, (what));            \
-    elapsed_ = now_ms() - start_;                         \
-    if (elapsed_ > slowest_ms) slowest_ms = elapsed_;     \
-    assert_true(elapsed_ < 100.0);                        \
-    ++refused;                                            \
+#define expect_refused_fast(call, what)               \
+  do {                                                \
+    const double start_ = now_ms();                   \
+    double elapsed_;                                  \
+    expect_error((call), MOFB_ERANGE, (what));        \
+    elapsed_ = now_ms() - start_;                     \
+    if (elapsed_ > slowest_ms) slowest_ms = elapsed_; \
+    assert_true(elapsed_ < 100.0);                    \
+    ++refused;                                        \
   } while (0)
 
 typedef struct fixture {
@@ -74,7 +74,8 @@ static void test_extraction_jobs(void **state) {
   opts = (mofb_job_options)MOFB_JOB_OPTIONS_INIT;
   opts.pool_size = UINT32_MAX;
   opts.gaussian_count = UINT32_MAX;
-  expect_refused_fast(mofb_job_create(&job, f->agent, f->env, &opts), "pool_size + opts->gaussian_count");
+  expect_refused_fast(mofb_job_create(&job, f->agent, f->env, &opts),
+                      "pool_size + opts->gaussian_count");
   opts = (mofb_job_options)MOFB_JOB_OPTIONS_INIT;
   opts.horizon = 1000000000u; /* a 10^9-step horizon */
   expect_refused_fast(mofb_job_create(&job, f->agent, f->env, &opts), "horizon");
@@ -97,7 +98,8 @@ static void test_extraction_jobs(void **state) {
 
   expect_ok(mofb_job_create(&job, f->agent, f->env, NULL));
   /* A lattice of C(10^9 + 1, 1) = 10^9 + 1 weights, and 10^12 weights passed by count. */
-  expect_refused_fast(mofb_job_generate_weights(job, MOFB_WEIGHTS_SIMPLEX_LATTICE, 1000000000u, 0), "weights");
+  expect_refused_fast(mofb_job_generate_weights(job, MOFB_WEIGHTS_SIMPLEX_LATTICE, 1000000000u, 0),
+                      "weights");
   expect_refused_fast(mofb_job_generate_weights(job, MOFB_WEIGHTS_RANDOM, UINT32_MAX, 0), "count");
   mofb_job_destroy(job);
 }
@@ -132,8 +134,10 @@ static void test_pareto_and_environments(void **state) {
   double out[2];
   mofb_env *envs[1];
   (void)f;
-  expect_refused_fast(mofb_weights_simplex_lattice_count(&count, 50, 1000), "more than 100000000 weights");
-  expect_refused_fast(mofb_weights_simplex_lattice(out, 2, 50, 1000), "more than 100000000 weights");
+  expect_refused_fast(mofb_weights_simplex_lattice_count(&count, 50, 1000),
+                      "more than 100000000 weights");
+  expect_refused_fast(mofb_weights_simplex_lattice(out, 2, 50, 1000),
+                      "more than 100000000 weights");
   expect_refused_fast(mofb_weights_random(out, 2, (size_t)1 << 40, 6, 0), "num_weights");
   envs[0] = f->env;
   expect_refused_fast(mofb_env_reset_batch(out, 2, envs, SIZE_MAX / 2, 0), "obs_len");

@@ -28,7 +28,8 @@ inline core::PointSet brute_force_front(core::Environment& env, double gamma, in
     std::uint64_t code = sequence;
     double discount = 1.0;
     for (int t = 0; t < horizon; ++t) {
-      const auto outcome = env.step(static_cast<std::int64_t>(code % actions), obs.data(), reward.data());
+      const auto outcome =
+          env.step(static_cast<std::int64_t>(code % actions), obs.data(), reward.data());
       code /= actions;
       for (std::size_t j = 0; j < spec.reward_dim; ++j) total[j] += discount * reward[j];
       discount *= gamma;

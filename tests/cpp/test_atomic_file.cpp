@@ -2,13 +2,13 @@
 
 #include <gtest/gtest.h>
 
-#include "core_errors.h"
 #include <signal.h>
 #include <stdlib.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include "core_errors.h"
 
 #include <algorithm>
 #include <filesystem>

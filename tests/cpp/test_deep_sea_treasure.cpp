@@ -54,8 +54,8 @@ class ReferenceModel {
   Cell move(Cell c, int action) const {
     const auto& delta = dst_refdata()["action_delta_row_col"][std::to_string(action)];
     const Cell target = {c.first + delta[0].get<int>(), c.second + delta[1].get<int>()};
-    const bool in_range = target.first >= 0 && target.first < rows() && target.second >= 0 &&
-                          target.second < cols();
+    const bool in_range =
+        target.first >= 0 && target.first < rows() && target.second >= 0 && target.second < cols();
     return in_range && code(target) != -10.0 ? target : c;
   }
 
@@ -85,7 +85,9 @@ class ReferenceModel {
   Cell start_;
 };
 
-const nlohmann::json& variant_data(const Variant& v) { return dst_refdata()["variants"][v.mo_gym_id]; }
+const nlohmann::json& variant_data(const Variant& v) {
+  return dst_refdata()["variants"][v.mo_gym_id];
+}
 
 class DstTest : public ::testing::TestWithParam<Variant> {};
 
@@ -229,7 +231,8 @@ TEST_P(DstTest, ReferenceFrontsMatchUndiscountedAndDiscountedData) {
     EXPECT_EQ(front1.point(i)[0], undiscounted[i][0]);
     EXPECT_EQ(front1.point(i)[1], undiscounted[i][1]);
   }
-  const auto discounted = v["pareto_front_gamma_0.99_derived"].get<std::vector<std::vector<double>>>();
+  const auto discounted =
+      v["pareto_front_gamma_0.99_derived"].get<std::vector<std::vector<double>>>();
   const PointSet front99 = env.reference_front(0.99);
   ASSERT_EQ(front99.size(), discounted.size());
   for (std::size_t i = 0; i < front99.size(); ++i) {
@@ -268,7 +271,8 @@ TEST_P(DstTest, IdAndAliasCreateTheSameEnvironment) {
 INSTANTIATE_TEST_SUITE_P(AllVariants, DstTest, ::testing::ValuesIn(kVariants),
                          [](const auto& info) {
                            std::string name = info.param.id;
-                           for (char& ch : name) if (ch == '-') ch = '_';
+                           for (char& ch : name)
+                             if (ch == '-') ch = '_';
                            return name;
                          });
 

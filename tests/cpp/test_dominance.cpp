@@ -104,7 +104,10 @@ namespace {
 // duplicates and ties (coordinates drawn from a few values), in 1 to 5 dimensions.
 TEST(NondominatedSorted, SameSetAsNondominatedInDecreasingOrder) {
   std::uint64_t state = 12345;
-  const auto next = [&] { state = state * 6364136223846793005ULL + 1442695040888963407ULL; return state >> 33; };
+  const auto next = [&] {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return state >> 33;
+  };
   for (std::size_t dim = 1; dim <= 5; ++dim) {
     for (int trial = 0; trial < 20; ++trial) {
       PointSet points(dim);
@@ -123,8 +126,8 @@ TEST(NondominatedSorted, SameSetAsNondominatedInDecreasingOrder) {
         }
         EXPECT_TRUE(found);
         if (i > 0) {
-          EXPECT_TRUE(std::lexicographical_compare(got.point(i), got.point(i) + dim, got.point(i - 1),
-                                                   got.point(i - 1) + dim));
+          EXPECT_TRUE(std::lexicographical_compare(got.point(i), got.point(i) + dim,
+                                                   got.point(i - 1), got.point(i - 1) + dim));
         }
       }
     }

@@ -139,8 +139,10 @@ TEST(Environment, CompleteSpecFillsDefaultsAndValidates) {
 
 TEST(Registry, ListsTheBuiltInsInOrder) {
   const auto& list = builtin_environments();
-  const char* expected[] = {"dst-convex", "dst-concave", "dst-mirrored",       "ftn-5",
-                            "ftn-6",      "ftn-7",       "four-room",          "resource-gathering",
+  const char* expected[] = {"dst-convex",     "dst-concave",
+                            "dst-mirrored",   "ftn-5",
+                            "ftn-6",          "ftn-7",
+                            "four-room",      "resource-gathering",
                             "mo-mountaincar", "minecart-deterministic"};
   ASSERT_EQ(list.size(), std::size(expected));
   for (std::size_t i = 0; i < list.size(); ++i) EXPECT_STREQ(list[i].id, expected[i]);
@@ -177,22 +179,30 @@ TEST(EnvironmentBatch, BadArgumentsChangeNoEnvironment) {
 
   const std::int32_t bad_action[2] = {1, 4};
   EXPECT_NE(error_message(ErrorKind::out_of_range,
-                          [&] { step_batch({a.get(), b.get()}, bad_action, obs, rewards, outcomes); })
+                          [&] {
+                            step_batch({a.get(), b.get()}, bad_action, obs, rewards, outcomes);
+                          })
                 .find("actions[1] = 4"),
             std::string::npos);
   EXPECT_EQ(a->episode_steps(), 0u) << "envs[0] stepped before envs[1]'s action was checked";
   const std::int32_t good[2] = {1, 1};
   EXPECT_NE(error_message(ErrorKind::invalid_argument,
-                          [&] { step_batch({a.get(), a.get()}, good, obs, rewards, outcomes); })
+                          [&] {
+                            step_batch({a.get(), a.get()}, good, obs, rewards, outcomes);
+                          })
                 .find("envs[1] repeats envs[0]"),
             std::string::npos);
   EXPECT_NE(error_message(ErrorKind::invalid_argument,
-                          [&] { step_batch({a.get(), other.get()}, good, obs, rewards, outcomes); })
+                          [&] {
+                            step_batch({a.get(), other.get()}, good, obs, rewards, outcomes);
+                          })
                 .find("envs[1] has different dimensions"),
             std::string::npos);
   auto fresh = make_builtin("dst-convex", {});
   EXPECT_NE(error_message(ErrorKind::bad_state,
-                          [&] { step_batch({a.get(), fresh.get()}, good, obs, rewards, outcomes); })
+                          [&] {
+                            step_batch({a.get(), fresh.get()}, good, obs, rewards, outcomes);
+                          })
                 .find("envs[1] has no running episode"),
             std::string::npos);
   EXPECT_EQ(a->episode_steps(), 0u);

@@ -2,9 +2,9 @@
 // determinism (the same seed gives bit-identical checkpoints with 1 and with 2 threads).
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cstdio>
 #include <string>
-#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -20,8 +20,9 @@ namespace mofb::core {
 namespace {
 
 // `threads` is the host's BLAS thread setting, `agent_threads` the agent's own thread count.
-std::unique_ptr<FbAgent> train_small_agent(std::uint64_t seed, int threads, std::uint64_t steps = 600,
-                                           std::size_t width = 32, int agent_threads = 1) {
+std::unique_ptr<FbAgent> train_small_agent(std::uint64_t seed, int threads,
+                                           std::uint64_t steps = 600, std::size_t width = 32,
+                                           int agent_threads = 1) {
   auto env = make_builtin("dst-convex", {});
   const FbArchitecture arch = architecture_for(*env, 16, width, seed);
   FbHyperparameters hp;
@@ -81,7 +82,8 @@ TEST(FbCheckpoint, LoadedAgentActsBitIdentically) {
   EXPECT_EQ(z_a, z_b);
   for (std::size_t goal = 0; goal < n; goal += 17) {
     std::vector<double> z;
-    for (std::size_t i = 0; i < n; ++i) z.insert(z.end(), z_a.begin() + goal * 16, z_a.begin() + goal * 16 + 16);
+    for (std::size_t i = 0; i < n; ++i)
+      z.insert(z.end(), z_a.begin() + goal * 16, z_a.begin() + goal * 16 + 16);
     std::vector<int> actions_a(n), actions_b(n);
     std::vector<double> q_a(n * 4), q_b(n * 4);
     agent->greedy_actions(obs.data(), z.data(), n, actions_a.data());
@@ -98,7 +100,8 @@ TEST(FbCheckpoint, TruncatedAndCorruptedFilesAreRefused) {
   const auto agent = train_small_agent(6, 1, 300);
   const std::string bytes = checkpoint_bytes(*agent);
   const std::string path = temp_path("bad.mofb");
-  for (std::size_t length : {std::size_t{0}, std::size_t{7}, std::size_t{64}, bytes.size() / 2, bytes.size() - 1}) {
+  for (std::size_t length :
+       {std::size_t{0}, std::size_t{7}, std::size_t{64}, bytes.size() / 2, bytes.size() - 1}) {
     io::write_file_atomically(path, bytes.substr(0, length));
     EXPECT_EQ(load_error(path), ErrorKind::io) << "truncated to " << length;
   }
@@ -120,8 +123,8 @@ TEST(FbCheckpoint, HyperparametersAddedAfter10LoadAsOffFromOlderCheckpoints) {
   io::TensorFile file = agent_to_tensors(*agent, "1.0.0");
   std::string& config_text = file.metadata.at("mofb.agent");
   nlohmann::json config = nlohmann::json::parse(config_text);
-  for (const char* name : {"q_loss_coef", "absorbing_terminals", "learning_rate_half_life", "double_target",
-                           "collection_goal_rarity"}) {
+  for (const char* name : {"q_loss_coef", "absorbing_terminals", "learning_rate_half_life",
+                           "double_target", "collection_goal_rarity"}) {
     ASSERT_EQ(config.at("hyperparameters").erase(name), 1u) << name;
   }
   config_text = config.dump();
@@ -135,7 +138,8 @@ TEST(FbCheckpoint, HyperparametersAddedAfter10LoadAsOffFromOlderCheckpoints) {
   // And a current checkpoint round-trips every one of them.
   const auto same = agent_from_tensors(agent_to_tensors(*agent, "1.1.0"), "a 1.1 checkpoint");
   EXPECT_TRUE(same->hyperparameters().absorbing_terminals);
-  EXPECT_EQ(same->hyperparameters().learning_rate_half_life, agent->hyperparameters().learning_rate_half_life);
+  EXPECT_EQ(same->hyperparameters().learning_rate_half_life,
+            agent->hyperparameters().learning_rate_half_life);
 }
 
 TEST(FbCheckpoint, NewerFormatVersionIsAVersionError) {
@@ -210,9 +214,9 @@ TEST(FbAgentParams, SetParamValidatesAndGuardsTheReplayCapacity) {
   auto env = make_builtin("dst-convex", {});
   FbAgent agent(architecture_for(*env, 16, 32, 1), FbHyperparameters{}, 2);
   const double gamma = agent.hyperparameters().gamma;
-  EXPECT_NE(error_message(ErrorKind::out_of_range, [&] { agent.set_param("gamma", 1.5); })
-                .find("gamma"),
-            std::string::npos);
+  EXPECT_NE(
+      error_message(ErrorKind::out_of_range, [&] { agent.set_param("gamma", 1.5); }).find("gamma"),
+      std::string::npos);
   EXPECT_EQ(agent.hyperparameters().gamma, gamma);
   expect_error(ErrorKind::not_found, [&] { agent.set_param("no_such_param", 1.0); });
   agent.set_param("replay_capacity", 5000);

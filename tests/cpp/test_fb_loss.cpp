@@ -79,7 +79,8 @@ double check_network(LossSetup& s, nn::Mlp<double>& net, const std::vector<doubl
     const double down = loss_value(s, options);
     value = saved;
     const double numeric = (up - down) / (2 * h);
-    const double error = std::abs(numeric - analytic[p]) / std::max(1e-4, std::abs(numeric) + std::abs(analytic[p]));
+    const double error =
+        std::abs(numeric - analytic[p]) / std::max(1e-4, std::abs(numeric) + std::abs(analytic[p]));
     worst = std::max(worst, error);
   }
   return worst;
@@ -171,7 +172,8 @@ TEST(FbLossGradients, QLossOnTheImpliedReward) {
     FbLossOptions options;
     options.q_loss_coef = 0.1;
     options.target_reduction = reduction;
-    check_gradients(options, reduction == TwinReduction::mean ? "Q-loss 0.1, mean" : "Q-loss 0.1, min",
+    check_gradients(options,
+                    reduction == TwinReduction::mean ? "Q-loss 0.1, mean" : "Q-loss 0.1, min",
                     /*check_b=*/false);
   }
 }
@@ -207,7 +209,8 @@ TEST(FbLoss, QLossLeavesTheGradientOfBUnchangedAndMatchesADirectComputation) {
     const double reward = b.row(i).dot(sigma_inverse * s.batch.z.row(i).transpose());
     Eigen::Index best = 0;
     target_q.row(i).maxCoeff(&best);
-    const double target = reward + s.batch.discount[static_cast<std::size_t>(i)] * target_q(i, best);
+    const double target =
+        reward + s.batch.discount[static_cast<std::size_t>(i)] * target_q(i, best);
     for (int k = 0; k < 2; ++k) {
       double q = 0;
       for (int c = 0; c < 4; ++c) q += (*heads[k])(i, c * 3 + s.batch.actions[i]) * s.batch.z(i, c);

@@ -78,7 +78,8 @@ TEST(FbTabular, LearnedSuccessorMeasureMatchesTheExactOne) {
   }
   std::vector<double> goal_latents(kStates * 16);
   agent.embed(all_obs.data(), kStates, goal_latents.data());
-  Eigen::MatrixXd b = Eigen::Map<Eigen::Matrix<double, kStates, 16, Eigen::RowMajor>>(goal_latents.data());
+  Eigen::MatrixXd b =
+      Eigen::Map<Eigen::Matrix<double, kStates, 16, Eigen::RowMajor>>(goal_latents.data());
 
   double worst = 0;
   double total_error = 0, total_norm = 0;
@@ -110,7 +111,8 @@ TEST(FbTabular, LearnedSuccessorMeasureMatchesTheExactOne) {
         for (int target = 0; target < kStates; ++target) {
           double m = 0;
           for (int c = 0; c < 16; ++c) {
-            const double f = 0.5 * ((*heads[0])(s, c * kActions + a) + (*heads[1])(s, c * kActions + a));
+            const double f =
+                0.5 * ((*heads[0])(s, c * kActions + a) + (*heads[1])(s, c * kActions + a));
             m += f * b(target, c);
           }
           learned(target) = m * rho(target);
@@ -157,7 +159,8 @@ double corridor_measure_error(bool absorbing, double* terminal_goal_from_neighbo
       for (std::size_t a = 0; a < 2; ++a) {
         const std::size_t i = s * 2 + a;
         agent.buffer().add(model.observations[s].data(), static_cast<int>(a),
-                           model.observations[model.next[i]].data(), model.ends[i] != 0, &model.reward[i]);
+                           model.observations[model.next[i]].data(), model.ends[i] != 0,
+                           &model.reward[i]);
       }
     }
   }
@@ -183,7 +186,8 @@ double corridor_measure_error(bool absorbing, double* terminal_goal_from_neighbo
           double m = 0;
           for (std::size_t c = 0; c < d; ++c) m += f[s * d * 2 + c * 2 + a] * b[t * d + c];
           const double learned = m * rho[t];
-          const double want = exact(static_cast<Eigen::Index>(s * 2 + a), static_cast<Eigen::Index>(t));
+          const double want =
+              exact(static_cast<Eigen::Index>(s * 2 + a), static_cast<Eigen::Index>(t));
           error += (learned - want) * (learned - want);
           norm += want * want;
           if (g == S - 1 && t == g && s == S - 2 && a == 1) *terminal_goal_from_neighbour = learned;

@@ -40,7 +40,10 @@ class ReferenceModel {
 
   std::size_t shapes() const { return shape_id_.size(); }
   Cell start() const { return start_; }
-  int shape_id(Cell c) const { auto it = shape_id_.find(c); return it == shape_id_.end() ? -1 : it->second; }
+  int shape_id(Cell c) const {
+    auto it = shape_id_.find(c);
+    return it == shape_id_.end() ? -1 : it->second;
+  }
   char code(Cell c) const { return maze_[c.first][c.second]; }
 
   void reset() {
@@ -54,7 +57,8 @@ class ReferenceModel {
     const Cell target = {cell_.first + delta[0].get<int>(), cell_.second + delta[1].get<int>()};
     std::vector<double> reward(3, 0.0);
     terminated = false;
-    if (target.first < 0 || target.first >= 13 || target.second < 0 || target.second >= 13) return reward;
+    if (target.first < 0 || target.first >= 13 || target.second < 0 || target.second >= 13)
+      return reward;
     if (code(target) == 'X') return reward;
     cell_ = target;
     if (code(target) == 'G') {
@@ -64,7 +68,8 @@ class ReferenceModel {
     const int id = shape_id(target);
     if (id >= 0 && collected_[id] == 0) {
       collected_[id] = 1;
-      reward[four_room_refdata()["shape_reward_index"][std::string(1, code(target))].get<int>()] = 1.0;
+      reward[four_room_refdata()["shape_reward_index"][std::string(1, code(target))].get<int>()] =
+          1.0;
     }
     return reward;
   }
@@ -117,7 +122,8 @@ TEST(FourRoom, ItemsAreNumberedColumnByColumnAsTheSourceDoes) {
       EXPECT_EQ(model.code({object.row, object.col}), 'G');
       continue;
     }
-    EXPECT_EQ(map.item_slot[i], model.shape_id({object.row, object.col})) << object.row << "," << object.col;
+    EXPECT_EQ(map.item_slot[i], model.shape_id({object.row, object.col}))
+        << object.row << "," << object.col;
   }
 }
 
@@ -178,7 +184,11 @@ TEST(FourRoom, WallsBordersItemsAndTheGoal) {
   env->step(RIGHT, obs.data(), reward.data());
   EXPECT_EQ((std::vector<double>{obs[0], obs[1]}), (std::vector<double>{10, 6}));
   EXPECT_EQ(reward, (std::vector<double>{0, 1, 0}));
-  const int flags = [&] { int n = 0; for (int i = 2; i < 14; ++i) n += obs[i] == 1.0; return n; }();
+  const int flags = [&] {
+    int n = 0;
+    for (int i = 2; i < 14; ++i) n += obs[i] == 1.0;
+    return n;
+  }();
   EXPECT_EQ(flags, 1);
   env->step(LEFT, obs.data(), reward.data());
   env->step(RIGHT, obs.data(), reward.data());  // collected already: nothing

@@ -71,7 +71,8 @@ TEST_P(FruitTreeTest, SpecMatchesTheReference) {
   EXPECT_EQ(spec.name, "ftn-" + std::to_string(depth));
   EXPECT_EQ(spec.num_actions, 2u);
   EXPECT_EQ(spec.reward_dim, 6u);
-  EXPECT_EQ(spec.objective_names, fruit_tree_refdata()["objectives"].get<std::vector<std::string>>());
+  EXPECT_EQ(spec.objective_names,
+            fruit_tree_refdata()["objectives"].get<std::vector<std::string>>());
   EXPECT_EQ(spec.max_steps, 0u);
   EXPECT_EQ(spec.obs_high[1], (1 << depth) - 1);
 }

@@ -20,7 +20,8 @@ std::string describe(const PointSet& front) {
   std::string text;
   for (std::size_t i = 0; i < front.size(); ++i) {
     text += "[";
-    for (std::size_t j = 0; j < front.dim; ++j) text += (j ? ", " : "") + std::to_string(front.point(i)[j]);
+    for (std::size_t j = 0; j < front.dim; ++j)
+      text += (j ? ", " : "") + std::to_string(front.point(i)[j]);
     text += "] ";
   }
   return text;
@@ -44,9 +45,10 @@ TEST_P(SmallMazes, SolverEqualsBruteForce) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Ids, SmallMazes,
-                         ::testing::Values("maze-4x4-k2-h7-s0", "maze-4x4-k2-h7-s1", "maze-4x4-k2-n4-h7-s2",
-                                           "maze-4x5-k3-n3-h7-s0", "maze-4x5-k3-n4-w30-h7-s5",
-                                           "maze-5x4-k4-n5-w10-h7-s9", "maze-3x6-k6-n4-h7-s4"));
+                         ::testing::Values("maze-4x4-k2-h7-s0", "maze-4x4-k2-h7-s1",
+                                           "maze-4x4-k2-n4-h7-s2", "maze-4x5-k3-n3-h7-s0",
+                                           "maze-4x5-k3-n4-w30-h7-s5", "maze-5x4-k4-n5-w10-h7-s9",
+                                           "maze-3x6-k6-n4-h7-s4"));
 
 // A small world with items (collected once, no step cost) and a terminal goal, drawn from
 // `seed`: 3 x 4 cells, 15 % walls, 4 items each rewarding 1 in one of 3 objectives, a goal
@@ -78,7 +80,8 @@ std::shared_ptr<const GridMap> random_item_world(std::uint64_t seed) {
     const std::size_t pick = stream.below(free_cells.size());
     const std::size_t cell = free_cells[pick];
     free_cells.erase(free_cells.begin() + static_cast<std::ptrdiff_t>(pick));
-    GridObject object{static_cast<int>(cell / 4), static_cast<int>(cell % 4), {0.0, 0.0, 0.0}, i == 4};
+    GridObject object{
+        static_cast<int>(cell / 4), static_cast<int>(cell % 4), {0.0, 0.0, 0.0}, i == 4};
     if (object.terminal) {
       object.reward = {0.5, 0.5, 0.5};
     } else {

@@ -36,7 +36,8 @@ double brute_force_hypervolume(const PointSet& points, const std::vector<double>
     for (std::size_t i = 0; i < n; ++i) {
       if (!(mask & (std::uint64_t{1} << i))) continue;
       ++members;
-      for (std::size_t j = 0; j < dim; ++j) corner[j] = std::min(corner[j], (long double)useful[i][j]);
+      for (std::size_t j = 0; j < dim; ++j)
+        corner[j] = std::min(corner[j], (long double)useful[i][j]);
     }
     long double volume = 1.0L;
     for (std::size_t j = 0; j < dim; ++j) volume *= corner[j] - ref[j];
@@ -107,9 +108,7 @@ TEST(Hypervolume, ThreeObjectivesHandComputed) {
   EXPECT_DOUBLE_EQ(hypervolume(pair, {0.0, 0.0, 0.0}), 10.0);
 }
 
-TEST(Hypervolume, EmptySetIsZero) {
-  EXPECT_EQ(hypervolume(PointSet(3), {0.0, 0.0, 0.0}), 0.0);
-}
+TEST(Hypervolume, EmptySetIsZero) { EXPECT_EQ(hypervolume(PointSet(3), {0.0, 0.0, 0.0}), 0.0); }
 
 TEST(Hypervolume, PointsNotStrictlyDominatingRefAreIgnored) {
   const PointSet alone(2, {2.0, 3.0});

@@ -28,26 +28,16 @@ void PrintTo(const Ceiling& c, std::ostream* os) { *os << c.env << " gamma " << 
 std::vector<double> filled(double value) { return std::vector<double>(6, value); }
 
 const Ceiling kCeilings[] = {
-    {"dst-convex", 0.99, {0, -50}, 854.85},
-    {"dst-convex", 0.99, {0, -25}, 360.40},
-    {"dst-convex", 0.99, {0, -19}, 241.73},
-    {"dst-convex", 1.0, {0, -50}, 994.30},
-    {"dst-convex", 1.0, {0, -25}, 401.80},
-    {"dst-concave", 0.99, {0, -50}, 3688.38},
-    {"dst-concave", 0.99, {0, -25}, 1101.38},
-    {"dst-concave", 1.0, {0, -50}, 4255.00},
-    {"dst-concave", 1.0, {0, -25}, 1155.00},
-    {"dst-mirrored", 0.99, {0, -50}, 3688.38},
-    {"dst-mirrored", 1.0, {0, -25}, 1155.00},
-    {"ftn-6", 0.99, filled(-1), 46034.80},
-    {"ftn-5", 0.99, filled(0), 6920.58},
-    {"ftn-6", 0.99, filled(0), 9302.38},
-    {"ftn-7", 0.99, filled(0), 12302.34},
-    {"ftn-5", 1.0, filled(0), 8808.42},
-    {"ftn-6", 1.0, filled(0), 12575.87},
-    {"ftn-7", 1.0, filled(0), 17665.28},
-    {"ftn-5", 0.99, filled(-1), 36815.95},
-    {"ftn-7", 0.99, filled(-1), 56718.68},
+    {"dst-convex", 0.99, {0, -50}, 854.85},   {"dst-convex", 0.99, {0, -25}, 360.40},
+    {"dst-convex", 0.99, {0, -19}, 241.73},   {"dst-convex", 1.0, {0, -50}, 994.30},
+    {"dst-convex", 1.0, {0, -25}, 401.80},    {"dst-concave", 0.99, {0, -50}, 3688.38},
+    {"dst-concave", 0.99, {0, -25}, 1101.38}, {"dst-concave", 1.0, {0, -50}, 4255.00},
+    {"dst-concave", 1.0, {0, -25}, 1155.00},  {"dst-mirrored", 0.99, {0, -50}, 3688.38},
+    {"dst-mirrored", 1.0, {0, -25}, 1155.00}, {"ftn-6", 0.99, filled(-1), 46034.80},
+    {"ftn-5", 0.99, filled(0), 6920.58},      {"ftn-6", 0.99, filled(0), 9302.38},
+    {"ftn-7", 0.99, filled(0), 12302.34},     {"ftn-5", 1.0, filled(0), 8808.42},
+    {"ftn-6", 1.0, filled(0), 12575.87},      {"ftn-7", 1.0, filled(0), 17665.28},
+    {"ftn-5", 0.99, filled(-1), 36815.95},    {"ftn-7", 0.99, filled(-1), 56718.68},
 };
 
 class CeilingTest : public ::testing::TestWithParam<Ceiling> {};

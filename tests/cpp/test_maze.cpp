@@ -72,7 +72,8 @@ TEST(Maze, SeedsThatCannotProduceAMazeSaySo) {
       error_message(ErrorKind::invalid_argument, [] { make_builtin("maze-3x3-k2-n8-s0", {}); });
   EXPECT_NE(message.find("seed 0 cannot produce"), std::string::npos) << message;
   // 70% walls on a small grid leave the start walled in.
-  message = error_message(ErrorKind::invalid_argument, [] { make_builtin("maze-6x6-k2-n5-w70-s1", {}); });
+  message =
+      error_message(ErrorKind::invalid_argument, [] { make_builtin("maze-6x6-k2-n5-w70-s1", {}); });
   EXPECT_NE(message.find("lower w"), std::string::npos) << message;
 }
 
@@ -86,7 +87,8 @@ std::vector<int> walking_distances(const GridMap& map) {
     const std::size_t cell = queue.front();
     queue.pop_front();
     for (const auto& d : deltas) {
-      const int r = static_cast<int>(cell / map.cols) + d[0], c = static_cast<int>(cell % map.cols) + d[1];
+      const int r = static_cast<int>(cell / map.cols) + d[0],
+                c = static_cast<int>(cell % map.cols) + d[1];
       if (!map.inside(r, c) || map.is_wall(r, c) || distance[map.cell(r, c)] >= 0) continue;
       distance[map.cell(r, c)] = distance[cell] + 1;
       queue.push_back(map.cell(r, c));
@@ -108,7 +110,8 @@ TEST_P(MazeLayouts, ConnectedDeterministicAndTreasuresSpreadOut) {
   }
   const std::vector<int> distance = walking_distances(*map);
   for (std::size_t cell = 0; cell < map->walls.size(); ++cell) {
-    EXPECT_EQ(map->walls[cell] == 0, distance[cell] >= 0) << "cell " << cell << " is open but cut off";
+    EXPECT_EQ(map->walls[cell] == 0, distance[cell] >= 0)
+        << "cell " << cell << " is open but cut off";
   }
   EXPECT_EQ(map->num_items(), 0u);  // every treasure is terminal
   std::set<int> distances;
@@ -121,7 +124,7 @@ TEST_P(MazeLayouts, ConnectedDeterministicAndTreasuresSpreadOut) {
     distances.insert(d);
     double value = 0.0;
     for (std::size_t j = 0; j + 1 < treasure.reward.size(); ++j) value += treasure.reward[j];
-    EXPECT_EQ(treasure.reward.back(), 0.0);  // the time objective gets no treasure
+    EXPECT_EQ(treasure.reward.back(), 0.0);   // the time objective gets no treasure
     EXPECT_GE(value, previous_value - 0.05);  // values grow with distance (up to rounding)
     previous_value = value;
   }
@@ -131,11 +134,13 @@ TEST_P(MazeLayouts, ConnectedDeterministicAndTreasuresSpreadOut) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Ids, MazeLayouts,
-                         ::testing::Values("maze-4x4-k2-s0", "maze-8x8-k3-s7", "maze-16x16-k4-n12-w30-s3",
-                                           "maze-32x24-k6-s11", "maze-64x64-k2-n16-w25-s1"));
+                         ::testing::Values("maze-4x4-k2-s0", "maze-8x8-k3-s7",
+                                           "maze-16x16-k4-n12-w30-s3", "maze-32x24-k6-s11",
+                                           "maze-64x64-k2-n16-w25-s1"));
 
 TEST(Maze, DifferentSeedsGiveDifferentLayouts) {
-  EXPECT_NE(make_maze(parse_maze_id("maze-16x16-k2-s1"))->walls, make_maze(parse_maze_id("maze-16x16-k2-s2"))->walls);
+  EXPECT_NE(make_maze(parse_maze_id("maze-16x16-k2-s1"))->walls,
+            make_maze(parse_maze_id("maze-16x16-k2-s2"))->walls);
 }
 
 TEST(Maze, EnvironmentSpecAndEpisode) {

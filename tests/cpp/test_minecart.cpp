@@ -37,7 +37,8 @@ struct ReferenceModel {
   void cart_step() {
     if (speed < constant("eps_speed")) return;
     const double pre_x = x, pre_y = y, eps = constant("eps_speed"), rot = constant("rotation");
-    const double vx = speed * std::cos(angle * M_PI / 180), vy = speed * std::sin(angle * M_PI / 180);
+    const double vx = speed * std::cos(angle * M_PI / 180),
+                 vy = speed * std::sin(angle * M_PI / 180);
     const double before = angle;
     if (y != 0 && y != 1 && std::abs(vy) > eps) {
       if (x == 1 && vx > 0) angle += std::copysign(rot, vy);
@@ -108,16 +109,22 @@ struct ReferenceModel {
 
   std::vector<double> observation() const {
     const double radians = angle * M_PI / 180;
-    return {x, y, speed, std::sin(radians), std::cos(radians), content[0] / constant("capacity"),
+    return {x,
+            y,
+            speed,
+            std::sin(radians),
+            std::cos(radians),
+            content[0] / constant("capacity"),
             content[1] / constant("capacity")};
   }
 };
 
-void expect_near(const std::vector<double>& actual, const std::vector<double>& expected, const char* what,
-                 int episode, int t) {
+void expect_near(const std::vector<double>& actual, const std::vector<double>& expected,
+                 const char* what, int episode, int t) {
   ASSERT_EQ(actual.size(), expected.size());
   for (std::size_t i = 0; i < actual.size(); ++i) {
-    ASSERT_NEAR(actual[i], expected[i], 1e-12) << what << "[" << i << "] episode " << episode << " step " << t;
+    ASSERT_NEAR(actual[i], expected[i], 1e-12)
+        << what << "[" << i << "] episode " << episode << " step " << t;
   }
 }
 
@@ -132,7 +139,8 @@ TEST(Minecart, SpecFollowsTheSource) {
   EXPECT_EQ(spec.objective_names, minecart_refdata()["objectives"].get<std::vector<std::string>>());
   EXPECT_TRUE(env->deterministic());
   EXPECT_TRUE(env->has_reference_front());
-  EXPECT_EQ(env->hypervolume_reference(), minecart_refdata()["hypervolume_reference"].get<std::vector<double>>());
+  EXPECT_EQ(env->hypervolume_reference(),
+            minecart_refdata()["hypervolume_reference"].get<std::vector<double>>());
   ASSERT_EQ(minecart_mines().size(), minecart_refdata()["mines"].size());
   for (std::size_t i = 0; i < minecart_mines().size(); ++i) {
     EXPECT_EQ(minecart_mines()[i].x, minecart_refdata()["mines"][i]["x"].get<double>());
@@ -164,8 +172,9 @@ TEST(Minecart, ATripToTheCornerMineBringsHomeAFullCart) {
   // step: the first already fills the cart, the second mines nothing), turn left 4 x 40 degrees
   // to 245 (20 degrees off the way home, 225) and accelerate 3 times: the cart hits the top
   // border (y = 0), slides along it and creeps into the base.
-  const std::vector<int> plan = {kAccelerate, kAccelerate, kNone, kNone, kNone, kNone, kBrake, kMine, kMine,
-                                 kLeft,       kLeft,       kLeft, kLeft, kAccelerate, kAccelerate, kAccelerate};
+  const std::vector<int> plan = {kAccelerate, kAccelerate, kNone,       kNone,      kNone, kNone,
+                                 kBrake,      kMine,       kMine,       kLeft,      kLeft, kLeft,
+                                 kLeft,       kAccelerate, kAccelerate, kAccelerate};
   double ore[2] = {0, 0};
   bool ended = false;
   for (int t = 1; t <= 1000 && !ended; ++t) {
@@ -203,7 +212,12 @@ TEST(Minecart, RandomEpisodesMatchTheSourceStepByStep) {
       int action = static_cast<int>(random.below(6));
       if (kind == 1) {  // mostly drive, sometimes brake and mine a few steps
         const double u = random.uniform();
-        action = u < 0.5 ? kNone : u < 0.7 ? kAccelerate : u < 0.8 ? kLeft : u < 0.9 ? kRight : u < 0.95 ? kBrake : kMine;
+        action = u < 0.5    ? kNone
+                 : u < 0.7  ? kAccelerate
+                 : u < 0.8  ? kLeft
+                 : u < 0.9  ? kRight
+                 : u < 0.95 ? kBrake
+                            : kMine;
         if (model.speed < 0.001 && model.departed && random.uniform() < 0.7) action = kMine;
       } else if (kind == 2 && action == kAccelerate) {
         action = kNone;  // never leaves the base: truncated at the step limit
@@ -247,7 +261,8 @@ TEST(Minecart, ScaledObservationsMapSineAndCosineOntoTheUnitInterval) {
 bool contains(const PointSet& front, const std::vector<double>& point, double tolerance) {
   for (std::size_t i = 0; i < front.size(); ++i) {
     bool same = true;
-    for (std::size_t k = 0; k < 3; ++k) same = same && std::abs(front.point(i)[k] - point[k]) <= tolerance;
+    for (std::size_t k = 0; k < 3; ++k)
+      same = same && std::abs(front.point(i)[k] - point[k]) <= tolerance;
     if (same) return true;
   }
   return false;
@@ -290,7 +305,8 @@ TEST(Minecart, SearchedFrontHoldsPointsTheSourceFrontMisses) {
     EXPECT_LE(p[0] + p[1], 1.5 + 1e-12);
     EXPECT_LT(p[2], 0.0);
     bool dominated = false;
-    for (std::size_t i = 0; i < source.size(); ++i) dominated = dominated || dominates(source.point(i), p, 3);
+    for (std::size_t i = 0; i < source.size(); ++i)
+      dominated = dominated || dominates(source.point(i), p, 3);
     beyond_source += dominated ? 0 : 1;
   }
   EXPECT_GT(beyond_source, 0);

@@ -43,7 +43,8 @@ TEST(MountainCar, SpecFollowsTheSource) {
   EXPECT_EQ(spec.num_actions, 3u);
   EXPECT_EQ(spec.reward_dim, 3u);
   EXPECT_EQ(spec.max_steps, mountain_car_refdata()["max_episode_steps"].get<std::uint32_t>());
-  EXPECT_EQ(spec.objective_names, mountain_car_refdata()["objectives"].get<std::vector<std::string>>());
+  EXPECT_EQ(spec.objective_names,
+            mountain_car_refdata()["objectives"].get<std::vector<std::string>>());
   EXPECT_EQ(spec.obs_low, (std::vector<double>{-1.2, -0.07}));
   EXPECT_EQ(spec.obs_high, (std::vector<double>{0.6, 0.07}));
   EXPECT_FALSE(env->deterministic());
@@ -83,7 +84,7 @@ TEST(MountainCar, RandomEpisodesMatchTheSourceStepByStep) {
     const bool swing = episode % 2 == 0;
     for (int t = 1;; ++t) {
       const int action = swing && actions.uniform() < 0.9 ? (model.velocity >= 0 ? 2 : 0)
-                                                           : static_cast<int>(actions.below(3));
+                                                          : static_cast<int>(actions.below(3));
       const StepOutcome outcome = env->step(action, obs.data(), reward.data());
       bool terminated = false;
       const std::vector<double> expected = model.step(action, terminated);

@@ -14,7 +14,6 @@
 namespace mofb::core::nn {
 namespace {
 
-
 Adam<double>::Config hand_config() {
   Adam<double>::Config config;
   config.learning_rate = 0.1;

@@ -66,7 +66,6 @@ void randomize_parameters(Mlp<double>& net, RandomStream& stream, double scale) 
   }
 }
 
-
 // --- Gradient checks ------------------------------------------------------------------------
 
 // L = sum(C .* Y): a random linear functional of the output, so dL/dY = C.
@@ -247,7 +246,8 @@ TEST(MlpInfer, FirstRowsEqualForwardBitForBitWithACacheThatOnlyGrows) {
     EXPECT_EQ(got.rows(), 300) << "the cache shrank";
     for (int j = 0; j < expected.cols(); ++j) {
       for (int i = 0; i < rows; ++i) {
-        ASSERT_EQ(got(i, j), expected(i, j)) << "rows " << rows << ", element (" << i << ", " << j << ")";
+        ASSERT_EQ(got(i, j), expected(i, j))
+            << "rows " << rows << ", element (" << i << ", " << j << ")";
       }
     }
     if (storage == nullptr) storage = got.data();

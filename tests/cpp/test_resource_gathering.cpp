@@ -64,7 +64,8 @@ TEST(ResourceGathering, SpecFollowsTheSource) {
   EXPECT_EQ(spec.obs_dim, 4u);
   EXPECT_EQ(spec.num_actions, 4u);
   EXPECT_EQ(spec.max_steps, resource_gathering_refdata()["max_episode_steps"].get<std::uint32_t>());
-  EXPECT_EQ(spec.objective_names, resource_gathering_refdata()["objectives"].get<std::vector<std::string>>());
+  EXPECT_EQ(spec.objective_names,
+            resource_gathering_refdata()["objectives"].get<std::vector<std::string>>());
   EXPECT_EQ(spec.obs_high, (std::vector<double>{4, 4, 1, 1}));
   EXPECT_FALSE(env->deterministic());
 }
@@ -147,8 +148,8 @@ TEST(ResourceGathering, ExactFrontEqualsBruteForceAtShortHorizons) {
     }
     const PointSet brute = nondominated_sorted(returns);
     const PointSet exact = resource_gathering_front(gamma, horizon);
-    EXPECT_TRUE(test::same_front(exact, brute, 1e-12)) << "gamma " << gamma << ": " << exact.size()
-                                                       << " vs " << brute.size() << " points";
+    EXPECT_TRUE(test::same_front(exact, brute, 1e-12))
+        << "gamma " << gamma << ": " << exact.size() << " vs " << brute.size() << " points";
   }
 }
 
@@ -185,7 +186,8 @@ TEST(ResourceGathering, ExactFrontCoversMoGymnasiumsFront) {
     std::vector<double> point(3, 0.0);
     for (const auto& term : candidate) {
       for (int j = 0; j < 3; ++j) {
-        point[j] += term[0].get<double>() * term[1][j].get<double>() * std::pow(gamma, term[2].get<int>());
+        point[j] +=
+            term[0].get<double>() * term[1][j].get<double>() * std::pow(gamma, term[2].get<int>());
       }
     }
     bool covered = false;

@@ -2,9 +2,9 @@
 
 #include <gtest/gtest.h>
 
-#include "core_errors.h"
 #include <stdlib.h>
 #include <zlib.h>
+#include "core_errors.h"
 
 #include <algorithm>
 #include <cstdint>

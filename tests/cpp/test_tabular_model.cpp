@@ -31,7 +31,8 @@ TEST(TabularModel, CorridorByHand) {
   Corridor env;
   const TabularModel m = tabulate(env);
   ASSERT_EQ(m.num_states(), 4u);
-  const std::size_t c0 = state_of(m, 0), c1 = state_of(m, 1), c2 = state_of(m, 2), c3 = state_of(m, 3);
+  const std::size_t c0 = state_of(m, 0), c1 = state_of(m, 1), c2 = state_of(m, 2),
+                    c3 = state_of(m, 3);
   EXPECT_EQ(m.start, c0);
   EXPECT_TRUE(m.terminal[c3]);
   EXPECT_FALSE(m.terminal[c2]);
@@ -46,20 +47,28 @@ TEST(TabularModel, CorridorByHand) {
   const double expect_left[4] = {1, 0.5, 0.25, 0.125};
   const std::size_t cells[4] = {c0, c1, c2, c3};
   for (int k = 0; k < 4; ++k) {
-    EXPECT_NEAR(M(static_cast<Eigen::Index>(c0 * 2 + 1), static_cast<Eigen::Index>(cells[k])), expect_right[k], 1e-12);
-    EXPECT_NEAR(M(static_cast<Eigen::Index>(c0 * 2 + 0), static_cast<Eigen::Index>(cells[k])), expect_left[k], 1e-12);
+    EXPECT_NEAR(M(static_cast<Eigen::Index>(c0 * 2 + 1), static_cast<Eigen::Index>(cells[k])),
+                expect_right[k], 1e-12);
+    EXPECT_NEAR(M(static_cast<Eigen::Index>(c0 * 2 + 0), static_cast<Eigen::Index>(cells[k])),
+                expect_left[k], 1e-12);
   }
   // Always left never leaves cell 0: M(0, left, 0) = 1 / (1 - gamma) = 2.
   std::vector<int> left(4, 0);
-  EXPECT_NEAR(successor_measure(m, left, 0.5)(static_cast<Eigen::Index>(c0 * 2), static_cast<Eigen::Index>(c0)), 2.0, 1e-12);
+  EXPECT_NEAR(successor_measure(m, left, 0.5)(static_cast<Eigen::Index>(c0 * 2),
+                                              static_cast<Eigen::Index>(c0)),
+              2.0, 1e-12);
 
   // Optimal goal measures: the terminal goal 3 is worth gamma^(steps - 1) by the shortest path;
   // the non-terminal cell 0 from itself by "left" forever: 1 / (1 - gamma).
   const Eigen::MatrixXd star = optimal_goal_measure(m, 0.5);
-  EXPECT_NEAR(star(static_cast<Eigen::Index>(c0 * 2 + 1), static_cast<Eigen::Index>(c3)), 0.25, 1e-10);
-  EXPECT_NEAR(star(static_cast<Eigen::Index>(c0 * 2 + 0), static_cast<Eigen::Index>(c3)), 0.125, 1e-10);
-  EXPECT_NEAR(star(static_cast<Eigen::Index>(c0 * 2 + 0), static_cast<Eigen::Index>(c0)), 2.0, 1e-10);
-  EXPECT_NEAR(star(static_cast<Eigen::Index>(c1 * 2 + 0), static_cast<Eigen::Index>(c0)), 2.0, 1e-10);
+  EXPECT_NEAR(star(static_cast<Eigen::Index>(c0 * 2 + 1), static_cast<Eigen::Index>(c3)), 0.25,
+              1e-10);
+  EXPECT_NEAR(star(static_cast<Eigen::Index>(c0 * 2 + 0), static_cast<Eigen::Index>(c3)), 0.125,
+              1e-10);
+  EXPECT_NEAR(star(static_cast<Eigen::Index>(c0 * 2 + 0), static_cast<Eigen::Index>(c0)), 2.0,
+              1e-10);
+  EXPECT_NEAR(star(static_cast<Eigen::Index>(c1 * 2 + 0), static_cast<Eigen::Index>(c0)), 2.0,
+              1e-10);
   const auto dist = shortest_distances(m);
   EXPECT_EQ(dist[c0][c3], 3);
   EXPECT_EQ(dist[c3][c0], -1);  // nothing leaves a terminal state
@@ -84,8 +93,11 @@ TEST(TabularModel, DeepSeaTreasureMatchesItsMap) {
       const std::size_t g = m.find(obs).value();
       EXPECT_EQ(dist[m.start][g], t.shortest_steps) << id << " treasure " << t.value;
       double best = 0;
-      for (std::size_t a = 0; a < 4; ++a) best = std::max(best, star(static_cast<Eigen::Index>(m.start * 4 + a), static_cast<Eigen::Index>(g)));
-      EXPECT_NEAR(best, std::pow(gamma, t.shortest_steps - 1), 1e-12) << id << " treasure " << t.value;
+      for (std::size_t a = 0; a < 4; ++a)
+        best = std::max(
+            best, star(static_cast<Eigen::Index>(m.start * 4 + a), static_cast<Eigen::Index>(g)));
+      EXPECT_NEAR(best, std::pow(gamma, t.shortest_steps - 1), 1e-12)
+          << id << " treasure " << t.value;
     }
   }
 }
@@ -115,7 +127,8 @@ TEST(FbGroundTruth, ReportOfAnUntrainedAgentIsWellFormed) {
   for (std::size_t s = 0; s < m.num_states(); ++s) {
     if (m.terminal[s]) goals.push_back(s);
   }
-  const GroundTruthReport r = diagnose_goal_latents(agent, m, goals, replay_state_distribution(agent, m));
+  const GroundTruthReport r =
+      diagnose_goal_latents(agent, m, goals, replay_state_distribution(agent, m));
   // A terminal goal reached in d steps is worth gamma^(d-1) once, or for ever after when the
   // agent's semantics make terminals absorbing (the default): gamma^(d-1) / (1 - gamma).
   const double gamma = agent.hyperparameters().gamma;

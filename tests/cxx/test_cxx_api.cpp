@@ -203,9 +203,9 @@ TEST(CxxAgent, TrainingReportsProgressAndAProgressExceptionComesBackToTheCaller)
   } catch (const mofb::Error& e) {
     EXPECT_EQ(e.status(), MOFB_ECANCELED);
   }
-  EXPECT_THROW(agent.train(env, 400, 100,
-                           [](const mofb_train_progress&) -> bool { throw StopRequested(); }),
-               StopRequested);
+  EXPECT_THROW(
+      agent.train(env, 400, 100, [](const mofb_train_progress&) -> bool { throw StopRequested(); }),
+      StopRequested);
   // The agent stays usable after both.
   const std::vector<double> obs = env.reset(0);
   const std::vector<double> z = agent.embed(obs);
@@ -213,13 +213,12 @@ TEST(CxxAgent, TrainingReportsProgressAndAProgressExceptionComesBackToTheCaller)
   EXPECT_EQ(agent.act(obs, z).size(), 1u);
   EXPECT_EQ(agent.q_values(obs, z).size(), 4u);
   EXPECT_EQ(agent.reward_latent({1.0, 0.0}).size(), 8u);
-  EXPECT_EQ(agent.reward_latent([](mofb::span<const double> next_obs) { return next_obs[0]; })
-                .size(),
-            8u);
-  EXPECT_THROW(agent.reward_latent([](mofb::span<const double>) -> double {
-    throw StopRequested();
-  }),
-               StopRequested);
+  EXPECT_EQ(
+      agent.reward_latent([](mofb::span<const double> next_obs) { return next_obs[0]; }).size(),
+      8u);
+  EXPECT_THROW(
+      agent.reward_latent([](mofb::span<const double>) -> double { throw StopRequested(); }),
+      StopRequested);
 }
 
 TEST(CxxAgent, SaveAndLoadRoundTrip) {
@@ -321,9 +320,8 @@ TEST(CxxJob, PreferencesResultsAndCallbacks) {
   });
   job.run();
   EXPECT_GT(utility_calls, 0);
-  job.set_utility([](mofb::span<const double>, mofb::span<const double>) -> double {
-    throw StopRequested();
-  });
+  job.set_utility(
+      [](mofb::span<const double>, mofb::span<const double>) -> double { throw StopRequested(); });
   EXPECT_THROW(job.run(), StopRequested);
   job.set_utility(MOFB_UTILITY_LINEAR);
   job.run();

@@ -3,9 +3,9 @@
  * structs, driven by arbitrary bytes. The first byte picks an entry point; the rest supplies
  * its inputs: doubles (any bit pattern: NaN, infinities, denormals), lengths, indices and raw
  * options-struct bytes with any struct_size; user-defined environments from fuzzed specs, agents
- * from fuzzed spaces and datasets, batches of environments. Lengths passed to the library never exceed the
- * buffers really provided (a caller that lies about a length is outside what any C API can
- * check); everything else is the fuzzer's choice. Every call must return a status, never crash.
+ * from fuzzed spaces and datasets, batches of environments. Lengths passed to the library never
+ * exceed the buffers really provided (a caller that lies about a length is outside what any C API
+ * can check); everything else is the fuzzer's choice. Every call must return a status, never crash.
  */
 #include <stdint.h>
 #include <string.h>
@@ -130,7 +130,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     case 0:
       dim = 1 + take_byte(&in) % 8;
       na = take_doubles(&in, a, MAX_VALUES);
-      mofb_pareto_filter(out, take_byte(&in) % 2 ? sizeof out / sizeof out[0] : 0, &count, a, na / dim, dim);
+      mofb_pareto_filter(out, take_byte(&in) % 2 ? sizeof out / sizeof out[0] : 0, &count, a,
+                         na / dim, dim);
       break;
     case 1:
       dim = 1 + take_byte(&in) % 6;
@@ -166,7 +167,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
       break;
     case 5: {
       /* A built-in, or a maze id spelled from the input (the id parser and the generator). */
-      static const char *const ids[] = {"ftn-5", "dst-mirrored", "four-room", "resource-gathering",
+      static const char *const ids[] = {"ftn-5",          "dst-mirrored",
+                                        "four-room",      "resource-gathering",
                                         "mo-mountaincar", "minecart-deterministic"};
       static const char alphabet[] = "0123456789xknwhs-";
       char maze[40] = "maze-";
@@ -200,8 +202,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     case 6:
       na = take_byte(&in) % 8;
       for (nb = 0; nb < na; ++nb) indices[nb] = take_byte(&in) % 10;
-      mofb_env_reference_front(take_byte(&in) % 2 ? out : NULL, take_byte(&in) % 2 ? 4 * MAX_VALUES : 0,
-                               &count, g_env, take_double(&in), indices, na, take_byte(&in));
+      mofb_env_reference_front(take_byte(&in) % 2 ? out : NULL,
+                               take_byte(&in) % 2 ? 4 * MAX_VALUES : 0, &count, g_env,
+                               take_double(&in), indices, na, take_byte(&in));
       break;
     case 7: {
       int32_t actions[8];
@@ -232,7 +235,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
       mofb_agent_set_param(g_agent, "gamma", 0.9);
       break;
     }
-    case 10: case 11: case 12: {
+    case 10:
+    case 11:
+    case 12: {
       uint8_t raw[256];
       mofb_job *job = NULL;
       mofb_job_options *o = (mofb_job_options *)raw;
@@ -267,7 +272,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         mofb_job_set_search_budget(job, (uint64_t)take_byte(&in) * 8u);
         if (mofb_job_run(job, NULL, NULL) == MOFB_OK) {
           mofb_front_metrics m = MOFB_FRONT_METRICS_INIT;
-          mofb_job_get_front(out, take_byte(&in) % (4 * MAX_VALUES), &count, job, take_byte(&in) % 3);
+          mofb_job_get_front(out, take_byte(&in) % (4 * MAX_VALUES), &count, job,
+                             take_byte(&in) % 3);
           mofb_job_get_metrics(&m, job, take_byte(&in) % 3);
           mofb_job_get_selection(out, take_byte(&in) % 64, NULL, 0, NULL, 0, job);
         }
@@ -309,7 +315,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
       na = take_doubles(&in, a, 8);
       nb = take_doubles(&in, b, 8);
       if (mofb_agent_create_for_spaces(&agent, obs_dim, num_actions, na ? a : NULL, nb ? b : NULL,
-                                       take_byte(&in) % 9, (const mofb_agent_options *)raw) == MOFB_OK) {
+                                       take_byte(&in) % 9,
+                                       (const mofb_agent_options *)raw) == MOFB_OK) {
         int32_t actions[16], terminals[16];
         size_t n = take_byte(&in) % 17, i;
         for (i = 0; i < n; ++i) {
@@ -338,8 +345,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
       }
       mofb_env_reset_batch(out, take_byte(&in) % 16, envs, n, take_u64(&in));
       mofb_env_step_batch(out, take_byte(&in) % 16, b, take_byte(&in) % 16,
-                          take_byte(&in) % 2 ? terminated : NULL, take_byte(&in) % 2 ? truncated : NULL,
-                          take_byte(&in) % 5, envs, n, actions, take_byte(&in) % 5);
+                          take_byte(&in) % 2 ? terminated : NULL,
+                          take_byte(&in) % 2 ? truncated : NULL, take_byte(&in) % 5, envs, n,
+                          actions, take_byte(&in) % 5);
       for (i = 0; i < 3; ++i) mofb_env_destroy(pool[i]);
       break;
     }

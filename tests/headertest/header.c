@@ -1,5 +1,5 @@
-/* Compiles the public header on its own with strict C and C++ flags (see CMakeLists.txt), and uses a
- * few of its declarations so that the initialiser macros are exercised too. */
+/* Compiles the public header on its own with strict C and C++ flags (see CMakeLists.txt), and uses
+ * a few of its declarations so that the initialiser macros are exercised too. */
 #include <mofb.h>
 
 int main(void) {

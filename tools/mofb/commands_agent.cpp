@@ -15,7 +15,6 @@
 namespace mofb_cli {
 namespace {
 
-
 struct PretrainOptions {
   std::string env;
   uint64_t steps = 100000;
@@ -41,9 +40,12 @@ int32_t encoding_from(const std::string& name) {
 
 const char* encoding_name(int32_t encoding) {
   switch (encoding) {
-    case MOFB_ENCODING_RAW: return "raw";
-    case MOFB_ENCODING_SCALED: return "scaled";
-    case MOFB_ENCODING_ONE_HOT: return "one_hot";
+    case MOFB_ENCODING_RAW:
+      return "raw";
+    case MOFB_ENCODING_SCALED:
+      return "scaled";
+    case MOFB_ENCODING_ONE_HOT:
+      return "one_hot";
   }
   return "?";
 }
@@ -63,10 +65,11 @@ bool print_progress(const mofb_train_progress& p, ProgressState& state) {
   const double rate = p.elapsed_seconds > 0 ? p.done / p.elapsed_seconds : 0;
   const double eta = rate > 0 ? (p.total - p.done) / rate : 0;
   char line[256];
-  std::snprintf(line, sizeof line,
-                "%10llu/%llu steps  %7.0f steps/s  %8llu updates  fb %.3g %+.3g  ortho %.3g  ETA %4.0fs ",
-                (unsigned long long)p.done, (unsigned long long)p.total, rate,
-                (unsigned long long)p.updates, p.loss_fb_offdiag, p.loss_fb_diag, p.ortho_error, eta);
+  std::snprintf(
+      line, sizeof line,
+      "%10llu/%llu steps  %7.0f steps/s  %8llu updates  fb %.3g %+.3g  ortho %.3g  ETA %4.0fs ",
+      (unsigned long long)p.done, (unsigned long long)p.total, rate, (unsigned long long)p.updates,
+      p.loss_fb_offdiag, p.loss_fb_diag, p.ortho_error, eta);
   progress_line(line, milestone);
   return true;
 }
@@ -88,15 +91,19 @@ void run_pretrain(const PretrainOptions& o) {
     const uint64_t report_every = o.steps >= 200 ? o.steps / 200 : 1;
     ProgressState progress;
     mofb::TrainProgressFn show;
-    if (!o.quiet) show = [&progress](const mofb_train_progress& p) { return print_progress(p, progress); };
+    if (!o.quiet)
+      show = [&progress](const mofb_train_progress& p) { return print_progress(p, progress); };
     agent.train(env, o.steps, report_every, show);
     if (!o.quiet) end_progress();
   }
   agent.save(o.output);
   const mofb_agent_info info = agent.info();
   if (o.json) {
-    std::cout << nlohmann::json{{"checkpoint", o.output}, {"env", o.env}, {"env_steps", info.env_steps},
-                                {"updates", info.updates}, {"episodes", info.episodes}}
+    std::cout << nlohmann::json{{"checkpoint", o.output},
+                                {"env", o.env},
+                                {"env_steps", info.env_steps},
+                                {"updates", info.updates},
+                                {"episodes", info.episodes}}
                      .dump(2)
               << '\n';
   } else {
@@ -136,7 +143,8 @@ void run_info(const std::string& path, bool json) {
   print_table({"field", "value"}, rows);
   std::cout << '\n';
   rows.clear();
-  for (auto it = params.begin(); it != params.end(); ++it) rows.push_back({it.key(), format_number(it->get<double>())});
+  for (auto it = params.begin(); it != params.end(); ++it)
+    rows.push_back({it.key(), format_number(it->get<double>())});
   print_table({"hyperparameter", "value"}, rows);
 }
 
@@ -144,7 +152,8 @@ std::string parameter_help() {
   std::string help = "Set a hyperparameter, name=value (repeatable). Names, defaults and bounds:\n";
   for (const mofb_param_info& p : Agent::params()) {
     help += std::string("  ") + p.name + " = " + format_number(p.default_value) + " in [" +
-            format_number(p.min_value) + ", " + format_number(p.max_value) + "]: " + p.description + "\n";
+            format_number(p.min_value) + ", " + format_number(p.max_value) + "]: " + p.description +
+            "\n";
   }
   return help;
 }
@@ -152,19 +161,22 @@ std::string parameter_help() {
 }  // namespace
 
 void add_pretrain_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("pretrain", "Pretrain a reward-free FB agent and save a checkpoint");
+  auto* cmd =
+      app.add_subcommand("pretrain", "Pretrain a reward-free FB agent and save a checkpoint");
   auto o = std::make_shared<PretrainOptions>();
   cmd->add_option("--env", o->env, "Environment id (see `mofb envs`)")->required();
-  cmd->add_option("--steps", o->steps,
-                  "Environment steps to collect and train on; 0 writes the initial, untrained networks "
-                  "of this architecture and seed (the control: extract it with --allow-untrained)")
+  cmd->add_option(
+         "--steps", o->steps,
+         "Environment steps to collect and train on; 0 writes the initial, untrained networks "
+         "of this architecture and seed (the control: extract it with --allow-untrained)")
       ->capture_default_str();
   cmd->add_option("--seed", o->seed, "Seed of every random choice")->capture_default_str();
   cmd->add_option("--threads", o->threads,
                   "Threads to train with, 0 = one per CPU (the result does not depend on it)")
       ->capture_default_str();
   cmd->add_option("-o,--output", o->output, "Checkpoint file to write (atomically)")->required();
-  cmd->add_option("--encoding", o->encoding, "Observation encoding: raw, scaled or one_hot")->capture_default_str();
+  cmd->add_option("--encoding", o->encoding, "Observation encoding: raw, scaled or one_hot")
+      ->capture_default_str();
   cmd->add_option("--z-dim", o->z_dim, "Latent dimension d")->capture_default_str();
   cmd->add_option("--f-hidden", o->f_hidden, "Width of F's layers")->capture_default_str();
   cmd->add_option("--b-hidden", o->b_hidden, "Width of B's layers")->capture_default_str();

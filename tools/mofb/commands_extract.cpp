@@ -45,26 +45,34 @@ int32_t strategy_from(const std::string& name) {
   if (name == "pool_plus_embedding") return MOFB_CANDIDATES_POOL_PLUS_EMBEDDING;
   if (name == "embedding_only") return MOFB_CANDIDATES_EMBEDDING_ONLY;
   if (name == "adaptive") return MOFB_CANDIDATES_ADAPTIVE;
-  throw std::runtime_error("--strategy must be pool_only, pool_plus_gaussian, pool_plus_embedding, "
-                           "embedding_only or adaptive, not '" + name + "'");
+  throw std::runtime_error(
+      "--strategy must be pool_only, pool_plus_gaussian, pool_plus_embedding, "
+      "embedding_only or adaptive, not '" +
+      name + "'");
 }
 
 const char* phase_name(int32_t phase) {
   switch (phase) {
-    case MOFB_PHASE_POOL: return "pool rollouts";
-    case MOFB_PHASE_PRESCORE: return "prescoring";
-    case MOFB_PHASE_ESTIMATE: return "candidate rollouts";
-    case MOFB_PHASE_EVALUATE: return "evaluation";
-    case MOFB_PHASE_SEARCH: return "adaptive search";
-    default: return "";
+    case MOFB_PHASE_POOL:
+      return "pool rollouts";
+    case MOFB_PHASE_PRESCORE:
+      return "prescoring";
+    case MOFB_PHASE_ESTIMATE:
+      return "candidate rollouts";
+    case MOFB_PHASE_EVALUATE:
+      return "evaluation";
+    case MOFB_PHASE_SEARCH:
+      return "adaptive search";
+    default:
+      return "";
   }
 }
 
 // The progress line of a job; the end of each phase is a milestone (a line of its own in a log).
 bool print_progress(const mofb_job_progress& p) {
   char line[160];
-  std::snprintf(line, sizeof line, "  %-18s %8llu/%-8llu  %10llu env steps  %6.1fs ", phase_name(p.phase),
-                (unsigned long long)p.done, (unsigned long long)p.total,
+  std::snprintf(line, sizeof line, "  %-18s %8llu/%-8llu  %10llu env steps  %6.1fs ",
+                phase_name(p.phase), (unsigned long long)p.done, (unsigned long long)p.total,
                 (unsigned long long)p.env_steps, p.elapsed_seconds);
   progress_line(line, p.done == p.total);
   return true;
@@ -75,7 +83,8 @@ std::string tagged_path(const std::string& path, const std::string& tag) {
   if (tag.empty() || path.empty()) return path;
   const auto dot = path.find_last_of('.');
   const auto slash = path.find_last_of('/');
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return path + "." + tag;
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash))
+    return path + "." + tag;
   return path.substr(0, dot) + "." + tag + path.substr(dot);
 }
 
@@ -88,9 +97,15 @@ std::string agent_label(const std::string& path) {
 }
 
 nlohmann::json metrics_json(const mofb_front_metrics& m) {
-  auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
-  return {{"points", m.points},         {"recovered", m.recovered}, {"reference_size", m.reference_size},
-          {"hypervolume", m.hypervolume}, {"igd", number(m.igd)},   {"eum", number(m.eum)},
+  auto number = [](double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+  };
+  return {{"points", m.points},
+          {"recovered", m.recovered},
+          {"reference_size", m.reference_size},
+          {"hypervolume", m.hypervolume},
+          {"igd", number(m.igd)},
+          {"eum", number(m.eum)},
           {"mul", number(m.mul)}};
 }
 
@@ -101,7 +116,8 @@ void run_extract(const ExtractOptions& o) {
   if (o.normalisation == "all") {
     options.flags |= MOFB_JOB_NORMALISE_OVER_ALL_CANDIDATES;
   } else if (o.normalisation != "archive") {
-    throw std::runtime_error("--normalisation must be archive or all, not '" + o.normalisation + "'");
+    throw std::runtime_error("--normalisation must be archive or all, not '" + o.normalisation +
+                             "'");
   }
   const bool several_envs = o.envs.size() > 1, several_agents = o.agents.size() > 1;
   std::vector<std::vector<std::string>> rows;
@@ -125,18 +141,21 @@ void run_extract(const ExtractOptions& o) {
       } else if (scheme == "random") {
         job.generate_weights(MOFB_WEIGHTS_RANDOM, o.weights != 0 ? o.weights : 121, o.job.seed);
       } else {
-        throw std::runtime_error("--scheme must be auto, even, lattice or random, not '" + scheme + "'");
+        throw std::runtime_error("--scheme must be auto, even, lattice or random, not '" + scheme +
+                                 "'");
       }
       if (o.utility == "chebyshev") {
         job.set_utility(MOFB_UTILITY_CHEBYSHEV, o.chebyshev_reference);
       } else if (o.utility != "linear") {
         throw std::runtime_error("--utility must be linear or chebyshev, not '" + o.utility + "'");
       }
-      if (!o.quiet) std::fprintf(stderr, "%s%s:\n", several_agents ? (label + " on ").c_str() : "", id.c_str());
+      if (!o.quiet)
+        std::fprintf(stderr, "%s%s:\n", several_agents ? (label + " on ").c_str() : "", id.c_str());
       job.run(o.quiet ? mofb::JobProgressFn() : print_progress);
       if (!o.quiet) end_progress();
       info = job.info();
-      const std::string tag = std::string(several_agents ? label : "") + (several_agents && several_envs ? "." : "") +
+      const std::string tag = std::string(several_agents ? label : "") +
+                              (several_agents && several_envs ? "." : "") +
                               (several_envs ? id : "");
       const std::string json_path = tagged_path(o.json_path, tag);
       const std::string csv_path = tagged_path(o.csv_path, tag);
@@ -154,11 +173,18 @@ void run_extract(const ExtractOptions& o) {
         entry[kind] = metrics_json(m);
         std::vector<std::string> row;
         if (several_agents) row.push_back(label);
-        const std::vector<std::string> cells = {id, kind, std::to_string(m.points),
-                        m.has_reference ? std::to_string(m.recovered) + "/" + std::to_string(m.reference_size) : "-",
-                        format_number(m.hypervolume), m.has_reference ? format_number(m.igd) : "-",
-                        format_number(m.eum), std::to_string(info.num_candidates),
-                        std::to_string(info.last_run_env_steps), format_number(info.last_run_seconds)};
+        const std::vector<std::string> cells = {
+            id,
+            kind,
+            std::to_string(m.points),
+            m.has_reference ? std::to_string(m.recovered) + "/" + std::to_string(m.reference_size)
+                            : "-",
+            format_number(m.hypervolume),
+            m.has_reference ? format_number(m.igd) : "-",
+            format_number(m.eum),
+            std::to_string(info.num_candidates),
+            std::to_string(info.last_run_env_steps),
+            format_number(info.last_run_seconds)};
         row.insert(row.end(), cells.begin(), cells.end());
         rows.push_back(row);
         if (o.show_fronts && !o.json) {
@@ -167,7 +193,8 @@ void run_extract(const ExtractOptions& o) {
           line << id << " " << kind << " front:";
           for (size_t i = 0; i < points.size(); ++i) {
             line << " (";
-            for (uint32_t k = 0; k < dim; ++k) line << (k ? "," : "") << format_number(points[i][k]);
+            for (uint32_t k = 0; k < dim; ++k)
+              line << (k ? "," : "") << format_number(points[i][k]);
             line << ")";
           }
           std::cerr << line.str() << '\n';
@@ -180,8 +207,8 @@ void run_extract(const ExtractOptions& o) {
     std::cout << summary.dump(2) << '\n';
     return;
   }
-  std::vector<std::string> header = {"env", "front", "points", "recovered", "hypervolume", "IGD", "EUM",
-                                     "candidates", "env steps", "seconds"};
+  std::vector<std::string> header = {"env", "front", "points",     "recovered", "hypervolume",
+                                     "IGD", "EUM",   "candidates", "env steps", "seconds"};
   if (several_agents) header.insert(header.begin(), "agent");
   print_table(header, rows);
 }
@@ -190,33 +217,41 @@ void run_extract(const ExtractOptions& o) {
 
 void add_extract_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(
-      "extract", "Extract Pareto fronts from a pretrained agent, zero-shot, and print the recovery table");
+      "extract",
+      "Extract Pareto fronts from a pretrained agent, zero-shot, and print the recovery table");
   auto o = std::make_shared<ExtractOptions>();
-  cmd->add_option("--agent", o->agents,
-                  "Checkpoint(s) written by `mofb pretrain`, comma-separated (e.g. a pretrained agent and "
-                  "its untrained control: one table, an agent column)")
+  cmd->add_option(
+         "--agent", o->agents,
+         "Checkpoint(s) written by `mofb pretrain`, comma-separated (e.g. a pretrained agent and "
+         "its untrained control: one table, an agent column)")
       ->required()
       ->delimiter(',');
-  cmd->add_option("--env", o->envs, "Environment id(s), comma-separated; each must have the agent's spaces")
+  cmd->add_option("--env", o->envs,
+                  "Environment id(s), comma-separated; each must have the agent's spaces")
       ->required()
       ->delimiter(',');
   cmd->add_option("--weights", o->weights,
                   "Number of weights (for --scheme lattice: divisions); default 121, lattice 4");
-  cmd->add_option("--scheme", o->scheme, "Weights: auto (even for 2 objectives, else lattice), even, lattice, random")
+  cmd->add_option("--scheme", o->scheme,
+                  "Weights: auto (even for 2 objectives, else lattice), even, lattice, random")
       ->capture_default_str();
-  cmd->add_option("--strategy", o->strategy,
-                  "Candidates: pool_only, pool_plus_gaussian, pool_plus_embedding, embedding_only, adaptive")
+  cmd->add_option(
+         "--strategy", o->strategy,
+         "Candidates: pool_only, pool_plus_gaussian, pool_plus_embedding, embedding_only, adaptive")
       ->capture_default_str();
-  cmd->add_option("--protocol", o->protocol,
-                  "Selection: whole-pool (every weight chooses from every candidate) or paper (per weight "
-                  "a random subset of --subset-size 96 candidates, --episodes 3, --eval-episodes 20)")
+  cmd->add_option(
+         "--protocol", o->protocol,
+         "Selection: whole-pool (every weight chooses from every candidate) or paper (per weight "
+         "a random subset of --subset-size 96 candidates, --episodes 3, --eval-episodes 20)")
       ->capture_default_str();
-  auto* subset = cmd->add_option("--subset-size", o->job.subset_size,
-                                 "Each weight chooses from its own random subset of this many candidates (0 = all)")
-      ->capture_default_str();
+  auto* subset =
+      cmd->add_option(
+             "--subset-size", o->job.subset_size,
+             "Each weight chooses from its own random subset of this many candidates (0 = all)")
+          ->capture_default_str();
   auto* episodes = cmd->add_option("--episodes", o->job.episodes_per_candidate,
                                    "Estimation episodes per candidate (stochastic environments)")
-      ->capture_default_str();
+                       ->capture_default_str();
   cmd->add_option("--search-budget", o->job.search_budget,
                   "adaptive: environment steps of the run, pool included (0 = no search)")
       ->capture_default_str();
@@ -224,35 +259,50 @@ void add_extract_command(CLI::App& app) {
                   "adaptive: best distinct candidates per weight that parent a generation (0 = 2)");
   cmd->add_option("--search-children", o->job.search_children,
                   "adaptive: new latents per parent per generation (0 = 8)");
-  cmd->add_option("--search-step", o->job.search_initial_step,
-                  "adaptive: first step size, about the angle in radians between parent and child (0 = 1.0)");
-  cmd->add_option("--objectives", o->objectives, "Objective indices, comma-separated (default all)")->delimiter(',');
-  cmd->add_option("--utility", o->utility, "linear or chebyshev")->capture_default_str();
-  cmd->add_option("--chebyshev-ref", o->chebyshev_reference, "Chebyshev reference point, comma-separated")
+  cmd->add_option(
+      "--search-step", o->job.search_initial_step,
+      "adaptive: first step size, about the angle in radians between parent and child (0 = 1.0)");
+  cmd->add_option("--objectives", o->objectives, "Objective indices, comma-separated (default all)")
       ->delimiter(',');
-  cmd->add_option("--pool-size", o->job.pool_size, "Distinct visited observations embedded")->capture_default_str();
-  cmd->add_option("--pool-episodes", o->job.pool_episodes, "Reward-free pool rollouts")->capture_default_str();
+  cmd->add_option("--utility", o->utility, "linear or chebyshev")->capture_default_str();
+  cmd->add_option("--chebyshev-ref", o->chebyshev_reference,
+                  "Chebyshev reference point, comma-separated")
+      ->delimiter(',');
+  cmd->add_option("--pool-size", o->job.pool_size, "Distinct visited observations embedded")
+      ->capture_default_str();
+  cmd->add_option("--pool-episodes", o->job.pool_episodes, "Reward-free pool rollouts")
+      ->capture_default_str();
   cmd->add_option("--pool-epsilon", o->job.pool_epsilon, "Random-action rate of the pool rollouts")
       ->capture_default_str();
-  cmd->add_option("--pool-z-every", o->job.pool_z_every, "Pool rollouts resample z every k steps (0 = per episode)")
+  cmd->add_option("--pool-z-every", o->job.pool_z_every,
+                  "Pool rollouts resample z every k steps (0 = per episode)")
       ->capture_default_str();
-  cmd->add_option("--gaussians", o->job.gaussian_count, "Gaussian candidates")->capture_default_str();
-  cmd->add_option("--horizon", o->job.horizon, "Steps per episode, 0 = the environment's limit")->capture_default_str();
-  cmd->add_option("--prescore-horizon", o->job.prescore_horizon, "Two-stage: prescore horizon (0 = off)")
+  cmd->add_option("--gaussians", o->job.gaussian_count, "Gaussian candidates")
       ->capture_default_str();
-  cmd->add_option("--top-k", o->job.top_k, "Two-stage: candidates refined per weight")->capture_default_str();
-  auto* eval = cmd->add_option("--eval-episodes", o->job.eval_episodes, "Fresh evaluation episodes per selection")
+  cmd->add_option("--horizon", o->job.horizon, "Steps per episode, 0 = the environment's limit")
       ->capture_default_str();
-  cmd->add_option("--gamma", o->job.gamma, "Discount of the returns behind hypervolumes")->capture_default_str();
+  cmd->add_option("--prescore-horizon", o->job.prescore_horizon,
+                  "Two-stage: prescore horizon (0 = off)")
+      ->capture_default_str();
+  cmd->add_option("--top-k", o->job.top_k, "Two-stage: candidates refined per weight")
+      ->capture_default_str();
+  auto* eval = cmd->add_option("--eval-episodes", o->job.eval_episodes,
+                               "Fresh evaluation episodes per selection")
+                   ->capture_default_str();
+  cmd->add_option("--gamma", o->job.gamma, "Discount of the returns behind hypervolumes")
+      ->capture_default_str();
   cmd->add_option("--seed", o->job.seed, "Seed of every random choice")->capture_default_str();
-  cmd->add_option("--threads", o->job.num_threads, "Rollout threads, 0 = one per CPU (results do not depend on it)")
+  cmd->add_option("--threads", o->job.num_threads,
+                  "Rollout threads, 0 = one per CPU (results do not depend on it)")
       ->capture_default_str();
-  cmd->add_option("--json", o->json_path,
-                  "Write the full results as JSON to FILE (FILE.AGENT.ENV.json for several agents or envs)");
+  cmd->add_option(
+      "--json", o->json_path,
+      "Write the full results as JSON to FILE (FILE.AGENT.ENV.json for several agents or envs)");
   cmd->add_option("--csv", o->csv_path, "Write one row per weight as CSV to FILE");
-  cmd->add_option("--normalisation", o->normalisation,
-                  "What the automatic Chebyshev utility is normalised over: archive (the ideal and nadir of "
-                  "the non-dominated candidates) or all (every candidate's estimate, as in 1.0)")
+  cmd->add_option(
+         "--normalisation", o->normalisation,
+         "What the automatic Chebyshev utility is normalised over: archive (the ideal and nadir of "
+         "the non-dominated candidates) or all (every candidate's estimate, as in 1.0)")
       ->capture_default_str();
   cmd->add_flag("--allow-untrained", o->allow_untrained,
                 "Accept an agent that took no gradient update (`mofb pretrain --steps 0`): the "

@@ -23,7 +23,8 @@ struct FrontOptions {
 
 void run_front(const FrontOptions& o) {
   const Env env(o.env);
-  const mofb::Points points = env.reference_front(o.gamma, o.objectives, o.all ? 0u : MOFB_FRONT_NONDOMINATED);
+  const mofb::Points points =
+      env.reference_front(o.gamma, o.objectives, o.all ? 0u : MOFB_FRONT_NONDOMINATED);
   const std::vector<std::string> all_names = env.spec().objective_names;
   std::vector<std::string> names;
   if (o.objectives.empty()) {
@@ -32,10 +33,14 @@ void run_front(const FrontOptions& o) {
     for (uint32_t i : o.objectives) names.push_back(all_names.at(i));
   }
   const size_t count = points.size();
-  nlohmann::json out = {{"env", o.env}, {"gamma", o.gamma}, {"objectives", names},
-                        {"nondominated_only", !o.all}, {"num_points", count}};
+  nlohmann::json out = {{"env", o.env},
+                        {"gamma", o.gamma},
+                        {"objectives", names},
+                        {"nondominated_only", !o.all},
+                        {"num_points", count}};
   nlohmann::json rows = nlohmann::json::array();
-  for (size_t i = 0; i < count; ++i) rows.push_back(std::vector<double>(points[i].begin(), points[i].end()));
+  for (size_t i = 0; i < count; ++i)
+    rows.push_back(std::vector<double>(points[i].begin(), points[i].end()));
   out["points"] = rows;
   double hv = 0.0;
   if (!o.ref.empty()) {
@@ -65,7 +70,8 @@ void run_front(const FrontOptions& o) {
 void add_front_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("front", "Print an environment's reference Pareto front");
   auto o = std::make_shared<FrontOptions>();
-  cmd->add_option("ENV", o->env, "Environment id (see `mofb envs`) or MO-Gymnasium alias")->required();
+  cmd->add_option("ENV", o->env, "Environment id (see `mofb envs`) or MO-Gymnasium alias")
+      ->required();
   cmd->add_option("--gamma", o->gamma, "Discount factor in (0, 1]; 1 = undiscounted")
       ->capture_default_str();
   cmd->add_option("--objectives", o->objectives,

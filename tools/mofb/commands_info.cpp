@@ -70,15 +70,18 @@ void add_version_command(CLI::App& app) {
 }
 
 void add_envs_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("envs", "List the built-in environments, their spaces and objectives");
+  auto* cmd =
+      app.add_subcommand("envs", "List the built-in environments, their spaces and objectives");
   auto json = std::make_shared<bool>(false);
   auto ids = std::make_shared<std::vector<std::string>>();
   cmd->add_flag("--json", *json, "Print JSON");
-  cmd->add_option("ID", *ids,
-                  "Describe these ids instead (any id mofb_env_create accepts, e.g. maze-16x16-k3-s7)");
+  cmd->add_option(
+      "ID", *ids,
+      "Describe these ids instead (any id mofb_env_create accepts, e.g. maze-16x16-k3-s7)");
   cmd->callback([json, ids] {
     nlohmann::json all = nlohmann::json::array();
-    for (const std::string& id : ids->empty() ? Env::builtin_ids() : *ids) all.push_back(describe_env(id));
+    for (const std::string& id : ids->empty() ? Env::builtin_ids() : *ids)
+      all.push_back(describe_env(id));
     if (*json) {
       std::cout << all.dump(2) << '\n';
       return;
@@ -86,15 +89,17 @@ void add_envs_command(CLI::App& app) {
     std::vector<std::vector<std::string>> rows;
     for (const auto& e : all) {
       const unsigned max_steps = e["max_steps"].get<unsigned>();
-      rows.push_back({e["id"].get<std::string>(),
-                      box(e["obs_low"].get<std::vector<double>>(), e["obs_high"].get<std::vector<double>>()),
-                      "Discrete(" + std::to_string(e["num_actions"].get<unsigned>()) + ")",
-                      max_steps == 0 ? "none" : std::to_string(max_steps),
-                      join(e["objectives"].get<std::vector<std::string>>(), ",")});
+      rows.push_back(
+          {e["id"].get<std::string>(),
+           box(e["obs_low"].get<std::vector<double>>(), e["obs_high"].get<std::vector<double>>()),
+           "Discrete(" + std::to_string(e["num_actions"].get<unsigned>()) + ")",
+           max_steps == 0 ? "none" : std::to_string(max_steps),
+           join(e["objectives"].get<std::vector<std::string>>(), ",")});
     }
     print_table({"id", "observation", "actions", "max_steps", "objectives"}, rows);
     if (ids->empty()) {
-      std::cout << "\nprocedural mazes: maze-<rows>x<cols>-k<objectives>[-n<treasures>][-w<wall %>][-h<horizon>]-s<seed>,"
+      std::cout << "\nprocedural mazes: maze-<rows>x<cols>-k<objectives>[-n<treasures>][-w<wall "
+                   "%>][-h<horizon>]-s<seed>,"
                    " e.g. maze-16x16-k3-s7 (docs/environments.md)\n";
     }
   });

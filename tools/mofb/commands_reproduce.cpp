@@ -68,12 +68,16 @@ nlohmann::json row_json(const Row& r, const std::vector<Recipe>& recipes) {
     nlohmann::json seeds = nlohmann::json::array();
     for (const Outcome& o : outcomes) seeds.push_back(outcome_json(o));
     const Summary s = summarise(outcomes);
-    const nlohmann::json summary = {
-        {"recovery_mean", s.recovery_mean},       {"recovery_std", s.recovery_std},
-        {"archive_recovery_mean", s.archive_mean}, {"archive_recovery_std", s.archive_std},
-        {"perfect_seeds", s.perfect},             {"hypervolume_mean", s.hypervolume_mean},
-        {"hypervolume_std", s.hypervolume_std},   {"env_steps_mean", s.env_steps_mean},
-        {"seconds_mean", s.seconds_mean},         {"seeds", seeds}};
+    const nlohmann::json summary = {{"recovery_mean", s.recovery_mean},
+                                    {"recovery_std", s.recovery_std},
+                                    {"archive_recovery_mean", s.archive_mean},
+                                    {"archive_recovery_std", s.archive_std},
+                                    {"perfect_seeds", s.perfect},
+                                    {"hypervolume_mean", s.hypervolume_mean},
+                                    {"hypervolume_std", s.hypervolume_std},
+                                    {"env_steps_mean", s.env_steps_mean},
+                                    {"seconds_mean", s.seconds_mean},
+                                    {"seeds", seeds}};
     // One recipe: the role's summary directly (the format of whole-pool runs); several: by recipe.
     if (recipes.size() == 1) {
       j[role_name(key.second)] = summary;
@@ -88,21 +92,24 @@ std::string recovery_cell(const Summary& s) {
   return fixed(s.recovery_mean, 2) + " ± " + fixed(s.recovery_std, 2);
 }
 
-void log_outcome(const ReproduceOptions& o, const std::string& what, AgentRole role, const Outcome& out) {
-  o.log("  " + std::string(role_name(role)) + " " + what + ": " + std::to_string(out.recovered) + "/" +
-        std::to_string(out.reference_size) + " (archive " + std::to_string(out.archive_recovered) + "), " +
-        std::to_string(out.candidates) + " candidates, " + fixed(out.seconds, 1) + " s, " +
-        std::to_string(out.env_steps) + " env steps");
+void log_outcome(const ReproduceOptions& o, const std::string& what, AgentRole role,
+                 const Outcome& out) {
+  o.log("  " + std::string(role_name(role)) + " " + what + ": " + std::to_string(out.recovered) +
+        "/" + std::to_string(out.reference_size) + " (archive " +
+        std::to_string(out.archive_recovered) + "), " + std::to_string(out.candidates) +
+        " candidates, " + fixed(out.seconds, 1) + " s, " + std::to_string(out.env_steps) +
+        " env steps");
 }
 
 // The file name suffix of one extraction's JSON: the recipe (when the protocol has several, or
 // is not whole-pool) and the control.
-std::string file_suffix(const ReproduceOptions& o, const std::vector<Recipe>& recipes, std::size_t k,
-                        AgentRole role) {
+std::string file_suffix(const ReproduceOptions& o, const std::vector<Recipe>& recipes,
+                        std::size_t k, AgentRole role) {
   std::string suffix;
   if (o.protocol != "whole-pool") {
     suffix = "_" + o.protocol;
-    if (recipes.size() > 1) suffix += recipes[k].options.strategy == MOFB_CANDIDATES_POOL_ONLY ? "_pool" : "_gaussian";
+    if (recipes.size() > 1)
+      suffix += recipes[k].options.strategy == MOFB_CANDIDATES_POOL_ONLY ? "_pool" : "_gaussian";
   }
   return suffix + (role == AgentRole::control ? "_control" : "");
 }
@@ -114,95 +121,113 @@ std::string recipe_note(const std::vector<Recipe>& recipes, std::size_t k) {
 void run_dst(const ReproduceOptions& o, std::vector<Row>& rows, nlohmann::json& budgets) {
   const std::vector<Recipe> recipes = protocol_recipes(o, o.search_budget);
   const std::vector<std::pair<std::string, std::string>> variants = {
-      {"dst-convex", "1.00 ± 0.00 (5/5)"}, {"dst-concave", "0.94 ± 0.05 (2/5)"}, {"dst-mirrored", "0.98 ± 0.04 (4/5)"}};
-  const std::map<std::string, std::string> paper41 = {
-      {"dst-convex", "1.00 ± 0.00"}, {"dst-concave", "0.84 ± 0.12"}, {"dst-mirrored", "0.82 ± 0.10"}};
+      {"dst-convex", "1.00 ± 0.00 (5/5)"},
+      {"dst-concave", "0.94 ± 0.05 (2/5)"},
+      {"dst-mirrored", "0.98 ± 0.04 (4/5)"}};
+  const std::map<std::string, std::string> paper41 = {{"dst-convex", "1.00 ± 0.00"},
+                                                      {"dst-concave", "0.84 ± 0.12"},
+                                                      {"dst-mirrored", "0.82 ± 0.10"}};
   std::map<std::string, Row> by_key;
   std::vector<double> pretrain_seconds;
-  for_each_seed_agent(o, roles(o), "dst", "dst-convex", MOFB_ENCODING_SCALED, o.dst_steps,
-                      [&](uint32_t seed, AgentRole role, const Agent& agent, const std::string& dir, double seconds) {
-    if (role == AgentRole::pretrained) pretrain_seconds.push_back(seconds);
-    for (const auto& [variant, paper] : variants) {
-      for (std::size_t k = 0; k < recipes.size(); ++k) {
-        Job job = create_job(agent, role, variant, seed, recipes[k], o.threads);
-        for (const uint32_t count : {121u, 41u}) {
-          job.generate_weights(MOFB_WEIGHTS_EVENLY_SPACED, count);
-          const std::string suffix = file_suffix(o, recipes, k, role);
-          const Outcome out =
-              run_job(job, dir + "/" + variant + "_w" + std::to_string(count) + suffix + ".json");
-          const std::string key = variant + " " + std::to_string(count);
-          Row& row = by_key[key];
-          row.experiment = "DST " + variant.substr(4) + ", " + std::to_string(count) + " weights";
-          row.paper = count == 121 ? paper : paper41.at(variant);
-          row.per_seed[{k, role}].push_back(out);
-          log_outcome(o, key + " weights" + recipe_note(recipes, k), role, out);
+  for_each_seed_agent(
+      o, roles(o), "dst", "dst-convex", MOFB_ENCODING_SCALED, o.dst_steps,
+      [&](uint32_t seed, AgentRole role, const Agent& agent, const std::string& dir,
+          double seconds) {
+        if (role == AgentRole::pretrained) pretrain_seconds.push_back(seconds);
+        for (const auto& [variant, paper] : variants) {
+          for (std::size_t k = 0; k < recipes.size(); ++k) {
+            Job job = create_job(agent, role, variant, seed, recipes[k], o.threads);
+            for (const uint32_t count : {121u, 41u}) {
+              job.generate_weights(MOFB_WEIGHTS_EVENLY_SPACED, count);
+              const std::string suffix = file_suffix(o, recipes, k, role);
+              const Outcome out = run_job(
+                  job, dir + "/" + variant + "_w" + std::to_string(count) + suffix + ".json");
+              const std::string key = variant + " " + std::to_string(count);
+              Row& row = by_key[key];
+              row.experiment =
+                  "DST " + variant.substr(4) + ", " + std::to_string(count) + " weights";
+              row.paper = count == 121 ? paper : paper41.at(variant);
+              row.per_seed[{k, role}].push_back(out);
+              log_outcome(o, key + " weights" + recipe_note(recipes, k), role, out);
+            }
+          }
         }
-      }
-    }
-  });
+      });
   for (const uint32_t count : {121u, 41u}) {
     for (const auto& v : variants) rows.push_back(by_key[v.first + " " + std::to_string(count)]);
   }
   const auto [pm, ps] = mean_std(pretrain_seconds);
-  budgets["dst"] = {{"pretrain_env_steps", o.dst_steps}, {"pretrain_seconds_mean", pm}, {"pretrain_seconds_std", ps},
+  budgets["dst"] = {{"pretrain_env_steps", o.dst_steps},
+                    {"pretrain_seconds_mean", pm},
+                    {"pretrain_seconds_std", ps},
                     {"encoding", "scaled"}};
 }
 
 void run_ftn(const ReproduceOptions& o, std::vector<Row>& rows, nlohmann::json& budgets) {
   const std::vector<Recipe> recipes = protocol_recipes(o, o.ftn_search_budget);
-  const std::map<std::string, std::string> paper_pairs = {{"0,1", "7/7"}, {"4,5", "5/5"}, {"2,3", "8/10"}};
+  const std::map<std::string, std::string> paper_pairs = {
+      {"0,1", "7/7"}, {"4,5", "5/5"}, {"2,3", "8/10"}};
   std::map<std::string, Row> by_pair;
   Row all_pairs{"FTN-6, all 15 pairs, 61 weights (points recovered of the pairs' total)", "—", {}};
-  Row all_six{"FTN-6, all 6 objectives at once (simplex lattice, 8 divisions = 1287 weights)", "not attempted", {}};
+  Row all_six{"FTN-6, all 6 objectives at once (simplex lattice, 8 divisions = 1287 weights)",
+              "not attempted",
+              {}};
   std::vector<double> pretrain_seconds;
-  for_each_seed_agent(o, roles(o), "ftn6", "ftn-6", MOFB_ENCODING_ONE_HOT, o.ftn_steps,
-                      [&](uint32_t seed, AgentRole role, const Agent& agent, const std::string& dir, double seconds) {
-    if (role == AgentRole::pretrained) pretrain_seconds.push_back(seconds);
-    for (std::size_t k = 0; k < recipes.size(); ++k) {
-      const std::string suffix = file_suffix(o, recipes, k, role);
-      // The all-six job runs first on a fresh job, so that an adaptive search is spent on its
-      // weights; the pairs then select from its cache (late binding, no env steps), except
-      // under the paper's protocol, where each pair has its own subsets.
-      Job job = create_job(agent, role, "ftn-6", seed, recipes[k], o.threads);
-      job.generate_weights(MOFB_WEIGHTS_SIMPLEX_LATTICE, 8);
-      const Outcome six = run_job(job, dir + "/all_six" + suffix + ".json");
-      all_six.per_seed[{k, role}].push_back(six);
-      log_outcome(o, "all six" + recipe_note(recipes, k), role, six);
-      Outcome pairs_total;
-      for_each_objective_pair(job, 6, 61, [&](uint32_t i, uint32_t j) {
-        const std::string name = std::to_string(i) + "," + std::to_string(j);
-        const Outcome out = run_job(job, dir + "/pair_" + std::to_string(i) + std::to_string(j) + suffix + ".json");
-        pairs_total += out;
-        if (paper_pairs.count(name)) {
-          Row& row = by_pair[name];
-          row.experiment = "FTN-6 pair (" + name + "), 61 weights";
-          row.paper = paper_pairs.at(name) + " (one seed)";
-          row.per_seed[{k, role}].push_back(out);
+  for_each_seed_agent(
+      o, roles(o), "ftn6", "ftn-6", MOFB_ENCODING_ONE_HOT, o.ftn_steps,
+      [&](uint32_t seed, AgentRole role, const Agent& agent, const std::string& dir,
+          double seconds) {
+        if (role == AgentRole::pretrained) pretrain_seconds.push_back(seconds);
+        for (std::size_t k = 0; k < recipes.size(); ++k) {
+          const std::string suffix = file_suffix(o, recipes, k, role);
+          // The all-six job runs first on a fresh job, so that an adaptive search is spent on its
+          // weights; the pairs then select from its cache (late binding, no env steps), except
+          // under the paper's protocol, where each pair has its own subsets.
+          Job job = create_job(agent, role, "ftn-6", seed, recipes[k], o.threads);
+          job.generate_weights(MOFB_WEIGHTS_SIMPLEX_LATTICE, 8);
+          const Outcome six = run_job(job, dir + "/all_six" + suffix + ".json");
+          all_six.per_seed[{k, role}].push_back(six);
+          log_outcome(o, "all six" + recipe_note(recipes, k), role, six);
+          Outcome pairs_total;
+          for_each_objective_pair(job, 6, 61, [&](uint32_t i, uint32_t j) {
+            const std::string name = std::to_string(i) + "," + std::to_string(j);
+            const Outcome out = run_job(
+                job, dir + "/pair_" + std::to_string(i) + std::to_string(j) + suffix + ".json");
+            pairs_total += out;
+            if (paper_pairs.count(name)) {
+              Row& row = by_pair[name];
+              row.experiment = "FTN-6 pair (" + name + "), 61 weights";
+              row.paper = paper_pairs.at(name) + " (one seed)";
+              row.per_seed[{k, role}].push_back(out);
+            }
+            log_outcome(o, "pair (" + name + ")" + recipe_note(recipes, k), role, out);
+          });
+          all_pairs.per_seed[{k, role}].push_back(pairs_total);
         }
-        log_outcome(o, "pair (" + name + ")" + recipe_note(recipes, k), role, out);
       });
-      all_pairs.per_seed[{k, role}].push_back(pairs_total);
-    }
-  });
   for (const char* p : {"0,1", "4,5", "2,3"}) rows.push_back(by_pair[p]);
   rows.push_back(all_pairs);
   rows.push_back(all_six);
   const auto [pm, ps] = mean_std(pretrain_seconds);
-  budgets["ftn6"] = {{"pretrain_env_steps", o.ftn_steps}, {"pretrain_seconds_mean", pm}, {"pretrain_seconds_std", ps},
+  budgets["ftn6"] = {{"pretrain_env_steps", o.ftn_steps},
+                     {"pretrain_seconds_mean", pm},
+                     {"pretrain_seconds_std", ps},
                      {"encoding", "one_hot"}};
 }
 
 // The results table: per role and recipe the recovery (mean ± std and perfect seeds) and the
 // hypervolume; with one recipe also the archive's recovery; with several, the better recipe
 // of each row (the paper reports the better strategy per layout); env steps and wall time.
-std::string results_table(const ReproduceOptions& o, const std::vector<Row>& rows, const std::vector<Recipe>& recipes) {
+std::string results_table(const ReproduceOptions& o, const std::vector<Row>& rows,
+                          const std::vector<Recipe>& recipes) {
   std::ostringstream md;
   std::vector<AgentRole> shown = roles(o);
   md << "| experiment | paper |";
   std::size_t columns = 2;
   for (const AgentRole role : shown) {
     for (const Recipe& r : recipes) {
-      const std::string who = std::string(role_name(role)) + (recipes.size() > 1 ? ", " + r.name : "");
+      const std::string who =
+          std::string(role_name(role)) + (recipes.size() > 1 ? ", " + r.name : "");
       md << " " << who << " recovery (" << o.seeds << " seeds) |";
       if (recipes.size() == 1) md << " " << who << " archive |";
       md << " " << who << " hypervolume |";
@@ -224,15 +249,18 @@ std::string results_table(const ReproduceOptions& o, const std::vector<Row>& row
       for (std::size_t k = 0; k < recipes.size(); ++k) {
         const Summary s = summarise(r.per_seed.at({k, role}));
         best = std::max(best, s.recovery_mean);
-        md << " " << recovery_cell(s) << " (of " << s.points << "; " << s.perfect << "/" << o.seeds << " perfect) |";
-        if (recipes.size() == 1) md << " " << fixed(s.archive_mean, 2) << " ± " << fixed(s.archive_std, 2) << " |";
+        md << " " << recovery_cell(s) << " (of " << s.points << "; " << s.perfect << "/" << o.seeds
+           << " perfect) |";
+        if (recipes.size() == 1)
+          md << " " << fixed(s.archive_mean, 2) << " ± " << fixed(s.archive_std, 2) << " |";
         md << " " << fixed(s.hypervolume_mean, 2) << " |";
         steps.push_back(s.env_steps_mean);
         seconds.push_back(s.seconds_mean);
       }
       if (recipes.size() > 1) md << " " << fixed(best, 2) << " |";
     }
-    md << " " << fixed(mean_std(steps).first, 0) << " | " << fixed(mean_std(seconds).first, 2) << " |\n";
+    md << " " << fixed(mean_std(steps).first, 0) << " | " << fixed(mean_std(seconds).first, 2)
+       << " |\n";
   }
   return md.str();
 }
@@ -256,14 +284,15 @@ void run_reproduce(const ReproduceOptions& o) {
 
   nlohmann::json extraction = {{"protocol", o.protocol}, {"recipes", nlohmann::json::array()}};
   for (const Recipe& r : recipes) {
-    extraction["recipes"].push_back({{"name", r.name},
-                                     {"utility", r.chebyshev ? "chebyshev (automatic utopia reference)" : "linear"},
-                                     {"pool_episodes", r.options.pool_episodes},
-                                     {"pool_size", r.options.pool_size},
-                                     {"gaussian_candidates", r.options.gaussian_count},
-                                     {"subset_size", r.options.subset_size},
-                                     {"episodes_per_candidate", r.options.episodes_per_candidate},
-                                     {"eval_episodes", r.options.eval_episodes}});
+    extraction["recipes"].push_back(
+        {{"name", r.name},
+         {"utility", r.chebyshev ? "chebyshev (automatic utopia reference)" : "linear"},
+         {"pool_episodes", r.options.pool_episodes},
+         {"pool_size", r.options.pool_size},
+         {"gaussian_candidates", r.options.gaussian_count},
+         {"subset_size", r.options.subset_size},
+         {"episodes_per_candidate", r.options.episodes_per_candidate},
+         {"eval_episodes", r.options.eval_episodes}});
   }
   if (o.protocol == "adaptive") {
     extraction["search_budget"] = {{"dst", o.search_budget}, {"ftn6", o.ftn_search_budget}};
@@ -284,58 +313,78 @@ void run_reproduce(const ReproduceOptions& o) {
 }  // namespace
 
 void add_reproduce_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("reproduce", "Run the paper's DST and Fruit Tree protocol end to end");
+  auto* cmd =
+      app.add_subcommand("reproduce", "Run the paper's DST and Fruit Tree protocol end to end");
   auto o = std::make_shared<ReproduceOptions>();
   cmd->add_option("--out", o->out, "Output directory")->capture_default_str();
   cmd->add_option("--seeds", o->seeds, "Pretraining seeds (0 .. N-1)")->capture_default_str();
-  cmd->add_option("--dst-steps", o->dst_steps, "DST pretraining env steps per seed")->capture_default_str();
-  cmd->add_option("--ftn-steps", o->ftn_steps, "Fruit Tree pretraining env steps per seed")->capture_default_str();
-  cmd->add_option("--gaussians", o->gaussians, "Gaussian candidates per job")->capture_default_str();
-  cmd->add_option("--pool-episodes", o->pool_episodes, "Pool rollouts per job")->capture_default_str();
-  cmd->add_option("--pool-size", o->pool_size, "Distinct pool observations embedded per job")->capture_default_str();
+  cmd->add_option("--dst-steps", o->dst_steps, "DST pretraining env steps per seed")
+      ->capture_default_str();
+  cmd->add_option("--ftn-steps", o->ftn_steps, "Fruit Tree pretraining env steps per seed")
+      ->capture_default_str();
+  cmd->add_option("--gaussians", o->gaussians, "Gaussian candidates per job")
+      ->capture_default_str();
+  cmd->add_option("--pool-episodes", o->pool_episodes, "Pool rollouts per job")
+      ->capture_default_str();
+  cmd->add_option("--pool-size", o->pool_size, "Distinct pool observations embedded per job")
+      ->capture_default_str();
   cmd->add_option("--threads", o->threads, "Threads, 0 = one per CPU (results do not depend on it)")
       ->capture_default_str();
   cmd->add_option("--only", o->only, "Parts: dst, ftn")->delimiter(',')->capture_default_str();
-  cmd->add_flag("!--no-control", o->control,
-                "Skip the untrained-network control (same architecture, seed, candidates, weights)");
-  cmd->add_flag("--budget-curve", o->budget_curve,
-                "Recovery and hypervolume against the number of candidates (pool only, then + each of "
-                "--budgets Gaussian latents), pretrained against control; writes budget_curve.{md,json,png}");
-  cmd->add_flag("--harder", o->harder,
-                "The harder benchmarks instead: --harder-envs (Four-Room and a ladder of procedural mazes), "
-                "pretrained against control at each of --budgets, hypervolume as a fraction of the exact "
-                "front's; writes results_harder.{md,json,png}");
-  cmd->add_option("--harder-envs", o->harder_envs, "Environments of --harder (any ids, e.g. maze-24x24-k3-s2)")
+  cmd->add_flag(
+      "!--no-control", o->control,
+      "Skip the untrained-network control (same architecture, seed, candidates, weights)");
+  cmd->add_flag(
+      "--budget-curve", o->budget_curve,
+      "Recovery and hypervolume against the number of candidates (pool only, then + each of "
+      "--budgets Gaussian latents), pretrained against control; writes budget_curve.{md,json,png}");
+  cmd->add_flag(
+      "--harder", o->harder,
+      "The harder benchmarks instead: --harder-envs (Four-Room and a ladder of procedural mazes), "
+      "pretrained against control at each of --budgets, hypervolume as a fraction of the exact "
+      "front's; writes results_harder.{md,json,png}");
+  cmd->add_option("--harder-envs", o->harder_envs,
+                  "Environments of --harder (any ids, e.g. maze-24x24-k3-s2)")
       ->delimiter(',')
       ->capture_default_str();
   cmd->add_option("--harder-steps", o->harder_steps, "Pretraining env steps per seed of --harder")
       ->capture_default_str();
   cmd->add_option("--harder-episodes", o->harder_episodes,
                   "Estimation episodes per candidate of --harder on stochastic environments (each "
-                  "selection is then evaluated on " + std::to_string(kHarderEvalEpisodes) + " fresh ones)")
+                  "selection is then evaluated on " +
+                      std::to_string(kHarderEvalEpisodes) + " fresh ones)")
       ->check(CLI::Range(1u, 1024u))
       ->capture_default_str();
-  cmd->add_option("--budgets", o->budgets, "Gaussian latents added to the pool at each point of the budget curve")
+  cmd->add_option("--budgets", o->budgets,
+                  "Gaussian latents added to the pool at each point of the budget curve")
       ->delimiter(',')
       ->capture_default_str();
-  cmd->add_option("--curve-pool-episodes", o->curve_pool_episodes, "Pool rollouts of the budget curve's jobs")
+  cmd->add_option("--curve-pool-episodes", o->curve_pool_episodes,
+                  "Pool rollouts of the budget curve's jobs")
       ->capture_default_str();
-  cmd->add_option("--curve-pool-size", o->curve_pool_size, "Pool observations of the budget curve's jobs")
+  cmd->add_option("--curve-pool-size", o->curve_pool_size,
+                  "Pool observations of the budget curve's jobs")
       ->capture_default_str();
-  cmd->add_option("--protocol", o->protocol,
-                  "Extraction: whole-pool (Chebyshev over the pool and --gaussians, every weight choosing from "
-                  "every candidate), paper (per-weight random subsets of 96, linear utility, pool only and "
-                  "pool + Gaussians, the better reported) or adaptive (the adaptive search); writes "
-                  "results.{md,json}, results_paper.* or results_adaptive.*")
+  cmd->add_option(
+         "--protocol", o->protocol,
+         "Extraction: whole-pool (Chebyshev over the pool and --gaussians, every weight choosing "
+         "from "
+         "every candidate), paper (per-weight random subsets of 96, linear utility, pool only and "
+         "pool + Gaussians, the better reported) or adaptive (the adaptive search); writes "
+         "results.{md,json}, results_paper.* or results_adaptive.*")
       ->capture_default_str();
-  cmd->add_option("--search-budget", o->search_budget, "adaptive: env steps per DST job")->capture_default_str();
-  cmd->add_option("--ftn-search-budget", o->ftn_search_budget, "adaptive: env steps per Fruit Tree job")
+  cmd->add_option("--search-budget", o->search_budget, "adaptive: env steps per DST job")
       ->capture_default_str();
-  cmd->add_option("--set", o->agent_params,
-                  "Hyperparameters name=value for every pretraining and its control, e.g. gamma=0.98 "
-                  "(see `mofb pretrain --help`)");
+  cmd->add_option("--ftn-search-budget", o->ftn_search_budget,
+                  "adaptive: env steps per Fruit Tree job")
+      ->capture_default_str();
+  cmd->add_option(
+      "--set", o->agent_params,
+      "Hyperparameters name=value for every pretraining and its control, e.g. gamma=0.98 "
+      "(see `mofb pretrain --help`)");
   cmd->add_flag("--reuse-agents", o->reuse_agents,
-                "Load each seed's checkpoints from --out when a previous run left them (same budget and --set)");
+                "Load each seed's checkpoints from --out when a previous run left them (same "
+                "budget and --set)");
   cmd->add_flag("-q,--quiet", o->quiet, "No per-seed log");
   cmd->add_flag("!--no-plots", o->plots, "Do not draw the PNG plots");
   cmd->callback([o] { run_reproduce(*o); });

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
-#include <stdexcept>
 #include <iostream>
+#include <stdexcept>
 
 #include <unistd.h>
 
@@ -14,12 +14,14 @@ namespace {
 
 std::pair<std::string, double> parse_assignment(const std::string& assignment) {
   const auto eq = assignment.find('=');
-  if (eq == std::string::npos) throw std::runtime_error("--set expects name=value, got '" + assignment + "'");
+  if (eq == std::string::npos)
+    throw std::runtime_error("--set expects name=value, got '" + assignment + "'");
   const std::string name = assignment.substr(0, eq);
   try {
     return {name, std::stod(assignment.substr(eq + 1))};
   } catch (const std::exception&) {
-    throw std::runtime_error("--set " + name + ": '" + assignment.substr(eq + 1) + "' is not a number");
+    throw std::runtime_error("--set " + name + ": '" + assignment.substr(eq + 1) +
+                             "' is not a number");
   }
 }
 

@@ -20,7 +20,8 @@
 namespace mofb_cli {
 namespace {
 
-using Curve = std::map<AgentRole, std::map<uint32_t, std::vector<Outcome>>>;  // role -> budget -> seeds
+using Curve =
+    std::map<AgentRole, std::map<uint32_t, std::vector<Outcome>>>;  // role -> budget -> seeds
 
 struct Curves {
   std::vector<std::string> order;
@@ -38,44 +39,51 @@ std::string budget_label(uint32_t gaussians) {
 }
 
 void dst_curves(const ReproduceOptions& o, Curves& curves) {
-  for_each_seed_agent(o, kBothRoles, "dst", "dst-convex", MOFB_ENCODING_SCALED, o.dst_steps,
-                      [&](uint32_t seed, AgentRole role, const Agent& agent, const std::string&, double) {
-    for (const char* variant : {"dst-convex", "dst-concave", "dst-mirrored"}) {
-      for (const uint32_t budget : o.budgets) {
-        Job job = create_job(agent, role, variant, seed,
-                             whole_pool_recipe(o.curve_pool_episodes, o.curve_pool_size, budget), o.threads);
-        for (const uint32_t count : {121u, 41u}) {
-          job.generate_weights(MOFB_WEIGHTS_EVENLY_SPACED, count);
-          const Outcome out = run_job(job, "");
-          curves.add(std::string(variant) + ", " + std::to_string(count) + " weights", role, budget, out);
+  for_each_seed_agent(
+      o, kBothRoles, "dst", "dst-convex", MOFB_ENCODING_SCALED, o.dst_steps,
+      [&](uint32_t seed, AgentRole role, const Agent& agent, const std::string&, double) {
+        for (const char* variant : {"dst-convex", "dst-concave", "dst-mirrored"}) {
+          for (const uint32_t budget : o.budgets) {
+            Job job = create_job(
+                agent, role, variant, seed,
+                whole_pool_recipe(o.curve_pool_episodes, o.curve_pool_size, budget), o.threads);
+            for (const uint32_t count : {121u, 41u}) {
+              job.generate_weights(MOFB_WEIGHTS_EVENLY_SPACED, count);
+              const Outcome out = run_job(job, "");
+              curves.add(std::string(variant) + ", " + std::to_string(count) + " weights", role,
+                         budget, out);
+            }
+          }
+          o.log("  seed " + std::to_string(seed) + " " + role_name(role) + " " + variant + " done");
         }
-      }
-      o.log("  seed " + std::to_string(seed) + " " + role_name(role) + " " + variant + " done");
-    }
-  });
+      });
 }
 
 void ftn_curves(const ReproduceOptions& o, Curves& curves) {
-  for_each_seed_agent(o, kBothRoles, "ftn6", "ftn-6", MOFB_ENCODING_ONE_HOT, o.ftn_steps,
-                      [&](uint32_t seed, AgentRole role, const Agent& agent, const std::string&, double) {
-    for (const uint32_t budget : o.budgets) {
-      Job job = create_job(agent, role, "ftn-6", seed,
-                           whole_pool_recipe(o.curve_pool_episodes, o.curve_pool_size, budget), o.threads);
-      Outcome pairs;
-      for_each_objective_pair(job, 6, 61, [&](uint32_t, uint32_t) { pairs += run_job(job, ""); });
-      curves.add("ftn-6, 15 pairs, 61 weights", role, budget, pairs);
-      job.set_objectives({});
-      job.generate_weights(MOFB_WEIGHTS_SIMPLEX_LATTICE, 8);
-      curves.add("ftn-6, all six objectives", role, budget, run_job(job, ""));
-    }
-    o.log("  seed " + std::to_string(seed) + " " + role_name(role) + " ftn-6 done");
-  });
+  for_each_seed_agent(
+      o, kBothRoles, "ftn6", "ftn-6", MOFB_ENCODING_ONE_HOT, o.ftn_steps,
+      [&](uint32_t seed, AgentRole role, const Agent& agent, const std::string&, double) {
+        for (const uint32_t budget : o.budgets) {
+          Job job = create_job(agent, role, "ftn-6", seed,
+                               whole_pool_recipe(o.curve_pool_episodes, o.curve_pool_size, budget),
+                               o.threads);
+          Outcome pairs;
+          for_each_objective_pair(job, 6, 61,
+                                  [&](uint32_t, uint32_t) { pairs += run_job(job, ""); });
+          curves.add("ftn-6, 15 pairs, 61 weights", role, budget, pairs);
+          job.set_objectives({});
+          job.generate_weights(MOFB_WEIGHTS_SIMPLEX_LATTICE, 8);
+          curves.add("ftn-6, all six objectives", role, budget, run_job(job, ""));
+        }
+        o.log("  seed " + std::to_string(seed) + " " + role_name(role) + " ftn-6 done");
+      });
 }
 
 // "mean ± std" of recovered points (not fractions: the counts are what the targets name).
 std::string points_cell(const std::vector<Outcome>& outcomes, bool archive) {
   std::vector<double> v;
-  for (const Outcome& out : outcomes) v.push_back(double(archive ? out.archive_recovered : out.recovered));
+  for (const Outcome& out : outcomes)
+    v.push_back(double(archive ? out.archive_recovered : out.recovered));
   const auto [m, s] = mean_std(v);
   return fixed(m, 1) + " ± " + fixed(s, 1);
 }
@@ -106,7 +114,8 @@ void run_budget_curve(const ReproduceOptions& o) {
                         {"utility", "chebyshev (automatic utopia reference)"},
                         {"curves", nlohmann::json::array()}};
   std::ostringstream md;
-  md << "| environment | candidates | pretrained: selected | archive | hypervolume | control: selected | archive | "
+  md << "| environment | candidates | pretrained: selected | archive | hypervolume | control: "
+        "selected | archive | "
         "hypervolume |\n|---|---|---|---|---|---|---|---|\n";
   for (const std::string& key : curves.order) {
     const Curve& curve = curves.by_env.at(key);
@@ -115,7 +124,8 @@ void run_budget_curve(const ReproduceOptions& o) {
       const std::vector<Outcome>& p = curve.at(AgentRole::pretrained).at(budget);
       const std::vector<Outcome>& c = curve.at(AgentRole::control).at(budget);
       nlohmann::json point = {{"gaussians", budget}, {"reference_size", p.front().reference_size}};
-      for (const auto& [role, outcomes] : {std::pair{AgentRole::pretrained, &p}, std::pair{AgentRole::control, &c}}) {
+      for (const auto& [role, outcomes] :
+           {std::pair{AgentRole::pretrained, &p}, std::pair{AgentRole::control, &c}}) {
         nlohmann::json seeds = nlohmann::json::array();
         for (const Outcome& out : *outcomes) seeds.push_back(outcome_json(out));
         point[role_name(role)] = seeds;
@@ -123,15 +133,16 @@ void run_budget_curve(const ReproduceOptions& o) {
       entry["points"].push_back(point);
       std::vector<double> candidates;
       for (const Outcome& out : p) candidates.push_back(double(out.candidates));
-      md << "| " << key << " | " << budget_label(budget) << " (" << fixed(mean_std(candidates).first, 0) << ") | "
-         << points_cell(p, false) << " / " << p.front().reference_size << " | " << points_cell(p, true) << " | "
-         << hypervolume_cell(p) << " | " << points_cell(c, false) << " | " << points_cell(c, true) << " | "
-         << hypervolume_cell(c) << " |\n";
+      md << "| " << key << " | " << budget_label(budget) << " ("
+         << fixed(mean_std(candidates).first, 0) << ") | " << points_cell(p, false) << " / "
+         << p.front().reference_size << " | " << points_cell(p, true) << " | "
+         << hypervolume_cell(p) << " | " << points_cell(c, false) << " | " << points_cell(c, true)
+         << " | " << hypervolume_cell(c) << " |\n";
     }
     doc["curves"].push_back(entry);
   }
-  finish_results(o, "budget_curve", doc, md.str(), "plot_budget_curve.py", "'" + o.out + "/budget_curve.json'",
-                 ",png}", start);
+  finish_results(o, "budget_curve", doc, md.str(), "plot_budget_curve.py",
+                 "'" + o.out + "/budget_curve.json'", ",png}", start);
 }
 
 }  // namespace mofb_cli

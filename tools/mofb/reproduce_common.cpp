@@ -1,12 +1,12 @@
 #include "reproduce_common.h"
 
+#include <sys/stat.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
-#include <sys/stat.h>
 
 namespace mofb_cli {
 
@@ -18,7 +18,9 @@ void ReproduceOptions::log(const std::string& line) const {
   if (!quiet) std::cerr << line << std::endl;
 }
 
-const char* role_name(AgentRole role) { return role == AgentRole::pretrained ? "pretrained" : "control"; }
+const char* role_name(AgentRole role) {
+  return role == AgentRole::pretrained ? "pretrained" : "control";
+}
 
 namespace {
 
@@ -28,7 +30,8 @@ bool file_exists(const std::string& path) {
 }
 
 // A checkpoint at `path` that a previous run wrote for the same role, budget and --set values.
-bool load_matching(Agent& agent, const std::string& path, uint64_t steps, const std::vector<std::string>& params) {
+bool load_matching(Agent& agent, const std::string& path, uint64_t steps,
+                   const std::vector<std::string>& params) {
   if (!file_exists(path)) return false;
   Agent loaded;
   try {
@@ -44,11 +47,13 @@ bool load_matching(Agent& agent, const std::string& path, uint64_t steps, const 
 }  // namespace
 
 double make_agent(Agent& agent, AgentRole role, const std::string& env_id, int32_t encoding,
-                  uint64_t steps, uint64_t seed, const std::string& path, const ReproduceOptions& o) {
+                  uint64_t steps, uint64_t seed, const std::string& path,
+                  const ReproduceOptions& o) {
   const uint64_t budget = role == AgentRole::pretrained ? steps : 0;
   if (o.reuse_agents && load_matching(agent, path, budget, o.agent_params)) {
     agent.set_threads(o.threads);
-    o.log(env_id + " seed " + std::to_string(seed) + ": " + role_name(role) + " agent loaded from " + path);
+    o.log(env_id + " seed " + std::to_string(seed) + ": " + role_name(role) +
+          " agent loaded from " + path);
     return 0.0;
   }
   Env env(env_id);
@@ -88,8 +93,10 @@ void for_each_seed_agent(const ReproduceOptions& o, const std::vector<AgentRole>
     make_dir(dir);
     for (const AgentRole role : roles) {
       Agent agent;
-      const std::string checkpoint = role == AgentRole::pretrained ? "/agent.mofb" : "/control.mofb";
-      const double seconds = make_agent(agent, role, env_id, encoding, steps, seed, dir + checkpoint, o);
+      const std::string checkpoint =
+          role == AgentRole::pretrained ? "/agent.mofb" : "/control.mofb";
+      const double seconds =
+          make_agent(agent, role, env_id, encoding, steps, seed, dir + checkpoint, o);
       body(seed, role, agent, dir, seconds);
     }
   }
@@ -115,8 +122,8 @@ void finish_results(const ReproduceOptions& o, const std::string& stem, nlohmann
   write_text_file_atomically(o.out + "/" + stem + ".md", markdown);
   std::cout << markdown;
   if (o.plots) run_plot_script(plot_script, plot_args, o.quiet);
-  std::cout << "\nwall time " << fixed(seconds_since(start), 1) << " s; results in " << o.out << "/" << stem
-            << ".{md,json" << (o.plots ? plot_note : std::string()) << '\n';
+  std::cout << "\nwall time " << fixed(seconds_since(start), 1) << " s; results in " << o.out << "/"
+            << stem << ".{md,json" << (o.plots ? plot_note : std::string()) << '\n';
 }
 
 Outcome& Outcome::operator+=(const Outcome& other) {
@@ -134,7 +141,8 @@ Outcome& Outcome::operator+=(const Outcome& other) {
 Recipe whole_pool_recipe(uint32_t pool_episodes, uint32_t pool_size, uint32_t gaussians) {
   Recipe r;
   r.name = gaussians == 0 ? "pool only" : "pool + " + std::to_string(gaussians);
-  r.options.strategy = gaussians == 0 ? MOFB_CANDIDATES_POOL_ONLY : MOFB_CANDIDATES_POOL_PLUS_GAUSSIAN;
+  r.options.strategy =
+      gaussians == 0 ? MOFB_CANDIDATES_POOL_ONLY : MOFB_CANDIDATES_POOL_PLUS_GAUSSIAN;
   r.options.pool_episodes = pool_episodes;
   r.options.pool_size = pool_size;
   r.options.gaussian_count = gaussians;
@@ -142,7 +150,8 @@ Recipe whole_pool_recipe(uint32_t pool_episodes, uint32_t pool_size, uint32_t ga
 }
 
 std::vector<Recipe> protocol_recipes(const ReproduceOptions& o, uint64_t search_budget) {
-  if (o.protocol == "whole-pool") return {whole_pool_recipe(o.pool_episodes, o.pool_size, o.gaussians)};
+  if (o.protocol == "whole-pool")
+    return {whole_pool_recipe(o.pool_episodes, o.pool_size, o.gaussians)};
   if (o.protocol == "paper") {
     std::vector<Recipe> recipes = {whole_pool_recipe(o.pool_episodes, o.pool_size, 0),
                                    whole_pool_recipe(o.pool_episodes, o.pool_size, o.gaussians)};
@@ -166,7 +175,8 @@ std::vector<Recipe> protocol_recipes(const ReproduceOptions& o, uint64_t search_
     r.options.search_initial_step = 0.6;
     return {r};
   }
-  throw std::runtime_error("--protocol must be whole-pool, paper or adaptive, not '" + o.protocol + "'");
+  throw std::runtime_error("--protocol must be whole-pool, paper or adaptive, not '" + o.protocol +
+                           "'");
 }
 
 Job create_job(const Agent& agent, AgentRole role, const std::string& env_id, uint64_t seed,
@@ -200,14 +210,10 @@ Outcome run_job(Job& job, const std::string& export_path) {
 }
 
 nlohmann::json outcome_json(const Outcome& o) {
-  return {{"recovered", o.recovered},
-          {"archive_recovered", o.archive_recovered},
-          {"reference_size", o.reference_size},
-          {"candidates", o.candidates},
-          {"hypervolume", o.hypervolume},
-          {"archive_hypervolume", o.archive_hypervolume},
-          {"env_steps", o.env_steps},
-          {"seconds", o.seconds}};
+  return {{"recovered", o.recovered},           {"archive_recovered", o.archive_recovered},
+          {"reference_size", o.reference_size}, {"candidates", o.candidates},
+          {"hypervolume", o.hypervolume},       {"archive_hypervolume", o.archive_hypervolume},
+          {"env_steps", o.env_steps},           {"seconds", o.seconds}};
 }
 
 std::pair<double, double> mean_std(const std::vector<double>& v) {
@@ -256,10 +262,12 @@ void run_plot_script(const std::string& script_name, const std::string& args, bo
   }
   const std::string probe = "/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1";
   if (script.empty() || std::system(probe.c_str()) != 0) {
-    std::cerr << "plots skipped: needs /usr/bin/python3 with python3-matplotlib and " << script_name << "\n";
+    std::cerr << "plots skipped: needs /usr/bin/python3 with python3-matplotlib and " << script_name
+              << "\n";
     return;
   }
-  const std::string command = "/usr/bin/python3 '" + script + "' " + args + " > /dev/null" + (quiet ? " 2>&1" : "");
+  const std::string command =
+      "/usr/bin/python3 '" + script + "' " + args + " > /dev/null" + (quiet ? " 2>&1" : "");
   if (std::system(command.c_str()) != 0) std::cerr << "plots: " << script << " failed\n";
 }
 

@@ -33,9 +33,9 @@ struct ReproduceOptions {
   bool control = true;        // the untrained-network control beside every pretrained row
   bool budget_curve = false;  // recovery against the number of candidates instead
   bool harder = false;        // the harder benchmarks (reproduce_harder.cpp) instead
-  std::vector<std::string> harder_envs = {"four-room",        "resource-gathering", "mo-mountaincar",
-                                          "minecart-deterministic", "maze-8x8-k2-s1",   "maze-16x16-k2-s1",   "maze-32x32-k2-s1",
-                                          "maze-64x64-k2-s1"};
+  std::vector<std::string> harder_envs = {
+      "four-room",      "resource-gathering", "mo-mountaincar",   "minecart-deterministic",
+      "maze-8x8-k2-s1", "maze-16x16-k2-s1",   "maze-32x32-k2-s1", "maze-64x64-k2-s1"};
   uint64_t harder_steps = 100000;  // pretraining env steps per seed of the harder benchmarks
   // Estimation episodes per candidate of the harder benchmarks on stochastic environments
   // (Resource Gathering's enemies, Mountain Car's start); deterministic ones use one.
@@ -44,7 +44,7 @@ struct ReproduceOptions {
   uint32_t curve_pool_episodes = 128;  // the budget curve's pool: small on purpose
   uint32_t curve_pool_size = 256;
   std::vector<std::string> agent_params;  // --set name=value for every agent (both roles)
-  bool reuse_agents = false;  // load a seed's checkpoint from --out when it is there
+  bool reuse_agents = false;              // load a seed's checkpoint from --out when it is there
   // How rows extract: whole-pool (Chebyshev over the pool and `gaussians` Gaussians), paper
   // (per-weight subsets of 96, linear, pool only and pool + Gaussians) or adaptive.
   std::string protocol = "whole-pool";
@@ -66,7 +66,8 @@ const char* role_name(AgentRole role);
 // at `path` of the same environment and budget is loaded instead; otherwise the agent is saved
 // there. Returns the pretraining wall time (0 when loaded or for the control).
 double make_agent(Agent& agent, AgentRole role, const std::string& env_id, int32_t encoding,
-                  uint64_t steps, uint64_t seed, const std::string& path, const ReproduceOptions& o);
+                  uint64_t steps, uint64_t seed, const std::string& path,
+                  const ReproduceOptions& o);
 
 // The roles that o asks for: the pretrained agent, then the control unless --no-control.
 std::vector<AgentRole> roles(const ReproduceOptions& o);

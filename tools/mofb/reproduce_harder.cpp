@@ -49,12 +49,13 @@ int32_t encoding_for(Env& env) {
   const std::vector<double>& high = bounds.high;
   double cells = 1.0;
   for (std::size_t i = 0; i < low.size(); ++i) {
-    const bool grid = std::isfinite(low[i]) && std::isfinite(high[i]) && low[i] == std::floor(low[i]) &&
-                      high[i] == std::floor(high[i]);
+    const bool grid = std::isfinite(low[i]) && std::isfinite(high[i]) &&
+                      low[i] == std::floor(low[i]) && high[i] == std::floor(high[i]);
     if (!grid) return MOFB_ENCODING_SCALED;  // unbounded or fractional bounds
     cells *= high[i] - low[i] + 1.0;
   }
-  return cells <= 4096.0 && observations_look_integer(env) ? MOFB_ENCODING_ONE_HOT : MOFB_ENCODING_SCALED;
+  return cells <= 4096.0 && observations_look_integer(env) ? MOFB_ENCODING_ONE_HOT
+                                                           : MOFB_ENCODING_SCALED;
 }
 
 // Weights: 121 evenly spaced for two objectives, else the simplex lattice with the most
@@ -135,25 +136,26 @@ void run_harder(const ReproduceOptions& o) {
       row.objectives = env.spec().reward_dim;
       row.encoding = encoding_for(env);
     }
-    for_each_seed_agent(o, kBothRoles, subdir_of(env_id), env_id, row.encoding, o.harder_steps,
-                        [&](uint32_t seed, AgentRole role, const Agent& agent, const std::string&, double seconds) {
-      if (role == AgentRole::pretrained) row.pretrain_seconds.push_back(seconds);
-      for (const uint32_t budget : o.budgets) {
-        Recipe recipe = whole_pool_recipe(o.curve_pool_episodes, o.curve_pool_size, budget);
-        // Stochastic environments (Resource Gathering, Mountain Car's start) average episodes;
-        // the job uses one for deterministic ones whatever is asked.
-        recipe.options.episodes_per_candidate = o.harder_episodes;
-        recipe.options.eval_episodes = kHarderEvalEpisodes;
-        Job job = create_job(agent, role, env_id, seed, recipe, o.threads);
-        set_weights(job, row.objectives);
-        row.by_budget[budget][role].push_back(run_job(job, ""));
-        if (!row.has_reference_hv) {  // the job's reference point is known once it has run
-          row.has_reference_hv = true;
-          row.reference_hv = reference_hypervolume(job, env_id, mofb::job_options().gamma);
-        }
-      }
-      o.log("  seed " + std::to_string(seed) + " " + role_name(role) + " " + env_id + " done");
-    });
+    for_each_seed_agent(
+        o, kBothRoles, subdir_of(env_id), env_id, row.encoding, o.harder_steps,
+        [&](uint32_t seed, AgentRole role, const Agent& agent, const std::string&, double seconds) {
+          if (role == AgentRole::pretrained) row.pretrain_seconds.push_back(seconds);
+          for (const uint32_t budget : o.budgets) {
+            Recipe recipe = whole_pool_recipe(o.curve_pool_episodes, o.curve_pool_size, budget);
+            // Stochastic environments (Resource Gathering, Mountain Car's start) average episodes;
+            // the job uses one for deterministic ones whatever is asked.
+            recipe.options.episodes_per_candidate = o.harder_episodes;
+            recipe.options.eval_episodes = kHarderEvalEpisodes;
+            Job job = create_job(agent, role, env_id, seed, recipe, o.threads);
+            set_weights(job, row.objectives);
+            row.by_budget[budget][role].push_back(run_job(job, ""));
+            if (!row.has_reference_hv) {  // the job's reference point is known once it has run
+              row.has_reference_hv = true;
+              row.reference_hv = reference_hypervolume(job, env_id, mofb::job_options().gamma);
+            }
+          }
+          o.log("  seed " + std::to_string(seed) + " " + role_name(role) + " " + env_id + " done");
+        });
     rows.push_back(std::move(row));
   }
 
@@ -172,29 +174,37 @@ void run_harder(const ReproduceOptions& o) {
                         {"rows", nlohmann::json::array()}};
   std::ostringstream md;
   std::string settings;
-  for (const std::string& assignment : o.agent_params) settings += (settings.empty() ? " (" : ", ") + assignment;
+  for (const std::string& assignment : o.agent_params)
+    settings += (settings.empty() ? " (" : ", ") + assignment;
   if (!settings.empty()) settings += ")";
   md << "Pretraining " << o.harder_steps << " env steps per seed" << settings << ", " << o.seeds
-     << " seeds; " << o.harder_episodes << " estimation episodes per candidate on stochastic environments"
-     << ", " << kHarderEvalEpisodes << " evaluation episodes per selection; hypervolume ratio = HV(selected front) / HV(reference front), both discounted by gamma = "
-     << fixed(defaults.gamma, 2) << " with the environment's reference point (the reference front is exact "
+     << " seeds; " << o.harder_episodes
+     << " estimation episodes per candidate on stochastic environments"
+     << ", " << kHarderEvalEpisodes
+     << " evaluation episodes per selection; hypervolume ratio = HV(selected front) / HV(reference "
+        "front), both discounted by gamma = "
+     << fixed(defaults.gamma, 2)
+     << " with the environment's reference point (the reference front is exact "
      << "except minecart's, MO-Gymnasium's approximation, which extraction can exceed).\n\n"
-     << "| environment | candidates | pretrained: HV ratio | archive | recovered | control: HV ratio | archive | "
+     << "| environment | candidates | pretrained: HV ratio | archive | recovered | control: HV "
+        "ratio | archive | "
         "recovered | pretraining s | extraction s |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Row& row : rows) {
-    nlohmann::json entry = {{"environment", row.env},
-                            {"objectives", row.objectives},
-                            {"encoding", row.encoding == MOFB_ENCODING_ONE_HOT ? "one_hot" : "scaled"},
-                            {"reference_hypervolume", std::isnan(row.reference_hv) ? nlohmann::json(nullptr)
-                                                                                   : nlohmann::json(row.reference_hv)},
-                            {"pretrain_seconds", row.pretrain_seconds},
-                            {"points", nlohmann::json::array()}};
+    nlohmann::json entry = {
+        {"environment", row.env},
+        {"objectives", row.objectives},
+        {"encoding", row.encoding == MOFB_ENCODING_ONE_HOT ? "one_hot" : "scaled"},
+        {"reference_hypervolume",
+         std::isnan(row.reference_hv) ? nlohmann::json(nullptr) : nlohmann::json(row.reference_hv)},
+        {"pretrain_seconds", row.pretrain_seconds},
+        {"points", nlohmann::json::array()}};
     const double pretrain_mean = mean_std(row.pretrain_seconds).first;
     for (const uint32_t budget : o.budgets) {
       const auto& p = row.by_budget.at(budget).at(AgentRole::pretrained);
       const auto& c = row.by_budget.at(budget).at(AgentRole::control);
       nlohmann::json point = {{"gaussians", budget}};
-      for (const auto& [role, outcomes] : {std::pair{AgentRole::pretrained, &p}, std::pair{AgentRole::control, &c}}) {
+      for (const auto& [role, outcomes] :
+           {std::pair{AgentRole::pretrained, &p}, std::pair{AgentRole::control, &c}}) {
         nlohmann::json seeds = nlohmann::json::array();
         for (const Outcome& out : *outcomes) {
           nlohmann::json j = outcome_json(out);
@@ -212,17 +222,18 @@ void run_harder(const ReproduceOptions& o) {
         candidates.push_back(double(out.candidates));
         seconds.push_back(out.seconds);
       }
-      md << "| " << row.env << " | " << (budget == 0 ? "pool only" : "pool + " + std::to_string(budget)) << " ("
-         << fixed(mean_std(candidates).first, 0) << ") | " << ratio_cell(p, row.reference_hv, false) << " | "
-         << ratio_cell(p, row.reference_hv, true) << " | " << recovered_cell(p) << " | "
-         << ratio_cell(c, row.reference_hv, false) << " | " << ratio_cell(c, row.reference_hv, true) << " | "
-         << recovered_cell(c) << " | " << fixed(pretrain_mean, 0) << " | " << fixed(mean_std(seconds).first, 2)
-         << " |\n";
+      md << "| " << row.env << " | "
+         << (budget == 0 ? "pool only" : "pool + " + std::to_string(budget)) << " ("
+         << fixed(mean_std(candidates).first, 0) << ") | " << ratio_cell(p, row.reference_hv, false)
+         << " | " << ratio_cell(p, row.reference_hv, true) << " | " << recovered_cell(p) << " | "
+         << ratio_cell(c, row.reference_hv, false) << " | " << ratio_cell(c, row.reference_hv, true)
+         << " | " << recovered_cell(c) << " | " << fixed(pretrain_mean, 0) << " | "
+         << fixed(mean_std(seconds).first, 2) << " |\n";
     }
     doc["rows"].push_back(entry);
   }
-  finish_results(o, "results_harder", doc, md.str(), "plot_harder.py", "'" + o.out + "/results_harder.json'",
-                 ",png}", start);
+  finish_results(o, "results_harder", doc, md.str(), "plot_harder.py",
+                 "'" + o.out + "/results_harder.json'", ",png}", start);
 }
 
 }  // namespace mofb_cli

@@ -23,8 +23,8 @@
 #define MOFB_SYS_ENV_IMPL_H
 
 #include "../common.h"
-#include "../errors.h"
 #include "../env.h"
+#include "../errors.h"
 
 MOFB_BEGIN_DECL
 
@@ -51,7 +51,8 @@ typedef struct mofb_env_callbacks {
   void MOFB_CALLBACK(destroy)(void *user_data);
 } mofb_env_callbacks;
 
-#define MOFB_ENV_CALLBACKS_INIT { (uint32_t)sizeof(mofb_env_callbacks), NULL, NULL, NULL, NULL }
+#define MOFB_ENV_CALLBACKS_INIT \
+  { (uint32_t)sizeof(mofb_env_callbacks), NULL, NULL, NULL, NULL }
 
 /* Fills `callbacks` with NULL members. */
 MOFB_API mofb_status mofb_env_callbacks_init(mofb_env_callbacks *callbacks, size_t struct_size);
@@ -68,8 +69,7 @@ MOFB_API mofb_status mofb_env_callbacks_init(mofb_env_callbacks *callbacks, size
  * called (MOFB_EINVAL / MOFB_EVERSION); the caller still owns user_data then.
  */
 MOFB_API mofb_status mofb_env_create_custom(mofb_env **out, const mofb_env_spec *spec,
-                                            const mofb_env_callbacks *callbacks,
-                                            void *user_data);
+                                            const mofb_env_callbacks *callbacks, void *user_data);
 
 /*
  * Records `status` and a copy of `message` as the calling thread's last error, as a failing

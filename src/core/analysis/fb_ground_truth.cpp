@@ -24,7 +24,8 @@ bool is_optimal(const Eigen::MatrixXd& mstar, std::size_t s, std::size_t a, std:
                 std::size_t num_actions) {
   double best = 0;
   for (std::size_t b = 0; b < num_actions; ++b) {
-    best = std::max(best, mstar(static_cast<Eigen::Index>(s * num_actions + b), static_cast<Eigen::Index>(g)));
+    best = std::max(
+        best, mstar(static_cast<Eigen::Index>(s * num_actions + b), static_cast<Eigen::Index>(g)));
   }
   return mstar(static_cast<Eigen::Index>(s * num_actions + a), static_cast<Eigen::Index>(g)) >=
          best - 1e-9 * std::max(1.0, best);
@@ -37,7 +38,8 @@ Eigen::MatrixXd pseudo_inverse_psd(const Eigen::MatrixXd& sigma) {
   const Eigen::VectorXd& values = eigen.eigenvalues();
   const double cutoff = 1e-8 * std::max(values.maxCoeff(), 1e-300);
   Eigen::VectorXd inverted(values.size());
-  for (Eigen::Index i = 0; i < values.size(); ++i) inverted(i) = values(i) > cutoff ? 1.0 / values(i) : 0.0;
+  for (Eigen::Index i = 0; i < values.size(); ++i)
+    inverted(i) = values(i) > cutoff ? 1.0 / values(i) : 0.0;
   return eigen.eigenvectors() * inverted.asDiagonal() * eigen.eigenvectors().transpose();
 }
 
@@ -48,7 +50,8 @@ std::vector<double> replay_state_distribution(const FbAgent& agent, const Tabula
   std::vector<double> rho(S, 0.0);
   const ReplayBuffer& buffer = agent.buffer();
   if (buffer.size() == 0) {
-    for (std::size_t s = 0; s < S; ++s) rho[s] = s == model.start || S == 1 ? 0.0 : 1.0 / static_cast<double>(S - 1);
+    for (std::size_t s = 0; s < S; ++s)
+      rho[s] = s == model.start || S == 1 ? 0.0 : 1.0 / static_cast<double>(S - 1);
     if (S == 1) rho[0] = 1.0;
     return rho;
   }
@@ -77,11 +80,11 @@ struct GoalContext {
   std::size_t S, A, d;
   double gamma;
   std::vector<double> all_obs;
-  RowMatrix b;                        // B(s), S x d
-  Eigen::MatrixXd sigma_inverse;      // (E_rho B B^T)^+
-  Eigen::MatrixXd mstar;              // optimal goal measure, S*A x S
+  RowMatrix b;                    // B(s), S x d
+  Eigen::MatrixXd sigma_inverse;  // (E_rho B B^T)^+
+  Eigen::MatrixXd mstar;          // optimal goal measure, S*A x S
   std::vector<std::vector<int>> distance;
-  std::vector<RowMatrix> f_of_goal;   // per goal h: F(s, ., z_h) of every state, S x d*A
+  std::vector<RowMatrix> f_of_goal;  // per goal h: F(s, ., z_h) of every state, S x d*A
 
   // F(s, a, z_h)^T B(g) rho(g) with goal h's F.
   double measure_with(const RowMatrix& fh, std::size_t s, std::size_t a, std::size_t g) const {
@@ -96,12 +99,24 @@ struct GoalContext {
 
 GoalContext goal_context(const FbAgent& agent, const TabularModel& model,
                          const std::vector<std::size_t>& goals, const std::vector<double>& rho) {
-  GoalContext c{agent, model, rho, model.num_states(), model.num_actions, agent.z_dim(),
-                agent.hyperparameters().gamma, {}, {}, {}, {}, {}, {}};
+  GoalContext c{agent,
+                model,
+                rho,
+                model.num_states(),
+                model.num_actions,
+                agent.z_dim(),
+                agent.hyperparameters().gamma,
+                {},
+                {},
+                {},
+                {},
+                {},
+                {}};
   for (const auto& o : model.observations) c.all_obs.insert(c.all_obs.end(), o.begin(), o.end());
   c.b.resize(static_cast<Eigen::Index>(c.S), static_cast<Eigen::Index>(c.d));
   agent.embed(c.all_obs.data(), c.S, c.b.data());
-  Eigen::MatrixXd sigma = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(c.d), static_cast<Eigen::Index>(c.d));
+  Eigen::MatrixXd sigma =
+      Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(c.d), static_cast<Eigen::Index>(c.d));
   for (std::size_t s = 0; s < c.S; ++s) {
     const auto bs = c.b.row(static_cast<Eigen::Index>(s));
     sigma += rho[s] * bs.transpose() * bs;
@@ -121,15 +136,16 @@ GoalContext goal_context(const FbAgent& agent, const TabularModel& model,
 
 // Whether exact planning on the reward that z implies, r(s, a) = B(next(s, a))^T Sigma^+ z,
 // reaches g from the start by a shortest path.
-bool planning_reaches_by_shortest_path(const GoalContext& c, const Eigen::VectorXd& z, std::size_t g,
-                                       int distance) {
+bool planning_reaches_by_shortest_path(const GoalContext& c, const Eigen::VectorXd& z,
+                                       std::size_t g, int distance) {
   const Eigen::VectorXd reward_weights = c.sigma_inverse * z;
   Eigen::MatrixXd reward(static_cast<Eigen::Index>(c.S * c.A), 1);
   for (std::size_t s = 0; s < c.S; ++s) {
     for (std::size_t a = 0; a < c.A; ++a) {
       reward(static_cast<Eigen::Index>(s * c.A + a), 0) =
-          !c.model.acts(s) ? 0.0
-                           : c.b.row(static_cast<Eigen::Index>(c.model.successor(s, a))).dot(reward_weights);
+          !c.model.acts(s)
+              ? 0.0
+              : c.b.row(static_cast<Eigen::Index>(c.model.successor(s, a))).dot(reward_weights);
     }
   }
   const std::vector<int> planned = greedy_policy(c.model, optimal_q(c.model, reward, c.gamma), 0);
@@ -144,7 +160,8 @@ double bleed_into_neighbours(const GoalContext& c, std::size_t g) {
     bool neighbour = false;
     for (std::size_t a = 0; a < c.A; ++a) neighbour = neighbour || c.model.successor(n, a) == g;
     if (!neighbour) continue;
-    const auto bn = c.b.row(static_cast<Eigen::Index>(n)), bg = c.b.row(static_cast<Eigen::Index>(g));
+    const auto bn = c.b.row(static_cast<Eigen::Index>(n)),
+               bg = c.b.row(static_cast<Eigen::Index>(g));
     bleed = std::max(bleed, bn.dot(bg) / std::max(bn.norm() * bg.norm(), 1e-300));
   }
   return bleed;
@@ -225,7 +242,8 @@ GoalDiagnosis diagnose_goal(const GoalContext& c, const std::vector<std::size_t>
   Eigen::MatrixXd learned(static_cast<Eigen::Index>(c.S), static_cast<Eigen::Index>(c.A));
   for (std::size_t s = 0; s < c.S; ++s) {
     for (std::size_t a = 0; a < c.A; ++a) {
-      learned(static_cast<Eigen::Index>(s), static_cast<Eigen::Index>(a)) = c.measure_with(f, s, a, g);
+      learned(static_cast<Eigen::Index>(s), static_cast<Eigen::Index>(a)) =
+          c.measure_with(f, s, a, g);
     }
   }
   GoalDiagnosis goal;
@@ -269,7 +287,8 @@ GroundTruthReport diagnose_goal_latents(const FbAgent& agent, const TabularModel
               model.num_actions == agent.architecture().num_actions,
           ErrorKind::invalid_argument, "the model's spaces differ from the agent's");
   require(rho.size() == S, ErrorKind::out_of_range, "rho must have one value per state");
-  for (std::size_t g : goals) require(g < S, ErrorKind::out_of_range, "a goal is not a state of the model");
+  for (std::size_t g : goals)
+    require(g < S, ErrorKind::out_of_range, "a goal is not a state of the model");
   const GoalContext context = goal_context(agent, model, goals, rho);
   GroundTruthReport report;
   report.gamma = context.gamma;

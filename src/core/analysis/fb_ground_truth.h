@@ -21,14 +21,14 @@
 namespace mofb::core {
 
 struct GoalDiagnosis {
-  std::size_t goal = 0;        // state index in the model
-  int distance = -1;           // fewest steps from the start (-1: unreachable)
-  double rho = 0;              // training probability of g as a next state
-  int steps = -1;              // steps pi_g takes from the start to g (-1: never reaches it)
-  bool shortest = false;       // pi_g reaches g from the start in `distance` steps
+  std::size_t goal = 0;            // state index in the model
+  int distance = -1;               // fewest steps from the start (-1: unreachable)
+  double rho = 0;                  // training probability of g as a next state
+  int steps = -1;                  // steps pi_g takes from the start to g (-1: never reaches it)
+  bool shortest = false;           // pi_g reaches g from the start in `distance` steps
   bool planning_shortest = false;  // exact planning with the implied reward does
-  double bleed = 0;            // max over states n one step from g of cos(B(n), B(g))
-  double policy_accuracy = 0;  // share of states that can reach g where pi_g is optimal for g
+  double bleed = 0;                // max over states n one step from g of cos(B(n), B(g))
+  double policy_accuracy = 0;      // share of states that can reach g where pi_g is optimal for g
   // At the start state and the optimal first action: the learned measure of g, the exact
   // measure of the agent's own policy, and the optimal one.
   double start_learned = 0, start_exact = 0, start_optimal = 0;

@@ -24,8 +24,9 @@ std::optional<std::size_t> TabularModel::find(const double* obs) const {
 
 TabularModel tabulate(const Environment& env, std::size_t max_states) {
   const EnvSpec& spec = env.spec();
-  require(env.deterministic(), ErrorKind::not_supported,
-          "environment '" + spec.name + "' is not deterministic: it has no exact tabular model here");
+  require(
+      env.deterministic(), ErrorKind::not_supported,
+      "environment '" + spec.name + "' is not deterministic: it has no exact tabular model here");
   TabularModel model;
   model.obs_dim = spec.obs_dim;
   model.num_actions = spec.num_actions;
@@ -103,8 +104,10 @@ Eigen::MatrixXd successor_measure(const TabularModel& model, const std::vector<i
               std::to_string(S) + " states");
   // m(s, .) = M(s, pi(s), .) solves m = P_pi + gamma K_pi m, where P_pi moves to the next state
   // and K_pi continues only from steps that did not end the episode.
-  Eigen::MatrixXd p_pi = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(S), static_cast<Eigen::Index>(S));
-  Eigen::MatrixXd system = Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(S), static_cast<Eigen::Index>(S));
+  Eigen::MatrixXd p_pi =
+      Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(S), static_cast<Eigen::Index>(S));
+  Eigen::MatrixXd system =
+      Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(S), static_cast<Eigen::Index>(S));
   for (std::size_t s = 0; s < S; ++s) {
     if (!model.acts(s)) continue;
     const int a = model.terminal[s] ? 0 : policy[s];
@@ -117,7 +120,8 @@ Eigen::MatrixXd successor_measure(const TabularModel& model, const std::vector<i
     }
   }
   const Eigen::MatrixXd m = system.partialPivLu().solve(p_pi);
-  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(S * A), static_cast<Eigen::Index>(S));
+  Eigen::MatrixXd out =
+      Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(S * A), static_cast<Eigen::Index>(S));
   for (std::size_t s = 0; s < S; ++s) {
     if (!model.acts(s)) continue;
     for (std::size_t a = 0; a < A; ++a) {
@@ -159,7 +163,8 @@ Eigen::MatrixXd optimal_q(const TabularModel& model, const Eigen::MatrixXd& rewa
       const auto row = static_cast<Eigen::Index>(s * A);
       v.row(static_cast<Eigen::Index>(s)) = q.row(row);
       for (std::size_t a = 1; a < A; ++a) {
-        v.row(static_cast<Eigen::Index>(s)) = v.row(static_cast<Eigen::Index>(s)).cwiseMax(q.row(row + static_cast<Eigen::Index>(a)));
+        v.row(static_cast<Eigen::Index>(s)) =
+            v.row(static_cast<Eigen::Index>(s)).cwiseMax(q.row(row + static_cast<Eigen::Index>(a)));
       }
     }
     // The distance to the fixed point is at most change * gamma / (1 - gamma).
@@ -170,11 +175,13 @@ Eigen::MatrixXd optimal_q(const TabularModel& model, const Eigen::MatrixXd& rewa
 
 Eigen::MatrixXd optimal_goal_measure(const TabularModel& model, double gamma) {
   const std::size_t S = model.num_states(), A = model.num_actions;
-  Eigen::MatrixXd entered = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(S * A), static_cast<Eigen::Index>(S));
+  Eigen::MatrixXd entered =
+      Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(S * A), static_cast<Eigen::Index>(S));
   for (std::size_t s = 0; s < S; ++s) {
     if (!model.acts(s)) continue;
     for (std::size_t a = 0; a < A; ++a) {
-      entered(static_cast<Eigen::Index>(s * A + a), static_cast<Eigen::Index>(model.successor(s, a))) = 1.0;
+      entered(static_cast<Eigen::Index>(s * A + a),
+              static_cast<Eigen::Index>(model.successor(s, a))) = 1.0;
     }
   }
   return optimal_q(model, entered, gamma);
@@ -188,7 +195,9 @@ std::vector<int> greedy_policy(const TabularModel& model, const Eigen::MatrixXd&
     if (model.terminal[s]) continue;
     std::size_t best = 0;
     for (std::size_t a = 1; a < A; ++a) {
-      if (q(static_cast<Eigen::Index>(s * A + a), column) > q(static_cast<Eigen::Index>(s * A + best), column)) best = a;
+      if (q(static_cast<Eigen::Index>(s * A + a), column) >
+          q(static_cast<Eigen::Index>(s * A + best), column))
+        best = a;
     }
     policy[s] = static_cast<int>(best);
   }

@@ -10,8 +10,8 @@
 
 #include <cstddef>
 #include <optional>
-#include <unordered_map>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include <Eigen/Dense>

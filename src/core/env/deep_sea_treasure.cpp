@@ -10,24 +10,22 @@ namespace {
 
 // Layouts transcribed from MO-Gymnasium 1.3.2 (DEFAULT_MAP, CONCAVE_MAP, MIRRORED_MAP).
 const std::vector<std::string> kLayout11x11 = {
-    "...........", "T..........", "#T.........", "##T........",
-    "###TTT.....", "######.....", "######.....", "######TT...",
-    "########...", "########T..", "#########T.",
+    "...........", "T..........", "#T.........", "##T........", "###TTT.....", "######.....",
+    "######.....", "######TT...", "########...", "########T..", "#########T.",
 };
 
 const std::vector<std::string> kLayoutMirrored = {
-    "....................", "..........T.........", ".........##T........",
-    "........####T.......", ".......######TTT....", "....############....",
-    "....############....", "....############TT..", "..################..",
-    "..################T.", ".##################T",
+    "....................", "..........T.........", ".........##T........", "........####T.......",
+    ".......######TTT....", "....############....", "....############....", "....############TT..",
+    "..################..", "..################T.", ".##################T",
 };
 
 // Treasure cells of the 11x11 maps in treasure order, with their shortest step counts.
 struct Cell {
   int row, col, steps;
 };
-const Cell kTreasureCells[10] = {{1, 0, 1},  {2, 1, 3},  {3, 2, 5},  {4, 3, 7},  {4, 4, 8},
-                                 {4, 5, 9},  {7, 6, 13}, {7, 7, 14}, {9, 8, 17}, {10, 9, 19}};
+const Cell kTreasureCells[10] = {{1, 0, 1}, {2, 1, 3},  {3, 2, 5},  {4, 3, 7},  {4, 4, 8},
+                                 {4, 5, 9}, {7, 6, 13}, {7, 7, 14}, {9, 8, 17}, {10, 9, 19}};
 const double kConvexValues[10] = {0.7, 8.2, 11.5, 14.0, 15.1, 16.1, 19.6, 20.3, 22.4, 23.7};
 const double kConcaveValues[10] = {1, 2, 3, 5, 8, 16, 24, 50, 74, 124};
 
@@ -64,9 +62,12 @@ const DstMap& dst_map(DstVariant variant) {
   static const DstMap concave = make_map(DstVariant::concave);
   static const DstMap mirrored = make_map(DstVariant::mirrored);
   switch (variant) {
-    case DstVariant::convex: return convex;
-    case DstVariant::concave: return concave;
-    case DstVariant::mirrored: return mirrored;
+    case DstVariant::convex:
+      return convex;
+    case DstVariant::concave:
+      return concave;
+    case DstVariant::mirrored:
+      return mirrored;
   }
   throw Error(ErrorKind::internal, "unknown DST variant");
 }
@@ -75,9 +76,12 @@ namespace {
 
 const char* variant_id(DstVariant variant) {
   switch (variant) {
-    case DstVariant::convex: return "dst-convex";
-    case DstVariant::concave: return "dst-concave";
-    case DstVariant::mirrored: return "dst-mirrored";
+    case DstVariant::convex:
+      return "dst-convex";
+    case DstVariant::concave:
+      return "dst-concave";
+    case DstVariant::mirrored:
+      return "dst-mirrored";
   }
   return "dst";
 }
@@ -90,7 +94,8 @@ EnvSpec dst_spec(DstVariant variant, const BuiltinOptions& options) {
   spec.obs_dim = 2;
   spec.num_actions = 4;
   spec.reward_dim = 2;
-  spec.max_steps = options.max_steps != 0 ? options.max_steps : DeepSeaTreasure::kRegisteredMaxSteps;
+  spec.max_steps =
+      options.max_steps != 0 ? options.max_steps : DeepSeaTreasure::kRegisteredMaxSteps;
   spec.objective_names = {"treasure", "time"};
   spec.obs_low = {0.0, 0.0};
   spec.obs_high = {(map.rows - 1) * scale, (map.cols - 1) * scale};

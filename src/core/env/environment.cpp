@@ -52,10 +52,11 @@ StepOutcome Environment::step(std::int64_t action, double* obs, double* reward) 
   // The hot path of every rollout: messages are built only when a check fails.
   require(state_ != State::fresh, ErrorKind::bad_state,
           [&] { return "environment '" + spec_.name + "': step before the first reset"; });
-  require(state_ == State::running, ErrorKind::bad_state,
-          [&] { return "environment '" + spec_.name + "': the episode has ended; call reset first"; });
-  require(action >= 0 && static_cast<std::uint64_t>(action) < spec_.num_actions, ErrorKind::out_of_range,
-          [&] {
+  require(state_ == State::running, ErrorKind::bad_state, [&] {
+    return "environment '" + spec_.name + "': the episode has ended; call reset first";
+  });
+  require(action >= 0 && static_cast<std::uint64_t>(action) < spec_.num_actions,
+          ErrorKind::out_of_range, [&] {
             return "action " + std::to_string(action) + " is out of range [0, " +
                    std::to_string(spec_.num_actions) + ") for environment '" + spec_.name + "'";
           });

@@ -67,12 +67,9 @@ std::vector<Event> next_events(const GridMap& map, std::size_t from, std::uint64
   return events;
 }
 
-}  // namespace
-
-PointSet exact_grid_front(const GridMap& map, double gamma, std::uint32_t horizon) {
-  check_discount(gamma);
-  require(horizon >= 1, ErrorKind::invalid_argument, "horizon must be >= 1");
-  const std::size_t dim = map.reward_dim();
+// The worlds the solver is exact for: per-step rewards <= 0 (zero when the world has items) and
+// at most kMaxSolverItems items.
+void check_solvable(const GridMap& map) {
   const std::size_t items = map.num_items();
   const bool step_free = std::all_of(map.step_reward.begin(), map.step_reward.end(),
                                      [](double r) { return r == 0.0; });
@@ -81,10 +78,21 @@ PointSet exact_grid_front(const GridMap& map, double gamma, std::uint32_t horizo
   require(step_cost, ErrorKind::not_supported,
           "grid '" + map.name + "': the exact front needs per-step rewards <= 0");
   require(items == 0 || step_free, ErrorKind::not_supported,
-          "grid '" + map.name + "': the exact front of a world with items needs a zero per-step reward");
+          "grid '" + map.name +
+              "': the exact front of a world with items needs a zero per-step reward");
   require(items <= kMaxSolverItems, ErrorKind::not_supported,
           "grid '" + map.name + "': the exact front supports at most " +
               std::to_string(kMaxSolverItems) + " items, the world has " + std::to_string(items));
+}
+
+}  // namespace
+
+PointSet exact_grid_front(const GridMap& map, double gamma, std::uint32_t horizon) {
+  check_discount(gamma);
+  require(horizon >= 1, ErrorKind::invalid_argument, "horizon must be >= 1");
+  check_solvable(map);
+  const std::size_t dim = map.reward_dim();
+  const std::size_t items = map.num_items();
 
   // gamma^t and gamma^t + ... + gamma^(u-1) in closed form, so that a huge step limit costs
   // nothing (no table of horizon entries).
@@ -133,7 +141,8 @@ PointSet exact_grid_front(const GridMap& map, double gamma, std::uint32_t horizo
             continue;
           }
           row[dim] = -static_cast<double>(arrival);
-          const std::uint64_t collected = key.second | (std::uint64_t{1} << map.item_slot[event.object]);
+          const std::uint64_t collected =
+              key.second | (std::uint64_t{1} << map.item_slot[event.object]);
           auto [it, inserted] = layers[k + 1].try_emplace(
               NodeKey{map.cell(object.row, object.col), collected}, Inbox{PointSet(dim + 1), 0});
           it->second.add(row.data());

@@ -17,7 +17,8 @@ std::size_t GridMap::num_items() const {
 
 void GridMap::finalize() {
   const std::string where = "grid '" + name + "': ";
-  require(rows >= 1 && cols >= 1, ErrorKind::invalid_argument, where + "rows and cols must be >= 1");
+  require(rows >= 1 && cols >= 1, ErrorKind::invalid_argument,
+          where + "rows and cols must be >= 1");
   require(walls.size() == static_cast<std::size_t>(rows) * cols, ErrorKind::invalid_argument,
           where + "walls must hold rows * cols cells");
   require(inside(start_row, start_col) && !is_wall(start_row, start_col),

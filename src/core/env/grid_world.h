@@ -36,8 +36,8 @@ struct GridMap {
   std::vector<GridObject> objects;  // items (collected once) and terminal cells
   std::vector<double> step_reward;  // added on every step, e.g. -1 for a time objective
   std::vector<std::string> objective_names;
-  int moves[4][2] = {};             // (row, col) change of actions 0..3
-  std::uint32_t max_steps = 0;      // the registered step limit (> 0)
+  int moves[4][2] = {};         // (row, col) change of actions 0..3
+  std::uint32_t max_steps = 0;  // the registered step limit (> 0)
   std::vector<double> hypervolume_reference;
   // The scaled observation divides row and col by these (MO-Gymnasium's float_state style).
   double row_scale = 1.0, col_scale = 1.0;

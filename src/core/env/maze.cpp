@@ -44,7 +44,8 @@ std::uint32_t default_horizon(const MazeParams& params) {
 
 // Walking distances from the start (-1 = unreachable). Cells in `absorbing` are entered but
 // not walked through.
-std::vector<int> distances_from_start(const GridMap& map, const std::vector<std::uint8_t>& absorbing) {
+std::vector<int> distances_from_start(const GridMap& map,
+                                      const std::vector<std::uint8_t>& absorbing) {
   std::vector<int> distance(map.walls.size(), -1);
   std::deque<std::size_t> queue{map.cell(map.start_row, map.start_col)};
   distance[queue.front()] = 0;
@@ -105,7 +106,8 @@ bool try_layout(const MazeParams& params, int attempt, GridMap& map) {
     farthest = std::max(farthest, distance[cell]);
   }
   farthest = std::min(farthest, static_cast<int>(map.max_steps));
-  const int count = params.treasures != 0 ? params.treasures : std::min(kDefaultTreasures, farthest);
+  const int count =
+      params.treasures != 0 ? params.treasures : std::min(kDefaultTreasures, farthest);
   if (count < 1 || farthest < count) return false;
 
   // Treasure i lies in the i-th of `count` equal bands of distances [1, farthest], so the
@@ -137,7 +139,8 @@ bool try_layout(const MazeParams& params, int attempt, GridMap& map) {
     double total = 0.0;
     for (double& d : direction) total += (d = split == 1 ? 1.0 : stream.exponential());
     treasure.reward.assign(params.objectives, 0.0);
-    for (int j = 0; j < split; ++j) treasure.reward[j] = round_to_hundredths(value * direction[j] / total);
+    for (int j = 0; j < split; ++j)
+      treasure.reward[j] = round_to_hundredths(value * direction[j] / total);
     map.objects.push_back(treasure);
   }
   // Every treasure must stay reachable within the horizon when the others absorb.
@@ -157,7 +160,8 @@ MazeParams parse_maze_id(const std::string& id) {
   const auto malformed = [&](const std::string& why) {
     return Error(ErrorKind::invalid_argument,
                  "maze id '" + id + "': " + why +
-                     " (expected maze-<rows>x<cols>-k<objectives>[-n<treasures>][-w<wall %>][-h<horizon>]-s<seed>)");
+                     " (expected maze-<rows>x<cols>-k<objectives>[-n<treasures>][-w<wall "
+                     "%>][-h<horizon>]-s<seed>)");
   };
   if (!is_maze_id(id)) throw malformed("it does not start with 'maze-'");
   std::vector<std::string> tokens;
@@ -207,8 +211,11 @@ MazeParams parse_maze_id(const std::string& id) {
         check_range(id, "h (horizon)", value, 1, kMaxHorizon);
         params.horizon = static_cast<std::uint32_t>(value);
         break;
-      case 's': params.seed = value; break;
-      default: throw malformed(std::string("unknown token '") + key + "'");
+      case 's':
+        params.seed = value;
+        break;
+      default:
+        throw malformed(std::string("unknown token '") + key + "'");
     }
   }
   if (!seen['k' - 'a']) throw malformed("k (objectives) is missing");
@@ -221,7 +228,8 @@ std::string maze_id(const MazeParams& params) {
   std::string id = "maze-" + std::to_string(params.rows) + "x" + std::to_string(params.cols) +
                    "-k" + std::to_string(params.objectives);
   if (params.treasures != 0) id += "-n" + std::to_string(params.treasures);
-  if (params.wall_percent != MazeParams{}.wall_percent) id += "-w" + std::to_string(params.wall_percent);
+  if (params.wall_percent != MazeParams{}.wall_percent)
+    id += "-w" + std::to_string(params.wall_percent);
   if (params.horizon != 0 && params.horizon != default_horizon(params)) {
     id += "-h" + std::to_string(params.horizon);
   }
@@ -242,10 +250,12 @@ std::shared_ptr<const GridMap> make_maze(const MazeParams& params) {
     }
   }
   throw Error(ErrorKind::invalid_argument,
-              "maze '" + map.name + "': seed " + std::to_string(params.seed) + " cannot produce a connected " +
-                  std::to_string(params.rows) + "x" + std::to_string(params.cols) + " maze with " +
+              "maze '" + map.name + "': seed " + std::to_string(params.seed) +
+                  " cannot produce a connected " + std::to_string(params.rows) + "x" +
+                  std::to_string(params.cols) + " maze with " +
                   std::to_string(params.wall_percent) + "% walls and " +
-                  (params.treasures != 0 ? std::to_string(params.treasures) : std::string("the default number of")) +
+                  (params.treasures != 0 ? std::to_string(params.treasures)
+                                         : std::string("the default number of")) +
                   " treasures at distinct distances within " + std::to_string(map.max_steps) +
                   " steps in " + std::to_string(kAttempts) +
                   " attempts; lower w, lower n, or choose another seed");

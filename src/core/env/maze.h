@@ -24,10 +24,10 @@
 namespace mofb::core {
 
 struct MazeParams {
-  int rows = 0, cols = 0;    // each in [kMinSide, kMaxSide]
-  int objectives = 0;        // k, in [2, 6]
-  int treasures = 0;         // n, in [1, 32]; 0 = the default
-  int wall_percent = 20;     // w, in [0, 70]
+  int rows = 0, cols = 0;     // each in [kMinSide, kMaxSide]
+  int objectives = 0;         // k, in [2, 6]
+  int treasures = 0;          // n, in [1, 32]; 0 = the default
+  int wall_percent = 20;      // w, in [0, 70]
   std::uint32_t horizon = 0;  // h, in [1, 100000]; 0 = 2 * (rows + cols)
   std::uint64_t seed = 0;
 

@@ -53,7 +53,7 @@ EnvSpec minecart_spec(const BuiltinOptions& options) {
 
 const std::vector<MinecartMine>& minecart_mines() {
   static const std::vector<MinecartMine> mines = {
-      {0.16, 0.84, {0.2, 0.0}}, {0.5, 0.84, {0.15, 0.1}},  {0.84, 0.84, {0.2, 0.2}},
+      {0.16, 0.84, {0.2, 0.0}}, {0.5, 0.84, {0.15, 0.1}}, {0.84, 0.84, {0.2, 0.2}},
       {0.84, 0.5, {0.1, 0.15}}, {0.84, 0.16, {0.0, 0.2}},
   };
   return mines;
@@ -110,12 +110,23 @@ void MinecartCart::step(int action, double* reward) {
   if (action == kMine) reward[2] += Minecart::kFuelMine * Minecart::kFrameSkip;
   for (int frame = 0; frame < Minecart::kFrameSkip; ++frame) {
     switch (action) {
-      case kLeft: angle = python_mod(angle - Minecart::kRotation, 360.0); break;
-      case kRight: angle = python_mod(angle + Minecart::kRotation, 360.0); break;
-      case kAccelerate: speed = clip(speed + Minecart::kAcceleration, 0.0, Minecart::kMaxSpeed); break;
-      case kBrake: speed = clip(speed - 1.0, 0.0, Minecart::kMaxSpeed); break;
-      case kMine: mine_one_frame(); break;
-      default: break;
+      case kLeft:
+        angle = python_mod(angle - Minecart::kRotation, 360.0);
+        break;
+      case kRight:
+        angle = python_mod(angle + Minecart::kRotation, 360.0);
+        break;
+      case kAccelerate:
+        speed = clip(speed + Minecart::kAcceleration, 0.0, Minecart::kMaxSpeed);
+        break;
+      case kBrake:
+        speed = clip(speed - 1.0, 0.0, Minecart::kMaxSpeed);
+        break;
+      case kMine:
+        mine_one_frame();
+        break;
+      default:
+        break;
     }
     // The source applies the action once more in the frame after the one that ended the
     // episode, then stops.
@@ -134,9 +145,12 @@ void MinecartCart::step(int action, double* reward) {
   }
 }
 
-Minecart::Minecart(const BuiltinOptions& options) : Environment(minecart_spec(options)), options_(options) {}
+Minecart::Minecart(const BuiltinOptions& options)
+    : Environment(minecart_spec(options)), options_(options) {}
 
-std::unique_ptr<Environment> Minecart::clone() const { return std::make_unique<Minecart>(options_); }
+std::unique_ptr<Environment> Minecart::clone() const {
+  return std::make_unique<Minecart>(options_);
+}
 
 void Minecart::write_observation(double* obs) const {
   const double radians = cart_.angle * (kPi / 180.0);  // math.radians
@@ -186,7 +200,8 @@ std::vector<std::vector<int>> approach_patterns(double distance) {
     double speed, distance;
     std::vector<int> actions;
   };
-  std::vector<Partial> stack = {{kAcc * kFrames, distance - kFrames * (kFrames + 1) / 2 * kAcc, {kAccelerate}}};
+  std::vector<Partial> stack = {
+      {kAcc * kFrames, distance - kFrames * (kFrames + 1) / 2 * kAcc, {kAccelerate}}};
   std::vector<std::vector<int>> patterns;
   while (!stack.empty()) {
     Partial partial = std::move(stack.back());
@@ -219,29 +234,38 @@ std::vector<std::vector<int>> approach_patterns(double distance) {
 PointSet minecart_source_front(double gamma) {
   check_discount(gamma);
   constexpr int kFrames = Minecart::kFrameSkip;
-  const double fuel[6] = {(Minecart::kFuelMine + Minecart::kFuelIdle) * kFrames, Minecart::kFuelIdle * kFrames,
-                          Minecart::kFuelIdle * kFrames, (Minecart::kFuelIdle + Minecart::kFuelAccelerate) * kFrames,
-                          Minecart::kFuelIdle * kFrames, Minecart::kFuelIdle * kFrames};
+  const double fuel[6] = {(Minecart::kFuelMine + Minecart::kFuelIdle) * kFrames,
+                          Minecart::kFuelIdle * kFrames,
+                          Minecart::kFuelIdle * kFrames,
+                          (Minecart::kFuelIdle + Minecart::kFuelAccelerate) * kFrames,
+                          Minecart::kFuelIdle * kFrames,
+                          Minecart::kFuelIdle * kFrames};
   std::vector<MinecartMine> mines = minecart_mines();
   // An empty "mine" just outside the base: leaving and coming straight back.
   const double corner = std::sqrt(Minecart::kBaseRadius * Minecart::kBaseRadius / 2);
   mines.push_back({corner, corner, {0.0, 0.0}});
-  const int half_turn = 180 / (static_cast<int>(Minecart::kRotation) * kFrames);  // 4 steps: 160 degrees
+  const int half_turn =
+      180 / (static_cast<int>(Minecart::kRotation) * kFrames);  // 4 steps: 160 degrees
 
   PointSet returns(3);
   for (const MinecartMine& mine : mines) {
-    const double distance = magnitude(mine.x, mine.y) - Minecart::kMineRadius - Minecart::kBaseRadius / 2;
+    const double distance =
+        magnitude(mine.x, mine.y) - Minecart::kMineRadius - Minecart::kBaseRadius / 2;
     const double angle = angle_to_start_heading(mine.x, mine.y);
-    const int rotations = static_cast<int>(std::ceil(std::abs(angle) / (Minecart::kRotation * kFrames)));
+    const int rotations =
+        static_cast<int>(std::ceil(std::abs(angle) / (Minecart::kRotation * kFrames)));
     const std::vector<std::vector<int>> patterns = approach_patterns(distance);
     const std::array<double, 2> per_step = {mine.ore[0] * kFrames, mine.ore[1] * kFrames};
     const double per_step_total = per_step[0] + per_step[1];
-    const int max_mining = per_step_total == 0 ? 0 : static_cast<int>(std::ceil(Minecart::kCapacity / per_step_total));
+    const int max_mining =
+        per_step_total == 0 ? 0 : static_cast<int>(std::ceil(Minecart::kCapacity / per_step_total));
 
     auto add = [&](const std::vector<int>& actions, int mining) {
       double point[3] = {0.0, 0.0, 0.0};
-      for (std::size_t t = 0; t < actions.size(); ++t) point[2] += std::pow(gamma, static_cast<double>(t)) * fuel[actions[t]];
-      const double scale = mining * 1.0 / std::max(1.0, per_step_total * mining / Minecart::kCapacity);
+      for (std::size_t t = 0; t < actions.size(); ++t)
+        point[2] += std::pow(gamma, static_cast<double>(t)) * fuel[actions[t]];
+      const double scale =
+          mining * 1.0 / std::max(1.0, per_step_total * mining / Minecart::kCapacity);
       const double last = std::pow(gamma, static_cast<double>(actions.size() - 1));
       point[0] = last * per_step[0] * scale;
       point[1] = last * per_step[1] * scale;
@@ -277,7 +301,7 @@ namespace {
 struct Branch {
   MinecartCart cart;
   std::uint32_t steps = 0;
-  double discount = 1.0;       // gamma^steps
+  double discount = 1.0;  // gamma^steps
   double value[3] = {0.0, 0.0, 0.0};
 };
 
@@ -369,7 +393,8 @@ PointSet minecart_searched_front(double gamma, std::uint32_t horizon) {
   drive_legs(Branch{}, 0, 3, kMaxCoast, true, gamma, horizon, [&](const Branch& moving) {
     Branch stopped = moving;
     if (!advance(stopped, kBrake, gamma, horizon) || !at_a_mine(stopped.cart)) return;
-    const std::array<long, 3> key = {std::lround(stopped.cart.x * 20), std::lround(stopped.cart.y * 20),
+    const std::array<long, 3> key = {std::lround(stopped.cart.x * 20),
+                                     std::lround(stopped.cart.y * 20),
                                      static_cast<long>(stopped.steps)};
     auto [it, inserted] = seen.emplace(key, stops.size());
     if (inserted) {
@@ -379,11 +404,13 @@ PointSet minecart_searched_front(double gamma, std::uint32_t horizon) {
     }
   });
   // A stop that is later and costs more fuel than another in its square is dominated there.
-  std::sort(stops.begin(), stops.end(), [](const Branch& a, const Branch& b) { return a.steps < b.steps; });
+  std::sort(stops.begin(), stops.end(),
+            [](const Branch& a, const Branch& b) { return a.steps < b.steps; });
   std::map<std::array<long, 2>, double> best_fuel;
   std::vector<Branch> kept;
   for (const Branch& stop : stops) {
-    const std::array<long, 2> square = {std::lround(stop.cart.x * 20), std::lround(stop.cart.y * 20)};
+    const std::array<long, 2> square = {std::lround(stop.cart.x * 20),
+                                        std::lround(stop.cart.y * 20)};
     auto [it, inserted] = best_fuel.emplace(square, stop.value[2]);
     if (!inserted && stop.value[2] <= it->second) continue;
     it->second = stop.value[2];
@@ -394,10 +421,9 @@ PointSet minecart_searched_front(double gamma, std::uint32_t horizon) {
   drive_legs(Branch{}, 0, 0, 2, true, gamma, horizon, [&](const Branch& moving) {
     Branch back = moving;
     if (!advance(back, kBrake, gamma, horizon)) return;
-    drive_legs(back, 4, 5, 2, false, gamma, horizon,
-               [&](Branch returning) {
-                 if (coast_home(returning, gamma, horizon)) returns.push_back(returning.value);
-               });
+    drive_legs(back, 4, 5, 2, false, gamma, horizon, [&](Branch returning) {
+      if (coast_home(returning, gamma, horizon)) returns.push_back(returning.value);
+    });
   });
   for (const Branch& stop : stops) {
     // Mining leaves the cart where it stands, so the ways home are those of the stop itself:
@@ -407,7 +433,8 @@ PointSet minecart_searched_front(double gamma, std::uint32_t horizon) {
     start.cart = stop.cart;
     std::vector<std::pair<std::uint32_t, double>> ways_home;
     drive_legs(start, 3, 5, kMaxCoast, false, gamma, horizon, [&](Branch returning) {
-      if (coast_home(returning, gamma, horizon)) ways_home.emplace_back(returning.steps, returning.value[2]);
+      if (coast_home(returning, gamma, horizon))
+        ways_home.emplace_back(returning.steps, returning.value[2]);
     });
     for (int mining = 1; mining <= kMaxMining; ++mining) {
       Branch loaded = stop;

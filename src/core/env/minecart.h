@@ -32,7 +32,14 @@ struct MinecartMine {
 const std::vector<MinecartMine>& minecart_mines();
 
 // The action numbers of the source.
-enum MinecartAction : int { kMine = 0, kLeft = 1, kRight = 2, kAccelerate = 3, kBrake = 4, kNone = 5 };
+enum MinecartAction : int {
+  kMine = 0,
+  kLeft = 1,
+  kRight = 2,
+  kAccelerate = 3,
+  kBrake = 4,
+  kNone = 5
+};
 
 // The cart and the episode flags: Minecart.step() without the Environment protocol, copyable so
 // that the front search can branch from a prefix of actions.

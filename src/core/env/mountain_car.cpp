@@ -33,7 +33,9 @@ EnvSpec mountain_car_spec(const BuiltinOptions& options) {
 MountainCar::MountainCar(const BuiltinOptions& options)
     : Environment(mountain_car_spec(options)), options_(options) {}
 
-std::unique_ptr<Environment> MountainCar::clone() const { return std::make_unique<MountainCar>(options_); }
+std::unique_ptr<Environment> MountainCar::clone() const {
+  return std::make_unique<MountainCar>(options_);
+}
 
 void MountainCar::write_observation(double* obs) const {
   if (options_.obs_mode == ObsMode::scaled) {

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 
-
 #include "core/env/reference_front.h"
 #include "core/pareto/dominance.h"
 #include "core/util/error.h"
@@ -31,7 +30,8 @@ EnvSpec resource_gathering_spec(const BuiltinOptions& options) {
   spec.obs_dim = 4;
   spec.num_actions = 4;
   spec.reward_dim = 3;
-  spec.max_steps = options.max_steps != 0 ? options.max_steps : ResourceGathering::kRegisteredMaxSteps;
+  spec.max_steps =
+      options.max_steps != 0 ? options.max_steps : ResourceGathering::kRegisteredMaxSteps;
   spec.objective_names = {"enemy", "gold", "gem"};
   const double side = options.obs_mode == ObsMode::scaled ? 1.0 : ResourceGathering::kSize - 1;
   spec.obs_low = {0.0, 0.0, 0.0, 0.0};
@@ -80,8 +80,12 @@ StepOutcome ResourceGathering::do_step(int action, double* obs, double* reward) 
   reward[0] = reward[1] = reward[2] = 0.0;
   StepOutcome outcome;
   switch (cell_at(row_, col_)) {
-    case Cell::gold: gold_ = true; break;
-    case Cell::gem: gem_ = true; break;
+    case Cell::gold:
+      gold_ = true;
+      break;
+    case Cell::gem:
+      gem_ = true;
+      break;
     case Cell::enemy:
       if (encounters_.uniform() < kEnemyKillProbability) {
         reward[0] = -1.0;
@@ -93,7 +97,8 @@ StepOutcome ResourceGathering::do_step(int action, double* obs, double* reward) 
       reward[2] = gem_ ? 1.0 : 0.0;
       outcome.terminated = true;
       break;
-    case Cell::empty: break;
+    case Cell::empty:
+      break;
   }
   write_observation(obs);
   return outcome;
@@ -132,7 +137,8 @@ PointSet resource_gathering_front(double gamma, std::uint32_t horizon) {
             const bool next_gold = gold || cell == Cell::gold, next_gem = gem || cell == Cell::gem;
             const PointSet& future = left[state_index(r, c, next_gold, next_gem)];
             const double weight = cell == Cell::enemy ? survive * gamma : gamma;
-            const double death = cell == Cell::enemy ? -ResourceGathering::kEnemyKillProbability : 0.0;
+            const double death =
+                cell == Cell::enemy ? -ResourceGathering::kEnemyKillProbability : 0.0;
             for (std::size_t i = 0; i < future.size(); ++i) {
               const double* f = future.point(i);
               const double point[3] = {death + weight * f[0], weight * f[1], weight * f[2]};
@@ -145,8 +151,9 @@ PointSet resource_gathering_front(double gamma, std::uint32_t horizon) {
     }
     // Once one more step changes no set, no longer limit will: stop (a step limit of 10^9
     // costs as much as the longest useful route).
-    const bool converged = std::equal(next.begin(), next.end(), left.begin(),
-                                      [](const PointSet& a, const PointSet& b) { return a.values == b.values; });
+    const bool converged =
+        std::equal(next.begin(), next.end(), left.begin(),
+                   [](const PointSet& a, const PointSet& b) { return a.values == b.values; });
     left = std::move(next);
     if (converged) break;
   }

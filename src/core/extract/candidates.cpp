@@ -49,7 +49,9 @@ PoolData collect_pool(const FbAgent& agent, Environment& env, const PoolSpec& sp
     }
     const auto range = seen.equal_range(hash);
     for (auto it = range.first; it != range.second; ++it) {
-      if (std::memcmp(pool.distinct_obs.data() + it->second * s.obs_dim, o, s.obs_dim * sizeof(double)) == 0) return;
+      if (std::memcmp(pool.distinct_obs.data() + it->second * s.obs_dim, o,
+                      s.obs_dim * sizeof(double)) == 0)
+        return;
     }
     seen.emplace(hash, pool.distinct_obs.size() / s.obs_dim);
     pool.distinct_obs.insert(pool.distinct_obs.end(), o, o + s.obs_dim);
@@ -136,8 +138,7 @@ std::vector<double> embed_transitions(const FbAgent& agent, const PoolData& pool
 }
 
 bool reward_embedding(const PoolData& pool, const std::vector<double>& embedded, std::size_t d,
-                      const std::vector<std::size_t>& objectives, const double* weight,
-                      double* z) {
+                      const std::vector<std::size_t>& objectives, const double* weight, double* z) {
   const std::size_t n = pool.reward_dim == 0 ? 0 : pool.rewards.size() / pool.reward_dim;
   std::vector<double> sum(d, 0.0);
   for (std::size_t t = 0; t < n; ++t) {

@@ -22,11 +22,11 @@ enum class CandidateStrategy {
 };
 
 struct PoolSpec {
-  std::size_t pool_size = 256;       // distinct observations embedded (a seeded subset if more)
-  std::size_t episodes = 64;         // reward-free rollouts that visit them
-  std::uint64_t z_every = 0;         // resample z every k steps within an episode; 0 = never
-  double epsilon = 0.2;              // random-action rate of those rollouts
-  std::uint64_t horizon = 1000;      // step limit per rollout
+  std::size_t pool_size = 256;   // distinct observations embedded (a seeded subset if more)
+  std::size_t episodes = 64;     // reward-free rollouts that visit them
+  std::uint64_t z_every = 0;     // resample z every k steps within an episode; 0 = never
+  double epsilon = 0.2;          // random-action rate of those rollouts
+  std::uint64_t horizon = 1000;  // step limit per rollout
   std::uint64_t seed = 0;
 };
 
@@ -63,7 +63,6 @@ std::vector<double> embed_transitions(const FbAgent& agent, const PoolData& pool
 // z_r = sqrt(d) normalise(mean_t (w . r_t[objectives]) B(s'_t)) for one weight. Returns false
 // (and leaves z untouched) when the weighted reward is zero on every transition.
 bool reward_embedding(const PoolData& pool, const std::vector<double>& embedded, std::size_t d,
-                      const std::vector<std::size_t>& objectives, const double* weight,
-                      double* z);
+                      const std::vector<std::size_t>& objectives, const double* weight, double* z);
 
 }  // namespace mofb::core

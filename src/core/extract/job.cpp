@@ -44,15 +44,16 @@ ExtractionJob::ExtractionJob(const FbAgent& agent, Environment& env, const Extra
               std::to_string(spec.num_actions) + " actions; the agent expects " +
               std::to_string(arch.obs_dim) + " and " + std::to_string(arch.num_actions));
   require(agent.encoder().covers(spec.obs_low, spec.obs_high), ErrorKind::invalid_argument,
-          "environment '" + spec.name + "' has observations outside the one-hot layout the agent "
-          "was trained on (agents for other layouts need the scaled or raw encoding)");
+          "environment '" + spec.name +
+              "' has observations outside the one-hot layout the agent "
+              "was trained on (agents for other layouts need the scaled or raw encoding)");
   try {
     owned_env_ = env.clone();
     env_ = owned_env_.get();
   } catch (const Error& e) {
     if (e.kind() != ErrorKind::not_supported) throw;
   }
-  horizon_ = config_.horizon != 0 ? config_.horizon
+  horizon_ = config_.horizon != 0  ? config_.horizon
              : spec.max_steps != 0 ? spec.max_steps
                                    : kDefaultHorizon;
   config_.pool.horizon = horizon_;
@@ -67,8 +68,8 @@ ExtractionJob::ExtractionJob(const FbAgent& agent, Environment& env, const Extra
   require(std::isfinite(a.initial_step) && std::isfinite(a.min_step) && a.min_step > 0.0 &&
               a.initial_step >= a.min_step,
           ErrorKind::invalid_argument,
-          "the adaptive search's step sizes (search_initial_step " + std::to_string(a.initial_step) +
-              ", search_min_step " + std::to_string(a.min_step) +
+          "the adaptive search's step sizes (search_initial_step " +
+              std::to_string(a.initial_step) + ", search_min_step " + std::to_string(a.min_step) +
               ") must be finite with 0 < min_step <= initial_step");
   require(std::isfinite(a.grow) && a.grow >= 1.0 && std::isfinite(a.shrink) && a.shrink > 0.0 &&
               a.shrink < 1.0,
@@ -117,7 +118,8 @@ void ExtractionJob::set_objectives(std::vector<std::size_t> objectives) {
   }
   const bool same_count = objectives.size() == objectives_.size();
   objectives_ = std::move(objectives);
-  if (!same_count || weights_.dim != objectives_.size()) weights_ = default_weights(objectives_.size());
+  if (!same_count || weights_.dim != objectives_.size())
+    weights_ = default_weights(objectives_.size());
 }
 
 void ExtractionJob::set_weights(PointSet weights) {
@@ -138,7 +140,8 @@ void ExtractionJob::set_weights(PointSet weights) {
       }
       sum += w;
     }
-    require(sum > 0.0, ErrorKind::invalid_argument, "weight " + std::to_string(i) + " is all zeros");
+    require(sum > 0.0, ErrorKind::invalid_argument,
+            "weight " + std::to_string(i) + " is all zeros");
   }
   weights_ = std::move(weights);
 }
@@ -222,7 +225,8 @@ void ExtractionJob::run(const ProgressFn& progress) {
 
 void ExtractionJob::start(ProgressFn progress) {
   const std::lock_guard<std::mutex> lock(mutex_);
-  require(state_.load() != JobState::running, ErrorKind::bad_state, "start: the job is already running");
+  require(state_.load() != JobState::running, ErrorKind::bad_state,
+          "start: the job is already running");
   if (worker_.joinable()) worker_.join();
   state_.store(JobState::running);
   cancel_.store(false);
@@ -333,8 +337,9 @@ std::vector<std::size_t> ExtractionJob::build_candidates(RunContext& run) {
   if (uses_embedding) ensure_embedding_candidates(embedding_of);
   for (std::size_t w = 0; w < weights_.size(); ++w) {
     require(uses_pool || embedding_of[w] != kNone, ErrorKind::bad_state,
-            "weight " + std::to_string(w) + " has no candidate: its weighted reward is zero on "
-            "every pool transition, so its reward embedding is undefined");
+            "weight " + std::to_string(w) +
+                " has no candidate: its weighted reward is zero on "
+                "every pool transition, so its reward embedding is undefined");
   }
   require(num_candidates() > 0, ErrorKind::bad_state, "the candidate pool is empty");
   return embedding_of;
@@ -446,7 +451,8 @@ ExtractionJob::Results ExtractionJob::assemble_results(const CandidateLists& cho
   PointSet selected_all(k), selected_discounted(k);
   for (std::size_t i : r.selected) {
     const Estimate& e = estimates_[i];
-    r.latents.insert(r.latents.end(), candidates_.begin() + i * d, candidates_.begin() + (i + 1) * d);
+    r.latents.insert(r.latents.end(), candidates_.begin() + i * d,
+                     candidates_.begin() + (i + 1) * d);
     r.estimated.insert(r.estimated.end(), e.undiscounted.begin(), e.undiscounted.end());
     r.evaluated.insert(r.evaluated.end(), e.eval.begin(), e.eval.end());
     r.evaluated_discounted.insert(r.evaluated_discounted.end(), e.eval_discounted.begin(),
@@ -467,7 +473,8 @@ ExtractionJob::Results ExtractionJob::assemble_results(const CandidateLists& cho
     archive_discounted.push_back(project(estimates_[i].discounted, objectives_).data());
   }
   r.hv_reference = hv_reference_for(archive_discounted);
-  if (env_->has_reference_front()) r.reference_front = reference_front(*env_, 1.0, objectives_, true);
+  if (env_->has_reference_front())
+    r.reference_front = reference_front(*env_, 1.0, objectives_, true);
   r.selected_front = nondominated(selected_all);
   r.archive_front = nondominated(archive_all);
   r.selected_metrics = metrics(r.selected_front, nondominated(selected_discounted), r);
@@ -517,7 +524,8 @@ void ExtractionJob::ensure_embedding_candidates(std::vector<std::size_t>& per_we
       per_weight[w] = it->second;
       continue;
     }
-    if (!reward_embedding(pool_, pool_embeddings_, d, objectives_, weights_.point(w), z.data())) continue;
+    if (!reward_embedding(pool_, pool_embeddings_, d, objectives_, weights_.point(w), z.data()))
+      continue;
     per_weight[w] = add_candidates(z);
     embedding_candidate_.emplace(std::move(key), per_weight[w]);
   }
@@ -532,8 +540,8 @@ ExtractionJob::CandidateLists ExtractionJob::candidate_lists(
     all.resize(base);
     for (std::size_t i = 0; i < base; ++i) all[i] = i;
   }
-  const bool per_weight_embedding =
-      std::any_of(embedding_of.begin(), embedding_of.end(), [](std::size_t i) { return i != kNone; });
+  const bool per_weight_embedding = std::any_of(embedding_of.begin(), embedding_of.end(),
+                                                [](std::size_t i) { return i != kNone; });
   if (!per_weight_embedding && (config_.subset_size == 0 || all.size() <= config_.subset_size)) {
     out.shared = true;
     out.lists.push_back(std::move(all));
@@ -561,7 +569,8 @@ const std::vector<std::size_t>& ExtractionJob::distinct_candidates(std::size_t n
   if (cache.objectives == objectives_ && cache.candidates == n) return cache.representatives;
   const std::size_t dim = objectives_.size();
   auto value = [&](std::size_t i, std::size_t k) {
-    return k < dim ? estimates_[i].undiscounted[objectives_[k]] : estimates_[i].discounted[objectives_[k - dim]];
+    return k < dim ? estimates_[i].undiscounted[objectives_[k]]
+                   : estimates_[i].discounted[objectives_[k - dim]];
   };
   std::vector<std::size_t> order;
   for (std::size_t i = 0; i < n; ++i) {
@@ -602,7 +611,8 @@ std::vector<std::size_t> ExtractionJob::select(const CandidateLists& choose_from
     if (!have_front) {
       PointSet all(dim);
       for (std::size_t c = 0; c < num_candidates(); ++c) {
-        if (estimates_[c].full) all.push_back(project(estimates_[c].undiscounted, objectives_).data());
+        if (estimates_[c].full)
+          all.push_back(project(estimates_[c].undiscounted, objectives_).data());
       }
       front = nondominated(all);
       have_front = true;
@@ -644,8 +654,8 @@ std::vector<std::size_t> ExtractionJob::select(const CandidateLists& choose_from
 }
 
 RolloutReturns ExtractionJob::roll_out(const std::vector<std::size_t>& which, std::size_t episodes,
-                                      std::uint64_t horizon, std::uint64_t seeds,
-                                      const RolloutProgressFn& progress, std::uint64_t& steps) {
+                                       std::uint64_t horizon, std::uint64_t seeds,
+                                       const RolloutProgressFn& progress, std::uint64_t& steps) {
   const std::size_t d = agent_.z_dim();
   std::vector<double> z(which.size() * d);
   for (std::size_t k = 0; k < which.size(); ++k) {

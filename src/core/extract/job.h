@@ -56,7 +56,7 @@ struct AdaptiveSearchSpec {
 
 struct ExtractionConfig {
   CandidateStrategy strategy = CandidateStrategy::pool_plus_gaussian;
-  PoolSpec pool;                       // its horizon and seed are taken from below
+  PoolSpec pool;  // its horizon and seed are taken from below
   std::size_t gaussian_count = 256;
   std::size_t episodes_per_candidate = 1;
   std::uint64_t horizon = 0;           // 0 = the environment's max_steps (1000 if it has none)
@@ -65,8 +65,8 @@ struct ExtractionConfig {
   std::size_t eval_episodes = 1;
   std::uint64_t seed = 0;
   int threads = 1;
-  double gamma = 0.99;       // discount of the returns whose hypervolume is reported
-  double tolerance = 1e-4;   // per-coordinate match of a recovered reference point
+  double gamma = 0.99;      // discount of the returns whose hypervolume is reported
+  double tolerance = 1e-4;  // per-coordinate match of a recovered reference point
   // What the automatic Chebyshev utility is normalised over (Utility::resolved): the ideal and
   // nadir of the non-dominated candidate estimates (default), or the best and worst value of
   // every candidate's estimate (1.0's behaviour), which dominated candidates, such as policies
@@ -99,8 +99,8 @@ enum class JobPhase { idle, pool, prescore, estimate, evaluate, done, search };
 
 struct JobProgress {
   JobPhase phase = JobPhase::idle;
-  std::size_t done = 0, total = 0;    // candidates (or weights) of the current phase
-  std::uint64_t env_steps = 0;        // of this run so far
+  std::size_t done = 0, total = 0;  // candidates (or weights) of the current phase
+  std::uint64_t env_steps = 0;      // of this run so far
   double elapsed_seconds = 0.0;
 };
 
@@ -161,18 +161,18 @@ class ExtractionJob {
 
   // --- Results of the last successful run (Error(bad_state) otherwise) ---
   struct Results {
-    PointSet weights;                     // over objectives
+    PointSet weights;  // over objectives
     std::vector<std::size_t> objectives;
-    std::vector<std::size_t> selected;    // candidate index per weight
-    std::vector<double> latents;          // weights x d
-    std::vector<double> estimated;        // weights x reward_dim, undiscounted estimates
-    std::vector<double> evaluated;        // weights x reward_dim, undiscounted evaluations
+    std::vector<std::size_t> selected;  // candidate index per weight
+    std::vector<double> latents;        // weights x d
+    std::vector<double> estimated;      // weights x reward_dim, undiscounted estimates
+    std::vector<double> evaluated;      // weights x reward_dim, undiscounted evaluations
     std::vector<double> evaluated_discounted;
-    PointSet selected_front, archive_front;   // undiscounted, over objectives
+    PointSet selected_front, archive_front;  // undiscounted, over objectives
     FrontMetrics selected_metrics, archive_metrics;
     std::vector<double> hv_reference;
-    PointSet reference_front;             // the environment's (undiscounted), if it has one
-    std::uint64_t env_steps = 0;          // of that run
+    PointSet reference_front;     // the environment's (undiscounted), if it has one
+    std::uint64_t env_steps = 0;  // of that run
     double seconds = 0.0;
   };
   const Results& results() const;
@@ -191,9 +191,9 @@ class ExtractionJob {
  private:
   struct Estimate {
     bool full = false, prescored = false, evaluated = false;
-    std::vector<double> undiscounted, discounted;   // reward_dim, full horizon
-    std::vector<double> prescore;                   // reward_dim, prescore horizon (undiscounted)
-    std::vector<double> eval, eval_discounted;      // reward_dim
+    std::vector<double> undiscounted, discounted;  // reward_dim, full horizon
+    std::vector<double> prescore;                  // reward_dim, prescore horizon (undiscounted)
+    std::vector<double> eval, eval_discounted;     // reward_dim
   };
 
   const FbAgent& agent_;
@@ -255,7 +255,8 @@ class ExtractionJob {
   CandidateLists estimate_candidates(RunContext& run, const std::vector<std::size_t>& embedding_of);
   CandidateLists top_k_by_prescore(const CandidateLists& lists);
   void evaluate_selected(RunContext& run, const std::vector<std::size_t>& selected);
-  Results assemble_results(const CandidateLists& choose_from, std::vector<std::size_t> selected) const;
+  Results assemble_results(const CandidateLists& choose_from,
+                           std::vector<std::size_t> selected) const;
   std::vector<double> hv_reference_for(const PointSet& archive_discounted) const;
   void report(const ProgressFn& progress, JobPhase phase, std::size_t done, std::size_t total,
               std::uint64_t steps, double seconds);
@@ -281,7 +282,8 @@ class ExtractionJob {
     std::vector<std::vector<std::size_t>> lists;
     const std::vector<std::size_t>& of(std::size_t w) const { return lists[shared ? 0 : w]; }
   };
-  CandidateLists candidate_lists(std::size_t base, const std::vector<std::size_t>& embedding_of) const;
+  CandidateLists candidate_lists(std::size_t base,
+                                 const std::vector<std::size_t>& embedding_of) const;
   // The lowest-index candidate of each distinct pair of estimated returns (undiscounted and
   // discounted, over the objectives) among the candidates 0 .. n-1, ascending; cached between
   // runs, so that re-weighting a large cache costs in proportion to its distinct returns.

@@ -142,9 +142,8 @@ void ExtractionJob::search(std::uint64_t& steps, const ProgressFn& progress, dou
     Parents parents =
         choose_parents(groups, weights_.size(), spec, search_step_, utility_of_candidate);
     if (parents.candidates.empty()) break;  // every good group has converged
-    const std::size_t per_parent =
-        fit_children(parents, spec.children, static_cast<double>(search_budget_ - steps),
-                     steps_per_rollout);
+    const std::size_t per_parent = fit_children(
+        parents, spec.children, static_cast<double>(search_budget_ - steps), steps_per_rollout);
 
     RandomStream stream(config_.seed, kPurposeAdaptiveSearch, search_generations_);
     std::vector<double> z(parents.candidates.size() * per_parent * d);

@@ -12,7 +12,8 @@ using nlohmann::json;
 json rows(const std::vector<double>& values, std::size_t width) {
   json out = json::array();
   for (std::size_t i = 0; width != 0 && i < values.size() / width; ++i) {
-    out.push_back(std::vector<double>(values.begin() + i * width, values.begin() + (i + 1) * width));
+    out.push_back(
+        std::vector<double>(values.begin() + i * width, values.begin() + (i + 1) * width));
   }
   return out;
 }
@@ -35,11 +36,16 @@ json metrics_json(const FrontMetrics& m) {
 
 const char* strategy_name(CandidateStrategy s) {
   switch (s) {
-    case CandidateStrategy::pool_only: return "pool_only";
-    case CandidateStrategy::pool_plus_gaussian: return "pool_plus_gaussian";
-    case CandidateStrategy::pool_plus_embedding: return "pool_plus_embedding";
-    case CandidateStrategy::embedding_only: return "embedding_only";
-    case CandidateStrategy::adaptive: return "adaptive";
+    case CandidateStrategy::pool_only:
+      return "pool_only";
+    case CandidateStrategy::pool_plus_gaussian:
+      return "pool_plus_gaussian";
+    case CandidateStrategy::pool_plus_embedding:
+      return "pool_plus_embedding";
+    case CandidateStrategy::embedding_only:
+      return "embedding_only";
+    case CandidateStrategy::adaptive:
+      return "adaptive";
   }
   return "?";
 }
@@ -55,58 +61,62 @@ std::string results_to_json(const ExtractionJob& job, const std::string& library
     selections.push_back(
         {{"weight", std::vector<double>(r.weights.point(w), r.weights.point(w) + r.weights.dim)},
          {"candidate", r.selected[w]},
-         {"latent", std::vector<double>(r.latents.begin() + w * d, r.latents.begin() + (w + 1) * d)},
-         {"estimated", std::vector<double>(r.estimated.begin() + w * rd, r.estimated.begin() + (w + 1) * rd)},
-         {"evaluated", std::vector<double>(r.evaluated.begin() + w * rd, r.evaluated.begin() + (w + 1) * rd)},
-         {"evaluated_discounted", std::vector<double>(r.evaluated_discounted.begin() + w * rd,
-                                                      r.evaluated_discounted.begin() + (w + 1) * rd)}});
+         {"latent",
+          std::vector<double>(r.latents.begin() + w * d, r.latents.begin() + (w + 1) * d)},
+         {"estimated",
+          std::vector<double>(r.estimated.begin() + w * rd, r.estimated.begin() + (w + 1) * rd)},
+         {"evaluated",
+          std::vector<double>(r.evaluated.begin() + w * rd, r.evaluated.begin() + (w + 1) * rd)},
+         {"evaluated_discounted",
+          std::vector<double>(r.evaluated_discounted.begin() + w * rd,
+                              r.evaluated_discounted.begin() + (w + 1) * rd)}});
   }
-  json doc = {
-      {"format", "mofb-extraction-results"},
-      {"format_version", 1},
-      {"library_version", library_version},
-      {"environment", job.environment_spec().name},
-      {"objective_names", job.environment_spec().objective_names},
-      {"options",
-       {{"strategy", strategy_name(c.strategy)},
-        {"pool_size", c.pool.pool_size},
-        {"pool_episodes", c.pool.episodes},
-        {"pool_z_every", c.pool.z_every},
-        {"pool_epsilon", c.pool.epsilon},
-        {"gaussian_count", c.gaussian_count},
-        {"episodes_per_candidate", c.episodes_per_candidate},
-        {"horizon", c.pool.horizon},
-        {"prescore_horizon", c.prescore_horizon},
-        {"top_k", c.top_k},
-        {"eval_episodes", c.eval_episodes},
-        {"seed", c.seed},
-        {"gamma", c.gamma},
-        {"match_tolerance", c.tolerance},
-        {"chebyshev_normalisation",
-         c.normalisation == ChebyshevNormalisation::archive ? "archive" : "all_candidates"},
-        {"subset_size", c.subset_size},
-        {"search",
-         {{"budget", c.search.budget},
-          {"parents", c.search.parents},
-          {"children", c.search.children},
-          {"initial_step", c.search.initial_step},
-          {"min_step", c.search.min_step},
-          {"generations", job.search_generations()}}}}},
-      {"objectives", r.objectives},
-      {"weights", rows(r.weights.values, r.weights.dim)},
-      {"selections", selections},
-      {"fronts",
-       {{"selected", rows(r.selected_front.values, r.selected_front.dim)},
-        {"archive", rows(r.archive_front.values, r.archive_front.dim)},
-        {"reference", rows(r.reference_front.values, r.reference_front.dim)}}},
-      {"metrics",
-       {{"selected", metrics_json(r.selected_metrics)}, {"archive", metrics_json(r.archive_metrics)}}},
-      {"hypervolume_reference", r.hv_reference},
-      {"returns_for_recovery", "undiscounted"},
-      {"returns_for_hypervolume", "discounted with gamma"},
-      {"candidates", job.num_candidates()},
-      {"env_steps", r.env_steps},
-      {"seconds", r.seconds}};
+  json doc = {{"format", "mofb-extraction-results"},
+              {"format_version", 1},
+              {"library_version", library_version},
+              {"environment", job.environment_spec().name},
+              {"objective_names", job.environment_spec().objective_names},
+              {"options",
+               {{"strategy", strategy_name(c.strategy)},
+                {"pool_size", c.pool.pool_size},
+                {"pool_episodes", c.pool.episodes},
+                {"pool_z_every", c.pool.z_every},
+                {"pool_epsilon", c.pool.epsilon},
+                {"gaussian_count", c.gaussian_count},
+                {"episodes_per_candidate", c.episodes_per_candidate},
+                {"horizon", c.pool.horizon},
+                {"prescore_horizon", c.prescore_horizon},
+                {"top_k", c.top_k},
+                {"eval_episodes", c.eval_episodes},
+                {"seed", c.seed},
+                {"gamma", c.gamma},
+                {"match_tolerance", c.tolerance},
+                {"chebyshev_normalisation",
+                 c.normalisation == ChebyshevNormalisation::archive ? "archive" : "all_candidates"},
+                {"subset_size", c.subset_size},
+                {"search",
+                 {{"budget", c.search.budget},
+                  {"parents", c.search.parents},
+                  {"children", c.search.children},
+                  {"initial_step", c.search.initial_step},
+                  {"min_step", c.search.min_step},
+                  {"generations", job.search_generations()}}}}},
+              {"objectives", r.objectives},
+              {"weights", rows(r.weights.values, r.weights.dim)},
+              {"selections", selections},
+              {"fronts",
+               {{"selected", rows(r.selected_front.values, r.selected_front.dim)},
+                {"archive", rows(r.archive_front.values, r.archive_front.dim)},
+                {"reference", rows(r.reference_front.values, r.reference_front.dim)}}},
+              {"metrics",
+               {{"selected", metrics_json(r.selected_metrics)},
+                {"archive", metrics_json(r.archive_metrics)}}},
+              {"hypervolume_reference", r.hv_reference},
+              {"returns_for_recovery", "undiscounted"},
+              {"returns_for_hypervolume", "discounted with gamma"},
+              {"candidates", job.num_candidates()},
+              {"env_steps", r.env_steps},
+              {"seconds", r.seconds}};
   return doc.dump(2) + "\n";
 }
 

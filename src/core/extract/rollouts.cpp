@@ -35,8 +35,9 @@ RolloutEngine::RolloutEngine(const FbAgent& agent, Environment& prototype, int t
 }
 
 void RolloutEngine::run_chunk(const double* z, std::size_t first, std::size_t count,
-                              const RolloutSpec& spec, const std::vector<std::uint64_t>& episode_seeds,
-                              RolloutReturns& out, std::uint64_t& steps) const {
+                              const RolloutSpec& spec,
+                              const std::vector<std::uint64_t>& episode_seeds, RolloutReturns& out,
+                              std::uint64_t& steps) const {
   const EnvSpec& env_spec = prototype_.spec();
   const std::size_t obs_dim = env_spec.obs_dim, reward_dim = env_spec.reward_dim;
   const std::size_t d = agent_.z_dim();
@@ -77,7 +78,8 @@ void RolloutEngine::run_chunk(const double* z, std::size_t first, std::size_t co
       std::size_t kept = 0;
       for (std::size_t r = 0; r < k; ++r) {
         const std::size_t i = active[r];
-        const StepOutcome outcome = envs[i]->step(actions[r], obs.data() + i * obs_dim, reward.data());
+        const StepOutcome outcome =
+            envs[i]->step(actions[r], obs.data() + i * obs_dim, reward.data());
         for (std::size_t j = 0; j < reward_dim; ++j) {
           sum[i * reward_dim + j] += reward[j];
           discounted_sum[i * reward_dim + j] += discount * reward[j];
@@ -110,7 +112,9 @@ RolloutReturns RolloutEngine::evaluate(const double* z, std::size_t count, const
   RandomStream seeds(spec.seed, kPurposeEpisodeSeed, spec.seed_purpose_index);
   for (auto& s : episode_seeds) s = seeds.next_u64();
 
-  const std::size_t per_chunk = !clonable_ ? 1 : chunk_size_ != 0 ? chunk_size_ : chunk_size_for(count);
+  const std::size_t per_chunk = !clonable_         ? 1
+                                : chunk_size_ != 0 ? chunk_size_
+                                                   : chunk_size_for(count);
   const std::size_t chunks = (count + per_chunk - 1) / per_chunk;
   std::vector<std::uint64_t> chunk_steps(chunks, 0);
   const ScopedParallelism parallel(clonable_ ? threads_ : 1);

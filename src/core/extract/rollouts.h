@@ -26,9 +26,9 @@ namespace mofb::core {
 std::size_t chunk_size_for(std::size_t count);
 
 struct RolloutSpec {
-  std::size_t episodes = 1;     // per candidate; 1 suffices on a deterministic environment
-  std::uint64_t horizon = 0;    // step limit per episode (>= 1)
-  double gamma = 1.0;           // discount of `discounted`
+  std::size_t episodes = 1;   // per candidate; 1 suffices on a deterministic environment
+  std::uint64_t horizon = 0;  // step limit per episode (>= 1)
+  double gamma = 1.0;         // discount of `discounted`
   std::uint64_t seed = 0;
   std::uint64_t seed_purpose_index = 0;  // separates estimation, evaluation and prescoring seeds
 };

@@ -50,7 +50,8 @@ void normalisation_bounds(const PointSet& returns, ChebyshevNormalisation normal
   // Candidates often share returns (many latents, few distinct policies): the distinct rows
   // keep the non-dominated filter, quadratic in its input, cheap.
   std::vector<std::vector<double>> rows;
-  for (std::size_t i = 0; i < returns.size(); ++i) rows.emplace_back(returns.point(i), returns.point(i) + dim);
+  for (std::size_t i = 0; i < returns.size(); ++i)
+    rows.emplace_back(returns.point(i), returns.point(i) + dim);
   std::sort(rows.begin(), rows.end());
   rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
   PointSet basis(dim);
@@ -103,7 +104,8 @@ double Utility::operator()(const double* returns, const double* weight, std::siz
   throw Error(ErrorKind::internal, "unknown utility kind");
 }
 
-std::vector<double> project(const std::vector<double>& returns, const std::vector<std::size_t>& objectives) {
+std::vector<double> project(const std::vector<double>& returns,
+                            const std::vector<std::size_t>& objectives) {
   std::vector<double> out(objectives.size());
   for (std::size_t k = 0; k < objectives.size(); ++k) out[k] = returns[objectives[k]];
   return out;

@@ -24,7 +24,8 @@ enum class ChebyshevNormalisation {
 
 // returns[objectives[k]] for each k: a return over every reward component, seen over the
 // objectives a job scores.
-std::vector<double> project(const std::vector<double>& returns, const std::vector<std::size_t>& objectives);
+std::vector<double> project(const std::vector<double>& returns,
+                            const std::vector<std::size_t>& objectives);
 
 // The per-objective best and worst values that Utility::resolved normalises with, over the
 // returns (one row per candidate, duplicates allowed) by `normalisation`.
@@ -34,7 +35,8 @@ void normalisation_bounds(const PointSet& returns, ChebyshevNormalisation normal
 // f(returns, weight, dim): both arrays hold dim values over the job's objectives. Must be
 // thread-safe if the job runs on several threads (it is only called from the selecting
 // thread; see ExtractionJob).
-using UtilityFn = std::function<double(const double* returns, const double* weight, std::size_t dim)>;
+using UtilityFn =
+    std::function<double(const double* returns, const double* weight, std::size_t dim)>;
 
 class Utility {
  public:

@@ -15,15 +15,20 @@ constexpr const char* kLibraryKey = "mofb.library_version";
 
 // The online networks' tensor-name prefixes.
 std::vector<std::pair<std::string, const nn::Mlp<float>*>> networks(const FbNetworks<float>& net) {
-  return {{"F.trunk.", &net.f_trunk}, {"F.head0.", &net.f_heads[0]}, {"F.head1.", &net.f_heads[1]},
+  return {{"F.trunk.", &net.f_trunk},
+          {"F.head0.", &net.f_heads[0]},
+          {"F.head1.", &net.f_heads[1]},
           {"B.", &net.b}};
 }
 
 const char* encoding_name(ObsEncoding e) {
   switch (e) {
-    case ObsEncoding::raw: return "raw";
-    case ObsEncoding::scaled: return "scaled";
-    case ObsEncoding::one_hot: return "one_hot";
+    case ObsEncoding::raw:
+      return "raw";
+    case ObsEncoding::scaled:
+      return "scaled";
+    case ObsEncoding::one_hot:
+      return "one_hot";
   }
   return "raw";
 }
@@ -60,7 +65,9 @@ json config_json(const FbAgent& agent) {
             {"reward_dim", agent.buffer().reward_dim()},
             {"objective_names", agent.objective_names()}}},
           {"counters",
-           {{"env_steps", agent.env_steps()}, {"updates", agent.updates()}, {"episodes", agent.episodes()}}}};
+           {{"env_steps", agent.env_steps()},
+            {"updates", agent.updates()},
+            {"episodes", agent.episodes()}}}};
 }
 
 // Indices of up to kCheckpointTransitions transitions, evenly spread.
@@ -150,7 +157,8 @@ std::unique_ptr<FbAgent> agent_from_tensors(const io::TensorFile& file, const st
     for (const auto& [prefix, mlp_view] : networks(agent->online())) {
       auto* mlp = const_cast<nn::Mlp<float>*>(mlp_view);
       for (const nn::TensorInfo& t : mlp->tensors()) {
-        const io::Tensor& tensor = io::require_tensor(file, prefix + t.name, io::kDtypeF32, t.shape);
+        const io::Tensor& tensor =
+            io::require_tensor(file, prefix + t.name, io::kDtypeF32, t.shape);
         io::copy_tensor_values(tensor, mlp->parameters() + t.offset, t.size);
       }
     }
@@ -167,8 +175,8 @@ std::unique_ptr<FbAgent> agent_from_tensors(const io::TensorFile& file, const st
     const auto terminals = io::require_values<std::uint8_t>(file, "data.terminals", {n});
     const auto rewards = io::require_values<double>(file, "data.rewards", {n, r});
     for (std::int64_t i = 0; i < n; ++i) {
-      require(actions[i] >= 0 && static_cast<std::size_t>(actions[i]) < arch.num_actions, ErrorKind::io,
-              what + ": data.actions[" + std::to_string(i) + "] is out of range");
+      require(actions[i] >= 0 && static_cast<std::size_t>(actions[i]) < arch.num_actions,
+              ErrorKind::io, what + ": data.actions[" + std::to_string(i) + "] is out of range");
       agent->buffer().add(obs.data() + i * d, static_cast<int>(actions[i]), next_obs.data() + i * d,
                           terminals[i] != 0, r != 0 ? rewards.data() + i * r : nullptr);
     }

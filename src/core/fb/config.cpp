@@ -34,7 +34,8 @@ void validate_spaces(std::size_t obs_dim, std::size_t num_actions) {
 
 void validate(const FbArchitecture& arch) {
   validate_spaces(arch.obs_dim, arch.num_actions);
-  require(arch.z_dim >= 1 && arch.z_dim <= 4096, ErrorKind::out_of_range, "z_dim must be in [1, 4096]");
+  require(arch.z_dim >= 1 && arch.z_dim <= 4096, ErrorKind::out_of_range,
+          "z_dim must be in [1, 4096]");
   require(arch.f_hidden >= 1 && arch.f_hidden <= kMaxWidth, ErrorKind::out_of_range,
           "f_hidden must be in [1, " + std::to_string(kMaxWidth) + "]");
   require(arch.b_hidden >= 1 && arch.b_hidden <= kMaxWidth, ErrorKind::out_of_range,

@@ -25,7 +25,7 @@ enum class TwinReduction { min, mean };
 
 struct FbArchitecture {
   ObsEncoding encoding = ObsEncoding::one_hot;
-  std::size_t obs_dim = 0;      // raw observation length
+  std::size_t obs_dim = 0;  // raw observation length
   std::size_t num_actions = 0;
   std::vector<double> obs_low;  // bounds used by the scaled and one-hot encodings
   std::vector<double> obs_high;
@@ -52,7 +52,7 @@ struct FbHyperparameters {
   double learning_rate_f = 1e-3;
   double learning_rate_b = 1e-3;
   double gamma = 0.9;
-  double tau = 0.01;                 // Polyak step of the target networks
+  double tau = 0.01;  // Polyak step of the target networks
   double ortho_coef = 1.0;
   double mix_ratio = 0.8;            // share of training latents taken from B(next obs)
   double boltzmann_temperature = 0;  // 0 = greedy next action in the target

@@ -36,9 +36,10 @@ void ObsEncoder::check(const double* obs, std::size_t count, const char* what) c
       const double v = obs[r * raw_dim_ + i];
       if (!(v >= low_[i] && v <= high_[i]) || v != std::round(v)) {
         throw Error(ErrorKind::out_of_range,
-                    std::string(what) + "[" + std::to_string(r) + "]: coordinate " + std::to_string(i) + " = " +
-                        std::to_string(v) + " is not an integer cell in [" + std::to_string(low_[i]) +
-                        ", " + std::to_string(high_[i]) + "] of the agent's one-hot layout");
+                    std::string(what) + "[" + std::to_string(r) + "]: coordinate " +
+                        std::to_string(i) + " = " + std::to_string(v) +
+                        " is not an integer cell in [" + std::to_string(low_[i]) + ", " +
+                        std::to_string(high_[i]) + "] of the agent's one-hot layout");
       }
     }
   }

@@ -45,7 +45,8 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 // 2^(-updates / half_life), floored at 0.1; 1 when the half-life is 0.
 double learning_rate_factor(const FbHyperparameters& hp, std::uint64_t updates) {
   if (hp.learning_rate_half_life == 0) return 1.0;
-  const double halvings = static_cast<double>(updates) / static_cast<double>(hp.learning_rate_half_life);
+  const double halvings =
+      static_cast<double>(updates) / static_cast<double>(hp.learning_rate_half_life);
   return std::max(0.1, std::exp2(-halvings));
 }
 
@@ -95,9 +96,12 @@ FbAgent::FbAgent(const FbArchitecture& arch, const FbHyperparameters& hp, std::s
   online_ = FbNetworks<float>(encoder_.output_dim(), arch_);
   online_.initialize(arch_.seed);
   target_ = online_;
-  optimizers_[0] = nn::Adam<float>(online_.f_trunk.num_parameters(), adam_config(hp_.learning_rate_f));
-  optimizers_[1] = nn::Adam<float>(online_.f_heads[0].num_parameters(), adam_config(hp_.learning_rate_f));
-  optimizers_[2] = nn::Adam<float>(online_.f_heads[1].num_parameters(), adam_config(hp_.learning_rate_f));
+  optimizers_[0] =
+      nn::Adam<float>(online_.f_trunk.num_parameters(), adam_config(hp_.learning_rate_f));
+  optimizers_[1] =
+      nn::Adam<float>(online_.f_heads[0].num_parameters(), adam_config(hp_.learning_rate_f));
+  optimizers_[2] =
+      nn::Adam<float>(online_.f_heads[1].num_parameters(), adam_config(hp_.learning_rate_f));
   optimizers_[3] = nn::Adam<float>(online_.b.num_parameters(), adam_config(hp_.learning_rate_b));
   grads_.resize_like(online_);
   buffer_ = ReplayBuffer(hp_.replay_capacity, arch_.obs_dim, reward_dim);
@@ -136,7 +140,8 @@ void FbAgent::sample_batch() {
   for (std::size_t i = 0; i < n; ++i) {
     std::size_t k = 0;
     if (stream.uniform() < hp_.replay_balance) {
-      const auto& group = buffer_.group(static_cast<std::size_t>(stream.below(buffer_.num_groups())));
+      const auto& group =
+          buffer_.group(static_cast<std::size_t>(stream.below(buffer_.num_groups())));
       k = group[static_cast<std::size_t>(stream.below(group.size()))];
     } else {
       k = static_cast<std::size_t>(stream.below(buffer_.size()));
@@ -184,14 +189,16 @@ void FbAgent::sample_latents(std::uint64_t update_index) {
 }
 
 FbLossTerms FbAgent::update() {
-  require(buffer_.size() >= 1, ErrorKind::bad_state, "the replay buffer is empty: nothing to train on");
+  require(buffer_.size() >= 1, ErrorKind::bad_state,
+          "the replay buffer is empty: nothing to train on");
   sample_batch();
   sample_latents(updates_);
   grads_.set_zero();
   const FbLossTerms terms =
       loss_.compute(online_, target_, batch_, arch_.num_actions, loss_options(hp_), grads_);
-  require(std::isfinite(terms.total()), ErrorKind::internal,
-          [&] { return "the FB loss diverged (non-finite) at update " + std::to_string(updates_); });
+  require(std::isfinite(terms.total()), ErrorKind::internal, [&] {
+    return "the FB loss diverged (non-finite) at update " + std::to_string(updates_);
+  });
   const double decay = learning_rate_factor(hp_, updates_);
   optimizers_[0].set_learning_rate(hp_.learning_rate_f * decay);
   optimizers_[1].set_learning_rate(hp_.learning_rate_f * decay);
@@ -230,7 +237,8 @@ void FbAgent::resample_collection_latent() {
     if (hp_.collection_goal_rarity > 0) {
       // Weight visits^-rarity: the least-visited observations (the frontier) are targeted most.
       double total = 0;
-      for (std::uint64_t v : distinct_visits_) total += std::pow(static_cast<double>(v), -hp_.collection_goal_rarity);
+      for (std::uint64_t v : distinct_visits_)
+        total += std::pow(static_cast<double>(v), -hp_.collection_goal_rarity);
       double pick = collection_stream_.uniform() * total;
       for (k = 0; k + 1 < distinct; ++k) {
         pick -= std::pow(static_cast<double>(distinct_visits_[k]), -hp_.collection_goal_rarity);
@@ -258,7 +266,8 @@ int FbAgent::collection_action(const double* obs) {
   if (warming_up || explore < hp_.epsilon) return random_action;
   // The collection workspace is kept, so acting allocates nothing once warmed up.
   compute_q(obs, collection_z_.data(), 1, collection_work_);
-  argmax_rows(collection_work_.q, 1, static_cast<Eigen::Index>(arch_.num_actions), collection_work_.best);
+  argmax_rows(collection_work_.q, 1, static_cast<Eigen::Index>(arch_.num_actions),
+              collection_work_.best);
   return collection_work_.best[0];
 }
 
@@ -267,17 +276,19 @@ void FbAgent::train_online(Environment& env, std::uint64_t steps, const Progress
   const EnvSpec& spec = env.spec();
   require(spec.obs_dim == arch_.obs_dim && spec.num_actions == arch_.num_actions,
           ErrorKind::invalid_argument,
-          "environment '" + spec.name + "' has obs_dim " + std::to_string(spec.obs_dim) +
-              " and " + std::to_string(spec.num_actions) + " actions; the agent expects " +
+          "environment '" + spec.name + "' has obs_dim " + std::to_string(spec.obs_dim) + " and " +
+              std::to_string(spec.num_actions) + " actions; the agent expects " +
               std::to_string(arch_.obs_dim) + " and " + std::to_string(arch_.num_actions));
   require(buffer_.reward_dim() == 0 || buffer_.reward_dim() == spec.reward_dim,
-          ErrorKind::invalid_argument, "environment '" + spec.name + "' has a different reward_dim");
+          ErrorKind::invalid_argument,
+          "environment '" + spec.name + "' has a different reward_dim");
   const ComputeScope compute(threads_);
   if (environment_name_.empty()) set_environment_info(spec.name, spec.objective_names);
   if (!encoder_.covers(spec.obs_low, spec.obs_high)) {
     throw Error(ErrorKind::invalid_argument,
-                "environment '" + spec.name + "' has observations outside the one-hot layout the agent "
-                "was created for (use the scaled or raw encoding to move between layouts)");
+                "environment '" + spec.name +
+                    "' has observations outside the one-hot layout the agent "
+                    "was created for (use the scaled or raw encoding to move between layouts)");
   }
   if (env.serial() != collecting_env_serial_) episode_running_ = false;
   collecting_env_serial_ = env.serial();
@@ -363,17 +374,19 @@ std::array<const Mat<float>*, 2> FbAgent::forward_f(const double* obs, const dou
   nn::grow_rows(work.input, n, static_cast<Eigen::Index>(encoder_.output_dim()));
   encoder_.encode(obs, count, work.input);
   nn::grow_rows(work.latents, n, static_cast<Eigen::Index>(arch_.z_dim));
-  work.latents.topRows(n) = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-                                z, n, static_cast<Eigen::Index>(arch_.z_dim))
-                                .cast<float>();
+  work.latents.topRows(n) =
+      Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+          z, n, static_cast<Eigen::Index>(arch_.z_dim))
+          .cast<float>();
   return infer_heads(online_, work.input, work.latents, n, work.cache);
 }
 
 void FbAgent::compute_q(const double* obs, const double* z, std::size_t count,
                         QueryWorkspace& work) const {
   const ComputeScope compute(threads_);
-  core::q_values_of_rows(forward_f(obs, z, count, work), work.latents, static_cast<Eigen::Index>(count),
-                         arch_.num_actions, hp_.target_reduction, work.q);
+  core::q_values_of_rows(forward_f(obs, z, count, work), work.latents,
+                         static_cast<Eigen::Index>(count), arch_.num_actions, hp_.target_reduction,
+                         work.q);
 }
 
 void FbAgent::greedy_actions(const double* obs, const double* z, std::size_t count,
@@ -385,7 +398,8 @@ void FbAgent::greedy_actions(const double* obs, const double* z, std::size_t cou
 void FbAgent::greedy_actions(const double* obs, const double* z, std::size_t count, int* actions,
                              QueryWorkspace& work) const {
   compute_q(obs, z, count, work);
-  argmax_rows(work.q, static_cast<Eigen::Index>(count), static_cast<Eigen::Index>(arch_.num_actions), work.best);
+  argmax_rows(work.q, static_cast<Eigen::Index>(count),
+              static_cast<Eigen::Index>(arch_.num_actions), work.best);
   std::copy(work.best.begin(), work.best.end(), actions);
 }
 
@@ -427,7 +441,8 @@ void FbAgent::forward_measure(const double* obs, const double* z, std::size_t co
   const auto heads = forward_f(obs, z, count, work);
   const auto n = static_cast<Eigen::Index>(count);
   Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-      f_out, n, heads[0]->cols()) = ((heads[0]->topRows(n) + heads[1]->topRows(n)) * 0.5f).cast<double>();
+      f_out, n, heads[0]->cols()) =
+      ((heads[0]->topRows(n) + heads[1]->topRows(n)) * 0.5f).cast<double>();
 }
 
 std::vector<double> FbAgent::transition_weights() const {

@@ -33,8 +33,8 @@ struct TrainProgress {
   std::uint64_t episodes = 0;    // total finished episodes
   std::uint64_t chunk_done = 0;  // steps (online) or updates (offline) done in this call
   std::uint64_t chunk_total = 0;
-  double elapsed_seconds = 0;    // in this call
-  FbLossTerms loss;              // mean over the updates since the last report
+  double elapsed_seconds = 0;  // in this call
+  FbLossTerms loss;            // mean over the updates since the last report
 };
 
 // Called every `report_every` steps or updates and at the end; returning false stops early.
@@ -57,7 +57,6 @@ class FbAgent {
   std::uint64_t updates() const { return updates_; }
   std::uint64_t episodes() const { return episodes_; }
   std::size_t z_dim() const { return arch_.z_dim; }
-
 
   // Collects `steps` environment steps (epsilon-greedy on F(s, ., z)^T z, z resampled every
   // episode and every z_resample_every steps, uniform random actions for the first

@@ -78,9 +78,9 @@ void boltzmann_columns(const Mat<Scalar>& heads, const Mat<Scalar>& q, double te
 }  // namespace
 
 template <typename Scalar>
-void FbLoss<Scalar>::target_matrix(const FbNetworks<Scalar>& online, const FbNetworks<Scalar>& target,
-                                   const FbBatch<Scalar>& batch, std::size_t num_actions,
-                                   const FbLossOptions& options) {
+void FbLoss<Scalar>::target_matrix(const FbNetworks<Scalar>& online,
+                                   const FbNetworks<Scalar>& target, const FbBatch<Scalar>& batch,
+                                   std::size_t num_actions, const FbLossOptions& options) {
   const auto heads = forward_heads(target, batch.next_obs, batch.z, target_cache_);
   q_values(heads, batch.z, num_actions, options.target_reduction, q_);
   if (options.double_target) {
@@ -95,13 +95,16 @@ void FbLoss<Scalar>::target_matrix(const FbNetworks<Scalar>& online, const FbNet
     }
   } else {
     argmax_rows(chooser, next_actions_);
-    for (int k = 0; k < 2; ++k) gather_action_columns(*heads[k], next_actions_, num_actions, f_bar_[k]);
+    for (int k = 0; k < 2; ++k)
+      gather_action_columns(*heads[k], next_actions_, num_actions, f_bar_[k]);
   }
   embed(target, batch.next_obs, b_bar_, target_cache_);
   if (options.q_loss_coef != 0) {
     // Vbar_i = reduce_k Fbar_k(s'_i, a*_i, z_i)^T z_i, before the heads are merged below.
-    const Eigen::Matrix<Scalar, Eigen::Dynamic, 1> v0 = (f_bar_[0].array() * batch.z.array()).rowwise().sum();
-    const Eigen::Matrix<Scalar, Eigen::Dynamic, 1> v1 = (f_bar_[1].array() * batch.z.array()).rowwise().sum();
+    const Eigen::Matrix<Scalar, Eigen::Dynamic, 1> v0 =
+        (f_bar_[0].array() * batch.z.array()).rowwise().sum();
+    const Eigen::Matrix<Scalar, Eigen::Dynamic, 1> v1 =
+        (f_bar_[1].array() * batch.z.array()).rowwise().sum();
     if (options.target_reduction == TwinReduction::mean) {
       v_bar_ = (v0 + v1) * Scalar(0.5);
     } else {
@@ -120,7 +123,8 @@ void FbLoss<Scalar>::target_matrix(const FbNetworks<Scalar>& online, const FbNet
     t_ = t_heads_[0].cwiseMin(t_heads_[1]);
   }
   // Row i of the target is discounted by gamma_i (zero after a true terminal).
-  for (Eigen::Index i = 0; i < t_.rows(); ++i) t_.row(i) *= batch.discount[static_cast<std::size_t>(i)];
+  for (Eigen::Index i = 0; i < t_.rows(); ++i)
+    t_.row(i) *= batch.discount[static_cast<std::size_t>(i)];
 }
 
 template <typename Scalar>
@@ -129,12 +133,14 @@ void FbLoss<Scalar>::q_targets(const FbBatch<Scalar>& batch) {
   // Sigma^+ by eigendecomposition in double: Sigma is d x d, positive semi-definite, and of
   // rank at most the number of distinct next states in the batch. Eigenvalues below 1e-6 of
   // the largest count as zero (noise directions would otherwise blow the reward up).
-  const Eigen::MatrixXd sigma = (b_.transpose() * b_).template cast<double>() / static_cast<double>(n);
+  const Eigen::MatrixXd sigma =
+      (b_.transpose() * b_).template cast<double>() / static_cast<double>(n);
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(sigma);
   const Eigen::VectorXd& values = eigen.eigenvalues();
   const double cutoff = 1e-6 * std::max(values.maxCoeff(), 1e-30);
   Eigen::VectorXd inverted(values.size());
-  for (Eigen::Index i = 0; i < values.size(); ++i) inverted(i) = values(i) > cutoff ? 1.0 / values(i) : 0.0;
+  for (Eigen::Index i = 0; i < values.size(); ++i)
+    inverted(i) = values(i) > cutoff ? 1.0 / values(i) : 0.0;
   sigma_inverse_ = (eigen.eigenvectors() * inverted.asDiagonal() * eigen.eigenvectors().transpose())
                        .template cast<Scalar>();
   // r_i = B(s'_i)^T Sigma^+ z_i.
@@ -177,7 +183,8 @@ FbLossTerms FbLoss<Scalar>::compute(const FbNetworks<Scalar>& online,
     // g_ = dL/dM: the off-diagonal TD error over N(N-1), and -1/N on the diagonal.
     g_ = m_ - t_;
     g_.diagonal().setZero();
-    terms.fb_offdiag += 0.5 * static_cast<double>(g_.squaredNorm()) / static_cast<double>(off_count);
+    terms.fb_offdiag +=
+        0.5 * static_cast<double>(g_.squaredNorm()) / static_cast<double>(off_count);
     terms.fb_diag -= static_cast<double>(m_.trace()) / static_cast<double>(n);
     g_ /= off_count;
     g_.diagonal().setConstant(Scalar(-1) / static_cast<Scalar>(n));

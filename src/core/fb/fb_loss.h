@@ -28,11 +28,11 @@ namespace mofb::core {
 
 template <typename Scalar>
 struct FbBatch {
-  Mat<Scalar> obs;         // N x input_dim (encoded)
-  Mat<Scalar> next_obs;    // N x input_dim (encoded)
+  Mat<Scalar> obs;       // N x input_dim (encoded)
+  Mat<Scalar> next_obs;  // N x input_dim (encoded)
   std::vector<int> actions;
   std::vector<Scalar> discount;  // gamma * (1 - terminal), per row
-  Mat<Scalar> z;           // N x d, each on the sphere of radius sqrt(d)
+  Mat<Scalar> z;                 // N x d, each on the sphere of radius sqrt(d)
 };
 
 struct FbLossOptions {
@@ -47,11 +47,11 @@ struct FbLossOptions {
 };
 
 struct FbLossTerms {
-  double fb_offdiag = 0;  // 1/2 mean off-diagonal squared TD error, summed over heads
-  double fb_diag = 0;     // - mean diagonal of M, summed over heads
-  double ortho = 0;       // the orthonormality term, times its coefficient
-  double q_loss = 0;      // the Q-loss term, times its coefficient
-  double ortho_error = 0; // ||B^T B / N - I||_F / sqrt(d): a diagnostic, not part of the loss
+  double fb_offdiag = 0;   // 1/2 mean off-diagonal squared TD error, summed over heads
+  double fb_diag = 0;      // - mean diagonal of M, summed over heads
+  double ortho = 0;        // the orthonormality term, times its coefficient
+  double q_loss = 0;       // the Q-loss term, times its coefficient
+  double ortho_error = 0;  // ||B^T B / N - I||_F / sqrt(d): a diagnostic, not part of the loss
   double total() const { return fb_offdiag + fb_diag + ortho + q_loss; }
 };
 
@@ -74,7 +74,8 @@ class FbLoss {
 
  private:
   void target_matrix(const FbNetworks<Scalar>& online, const FbNetworks<Scalar>& target,
-                     const FbBatch<Scalar>& batch, std::size_t num_actions, const FbLossOptions& options);
+                     const FbBatch<Scalar>& batch, std::size_t num_actions,
+                     const FbLossOptions& options);
   // The Q-loss targets r_i + g_i Vbar_i from b_ (online B(s')) and v_bar_.
   void q_targets(const FbBatch<Scalar>& batch);
   // The orthonormality penalty's value into terms and its gradient into d_b_; off_count =

@@ -14,11 +14,15 @@ using nn::LayerSpec;
 // without LayerNorm ([AT]) the first activation is a ReLU too.
 std::vector<LayerSpec> trunk_layers(int hidden, bool layer_norm) {
   if (!layer_norm) {
-    return {{LayerKind::linear, hidden}, {LayerKind::relu}, {LayerKind::linear, hidden},
+    return {{LayerKind::linear, hidden}, {LayerKind::relu},           {LayerKind::linear, hidden},
             {LayerKind::relu},           {LayerKind::linear, hidden}, {LayerKind::relu}};
   }
-  return {{LayerKind::linear, hidden}, {LayerKind::layer_norm}, {LayerKind::tanh},
-          {LayerKind::linear, hidden}, {LayerKind::relu},       {LayerKind::linear, hidden},
+  return {{LayerKind::linear, hidden},
+          {LayerKind::layer_norm},
+          {LayerKind::tanh},
+          {LayerKind::linear, hidden},
+          {LayerKind::relu},
+          {LayerKind::linear, hidden},
           {LayerKind::relu}};
 }
 
@@ -30,8 +34,11 @@ std::vector<LayerSpec> head_layers(int hidden, int outputs) {
 // B: Linear, LayerNorm, tanh, Linear, ReLU, Linear to d (without LayerNorm: ReLU first).
 std::vector<LayerSpec> backward_layers(int hidden, int z_dim, bool layer_norm) {
   if (!layer_norm) {
-    return {{LayerKind::linear, hidden}, {LayerKind::relu}, {LayerKind::linear, hidden},
-            {LayerKind::relu},           {LayerKind::linear, z_dim}};
+    return {{LayerKind::linear, hidden},
+            {LayerKind::relu},
+            {LayerKind::linear, hidden},
+            {LayerKind::relu},
+            {LayerKind::linear, z_dim}};
   }
   return {{LayerKind::linear, hidden}, {LayerKind::layer_norm}, {LayerKind::tanh},
           {LayerKind::linear, hidden}, {LayerKind::relu},       {LayerKind::linear, z_dim}};
@@ -76,7 +83,8 @@ void FbNetworks<Scalar>::copy_parameters_from(const FbNetworks& other) {
 
 template <typename Scalar>
 void FbNetworks<Scalar>::polyak_from(const FbNetworks& online, double tau) {
-  nn::polyak_update(f_trunk.parameters(), online.f_trunk.parameters(), f_trunk.num_parameters(), tau);
+  nn::polyak_update(f_trunk.parameters(), online.f_trunk.parameters(), f_trunk.num_parameters(),
+                    tau);
   for (int k = 0; k < 2; ++k) {
     nn::polyak_update(f_heads[k].parameters(), online.f_heads[k].parameters(),
                       f_heads[k].num_parameters(), tau);
@@ -115,21 +123,23 @@ std::array<const Mat<Scalar>*, 2> forward_heads(const FbNetworks<Scalar>& net,
 }
 
 template <typename Scalar>
-std::array<const Mat<Scalar>*, 2> infer_heads(const FbNetworks<Scalar>& net, const Mat<Scalar>& encoded_obs,
-                                              const Mat<Scalar>& z, Eigen::Index rows,
-                                              FbQueryCache<Scalar>& cache) {
+std::array<const Mat<Scalar>*, 2> infer_heads(const FbNetworks<Scalar>& net,
+                                              const Mat<Scalar>& encoded_obs, const Mat<Scalar>& z,
+                                              Eigen::Index rows, FbQueryCache<Scalar>& cache) {
   nn::grow_rows(cache.trunk_input, rows, encoded_obs.cols() + z.cols());
   auto input = cache.trunk_input.topRows(rows);
   input.leftCols(encoded_obs.cols()) = encoded_obs.topRows(rows);
-  input.rightCols(z.cols()) = z.topRows(rows) / std::sqrt(static_cast<Scalar>(z.cols()));  // as forward_heads
+  input.rightCols(z.cols()) =
+      z.topRows(rows) / std::sqrt(static_cast<Scalar>(z.cols()));  // as forward_heads
   const Mat<Scalar>& features = net.f_trunk.infer(cache.trunk_input, rows, cache.trunk);
   return {&net.f_heads[0].infer(features, rows, cache.head[0]),
           &net.f_heads[1].infer(features, rows, cache.head[1])};
 }
 
 template <typename Scalar>
-void q_values_of_rows(const std::array<const Mat<Scalar>*, 2>& heads, const Mat<Scalar>& z, Eigen::Index rows,
-                      std::size_t num_actions, TwinReduction reduction, Mat<Scalar>& q) {
+void q_values_of_rows(const std::array<const Mat<Scalar>*, 2>& heads, const Mat<Scalar>& z,
+                      Eigen::Index rows, std::size_t num_actions, TwinReduction reduction,
+                      Mat<Scalar>& q) {
   const Eigen::Index d = z.cols();
   const auto actions = static_cast<Eigen::Index>(num_actions);
   nn::grow_rows(q, rows, 2 * actions);  // head 0's values in the first A columns, head 1's next
@@ -172,7 +182,8 @@ void q_values(const std::array<const Mat<Scalar>*, 2>& heads, const Mat<Scalar>&
 }
 
 template <typename Scalar>
-void argmax_rows(const Mat<Scalar>& q, Eigen::Index rows, Eigen::Index columns, std::vector<int>& actions) {
+void argmax_rows(const Mat<Scalar>& q, Eigen::Index rows, Eigen::Index columns,
+                 std::vector<int>& actions) {
   actions.resize(static_cast<std::size_t>(rows));
   for (Eigen::Index i = 0; i < rows; ++i) {
     Eigen::Index best = 0;
@@ -209,9 +220,8 @@ void embed(const FbNetworks<Scalar>& net, const Mat<Scalar>& encoded_obs, Mat<Sc
                             TwinReduction, Mat<S>&);                                          \
   template void q_values_of_rows<S>(const std::array<const Mat<S>*, 2>&, const Mat<S>&,       \
                                     Eigen::Index, std::size_t, TwinReduction, Mat<S>&);       \
-  template std::array<const Mat<S>*, 2> infer_heads<S>(const FbNetworks<S>&, const Mat<S>&,   \
-                                                       const Mat<S>&, Eigen::Index,           \
-                                                       FbQueryCache<S>&);                     \
+  template std::array<const Mat<S>*, 2> infer_heads<S>(                                       \
+      const FbNetworks<S>&, const Mat<S>&, const Mat<S>&, Eigen::Index, FbQueryCache<S>&);    \
   template void argmax_rows<S>(const Mat<S>&, std::vector<int>&);                             \
   template void argmax_rows<S>(const Mat<S>&, Eigen::Index, Eigen::Index, std::vector<int>&); \
   template void embed<S>(const FbNetworks<S>&, const Mat<S>&, Mat<S>&, FbQueryCache<S>&);

@@ -57,9 +57,9 @@ std::array<const Mat<Scalar>*, 2> forward_heads(const FbNetworks<Scalar>& net,
 // forward_heads() for inference on the first `rows` rows of encoded_obs and z (Mlp::infer):
 // the heads' first `rows` rows, bit for bit the same, with a cache that only grows.
 template <typename Scalar>
-std::array<const Mat<Scalar>*, 2> infer_heads(const FbNetworks<Scalar>& net, const Mat<Scalar>& encoded_obs,
-                                              const Mat<Scalar>& z, Eigen::Index rows,
-                                              FbQueryCache<Scalar>& cache);
+std::array<const Mat<Scalar>*, 2> infer_heads(const FbNetworks<Scalar>& net,
+                                              const Mat<Scalar>& encoded_obs, const Mat<Scalar>& z,
+                                              Eigen::Index rows, FbQueryCache<Scalar>& cache);
 
 // Q(s, a, z) = reduce_k F_k(s, a, z)^T z for every row and action: N x A.
 template <typename Scalar>
@@ -69,15 +69,17 @@ void q_values(const std::array<const Mat<Scalar>*, 2>& heads, const Mat<Scalar>&
 // columns of q, which only grows (it holds 2 x num_actions columns: the second head's values
 // are accumulated beside the first's, column by column).
 template <typename Scalar>
-void q_values_of_rows(const std::array<const Mat<Scalar>*, 2>& heads, const Mat<Scalar>& z, Eigen::Index rows,
-                      std::size_t num_actions, TwinReduction reduction, Mat<Scalar>& q);
+void q_values_of_rows(const std::array<const Mat<Scalar>*, 2>& heads, const Mat<Scalar>& z,
+                      Eigen::Index rows, std::size_t num_actions, TwinReduction reduction,
+                      Mat<Scalar>& q);
 
 // Index of the largest entry of each row (of the first `rows` rows and `columns` columns, if
 // given); ties go to the lowest action.
 template <typename Scalar>
 void argmax_rows(const Mat<Scalar>& q, std::vector<int>& actions);
 template <typename Scalar>
-void argmax_rows(const Mat<Scalar>& q, Eigen::Index rows, Eigen::Index columns, std::vector<int>& actions);
+void argmax_rows(const Mat<Scalar>& q, Eigen::Index rows, Eigen::Index columns,
+                 std::vector<int>& actions);
 
 // B(obs), rescaled to norm sqrt(d) unless the networks leave B unnormalised: N x d.
 template <typename Scalar>

@@ -11,8 +11,8 @@
 namespace mofb::core {
 
 struct GoalOutcome {
-  bool reached = false;       // the episode visited the goal observation
-  std::uint64_t steps = 0;    // steps until the goal was reached, or until the episode ended
+  bool reached = false;     // the episode visited the goal observation
+  std::uint64_t steps = 0;  // steps until the goal was reached, or until the episode ended
   std::vector<double> final_obs;
   std::vector<double> episode_return;  // undiscounted vector return up to that point
 };

@@ -20,27 +20,48 @@ struct Field {
 Field field_of(const std::string& name) {
   using H = FbHyperparameters;
   Field f;
-  if (name == "learning_rate_f") f.real = &H::learning_rate_f;
-  else if (name == "learning_rate_b") f.real = &H::learning_rate_b;
-  else if (name == "gamma") f.real = &H::gamma;
-  else if (name == "tau") f.real = &H::tau;
-  else if (name == "ortho_coef") f.real = &H::ortho_coef;
-  else if (name == "mix_ratio") f.real = &H::mix_ratio;
-  else if (name == "boltzmann_temperature") f.real = &H::boltzmann_temperature;
-  else if (name == "q_loss_coef") f.real = &H::q_loss_coef;
-  else if (name == "epsilon") f.real = &H::epsilon;
-  else if (name == "collection_goal_ratio") f.real = &H::collection_goal_ratio;
-  else if (name == "collection_goal_rarity") f.real = &H::collection_goal_rarity;
-  else if (name == "replay_balance") f.real = &H::replay_balance;
-  else if (name == "batch_size") f.size = &H::batch_size;
-  else if (name == "replay_capacity") f.size = &H::replay_capacity;
-  else if (name == "random_steps") f.count = &H::random_steps;
-  else if (name == "update_every") f.count = &H::update_every;
-  else if (name == "z_resample_every") f.count = &H::z_resample_every;
-  else if (name == "learning_rate_half_life") f.count = &H::learning_rate_half_life;
-  else if (name == "target_reduction_mean") f.is_reduction = true;
-  else if (name == "absorbing_terminals") f.flag = &H::absorbing_terminals;
-  else if (name == "double_target") f.flag = &H::double_target;
+  if (name == "learning_rate_f")
+    f.real = &H::learning_rate_f;
+  else if (name == "learning_rate_b")
+    f.real = &H::learning_rate_b;
+  else if (name == "gamma")
+    f.real = &H::gamma;
+  else if (name == "tau")
+    f.real = &H::tau;
+  else if (name == "ortho_coef")
+    f.real = &H::ortho_coef;
+  else if (name == "mix_ratio")
+    f.real = &H::mix_ratio;
+  else if (name == "boltzmann_temperature")
+    f.real = &H::boltzmann_temperature;
+  else if (name == "q_loss_coef")
+    f.real = &H::q_loss_coef;
+  else if (name == "epsilon")
+    f.real = &H::epsilon;
+  else if (name == "collection_goal_ratio")
+    f.real = &H::collection_goal_ratio;
+  else if (name == "collection_goal_rarity")
+    f.real = &H::collection_goal_rarity;
+  else if (name == "replay_balance")
+    f.real = &H::replay_balance;
+  else if (name == "batch_size")
+    f.size = &H::batch_size;
+  else if (name == "replay_capacity")
+    f.size = &H::replay_capacity;
+  else if (name == "random_steps")
+    f.count = &H::random_steps;
+  else if (name == "update_every")
+    f.count = &H::update_every;
+  else if (name == "z_resample_every")
+    f.count = &H::z_resample_every;
+  else if (name == "learning_rate_half_life")
+    f.count = &H::learning_rate_half_life;
+  else if (name == "target_reduction_mean")
+    f.is_reduction = true;
+  else if (name == "absorbing_terminals")
+    f.flag = &H::absorbing_terminals;
+  else if (name == "double_target")
+    f.flag = &H::double_target;
   return f;
 }
 
@@ -49,17 +70,21 @@ Field field_of(const std::string& name) {
 const std::vector<HyperparameterInfo>& hyperparameter_table() {
   static const FbHyperparameters d;
   static const std::vector<HyperparameterInfo> table = {
-      {"learning_rate_f", d.learning_rate_f, 1e-7, 1.0, false, "Adam learning rate of the forward network F"},
-      {"learning_rate_b", d.learning_rate_b, 1e-7, 1.0, false, "Adam learning rate of the backward network B"},
+      {"learning_rate_f", d.learning_rate_f, 1e-7, 1.0, false,
+       "Adam learning rate of the forward network F"},
+      {"learning_rate_b", d.learning_rate_b, 1e-7, 1.0, false,
+       "Adam learning rate of the backward network B"},
       {"gamma", d.gamma, 0.0, 0.9999, false, "discount factor of the successor measure"},
       {"tau", d.tau, 1e-6, 1.0, false, "Polyak step of the target networks per update"},
       {"ortho_coef", d.ortho_coef, 0.0, 1e3, false, "weight of the orthonormality loss on B"},
-      {"mix_ratio", d.mix_ratio, 0.0, 1.0, false, "share of training latents z taken from B(next observation)"},
+      {"mix_ratio", d.mix_ratio, 0.0, 1.0, false,
+       "share of training latents z taken from B(next observation)"},
       {"boltzmann_temperature", d.boltzmann_temperature, 0.0, 1e6, false,
        "softmax temperature of the target's next action; 0 = greedy"},
-      {"target_reduction_mean", d.target_reduction == TwinReduction::mean ? 1.0 : 0.0, 0.0, 1.0, true,
-       "1 = mean of the twin F heads in the target and when acting, 0 = minimum"},
-      {"batch_size", static_cast<double>(d.batch_size), 2, 65536, true, "transitions per gradient update"},
+      {"target_reduction_mean", d.target_reduction == TwinReduction::mean ? 1.0 : 0.0, 0.0, 1.0,
+       true, "1 = mean of the twin F heads in the target and when acting, 0 = minimum"},
+      {"batch_size", static_cast<double>(d.batch_size), 2, 65536, true,
+       "transitions per gradient update"},
       {"epsilon", d.epsilon, 0.0, 1.0, false, "epsilon-greedy exploration rate after the warm-up"},
       {"random_steps", static_cast<double>(d.random_steps), 0, 1e12, true,
        "environment steps with uniform random actions before learning starts"},
@@ -77,7 +102,8 @@ const std::vector<HyperparameterInfo>& hyperparameter_table() {
       {"q_loss_coef", d.q_loss_coef, 0.0, 1e3, false,
        "weight of the auxiliary Q-loss on the implied reward B(s')^T Sigma^+ z (0 = off)"},
       {"absorbing_terminals", d.absorbing_terminals ? 1.0 : 0.0, 0.0, 1.0, true,
-       "1 = terminal states absorb in the learned measure (goal latents of terminal goals resolve)"},
+       "1 = terminal states absorb in the learned measure (goal latents of terminal goals "
+       "resolve)"},
       {"learning_rate_half_life", static_cast<double>(d.learning_rate_half_life), 0, 1e12, true,
        "updates over which the learning rates halve, down to a tenth (0 = constant)"},
       {"double_target", d.double_target ? 1.0 : 0.0, 0.0, 1.0, true,
@@ -115,11 +141,16 @@ void set_hyperparameter(FbHyperparameters& hp, const std::string& name, double v
   require(!info.integer || value == std::floor(value), ErrorKind::invalid_argument,
           "hyperparameter '" + name + "' must be a whole number");
   const Field f = field_of(name);
-  if (f.real) hp.*f.real = value;
-  else if (f.size) hp.*f.size = static_cast<std::size_t>(value);
-  else if (f.count) hp.*f.count = static_cast<std::uint64_t>(value);
-  else if (f.flag) hp.*f.flag = value != 0.0;
-  else hp.target_reduction = value != 0.0 ? TwinReduction::mean : TwinReduction::min;
+  if (f.real)
+    hp.*f.real = value;
+  else if (f.size)
+    hp.*f.size = static_cast<std::size_t>(value);
+  else if (f.count)
+    hp.*f.count = static_cast<std::uint64_t>(value);
+  else if (f.flag)
+    hp.*f.flag = value != 0.0;
+  else
+    hp.target_reduction = value != 0.0 ? TwinReduction::mean : TwinReduction::min;
 }
 
 }  // namespace mofb::core

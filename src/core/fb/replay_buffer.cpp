@@ -53,7 +53,8 @@ void ReplayBuffer::add(const double* obs, int action, const double* next_obs, bo
   } else {
     std::copy(obs, obs + obs_dim_, obs_.begin() + next_ * obs_dim_);
     std::copy(next_obs, next_obs + obs_dim_, next_obs_.begin() + next_ * obs_dim_);
-    if (reward_dim_ != 0) std::copy(reward, reward + reward_dim_, rewards_.begin() + next_ * reward_dim_);
+    if (reward_dim_ != 0)
+      std::copy(reward, reward + reward_dim_, rewards_.begin() + next_ * reward_dim_);
     actions_[next_] = action;
     terminals_[next_] = terminal ? 1 : 0;
   }

@@ -14,13 +14,13 @@
 // two workspace buffers sized for the widest layer, so layers of different widths do not
 // resize them either. Products go through product_by_rows() (util/parallel.h: fixed row
 // blocks, so any thread count gives the same bits), each block `dst.noalias() += a * b`, which
-// evaluates straight into dst, and error messages are built only when an error is thrown (a std::string per call
-// would allocate). What remains is inside the GEMM: Eigen's own GEMM packs its operands on the
-// stack below 128 KiB and on the heap above (two allocations per 1024 x 1024 product), while
-// with EIGEN_USE_BLAS OpenBLAS packs into a pool it allocates once - but its multi-threaded
-// driver allocates once per ?gemm_ call. Measured with a malloc-counting harness (OpenBLAS
-// 0.3.21): 0 allocations per warmed-up forward + backward with EIGEN_USE_BLAS and one OpenBLAS
-// thread. MlpCache.KeepsItsBuffersForTheSameBatchSize checks that the buffers stay put.
+// evaluates straight into dst, and error messages are built only when an error is thrown (a
+// std::string per call would allocate). What remains is inside the GEMM: Eigen's own GEMM packs its
+// operands on the stack below 128 KiB and on the heap above (two allocations per 1024 x 1024
+// product), while with EIGEN_USE_BLAS OpenBLAS packs into a pool it allocates once - but its
+// multi-threaded driver allocates once per ?gemm_ call. Measured with a malloc-counting harness
+// (OpenBLAS 0.3.21): 0 allocations per warmed-up forward + backward with EIGEN_USE_BLAS and one
+// OpenBLAS thread. MlpCache.KeepsItsBuffersForTheSameBatchSize checks that the buffers stay put.
 
 namespace mofb::core::nn {
 namespace {
@@ -89,7 +89,8 @@ void linear_input_gradient(const Scalar* params, int in, int out, const ConstMat
 // LayerNorm of the rows of x into y, recording x_hat and 1/sigma: on matrices or on blocks of
 // their first rows (Mlp::infer), with the same arithmetic.
 template <typename Scalar, typename X, typename XHat, typename InvStd, typename Y>
-void layer_norm_rows(const Scalar* params, int width, const X& x, XHat&& x_hat, InvStd&& inv_std, Y&& y) {
+void layer_norm_rows(const Scalar* params, int width, const X& x, XHat&& x_hat, InvStd&& inv_std,
+                     Y&& y) {
   const ConstVectorMap<Scalar> gain(params, width);
   const ConstVectorMap<Scalar> offset(params + width, width);
   // Rows are independent: blocks of them run in parallel.
@@ -105,7 +106,8 @@ void layer_norm_rows(const Scalar* params, int width, const X& x, XHat&& x_hat, 
     // A constant row has x_hat = 0 and a finite 1/sigma = 1/sqrt(eps), so y = offset, no NaN.
     x_hat_b.array().colwise() *= inv_std_b.array();
     y.middleRows(begin, count).array() =
-        (x_hat_b.array().rowwise() * gain.transpose().array()).rowwise() + offset.transpose().array();
+        (x_hat_b.array().rowwise() * gain.transpose().array()).rowwise() +
+        offset.transpose().array();
   });
 }
 
@@ -142,14 +144,15 @@ void layer_norm_input_gradient(const Scalar* params, int width, const Matrix<Sca
     const auto x_hat_b = x_hat.middleRows(begin, count);
     auto mean_a_b = mean_a.segment(begin, count);
     auto mean_b_b = mean_b.segment(begin, count);
-    dxb.array() = dy.middleRows(begin, count).array().rowwise() * gain.transpose().array();  // d_x_hat
+    dxb.array() =
+        dy.middleRows(begin, count).array().rowwise() * gain.transpose().array();  // d_x_hat
     mean_a_b = dxb.rowwise().mean();
     mean_b_b = (dxb.array() * x_hat_b.array()).rowwise().mean();
     // Coefficient-wise, so reading and writing dx in one expression is safe.
-    dxb.array() = (dxb.array().colwise() - mean_a_b.array() -
-                   x_hat_b.array().colwise() * mean_b_b.array())
-                      .colwise() *
-                  inv_std.segment(begin, count).array();
+    dxb.array() =
+        (dxb.array().colwise() - mean_a_b.array() - x_hat_b.array().colwise() * mean_b_b.array())
+            .colwise() *
+        inv_std.segment(begin, count).array();
   });
 }
 
@@ -296,7 +299,8 @@ const Matrix<Scalar>& Mlp<Scalar>::forward(const Matrix<Scalar>& x, MlpCache<Sca
       case LayerKind::tanh:
         out.resize(in.rows(), in.cols());
         for_each_block(in.size(), [&](Eigen::Index begin, Eigen::Index count) {
-          FlatMap<Scalar>(out.data() + begin, count) = ConstFlatMap<Scalar>(in.data() + begin, count).tanh();
+          FlatMap<Scalar>(out.data() + begin, count) =
+              ConstFlatMap<Scalar>(in.data() + begin, count).tanh();
         });
         break;
       case LayerKind::relu:
@@ -317,8 +321,9 @@ const Matrix<Scalar>& Mlp<Scalar>::infer(const Matrix<Scalar>& x, Eigen::Index r
   if (layers_.empty()) throw Error(ErrorKind::bad_state, "Mlp::infer: the Mlp has no layers");
   if (x.cols() != in_features_ || rows > x.rows() || rows < 0) {
     throw Error(ErrorKind::out_of_range, "Mlp::infer: x is " + std::to_string(x.rows()) + " x " +
-                                             std::to_string(x.cols()) + " for " + std::to_string(rows) +
-                                             " rows of " + std::to_string(in_features_) + " columns");
+                                             std::to_string(x.cols()) + " for " +
+                                             std::to_string(rows) + " rows of " +
+                                             std::to_string(in_features_) + " columns");
   }
   prepare_cache(cache);
   for (std::size_t i = 0; i < layers_.size(); ++i) {
@@ -330,7 +335,8 @@ const Matrix<Scalar>& Mlp<Scalar>::infer(const Matrix<Scalar>& x, Eigen::Index r
       case LayerKind::linear: {
         // As linear_forward, on the first rows.
         const Eigen::Map<const RowMajorMatrix<Scalar>> weight(params, width_out, width_in);
-        const ConstVectorMap<Scalar> bias(params + static_cast<std::size_t>(width_out) * width_in, width_out);
+        const ConstVectorMap<Scalar> bias(params + static_cast<std::size_t>(width_out) * width_in,
+                                          width_out);
         grow_rows(out, rows, width_out);
         auto y = out.topRows(rows);
         for (int j = 0; j < width_out; ++j) y.col(j).setConstant(bias(j));

@@ -108,7 +108,8 @@ class Mlp {
   // only grow (grow_rows), so a caller whose batch shrinks from call to call, as lockstep
   // rollouts do when episodes end, allocates nothing once it has seen its largest batch. The
   // output is the first `rows` rows of the returned matrix; the rows below are stale.
-  const Matrix<Scalar>& infer(const Matrix<Scalar>& x, Eigen::Index rows, MlpCache<Scalar>& cache) const;
+  const Matrix<Scalar>& infer(const Matrix<Scalar>& x, Eigen::Index rows,
+                              MlpCache<Scalar>& cache) const;
 
   // Backpropagates dL/dy (same shape as the last forward output) through the pass recorded in
   // `cache`: ADDS the parameter gradients into `grad` (num_parameters() values, same layout

@@ -38,9 +38,7 @@ Relation relate(const double* a, const double* b, std::size_t dim) {
   return Relation::second_dominates;
 }
 
-void copy_row(double* to, const double* from, std::size_t dim) {
-  std::copy(from, from + dim, to);
-}
+void copy_row(double* to, const double* from, std::size_t dim) { std::copy(from, from + dim, to); }
 
 // Keeps, in place, one copy of each non-dominated row among the first `count` rows and returns
 // how many were kept. Their order is not preserved: every caller sorts afterwards.

@@ -8,8 +8,9 @@
 // inside a chunk.)
 //
 // The thread count is a per-calling-thread setting, installed for the duration of a call by
-// ScopedParallelism; by default it is 1. Inside a chunk it is 1: nested work runs serially. Chunks run on OpenMP threads (libgomp) when the
-// library is built with it, otherwise one after another on the caller's thread.
+// ScopedParallelism; by default it is 1. Inside a chunk it is 1: nested work runs serially. Chunks
+// run on OpenMP threads (libgomp) when the library is built with it, otherwise one after another on
+// the caller's thread.
 #pragma once
 
 #include <Eigen/Core>
@@ -79,9 +80,9 @@ void for_each_row_block(Eigen::Index rows, Eigen::Index cols, const Block& block
 constexpr int kProductChunks = 2;
 inline int product_chunks(Eigen::Index rows, Eigen::Index cols, Eigen::Index depth) {
   constexpr double kMinMultiplyAdds = 1 << 20;  // below this, waking a thread costs more
-  return rows >= 8 * kProductChunks &&
-                 static_cast<double>(rows) * static_cast<double>(cols) * static_cast<double>(depth) >=
-                     kMinMultiplyAdds
+  return rows >= 8 * kProductChunks && static_cast<double>(rows) * static_cast<double>(cols) *
+                                               static_cast<double>(depth) >=
+                                           kMinMultiplyAdds
              ? kProductChunks
              : 1;
 }

@@ -60,18 +60,18 @@ class RandomStream {
 // Purposes of random streams; each subsystem uses its own so that streams never collide.
 enum RandomPurpose : std::uint64_t {
   kPurposeWeights = 1,
-  kPurposeNetworkInit = 2,     // index: which network
-  kPurposeReplaySample = 3,    // index: update number
-  kPurposeTrainingLatent = 4,  // index: update number
-  kPurposeCollection = 5,      // index: 0 (one stream for the whole collection loop)
-  kPurposePoolRollout = 6,     // index: pool rollout episode
+  kPurposeNetworkInit = 2,        // index: which network
+  kPurposeReplaySample = 3,       // index: update number
+  kPurposeTrainingLatent = 4,     // index: update number
+  kPurposeCollection = 5,         // index: 0 (one stream for the whole collection loop)
+  kPurposePoolRollout = 6,        // index: pool rollout episode
   kPurposeGaussianCandidate = 7,  // index: 0
-  kPurposeEpisodeSeed = 8,     // index: 0 estimation, 1 evaluation, 2 prescoring
-  kPurposeSelectionSubset = 9,  // index: weight (the paper's per-weight candidate subsets)
-  kPurposeAdaptiveSearch = 10,  // index: search generation
-  kPurposeMazeLayout = 11,      // index: generation attempt (core/env/maze.h)
-  kPurposeEnvReset = 12,        // seed: the reset's; index 0 Mountain Car's start, 1 Resource
-                                // Gathering's enemy encounters
+  kPurposeEpisodeSeed = 8,        // index: 0 estimation, 1 evaluation, 2 prescoring
+  kPurposeSelectionSubset = 9,    // index: weight (the paper's per-weight candidate subsets)
+  kPurposeAdaptiveSearch = 10,    // index: search generation
+  kPurposeMazeLayout = 11,        // index: generation attempt (core/env/maze.h)
+  kPurposeEnvReset = 12,          // seed: the reset's; index 0 Mountain Car's start, 1 Resource
+                                  // Gathering's enemy encounters
 };
 
 }  // namespace mofb::core

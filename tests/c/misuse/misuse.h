@@ -21,14 +21,14 @@
 
 /* What a case gets wrong. */
 typedef enum misuse_kind {
-  MISUSE_NULL = 0,   /* a NULL handle, output, input array or string                      */
-  MISUSE_LENGTH,     /* a zero, huge or mismatched length or count                          */
-  MISUSE_NUMBER,     /* NaN, infinity, or a number outside its documented range             */
-  MISUSE_VALUE,      /* an unknown id, name, enum value, flag or index                      */
-  MISUSE_VERSION,    /* an unsupported struct_size                                          */
-  MISUSE_ORDER,      /* the wrong call order or object state                                */
-  MISUSE_CALLBACK,   /* a user callback that fails or returns invalid data                  */
-  MISUSE_IO,         /* a path that cannot be read or written                               */
+  MISUSE_NULL = 0, /* a NULL handle, output, input array or string                      */
+  MISUSE_LENGTH,   /* a zero, huge or mismatched length or count                          */
+  MISUSE_NUMBER,   /* NaN, infinity, or a number outside its documented range             */
+  MISUSE_VALUE,    /* an unknown id, name, enum value, flag or index                      */
+  MISUSE_VERSION,  /* an unsupported struct_size                                          */
+  MISUSE_ORDER,    /* the wrong call order or object state                                */
+  MISUSE_CALLBACK, /* a user callback that fails or returns invalid data                  */
+  MISUSE_IO,       /* a path that cannot be read or written                               */
   MISUSE_KIND_COUNT
 } misuse_kind;
 
@@ -36,10 +36,10 @@ typedef enum misuse_kind {
 void misuse_tally(misuse_kind kind, const char *call);
 
 /* A case expected to fail with `status` and a message containing `needle`. */
-#define MISUSE(kind, call, status, needle)      \
-  do {                                          \
-    misuse_tally((kind), #call);                \
-    expect_error((call), (status), (needle));   \
+#define MISUSE(kind, call, status, needle)    \
+  do {                                        \
+    misuse_tally((kind), #call);              \
+    expect_error((call), (status), (needle)); \
   } while (0)
 
 /* A case for a function that returns no status (destroy, counts, strings): `check` is an

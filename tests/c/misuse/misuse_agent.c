@@ -1,11 +1,11 @@
 /* Misuse of agent.h. */
 #define _POSIX_C_SOURCE 200809L
 
+#include <math.h>
+#include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
-#include <setjmp.h>
 #include <stdint.h>
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -94,12 +94,12 @@ static void create_for_spaces(void **state) {
   const double low_nan[] = {0.0, NAN}, high_inf[] = {1.0, INFINITY};
   (void)state;
   opts.z_dim = 8;
-  MISUSE(MISUSE_NULL, mofb_agent_create_for_spaces(NULL, 2, 3, low, high, 2, &opts),
-         MOFB_EINVAL, "out is NULL");
-  MISUSE(MISUSE_NULL, mofb_agent_create_for_spaces(&agent, 2, 3, NULL, high, 2, &opts),
-         MOFB_EINVAL, "obs_low is NULL");
-  MISUSE(MISUSE_NULL, mofb_agent_create_for_spaces(&agent, 2, 3, low, NULL, 2, &opts),
-         MOFB_EINVAL, "obs_high is NULL");
+  MISUSE(MISUSE_NULL, mofb_agent_create_for_spaces(NULL, 2, 3, low, high, 2, &opts), MOFB_EINVAL,
+         "out is NULL");
+  MISUSE(MISUSE_NULL, mofb_agent_create_for_spaces(&agent, 2, 3, NULL, high, 2, &opts), MOFB_EINVAL,
+         "obs_low is NULL");
+  MISUSE(MISUSE_NULL, mofb_agent_create_for_spaces(&agent, 2, 3, low, NULL, 2, &opts), MOFB_EINVAL,
+         "obs_high is NULL");
   assert_null(agent);
   MISUSE(MISUSE_LENGTH, mofb_agent_create_for_spaces(&agent, 0, 3, low, high, 2, &opts),
          MOFB_EINVAL, "obs_dim must be >= 1");
@@ -110,12 +110,10 @@ static void create_for_spaces(void **state) {
   MISUSE(MISUSE_LENGTH, mofb_agent_create_for_spaces(&agent, 2, 3, low, high, HUGE_LEN, &opts),
          MOFB_ERANGE, "bounds_len");
   opts.encoding = MOFB_ENCODING_RAW;
-  MISUSE(MISUSE_LENGTH,
-         mofb_agent_create_for_spaces(&agent, 0xFFFFFFFFu, 3, NULL, NULL, 0, &opts), MOFB_ERANGE,
-         "obs_dim");
-  MISUSE(MISUSE_LENGTH,
-         mofb_agent_create_for_spaces(&agent, 2, 0xFFFFFFFFu, NULL, NULL, 0, &opts), MOFB_ERANGE,
-         "num_actions");
+  MISUSE(MISUSE_LENGTH, mofb_agent_create_for_spaces(&agent, 0xFFFFFFFFu, 3, NULL, NULL, 0, &opts),
+         MOFB_ERANGE, "obs_dim");
+  MISUSE(MISUSE_LENGTH, mofb_agent_create_for_spaces(&agent, 2, 0xFFFFFFFFu, NULL, NULL, 0, &opts),
+         MOFB_ERANGE, "num_actions");
   opts.encoding = MOFB_ENCODING_ONE_HOT;
   MISUSE(MISUSE_NUMBER, mofb_agent_create_for_spaces(&agent, 2, 3, low_nan, high, 2, &opts),
          MOFB_EINVAL, "obs_low[1] is not finite");
@@ -126,9 +124,8 @@ static void create_for_spaces(void **state) {
   {
     /* A one-hot layout of 10^300 cells (a conversion that would be undefined if unchecked). */
     const double huge_high[] = {1.0, 1e300};
-    MISUSE(MISUSE_NUMBER,
-           mofb_agent_create_for_spaces(&agent, 2, 3, low, huge_high, 2, &opts), MOFB_ERANGE,
-           "more than 2^20 cells");
+    MISUSE(MISUSE_NUMBER, mofb_agent_create_for_spaces(&agent, 2, 3, low, huge_high, 2, &opts),
+           MOFB_ERANGE, "more than 2^20 cells");
   }
   /* The one-hot default needs bounds. */
   MISUSE(MISUSE_ORDER, mofb_agent_create_for_spaces(&agent, 2, 3, NULL, NULL, 0, &opts),
@@ -143,14 +140,13 @@ static void threads_and_params(void **state) {
   double value = -1.0;
   (void)state;
   MISUSE(MISUSE_NULL, mofb_agent_set_threads(NULL, 1), MOFB_EINVAL, "agent is NULL");
-  MISUSE(MISUSE_NUMBER, mofb_agent_set_threads(g_agent, 1025), MOFB_ERANGE,
-         "above the limit 1024");
+  MISUSE(MISUSE_NUMBER, mofb_agent_set_threads(g_agent, 1025), MOFB_ERANGE, "above the limit 1024");
   MISUSE(MISUSE_NUMBER, mofb_agent_set_threads(g_agent, 0xFFFFFFFFu), MOFB_ERANGE,
          "above the limit");
 
-  MISUSE_SAFE(MISUSE_ORDER, mofb_agent_param_count(),
-              (mofb_agent_param_info(&info, HUGE_LEN), mofb_agent_param_count() == count &&
-                                                           count > 0));
+  MISUSE_SAFE(
+      MISUSE_ORDER, mofb_agent_param_count(),
+      (mofb_agent_param_info(&info, HUGE_LEN), mofb_agent_param_count() == count && count > 0));
   MISUSE(MISUSE_NULL, mofb_agent_param_info(NULL, 0), MOFB_EINVAL, "out is NULL");
   MISUSE(MISUSE_VALUE, mofb_agent_param_info(&info, count), MOFB_ERANGE, "out of range");
   MISUSE(MISUSE_VALUE, mofb_agent_param_info(&info, HUGE_LEN), MOFB_ERANGE, "out of range");
@@ -163,16 +159,14 @@ static void threads_and_params(void **state) {
          "out is NULL");
   MISUSE(MISUSE_NULL, mofb_agent_get_param(&value, NULL, "batch_size"), MOFB_EINVAL,
          "agent is NULL");
-  MISUSE(MISUSE_NULL, mofb_agent_get_param(&value, g_agent, NULL), MOFB_EINVAL,
-         "name is NULL");
+  MISUSE(MISUSE_NULL, mofb_agent_get_param(&value, g_agent, NULL), MOFB_EINVAL, "name is NULL");
   MISUSE(MISUSE_VALUE, mofb_agent_get_param(&value, g_agent, "no_such_param"), MOFB_ENOTFOUND,
          "no_such_param");
   MISUSE(MISUSE_VALUE, mofb_agent_get_param(&value, g_agent, "BATCH_SIZE"), MOFB_ENOTFOUND,
          "BATCH_SIZE");
   assert_true(value == -1.0);
 
-  MISUSE(MISUSE_NULL, mofb_agent_set_param(NULL, "batch_size", 16), MOFB_EINVAL,
-         "agent is NULL");
+  MISUSE(MISUSE_NULL, mofb_agent_set_param(NULL, "batch_size", 16), MOFB_EINVAL, "agent is NULL");
   MISUSE(MISUSE_NULL, mofb_agent_set_param(g_agent, NULL, 16), MOFB_EINVAL, "name is NULL");
   MISUSE(MISUSE_VALUE, mofb_agent_set_param(g_agent, "", 16), MOFB_ENOTFOUND, "unknown");
   MISUSE(MISUSE_NUMBER, mofb_agent_set_param(g_agent, "batch_size", NAN), MOFB_EINVAL,
@@ -208,14 +202,12 @@ static void online_training(void **state) {
   mofb_agent_info before = MOFB_AGENT_INFO_INIT, after = MOFB_AGENT_INFO_INIT;
   (void)state;
   expect_ok(mofb_agent_get_info(&before, g_agent));
-  MISUSE(MISUSE_NULL, mofb_agent_train(NULL, env, 10, 0, NULL, NULL), MOFB_EINVAL,
-         "agent is NULL");
+  MISUSE(MISUSE_NULL, mofb_agent_train(NULL, env, 10, 0, NULL, NULL), MOFB_EINVAL, "agent is NULL");
   MISUSE(MISUSE_NULL, mofb_agent_train(g_agent, NULL, 10, 0, NULL, NULL), MOFB_EINVAL,
          "env is NULL");
-  MISUSE(MISUSE_VALUE, mofb_agent_train(g_agent, other_actions, 10, 0, NULL, NULL),
-         MOFB_EINVAL, "env");
-  MISUSE(MISUSE_VALUE, mofb_agent_train(g_agent, custom, 10, 0, NULL, NULL), MOFB_EINVAL,
+  MISUSE(MISUSE_VALUE, mofb_agent_train(g_agent, other_actions, 10, 0, NULL, NULL), MOFB_EINVAL,
          "env");
+  MISUSE(MISUSE_VALUE, mofb_agent_train(g_agent, custom, 10, 0, NULL, NULL), MOFB_EINVAL, "env");
   /* The mirrored map's observations leave the convex map's one-hot layout. */
   MISUSE(MISUSE_VALUE, mofb_agent_train(g_agent, mirrored, 200, 0, NULL, NULL), MOFB_EINVAL,
          "layout");
@@ -251,21 +243,17 @@ static void offline_training(void **state) {
 
   MISUSE(MISUSE_NULL, mofb_agent_add_transitions(NULL, obs, 4, actions, next, 4, terminals, 2),
          MOFB_EINVAL, "agent is NULL");
-  MISUSE(MISUSE_NULL,
-         mofb_agent_add_transitions(offline, NULL, 4, actions, next, 4, terminals, 2),
+  MISUSE(MISUSE_NULL, mofb_agent_add_transitions(offline, NULL, 4, actions, next, 4, terminals, 2),
          MOFB_EINVAL, "obs is NULL");
   MISUSE(MISUSE_NULL, mofb_agent_add_transitions(offline, obs, 4, NULL, next, 4, terminals, 2),
          MOFB_EINVAL, "actions is NULL");
-  MISUSE(MISUSE_NULL,
-         mofb_agent_add_transitions(offline, obs, 4, actions, NULL, 4, terminals, 2),
+  MISUSE(MISUSE_NULL, mofb_agent_add_transitions(offline, obs, 4, actions, NULL, 4, terminals, 2),
          MOFB_EINVAL, "next_obs is NULL");
   MISUSE(MISUSE_NULL, mofb_agent_add_transitions(offline, obs, 4, actions, next, 4, NULL, 2),
          MOFB_EINVAL, "terminals is NULL");
-  MISUSE(MISUSE_LENGTH,
-         mofb_agent_add_transitions(offline, obs, 3, actions, next, 4, terminals, 2),
+  MISUSE(MISUSE_LENGTH, mofb_agent_add_transitions(offline, obs, 3, actions, next, 4, terminals, 2),
          MOFB_ERANGE, "obs_len is 3");
-  MISUSE(MISUSE_LENGTH,
-         mofb_agent_add_transitions(offline, obs, 4, actions, next, 5, terminals, 2),
+  MISUSE(MISUSE_LENGTH, mofb_agent_add_transitions(offline, obs, 4, actions, next, 5, terminals, 2),
          MOFB_ERANGE, "next_obs_len is 5");
   MISUSE(MISUSE_LENGTH,
          mofb_agent_add_transitions(offline, obs, 4, actions, next, 4, terminals, HUGE_LEN),
@@ -286,8 +274,7 @@ static void offline_training(void **state) {
          mofb_agent_add_transitions(offline, obs, 4, actions, next_inf, 4, terminals, 2),
          MOFB_EINVAL, "next_obs[2] is not finite");
   /* An agent created for an environment stores rewards: reward-free data cannot join it. */
-  MISUSE(MISUSE_ORDER,
-         mofb_agent_add_transitions(g_agent, obs, 4, actions, next, 4, terminals, 2),
+  MISUSE(MISUSE_ORDER, mofb_agent_add_transitions(g_agent, obs, 4, actions, next, 4, terminals, 2),
          MOFB_ESTATE, "reward vectors");
   /* The failures stored nothing: training still finds the dataset empty. */
   MISUSE(MISUSE_ORDER, mofb_agent_train_offline(offline, 10, 0, NULL, NULL), MOFB_ESTATE,
@@ -322,8 +309,8 @@ static void queries(void **state) {
          "agent is NULL");
   MISUSE(MISUSE_NULL, mofb_agent_act(actions, 2, g_agent, NULL, 4, z, 2 * Z_DIM), MOFB_EINVAL,
          "obs is NULL");
-  MISUSE(MISUSE_NULL, mofb_agent_act(actions, 2, g_agent, obs, 4, NULL, 2 * Z_DIM),
-         MOFB_EINVAL, "z is NULL");
+  MISUSE(MISUSE_NULL, mofb_agent_act(actions, 2, g_agent, obs, 4, NULL, 2 * Z_DIM), MOFB_EINVAL,
+         "z is NULL");
   MISUSE(MISUSE_LENGTH, mofb_agent_act(actions, 0, g_agent, obs, 0, z, 0), MOFB_ERANGE,
          "count is 0");
   MISUSE(MISUSE_LENGTH, mofb_agent_act(actions, 2, g_agent, obs, 3, z, 2 * Z_DIM), MOFB_ERANGE,
@@ -332,27 +319,27 @@ static void queries(void **state) {
          "z_len is 8");
   MISUSE(MISUSE_LENGTH, mofb_agent_act(actions, HUGE_LEN, g_agent, obs, 4, z, 2 * Z_DIM),
          MOFB_ERANGE, "obs_len");
-  MISUSE(MISUSE_NUMBER, mofb_agent_act(actions, 2, g_agent, obs_nan, 4, z, 2 * Z_DIM),
-         MOFB_EINVAL, "obs[2] is not finite");
-  MISUSE(MISUSE_NUMBER, mofb_agent_act(actions, 2, g_agent, obs, 4, z_nan, 2 * Z_DIM),
-         MOFB_EINVAL, "z[3] is not finite");
-  MISUSE(MISUSE_NUMBER, mofb_agent_act(actions, 2, g_agent, obs, 4, z_inf, 2 * Z_DIM),
-         MOFB_EINVAL, "z[8] is not finite");
+  MISUSE(MISUSE_NUMBER, mofb_agent_act(actions, 2, g_agent, obs_nan, 4, z, 2 * Z_DIM), MOFB_EINVAL,
+         "obs[2] is not finite");
+  MISUSE(MISUSE_NUMBER, mofb_agent_act(actions, 2, g_agent, obs, 4, z_nan, 2 * Z_DIM), MOFB_EINVAL,
+         "z[3] is not finite");
+  MISUSE(MISUSE_NUMBER, mofb_agent_act(actions, 2, g_agent, obs, 4, z_inf, 2 * Z_DIM), MOFB_EINVAL,
+         "z[8] is not finite");
 
-  MISUSE(MISUSE_NULL, mofb_agent_q_values(NULL, 8, g_agent, obs, 4, z, 2 * Z_DIM, 2),
-         MOFB_EINVAL, "q_out is NULL");
+  MISUSE(MISUSE_NULL, mofb_agent_q_values(NULL, 8, g_agent, obs, 4, z, 2 * Z_DIM, 2), MOFB_EINVAL,
+         "q_out is NULL");
   MISUSE(MISUSE_NULL, mofb_agent_q_values(q, 8, NULL, obs, 4, z, 2 * Z_DIM, 2), MOFB_EINVAL,
          "agent is NULL");
-  MISUSE(MISUSE_NULL, mofb_agent_q_values(q, 8, g_agent, NULL, 4, z, 2 * Z_DIM, 2),
-         MOFB_EINVAL, "obs is NULL");
-  MISUSE(MISUSE_NULL, mofb_agent_q_values(q, 8, g_agent, obs, 4, NULL, 2 * Z_DIM, 2),
-         MOFB_EINVAL, "z is NULL");
-  MISUSE(MISUSE_LENGTH, mofb_agent_q_values(q, 8, g_agent, obs, 4, z, 2 * Z_DIM, 0),
-         MOFB_ERANGE, "count is 0");
-  MISUSE(MISUSE_LENGTH, mofb_agent_q_values(q, 7, g_agent, obs, 4, z, 2 * Z_DIM, 2),
-         MOFB_ERANGE, "q_len is 7");
-  MISUSE(MISUSE_LENGTH, mofb_agent_q_values(q, 8, g_agent, obs, 5, z, 2 * Z_DIM, 2),
-         MOFB_ERANGE, "obs_len is 5");
+  MISUSE(MISUSE_NULL, mofb_agent_q_values(q, 8, g_agent, NULL, 4, z, 2 * Z_DIM, 2), MOFB_EINVAL,
+         "obs is NULL");
+  MISUSE(MISUSE_NULL, mofb_agent_q_values(q, 8, g_agent, obs, 4, NULL, 2 * Z_DIM, 2), MOFB_EINVAL,
+         "z is NULL");
+  MISUSE(MISUSE_LENGTH, mofb_agent_q_values(q, 8, g_agent, obs, 4, z, 2 * Z_DIM, 0), MOFB_ERANGE,
+         "count is 0");
+  MISUSE(MISUSE_LENGTH, mofb_agent_q_values(q, 7, g_agent, obs, 4, z, 2 * Z_DIM, 2), MOFB_ERANGE,
+         "q_len is 7");
+  MISUSE(MISUSE_LENGTH, mofb_agent_q_values(q, 8, g_agent, obs, 5, z, 2 * Z_DIM, 2), MOFB_ERANGE,
+         "obs_len is 5");
   MISUSE(MISUSE_LENGTH, mofb_agent_q_values(q, 8, g_agent, obs, 4, z, 2 * Z_DIM + 1, 2),
          MOFB_ERANGE, "z_len is 17");
   MISUSE(MISUSE_LENGTH, mofb_agent_q_values(q, 8, g_agent, obs, 4, z, 2 * Z_DIM, HUGE_LEN),
@@ -374,10 +361,10 @@ static void queries(void **state) {
          "z_len is 8");
   MISUSE(MISUSE_LENGTH, mofb_agent_embed(z_out, 2 * Z_DIM, g_agent, obs, 2, 2), MOFB_ERANGE,
          "obs_len is 2");
-  MISUSE(MISUSE_LENGTH, mofb_agent_embed(z_out, 2 * Z_DIM, g_agent, obs, 4, HUGE_LEN),
-         MOFB_ERANGE, "z_len");
-  MISUSE(MISUSE_NUMBER, mofb_agent_embed(z_out, 2 * Z_DIM, g_agent, obs_nan, 4, 2),
-         MOFB_EINVAL, "obs[2] is not finite");
+  MISUSE(MISUSE_LENGTH, mofb_agent_embed(z_out, 2 * Z_DIM, g_agent, obs, 4, HUGE_LEN), MOFB_ERANGE,
+         "z_len");
+  MISUSE(MISUSE_NUMBER, mofb_agent_embed(z_out, 2 * Z_DIM, g_agent, obs_nan, 4, 2), MOFB_EINVAL,
+         "obs[2] is not finite");
 }
 
 static int reward_fails(double *reward_out, const double *next_obs, size_t obs_len,
@@ -389,8 +376,7 @@ static int reward_fails(double *reward_out, const double *next_obs, size_t obs_l
   return 5;
 }
 
-static int reward_nan(double *reward_out, const double *next_obs, size_t obs_len,
-                      void *user_data) {
+static int reward_nan(double *reward_out, const double *next_obs, size_t obs_len, void *user_data) {
   (void)next_obs;
   (void)obs_len;
   (void)user_data;
@@ -405,8 +391,7 @@ static void reward_latents(void **state) {
   (void)state;
   MISUSE(MISUSE_NULL, mofb_agent_reward_latent(NULL, Z_DIM, g_agent, w, 2), MOFB_EINVAL,
          "z_out is NULL");
-  MISUSE(MISUSE_NULL, mofb_agent_reward_latent(z, Z_DIM, NULL, w, 2), MOFB_EINVAL,
-         "agent is NULL");
+  MISUSE(MISUSE_NULL, mofb_agent_reward_latent(z, Z_DIM, NULL, w, 2), MOFB_EINVAL, "agent is NULL");
   MISUSE(MISUSE_NULL, mofb_agent_reward_latent(z, Z_DIM, g_agent, NULL, 2), MOFB_EINVAL,
          "weights is NULL");
   MISUSE(MISUSE_LENGTH, mofb_agent_reward_latent(z, Z_DIM - 1, g_agent, w, 2), MOFB_ERANGE,
@@ -424,12 +409,12 @@ static void reward_latents(void **state) {
 
   MISUSE(MISUSE_NULL, mofb_agent_reward_latent_fn(NULL, Z_DIM, g_agent, reward_nan, NULL),
          MOFB_EINVAL, "z_out is NULL");
-  MISUSE(MISUSE_NULL, mofb_agent_reward_latent_fn(z, Z_DIM, NULL, reward_nan, NULL),
-         MOFB_EINVAL, "agent is NULL");
+  MISUSE(MISUSE_NULL, mofb_agent_reward_latent_fn(z, Z_DIM, NULL, reward_nan, NULL), MOFB_EINVAL,
+         "agent is NULL");
   MISUSE(MISUSE_NULL, mofb_agent_reward_latent_fn(z, Z_DIM, g_agent, NULL, NULL), MOFB_EINVAL,
          "reward is NULL");
-  MISUSE(MISUSE_LENGTH, mofb_agent_reward_latent_fn(z, 0, g_agent, reward_nan, NULL),
-         MOFB_ERANGE, "z_len is 0");
+  MISUSE(MISUSE_LENGTH, mofb_agent_reward_latent_fn(z, 0, g_agent, reward_nan, NULL), MOFB_ERANGE,
+         "z_len is 0");
   MISUSE(MISUSE_CALLBACK, mofb_agent_reward_latent_fn(z, Z_DIM, g_agent, reward_fails, NULL),
          MOFB_ECALLBACK, "code 5");
   MISUSE(MISUSE_CALLBACK, mofb_agent_reward_latent_fn(z, Z_DIM, g_agent, reward_nan, NULL),
@@ -446,16 +431,14 @@ static void checkpoints(void **state) {
   MISUSE(MISUSE_NULL, mofb_agent_save(NULL, "/tmp/x.mofb"), MOFB_EINVAL, "agent is NULL");
   MISUSE(MISUSE_NULL, mofb_agent_save(g_agent, NULL), MOFB_EINVAL, "path is NULL");
   MISUSE(MISUSE_VALUE, mofb_agent_save(g_agent, ""), MOFB_EINVAL, "path is empty");
-  MISUSE(MISUSE_IO, mofb_agent_save(g_agent, MISUSE_MISSING_PATH), MOFB_EIO,
-         MISUSE_MISSING_PATH);
+  MISUSE(MISUSE_IO, mofb_agent_save(g_agent, MISUSE_MISSING_PATH), MOFB_EIO, MISUSE_MISSING_PATH);
   MISUSE(MISUSE_IO, mofb_agent_save(g_agent, "/tmp"), MOFB_EIO, "/tmp");
 
   MISUSE(MISUSE_NULL, mofb_agent_load(NULL, "/tmp/x.mofb"), MOFB_EINVAL, "out is NULL");
   MISUSE(MISUSE_NULL, mofb_agent_load(&loaded, NULL), MOFB_EINVAL, "path is NULL");
   assert_null(loaded);
   loaded = SENTINEL_AGENT;
-  MISUSE(MISUSE_IO, mofb_agent_load(&loaded, MISUSE_MISSING_PATH), MOFB_EIO,
-         MISUSE_MISSING_PATH);
+  MISUSE(MISUSE_IO, mofb_agent_load(&loaded, MISUSE_MISSING_PATH), MOFB_EIO, MISUSE_MISSING_PATH);
   assert_null(loaded);
   MISUSE(MISUSE_IO, mofb_agent_load(&loaded, "/tmp"), MOFB_EIO, "/tmp");
   fd = mkstemp(garbage);
@@ -482,6 +465,5 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(reward_latents),     cmocka_unit_test(checkpoints),
 };
 
-const struct misuse_group misuse_agent_group = {"misuse: agents", tests,
-                                                MISUSE_ARRAY_LEN(tests), group_setup,
-                                                group_teardown};
+const struct misuse_group misuse_agent_group = {"misuse: agents", tests, MISUSE_ARRAY_LEN(tests),
+                                                group_setup, group_teardown};

@@ -1,9 +1,9 @@
 /* Misuse of env.h and sys/env_impl.h. */
+#include <math.h>
+#include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
-#include <setjmp.h>
 #include <stdint.h>
-#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -31,8 +31,7 @@ static void options_and_struct_inits(void **state) {
   for (i = 0; i < MISUSE_ARRAY_LEN(bad_sizes); ++i) {
     MISUSE(MISUSE_VERSION, mofb_env_options_init(&opts, bad_sizes[i]), MOFB_EVERSION,
            "struct_size");
-    MISUSE(MISUSE_VERSION, mofb_env_spec_init(&spec, bad_sizes[i]), MOFB_EVERSION,
-           "struct_size");
+    MISUSE(MISUSE_VERSION, mofb_env_spec_init(&spec, bad_sizes[i]), MOFB_EVERSION, "struct_size");
     MISUSE(MISUSE_VERSION, mofb_env_callbacks_init(&callbacks, bad_sizes[i]), MOFB_EVERSION,
            "struct_size");
   }
@@ -43,9 +42,9 @@ static void builtin_ids(void **state) {
   const size_t count = mofb_env_builtin_count();
   (void)state;
   /* No arguments to get wrong; the count is fixed, whatever happened before. */
-  MISUSE_SAFE(MISUSE_ORDER, mofb_env_builtin_count(),
-              (mofb_env_builtin_id(&id, HUGE_LEN), mofb_env_builtin_count() == count &&
-                                                       count == 10));
+  MISUSE_SAFE(
+      MISUSE_ORDER, mofb_env_builtin_count(),
+      (mofb_env_builtin_id(&id, HUGE_LEN), mofb_env_builtin_count() == count && count == 10));
   MISUSE(MISUSE_NULL, mofb_env_builtin_id(NULL, 0), MOFB_EINVAL, "out is NULL");
   MISUSE(MISUSE_VALUE, mofb_env_builtin_id(&id, count), MOFB_ERANGE, "index 10");
   MISUSE(MISUSE_VALUE, mofb_env_builtin_id(&id, HUGE_LEN), MOFB_ERANGE, "out of range");
@@ -70,11 +69,9 @@ static void create(void **state) {
   MISUSE(MISUSE_VALUE, mofb_env_create(&env, "ftn-5", &opts), MOFB_EINVAL, "obs_mode");
   opts.obs_mode = MOFB_OBS_RAW;
   opts.struct_size = 0;
-  MISUSE(MISUSE_VERSION, mofb_env_create(&env, "dst-convex", &opts), MOFB_EVERSION,
-         "struct_size");
+  MISUSE(MISUSE_VERSION, mofb_env_create(&env, "dst-convex", &opts), MOFB_EVERSION, "struct_size");
   opts.struct_size = 4; /* (larger sizes with a set tail: test_env_api.c) */
-  MISUSE(MISUSE_VERSION, mofb_env_create(&env, "dst-convex", &opts), MOFB_EVERSION,
-         "struct_size");
+  MISUSE(MISUSE_VERSION, mofb_env_create(&env, "dst-convex", &opts), MOFB_EVERSION, "struct_size");
   assert_null(env);
 }
 
@@ -108,8 +105,7 @@ static void description(void **state) {
   MISUSE(MISUSE_NULL, mofb_env_objective_name(NULL, env, 0), MOFB_EINVAL, "out is NULL");
   MISUSE(MISUSE_NULL, mofb_env_objective_name(&name, NULL, 0), MOFB_EINVAL, "env is NULL");
   MISUSE(MISUSE_VALUE, mofb_env_objective_name(&name, env, 2), MOFB_ERANGE, "index 2");
-  MISUSE(MISUSE_VALUE, mofb_env_objective_name(&name, env, HUGE_LEN), MOFB_ERANGE,
-         "out of range");
+  MISUSE(MISUSE_VALUE, mofb_env_objective_name(&name, env, HUGE_LEN), MOFB_ERANGE, "out of range");
   assert_null(name);
 
   MISUSE(MISUSE_NULL, mofb_env_obs_bounds(NULL, high, 2, env), MOFB_EINVAL, "low_out is NULL");
@@ -118,14 +114,11 @@ static void description(void **state) {
   MISUSE(MISUSE_LENGTH, mofb_env_obs_bounds(low, high, 0, env), MOFB_ERANGE, "len is 0");
   MISUSE(MISUSE_LENGTH, mofb_env_obs_bounds(low, high, 3, env), MOFB_ERANGE, "len is 3");
   MISUSE(MISUSE_LENGTH, mofb_env_obs_bounds(low, high, HUGE_LEN, env), MOFB_ERANGE, "len is");
-  MISUSE(MISUSE_NULL, mofb_env_reward_bounds(NULL, high, 2, env), MOFB_EINVAL,
-         "low_out is NULL");
-  MISUSE(MISUSE_NULL, mofb_env_reward_bounds(low, NULL, 2, env), MOFB_EINVAL,
-         "high_out is NULL");
+  MISUSE(MISUSE_NULL, mofb_env_reward_bounds(NULL, high, 2, env), MOFB_EINVAL, "low_out is NULL");
+  MISUSE(MISUSE_NULL, mofb_env_reward_bounds(low, NULL, 2, env), MOFB_EINVAL, "high_out is NULL");
   MISUSE(MISUSE_NULL, mofb_env_reward_bounds(low, high, 2, NULL), MOFB_EINVAL, "env is NULL");
   MISUSE(MISUSE_LENGTH, mofb_env_reward_bounds(low, high, 1, env), MOFB_ERANGE, "len is 1");
-  MISUSE(MISUSE_LENGTH, mofb_env_reward_bounds(low, high, HUGE_LEN, env), MOFB_ERANGE,
-         "len is");
+  MISUSE(MISUSE_LENGTH, mofb_env_reward_bounds(low, high, HUGE_LEN, env), MOFB_ERANGE, "len is");
   mofb_env_destroy(env);
 }
 
@@ -155,14 +148,14 @@ static void reset_and_step(void **state) {
          "obs_len is 3");
   MISUSE(MISUSE_LENGTH, mofb_env_step(obs, 2, reward, 0, NULL, NULL, env, 0), MOFB_ERANGE,
          "reward_len is 0");
-  MISUSE(MISUSE_LENGTH, mofb_env_step(obs, 2, reward, HUGE_LEN, NULL, NULL, env, 0),
-         MOFB_ERANGE, "reward_len");
+  MISUSE(MISUSE_LENGTH, mofb_env_step(obs, 2, reward, HUGE_LEN, NULL, NULL, env, 0), MOFB_ERANGE,
+         "reward_len");
   MISUSE(MISUSE_VALUE, mofb_env_step(obs, 2, reward, 2, NULL, NULL, env, -1), MOFB_ERANGE,
          "action -1 is out of range");
   MISUSE(MISUSE_VALUE, mofb_env_step(obs, 2, reward, 2, NULL, NULL, env, 4), MOFB_ERANGE,
          "action 4 is out of range");
-  MISUSE(MISUSE_VALUE, mofb_env_step(obs, 2, reward, 2, NULL, NULL, env, INT32_MAX),
-         MOFB_ERANGE, "out of range");
+  MISUSE(MISUSE_VALUE, mofb_env_step(obs, 2, reward, 2, NULL, NULL, env, INT32_MAX), MOFB_ERANGE,
+         "out of range");
   /* None of the failed steps advanced the episode. */
   expect_ok(mofb_env_episode_steps(&steps, env));
   assert_int_equal(steps, 0);
@@ -194,16 +187,13 @@ static void batches(void **state) {
   repeated[0] = a;
   repeated[1] = a;
 
-  MISUSE(MISUSE_NULL, mofb_env_reset_batch(NULL, 4, envs, 2, 0), MOFB_EINVAL,
-         "obs_out is NULL");
+  MISUSE(MISUSE_NULL, mofb_env_reset_batch(NULL, 4, envs, 2, 0), MOFB_EINVAL, "obs_out is NULL");
   MISUSE(MISUSE_NULL, mofb_env_reset_batch(obs, 4, NULL, 2, 0), MOFB_EINVAL, "envs is NULL");
   MISUSE(MISUSE_NULL, mofb_env_reset_batch(obs, 4, with_null, 2, 0), MOFB_EINVAL,
          "envs[1] is NULL");
-  MISUSE(MISUSE_LENGTH, mofb_env_reset_batch(obs, 4, envs, 0, 0), MOFB_ERANGE,
-         "num_envs is 0");
+  MISUSE(MISUSE_LENGTH, mofb_env_reset_batch(obs, 4, envs, 0, 0), MOFB_ERANGE, "num_envs is 0");
   MISUSE(MISUSE_LENGTH, mofb_env_reset_batch(obs, 3, envs, 2, 0), MOFB_ERANGE, "obs_len is 3");
-  MISUSE(MISUSE_LENGTH, mofb_env_reset_batch(obs, 4, envs, HUGE_LEN, 0), MOFB_ERANGE,
-         "obs_len");
+  MISUSE(MISUSE_LENGTH, mofb_env_reset_batch(obs, 4, envs, HUGE_LEN, 0), MOFB_ERANGE, "obs_len");
   MISUSE(MISUSE_VALUE, mofb_env_reset_batch(obs, 4, mixed, 2, 0), MOFB_EINVAL,
          "different dimensions");
 
@@ -212,8 +202,7 @@ static void batches(void **state) {
          mofb_env_step_batch(obs, 4, reward, 4, terminated, truncated, 2, envs, 2, actions, 2),
          MOFB_ESTATE, "reset it first");
   expect_ok(mofb_env_reset_batch(obs, 4, envs, 2, 0));
-  MISUSE(MISUSE_NULL,
-         mofb_env_step_batch(NULL, 4, reward, 4, NULL, NULL, 0, envs, 2, actions, 2),
+  MISUSE(MISUSE_NULL, mofb_env_step_batch(NULL, 4, reward, 4, NULL, NULL, 0, envs, 2, actions, 2),
          MOFB_EINVAL, "obs_out is NULL");
   MISUSE(MISUSE_NULL, mofb_env_step_batch(obs, 4, NULL, 4, NULL, NULL, 0, envs, 2, actions, 2),
          MOFB_EINVAL, "reward_out is NULL");
@@ -224,17 +213,13 @@ static void batches(void **state) {
   MISUSE(MISUSE_NULL,
          mofb_env_step_batch(obs, 4, reward, 4, NULL, NULL, 0, with_null, 2, actions, 2),
          MOFB_EINVAL, "envs[1] is NULL");
-  MISUSE(MISUSE_LENGTH,
-         mofb_env_step_batch(obs, 4, reward, 4, NULL, NULL, 0, envs, 0, actions, 2),
+  MISUSE(MISUSE_LENGTH, mofb_env_step_batch(obs, 4, reward, 4, NULL, NULL, 0, envs, 0, actions, 2),
          MOFB_ERANGE, "num_envs is 0");
-  MISUSE(MISUSE_LENGTH,
-         mofb_env_step_batch(obs, 2, reward, 4, NULL, NULL, 0, envs, 2, actions, 2),
+  MISUSE(MISUSE_LENGTH, mofb_env_step_batch(obs, 2, reward, 4, NULL, NULL, 0, envs, 2, actions, 2),
          MOFB_ERANGE, "obs_len is 2");
-  MISUSE(MISUSE_LENGTH,
-         mofb_env_step_batch(obs, 4, reward, 5, NULL, NULL, 0, envs, 2, actions, 2),
+  MISUSE(MISUSE_LENGTH, mofb_env_step_batch(obs, 4, reward, 5, NULL, NULL, 0, envs, 2, actions, 2),
          MOFB_ERANGE, "reward_len is 5");
-  MISUSE(MISUSE_LENGTH,
-         mofb_env_step_batch(obs, 4, reward, 4, NULL, NULL, 0, envs, 2, actions, 1),
+  MISUSE(MISUSE_LENGTH, mofb_env_step_batch(obs, 4, reward, 4, NULL, NULL, 0, envs, 2, actions, 1),
          MOFB_ERANGE, "actions_len is 1");
   MISUSE(MISUSE_LENGTH,
          mofb_env_step_batch(obs, 4, reward, 4, terminated, truncated, 1, envs, 2, actions, 2),
@@ -245,16 +230,13 @@ static void batches(void **state) {
   MISUSE(MISUSE_VALUE,
          mofb_env_step_batch(obs, 4, reward, 4, NULL, NULL, 0, repeated, 2, actions, 2),
          MOFB_EINVAL, "repeats envs[0]");
-  MISUSE(MISUSE_VALUE,
-         mofb_env_step_batch(obs, 4, reward, 4, NULL, NULL, 0, mixed, 2, actions, 2),
+  MISUSE(MISUSE_VALUE, mofb_env_step_batch(obs, 4, reward, 4, NULL, NULL, 0, mixed, 2, actions, 2),
          MOFB_EINVAL, "different dimensions");
   actions[1] = 7;
-  MISUSE(MISUSE_VALUE,
-         mofb_env_step_batch(obs, 4, reward, 4, NULL, NULL, 0, envs, 2, actions, 2),
+  MISUSE(MISUSE_VALUE, mofb_env_step_batch(obs, 4, reward, 4, NULL, NULL, 0, envs, 2, actions, 2),
          MOFB_ERANGE, "actions[1] = 7");
   actions[1] = -3;
-  MISUSE(MISUSE_VALUE,
-         mofb_env_step_batch(obs, 4, reward, 4, NULL, NULL, 0, envs, 2, actions, 2),
+  MISUSE(MISUSE_VALUE, mofb_env_step_batch(obs, 4, reward, 4, NULL, NULL, 0, envs, 2, actions, 2),
          MOFB_ERANGE, "actions[1] = -3");
   mofb_env_destroy(a);
   mofb_env_destroy(b);
@@ -270,28 +252,27 @@ static void reference_front(void **state) {
   const double bad_gammas[] = {0.0, -0.5, 1.5, NAN, INFINITY, -INFINITY};
   size_t i;
   (void)state;
-  MISUSE(MISUSE_NULL, mofb_env_reference_front(NULL, 0, NULL, env, 1.0, NULL, 0, 0),
-         MOFB_EINVAL, "num_points_out is NULL");
-  MISUSE(MISUSE_NULL, mofb_env_reference_front(NULL, 0, &num, NULL, 1.0, NULL, 0, 0),
-         MOFB_EINVAL, "env is NULL");
-  MISUSE(MISUSE_NULL, mofb_env_reference_front(NULL, 4, &num, env, 1.0, NULL, 0, 0),
-         MOFB_EINVAL, "points_out is NULL");
-  MISUSE(MISUSE_NULL, mofb_env_reference_front(NULL, 0, &num, env, 1.0, NULL, 1, 0),
-         MOFB_EINVAL, "objectives is NULL");
+  MISUSE(MISUSE_NULL, mofb_env_reference_front(NULL, 0, NULL, env, 1.0, NULL, 0, 0), MOFB_EINVAL,
+         "num_points_out is NULL");
+  MISUSE(MISUSE_NULL, mofb_env_reference_front(NULL, 0, &num, NULL, 1.0, NULL, 0, 0), MOFB_EINVAL,
+         "env is NULL");
+  MISUSE(MISUSE_NULL, mofb_env_reference_front(NULL, 4, &num, env, 1.0, NULL, 0, 0), MOFB_EINVAL,
+         "points_out is NULL");
+  MISUSE(MISUSE_NULL, mofb_env_reference_front(NULL, 0, &num, env, 1.0, NULL, 1, 0), MOFB_EINVAL,
+         "objectives is NULL");
   num = 0;
   MISUSE(MISUSE_LENGTH, mofb_env_reference_front(points, 4, &num, env, 1.0, NULL, 0, 0),
          MOFB_ERANGE, "points_len is 4");
   assert_int_equal(num, 10); /* the count is still reported */
   for (i = 0; i < MISUSE_ARRAY_LEN(bad_gammas); ++i)
-    MISUSE(MISUSE_NUMBER,
-           mofb_env_reference_front(NULL, 0, &num, env, bad_gammas[i], NULL, 0, 0), MOFB_EINVAL,
-           "gamma");
+    MISUSE(MISUSE_NUMBER, mofb_env_reference_front(NULL, 0, &num, env, bad_gammas[i], NULL, 0, 0),
+           MOFB_EINVAL, "gamma");
   MISUSE(MISUSE_VALUE, mofb_env_reference_front(NULL, 0, &num, env, 1.0, out_of_range, 1, 0),
          MOFB_ERANGE, "objectives");
   MISUSE(MISUSE_VALUE, mofb_env_reference_front(NULL, 0, &num, env, 1.0, repeated, 2, 0),
          MOFB_EINVAL, "objectives");
-  MISUSE(MISUSE_LENGTH, mofb_env_reference_front(NULL, 0, &num, env, 1.0, three, 3, 0),
-         MOFB_ERANGE, "num_objectives is 3");
+  MISUSE(MISUSE_LENGTH, mofb_env_reference_front(NULL, 0, &num, env, 1.0, three, 3, 0), MOFB_ERANGE,
+         "num_objectives is 3");
   MISUSE(MISUSE_LENGTH, mofb_env_reference_front(NULL, 0, &num, env, 1.0, three, HUGE_LEN, 0),
          MOFB_ERANGE, "num_objectives is");
   MISUSE(MISUSE_VALUE, mofb_env_reference_front(NULL, 0, &num, env, 1.0, NULL, 0, 0x80u),
@@ -432,8 +413,8 @@ static void create_custom(void **state) {
     double obs[1] = {5.0}, reward[2];
     expect_ok(mofb_env_create_custom(&env, &spec, &callbacks, NULL));
     expect_ok(mofb_env_reset(obs, 1, env, 0));
-    MISUSE(MISUSE_CALLBACK, mofb_env_step(obs, 1, reward, 2, NULL, NULL, env, 0),
-           MOFB_ECALLBACK, "reward");
+    MISUSE(MISUSE_CALLBACK, mofb_env_step(obs, 1, reward, 2, NULL, NULL, env, 0), MOFB_ECALLBACK,
+           "reward");
     mofb_env_destroy(env);
     callbacks.reset = failing_reset;
     expect_ok(mofb_env_create_custom(&env, &spec, &callbacks, NULL));
@@ -447,17 +428,21 @@ static void create_custom(void **state) {
     callbacks.step = failing_step;
     expect_ok(mofb_env_create_custom(&env, &spec, &callbacks, NULL));
     expect_ok(mofb_env_reset(obs, 1, env, 0));
-    MISUSE(MISUSE_CALLBACK, mofb_env_step(obs, 1, reward, 2, NULL, NULL, env, 1),
-           MOFB_ECALLBACK, "code -7");
+    MISUSE(MISUSE_CALLBACK, mofb_env_step(obs, 1, reward, 2, NULL, NULL, env, 1), MOFB_ECALLBACK,
+           "code -7");
     mofb_env_destroy(env);
   }
 }
 
 static const struct CMUnitTest tests[] = {
-    cmocka_unit_test(options_and_struct_inits), cmocka_unit_test(builtin_ids),
-    cmocka_unit_test(create),                   cmocka_unit_test(clone_and_destroy),
-    cmocka_unit_test(description),              cmocka_unit_test(reset_and_step),
-    cmocka_unit_test(batches),                  cmocka_unit_test(reference_front),
+    cmocka_unit_test(options_and_struct_inits),
+    cmocka_unit_test(builtin_ids),
+    cmocka_unit_test(create),
+    cmocka_unit_test(clone_and_destroy),
+    cmocka_unit_test(description),
+    cmocka_unit_test(reset_and_step),
+    cmocka_unit_test(batches),
+    cmocka_unit_test(reference_front),
     cmocka_unit_test(create_custom),
 };
 

@@ -1,10 +1,10 @@
 /* Misuse of errors.h and version.h: functions without a status, so each case checks the
  * documented safe result. */
+#include <limits.h>
+#include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
-#include <setjmp.h>
 #include <stdint.h>
-#include <limits.h>
 #include <string.h>
 
 #include <cmocka.h>
@@ -13,7 +13,9 @@
 
 #include "misuse/misuse.h"
 
-static int is_unknown(const char *text) { return text != NULL && strcmp(text, "unknown status") == 0; }
+static int is_unknown(const char *text) {
+  return text != NULL && strcmp(text, "unknown status") == 0;
+}
 
 static void status_str_of_any_int(void **state) {
   /* C enums are ints: a caller may pass any value, including ones no status has. */
@@ -33,16 +35,16 @@ static void last_error_in_every_state(void **state) {
   MISUSE_SAFE(MISUSE_ORDER, mofb_last_error(), strcmp(mofb_last_error(), "") == 0);
   MISUSE_SAFE(MISUSE_ORDER, mofb_last_status(), mofb_last_status() == MOFB_OK);
   /* Clearing twice is harmless. */
-  MISUSE_SAFE(MISUSE_ORDER, mofb_clear_error(), (mofb_clear_error(), mofb_clear_error(),
-                                                 mofb_last_status() == MOFB_OK));
+  MISUSE_SAFE(MISUSE_ORDER, mofb_clear_error(),
+              (mofb_clear_error(), mofb_clear_error(), mofb_last_status() == MOFB_OK));
   /* After a failure, both describe it... */
   assert_int_equal(mofb_env_create(&env, NULL, NULL), MOFB_EINVAL);
   MISUSE_SAFE(MISUSE_ORDER, mofb_last_error(), strstr(mofb_last_error(), "id") != NULL);
   MISUSE_SAFE(MISUSE_ORDER, mofb_last_status(), mofb_last_status() == MOFB_EINVAL);
   /* ... until cleared. */
-  MISUSE_SAFE(MISUSE_ORDER, mofb_clear_error(),
-              (mofb_clear_error(), strcmp(mofb_last_error(), "") == 0 &&
-                                       mofb_last_status() == MOFB_OK));
+  MISUSE_SAFE(
+      MISUSE_ORDER, mofb_clear_error(),
+      (mofb_clear_error(), strcmp(mofb_last_error(), "") == 0 && mofb_last_status() == MOFB_OK));
 }
 
 /* mofb_error_set (for callbacks and bindings) with a status that is not an error, one outside
@@ -64,9 +66,9 @@ static void version_matches_the_headers(void **state) {
   /* A client compiled against other headers detects the mismatch with these. */
   MISUSE_SAFE(MISUSE_VERSION, mofb_version(), mofb_version() / 10000 == MOFB_VERSION_MAJOR);
   MISUSE_SAFE(MISUSE_VERSION, mofb_version(), mofb_version() == MOFB_VERSION_NUMBER);
-  MISUSE_SAFE(MISUSE_VERSION, mofb_version_string(),
-              mofb_version_string() != NULL &&
-                  strcmp(mofb_version_string(), MOFB_VERSION_STRING) == 0);
+  MISUSE_SAFE(
+      MISUSE_VERSION, mofb_version_string(),
+      mofb_version_string() != NULL && strcmp(mofb_version_string(), MOFB_VERSION_STRING) == 0);
 }
 
 static const struct CMUnitTest tests[] = {

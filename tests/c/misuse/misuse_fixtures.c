@@ -1,8 +1,8 @@
 /* Objects the misuse groups share: built-in environments, a briefly trained agent, and a
  * minimal user-defined environment. */
+#include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
-#include <setjmp.h>
 #include <stdint.h>
 #include <stdlib.h>
 
@@ -10,8 +10,8 @@
 
 #include <mofb.h>
 
-#include "misuse/misuse.h"
 #include "agent_fixture.h"
+#include "misuse/misuse.h"
 
 mofb_env *misuse_env(const char *id) {
   mofb_env *env = NULL;
@@ -21,8 +21,12 @@ mofb_env *misuse_env(const char *id) {
 }
 
 mofb_agent *misuse_trained_agent(void) {
-  const agent_fixture f = {.encoding = MOFB_ENCODING_ONE_HOT, .z_dim = 8, .hidden = 16,
-                           .batch_size = 16, .random_steps = 100, .steps = 300};
+  const agent_fixture f = {.encoding = MOFB_ENCODING_ONE_HOT,
+                           .z_dim = 8,
+                           .hidden = 16,
+                           .batch_size = 16,
+                           .random_steps = 100,
+                           .steps = 300};
   return agent_fixture_train(&f);
 }
 

@@ -2,11 +2,11 @@
  * (never run, running in the background, succeeded, failed). */
 #define _POSIX_C_SOURCE 200809L
 
+#include <math.h>
+#include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
-#include <setjmp.h>
 #include <stdint.h>
-#include <math.h>
 #include <string.h>
 #include <time.h>
 
@@ -69,8 +69,7 @@ static void options_init_and_create(void **state) {
   (void)state;
   MISUSE(MISUSE_NULL, mofb_job_options_init(NULL, sizeof o), MOFB_EINVAL, "opts is NULL");
   for (i = 0; i < MISUSE_ARRAY_LEN(bad_sizes); ++i)
-    MISUSE(MISUSE_VERSION, mofb_job_options_init(&o, bad_sizes[i]), MOFB_EVERSION,
-           "struct_size");
+    MISUSE(MISUSE_VERSION, mofb_job_options_init(&o, bad_sizes[i]), MOFB_EVERSION, "struct_size");
 
   o = small_options();
   MISUSE(MISUSE_NULL, mofb_job_create(NULL, g_agent, g_env, &o), MOFB_EINVAL, "out is NULL");
@@ -84,20 +83,20 @@ static void options_init_and_create(void **state) {
     ao.z_dim = 4;
     ao.f_hidden = ao.b_hidden = 8;
     expect_ok(mofb_agent_create(&untrained, g_env, &ao));
-    MISUSE(MISUSE_ORDER, mofb_job_create(&job, untrained, g_env, &o), MOFB_ESTATE,
-           "untrained");
+    MISUSE(MISUSE_ORDER, mofb_job_create(&job, untrained, g_env, &o), MOFB_ESTATE, "untrained");
     o.flags = 4; /* not a mofb_job_flag */
     MISUSE(MISUSE_VALUE, mofb_job_create(&job, untrained, g_env, &o), MOFB_EINVAL, "flags");
-    o.flags = (uint64_t)MOFB_JOB_ALLOW_UNTRAINED | (uint64_t)MOFB_JOB_NORMALISE_OVER_ALL_CANDIDATES | 8u;
+    o.flags =
+        (uint64_t)MOFB_JOB_ALLOW_UNTRAINED | (uint64_t)MOFB_JOB_NORMALISE_OVER_ALL_CANDIDATES | 8u;
     MISUSE(MISUSE_VALUE, mofb_job_create(&job, g_agent, g_env, &o), MOFB_EINVAL, "flags");
     o = small_options();
     mofb_agent_destroy(untrained);
   }
 
-#define BAD_OPTION(kind, field, value, status, needle)                    \
-  do {                                                                    \
-    o = small_options();                                                  \
-    o.field = (value);                                                    \
+#define BAD_OPTION(kind, field, value, status, needle)                             \
+  do {                                                                             \
+    o = small_options();                                                           \
+    o.field = (value);                                                             \
     MISUSE((kind), mofb_job_create(&job, g_agent, g_env, &o), (status), (needle)); \
   } while (0)
   BAD_OPTION(MISUSE_VERSION, struct_size, 0u, MOFB_EVERSION, "struct_size");
@@ -144,8 +143,7 @@ static void options_init_and_create(void **state) {
   MISUSE(MISUSE_VALUE, mofb_job_create(&job, g_agent, g_env, &o), MOFB_EINVAL, "subset_size");
   o.subset_size = 0;
   o.prescore_horizon = 5;
-  MISUSE(MISUSE_VALUE, mofb_job_create(&job, g_agent, g_env, &o), MOFB_EINVAL,
-         "prescore_horizon");
+  MISUSE(MISUSE_VALUE, mofb_job_create(&job, g_agent, g_env, &o), MOFB_EINVAL, "prescore_horizon");
 #undef BAD_OPTION
   assert_null(job);
   mofb_env_destroy(ftn);
@@ -172,8 +170,7 @@ static void preferences(void **state) {
   MISUSE(MISUSE_NULL, mofb_job_set_weights(job, NULL, 4, 2), MOFB_EINVAL, "weights is NULL");
   MISUSE(MISUSE_LENGTH, mofb_job_set_weights(job, w, 4, 0), MOFB_ERANGE, "num_weights is 0");
   MISUSE(MISUSE_LENGTH, mofb_job_set_weights(job, w, 3, 2), MOFB_ERANGE, "weights_len is 3");
-  MISUSE(MISUSE_LENGTH, mofb_job_set_weights(job, w, 4, HUGE_LEN), MOFB_ERANGE,
-         "above the limit");
+  MISUSE(MISUSE_LENGTH, mofb_job_set_weights(job, w, 4, HUGE_LEN), MOFB_ERANGE, "above the limit");
   MISUSE(MISUSE_NUMBER, mofb_job_set_weights(job, w_negative, 4, 2), MOFB_EINVAL,
          "weights[1] is negative");
   MISUSE(MISUSE_NUMBER, mofb_job_set_weights(job, w_nan, 4, 2), MOFB_EINVAL,
@@ -194,11 +191,9 @@ static void preferences(void **state) {
          MOFB_ERANGE, "count (divisions) is 0");
   MISUSE(MISUSE_LENGTH, mofb_job_generate_weights(job, MOFB_WEIGHTS_RANDOM, 0, 0), MOFB_ERANGE,
          "count is 0");
-  MISUSE(MISUSE_LENGTH,
-         mofb_job_generate_weights(job, MOFB_WEIGHTS_RANDOM, 0xFFFFFFFFu, 0), MOFB_ERANGE,
-         "above the limit");
-  MISUSE(MISUSE_LENGTH,
-         mofb_job_generate_weights(job, MOFB_WEIGHTS_EVENLY_SPACED, 0xFFFFFFFFu, 0),
+  MISUSE(MISUSE_LENGTH, mofb_job_generate_weights(job, MOFB_WEIGHTS_RANDOM, 0xFFFFFFFFu, 0),
+         MOFB_ERANGE, "above the limit");
+  MISUSE(MISUSE_LENGTH, mofb_job_generate_weights(job, MOFB_WEIGHTS_EVENLY_SPACED, 0xFFFFFFFFu, 0),
          MOFB_ERANGE, "above the limit");
 
   MISUSE(MISUSE_NULL, mofb_job_set_utility(NULL, MOFB_UTILITY_LINEAR, NULL, 0), MOFB_EINVAL,
@@ -213,10 +208,10 @@ static void preferences(void **state) {
          "reference_len is 1");
   MISUSE(MISUSE_LENGTH, mofb_job_set_utility(job, MOFB_UTILITY_CHEBYSHEV, ref, HUGE_LEN),
          MOFB_ERANGE, "reference_len");
-  MISUSE(MISUSE_NUMBER, mofb_job_set_utility(job, MOFB_UTILITY_CHEBYSHEV, ref_nan, 2),
-         MOFB_EINVAL, "reference[1] is not finite");
-  MISUSE(MISUSE_NUMBER, mofb_job_set_utility(job, MOFB_UTILITY_CHEBYSHEV, ref_inf, 2),
-         MOFB_EINVAL, "reference[0] is not finite");
+  MISUSE(MISUSE_NUMBER, mofb_job_set_utility(job, MOFB_UTILITY_CHEBYSHEV, ref_nan, 2), MOFB_EINVAL,
+         "reference[1] is not finite");
+  MISUSE(MISUSE_NUMBER, mofb_job_set_utility(job, MOFB_UTILITY_CHEBYSHEV, ref_inf, 2), MOFB_EINVAL,
+         "reference[0] is not finite");
 
   MISUSE(MISUSE_NULL, mofb_job_set_utility_fn(NULL, NULL, NULL), MOFB_EINVAL, "job is NULL");
   MISUSE(MISUSE_NULL, mofb_job_set_utility_fn(job, NULL, NULL), MOFB_EINVAL, "fn is NULL");
@@ -242,8 +237,7 @@ static void results_before_a_run(void **state) {
   size_t n;
   mofb_front_metrics metrics = MOFB_FRONT_METRICS_INIT;
   (void)state;
-  MISUSE(MISUSE_ORDER, mofb_job_get_objectives(objectives, 2, job), MOFB_ESTATE,
-         "has not run yet");
+  MISUSE(MISUSE_ORDER, mofb_job_get_objectives(objectives, 2, job), MOFB_ESTATE, "has not run yet");
   MISUSE(MISUSE_ORDER, mofb_job_get_weights(values, 22, job), MOFB_ESTATE, "has not run yet");
   MISUSE(MISUSE_ORDER, mofb_job_get_selection(NULL, 0, NULL, 0, NULL, 0, job), MOFB_ESTATE,
          "has not run yet");
@@ -251,10 +245,9 @@ static void results_before_a_run(void **state) {
          "has not run yet");
   MISUSE(MISUSE_ORDER, mofb_job_get_metrics(&metrics, job, MOFB_FRONT_ARCHIVE), MOFB_ESTATE,
          "has not run yet");
-  MISUSE(MISUSE_ORDER, mofb_job_get_hv_reference(values, 2, job), MOFB_ESTATE,
+  MISUSE(MISUSE_ORDER, mofb_job_get_hv_reference(values, 2, job), MOFB_ESTATE, "has not run yet");
+  MISUSE(MISUSE_ORDER, mofb_job_export(job, "/tmp/mofb-misuse.json", MOFB_EXPORT_JSON), MOFB_ESTATE,
          "has not run yet");
-  MISUSE(MISUSE_ORDER, mofb_job_export(job, "/tmp/mofb-misuse.json", MOFB_EXPORT_JSON),
-         MOFB_ESTATE, "has not run yet");
   /* Waiting or cancelling with no run is a documented no-op; a never-run job has no error. */
   MISUSE_SAFE(MISUSE_ORDER, mofb_job_wait(job), mofb_job_wait(job) == MOFB_OK);
   MISUSE_SAFE(MISUSE_ORDER, mofb_job_cancel(job), mofb_job_cancel(job) == MOFB_OK);
@@ -276,12 +269,9 @@ static void results_after_a_run(void **state) {
   (void)state;
   /* 11 default weights, 2 objectives, z_dim 8, reward_dim 2. */
   MISUSE(MISUSE_NULL, mofb_job_get_objectives(NULL, 2, job), MOFB_EINVAL, "out is NULL");
-  MISUSE(MISUSE_NULL, mofb_job_get_objectives(objectives, 2, NULL), MOFB_EINVAL,
-         "job is NULL");
-  MISUSE(MISUSE_LENGTH, mofb_job_get_objectives(objectives, 3, job), MOFB_ERANGE,
-         "out_len is 3");
-  MISUSE(MISUSE_LENGTH, mofb_job_get_objectives(objectives, 0, job), MOFB_ERANGE,
-         "out_len is 0");
+  MISUSE(MISUSE_NULL, mofb_job_get_objectives(objectives, 2, NULL), MOFB_EINVAL, "job is NULL");
+  MISUSE(MISUSE_LENGTH, mofb_job_get_objectives(objectives, 3, job), MOFB_ERANGE, "out_len is 3");
+  MISUSE(MISUSE_LENGTH, mofb_job_get_objectives(objectives, 0, job), MOFB_ERANGE, "out_len is 0");
 
   MISUSE(MISUSE_NULL, mofb_job_get_weights(NULL, 22, job), MOFB_EINVAL, "out is NULL");
   MISUSE(MISUSE_NULL, mofb_job_get_weights(values, 22, NULL), MOFB_EINVAL, "job is NULL");
@@ -290,8 +280,8 @@ static void results_after_a_run(void **state) {
 
   MISUSE(MISUSE_NULL, mofb_job_get_selection(NULL, 0, NULL, 0, NULL, 0, NULL), MOFB_EINVAL,
          "job is NULL");
-  MISUSE(MISUSE_NULL, mofb_job_get_selection(NULL, 11 * Z_DIM, NULL, 0, NULL, 0, job),
-         MOFB_EINVAL, "latents_out is NULL");
+  MISUSE(MISUSE_NULL, mofb_job_get_selection(NULL, 11 * Z_DIM, NULL, 0, NULL, 0, job), MOFB_EINVAL,
+         "latents_out is NULL");
   MISUSE(MISUSE_NULL, mofb_job_get_selection(NULL, 0, NULL, 22, NULL, 0, job), MOFB_EINVAL,
          "estimated_out is NULL");
   MISUSE(MISUSE_NULL, mofb_job_get_selection(NULL, 0, NULL, 0, NULL, 22, job), MOFB_EINVAL,
@@ -303,10 +293,10 @@ static void results_after_a_run(void **state) {
   MISUSE(MISUSE_LENGTH, mofb_job_get_selection(NULL, 0, NULL, 0, values, HUGE_LEN, job),
          MOFB_ERANGE, "evaluated_len");
 
-  MISUSE(MISUSE_NULL, mofb_job_get_front(values, 64, NULL, job, MOFB_FRONT_SELECTED),
-         MOFB_EINVAL, "num_points is NULL");
-  MISUSE(MISUSE_NULL, mofb_job_get_front(values, 64, &n, NULL, MOFB_FRONT_SELECTED),
-         MOFB_EINVAL, "job is NULL");
+  MISUSE(MISUSE_NULL, mofb_job_get_front(values, 64, NULL, job, MOFB_FRONT_SELECTED), MOFB_EINVAL,
+         "num_points is NULL");
+  MISUSE(MISUSE_NULL, mofb_job_get_front(values, 64, &n, NULL, MOFB_FRONT_SELECTED), MOFB_EINVAL,
+         "job is NULL");
   MISUSE(MISUSE_NULL, mofb_job_get_front(NULL, 64, &n, job, MOFB_FRONT_SELECTED), MOFB_EINVAL,
          "out is NULL");
   MISUSE(MISUSE_LENGTH, mofb_job_get_front(values, 1, &n, job, MOFB_FRONT_ARCHIVE), MOFB_ERANGE,
@@ -324,11 +314,11 @@ static void results_after_a_run(void **state) {
   MISUSE(MISUSE_VALUE, mofb_job_get_metrics(&metrics, job, 7), MOFB_EINVAL,
          "not a mofb_front_kind");
   metrics.struct_size = 0;
-  MISUSE(MISUSE_VERSION, mofb_job_get_metrics(&metrics, job, MOFB_FRONT_SELECTED),
-         MOFB_EVERSION, "struct_size");
+  MISUSE(MISUSE_VERSION, mofb_job_get_metrics(&metrics, job, MOFB_FRONT_SELECTED), MOFB_EVERSION,
+         "struct_size");
   metrics.struct_size = 6;
-  MISUSE(MISUSE_VERSION, mofb_job_get_metrics(&metrics, job, MOFB_FRONT_SELECTED),
-         MOFB_EVERSION, "struct_size");
+  MISUSE(MISUSE_VERSION, mofb_job_get_metrics(&metrics, job, MOFB_FRONT_SELECTED), MOFB_EVERSION,
+         "struct_size");
 
   MISUSE(MISUSE_NULL, mofb_job_get_hv_reference(NULL, 2, job), MOFB_EINVAL, "out is NULL");
   MISUSE(MISUSE_NULL, mofb_job_get_hv_reference(ref, 2, NULL), MOFB_EINVAL, "job is NULL");
@@ -348,10 +338,8 @@ static void results_after_a_run(void **state) {
 
   MISUSE(MISUSE_NULL, mofb_job_export(NULL, "/tmp/x.json", MOFB_EXPORT_JSON), MOFB_EINVAL,
          "job is NULL");
-  MISUSE(MISUSE_NULL, mofb_job_export(job, NULL, MOFB_EXPORT_JSON), MOFB_EINVAL,
-         "path is NULL");
-  MISUSE(MISUSE_VALUE, mofb_job_export(job, "", MOFB_EXPORT_JSON), MOFB_EINVAL,
-         "path is empty");
+  MISUSE(MISUSE_NULL, mofb_job_export(job, NULL, MOFB_EXPORT_JSON), MOFB_EINVAL, "path is NULL");
+  MISUSE(MISUSE_VALUE, mofb_job_export(job, "", MOFB_EXPORT_JSON), MOFB_EINVAL, "path is empty");
   MISUSE(MISUSE_VALUE, mofb_job_export(job, "/tmp/x.json", 2), MOFB_EINVAL,
          "not a mofb_export_format");
   MISUSE(MISUSE_IO, mofb_job_export(job, MISUSE_MISSING_PATH, MOFB_EXPORT_CSV), MOFB_EIO,
@@ -414,8 +402,7 @@ static void while_running(void **state) {
          "running");
   MISUSE(MISUSE_ORDER, mofb_job_set_utility(job, MOFB_UTILITY_LINEAR, NULL, 0), MOFB_ESTATE,
          "running");
-  MISUSE(MISUSE_ORDER, mofb_job_set_utility_fn(job, linear_utility, NULL), MOFB_ESTATE,
-         "running");
+  MISUSE(MISUSE_ORDER, mofb_job_set_utility_fn(job, linear_utility, NULL), MOFB_ESTATE, "running");
   MISUSE(MISUSE_ORDER, mofb_job_set_hv_reference(job, ref, 2), MOFB_ESTATE, "running");
   MISUSE(MISUSE_ORDER, mofb_job_set_search_budget(job, 1000), MOFB_ESTATE, "running");
   MISUSE(MISUSE_ORDER, mofb_job_get_objectives(out_objectives, 2, job), MOFB_ESTATE, "running");
@@ -427,8 +414,8 @@ static void while_running(void **state) {
   MISUSE(MISUSE_ORDER, mofb_job_get_metrics(&metrics, job, MOFB_FRONT_SELECTED), MOFB_ESTATE,
          "running");
   MISUSE(MISUSE_ORDER, mofb_job_get_hv_reference(values, 2, job), MOFB_ESTATE, "running");
-  MISUSE(MISUSE_ORDER, mofb_job_export(job, "/tmp/mofb-misuse.json", MOFB_EXPORT_JSON),
-         MOFB_ESTATE, "running");
+  MISUSE(MISUSE_ORDER, mofb_job_export(job, "/tmp/mofb-misuse.json", MOFB_EXPORT_JSON), MOFB_ESTATE,
+         "running");
   /* A job borrows its agent: changing the agent while the job exists is refused. */
   MISUSE(MISUSE_ORDER, mofb_agent_train(g_agent, g_env, 10, 0, NULL, NULL), MOFB_ESTATE,
          "borrowed by 1 extraction job");
@@ -456,8 +443,7 @@ static int cancel_at_once(const mofb_job_progress *progress, void *user_data) {
   return 1;
 }
 
-static double nan_utility(const double *returns, const double *weight, size_t n,
-                          void *user_data) {
+static double nan_utility(const double *returns, const double *weight, size_t n, void *user_data) {
   (void)returns;
   (void)weight;
   (void)n;
@@ -496,9 +482,9 @@ static void lifetimes(void **state) {
   expect_ok(mofb_job_create(&second, agent, env, &o));
   MISUSE(MISUSE_ORDER, mofb_agent_train(agent, env, 10, 0, NULL, NULL), MOFB_ESTATE,
          "borrowed by 2 extraction jobs");
-  MISUSE(MISUSE_ORDER, mofb_agent_train_offline(agent, 10, 0, NULL, NULL), MOFB_ESTATE,
+  MISUSE(MISUSE_ORDER, mofb_agent_train_offline(agent, 10, 0, NULL, NULL), MOFB_ESTATE, "borrowed");
+  MISUSE(MISUSE_ORDER, mofb_agent_set_param(agent, "learning_rate_f", 1e-3), MOFB_ESTATE,
          "borrowed");
-  MISUSE(MISUSE_ORDER, mofb_agent_set_param(agent, "learning_rate_f", 1e-3), MOFB_ESTATE, "borrowed");
   mofb_job_destroy(second);
   /* Destroying the agent's and the environment's handles before the job is safe: the job
    * holds what it uses. */
@@ -533,12 +519,14 @@ static void lifetimes(void **state) {
 }
 
 static const struct CMUnitTest tests[] = {
-    cmocka_unit_test(options_init_and_create), cmocka_unit_test(preferences),
-    cmocka_unit_test(results_before_a_run),    cmocka_unit_test(results_after_a_run),
-    cmocka_unit_test(while_running),           cmocka_unit_test(failing_callbacks),
+    cmocka_unit_test(options_init_and_create),
+    cmocka_unit_test(preferences),
+    cmocka_unit_test(results_before_a_run),
+    cmocka_unit_test(results_after_a_run),
+    cmocka_unit_test(while_running),
+    cmocka_unit_test(failing_callbacks),
     cmocka_unit_test(lifetimes),
 };
 
 const struct misuse_group misuse_job_group = {"misuse: extraction jobs", tests,
-                                              MISUSE_ARRAY_LEN(tests), group_setup,
-                                              group_teardown};
+                                              MISUSE_ARRAY_LEN(tests), group_setup, group_teardown};

@@ -1,9 +1,9 @@
 /* The misuse battery's driver: runs every group, tallies the cases per exported function and
  * kind, prints the table, and fails if a function of the version script has no case.
  * Usage: test_misuse LIBMOFB_MAP (the linker version script, src/libmofb.map). */
+#include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
-#include <setjmp.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -18,8 +18,8 @@
 #define MAX_FUNCTIONS 256
 #define MAX_NAME 64
 
-static const char *const kind_names[MISUSE_KIND_COUNT] = {
-    "null", "length", "number", "value", "version", "order", "callback", "io"};
+static const char *const kind_names[MISUSE_KIND_COUNT] = {"null",    "length", "number",   "value",
+                                                          "version", "order",  "callback", "io"};
 
 struct tally_row {
   char name[MAX_NAME];
@@ -107,15 +107,16 @@ static int report(const char *map_path) {
   for (i = 0; i < tally_size; ++i) {
     size_t j;
     int found = 0;
-    for (j = 0; j < num_exported && !found; ++j) found = strcmp(exported[j], tally_rows[i].name) == 0;
+    for (j = 0; j < num_exported && !found; ++j)
+      found = strcmp(exported[j], tally_rows[i].name) == 0;
     if (!found) {
       printf("cases recorded for %s, which the version script does not export\n",
              tally_rows[i].name);
       ++missing;
     }
   }
-  printf("misuse cases: %lu over %zu exported functions (%d without a case)\n", total,
-         num_exported, missing);
+  printf("misuse cases: %lu over %zu exported functions (%d without a case)\n", total, num_exported,
+         missing);
   return missing;
 }
 
