@@ -176,6 +176,15 @@ inline std::size_t common_dim(const char* function, const Points& a, const Point
   return a.dim;
 }
 
+/* An indicator of two point sets of the same dimension, c_function(out, a, |a|, b, |b|, dim). */
+template <class CFunction>
+double indicator(const char* function, CFunction c_function, const Points& a, const Points& b) {
+  const std::size_t dim = common_dim(function, a, b);
+  double out = 0.0;
+  check(c_function(&out, a.values.data(), a.size(), b.values.data(), b.size(), dim));
+  return out;
+}
+
 /* The exception a callback threw, kept until the C call that ran it returns. */
 struct CallbackError {
   std::exception_ptr error;
@@ -796,27 +805,15 @@ inline double hypervolume(const Points& points, span<const double> ref) {
 }
 
 inline double igd(const Points& front, const Points& reference) {
-  const std::size_t dim = detail::common_dim("mofb::pareto::igd", front, reference);
-  double out = 0.0;
-  check(mofb_pareto_igd(&out, front.values.data(), front.size(), reference.values.data(),
-                        reference.size(), dim));
-  return out;
+  return detail::indicator("mofb::pareto::igd", mofb_pareto_igd, front, reference);
 }
 
 inline double igd_plus(const Points& front, const Points& reference) {
-  const std::size_t dim = detail::common_dim("mofb::pareto::igd_plus", front, reference);
-  double out = 0.0;
-  check(mofb_pareto_igd_plus(&out, front.values.data(), front.size(), reference.values.data(),
-                             reference.size(), dim));
-  return out;
+  return detail::indicator("mofb::pareto::igd_plus", mofb_pareto_igd_plus, front, reference);
 }
 
 inline double eum(const Points& front, const Points& weights) {
-  const std::size_t dim = detail::common_dim("mofb::pareto::eum", front, weights);
-  double out = 0.0;
-  check(mofb_pareto_eum(&out, front.values.data(), front.size(), weights.values.data(),
-                        weights.size(), dim));
-  return out;
+  return detail::indicator("mofb::pareto::eum", mofb_pareto_eum, front, weights);
 }
 
 inline double mul(const Points& front, const Points& reference, const Points& weights) {
