@@ -222,6 +222,12 @@ struct EnvSpec {
   std::uint32_t max_steps = 0;              /* 0 = no step limit */
   std::string name;                         /* empty for a user environment: "custom" */
   std::vector<std::string> objective_names; /* empty: "objective_0", ... */
+  /* The box of what the environment emits (since 1.1): obs_dim values each in obs_low and
+   * obs_high, reward_dim in reward_low and reward_high. spec() fills them (+-infinity where
+   * unbounded); for Env::custom each pair is optional (both empty: unbounded), and a declared
+   * box lets scaled and one-hot agents use the environment. */
+  std::vector<double> obs_low, obs_high;
+  std::vector<double> reward_low, reward_high;
 };
 
 /* The flags a step returns. */
@@ -249,6 +255,16 @@ namespace detail {
 struct EnvDeleter {
   void operator()(mofb_env* env) const noexcept { mofb_env_destroy(env); }
 };
+
+/* A declared pair of bounds: both empty, or both `dim` values (the library checks the values). */
+inline void check_box(const char* what, const std::vector<double>& low,
+                      const std::vector<double>& high, std::uint32_t dim) {
+  if ((low.empty() && high.empty()) || (low.size() == dim && high.size() == dim)) return;
+  throw Error(MOFB_ERANGE, std::string("mofb::Env::custom: ") + what + "_low and " + what +
+                               "_high have " + std::to_string(low.size()) + " and " +
+                               std::to_string(high.size()) + " values; expected both " +
+                               std::to_string(dim) + " or both none");
+}
 
 /* The C callback table of a C++ environment class (see Env::custom). */
 template <class Impl>
@@ -330,6 +346,8 @@ class Env {
                                    " objective names for reward_dim " +
                                    std::to_string(spec.reward_dim));
     }
+    detail::check_box("obs", spec.obs_low, spec.obs_high, spec.obs_dim);
+    detail::check_box("reward", spec.reward_low, spec.reward_high, spec.reward_dim);
     std::vector<const char*> names;
     for (const std::string& name : spec.objective_names) names.push_back(name.c_str());
     mofb_env_spec c_spec = detail::sized<mofb_env_spec>();
@@ -339,6 +357,10 @@ class Env {
     c_spec.max_steps = spec.max_steps;
     c_spec.name = spec.name.empty() ? nullptr : spec.name.c_str();
     c_spec.objective_names = names.empty() ? nullptr : names.data();
+    c_spec.obs_low = spec.obs_low.empty() ? nullptr : spec.obs_low.data();
+    c_spec.obs_high = spec.obs_high.empty() ? nullptr : spec.obs_high.data();
+    c_spec.reward_low = spec.reward_low.empty() ? nullptr : spec.reward_low.data();
+    c_spec.reward_high = spec.reward_high.empty() ? nullptr : spec.reward_high.data();
     mofb_env_callbacks callbacks = detail::sized<mofb_env_callbacks>();
     callbacks.reset = &Callbacks::reset;
     callbacks.step = &Callbacks::step;
@@ -374,6 +396,13 @@ class Env {
     for (std::uint32_t i = 0; i < c_spec.reward_dim && c_spec.objective_names != nullptr; ++i) {
       spec.objective_names.emplace_back(c_spec.objective_names[i]);
     }
+    const auto copy = [](const double* values, std::uint32_t n) {
+      return values == nullptr ? std::vector<double>() : std::vector<double>(values, values + n);
+    };
+    spec.obs_low = copy(c_spec.obs_low, c_spec.obs_dim);
+    spec.obs_high = copy(c_spec.obs_high, c_spec.obs_dim);
+    spec.reward_low = copy(c_spec.reward_low, c_spec.reward_dim);
+    spec.reward_high = copy(c_spec.reward_high, c_spec.reward_dim);
     return spec;
   }
 

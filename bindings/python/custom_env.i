@@ -91,14 +91,32 @@ static void env_destroy(void* user_data) {
 }
 
 %feature("docstring") mofb_py_env_create
-"mofb_py_env_create(adapter, obs_dim, num_actions, reward_dim, max_steps, name, objective_names)
-    -> mofb_env: an environment whose reset/step call the adapter's methods.";
+"mofb_py_env_create(adapter, obs_dim, num_actions, reward_dim, max_steps, name, objective_names,
+                   obs_low, obs_high, reward_low, reward_high)
+    -> mofb_env: an environment whose reset/step call the adapter's methods. Each bound is None
+    (unbounded) or a float64 array of obs_dim (reward_dim) values.";
 
 %inline %{
 mofb_status mofb_py_env_create(mofb_env **out, PyObject *adapter, uint32_t obs_dim,
                                uint32_t num_actions, uint32_t reward_dim, uint32_t max_steps,
-                               const char *name, PyObject *objective_names) {
+                               const char *name, PyObject *objective_names, PyObject *obs_low,
+                               PyObject *obs_high, PyObject *reward_low, PyObject *reward_high) {
   mofb_clear_error();
+  // The declared bounds, copied (None: that bound is not declared; the library checks pairs).
+  std::vector<double> bounds[4];
+  PyObject* const bound_objects[4] = {obs_low, obs_high, reward_low, reward_high};
+  const char* const bound_names[4] = {"obs_low", "obs_high", "reward_low", "reward_high"};
+  for (int b = 0; b < 4; ++b) {
+    if (bound_objects[b] == Py_None) continue;
+    bounds[b].resize(b < 2 ? obs_dim : reward_dim);
+    if (mofb_py::copy_values(bounds[b].data(), bounds[b].size(), bound_objects[b],
+                             bound_names[b]) != 0) {
+      PyErr_Clear();
+      mofb_bind::fail(MOFB_ERANGE, std::string(bound_names[b]) + " must hold " +
+                                       std::to_string(bounds[b].size()) + " numbers");
+      return MOFB_ERANGE;
+    }
+  }
   if (!PyObject_HasAttrString(adapter, "reset") || !PyObject_HasAttrString(adapter, "step")) {
     mofb_bind::fail(MOFB_EINVAL, "adapter has no reset and step methods");
     return MOFB_EINVAL;
@@ -138,6 +156,10 @@ mofb_status mofb_py_env_create(mofb_env **out, PyObject *adapter, uint32_t obs_d
   spec.max_steps = max_steps;
   spec.name = name;
   spec.objective_names = name_pointers.empty() ? NULL : name_pointers.data();
+  spec.obs_low = obs_low == Py_None ? NULL : bounds[0].data();
+  spec.obs_high = obs_high == Py_None ? NULL : bounds[1].data();
+  spec.reward_low = reward_low == Py_None ? NULL : bounds[2].data();
+  spec.reward_high = reward_high == Py_None ? NULL : bounds[3].data();
   mofb_env_callbacks callbacks = MOFB_ENV_CALLBACKS_INIT;
   callbacks.reset = mofb_py::env_reset;
   callbacks.step = mofb_py::env_step;

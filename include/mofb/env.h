@@ -72,12 +72,24 @@ typedef struct mofb_env_spec {
   /* reward_dim objective names; may be NULL for a user-defined one ("objective_0", ...).
    * Copied by mofb_env_create_custom(); borrowed from the environment in mofb_env_get_spec(). */
   const char *const *objective_names;
+  /* --- since 1.1 --- */
+  /* The box of what the environment emits: obs_dim values each in obs_low and obs_high,
+   * reward_dim values each in reward_low and reward_high (low <= high, no NaN; +-infinity for
+   * an unbounded coordinate). A user-defined environment may declare either pair or neither
+   * (NULL: unbounded): declared observation bounds let scaled and one-hot agents use it (one-hot
+   * needs finite integer bounds), and every observation and reward it then returns is checked
+   * against them (MOFB_ECALLBACK naming the coordinate). Copied by mofb_env_create_custom();
+   * borrowed from the environment in mofb_env_get_spec() (never NULL there). */
+  const double *obs_low;
+  const double *obs_high;
+  const double *reward_low;
+  const double *reward_high;
 } mofb_env_spec;
 
 #define MOFB_ENV_SPEC_INIT \
-  { (uint32_t)sizeof(mofb_env_spec), 0u, 0u, 0u, 0u, NULL, NULL }
+  { (uint32_t)sizeof(mofb_env_spec), 0u, 0u, 0u, 0u, NULL, NULL, NULL, NULL, NULL, NULL }
 
-/* Fills `spec` with zero dimensions and NULL names. */
+/* Fills `spec` with zero dimensions and NULL names and bounds. */
 MOFB_API mofb_status mofb_env_spec_init(mofb_env_spec *spec, size_t struct_size);
 
 /* --- Built-in environments --------------------------------------------------------------- */
@@ -119,17 +131,17 @@ MOFB_API void mofb_env_destroy(mofb_env *env);
 
 /* --- Description ------------------------------------------------------------------------- */
 
-/* Writes the environment's dimensions and names into *out. The `name` and `objective_names`
- * pointers are borrowed from `env`. out->struct_size must be set by the caller (use
- * MOFB_ENV_SPEC_INIT); only the fields that fit in it are written. */
+/* Writes the environment's dimensions, names and bounds into *out. The `name`,
+ * `objective_names` and bounds pointers are borrowed from `env`. out->struct_size must be set by
+ * the caller (use MOFB_ENV_SPEC_INIT); only the fields that fit in it are written. */
 MOFB_API mofb_status mofb_env_get_spec(mofb_env_spec *out, const mofb_env *env);
 
 /* Writes the name of objective `index` (0-based, < reward_dim) into *out (borrowed). */
 MOFB_API mofb_status mofb_env_objective_name(const char **out, const mofb_env *env, size_t index);
 
 /* Writes the observation box bounds: obs_dim values into each of low_out and high_out
- * (len must equal obs_dim). Unbounded coordinates are -/+ infinity (user-defined
- * environments are unbounded). */
+ * (len must equal obs_dim). Unbounded coordinates are -/+ infinity (a user-defined
+ * environment's are, unless its spec declares bounds). */
 MOFB_API mofb_status mofb_env_obs_bounds(double *low_out, double *high_out, size_t len,
                                          const mofb_env *env);
 

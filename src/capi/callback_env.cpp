@@ -1,5 +1,7 @@
 // User-defined environments: a core Environment whose dynamics are C callbacks.
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -54,6 +56,7 @@ class CallbackEnvironment final : public mofb::core::Environment {
   void do_reset(std::uint64_t seed, double* obs) override {
     const std::uint64_t errors_before = mofb::capi::error_count();
     check(callbacks_.reset(user_data_->get(), seed, obs, spec().obs_dim), "reset", errors_before);
+    check_bounds(obs, spec().obs_low, spec().obs_high, "reset", "observation");
   }
 
   mofb::core::StepOutcome do_step(int action, double* obs, double* reward) override {
@@ -65,6 +68,8 @@ class CallbackEnvironment final : public mofb::core::Environment {
     check(callbacks_.step(user_data_->get(), action, obs, spec().obs_dim, reward, spec().reward_dim,
                           &terminated, &truncated),
           "step", errors_before);
+    check_bounds(obs, spec().obs_low, spec().obs_high, "step", "observation");
+    check_bounds(reward, spec().reward_low, spec().reward_high, "step", "reward");
     mofb::core::StepOutcome outcome;
     outcome.terminated = terminated != 0;
     outcome.truncated = truncated != 0;
@@ -82,9 +87,45 @@ class CallbackEnvironment final : public mofb::core::Environment {
                                          mofb::capi::callback_message(errors_before));
   }
 
+  // What a callback returned must lie in the declared box (an unbounded coordinate is
+  // -inf..+inf, which only NaN leaves; the core reports non-finite values itself).
+  void check_bounds(const double* values, const std::vector<double>& low,
+                    const std::vector<double>& high, const char* callback, const char* what) const {
+    for (std::size_t i = 0; i < low.size(); ++i) {
+      if (values[i] >= low[i] && values[i] <= high[i]) continue;
+      if (std::isnan(values[i])) continue;
+      throw Error(ErrorKind::callback, "callback '" + std::string(callback) + "' of environment '" +
+                                           spec().name + "' returned " + what + "[" +
+                                           std::to_string(i) + "] = " + number(values[i]) +
+                                           ", outside its declared bounds [" + number(low[i]) +
+                                           ", " + number(high[i]) + "]");
+    }
+  }
+
+  static std::string number(double value) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.9g", value);
+    return text;
+  }
+
   mofb_env_callbacks callbacks_;
   std::unique_ptr<UserData> user_data_;
 };
+
+// Copies a declared pair of bound arrays (both or neither) of `dim` values into low / high,
+// which stay empty (unbounded) when neither is given.
+void read_bounds(const double* low_in, const double* high_in, std::size_t dim, const char* low_name,
+                 const char* high_name, std::vector<double>& low, std::vector<double>& high) {
+  using mofb::capi::fail;
+  if (low_in == nullptr && high_in == nullptr) return;
+  if (low_in == nullptr || high_in == nullptr) {
+    fail(MOFB_EINVAL, std::string("spec->") + (low_in == nullptr ? low_name : high_name) +
+                          " is NULL but spec->" + (low_in == nullptr ? high_name : low_name) +
+                          " is set: declare both bounds or neither");
+  }
+  low.assign(low_in, low_in + dim);  // their values are the core's to check (complete_spec)
+  high.assign(high_in, high_in + dim);
+}
 
 mofb::core::EnvSpec core_spec(const mofb_env_spec& spec) {
   using mofb::capi::fail;
@@ -117,6 +158,10 @@ mofb::core::EnvSpec core_spec(const mofb_env_spec& spec) {
       out.objective_names.emplace_back(spec.objective_names[i]);
     }
   }
+  read_bounds(spec.obs_low, spec.obs_high, spec.obs_dim, "obs_low", "obs_high", out.obs_low,
+              out.obs_high);
+  read_bounds(spec.reward_low, spec.reward_high, spec.reward_dim, "reward_low", "reward_high",
+              out.reward_low, out.reward_high);
   return out;
 }
 

@@ -153,6 +153,10 @@ mofb_status mofb_env_get_spec(mofb_env_spec* out, const mofb_env* env) {
     full.max_steps = spec.max_steps;
     full.name = spec.name.c_str();
     full.objective_names = env->objective_name_ptrs.data();
+    full.obs_low = spec.obs_low.data();
+    full.obs_high = spec.obs_high.data();
+    full.reward_low = spec.reward_low.data();
+    full.reward_high = spec.reward_high.data();
     mofb::capi::write_versioned(out, full, kEnvSpecSize10, "MOFB_ENV_SPEC_INIT");
     return MOFB_OK;
   });

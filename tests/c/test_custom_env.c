@@ -594,7 +594,7 @@ static void test_destroy_once_on_failed_create(void **state) {
   spec = model_spec();
   spec.struct_size = 0;
   CREATE_FAILS(&env, &spec, &cb, MOFB_EVERSION, "struct_size");
-  spec.struct_size = sizeof spec - 1;
+  spec.struct_size = offsetof(mofb_env_spec, obs_low) - 1; /* short of the 1.0 size */
   CREATE_FAILS(&env, &spec, &cb, MOFB_EVERSION, "struct_size");
   spec.struct_size = 8;
   CREATE_FAILS(&env, &spec, &cb, MOFB_EVERSION, "spec");

@@ -136,7 +136,9 @@ static void test_spec_init(void **state) {
 
   expect_error(mofb_env_spec_init(NULL, sizeof spec), MOFB_EINVAL, "spec");
   expect_error(mofb_env_spec_init(&spec, 0), MOFB_EVERSION, "struct_size");
-  expect_error(mofb_env_spec_init(&spec, sizeof spec - 1), MOFB_EVERSION, "struct_size");
+  /* One byte short of the 1.0 size (the bounds came in 1.1). */
+  expect_error(mofb_env_spec_init(&spec, offsetof(mofb_env_spec, obs_low) - 1), MOFB_EVERSION,
+               "struct_size");
   expect_error(mofb_env_spec_init(&spec, sizeof spec + 8), MOFB_EVERSION, "struct_size");
 }
 
@@ -470,7 +472,7 @@ static void test_get_spec_struct_size(void **state) {
   expect_error(mofb_env_get_spec(&spec, NULL), MOFB_EINVAL, "env");
   spec.struct_size = 0;
   expect_error(mofb_env_get_spec(&spec, env), MOFB_EVERSION, "struct_size");
-  spec.struct_size = sizeof spec - 1;
+  spec.struct_size = offsetof(mofb_env_spec, obs_low) - 1;
   expect_error(mofb_env_get_spec(&spec, env), MOFB_EVERSION, "struct_size");
   spec.struct_size = 4;
   expect_error(mofb_env_get_spec(&spec, env), MOFB_EVERSION, "MOFB_ENV_SPEC_INIT");
@@ -478,6 +480,24 @@ static void test_get_spec_struct_size(void **state) {
   assert_int_equal(spec.struct_size, 4);
   assert_int_equal(spec.obs_dim, 0);
   assert_null(spec.name);
+
+  /* A caller of 1.0 (40 bytes) gets the 1.0 fields; the bounds beyond its struct stay as they
+   * were. A 1.1 caller gets them. */
+  {
+    mofb_env_spec old;
+    unsigned char pattern[sizeof old.obs_low];
+    memset(&old, 0x5A, sizeof old);
+    memset(pattern, 0x5A, sizeof pattern);
+    old.struct_size = (uint32_t)offsetof(mofb_env_spec, obs_low);
+    expect_ok(mofb_env_get_spec(&old, env));
+    assert_int_equal(old.obs_dim, 2);
+    assert_string_equal(old.objective_names[0], "treasure");
+    assert_memory_equal(&old.obs_low, pattern, sizeof pattern);
+  }
+  spec.struct_size = sizeof spec;
+  expect_ok(mofb_env_get_spec(&spec, env));
+  assert_non_null(spec.obs_low);
+  assert_true(spec.obs_low[0] == 0.0 && spec.obs_high[0] == 10.0 && spec.reward_low[1] == -1.0);
 
   /* A bigger caller struct keeps its struct_size and its unknown tail. */
   memset(&big, 0x5A, sizeof big);

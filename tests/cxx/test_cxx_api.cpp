@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -292,6 +293,34 @@ TEST(CxxCustomEnv, AnExceptionInStepBecomesTheCallbackErrorsMessage) {
   mofb::EnvSpec bad = corridor_spec();
   bad.objective_names.pop_back();
   EXPECT_THROW(mofb::Env::custom(bad, Corridor{}), mofb::Error);
+}
+
+TEST(CxxCustomEnv, DeclaredBoundsGiveAOneHotAgentAndAreEnforced) {
+  mofb::EnvSpec spec = corridor_spec();
+  spec.obs_low = {0.0};
+  spec.obs_high = {Corridor::kLength - 1.0};
+  mofb::Env env = mofb::Env::custom(spec, Corridor{});
+  EXPECT_EQ(env.spec().obs_high, spec.obs_high);
+  EXPECT_TRUE(std::isinf(env.spec().reward_low[0]));  // undeclared: unbounded
+  mofb::Agent agent(env, small_agent(MOFB_ENCODING_ONE_HOT));
+  agent.set_param("random_steps", 100);
+  agent.train(env, 300);
+  EXPECT_GT(agent.info().updates, 0u);
+
+  spec.obs_high = {2.0};  // the corridor walks past it
+  mofb::Env narrow = mofb::Env::custom(spec, Corridor{});
+  narrow.reset(0);
+  narrow.step(1);
+  narrow.step(1);
+  try {
+    narrow.step(1);
+    FAIL() << "no exception";
+  } catch (const mofb::Error& e) {
+    EXPECT_EQ(e.status(), MOFB_ECALLBACK);
+    EXPECT_NE(std::string(e.what()).find("outside its declared bounds"), std::string::npos);
+  }
+  spec.obs_high = {};
+  EXPECT_THROW(mofb::Env::custom(spec, Corridor{}), mofb::Error);  // half a pair
 }
 
 TEST(CxxJob, PreferencesResultsAndCallbacks) {

@@ -138,3 +138,62 @@ def test_exception_on_a_library_thread_goes_to_the_unraisable_hook(monkeypatch):
     with pytest.raises(mofb.CallbackError, match="callback 'step'"):
         mofb.capi.mofb_job_wait(job)
     assert len(seen) == 1 and isinstance(seen[0], KeyError)
+
+
+class Box:
+    """A duck-typed stand-in for gymnasium.spaces.Box: low, high and shape."""
+
+    def __init__(self, low, high, shape):
+        self.low = np.broadcast_to(np.asarray(low, dtype=np.float32), shape)
+        self.high = np.broadcast_to(np.asarray(high, dtype=np.float32), shape)
+        self.shape = shape
+
+
+class CellCorridor(Corridor):
+    """The corridor with integer cells 0..4 as observations, and Box spaces that say so."""
+
+    observation_space = Box(0, 4, (1,))
+    reward_space = Box(0, 2, (2,))
+
+    def reset(self, seed=None, options=None):
+        obs, info = super().reset(seed=seed)
+        return obs * 4.0, info
+
+    def step(self, action):
+        obs, reward, terminated, truncated, info = super().step(action)
+        return obs * 4.0, reward, terminated, truncated, info
+
+
+def test_box_bounds_are_declared_and_give_a_one_hot_agent():
+    env = mofb.Env.from_python(CellCorridor(), max_steps=12)
+    low, high = env.observation_bounds
+    assert low.tolist() == [0.0] and high.tolist() == [4.0]
+    assert env.reward_bounds[1].tolist() == [2.0, 2.0]
+    agent = small_agent(env, encoding="one_hot", steps=1500)
+    result = mofb.extract(agent, env, weights=11, utility="chebyshev", pool_episodes=16,
+                          gaussians=256)
+    assert {tuple(p) for p in result.archive_front} == {(1.0, 0.0), (0.0, 2.0)}
+
+
+def test_explicit_bounds_override_the_spaces_and_false_declares_none():
+    env = mofb.Env.from_python(CellCorridor(), obs_bounds=(-1, 9), reward_bounds=False)
+    assert env.observation_bounds[1].tolist() == [9.0]
+    assert np.isinf(env.reward_bounds[0]).all()
+    unbounded = mofb.Env.from_python(CellCorridor(), obs_bounds=False)
+    assert np.isinf(unbounded.observation_bounds[0]).all()
+    with pytest.raises(mofb.InvalidArgumentError, match="obs_low"):
+        mofb.Env.from_python(CellCorridor(), obs_bounds=(3, 1))
+    with pytest.raises(TypeError, match="obs_bounds"):
+        mofb.Env.from_python(CellCorridor(), obs_bounds=3)
+
+
+def test_an_observation_outside_the_declared_bounds_is_a_callback_error():
+    env = mofb.Env.from_python(CellCorridor(), obs_bounds=(0, 3))
+    env.reset(seed=0)
+    env.step(1)  # cell 3
+    with pytest.raises(mofb.CallbackError, match=r"observation\[0\] = 4, outside its declared"):
+        env.step(1)  # cell 4
+    untrained = mofb.Agent(mofb.Env.from_python(CellCorridor()), encoding="one_hot")
+    with pytest.raises(mofb.InvalidArgumentError):
+        # The one-hot layout 0..4 does not cover an environment declared unbounded.
+        untrained.train(mofb.Env.from_python(CellCorridor(), obs_bounds=False), 10)

@@ -62,6 +62,27 @@ class _PythonEnvAdapter:
         return obs, reward, bool(result[2]), bool(result[3])
 
 
+def _bounds(explicit: Any, env: Any, space: str, name: str, dim: int):
+    """(low, high) as float64 arrays of `dim` values, or (None, None) for no bounds: from
+    `explicit` ((low, high), or False for none) or else from env.<space>.low / .high."""
+    if explicit is False:
+        return None, None
+    if explicit is None:
+        box = getattr(env, space, None)
+        if box is None or not (hasattr(box, "low") and hasattr(box, "high")):
+            return None, None
+        explicit = (box.low, box.high)
+        name = f"{space}.low/.high"
+    try:
+        low, high = explicit
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be (low, high) or False") from None
+    # A scalar bound applies to every coordinate, as in a Gymnasium Box.
+    low = np.broadcast_to(_arrays.floats(low, f"{name}'s low"), (dim,))
+    high = np.broadcast_to(_arrays.floats(high, f"{name}'s high"), (dim,))
+    return np.ascontiguousarray(low), np.ascontiguousarray(high)
+
+
 def _dimension(explicit: Optional[int], env: Any, attribute: str, space: str, name: str,
                from_space) -> int:
     if explicit is not None:
@@ -97,7 +118,8 @@ class Env(HandleOwner):
     def from_python(cls, env: Any, *, obs_dim: Optional[int] = None,
                     num_actions: Optional[int] = None, reward_dim: Optional[int] = None,
                     max_steps: Optional[int] = None, name: Optional[str] = None,
-                    objective_names: Optional[Sequence[str]] = None) -> "Env":
+                    objective_names: Optional[Sequence[str]] = None,
+                    obs_bounds: Any = None, reward_bounds: Any = None) -> "Env":
         """Wraps your own environment: any object with reset(seed=...) returning an
         observation (or (observation, info)) and step(action) returning (observation,
         reward vector, terminated, truncated[, info]).
@@ -106,6 +128,13 @@ class Env(HandleOwner):
         num_actions / action_space.n, reward_dim / reward_space.shape[0], max_steps (0 = no
         limit), name, objective_names. An exception raised by the object reaches whoever
         called into the library (training, an extraction), with its traceback.
+
+        obs_bounds and reward_bounds declare the box of what the object emits, as (low, high)
+        arrays; by default they are read from observation_space.low / .high and
+        reward_space.low / .high where the object has them (a Gymnasium Box), and False
+        declares none. Declared observation bounds let the scaled and one-hot encodings work
+        (one-hot needs finite integer bounds); every observation and reward is then checked
+        against them, and one outside fails the call with CallbackError.
         """
         obs = _dimension(obs_dim, env, "obs_dim", "observation_space", "obs_dim",
                          lambda s: s.shape[0])
@@ -116,10 +145,14 @@ class Env(HandleOwner):
         steps = max_steps if max_steps is not None else getattr(env, "max_steps", 0)
         label = name if name is not None else getattr(env, "name", type(env).__name__)
         names = objective_names if objective_names is not None else getattr(env, "objective_names", None)
+        obs_low, obs_high = _bounds(obs_bounds, env, "observation_space", "obs_bounds", obs)
+        reward_low, reward_high = _bounds(reward_bounds, env, "reward_space", "reward_bounds",
+                                          rewards)
         adapter = _PythonEnvAdapter(env, obs, rewards)
         handle = capi.mofb_py_env_create(adapter, obs, actions, rewards,
                                          _arrays.count(steps, "max_steps"), str(label),
-                                         None if names is None else [str(n) for n in names])
+                                         None if names is None else [str(n) for n in names],
+                                         obs_low, obs_high, reward_low, reward_high)
         created = cls(handle)
         created.unwrapped = env
         return created

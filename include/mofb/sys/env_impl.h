@@ -60,7 +60,7 @@ MOFB_API mofb_status mofb_env_callbacks_init(mofb_env_callbacks *callbacks, size
 /*
  * Creates an environment backed by `callbacks` and `user_data`. spec gives the dimensions
  * (obs_dim and num_actions from 1 to 2^20, reward_dim from 1 to 1024; else MOFB_EINVAL or
- * MOFB_ERANGE), the step limit (0 = none) and optional names, which are copied. The
+ * MOFB_ERANGE), the step limit (0 = none) and optional names and bounds, which are copied. The
  * environment takes ownership of user_data: callbacks->destroy (if set) is called once, at
  * mofb_env_destroy() (or, if an extraction job still uses the environment in place because it
  * has no clone callback, when that job is destroyed) or right away when this call fails. The

@@ -8,6 +8,25 @@
 
 namespace mofb::core {
 
+namespace {
+
+// low[i] <= high[i] and neither NaN (infinities are unbounded coordinates).
+void check_box(const std::vector<double>& low, const std::vector<double>& high,
+               const std::string& what) {
+  for (std::size_t i = 0; i < low.size(); ++i) {
+    const std::string at = "[" + std::to_string(i) + "]";
+    require(!std::isnan(low[i]), ErrorKind::invalid_argument,
+            "spec." + what + "_low" + at + " is NaN");
+    require(!std::isnan(high[i]), ErrorKind::invalid_argument,
+            "spec." + what + "_high" + at + " is NaN");
+    require(low[i] <= high[i], ErrorKind::invalid_argument,
+            "spec." + what + "_low" + at + " = " + std::to_string(low[i]) + " is above spec." +
+                what + "_high" + at + " = " + std::to_string(high[i]));
+  }
+}
+
+}  // namespace
+
 void complete_spec(EnvSpec& spec) {
   require(spec.obs_dim >= 1, ErrorKind::invalid_argument, "spec.obs_dim must be >= 1");
   require(spec.num_actions >= 1, ErrorKind::invalid_argument, "spec.num_actions must be >= 1");
@@ -29,6 +48,8 @@ void complete_spec(EnvSpec& spec) {
               spec.reward_low.size() == spec.reward_dim &&
               spec.reward_high.size() == spec.reward_dim,
           ErrorKind::internal, "environment bounds do not match its dimensions");
+  check_box(spec.obs_low, spec.obs_high, "obs");
+  check_box(spec.reward_low, spec.reward_high, "reward");
 }
 
 namespace {
