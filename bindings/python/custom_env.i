@@ -1,11 +1,16 @@
 /*
  * User-defined environments written in Python. mofb_py_env_create takes an adapter object
- * with two methods (the mofb package's mofb.env._PythonEnvAdapter provides them around any
+ * with these methods (the mofb package's mofb.env._PythonEnvAdapter provides them around any
  * Gymnasium-style object):
  *   reset(seed: int) -> float64 array of obs_dim values
  *   step(action: int) -> (float64 obs, float64 reward, bool terminated, bool truncated)
- * The environment holds a reference to the adapter until it is destroyed. It has no clone
- * callback, so an extraction job steps it in place, on the thread that runs the job.
+ *   clone() -> a new adapter around an independent copy (only called when `clonable`)
+ * and an `errors` attribute (mofb.env._CallbackErrors) that records the exceptions its
+ * methods raise. The environment holds a reference to the adapter until it is destroyed.
+ * Without clone an extraction job steps it in place, on the thread that runs the job; with
+ * clone the job steps copies in lockstep chunks, possibly on its worker threads, where an
+ * exception has no Python caller: it is then left to `errors`, from which the mofb package
+ * re-raises it to the caller of the job (see capture_env_exception).
  */
 
 %{
@@ -30,13 +35,38 @@ static int copy_values(double* out, size_t len, PyObject* value, const char* wha
   return rc;
 }
 
+// With the GIL held and a Python error set by the adapter's method: kept for this thread's
+// caller, or, on a library worker thread while the mofb package collects the adapter's
+// errors (it re-raises them after the call), dropped because `errors` already has it.
+static void capture_env_exception(PyObject* adapter) {
+  if (!has_call_in_progress()) {
+    PyObject *type = nullptr, *value = nullptr, *traceback = nullptr;
+    PyErr_Fetch(&type, &value, &traceback);  // attribute lookups need a clear error state
+    PyObject* errors = PyObject_GetAttrString(adapter, "errors");
+    PyObject* collecting =
+        errors == nullptr ? nullptr : PyObject_GetAttrString(errors, "collecting");
+    const bool dropped = collecting != nullptr && PyObject_IsTrue(collecting) == 1;
+    Py_XDECREF(collecting);
+    Py_XDECREF(errors);
+    PyErr_Clear();
+    if (dropped) {
+      Py_XDECREF(type);
+      Py_XDECREF(value);
+      Py_XDECREF(traceback);
+      return;
+    }
+    PyErr_Restore(type, value, traceback);
+  }
+  capture_callback_exception(adapter);
+}
+
 static int env_reset(void* user_data, uint64_t seed, double* obs_out, size_t obs_len) {
   HeldGil gil;
   PyObject* adapter = static_cast<PyObject*>(user_data);
   PyObject* obs = PyObject_CallMethod(adapter, "reset", "K", (unsigned long long)seed);
   if (obs == nullptr || copy_values(obs_out, obs_len, obs, "reset()'s observation") != 0) {
     Py_XDECREF(obs);
-    capture_callback_exception(adapter);
+    capture_env_exception(adapter);
     return -1;
   }
   Py_DECREF(obs);
@@ -72,8 +102,20 @@ static int env_step(void* user_data, int32_t action, double* obs_out, size_t obs
     }
   }
   Py_XDECREF(result);
-  if (rc != 0) capture_callback_exception(adapter);
+  if (rc != 0) capture_env_exception(adapter);
   return rc;
+}
+
+static int env_clone(void* user_data, void** clone_out) {
+  HeldGil gil;
+  PyObject* adapter = static_cast<PyObject*>(user_data);
+  PyObject* copy = PyObject_CallMethod(adapter, "clone", nullptr);
+  if (copy == nullptr) {
+    capture_env_exception(adapter);
+    return -1;
+  }
+  *clone_out = copy;  // the clone's reference, released by its env_destroy
+  return 0;
 }
 
 static void env_destroy(void* user_data) {
@@ -92,15 +134,17 @@ static void env_destroy(void* user_data) {
 
 %feature("docstring") mofb_py_env_create
 "mofb_py_env_create(adapter, obs_dim, num_actions, reward_dim, max_steps, name, objective_names,
-                   obs_low, obs_high, reward_low, reward_high)
+                   obs_low, obs_high, reward_low, reward_high, clonable)
     -> mofb_env: an environment whose reset/step call the adapter's methods. Each bound is None
-    (unbounded) or a float64 array of obs_dim (reward_dim) values.";
+    (unbounded) or a float64 array of obs_dim (reward_dim) values; clonable installs the
+    clone callback (the adapter's clone()).";
 
 %inline %{
 mofb_status mofb_py_env_create(mofb_env **out, PyObject *adapter, uint32_t obs_dim,
                                uint32_t num_actions, uint32_t reward_dim, uint32_t max_steps,
                                const char *name, PyObject *objective_names, PyObject *obs_low,
-                               PyObject *obs_high, PyObject *reward_low, PyObject *reward_high) {
+                               PyObject *obs_high, PyObject *reward_low, PyObject *reward_high,
+                               int clonable) {
   mofb_clear_error();
   // The declared bounds, copied (None: that bound is not declared; the library checks pairs).
   std::vector<double> bounds[4];
@@ -163,6 +207,7 @@ mofb_status mofb_py_env_create(mofb_env **out, PyObject *adapter, uint32_t obs_d
   mofb_env_callbacks callbacks = MOFB_ENV_CALLBACKS_INIT;
   callbacks.reset = mofb_py::env_reset;
   callbacks.step = mofb_py::env_step;
+  if (clonable) callbacks.clone = mofb_py::env_clone;
   callbacks.destroy = mofb_py::env_destroy;
   Py_INCREF(adapter);  // released by env_destroy, also when the creation fails
   return mofb_env_create_custom(out, &spec, &callbacks, adapter);

@@ -66,6 +66,10 @@ static void capture_callback_exception(PyObject* context) {
 
 static bool has_pending_exception() { return t_pending_type != nullptr; }
 
+// True on a thread that is inside a libmofb call made from Python (a callback there has a
+// caller to hand its exception to); false on the library's own worker threads.
+static bool has_call_in_progress() { return t_calls_in_progress > 0; }
+
 // The exception class of each status, filled at module initialisation.
 struct StatusClass {
   int status;

@@ -197,3 +197,48 @@ def test_an_observation_outside_the_declared_bounds_is_a_callback_error():
     with pytest.raises(mofb.InvalidArgumentError):
         # The one-hot layout 0..4 does not cover an environment declared unbounded.
         untrained.train(mofb.Env.from_python(CellCorridor(), obs_bounds=False), 10)
+
+
+class Unclonable(Corridor):
+    """Holds something copy.deepcopy refuses (a generator), as a simulator connection would."""
+
+    def __init__(self):
+        super().__init__()
+        self.connection = (i for i in range(3))
+
+
+def _front_and_selection(env, agent, threads):
+    result = mofb.extract(agent, env, weights=11, utility="chebyshev", pool_episodes=16,
+                          gaussians=256, threads=threads)
+    return result.archive_front.tolist(), result.selected_front.tolist()
+
+
+def test_a_deep_copyable_env_is_cloned_and_extracts_as_in_place():
+    corridor = Corridor()
+    cloned = mofb.Env.from_python(corridor, max_steps=12)
+    in_place = mofb.Env.from_python(Corridor(), max_steps=12, clone=False)
+    copy = cloned.clone()
+    copy.reset(seed=0)
+    copy.step(1)
+    assert corridor.steps == 0  # the copy stepped its own object
+    with pytest.raises(mofb.NotSupportedError):
+        in_place.clone()
+    assert not mofb.Env.from_python(Unclonable()).has_clone
+    agent = small_agent(in_place, encoding="raw", steps=1500)
+    expected = _front_and_selection(in_place, agent, threads=1)
+    assert _front_and_selection(cloned, agent, threads=1) == expected
+    assert _front_and_selection(cloned, agent, threads=2) == expected
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_an_exception_in_a_copy_reaches_the_caller_with_its_traceback(threads):
+    env = mofb.Env.from_python(FailingCorridor(fail_at=10**9))
+    agent = small_agent(env, encoding="raw", steps=600)
+    env.unwrapped.fail_at = env.unwrapped.steps + 20  # the copies carry it
+    with pytest.raises(KeyError, match="flooded") as caught:
+        mofb.extract(agent, env, weights=5, pool_episodes=8, gaussians=64, threads=threads)
+    frames = [frame.name for frame in traceback.extract_tb(caught.value.__traceback__)]
+    assert "step" in frames
+    # The environment is usable again: no exception is left over for the next call.
+    env.unwrapped.fail_at = 10**9
+    mofb.extract(agent, env, weights=5, pool_episodes=8, gaussians=64, threads=threads)

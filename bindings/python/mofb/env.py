@@ -6,7 +6,10 @@ known Pareto front of a benchmark.
 """
 from __future__ import annotations
 
-from typing import Any, Dict, List, Optional, Sequence, Tuple
+import contextlib
+import copy
+import threading
+from typing import Any, Dict, Iterator, List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -36,30 +39,103 @@ def make(env_id: str, *, obs_mode: str = "raw", max_steps: int = 0) -> "Env":
     return Env(capi.mofb_env_create(env_id, options))
 
 
-class _PythonEnvAdapter:
-    """Turns a Gymnasium-style object into the two methods the C callbacks call, with every
-    value checked: reset(seed) -> observation, step(action) -> (obs, reward, terminated,
-    truncated)."""
+class _CallbackErrors:
+    """The first exception that any copy of one Python environment raised. Copies may step on
+    an extraction job's worker threads, where an exception has no Python caller; while a job
+    runs (collecting()) the C layer leaves such exceptions here, and the job re-raises the
+    first one to its caller, traceback included."""
 
-    def __init__(self, env: Any, obs_dim: int, reward_dim: int):
+    def __init__(self) -> None:
+        self._lock = threading.Lock()
+        self._first: Optional[BaseException] = None
+        self._collectors = 0
+
+    @property
+    def collecting(self) -> bool:
+        return self._collectors > 0
+
+    def record(self, error: BaseException) -> None:
+        with self._lock:
+            if self._first is None:
+                self._first = error
+
+    def take(self) -> Optional[BaseException]:
+        with self._lock:
+            first, self._first = self._first, None
+        return first
+
+    @contextlib.contextmanager
+    def collected(self) -> Iterator[None]:
+        """Around a library call that may step copies on other threads: a CallbackError it
+        raises is replaced by the exception a copy raised."""
+        self.take()
+        with self._lock:
+            self._collectors += 1
+        try:
+            yield
+        except capi.CallbackError as error:
+            first = self.take()
+            if first is None:
+                raise
+            first.add_note(f"libmofb: {error}")
+            raise first from None
+        finally:
+            with self._lock:
+                self._collectors -= 1
+            self.take()
+
+
+class _PythonEnvAdapter:
+    """Turns a Gymnasium-style object into the methods the C callbacks call, with every value
+    checked: reset(seed) -> observation, step(action) -> (obs, reward, terminated, truncated),
+    and clone() -> an adapter around a deep copy. Exceptions are also recorded in `errors`,
+    which every clone shares."""
+
+    def __init__(self, env: Any, obs_dim: int, reward_dim: int,
+                 errors: Optional[_CallbackErrors] = None):
         self.env = env
         self.obs_dim = obs_dim
         self.reward_dim = reward_dim
+        self.errors = errors if errors is not None else _CallbackErrors()
 
     def reset(self, seed: int) -> np.ndarray:
-        result = self.env.reset(seed=seed)
-        if isinstance(result, tuple) and len(result) == 2 and isinstance(result[1], dict):
-            result = result[0]
-        return _arrays.floats(result, "reset()'s observation", (self.obs_dim,))
+        try:
+            result = self.env.reset(seed=seed)
+            if isinstance(result, tuple) and len(result) == 2 and isinstance(result[1], dict):
+                result = result[0]
+            return _arrays.floats(result, "reset()'s observation", (self.obs_dim,))
+        except BaseException as error:
+            self.errors.record(error)
+            raise
 
     def step(self, action: int) -> Tuple[np.ndarray, np.ndarray, bool, bool]:
-        result = self.env.step(action)
-        if not isinstance(result, tuple) or len(result) not in (4, 5):
-            raise TypeError("step() must return (observation, reward, terminated, truncated"
-                            "[, info]), not " + type(result).__name__)
-        obs = _arrays.floats(result[0], "step()'s observation", (self.obs_dim,))
-        reward = _arrays.floats(result[1], "step()'s reward", (self.reward_dim,))
-        return obs, reward, bool(result[2]), bool(result[3])
+        try:
+            result = self.env.step(action)
+            if not isinstance(result, tuple) or len(result) not in (4, 5):
+                raise TypeError("step() must return (observation, reward, terminated, "
+                                "truncated[, info]), not " + type(result).__name__)
+            obs = _arrays.floats(result[0], "step()'s observation", (self.obs_dim,))
+            reward = _arrays.floats(result[1], "step()'s reward", (self.reward_dim,))
+            return obs, reward, bool(result[2]), bool(result[3])
+        except BaseException as error:
+            self.errors.record(error)
+            raise
+
+    def clone(self) -> "_PythonEnvAdapter":
+        try:
+            env = copy.deepcopy(self.env)
+        except BaseException as error:
+            self.errors.record(error)
+            raise
+        return _PythonEnvAdapter(env, self.obs_dim, self.reward_dim, self.errors)
+
+
+def _can_deep_copy(env: Any) -> bool:
+    try:
+        copy.deepcopy(env)
+        return True
+    except Exception:  # noqa: BLE001 - any failure means "not clonable"
+        return False
 
 
 def _bounds(explicit: Any, env: Any, space: str, name: str, dim: int):
@@ -119,7 +195,8 @@ class Env(HandleOwner):
                     num_actions: Optional[int] = None, reward_dim: Optional[int] = None,
                     max_steps: Optional[int] = None, name: Optional[str] = None,
                     objective_names: Optional[Sequence[str]] = None,
-                    obs_bounds: Any = None, reward_bounds: Any = None) -> "Env":
+                    obs_bounds: Any = None, reward_bounds: Any = None,
+                    clone: Optional[bool] = None) -> "Env":
         """Wraps your own environment: any object with reset(seed=...) returning an
         observation (or (observation, info)) and step(action) returning (observation,
         reward vector, terminated, truncated[, info]).
@@ -135,6 +212,12 @@ class Env(HandleOwner):
         declares none. Declared observation bounds let the scaled and one-hot encodings work
         (one-hot needs finite integer bounds); every observation and reward is then checked
         against them, and one outside fails the call with CallbackError.
+
+        clone: whether the library may copy the object with copy.deepcopy (Env.clone(), and
+        extraction jobs, which then step copies in lockstep chunks with one batched network
+        pass per step, on their threads); None (the default) tries one deep copy now and
+        allows it if that works. Pass False for an object whose copies would share state (a
+        simulator connection, say). Either way an exception a copy raises reaches the caller.
         """
         obs = _dimension(obs_dim, env, "obs_dim", "observation_space", "obs_dim",
                          lambda s: s.shape[0])
@@ -148,14 +231,31 @@ class Env(HandleOwner):
         obs_low, obs_high = _bounds(obs_bounds, env, "observation_space", "obs_bounds", obs)
         reward_low, reward_high = _bounds(reward_bounds, env, "reward_space", "reward_bounds",
                                           rewards)
+        clonable = _can_deep_copy(env) if clone is None else bool(clone)
         adapter = _PythonEnvAdapter(env, obs, rewards)
         handle = capi.mofb_py_env_create(adapter, obs, actions, rewards,
                                          _arrays.count(steps, "max_steps"), str(label),
                                          None if names is None else [str(n) for n in names],
-                                         obs_low, obs_high, reward_low, reward_high)
+                                         obs_low, obs_high, reward_low, reward_high,
+                                         1 if clonable else 0)
         created = cls(handle)
         created.unwrapped = env
+        created._callback_errors = adapter.errors
+        created._clonable = clonable
         return created
+
+    @property
+    def has_clone(self) -> bool:
+        """Whether clone() works: always for built-in environments; for a Python one when
+        clone was allowed. Extraction jobs step copies of such an environment in lockstep
+        chunks, else the environment itself, one candidate after another."""
+        return getattr(self, "_clonable", True)
+
+    def _collecting_callback_errors(self) -> Any:
+        """A context for library calls that may step copies of a Python environment on other
+        threads (see _CallbackErrors); a no-op for built-in environments."""
+        errors = getattr(self, "_callback_errors", None)
+        return errors.collected() if errors is not None else contextlib.nullcontext()
 
     # --- Episodes --------------------------------------------------------------------------
 
@@ -213,8 +313,13 @@ class Env(HandleOwner):
             return False
 
     def clone(self) -> "Env":
-        """An independent copy in its initial state (built-in environments only)."""
-        return Env(capi.mofb_env_clone(self._live()))
+        """An independent copy in its initial state: of a built-in environment, or of a Python
+        one made with clone allowed (a deep copy of its object; NotSupportedError otherwise)."""
+        copied = Env(capi.mofb_env_clone(self._live()))
+        for inherited in ("_callback_errors", "_clonable"):
+            if hasattr(self, inherited):
+                setattr(copied, inherited, getattr(self, inherited))
+        return copied
 
     def __repr__(self) -> str:
         state = " closed" if self._handle is None else ""

@@ -263,7 +263,8 @@ class Job(HandleOwner):
         """Runs on this thread (the GIL is released meanwhile). progress(dict) gets phase, done,
         total, env_steps, elapsed_seconds; returning True cancels (CanceledError)."""
         self._require_not_started()
-        capi.mofb_job_run(self._live(), ProgressRelay(progress, every=None))
+        with self._env._collecting_callback_errors():
+            capi.mofb_job_run(self._live(), ProgressRelay(progress, every=None))
         return self.result()
 
     def start(self, progress: Progress = None) -> "Job":
@@ -280,7 +281,8 @@ class Job(HandleOwner):
 
         def body() -> None:
             try:
-                capi.mofb_job_run(handle, relay)
+                with self._env._collecting_callback_errors():
+                    capi.mofb_job_run(handle, relay)
                 self._thread_result = self.result()
             except BaseException as error:  # handed to wait()
                 self._thread_error = error
