@@ -25,3 +25,8 @@ def test_dst_pretrain_extract_plot(tmp_path):
 def test_custom_env_example():
     out = run("custom_env.py", "--steps", "4000")
     assert "recovered 5 of the 5 Pareto-optimal trees" in out
+
+
+def test_gymnasium_env_example():
+    out = run("gymnasium_env.py", "--steps", "6000", "--gaussians", "512")
+    assert "the same fronts through both" in out

@@ -138,6 +138,88 @@ def _can_deep_copy(env: Any) -> bool:
         return False
 
 
+def _space_of(env: Any, attribute: str) -> Any:
+    """env.<attribute>, or env.unwrapped.<attribute> when the wrappers do not forward it."""
+    space = getattr(env, attribute, None)
+    if space is None:
+        space = getattr(getattr(env, "unwrapped", None), attribute, None)
+    if space is None:
+        raise ValueError(f"the environment has no {attribute}")
+    return space
+
+
+def _max_episode_steps(env: Any) -> Optional[int]:
+    """The step limit of the outermost TimeLimit wrapper, else of env.spec."""
+    layer, seen = env, 0
+    while layer is not None and seen < 64:
+        limit = getattr(layer, "_max_episode_steps", None)
+        if limit is not None:
+            return int(limit)
+        layer, seen = getattr(layer, "env", None), seen + 1
+    spec = getattr(env, "spec", None) or getattr(getattr(env, "unwrapped", None), "spec", None)
+    limit = getattr(spec, "max_episode_steps", None)
+    return int(limit) if limit is not None else None
+
+
+def _observation_layout(space: Any) -> Tuple[int, Any]:
+    """(obs_dim, (low, high) or False) of a Box, Discrete or MultiDiscrete observation space."""
+    if hasattr(space, "nvec"):  # MultiDiscrete: one integer coordinate per entry
+        nvec = np.asarray(space.nvec, dtype=np.float64).ravel()
+        start = np.asarray(getattr(space, "start", 0), dtype=np.float64)
+        low = np.broadcast_to(start, nvec.shape).astype(np.float64)
+        return len(nvec), (low, low + nvec - 1)
+    if hasattr(space, "n"):  # Discrete(n, start): one coordinate
+        start = float(getattr(space, "start", 0))
+        return 1, (np.array([start]), np.array([start + int(space.n) - 1]))
+    shape = getattr(space, "shape", None)
+    if not shape:
+        raise ValueError("observation_space must be a Box, Discrete or MultiDiscrete")
+    dim = int(np.prod(shape))
+    if hasattr(space, "low") and hasattr(space, "high"):
+        low = np.broadcast_to(np.asarray(space.low, dtype=np.float64), shape).ravel()
+        high = np.broadcast_to(np.asarray(space.high, dtype=np.float64), shape).ravel()
+        return dim, (low, high)
+    return dim, False
+
+
+class _GymnasiumAdapter:
+    """A Gymnasium-style environment seen through from_python's protocol: flat float
+    observations, Discrete actions shifted by their start, the spaces read once."""
+
+    def __init__(self, env: Any):
+        self.env = env
+        self.obs_dim, self.obs_bounds = _observation_layout(_space_of(env, "observation_space"))
+        actions = _space_of(env, "action_space")
+        if not hasattr(actions, "n"):
+            raise ValueError("action_space must be Discrete (libmofb's actions are discrete)")
+        self.num_actions = int(actions.n)
+        self.action_start = int(getattr(actions, "start", 0))
+        rewards = _space_of(env, "reward_space")
+        shape = getattr(rewards, "shape", None)
+        if not shape or len(shape) != 1:
+            raise ValueError("reward_space must be a Box of shape (reward_dim,)")
+        self.reward_dim = int(shape[0])
+        self.reward_bounds = ((rewards.low, rewards.high)
+                              if hasattr(rewards, "low") and hasattr(rewards, "high") else False)
+        spec = getattr(env, "spec", None) or getattr(getattr(env, "unwrapped", None), "spec", None)
+        self.name = str(getattr(spec, "id", None) or type(getattr(env, "unwrapped", env)).__name__)
+
+    def reset(self, seed: Optional[int] = None) -> np.ndarray:
+        result = self.env.reset(seed=seed)
+        obs = result[0] if isinstance(result, tuple) else result
+        return np.asarray(obs, dtype=np.float64).ravel()
+
+    def step(self, action: int) -> Tuple[Any, ...]:
+        result = self.env.step(action + self.action_start)
+        if not isinstance(result, tuple) or len(result) not in (4, 5):
+            raise TypeError("step() must return (observation, reward, terminated, truncated"
+                            "[, info]), not " + type(result).__name__)
+        obs = np.asarray(result[0], dtype=np.float64).ravel()
+        if len(result) == 4 and isinstance(result[3], dict):  # gym < 0.26: (obs, r, done, info)
+            return obs, result[1], result[2], False
+        return (obs,) + tuple(result[1:4])
+
+
 def _bounds(explicit: Any, env: Any, space: str, name: str, dim: int):
     """(low, high) as float64 arrays of `dim` values, or (None, None) for no bounds: from
     `explicit` ((low, high), or False for none) or else from env.<space>.low / .high."""
@@ -256,6 +338,31 @@ class Env(HandleOwner):
         threads (see _CallbackErrors); a no-op for built-in environments."""
         errors = getattr(self, "_callback_errors", None)
         return errors.collected() if errors is not None else contextlib.nullcontext()
+
+    @classmethod
+    def from_gymnasium(cls, env: Any, *, max_steps: Optional[int] = None,
+                       name: Optional[str] = None,
+                       objective_names: Optional[Sequence[str]] = None,
+                       clone: Optional[bool] = None) -> "Env":
+        """Wraps a Gymnasium / MO-Gymnasium environment (or any object with their API: spaces
+        with .shape / .n / .low / .high, reset(seed=...) -> (obs, info), step(a) -> a 4- or
+        5-tuple with a reward vector). Everything is read from the object: obs_dim and the
+        observation bounds from observation_space (a Box, flattened; Discrete(n) is one
+        coordinate in [0, n - 1]; MultiDiscrete one per entry), num_actions from a Discrete
+        action_space (its start offset applied), reward_dim and the reward bounds from
+        reward_space, the step limit from a TimeLimit wrapper (or env.spec.max_episode_steps),
+        the name from env.spec.id. Attributes the wrappers do not forward are read from
+        env.unwrapped. Gymnasium itself is not needed. clone is as in from_python.
+        """
+        adapter = _GymnasiumAdapter(env)
+        limit = _max_episode_steps(env) if max_steps is None else max_steps
+        return cls.from_python(adapter, obs_dim=adapter.obs_dim,
+                               num_actions=adapter.num_actions, reward_dim=adapter.reward_dim,
+                               max_steps=limit or 0,
+                               name=name if name is not None else adapter.name,
+                               objective_names=objective_names,
+                               obs_bounds=adapter.obs_bounds, reward_bounds=adapter.reward_bounds,
+                               clone=clone)
 
     # --- Episodes --------------------------------------------------------------------------
 

@@ -1,0 +1,146 @@
+"""mofb.Env.from_gymnasium on duck-typed stand-ins of Gymnasium's spaces and wrappers (the
+library does not need Gymnasium, and neither do these tests)."""
+import sys
+import traceback
+
+import numpy as np
+import pytest
+
+import mofb
+from conftest import SOURCE_DIR, small_agent
+
+sys.path.insert(0, str(SOURCE_DIR / "examples" / "python"))
+from gymnasium_env import Box, DeepSeaTreasure, Discrete, TimeLimit  # noqa: E402
+
+
+class MultiDiscrete:
+    def __init__(self, nvec):
+        self.nvec = np.asarray(nvec)
+        self.shape = self.nvec.shape
+
+
+class Spec:
+    def __init__(self, env_id, max_episode_steps=None):
+        self.id, self.max_episode_steps = env_id, max_episode_steps
+
+
+class Forgetful:
+    """A wrapper that forwards reset/step but no attribute (reward_space stays unwrapped)."""
+
+    def __init__(self, env):
+        self.env = env
+        self.observation_space, self.action_space = env.observation_space, env.action_space
+
+    @property
+    def unwrapped(self):
+        return self.env
+
+    def reset(self, seed=None, options=None):
+        return self.env.reset(seed=seed)
+
+    def step(self, action):
+        return self.env.step(action)
+
+
+class Recorder:
+    """Records the actions it receives; a 2 x 2 Box observation; actions start at -1."""
+
+    def __init__(self, observation_space=None, old_api=False):
+        self.observation_space = observation_space or Box(-1, 1, (2, 2))
+        self.action_space = Discrete(3, start=-1)
+        self.reward_space = Box(0, 1, (2,))
+        self.spec = Spec("recorder-v0", max_episode_steps=7)
+        self.actions, self.old_api = [], old_api
+
+    @property
+    def unwrapped(self):
+        return self
+
+    def reset(self, seed=None, options=None):
+        return np.zeros(self.observation_space.shape), {"seed": seed}
+
+    def step(self, action):
+        self.actions.append(action)
+        obs = np.full(self.observation_space.shape, 0.5)
+        if self.old_api:
+            return obs, np.array([1.0, 0.0]), True, {}
+        return obs, np.array([1.0, 0.0]), len(self.actions) >= 3, False, {}
+
+
+def test_the_spec_is_read_from_the_spaces_the_time_limit_and_the_id():
+    env = mofb.Env.from_gymnasium(TimeLimit(DeepSeaTreasure(), max_episode_steps=50))
+    assert (env.obs_dim, env.num_actions, env.reward_dim, env.max_steps) == (2, 4, 2, 50)
+    assert env.name == "DeepSeaTreasure"
+    low, high = env.observation_bounds
+    assert low.tolist() == [0, 0] and high.tolist() == [10, 10]
+    assert env.reward_bounds[1].tolist() == pytest.approx([23.7, -1.0])
+    recorder = mofb.Env.from_gymnasium(Recorder())
+    assert (recorder.name, recorder.max_steps, recorder.obs_dim) == ("recorder-v0", 7, 4)
+    assert recorder.observation_bounds[0].tolist() == [-1.0] * 4
+    assert mofb.Env.from_gymnasium(Recorder(), max_steps=3, name="r").max_steps == 3
+
+
+def test_actions_are_shifted_by_the_discrete_start_and_observations_flattened():
+    inner = Recorder()
+    env = mofb.Env.from_gymnasium(inner, clone=False)
+    obs, _ = env.reset(seed=0)
+    assert obs.shape == (4,)
+    env.step(0)
+    env.step(2)
+    assert inner.actions == [-1, 1]
+
+
+def test_discrete_and_multi_discrete_observations_are_integer_boxes():
+    discrete = mofb.Env.from_gymnasium(Recorder(observation_space=Discrete(5)))
+    assert discrete.obs_dim == 1 and discrete.observation_bounds[1].tolist() == [4.0]
+    multi = mofb.Env.from_gymnasium(Recorder(observation_space=MultiDiscrete([3, 4])))
+    assert multi.obs_dim == 2 and multi.observation_bounds[1].tolist() == [2.0, 3.0]
+
+
+def test_attributes_missing_on_a_wrapper_are_read_from_unwrapped():
+    env = mofb.Env.from_gymnasium(Forgetful(DeepSeaTreasure()))
+    assert env.reward_dim == 2
+
+
+def test_the_old_four_tuple_step_ends_the_episode_on_done():
+    env = mofb.Env.from_gymnasium(Recorder(old_api=True))
+    env.reset(seed=0)
+    assert env.step(0)[2] is True
+
+
+def test_what_libmofb_cannot_use_is_refused_with_a_message():
+    no_rewards = Recorder()
+    del no_rewards.reward_space
+    with pytest.raises(ValueError, match="reward_space"):
+        mofb.Env.from_gymnasium(no_rewards)
+    continuous = Recorder()
+    continuous.action_space = Box(-1, 1, (1,))
+    with pytest.raises(ValueError, match="Discrete"):
+        mofb.Env.from_gymnasium(continuous)
+
+
+def test_results_equal_the_builtins_with_the_same_agent_and_seed():
+    builtin = mofb.make("dst-convex")
+    agent = small_agent(builtin, encoding="one_hot", steps=4000)
+    python = mofb.Env.from_gymnasium(TimeLimit(DeepSeaTreasure(), max_episode_steps=100))
+    options = dict(weights=21, utility="chebyshev", pool_episodes=32, gaussians=512)
+    expected = mofb.extract(agent, builtin, **options)
+    for threads in (1, 2):
+        got = mofb.extract(agent, python, threads=threads, **options)
+        assert got.archive_front.tolist() == expected.archive_front.tolist()
+        assert got.selected_front.tolist() == expected.selected_front.tolist()
+        assert np.array_equal(got.latents, expected.latents)
+
+
+class Leaky(DeepSeaTreasure):
+    def step(self, action):
+        raise RuntimeError("the hull leaks")
+
+
+def test_an_exception_in_step_reaches_the_caller_with_its_traceback():
+    env = mofb.Env.from_gymnasium(Leaky())
+    agent = mofb.Agent(mofb.make("dst-convex"), encoding="one_hot", z_dim=8, f_hidden=16,
+                       b_hidden=16)
+    with pytest.raises(RuntimeError, match="hull leaks") as caught:
+        agent.train(env, 10)
+    assert "step" in [f.name for f in traceback.extract_tb(caught.value.__traceback__)]
