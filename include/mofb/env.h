@@ -176,7 +176,9 @@ MOFB_API mofb_status mofb_env_reset_batch(double *obs_out, size_t obs_len, mofb_
  * laid out row by row: obs_out holds num_envs * obs_dim values, reward_out num_envs *
  * reward_dim, and terminated_out / truncated_out (each may be NULL) flags_len == num_envs
  * flags. All arguments are validated before any environment is stepped; if an environment
- * then fails, the earlier ones have already advanced. */
+ * then fails, the earlier ones have already advanced. Copies of a user-defined environment
+ * with a step_batch callback (<mofb/sys/env_impl.h>) are stepped by one call to it, whose
+ * failure ends all of their episodes. */
 MOFB_API mofb_status mofb_env_step_batch(double *obs_out, size_t obs_len, double *reward_out,
                                          size_t reward_len, int32_t *terminated_out,
                                          int32_t *truncated_out, size_t flags_len,

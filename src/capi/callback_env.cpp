@@ -108,8 +108,63 @@ class CallbackEnvironment final : public mofb::core::Environment {
     return text;
   }
 
+  // Copies batch when they share the batched callbacks (clones of one environment do).
+  bool batches_with(const Environment& other) const override {
+    const auto* peer = dynamic_cast<const CallbackEnvironment*>(&other);
+    return peer != nullptr &&
+           (callbacks_.step_batch != nullptr || callbacks_.reset_batch != nullptr) &&
+           peer->callbacks_.step_batch == callbacks_.step_batch &&
+           peer->callbacks_.reset_batch == callbacks_.reset_batch;
+  }
+
+  void do_reset_many(Environment* const* envs, std::size_t n, const std::uint64_t* seeds,
+                     double* obs) override {
+    if (callbacks_.reset_batch == nullptr) return Environment::do_reset_many(envs, n, seeds, obs);
+    const std::size_t obs_dim = spec().obs_dim;
+    gather_user_data(envs, n);
+    const std::uint64_t errors_before = mofb::capi::error_count();
+    check(callbacks_.reset_batch(batch_user_data_.data(), n, seeds, obs, n * obs_dim),
+          "reset_batch", errors_before);
+    for (std::size_t i = 0; i < n; ++i) {
+      check_bounds(obs + i * obs_dim, spec().obs_low, spec().obs_high, "reset_batch",
+                   "observation");
+    }
+  }
+
+  void do_step_many(Environment* const* envs, std::size_t n, const std::int32_t* actions,
+                    double* obs, double* rewards, mofb::core::StepOutcome* outcomes) override {
+    if (callbacks_.step_batch == nullptr) {
+      return Environment::do_step_many(envs, n, actions, obs, rewards, outcomes);
+    }
+    const std::size_t obs_dim = spec().obs_dim, reward_dim = spec().reward_dim;
+    gather_user_data(envs, n);
+    std::fill(rewards, rewards + n * reward_dim, 0.0);
+    batch_flags_.assign(2 * n, 0);
+    const std::uint64_t errors_before = mofb::capi::error_count();
+    check(callbacks_.step_batch(batch_user_data_.data(), n, actions, obs, n * obs_dim, rewards,
+                                n * reward_dim, batch_flags_.data(), batch_flags_.data() + n),
+          "step_batch", errors_before);
+    for (std::size_t i = 0; i < n; ++i) {
+      check_bounds(obs + i * obs_dim, spec().obs_low, spec().obs_high, "step_batch", "observation");
+      check_bounds(rewards + i * reward_dim, spec().reward_low, spec().reward_high, "step_batch",
+                   "reward");
+      outcomes[i].terminated = batch_flags_[i] != 0;
+      outcomes[i].truncated = batch_flags_[n + i] != 0;
+    }
+  }
+
+  void gather_user_data(Environment* const* envs, std::size_t n) {
+    batch_user_data_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      batch_user_data_[i] = static_cast<CallbackEnvironment*>(envs[i])->user_data_->get();
+    }
+  }
+
   mofb_env_callbacks callbacks_;
   std::unique_ptr<UserData> user_data_;
+  // Scratch of the batched calls made through this environment (one thread at a time).
+  std::vector<void*> batch_user_data_;
+  std::vector<std::int32_t> batch_flags_;
 };
 
 // Copies a declared pair of bound arrays (both or neither) of `dim` values into low / high,

@@ -46,8 +46,8 @@ static_assert(sizeof(void*) == 8, "the pinned 1.0 struct sizes are those of LP64
 static_assert(sizeof(mofb_env_options) == abi10::kEnvOptions, "mofb_env_options grew: see abi10");
 static_assert(offsetof(mofb_env_spec, obs_low) == abi10::kEnvSpec,
               "mofb_env_spec's 1.0 fields moved");
-static_assert(sizeof(mofb_env_callbacks) == abi10::kEnvCallbacks,
-              "mofb_env_callbacks grew: see abi10");
+static_assert(offsetof(mofb_env_callbacks, step_batch) == abi10::kEnvCallbacks,
+              "mofb_env_callbacks' 1.0 fields moved");
 static_assert(sizeof(mofb_agent_options) == abi10::kAgentOptions,
               "mofb_agent_options grew: see abi10");
 static_assert(sizeof(mofb_param_info) == abi10::kParamInfo, "mofb_param_info grew: see abi10");

@@ -162,8 +162,9 @@ static void test_callbacks_init(void **state) {
 
   expect_error(mofb_env_callbacks_init(NULL, sizeof callbacks), MOFB_EINVAL, "callbacks");
   expect_error(mofb_env_callbacks_init(&callbacks, 0), MOFB_EVERSION, "struct_size");
-  expect_error(mofb_env_callbacks_init(&callbacks, sizeof callbacks - 1), MOFB_EVERSION,
-               "struct_size");
+  /* One byte short of the 1.0 size (the batched callbacks came in 1.1). */
+  expect_error(mofb_env_callbacks_init(&callbacks, offsetof(mofb_env_callbacks, step_batch) - 1),
+               MOFB_EVERSION, "struct_size");
   expect_error(mofb_env_callbacks_init(&callbacks, sizeof callbacks + 8), MOFB_EVERSION,
                "struct_size");
 }

@@ -49,10 +49,27 @@ typedef struct mofb_env_callbacks {
   /* Optional (may be NULL). Releases user_data; called exactly once per user_data: when the
    * environment is destroyed, or immediately if mofb_env_create_custom() fails. */
   void MOFB_CALLBACK(destroy)(void *user_data);
+
+  /* --- since 1.1 --- */
+  /* Optional (may be NULL). Steps `count` copies of the environment at once: copy i is the
+   * one whose user data is user_data[i] (this environment's, or a clone's), and it takes
+   * actions[i]; obs_out receives count rows of obs_dim values (obs_len = count * obs_dim),
+   * reward_out count rows of reward_dim values (pre-set to 0), terminated_out and
+   * truncated_out count flags (pre-set to 0). libmofb calls it instead of `step` when it
+   * steps several copies together (an extraction job's chunks, mofb_env_step_batch), with
+   * the checks of a step applied to every row; a non-zero return fails all of them. */
+  int MOFB_CALLBACK(step_batch)(void *const *user_data, size_t count, const int32_t *actions,
+                                double *obs_out, size_t obs_len, double *reward_out,
+                                size_t reward_len, int32_t *terminated_out, int32_t *truncated_out);
+
+  /* Optional (may be NULL). Resets `count` copies at once: copy i (user data user_data[i])
+   * with seeds[i]; obs_out receives count rows of obs_dim values. Used as step_batch is. */
+  int MOFB_CALLBACK(reset_batch)(void *const *user_data, size_t count, const uint64_t *seeds,
+                                 double *obs_out, size_t obs_len);
 } mofb_env_callbacks;
 
 #define MOFB_ENV_CALLBACKS_INIT \
-  { (uint32_t)sizeof(mofb_env_callbacks), NULL, NULL, NULL, NULL }
+  { (uint32_t)sizeof(mofb_env_callbacks), NULL, NULL, NULL, NULL, NULL, NULL }
 
 /* Fills `callbacks` with NULL members. */
 MOFB_API mofb_status mofb_env_callbacks_init(mofb_env_callbacks *callbacks, size_t struct_size);

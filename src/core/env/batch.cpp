@@ -34,8 +34,9 @@ void check_batch(const std::vector<Environment*>& envs) {
 
 void reset_batch(const std::vector<Environment*>& envs, std::uint64_t seed, double* obs) {
   check_batch(envs);
-  const std::size_t obs_dim = envs[0]->spec().obs_dim;
-  for (std::size_t i = 0; i < envs.size(); ++i) envs[i]->reset(seed + i, obs + i * obs_dim);
+  std::vector<std::uint64_t> seeds(envs.size());
+  for (std::size_t i = 0; i < envs.size(); ++i) seeds[i] = seed + i;
+  Environment::reset_many(envs.data(), envs.size(), seeds.data(), obs);
 }
 
 void step_batch(const std::vector<Environment*>& envs, const std::int32_t* actions, double* obs,
@@ -54,9 +55,7 @@ void step_batch(const std::vector<Environment*>& envs, const std::int32_t* actio
     }
   }
   outcomes.resize(envs.size());
-  for (std::size_t i = 0; i < envs.size(); ++i) {
-    outcomes[i] = envs[i]->step(actions[i], obs + i * spec.obs_dim, rewards + i * spec.reward_dim);
-  }
+  Environment::step_many(envs.data(), envs.size(), actions, obs, rewards, outcomes.data());
 }
 
 }  // namespace mofb::core

@@ -65,11 +65,85 @@ void Environment::reset(std::uint64_t seed, double* obs) {
   state_ = State::ended;
   steps_ = 0;
   do_reset(seed, obs);
+  finish_reset(obs);
+}
+
+void Environment::finish_reset(const double* obs) {
   check_finite(obs, spec_.obs_dim, "observation");
   state_ = State::running;
 }
 
 StepOutcome Environment::step(std::int64_t action, double* obs, double* reward) {
+  check_can_step(action);
+  // A step that fails ends the episode: the environment's state is unknown.
+  state_ = State::ended;
+  StepOutcome outcome = do_step(static_cast<int>(action), obs, reward);
+  finish_step(obs, reward, outcome);
+  return outcome;
+}
+
+bool Environment::one_batch(Environment* const* envs, std::size_t n) {
+  if (n < 2) return false;
+  for (std::size_t i = 1; i < n; ++i) {
+    if (!envs[0]->batches_with(*envs[i])) return false;
+  }
+  return true;
+}
+
+void Environment::reset_many(Environment* const* envs, std::size_t n, const std::uint64_t* seeds,
+                             double* obs) {
+  if (n == 0) return;
+  const std::size_t obs_dim = envs[0]->spec_.obs_dim;
+  if (!one_batch(envs, n)) {
+    // One by one, in order: a failure leaves the earlier ones reset, the later ones untouched.
+    for (std::size_t i = 0; i < n; ++i) envs[i]->reset(seeds[i], obs + i * obs_dim);
+    return;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    envs[i]->state_ = State::ended;
+    envs[i]->steps_ = 0;
+  }
+  envs[0]->do_reset_many(envs, n, seeds, obs);
+  for (std::size_t i = 0; i < n; ++i) envs[i]->finish_reset(obs + i * obs_dim);
+}
+
+void Environment::step_many(Environment* const* envs, std::size_t n, const std::int32_t* actions,
+                            double* obs, double* rewards, StepOutcome* outcomes) {
+  if (n == 0) return;
+  const std::size_t obs_dim = envs[0]->spec_.obs_dim, reward_dim = envs[0]->spec_.reward_dim;
+  if (!one_batch(envs, n)) {
+    // One by one, in order: a failure leaves the earlier ones stepped, the later ones as they
+    // were.
+    for (std::size_t i = 0; i < n; ++i) {
+      outcomes[i] = envs[i]->step(actions[i], obs + i * obs_dim, rewards + i * reward_dim);
+    }
+    return;
+  }
+  // One call steps them all, so a failure ends every one of their episodes.
+  for (std::size_t i = 0; i < n; ++i) envs[i]->check_can_step(actions[i]);
+  for (std::size_t i = 0; i < n; ++i) envs[i]->state_ = State::ended;
+  envs[0]->do_step_many(envs, n, actions, obs, rewards, outcomes);
+  for (std::size_t i = 0; i < n; ++i) {
+    envs[i]->finish_step(obs + i * obs_dim, rewards + i * reward_dim, outcomes[i]);
+  }
+}
+
+bool Environment::batches_with(const Environment&) const { return false; }
+
+void Environment::do_reset_many(Environment* const* envs, std::size_t n, const std::uint64_t* seeds,
+                                double* obs) {
+  for (std::size_t i = 0; i < n; ++i) envs[i]->do_reset(seeds[i], obs + i * spec_.obs_dim);
+}
+
+void Environment::do_step_many(Environment* const* envs, std::size_t n, const std::int32_t* actions,
+                               double* obs, double* rewards, StepOutcome* outcomes) {
+  for (std::size_t i = 0; i < n; ++i) {
+    outcomes[i] =
+        envs[i]->do_step(actions[i], obs + i * spec_.obs_dim, rewards + i * spec_.reward_dim);
+  }
+}
+
+void Environment::check_can_step(std::int64_t action) const {
   // The hot path of every rollout: messages are built only when a check fails.
   require(state_ != State::fresh, ErrorKind::bad_state,
           [&] { return "environment '" + spec_.name + "': step before the first reset"; });
@@ -81,15 +155,14 @@ StepOutcome Environment::step(std::int64_t action, double* obs, double* reward) 
             return "action " + std::to_string(action) + " is out of range [0, " +
                    std::to_string(spec_.num_actions) + ") for environment '" + spec_.name + "'";
           });
-  // A step that fails ends the episode: the environment's state is unknown.
-  state_ = State::ended;
-  StepOutcome outcome = do_step(static_cast<int>(action), obs, reward);
+}
+
+void Environment::finish_step(const double* obs, const double* reward, StepOutcome& outcome) {
   check_finite(obs, spec_.obs_dim, "observation");
   check_finite(reward, spec_.reward_dim, "reward");
   ++steps_;
   if (spec_.max_steps != 0 && steps_ >= spec_.max_steps) outcome.truncated = true;
   if (!outcome.terminated && !outcome.truncated) state_ = State::running;
-  return outcome;
 }
 
 PointSet Environment::reference_front(double) const {

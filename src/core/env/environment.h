@@ -60,6 +60,16 @@ class Environment {
   // Advances the episode; obs receives obs_dim values and reward reward_dim values.
   StepOutcome step(std::int64_t action, double* obs, double* reward);
 
+  // reset() and step() of n distinct environments of the same dimensions at once: envs[i]
+  // gets seeds[i] or actions[i], and row i of obs (n x obs_dim) and rewards (n x reward_dim).
+  // When every one batches_with(envs[0]) they go through one do_reset_many / do_step_many
+  // call (a user environment's batched callbacks), with step()'s protocol checked for all
+  // before it and applied to each row after it; else they are reset or stepped one by one.
+  static void reset_many(Environment* const* envs, std::size_t n, const std::uint64_t* seeds,
+                         double* obs);
+  static void step_many(Environment* const* envs, std::size_t n, const std::int32_t* actions,
+                        double* obs, double* rewards, StepOutcome* outcomes);
+
   std::uint64_t episode_steps() const { return steps_; }
 
   // A number no other Environment of this process has had: lets a trainer tell whether it is
@@ -87,9 +97,26 @@ class Environment {
   virtual void do_reset(std::uint64_t seed, double* obs) = 0;
   virtual StepOutcome do_step(int action, double* obs, double* reward) = 0;
 
+  // Whether `other` can share one do_step_many / do_reset_many call with this environment
+  // (the same batched dynamics). By default none can.
+  virtual bool batches_with(const Environment& other) const;
+  // The dynamics of envs[0..n) at once; envs[0] is this environment and every other one
+  // batches_with it. By default each environment's do_reset / do_step in turn.
+  virtual void do_reset_many(Environment* const* envs, std::size_t n, const std::uint64_t* seeds,
+                             double* obs);
+  virtual void do_step_many(Environment* const* envs, std::size_t n, const std::int32_t* actions,
+                            double* obs, double* rewards, StepOutcome* outcomes);
+
  private:
   enum class State { fresh, running, ended };
   void check_finite(const double* values, std::size_t n, const char* what) const;
+  // step()'s protocol around the dynamics: what must hold before (nothing changes if not),
+  // and the checks, counters and state after.
+  void check_can_step(std::int64_t action) const;
+  void finish_step(const double* obs, const double* reward, StepOutcome& outcome);
+  void finish_reset(const double* obs);
+  // True if n >= 2 and envs[1..n) all batch with envs[0].
+  static bool one_batch(Environment* const* envs, std::size_t n);
 
   EnvSpec spec_;
   State state_ = State::fresh;

@@ -51,18 +51,24 @@ void RolloutEngine::run_chunk(const double* z, std::size_t first, std::size_t co
       envs[i] = &prototype_;  // count == 1 here
     }
   }
-  std::vector<double> obs(count * obs_dim), latents(count * d), reward(reward_dim);
+  std::vector<double> obs(count * obs_dim), latents(count * d);
   std::vector<double> sum(count * reward_dim, 0.0), discounted_sum(count * reward_dim, 0.0);
   std::vector<std::size_t> active;
   std::vector<int> actions(count);
   FbAgent::QueryWorkspace work;
   std::vector<double> batch_obs(count * obs_dim), batch_z(count * d);
+  // The active environments of a step, stepped in one call (a user environment's batched
+  // callback when it has one): their actions, next observations, rewards and outcomes.
+  std::vector<Environment*> stepping(count);
+  std::vector<std::int32_t> step_actions(count);
+  std::vector<double> step_rewards(count * reward_dim);
+  std::vector<StepOutcome> outcomes(count);
+  std::vector<std::uint64_t> seeds(count);
   for (std::size_t e = 0; e < spec.episodes; ++e) {
     active.clear();
-    for (std::size_t i = 0; i < count; ++i) {
-      envs[i]->reset(episode_seeds[e], obs.data() + i * obs_dim);
-      active.push_back(i);
-    }
+    std::fill(seeds.begin(), seeds.end(), episode_seeds[e]);
+    Environment::reset_many(envs.data(), count, seeds.data(), obs.data());
+    for (std::size_t i = 0; i < count; ++i) active.push_back(i);
     double discount = 1.0;
     for (std::uint64_t t = 0; t < spec.horizon && !active.empty(); ++t) {
       if (cancel_ != nullptr && cancel_->load(std::memory_order_relaxed)) {
@@ -75,16 +81,23 @@ void RolloutEngine::run_chunk(const double* z, std::size_t first, std::size_t co
         std::copy_n(z + (first + i) * d, d, batch_z.data() + r * d);
       }
       agent_.greedy_actions(batch_obs.data(), batch_z.data(), k, actions.data(), work);
+      for (std::size_t r = 0; r < k; ++r) {
+        stepping[r] = envs[active[r]];
+        step_actions[r] = actions[r];
+      }
+      // batch_obs is free again: it receives the next observations, row r for active[r].
+      Environment::step_many(stepping.data(), k, step_actions.data(), batch_obs.data(),
+                             step_rewards.data(), outcomes.data());
       std::size_t kept = 0;
       for (std::size_t r = 0; r < k; ++r) {
         const std::size_t i = active[r];
-        const StepOutcome outcome =
-            envs[i]->step(actions[r], obs.data() + i * obs_dim, reward.data());
+        std::copy_n(batch_obs.data() + r * obs_dim, obs_dim, obs.data() + i * obs_dim);
+        const double* reward = step_rewards.data() + r * reward_dim;
         for (std::size_t j = 0; j < reward_dim; ++j) {
           sum[i * reward_dim + j] += reward[j];
           discounted_sum[i * reward_dim + j] += discount * reward[j];
         }
-        if (!(outcome.terminated || outcome.truncated)) active[kept++] = i;
+        if (!(outcomes[r].terminated || outcomes[r].truncated)) active[kept++] = i;
       }
       steps += k;
       active.resize(kept);
