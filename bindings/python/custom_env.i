@@ -118,6 +118,85 @@ static int env_clone(void* user_data, void** clone_out) {
   return 0;
 }
 
+// The batched callbacks of a vectorised environment: one call of the first adapter's
+// step_batch(adapters, actions) / reset_batch(adapters, seeds) for every copy, which returns
+// flat float64 arrays (obs, rewards, terminated, truncated) / obs.
+static PyObject* adapter_list(void* const* user_data, size_t count) {
+  PyObject* list = PyList_New((Py_ssize_t)count);
+  if (list == nullptr) return nullptr;
+  for (size_t i = 0; i < count; ++i) {
+    PyObject* adapter = static_cast<PyObject*>(user_data[i]);
+    Py_INCREF(adapter);
+    PyList_SET_ITEM(list, (Py_ssize_t)i, adapter);
+  }
+  return list;
+}
+
+static int env_step_batch(void* const* user_data, size_t count, const int32_t* actions,
+                          double* obs_out, size_t obs_len, double* reward_out, size_t reward_len,
+                          int32_t* terminated_out, int32_t* truncated_out) {
+  HeldGil gil;
+  PyObject* first = static_cast<PyObject*>(user_data[0]);
+  npy_intp dims[1] = {(npy_intp)count};
+  PyObject* adapters = adapter_list(user_data, count);
+  PyObject* action_array = PyArray_SimpleNew(1, dims, NPY_INT32);
+  PyObject* result = nullptr;
+  int rc = -1;
+  if (adapters != nullptr && action_array != nullptr) {
+    std::memcpy(PyArray_DATA(reinterpret_cast<PyArrayObject*>(action_array)), actions,
+                count * sizeof(int32_t));
+    result = PyObject_CallMethod(first, "step_batch", "OO", adapters, action_array);
+  }
+  if (result != nullptr && PyTuple_Check(result) && PyTuple_GET_SIZE(result) == 4) {
+    std::vector<double> flags(2 * count);
+    rc = copy_values(obs_out, obs_len, PyTuple_GET_ITEM(result, 0), "step_batch's observations");
+    if (rc == 0) {
+      rc = copy_values(reward_out, reward_len, PyTuple_GET_ITEM(result, 1),
+                       "step_batch's rewards");
+    }
+    if (rc == 0) {
+      rc = copy_values(flags.data(), count, PyTuple_GET_ITEM(result, 2), "step_batch's terminated");
+    }
+    if (rc == 0) {
+      rc = copy_values(flags.data() + count, count, PyTuple_GET_ITEM(result, 3),
+                       "step_batch's truncated");
+    }
+    for (size_t i = 0; rc == 0 && i < count; ++i) {
+      terminated_out[i] = flags[i] != 0.0;
+      truncated_out[i] = flags[count + i] != 0.0;
+    }
+  } else if (result != nullptr) {
+    PyErr_SetString(PyExc_TypeError, "step_batch() must return 4 arrays");
+  }
+  Py_XDECREF(result);
+  Py_XDECREF(action_array);
+  Py_XDECREF(adapters);
+  if (rc != 0) capture_env_exception(first);
+  return rc;
+}
+
+static int env_reset_batch(void* const* user_data, size_t count, const uint64_t* seeds,
+                           double* obs_out, size_t obs_len) {
+  HeldGil gil;
+  PyObject* first = static_cast<PyObject*>(user_data[0]);
+  npy_intp dims[1] = {(npy_intp)count};
+  PyObject* adapters = adapter_list(user_data, count);
+  PyObject* seed_array = PyArray_SimpleNew(1, dims, NPY_UINT64);
+  PyObject* result = nullptr;
+  int rc = -1;
+  if (adapters != nullptr && seed_array != nullptr) {
+    std::memcpy(PyArray_DATA(reinterpret_cast<PyArrayObject*>(seed_array)), seeds,
+                count * sizeof(uint64_t));
+    result = PyObject_CallMethod(first, "reset_batch", "OO", adapters, seed_array);
+  }
+  if (result != nullptr) rc = copy_values(obs_out, obs_len, result, "reset_batch's observations");
+  Py_XDECREF(result);
+  Py_XDECREF(seed_array);
+  Py_XDECREF(adapters);
+  if (rc != 0) capture_env_exception(first);
+  return rc;
+}
+
 static void env_destroy(void* user_data) {
   if (!Py_IsInitialized()) return;  // the interpreter is gone: nothing left to release
   HeldGil gil;
@@ -134,17 +213,18 @@ static void env_destroy(void* user_data) {
 
 %feature("docstring") mofb_py_env_create
 "mofb_py_env_create(adapter, obs_dim, num_actions, reward_dim, max_steps, name, objective_names,
-                   obs_low, obs_high, reward_low, reward_high, clonable)
+                   obs_low, obs_high, reward_low, reward_high, clonable, batched)
     -> mofb_env: an environment whose reset/step call the adapter's methods. Each bound is None
     (unbounded) or a float64 array of obs_dim (reward_dim) values; clonable installs the
-    clone callback (the adapter's clone()).";
+    clone callback (the adapter's clone()), batched the batched ones (its step_batch() and
+    reset_batch(), given the adapters of every copy).";
 
 %inline %{
 mofb_status mofb_py_env_create(mofb_env **out, PyObject *adapter, uint32_t obs_dim,
                                uint32_t num_actions, uint32_t reward_dim, uint32_t max_steps,
                                const char *name, PyObject *objective_names, PyObject *obs_low,
                                PyObject *obs_high, PyObject *reward_low, PyObject *reward_high,
-                               int clonable) {
+                               int clonable, int batched) {
   mofb_clear_error();
   // The declared bounds, copied (None: that bound is not declared; the library checks pairs).
   std::vector<double> bounds[4];
@@ -208,6 +288,10 @@ mofb_status mofb_py_env_create(mofb_env **out, PyObject *adapter, uint32_t obs_d
   callbacks.reset = mofb_py::env_reset;
   callbacks.step = mofb_py::env_step;
   if (clonable) callbacks.clone = mofb_py::env_clone;
+  if (batched) {
+    callbacks.step_batch = mofb_py::env_step_batch;
+    callbacks.reset_batch = mofb_py::env_reset_batch;
+  }
   callbacks.destroy = mofb_py::env_destroy;
   Py_INCREF(adapter);  // released by env_destroy, also when the creation fails
   return mofb_env_create_custom(out, &spec, &callbacks, adapter);

@@ -30,3 +30,8 @@ def test_custom_env_example():
 def test_gymnasium_env_example():
     out = run("gymnasium_env.py", "--steps", "6000", "--gaussians", "512")
     assert "the same fronts through both" in out
+
+
+def test_vector_grid_example():
+    out = run("vector_grid.py", "--steps", "6000", "--gaussians", "1024")
+    assert "the same fronts through both" in out

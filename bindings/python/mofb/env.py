@@ -220,6 +220,37 @@ class _GymnasiumAdapter:
         return (obs,) + tuple(result[1:4])
 
 
+class _PythonSpec:
+    """What from_python reads from its arguments or, where they are None, from the object."""
+
+    def __init__(self, **fields: Any) -> None:
+        self.__dict__.update(fields)
+
+    @classmethod
+    def read(cls, env: Any, obs_dim: Optional[int], num_actions: Optional[int],
+             reward_dim: Optional[int], max_steps: Optional[int], name: Optional[str],
+             objective_names: Optional[Sequence[str]], obs_bounds: Any,
+             reward_bounds: Any) -> "_PythonSpec":
+        obs = _dimension(obs_dim, env, "obs_dim", "observation_space", "obs_dim",
+                         lambda s: s.shape[-1])
+        actions = _dimension(num_actions, env, "num_actions", "action_space", "num_actions",
+                             lambda s: s.n)
+        rewards = _dimension(reward_dim, env, "reward_dim", "reward_space", "reward_dim",
+                             lambda s: s.shape[-1])
+        steps = max_steps if max_steps is not None else getattr(env, "max_steps", 0)
+        label = name if name is not None else getattr(env, "name", type(env).__name__)
+        names = objective_names if objective_names is not None else getattr(
+            env, "objective_names", None)
+        obs_low, obs_high = _bounds(obs_bounds, env, "observation_space", "obs_bounds", obs)
+        reward_low, reward_high = _bounds(reward_bounds, env, "reward_space", "reward_bounds",
+                                          rewards)
+        return cls(obs_dim=obs, num_actions=actions, reward_dim=rewards,
+                   max_steps=_arrays.count(steps, "max_steps"), name=str(label),
+                   objective_names=None if names is None else [str(n) for n in names],
+                   obs_low=obs_low, obs_high=obs_high, reward_low=reward_low,
+                   reward_high=reward_high)
+
+
 def _bounds(explicit: Any, env: Any, space: str, name: str, dim: int):
     """(low, high) as float64 arrays of `dim` values, or (None, None) for no bounds: from
     `explicit` ((low, high), or False for none) or else from env.<space>.low / .high."""
@@ -301,25 +332,19 @@ class Env(HandleOwner):
         allows it if that works. Pass False for an object whose copies would share state (a
         simulator connection, say). Either way an exception a copy raises reaches the caller.
         """
-        obs = _dimension(obs_dim, env, "obs_dim", "observation_space", "obs_dim",
-                         lambda s: s.shape[0])
-        actions = _dimension(num_actions, env, "num_actions", "action_space", "num_actions",
-                             lambda s: s.n)
-        rewards = _dimension(reward_dim, env, "reward_dim", "reward_space", "reward_dim",
-                             lambda s: s.shape[0])
-        steps = max_steps if max_steps is not None else getattr(env, "max_steps", 0)
-        label = name if name is not None else getattr(env, "name", type(env).__name__)
-        names = objective_names if objective_names is not None else getattr(env, "objective_names", None)
-        obs_low, obs_high = _bounds(obs_bounds, env, "observation_space", "obs_bounds", obs)
-        reward_low, reward_high = _bounds(reward_bounds, env, "reward_space", "reward_bounds",
-                                          rewards)
+        spec = _PythonSpec.read(env, obs_dim, num_actions, reward_dim, max_steps, name,
+                                objective_names, obs_bounds, reward_bounds)
         clonable = _can_deep_copy(env) if clone is None else bool(clone)
-        adapter = _PythonEnvAdapter(env, obs, rewards)
-        handle = capi.mofb_py_env_create(adapter, obs, actions, rewards,
-                                         _arrays.count(steps, "max_steps"), str(label),
-                                         None if names is None else [str(n) for n in names],
-                                         obs_low, obs_high, reward_low, reward_high,
-                                         1 if clonable else 0)
+        return cls._from_adapter(env, _PythonEnvAdapter(env, spec.obs_dim, spec.reward_dim),
+                                 spec, clonable)
+
+    @classmethod
+    def _from_adapter(cls, env: Any, adapter: Any, spec: "_PythonSpec", clonable: bool) -> "Env":
+        """The environment whose callbacks call `adapter` (see bindings/python/custom_env.i)."""
+        handle = capi.mofb_py_env_create(
+            adapter, spec.obs_dim, spec.num_actions, spec.reward_dim, spec.max_steps, spec.name,
+            spec.objective_names, spec.obs_low, spec.obs_high, spec.reward_low, spec.reward_high,
+            1 if clonable else 0, 1 if getattr(adapter, "batched", False) else 0)
         created = cls(handle)
         created.unwrapped = env
         created._callback_errors = adapter.errors
