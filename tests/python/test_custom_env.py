@@ -65,6 +65,11 @@ def test_bad_observations_raise_value_or_type_errors(bad_obs, error):
     env.reset()
     with pytest.raises(error):
         env.step(0)
+    # The same through an extraction's chunks of copies (the batched callbacks).
+    assert env.has_clone
+    agent = mofb.Agent(env, encoding="raw", z_dim=8, f_hidden=16, b_hidden=16)
+    with pytest.raises(error):
+        mofb.extract(agent, env, weights=3, pool_episodes=4, gaussians=64, allow_untrained=True)
 
 
 def test_non_finite_reward_is_rejected_by_the_library():

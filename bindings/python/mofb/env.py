@@ -39,6 +39,9 @@ def make(env_id: str, *, obs_mode: str = "raw", max_steps: int = 0) -> "Env":
     return Env(capi.mofb_env_create(env_id, options))
 
 
+_REAL = "biuf"  # the numpy kinds a step's observation and reward may have
+
+
 class _CallbackErrors:
     """The first exception that any copy of one Python environment raised. Copies may step on
     an extraction job's worker threads, where an exception has no Python caller; while a job
@@ -120,6 +123,39 @@ class _PythonEnvAdapter:
         except BaseException as error:
             self.errors.record(error)
             raise
+
+    # The batched callbacks: the copies of one chunk in one call from C, so that the GIL and
+    # the crossing into Python are paid once per chunk and step rather than once per copy.
+    batched = True
+
+    def reset_batch(self, adapters: List["_PythonEnvAdapter"], seeds: np.ndarray) -> np.ndarray:
+        obs = np.empty((len(adapters), self.obs_dim))
+        for i, (adapter, seed) in enumerate(zip(adapters, seeds.tolist())):
+            obs[i] = adapter.reset(seed)
+        return obs.ravel()
+
+    def step_batch(self, adapters: List["_PythonEnvAdapter"],
+                   actions: np.ndarray) -> Tuple[np.ndarray, ...]:
+        n = len(adapters)
+        obs, rewards = np.empty((n, self.obs_dim)), np.empty((n, self.reward_dim))
+        flags = np.zeros((2, n))
+        try:
+            for i, (adapter, action) in enumerate(zip(adapters, actions.tolist())):
+                result = adapter.env.step(action)
+                if type(result) is not tuple or len(result) not in (4, 5):
+                    raise TypeError("step() must return (observation, reward, terminated, "
+                                    "truncated[, info]), not " + type(result).__name__)
+                row, reward = np.asarray(result[0]), np.asarray(result[1])
+                if (row.shape != (self.obs_dim,) or reward.shape != (self.reward_dim,) or
+                        row.dtype.kind not in _REAL or reward.dtype.kind not in _REAL):
+                    _arrays.floats(row, "step()'s observation", (self.obs_dim,))
+                    _arrays.floats(reward, "step()'s reward", (self.reward_dim,))
+                obs[i], rewards[i] = row, reward
+                flags[0, i], flags[1, i] = bool(result[2]), bool(result[3])
+        except BaseException as error:
+            self.errors.record(error)
+            raise
+        return obs.ravel(), rewards.ravel(), flags[0], flags[1]
 
     def clone(self) -> "_PythonEnvAdapter":
         try:
