@@ -7,6 +7,7 @@
  * exceed the buffers really provided (a caller that lies about a length is outside what any C API
  * can check); everything else is the fuzzer's choice. Every call must return a status, never crash.
  */
+#include <stddef.h>
 #include <stdint.h>
 #include <string.h>
 
@@ -287,10 +288,24 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
       mofb_env_spec *spec = (mofb_env_spec *)raw;
       mofb_env_callbacks callbacks = MOFB_ENV_CALLBACKS_INIT;
       mofb_env *env = NULL;
+      double low[MAX_VALUES], high[MAX_VALUES];
       take_struct(&in, raw, sizeof raw);
-      if (spec->struct_size >= sizeof(mofb_env_spec)) {
-        spec->name = take_byte(&in) % 2 ? "fuzzed" : NULL; /* pointers cannot come from bytes */
+      /* Pointers cannot come from bytes: every pointer field the library may read (any
+       * struct_size from the 1.0 size up is accepted) is NULL or points at real data. */
+      if (spec->struct_size >= offsetof(mofb_env_spec, obs_low)) {
+        const int bounded =
+            take_byte(&in) % 2 && spec->obs_dim <= MAX_VALUES && spec->reward_dim <= MAX_VALUES;
+        size_t i;
+        for (i = 0; i < MAX_VALUES; ++i) {
+          low[i] = (double)(int8_t)take_byte(&in);
+          high[i] = low[i] + (double)(int8_t)take_byte(&in); /* sometimes below low */
+        }
+        spec->name = take_byte(&in) % 2 ? "fuzzed" : NULL;
         spec->objective_names = NULL;
+        spec->obs_low = bounded ? low : NULL;
+        spec->obs_high = bounded && take_byte(&in) % 4 != 0 ? high : NULL; /* sometimes half */
+        spec->reward_low = bounded ? low : NULL;
+        spec->reward_high = bounded ? high : NULL;
       }
       callbacks.reset = fuzz_reset;
       callbacks.step = fuzz_step;
