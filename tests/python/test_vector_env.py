@@ -78,3 +78,10 @@ def test_too_few_lanes_for_a_chunk_is_a_clear_error():
     agent = mofb.Agent(env, encoding="one_hot", z_dim=8, f_hidden=16, b_hidden=16)
     with pytest.raises(RuntimeError, match="num_envs"):
         mofb.extract(agent, env, weights=5, pool_episodes=8, gaussians=64, allow_untrained=True)
+
+
+def test_bad_arguments_are_refused_naming_them():
+    with pytest.raises(TypeError, match="step"):
+        mofb.VectorEnv.from_python(object(), 4, obs_dim=2, num_actions=4, reward_dim=2)
+    with pytest.raises(ValueError, match="num_envs"):
+        mofb.VectorEnv.from_python(VectorDeepSeaTreasure(4), 0)

@@ -118,6 +118,10 @@ class VectorEnv:
         them, from single_observation_space / single_reward_space first (Gymnasium's vector
         names). Clones take free lanes: an extraction needs num_envs >= its chunk (up to 256)
         plus 2. An exception the object raises reaches the caller with its traceback."""
+        for method in ("reset", "step"):
+            if not callable(getattr(obj, method, None)):
+                raise TypeError(f"obj has no {method}() method: a vectorised environment needs "
+                                f"reset(seeds, lanes) and step(actions, lanes)")
         lanes_needed = _arrays.count(num_envs, "num_envs", minimum=1)
         view = _SingleView(obj)
         if name is None:
