@@ -1,7 +1,8 @@
 /*
  * Batched callbacks of user-defined environments (mofb_env_callbacks.step_batch and
- * reset_batch, since 1.1): used for copies stepped together, equivalent to the one-by-one
- * callbacks, checked row by row, and ignored for a 1.0 caller's callback table.
+ * reset_batch, since 1.1): used for copies stepped together (extraction chunks, training's
+ * collection_envs lanes), equivalent to the one-by-one callbacks, checked row by row, and
+ * ignored for a 1.0 caller's callback table.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -250,12 +251,85 @@ static void test_extraction_uses_the_batch_and_matches_one_by_one(void **state) 
   mofb_env_destroy(plain);
 }
 
+/* Embeddings of every cell and the Q-values of every cell for two latents: what training made. */
+static void agent_outputs(const mofb_agent *agent, double *out) {
+  double obs[LENGTH], z[2 * LENGTH * 8];
+  size_t i;
+  for (i = 0; i < LENGTH; ++i) obs[i] = (double)i;
+  expect_ok(mofb_agent_embed(out, LENGTH * 8, agent, obs, LENGTH, LENGTH));
+  for (i = 0; i < LENGTH * 8; ++i) z[i] = out[i];
+  expect_ok(
+      mofb_agent_q_values(out + LENGTH * 8, 2 * LENGTH, agent, obs, LENGTH, z, LENGTH * 8, LENGTH));
+}
+
+static mofb_agent *train_in_lanes(mofb_env *env, double lanes, uint64_t steps) {
+  mofb_agent_options agent_options = MOFB_AGENT_OPTIONS_INIT;
+  mofb_agent *agent = NULL;
+  agent_options.z_dim = 8;
+  agent_options.f_hidden = agent_options.b_hidden = 32;
+  expect_ok(mofb_agent_create(&agent, env, &agent_options));
+  expect_ok(mofb_agent_set_param(agent, "random_steps", 200));
+  expect_ok(mofb_agent_set_param(agent, "collection_envs", lanes));
+  expect_ok(mofb_agent_train(agent, env, steps, 0, NULL, NULL));
+  return agent;
+}
+
+static void test_training_lanes_step_through_the_batch_like_one_by_one(void **state) {
+  Counter batched_counter = {0}, plain_counter = {0}, lone_counter = {0};
+  mofb_env *batched = make_chain(&batched_counter, 1, 0);
+  mofb_env *plain = make_chain(&plain_counter, 0, 0);
+  mofb_env *lone = make_chain(&lone_counter, 0, 0);
+  mofb_agent *a = NULL, *b = NULL;
+  double out_a[LENGTH * 8 + 2 * LENGTH], out_b[LENGTH * 8 + 2 * LENGTH];
+  (void)state;
+  a = train_in_lanes(batched, 8, 800);
+  b = train_in_lanes(plain, 8, 800);
+  agent_outputs(a, out_a);
+  agent_outputs(b, out_b);
+  assert_memory_equal(out_a, out_b, sizeof out_a);
+  /* 100 rounds of 8 lanes, each one step_batch call of 8 rows; no lone step. */
+  assert_int_equal(batched_counter.step_batches, 100);
+  assert_int_equal(batched_counter.largest_batch, 8);
+  assert_int_equal(batched_counter.batched_rows, 800);
+  assert_int_equal(batched_counter.steps, 0);
+  assert_int_equal(plain_counter.steps, 800);
+  mofb_agent_destroy(a);
+  mofb_agent_destroy(b);
+  /* An environment without a clone callback is refused for lanes, naming the parameter. */
+  {
+    mofb_env_spec spec = MOFB_ENV_SPEC_INIT;
+    mofb_env_callbacks callbacks = MOFB_ENV_CALLBACKS_INIT;
+    mofb_env *unclonable = NULL;
+    Chain chain = {0, &lone_counter};
+    spec.obs_dim = 1;
+    spec.num_actions = 2;
+    spec.reward_dim = 2;
+    spec.name = "chain";
+    spec.obs_low = kLow;
+    spec.obs_high = kHigh;
+    callbacks.reset = chain_reset;
+    callbacks.step = chain_step;
+    expect_ok(mofb_env_create_custom(&unclonable, &spec, &callbacks, &chain));
+    a = train_in_lanes(lone, 1, 0);
+    expect_ok(mofb_agent_set_param(a, "collection_envs", 4));
+    expect_error(mofb_agent_train(a, unclonable, 10, 0, NULL, NULL), MOFB_ENOTSUP,
+                 "collection_envs = 4");
+    assert_int_equal(lone_counter.steps, 0);
+    mofb_agent_destroy(a);
+    mofb_env_destroy(unclonable);
+  }
+  mofb_env_destroy(batched);
+  mofb_env_destroy(plain);
+  mofb_env_destroy(lone);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_step_batch_steps_copies_in_one_call),
       cmocka_unit_test(test_a_failing_or_escaping_batch_fails_every_row),
       cmocka_unit_test(test_a_1_0_callback_table_has_no_batched_callbacks),
       cmocka_unit_test(test_extraction_uses_the_batch_and_matches_one_by_one),
+      cmocka_unit_test(test_training_lanes_step_through_the_batch_like_one_by_one),
   };
   return cmocka_run_group_tests(tests, NULL, expect_report_teardown);
 }

@@ -85,3 +85,43 @@ def test_bad_arguments_are_refused_naming_them():
         mofb.VectorEnv.from_python(object(), 4, obs_dim=2, num_actions=4, reward_dim=2)
     with pytest.raises(ValueError, match="num_envs"):
         mofb.VectorEnv.from_python(VectorDeepSeaTreasure(4), 0)
+
+
+def _outputs(agent):
+    cells = np.array([[r, c] for r in range(11) for c in range(11)], dtype=float)
+    z = agent.embed(cells)
+    return z, agent.q_values(cells, z)
+
+
+def test_training_steps_the_lanes_together_and_equals_the_builtins():
+    params = {"batch_size": 32, "random_steps": 500, "collection_envs": 8}
+    options = dict(encoding="one_hot", z_dim=16, f_hidden=32, b_hidden=32, seed=2,
+                   params=params)
+    builtin = mofb.make("dst-convex")
+    expected = mofb.Agent(builtin, **options)
+    expected.train(builtin, 2000)
+    vector = Counting(8)
+    env = mofb.VectorEnv.from_python(vector, 8, obs_bounds=([0, 0], [10, 10]))
+    agent = mofb.Agent(env, **options)
+    agent.train(env, 1200)
+    agent.train(env, 800)  # whole rounds: the lanes' episodes resume
+    assert vector.widest == 8 and vector.step_calls == 2000 // 8
+    for got, want in zip(_outputs(agent), _outputs(expected)):
+        assert np.array_equal(got, want)
+    # The agent keeps 7 lanes for its collection; with one lane again they come back.
+    with pytest.raises(RuntimeError, match="lanes is in use"):
+        env.clone()
+    agent.set_param("collection_envs", 1)
+    gc.collect()
+    copies = [env.clone() for _ in range(7)]
+    assert len(copies) == 7
+
+
+def test_an_exception_in_a_training_lane_reaches_the_caller():
+    env = mofb.VectorEnv.from_python(Flooding(4), 4, obs_bounds=([0, 0], [10, 10]))
+    agent = mofb.Agent(env, encoding="one_hot", z_dim=8, f_hidden=16, b_hidden=16,
+                       params={"collection_envs": 4})
+    with pytest.raises(KeyError, match="flooded") as caught:
+        agent.train(env, 100)
+    assert "step" in [f.name for f in traceback.extract_tb(caught.value.__traceback__)]
+    assert agent.info["env_steps"] == 0

@@ -8,8 +8,9 @@ subset of them at once:
                                           (m, obs_dim), (m, reward_dim), (m,), (m,)
 
 VectorEnv.from_python wraps it as a mofb.Env whose clones are lanes: an extraction job's
-lockstep chunk of copies becomes one step(actions, lanes) call per step, through the batched
-callbacks of the C API (<mofb/sys/env_impl.h>), instead of one Python call per copy.
+lockstep chunk of copies, and a training agent's collection_envs lanes, become one
+step(actions, lanes) call per step, through the batched callbacks of the C API
+(<mofb/sys/env_impl.h>), instead of one Python call per copy.
 """
 from __future__ import annotations
 
@@ -34,8 +35,9 @@ class _Lanes:
         if not self.free:
             raise RuntimeError(
                 f"every one of the vectorised environment's {self.num_envs} lanes is in use "
-                f"(an extraction chunk holds up to 256 copies, plus 2): make it with a larger "
-                f"num_envs")
+                f"(an extraction chunk holds up to 256 copies, plus 2; an agent training "
+                f"with collection_envs = N keeps N - 1 until that parameter changes): make it "
+                f"with a larger num_envs")
         return self.free.pop()
 
     def reset(self, seeds: Sequence[int], lanes: Sequence[int]) -> np.ndarray:

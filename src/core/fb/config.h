@@ -84,6 +84,13 @@ struct FbHyperparameters {
   // or with weight visits^-rarity, so that rarely entered states are targeted more (1: in
   // inverse proportion to their visits).
   double collection_goal_rarity = 0.0;
+  // Copies of the environment that collection steps in lockstep (1 = the environment alone).
+  // With N > 1 each round takes one step in each of N episodes — the given environment and
+  // N - 1 clones the agent keeps between calls — with one batched network pass for their
+  // greedy actions and one step_many call (a user environment's batched callbacks, a
+  // vectorised Python environment's lanes). The data differ from N = 1's (N episodes run at
+  // once), so the same seed with another N gives another agent.
+  std::size_t collection_envs = 1;
   // Share of each batch whose transitions are drawn by first picking a distinct next
   // observation uniformly (then one of its transitions): it flattens the replay distribution
   // rho over states, so rarely visited states are not drowned by common ones. Reward

@@ -1,16 +1,18 @@
 #include "core/fb/fb_agent.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 #include "core/fb/hyperparameters.h"
-#include "core/util/blas_threads.h"
+#include "core/fb/training_support.h"
 #include "core/util/error.h"
-#include "core/util/parallel.h"
 
 namespace mofb::core {
 namespace {
+
+using detail::ComputeScope;
+using detail::LossMean;
+using detail::ProgressReporter;
 
 nn::Adam<float>::Config adam_config(double learning_rate) {
   nn::Adam<float>::Config config;
@@ -30,18 +32,6 @@ void sample_sphere(RandomStream& stream, Row&& row) {
   row *= static_cast<float>(std::sqrt(static_cast<double>(d)) / norm);
 }
 
-// What every computation of the agent runs under: its own fixed-chunk threads over a
-// single-threaded BLAS, so the result does not depend on either thread count.
-struct ComputeScope {
-  explicit ComputeScope(int threads) : parallel(threads) {}
-  ScopedSingleThreadedBlas single_threaded_blas;
-  ScopedParallelism parallel;
-};
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
 // 2^(-updates / half_life), floored at 0.1; 1 when the half-life is 0.
 double learning_rate_factor(const FbHyperparameters& hp, std::uint64_t updates) {
   if (hp.learning_rate_half_life == 0) return 1.0;
@@ -59,32 +49,6 @@ FbLossOptions loss_options(const FbHyperparameters& hp) {
   options.double_target = hp.double_target;
   return options;
 }
-
-// Accumulates loss terms between progress reports.
-struct LossMean {
-  FbLossTerms sum;
-  std::uint64_t count = 0;
-  void add(const FbLossTerms& t) {
-    sum.fb_offdiag += t.fb_offdiag;
-    sum.fb_diag += t.fb_diag;
-    sum.ortho += t.ortho;
-    sum.q_loss += t.q_loss;
-    sum.ortho_error += t.ortho_error;
-    ++count;
-  }
-  FbLossTerms take() {
-    FbLossTerms mean;
-    if (count != 0) {
-      mean.fb_offdiag = sum.fb_offdiag / count;
-      mean.fb_diag = sum.fb_diag / count;
-      mean.ortho = sum.ortho / count;
-      mean.q_loss = sum.q_loss / count;
-      mean.ortho_error = sum.ortho_error / count;
-    }
-    *this = LossMean{};
-    return mean;
-  }
-};
 
 }  // namespace
 
@@ -114,6 +78,9 @@ void FbAgent::set_param(const std::string& name, double value) {
   const bool capacity = name == "replay_capacity";
   require(!capacity || buffer_.size() == 0, ErrorKind::bad_state,
           "replay_capacity cannot change once the agent holds transitions");
+  // Other lanes are other copies: the ones kept for collection go now (a vectorised Python
+  // environment gets its lanes back).
+  if (validated.collection_envs != hp_.collection_envs) lanes_.clear();
   hp_ = validated;
   if (capacity) buffer_ = ReplayBuffer(hp_.replay_capacity, arch_.obs_dim, buffer_.reward_dim());
 }
@@ -213,158 +180,18 @@ FbLossTerms FbAgent::update() {
   return terms;
 }
 
-void FbAgent::remember_distinct(const double* obs) {
-  // Bounded so that continuous observation spaces (every observation distinct) cannot grow
-  // it without limit; past the bound the set stays a sample of the early observations.
-  constexpr std::size_t kMaxDistinct = 1 << 18;
-  std::string key(reinterpret_cast<const char*>(obs), arch_.obs_dim * sizeof(double));
-  const auto found = distinct_index_.find(key);
-  if (found != distinct_index_.end()) {
-    ++distinct_visits_[found->second];
-    return;
-  }
-  if (distinct_index_.size() >= kMaxDistinct) return;
-  distinct_index_.emplace(std::move(key), distinct_visits_.size());
-  distinct_obs_.insert(distinct_obs_.end(), obs, obs + arch_.obs_dim);
-  distinct_visits_.push_back(1);
-}
-
-void FbAgent::resample_collection_latent() {
-  const std::size_t distinct = distinct_obs_.size() / arch_.obs_dim;
-  const bool goal = collection_stream_.uniform() < hp_.collection_goal_ratio;
-  if (goal && distinct != 0) {
-    std::size_t k = 0;
-    if (hp_.collection_goal_rarity > 0) {
-      // Weight visits^-rarity: the least-visited observations (the frontier) are targeted most.
-      double total = 0;
-      for (std::uint64_t v : distinct_visits_)
-        total += std::pow(static_cast<double>(v), -hp_.collection_goal_rarity);
-      double pick = collection_stream_.uniform() * total;
-      for (k = 0; k + 1 < distinct; ++k) {
-        pick -= std::pow(static_cast<double>(distinct_visits_[k]), -hp_.collection_goal_rarity);
-        if (pick < 0) break;
-      }
-    } else {
-      k = static_cast<std::size_t>(collection_stream_.below(distinct));
-    }
-    embed(distinct_obs_.data() + k * arch_.obs_dim, 1, collection_z_.data());
-    return;
-  }
-  Eigen::Map<Eigen::VectorXd> z(collection_z_.data(), static_cast<Eigen::Index>(arch_.z_dim));
-  double norm = 0.0;
-  while (norm == 0.0) {
-    for (Eigen::Index c = 0; c < z.size(); ++c) z(c) = collection_stream_.normal();
-    norm = z.norm();
-  }
-  z *= std::sqrt(static_cast<double>(arch_.z_dim)) / norm;
-}
-
-int FbAgent::collection_action(const double* obs) {
-  const bool warming_up = env_steps_ < hp_.random_steps;
-  const double explore = collection_stream_.uniform();
-  const int random_action = static_cast<int>(collection_stream_.below(arch_.num_actions));
-  if (warming_up || explore < hp_.epsilon) return random_action;
-  // The collection workspace is kept, so acting allocates nothing once warmed up.
-  compute_q(obs, collection_z_.data(), 1, collection_work_);
-  argmax_rows(collection_work_.q, 1, static_cast<Eigen::Index>(arch_.num_actions),
-              collection_work_.best);
-  return collection_work_.best[0];
-}
-
-void FbAgent::train_online(Environment& env, std::uint64_t steps, const ProgressFn& progress,
-                           std::uint64_t report_every) {
-  const EnvSpec& spec = env.spec();
-  require(spec.obs_dim == arch_.obs_dim && spec.num_actions == arch_.num_actions,
-          ErrorKind::invalid_argument,
-          "environment '" + spec.name + "' has obs_dim " + std::to_string(spec.obs_dim) + " and " +
-              std::to_string(spec.num_actions) + " actions; the agent expects " +
-              std::to_string(arch_.obs_dim) + " and " + std::to_string(arch_.num_actions));
-  require(buffer_.reward_dim() == 0 || buffer_.reward_dim() == spec.reward_dim,
-          ErrorKind::invalid_argument,
-          "environment '" + spec.name + "' has a different reward_dim");
-  const ComputeScope compute(threads_);
-  if (environment_name_.empty()) set_environment_info(spec.name, spec.objective_names);
-  if (!encoder_.covers(spec.obs_low, spec.obs_high)) {
-    throw Error(ErrorKind::invalid_argument,
-                "environment '" + spec.name +
-                    "' has observations outside the one-hot layout the agent "
-                    "was created for (use the scaled or raw encoding to move between layouts)");
-  }
-  if (env.serial() != collecting_env_serial_) episode_running_ = false;
-  collecting_env_serial_ = env.serial();
-  obs_.resize(spec.obs_dim);
-  next_obs_.resize(spec.obs_dim);
-  reward_.resize(spec.reward_dim);
-  const auto start = std::chrono::steady_clock::now();
-  LossMean losses;
-  TrainProgress report;
-  report.chunk_total = steps;
-  auto fill_report = [&](std::uint64_t done) {
-    report.env_steps = env_steps_;
-    report.updates = updates_;
-    report.episodes = episodes_;
-    report.chunk_done = done;
-    report.elapsed_seconds = seconds_since(start);
-    report.loss = losses.take();
-  };
-  for (std::uint64_t done = 0; done < steps; ++done) {
-    if (!episode_running_) {
-      env.reset(arch_.seed + episode_index_++, obs_.data());
-      resample_collection_latent();
-      episode_running_ = true;
-    } else if (env_steps_ % hp_.z_resample_every == 0) {
-      resample_collection_latent();
-    }
-    const int action = collection_action(obs_.data());
-    const StepOutcome outcome = env.step(action, next_obs_.data(), reward_.data());
-    // Nothing that cannot be encoded enters the buffer: it would break every later update.
-    encoder_.check(next_obs_.data(), 1, "the environment's observation");
-    buffer_.add(obs_.data(), action, next_obs_.data(), outcome.terminated,
-                buffer_.reward_dim() != 0 ? reward_.data() : nullptr);
-    remember_distinct(next_obs_.data());
-    obs_.swap(next_obs_);
-    ++env_steps_;
-    if (outcome.terminated || outcome.truncated) {
-      episode_running_ = false;
-      ++episodes_;
-    }
-    if (env_steps_ >= hp_.random_steps && env_steps_ % hp_.update_every == 0 &&
-        buffer_.size() >= hp_.batch_size) {
-      losses.add(update());
-    }
-    if (progress && report_every != 0 && (done + 1) % report_every == 0 && done + 1 < steps) {
-      fill_report(done + 1);
-      if (!progress(report)) return;
-    }
-  }
-  if (progress) {
-    fill_report(steps);
-    progress(report);
-  }
-}
-
 void FbAgent::train_offline(std::uint64_t updates, const ProgressFn& progress,
                             std::uint64_t report_every) {
   require(buffer_.size() >= 1, ErrorKind::bad_state,
           "offline training needs a dataset: the agent holds no transitions");
   const ComputeScope compute(threads_);
-  const auto start = std::chrono::steady_clock::now();
   LossMean losses;
-  TrainProgress report;
-  report.chunk_total = updates;
+  ProgressReporter reporter(progress, report_every, updates);
   for (std::uint64_t done = 0; done < updates; ++done) {
     losses.add(update());
-    const bool last = done + 1 == updates;
-    if (progress && ((report_every != 0 && (done + 1) % report_every == 0) || last)) {
-      report.env_steps = env_steps_;
-      report.updates = updates_;
-      report.episodes = episodes_;
-      report.chunk_done = done + 1;
-      report.elapsed_seconds = seconds_since(start);
-      report.loss = losses.take();
-      if (!progress(report) && !last) return;
-    }
+    if (!reporter.after(done, done + 1, *this, losses)) return;
   }
+  reporter.finish(*this, losses);
 }
 
 std::array<const Mat<float>*, 2> FbAgent::forward_f(const double* obs, const double* z,

@@ -26,6 +26,9 @@
 #include "core/util/random.h"
 
 namespace mofb::core {
+namespace detail {
+struct LossMean;  // training_support.h
+}
 
 struct TrainProgress {
   std::uint64_t env_steps = 0;   // total over the agent's life
@@ -62,6 +65,13 @@ class FbAgent {
   // episode and every z_resample_every steps, uniform random actions for the first
   // random_steps) and takes one gradient update every update_every steps once the buffer
   // holds a batch. Resumes the running episode of the previous call on the same env.
+  //
+  // With collection_envs = N > 1 the steps are taken in rounds of N, one in each of N
+  // episodes: `env` and N - 1 clones of it (Error not_supported, naming collection_envs, if it
+  // has none), kept by the agent between calls on the same env so that their episodes resume
+  // too; a call whose steps are not a multiple of N ends with a partial round (its first
+  // lanes), and the next call starts a new round. The clones are released when the agent
+  // trains on another environment, collection_envs changes, or the agent is destroyed.
   void train_online(Environment& env, std::uint64_t steps, const ProgressFn& progress,
                     std::uint64_t report_every);
 
@@ -131,9 +141,27 @@ class FbAgent {
  private:
   void sample_batch();
   void sample_latents(std::uint64_t update_index);
-  void resample_collection_latent();
+  // Online collection (fb_collection.cpp).
+  void check_collection_env(const EnvSpec& spec) const;
+  void collect_alone(Environment& env, std::uint64_t steps, const ProgressFn& progress,
+                     std::uint64_t report_every);
+  // Makes `env` lane 0 and (re)creates the clones if needed (before anything else changes).
+  void prepare_lanes(Environment& env);
+  void collect_in_lanes(std::uint64_t steps, const ProgressFn& progress,
+                        std::uint64_t report_every);
+  // One round: a step in each of the first `count` lanes; the updates it takes add their loss
+  // terms to `losses`.
+  void collect_round(std::size_t count, detail::LossMean& losses);
+  void resample_collection_latent(double* z);
   void remember_distinct(const double* obs);
+  // The exploration draws of one step (warm-up, epsilon): the random action to take, or -1
+  // for the greedy one.
+  int exploratory_action(std::uint64_t step_index);
   int collection_action(const double* obs);
+  // Stores a collected transition, counts it, and takes the update it is due; returns true
+  // if the episode ended.
+  bool record_transition(const double* obs, int action, const double* next_obs,
+                         const double* reward, StepOutcome outcome, detail::LossMean& losses);
   // Both online F heads for `count` (observation, latent) pairs, into `work`.
   std::array<const Mat<float>*, 2> forward_f(const double* obs, const double* z, std::size_t count,
                                              QueryWorkspace& work) const;
@@ -170,6 +198,23 @@ class FbAgent {
   std::vector<double> distinct_obs_;
   std::vector<std::uint64_t> distinct_visits_;  // collection steps that entered each one
   QueryWorkspace collection_work_;
+  // Collection with collection_envs > 1: lane 0 is the caller's environment (its pointer set
+  // for the call), lanes 1.. are clones the agent owns.
+  struct CollectionLane {
+    std::unique_ptr<Environment> copy;
+    Environment* env = nullptr;
+    bool running = false;
+    std::uint64_t latent_steps = 0;  // steps since its latent was drawn
+  };
+  std::vector<CollectionLane> lanes_;
+  // Row i of each belongs to lane i (observations, latents, what a round's step returned).
+  std::vector<double> lane_obs_, lane_z_, lane_next_obs_, lane_rewards_;
+  std::vector<double> greedy_obs_, greedy_z_;
+  std::vector<std::int32_t> lane_actions_;
+  std::vector<StepOutcome> lane_outcomes_;
+  std::vector<Environment*> round_envs_;
+  std::vector<std::uint64_t> round_seeds_;
+  std::vector<std::size_t> round_rows_;
 };
 
 }  // namespace mofb::core

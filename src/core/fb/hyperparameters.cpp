@@ -48,6 +48,8 @@ Field field_of(const std::string& name) {
     f.size = &H::batch_size;
   else if (name == "replay_capacity")
     f.size = &H::replay_capacity;
+  else if (name == "collection_envs")
+    f.size = &H::collection_envs;
   else if (name == "random_steps")
     f.count = &H::random_steps;
   else if (name == "update_every")
@@ -110,6 +112,8 @@ const std::vector<HyperparameterInfo>& hyperparameter_table() {
        "1 = the online networks choose the target's next action, the target networks evaluate it"},
       {"collection_goal_rarity", d.collection_goal_rarity, 0.0, 4.0, false,
        "collection goal latents pick observations with weight visits^-rarity (0 = uniform)"},
+      {"collection_envs", static_cast<double>(d.collection_envs), 1, 4096, true,
+       "copies of the environment collection steps in lockstep (1 = the environment alone)"},
   };
   return table;
 }

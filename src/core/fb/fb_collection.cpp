@@ -1,0 +1,269 @@
+// Online data collection: the agent acting in an environment (alone, or in lanes of copies
+// stepped in lockstep) and feeding its replay buffer, with the updates collection is due.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "core/fb/fb_agent.h"
+#include "core/fb/training_support.h"
+#include "core/util/error.h"
+
+namespace mofb::core {
+
+using detail::ComputeScope;
+using detail::LossMean;
+using detail::ProgressReporter;
+
+void FbAgent::remember_distinct(const double* obs) {
+  // Bounded so that continuous observation spaces (every observation distinct) cannot grow
+  // it without limit; past the bound the set stays a sample of the early observations.
+  constexpr std::size_t kMaxDistinct = 1 << 18;
+  std::string key(reinterpret_cast<const char*>(obs), arch_.obs_dim * sizeof(double));
+  const auto found = distinct_index_.find(key);
+  if (found != distinct_index_.end()) {
+    ++distinct_visits_[found->second];
+    return;
+  }
+  if (distinct_index_.size() >= kMaxDistinct) return;
+  distinct_index_.emplace(std::move(key), distinct_visits_.size());
+  distinct_obs_.insert(distinct_obs_.end(), obs, obs + arch_.obs_dim);
+  distinct_visits_.push_back(1);
+}
+
+void FbAgent::resample_collection_latent(double* z_out) {
+  const std::size_t distinct = distinct_obs_.size() / arch_.obs_dim;
+  const bool goal = collection_stream_.uniform() < hp_.collection_goal_ratio;
+  if (goal && distinct != 0) {
+    std::size_t k = 0;
+    if (hp_.collection_goal_rarity > 0) {
+      // Weight visits^-rarity: the least-visited observations (the frontier) are targeted most.
+      double total = 0;
+      for (std::uint64_t v : distinct_visits_)
+        total += std::pow(static_cast<double>(v), -hp_.collection_goal_rarity);
+      double pick = collection_stream_.uniform() * total;
+      for (k = 0; k + 1 < distinct; ++k) {
+        pick -= std::pow(static_cast<double>(distinct_visits_[k]), -hp_.collection_goal_rarity);
+        if (pick < 0) break;
+      }
+    } else {
+      k = static_cast<std::size_t>(collection_stream_.below(distinct));
+    }
+    embed(distinct_obs_.data() + k * arch_.obs_dim, 1, z_out);
+    return;
+  }
+  Eigen::Map<Eigen::VectorXd> z(z_out, static_cast<Eigen::Index>(arch_.z_dim));
+  double norm = 0.0;
+  while (norm == 0.0) {
+    for (Eigen::Index c = 0; c < z.size(); ++c) z(c) = collection_stream_.normal();
+    norm = z.norm();
+  }
+  z *= std::sqrt(static_cast<double>(arch_.z_dim)) / norm;
+}
+
+int FbAgent::exploratory_action(std::uint64_t step_index) {
+  const bool warming_up = step_index < hp_.random_steps;
+  const double explore = collection_stream_.uniform();
+  const int random_action = static_cast<int>(collection_stream_.below(arch_.num_actions));
+  return warming_up || explore < hp_.epsilon ? random_action : -1;
+}
+
+int FbAgent::collection_action(const double* obs) {
+  const int random_action = exploratory_action(env_steps_);
+  if (random_action >= 0) return random_action;
+  // The collection workspace is kept, so acting allocates nothing once warmed up.
+  compute_q(obs, collection_z_.data(), 1, collection_work_);
+  argmax_rows(collection_work_.q, 1, static_cast<Eigen::Index>(arch_.num_actions),
+              collection_work_.best);
+  return collection_work_.best[0];
+}
+
+bool FbAgent::record_transition(const double* obs, int action, const double* next_obs,
+                                const double* reward, StepOutcome outcome, LossMean& losses) {
+  // Nothing that cannot be encoded enters the buffer: it would break every later update.
+  encoder_.check(next_obs, 1, "the environment's observation");
+  buffer_.add(obs, action, next_obs, outcome.terminated,
+              buffer_.reward_dim() != 0 ? reward : nullptr);
+  remember_distinct(next_obs);
+  ++env_steps_;
+  const bool ended = outcome.terminated || outcome.truncated;
+  if (ended) ++episodes_;
+  if (env_steps_ >= hp_.random_steps && env_steps_ % hp_.update_every == 0 &&
+      buffer_.size() >= hp_.batch_size) {
+    losses.add(update());
+  }
+  return ended;
+}
+
+void FbAgent::check_collection_env(const EnvSpec& spec) const {
+  require(spec.obs_dim == arch_.obs_dim && spec.num_actions == arch_.num_actions,
+          ErrorKind::invalid_argument,
+          "environment '" + spec.name + "' has obs_dim " + std::to_string(spec.obs_dim) + " and " +
+              std::to_string(spec.num_actions) + " actions; the agent expects " +
+              std::to_string(arch_.obs_dim) + " and " + std::to_string(arch_.num_actions));
+  require(buffer_.reward_dim() == 0 || buffer_.reward_dim() == spec.reward_dim,
+          ErrorKind::invalid_argument,
+          "environment '" + spec.name + "' has a different reward_dim");
+  if (!encoder_.covers(spec.obs_low, spec.obs_high)) {
+    throw Error(ErrorKind::invalid_argument,
+                "environment '" + spec.name +
+                    "' has observations outside the one-hot layout the agent "
+                    "was created for (use the scaled or raw encoding to move between layouts)");
+  }
+}
+
+void FbAgent::train_online(Environment& env, std::uint64_t steps, const ProgressFn& progress,
+                           std::uint64_t report_every) {
+  check_collection_env(env.spec());
+  const ComputeScope compute(threads_);
+  if (hp_.collection_envs > 1) {
+    // The clones first: an environment that cannot be cloned changes nothing.
+    prepare_lanes(env);
+  } else {
+    lanes_.clear();
+  }
+  if (environment_name_.empty()) set_environment_info(env.spec().name, env.spec().objective_names);
+  if (hp_.collection_envs > 1) {
+    collect_in_lanes(steps, progress, report_every);
+  } else {
+    collect_alone(env, steps, progress, report_every);
+  }
+}
+
+void FbAgent::collect_alone(Environment& env, std::uint64_t steps, const ProgressFn& progress,
+                            std::uint64_t report_every) {
+  const EnvSpec& spec = env.spec();
+  if (env.serial() != collecting_env_serial_) episode_running_ = false;
+  collecting_env_serial_ = env.serial();
+  obs_.resize(spec.obs_dim);
+  next_obs_.resize(spec.obs_dim);
+  reward_.resize(spec.reward_dim);
+  LossMean losses;
+  ProgressReporter reporter(progress, report_every, steps);
+  for (std::uint64_t done = 0; done < steps; ++done) {
+    if (!episode_running_) {
+      env.reset(arch_.seed + episode_index_++, obs_.data());
+      resample_collection_latent(collection_z_.data());
+      episode_running_ = true;
+    } else if (env_steps_ % hp_.z_resample_every == 0) {
+      resample_collection_latent(collection_z_.data());
+    }
+    const int action = collection_action(obs_.data());
+    const StepOutcome outcome = env.step(action, next_obs_.data(), reward_.data());
+    if (record_transition(obs_.data(), action, next_obs_.data(), reward_.data(), outcome, losses)) {
+      episode_running_ = false;
+    }
+    obs_.swap(next_obs_);
+    if (!reporter.after(done, done + 1, *this, losses)) return;
+  }
+  reporter.finish(*this, losses);
+}
+
+void FbAgent::prepare_lanes(Environment& env) {
+  const std::size_t n = hp_.collection_envs;
+  if (env.serial() != collecting_env_serial_ || lanes_.size() != n) {
+    std::vector<CollectionLane> lanes(n);
+    for (std::size_t i = 1; i < n; ++i) {
+      try {
+        lanes[i].copy = env.clone();
+      } catch (const Error& e) {
+        throw Error(e.kind(), "collection_envs = " + std::to_string(n) + " steps " +
+                                  std::to_string(n) + " copies of environment '" + env.spec().name +
+                                  "' at once: " + e.what());
+      }
+      lanes[i].env = lanes[i].copy.get();
+    }
+    lanes_ = std::move(lanes);
+    collecting_env_serial_ = env.serial();
+    episode_running_ = false;  // the lone collection's episode does not carry over
+  }
+  lanes_[0].env = &env;
+  const std::size_t d = arch_.obs_dim, k = env.spec().reward_dim;
+  lane_obs_.resize(n * d);
+  lane_next_obs_.resize(n * d);
+  lane_z_.resize(n * arch_.z_dim);
+  lane_rewards_.resize(n * k);
+  lane_actions_.resize(n);
+  lane_outcomes_.resize(n);
+}
+
+void FbAgent::collect_in_lanes(std::uint64_t steps, const ProgressFn& progress,
+                               std::uint64_t report_every) {
+  LossMean losses;
+  ProgressReporter reporter(progress, report_every, steps);
+  for (std::uint64_t done = 0; done < steps;) {
+    const auto count =
+        static_cast<std::size_t>(std::min<std::uint64_t>(lanes_.size(), steps - done));
+    collect_round(count, losses);
+    const std::uint64_t before = done;
+    done += count;
+    if (!reporter.after(before, done, *this, losses)) return;
+  }
+  reporter.finish(*this, losses);
+}
+
+void FbAgent::collect_round(std::size_t count, LossMean& losses) {
+  const std::size_t d = arch_.obs_dim, zd = arch_.z_dim;
+  // Lanes whose episode ended start a new one, in lane order (their seeds in that order).
+  round_envs_.clear();
+  round_seeds_.clear();
+  round_rows_.clear();
+  for (std::size_t i = 0; i < count; ++i) {
+    if (lanes_[i].running) continue;
+    round_envs_.push_back(lanes_[i].env);
+    round_seeds_.push_back(arch_.seed + episode_index_++);
+    round_rows_.push_back(i);
+  }
+  if (!round_envs_.empty()) {
+    greedy_obs_.resize(round_envs_.size() * d);
+    Environment::reset_many(round_envs_.data(), round_envs_.size(), round_seeds_.data(),
+                            greedy_obs_.data());
+    for (std::size_t r = 0; r < round_rows_.size(); ++r) {
+      std::copy_n(greedy_obs_.data() + r * d, d, lane_obs_.data() + round_rows_[r] * d);
+      lanes_[round_rows_[r]].running = true;
+      lanes_[round_rows_[r]].latent_steps = hp_.z_resample_every;  // a new episode, a new z
+    }
+  }
+  // The collection stream's draws lane by lane: each lane's latent, then its exploration.
+  round_rows_.clear();
+  for (std::size_t i = 0; i < count; ++i) {
+    CollectionLane& lane = lanes_[i];
+    if (lane.latent_steps >= hp_.z_resample_every) {
+      resample_collection_latent(lane_z_.data() + i * zd);
+      lane.latent_steps = 0;
+    }
+    lane_actions_[i] = exploratory_action(env_steps_ + i);
+    if (lane_actions_[i] < 0) round_rows_.push_back(i);
+  }
+  // One network pass for every greedy lane.
+  if (!round_rows_.empty()) {
+    const std::size_t g = round_rows_.size();
+    greedy_obs_.resize(g * d);
+    greedy_z_.resize(g * zd);
+    for (std::size_t r = 0; r < g; ++r) {
+      std::copy_n(lane_obs_.data() + round_rows_[r] * d, d, greedy_obs_.data() + r * d);
+      std::copy_n(lane_z_.data() + round_rows_[r] * zd, zd, greedy_z_.data() + r * zd);
+    }
+    compute_q(greedy_obs_.data(), greedy_z_.data(), g, collection_work_);
+    argmax_rows(collection_work_.q, static_cast<Eigen::Index>(g),
+                static_cast<Eigen::Index>(arch_.num_actions), collection_work_.best);
+    for (std::size_t r = 0; r < g; ++r) lane_actions_[round_rows_[r]] = collection_work_.best[r];
+  }
+  round_envs_.clear();
+  for (std::size_t i = 0; i < count; ++i) round_envs_.push_back(lanes_[i].env);
+  Environment::step_many(round_envs_.data(), count, lane_actions_.data(), lane_next_obs_.data(),
+                         lane_rewards_.data(), lane_outcomes_.data());
+  const std::size_t k = lanes_[0].env->spec().reward_dim;
+  for (std::size_t i = 0; i < count; ++i) {
+    CollectionLane& lane = lanes_[i];
+    const double* next = lane_next_obs_.data() + i * d;
+    if (record_transition(lane_obs_.data() + i * d, lane_actions_[i], next,
+                          lane_rewards_.data() + i * k, lane_outcomes_[i], losses)) {
+      lane.running = false;
+    }
+    std::copy_n(next, d, lane_obs_.data() + i * d);
+    ++lane.latent_steps;
+  }
+}
+
+}  // namespace mofb::core
