@@ -144,3 +144,62 @@ def test_an_exception_in_step_reaches_the_caller_with_its_traceback():
     with pytest.raises(RuntimeError, match="hull leaks") as caught:
         agent.train(env, 10)
     assert "step" in [f.name for f in traceback.extract_tb(caught.value.__traceback__)]
+
+
+def _batch_and_rows(make, actions):
+    """step_batch over copies, and step() copy by copy on equal copies: both results."""
+    from mofb.env import _PythonEnvAdapter, _GymnasiumAdapter
+
+    def adapters():
+        made = []
+        for _ in actions:
+            inner = make()
+            if hasattr(inner, "observation_space"):
+                inner = _GymnasiumAdapter(inner)
+            made.append(_PythonEnvAdapter(inner, 4 if hasattr(inner, "env") else 2, 2))
+        return made
+
+    batch = adapters()
+    obs, rewards, terminated, truncated = batch[0].step_batch(batch, np.array(actions))
+    rows = [a.step(action) for a, action in zip(adapters(), actions)]
+    return (obs, rewards, terminated, truncated), rows
+
+
+@pytest.mark.parametrize("old_api", [False, True])
+def test_a_batch_of_copies_converts_like_each_step(old_api):
+    (obs, rewards, terminated, truncated), rows = _batch_and_rows(
+        lambda: Recorder(old_api=old_api), [0, 1, 2])
+    assert obs.tolist() == np.concatenate([r[0] for r in rows]).tolist()  # 2 x 2, flattened
+    assert rewards.tolist() == np.concatenate([r[1] for r in rows]).tolist()
+    assert terminated.tolist() == [float(r[2]) for r in rows]
+    assert truncated.tolist() == [float(r[3]) for r in rows]
+
+
+class Plain:
+    """A from_python object whose step returns what it is told to."""
+
+    def __init__(self, result):
+        self.result = result
+
+    def reset(self, seed=None):
+        return np.zeros(2)
+
+    def step(self, action):
+        return self.result(action)
+
+
+def test_unusual_rows_in_a_batch_are_checked_one_by_one():
+    from collections import namedtuple
+    Step = namedtuple("Step", "obs reward terminated truncated")
+    # A tuple subclass is accepted by step(), so by the batch too.
+    (obs, _, terminated, _), _ = _batch_and_rows(
+        lambda: Plain(lambda a: Step((a, 0), (1.0, 2.0), a == 1, False)), [0, 1])
+    assert obs.tolist() == [0, 0, 1, 0] and terminated.tolist() == [0.0, 1.0]
+    # One bad row fails the batch with the message step() gives for it.
+    def bad_second(action):
+        return (np.zeros(2), np.zeros(3 if action == 1 else 2), False, False)
+    with pytest.raises(ValueError, match=r"step\(\)'s reward has shape \(3,\), expected \(2,\)"):
+        _batch_and_rows(lambda: Plain(bad_second), [0, 1])
+    with pytest.raises(TypeError, match="real numbers"):
+        _batch_and_rows(lambda: Plain(lambda a: (np.array(["a", "b"]), np.zeros(2), 0, 0)),
+                        [0, 1])

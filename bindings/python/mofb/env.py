@@ -100,6 +100,11 @@ class _PythonEnvAdapter:
         self.obs_dim = obs_dim
         self.reward_dim = reward_dim
         self.errors = errors if errors is not None else _CallbackErrors()
+        # What step_batch calls per copy: the object's own step, or for a Gymnasium object the
+        # wrapped environment's step with the adapter's conversions applied to the whole batch.
+        gymnasium = isinstance(env, _GymnasiumAdapter)
+        self._raw_step = env.raw_step() if gymnasium else env.step
+        self._finish = env.finish if gymnasium else None
 
     def reset(self, seed: int) -> np.ndarray:
         try:
@@ -113,16 +118,19 @@ class _PythonEnvAdapter:
 
     def step(self, action: int) -> Tuple[np.ndarray, np.ndarray, bool, bool]:
         try:
-            result = self.env.step(action)
-            if not isinstance(result, tuple) or len(result) not in (4, 5):
-                raise TypeError("step() must return (observation, reward, terminated, "
-                                "truncated[, info]), not " + type(result).__name__)
-            obs = _arrays.floats(result[0], "step()'s observation", (self.obs_dim,))
-            reward = _arrays.floats(result[1], "step()'s reward", (self.reward_dim,))
-            return obs, reward, bool(result[2]), bool(result[3])
+            return self._checked(self.env.step(action))
         except BaseException as error:
             self.errors.record(error)
             raise
+
+    def _checked(self, result: Any) -> Tuple[np.ndarray, np.ndarray, bool, bool]:
+        """One step's result, every value checked (with the error naming what is wrong)."""
+        if not isinstance(result, tuple) or len(result) not in (4, 5):
+            raise TypeError("step() must return (observation, reward, terminated, "
+                            "truncated[, info]), not " + type(result).__name__)
+        obs = _arrays.floats(result[0], "step()'s observation", (self.obs_dim,))
+        reward = _arrays.floats(result[1], "step()'s reward", (self.reward_dim,))
+        return obs, reward, bool(result[2]), bool(result[3])
 
     # The batched callbacks: the copies of one chunk in one call from C, so that the GIL and
     # the crossing into Python are paid once per chunk and step rather than once per copy.
@@ -137,25 +145,50 @@ class _PythonEnvAdapter:
     def step_batch(self, adapters: List["_PythonEnvAdapter"],
                    actions: np.ndarray) -> Tuple[np.ndarray, ...]:
         n = len(adapters)
-        obs, rewards = np.empty((n, self.obs_dim)), np.empty((n, self.reward_dim))
-        flags = np.zeros((2, n))
         try:
-            for i, (adapter, action) in enumerate(zip(adapters, actions.tolist())):
-                result = adapter.env.step(action)
-                if type(result) is not tuple or len(result) not in (4, 5):
-                    raise TypeError("step() must return (observation, reward, terminated, "
-                                    "truncated[, info]), not " + type(result).__name__)
-                row, reward = np.asarray(result[0]), np.asarray(result[1])
-                if (row.shape != (self.obs_dim,) or reward.shape != (self.reward_dim,) or
-                        row.dtype.kind not in _REAL or reward.dtype.kind not in _REAL):
-                    _arrays.floats(row, "step()'s observation", (self.obs_dim,))
-                    _arrays.floats(reward, "step()'s reward", (self.reward_dim,))
-                obs[i], rewards[i] = row, reward
-                flags[0, i], flags[1, i] = bool(result[2]), bool(result[3])
+            results = [adapter._raw_step(action)
+                       for adapter, action in zip(adapters, actions.tolist())]
+            stacked = self._stacked(results, n)
+            if stacked is not None:
+                return stacked
+            # Something is unusual (or wrong): row by row, with the checks of step().
+            finish = self._finish
+            rows = [self._checked(finish(r) if finish else r) for r in results]
         except BaseException as error:
             self.errors.record(error)
             raise
-        return obs.ravel(), rewards.ravel(), flags[0], flags[1]
+        obs = np.array([r[0] for r in rows]).reshape(n * self.obs_dim)
+        rewards = np.array([r[1] for r in rows]).reshape(n * self.reward_dim)
+        flags = np.array([(r[2], r[3]) for r in rows], dtype=np.float64).reshape(n, 2)
+        return obs, rewards, flags[:, 0].copy(), flags[:, 1].copy()
+
+    def _stacked(self, results: List[Any], n: int) -> Optional[Tuple[np.ndarray, ...]]:
+        """The batch's results as four arrays in one conversion each, when every row is what
+        step() accepts in its common form: a plain 4- or 5-tuple of real arrays of the right
+        shapes (a Gymnasium observation of any shape with obs_dim values). None otherwise, and
+        the caller checks the rows one by one. Converting the batch at once rather than each
+        row halves what a batched step costs in Python."""
+        try:
+            width = len(results[0])
+            if width not in (4, 5) or not all(type(r) is tuple and len(r) == width
+                                               for r in results):
+                return None
+            columns = list(zip(*results))
+            if width == 4 and self._finish is not None and isinstance(columns[3][0], dict):
+                return None  # gym < 0.26's (obs, reward, done, info): the adapter's own rule
+            obs, rewards = np.asarray(columns[0]), np.asarray(columns[1])
+            if obs.dtype.kind not in _REAL or rewards.dtype.kind not in _REAL:
+                return None
+            if self._finish is not None:
+                obs = obs.reshape(n, -1)  # the adapter flattens Box observations
+            if obs.shape != (n, self.obs_dim) or rewards.shape != (n, self.reward_dim):
+                return None
+            terminated = np.fromiter(map(bool, columns[2]), dtype=np.float64, count=n)
+            truncated = np.fromiter(map(bool, columns[3]), dtype=np.float64, count=n)
+        except Exception:  # noqa: BLE001 - anything unusual goes the checked way
+            return None
+        return (np.ascontiguousarray(obs, dtype=np.float64).ravel(),
+                np.ascontiguousarray(rewards, dtype=np.float64).ravel(), terminated, truncated)
 
     def clone(self) -> "_PythonEnvAdapter":
         try:
@@ -245,8 +278,18 @@ class _GymnasiumAdapter:
         obs = result[0] if isinstance(result, tuple) else result
         return np.asarray(obs, dtype=np.float64).ravel()
 
+    def raw_step(self) -> Any:
+        """The wrapped environment's step for library actions (before finish())."""
+        step, start = self.env.step, self.action_start
+        return step if start == 0 else (lambda action: step(action + start))
+
     def step(self, action: int) -> Tuple[Any, ...]:
-        result = self.env.step(action + self.action_start)
+        return self.finish(self.env.step(action + self.action_start))
+
+    @staticmethod
+    def finish(result: Any) -> Tuple[Any, ...]:
+        """A Gymnasium step's result in from_python's form: the observation flattened, the
+        4-tuple of gym < 0.26 without its info."""
         if not isinstance(result, tuple) or len(result) not in (4, 5):
             raise TypeError("step() must return (observation, reward, terminated, truncated"
                             "[, info]), not " + type(result).__name__)
