@@ -47,6 +47,7 @@ add_library(mofb_core OBJECT
   core/extract/rollouts.cpp
   core/extract/job.cpp
   core/extract/job_search.cpp
+  core/extract/job_shard.cpp
   core/extract/report.cpp
   core/io/atomic_file.cpp
   core/io/safetensors.cpp

@@ -32,6 +32,7 @@ add_executable(mofb_core_tests
   test_fb_goal_reaching.cpp
   test_extract_job.cpp
   test_extract_search.cpp
+  test_extract_shard.cpp
   test_versioned_structs.cpp
 )
 target_link_libraries(mofb_core_tests PRIVATE mofb_core GTest::gtest_main nlohmann_json::nlohmann_json)

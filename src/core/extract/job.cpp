@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "core/env/reference_front.h"
+#include "core/extract/job_constants.h"
 #include "core/pareto/dominance.h"
 #include "core/pareto/hypervolume.h"
 #include "core/pareto/indicators.h"
@@ -15,14 +16,12 @@
 namespace mofb::core {
 namespace {
 
-constexpr std::uint64_t kDefaultHorizon = 1000;
-constexpr std::size_t kNone = static_cast<std::size_t>(-1);
-// Reset-seed streams of the three kinds of rollouts (RolloutSpec::seed_purpose_index).
-constexpr std::uint64_t kEstimationSeeds = 0, kEvaluationSeeds = 1, kPrescoreSeeds = 2;
-
-double now_seconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+using job_detail::kDefaultHorizon;
+using job_detail::kEstimationSeeds;
+using job_detail::kEvaluationSeeds;
+using job_detail::kNone;
+using job_detail::kPrescoreSeeds;
+using job_detail::now_seconds;
 
 // The default preferences for a number of objectives: 11 evenly spaced weights for two, the
 // simplex lattice with 4 divisions otherwise.
@@ -104,6 +103,7 @@ void ExtractionJob::require_not_running(const char* what) const {
 
 void ExtractionJob::set_objectives(std::vector<std::size_t> objectives) {
   require_not_running("set_objectives");
+  plan_valid_ = false;
   if (objectives.empty()) {
     for (std::size_t j = 0; j < reward_dim_; ++j) objectives.push_back(j);
   }
@@ -124,6 +124,7 @@ void ExtractionJob::set_objectives(std::vector<std::size_t> objectives) {
 
 void ExtractionJob::set_weights(PointSet weights) {
   require_not_running("set_weights");
+  plan_valid_ = false;
   require(weights.dim == objectives_.size(), ErrorKind::out_of_range,
           "the weights have " + std::to_string(weights.dim) + " columns for " +
               std::to_string(objectives_.size()) + " objectives");
@@ -259,8 +260,11 @@ void ExtractionJob::wait() {
 void ExtractionJob::execute(const ProgressFn& progress) {
   try {
     RunContext run{progress, now_seconds()};
+    run.steps = pending_steps_;  // what plan / evaluate / import took for this run
     has_results_ = false;
     run_pipeline(run);
+    pending_steps_ = 0;
+    plan_valid_ = false;
     {
       const std::lock_guard<std::mutex> lock(mutex_);
       progress_.phase = JobPhase::done;
@@ -350,25 +354,21 @@ std::vector<std::size_t> ExtractionJob::build_candidates(RunContext& run) {
 // adaptive search. Returns the lists the selection chooses from.
 ExtractionJob::CandidateLists ExtractionJob::estimate_candidates(
     RunContext& run, const std::vector<std::size_t>& embedding_of) {
-  const bool uses_pool = config_.strategy != CandidateStrategy::embedding_only;
-  const std::size_t base = uses_pool ? num_candidates() - embedding_candidate_.size() : 0;
-  CandidateLists choose_from = candidate_lists(base, embedding_of);
-  if (config_.prescore_horizon > 0 && config_.prescore_horizon < horizon_) {
-    std::vector<std::size_t> need;
-    for (std::size_t i = 0; i < num_candidates(); ++i) {
-      if (!estimates_[i].prescored) need.push_back(i);
-    }
+  CandidateLists choose_from = initial_lists(embedding_of);
+  bool prescore = false;
+  std::vector<std::size_t> need = first_stage(choose_from, prescore);
+  if (prescore) {
     estimate(need, config_.prescore_horizon, true, run.steps, run.progress, JobPhase::prescore,
              run.start);
     choose_from = top_k_by_prescore(choose_from);
-  }
-  std::vector<bool> wanted(num_candidates(), false);
-  for (const auto& c : choose_from.lists) {
-    for (std::size_t i : c) wanted[i] = true;
-  }
-  std::vector<std::size_t> need;
-  for (std::size_t i = 0; i < num_candidates(); ++i) {
-    if (wanted[i] && !estimates_[i].full) need.push_back(i);
+    std::vector<bool> wanted(num_candidates(), false);
+    for (const auto& c : choose_from.lists) {
+      for (std::size_t i : c) wanted[i] = true;
+    }
+    need.clear();
+    for (std::size_t i = 0; i < num_candidates(); ++i) {
+      if (wanted[i] && !estimates_[i].full) need.push_back(i);
+    }
   }
   estimate(need, horizon_, false, run.steps, run.progress, JobPhase::estimate, run.start);
   // The adaptive search adds candidates around the weights' best; every weight then chooses
@@ -378,6 +378,34 @@ ExtractionJob::CandidateLists ExtractionJob::estimate_candidates(
     choose_from = candidate_lists(num_candidates(), embedding_of);
   }
   return choose_from;
+}
+
+ExtractionJob::CandidateLists ExtractionJob::initial_lists(
+    const std::vector<std::size_t>& embedding_of) const {
+  const bool uses_pool = config_.strategy != CandidateStrategy::embedding_only;
+  const std::size_t base = uses_pool ? num_candidates() - embedding_candidate_.size() : 0;
+  return candidate_lists(base, embedding_of);
+}
+
+bool ExtractionJob::two_stage() const {
+  return config_.prescore_horizon > 0 && config_.prescore_horizon < horizon_;
+}
+
+std::vector<std::size_t> ExtractionJob::first_stage(const CandidateLists& lists,
+                                                    bool& prescore) const {
+  prescore = two_stage();
+  std::vector<bool> wanted(num_candidates(), prescore);
+  if (!prescore) {
+    for (const auto& c : lists.lists) {
+      for (std::size_t i : c) wanted[i] = true;
+    }
+  }
+  std::vector<std::size_t> need;
+  for (std::size_t i = 0; i < num_candidates(); ++i) {
+    const bool done = prescore ? estimates_[i].prescored : estimates_[i].full;
+    if (wanted[i] && !done) need.push_back(i);
+  }
+  return need;
 }
 
 // Each weight's top_k candidates by prescore utility (ties to the lower index), ascending.
@@ -688,17 +716,23 @@ void ExtractionJob::estimate(const std::vector<std::size_t>& which, std::uint64_
       },
       steps);
   for (std::size_t k = 0; k < which.size(); ++k) {
-    Estimate& e = estimates_[which[k]];
-    const auto row = out.undiscounted.begin() + static_cast<std::ptrdiff_t>(k * reward_dim_);
-    if (prescore) {
-      e.prescore.assign(row, row + static_cast<std::ptrdiff_t>(reward_dim_));
-      e.prescored = true;
-    } else {
-      e.undiscounted.assign(row, row + static_cast<std::ptrdiff_t>(reward_dim_));
-      const auto drow = out.discounted.begin() + static_cast<std::ptrdiff_t>(k * reward_dim_);
-      e.discounted.assign(drow, drow + static_cast<std::ptrdiff_t>(reward_dim_));
-      e.full = true;
-    }
+    store_estimate(which[k], prescore, out.undiscounted.data() + k * reward_dim_,
+                   out.discounted.data() + k * reward_dim_, out.candidate_steps[k]);
+  }
+}
+
+void ExtractionJob::store_estimate(std::size_t i, bool prescore, const double* undiscounted,
+                                   const double* discounted, std::uint64_t steps) {
+  Estimate& e = estimates_[i];
+  if (prescore) {
+    e.prescore.assign(undiscounted, undiscounted + reward_dim_);
+    e.prescore_steps = steps;
+    e.prescored = true;
+  } else {
+    e.undiscounted.assign(undiscounted, undiscounted + reward_dim_);
+    e.discounted.assign(discounted, discounted + reward_dim_);
+    e.steps = steps;
+    e.full = true;
   }
 }
 

@@ -23,6 +23,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "core/env/environment.h"
@@ -177,6 +178,49 @@ class ExtractionJob {
   };
   const Results& results() const;
 
+  // --- Sharding (docs/scaling.md; Error(bad_state) while running) ---
+  // The first estimation stage of the next run, prepared so that processes can share it: on
+  // every process with the same agent, environment, options and preferences it lists the same
+  // candidates in the same order. Preparing it builds what the run would build first (the
+  // pool's rollouts on the first call, the Gaussian candidates, the reward embeddings of the
+  // weights); the stage is the full-horizon estimation of the candidates the weights choose
+  // from that have none yet, or under two-stage estimation the prescoring of every candidate
+  // without a prescore. Rollouts of a range of it (evaluate_planned) or returns imported from
+  // elsewhere (import_planned) fill the cache; a run then finds them there and gives the
+  // result a run that rolled them out itself gives (same fronts, selections, metrics, env
+  // steps), the later stages (two-stage refinement, the adaptive search, fresh evaluations on
+  // a stochastic environment) running in that process.
+  struct ShardPlan {
+    bool prescore = false;                // the stage is two-stage's prescoring
+    std::uint64_t horizon = 0;            // of the stage's rollouts
+    std::size_t chunk_size = 1;           // candidates that step in lockstep (a range's unit)
+    std::vector<std::size_t> candidates;  // job candidate indices, in the stage's order
+  };
+  const ShardPlan& plan(const ProgressFn& progress);
+  // Whether plan() was called and neither the preferences nor a run have changed it since.
+  bool has_plan() const { return plan_valid_; }
+  // Shard `shard` of `num_shards` (>= 1): a range of whole chunks, the ranges in shard order
+  // covering the plan, their sizes within one chunk of each other. Returns {first, count}.
+  std::pair<std::size_t, std::size_t> shard_range(std::size_t shard, std::size_t num_shards) const;
+  // Rolls out the plan's candidates [first, first + count): first on a chunk boundary, and
+  // count whole chunks or up to the plan's end (Error out_of_range otherwise, since another
+  // grouping could round the batched products differently).
+  void evaluate_planned(std::size_t first, std::size_t count, const ProgressFn& progress);
+  // Per planned candidate: its reward_dim undiscounted returns, reward_dim discounted returns
+  // (zeros for a prescoring stage) and the env steps its rollouts took.
+  std::size_t values_per_candidate() const { return 2 * reward_dim_ + 1; }
+  // The values of the plan's candidates [first, first + count), which must have them (rolled
+  // out or imported here), into count * values_per_candidate() doubles.
+  void export_planned(std::size_t first, std::size_t count, double* out) const;
+  // Stores exported values (count * values_per_candidate(), checked: finite, steps a whole
+  // number) for the plan's candidates [first, first + count). A candidate that already has
+  // values must be given the same ones (Error invalid_argument otherwise: the processes
+  // disagree). The steps count as this job's, in the next run's total.
+  void import_planned(std::size_t first, std::size_t count, const double* values);
+  // Env steps taken by plan(), evaluate_planned() and import_planned() since the last run;
+  // the next successful run counts them.
+  std::uint64_t pending_env_steps() const { return pending_steps_; }
+
   // Lifetime counters.
   std::size_t num_candidates() const { return candidates_.size() / agent_.z_dim(); }
   // Distinct observations the pool rollouts visited, and how many of them are candidates.
@@ -194,6 +238,7 @@ class ExtractionJob {
     std::vector<double> undiscounted, discounted;  // reward_dim, full horizon
     std::vector<double> prescore;                  // reward_dim, prescore horizon (undiscounted)
     std::vector<double> eval, eval_discounted;     // reward_dim
+    std::uint64_t steps = 0, prescore_steps = 0;   // of the full / prescore rollouts
   };
 
   const FbAgent& agent_;
@@ -226,6 +271,10 @@ class ExtractionJob {
   } distinct_cache_;
   std::uint64_t search_budget_ = 0;
   std::size_t search_generations_ = 0;
+  // Sharding.
+  ShardPlan plan_;
+  bool plan_valid_ = false;
+  std::uint64_t pending_steps_ = 0;
 
   // Run state.
   std::atomic<JobState> state_{JobState::idle};
@@ -253,6 +302,16 @@ class ExtractionJob {
   std::vector<std::size_t> build_candidates(RunContext& run);
   struct CandidateLists;
   CandidateLists estimate_candidates(RunContext& run, const std::vector<std::size_t>& embedding_of);
+  // The lists the weights choose from before any estimation stage.
+  CandidateLists initial_lists(const std::vector<std::size_t>& embedding_of) const;
+  // The candidates the first estimation stage rolls out, for those lists: every candidate
+  // without a prescore (two-stage), else those the lists hold without a full estimate.
+  std::vector<std::size_t> first_stage(const CandidateLists& lists, bool& prescore) const;
+  bool two_stage() const;
+  void require_plan(std::size_t first, std::size_t count, const char* what) const;
+  // Stores rolled-out or imported values of candidate i for the stage.
+  void store_estimate(std::size_t i, bool prescore, const double* undiscounted,
+                      const double* discounted, std::uint64_t steps);
   CandidateLists top_k_by_prescore(const CandidateLists& lists);
   void evaluate_selected(RunContext& run, const std::vector<std::size_t>& selected);
   Results assemble_results(const CandidateLists& choose_from,

@@ -97,6 +97,7 @@ void RolloutEngine::run_chunk(const double* z, std::size_t first, std::size_t co
           sum[i * reward_dim + j] += reward[j];
           discounted_sum[i * reward_dim + j] += discount * reward[j];
         }
+        ++out.candidate_steps[first + i];
         if (!(outcomes[r].terminated || outcomes[r].truncated)) active[kept++] = i;
       }
       steps += k;
@@ -113,6 +114,10 @@ void RolloutEngine::run_chunk(const double* z, std::size_t first, std::size_t co
   }
 }
 
+std::size_t RolloutEngine::chunk_size(std::size_t count) const {
+  return !clonable_ ? 1 : chunk_size_ != 0 ? chunk_size_ : chunk_size_for(count);
+}
+
 RolloutReturns RolloutEngine::evaluate(const double* z, std::size_t count, const RolloutSpec& spec,
                                        const RolloutProgressFn& progress) const {
   require(spec.episodes >= 1 && spec.horizon >= 1, ErrorKind::invalid_argument,
@@ -121,13 +126,12 @@ RolloutReturns RolloutEngine::evaluate(const double* z, std::size_t count, const
   out.reward_dim = prototype_.spec().reward_dim;
   out.undiscounted.assign(count * out.reward_dim, 0.0);
   out.discounted.assign(count * out.reward_dim, 0.0);
+  out.candidate_steps.assign(count, 0);
   std::vector<std::uint64_t> episode_seeds(spec.episodes);
   RandomStream seeds(spec.seed, kPurposeEpisodeSeed, spec.seed_purpose_index);
   for (auto& s : episode_seeds) s = seeds.next_u64();
 
-  const std::size_t per_chunk = !clonable_         ? 1
-                                : chunk_size_ != 0 ? chunk_size_
-                                                   : chunk_size_for(count);
+  const std::size_t per_chunk = chunk_size(count);
   const std::size_t chunks = (count + per_chunk - 1) / per_chunk;
   std::vector<std::uint64_t> chunk_steps(chunks, 0);
   const ScopedParallelism parallel(clonable_ ? threads_ : 1);

@@ -38,6 +38,7 @@ struct RolloutReturns {
   std::size_t reward_dim = 0;
   std::vector<double> undiscounted;  // candidates x reward_dim, row-major
   std::vector<double> discounted;
+  std::vector<std::uint64_t> candidate_steps;  // env steps of each candidate's episodes
   std::uint64_t env_steps = 0;
 };
 
@@ -62,6 +63,10 @@ class RolloutEngine {
                           const RolloutProgressFn& progress) const;
 
   bool clonable() const { return clonable_; }
+  // The candidates that step in lockstep when `count` are evaluated at once: chunk k holds
+  // candidates [k * size, (k + 1) * size). Evaluating a range that starts on a chunk boundary
+  // with this size explicitly gives the returns the whole list gives (sharding).
+  std::size_t chunk_size(std::size_t count) const;
 
  private:
   const FbAgent& agent_;
