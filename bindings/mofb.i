@@ -99,7 +99,8 @@ MOFB_RESULT_STRUCT(mofb_front_metrics, MOFB_FRONT_METRICS_INIT)
   (const double *weights, size_t weights_len), (const double *reference, size_t reference_len),
   (const double *ref, size_t ref_len), (const double *ref, size_t len),
   (const double *points, size_t points_len), (const double *front, size_t front_len),
-  (const double *obs_low, size_t low_len), (const double *obs_high, size_t high_len)
+  (const double *obs_low, size_t low_len), (const double *obs_high, size_t high_len),
+  (const double *values, size_t values_len)
 }
 %apply (const int32_t *MOFB_IN, size_t MOFB_IN_LEN) {
   (const int32_t *actions, size_t actions_len), (const int32_t *terminals, size_t terminals_len)
@@ -113,7 +114,7 @@ MOFB_RESULT_STRUCT(mofb_front_metrics, MOFB_FRONT_METRICS_INIT)
   (double *q_out, size_t q_len), (double *z_out, size_t z_len),
   (double *latents_out, size_t latents_len), (double *estimated_out, size_t estimated_len),
   (double *evaluated_out, size_t evaluated_len), (double *low_out, size_t low_len),
-  (double *high_out, size_t high_len)
+  (double *high_out, size_t high_len), (double *values_out, size_t values_len)
 }
 %apply (int32_t *MOFB_OUT, size_t MOFB_OUT_LEN) { (int32_t *actions_out, size_t count) }
 %apply (uint32_t *MOFB_OUT, size_t MOFB_OUT_LEN) { (uint32_t *out, size_t out_len) }
@@ -122,7 +123,10 @@ MOFB_RESULT_STRUCT(mofb_front_metrics, MOFB_FRONT_METRICS_INIT)
 
 %apply double *OUTPUT { double *out };
 %apply size_t *OUTPUT { size_t *out, size_t *num_out, size_t *num_points_out, size_t *num_points };
-%apply uint64_t *OUTPUT { uint64_t *out };
+%apply uint64_t *OUTPUT {
+  uint64_t *out, uint64_t *num_candidates_out, uint64_t *chunk_size_out,
+  uint64_t *values_per_candidate_out, uint64_t *first_out, uint64_t *count_out
+};
 %apply int32_t *OUTPUT { int32_t *terminated_out, int32_t *truncated_out };
 
 /* --- Functions re-declared with explicit lengths (bindings/helpers.h) ----------------------- */

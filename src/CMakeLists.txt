@@ -78,6 +78,7 @@ add_library(mofb SHARED
   capi/pareto_api.cpp
   capi/agent_api.cpp
   capi/extract_api.cpp
+  capi/shard_api.cpp
   $<TARGET_OBJECTS:mofb_core>
 )
 add_library(mofb::mofb ALIAS mofb)

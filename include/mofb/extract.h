@@ -272,6 +272,71 @@ typedef struct mofb_job_info {
 
 MOFB_API mofb_status mofb_job_get_info(mofb_job_info *out, const mofb_job *job);
 
+/* --- Sharding (since 1.1; docs/scaling.md) ------------------------------------------------- *
+ *
+ * A run's first estimation stage — the rollouts of every candidate the weights choose from,
+ * or under two-stage prescoring the prescores — can be split over processes (MPI ranks, a job
+ * queue, a Python pool) and merged back into one job:
+ *
+ *   every process: create the job with the same agent, environment, options and preferences;
+ *                  mofb_job_plan; mofb_job_shard_range(rank, ranks); mofb_job_evaluate_range;
+ *                  mofb_job_export_range of its range, sent to the merging process;
+ *   the merging process: mofb_job_import_range of every other range; mofb_job_run.
+ *
+ * The run then finds every planned return in its cache and gives the results one process
+ * would give alone, bit for bit on the same kind of CPU (fronts, selections, metrics, env
+ * steps; only the seconds differ); its later stages (two-stage refinement, the adaptive
+ * search, fresh evaluations on a stochastic environment) run in the merging process. All of
+ * these fail with MOFB_ESTATE while the job runs, and the range functions also before
+ * mofb_job_plan or after the preferences or a run changed what the plan lists. Not
+ * thread-safe (like every call on one job but cancel/progress). */
+
+/* Prepares the next run's first estimation stage: builds the pool (its rollouts, on the first
+ * call), the candidates and the reward embeddings of the weights, as the run would, and lists
+ * the candidates the stage rolls out (the same list in every process that made the same job).
+ * Outputs, each optional (NULL): the number of planned candidates, the chunk size (candidates
+ * that step in lockstep; a range must consist of whole chunks) and the doubles per candidate
+ * in an exported range (2 * reward_dim + 1). After a merge, planning again lists what is
+ * still missing (nothing). progress reports the pool's rollouts. Since 1.1. */
+MOFB_API mofb_status mofb_job_plan(uint64_t *num_candidates_out, uint64_t *chunk_size_out,
+                                   uint64_t *values_per_candidate_out, mofb_job *job,
+                                   mofb_job_progress_fn progress, void *user_data);
+
+/* Shard `shard` of `num_shards` of the plan: whole chunks, the ranges in shard order covering
+ * the plan, their lengths within one chunk of each other (a shard may be empty when there are
+ * more shards than chunks). MOFB_ERANGE unless shard < num_shards; MOFB_EINVAL for
+ * num_shards 0. Since 1.1. */
+MOFB_API mofb_status mofb_job_shard_range(uint64_t *first_out, uint64_t *count_out,
+                                          const mofb_job *job, uint64_t shard, uint64_t num_shards);
+
+/* Rolls out the planned candidates [first, first + count) on the job's threads and keeps
+ * their returns. first must be a multiple of the chunk size and count whole chunks, or reach
+ * the plan's end (MOFB_ERANGE otherwise: another grouping could round the batched network
+ * passes differently). progress reports the rollouts; a cancelled call keeps nothing of
+ * its range. Since 1.1. */
+MOFB_API mofb_status mofb_job_evaluate_range(mofb_job *job, uint64_t first, uint64_t count,
+                                             mofb_job_progress_fn progress, void *user_data);
+
+/* The values of the planned candidates [first, first + count), which this job must hold
+ * (rolled out or imported; MOFB_ESTATE otherwise): per candidate, its reward_dim undiscounted
+ * mean returns, its reward_dim discounted ones (zeros for a prescoring stage) and the env
+ * steps its rollouts took. values_len must be count * values_per_candidate. Since 1.1. */
+MOFB_API mofb_status mofb_job_export_range(double *values_out, size_t values_len,
+                                           const mofb_job *job, uint64_t first, uint64_t count);
+
+/* Stores values exported by another process for the planned candidates [first, first +
+ * count). Every value is checked before anything changes (finite; the steps a whole number):
+ * MOFB_EINVAL naming values[i]. A candidate this job already holds must be given exactly its
+ * values (MOFB_EINVAL otherwise: the processes do not run the same extraction). The imported
+ * steps count in the next run's env steps. Since 1.1. */
+MOFB_API mofb_status mofb_job_import_range(mofb_job *job, uint64_t first, uint64_t count,
+                                           const double *values, size_t values_len);
+
+/* The latents of the planned candidates [first, first + count): z_len = count * z_dim.
+ * Since 1.1. */
+MOFB_API mofb_status mofb_job_get_plan_latents(double *z_out, size_t z_len, const mofb_job *job,
+                                               uint64_t first, uint64_t count);
+
 /* --- Results of the last successful run (MOFB_ESTATE before one, or while running) ---------- */
 
 /* The objectives (num_objectives values) and weights (num_weights * num_objectives). */

@@ -9,7 +9,7 @@
 
 #include "capi/agent_handle.h"
 #include "capi/env_handle.h"
-#include "capi/job_handle.h"
+#include "capi/job_access.h"
 #include "capi/marshal.h"
 #include "core/extract/report.h"
 #include "core/io/atomic_file.h"
@@ -18,6 +18,8 @@
 using mofb::capi::checked_product;
 using mofb::capi::fail;
 using mofb::capi::guarded;
+using mofb::capi::job_ref;
+using mofb::capi::progress_function;
 using mofb::capi::require_arg;
 using mofb::capi::require_array;
 using mofb::core::ExtractionJob;
@@ -35,16 +37,6 @@ constexpr std::size_t kFrontMetricsSize10 = mofb::capi::abi10::kFrontMetrics;
 constexpr std::uint64_t kMaxCandidates = 1u << 22;  // pool + Gaussian latents
 constexpr std::uint64_t kMaxEpisodes = 1u << 20;    // per candidate, per pool, per evaluation
 constexpr std::uint64_t kMaxHorizon = 100000000;    // steps per episode
-
-ExtractionJob& job_ref(mofb_job* job) {
-  require_arg(job, "job");
-  return *job->impl;
-}
-
-const ExtractionJob& job_ref(const mofb_job* job) {
-  require_arg(job, "job");
-  return *job->impl;
-}
 
 void require_at_most(std::uint64_t value, std::uint64_t limit, const char* name) {
   if (value > limit) {
@@ -125,22 +117,6 @@ mofb::core::ExtractionConfig config_from(const mofb_job_options& o) {
   if (o.search_initial_step != 0.0) c.search.initial_step = o.search_initial_step;
   if (o.search_min_step != 0.0) c.search.min_step = o.search_min_step;
   return c;
-}
-
-// Adapts a C progress callback.
-ExtractionJob::ProgressFn progress_function(mofb_job_progress_fn fn, void* user_data) {
-  if (fn == nullptr) return nullptr;
-  return [fn, user_data](const mofb::core::JobProgress& p) {
-    mofb_job_progress c;
-    std::memset(&c, 0, sizeof c);
-    c.struct_size = sizeof c;
-    c.phase = static_cast<int32_t>(p.phase);
-    c.done = p.done;
-    c.total = p.total;
-    c.env_steps = p.env_steps;
-    c.elapsed_seconds = p.elapsed_seconds;
-    return fn(&c, user_data) == 0;
-  };
 }
 
 void copy_out(double* out, std::size_t out_len, const std::vector<double>& values, const char* name,

@@ -56,6 +56,7 @@ mofb_add_c_test(test_agent_api)
 mofb_add_c_test(test_extract_api)
 mofb_add_c_test(test_crash_safety)
 mofb_add_c_test(test_resource_limits)
+mofb_add_c_test(test_shard_api)
 mofb_add_c_test(test_concurrency LIBS Threads::Threads)
 
 # The misuse battery: one executable, one file per public header (tests/c/misuse/). It reads

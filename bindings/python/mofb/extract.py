@@ -257,6 +257,53 @@ class Job(HandleOwner):
         ref = None if reference is None else _arrays.floats(reference, "reference", (None,))
         capi.mofb_job_set_hv_reference(self._live(), ref)
 
+    # --- Sharding (docs/scaling.md) -------------------------------------------------------------
+
+    def plan(self, progress: Progress = None) -> Dict[str, int]:
+        """Prepares the next run's first estimation stage so that processes can split it (the
+        pool's rollouts on the first call): {"candidates", "chunk_size",
+        "values_per_candidate"}. Every process that made the same job gets the same plan."""
+        self._require_not_started()
+        with self._env._collecting_callback_errors():
+            count, chunk, width = capi.mofb_job_plan(self._live(),
+                                                     ProgressRelay(progress, every=None))
+        return {"candidates": count, "chunk_size": chunk, "values_per_candidate": width}
+
+    def shard_range(self, shard: int, num_shards: int) -> Tuple[int, int]:
+        """(first, count) of shard `shard` of `num_shards`: whole chunks of the plan."""
+        return tuple(capi.mofb_job_shard_range(
+            self._live(), _arrays.count(shard, "shard"),
+            _arrays.count(num_shards, "num_shards", minimum=1)))
+
+    def evaluate_range(self, first: int, count: int, progress: Progress = None) -> None:
+        """Rolls out the planned candidates [first, first + count) (whole chunks)."""
+        self._require_not_started()
+        with self._env._collecting_callback_errors():
+            capi.mofb_job_evaluate_range(self._live(), _arrays.count(first, "first"),
+                                         _arrays.count(count, "count"),
+                                         ProgressRelay(progress, every=None))
+
+    def export_range(self, first: int, count: int) -> np.ndarray:
+        """The values of the planned candidates [first, first + count), one row each: the
+        undiscounted returns, the discounted ones and the env steps (2 * reward_dim + 1)."""
+        first, count = _arrays.count(first, "first"), _arrays.count(count, "count")
+        width = 2 * self._reward_dim + 1
+        return capi.mofb_job_export_range(count * width, self._live(), first,
+                                          count).reshape(count, width)
+
+    def import_range(self, first: int, values: Any) -> None:
+        """Stores rows exported by another process for the planned candidates from `first`."""
+        rows = _arrays.rows(values, "values", 2 * self._reward_dim + 1)
+        capi.mofb_job_import_range(self._live(), _arrays.count(first, "first"), rows.shape[0],
+                                   rows.ravel())
+
+    def plan_latents(self, first: int, count: int) -> np.ndarray:
+        """The latents of the planned candidates [first, first + count), one row each."""
+        first, count = _arrays.count(first, "first"), _arrays.count(count, "count")
+        z_dim = self.info["z_dim"]
+        return capi.mofb_job_get_plan_latents(count * z_dim, self._live(), first,
+                                              count).reshape(count, z_dim)
+
     # --- Running -----------------------------------------------------------------------------
 
     def run(self, progress: Progress = None) -> ExtractionResult:

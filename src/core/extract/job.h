@@ -199,6 +199,7 @@ class ExtractionJob {
   const ShardPlan& plan(const ProgressFn& progress);
   // Whether plan() was called and neither the preferences nor a run have changed it since.
   bool has_plan() const { return plan_valid_; }
+  std::size_t plan_size() const { return plan_valid_ ? plan_.candidates.size() : 0; }
   // Shard `shard` of `num_shards` (>= 1): a range of whole chunks, the ranges in shard order
   // covering the plan, their sizes within one chunk of each other. Returns {first, count}.
   std::pair<std::size_t, std::size_t> shard_range(std::size_t shard, std::size_t num_shards) const;
@@ -206,6 +207,8 @@ class ExtractionJob {
   // count whole chunks or up to the plan's end (Error out_of_range otherwise, since another
   // grouping could round the batched products differently).
   void evaluate_planned(std::size_t first, std::size_t count, const ProgressFn& progress);
+  // The latents of the plan's candidates [first, first + count), into count * z_dim() doubles.
+  void planned_latents(std::size_t first, std::size_t count, double* out) const;
   // Per planned candidate: its reward_dim undiscounted returns, reward_dim discounted returns
   // (zeros for a prescoring stage) and the env steps its rollouts took.
   std::size_t values_per_candidate() const { return 2 * reward_dim_ + 1; }

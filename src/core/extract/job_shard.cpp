@@ -114,6 +114,15 @@ void ExtractionJob::evaluate_planned(std::size_t first, std::size_t count,
   total_env_steps_ += out.env_steps;
 }
 
+void ExtractionJob::planned_latents(std::size_t first, std::size_t count, double* out) const {
+  require_not_running("planned_latents");
+  require_plan(first, count, "planned_latents");
+  const std::size_t d = agent_.z_dim();
+  for (std::size_t r = 0; r < count; ++r) {
+    std::copy_n(candidates_.data() + plan_.candidates[first + r] * d, d, out + r * d);
+  }
+}
+
 void ExtractionJob::export_planned(std::size_t first, std::size_t count, double* out) const {
   require_not_running("export_planned");
   require_plan(first, count, "export_planned");

@@ -416,6 +416,8 @@ static void while_running(void **state) {
   MISUSE(MISUSE_ORDER, mofb_job_get_hv_reference(values, 2, job), MOFB_ESTATE, "running");
   MISUSE(MISUSE_ORDER, mofb_job_export(job, "/tmp/mofb-misuse.json", MOFB_EXPORT_JSON), MOFB_ESTATE,
          "running");
+  MISUSE(MISUSE_ORDER, mofb_job_plan(NULL, NULL, NULL, job, NULL, NULL), MOFB_ESTATE, "running");
+  MISUSE(MISUSE_ORDER, mofb_job_evaluate_range(job, 0, 0, NULL, NULL), MOFB_ESTATE, "plan");
   /* A job borrows its agent: changing the agent while the job exists is refused. */
   MISUSE(MISUSE_ORDER, mofb_agent_train(g_agent, g_env, 10, 0, NULL, NULL), MOFB_ESTATE,
          "borrowed by 1 extraction job");
@@ -449,6 +451,77 @@ static double nan_utility(const double *returns, const double *weight, size_t n,
   (void)n;
   (void)user_data;
   return NAN;
+}
+
+static int stop_planning(const mofb_job_progress *progress, void *user_data) {
+  (void)progress;
+  (void)user_data;
+  return 1;
+}
+
+/* Sharding: the plan, its ranges and the exchanged values (a plan of several chunks). */
+static void sharding(void **state) {
+  mofb_job_options o = small_options();
+  mofb_job *job = NULL;
+  uint64_t n = 0, chunk = 0, width = 0, first = 0, count = 0;
+  double values[16] = {0}, z[64];
+  (void)state;
+  o.gaussian_count = 600;
+  expect_ok(mofb_job_create(&job, g_agent, g_env, &o));
+  MISUSE(MISUSE_NULL, mofb_job_plan(&n, &chunk, &width, NULL, NULL, NULL), MOFB_EINVAL,
+         "job is NULL");
+  MISUSE(MISUSE_ORDER, mofb_job_shard_range(&first, &count, job, 0, 1), MOFB_ESTATE, "no plan");
+  MISUSE(MISUSE_ORDER, mofb_job_evaluate_range(job, 0, 1, NULL, NULL), MOFB_ESTATE, "no plan");
+  MISUSE(MISUSE_ORDER, mofb_job_export_range(values, 5, job, 0, 1), MOFB_ESTATE, "no plan");
+  MISUSE(MISUSE_ORDER, mofb_job_import_range(job, 0, 1, values, 5), MOFB_ESTATE, "no plan");
+  MISUSE(MISUSE_ORDER, mofb_job_get_plan_latents(z, 8, job, 0, 1), MOFB_ESTATE, "no plan");
+  MISUSE(MISUSE_CALLBACK, mofb_job_plan(&n, NULL, NULL, job, stop_planning, NULL), MOFB_ECANCELED,
+         "cancelled");
+  expect_ok(mofb_job_plan(&n, &chunk, &width, job, NULL, NULL));
+  assert_true(n > chunk && width == 5);
+  MISUSE(MISUSE_NULL, mofb_job_shard_range(&first, &count, NULL, 0, 1), MOFB_EINVAL, "job is NULL");
+  MISUSE(MISUSE_NULL, mofb_job_shard_range(&first, NULL, job, 0, 1), MOFB_EINVAL,
+         "count_out is NULL");
+  MISUSE(MISUSE_VALUE, mofb_job_shard_range(&first, &count, job, 3, 3), MOFB_ERANGE,
+         "shard 3 is not below num_shards 3");
+  MISUSE(MISUSE_LENGTH, mofb_job_shard_range(&first, &count, job, 0, 0), MOFB_EINVAL,
+         "num_shards is 0");
+  MISUSE(MISUSE_NULL, mofb_job_evaluate_range(NULL, 0, 1, NULL, NULL), MOFB_EINVAL, "job is NULL");
+  MISUSE(MISUSE_LENGTH, mofb_job_evaluate_range(job, 0, n + 1, NULL, NULL), MOFB_ERANGE,
+         "beyond the plan");
+  MISUSE(MISUSE_LENGTH, mofb_job_evaluate_range(job, UINT64_MAX, UINT64_MAX, NULL, NULL),
+         MOFB_ERANGE, "beyond the plan");
+  MISUSE(MISUSE_VALUE, mofb_job_evaluate_range(job, 1, chunk, NULL, NULL), MOFB_ERANGE,
+         "whole chunks");
+  MISUSE(MISUSE_CALLBACK, mofb_job_evaluate_range(job, 0, chunk, stop_planning, NULL),
+         MOFB_ECANCELED, "cancelled");
+  MISUSE(MISUSE_ORDER, mofb_job_export_range(values, 5, job, 0, 1), MOFB_ESTATE,
+         "has not been evaluated"); /* the cancelled range kept nothing */
+  MISUSE(MISUSE_NULL, mofb_job_export_range(NULL, 5, job, 0, 1), MOFB_EINVAL, "values_out");
+  MISUSE(MISUSE_NULL, mofb_job_export_range(values, 5, NULL, 0, 1), MOFB_EINVAL, "job is NULL");
+  MISUSE(MISUSE_LENGTH, mofb_job_export_range(values, 4, job, 0, 1), MOFB_ERANGE, "values_len");
+  MISUSE(MISUSE_LENGTH, mofb_job_export_range(values, HUGE_LEN, job, 0, 1), MOFB_ERANGE,
+         "values_len");
+  MISUSE(MISUSE_NULL, mofb_job_import_range(NULL, 0, 1, values, 5), MOFB_EINVAL, "job is NULL");
+  MISUSE(MISUSE_NULL, mofb_job_import_range(job, 0, 1, NULL, 5), MOFB_EINVAL, "values is NULL");
+  MISUSE(MISUSE_LENGTH, mofb_job_import_range(job, 0, 1, values, 6), MOFB_ERANGE, "values_len");
+  MISUSE(MISUSE_LENGTH, mofb_job_import_range(job, n, 1, values, 5), MOFB_ERANGE,
+         "beyond the plan");
+  values[1] = INFINITY;
+  MISUSE(MISUSE_NUMBER, mofb_job_import_range(job, 0, 1, values, 5), MOFB_EINVAL,
+         "values[1] is not finite");
+  values[1] = 0.0;
+  values[4] = 0.5;
+  MISUSE(MISUSE_NUMBER, mofb_job_import_range(job, 0, 1, values, 5), MOFB_EINVAL,
+         "values[4] = 0.5");
+  MISUSE(MISUSE_NULL, mofb_job_get_plan_latents(NULL, 8, job, 0, 1), MOFB_EINVAL, "z_out");
+  MISUSE(MISUSE_NULL, mofb_job_get_plan_latents(z, 8, NULL, 0, 1), MOFB_EINVAL, "job is NULL");
+  MISUSE(MISUSE_LENGTH, mofb_job_get_plan_latents(z, 7, job, 0, 1), MOFB_ERANGE, "z_len");
+  MISUSE(MISUSE_LENGTH, mofb_job_get_plan_latents(z, 8, job, n, 1), MOFB_ERANGE, "beyond the plan");
+  /* New preferences make the plan stale. */
+  expect_ok(mofb_job_generate_weights(job, MOFB_WEIGHTS_EVENLY_SPACED, 5, 0));
+  MISUSE(MISUSE_ORDER, mofb_job_import_range(job, 0, 1, values, 5), MOFB_ESTATE, "no plan");
+  mofb_job_destroy(job);
 }
 
 static void failing_callbacks(void **state) {
@@ -519,13 +592,10 @@ static void lifetimes(void **state) {
 }
 
 static const struct CMUnitTest tests[] = {
-    cmocka_unit_test(options_init_and_create),
-    cmocka_unit_test(preferences),
-    cmocka_unit_test(results_before_a_run),
-    cmocka_unit_test(results_after_a_run),
-    cmocka_unit_test(while_running),
-    cmocka_unit_test(failing_callbacks),
-    cmocka_unit_test(lifetimes),
+    cmocka_unit_test(options_init_and_create), cmocka_unit_test(preferences),
+    cmocka_unit_test(results_before_a_run),    cmocka_unit_test(results_after_a_run),
+    cmocka_unit_test(while_running),           cmocka_unit_test(sharding),
+    cmocka_unit_test(failing_callbacks),       cmocka_unit_test(lifetimes),
 };
 
 const struct misuse_group misuse_job_group = {"misuse: extraction jobs", tests,
