@@ -19,6 +19,8 @@ option(MOFB_BUILD_TOOLS "Build the mofb command-line tool" ON)
 option(MOFB_BUILD_EXAMPLES "Build the examples" ON)
 option(MOFB_BUILD_BENCH "Build the benchmark programs" ON)
 option(MOFB_BUILD_PYTHON "Build the Python bindings (SWIG, numpy)" ON)
+set(MOFB_BUILD_MPI AUTO CACHE STRING
+    "Build the MPI driver mofb-mpi: AUTO (when MPI is found), ON (MPI required) or OFF")
 option(MOFB_BUILD_FUZZERS "Build the libFuzzer targets (clang, with MOFB_SANITIZE including fuzzer-no-link)" OFF)
 set(MOFB_SANITIZE "" CACHE STRING
     "Sanitizers for every target, e.g. address,undefined or thread (scripts/test-sanitizers.sh)")

@@ -749,6 +749,51 @@ class Job {
   void wait() { callbacks()->finish(mofb_job_wait(get())); }
   void cancel() { check(mofb_job_cancel(get())); }
 
+  /* --- Sharding (<mofb/extract.h>, "Sharding"; docs/scaling.md) --- */
+  struct Plan {
+    std::uint64_t candidates = 0;
+    std::uint64_t chunk_size = 0;
+    std::uint64_t values_per_candidate = 0;
+  };
+  struct Range {
+    std::uint64_t first = 0;
+    std::uint64_t count = 0;
+  };
+  Plan plan(JobProgressFn progress = {}) {
+    Plan p;
+    callbacks()->progress = std::move(progress);
+    callbacks()->finish(mofb_job_plan(&p.candidates, &p.chunk_size, &p.values_per_candidate, get(),
+                                      callbacks()->progress_callback(), callbacks()));
+    return p;
+  }
+  Range shard_range(std::uint64_t shard, std::uint64_t num_shards) const {
+    Range r;
+    check(mofb_job_shard_range(&r.first, &r.count, get(), shard, num_shards));
+    return r;
+  }
+  void evaluate_range(Range range, JobProgressFn progress = {}) {
+    callbacks()->progress = std::move(progress);
+    callbacks()->finish(mofb_job_evaluate_range(get(), range.first, range.count,
+                                                callbacks()->progress_callback(), callbacks()));
+  }
+  /* range.count rows of values_per_candidate values, row-major. */
+  std::vector<double> export_range(Range range) const {
+    std::vector<double> values(static_cast<std::size_t>(range.count) *
+                               (2 * std::size_t{info().reward_dim} + 1));
+    check(mofb_job_export_range(values.data(), values.size(), get(), range.first, range.count));
+    return values;
+  }
+  void import_range(Range range, span<const double> values) {
+    check(mofb_job_import_range(get(), range.first, range.count, values.data(), values.size()));
+  }
+  Points plan_latents(Range range) const {
+    const std::size_t d = info().z_dim;
+    Points out{d, std::vector<double>(static_cast<std::size_t>(range.count) * d)};
+    check(mofb_job_get_plan_latents(out.values.data(), out.values.size(), get(), range.first,
+                                    range.count));
+    return out;
+  }
+
   mofb_job_progress progress() const {
     mofb_job_progress progress = detail::sized<mofb_job_progress>();
     check(mofb_job_get_progress(&progress, get()));

@@ -17,6 +17,7 @@ packages=(
   clang libclang-rt-14-dev libomp-14-dev   # sanitizer and libFuzzer builds (test-sanitizers.sh)
   llvm valgrind                            # llvm-symbolizer for sanitizer reports; memcheck
   clang-format-14                          # the format check (scripts/check-format.sh)
+  libopenmpi-dev openmpi-bin python3-mpi4py # the MPI driver mofb-mpi and its tests
 )
 
 missing=()

@@ -1,1 +1,12 @@
 add_subdirectory(mofb)
+# The MPI driver: built when MPI is found (AUTO), always (ON: MPI required) or never (OFF).
+if(NOT MOFB_BUILD_MPI STREQUAL "OFF")
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    add_subdirectory(mofb-mpi)
+  elseif(MOFB_BUILD_MPI STREQUAL "ON")
+    message(FATAL_ERROR "MOFB_BUILD_MPI is ON but no MPI was found (Debian: libopenmpi-dev)")
+  else()
+    message(STATUS "mofb-mpi is not built: no MPI found (Debian: libopenmpi-dev openmpi-bin)")
+  endif()
+endif()

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "job_runner.h"
 #include "output.h"
 
 namespace mofb_cli {
@@ -151,7 +152,7 @@ void run_extract(const ExtractOptions& o) {
       }
       if (!o.quiet)
         std::fprintf(stderr, "%s%s:\n", several_agents ? (label + " on ").c_str() : "", id.c_str());
-      job.run(o.quiet ? mofb::JobProgressFn() : print_progress);
+      run_job(job, o.quiet ? mofb::JobProgressFn() : print_progress);
       if (!o.quiet) end_progress();
       info = job.info();
       const std::string tag = std::string(several_agents ? label : "") +
@@ -159,8 +160,8 @@ void run_extract(const ExtractOptions& o) {
                               (several_envs ? id : "");
       const std::string json_path = tagged_path(o.json_path, tag);
       const std::string csv_path = tagged_path(o.csv_path, tag);
-      if (!json_path.empty()) job.export_to(json_path, MOFB_EXPORT_JSON);
-      if (!csv_path.empty()) job.export_to(csv_path, MOFB_EXPORT_CSV);
+      if (!json_path.empty() && writes_outputs()) job.export_to(json_path, MOFB_EXPORT_JSON);
+      if (!csv_path.empty() && writes_outputs()) job.export_to(csv_path, MOFB_EXPORT_CSV);
       nlohmann::json entry = {{"agent", agent_path},
                               {"env", id},
                               {"weights", info.num_weights},
@@ -203,6 +204,7 @@ void run_extract(const ExtractOptions& o) {
       summary.push_back(entry);
     }
   }
+  if (!writes_outputs()) return;
   if (o.json) {
     std::cout << summary.dump(2) << '\n';
     return;

@@ -264,6 +264,7 @@ void ExtractionJob::execute(const ProgressFn& progress) {
     has_results_ = false;
     run_pipeline(run);
     pending_steps_ = 0;
+    pending_seconds_ = 0.0;
     plan_valid_ = false;
     {
       const std::lock_guard<std::mutex> lock(mutex_);
@@ -307,7 +308,7 @@ void ExtractionJob::run_pipeline(RunContext& run) {
   evaluate_selected(run, selected);
   results_ = assemble_results(choose_from, std::move(selected));
   results_.env_steps = run.steps;
-  results_.seconds = now_seconds() - run.start;
+  results_.seconds = now_seconds() - run.start + pending_seconds_;
   has_results_ = true;
   search_budget_ = 0;
 }

@@ -221,7 +221,7 @@ class ExtractionJob {
   // disagree). The steps count as this job's, in the next run's total.
   void import_planned(std::size_t first, std::size_t count, const double* values);
   // Env steps taken by plan(), evaluate_planned() and import_planned() since the last run;
-  // the next successful run counts them.
+  // the next successful run counts them, and the seconds plan() and evaluate_planned() took.
   std::uint64_t pending_env_steps() const { return pending_steps_; }
 
   // Lifetime counters.
@@ -278,6 +278,7 @@ class ExtractionJob {
   ShardPlan plan_;
   bool plan_valid_ = false;
   std::uint64_t pending_steps_ = 0;
+  double pending_seconds_ = 0.0;  // spent in plan() and evaluate_planned() since the last run
 
   // Run state.
   std::atomic<JobState> state_{JobState::idle};

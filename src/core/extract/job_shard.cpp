@@ -38,6 +38,7 @@ const ExtractionJob::ShardPlan& ExtractionJob::plan(const ProgressFn& progress) 
   next.chunk_size = engine.chunk_size(next.candidates.size());
   plan_ = std::move(next);
   plan_valid_ = true;
+  pending_seconds_ += job_detail::now_seconds() - context.start;
   return plan_;
 }
 
@@ -112,6 +113,7 @@ void ExtractionJob::evaluate_planned(std::size_t first, std::size_t count,
   }
   pending_steps_ += out.env_steps;
   total_env_steps_ += out.env_steps;
+  pending_seconds_ += job_detail::now_seconds() - start;
 }
 
 void ExtractionJob::planned_latents(std::size_t first, std::size_t count, double* out) const {

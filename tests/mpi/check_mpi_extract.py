@@ -1,0 +1,99 @@
+#!/usr/bin/env python3
+"""mofb-mpi against mofb: the same extraction on 1, 2 and 4 ranks writes the JSON and CSV that
+one process writes (the seconds aside), for several environments in one command, the paper's
+protocol (per-weight subsets, 3 estimation and 20 evaluation episodes), the two-stage and the
+adaptive strategies; a rank that fails ends the run, with a message naming it, instead of
+hanging; a failure every rank meets is reported the same way.
+
+  check_mpi_extract.py MOFB MOFB_MPI MPIEXEC WORKDIR
+"""
+import json
+import os
+import pathlib
+import subprocess
+import sys
+
+MOFB, MOFB_MPI, MPIEXEC, WORK = sys.argv[1], sys.argv[2], sys.argv[3], pathlib.Path(sys.argv[4])
+ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+           OMPI_MCA_rmaps_base_oversubscribe="1")
+TIMEOUT = 300  # a hang fails the test instead of blocking ctest
+
+
+def run(command, **kwargs):
+    return subprocess.run(command, env=kwargs.pop("env", ENV), capture_output=True, text=True,
+                          timeout=TIMEOUT, **kwargs)
+
+
+def mpirun(ranks, *args, env=ENV):
+    return run([MPIEXEC, "--oversubscribe", "-n", str(ranks), MOFB_MPI, *args], env=env)
+
+
+def without_seconds(path):
+    data = json.loads(path.read_text())
+    data.pop("seconds", None)
+    return data
+
+
+def check_case(name, args, envs):
+    one = WORK / name / "one"
+    one.mkdir(parents=True, exist_ok=True)
+    done = run([MOFB, "extract", *args, "--json", str(one / "r.json"), "--csv", str(one / "r.csv"),
+                "-q"])
+    assert done.returncode == 0, done.stderr
+    for ranks in (1, 2, 4):
+        out = WORK / name / f"ranks{ranks}"
+        out.mkdir(parents=True, exist_ok=True)
+        got = mpirun(ranks, "extract", *args, "--json", str(out / "r.json"), "--csv",
+                     str(out / "r.csv"), "-q")
+        assert got.returncode == 0, f"{name}, {ranks} ranks: {got.stderr}"
+        assert got.stdout.count("selected") == len(envs), got.stdout  # only rank 0 prints
+        for env in envs:
+            tag = f".{env}" if len(envs) > 1 else ""
+            a, b = one / f"r{tag}.json", out / f"r{tag}.json"
+            assert without_seconds(a) == without_seconds(b), f"{name} {env}: {ranks} ranks' JSON"
+            assert (one / f"r{tag}.csv").read_bytes() == (out / f"r{tag}.csv").read_bytes(), \
+                f"{name} {env}: {ranks} ranks' CSV"
+        print(f"{name}: {ranks} ranks give one process's results")
+
+
+def main():
+    WORK.mkdir(parents=True, exist_ok=True)
+    agent = WORK / "agent.mofb"
+    trained = run([MOFB, "pretrain", "--env", "dst-convex", "--steps", "4000", "--z-dim", "32",
+                   "--f-hidden", "64", "--b-hidden", "64", "--set", "random_steps=1000",
+                   "-o", str(agent)])
+    assert trained.returncode == 0, trained.stderr
+    base = ["--agent", str(agent), "--pool-episodes", "32", "--gaussians", "2000"]
+    check_case("two-envs", base + ["--env", "dst-convex,dst-concave"],
+               ["dst-convex", "dst-concave"])
+    check_case("paper", base + ["--env", "dst-convex", "--protocol", "paper"], ["dst-convex"])
+    check_case("two-stage", base + ["--env", "dst-convex", "--prescore-horizon", "10"],
+               ["dst-convex"])
+    check_case("adaptive", ["--agent", str(agent), "--env", "dst-convex", "--strategy",
+                            "adaptive", "--search-budget", "40000"], ["dst-convex"])
+    # A stochastic environment: estimation means over episodes, fresh evaluation episodes.
+    stochastic = WORK / "rg.mofb"
+    trained = run([MOFB, "pretrain", "--env", "resource-gathering", "--steps", "3000",
+                   "--z-dim", "32", "--f-hidden", "64", "--b-hidden", "64", "--set",
+                   "random_steps=1000", "-o", str(stochastic)])
+    assert trained.returncode == 0, trained.stderr
+    check_case("stochastic", ["--agent", str(stochastic), "--env", "resource-gathering",
+                              "--pool-episodes", "16", "--gaussians", "500", "--episodes", "3",
+                              "--eval-episodes", "5"], ["resource-gathering"])
+    # One rank fails: the run ends, non-zero, naming it.
+    failing = mpirun(2, "extract", *base, "--env", "dst-convex", "-q",
+                     env=dict(ENV, MOFB_MPI_FAIL_RANK="1"))
+    assert failing.returncode != 0
+    assert "mofb-mpi: rank 1 of 2: failing on purpose" in failing.stderr, failing.stderr
+    # Every rank fails alike (a missing checkpoint): one message per rank, none hangs.
+    missing = mpirun(2, "extract", "--agent", str(WORK / "missing.mofb"), "--env", "dst-convex")
+    assert missing.returncode != 0
+    assert "of 2:" in missing.stderr and "missing.mofb" in missing.stderr, missing.stderr
+    # A missing option stops every rank at parsing, with one usage message.
+    usage = mpirun(2, "extract", "--env", "dst-convex")
+    assert usage.returncode != 0 and "--agent is required" in usage.stderr + usage.stdout, usage
+    print("failures end the run and name the rank")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,71 @@
+#include "mpi_job_runner.h"
+
+#include <mpi.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "mpi_rank.h"
+
+namespace mofb_mpi {
+namespace {
+
+// FNV-1a over the bytes of the plan's shape and latents: ranks that built different jobs (a
+// different checkpoint, option or CPU) must not merge their returns.
+std::uint64_t fingerprint(const mofb::Job::Plan& plan, const mofb::Points& latents) {
+  std::uint64_t hash = 1469598103934665603ull;
+  auto add = [&](const void* data, std::size_t size) {
+    const auto* bytes = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < size; ++i) hash = (hash ^ bytes[i]) * 1099511628211ull;
+  };
+  add(&plan.candidates, sizeof plan.candidates);
+  add(&plan.chunk_size, sizeof plan.chunk_size);
+  add(latents.values.data(), latents.values.size() * sizeof(double));
+  return hash;
+}
+
+void check_same_plan_everywhere(const mofb::Job& job, const mofb::Job::Plan& plan) {
+  const std::uint64_t mine = fingerprint(plan, job.plan_latents({0, plan.candidates}));
+  std::uint64_t low = 0, high = 0;
+  MPI_Allreduce(&mine, &low, 1, MPI_UINT64_T, MPI_MIN, MPI_COMM_WORLD);
+  MPI_Allreduce(&mine, &high, 1, MPI_UINT64_T, MPI_MAX, MPI_COMM_WORLD);
+  if (low != high) {
+    fail_on_this_rank(
+        "the ranks planned different candidates (different checkpoints, options or CPUs): "
+        "every rank must run the same extraction");
+  }
+}
+
+}  // namespace
+
+void run_job_on_all_ranks(mofb::Job& job, const mofb::JobProgressFn& progress) {
+  const int rank = world_rank(), ranks = world_size();
+  const mofb::Job::Plan plan = job.plan(progress);
+  check_same_plan_everywhere(job, plan);
+  const mofb::Job::Range mine = job.shard_range(static_cast<std::uint64_t>(rank),
+                                                static_cast<std::uint64_t>(ranks));
+  job.evaluate_range(mine, progress);
+  const std::vector<double> own = job.export_range(mine);
+  // Every rank knows every shard's range, so the counts need no exchange of their own.
+  const std::uint64_t width = plan.values_per_candidate;
+  std::vector<int> counts(static_cast<std::size_t>(ranks)), offsets(counts.size());
+  std::vector<mofb::Job::Range> ranges(counts.size());
+  for (int r = 0; r < ranks; ++r) {
+    ranges[r] = job.shard_range(static_cast<std::uint64_t>(r), static_cast<std::uint64_t>(ranks));
+    counts[r] = static_cast<int>(ranges[r].count * width);
+    offsets[r] = static_cast<int>(ranges[r].first * width);
+  }
+  std::vector<double> all(static_cast<std::size_t>(plan.candidates * width));
+  MPI_Allgatherv(own.data(), static_cast<int>(own.size()), MPI_DOUBLE, all.data(), counts.data(),
+                 offsets.data(), MPI_DOUBLE, MPI_COMM_WORLD);
+  for (int r = 0; r < ranks; ++r) {
+    if (r == rank || ranges[r].count == 0) continue;
+    job.import_range(ranges[r], mofb::span<const double>(all.data() + offsets[r],
+                                                         static_cast<std::size_t>(counts[r])));
+  }
+  job.run(progress);
+}
+
+}  // namespace mofb_mpi
