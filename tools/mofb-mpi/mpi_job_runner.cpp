@@ -44,8 +44,8 @@ void run_job_on_all_ranks(mofb::Job& job, const mofb::JobProgressFn& progress) {
   const int rank = world_rank(), ranks = world_size();
   const mofb::Job::Plan plan = job.plan(progress);
   check_same_plan_everywhere(job, plan);
-  const mofb::Job::Range mine = job.shard_range(static_cast<std::uint64_t>(rank),
-                                                static_cast<std::uint64_t>(ranks));
+  const mofb::Job::Range mine =
+      job.shard_range(static_cast<std::uint64_t>(rank), static_cast<std::uint64_t>(ranks));
   job.evaluate_range(mine, progress);
   const std::vector<double> own = job.export_range(mine);
   // Every rank knows every shard's range, so the counts need no exchange of their own.
