@@ -2,8 +2,10 @@
 
 #include <mpi.h>
 
+#include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -38,16 +40,45 @@ void check_same_plan_everywhere(const mofb::Job& job, const mofb::Job::Plan& pla
   }
 }
 
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// With MOFB_MPI_TIMINGS set, rank 0 prints one JSON line per job to stderr: the seconds of
+// each phase, for the scaling model (bench/mpi_scaling.py, docs/scaling.md).
+void print_timings(const double* seconds, std::uint64_t candidates, std::uint64_t plan_steps,
+                   std::uint64_t bytes) {
+  if (world_rank() != 0 || std::getenv("MOFB_MPI_TIMINGS") == nullptr) return;
+  std::fprintf(saved_stderr(),
+               "{\"ranks\": %d, \"candidates\": %llu, \"plan\": %.6f, \"shard\": %.6f, "
+               "\"exchange\": %.6f, \"import\": %.6f, \"run\": %.6f, \"plan_env_steps\": "
+               "%llu, \"gathered_bytes\": %llu}\n",
+               world_size(), static_cast<unsigned long long>(candidates), seconds[0], seconds[1],
+               seconds[2], seconds[3], seconds[4], static_cast<unsigned long long>(plan_steps),
+               static_cast<unsigned long long>(bytes));
+  std::fflush(saved_stderr());
+}
+
 }  // namespace
 
 void run_job_on_all_ranks(mofb::Job& job, const mofb::JobProgressFn& progress) {
   const int rank = world_rank(), ranks = world_size();
+  double seconds[5] = {0, 0, 0, 0, 0};  // plan, own shard, exchange, import, merged run
+  auto phase = std::chrono::steady_clock::now();
+  auto next_phase = [&](int index) {
+    seconds[index] = seconds_since(phase);
+    phase = std::chrono::steady_clock::now();
+  };
+  const std::uint64_t steps_before = job.info().total_env_steps;
   const mofb::Job::Plan plan = job.plan(progress);
+  const std::uint64_t plan_steps = job.info().total_env_steps - steps_before;  // the pool's
   check_same_plan_everywhere(job, plan);
   const mofb::Job::Range mine =
       job.shard_range(static_cast<std::uint64_t>(rank), static_cast<std::uint64_t>(ranks));
+  next_phase(0);
   job.evaluate_range(mine, progress);
   const std::vector<double> own = job.export_range(mine);
+  next_phase(1);
   // Every rank knows every shard's range, so the counts need no exchange of their own.
   const std::uint64_t width = plan.values_per_candidate;
   std::vector<int> counts(static_cast<std::size_t>(ranks)), offsets(counts.size());
@@ -60,12 +91,16 @@ void run_job_on_all_ranks(mofb::Job& job, const mofb::JobProgressFn& progress) {
   std::vector<double> all(static_cast<std::size_t>(plan.candidates * width));
   MPI_Allgatherv(own.data(), static_cast<int>(own.size()), MPI_DOUBLE, all.data(), counts.data(),
                  offsets.data(), MPI_DOUBLE, MPI_COMM_WORLD);
+  next_phase(2);
   for (int r = 0; r < ranks; ++r) {
     if (r == rank || ranges[r].count == 0) continue;
     job.import_range(ranges[r], mofb::span<const double>(all.data() + offsets[r],
                                                          static_cast<std::size_t>(counts[r])));
   }
+  next_phase(3);
   job.run(progress);
+  next_phase(4);
+  print_timings(seconds, plan.candidates, plan_steps, all.size() * sizeof(double));
 }
 
 }  // namespace mofb_mpi
