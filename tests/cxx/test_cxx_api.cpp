@@ -379,4 +379,27 @@ TEST(CxxJob, PreferencesResultsAndCallbacks) {
   EXPECT_EQ(moved.front().dim, 2u);
 }
 
+TEST(CxxJob, ShardsMergeIntoTheResultsOfOneJob) {
+  mofb::Env env("dst-convex");
+  const mofb::Agent agent(env, small_agent(MOFB_ENCODING_RAW));
+  mofb_job_options options = small_job(1);
+  options.gaussian_count = 300;
+  mofb::Job alone(agent, env, options), first(agent, env, options), second(agent, env, options);
+  alone.run();
+  const mofb::Job::Plan plan = first.plan();
+  EXPECT_EQ(second.plan().candidates, plan.candidates);
+  EXPECT_EQ(plan.values_per_candidate, 5u);
+  EXPECT_EQ(first.plan_latents({0, 3}).values, second.plan_latents({0, 3}).values);
+  const mofb::Job::Range a = first.shard_range(0, 2), b = second.shard_range(1, 2);
+  EXPECT_EQ(a.first + a.count, b.first);
+  first.evaluate_range(a);
+  second.evaluate_range(b);
+  first.import_range(b, second.export_range(b));
+  EXPECT_THROW(first.evaluate_range({1, plan.chunk_size}), mofb::Error);  // not whole chunks
+  first.run();
+  EXPECT_EQ(first.front(MOFB_FRONT_ARCHIVE).values, alone.front(MOFB_FRONT_ARCHIVE).values);
+  EXPECT_EQ(first.selection().estimated.values, alone.selection().estimated.values);
+  EXPECT_EQ(first.info().last_run_env_steps, alone.info().last_run_env_steps);
+}
+
 }  // namespace
