@@ -2,8 +2,10 @@
 """mofb-mpi against mofb: the same extraction on 1, 2 and 4 ranks writes the JSON and CSV that
 one process writes (the seconds aside), for several environments in one command, the paper's
 protocol (per-weight subsets, 3 estimation and 20 evaluation episodes), the two-stage and the
-adaptive strategies; a rank that fails ends the run, with a message naming it, instead of
-hanging; a failure every rank meets is reported the same way.
+adaptive strategies and a stochastic environment; `reproduce` (its protocol, --budget-curve and
+--harder) on 2 and 3 ranks writes the results, checkpoints and per-extraction files of one
+process (the timings aside); a rank that fails ends the run, with a message naming it, instead
+of hanging; a failure every rank meets is reported the same way.
 
   check_mpi_extract.py MOFB MOFB_MPI MPIEXEC WORKDIR
 """
@@ -56,6 +58,37 @@ def check_case(name, args, envs):
         print(f"{name}: {ranks} ranks give one process's results")
 
 
+def without_timings(value):
+    if isinstance(value, dict):
+        return {k: without_timings(v) for k, v in value.items() if "seconds" not in k}
+    if isinstance(value, list):
+        return [without_timings(v) for v in value]
+    return value
+
+
+def check_reproduce(name, args):
+    one = WORK / name / "one"
+    done = run([MOFB, "reproduce", *args, "--out", str(one), "--no-plots", "-q"])
+    assert done.returncode == 0, done.stderr
+    files = sorted(p.relative_to(one) for p in one.rglob("*") if p.is_file())
+    for ranks in (2, 3):
+        out = WORK / name / f"ranks{ranks}"
+        got = mpirun(ranks, "reproduce", *args, "--out", str(out), "--no-plots", "-q")
+        assert got.returncode == 0, f"{name}, {ranks} ranks: {got.stderr}"
+        assert "task 0 (" in got.stderr and "done in" in got.stderr, got.stderr
+        assert sorted(p.relative_to(out) for p in out.rglob("*") if p.is_file()) == files
+        for f in files:
+            if f.suffix == ".json":
+                a, b = (json.loads((d / f).read_text()) for d in (one, out))
+                assert without_timings(a) == without_timings(b), f"{name}: {f} on {ranks} ranks"
+            elif f.suffix == ".md":  # the tables, their seconds columns aside
+                timings = 3 if f.name == "results_harder.md" else 2  # pretraining, extraction
+                def strip(text):
+                    return [line.rsplit("|", timings)[0] for line in text.splitlines()]
+                assert strip((one / f).read_text()) == strip((out / f).read_text()), f
+        print(f"reproduce {name}: {ranks} ranks write one process's files")
+
+
 def main():
     WORK.mkdir(parents=True, exist_ok=True)
     agent = WORK / "agent.mofb"
@@ -80,6 +113,14 @@ def main():
     check_case("stochastic", ["--agent", str(stochastic), "--env", "resource-gathering",
                               "--pool-episodes", "16", "--gaussians", "500", "--episodes", "3",
                               "--eval-episodes", "5"], ["resource-gathering"])
+    check_reproduce("protocol", ["--seeds", "2", "--dst-steps", "600", "--ftn-steps", "400",
+                                 "--gaussians", "32", "--pool-episodes", "4"])
+    check_reproduce("budget-curve", ["--budget-curve", "--seeds", "2", "--dst-steps", "400",
+                                     "--ftn-steps", "400", "--budgets", "0,16",
+                                     "--curve-pool-episodes", "2"])
+    check_reproduce("harder", ["--harder", "--harder-envs", "four-room,resource-gathering",
+                               "--seeds", "2", "--harder-steps", "400", "--budgets", "0,16",
+                               "--curve-pool-episodes", "2"])
     # One rank fails: the run ends, non-zero, naming it.
     failing = mpirun(2, "extract", *base, "--env", "dst-convex", "-q",
                      env=dict(ENV, MOFB_MPI_FAIL_RANK="1"))

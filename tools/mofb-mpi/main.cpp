@@ -1,8 +1,10 @@
-// mofb-mpi: the CLI's extraction over MPI ranks. `mpirun -n N mofb-mpi extract ...` takes the
-// options of `mofb extract`; every rank builds the same jobs, rolls out its shard of each one's
-// candidates, and the ranks exchange the returns (mpi_job_runner.cpp); rank 0 alone prints and
-// writes the files, which are those `mofb extract` writes (the seconds aside). A rank that fails
-// ends the run with a message naming it (MPI_Abort), so that none waits forever.
+// mofb-mpi: the CLI's extraction and reproduction over MPI ranks, with the options of `mofb`.
+// `mpirun -n N mofb-mpi extract ...`: every rank builds the same jobs, rolls out its shard of
+// each one's candidates, and the ranks exchange the returns (mpi_job_runner.cpp).
+// `mpirun -n N mofb-mpi reproduce ...`: the ranks share the seed x environment tasks with dynamic
+// load balancing (mpi_tasks.cpp). Rank 0 alone prints and writes the files, which are those
+// `mofb` writes (the timings aside). A rank that fails ends the run with a message naming it
+// (MPI_Abort), so that none waits forever.
 #include <mpi.h>
 
 #include <cstdio>
@@ -16,6 +18,8 @@
 #include "job_runner.h"
 #include "mpi_job_runner.h"
 #include "mpi_rank.h"
+#include "mpi_tasks.h"
+#include "reproduce_tasks.h"
 
 namespace mofb_mpi {
 namespace {
@@ -39,39 +43,65 @@ void maybe_inject_failure() {
   }
 }
 
-}  // namespace
-
-void fail_on_this_rank(const std::string& message) {
-  std::fprintf(saved_stderr(), "mofb-mpi: rank %d of %d: %s\n", world_rank(), world_size(),
-               message.c_str());
-  std::fflush(saved_stderr());
-  MPI_Abort(MPI_COMM_WORLD, 1);
-  std::abort();  // MPI_Abort does not return
+// One pass over the command line: parses it and runs its subcommand. Returns the exit status.
+int run_command_line(int argc, char** argv) {
+  CLI::App app{
+      "mofb-mpi - mofb extract and mofb reproduce over MPI ranks (mpirun -n N mofb-mpi "
+      "extract|reproduce ...)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string(mofb_version_string()));
+  mofb_cli::add_extract_command(app);
+  mofb_cli::add_reproduce_command(app);
+  try {
+    maybe_inject_failure();
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // Every rank parses the same command line, so every rank stops here alike.
+    return world_rank() == 0 ? app.exit(e) : (e.get_exit_code() != 0 ? 1 : 0);
+  } catch (const mofb::Error& e) {
+    fail_on_this_rank(std::string(e.what()) + " (" + mofb_status_str(e.status()) + ")");
+  } catch (const std::exception& e) {
+    fail_on_this_rank(e.what());
+  }
+  return 0;
 }
 
+// Whether the subcommand (the first argument that is not an option) is `reproduce`.
+bool is_reproduce(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    if (argv[i][0] != '-') return std::string(argv[i]) == "reproduce";
+  }
+  return false;
+}
+
+}  // namespace
 }  // namespace mofb_mpi
 
 int main(int argc, char** argv) {
   MPI_Init(&argc, &argv);
   mofb_mpi::save_stderr();
   mofb_mpi::silence_if_not_root();
-  mofb_cli::set_writes_outputs(mofb_mpi::world_rank() == 0);
-  mofb_cli::set_job_runner(mofb_mpi::run_job_on_all_ranks);
-  CLI::App app{"mofb-mpi - mofb extract over MPI ranks (mpirun -n N mofb-mpi extract ...)"};
-  app.require_subcommand(1);
-  app.set_version_flag("--version", std::string(mofb_version_string()));
-  mofb_cli::add_extract_command(app);
+  const bool root = mofb_mpi::world_rank() == 0;
   int status = 0;
-  try {
-    mofb_mpi::maybe_inject_failure();
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    // Every rank parses the same command line, so every rank stops here alike.
-    status = mofb_mpi::world_rank() == 0 ? app.exit(e) : (e.get_exit_code() != 0 ? 1 : 0);
-  } catch (const mofb::Error& e) {
-    mofb_mpi::fail_on_this_rank(std::string(e.what()) + " (" + mofb_status_str(e.status()) + ")");
-  } catch (const std::exception& e) {
-    mofb_mpi::fail_on_this_rank(e.what());
+  if (!mofb_mpi::is_reproduce(argc, argv)) {
+    // extract: every rank runs every job, its rollouts sharded; rank 0 writes.
+    mofb_cli::set_writes_outputs(root);
+    mofb_cli::set_job_runner(mofb_mpi::run_job_on_all_ranks);
+    status = mofb_mpi::run_command_line(argc, argv);
+  } else {
+    // reproduce: a first pass in which the ranks share the tasks (nobody writes the tables),
+    // then rank 0 replays them into the tables, files and plots.
+    mofb_mpi::MpiTaskScheduler scheduler;
+    mofb_cli::set_task_scheduler(&scheduler);
+    mofb_cli::set_writes_outputs(false);
+    status = mofb_mpi::run_command_line(argc, argv);
+    scheduler.gather_records();
+    if (root && status == 0) {
+      mofb_cli::set_task_scheduler(&scheduler);  // the task numbers start again
+      mofb_cli::set_writes_outputs(true);
+      status = mofb_mpi::run_command_line(argc, argv);
+    }
+    mofb_cli::set_task_scheduler(nullptr);
   }
   MPI_Finalize();
   return status;

@@ -12,8 +12,4 @@ namespace mofb_mpi {
 
 void run_job_on_all_ranks(mofb::Job& job, const mofb::JobProgressFn& progress);
 
-// Ends the whole run from one rank: "mofb-mpi: rank R of N: <message>" on the rank's saved
-// stderr, then MPI_Abort, so that no other rank waits forever in a collective.
-[[noreturn]] void fail_on_this_rank(const std::string& message);
-
 }  // namespace mofb_mpi

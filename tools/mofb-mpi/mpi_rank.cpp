@@ -3,6 +3,8 @@
 #include <mpi.h>
 #include <unistd.h>
 
+#include <cstdlib>
+
 namespace mofb_mpi {
 namespace {
 
@@ -30,6 +32,14 @@ void save_stderr() {
     std::FILE* file = fdopen(copy, "w");
     if (file != nullptr) g_saved_stderr = file;
   }
+}
+
+void fail_on_this_rank(const std::string& message) {
+  std::fprintf(saved_stderr(), "mofb-mpi: rank %d of %d: %s\n", world_rank(), world_size(),
+               message.c_str());
+  std::fflush(saved_stderr());
+  MPI_Abort(MPI_COMM_WORLD, 1);
+  std::abort();  // MPI_Abort does not return
 }
 
 }  // namespace mofb_mpi

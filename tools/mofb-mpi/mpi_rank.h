@@ -13,4 +13,8 @@ int world_size();
 std::FILE* saved_stderr();
 void save_stderr();
 
+// Ends the whole run from one rank: "mofb-mpi: rank R of N: <message>" on the rank's saved
+// stderr, then MPI_Abort, so that no other rank waits forever in a collective.
+[[noreturn]] void fail_on_this_rank(const std::string& message);
+
 }  // namespace mofb_mpi

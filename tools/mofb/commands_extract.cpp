@@ -152,7 +152,7 @@ void run_extract(const ExtractOptions& o) {
       }
       if (!o.quiet)
         std::fprintf(stderr, "%s%s:\n", several_agents ? (label + " on ").c_str() : "", id.c_str());
-      run_job(job, o.quiet ? mofb::JobProgressFn() : print_progress);
+      run_extraction(job, o.quiet ? mofb::JobProgressFn() : print_progress);
       if (!o.quiet) end_progress();
       info = job.info();
       const std::string tag = std::string(several_agents ? label : "") +

@@ -20,7 +20,9 @@ bool& writer() {
 }  // namespace
 
 void set_job_runner(JobRunner replacement) { runner() = std::move(replacement); }
-void run_job(mofb::Job& job, const mofb::JobProgressFn& progress) { runner()(job, progress); }
+void run_extraction(mofb::Job& job, const mofb::JobProgressFn& progress) {
+  runner()(job, progress);
+}
 void set_writes_outputs(bool writes) { writer() = writes; }
 bool writes_outputs() { return writer(); }
 

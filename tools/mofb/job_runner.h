@@ -11,9 +11,9 @@ namespace mofb_cli {
 
 using JobRunner = std::function<void(mofb::Job& job, const mofb::JobProgressFn& progress)>;
 
-// Replaces how run_job() runs a job (the default: job.run(progress)).
+// Replaces how run_extraction() runs a job (the default: job.run(progress)).
 void set_job_runner(JobRunner runner);
-void run_job(mofb::Job& job, const mofb::JobProgressFn& progress);
+void run_extraction(mofb::Job& job, const mofb::JobProgressFn& progress);
 
 // Whether this process writes result files and tables (false on MPI ranks other than 0).
 void set_writes_outputs(bool writes);

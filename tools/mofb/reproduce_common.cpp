@@ -1,5 +1,8 @@
 #include "reproduce_common.h"
 
+#include "job_runner.h"
+#include "reproduce_tasks.h"
+
 #include <sys/stat.h>
 #include <algorithm>
 #include <cmath>
@@ -15,7 +18,7 @@ bool ReproduceOptions::wants(const std::string& part) const {
 }
 
 void ReproduceOptions::log(const std::string& line) const {
-  if (!quiet) std::cerr << line << std::endl;
+  if (log_line(line) && !quiet) std::cerr << line << std::endl;
 }
 
 const char* role_name(AgentRole role) {
@@ -46,6 +49,16 @@ bool load_matching(Agent& agent, const std::string& path, uint64_t steps,
 
 }  // namespace
 
+Agent new_agent(const Env& env, int32_t encoding, uint64_t seed, const ReproduceOptions& o) {
+  mofb_agent_options options = mofb::agent_options();
+  options.encoding = encoding;
+  options.seed = seed;
+  options.num_threads = o.threads;
+  Agent agent(env, options);
+  set_agent_params(agent, o.agent_params);  // both roles: the same architecture and settings
+  return agent;
+}
+
 double make_agent(Agent& agent, AgentRole role, const std::string& env_id, int32_t encoding,
                   uint64_t steps, uint64_t seed, const std::string& path,
                   const ReproduceOptions& o) {
@@ -57,12 +70,7 @@ double make_agent(Agent& agent, AgentRole role, const std::string& env_id, int32
     return 0.0;
   }
   Env env(env_id);
-  mofb_agent_options options = mofb::agent_options();
-  options.encoding = encoding;
-  options.seed = seed;
-  options.num_threads = o.threads;
-  agent = Agent(env, options);
-  set_agent_params(agent, o.agent_params);  // both roles: the same architecture and settings
+  agent = new_agent(env, encoding, seed, o);
   double seconds = 0.0;
   if (budget != 0) {
     // The random warm-up takes at most a fifth of a budget, so that even a toy budget trains
@@ -92,12 +100,15 @@ void for_each_seed_agent(const ReproduceOptions& o, const std::vector<AgentRole>
     const std::string dir = o.out + "/" + subdir + "/seed" + std::to_string(seed);
     make_dir(dir);
     for (const AgentRole role : roles) {
-      Agent agent;
       const std::string checkpoint =
           role == AgentRole::pretrained ? "/agent.mofb" : "/control.mofb";
-      const double seconds =
-          make_agent(agent, role, env_id, encoding, steps, seed, dir + checkpoint, o);
-      body(seed, role, agent, dir, seconds);
+      run_task(
+          o, subdir + " seed " + std::to_string(seed) + " " + role_name(role),
+          [&](Agent& agent) {
+            return make_agent(agent, role, env_id, encoding, steps, seed, dir + checkpoint, o);
+          },
+          [&] { return new_agent(Env(env_id), encoding, seed, o); },
+          [&](const Agent& agent, double seconds) { body(seed, role, agent, dir, seconds); });
     }
   }
 }
@@ -117,6 +128,7 @@ void finish_results(const ReproduceOptions& o, const std::string& stem, nlohmann
                     const std::string& markdown, const std::string& plot_script,
                     const std::string& plot_args, const std::string& plot_note,
                     std::chrono::steady_clock::time_point start) {
+  if (!writes_outputs()) return;  // the first pass of an MPI run: rank 0 writes them later
   doc["wall_seconds"] = seconds_since(start);
   write_text_file_atomically(o.out + "/" + stem + ".json", doc.dump(2) + "\n");
   write_text_file_atomically(o.out + "/" + stem + ".md", markdown);
@@ -185,13 +197,18 @@ Job create_job(const Agent& agent, AgentRole role, const std::string& env_id, ui
   mofb_job_options jo = recipe.options;
   jo.seed = seed;
   jo.num_threads = threads;
-  if (role == AgentRole::control) jo.flags |= MOFB_JOB_ALLOW_UNTRAINED;
+  // The control is untrained; so is the placeholder agent of a task that runs elsewhere.
+  if (role == AgentRole::control || current_task_mode() != TaskMode::run) {
+    jo.flags |= MOFB_JOB_ALLOW_UNTRAINED;
+  }
   Job job(agent, env, jo);
   if (recipe.chebyshev) job.set_utility(MOFB_UTILITY_CHEBYSHEV);
   return job;
 }
 
 Outcome run_job(Job& job, const std::string& export_path) {
+  // A task that runs in another process: its outcome is recorded there (or not needed here).
+  if (current_task_mode() != TaskMode::run) return next_replayed_outcome();
   job.run();
   const mofb_front_metrics selected = job.metrics(MOFB_FRONT_SELECTED);
   const mofb_front_metrics archive = job.metrics(MOFB_FRONT_ARCHIVE);
@@ -206,6 +223,8 @@ Outcome run_job(Job& job, const std::string& export_path) {
   out.archive_hypervolume = archive.hypervolume;
   out.seconds = info.last_run_seconds;
   out.env_steps = info.last_run_env_steps;
+  out.hv_reference = job.hv_reference();
+  record_outcome(out);
   return out;
 }
 

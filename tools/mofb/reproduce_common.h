@@ -69,6 +69,10 @@ double make_agent(Agent& agent, AgentRole role, const std::string& env_id, int32
                   uint64_t steps, uint64_t seed, const std::string& path,
                   const ReproduceOptions& o);
 
+// A fresh (untrained) agent of the reproduce architecture for env, encoding and seed, with o's
+// --set values.
+Agent new_agent(const Env& env, int32_t encoding, uint64_t seed, const ReproduceOptions& o);
+
 // The roles that o asks for: the pretrained agent, then the control unless --no-control.
 std::vector<AgentRole> roles(const ReproduceOptions& o);
 
@@ -91,6 +95,7 @@ struct Outcome {
   uint64_t recovered = 0, archive_recovered = 0, reference_size = 0, candidates = 0;
   double hypervolume = 0, archive_hypervolume = 0, seconds = 0;
   uint64_t env_steps = 0;
+  std::vector<double> hv_reference;           // the job's hypervolume reference point
   Outcome& operator+=(const Outcome& other);  // sums (objective pairs of one job)
 };
 

@@ -76,9 +76,11 @@ void set_weights(Job& job, uint32_t objectives) {
 }
 
 // The hypervolume of the environment's exact front discounted by the job's gamma, with the
-// job's reference point: the denominator of every ratio.
+// job's reference point (an Outcome's): the denominator of every ratio.
 // NaN for an environment without a reference front (mo-mountaincar).
-double reference_hypervolume(const Job& job, const std::string& env_id, double gamma) {
+double reference_hypervolume(const std::vector<double>& hv_reference, const std::string& env_id,
+                             double gamma) {
+  if (hv_reference.empty()) return std::nan("");  // a task that ran elsewhere (MPI)
   const Env env(env_id);
   mofb::Points front;
   try {
@@ -87,7 +89,7 @@ double reference_hypervolume(const Job& job, const std::string& env_id, double g
     if (e.status() == MOFB_ENOTSUP) return std::nan("");
     throw;
   }
-  return mofb::pareto::hypervolume(front, job.hv_reference());
+  return mofb::pareto::hypervolume(front, hv_reference);
 }
 
 struct Row {
@@ -148,10 +150,12 @@ void run_harder(const ReproduceOptions& o) {
             recipe.options.eval_episodes = kHarderEvalEpisodes;
             Job job = create_job(agent, role, env_id, seed, recipe, o.threads);
             set_weights(job, row.objectives);
-            row.by_budget[budget][role].push_back(run_job(job, ""));
+            const Outcome out = run_job(job, "");
+            row.by_budget[budget][role].push_back(out);
             if (!row.has_reference_hv) {  // the job's reference point is known once it has run
               row.has_reference_hv = true;
-              row.reference_hv = reference_hypervolume(job, env_id, mofb::job_options().gamma);
+              row.reference_hv =
+                  reference_hypervolume(out.hv_reference, env_id, mofb::job_options().gamma);
             }
           }
           o.log("  seed " + std::to_string(seed) + " " + role_name(role) + " " + env_id + " done");
