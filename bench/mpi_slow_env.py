@@ -27,6 +27,7 @@ def rank_main(args):
 
     import mofb
     from gymnasium_env import DeepSeaTreasure, TimeLimit
+    from mpi_extract import evaluate_and_exchange
 
     class SlowDeepSeaTreasure(DeepSeaTreasure):
         def step(self, action):
@@ -40,14 +41,9 @@ def rank_main(args):
     start = time.perf_counter()
     job = mofb.Job(agent, env, gaussians=args.gaussians, threads=1)
     job.generate_weights(21)
-    plan = job.plan()
+    job.plan()  # the pool's rollouts, timed alone (planning again below costs nothing more)
     planned = time.perf_counter()
-    first, count = job.shard_range(comm.rank, comm.size)
-    job.evaluate_range(first, count)
-    shards = comm.allgather((first, job.export_range(first, count)))
-    for rank, (begin, rows) in enumerate(shards):
-        if rank != comm.rank and len(rows):
-            job.import_range(begin, rows)
+    _, shards = evaluate_and_exchange(job, comm)
     result = job.run()
     seconds = time.perf_counter() - start
     if comm.rank == 0:

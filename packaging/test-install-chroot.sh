@@ -9,7 +9,7 @@
 # broken package look fine. A container image or a VM would need a registry or an image this
 # machine cannot reach; for user-space packages the shared kernel changes nothing.
 #
-# In the root it: installs libmofb1, libmofb-dev, python3-mofb and mofb-tools with apt;
+# In the root it: installs libmofb1, libmofb-dev, python3-mofb, mofb-tools and mofb-mpi with apt;
 # compiles and runs examples/c/extract_custom_env.c through pkg-config and through CMake
 # find_package(mofb); imports mofb with /usr/bin/python3 and runs a pretrain -> extract; runs the
 # mofb CLI; purges the packages and checks that none of their files is left.
@@ -22,7 +22,7 @@ root=$work/root
 [ "$(id -u)" -eq 0 ] || { echo "test-install-chroot: must run as root"; exit 1; }
 command -v debootstrap > /dev/null || { echo "test-install-chroot: needs debootstrap"; exit 1; }
 ls "$debs"/libmofb1_*.deb "$debs"/libmofb-dev_*.deb "$debs"/python3-mofb_*.deb \
-   "$debs"/mofb-tools_*.deb > /dev/null
+   "$debs"/mofb-tools_*.deb "$debs"/mofb-mpi_*.deb > /dev/null
 
 step() { echo; echo "== $*"; }
 in_root() { chroot "$root" /usr/bin/env -i PATH=/usr/sbin:/usr/bin:/sbin:/bin HOME=/root \
@@ -48,7 +48,7 @@ in_root apt-get update -qq
 step "installing the packages with apt (dependencies from the archive)"
 mkdir -p "$root/tmp/debs"
 cp "$debs"/libmofb1_*.deb "$debs"/libmofb-dev_*.deb "$debs"/python3-mofb_*.deb \
-   "$debs"/mofb-tools_*.deb "$root/tmp/debs/"
+   "$debs"/mofb-tools_*.deb "$debs"/mofb-mpi_*.deb "$root/tmp/debs/"
 in_root sh -c 'apt-get install -y -qq --no-install-recommends /tmp/debs/*.deb' > "$work/apt.log" 2>&1 ||
   { tail -30 "$work/apt.log"; exit 1; }
 in_root dpkg-query -W -f='${Package} ${Version} ${Status}\n' libmofb1 libmofb-dev python3-mofb mofb-tools
@@ -97,11 +97,18 @@ in_root sh -c 'mofb version && mofb front dst-concave --gamma 0.99 | head -4 &&
   mofb extract --agent /tmp/a.mofb --env dst-convex --weights 11 --pool-episodes 8 --gaussians 64 --quiet | head -3 &&
   man -w mofb 2> /dev/null || test -f /usr/share/man/man1/mofb.1.gz'
 
+step "the mofb-mpi command on 2 ranks (the same table as mofb extract)"
+in_root sh -c 'mofb extract --agent /tmp/a.mofb --env dst-convex --weights 11 --pool-episodes 8 --gaussians 64 --quiet --print-json > /tmp/one.json &&
+  mpirun --allow-run-as-root --oversubscribe -n 2 mofb-mpi extract --agent /tmp/a.mofb --env dst-convex --weights 11 --pool-episodes 8 --gaussians 64 --quiet --print-json > /tmp/two.json &&
+  grep -v seconds /tmp/one.json > /tmp/one.txt && grep -v seconds /tmp/two.json > /tmp/two.txt &&
+  cmp /tmp/one.txt /tmp/two.txt && echo "mofb-mpi on 2 ranks: the summary of one process" &&
+  (man -w mofb-mpi 2> /dev/null || test -f /usr/share/man/man1/mofb-mpi.1.gz)'
+
 step "removing the packages"
-files=$(in_root dpkg -L libmofb1 libmofb-dev python3-mofb mofb-tools | sort -u)
-in_root apt-get purge -y -qq libmofb1 libmofb-dev python3-mofb mofb-tools > "$work/purge.log" 2>&1 ||
+files=$(in_root dpkg -L libmofb1 libmofb-dev python3-mofb mofb-tools mofb-mpi | sort -u)
+in_root apt-get purge -y -qq libmofb1 libmofb-dev python3-mofb mofb-tools mofb-mpi > "$work/purge.log" 2>&1 ||
   { tail -20 "$work/purge.log"; exit 1; }
-left=$(in_root dpkg-query -W -f='${Package} ${Status}\n' libmofb1 libmofb-dev python3-mofb mofb-tools 2>/dev/null |
+left=$(in_root dpkg-query -W -f='${Package} ${Status}\n' libmofb1 libmofb-dev python3-mofb mofb-tools mofb-mpi 2>/dev/null |
        grep -v "not-installed" || true)
 [ -z "$left" ] || { echo "FAIL: still registered: $left"; exit 1; }
 leftovers=0

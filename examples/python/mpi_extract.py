@@ -25,7 +25,9 @@ def make_job(agent, env, gaussians):
     return job
 
 
-def sharded_run(job, comm):
+def evaluate_and_exchange(job, comm):
+    """Plans the job, rolls out this rank's shard and imports every other rank's. Returns the
+    plan and every shard's (first, rows)."""
     plan = job.plan()
     first, count = job.shard_range(comm.rank, comm.size)
     job.evaluate_range(first, count)
@@ -33,6 +35,11 @@ def sharded_run(job, comm):
     for rank, (start, rows) in enumerate(shards):
         if rank != comm.rank and len(rows):
             job.import_range(start, rows)
+    return plan, shards
+
+
+def sharded_run(job, comm):
+    plan, _ = evaluate_and_exchange(job, comm)
     return plan, job.run()
 
 

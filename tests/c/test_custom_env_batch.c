@@ -113,7 +113,10 @@ static int chain_clone(void *user_data, void **clone_out) {
 
 static const double kLow[1] = {0}, kHigh[1] = {LENGTH - 1};
 
-static mofb_env *make_chain(Counter *counter, int batched, uint32_t struct_size) {
+/* make_chain's flags. */
+enum { CHAIN_BATCHED = 1, CHAIN_UNCLONABLE = 2 };
+
+static mofb_env *make_chain(Counter *counter, int flags, uint32_t struct_size) {
   mofb_env_spec spec = MOFB_ENV_SPEC_INIT;
   mofb_env_callbacks callbacks = MOFB_ENV_CALLBACKS_INIT;
   mofb_env *env = NULL;
@@ -129,9 +132,9 @@ static mofb_env *make_chain(Counter *counter, int batched, uint32_t struct_size)
   spec.obs_high = kHigh;
   callbacks.reset = chain_reset;
   callbacks.step = chain_step;
-  callbacks.clone = chain_clone;
+  if (!(flags & CHAIN_UNCLONABLE)) callbacks.clone = chain_clone;
   callbacks.destroy = free;
-  if (batched) {
+  if (flags & CHAIN_BATCHED) {
     callbacks.step_batch = chain_step_batch;
     callbacks.reset_batch = chain_reset_batch;
   }
@@ -148,7 +151,7 @@ static void test_step_batch_steps_copies_in_one_call(void **state) {
   int32_t term[3], trunc[3];
   size_t i;
   (void)state;
-  envs[0] = make_chain(&counter, 1, 0);
+  envs[0] = make_chain(&counter, CHAIN_BATCHED, 0);
   expect_ok(mofb_env_clone(&envs[1], envs[0]));
   expect_ok(mofb_env_clone(&envs[2], envs[0]));
   expect_ok(mofb_env_reset_batch(obs, 3, envs, 3, 7));
@@ -174,7 +177,7 @@ static void test_a_failing_or_escaping_batch_fails_every_row(void **state) {
   double obs[2], reward[4];
   uint64_t steps = 0;
   (void)state;
-  envs[0] = make_chain(&counter, 1, 0);
+  envs[0] = make_chain(&counter, CHAIN_BATCHED, 0);
   expect_ok(mofb_env_clone(&envs[1], envs[0]));
   expect_ok(mofb_env_reset_batch(obs, 2, envs, 2, 0));
   counter.fail_batch = 1;
@@ -198,7 +201,7 @@ static void test_a_1_0_callback_table_has_no_batched_callbacks(void **state) {
   mofb_env *envs[2];
   double obs[2];
   (void)state;
-  envs[0] = make_chain(&counter, 1, (uint32_t)offsetof(mofb_env_callbacks, step_batch));
+  envs[0] = make_chain(&counter, CHAIN_BATCHED, (uint32_t)offsetof(mofb_env_callbacks, step_batch));
   expect_ok(mofb_env_clone(&envs[1], envs[0]));
   expect_ok(mofb_env_reset_batch(obs, 2, envs, 2, 0));
   assert_int_equal(counter.reset_batches, 0);
@@ -225,7 +228,7 @@ static void extract(mofb_agent *agent, mofb_env *env, double *front, size_t *poi
 
 static void test_extraction_uses_the_batch_and_matches_one_by_one(void **state) {
   Counter batched_counter = {0}, plain_counter = {0};
-  mofb_env *batched = make_chain(&batched_counter, 1, 0);
+  mofb_env *batched = make_chain(&batched_counter, CHAIN_BATCHED, 0);
   mofb_env *plain = make_chain(&plain_counter, 0, 0);
   mofb_agent_options agent_options = MOFB_AGENT_OPTIONS_INIT;
   mofb_agent *agent = NULL;
@@ -276,7 +279,7 @@ static mofb_agent *train_in_lanes(mofb_env *env, double lanes, uint64_t steps) {
 
 static void test_training_lanes_step_through_the_batch_like_one_by_one(void **state) {
   Counter batched_counter = {0}, plain_counter = {0}, lone_counter = {0};
-  mofb_env *batched = make_chain(&batched_counter, 1, 0);
+  mofb_env *batched = make_chain(&batched_counter, CHAIN_BATCHED, 0);
   mofb_env *plain = make_chain(&plain_counter, 0, 0);
   mofb_env *lone = make_chain(&lone_counter, 0, 0);
   mofb_agent *a = NULL, *b = NULL;
@@ -297,19 +300,7 @@ static void test_training_lanes_step_through_the_batch_like_one_by_one(void **st
   mofb_agent_destroy(b);
   /* An environment without a clone callback is refused for lanes, naming the parameter. */
   {
-    mofb_env_spec spec = MOFB_ENV_SPEC_INIT;
-    mofb_env_callbacks callbacks = MOFB_ENV_CALLBACKS_INIT;
-    mofb_env *unclonable = NULL;
-    Chain chain = {0, &lone_counter};
-    spec.obs_dim = 1;
-    spec.num_actions = 2;
-    spec.reward_dim = 2;
-    spec.name = "chain";
-    spec.obs_low = kLow;
-    spec.obs_high = kHigh;
-    callbacks.reset = chain_reset;
-    callbacks.step = chain_step;
-    expect_ok(mofb_env_create_custom(&unclonable, &spec, &callbacks, &chain));
+    mofb_env *unclonable = make_chain(&lone_counter, CHAIN_UNCLONABLE, 0);
     a = train_in_lanes(lone, 1, 0);
     expect_ok(mofb_agent_set_param(a, "collection_envs", 4));
     expect_error(mofb_agent_train(a, unclonable, 10, 0, NULL, NULL), MOFB_ENOTSUP,

@@ -1,5 +1,9 @@
 # mofb-mpi on 1, 2 and 4 ranks (oversubscribed on a small machine) against the single-process
-# CLI, and its failure paths.
+# CLI, and its failure paths. They need mpiexec (Debian: openmpi-bin).
+if(NOT MPIEXEC_EXECUTABLE)
+  message(STATUS "the MPI tests are not run: no mpiexec (Debian: openmpi-bin)")
+  return()
+endif()
 add_test(NAME mpi_extract_matches_one_process
          COMMAND /usr/bin/env python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_mpi_extract.py
                  $<TARGET_FILE:mofb_cli> $<TARGET_FILE:mofb_mpi> ${MPIEXEC_EXECUTABLE}
