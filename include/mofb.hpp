@@ -266,6 +266,24 @@ inline void check_box(const char* what, const std::vector<double>& low,
                                std::to_string(dim) + " or both none");
 }
 
+/* Whether a C++ environment class steps or resets many copies at once (see Env::custom). */
+template <class Impl, class = void>
+struct HasStepBatch : std::false_type {};
+template <class Impl>
+struct HasStepBatch<Impl,
+                    std::void_t<decltype(Impl::step_batch(
+                        std::declval<span<Impl* const>>(), std::declval<span<const std::int32_t>>(),
+                        std::declval<span<double>>(), std::declval<span<double>>(),
+                        std::declval<span<StepFlags>>()))>> : std::true_type {};
+template <class Impl, class = void>
+struct HasResetBatch : std::false_type {};
+template <class Impl>
+struct HasResetBatch<Impl,
+                     std::void_t<decltype(Impl::reset_batch(
+                         std::declval<span<Impl* const>>(),
+                         std::declval<span<const std::uint64_t>>(), std::declval<span<double>>()))>>
+    : std::true_type {};
+
 /* The C callback table of a C++ environment class (see Env::custom). */
 template <class Impl>
 struct CustomEnvCallbacks {
@@ -298,6 +316,36 @@ struct CustomEnvCallbacks {
   }
   static int clone(void* self, void** out) {
     return guard([&] { *out = new Impl(*static_cast<const Impl*>(self)); });
+  }
+  /* The copies of a batched call as objects of the class (one buffer per thread: a job's
+   * threads step their chunks concurrently). */
+  static span<Impl* const> copies(void* const* user_data, std::size_t count) {
+    thread_local std::vector<Impl*> objects;
+    objects.resize(count);
+    for (std::size_t i = 0; i < count; ++i) objects[i] = static_cast<Impl*>(user_data[i]);
+    return span<Impl* const>(objects.data(), count);
+  }
+  static int step_batch(void* const* user_data, std::size_t count, const std::int32_t* actions,
+                        double* obs, std::size_t obs_len, double* reward, std::size_t reward_len,
+                        std::int32_t* terminated, std::int32_t* truncated) {
+    return guard([&] {
+      thread_local std::vector<StepFlags> flags;
+      flags.assign(count, StepFlags{});
+      Impl::step_batch(copies(user_data, count), span<const std::int32_t>(actions, count),
+                       span<double>(obs, obs_len), span<double>(reward, reward_len),
+                       span<StepFlags>(flags.data(), count));
+      for (std::size_t i = 0; i < count; ++i) {
+        terminated[i] = flags[i].terminated ? 1 : 0;
+        truncated[i] = flags[i].truncated ? 1 : 0;
+      }
+    });
+  }
+  static int reset_batch(void* const* user_data, std::size_t count, const std::uint64_t* seeds,
+                         double* obs, std::size_t obs_len) {
+    return guard([&] {
+      Impl::reset_batch(copies(user_data, count), span<const std::uint64_t>(seeds, count),
+                        span<double>(obs, obs_len));
+    });
   }
   static void destroy(void* self) { delete static_cast<Impl*>(self); }
 };
@@ -337,6 +385,16 @@ class Env {
    * class is cloned by copying, so extraction jobs run it on several threads at once, one copy
    * per thread; any other is used in place. An exception thrown by reset or step fails the
    * library call that stepped the environment with MOFB_ECALLBACK and the exception's what().
+   *
+   * A class may also step (and reset) many copies at once, as the C table's step_batch and
+   * reset_batch do, with static members
+   *     static void step_batch(mofb::span<Impl* const> copies, mofb::span<const int32_t> actions,
+   *                            mofb::span<double> obs, mofb::span<double> rewards,
+   *                            mofb::span<mofb::StepFlags> flags);
+   *     static void reset_batch(mofb::span<Impl* const> copies,
+   *                             mofb::span<const uint64_t> seeds, mofb::span<double> obs);
+   * (row i of obs and rewards, and flags[i], belong to copies[i]); extraction chunks and
+   * training lanes (collection_envs) then make one call per step for all their copies.
    */
   template <class Impl>
   static Env custom(const EnvSpec& spec, Impl impl) {
@@ -365,6 +423,10 @@ class Env {
     callbacks.reset = &Callbacks::reset;
     callbacks.step = &Callbacks::step;
     if constexpr (std::is_copy_constructible_v<Impl>) callbacks.clone = &Callbacks::clone;
+    if constexpr (detail::HasStepBatch<Impl>::value) callbacks.step_batch = &Callbacks::step_batch;
+    if constexpr (detail::HasResetBatch<Impl>::value) {
+      callbacks.reset_batch = &Callbacks::reset_batch;
+    }
     callbacks.destroy = &Callbacks::destroy;
     mofb_env* env = nullptr;
     // The library owns the copy from here on: it calls destroy, even when creation fails.

@@ -48,6 +48,28 @@ struct CorridorInPlace : Corridor {
   CorridorInPlace(CorridorInPlace&&) = default;
 };
 
+// The corridor stepping all its copies in one call; counts the calls and their rows.
+struct BatchedCorridor : Corridor {
+  static inline std::atomic<int> step_calls{0}, reset_calls{0}, widest{0};
+  static void step_batch(mofb::span<BatchedCorridor* const> copies,
+                         mofb::span<const std::int32_t> actions, mofb::span<double> obs,
+                         mofb::span<double> rewards, mofb::span<mofb::StepFlags> flags) {
+    ++step_calls;
+    if (static_cast<int>(copies.size()) > widest) widest = static_cast<int>(copies.size());
+    for (std::size_t i = 0; i < copies.size(); ++i) {
+      flags[i] = copies[i]->step(actions[i], mofb::span<double>(obs.data() + i, 1),
+                                 mofb::span<double>(rewards.data() + 2 * i, 2));
+    }
+  }
+  static void reset_batch(mofb::span<BatchedCorridor* const> copies,
+                          mofb::span<const std::uint64_t> seeds, mofb::span<double> obs) {
+    ++reset_calls;
+    for (std::size_t i = 0; i < copies.size(); ++i) {
+      copies[i]->reset(seeds[i], mofb::span<double>(obs.data() + i, 1));
+    }
+  }
+};
+
 // A corridor whose step throws.
 struct BrokenSensor : Corridor {
   mofb::StepFlags step(std::int32_t, mofb::span<double>, mofb::span<double>) {
@@ -278,6 +300,22 @@ TEST(CxxCustomEnv, ACopyableClassIsClonedAndMatchesTheSameClassInPlace) {
   EXPECT_FALSE(a.empty());
   EXPECT_EQ(a.values, single.front(MOFB_FRONT_ARCHIVE).values);
   EXPECT_EQ(threaded.selection().evaluated.values, single.selection().evaluated.values);
+}
+
+TEST(CxxCustomEnv, BatchedMembersStepAChunkInOneCallWithTheSameResults) {
+  mofb::Env batched = mofb::Env::custom(corridor_spec(), BatchedCorridor{});
+  mofb::Env plain = mofb::Env::custom(corridor_spec(), Corridor{});
+  const mofb::Agent agent(plain, small_agent(MOFB_ENCODING_RAW));
+  mofb_job_options options = small_job(2);
+  options.gaussian_count = 256;
+  mofb::Job a(agent, batched, options), b(agent, plain, options);
+  a.run();
+  b.run();
+  EXPECT_EQ(a.front(MOFB_FRONT_ARCHIVE).values, b.front(MOFB_FRONT_ARCHIVE).values);
+  EXPECT_EQ(a.selection().estimated.values, b.selection().estimated.values);
+  EXPECT_GT(BatchedCorridor::step_calls.load(), 0);
+  EXPECT_GT(BatchedCorridor::reset_calls.load(), 0);
+  EXPECT_GE(BatchedCorridor::widest.load(), 32);  // a whole chunk per call
 }
 
 TEST(CxxCustomEnv, AnExceptionInStepBecomesTheCallbackErrorsMessage) {

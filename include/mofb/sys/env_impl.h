@@ -56,8 +56,9 @@ typedef struct mofb_env_callbacks {
    * actions[i]; obs_out receives count rows of obs_dim values (obs_len = count * obs_dim),
    * reward_out count rows of reward_dim values (pre-set to 0), terminated_out and
    * truncated_out count flags (pre-set to 0). libmofb calls it instead of `step` when it
-   * steps several copies together (an extraction job's chunks, mofb_env_step_batch), with
-   * the checks of a step applied to every row; a non-zero return fails all of them. */
+   * steps several copies together (an extraction job's chunks, a training agent's
+   * collection_envs lanes, mofb_env_step_batch), with the checks of a step applied to every
+   * row; a non-zero return fails all of them. */
   int MOFB_CALLBACK(step_batch)(void *const *user_data, size_t count, const int32_t *actions,
                                 double *obs_out, size_t obs_len, double *reward_out,
                                 size_t reward_len, int32_t *terminated_out, int32_t *truncated_out);
