@@ -28,7 +28,7 @@ step() { echo; echo "== $*"; }
 in_root() { chroot "$root" /usr/bin/env -i PATH=/usr/sbin:/usr/bin:/sbin:/bin HOME=/root \
               LANG=C.UTF-8 DEBIAN_FRONTEND=noninteractive "$@"; }
 cleanup() {
-  for m in proc dev/pts; do mountpoint -q "$root/$m" && umount "$root/$m"; done
+  for m in proc sys dev/pts; do mountpoint -q "$root/$m" && umount "$root/$m"; done
   true
 }
 trap cleanup EXIT
@@ -42,6 +42,7 @@ debootstrap --variant=minbase bookworm "$root" "$mirror" > "$work/debootstrap.lo
 echo "debootstrap: $(( $(date +%s) - start )) s, $(du -sh "$root" | cut -f1)"
 cp /etc/resolv.conf "$root/etc/resolv.conf"
 mount -t proc proc "$root/proc"
+mount -t sysfs sysfs "$root/sys"  # OpenMPI's hwloc reads the CPU topology there
 mount -t devpts devpts "$root/dev/pts"
 in_root apt-get update -qq
 
