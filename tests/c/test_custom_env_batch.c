@@ -271,7 +271,9 @@ static mofb_agent *train_in_lanes(mofb_env *env, double lanes, uint64_t steps) {
   agent_options.z_dim = 8;
   agent_options.f_hidden = agent_options.b_hidden = 32;
   expect_ok(mofb_agent_create(&agent, env, &agent_options));
+  /* Small batches: this test also runs under valgrind, where every update is slow. */
   expect_ok(mofb_agent_set_param(agent, "random_steps", 200));
+  expect_ok(mofb_agent_set_param(agent, "batch_size", 16));
   expect_ok(mofb_agent_set_param(agent, "collection_envs", lanes));
   expect_ok(mofb_agent_train(agent, env, steps, 0, NULL, NULL));
   return agent;
@@ -285,17 +287,17 @@ static void test_training_lanes_step_through_the_batch_like_one_by_one(void **st
   mofb_agent *a = NULL, *b = NULL;
   double out_a[LENGTH * 8 + 2 * LENGTH], out_b[LENGTH * 8 + 2 * LENGTH];
   (void)state;
-  a = train_in_lanes(batched, 8, 800);
-  b = train_in_lanes(plain, 8, 800);
+  a = train_in_lanes(batched, 8, 400);
+  b = train_in_lanes(plain, 8, 400);
   agent_outputs(a, out_a);
   agent_outputs(b, out_b);
   assert_memory_equal(out_a, out_b, sizeof out_a);
-  /* 100 rounds of 8 lanes, each one step_batch call of 8 rows; no lone step. */
-  assert_int_equal(batched_counter.step_batches, 100);
+  /* 50 rounds of 8 lanes, each one step_batch call of 8 rows; no lone step. */
+  assert_int_equal(batched_counter.step_batches, 50);
   assert_int_equal(batched_counter.largest_batch, 8);
-  assert_int_equal(batched_counter.batched_rows, 800);
+  assert_int_equal(batched_counter.batched_rows, 400);
   assert_int_equal(batched_counter.steps, 0);
-  assert_int_equal(plain_counter.steps, 800);
+  assert_int_equal(plain_counter.steps, 400);
   mofb_agent_destroy(a);
   mofb_agent_destroy(b);
   /* An environment without a clone callback is refused for lanes, naming the parameter. */
