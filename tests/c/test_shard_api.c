@@ -24,7 +24,7 @@ static mofb_env *g_env;
 
 static int setup(void **state) {
   const agent_fixture f = {
-      .z_dim = 16, .hidden = 32, .batch_size = 32, .random_steps = 300, .steps = 2000};
+      .z_dim = 16, .hidden = 32, .batch_size = 32, .random_steps = 300, .steps = 600};
   (void)state;
   g_agent = agent_fixture_train(&f);
   return mofb_env_create(&g_env, "dst-convex", NULL) == MOFB_OK ? 0 : -1;
@@ -41,7 +41,7 @@ static mofb_job *make_job(void) {
   mofb_job_options options = MOFB_JOB_OPTIONS_INIT;
   mofb_job *job = NULL;
   options.pool_episodes = 8;
-  options.gaussian_count = 500;
+  options.gaussian_count = 200; /* several chunks, and quick under valgrind */
   options.num_threads = 2;
   expect_ok(mofb_job_create(&job, g_agent, g_env, &options));
   expect_ok(mofb_job_generate_weights(job, MOFB_WEIGHTS_EVENLY_SPACED, WEIGHTS, 0));
