@@ -2,6 +2,7 @@
 
 #include <mpi.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -15,8 +16,10 @@ namespace mofb_mpi {
 namespace {
 
 // FNV-1a over the bytes of the plan's shape and latents: ranks that built different jobs (a
-// different checkpoint, option or CPU) must not merge their returns.
-std::uint64_t fingerprint(const mofb::Job::Plan& plan, const mofb::Points& latents) {
+// different checkpoint, option or CPU) must not merge their returns. The latents are read in
+// blocks, so that a plan of a million candidates needs no copy of all of them.
+std::uint64_t fingerprint(const mofb::Job& job, const mofb::Job::Plan& plan) {
+  constexpr std::uint64_t kBlock = 4096;  // candidates per read
   std::uint64_t hash = 1469598103934665603ull;
   auto add = [&](const void* data, std::size_t size) {
     const auto* bytes = static_cast<const unsigned char*>(data);
@@ -24,12 +27,16 @@ std::uint64_t fingerprint(const mofb::Job::Plan& plan, const mofb::Points& laten
   };
   add(&plan.candidates, sizeof plan.candidates);
   add(&plan.chunk_size, sizeof plan.chunk_size);
-  add(latents.values.data(), latents.values.size() * sizeof(double));
+  for (std::uint64_t first = 0; first < plan.candidates; first += kBlock) {
+    const std::uint64_t count = std::min(kBlock, plan.candidates - first);
+    const mofb::Points latents = job.plan_latents({first, count});
+    add(latents.values.data(), latents.values.size() * sizeof(double));
+  }
   return hash;
 }
 
 void check_same_plan_everywhere(const mofb::Job& job, const mofb::Job::Plan& plan) {
-  const std::uint64_t mine = fingerprint(plan, job.plan_latents({0, plan.candidates}));
+  const std::uint64_t mine = fingerprint(job, plan);
   std::uint64_t low = 0, high = 0;
   MPI_Allreduce(&mine, &low, 1, MPI_UINT64_T, MPI_MIN, MPI_COMM_WORLD);
   MPI_Allreduce(&mine, &high, 1, MPI_UINT64_T, MPI_MAX, MPI_COMM_WORLD);

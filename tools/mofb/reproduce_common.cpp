@@ -197,7 +197,7 @@ Job create_job(const Agent& agent, AgentRole role, const std::string& env_id, ui
   mofb_job_options jo = recipe.options;
   jo.seed = seed;
   jo.num_threads = threads;
-  // The control is untrained; so is the placeholder agent of a task that runs elsewhere.
+  // The control is untrained; so is the stand-in agent of a task that runs elsewhere.
   if (role == AgentRole::control || current_task_mode() != TaskMode::run) {
     jo.flags |= MOFB_JOB_ALLOW_UNTRAINED;
   }

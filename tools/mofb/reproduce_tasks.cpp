@@ -82,7 +82,7 @@ void set_task_scheduler(TaskScheduler* replacement) {
 }
 
 void run_task(const ReproduceOptions& o, const std::string& label,
-              const std::function<double(Agent&)>& make, const std::function<Agent()>& placeholder,
+              const std::function<double(Agent&)>& make, const std::function<Agent()>& stand_in,
               const std::function<void(const Agent&, double)>& body) {
   TaskState& s = state();
   const std::size_t index = s.next_index++;
@@ -102,7 +102,7 @@ void run_task(const ReproduceOptions& o, const std::string& label,
     s.making_agent = false;
     s.record.pretrain_seconds = seconds;
   } else {
-    agent = placeholder();
+    agent = stand_in();
     if (s.mode == TaskMode::replay) {
       s.replay = scheduler().replayed(index);
       if (s.replay == nullptr) throw std::runtime_error("task " + label + " has no record");

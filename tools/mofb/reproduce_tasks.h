@@ -28,7 +28,7 @@ TaskRecord task_record_from_json(const nlohmann::json& j);
 
 enum class TaskMode {
   run,     // make the agent and run the extractions (and record them)
-  skip,    // another process runs it: a placeholder agent, zero outcomes, nothing written
+  skip,    // another process runs it: a stand-in agent, zero outcomes, nothing written
   replay,  // return the recorded outcomes: nothing trained, run or written
 };
 
@@ -47,11 +47,11 @@ class TaskScheduler {
 // starts again at 0.
 void set_task_scheduler(TaskScheduler* scheduler);
 
-// Runs one task: body(agent, seconds) with the agent made by make (mode run), a placeholder
-// made by placeholder (skip, replay), and run_job / create_job / the log behaving as the mode
+// Runs one task: body(agent, seconds) with the agent made by make (mode run), a stand-in
+// made by stand_in (skip, replay), and run_job / create_job / the log behaving as the mode
 // says while it runs.
 void run_task(const ReproduceOptions& o, const std::string& label,
-              const std::function<double(Agent&)>& make, const std::function<Agent()>& placeholder,
+              const std::function<double(Agent&)>& make, const std::function<Agent()>& stand_in,
               const std::function<void(const Agent&, double)>& body);
 
 // For run_job, create_job and ReproduceOptions::log: the mode of the running task (run when
