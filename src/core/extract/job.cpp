@@ -684,7 +684,8 @@ std::vector<std::size_t> ExtractionJob::select(const CandidateLists& choose_from
 
 RolloutReturns ExtractionJob::roll_out(const std::vector<std::size_t>& which, std::size_t episodes,
                                        std::uint64_t horizon, std::uint64_t seeds,
-                                       const RolloutProgressFn& progress, std::uint64_t& steps) {
+                                       const RolloutProgressFn& progress, std::uint64_t& steps,
+                                       std::size_t chunk_size) {
   const std::size_t d = agent_.z_dim();
   std::vector<double> z(which.size() * d);
   for (std::size_t k = 0; k < which.size(); ++k) {
@@ -696,7 +697,7 @@ RolloutReturns ExtractionJob::roll_out(const std::vector<std::size_t>& which, st
   spec.gamma = config_.gamma;
   spec.seed = config_.seed;
   spec.seed_purpose_index = seeds;
-  const RolloutEngine engine(agent_, *env_, config_.threads, &cancel_);
+  const RolloutEngine engine(agent_, *env_, config_.threads, &cancel_, chunk_size);
   RolloutReturns out = engine.evaluate(z.data(), which.size(), spec, progress);
   steps += out.env_steps;
   total_env_steps_ += out.env_steps;
@@ -705,7 +706,7 @@ RolloutReturns ExtractionJob::roll_out(const std::vector<std::size_t>& which, st
 
 void ExtractionJob::estimate(const std::vector<std::size_t>& which, std::uint64_t horizon,
                              bool prescore, std::uint64_t& steps, const ProgressFn& progress,
-                             JobPhase phase, double start) {
+                             JobPhase phase, double start, std::size_t chunk_size) {
   if (which.empty()) return;
   report(progress, phase, 0, which.size(), steps, start);
   const std::uint64_t before = steps;
@@ -715,7 +716,7 @@ void ExtractionJob::estimate(const std::vector<std::size_t>& which, std::uint64_
         report(progress, phase, done, which.size(), before + so_far, start);
         return true;
       },
-      steps);
+      steps, chunk_size);
   for (std::size_t k = 0; k < which.size(); ++k) {
     store_estimate(which[k], prescore, out.undiscounted.data() + k * reward_dim_,
                    out.discounted.data() + k * reward_dim_, out.candidate_steps[k]);

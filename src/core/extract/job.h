@@ -326,11 +326,14 @@ class ExtractionJob {
   std::size_t add_candidates(const std::vector<double>& z);
   void ensure_embedding_candidates(std::vector<std::size_t>& per_weight);
   // Rolls out the candidates `which` and adds their env steps to `steps` and the lifetime count.
+  // chunk_size 0: the engine's choice for which.size() candidates (RolloutEngine).
   RolloutReturns roll_out(const std::vector<std::size_t>& which, std::size_t episodes,
                           std::uint64_t horizon, std::uint64_t seeds,
-                          const RolloutProgressFn& progress, std::uint64_t& steps);
+                          const RolloutProgressFn& progress, std::uint64_t& steps,
+                          std::size_t chunk_size = 0);
   void estimate(const std::vector<std::size_t>& which, std::uint64_t horizon, bool prescore,
-                std::uint64_t& steps, const ProgressFn& progress, JobPhase phase, double start);
+                std::uint64_t& steps, const ProgressFn& progress, JobPhase phase, double start,
+                std::size_t chunk_size = 0);
   // The adaptive search (job_search.cpp): adds and estimates candidates until the run has
   // taken search_budget_ steps.
   void search(std::uint64_t& steps, const ProgressFn& progress, double start);

@@ -87,32 +87,10 @@ void ExtractionJob::evaluate_planned(std::size_t first, std::size_t count,
   if (which.empty()) return;
   cancel_.store(false);
   const double start = job_detail::now_seconds();
-  const JobPhase phase = plan_.prescore ? JobPhase::prescore : JobPhase::estimate;
-  report(progress, phase, 0, which.size(), 0, start);
-  const std::size_t d = agent_.z_dim();
-  std::vector<double> z(which.size() * d);
-  for (std::size_t k = 0; k < which.size(); ++k) {
-    std::copy_n(candidates_.data() + which[k] * d, d, z.data() + k * d);
-  }
-  RolloutSpec spec;
-  spec.episodes = config_.episodes_per_candidate;
-  spec.horizon = plan_.horizon;
-  spec.gamma = config_.gamma;
-  spec.seed = config_.seed;
-  spec.seed_purpose_index =
-      plan_.prescore ? job_detail::kPrescoreSeeds : job_detail::kEstimationSeeds;
-  const RolloutEngine engine(agent_, *env_, config_.threads, &cancel_, size);
-  const RolloutReturns out =
-      engine.evaluate(z.data(), which.size(), spec, [&](std::size_t done, std::uint64_t steps) {
-        report(progress, phase, done, which.size(), steps, start);
-        return true;
-      });
-  for (std::size_t k = 0; k < which.size(); ++k) {
-    store_estimate(which[k], plan_.prescore, out.undiscounted.data() + k * reward_dim_,
-                   out.discounted.data() + k * reward_dim_, out.candidate_steps[k]);
-  }
-  pending_steps_ += out.env_steps;
-  total_env_steps_ += out.env_steps;
+  // The single process's rollouts of these candidates, in its chunks; the steps count in the
+  // next run.
+  estimate(which, plan_.horizon, plan_.prescore, pending_steps_, progress,
+           plan_.prescore ? JobPhase::prescore : JobPhase::estimate, start, size);
   pending_seconds_ += job_detail::now_seconds() - start;
 }
 
