@@ -12,7 +12,10 @@
 //   hyperparameter names as in `mofb pretrain --help`; architecture keys z_dim, f_hidden,
 //   b_hidden, encoding (raw|scaled|one_hot); threads (the agent's, default 1);
 //   dataset=uniform (every (state, action) of the exact model `repeats` times, default 50,
-//   then `steps` offline updates) or online (default: `steps` env steps);
+//   then `steps` offline updates), dataset=walks (as many transitions as uniform's, in uniform
+//   random walks of up to walk_length steps, default 100, each from a non-terminal state drawn
+//   uniformly: episodes for hindsight goals, then `steps` offline updates) or online (default:
+//   `steps` env steps);
 //   every=N (a summary line every N steps or updates; default steps / 10);
 //   variant=ca|at (the [AT] network variant: no LayerNorm, unnormalised B, one F head);
 //   goals=terminal|all; agent=PATH diagnoses a checkpoint instead of training (steps and
@@ -20,6 +23,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <stdexcept>
 #include <string>
 
 #include "core/analysis/fb_ground_truth.h"
@@ -130,6 +134,39 @@ void print_first_mistakes(const FbAgent& agent, const TabularModel& environment,
   }
 }
 
+// Uniform random walks on the exact model, each from a non-terminal state drawn uniformly, up
+// to walk_length steps (cut there: truncated) or a terminal state; as many transitions as the
+// uniform dataset's `repeats` copies of every (state, action). Unlike that dataset they form
+// episodes, which hindsight goals and multi-step targets need. [AT] collected its maze data
+// this way (docs/fb-training.md, "The deciding experiment").
+void add_random_walks(FbAgent& agent, const TabularModel& model, int repeats, int walk_length) {
+  std::vector<std::size_t> starts;
+  for (std::size_t s = 0; s < model.num_states(); ++s)
+    if (!model.terminal[s]) starts.push_back(s);
+  const std::size_t total = static_cast<std::size_t>(repeats) * starts.size() * model.num_actions;
+  RandomStream stream(agent.architecture().seed, kPurposeCollection, 1);
+  std::size_t added = 0;
+  while (added < total) {
+    std::size_t s = starts[static_cast<std::size_t>(stream.below(starts.size()))];
+    std::uint64_t previous = ReplayBuffer::kNoPrevious;
+    for (int step = 0; step < walk_length && added < total; ++step) {
+      const auto a = static_cast<std::size_t>(stream.below(model.num_actions));
+      const std::size_t i = s * model.num_actions + a;
+      const std::size_t next = model.next[i];
+      const bool last = step + 1 == walk_length || added + 1 == total;
+      const EpisodeEnd end = model.ends[i] != 0 ? EpisodeEnd::terminal
+                             : last             ? EpisodeEnd::truncated
+                                                : EpisodeEnd::none;
+      previous = agent.buffer().add(model.observations[s].data(), static_cast<int>(a),
+                                    model.observations[next].data(), end,
+                                    model.reward.data() + i * model.reward_dim, previous);
+      ++added;
+      if (end == EpisodeEnd::terminal) break;
+      s = next;
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -146,8 +183,9 @@ int main(int argc, char** argv) {
     arch.obs_high = env->spec().obs_high;
     arch.seed = seed;
     FbHyperparameters hp;
-    bool uniform = false, all_goals = false;
-    int threads = 1, repeats = 50;
+    std::string dataset = "online";
+    bool all_goals = false;
+    int threads = 1, repeats = 50, walk_length = 100;
     std::string checkpoint;
     std::uint64_t every = steps / 10;
     for (int i = 4; i < argc; ++i) {
@@ -160,10 +198,14 @@ int main(int argc, char** argv) {
         arch.f_hidden = std::stoul(value);
       else if (key == "b_hidden")
         arch.b_hidden = std::stoul(value);
-      else if (key == "dataset")
-        uniform = value == "uniform";
-      else if (key == "repeats")
+      else if (key == "dataset") {
+        dataset = value;
+        if (dataset != "online" && dataset != "uniform" && dataset != "walks")
+          throw std::invalid_argument("dataset must be online, uniform or walks, not " + value);
+      } else if (key == "repeats")
         repeats = std::stoi(value);
+      else if (key == "walk_length")
+        walk_length = std::stoi(value);
       else if (key == "threads")
         threads = std::stoi(value);
       else if (key == "every")
@@ -200,6 +242,7 @@ int main(int argc, char** argv) {
                            : load_agent(checkpoint);
     FbAgent& agent = *owned;
     agent.set_threads(threads);
+    const bool offline = dataset != "online";
     const auto start = std::chrono::steady_clock::now();
     auto seconds = [&] {
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -210,7 +253,7 @@ int main(int argc, char** argv) {
       print_summary(unit, done, agent, r, seconds());
     };
     const ProgressFn progress = [&](const TrainProgress& p) {
-      summarise(uniform ? "updates" : "steps", p.chunk_done);
+      summarise(offline ? "updates" : "steps", p.chunk_done);
       std::printf("          loss: offdiag %.4g diag %.4g q %.4g ortho_err %.3f\n",
                   p.loss.fb_offdiag, p.loss.fb_diag, p.loss.q_loss, p.loss.ortho_error);
       return true;
@@ -218,7 +261,7 @@ int main(int argc, char** argv) {
     if (!checkpoint.empty()) {
       std::printf("%s: %llu env steps, %llu updates\n", checkpoint.c_str(),
                   (unsigned long long)agent.env_steps(), (unsigned long long)agent.updates());
-    } else if (uniform) {
+    } else if (dataset == "uniform") {
       // Perfect coverage: every (non-terminal state, action) of the exact model, repeated.
       // Separates what exploration fails to collect from what the learner fails to learn.
       for (int repeat = 0; repeat < repeats; ++repeat) {
@@ -233,13 +276,16 @@ int main(int argc, char** argv) {
         }
       }
       agent.train_offline(steps, progress, every);
+    } else if (dataset == "walks") {
+      add_random_walks(agent, model, repeats, walk_length);
+      agent.train_offline(steps, progress, every);
     } else {
       agent.train_online(*env, steps, progress, every);
     }
     const GroundTruthReport r =
         diagnose_goal_latents(agent, model, goals, replay_state_distribution(agent, model));
     std::printf("\n%s: %llu %s, %llu updates in %.1f s\n", env_id.c_str(),
-                (unsigned long long)steps, uniform ? "offline updates" : "env steps",
+                (unsigned long long)steps, offline ? "offline updates" : "env steps",
                 (unsigned long long)agent.updates(), seconds());
     print_report(r, model, agent);
     print_first_mistakes(agent, model, r, replay_state_distribution(agent, model));

@@ -145,7 +145,11 @@ MOFB_API mofb_status mofb_agent_train(mofb_agent *agent, mofb_env *env, uint64_t
 
 /* Appends num_transitions reward-free transitions to the agent's dataset: obs and next_obs
  * hold num_transitions * obs_dim values (row by row), actions and terminals num_transitions
- * values (terminals 0 or 1: 1 only at a true terminal state, not at a time limit). */
+ * values (terminals 0 or 1: 1 only at a true terminal state, not at a time limit). A
+ * transition continues the episode of the one stored just before it (in this call or an
+ * earlier one) when that one is not terminal and its next_obs equals this obs exactly: give
+ * each episode's transitions in order, so that hindsight goal latents (the hyperparameter
+ * hindsight_ratio) can follow them. */
 MOFB_API mofb_status mofb_agent_add_transitions(mofb_agent *agent, const double *obs,
                                                 size_t obs_len, const int32_t *actions,
                                                 const double *next_obs, size_t next_obs_len,

@@ -57,6 +57,31 @@ LossSetup make_setup(std::uint64_t seed, bool at_variant = false) {
   return s;
 }
 
+// make_setup() with multi-step targets: rows 0, 1 and 4 continue 2, 1 and 3 steps (positives
+// weighted gamma^k), every row bootstraps from a state of its own with gamma^{n_i}.
+void add_multistep(LossSetup& s) {
+  RandomStream stream(1234, 99);
+  const int n = static_cast<int>(s.batch.obs.rows());
+  const std::vector<std::pair<int, int>> continued = {{0, 2}, {1, 1}, {4, 3}};
+  std::vector<int> extra(static_cast<std::size_t>(n), 0);
+  for (const auto& [row, steps] : continued) {
+    extra[static_cast<std::size_t>(row)] = steps;
+    for (int k = 1; k <= steps; ++k) {
+      s.batch.later_rows.push_back(row);
+      s.batch.later_weights.push_back(std::pow(0.9, k));
+    }
+  }
+  s.batch.later_obs.resize(static_cast<Eigen::Index>(s.batch.later_rows.size()), 3);
+  for (Eigen::Index l = 0; l < s.batch.later_obs.rows(); ++l)
+    for (int j = 0; j < 3; ++j) s.batch.later_obs(l, j) = stream.normal();
+  s.batch.bootstrap_obs.resize(n, 3);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < 3; ++j) s.batch.bootstrap_obs(i, j) = stream.normal();
+    if (s.batch.discount[static_cast<std::size_t>(i)] != 0)
+      s.batch.discount[static_cast<std::size_t>(i)] = std::pow(0.9, 1 + extra[i]);
+  }
+}
+
 double loss_value(LossSetup& s, const FbLossOptions& options) {
   FbLoss<double> loss;
   FbGradients<double> grads;
@@ -89,8 +114,9 @@ double check_network(LossSetup& s, nn::Mlp<double>& net, const std::vector<doubl
 // check_b false: B is left out, for the Q-loss, whose target depends on B with no gradient by
 // design (finite differences would see that dependence).
 void check_gradients(const FbLossOptions& options, const std::string& label, bool check_b = true,
-                     bool at_variant = false) {
+                     bool at_variant = false, bool multistep = false) {
   LossSetup s = make_setup(7, at_variant);
+  if (multistep) add_multistep(s);
   FbLoss<double> loss;
   FbGradients<double> grads;
   grads.resize_like(s.online);
@@ -114,6 +140,47 @@ TEST(FbLossGradients, GreedyMeanTarget) {
   FbLossOptions options;
   options.target_reduction = TwinReduction::mean;
   check_gradients(options, "greedy, mean");
+}
+
+TEST(FbLossGradients, MultiStepTargets) {
+  FbLossOptions options;
+  check_gradients(options, "multi-step, greedy mean target", true, false, true);
+  options.target_reduction = TwinReduction::min;
+  check_gradients(options, "multi-step, greedy min target", true, false, true);
+}
+
+TEST(FbLossGradients, MultiStepTargetsWithQLoss) {
+  FbLossOptions options;
+  options.q_loss_coef = 0.1;
+  check_gradients(options, "multi-step, Q-loss", false, false, true);
+  options.double_target = true;
+  check_gradients(options, "multi-step, double target, Q-loss", false, false, true);
+}
+
+// Multi-step fields that say "one step" (no later positives, bootstrap at s') give the
+// one-step loss and gradients exactly; later positives change both.
+TEST(FbLoss, MultiStepWithoutLaterStepsIsTheOneStepLoss) {
+  LossSetup one = make_setup(11);
+  LossSetup same = make_setup(11);
+  same.batch.bootstrap_obs = same.batch.next_obs;
+  ASSERT_TRUE(same.batch.multistep());
+  LossSetup more = make_setup(11);
+  add_multistep(more);
+  FbLossOptions options;
+  options.q_loss_coef = 0.3;
+  auto run = [&](LossSetup& s, FbGradients<double>& grads) {
+    FbLoss<double> loss;
+    grads.resize_like(s.online);
+    grads.set_zero();
+    return loss.compute(s.online, s.target, s.batch, s.arch.num_actions, options, grads);
+  };
+  FbGradients<double> g_one, g_same, g_more;
+  const FbLossTerms t_one = run(one, g_one), t_same = run(same, g_same), t_more = run(more, g_more);
+  EXPECT_EQ(t_one.total(), t_same.total());
+  EXPECT_EQ(g_one.f_trunk, g_same.f_trunk);
+  EXPECT_EQ(g_one.b, g_same.b);
+  EXPECT_NE(t_one.fb_diag, t_more.fb_diag);
+  EXPECT_NE(g_one.b, g_more.b);
 }
 
 TEST(FbLossGradients, GreedyMinTarget) {

@@ -12,6 +12,10 @@ using nlohmann::json;
 
 constexpr const char* kConfigKey = "mofb.agent";
 constexpr const char* kLibraryKey = "mofb.library_version";
+// The version of the stored transitions' layout: 1 (libmofb 1.0-1.1) has no episode
+// structure; 2 adds data.truncated and data.episode_next (docs/checkpoint-format.md).
+constexpr const char* kDataVersionKey = "mofb.agent_data_version";
+constexpr int kDataVersion = 2;
 
 // The online networks' tensor-name prefixes.
 std::vector<std::pair<std::string, const nn::Mlp<float>*>> networks(const FbNetworks<float>& net) {
@@ -93,22 +97,31 @@ io::TensorFile agent_to_tensors(const FbAgent& agent, const std::string& library
   const auto d = static_cast<std::int64_t>(buffer.obs_dim());
   const auto r = static_cast<std::int64_t>(buffer.reward_dim());
   std::vector<double> obs, next_obs, rewards;
-  std::vector<std::int64_t> actions;
-  std::vector<std::uint8_t> terminals;
+  std::vector<std::int64_t> actions, episode_next;
+  std::vector<std::uint8_t> terminals, truncated;
+  // Where each buffer slot sits among the kept transitions (links to a dropped one are cut).
+  std::vector<std::int64_t> kept_index(buffer.size(), -1);
+  for (std::size_t k = 0; k < kept.size(); ++k) kept_index[kept[k]] = static_cast<std::int64_t>(k);
   for (std::size_t i : kept) {
     obs.insert(obs.end(), buffer.obs(i), buffer.obs(i) + d);
     next_obs.insert(next_obs.end(), buffer.next_obs(i), buffer.next_obs(i) + d);
     if (r != 0) rewards.insert(rewards.end(), buffer.reward(i), buffer.reward(i) + r);
     actions.push_back(buffer.action(i));
     terminals.push_back(buffer.terminal(i) ? 1 : 0);
+    truncated.push_back(buffer.end(i) == EpisodeEnd::truncated ? 1 : 0);
+    const std::size_t next = buffer.next_in_episode(i);
+    episode_next.push_back(next == ReplayBuffer::kNoSlot ? -1 : kept_index[next]);
   }
   io::add_tensor(file, "data.obs", {n, d}, obs);
   io::add_tensor(file, "data.actions", {n}, actions);
   io::add_tensor(file, "data.next_obs", {n, d}, next_obs);
   io::add_tensor(file, "data.terminals", {n}, terminals);
   io::add_tensor(file, "data.rewards", {n, r}, rewards);
+  io::add_tensor(file, "data.truncated", {n}, truncated);
+  io::add_tensor(file, "data.episode_next", {n}, episode_next);
   file.metadata[kConfigKey] = config_json(agent).dump();
   file.metadata[kLibraryKey] = library_version;
+  file.metadata[kDataVersionKey] = std::to_string(kDataVersion);
   return file;
 }
 
@@ -142,6 +155,10 @@ std::unique_ptr<FbAgent> agent_from_tensors(const io::TensorFile& file, const st
     hp.learning_rate_half_life = 0;
     hp.double_target = false;
     hp.collection_goal_rarity = 0.0;
+    hp.hindsight_ratio = 0.0;
+    hp.multistep = 1;
+    hp.gamma_anneal_updates = 0;
+    hp.update_repeats = 1;
     for (const auto& [name, value] : config.at("hyperparameters").items()) {
       set_hyperparameter(hp, name, value.get<double>());
     }
@@ -174,11 +191,46 @@ std::unique_ptr<FbAgent> agent_from_tensors(const io::TensorFile& file, const st
     const auto actions = io::require_values<std::int64_t>(file, "data.actions", {n});
     const auto terminals = io::require_values<std::uint8_t>(file, "data.terminals", {n});
     const auto rewards = io::require_values<double>(file, "data.rewards", {n, r});
+    const auto version_it = file.metadata.find(kDataVersionKey);
+    const std::string version = version_it == file.metadata.end() ? "1" : version_it->second;
+    require(version == "1" || version == "2", ErrorKind::io,
+            what + ": stored transitions of version " + version + " (this library reads 1 and 2)");
+    std::vector<std::uint8_t> truncated(static_cast<std::size_t>(n), 0);
+    std::vector<std::int64_t> episode_next(static_cast<std::size_t>(n), -1);
+    if (version == "2") {
+      truncated = io::require_values<std::uint8_t>(file, "data.truncated", {n});
+      episode_next = io::require_values<std::int64_t>(file, "data.episode_next", {n});
+    }
+    // Each stored transition's predecessor in its episode. Version 1 kept no episodes: a
+    // transition continues the one before it when that one led exactly to its observation.
+    std::vector<std::int64_t> previous(static_cast<std::size_t>(n), -1);
     for (std::int64_t i = 0; i < n; ++i) {
-      require(actions[i] >= 0 && static_cast<std::size_t>(actions[i]) < arch.num_actions,
+      const std::int64_t next = episode_next[static_cast<std::size_t>(i)];
+      require(next == -1 || (next > i && next < n), ErrorKind::io,
+              what + ": data.episode_next[" + std::to_string(i) + "] is out of range");
+      if (next != -1) {
+        require(previous[static_cast<std::size_t>(next)] == -1, ErrorKind::io,
+                what + ": data.episode_next links two transitions to " + std::to_string(next));
+        previous[static_cast<std::size_t>(next)] = i;
+      }
+    }
+    std::vector<std::uint64_t> serials(static_cast<std::size_t>(n));
+    for (std::int64_t i = 0; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      require(actions[k] >= 0 && static_cast<std::size_t>(actions[k]) < arch.num_actions,
               ErrorKind::io, what + ": data.actions[" + std::to_string(i) + "] is out of range");
-      agent->buffer().add(obs.data() + i * d, static_cast<int>(actions[i]), next_obs.data() + i * d,
-                          terminals[i] != 0, r != 0 ? rewards.data() + i * r : nullptr);
+      require(!(terminals[k] != 0 && truncated[k] != 0), ErrorKind::io,
+              what + ": transition " + std::to_string(i) + " is both terminal and truncated");
+      const EpisodeEnd end = terminals[k] != 0   ? EpisodeEnd::terminal
+                             : truncated[k] != 0 ? EpisodeEnd::truncated
+                                                 : EpisodeEnd::none;
+      const double* o = obs.data() + i * d;
+      const std::uint64_t before = version == "1" ? agent->buffer().continued_by(o)
+                                   : previous[k] == -1
+                                       ? ReplayBuffer::kNoPrevious
+                                       : serials[static_cast<std::size_t>(previous[k])];
+      serials[k] = agent->buffer().add(o, static_cast<int>(actions[k]), next_obs.data() + i * d,
+                                       end, r != 0 ? rewards.data() + i * r : nullptr, before);
     }
     return agent;
   } catch (const json::exception& e) {

@@ -54,7 +54,28 @@ struct FbHyperparameters {
   double gamma = 0.9;
   double tau = 0.01;  // Polyak step of the target networks
   double ortho_coef = 1.0;
-  double mix_ratio = 0.8;            // share of training latents taken from B(next obs)
+  double mix_ratio = 0.8;  // share of training latents taken from B(next obs)
+  // Share of training rows whose latent is a hindsight goal: z = B(s_{t+j}), a state j steps
+  // later in the row's own episode, j ~ Geometric(1 - gamma) (stopped at the episode's last
+  // stored state). Every such pair (s, goal) is reachable within the horizon, where goals
+  // drawn from the whole buffer are mostly far; the other rows keep mix_ratio's split
+  // (docs/fb-training.md, "Hindsight goals"). 0 = off, the 1.1 behaviour.
+  double hindsight_ratio = 0.0;
+  // Multi-step targets (docs/fb-training.md, "Multi-step targets"): a row's positives are the
+  // next states of up to `multistep` steps of its own episode, s_{t+1} .. s_{t+n}, weighted
+  // gamma^k, and its target bootstraps from s_{t+n} with gamma^n. The trace is cut at the first
+  // later step whose stored action is not the greedy action of the row's latent (so the sum
+  // stays the measure of that latent's policy), at an episode's end, and at a terminal state
+  // (which it includes). 1 = one-step targets, the 1.1 behaviour.
+  std::size_t multistep = 1;
+  // A horizon that grows: with gamma_anneal_updates > 0 the discount moves from `gamma` to
+  // gamma_final over that many updates, linearly in the horizon 1 / (1 - gamma), and stays
+  // there (FbAgent::training_gamma()). 0 = gamma throughout.
+  std::uint64_t gamma_anneal_updates = 0;
+  double gamma_final = 0.98;
+  // Gradient updates taken each time one is due: the update-to-data ratio is
+  // update_repeats / update_every.
+  std::uint64_t update_repeats = 1;
   double boltzmann_temperature = 0;  // 0 = greedy next action in the target
   // Weight of the auxiliary Q-loss on the implied reward (fb_loss.h); 0 = off.
   double q_loss_coef = 0.0;

@@ -59,6 +59,9 @@ class FbAgent {
   std::uint64_t env_steps() const { return env_steps_; }
   std::uint64_t updates() const { return updates_; }
   std::uint64_t episodes() const { return episodes_; }
+  // The discount the next update trains with: gamma, or on its way to gamma_final
+  // (FbHyperparameters::gamma_anneal_updates). The learned measure is that of this discount.
+  double training_gamma() const;
   std::size_t z_dim() const { return arch_.z_dim; }
 
   // Collects `steps` environment steps (epsilon-greedy on F(s, ., z)^T z, z resampled every
@@ -80,6 +83,9 @@ class FbAgent {
 
   // One gradient update on a batch sampled from the buffer.
   FbLossTerms update();
+  // The batch the last update trained on (encoded inputs, latents, multi-step rows): for
+  // diagnostics and tests.
+  const FbBatch<float>& last_batch() const { return batch_; }
 
   // --- Frozen-policy queries (const; each call uses its own workspace: thread-safe) ---
   // Threads for training and queries (>= 1; default 1). Results do not depend on it. Not to
@@ -141,6 +147,9 @@ class FbAgent {
  private:
   void sample_batch();
   void sample_latents(std::uint64_t update_index);
+  // Multi-step targets (hp_.multistep > 1): each row's later positives, bootstrap state and
+  // discount from its episode, cut at the first action that is not its latent's greedy one.
+  void assemble_multistep();
   // Online collection (fb_collection.cpp).
   void check_collection_env(const EnvSpec& spec) const;
   void collect_alone(Environment& env, std::uint64_t steps, const ProgressFn& progress,
@@ -158,10 +167,12 @@ class FbAgent {
   // for the greedy one.
   int exploratory_action(std::uint64_t step_index);
   int collection_action(const double* obs);
-  // Stores a collected transition, counts it, and takes the update it is due; returns true
-  // if the episode ended.
+  // Stores a collected transition after `previous` (the serial of its episode's step before,
+  // updated to its own, or to ReplayBuffer::kNoPrevious when the episode ends), counts it, and
+  // takes the update it is due; returns true if the episode ended.
   bool record_transition(const double* obs, int action, const double* next_obs,
-                         const double* reward, StepOutcome outcome, detail::LossMean& losses);
+                         const double* reward, StepOutcome outcome, std::uint64_t& previous,
+                         detail::LossMean& losses);
   // Both online F heads for `count` (observation, latent) pairs, into `work`.
   std::array<const Mat<float>*, 2> forward_f(const double* obs, const double* z, std::size_t count,
                                              QueryWorkspace& work) const;
@@ -177,7 +188,16 @@ class FbAgent {
   FbGradients<float> grads_;
   FbBatch<float> batch_;
   // sample_latents() workspace, kept so that an update allocates nothing once warmed up.
-  std::vector<Eigen::Index> mixed_rows_;
+  std::vector<Eigen::Index> mixed_rows_, hindsight_rows_;
+  // sample_batch()'s transition per row, and whether the row is its absorbing self-loop.
+  std::vector<std::size_t> batch_slots_;
+  std::vector<unsigned char> batch_self_loops_;
+  // assemble_multistep() workspace: each row's candidate later steps (slots, from
+  // chain_begin_[i]), their inputs, latents and greedy actions.
+  std::vector<std::size_t> chain_slots_, chain_begin_, chain_kept_;
+  Mat<float> chain_input_, chain_z_, chain_q_;
+  FbQueryCache<float> chain_cache_;
+  std::vector<int> chain_greedy_;
   Mat<float> mixed_goals_, mixed_embedded_;
   FbQueryCache<float> mixed_cache_;
   ReplayBuffer buffer_;
@@ -190,6 +210,7 @@ class FbAgent {
   RandomStream collection_stream_;
   std::uint64_t collecting_env_serial_ = 0;
   bool episode_running_ = false;
+  std::uint64_t episode_previous_ = ReplayBuffer::kNoPrevious;  // the last step's serial
   std::vector<double> obs_, next_obs_, reward_;
   std::vector<double> collection_z_;
   std::uint64_t episode_index_ = 0;
@@ -204,7 +225,8 @@ class FbAgent {
     std::unique_ptr<Environment> copy;
     Environment* env = nullptr;
     bool running = false;
-    std::uint64_t latent_steps = 0;  // steps since its latent was drawn
+    std::uint64_t previous = ReplayBuffer::kNoPrevious;  // its episode's last step's serial
+    std::uint64_t latent_steps = 0;                      // steps since its latent was drawn
   };
   std::vector<CollectionLane> lanes_;
   // Row i of each belongs to lane i (observations, latents, what a round's step returned).

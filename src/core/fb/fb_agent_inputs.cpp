@@ -55,8 +55,13 @@ void FbAgent::add_transitions(const double* obs, const std::int32_t* actions,
               " objectives), so reward-free transitions cannot be added; create it for spaces "
               "(mofb_agent_create_for_spaces) for a reward-free dataset");
   const std::size_t d = arch_.obs_dim;
+  // A dataset comes without episode boundaries: a transition continues the one stored just
+  // before it when that one did not end and led exactly to its observation (hindsight goals
+  // follow these links).
   for (std::size_t i = 0; i < count; ++i) {
-    buffer_.add(obs + i * d, actions[i], next_obs + i * d, terminals[i] != 0, nullptr);
+    buffer_.add(obs + i * d, actions[i], next_obs + i * d,
+                terminals[i] != 0 ? EpisodeEnd::terminal : EpisodeEnd::none, nullptr,
+                buffer_.continued_by(obs + i * d));
   }
 }
 

@@ -79,18 +79,23 @@ int FbAgent::collection_action(const double* obs) {
 }
 
 bool FbAgent::record_transition(const double* obs, int action, const double* next_obs,
-                                const double* reward, StepOutcome outcome, LossMean& losses) {
+                                const double* reward, StepOutcome outcome, std::uint64_t& previous,
+                                LossMean& losses) {
   // Nothing that cannot be encoded enters the buffer: it would break every later update.
   encoder_.check(next_obs, 1, "the environment's observation");
-  buffer_.add(obs, action, next_obs, outcome.terminated,
-              buffer_.reward_dim() != 0 ? reward : nullptr);
+  const EpisodeEnd end = outcome.terminated  ? EpisodeEnd::terminal
+                         : outcome.truncated ? EpisodeEnd::truncated
+                                             : EpisodeEnd::none;
+  const std::uint64_t serial = buffer_.add(obs, action, next_obs, end,
+                                           buffer_.reward_dim() != 0 ? reward : nullptr, previous);
   remember_distinct(next_obs);
   ++env_steps_;
-  const bool ended = outcome.terminated || outcome.truncated;
+  const bool ended = end != EpisodeEnd::none;
+  previous = ended ? ReplayBuffer::kNoPrevious : serial;
   if (ended) ++episodes_;
   if (env_steps_ >= hp_.random_steps && env_steps_ % hp_.update_every == 0 &&
       buffer_.size() >= hp_.batch_size) {
-    losses.add(update());
+    for (std::uint64_t r = 0; r < hp_.update_repeats; ++r) losses.add(update());
   }
   return ended;
 }
@@ -145,12 +150,14 @@ void FbAgent::collect_alone(Environment& env, std::uint64_t steps, const Progres
       env.reset(arch_.seed + episode_index_++, obs_.data());
       resample_collection_latent(collection_z_.data());
       episode_running_ = true;
+      episode_previous_ = ReplayBuffer::kNoPrevious;
     } else if (env_steps_ % hp_.z_resample_every == 0) {
       resample_collection_latent(collection_z_.data());
     }
     const int action = collection_action(obs_.data());
     const StepOutcome outcome = env.step(action, next_obs_.data(), reward_.data());
-    if (record_transition(obs_.data(), action, next_obs_.data(), reward_.data(), outcome, losses)) {
+    if (record_transition(obs_.data(), action, next_obs_.data(), reward_.data(), outcome,
+                          episode_previous_, losses)) {
       episode_running_ = false;
     }
     obs_.swap(next_obs_);
@@ -221,6 +228,7 @@ void FbAgent::collect_round(std::size_t count, LossMean& losses) {
     for (std::size_t r = 0; r < round_rows_.size(); ++r) {
       std::copy_n(greedy_obs_.data() + r * d, d, lane_obs_.data() + round_rows_[r] * d);
       lanes_[round_rows_[r]].running = true;
+      lanes_[round_rows_[r]].previous = ReplayBuffer::kNoPrevious;
       lanes_[round_rows_[r]].latent_steps = hp_.z_resample_every;  // a new episode, a new z
     }
   }
@@ -258,7 +266,7 @@ void FbAgent::collect_round(std::size_t count, LossMean& losses) {
     CollectionLane& lane = lanes_[i];
     const double* next = lane_next_obs_.data() + i * d;
     if (record_transition(lane_obs_.data() + i * d, lane_actions_[i], next,
-                          lane_rewards_.data() + i * k, lane_outcomes_[i], losses)) {
+                          lane_rewards_.data() + i * k, lane_outcomes_[i], lane.previous, losses)) {
       lane.running = false;
     }
     std::copy_n(next, d, lane_obs_.data() + i * d);

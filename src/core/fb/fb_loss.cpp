@@ -81,11 +81,13 @@ template <typename Scalar>
 void FbLoss<Scalar>::target_matrix(const FbNetworks<Scalar>& online,
                                    const FbNetworks<Scalar>& target, const FbBatch<Scalar>& batch,
                                    std::size_t num_actions, const FbLossOptions& options) {
-  const auto heads = forward_heads(target, batch.next_obs, batch.z, target_cache_);
+  // The state each row's target bootstraps from: s'_i, or s_{t+n_i} with multi-step targets.
+  const Mat<Scalar>& from = batch.multistep() ? batch.bootstrap_obs : batch.next_obs;
+  const auto heads = forward_heads(target, from, batch.z, target_cache_);
   q_values(heads, batch.z, num_actions, options.target_reduction, q_);
   if (options.double_target) {
     // The online networks choose, the target networks evaluate (q_ is then the online Q).
-    q_values(forward_heads(online, batch.next_obs, batch.z, chooser_cache_), batch.z, num_actions,
+    q_values(forward_heads(online, from, batch.z, chooser_cache_), batch.z, num_actions,
              options.target_reduction, q_chooser_);
   }
   const Mat<Scalar>& chooser = options.double_target ? q_chooser_ : q_;
@@ -151,6 +153,15 @@ void FbLoss<Scalar>::q_targets(const FbBatch<Scalar>& batch) {
     q_target_(i) = implied_.row(i).dot(batch.z.row(i)) +
                    batch.discount[static_cast<std::size_t>(i)] * v_bar_(i);
   }
+  // Multi-step: the implied rewards of the later steps, discounted.
+  if (batch.later_rows.empty()) return;
+  Mat<Scalar> implied_later(b_later_.rows(), b_later_.cols());
+  product_by_rows(implied_later, b_later_, sigma_inverse_, false);
+  for (std::size_t l = 0; l < batch.later_rows.size(); ++l) {
+    const Eigen::Index i = batch.later_rows[l];
+    q_target_(i) += batch.later_weights[l] *
+                    implied_later.row(static_cast<Eigen::Index>(l)).dot(batch.z.row(i));
+  }
 }
 
 template <typename Scalar>
@@ -173,6 +184,19 @@ FbLossTerms FbLoss<Scalar>::compute(const FbNetworks<Scalar>& online,
     b_ = b_raw;
   }
 
+  // Multi-step positives: B of the later states, with gradient.
+  const auto later = static_cast<Eigen::Index>(batch.later_rows.size());
+  const Mat<Scalar>* b_later_raw = nullptr;
+  if (later != 0) {
+    b_later_raw = &online.b.forward(batch.later_obs, later_cache_);
+    if (online.normalize_b) {
+      normalize_rows_to_sqrt_d(*b_later_raw, b_later_, &b_later_norms_);
+    } else {
+      b_later_ = *b_later_raw;
+    }
+    d_b_later_.setZero(later, b_.cols());
+  }
+
   FbLossTerms terms;
   if (options.q_loss_coef != 0) q_targets(batch);
   d_b_.setZero(n, b_.cols());
@@ -192,6 +216,17 @@ FbLossTerms FbLoss<Scalar>::compute(const FbNetworks<Scalar>& online,
     d_f_.resize(n, b_.cols());
     product_by_rows(d_f_, g_, b_, false);
     product_by_rows(d_b_, g_.transpose(), f_[k], true);
+    // Multi-step positives: - w_l F_k(i_l)^T B(x_l) / N each.
+    const Scalar inverse_n = Scalar(1) / static_cast<Scalar>(n);
+    double positives = 0;
+    for (Eigen::Index l = 0; l < later; ++l) {
+      const Eigen::Index i = batch.later_rows[static_cast<std::size_t>(l)];
+      const Scalar w = batch.later_weights[static_cast<std::size_t>(l)] * inverse_n;
+      positives += static_cast<double>(w * f_[k].row(i).dot(b_later_.row(l)));
+      d_f_.row(i) -= w * b_later_.row(l);
+      d_b_later_.row(l) -= w * f_[k].row(i);
+    }
+    terms.fb_diag -= positives;
     if (options.q_loss_coef != 0) {
       // dL_Q/dF_k(i) = 2 coef (Q_k(i) - target_i) z_i / N.
       const Scalar coef = static_cast<Scalar>(options.q_loss_coef);
@@ -217,7 +252,8 @@ FbLossTerms FbLoss<Scalar>::compute(const FbNetworks<Scalar>& online,
     covariance.diagonal().array() -= Scalar(1);
     terms.ortho_error = static_cast<double>(covariance.norm()) / std::sqrt(static_cast<double>(d));
   }
-  backward_b(online, b_raw, grads);
+  backward_b(online, online_cache_.b, b_raw, d_b_, b_norms_, grads);
+  if (later != 0) backward_b(online, later_cache_, *b_later_raw, d_b_later_, b_later_norms_, grads);
   return terms;
 }
 
@@ -242,19 +278,21 @@ void FbLoss<Scalar>::add_orthonormality(double coef, Scalar off_count, FbLossTer
 
 // Back through y = sqrt(d) x / |x|: dx = (sqrt(d) / |x|) (g - (g.u) u), u = x / |x|.
 template <typename Scalar>
-void FbLoss<Scalar>::backward_b(const FbNetworks<Scalar>& online, const Mat<Scalar>& b_raw,
+void FbLoss<Scalar>::backward_b(const FbNetworks<Scalar>& online, const nn::MlpCache<Scalar>& cache,
+                                const Mat<Scalar>& b_raw, const Mat<Scalar>& d_b,
+                                const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& b_norms,
                                 FbGradients<Scalar>& grads) {
-  const Eigen::Index n = b_.rows();
-  const Scalar scale = std::sqrt(static_cast<Scalar>(b_.cols()));
-  d_b_raw_.resize(n, b_.cols());
-  if (!online.normalize_b) d_b_raw_ = d_b_;
+  const Eigen::Index n = d_b.rows();
+  const Scalar scale = std::sqrt(static_cast<Scalar>(d_b.cols()));
+  d_b_raw_.resize(n, d_b.cols());
+  if (!online.normalize_b) d_b_raw_ = d_b;
   for (Eigen::Index i = 0; online.normalize_b && i < n; ++i) {
-    const Scalar norm = std::max(b_norms_(i), static_cast<Scalar>(1e-12));
+    const Scalar norm = std::max(b_norms(i), static_cast<Scalar>(1e-12));
     const auto u = b_raw.row(i) / norm;
-    const Scalar along = d_b_.row(i).dot(u);
-    d_b_raw_.row(i) = (d_b_.row(i) - along * u) * (scale / norm);
+    const Scalar along = d_b.row(i).dot(u);
+    d_b_raw_.row(i) = (d_b.row(i) - along * u) * (scale / norm);
   }
-  online.b.backward(online_cache_.b, d_b_raw_, grads.b.data(), nullptr);
+  online.b.backward(cache, d_b_raw_, grads.b.data(), nullptr);
 }
 
 template struct FbGradients<float>;

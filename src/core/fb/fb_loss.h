@@ -8,6 +8,14 @@
 // (target networks, no gradient), C = B B^T and g_i = gamma * (1 - terminal_i). The measure
 // counts next states: a transition's own next state is the positive (diagonal) sample.
 //
+// Multi-step targets (docs/fb-training.md, "Multi-step targets") add, for a row whose
+// trajectory continues n_i - 1 steps s_{t+2} .. s_{t+n_i}, the positives
+// - sum_{k=1}^{n_i - 1} gamma^k F_k(s_i, a_i, z_i)^T B(s_{t+k+1}) / N to each head's sum (with
+// their gradient into B), and bootstrap the target from s_{t+n_i} instead of s'_i, with
+// g_i = gamma^{n_i} (zero after a true terminal):
+//
+//   T[i, j] = reduce_k Fbar_k(s_{t+n_i}, a*_i, z_i)^T Bbar(s'_j).
+//
 // Optionally (q_loss_coef > 0; docs/fb-training.md, "Auxiliary Q-loss") the auxiliary Q-loss
 // on the implied reward trains the quantity the policy acts on, Q_k(s, a, z) = F_k(s, a, z)^T z,
 // directly:
@@ -16,7 +24,9 @@
 //
 // with r_i = B(s'_i)^T Sigma^+ z_i, Sigma = B^T B / N over the batch's online B(s') (no
 // gradient; the pseudo-inverse, because the batch's B has rank at most its distinct next
-// states), and Vbar_i = reduce_k Fbar_k(s'_i, a*_i, z_i)^T z_i.
+// states), and Vbar_i = reduce_k Fbar_k(s'_i, a*_i, z_i)^T z_i. With multi-step targets r_i
+// adds gamma^k B(s_{t+k+1})^T Sigma^+ z_i for the row's later positives, and Vbar_i is taken at
+// s_{t+n_i}.
 #pragma once
 
 #include <array>
@@ -31,8 +41,16 @@ struct FbBatch {
   Mat<Scalar> obs;       // N x input_dim (encoded)
   Mat<Scalar> next_obs;  // N x input_dim (encoded)
   std::vector<int> actions;
-  std::vector<Scalar> discount;  // gamma * (1 - terminal), per row
+  std::vector<Scalar> discount;  // gamma * (1 - terminal), per row (gamma^{n_i} multi-step)
   Mat<Scalar> z;                 // N x d, each on the sphere of radius sqrt(d)
+  // Multi-step targets; all empty for one-step targets. Row l of later_obs (encoded) is a
+  // later positive s_{t+k+1}, k >= 1, of batch row later_rows[l], weighted later_weights[l] =
+  // gamma^k. bootstrap_obs (N x input_dim) holds the state each row's target starts from.
+  Mat<Scalar> later_obs;
+  std::vector<int> later_rows;
+  std::vector<Scalar> later_weights;
+  Mat<Scalar> bootstrap_obs;
+  bool multistep() const { return bootstrap_obs.rows() != 0; }
 };
 
 struct FbLossOptions {
@@ -81,11 +99,18 @@ class FbLoss {
   // The orthonormality penalty's value into terms and its gradient into d_b_; off_count =
   // N(N - 1).
   void add_orthonormality(double coef, Scalar off_count, FbLossTerms& terms);
-  // d_b_ back through B's row normalisation (when the networks normalise B) into B's weights.
-  void backward_b(const FbNetworks<Scalar>& online, const Mat<Scalar>& b_raw,
+  // d_b back through B's row normalisation (when the networks normalise B: b_norms are the
+  // raw rows' norms) into B's weights, for the pass recorded in `cache`.
+  void backward_b(const FbNetworks<Scalar>& online, const nn::MlpCache<Scalar>& cache,
+                  const Mat<Scalar>& b_raw, const Mat<Scalar>& d_b,
+                  const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& b_norms,
                   FbGradients<Scalar>& grads);
 
   FbQueryCache<Scalar> target_cache_, online_cache_, chooser_cache_;
+  // Multi-step positives: B of the later states, its gradient and its forward pass.
+  nn::MlpCache<Scalar> later_cache_;
+  Mat<Scalar> b_later_, d_b_later_;
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> b_later_norms_;
   Mat<Scalar> q_, q_chooser_, f_bar_[2], b_bar_, t_heads_[2], t_;
   Mat<Scalar> f_[2], b_, m_, g_, c_, h_, d_f_, d_b_, d_heads_[2], d_trunk_, d_trunk_part_, d_b_raw_;
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> b_norms_, v_bar_, q_target_;

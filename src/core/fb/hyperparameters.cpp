@@ -42,6 +42,16 @@ Field field_of(const std::string& name) {
     f.real = &H::collection_goal_ratio;
   else if (name == "collection_goal_rarity")
     f.real = &H::collection_goal_rarity;
+  else if (name == "hindsight_ratio")
+    f.real = &H::hindsight_ratio;
+  else if (name == "gamma_final")
+    f.real = &H::gamma_final;
+  else if (name == "multistep")
+    f.size = &H::multistep;
+  else if (name == "gamma_anneal_updates")
+    f.count = &H::gamma_anneal_updates;
+  else if (name == "update_repeats")
+    f.count = &H::update_repeats;
   else if (name == "replay_balance")
     f.real = &H::replay_balance;
   else if (name == "batch_size")
@@ -114,6 +124,16 @@ const std::vector<HyperparameterInfo>& hyperparameter_table() {
        "collection goal latents pick observations with weight visits^-rarity (0 = uniform)"},
       {"collection_envs", static_cast<double>(d.collection_envs), 1, 4096, true,
        "copies of the environment collection steps in lockstep (1 = the environment alone)"},
+      {"hindsight_ratio", d.hindsight_ratio, 0.0, 1.0, false,
+       "share of training latents that are B of a later state of the row's own episode"},
+      {"multistep", static_cast<double>(d.multistep), 1, 64, true,
+       "steps of the row's own episode in its target (cut at the first non-greedy action)"},
+      {"gamma_anneal_updates", static_cast<double>(d.gamma_anneal_updates), 0, 1e12, true,
+       "updates over which gamma moves to gamma_final, linearly in the horizon (0 = constant)"},
+      {"gamma_final", d.gamma_final, 0.0, 0.9999, false,
+       "the discount gamma_anneal_updates reaches"},
+      {"update_repeats", static_cast<double>(d.update_repeats), 1, 1024, true,
+       "gradient updates each time one is due (update-to-data ratio = repeats / update_every)"},
   };
   return table;
 }

@@ -1,6 +1,7 @@
 #include "core/fb/replay_buffer.h"
 
 #include <algorithm>
+#include <cstring>
 
 #include "core/util/error.h"
 
@@ -40,15 +41,24 @@ void ReplayBuffer::leave_group(std::size_t slot) {
   groups_.pop_back();
 }
 
-void ReplayBuffer::add(const double* obs, int action, const double* next_obs, bool terminal,
-                       const double* reward) {
+std::size_t ReplayBuffer::slot_of(std::uint64_t serial) const {
+  if (serial == kNoPrevious || serial >= added_) return kNoSlot;
+  const auto slot = static_cast<std::size_t>(serial % capacity_);
+  return slot < size_ && serials_[slot] == serial ? slot : kNoSlot;
+}
+
+std::uint64_t ReplayBuffer::add(const double* obs, int action, const double* next_obs,
+                                EpisodeEnd end, const double* reward, std::uint64_t previous) {
   if (size_ == capacity_) leave_group(next_);
+  const std::uint64_t serial = added_++;
   if (size_ < capacity_) {
     obs_.insert(obs_.end(), obs, obs + obs_dim_);
     next_obs_.insert(next_obs_.end(), next_obs, next_obs + obs_dim_);
     if (reward_dim_ != 0) rewards_.insert(rewards_.end(), reward, reward + reward_dim_);
     actions_.push_back(action);
-    terminals_.push_back(terminal ? 1 : 0);
+    ends_.push_back(end);
+    serials_.push_back(serial);
+    successors_.push_back(kNoPrevious);
     ++size_;
   } else {
     std::copy(obs, obs + obs_dim_, obs_.begin() + next_ * obs_dim_);
@@ -56,10 +66,36 @@ void ReplayBuffer::add(const double* obs, int action, const double* next_obs, bo
     if (reward_dim_ != 0)
       std::copy(reward, reward + reward_dim_, rewards_.begin() + next_ * reward_dim_);
     actions_[next_] = action;
-    terminals_[next_] = terminal ? 1 : 0;
+    ends_[next_] = end;
+    serials_[next_] = serial;
+    successors_[next_] = kNoPrevious;
+  }
+  const std::size_t before = slot_of(previous);
+  if (before != kNoSlot && before != next_ && ends_[before] == EpisodeEnd::none) {
+    successors_[before] = serial;
   }
   join_group(next_);
   next_ = (next_ + 1) % capacity_;
+  return serial;
+}
+
+std::uint64_t ReplayBuffer::continued_by(const double* obs) const {
+  if (size_ == 0) return kNoPrevious;
+  const std::uint64_t last = added_ - 1;
+  const std::size_t slot = slot_of(last);
+  if (slot == kNoSlot || ends_[slot] != EpisodeEnd::none) return kNoPrevious;
+  return std::memcmp(next_obs(slot), obs, obs_dim_ * sizeof(double)) == 0 ? last : kNoPrevious;
+}
+
+std::size_t ReplayBuffer::next_in_episode(std::size_t i) const { return slot_of(successors_[i]); }
+
+std::size_t ReplayBuffer::later_in_episode(std::size_t i, std::uint64_t offset) const {
+  for (std::uint64_t step = 1; step < offset; ++step) {
+    const std::size_t next = next_in_episode(i);
+    if (next == kNoSlot) break;
+    i = next;
+  }
+  return i;
 }
 
 }  // namespace mofb::core

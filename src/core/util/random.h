@@ -72,6 +72,7 @@ enum RandomPurpose : std::uint64_t {
   kPurposeMazeLayout = 11,        // index: generation attempt (core/env/maze.h)
   kPurposeEnvReset = 12,          // seed: the reset's; index 0 Mountain Car's start, 1 Resource
                                   // Gathering's enemy encounters
+  kPurposeHindsightGoal = 13,     // index: update number (which rows, and their offsets)
 };
 
 }  // namespace mofb::core
