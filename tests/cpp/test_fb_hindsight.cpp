@@ -33,8 +33,8 @@ std::vector<std::uint64_t> add_walk(ReplayBuffer& buffer, int first, int length,
   std::uint64_t previous = ReplayBuffer::kNoPrevious;
   for (int i = 0; i < length; ++i) {
     const double obs = first + i, next = first + i + 1;
-    previous = buffer.add(&obs, 1, &next, i + 1 == length ? end : EpisodeEnd::none, nullptr,
-                          previous);
+    previous =
+        buffer.add(&obs, 1, &next, i + 1 == length ? end : EpisodeEnd::none, nullptr, previous);
     serials.push_back(previous);
   }
   return serials;
@@ -42,7 +42,7 @@ std::vector<std::uint64_t> add_walk(ReplayBuffer& buffer, int first, int length,
 
 TEST(ReplayEpisodes, LinksFollowTheEpisodeAndStopAtItsEnd) {
   ReplayBuffer buffer(100, 1, 0);
-  add_walk(buffer, 0, 5, EpisodeEnd::terminal);   // slots 0-4
+  add_walk(buffer, 0, 5, EpisodeEnd::terminal);    // slots 0-4
   add_walk(buffer, 10, 3, EpisodeEnd::truncated);  // slots 5-7
   EXPECT_EQ(buffer.next_in_episode(0), 1u);
   EXPECT_EQ(buffer.next_in_episode(3), 4u);
@@ -326,7 +326,7 @@ TEST(MultistepTargets, FollowTheEpisodeWhileTheStoredActionIsGreedy) {
     for (int c = 0; c < 8; ++c) z[static_cast<std::size_t>(c)] = b.z(i, c);
     int expected = 0;  // later steps kept
     for (int k = 1; k < static_cast<int>(hp.multistep); ++k) {
-      const int at = cell + k;  // the state of step t + k
+      const int at = cell + k;      // the state of step t + k
       if (at + 1 >= kCells) break;  // the row's step k - 1 entered the terminal
       double obs = at;
       int greedy = 0;
@@ -380,8 +380,8 @@ TEST(MultistepTargets, ChangeTrainingAndStayDeterministicAcrossThreads) {
 TEST(GammaSchedule, MovesLinearlyInTheHorizonAndStays) {
   Corridor corridor(6);
   FbHyperparameters hp = small_hyperparameters();
-  hp.gamma = 0.9;          // horizon 10
-  hp.gamma_final = 0.99;   // horizon 100
+  hp.gamma = 0.9;         // horizon 10
+  hp.gamma_final = 0.99;  // horizon 100
   hp.gamma_anneal_updates = 100;
   FbAgent agent(architecture_for(corridor, 8, 16), hp, 0);
   EXPECT_DOUBLE_EQ(agent.training_gamma(), 0.9);
@@ -391,9 +391,9 @@ TEST(GammaSchedule, MovesLinearlyInTheHorizonAndStays) {
   agent.train_offline(100, nullptr, 0);
   EXPECT_DOUBLE_EQ(agent.training_gamma(), 1.0 - 1.0 / 100.0);
   // The batch's discounts follow it.
-  EXPECT_FLOAT_EQ(*std::max_element(agent.last_batch().discount.begin(),
-                                    agent.last_batch().discount.end()),
-                  static_cast<float>(1.0 - 1.0 / 100.0));
+  EXPECT_FLOAT_EQ(
+      *std::max_element(agent.last_batch().discount.begin(), agent.last_batch().discount.end()),
+      static_cast<float>(1.0 - 1.0 / 100.0));
   agent.set_param("gamma_anneal_updates", 0);
   EXPECT_DOUBLE_EQ(agent.training_gamma(), 0.9);
 }

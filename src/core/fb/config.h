@@ -105,6 +105,11 @@ struct FbHyperparameters {
   // or with weight visits^-rarity, so that rarely entered states are targeted more (1: in
   // inverse proportion to their visits).
   double collection_goal_rarity = 0.0;
+  // Go-Explore restarts, for deterministic environments only: the share of episodes that first
+  // return to a rarely entered observation by replaying the shortest action path from a reset
+  // collection has found to it (replayed steps are real steps: stored and counted), then
+  // explore from there with a fresh latent. 0 = off (docs/fb-training.md, "Collection").
+  double restart_ratio = 0.0;
   // Copies of the environment that collection steps in lockstep (1 = the environment alone).
   // With N > 1 each round takes one step in each of N episodes — the given environment and
   // N - 1 clones the agent keeps between calls — with one batched network pass for their

@@ -69,6 +69,7 @@ FbAgent::FbAgent(const FbArchitecture& arch, const FbHyperparameters& hp, std::s
   optimizers_[3] = nn::Adam<float>(online_.b.num_parameters(), adam_config(hp_.learning_rate_b));
   grads_.resize_like(online_);
   buffer_ = ReplayBuffer(hp_.replay_capacity, arch_.obs_dim, reward_dim);
+  paths_ = ExplorationPaths(arch_.obs_dim);
   collection_z_.assign(arch_.z_dim, 0.0);
 }
 

@@ -20,6 +20,7 @@
 #include "core/env/environment.h"
 #include "core/fb/config.h"
 #include "core/fb/encoder.h"
+#include "core/fb/exploration_paths.h"
 #include "core/fb/fb_loss.h"
 #include "core/fb/fb_networks.h"
 #include "core/fb/replay_buffer.h"
@@ -162,6 +163,10 @@ class FbAgent {
   // terms to `losses`.
   void collect_round(std::size_t count, detail::LossMean& losses);
   void resample_collection_latent(double* z);
+  // Go-Explore restarts (restart_ratio > 0), at the start of episode `episode`: whether it
+  // returns to a rarely entered observation; if so its path's actions go to `replay` and its
+  // reset seed to `seed` (else `replay` is emptied and `seed` kept).
+  void plan_restart(std::uint64_t episode, std::uint64_t& seed, std::vector<int>& replay);
   void remember_distinct(const double* obs);
   // The exploration draws of one step (warm-up, epsilon): the random action to take, or -1
   // for the greedy one.
@@ -211,6 +216,11 @@ class FbAgent {
   std::uint64_t collecting_env_serial_ = 0;
   bool episode_running_ = false;
   std::uint64_t episode_previous_ = ReplayBuffer::kNoPrevious;  // the last step's serial
+  // Restarts: the paths found so far, and the lone collection's replay and position.
+  ExplorationPaths paths_;
+  std::vector<int> replay_actions_;
+  std::size_t replay_next_ = 0;
+  std::size_t path_node_ = ExplorationPaths::kNone;
   std::vector<double> obs_, next_obs_, reward_;
   std::vector<double> collection_z_;
   std::uint64_t episode_index_ = 0;
@@ -226,7 +236,10 @@ class FbAgent {
     Environment* env = nullptr;
     bool running = false;
     std::uint64_t previous = ReplayBuffer::kNoPrevious;  // its episode's last step's serial
-    std::uint64_t latent_steps = 0;                      // steps since its latent was drawn
+    std::vector<int> replay;  // a restart's actions still to replay (from replay_next)
+    std::size_t replay_next = 0;
+    std::size_t path_node = ExplorationPaths::kNone;
+    std::uint64_t latent_steps = 0;  // steps since its latent was drawn
   };
   std::vector<CollectionLane> lanes_;
   // Row i of each belongs to lane i (observations, latents, what a round's step returned).

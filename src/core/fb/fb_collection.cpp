@@ -61,6 +61,16 @@ void FbAgent::resample_collection_latent(double* z_out) {
   z *= std::sqrt(static_cast<double>(arch_.z_dim)) / norm;
 }
 
+void FbAgent::plan_restart(std::uint64_t episode, std::uint64_t& seed, std::vector<int>& replay) {
+  replay.clear();
+  if (hp_.restart_ratio <= 0) return;
+  RandomStream stream(arch_.seed, kPurposeRestart, episode);
+  if (stream.uniform() >= hp_.restart_ratio) return;
+  const std::size_t target = paths_.choose(stream);
+  if (target == ExplorationPaths::kNone) return;
+  seed = paths_.path(target, replay);
+}
+
 int FbAgent::exploratory_action(std::uint64_t step_index) {
   const bool warming_up = step_index < hp_.random_steps;
   const double explore = collection_stream_.uniform();
@@ -120,6 +130,10 @@ void FbAgent::check_collection_env(const EnvSpec& spec) const {
 void FbAgent::train_online(Environment& env, std::uint64_t steps, const ProgressFn& progress,
                            std::uint64_t report_every) {
   check_collection_env(env.spec());
+  require(hp_.restart_ratio == 0 || env.deterministic(), ErrorKind::not_supported,
+          "restart_ratio > 0 returns to observations by replaying action paths, which needs a "
+          "deterministic environment; '" +
+              env.spec().name + "' is not");
   const ComputeScope compute(threads_);
   if (hp_.collection_envs > 1) {
     // The clones first: an environment that cannot be cloned changes nothing.
@@ -138,7 +152,10 @@ void FbAgent::train_online(Environment& env, std::uint64_t steps, const Progress
 void FbAgent::collect_alone(Environment& env, std::uint64_t steps, const ProgressFn& progress,
                             std::uint64_t report_every) {
   const EnvSpec& spec = env.spec();
-  if (env.serial() != collecting_env_serial_) episode_running_ = false;
+  if (env.serial() != collecting_env_serial_) {
+    episode_running_ = false;
+    paths_ = ExplorationPaths(arch_.obs_dim);  // another environment: its own paths
+  }
   collecting_env_serial_ = env.serial();
   obs_.resize(spec.obs_dim);
   next_obs_.resize(spec.obs_dim);
@@ -147,18 +164,28 @@ void FbAgent::collect_alone(Environment& env, std::uint64_t steps, const Progres
   ProgressReporter reporter(progress, report_every, steps);
   for (std::uint64_t done = 0; done < steps; ++done) {
     if (!episode_running_) {
-      env.reset(arch_.seed + episode_index_++, obs_.data());
+      const std::uint64_t episode = episode_index_++;
+      std::uint64_t seed = arch_.seed + episode;
+      plan_restart(episode, seed, replay_actions_);
+      replay_next_ = 0;
+      env.reset(seed, obs_.data());
+      if (hp_.restart_ratio > 0) path_node_ = paths_.root(obs_.data(), seed);
       resample_collection_latent(collection_z_.data());
       episode_running_ = true;
       episode_previous_ = ReplayBuffer::kNoPrevious;
     } else if (env_steps_ % hp_.z_resample_every == 0) {
       resample_collection_latent(collection_z_.data());
     }
-    const int action = collection_action(obs_.data());
+    const bool replaying = replay_next_ < replay_actions_.size();
+    const int action = replaying ? replay_actions_[replay_next_++] : collection_action(obs_.data());
     const StepOutcome outcome = env.step(action, next_obs_.data(), reward_.data());
+    if (hp_.restart_ratio > 0) path_node_ = paths_.step(path_node_, action, next_obs_.data());
     if (record_transition(obs_.data(), action, next_obs_.data(), reward_.data(), outcome,
                           episode_previous_, losses)) {
       episode_running_ = false;
+    } else if (replaying && replay_next_ == replay_actions_.size()) {
+      // Arrived: explore from here with a latent of its own.
+      resample_collection_latent(collection_z_.data());
     }
     obs_.swap(next_obs_);
     if (!reporter.after(done, done + 1, *this, losses)) return;
@@ -181,6 +208,7 @@ void FbAgent::prepare_lanes(Environment& env) {
       lanes[i].env = lanes[i].copy.get();
     }
     lanes_ = std::move(lanes);
+    if (env.serial() != collecting_env_serial_) paths_ = ExplorationPaths(arch_.obs_dim);
     collecting_env_serial_ = env.serial();
     episode_running_ = false;  // the lone collection's episode does not carry over
   }
@@ -216,9 +244,14 @@ void FbAgent::collect_round(std::size_t count, LossMean& losses) {
   round_seeds_.clear();
   round_rows_.clear();
   for (std::size_t i = 0; i < count; ++i) {
-    if (lanes_[i].running) continue;
-    round_envs_.push_back(lanes_[i].env);
-    round_seeds_.push_back(arch_.seed + episode_index_++);
+    CollectionLane& lane = lanes_[i];
+    if (lane.running) continue;
+    const std::uint64_t episode = episode_index_++;
+    std::uint64_t seed = arch_.seed + episode;
+    plan_restart(episode, seed, lane.replay);
+    lane.replay_next = 0;
+    round_envs_.push_back(lane.env);
+    round_seeds_.push_back(seed);
     round_rows_.push_back(i);
   }
   if (!round_envs_.empty()) {
@@ -227,9 +260,12 @@ void FbAgent::collect_round(std::size_t count, LossMean& losses) {
                             greedy_obs_.data());
     for (std::size_t r = 0; r < round_rows_.size(); ++r) {
       std::copy_n(greedy_obs_.data() + r * d, d, lane_obs_.data() + round_rows_[r] * d);
-      lanes_[round_rows_[r]].running = true;
-      lanes_[round_rows_[r]].previous = ReplayBuffer::kNoPrevious;
-      lanes_[round_rows_[r]].latent_steps = hp_.z_resample_every;  // a new episode, a new z
+      CollectionLane& lane = lanes_[round_rows_[r]];
+      lane.running = true;
+      lane.previous = ReplayBuffer::kNoPrevious;
+      lane.latent_steps = hp_.z_resample_every;  // a new episode, a new z
+      if (hp_.restart_ratio > 0)
+        lane.path_node = paths_.root(lane_obs_.data() + round_rows_[r] * d, round_seeds_[r]);
     }
   }
   // The collection stream's draws lane by lane: each lane's latent, then its exploration.
@@ -239,6 +275,10 @@ void FbAgent::collect_round(std::size_t count, LossMean& losses) {
     if (lane.latent_steps >= hp_.z_resample_every) {
       resample_collection_latent(lane_z_.data() + i * zd);
       lane.latent_steps = 0;
+    }
+    if (lane.replay_next < lane.replay.size()) {
+      lane_actions_[i] = lane.replay[lane.replay_next++];
+      continue;
     }
     lane_actions_[i] = exploratory_action(env_steps_ + i);
     if (lane_actions_[i] < 0) round_rows_.push_back(i);
@@ -265,9 +305,14 @@ void FbAgent::collect_round(std::size_t count, LossMean& losses) {
   for (std::size_t i = 0; i < count; ++i) {
     CollectionLane& lane = lanes_[i];
     const double* next = lane_next_obs_.data() + i * d;
+    if (hp_.restart_ratio > 0) lane.path_node = paths_.step(lane.path_node, lane_actions_[i], next);
     if (record_transition(lane_obs_.data() + i * d, lane_actions_[i], next,
                           lane_rewards_.data() + i * k, lane_outcomes_[i], lane.previous, losses)) {
       lane.running = false;
+    } else if (!lane.replay.empty() && lane.replay_next == lane.replay.size()) {
+      // Arrived: explore from here with a latent of its own.
+      lane.replay.clear();
+      lane.latent_steps = hp_.z_resample_every;
     }
     std::copy_n(next, d, lane_obs_.data() + i * d);
     ++lane.latent_steps;

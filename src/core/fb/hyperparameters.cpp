@@ -44,6 +44,8 @@ Field field_of(const std::string& name) {
     f.real = &H::collection_goal_rarity;
   else if (name == "hindsight_ratio")
     f.real = &H::hindsight_ratio;
+  else if (name == "restart_ratio")
+    f.real = &H::restart_ratio;
   else if (name == "gamma_final")
     f.real = &H::gamma_final;
   else if (name == "multistep")
@@ -134,6 +136,9 @@ const std::vector<HyperparameterInfo>& hyperparameter_table() {
        "the discount gamma_anneal_updates reaches"},
       {"update_repeats", static_cast<double>(d.update_repeats), 1, 1024, true,
        "gradient updates each time one is due (update-to-data ratio = repeats / update_every)"},
+      {"restart_ratio", d.restart_ratio, 0.0, 1.0, false,
+       "share of episodes that first replay the path to a rarely entered observation "
+       "(deterministic environments)"},
   };
   return table;
 }

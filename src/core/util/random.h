@@ -73,6 +73,7 @@ enum RandomPurpose : std::uint64_t {
   kPurposeEnvReset = 12,          // seed: the reset's; index 0 Mountain Car's start, 1 Resource
                                   // Gathering's enemy encounters
   kPurposeHindsightGoal = 13,     // index: update number (which rows, and their offsets)
+  kPurposeRestart = 14,           // index: episode number (whether it returns, and where)
 };
 
 }  // namespace mofb::core
