@@ -19,14 +19,22 @@
 //   every=N (a summary line every N steps or updates; default steps / 10);
 //   variant=ca|at (the [AT] network variant: no LayerNorm, unnormalised B, one F head);
 //   goals=terminal|all; agent=PATH diagnoses a checkpoint instead of training (steps and
-//   the training keys are then ignored; rho comes from the transitions it keeps).
+//   the training keys are then ignored; rho comes from the transitions it keeps);
+//   save=PATH writes the trained agent's checkpoint (for agent=PATH later);
+//   waypoints=H also reaches each goal through waypoints (analysis/waypoints.h): hops of at
+//   most H steps as the learned measure estimates them, over the replayed non-terminal states,
+//   optionally (hazard=R > 0; default 0, measured to hurt: docs/fb-training.md) refusing hops
+//   whose policy's measure of another goal exceeds R times its measure of the waypoint.
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
 
 #include "core/analysis/fb_ground_truth.h"
+#include "core/analysis/waypoints.h"
 #include "core/env/registry.h"
 #include "core/fb/checkpoint.h"
 #include "core/fb/fb_agent.h"
@@ -167,6 +175,82 @@ void add_random_walks(FbAgent& agent, const TabularModel& model, int repeats, in
   }
 }
 
+// Each goal through waypoints: the route over the replayed non-terminal states (and the start)
+// whose hops the learned measure estimates at <= max_hop steps, each hop followed greedily for
+// at most twice its estimate plus 2 steps.
+struct WaypointSummary {
+  std::size_t reached = 0, shortest = 0;              // open loop: the route planned at the start
+  std::size_t replanned = 0, replanned_shortest = 0;  // closed loop: replanned at every step
+};
+
+// Each goal through waypoints, over the start, the replayed non-terminal states and the goals
+// (a goal is never a waypoint: it ends the episode), with hops of at most max_hop steps as the
+// learned measure estimates them: open loop (the route planned at the start, each hop followed
+// greedily for at most twice its estimate plus 2 steps) and closed loop (replanned after every
+// hop, at most 3 x the number of states steps). Prints the table when `verbose`.
+WaypointSummary reach_through_waypoints(const FbAgent& agent, const TabularModel& model,
+                                        const GroundTruthReport& r, const std::vector<double>& rho,
+                                        double max_hop, double hazard_ratio, bool verbose) {
+  std::vector<std::size_t> nodes = {model.start};
+  for (std::size_t s = 0; s < model.num_states(); ++s)
+    if (s != model.start && !model.terminal[s] && rho[s] > 0) nodes.push_back(s);
+  std::vector<char> passable(nodes.size(), 1);
+  for (const GoalDiagnosis& g : r.goals) {
+    if (std::find(nodes.begin(), nodes.end(), g.goal) != nodes.end()) continue;
+    nodes.push_back(g.goal);
+    passable.push_back(0);
+  }
+  std::vector<double> obs;
+  for (std::size_t s : nodes)
+    obs.insert(obs.end(), model.observations[s].begin(), model.observations[s].end());
+  std::vector<char> hazards(passable.size());
+  for (std::size_t k = 0; k < hazards.size(); ++k) hazards[k] = !passable[k];
+  const std::vector<double> steps = learned_steps(
+      agent, obs, nodes.size(), r.gamma, hazard_ratio > 0 ? &hazards : nullptr, hazard_ratio);
+  WaypointSummary summary;
+  if (verbose) {
+    std::printf("\nwaypoints (hops <= %g estimated steps, over %zu states):\n", max_hop,
+                nodes.size());
+    std::printf("%-14s %5s %6s %5s %7s %7s %7s %9s %7s\n", "goal", "dist", "direct", "hops",
+                "reached", "steps", "missed", "replanned", "steps");
+  }
+  for (const GoalDiagnosis& g : r.goals) {
+    const auto goal_node =
+        static_cast<std::size_t>(std::find(nodes.begin(), nodes.end(), g.goal) - nodes.begin());
+    const std::vector<std::size_t> route =
+        waypoint_route(steps, nodes.size(), 0, goal_node, max_hop, &passable);
+    std::vector<std::size_t> route_states;
+    std::vector<int> budget;
+    std::size_t from = 0;
+    for (std::size_t node : route) {
+      route_states.push_back(nodes[node]);
+      budget.push_back(2 * static_cast<int>(std::ceil(steps[from * nodes.size() + node])) + 2);
+      from = node;
+    }
+    const ChainResult chain = follow_route(agent, model, model.start, route_states, budget);
+    if (verbose && std::getenv("MOFB_BENCH_ROUTES")) {
+      std::printf("route to (%g,%g):", model.observations[g.goal][0],
+                  model.observations[g.goal][1]);
+      for (std::size_t k = 0; k < route_states.size(); ++k)
+        std::printf(" (%g,%g)[%d]", model.observations[route_states[k]][0],
+                    model.observations[route_states[k]][1], budget[k]);
+      std::printf("\n");
+    }
+    const ChainResult loop = follow_replanning(agent, model, nodes, steps, 0, goal_node, max_hop,
+                                               3 * static_cast<int>(model.num_states()), &passable);
+    summary.reached += chain.reached;
+    summary.shortest += chain.reached && chain.steps == g.distance;
+    summary.replanned += loop.reached;
+    summary.replanned_shortest += loop.reached && loop.steps == g.distance;
+    if (verbose)
+      std::printf("(%g,%g)%*s %5d %6s %5zu %7s %7d %7zu %9s %7d\n", model.observations[g.goal][0],
+                  model.observations[g.goal][1], 6, "", g.distance, g.shortest ? "short" : "no",
+                  chain.hops, chain.reached ? "yes" : "no", chain.steps, chain.missed,
+                  loop.reached ? "yes" : "no", loop.steps);
+  }
+  return summary;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -186,7 +270,8 @@ int main(int argc, char** argv) {
     std::string dataset = "online";
     bool all_goals = false;
     int threads = 1, repeats = 50, walk_length = 100;
-    std::string checkpoint;
+    double waypoint_hop = 0, hazard_ratio = 0;
+    std::string checkpoint, save_path;
     std::uint64_t every = steps / 10;
     for (int i = 4; i < argc; ++i) {
       const std::string arg = argv[i];
@@ -206,6 +291,10 @@ int main(int argc, char** argv) {
         repeats = std::stoi(value);
       else if (key == "walk_length")
         walk_length = std::stoi(value);
+      else if (key == "waypoints")
+        waypoint_hop = std::stod(value);
+      else if (key == "hazard")
+        hazard_ratio = std::stod(value);
       else if (key == "threads")
         threads = std::stoi(value);
       else if (key == "every")
@@ -214,6 +303,8 @@ int main(int argc, char** argv) {
         all_goals = value == "all";
       else if (key == "agent")
         checkpoint = value;
+      else if (key == "save")
+        save_path = value;
       else if (key == "variant") {
         // at: the [AT] network variant (no LayerNorm, unnormalised B, one F head).
         const bool ca = value != "at";
@@ -282,6 +373,7 @@ int main(int argc, char** argv) {
     } else {
       agent.train_online(*env, steps, progress, every);
     }
+    if (!save_path.empty()) save_agent(save_path, agent, "bench");
     const GroundTruthReport r =
         diagnose_goal_latents(agent, model, goals, replay_state_distribution(agent, model));
     std::printf("\n%s: %llu %s, %llu updates in %.1f s\n", env_id.c_str(),
@@ -289,6 +381,16 @@ int main(int argc, char** argv) {
                 (unsigned long long)agent.updates(), seconds());
     print_report(r, model, agent);
     print_first_mistakes(agent, model, r, replay_state_distribution(agent, model));
+    WaypointSummary waypoints;
+    if (waypoint_hop > 0) {
+      waypoints = reach_through_waypoints(agent, model, r, replay_state_distribution(agent, model),
+                                          waypoint_hop, hazard_ratio, true);
+      std::printf(
+          "goals reached through waypoints: %zu/%zu (%zu by a shortest path), replanning at "
+          "every waypoint %zu/%zu (%zu); z = B(goal) directly: %zu/%zu by a shortest path\n",
+          waypoints.reached, r.goals.size(), waypoints.shortest, waypoints.replanned,
+          r.goals.size(), waypoints.replanned_shortest, r.shortest, r.goals.size());
+    }
     std::printf(
         "\ngoals reached by their shortest path: %zu/%zu (exact planning on the implied "
         "reward: %zu/%zu)\n",
@@ -303,6 +405,16 @@ int main(int argc, char** argv) {
     std::printf(
         "untrained control (same architecture and seed): %zu/%zu goals, policy optimal %.3f\n",
         c.shortest, c.goals.size(), accuracy);
+    if (waypoint_hop > 0) {
+      // The control plans over the same states (the trained agent's replay distribution).
+      const WaypointSummary w =
+          reach_through_waypoints(control, model, c, replay_state_distribution(agent, model),
+                                  waypoint_hop, hazard_ratio, false);
+      std::printf(
+          "untrained control through waypoints: %zu/%zu (%zu by a shortest path), replanning "
+          "%zu/%zu (%zu)\n",
+          w.reached, c.goals.size(), w.shortest, w.replanned, c.goals.size(), w.replanned_shortest);
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

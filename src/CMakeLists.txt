@@ -41,6 +41,7 @@ add_library(mofb_core OBJECT
   core/fb/checkpoint.cpp
   core/analysis/tabular_model.cpp
   core/analysis/fb_ground_truth.cpp
+  core/analysis/waypoints.cpp
   core/util/blas_threads.cpp
   core/util/parallel.cpp
   core/extract/utility.cpp

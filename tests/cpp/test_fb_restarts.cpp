@@ -131,8 +131,8 @@ TEST(Restarts, ReachMoreOfAMazeForTheSameSteps) {
   EXPECT_EQ(restarts->env_steps(), plain->env_steps());
   const std::size_t plain_cells = plain->buffer().num_groups();
   const std::size_t restart_cells = restarts->buffer().num_groups();
-  std::cout << "[ restarts ] distinct next states after 6000 steps: " << plain_cells
-            << " without, " << restart_cells << " with restarts\n";
+  std::cout << "[ restarts ] distinct next states after 6000 steps: " << plain_cells << " without, "
+            << restart_cells << " with restarts\n";
   EXPECT_GT(restart_cells, plain_cells * 3 / 2);
 }
 
@@ -144,8 +144,10 @@ TEST(Restarts, AreDeterministicAcrossThreadsAndInLanes) {
   EXPECT_EQ(checkpoint_bytes(*explore("dst-convex", 0.5, 1500, 1, 1)),
             checkpoint_bytes(*explore("dst-convex", 0.5, 1500, 1, 2)));
   const auto lanes_one = explore("maze-8x8-k2-s1", 0.5, 1500, 3, 1);
-  EXPECT_EQ(checkpoint_bytes(*lanes_one), checkpoint_bytes(*explore("maze-8x8-k2-s1", 0.5, 1500, 3, 2)));
-  EXPECT_NE(checkpoint_bytes(*lanes_one), checkpoint_bytes(*explore("maze-8x8-k2-s1", 0.0, 1500, 3, 1)));
+  EXPECT_EQ(checkpoint_bytes(*lanes_one),
+            checkpoint_bytes(*explore("maze-8x8-k2-s1", 0.5, 1500, 3, 2)));
+  EXPECT_NE(checkpoint_bytes(*lanes_one),
+            checkpoint_bytes(*explore("maze-8x8-k2-s1", 0.0, 1500, 3, 1)));
 }
 
 }  // namespace
