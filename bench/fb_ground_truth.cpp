@@ -345,8 +345,9 @@ int main(int argc, char** argv) {
     };
     const ProgressFn progress = [&](const TrainProgress& p) {
       summarise(offline ? "updates" : "steps", p.chunk_done);
-      std::printf("          loss: offdiag %.4g diag %.4g q %.4g ortho_err %.3f\n",
-                  p.loss.fb_offdiag, p.loss.fb_diag, p.loss.q_loss, p.loss.ortho_error);
+      std::printf(
+          "          loss: offdiag %.4g diag %.4g q %.4g ortho_err %.3f later steps/row %.3f\n",
+          p.loss.fb_offdiag, p.loss.fb_diag, p.loss.q_loss, p.loss.ortho_error, p.loss.later_steps);
       return true;
     };
     if (!checkpoint.empty()) {

@@ -315,8 +315,10 @@ TEST(MultistepTargets, FollowTheEpisodeWhileTheStoredActionIsGreedy) {
   // greedy actions were before it.
   auto copy = agent_from_tensors(agent_to_tensors(agent, "test"), "copy");
   copy->set_counters(agent.env_steps(), agent.updates(), agent.episodes());
-  copy->update();
+  const FbLossTerms terms = copy->update();
   const FbBatch<float>& b = copy->last_batch();
+  EXPECT_DOUBLE_EQ(terms.later_steps,
+                   static_cast<double>(b.later_rows.size()) / static_cast<double>(b.obs.rows()));
   const double gamma = hp.gamma;
   std::size_t later = 0, cut_by_policy = 0, continued = 0;
   for (Eigen::Index i = 0; i < b.obs.rows(); ++i) {
@@ -356,6 +358,26 @@ TEST(MultistepTargets, FollowTheEpisodeWhileTheStoredActionIsGreedy) {
   EXPECT_EQ(later, b.later_rows.size());
   EXPECT_GT(continued, 0u);  // the test sees both kinds of rows
   EXPECT_GT(cut_by_policy, 0u);
+}
+
+// Without the cut every row keeps its episode's next multistep - 1 steps, or up to the terminal.
+TEST(MultistepTargets, UncutTracesFollowTheStoredActionsToTheirLength) {
+  constexpr int kCells = 12;
+  Corridor corridor(kCells);
+  FbHyperparameters hp = small_hyperparameters();
+  hp.multistep = 5;
+  hp.multistep_cut = false;
+  FbAgent agent(architecture_for(corridor, 8, 16, 2), hp, 0);
+  add_rightward_walks(agent, kCells, 2);
+  agent.train_offline(3, nullptr, 0);
+  const FbBatch<float>& b = agent.last_batch();
+  std::vector<int> kept(static_cast<std::size_t>(b.obs.rows()), 0);
+  for (int row : b.later_rows) ++kept[static_cast<std::size_t>(row)];
+  for (Eigen::Index i = 0; i < b.obs.rows(); ++i) {
+    const int cell = decode_cell(b.obs, i);
+    if (cell == decode_cell(b.next_obs, i)) continue;  // an absorbing self-loop: no trace
+    EXPECT_EQ(kept[static_cast<std::size_t>(i)], std::min(4, kCells - 2 - cell)) << cell;
+  }
 }
 
 TEST(MultistepTargets, ChangeTrainingAndStayDeterministicAcrossThreads) {

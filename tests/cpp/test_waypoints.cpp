@@ -18,9 +18,9 @@ constexpr double kInf = kUnreachable;
 
 // 0 -> 1 -> 2 -> 3 in hops of 3, a direct 0 -> 3 estimated at `direct`, 3 -> 0 unknown.
 std::vector<double> chain_steps(double direct) {
-  return {0, 3, kInf, direct,  //
-          kInf, 0, 3, kInf,    //
-          kInf, kInf, 0, 3,    //
+  return {0,    3,    kInf, direct,  //
+          kInf, 0,    3,    kInf,    //
+          kInf, kInf, 0,    3,       //
           kInf, kInf, kInf, 0};
 }
 

@@ -9,8 +9,8 @@
 namespace mofb::core {
 
 std::vector<double> learned_steps(const FbAgent& agent, const std::vector<double>& nodes,
-                                  std::size_t count, double gamma,
-                                  const std::vector<char>* hazards, double hazard_ratio) {
+                                  std::size_t count, double gamma, const std::vector<char>* hazards,
+                                  double hazard_ratio) {
   const std::size_t d = agent.z_dim(), A = agent.architecture().num_actions;
   std::vector<double> latents(count * d);
   agent.embed(nodes.data(), count, latents.data());
@@ -139,11 +139,11 @@ ChainResult follow_replanning(const FbAgent& agent, const TabularModel& model,
     if (route.empty()) break;
     // The first hop: pi_{B(w)} until it enters w or has taken twice its estimate plus 2.
     const std::size_t w = nodes[route.front()];
-    const int budget = 2 * static_cast<int>(std::ceil(steps[at * nodes.size() + route.front()])) + 2;
+    const int budget =
+        2 * static_cast<int>(std::ceil(steps[at * nodes.size() + route.front()])) + 2;
     ++result.hops;
     agent.embed(model.observations[w].data(), 1, z.data());
-    for (int taken = 0; taken < budget && s != w && !model.terminal[s] &&
-                        result.steps < max_steps;
+    for (int taken = 0; taken < budget && s != w && !model.terminal[s] && result.steps < max_steps;
          ++taken) {
       int action = 0;
       agent.greedy_actions(model.observations[s].data(), z.data(), 1, &action);

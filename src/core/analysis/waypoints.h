@@ -48,18 +48,17 @@ std::vector<std::size_t> waypoint_route(const std::vector<double>& steps, std::s
                                         const std::vector<char>* passable = nullptr);
 
 struct ChainResult {
-  bool reached = false;     // the last waypoint (the goal) was entered
-  int steps = 0;            // environment steps taken
-  std::size_t hops = 0;     // waypoints on the route
-  std::size_t missed = 0;   // waypoints not entered within their budget (the chain went on)
+  bool reached = false;    // the last waypoint (the goal) was entered
+  int steps = 0;           // environment steps taken
+  std::size_t hops = 0;    // waypoints on the route
+  std::size_t missed = 0;  // waypoints not entered within their budget (the chain went on)
 };
 
 // Follows `route` (model states) from `start` on the exact model: pi_{B(w)} greedily until it
 // enters w or has taken hop_budget(w) steps, then the next waypoint; stops at a terminal
 // state. hop_budget[k] is the step budget of route[k].
 ChainResult follow_route(const FbAgent& agent, const TabularModel& model, std::size_t start,
-                         const std::vector<std::size_t>& route,
-                         const std::vector<int>& hop_budget);
+                         const std::vector<std::size_t>& route, const std::vector<int>& hop_budget);
 
 // Closed loop on the exact model: the route from the current state to `goal` (nodes[] are
 // model states, steps their learned_steps), its first hop followed as in follow_route, then a

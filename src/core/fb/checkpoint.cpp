@@ -160,6 +160,7 @@ std::unique_ptr<FbAgent> agent_from_tensors(const io::TensorFile& file, const st
     hp.gamma_anneal_updates = 0;
     hp.update_repeats = 1;
     hp.restart_ratio = 0.0;
+    hp.multistep_cut = true;
     for (const auto& [name, value] : config.at("hyperparameters").items()) {
       set_hyperparameter(hp, name, value.get<double>());
     }

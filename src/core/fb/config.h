@@ -68,6 +68,10 @@ struct FbHyperparameters {
   // stays the measure of that latent's policy), at an episode's end, and at a terminal state
   // (which it includes). 1 = one-step targets, the 1.1 behaviour.
   std::size_t multistep = 1;
+  // 1 = cut each multi-step trace at the first later action that is not the latent's greedy
+  // one; 0 = keep the stored actions whatever they are (the uncorrected n-step return of the
+  // data's policy, as uncorrected Peng's Q(lambda): biased toward it, but reaching further).
+  bool multistep_cut = true;
   // A horizon that grows: with gamma_anneal_updates > 0 the discount moves from `gamma` to
   // gamma_final over that many updates, linearly in the horizon 1 / (1 - gamma), and stays
   // there (FbAgent::training_gamma()). 0 = gamma throughout.

@@ -172,7 +172,7 @@ void FbAgent::assemble_multistep() {
   // 2. The greedy action of each row's latent at each candidate step's state: one pass of the
   // online networks, as acting would choose.
   const auto total = static_cast<Eigen::Index>(chain_slots_.size());
-  if (total != 0) {
+  if (total != 0 && hp_.multistep_cut) {
     nn::grow_rows(chain_input_, total, in);
     nn::grow_rows(chain_z_, total, b.z.cols());
     for (std::size_t i = 0; i < n; ++i) {
@@ -191,7 +191,9 @@ void FbAgent::assemble_multistep() {
   std::size_t kept = 0;
   for (std::size_t i = 0; i < n; ++i) {
     std::size_t c = chain_begin_[i];
-    while (c < chain_begin_[i + 1] && buffer_.action(chain_slots_[c]) == chain_greedy_[c]) ++c;
+    while (c < chain_begin_[i + 1] &&
+           (!hp_.multistep_cut || buffer_.action(chain_slots_[c]) == chain_greedy_[c]))
+      ++c;
     chain_kept_[i] = c - chain_begin_[i];
     kept += chain_kept_[i];
   }

@@ -198,6 +198,7 @@ FbLossTerms FbLoss<Scalar>::compute(const FbNetworks<Scalar>& online,
   }
 
   FbLossTerms terms;
+  terms.later_steps = static_cast<double>(later) / static_cast<double>(n);
   if (options.q_loss_coef != 0) q_targets(batch);
   d_b_.setZero(n, b_.cols());
   d_trunk_.setZero(n, online.f_trunk.out_features());

@@ -70,6 +70,9 @@ struct FbLossTerms {
   double ortho = 0;        // the orthonormality term, times its coefficient
   double q_loss = 0;       // the Q-loss term, times its coefficient
   double ortho_error = 0;  // ||B^T B / N - I||_F / sqrt(d): a diagnostic, not part of the loss
+  // Multi-step targets: the later positives kept per row (0 with one-step targets); a
+  // diagnostic of how far the traces reach before their first non-greedy action.
+  double later_steps = 0;
   double total() const { return fb_offdiag + fb_diag + ortho + q_loss; }
 };
 

@@ -76,6 +76,8 @@ Field field_of(const std::string& name) {
     f.flag = &H::absorbing_terminals;
   else if (name == "double_target")
     f.flag = &H::double_target;
+  else if (name == "multistep_cut")
+    f.flag = &H::multistep_cut;
   return f;
 }
 
@@ -136,6 +138,8 @@ const std::vector<HyperparameterInfo>& hyperparameter_table() {
        "the discount gamma_anneal_updates reaches"},
       {"update_repeats", static_cast<double>(d.update_repeats), 1, 1024, true,
        "gradient updates each time one is due (update-to-data ratio = repeats / update_every)"},
+      {"multistep_cut", d.multistep_cut ? 1.0 : 0.0, 0.0, 1.0, true,
+       "1 = multi-step traces stop at the first non-greedy action, 0 = never (uncorrected)"},
       {"restart_ratio", d.restart_ratio, 0.0, 1.0, false,
        "share of episodes that first replay the path to a rarely entered observation "
        "(deterministic environments)"},

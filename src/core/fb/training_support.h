@@ -34,6 +34,7 @@ struct LossMean {
     sum.ortho += t.ortho;
     sum.q_loss += t.q_loss;
     sum.ortho_error += t.ortho_error;
+    sum.later_steps += t.later_steps;
     ++count;
   }
   FbLossTerms take() {
@@ -44,6 +45,7 @@ struct LossMean {
       mean.ortho = sum.ortho / count;
       mean.q_loss = sum.q_loss / count;
       mean.ortho_error = sum.ortho_error / count;
+      mean.later_steps = sum.later_steps / count;
     }
     *this = LossMean{};
     return mean;
