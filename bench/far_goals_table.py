@@ -16,9 +16,13 @@ def parse(path):
     text = open(path).read()
     if 'goals reached' not in text:
         return None
-    summary = re.search(r'shortest\s+(\d+)/(\d+)\s+planning\s+(\d+)/\d+\s+policy-acc ([\d.]+)', text)
-    goals = re.findall(r'^\((\d+),(\d+)\)\s+(\d+)\s+(\d+)\s+[\d.]+\s+-?\d+\s+(?:yes|no)', text, re.M)
+    final = re.search(r'goals reached by their shortest path: (\d+)/(\d+) \(exact planning on the '
+                      r'implied reward: (\d+)/', text)
+    # Per goal: coordinates, distance, visits, rho, steps, short, planning, bleed, policy accuracy.
+    goals = re.findall(r'^\((\d+),(\d+)\)\s+(\d+)\s+(\d+)\s+[\d.]+\s+-?\d+\s+(?:yes|no)\s+'
+                       r'(?:yes|no)\s+[\d.]+\s+([\d.]+)', text, re.M)
     far = [int(g[3]) for g in goals if int(g[2]) >= 12]
+    accuracy = sum(float(g[4]) for g in goals) / len(goals) if goals else 0.0
     bands = {'1-4': [0.0, 0.0], '5-12': [0.0, 0.0], '13+': [0.0, 0.0]}
     table = text.split('per shortest distance')[1].split('\n\n')[0] if 'per shortest distance' in text else ''
     for line in re.findall(r'^\s+(\d+)\s+(\d+)\s+([\d.]+)\s+([\d.]+)\s+([-\d.]+)', table, re.M):
@@ -29,8 +33,8 @@ def parse(path):
     control = re.search(r'untrained control.*?: (\d+)/(\d+) goals', text)
     waypoints = re.search(r'goals reached through waypoints: (\d+)/(\d+)', text)
     control_waypoints = re.search(r'untrained control through waypoints: (\d+)/(\d+)', text)
-    return dict(shortest=int(summary[1]), goals=int(summary[2]), planning=int(summary[3]),
-                accuracy=float(summary[4]),
+    return dict(shortest=int(final[1]), goals=int(final[2]), planning=int(final[3]),
+                accuracy=accuracy,
                 far='%d/%d' % (min(far), sum(far)) if far else '-',
                 ratios=[bands[b][0] / bands[b][1] if bands[b][1] else 0.0 for b in ('1-4', '5-12', '13+')],
                 control=int(control[1]) if control else -1,
@@ -53,9 +57,10 @@ def main(paths):
         n = runs[0][1]['goals']
         join = lambda key: ', '.join(str(r[key]) for _, r in runs)
         ratios = ' / '.join('%.2f' % (sum(r['ratios'][k] for _, r in runs) / len(runs)) for k in range(3))
-        waypoints = join('waypoints') if runs[0][1]['waypoints'] is not None else '-'
-        control = join('control') + (' / ' + join('control_waypoints')
-                                     if runs[0][1]['control_waypoints'] is not None else '')
+        some = lambda key: ', '.join('-' if r[key] is None else str(r[key]) for _, r in runs)
+        has = lambda key: any(r[key] is not None for _, r in runs)
+        waypoints = some('waypoints') if has('waypoints') else '-'
+        control = join('control') + (' / ' + some('control_waypoints') if has('control_waypoints') else '')
         print(f"| {maze} | {arm} | {', '.join(s for s, _ in runs)} | {join('far')} | "
               f"{join('shortest')} /{n} | {join('planning')} | "
               f"{sum(r['accuracy'] for _, r in runs) / len(runs):.3f} | {ratios} | {waypoints} | {control} |")
