@@ -292,6 +292,17 @@ void add_rightward_walks(FbAgent& agent, int cells, int repeats) {
   agent.add_transitions(obs.data(), actions.data(), next.data(), terminals.data(), obs.size());
 }
 
+constexpr int kCells = 12;  // the corridor of the multi-step tests
+
+// An agent on rightward walks of a kCells corridor, after `updates` offline updates.
+std::unique_ptr<FbAgent> corridor_walk_agent(const FbHyperparameters& hp, std::uint64_t updates) {
+  Corridor corridor(kCells);
+  auto agent = std::make_unique<FbAgent>(architecture_for(corridor, 8, 16, 2), hp, 0);
+  add_rightward_walks(*agent, kCells, 2);
+  agent->train_offline(updates, nullptr, 0);
+  return agent;
+}
+
 int decode_cell(const Mat<float>& one_hot, Eigen::Index row) {
   Eigen::Index cell = 0;
   one_hot.row(row).maxCoeff(&cell);
@@ -303,14 +314,11 @@ int decode_cell(const Mat<float>& one_hot, Eigen::Index row) {
 // multistep - 1 of them and up to the terminal; weights gamma^k, the target bootstraps from the
 // last one with gamma^(k+1).
 TEST(MultistepTargets, FollowTheEpisodeWhileTheStoredActionIsGreedy) {
-  constexpr int kCells = 12;
-  Corridor corridor(kCells);
   FbHyperparameters hp = small_hyperparameters();
   hp.multistep = 5;
   hp.absorbing_terminals = false;
-  FbAgent agent(architecture_for(corridor, 8, 16, 2), hp, 0);
-  add_rightward_walks(agent, kCells, 2);
-  agent.train_offline(40, nullptr, 0);
+  const auto owned = corridor_walk_agent(hp, 40);
+  FbAgent& agent = *owned;
   // A copy with the same online networks takes the next update; `agent` answers what the
   // greedy actions were before it.
   auto copy = agent_from_tensors(agent_to_tensors(agent, "test"), "copy");
@@ -362,14 +370,11 @@ TEST(MultistepTargets, FollowTheEpisodeWhileTheStoredActionIsGreedy) {
 
 // Without the cut every row keeps its episode's next multistep - 1 steps, or up to the terminal.
 TEST(MultistepTargets, UncutTracesFollowTheStoredActionsToTheirLength) {
-  constexpr int kCells = 12;
-  Corridor corridor(kCells);
   FbHyperparameters hp = small_hyperparameters();
   hp.multistep = 5;
   hp.multistep_cut = false;
-  FbAgent agent(architecture_for(corridor, 8, 16, 2), hp, 0);
-  add_rightward_walks(agent, kCells, 2);
-  agent.train_offline(3, nullptr, 0);
+  const auto owned = corridor_walk_agent(hp, 3);
+  const FbAgent& agent = *owned;
   const FbBatch<float>& b = agent.last_batch();
   std::vector<int> kept(static_cast<std::size_t>(b.obs.rows()), 0);
   for (int row : b.later_rows) ++kept[static_cast<std::size_t>(row)];
