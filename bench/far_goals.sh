@@ -33,7 +33,12 @@ arms=(
   "uniform-f512|48000|dataset=uniform f_hidden=512"
   "uniform-constlr|48000|dataset=uniform learning_rate_half_life=0"
   "uniform-150k|150000|dataset=uniform"
+  "walks-g0.98-hindsight0.5|48000|dataset=walks gamma=0.98 hindsight_ratio=0.5"
+  "walks-n8-uncut|48000|dataset=walks multistep=8 multistep_cut=0"
+  "walks-n8-anneal98|48000|dataset=walks multistep=8 gamma_anneal_updates=30000 gamma_final=0.98"
   "online-restart0.5|100000|restart_ratio=0.5"
+  "online-restart0.5-n4|100000|restart_ratio=0.5 multistep=4"
+  "online-restart0.5-f256|100000|restart_ratio=0.5 f_hidden=256"
   "online-restart0.5-f512|100000|restart_ratio=0.5 f_hidden=512"
 )
 wanted=${4:-}
