@@ -36,6 +36,7 @@ add_library(mofb_core OBJECT
   core/fb/fb_agent.cpp
   core/fb/fb_agent_inputs.cpp
   core/fb/fb_collection.cpp
+  core/fb/fb_batch.cpp
   core/fb/exploration_paths.cpp
   core/fb/goal_reaching.cpp
   core/fb/checkpoint.cpp
