@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.16)
 
 # The project version is the single source of truth for every version number: the generated
 # <mofb/version.h>, the shared library's file name, pkg-config and the CMake package.
-project(mofb VERSION 1.1.0 DESCRIPTION "Zero-shot multi-objective RL with Forward-Backward agents"
+project(mofb VERSION 1.2.0 DESCRIPTION "Zero-shot multi-objective RL with Forward-Backward agents"
         LANGUAGES C CXX)
 
 # The ABI number (libmofb.so.N). Bumped only on an incompatible ABI change; see

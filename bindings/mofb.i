@@ -114,8 +114,10 @@ MOFB_RESULT_STRUCT(mofb_front_metrics, MOFB_FRONT_METRICS_INIT)
   (double *q_out, size_t q_len), (double *z_out, size_t z_len),
   (double *latents_out, size_t latents_len), (double *estimated_out, size_t estimated_len),
   (double *evaluated_out, size_t evaluated_len), (double *low_out, size_t low_len),
-  (double *high_out, size_t high_len), (double *values_out, size_t values_len)
+  (double *high_out, size_t high_len), (double *values_out, size_t values_len),
+  (double *waypoints_out, size_t waypoints_len)
 }
+%apply (uint64_t *MOFB_OUT, size_t MOFB_OUT_LEN) { (uint64_t *budgets_out, size_t budgets_len) }
 %apply (int32_t *MOFB_OUT, size_t MOFB_OUT_LEN) { (int32_t *actions_out, size_t count) }
 %apply (uint32_t *MOFB_OUT, size_t MOFB_OUT_LEN) { (uint32_t *out, size_t out_len) }
 
@@ -125,7 +127,8 @@ MOFB_RESULT_STRUCT(mofb_front_metrics, MOFB_FRONT_METRICS_INIT)
 %apply size_t *OUTPUT { size_t *out, size_t *num_out, size_t *num_points_out, size_t *num_points };
 %apply uint64_t *OUTPUT {
   uint64_t *out, uint64_t *num_candidates_out, uint64_t *chunk_size_out,
-  uint64_t *values_per_candidate_out, uint64_t *first_out, uint64_t *count_out
+  uint64_t *values_per_candidate_out, uint64_t *first_out, uint64_t *count_out,
+  uint64_t *num_hops
 };
 %apply int32_t *OUTPUT { int32_t *terminated_out, int32_t *truncated_out };
 

@@ -718,6 +718,14 @@ struct Selection {
   Points evaluated;
 };
 
+/* Since 1.2: the hops a selection follows before its latent (Job::route; empty: none). */
+struct Route {
+  Points latents;                     /* hops x z_dim */
+  Points waypoints;                   /* hops x obs_dim */
+  std::vector<std::uint64_t> budgets; /* hops */
+  std::size_t hops() const { return budgets.size(); }
+};
+
 namespace detail {
 
 struct JobDeleter {
@@ -888,6 +896,20 @@ class Job {
                                  s.estimated.values.data(), s.estimated.values.size(),
                                  s.evaluated.values.data(), s.evaluated.values.size(), get()));
     return s;
+  }
+  /* Since 1.2: the route of weight w's selection (mofb_job_get_route). */
+  Route route(std::uint64_t w) const {
+    std::uint64_t hops = 0;
+    check(mofb_job_get_route(&hops, nullptr, 0, nullptr, 0, nullptr, 0, get(), w));
+    const mofb_job_info i = info();
+    const std::size_t d = i.z_dim, obs_dim = i.obs_dim, n = static_cast<std::size_t>(hops);
+    Route r{{d, std::vector<double>(n * d)},
+            {obs_dim, std::vector<double>(n * obs_dim)},
+            std::vector<std::uint64_t>(n)};
+    check(mofb_job_get_route(&hops, r.latents.values.data(), r.latents.values.size(),
+                             r.waypoints.values.data(), r.waypoints.values.size(), r.budgets.data(),
+                             r.budgets.size(), get(), w));
+    return r;
   }
   Points front(mofb_front_kind which = MOFB_FRONT_SELECTED) const {
     return detail::query_points(info().num_objectives,

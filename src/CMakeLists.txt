@@ -52,6 +52,7 @@ add_library(mofb_core OBJECT
   core/extract/job_search.cpp
   core/extract/job_shard.cpp
   core/extract/report.cpp
+  core/extract/waypoints.cpp
   core/io/atomic_file.cpp
   core/io/safetensors.cpp
 )

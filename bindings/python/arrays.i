@@ -57,6 +57,7 @@
 MOFB_PY_ARRAY_TYPEMAPS(double, NPY_DOUBLE)
 MOFB_PY_ARRAY_TYPEMAPS(int32_t, NPY_INT32)
 MOFB_PY_ARRAY_TYPEMAPS(uint32_t, NPY_UINT32)
+MOFB_PY_ARRAY_TYPEMAPS(uint64_t, NPY_UINT64)
 
 /* Handles returned through `type **out`: owned by the proxy, destroyed with it. */
 %define MOFB_OUT_HANDLE(type)

@@ -99,6 +99,19 @@ typedef struct mofb_job_options {
                                     * between parent and child; 0 = the default, 1.0           */
   double search_min_step;          /* adaptive: a parent whose step falls below it has
                                     * converged; 0 = the default, 0.02                         */
+  /* --- since 1.2 (docs/extraction.md, "Waypoints") --- */
+  double pool_restart_ratio; /* share of the pool rollouts that first return to a rarely
+                              * entered observation by replaying the shortest action path
+                              * to it, then explore from there: the pool reaches cells the
+                              * agent's own rollouts do not. In [0, 1]; deterministic
+                              * environments only (MOFB_ENOTSUP otherwise); default 0    */
+  double waypoint_max_hop;   /* > 0: composite candidates toward every pool observation
+                              * that no single goal policy reaches, through other pool
+                              * observations in hops of at most this many steps as the
+                              * learned measure estimates them (mofb_job_get_route);
+                              * 0 (default) = none                                      */
+  double waypoint_radius;    /* a waypoint is entered within this Euclidean distance of
+                              * it; 0 (default) = equal observations (discrete spaces)   */
 } mofb_job_options;
 
 /* Bits of mofb_job_options.flags (since 1.1). */
@@ -117,10 +130,11 @@ typedef enum mofb_job_flag {
   MOFB_JOB_NORMALISE_OVER_ALL_CANDIDATES = 2
 } mofb_job_flag;
 
-#define MOFB_JOB_OPTIONS_INIT                                                                   \
-  {                                                                                             \
-    (uint32_t)sizeof(mofb_job_options), MOFB_CANDIDATES_POOL_PLUS_GAUSSIAN, 256u, 64u, 0u, 0.2, \
-        256u, 1u, 0u, 0u, 8u, 1u, 1u, 0u, 0.99, 1e-4, 0u, 0u, 0u, 100000u, 0u, 0u, 0.0, 0.0     \
+#define MOFB_JOB_OPTIONS_INIT                                                                     \
+  {                                                                                               \
+    (uint32_t)sizeof(mofb_job_options), MOFB_CANDIDATES_POOL_PLUS_GAUSSIAN, 256u, 64u, 0u, 0.2,   \
+        256u, 1u, 0u, 0u, 8u, 1u, 1u, 0u, 0.99, 1e-4, 0u, 0u, 0u, 100000u, 0u, 0u, 0.0, 0.0, 0.0, \
+        0.0, 0.0                                                                                  \
   }
 
 MOFB_API mofb_status mofb_job_options_init(mofb_job_options *opts, size_t struct_size);
@@ -265,10 +279,13 @@ typedef struct mofb_job_info {
   uint64_t total_env_steps;    /* over the job's life                                   */
   uint64_t last_run_env_steps; /* of the last successful run                            */
   double last_run_seconds;
+  /* --- since 1.2 --- */
+  uint64_t route_candidates; /* composite candidates through waypoints in the cache        */
+  uint32_t obs_dim;          /* the environment's observation size (route waypoints)      */
 } mofb_job_info;
 
 #define MOFB_JOB_INFO_INIT \
-  { (uint32_t)sizeof(mofb_job_info), 0, 0u, 0u, 0u, 0u, 0u, 0u, 0u, 0u, 0.0 }
+  { (uint32_t)sizeof(mofb_job_info), 0, 0u, 0u, 0u, 0u, 0u, 0u, 0u, 0u, 0.0, 0u, 0u }
 
 MOFB_API mofb_status mofb_job_get_info(mofb_job_info *out, const mofb_job *job);
 
@@ -350,6 +367,20 @@ MOFB_API mofb_status mofb_job_get_selection(double *latents_out, size_t latents_
                                             double *estimated_out, size_t estimated_len,
                                             double *evaluated_out, size_t evaluated_len,
                                             const mofb_job *job);
+
+/* Since 1.2. The route of weight `weight`'s selection (docs/extraction.md, "Waypoints"). A
+ * composite candidate follows the greedy policy of latents[0] until it enters waypoints[0]
+ * (within opts->waypoint_radius) or has taken budgets[0] steps, then the next hop's, and after
+ * the last hop the selected latent of mofb_job_get_selection, to the episode's end; each
+ * episode starts on the first hop. *num_hops receives the number of hops before the last (0:
+ * the selection is that latent's policy alone). Each output may be NULL with length 0 (ask
+ * for num_hops first); else its length must be exactly num_hops * z_dim (latents_out),
+ * num_hops * obs_dim (waypoints_out) or num_hops (budgets_out), MOFB_ERANGE otherwise, with
+ * *num_hops set. MOFB_ERANGE if weight is not below the number of weights. */
+MOFB_API mofb_status mofb_job_get_route(uint64_t *num_hops, double *latents_out, size_t latents_len,
+                                        double *waypoints_out, size_t waypoints_len,
+                                        uint64_t *budgets_out, size_t budgets_len,
+                                        const mofb_job *job, uint64_t weight);
 
 typedef enum mofb_front_kind {
   MOFB_FRONT_SELECTED = 0, /* non-dominated per-weight selections (the seed paper's

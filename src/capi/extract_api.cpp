@@ -116,6 +116,19 @@ mofb::core::ExtractionConfig config_from(const mofb_job_options& o) {
   if (o.search_max_generations != 0) c.search.max_generations = o.search_max_generations;
   if (o.search_initial_step != 0.0) c.search.initial_step = o.search_initial_step;
   if (o.search_min_step != 0.0) c.search.min_step = o.search_min_step;
+  if (!(std::isfinite(o.pool_restart_ratio) && o.pool_restart_ratio >= 0.0 &&
+        o.pool_restart_ratio <= 1.0)) {
+    fail(MOFB_EINVAL, "opts->pool_restart_ratio must be in [0, 1]");
+  }
+  if (!(std::isfinite(o.waypoint_max_hop) && o.waypoint_max_hop >= 0.0)) {
+    fail(MOFB_EINVAL, "opts->waypoint_max_hop must be finite and >= 0 (0 = no waypoints)");
+  }
+  if (!(std::isfinite(o.waypoint_radius) && o.waypoint_radius >= 0.0)) {
+    fail(MOFB_EINVAL, "opts->waypoint_radius must be finite and >= 0");
+  }
+  c.pool.restart_ratio = o.pool_restart_ratio;
+  c.waypoints.max_hop = o.waypoint_max_hop;
+  c.waypoints.radius = o.waypoint_radius;
   return c;
 }
 
@@ -366,12 +379,14 @@ mofb_status mofb_job_get_info(mofb_job_info* out, const mofb_job* job) {
     info.state = static_cast<int32_t>(j.state());
     info.reward_dim = static_cast<uint32_t>(j.reward_dim());
     info.z_dim = static_cast<uint32_t>(j.z_dim());
+    info.obs_dim = static_cast<uint32_t>(j.environment_spec().obs_dim);
     const bool running = j.state() == mofb::core::JobState::running;
     if (!running) {
       info.num_objectives = static_cast<uint32_t>(j.num_objectives());
       info.num_weights = j.weights().size();
       info.num_candidates = j.num_candidates();
       info.pool_observations = j.num_pool_observations();
+      info.route_candidates = j.num_route_candidates();
       info.total_env_steps = j.total_env_steps();
       if (j.state() == mofb::core::JobState::succeeded) {
         info.last_run_env_steps = j.results().env_steps;
@@ -410,6 +425,28 @@ mofb_status mofb_job_get_selection(double* latents_out, size_t latents_len, doub
     copy_out(latents_out, latents_len, r.latents, "latents_out", "latents_len");
     copy_out(estimated_out, estimated_len, r.estimated, "estimated_out", "estimated_len");
     copy_out(evaluated_out, evaluated_len, r.evaluated, "evaluated_out", "evaluated_len");
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_job_get_route(uint64_t* num_hops, double* latents_out, size_t latents_len,
+                               double* waypoints_out, size_t waypoints_len, uint64_t* budgets_out,
+                               size_t budgets_len, const mofb_job* job, uint64_t weight) {
+  return guarded(__func__, [&] {
+    require_arg(num_hops, "num_hops");
+    const auto& r = job_ref(job).results();
+    if (weight >= r.routes.size()) {
+      fail(MOFB_ERANGE, "weight " + std::to_string(weight) + " is not below the " +
+                            std::to_string(r.routes.size()) + " weights");
+    }
+    const mofb::core::CandidateRoute& route = r.routes[weight];
+    *num_hops = route.hops();
+    copy_out(latents_out, latents_len, route.latents, "latents_out", "latents_len");
+    copy_out(waypoints_out, waypoints_len, route.waypoints, "waypoints_out", "waypoints_len");
+    if (!(budgets_out == nullptr && budgets_len == 0)) {
+      require_array(budgets_out, budgets_len, route.budgets.size(), "budgets_out", "budgets_len");
+      std::copy(route.budgets.begin(), route.budgets.end(), budgets_out);
+    }
     return MOFB_OK;
   });
 }

@@ -58,7 +58,8 @@ static_assert(offsetof(mofb_job_options, flags) == abi10::kJobOptions,
               "mofb_job_options' 1.0 fields moved");
 static_assert(sizeof(mofb_job_progress) == abi10::kJobProgress,
               "mofb_job_progress grew: see abi10");
-static_assert(sizeof(mofb_job_info) == abi10::kJobInfo, "mofb_job_info grew: see abi10");
+static_assert(offsetof(mofb_job_info, route_candidates) == abi10::kJobInfo,
+              "mofb_job_info's 1.0 fields moved");
 static_assert(sizeof(mofb_front_metrics) == abi10::kFrontMetrics,
               "mofb_front_metrics grew: see abi10");
 #endif

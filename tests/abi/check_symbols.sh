@@ -1,7 +1,7 @@
 #!/bin/sh
 # Checks that three lists of symbols agree:
 #   1. the defined GLOBAL symbols in the shared library's dynamic symbol table (each must carry
-#      one of the release nodes MOFB_1.0, MOFB_1.1),
+#      one of the release nodes MOFB_1.0 .. MOFB_1.2),
 #   2. the names in the linker version script,
 #   3. the functions declared with MOFB_API in the public headers.
 # Also checks the SONAME. Usage: check_symbols.sh LIBRARY MAP INCLUDE_DIR [INCLUDE_DIR...]
@@ -15,8 +15,8 @@ readelf --dyn-syms -W "$lib" |
   awk '$5 == "GLOBAL" && $7 != "UND" {print $8}' |
   grep -v '^MOFB_[0-9]' | sort -u > "$tmp/exported.raw"
 # Every exported function carries a version from the script.
-if grep -v -E '@@MOFB_1\.[01]$' "$tmp/exported.raw" > "$tmp/unversioned"; then
-  echo "exported symbols without a MOFB_1.0 or MOFB_1.1 version:"; cat "$tmp/unversioned"; exit 1
+if grep -v -E '@@MOFB_1\.[012]$' "$tmp/exported.raw" > "$tmp/unversioned"; then
+  echo "exported symbols without a MOFB_1.0, MOFB_1.1 or MOFB_1.2 version:"; cat "$tmp/unversioned"; exit 1
 fi
 sed 's/@@.*//' "$tmp/exported.raw" | sort -u > "$tmp/exported"
 

@@ -500,6 +500,62 @@ static void test_adaptive_search_and_refinement(void **state) {
   mofb_env_destroy(dst);
 }
 
+/* Waypoint candidates (since 1.2): their options are checked by name, the routes of the
+ * selections read back with explicit lengths. */
+static void test_waypoint_routes(void **state) {
+  mofb_job_options opts = small_job_options();
+  mofb_env *dst = make_env("dst-convex");
+  mofb_job *job = NULL;
+  mofb_job_info info = MOFB_JOB_INFO_INIT;
+  uint64_t hops = 99, w, composites = 0;
+  double latents[64 * 16], waypoints[64 * 2];
+  uint64_t budgets[64];
+  (void)state;
+  opts.waypoint_max_hop = NAN;
+  expect_error(mofb_job_create(&job, g_agent, dst, &opts), MOFB_EINVAL, "waypoint_max_hop");
+  opts.waypoint_max_hop = 3.0;
+  opts.waypoint_radius = -1.0;
+  expect_error(mofb_job_create(&job, g_agent, dst, &opts), MOFB_EINVAL, "waypoint_radius");
+  opts.waypoint_radius = 0.0;
+  opts.pool_restart_ratio = 2.0;
+  expect_error(mofb_job_create(&job, g_agent, dst, &opts), MOFB_EINVAL, "pool_restart_ratio");
+  assert_null(job);
+  opts.pool_restart_ratio = 0.5;
+  opts.pool_episodes = 32;
+  expect_ok(mofb_job_create(&job, g_agent, dst, &opts));
+  expect_error(mofb_job_get_route(&hops, NULL, 0, NULL, 0, NULL, 0, job, 0), MOFB_ESTATE,
+               "not run");
+  expect_ok(mofb_job_run(job, NULL, NULL));
+  expect_ok(mofb_job_get_info(&info, job));
+  assert_int_equal(info.obs_dim, 2);
+  assert_true(info.route_candidates > 0);
+  assert_true(info.num_candidates > info.route_candidates);
+  for (w = 0; w < info.num_weights; ++w) {
+    expect_ok(mofb_job_get_route(&hops, NULL, 0, NULL, 0, NULL, 0, job, w));
+    if (hops == 0) continue;
+    ++composites;
+    assert_true(hops <= 64);
+    expect_ok(mofb_job_get_route(&hops, latents, hops * info.z_dim, waypoints, hops * 2, budgets,
+                                 hops, job, w));
+    assert_true(budgets[0] >= 2);
+    expect_error(
+        mofb_job_get_route(&hops, latents, hops * info.z_dim + 1, NULL, 0, NULL, 0, job, w),
+        MOFB_ERANGE, "latents_len");
+    expect_error(mofb_job_get_route(&hops, NULL, 0, NULL, 0, budgets, hops + 1, job, w),
+                 MOFB_ERANGE, "budgets_len");
+  }
+  printf("waypoints: %llu route candidates, %llu of %llu selections composite\n",
+         (unsigned long long)info.route_candidates, (unsigned long long)composites,
+         (unsigned long long)info.num_weights);
+  expect_error(mofb_job_get_route(NULL, NULL, 0, NULL, 0, NULL, 0, job, 0), MOFB_EINVAL,
+               "num_hops");
+  expect_error(mofb_job_get_route(&hops, NULL, 0, NULL, 0, NULL, 0, job, info.num_weights),
+               MOFB_ERANGE, "weight");
+  expect_error(mofb_job_get_route(&hops, NULL, 0, NULL, 0, NULL, 0, NULL, 0), MOFB_EINVAL, "job");
+  mofb_job_destroy(job);
+  mofb_env_destroy(dst);
+}
+
 static void test_end_to_end_recovery(void **state) {
   const char *variants[3] = {"dst-convex", "dst-concave", "dst-mirrored"};
   mofb_env *train;
@@ -552,6 +608,7 @@ int main(void) {
       cmocka_unit_test(test_export),
       cmocka_unit_test(test_untrained_control),
       cmocka_unit_test(test_adaptive_search_and_refinement),
+      cmocka_unit_test(test_waypoint_routes),
       cmocka_unit_test(test_end_to_end_recovery),
   };
   return cmocka_run_group_tests(tests, group_setup, group_teardown);

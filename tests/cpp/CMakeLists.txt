@@ -32,6 +32,7 @@ add_executable(mofb_core_tests
   test_fb_hindsight.cpp
   test_fb_restarts.cpp
   test_waypoints.cpp
+  test_waypoint_candidates.cpp
   test_fb_goal_reaching.cpp
   test_extract_job.cpp
   test_extract_search.cpp

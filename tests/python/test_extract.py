@@ -246,3 +246,23 @@ def test_results_are_identical_for_any_thread_count(dst_agent):
     for other in runs[1:]:
         assert np.array_equal(runs[0].latents, other.latents)
         assert np.array_equal(runs[0].selected_front, other.selected_front)
+
+
+def test_waypoint_routes(dst_agent):
+    env = mofb.make("dst-convex")
+    with pytest.raises(mofb.errors.InvalidArgumentError, match="waypoint_max_hop"):
+        mofb.Job(dst_agent, env, waypoint_hop=float("nan"))
+    r = mofb.extract(dst_agent, env, weights=21, strategy="pool", pool_episodes=32,
+                     pool_restarts=0.5, waypoint_hop=3)
+    assert r.info["route_candidates"] > 0
+    assert len(r.routes) == 21
+    d = r.latents.shape[1]
+    for route in r.routes:
+        if route is None:
+            continue
+        assert route.latents.shape == (route.hops, d)
+        assert route.waypoints.shape == (route.hops, 2)
+        assert route.budgets.dtype == np.uint64 and np.all(route.budgets >= 2)
+    plain = r.to_dict()
+    json.dumps(plain)
+    assert len(plain["routes"]) == 21

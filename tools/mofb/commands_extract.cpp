@@ -279,6 +279,17 @@ void add_extract_command(CLI::App& app) {
   cmd->add_option("--pool-z-every", o->job.pool_z_every,
                   "Pool rollouts resample z every k steps (0 = per episode)")
       ->capture_default_str();
+  cmd->add_option("--pool-restarts", o->job.pool_restart_ratio,
+                  "Share of the pool rollouts that first return to a rarely entered observation "
+                  "by replaying its action path (deterministic environments)")
+      ->capture_default_str();
+  cmd->add_option("--waypoint-hop", o->job.waypoint_max_hop,
+                  "> 0: composite candidates toward far pool observations through others, in "
+                  "hops of at most this many estimated steps (0 = none)")
+      ->capture_default_str();
+  cmd->add_option("--waypoint-radius", o->job.waypoint_radius,
+                  "A waypoint is entered within this distance (0 = equal observations)")
+      ->capture_default_str();
   cmd->add_option("--gaussians", o->job.gaussian_count, "Gaussian candidates")
       ->capture_default_str();
   cmd->add_option("--horizon", o->job.horizon, "Steps per episode, 0 = the environment's limit")

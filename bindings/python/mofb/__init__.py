@@ -18,13 +18,13 @@ from .env import Env, builtin_ids, make
 from .errors import (CallbackError, CanceledError, Error, FileError, InternalError,
                      InvalidArgumentError, NotFoundError, NotSupportedError, OutOfMemoryError,
                      RangeError, StateError, VersionError)
-from .extract import ExtractionResult, Job, extract
+from .extract import ExtractionResult, Job, Route, extract
 from .vector_env import VectorEnv
 from . import pareto
 
 __version__: str = capi.mofb_version_string()
 
-__all__ = ["Agent", "Env", "VectorEnv", "Job", "ExtractionResult", "extract", "make", "builtin_ids",
+__all__ = ["Agent", "Env", "VectorEnv", "Job", "ExtractionResult", "Route", "extract", "make", "builtin_ids",
            "param_info", "pareto", "capi", "Error", "InvalidArgumentError", "OutOfMemoryError",
            "RangeError", "StateError", "VersionError", "NotSupportedError", "FileError",
            "CallbackError", "CanceledError", "InternalError", "NotFoundError", "__version__"]

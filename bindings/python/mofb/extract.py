@@ -47,8 +47,11 @@ _OPTION_FIELDS = {
     "search_budget": "search_budget", "search_parents": "search_parents",
     "search_children": "search_children", "search_max_generations": "search_max_generations",
     "search_initial_step": "search_initial_step", "search_min_step": "search_min_step",
+    "pool_restarts": "pool_restart_ratio", "waypoint_hop": "waypoint_max_hop",
+    "waypoint_radius": "waypoint_radius",
 }
-_FLOAT_OPTIONS = {"pool_epsilon", "gamma", "match_tolerance", "search_initial_step", "search_min_step"}
+_FLOAT_OPTIONS = {"pool_epsilon", "gamma", "match_tolerance", "search_initial_step", "search_min_step",
+                  "pool_restarts", "waypoint_hop", "waypoint_radius"}
 _WIDE_OPTIONS = {"horizon", "prescore_horizon", "seed", "search_budget"}  # uint64_t fields
 # The paper's protocol (docs/extraction.md): per weight a random subset of 96 candidates, 3
 # estimation and 20 evaluation episodes; options given explicitly win.
@@ -100,6 +103,20 @@ def _metrics_dict(m: Any) -> Dict[str, Any]:
 
 
 @dataclass(frozen=True)
+class Route:
+    """A composite candidate's hops before its latent: the greedy policy of latents[h] until the
+    observation enters waypoints[h] or budgets[h] steps have passed, then the next hop."""
+
+    latents: np.ndarray    # (hops, z_dim)
+    waypoints: np.ndarray  # (hops, obs_dim)
+    budgets: np.ndarray    # (hops,) uint64
+
+    @property
+    def hops(self) -> int:
+        return int(self.budgets.shape[0])
+
+
+@dataclass(frozen=True)
 class ExtractionResult:
     """The results of one extraction run. Returns are undiscounted; fronts and weights are over
     `objectives`, per-weight returns (estimated, evaluated) over all of the environment's."""
@@ -116,6 +133,9 @@ class ExtractionResult:
     hv_reference: np.ndarray            # (k,)
     reference_front: Optional[np.ndarray]  # (r, k) undiscounted, or None
     info: Dict[str, Any] = field(default_factory=dict)
+    # Per weight, the hops its selection follows before its latent (docs/extraction.md,
+    # "Waypoints"): None for a plain candidate, else a Route.
+    routes: Tuple[Optional["Route"], ...] = ()
 
     @property
     def selected_front(self) -> np.ndarray:
@@ -138,7 +158,10 @@ class ExtractionResult:
             if isinstance(v, dict):
                 return {k: plain(x) for k, x in v.items()}
             if isinstance(v, tuple):
-                return list(v)
+                return [plain(x) for x in v]
+            if isinstance(v, Route):
+                return {"latents": v.latents.tolist(), "waypoints": v.waypoints.tolist(),
+                        "budgets": v.budgets.tolist()}
             return v
         return {k: plain(getattr(self, k)) for k in self.__dataclass_fields__}
 
@@ -379,7 +402,8 @@ class Job(HandleOwner):
                 "num_objectives": i.num_objectives, "num_weights": i.num_weights,
                 "z_dim": i.z_dim, "num_candidates": i.num_candidates,
                 "pool_observations": i.pool_observations, "total_env_steps": i.total_env_steps,
-                "last_run_env_steps": i.last_run_env_steps, "last_run_seconds": i.last_run_seconds}
+                "last_run_env_steps": i.last_run_env_steps, "last_run_seconds": i.last_run_seconds,
+                "route_candidates": i.route_candidates, "obs_dim": i.obs_dim}
 
     # --- Results -------------------------------------------------------------------------------
 
@@ -397,6 +421,7 @@ class Job(HandleOwner):
         k, n, d, r = len(objectives), i["num_weights"], i["z_dim"], i["reward_dim"]
         weights = capi.mofb_job_get_weights(n * k, handle).reshape(n, k)
         latents, estimated, evaluated = capi.mofb_job_get_selection(n * d, n * r, n * r, handle)
+        routes = tuple(self._route(w, d) for w in range(n))
         fronts = {name: self._front(name, k) for name in _FRONTS}
         metrics = {name: _metrics_dict(capi.mofb_job_get_metrics(handle, code))
                    for name, code in _FRONTS.items()}
@@ -410,7 +435,20 @@ class Job(HandleOwner):
             evaluated=evaluated.reshape(n, r), fronts=fronts, metrics=metrics,
             hv_reference=capi.mofb_job_get_hv_reference(k, handle), reference_front=reference,
             info={"num_candidates": i["num_candidates"], "pool_observations": i["pool_observations"],
-                  "env_steps": i["last_run_env_steps"], "seconds": i["last_run_seconds"]})
+                  "route_candidates": i["route_candidates"],
+                  "env_steps": i["last_run_env_steps"], "seconds": i["last_run_seconds"]},
+            routes=routes)
+
+    def _route(self, weight: int, d: int) -> Optional[Route]:
+        handle = self._live()
+        hops = capi.mofb_job_get_route(0, 0, 0, handle, weight)[0]
+        if hops == 0:
+            return None
+        obs_dim = self.info["obs_dim"]
+        _, latents, waypoints, budgets = capi.mofb_job_get_route(
+            hops * d, hops * obs_dim, hops, handle, weight)
+        return Route(latents=latents.reshape(hops, d), waypoints=waypoints.reshape(hops, obs_dim),
+                     budgets=budgets)
 
     def export(self, path: Union[str, "os.PathLike[str]"], format: str = "json") -> None:
         """Writes the last run's results atomically: "json" (everything) or "csv" (per weight)."""

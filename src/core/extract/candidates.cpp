@@ -6,6 +6,7 @@
 #include <string>
 #include <unordered_map>
 
+#include "core/fb/exploration_paths.h"
 #include "core/util/error.h"
 #include "core/util/random.h"
 
@@ -30,6 +31,10 @@ void sphere_point(RandomStream& stream, double* z, std::size_t d) {
 
 PoolData collect_pool(const FbAgent& agent, Environment& env, const PoolSpec& spec) {
   const EnvSpec& s = env.spec();
+  require(spec.restart_ratio == 0 || env.deterministic(), ErrorKind::not_supported,
+          "pool restarts return to observations by replaying action paths, which needs a "
+          "deterministic environment; '" +
+              s.name + "' is not");
   PoolData pool;
   pool.obs_dim = s.obs_dim;
   pool.reward_dim = s.reward_dim;
@@ -37,10 +42,10 @@ PoolData collect_pool(const FbAgent& agent, Environment& env, const PoolSpec& sp
   std::vector<double> obs(s.obs_dim), next(s.obs_dim), reward(s.reward_dim), z(d);
   // Observations are compared exactly (bit for bit), as the replay buffer groups them. A hash
   // of their bits finds the candidates among those seen, so a step that revisits an
-  // observation allocates nothing.
+  // observation allocates nothing. Returns the observation's index in distinct_obs.
   std::unordered_multimap<std::uint64_t, std::size_t> seen;  // hash -> index in distinct_obs
-  auto remember = [&](const double* o) {
-    if (s.obs_dim == 0) return;
+  auto remember = [&](const double* o) -> std::size_t {
+    if (s.obs_dim == 0) return 0;
     std::uint64_t hash = 0;
     for (std::size_t i = 0; i < s.obs_dim; ++i) {
       std::uint64_t bits;
@@ -51,40 +56,64 @@ PoolData collect_pool(const FbAgent& agent, Environment& env, const PoolSpec& sp
     for (auto it = range.first; it != range.second; ++it) {
       if (std::memcmp(pool.distinct_obs.data() + it->second * s.obs_dim, o,
                       s.obs_dim * sizeof(double)) == 0)
-        return;
+        return it->second;
     }
-    seen.emplace(hash, pool.distinct_obs.size() / s.obs_dim);
+    const std::size_t index = pool.terminal.size();
+    seen.emplace(hash, index);
     pool.distinct_obs.insert(pool.distinct_obs.end(), o, o + s.obs_dim);
+    pool.terminal.push_back(0);
+    return index;
   };
+  const bool restarts = spec.restart_ratio > 0;
+  ExplorationPaths paths(s.obs_dim);
+  std::vector<int> replay;
   FbAgent::QueryWorkspace work;
   for (std::size_t e = 0; e < spec.episodes; ++e) {
     RandomStream stream(spec.seed, kPurposePoolRollout, e);
-    env.reset(stream.next_u64(), obs.data());
+    std::uint64_t seed = stream.next_u64();
+    replay.clear();
+    if (restarts) {
+      // Its own stream, so that the rollouts without restarts stay those of restart_ratio 0.
+      RandomStream restart(spec.seed, kPurposePoolRestart, e);
+      if (restart.uniform() < spec.restart_ratio) {
+        const std::size_t target = paths.choose(restart);
+        if (target != ExplorationPaths::kNone) seed = paths.path(target, replay);
+      }
+    }
+    env.reset(seed, obs.data());
     remember(obs.data());
+    if (e == 0) pool.start_obs = obs;
+    std::size_t node = restarts ? paths.root(obs.data(), seed) : ExplorationPaths::kNone;
     sphere_point(stream, z.data(), d);
     for (std::uint64_t t = 0; t < spec.horizon; ++t) {
       if (spec.z_every != 0 && t != 0 && t % spec.z_every == 0) sphere_point(stream, z.data(), d);
       int action = 0;
       const double explore = stream.uniform();
       const auto random_action = static_cast<int>(stream.below(s.num_actions));
-      if (explore < spec.epsilon) {
+      if (t < replay.size()) {
+        action = replay[t];
+      } else if (explore < spec.epsilon) {
         action = random_action;
       } else {
         agent.greedy_actions(obs.data(), z.data(), 1, &action, work);
       }
       const StepOutcome outcome = env.step(action, next.data(), reward.data());
       ++pool.env_steps;
-      remember(next.data());
+      const std::size_t entered = remember(next.data());
+      if (outcome.terminated && s.obs_dim != 0) pool.terminal[entered] = 1;
+      if (restarts) node = paths.step(node, action, next.data());
       pool.next_obs.insert(pool.next_obs.end(), next.begin(), next.end());
       pool.rewards.insert(pool.rewards.end(), reward.begin(), reward.end());
       obs.swap(next);
       if (outcome.terminated || outcome.truncated) break;
+      // Arrived: explore from here with a latent of its own.
+      if (!replay.empty() && t + 1 == replay.size()) sphere_point(stream, z.data(), d);
     }
   }
   return pool;
 }
 
-std::vector<double> pool_latents(const FbAgent& agent, const PoolData& pool, const PoolSpec& spec) {
+std::vector<std::size_t> pool_choice(const PoolData& pool, const PoolSpec& spec) {
   const std::size_t distinct = pool.obs_dim == 0 ? 0 : pool.distinct_obs.size() / pool.obs_dim;
   std::vector<std::size_t> chosen(distinct);
   for (std::size_t i = 0; i < distinct; ++i) chosen[i] = i;
@@ -98,11 +127,22 @@ std::vector<double> pool_latents(const FbAgent& agent, const PoolData& pool, con
     chosen.resize(spec.pool_size);
     std::sort(chosen.begin(), chosen.end());
   }
+  return chosen;
+}
+
+std::vector<double> pool_observations(const PoolData& pool,
+                                      const std::vector<std::size_t>& chosen) {
   std::vector<double> obs(chosen.size() * pool.obs_dim);
   for (std::size_t i = 0; i < chosen.size(); ++i) {
     std::copy_n(pool.distinct_obs.data() + chosen[i] * pool.obs_dim, pool.obs_dim,
                 obs.data() + i * pool.obs_dim);
   }
+  return obs;
+}
+
+std::vector<double> pool_latents(const FbAgent& agent, const PoolData& pool, const PoolSpec& spec) {
+  const std::vector<std::size_t> chosen = pool_choice(pool, spec);
+  const std::vector<double> obs = pool_observations(pool, chosen);
   std::vector<double> z(chosen.size() * agent.z_dim());
   if (!chosen.empty()) agent.embed(obs.data(), chosen.size(), z.data());
   return z;

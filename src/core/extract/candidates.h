@@ -28,23 +28,38 @@ struct PoolSpec {
   double epsilon = 0.2;          // random-action rate of those rollouts
   std::uint64_t horizon = 1000;  // step limit per rollout
   std::uint64_t seed = 0;
+  // Share of the rollouts that first return to a rarely entered observation, by replaying the
+  // shortest action path to it found so far, then explore from there (Go-Explore, as
+  // FbHyperparameters::restart_ratio): the pool then reaches cells the agent's own rollouts
+  // do not, which waypoint candidates need. Deterministic environments only.
+  double restart_ratio = 0.0;
 };
 
 // What the reward-free pool rollouts saw.
 struct PoolData {
   std::size_t obs_dim = 0, reward_dim = 0;
   std::vector<double> distinct_obs;  // in order of first visit
+  std::vector<char> terminal;        // per distinct observation: a step into it ended an episode
+  std::vector<double> start_obs;     // the first rollout's reset observation
   std::vector<double> next_obs;      // every transition's next observation ...
   std::vector<double> rewards;       // ... and reward vector, for reward inference
   std::uint64_t env_steps = 0;
 };
 
 // Runs spec.episodes rollouts of pi_z, z uniform on the sphere (per episode and every z_every
-// steps), epsilon-greedy, on `env` (which it resets and steps).
+// steps), epsilon-greedy, on `env` (which it resets and steps); with spec.restart_ratio, a
+// share of them first replays the path to a rarely entered observation (Error not_supported
+// on an environment that is not deterministic).
 PoolData collect_pool(const FbAgent& agent, Environment& env, const PoolSpec& spec);
 
-// B(o) of up to spec.pool_size distinct observations (all of them if fewer; otherwise a
-// seeded uniform subset, in order of first visit): rows of a count x d matrix.
+// Which distinct observations become candidates: up to spec.pool_size of them (all if fewer;
+// otherwise a seeded uniform subset), as indices in order of first visit.
+std::vector<std::size_t> pool_choice(const PoolData& pool, const PoolSpec& spec);
+
+// The chosen observations (pool_choice), rows of a count x obs_dim matrix.
+std::vector<double> pool_observations(const PoolData& pool, const std::vector<std::size_t>& chosen);
+
+// B(o) of the chosen observations: rows of a count x d matrix.
 std::vector<double> pool_latents(const FbAgent& agent, const PoolData& pool, const PoolSpec& spec);
 
 // `count` latents sqrt(d) g / |g|, g ~ N(0, I), from the stream (seed, Gaussian candidates).

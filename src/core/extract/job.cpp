@@ -74,6 +74,18 @@ ExtractionJob::ExtractionJob(const FbAgent& agent, Environment& env, const Extra
               a.shrink < 1.0,
           ErrorKind::invalid_argument,
           "the adaptive search's step factors must be grow >= 1 and 0 < shrink < 1");
+  const WaypointSpec& w = config_.waypoints;
+  require(std::isfinite(w.max_hop) && w.max_hop >= 0.0, ErrorKind::invalid_argument,
+          "waypoint_max_hop must be finite and >= 0 (0 = no waypoint candidates)");
+  require(std::isfinite(w.radius) && w.radius >= 0.0, ErrorKind::invalid_argument,
+          "waypoint_radius must be finite and >= 0 (0 = observations equal)");
+  const double restarts = config_.pool.restart_ratio;
+  require(std::isfinite(restarts) && restarts >= 0.0 && restarts <= 1.0,
+          ErrorKind::invalid_argument, "pool_restart_ratio must be in [0, 1]");
+  require(restarts == 0.0 || env_->deterministic(), ErrorKind::not_supported,
+          "pool_restart_ratio > 0 returns to observations by replaying action paths, which needs "
+          "a deterministic environment; '" +
+              spec.name + "' is not");
   if (config_.strategy == CandidateStrategy::adaptive) {
     require(config_.subset_size == 0, ErrorKind::invalid_argument,
             "subset_size (the paper's per-weight subsets) does not combine with the adaptive "
@@ -330,6 +342,7 @@ std::vector<std::size_t> ExtractionJob::build_candidates(RunContext& run) {
     if (uses_pool) {
       add_candidates(pool_latents(agent_, pool_, config_.pool));
       num_pool_candidates_ = num_candidates();
+      if (config_.waypoints.max_hop > 0) add_waypoint_candidates();
     }
     if (config_.strategy == CandidateStrategy::pool_plus_gaussian || adaptive) {
       add_candidates(gaussian_latents(config_.gaussian_count, agent_.z_dim(), config_.seed));
@@ -482,6 +495,7 @@ ExtractionJob::Results ExtractionJob::assemble_results(const CandidateLists& cho
     const Estimate& e = estimates_[i];
     r.latents.insert(r.latents.end(), candidates_.begin() + i * d,
                      candidates_.begin() + (i + 1) * d);
+    r.routes.push_back(routes_[i]);
     r.estimated.insert(r.estimated.end(), e.undiscounted.begin(), e.undiscounted.end());
     r.evaluated.insert(r.evaluated.end(), e.eval.begin(), e.eval.end());
     r.evaluated_discounted.insert(r.evaluated_discounted.end(), e.eval_discounted.begin(),
@@ -534,11 +548,44 @@ std::vector<double> ExtractionJob::hv_reference_for(const PointSet& archive_disc
   return ref;
 }
 
-std::size_t ExtractionJob::add_candidates(const std::vector<double>& z) {
+std::size_t ExtractionJob::add_candidates(const std::vector<double>& z,
+                                          std::vector<CandidateRoute> routes) {
   const std::size_t first = num_candidates();
   candidates_.insert(candidates_.end(), z.begin(), z.end());
   estimates_.resize(num_candidates());
+  routes_.resize(first);
+  if (routes.empty()) {
+    routes_.resize(num_candidates());
+  } else {
+    require(routes.size() == num_candidates() - first, ErrorKind::internal,
+            "one route per added candidate");
+    for (auto& r : routes) routes_.push_back(std::move(r));
+  }
   return first;
+}
+
+// After the pool's candidates (0 .. num_pool_candidates_ - 1, B of the chosen observations):
+// one composite per chosen observation that only a route of two hops or more reaches, from
+// the pool's first reset observation, its last hop that observation's latent.
+void ExtractionJob::add_waypoint_candidates() {
+  const std::size_t d = agent_.z_dim();
+  const std::vector<std::size_t> chosen = pool_choice(pool_, config_.pool);
+  if (chosen.empty() || pool_.start_obs.size() != pool_.obs_dim) return;
+  const std::vector<double> goals = pool_observations(pool_, chosen);
+  const std::vector<double> latents(
+      candidates_.begin(), candidates_.begin() + static_cast<std::ptrdiff_t>(chosen.size() * d));
+  std::vector<char> terminal(chosen.size());
+  for (std::size_t k = 0; k < chosen.size(); ++k) terminal[k] = pool_.terminal[chosen[k]];
+  RouteCandidates found =
+      waypoint_candidates(agent_, goals, latents, chosen.size(), terminal, pool_.start_obs.data(),
+                          agent_.training_gamma(), config_.waypoints);
+  std::vector<double> z;
+  z.reserve(found.goals.size() * d);
+  for (std::size_t g : found.goals)
+    z.insert(z.end(), latents.begin() + static_cast<std::ptrdiff_t>(g * d),
+             latents.begin() + static_cast<std::ptrdiff_t>((g + 1) * d));
+  num_route_candidates_ = found.goals.size();
+  if (!found.goals.empty()) add_candidates(z, std::move(found.routes));
 }
 
 void ExtractionJob::ensure_embedding_candidates(std::vector<std::size_t>& per_weight) {
@@ -697,8 +744,17 @@ RolloutReturns ExtractionJob::roll_out(const std::vector<std::size_t>& which, st
   spec.gamma = config_.gamma;
   spec.seed = config_.seed;
   spec.seed_purpose_index = seeds;
+  spec.waypoint_radius = config_.waypoints.radius;
+  std::vector<const CandidateRoute*> routes(which.size(), nullptr);
+  bool composite = false;
+  for (std::size_t k = 0; k < which.size(); ++k) {
+    if (routes_[which[k]].empty()) continue;
+    routes[k] = &routes_[which[k]];
+    composite = true;
+  }
   const RolloutEngine engine(agent_, *env_, config_.threads, &cancel_, chunk_size);
-  RolloutReturns out = engine.evaluate(z.data(), which.size(), spec, progress);
+  RolloutReturns out =
+      engine.evaluate(z.data(), which.size(), spec, progress, composite ? &routes : nullptr);
   steps += out.env_steps;
   total_env_steps_ += out.env_steps;
   return out;

@@ -30,6 +30,7 @@
 #include "core/extract/candidates.h"
 #include "core/extract/rollouts.h"
 #include "core/extract/utility.h"
+#include "core/extract/waypoints.h"
 #include "core/fb/fb_agent.h"
 #include "core/pareto/point_set.h"
 #include "core/util/error.h"
@@ -79,6 +80,9 @@ struct ExtractionConfig {
   // 0 = every weight chooses from every candidate.
   std::size_t subset_size = 0;
   AdaptiveSearchSpec search;  // the adaptive strategy's search (ignored by the others)
+  // Composite candidates through waypoints (waypoints.h), built from the pool's candidates
+  // (ignored by embedding_only); max_hop 0 = none.
+  WaypointSpec waypoints;
 };
 
 // Quality of one front against the environment's reference front (undiscounted returns for
@@ -164,10 +168,11 @@ class ExtractionJob {
   struct Results {
     PointSet weights;  // over objectives
     std::vector<std::size_t> objectives;
-    std::vector<std::size_t> selected;  // candidate index per weight
-    std::vector<double> latents;        // weights x d
-    std::vector<double> estimated;      // weights x reward_dim, undiscounted estimates
-    std::vector<double> evaluated;      // weights x reward_dim, undiscounted evaluations
+    std::vector<std::size_t> selected;   // candidate index per weight
+    std::vector<double> latents;         // weights x d (a composite's: its last hop's)
+    std::vector<CandidateRoute> routes;  // per weight: the hops before it (empty: pi_z alone)
+    std::vector<double> estimated;       // weights x reward_dim, undiscounted estimates
+    std::vector<double> evaluated;       // weights x reward_dim, undiscounted evaluations
     std::vector<double> evaluated_discounted;
     PointSet selected_front, archive_front;  // undiscounted, over objectives
     FrontMetrics selected_metrics, archive_metrics;
@@ -231,6 +236,8 @@ class ExtractionJob {
     return pool_.obs_dim == 0 ? 0 : pool_.distinct_obs.size() / pool_.obs_dim;
   }
   std::size_t num_pool_candidates() const { return num_pool_candidates_; }
+  // Composite candidates through waypoints (config().waypoints).
+  std::size_t num_route_candidates() const { return num_route_candidates_; }
   std::uint64_t total_env_steps() const { return total_env_steps_; }
   // Adaptive search generations over the job's life.
   std::size_t search_generations() const { return search_generations_; }
@@ -262,6 +269,8 @@ class ExtractionJob {
   PoolData pool_;
   std::vector<double> pool_embeddings_;  // B(s') of pool transitions, for reward embeddings
   std::vector<double> candidates_;       // n x d
+  std::vector<CandidateRoute> routes_;   // per candidate: its hops before pi_z (mostly none)
+  std::size_t num_route_candidates_ = 0;
   std::vector<Estimate> estimates_;
   std::map<std::vector<double>, std::size_t> embedding_candidate_;  // (objectives, weight) -> index
   std::uint64_t total_env_steps_ = 0;
@@ -323,7 +332,10 @@ class ExtractionJob {
   std::vector<double> hv_reference_for(const PointSet& archive_discounted) const;
   void report(const ProgressFn& progress, JobPhase phase, std::size_t done, std::size_t total,
               std::uint64_t steps, double seconds);
-  std::size_t add_candidates(const std::vector<double>& z);
+  // Appends candidates (z: rows of d), with routes (one per row) or plain.
+  std::size_t add_candidates(const std::vector<double>& z, std::vector<CandidateRoute> routes = {});
+  // The composite candidates through waypoints toward the pool's observations.
+  void add_waypoint_candidates();
   void ensure_embedding_candidates(std::vector<std::size_t>& per_weight);
   // Rolls out the candidates `which` and adds their env steps to `steps` and the lifetime count.
   // chunk_size 0: the engine's choice for which.size() candidates (RolloutEngine).

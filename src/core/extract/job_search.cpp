@@ -147,14 +147,17 @@ void ExtractionJob::search(std::uint64_t& steps, const ProgressFn& progress, dou
 
     RandomStream stream(config_.seed, kPurposeAdaptiveSearch, search_generations_);
     std::vector<double> z(parents.candidates.size() * per_parent * d);
+    // A composite parent's children keep its route and perturb its last hop's latent.
+    std::vector<CandidateRoute> routes(z.size() / d);
     for (std::size_t p = 0; p < parents.candidates.size(); ++p) {
       const std::size_t parent = parents.candidates[p];
       for (std::size_t c = 0; c < per_parent; ++c) {
         perturbed_latent(candidates_.data() + parent * d, d, search_step_[parent], stream,
                          z.data() + (p * per_parent + c) * d);
+        routes[p * per_parent + c] = routes_[parent];
       }
     }
-    const std::size_t first = add_candidates(z);
+    const std::size_t first = add_candidates(z, std::move(routes));
     std::vector<std::size_t> children(num_candidates() - first);
     for (std::size_t k = 0; k < children.size(); ++k) children[k] = first + k;
     const std::uint64_t before = steps;

@@ -57,7 +57,13 @@ std::string results_to_json(const ExtractionJob& job, const std::string& library
   const ExtractionConfig& c = job.config();
   const std::size_t rd = job.reward_dim(), d = job.z_dim();
   json selections = json::array();
+  const std::size_t obs_dim = job.environment_spec().obs_dim;
   for (std::size_t w = 0; w < r.selected.size(); ++w) {
+    // A composite selection's hops before its latent (empty for a plain one).
+    const CandidateRoute& route = r.routes[w];
+    const json hops = {{"latents", rows(route.latents, d)},
+                       {"waypoints", rows(route.waypoints, obs_dim)},
+                       {"budgets", route.budgets}};
     selections.push_back(
         {{"weight", std::vector<double>(r.weights.point(w), r.weights.point(w) + r.weights.dim)},
          {"candidate", r.selected[w]},
@@ -69,7 +75,8 @@ std::string results_to_json(const ExtractionJob& job, const std::string& library
           std::vector<double>(r.evaluated.begin() + w * rd, r.evaluated.begin() + (w + 1) * rd)},
          {"evaluated_discounted",
           std::vector<double>(r.evaluated_discounted.begin() + w * rd,
-                              r.evaluated_discounted.begin() + (w + 1) * rd)}});
+                              r.evaluated_discounted.begin() + (w + 1) * rd)},
+         {"route", hops}});
   }
   json doc = {{"format", "mofb-extraction-results"},
               {"format_version", 1},
@@ -82,6 +89,10 @@ std::string results_to_json(const ExtractionJob& job, const std::string& library
                 {"pool_episodes", c.pool.episodes},
                 {"pool_z_every", c.pool.z_every},
                 {"pool_epsilon", c.pool.epsilon},
+                {"pool_restart_ratio", c.pool.restart_ratio},
+                {"waypoint_max_hop", c.waypoints.max_hop},
+                {"waypoint_radius", c.waypoints.radius},
+                {"route_candidates", job.num_route_candidates()},
                 {"gaussian_count", c.gaussian_count},
                 {"episodes_per_candidate", c.episodes_per_candidate},
                 {"horizon", c.pool.horizon},

@@ -34,8 +34,8 @@ RolloutEngine::RolloutEngine(const FbAgent& agent, Environment& prototype, int t
   }
 }
 
-void RolloutEngine::run_chunk(const double* z, std::size_t first, std::size_t count,
-                              const RolloutSpec& spec,
+void RolloutEngine::run_chunk(const double* z, const std::vector<const CandidateRoute*>* routes,
+                              std::size_t first, std::size_t count, const RolloutSpec& spec,
                               const std::vector<std::uint64_t>& episode_seeds, RolloutReturns& out,
                               std::uint64_t& steps) const {
   const EnvSpec& env_spec = prototype_.spec();
@@ -64,8 +64,23 @@ void RolloutEngine::run_chunk(const double* z, std::size_t first, std::size_t co
   std::vector<double> step_rewards(count * reward_dim);
   std::vector<StepOutcome> outcomes(count);
   std::vector<std::uint64_t> seeds(count);
+  // Composite candidates: each one's route, the hop it is on and the steps taken on it.
+  std::vector<const CandidateRoute*> route(count, nullptr);
+  for (std::size_t i = 0; routes != nullptr && i < count; ++i) {
+    const CandidateRoute* r = (*routes)[first + i];
+    if (r != nullptr && !r->empty()) route[i] = r;
+  }
+  std::vector<std::size_t> hop(count, 0);
+  std::vector<std::uint64_t> hop_steps(count, 0);
+  auto latent_of = [&](std::size_t i) {
+    const CandidateRoute* r = route[i];
+    return r != nullptr && hop[i] < r->hops() ? r->latents.data() + hop[i] * d
+                                              : z + (first + i) * d;
+  };
   for (std::size_t e = 0; e < spec.episodes; ++e) {
     active.clear();
+    std::fill(hop.begin(), hop.end(), 0);
+    std::fill(hop_steps.begin(), hop_steps.end(), 0);
     std::fill(seeds.begin(), seeds.end(), episode_seeds[e]);
     Environment::reset_many(envs.data(), count, seeds.data(), obs.data());
     for (std::size_t i = 0; i < count; ++i) active.push_back(i);
@@ -78,7 +93,7 @@ void RolloutEngine::run_chunk(const double* z, std::size_t first, std::size_t co
       for (std::size_t r = 0; r < k; ++r) {
         const std::size_t i = active[r];
         std::copy_n(obs.data() + i * obs_dim, obs_dim, batch_obs.data() + r * obs_dim);
-        std::copy_n(z + (first + i) * d, d, batch_z.data() + r * d);
+        std::copy_n(latent_of(i), d, batch_z.data() + r * d);
       }
       agent_.greedy_actions(batch_obs.data(), batch_z.data(), k, actions.data(), work);
       for (std::size_t r = 0; r < k; ++r) {
@@ -98,6 +113,18 @@ void RolloutEngine::run_chunk(const double* z, std::size_t first, std::size_t co
           discounted_sum[i * reward_dim + j] += discount * reward[j];
         }
         ++out.candidate_steps[first + i];
+        if (const CandidateRoute* route_i = route[i];
+            route_i != nullptr && hop[i] < route_i->hops()) {
+          // The hop ends on entering its waypoint or when its budget is spent.
+          ++hop_steps[i];
+          if (hop_steps[i] >= route_i->budgets[hop[i]] ||
+              enters_waypoint(obs.data() + i * obs_dim,
+                              route_i->waypoints.data() + hop[i] * obs_dim, obs_dim,
+                              spec.waypoint_radius)) {
+            ++hop[i];
+            hop_steps[i] = 0;
+          }
+        }
         if (!(outcomes[r].terminated || outcomes[r].truncated)) active[kept++] = i;
       }
       steps += k;
@@ -119,9 +146,12 @@ std::size_t RolloutEngine::chunk_size(std::size_t count) const {
 }
 
 RolloutReturns RolloutEngine::evaluate(const double* z, std::size_t count, const RolloutSpec& spec,
-                                       const RolloutProgressFn& progress) const {
+                                       const RolloutProgressFn& progress,
+                                       const std::vector<const CandidateRoute*>* routes) const {
   require(spec.episodes >= 1 && spec.horizon >= 1, ErrorKind::invalid_argument,
           "rollouts need at least one episode and a horizon of at least one step");
+  require(routes == nullptr || routes->size() == count, ErrorKind::invalid_argument,
+          "rollouts need one route entry per candidate");
   RolloutReturns out;
   out.reward_dim = prototype_.spec().reward_dim;
   out.undiscounted.assign(count * out.reward_dim, 0.0);
@@ -140,7 +170,7 @@ RolloutReturns RolloutEngine::evaluate(const double* z, std::size_t count, const
     run_chunks(static_cast<int>(wave_chunks), [&](int c) {
       const std::size_t chunk = wave + static_cast<std::size_t>(c);
       const std::size_t first = chunk * per_chunk;
-      run_chunk(z, first, std::min(per_chunk, count - first), spec, episode_seeds, out,
+      run_chunk(z, routes, first, std::min(per_chunk, count - first), spec, episode_seeds, out,
                 chunk_steps[chunk]);
     });
     const std::size_t done = std::min(count, (wave + wave_chunks) * per_chunk);

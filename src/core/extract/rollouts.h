@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "core/env/environment.h"
+#include "core/extract/waypoints.h"
 #include "core/fb/fb_agent.h"
 
 namespace mofb::core {
@@ -31,6 +32,7 @@ struct RolloutSpec {
   double gamma = 1.0;         // discount of `discounted`
   std::uint64_t seed = 0;
   std::uint64_t seed_purpose_index = 0;  // separates estimation, evaluation and prescoring seeds
+  double waypoint_radius = 0.0;  // when a composite candidate enters a waypoint (waypoints.h)
 };
 
 // Mean returns over a candidate's episodes, over every objective of the environment.
@@ -58,9 +60,12 @@ class RolloutEngine {
   RolloutEngine(const FbAgent& agent, Environment& prototype, int threads,
                 const std::atomic<bool>* cancel, std::size_t chunk_size = 0);
 
-  // Runs the greedy policy of each latent (z: count x d, row-major).
+  // Runs the greedy policy of each latent (z: count x d, row-major). With `routes` (count
+  // entries, nullptr or an empty route for a plain candidate), candidate i first follows the
+  // hops of routes[i], then pi_{z_i}: each episode starts on the first hop.
   RolloutReturns evaluate(const double* z, std::size_t count, const RolloutSpec& spec,
-                          const RolloutProgressFn& progress) const;
+                          const RolloutProgressFn& progress,
+                          const std::vector<const CandidateRoute*>* routes = nullptr) const;
 
   bool clonable() const { return clonable_; }
   // The candidates that step in lockstep when `count` are evaluated at once: chunk k holds
@@ -76,7 +81,8 @@ class RolloutEngine {
   std::size_t chunk_size_;
   bool clonable_ = true;
 
-  void run_chunk(const double* z, std::size_t first, std::size_t count, const RolloutSpec& spec,
+  void run_chunk(const double* z, const std::vector<const CandidateRoute*>* routes,
+                 std::size_t first, std::size_t count, const RolloutSpec& spec,
                  const std::vector<std::uint64_t>& episode_seeds, RolloutReturns& out,
                  std::uint64_t& steps) const;
 };

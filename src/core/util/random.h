@@ -74,6 +74,7 @@ enum RandomPurpose : std::uint64_t {
                                   // Gathering's enemy encounters
   kPurposeHindsightGoal = 13,     // index: update number (which rows, and their offsets)
   kPurposeRestart = 14,           // index: episode number (whether it returns, and where)
+  kPurposePoolRestart = 15,       // index: pool rollout episode (whether it returns, and where)
 };
 
 }  // namespace mofb::core
