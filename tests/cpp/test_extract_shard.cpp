@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <functional>
+#include <iostream>
 #include <memory>
 #include <vector>
 
@@ -152,6 +153,25 @@ TEST(ExtractShard, OnAStochasticEnvironmentWithEpisodesAndEvaluations) {
   bool fractional = false;
   for (double v : alone.estimated) fractional = fractional || v != std::floor(v);
   EXPECT_TRUE(fractional);
+}
+
+TEST(ExtractShard, WaypointCandidatesMergeToo) {
+  Extraction waypoints = dst_setup();
+  waypoints.config.pool.restart_ratio = 0.5;
+  waypoints.config.waypoints.max_hop = 3.0;
+  Extraction adaptive = waypoints;
+  adaptive.config.strategy = CandidateStrategy::adaptive;
+  adaptive.config.search.budget = 60000;
+  for (const Extraction* s : {&waypoints, &adaptive}) {
+    const auto [alone, sharded] = alone_and_sharded(*s, 3);
+    expect_same_results(alone, sharded);
+    std::size_t composites = 0;
+    for (const CandidateRoute& r : alone.routes) composites += !r.empty();
+    for (std::size_t w = 0; w < alone.routes.size(); ++w)
+      EXPECT_EQ(alone.routes[w].waypoints, sharded.routes[w].waypoints);
+    std::cout << "[ shards ] " << composites << " of " << alone.routes.size()
+              << " selections are composite\n";
+  }
 }
 
 TEST(ExtractShard, TwoStageAdaptiveAndEmbeddingStrategiesMergeToo) {

@@ -160,8 +160,8 @@ TEST(PoolRestarts, ReachMoreCellsAndNeedADeterministicEnvironment) {
   const PoolData restarts = collect_pool(agent, *env, spec);
   const std::size_t plain_cells = plain.distinct_obs.size() / plain.obs_dim;
   const std::size_t restart_cells = restarts.distinct_obs.size() / restarts.obs_dim;
-  std::cout << "[ pool ] distinct observations of 48 random walks: " << plain_cells
-            << " without, " << restart_cells << " with restarts\n";
+  std::cout << "[ pool ] distinct observations of 48 random walks: " << plain_cells << " without, "
+            << restart_cells << " with restarts\n";
   EXPECT_GT(restart_cells, plain_cells * 3 / 2);
   EXPECT_EQ(restarts.terminal.size(), restart_cells);
   EXPECT_EQ(restarts.start_obs, plain.start_obs);
@@ -187,7 +187,8 @@ TEST(PoolRestarts, MarkTerminalObservations) {
   spec.epsilon = 1.0;
   const PoolData pool = collect_pool(agent, corridor, spec);
   for (std::size_t k = 0; k < pool.terminal.size(); ++k)
-    EXPECT_EQ(pool.terminal[k] != 0, pool.distinct_obs[k] == 3.0) << "cell " << pool.distinct_obs[k];
+    EXPECT_EQ(pool.terminal[k] != 0, pool.distinct_obs[k] == 3.0)
+        << "cell " << pool.distinct_obs[k];
 }
 
 // A briefly trained agent of the 8x8 maze, built once (training dominates the tests' cost).
@@ -198,8 +199,8 @@ const FbAgent& maze_agent() {
     hp.batch_size = 64;
     hp.random_steps = 500;
     hp.restart_ratio = 0.5;
-    auto a = std::make_unique<FbAgent>(architecture_for(*env, 32, 64, 3), hp,
-                                       env->spec().reward_dim);
+    auto a =
+        std::make_unique<FbAgent>(architecture_for(*env, 32, 64, 3), hp, env->spec().reward_dim);
     a->train_online(*env, 4000, nullptr, 0);
     return a;
   }();
@@ -233,6 +234,24 @@ TEST(WaypointCandidates, RouteThroughPoolObservationsAndBindLate) {
     EXPECT_EQ(route.waypoints.size(), route.hops() * env->spec().obs_dim);
     for (std::uint64_t b : route.budgets) EXPECT_GE(b, 2u);
   }
+  // A selection's route, followed by hand on the environment, gives the return the job reports:
+  // what a user needs to run the same policy.
+  const std::uint64_t reset_seed =
+      RandomStream(waypoint_config().seed, kPurposeEpisodeSeed, 0).next_u64();
+  std::size_t composites = 0;
+  for (std::size_t w = 0; w < r.routes.size(); ++w) {
+    if (r.routes[w].empty()) continue;
+    ++composites;
+    auto copy = env->clone();
+    const std::vector<double> z(r.latents.begin() + w * d, r.latents.begin() + (w + 1) * d);
+    const HandRollout hand = follow_by_hand(maze_agent(), *copy, r.routes[w], z, 60, reset_seed);
+    const std::size_t rd = env->spec().reward_dim;
+    EXPECT_EQ(std::vector<double>(r.evaluated.begin() + w * rd, r.evaluated.begin() + (w + 1) * rd),
+              hand.returns)
+        << "weight " << w;
+  }
+  std::cout << "[ waypoints ] " << job.num_route_candidates() << " composite candidates, "
+            << composites << " of " << r.routes.size() << " selections composite\n";
   // New preferences re-weight the cached returns, composites included: no environment step.
   const std::uint64_t steps = job.total_env_steps();
   job.set_weights(simplex_lattice(env->spec().reward_dim, 6));

@@ -417,6 +417,29 @@ TEST(CxxJob, PreferencesResultsAndCallbacks) {
   EXPECT_EQ(moved.front().dim, 2u);
 }
 
+TEST(CxxJob, RoutesOfWaypointSelections) {
+  mofb::Env env("maze-8x8-k2-s1");
+  mofb::Agent agent(env, small_agent(MOFB_ENCODING_ONE_HOT));
+  agent.set_param("random_steps", 500);
+  agent.train(env, 3000);
+  mofb_job_options options = small_job(1);
+  options.strategy = MOFB_CANDIDATES_POOL_ONLY;
+  options.pool_restart_ratio = 0.5;
+  options.waypoint_max_hop = 2.0;
+  mofb::Job job(agent, env, options);
+  job.generate_weights(MOFB_WEIGHTS_EVENLY_SPACED, 11);
+  job.run();
+  const mofb_job_info info = job.info();
+  EXPECT_GT(info.route_candidates, 0u);
+  EXPECT_EQ(info.obs_dim, env.spec().obs_dim);
+  for (std::uint64_t w = 0; w < info.num_weights; ++w) {
+    const mofb::Route route = job.route(w);
+    EXPECT_EQ(route.latents.values.size(), route.hops() * info.z_dim);
+    EXPECT_EQ(route.waypoints.values.size(), route.hops() * info.obs_dim);
+  }
+  EXPECT_THROW(job.route(info.num_weights), mofb::Error);
+}
+
 TEST(CxxJob, ShardsMergeIntoTheResultsOfOneJob) {
   mofb::Env env("dst-convex");
   const mofb::Agent agent(env, small_agent(MOFB_ENCODING_RAW));

@@ -365,6 +365,16 @@ void add_reproduce_command(CLI::App& app) {
   cmd->add_option("--curve-pool-size", o->curve_pool_size,
                   "Pool observations of the budget curve's jobs")
       ->capture_default_str();
+  cmd->add_option("--pool-restarts", o->pool_restarts,
+                  "--harder: share of pool rollouts that first return to a rarely entered "
+                  "observation (deterministic environments only)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  cmd->add_option("--waypoint-hop", o->waypoint_hop,
+                  "--harder: > 0 adds composite candidates through waypoints, hops of at most "
+                  "this many estimated steps (0 = none)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option(
          "--protocol", o->protocol,
          "Extraction: whole-pool (Chebyshev over the pool and --gaussians, every weight choosing "

@@ -43,6 +43,10 @@ struct ReproduceOptions {
   std::vector<uint32_t> budgets = {0, 256, 1024, 4096, 16384};  // Gaussian latents added
   uint32_t curve_pool_episodes = 128;  // the budget curve's pool: small on purpose
   uint32_t curve_pool_size = 256;
+  // The budget curve's and --harder's pools: Go-Explore restarts (deterministic environments)
+  // and composite candidates through waypoints (docs/extraction.md, "Waypoints"); 0 = none.
+  double pool_restarts = 0.0;
+  double waypoint_hop = 0.0;
   std::vector<std::string> agent_params;  // --set name=value for every agent (both roles)
   bool reuse_agents = false;              // load a seed's checkpoint from --out when it is there
   // How rows extract: whole-pool (Chebyshev over the pool and `gaussians` Gaussians), paper

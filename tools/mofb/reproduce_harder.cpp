@@ -148,6 +148,8 @@ void run_harder(const ReproduceOptions& o) {
             // the job uses one for deterministic ones whatever is asked.
             recipe.options.episodes_per_candidate = o.harder_episodes;
             recipe.options.eval_episodes = kHarderEvalEpisodes;
+            recipe.options.pool_restart_ratio = o.pool_restarts;
+            recipe.options.waypoint_max_hop = o.waypoint_hop;
             Job job = create_job(agent, role, env_id, seed, recipe, o.threads);
             set_weights(job, row.objectives);
             const Outcome out = run_job(job, "");
@@ -171,6 +173,8 @@ void run_harder(const ReproduceOptions& o) {
                         {"agent_params", o.agent_params},
                         {"pool_episodes", o.curve_pool_episodes},
                         {"pool_size", o.curve_pool_size},
+                        {"pool_restarts", o.pool_restarts},
+                        {"waypoint_hop", o.waypoint_hop},
                         {"estimation_episodes", o.harder_episodes},
                         {"budgets", o.budgets},
                         {"gamma", defaults.gamma},
@@ -181,8 +185,13 @@ void run_harder(const ReproduceOptions& o) {
   for (const std::string& assignment : o.agent_params)
     settings += (settings.empty() ? " (" : ", ") + assignment;
   if (!settings.empty()) settings += ")";
+  std::string pool_settings;
+  if (o.pool_restarts > 0) pool_settings += "; pool restarts " + fixed(o.pool_restarts, 2);
+  if (o.waypoint_hop > 0)
+    pool_settings += "; waypoint candidates, hops <= " + fixed(o.waypoint_hop, 1) + " steps";
   md << "Pretraining " << o.harder_steps << " env steps per seed" << settings << ", " << o.seeds
-     << " seeds; " << o.harder_episodes
+     << " seeds; pool of " << o.curve_pool_episodes << " rollouts, " << o.curve_pool_size
+     << " observations" << pool_settings << "; " << o.harder_episodes
      << " estimation episodes per candidate on stochastic environments"
      << ", " << kHarderEvalEpisodes
      << " evaluation episodes per selection; hypervolume ratio = HV(selected front) / HV(reference "
@@ -226,13 +235,15 @@ void run_harder(const ReproduceOptions& o) {
         candidates.push_back(double(out.candidates));
         seconds.push_back(out.seconds);
       }
-      md << "| " << row.env << " | "
-         << (budget == 0 ? "pool only" : "pool + " + std::to_string(budget)) << " ("
-         << fixed(mean_std(candidates).first, 0) << ") | " << ratio_cell(p, row.reference_hv, false)
-         << " | " << ratio_cell(p, row.reference_hv, true) << " | " << recovered_cell(p) << " | "
-         << ratio_cell(c, row.reference_hv, false) << " | " << ratio_cell(c, row.reference_hv, true)
-         << " | " << recovered_cell(c) << " | " << fixed(pretrain_mean, 0) << " | "
-         << fixed(mean_std(seconds).first, 2) << " |\n";
+      md << "| " << row.env << " | " << (budget == 0 ? "pool" : "pool + " + std::to_string(budget))
+         << (o.waypoint_hop > 0 ? " + routes"
+             : budget == 0      ? " only"
+                                : "")
+         << " (" << fixed(mean_std(candidates).first, 0) << ") | "
+         << ratio_cell(p, row.reference_hv, false) << " | " << ratio_cell(p, row.reference_hv, true)
+         << " | " << recovered_cell(p) << " | " << ratio_cell(c, row.reference_hv, false) << " | "
+         << ratio_cell(c, row.reference_hv, true) << " | " << recovered_cell(c) << " | "
+         << fixed(pretrain_mean, 0) << " | " << fixed(mean_std(seconds).first, 2) << " |\n";
     }
     doc["rows"].push_back(entry);
   }

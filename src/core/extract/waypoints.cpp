@@ -13,7 +13,8 @@ bool enters_waypoint(const double* obs, const double* waypoint, std::size_t obs_
                      double radius) {
   if (radius <= 0) return std::memcmp(obs, waypoint, obs_dim * sizeof(double)) == 0;
   double squared = 0;
-  for (std::size_t i = 0; i < obs_dim; ++i) squared += (obs[i] - waypoint[i]) * (obs[i] - waypoint[i]);
+  for (std::size_t i = 0; i < obs_dim; ++i)
+    squared += (obs[i] - waypoint[i]) * (obs[i] - waypoint[i]);
   return squared <= radius * radius;
 }
 
@@ -128,7 +129,8 @@ RouteCandidates waypoint_candidates(const FbAgent& agent, const std::vector<doub
   const std::vector<double> steps = learned_steps(agent, nodes, n, gamma);
   for (std::size_t g = 0; g < count; ++g) {
     if (g == start_goal) continue;
-    const std::vector<std::size_t> route = waypoint_route(steps, n, 0, g + 1, spec.max_hop, &passable);
+    const std::vector<std::size_t> route =
+        waypoint_route(steps, n, 0, g + 1, spec.max_hop, &passable);
     if (route.size() < 2) continue;  // unreachable, or one hop: the plain candidate B(goal)
     CandidateRoute r;
     std::size_t from = 0;
@@ -136,7 +138,8 @@ RouteCandidates waypoint_candidates(const FbAgent& agent, const std::vector<doub
       const std::size_t w = route[k] - 1;  // a goal index: the start is never a waypoint
       r.latents.insert(r.latents.end(), latents.begin() + static_cast<std::ptrdiff_t>(w * d),
                        latents.begin() + static_cast<std::ptrdiff_t>((w + 1) * d));
-      r.waypoints.insert(r.waypoints.end(), goals.begin() + static_cast<std::ptrdiff_t>(w * obs_dim),
+      r.waypoints.insert(r.waypoints.end(),
+                         goals.begin() + static_cast<std::ptrdiff_t>(w * obs_dim),
                          goals.begin() + static_cast<std::ptrdiff_t>((w + 1) * obs_dim));
       r.budgets.push_back(hop_budget(steps[from * n + route[k]]));
       from = route[k];

@@ -52,8 +52,7 @@ struct WaypointSpec {
 };
 
 // Whether `obs` enters `waypoint` (obs_dim values each) under `radius`.
-bool enters_waypoint(const double* obs, const double* waypoint, std::size_t obs_dim,
-                     double radius);
+bool enters_waypoint(const double* obs, const double* waypoint, std::size_t obs_dim, double radius);
 
 // n x n estimated steps between the observations `nodes` (row-major, count x obs_dim): entry
 // u * n + v, kUnreachable where the learned measure is not positive; 0 on the diagonal.
