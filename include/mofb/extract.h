@@ -112,6 +112,9 @@ typedef struct mofb_job_options {
                               * 0 (default) = none                                      */
   double waypoint_radius;    /* a waypoint is entered within this Euclidean distance of
                               * it; 0 (default) = equal observations (discrete spaces)   */
+  uint32_t waypoint_checks;  /* rounds of route checking: reward-free rollouts of the
+                              * routes drop the hops they miss, then the routes are planned
+                              * again (pool-phase env steps); default 6, 0 = none         */
 } mofb_job_options;
 
 /* Bits of mofb_job_options.flags (since 1.1). */
@@ -134,7 +137,7 @@ typedef enum mofb_job_flag {
   {                                                                                               \
     (uint32_t)sizeof(mofb_job_options), MOFB_CANDIDATES_POOL_PLUS_GAUSSIAN, 256u, 64u, 0u, 0.2,   \
         256u, 1u, 0u, 0u, 8u, 1u, 1u, 0u, 0.99, 1e-4, 0u, 0u, 0u, 100000u, 0u, 0u, 0.0, 0.0, 0.0, \
-        0.0, 0.0                                                                                  \
+        0.0, 0.0, 6u                                                                              \
   }
 
 MOFB_API mofb_status mofb_job_options_init(mofb_job_options *opts, size_t struct_size);

@@ -37,6 +37,7 @@ constexpr std::size_t kFrontMetricsSize10 = mofb::capi::abi10::kFrontMetrics;
 constexpr std::uint64_t kMaxCandidates = 1u << 22;  // pool + Gaussian latents
 constexpr std::uint64_t kMaxEpisodes = 1u << 20;    // per candidate, per pool, per evaluation
 constexpr std::uint64_t kMaxHorizon = 100000000;    // steps per episode
+constexpr std::uint64_t kMaxWaypointChecks = 1000;  // rounds, each rolling out every route
 
 void require_at_most(std::uint64_t value, std::uint64_t limit, const char* name) {
   if (value > limit) {
@@ -129,6 +130,8 @@ mofb::core::ExtractionConfig config_from(const mofb_job_options& o) {
   c.pool.restart_ratio = o.pool_restart_ratio;
   c.waypoints.max_hop = o.waypoint_max_hop;
   c.waypoints.radius = o.waypoint_radius;
+  require_at_most(o.waypoint_checks, kMaxWaypointChecks, "opts->waypoint_checks");
+  c.waypoints.checks = o.waypoint_checks;
   return c;
 }
 

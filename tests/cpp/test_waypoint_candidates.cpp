@@ -126,9 +126,16 @@ TEST(WaypointRollouts, FollowARouteHopByHopAsWrittenOut) {
     EXPECT_EQ(std::vector<double>(out.undiscounted.begin() + i * rd,
                                   out.undiscounted.begin() + (i + 1) * rd),
               hand.returns);
-    if (i == 1) EXPECT_EQ(hand.switches_on_entry, 1u);
-    if (i == 2) EXPECT_EQ(hand.switches_on_entry, 0u);
+    if (i == 1) {
+      EXPECT_EQ(hand.switches_on_entry, 1u);
+    }
+    if (i == 2) {
+      EXPECT_EQ(hand.switches_on_entry, 0u);
+    }
   }
+  // Where each left its route: the plain ones have no hop, the entered one none missed, the
+  // budgeted one its first (the waypoint off the grid).
+  EXPECT_EQ(out.missed_hop, (std::vector<std::size_t>{0, 1, 0, 0}));
   // Plain candidates (an empty route, no route) roll out as without routes.
   for (std::size_t i : {0u, 3u}) {
     EXPECT_EQ(out.candidate_steps[i], without.candidate_steps[i]);
@@ -258,6 +265,26 @@ TEST(WaypointCandidates, RouteThroughPoolObservationsAndBindLate) {
   job.run(nullptr);
   EXPECT_EQ(job.results().env_steps, 0u);
   EXPECT_EQ(job.total_env_steps(), steps);
+}
+
+TEST(WaypointCandidates, CheckingRoundsAddTheRoutesPlannedAgain) {
+  auto env = maze();
+  ExtractionConfig unchecked = waypoint_config();
+  unchecked.waypoints.checks = 0;
+  ExtractionJob plain(maze_agent(), *env, unchecked);
+  ExtractionJob checked(maze_agent(), *env, waypoint_config());
+  plain.run(nullptr);
+  checked.run(nullptr);
+  std::cout << "[ waypoints ] " << plain.num_route_candidates() << " routes as planned, "
+            << checked.num_route_candidates() << " after checking, pool steps "
+            << plain.total_env_steps() << " and " << checked.total_env_steps() << "\n";
+  // The first plans are kept; the checks add the re-planned routes and cost rollouts.
+  EXPECT_GE(checked.num_route_candidates(), plain.num_route_candidates());
+  EXPECT_GT(checked.total_env_steps(), plain.total_env_steps());
+  // So the archive holds every return the unchecked job's does, and more.
+  const auto& a = plain.results().archive_metrics;
+  const auto& b = checked.results().archive_metrics;
+  EXPECT_GE(b.hypervolume, a.hypervolume);
 }
 
 TEST(WaypointCandidates, SameResultsWithOneAndTwoThreads) {

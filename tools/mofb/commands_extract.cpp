@@ -287,6 +287,10 @@ void add_extract_command(CLI::App& app) {
                   "> 0: composite candidates toward far pool observations through others, in "
                   "hops of at most this many estimated steps (0 = none)")
       ->capture_default_str();
+  cmd->add_option("--waypoint-checks", o->job.waypoint_checks,
+                  "Rounds of route checking: rollouts drop the hops they miss, then routes are "
+                  "planned again (0 = none)")
+      ->capture_default_str();
   cmd->add_option("--waypoint-radius", o->job.waypoint_radius,
                   "A waypoint is entered within this distance (0 = equal observations)")
       ->capture_default_str();

@@ -375,6 +375,9 @@ void add_reproduce_command(CLI::App& app) {
                   "this many estimated steps (0 = none)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  cmd->add_option("--waypoint-checks", o->waypoint_checks,
+                  "--harder: rounds of route checking of the waypoint candidates (0 = none)")
+      ->capture_default_str();
   cmd->add_option(
          "--protocol", o->protocol,
          "Extraction: whole-pool (Chebyshev over the pool and --gaussians, every weight choosing "

@@ -47,6 +47,7 @@ struct ReproduceOptions {
   // and composite candidates through waypoints (docs/extraction.md, "Waypoints"); 0 = none.
   double pool_restarts = 0.0;
   double waypoint_hop = 0.0;
+  uint32_t waypoint_checks = 6;
   std::vector<std::string> agent_params;  // --set name=value for every agent (both roles)
   bool reuse_agents = false;              // load a seed's checkpoint from --out when it is there
   // How rows extract: whole-pool (Chebyshev over the pool and `gaussians` Gaussians), paper

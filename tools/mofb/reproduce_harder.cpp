@@ -150,6 +150,7 @@ void run_harder(const ReproduceOptions& o) {
             recipe.options.eval_episodes = kHarderEvalEpisodes;
             recipe.options.pool_restart_ratio = o.pool_restarts;
             recipe.options.waypoint_max_hop = o.waypoint_hop;
+            recipe.options.waypoint_checks = o.waypoint_checks;
             Job job = create_job(agent, role, env_id, seed, recipe, o.threads);
             set_weights(job, row.objectives);
             const Outcome out = run_job(job, "");
@@ -175,6 +176,7 @@ void run_harder(const ReproduceOptions& o) {
                         {"pool_size", o.curve_pool_size},
                         {"pool_restarts", o.pool_restarts},
                         {"waypoint_hop", o.waypoint_hop},
+                        {"waypoint_checks", o.waypoint_checks},
                         {"estimation_episodes", o.harder_episodes},
                         {"budgets", o.budgets},
                         {"gamma", defaults.gamma},
@@ -188,7 +190,8 @@ void run_harder(const ReproduceOptions& o) {
   std::string pool_settings;
   if (o.pool_restarts > 0) pool_settings += "; pool restarts " + fixed(o.pool_restarts, 2);
   if (o.waypoint_hop > 0)
-    pool_settings += "; waypoint candidates, hops <= " + fixed(o.waypoint_hop, 1) + " steps";
+    pool_settings += "; waypoint candidates, hops <= " + fixed(o.waypoint_hop, 1) + " steps, " +
+                     std::to_string(o.waypoint_checks) + " checking rounds";
   md << "Pretraining " << o.harder_steps << " env steps per seed" << settings << ", " << o.seeds
      << " seeds; pool of " << o.curve_pool_episodes << " rollouts, " << o.curve_pool_size
      << " observations" << pool_settings << "; " << o.harder_episodes

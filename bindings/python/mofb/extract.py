@@ -48,7 +48,7 @@ _OPTION_FIELDS = {
     "search_children": "search_children", "search_max_generations": "search_max_generations",
     "search_initial_step": "search_initial_step", "search_min_step": "search_min_step",
     "pool_restarts": "pool_restart_ratio", "waypoint_hop": "waypoint_max_hop",
-    "waypoint_radius": "waypoint_radius",
+    "waypoint_radius": "waypoint_radius", "waypoint_checks": "waypoint_checks",
 }
 _FLOAT_OPTIONS = {"pool_epsilon", "gamma", "match_tolerance", "search_initial_step", "search_min_step",
                   "pool_restarts", "waypoint_hop", "waypoint_radius"}

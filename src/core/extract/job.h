@@ -334,8 +334,9 @@ class ExtractionJob {
               std::uint64_t steps, double seconds);
   // Appends candidates (z: rows of d), with routes (one per row) or plain.
   std::size_t add_candidates(const std::vector<double>& z, std::vector<CandidateRoute> routes = {});
-  // The composite candidates through waypoints toward the pool's observations.
-  void add_waypoint_candidates();
+  // The composite candidates through waypoints toward the pool's observations (their checking
+  // rollouts count in run.steps).
+  void add_waypoint_candidates(RunContext& run);
   void ensure_embedding_candidates(std::vector<std::size_t>& per_weight);
   // Rolls out the candidates `which` and adds their env steps to `steps` and the lifetime count.
   // chunk_size 0: the engine's choice for which.size() candidates (RolloutEngine).

@@ -92,6 +92,7 @@ std::string results_to_json(const ExtractionJob& job, const std::string& library
                 {"pool_restart_ratio", c.pool.restart_ratio},
                 {"waypoint_max_hop", c.waypoints.max_hop},
                 {"waypoint_radius", c.waypoints.radius},
+                {"waypoint_checks", c.waypoints.checks},
                 {"route_candidates", job.num_route_candidates()},
                 {"gaussian_count", c.gaussian_count},
                 {"episodes_per_candidate", c.episodes_per_candidate},

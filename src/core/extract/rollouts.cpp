@@ -72,6 +72,12 @@ void RolloutEngine::run_chunk(const double* z, const std::vector<const Candidate
   }
   std::vector<std::size_t> hop(count, 0);
   std::vector<std::uint64_t> hop_steps(count, 0);
+  for (std::size_t i = 0; i < count; ++i)
+    out.missed_hop[first + i] = route[i] != nullptr ? route[i]->hops() : 0;
+  // The first episode's first hop that ended without entering its waypoint.
+  auto missed = [&](std::size_t i, std::size_t e) {
+    if (e == 0) out.missed_hop[first + i] = std::min(out.missed_hop[first + i], hop[i]);
+  };
   auto latent_of = [&](std::size_t i) {
     const CandidateRoute* r = route[i];
     return r != nullptr && hop[i] < r->hops() ? r->latents.data() + hop[i] * d
@@ -117,20 +123,27 @@ void RolloutEngine::run_chunk(const double* z, const std::vector<const Candidate
             route_i != nullptr && hop[i] < route_i->hops()) {
           // The hop ends on entering its waypoint or when its budget is spent.
           ++hop_steps[i];
-          if (hop_steps[i] >= route_i->budgets[hop[i]] ||
-              enters_waypoint(obs.data() + i * obs_dim,
-                              route_i->waypoints.data() + hop[i] * obs_dim, obs_dim,
-                              spec.waypoint_radius)) {
+          const bool entered = enters_waypoint(obs.data() + i * obs_dim,
+                                               route_i->waypoints.data() + hop[i] * obs_dim,
+                                               obs_dim, spec.waypoint_radius);
+          if (entered || hop_steps[i] >= route_i->budgets[hop[i]]) {
+            if (!entered) missed(i, e);
             ++hop[i];
             hop_steps[i] = 0;
           }
         }
-        if (!(outcomes[r].terminated || outcomes[r].truncated)) active[kept++] = i;
+        if (!(outcomes[r].terminated || outcomes[r].truncated)) {
+          active[kept++] = i;
+        } else if (route[i] != nullptr && hop[i] < route[i]->hops()) {
+          missed(i, e);  // the episode ended on the way to a waypoint
+        }
       }
       steps += k;
       active.resize(kept);
       discount *= spec.gamma;
     }
+    for (std::size_t i : active)  // the horizon came first
+      if (route[i] != nullptr && hop[i] < route[i]->hops()) missed(i, e);
   }
   const double scale = 1.0 / static_cast<double>(spec.episodes);
   for (std::size_t i = 0; i < count; ++i) {
@@ -157,6 +170,7 @@ RolloutReturns RolloutEngine::evaluate(const double* z, std::size_t count, const
   out.undiscounted.assign(count * out.reward_dim, 0.0);
   out.discounted.assign(count * out.reward_dim, 0.0);
   out.candidate_steps.assign(count, 0);
+  out.missed_hop.assign(count, 0);
   std::vector<std::uint64_t> episode_seeds(spec.episodes);
   RandomStream seeds(spec.seed, kPurposeEpisodeSeed, spec.seed_purpose_index);
   for (auto& s : episode_seeds) s = seeds.next_u64();

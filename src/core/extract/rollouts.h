@@ -42,6 +42,10 @@ struct RolloutReturns {
   std::vector<double> discounted;
   std::vector<std::uint64_t> candidate_steps;  // env steps of each candidate's episodes
   std::uint64_t env_steps = 0;
+  // With routes: per candidate, the first hop of its first episode that did not enter its
+  // waypoint (its budget ran out or the episode ended first), or its route's hops() if every
+  // hop did (0 for a plain candidate).
+  std::vector<std::size_t> missed_hop;
 };
 
 // Called on the calling thread between waves of chunks with the candidates done and the

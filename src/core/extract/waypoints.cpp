@@ -109,45 +109,62 @@ std::uint64_t hop_budget(double estimate) {
   return 2 * static_cast<std::uint64_t>(std::ceil(std::max(estimate, 0.0))) + 2;
 }
 
-RouteCandidates waypoint_candidates(const FbAgent& agent, const std::vector<double>& goals,
-                                    const std::vector<double>& latents, std::size_t count,
-                                    const std::vector<char>& terminal, const double* start,
-                                    double gamma, const WaypointSpec& spec) {
-  RouteCandidates out;
-  if (!(spec.max_hop > 0) || count == 0) return out;
-  const std::size_t obs_dim = goals.size() / count, d = agent.z_dim();
-  // The graph's nodes: the start, then every goal (the start's own observation once).
-  std::size_t start_goal = count;
-  for (std::size_t g = 0; g < count && start_goal == count; ++g)
-    if (std::memcmp(goals.data() + g * obs_dim, start, obs_dim * sizeof(double)) == 0)
-      start_goal = g;
-  std::vector<double> nodes(start, start + obs_dim);
-  nodes.insert(nodes.end(), goals.begin(), goals.end());
-  const std::size_t n = count + 1;
-  std::vector<char> passable(n, 1);
-  for (std::size_t g = 0; g < count; ++g) passable[g + 1] = !terminal[g];
-  const std::vector<double> steps = learned_steps(agent, nodes, n, gamma);
-  for (std::size_t g = 0; g < count; ++g) {
-    if (g == start_goal) continue;
-    const std::vector<std::size_t> route =
-        waypoint_route(steps, n, 0, g + 1, spec.max_hop, &passable);
-    if (route.size() < 2) continue;  // unreachable, or one hop: the plain candidate B(goal)
-    CandidateRoute r;
-    std::size_t from = 0;
-    for (std::size_t k = 0; k + 1 < route.size(); ++k) {
-      const std::size_t w = route[k] - 1;  // a goal index: the start is never a waypoint
-      r.latents.insert(r.latents.end(), latents.begin() + static_cast<std::ptrdiff_t>(w * d),
-                       latents.begin() + static_cast<std::ptrdiff_t>((w + 1) * d));
-      r.waypoints.insert(r.waypoints.end(),
-                         goals.begin() + static_cast<std::ptrdiff_t>(w * obs_dim),
-                         goals.begin() + static_cast<std::ptrdiff_t>((w + 1) * obs_dim));
-      r.budgets.push_back(hop_budget(steps[from * n + route[k]]));
-      from = route[k];
-    }
-    out.goals.push_back(g);
-    out.routes.push_back(std::move(r));
+WaypointGraph::WaypointGraph(const FbAgent& agent, std::vector<double> goals,
+                             std::vector<double> latents, std::size_t count,
+                             std::vector<char> terminal, const double* start, double gamma,
+                             const WaypointSpec& spec)
+    : d_(agent.z_dim()),
+      obs_dim_(count == 0 ? 0 : goals.size() / count),
+      count_(count),
+      goals_(std::move(goals)),
+      latents_(std::move(latents)),
+      passable_(count + 1, 1),
+      start_goal_(count),
+      max_hop_(spec.max_hop) {
+  for (std::size_t g = 0; g < count_ && start_goal_ == count_; ++g)
+    if (std::memcmp(goals_.data() + g * obs_dim_, start, obs_dim_ * sizeof(double)) == 0)
+      start_goal_ = g;
+  std::vector<double> nodes(start, start + obs_dim_);
+  nodes.insert(nodes.end(), goals_.begin(), goals_.end());
+  for (std::size_t g = 0; g < count_; ++g) passable_[g + 1] = !terminal[g];
+  steps_ = learned_steps(agent, nodes, count_ + 1, gamma);
+}
+
+WaypointGraph::Plan WaypointGraph::plan(std::size_t goal) const {
+  Plan plan;
+  if (goal == start_goal_) return plan;
+  const std::size_t n = count_ + 1;
+  std::vector<std::size_t> nodes = waypoint_route(steps_, n, 0, goal + 1, max_hop_, &passable_);
+  if (nodes.size() < 2) return plan;  // unreachable, or one hop: the plain candidate B(goal)
+  std::size_t from = 0;
+  for (std::size_t k = 0; k + 1 < nodes.size(); ++k) {
+    const std::size_t w = nodes[k] - 1;  // a goal index: the start is never a waypoint
+    plan.route.latents.insert(plan.route.latents.end(), latents_.begin() + w * d_,
+                              latents_.begin() + (w + 1) * d_);
+    plan.route.waypoints.insert(plan.route.waypoints.end(), goals_.begin() + w * obs_dim_,
+                                goals_.begin() + (w + 1) * obs_dim_);
+    plan.route.budgets.push_back(hop_budget(steps_[from * n + nodes[k]]));
+    from = nodes[k];
   }
-  return out;
+  plan.nodes = std::move(nodes);
+  return plan;
+}
+
+CandidateRoute WaypointGraph::checking_route(const Plan& plan) const {
+  CandidateRoute route = plan.route;
+  const std::size_t n = count_ + 1, last = plan.nodes.back(), goal = last - 1;
+  const std::size_t before = plan.nodes[plan.nodes.size() - 2];
+  route.latents.insert(route.latents.end(), latents_.begin() + goal * d_,
+                       latents_.begin() + (goal + 1) * d_);
+  route.waypoints.insert(route.waypoints.end(), goals_.begin() + goal * obs_dim_,
+                         goals_.begin() + (goal + 1) * obs_dim_);
+  route.budgets.push_back(hop_budget(steps_[before * n + last]));
+  return route;
+}
+
+void WaypointGraph::remove_hop(const Plan& plan, std::size_t k) {
+  const std::size_t from = k == 0 ? 0 : plan.nodes[k - 1];
+  steps_[from * (count_ + 1) + plan.nodes[k]] = kUnreachable;
 }
 
 }  // namespace mofb::core

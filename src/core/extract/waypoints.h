@@ -49,6 +49,11 @@ struct WaypointSpec {
   // A waypoint is entered when the observation is within this Euclidean distance of it; 0 =
   // equal, bit for bit (discrete observations).
   double radius = 0.0;
+  // Rounds of checking: each rolls out the routes not yet checked once, reward-free, with the
+  // goal as a last waypoint, drops the first hop each one missed (a shortcut the learned
+  // measure believes in that the goal policy does not take) and plans again. The rollouts are
+  // environment steps of the pool phase. 0 = the routes as planned.
+  std::size_t checks = 6;
 };
 
 // Whether `obs` enters `waypoint` (obs_dim values each) under `radius`.
@@ -79,18 +84,41 @@ std::vector<std::size_t> waypoint_route(const std::vector<double>& steps, std::s
 // wanders a little still arrives; one that is lost gives way to the next hop).
 std::uint64_t hop_budget(double estimate);
 
-// Composite candidates from `start` (the reset observation) toward the observations `goals`
-// (count x obs_dim, B of each is a plain candidate already), through the others: one per goal
-// whose route has two hops or more. `terminal` (count flags) marks goals that end an episode,
-// which are never waypoints. Returns, per composite, the goal's index (in `goals`) and its
-// route; `latents` (count x d) are B of the goals.
-struct RouteCandidates {
-  std::vector<std::size_t> goals;
-  std::vector<CandidateRoute> routes;
+// The reachability graph of extraction: node 0 is the start (the reset observation), nodes
+// 1 .. count the goals (count x obs_dim observations, B of each a plain candidate already;
+// `latents` count x d). Goals flagged `terminal` end an episode and are never waypoints.
+class WaypointGraph {
+ public:
+  WaypointGraph(const FbAgent& agent, std::vector<double> goals, std::vector<double> latents,
+                std::size_t count, std::vector<char> terminal, const double* start, double gamma,
+                const WaypointSpec& spec);
+
+  std::size_t num_goals() const { return count_; }
+  // The goal whose observation is the start's, or num_goals() if none.
+  std::size_t start_goal() const { return start_goal_; }
+
+  // A route to goal g: its nodes (graph indices, the goal last) and the composite candidate's
+  // hops before the goal. Empty when no route has two hops or more (none at all, or the goal
+  // one hop away: the plain candidate B(goal) is that policy).
+  struct Plan {
+    std::vector<std::size_t> nodes;
+    CandidateRoute route;
+    bool empty() const { return nodes.empty(); }
+  };
+  Plan plan(std::size_t goal) const;
+  // The plan's route with the goal itself as a last waypoint (its own budget), to check where
+  // a rollout leaves the route: RolloutReturns::missed_hop k is the hop into nodes[k].
+  CandidateRoute checking_route(const Plan& plan) const;
+  // Drops the hop into plan.nodes[k] (a rollout missed it): later plans avoid it.
+  void remove_hop(const Plan& plan, std::size_t k);
+
+ private:
+  const std::size_t d_, obs_dim_, count_;
+  std::vector<double> goals_, latents_;
+  std::vector<char> passable_;
+  std::size_t start_goal_;
+  std::vector<double> steps_;  // (count + 1)^2 estimated hop lengths (learned_steps)
+  double max_hop_;
 };
-RouteCandidates waypoint_candidates(const FbAgent& agent, const std::vector<double>& goals,
-                                    const std::vector<double>& latents, std::size_t count,
-                                    const std::vector<char>& terminal, const double* start,
-                                    double gamma, const WaypointSpec& spec);
 
 }  // namespace mofb::core

@@ -135,6 +135,12 @@ static void options_init_and_create(void **state) {
   BAD_OPTION(MISUSE_NUMBER, search_min_step, INFINITY, MOFB_EINVAL, "search_min_step");
   BAD_OPTION(MISUSE_NUMBER, search_min_step, -0.5, MOFB_EINVAL, "search_min_step");
   BAD_OPTION(MISUSE_NUMBER, search_min_step, 3.0, MOFB_EINVAL, "min_step <= initial_step");
+  BAD_OPTION(MISUSE_NUMBER, pool_restart_ratio, NAN, MOFB_EINVAL, "pool_restart_ratio");
+  BAD_OPTION(MISUSE_NUMBER, pool_restart_ratio, 1.5, MOFB_EINVAL, "pool_restart_ratio");
+  BAD_OPTION(MISUSE_NUMBER, waypoint_max_hop, INFINITY, MOFB_EINVAL, "waypoint_max_hop");
+  BAD_OPTION(MISUSE_NUMBER, waypoint_max_hop, -1.0, MOFB_EINVAL, "waypoint_max_hop");
+  BAD_OPTION(MISUSE_NUMBER, waypoint_radius, NAN, MOFB_EINVAL, "waypoint_radius");
+  BAD_OPTION(MISUSE_LENGTH, waypoint_checks, 100000u, MOFB_ERANGE, "waypoint_checks");
   BAD_OPTION(MISUSE_LENGTH, search_children, 0xFFFFFFFFu, MOFB_ERANGE, "search_children");
   BAD_OPTION(MISUSE_LENGTH, search_parents, 0xFFFFFFFFu, MOFB_ERANGE, "search_parents");
   o = small_options();
@@ -235,11 +241,14 @@ static void results_before_a_run(void **state) {
   uint32_t objectives[2];
   double values[64];
   size_t n;
+  uint64_t hops = 0;
   mofb_front_metrics metrics = MOFB_FRONT_METRICS_INIT;
   (void)state;
   MISUSE(MISUSE_ORDER, mofb_job_get_objectives(objectives, 2, job), MOFB_ESTATE, "has not run yet");
   MISUSE(MISUSE_ORDER, mofb_job_get_weights(values, 22, job), MOFB_ESTATE, "has not run yet");
   MISUSE(MISUSE_ORDER, mofb_job_get_selection(NULL, 0, NULL, 0, NULL, 0, job), MOFB_ESTATE,
+         "has not run yet");
+  MISUSE(MISUSE_ORDER, mofb_job_get_route(&hops, NULL, 0, NULL, 0, NULL, 0, job, 0), MOFB_ESTATE,
          "has not run yet");
   MISUSE(MISUSE_ORDER, mofb_job_get_front(NULL, 0, &n, job, MOFB_FRONT_SELECTED), MOFB_ESTATE,
          "has not run yet");
@@ -262,6 +271,7 @@ static void results_after_a_run(void **state) {
   mofb_job *job = succeeded_job();
   uint32_t objectives[3];
   double values[64], ref[3];
+  uint64_t hops = 99, budgets[4];
   size_t n = 0;
   mofb_front_metrics metrics = MOFB_FRONT_METRICS_INIT;
   mofb_job_info info = MOFB_JOB_INFO_INIT;
@@ -293,6 +303,22 @@ static void results_after_a_run(void **state) {
   MISUSE(MISUSE_LENGTH, mofb_job_get_selection(NULL, 0, NULL, 0, values, HUGE_LEN, job),
          MOFB_ERANGE, "evaluated_len");
 
+  /* The fixture's job has no waypoint candidates: every route has 0 hops. */
+  MISUSE(MISUSE_NULL, mofb_job_get_route(NULL, NULL, 0, NULL, 0, NULL, 0, job, 0), MOFB_EINVAL,
+         "num_hops is NULL");
+  MISUSE(MISUSE_NULL, mofb_job_get_route(&hops, NULL, 0, NULL, 0, NULL, 0, NULL, 0), MOFB_EINVAL,
+         "job is NULL");
+  MISUSE(MISUSE_VALUE, mofb_job_get_route(&hops, NULL, 0, NULL, 0, NULL, 0, job, 11), MOFB_ERANGE,
+         "weight 11 is not below the 11 weights");
+  MISUSE(MISUSE_VALUE, mofb_job_get_route(&hops, NULL, 0, NULL, 0, NULL, 0, job, UINT64_MAX),
+         MOFB_ERANGE, "weight");
+  MISUSE(MISUSE_LENGTH, mofb_job_get_route(&hops, values, 8, NULL, 0, NULL, 0, job, 0), MOFB_ERANGE,
+         "latents_len is 8, expected 0");
+  MISUSE(MISUSE_LENGTH, mofb_job_get_route(&hops, NULL, 0, values, HUGE_LEN, NULL, 0, job, 0),
+         MOFB_ERANGE, "waypoints_len");
+  MISUSE(MISUSE_LENGTH, mofb_job_get_route(&hops, NULL, 0, NULL, 0, budgets, 1, job, 0),
+         MOFB_ERANGE, "budgets_len is 1, expected 0");
+  assert_int_equal(hops, 0);
   MISUSE(MISUSE_NULL, mofb_job_get_front(values, 64, NULL, job, MOFB_FRONT_SELECTED), MOFB_EINVAL,
          "num_points is NULL");
   MISUSE(MISUSE_NULL, mofb_job_get_front(values, 64, &n, NULL, MOFB_FRONT_SELECTED), MOFB_EINVAL,
