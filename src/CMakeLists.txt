@@ -51,6 +51,7 @@ add_library(mofb_core OBJECT
   core/extract/job.cpp
   core/extract/job_search.cpp
   core/extract/job_shard.cpp
+  core/extract/job_waypoints.cpp
   core/extract/report.cpp
   core/extract/waypoints.cpp
   core/io/atomic_file.cpp

@@ -1,4 +1,5 @@
-// What the extraction job's source files (job.cpp, job_search.cpp, job_shard.cpp) share.
+// What the extraction job's source files (job.cpp, job_search.cpp, job_shard.cpp,
+// job_waypoints.cpp) share.
 // Internal to the extract module.
 #pragma once
 
