@@ -17,7 +17,7 @@
 # steps from the start, where a goal latent's policy reaches only the nearest ones. One agent
 # pretrained for MAZE_STEPS reward-free steps with Go-Explore restarts, and the same control;
 # the candidates are the pool of 512 rollouts (with restarts) alone, then the pool plus
-# composite candidates that chain goal policies through pool observations (hops <= 6 steps as
+# composite candidates that chain goal policies through pool observations (hops <= 4 steps as
 # the learned measure estimates them, checked by rollouts). The 5-seed table is in
 # docs/RESULTS.md; this is one seed.
 #
@@ -70,8 +70,8 @@ echo
 echo "== the pool alone (512 reward-free rollouts with restarts) =="
 maze_extract --json "$out/maze-pool.json"
 echo
-echo "== the pool and composite candidates through waypoints (hops <= 6 estimated steps) =="
-maze_extract --waypoint-hop 6 --json "$out/maze-waypoints.json"
+echo "== the pool and composite candidates through waypoints (hops <= 4 estimated steps) =="
+maze_extract --waypoint-hop 4 --json "$out/maze-waypoints.json"
 echo
 exact_hv=$("$mofb" front "$maze" --gamma 0.99 --ref 0,-64 | sed -n 's/^hypervolume: //p')
 echo "the exact front: 9 points, hypervolume $exact_hv (gamma 0.99, reference point (0, -64));"
