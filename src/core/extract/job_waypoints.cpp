@@ -12,9 +12,11 @@ namespace mofb::core {
 using job_detail::kWaypointCheckSeeds;
 
 // After the pool's candidates (0 .. num_pool_candidates_ - 1, B of the chosen observations):
-// one composite per chosen observation that only a route of two hops or more reaches, from
-// the pool's first reset observation, its last hop that observation's latent. Checking rounds
-// (WaypointSpec::checks) first drop the hops that rollouts of the routes miss.
+// composites toward every chosen observation that only a route of two hops or more reaches,
+// from the pool's first reset observation, their last hop that observation's latent. Each
+// checking round (WaypointSpec::checks) rolls out the routes not yet checked, drops the first
+// hop each one missed and plans those goals again; every route planned is kept. The rounds'
+// rollouts honour cancellation and count in run.steps.
 void ExtractionJob::add_waypoint_candidates(RunContext& run) {
   const std::size_t d = agent_.z_dim();
   const std::vector<std::size_t> chosen = pool_choice(pool_, config_.pool);
@@ -70,7 +72,7 @@ void ExtractionJob::add_waypoint_candidates(RunContext& run) {
         engine.evaluate(goal_latents.data(), goals.size(), spec, nullptr, &pointers);
     run.steps += out.env_steps;
     total_env_steps_ += out.env_steps;
-    std::vector<std::size_t> dropped;
+    bool dropped = false;
     for (std::size_t k = 0; k < goals.size(); ++k) {
       const std::size_t g = goals[k], missed = out.missed_hop[k];
       if (missed >= checking[k].hops()) {
@@ -78,9 +80,9 @@ void ExtractionJob::add_waypoint_candidates(RunContext& run) {
         continue;
       }
       graph.remove_hop(plans[g], missed);
-      dropped.push_back(g);
+      dropped = true;
     }
-    if (dropped.empty()) break;
+    if (!dropped) break;
     for (std::size_t g = 0; g < plans.size(); ++g) {
       if (checked[g] || plans[g].empty()) continue;
       WaypointGraph::Plan next = graph.plan(g);
