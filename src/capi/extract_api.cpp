@@ -117,16 +117,7 @@ mofb::core::ExtractionConfig config_from(const mofb_job_options& o) {
   if (o.search_max_generations != 0) c.search.max_generations = o.search_max_generations;
   if (o.search_initial_step != 0.0) c.search.initial_step = o.search_initial_step;
   if (o.search_min_step != 0.0) c.search.min_step = o.search_min_step;
-  if (!(std::isfinite(o.pool_restart_ratio) && o.pool_restart_ratio >= 0.0 &&
-        o.pool_restart_ratio <= 1.0)) {
-    fail(MOFB_EINVAL, "opts->pool_restart_ratio must be in [0, 1]");
-  }
-  if (!(std::isfinite(o.waypoint_max_hop) && o.waypoint_max_hop >= 0.0)) {
-    fail(MOFB_EINVAL, "opts->waypoint_max_hop must be finite and >= 0 (0 = no waypoints)");
-  }
-  if (!(std::isfinite(o.waypoint_radius) && o.waypoint_radius >= 0.0)) {
-    fail(MOFB_EINVAL, "opts->waypoint_radius must be finite and >= 0");
-  }
+  // The core checks the waypoint settings (ExtractionJob's constructor, by the same names).
   c.pool.restart_ratio = o.pool_restart_ratio;
   c.waypoints.max_hop = o.waypoint_max_hop;
   c.waypoints.radius = o.waypoint_radius;
