@@ -49,6 +49,23 @@ endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 set(BLA_VENDOR OpenBLAS)
 find_package(BLAS REQUIRED)
+# The GEMM backend of training and inference (src/core/nn/gemm.h): oneDNN picks AVX-512 or AVX2
+# kernels by the CPU at run time and was measured about twice as fast as OpenBLAS's AVX2 kernels
+# at the update's shapes (bench/README.md); "openblas" builds the 1.x path alone.
+set(MOFB_GEMM_BACKEND "onednn" CACHE STRING "GEMM backend: onednn or openblas")
+set_property(CACHE MOFB_GEMM_BACKEND PROPERTY STRINGS onednn openblas)
+if(MOFB_GEMM_BACKEND STREQUAL "onednn")
+  # Debian's libdnnl-dev. Found by hand: its CMake package insists on OpenCL's headers, which
+  # the CPU GEMM this library calls does not use.
+  find_path(MOFB_DNNL_INCLUDE_DIR oneapi/dnnl/dnnl.h REQUIRED)
+  find_library(MOFB_DNNL_LIBRARY NAMES dnnl REQUIRED)
+  add_library(mofb_dnnl INTERFACE IMPORTED)
+  set_target_properties(mofb_dnnl PROPERTIES
+    INTERFACE_INCLUDE_DIRECTORIES "${MOFB_DNNL_INCLUDE_DIR}"
+    INTERFACE_LINK_LIBRARIES "${MOFB_DNNL_LIBRARY}")
+elseif(NOT MOFB_GEMM_BACKEND STREQUAL "openblas")
+  message(FATAL_ERROR "MOFB_GEMM_BACKEND is '${MOFB_GEMM_BACKEND}': expected onednn or openblas")
+endif()
 option(MOFB_USE_OPENMP "Run training's chunked products on OpenMP threads" ON)
 if(MOFB_USE_OPENMP)
   find_package(OpenMP REQUIRED COMPONENTS CXX)

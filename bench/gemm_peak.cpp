@@ -1,63 +1,132 @@
-// Single-precision GEMM throughput through the library's own path: Eigen products of
-// column-major float matrices with EIGEN_USE_BLAS (defined for every target linking
-// mofb_core), i.e. OpenBLAS sgemm. Square sizes 256..2048 with 1 and 2 OpenBLAS threads.
+// The machine's arithmetic limit, and what each GEMM backend of the library reaches at the FB
+// update's shapes.
 //
-// Usage: mofb_bench_gemm_peak [seconds_per_batch=0.4] [batches=5]
+// Usage: mofb_bench_gemm_peak [seconds_per_batch=0.4] [batches=5] [threads=1,2]
 //
-// For each (size, threads) the product C = A * B (C.noalias() = A * B, which Eigen hands to
-// sgemm with beta = 0) is repeated in `batches` timed batches of at least seconds_per_batch
-// each; the table prints the median and the best batch in GFLOP/s (2 n^3 flops per product).
+// 1. The limit (fma_limit.h): register-only loops of AVX2 and AVX-512 FP32 FMAs and of AVX-512
+//    BF16 dot products on 1 and 2 threads at once, best of the batches. Every figure of
+//    bench/README.md is a share of the FP32 limit of the widest vector unit the CPU has.
+// 2. sgemm through the library's own seam (src/core/nn/gemm.h: product_by_rows in fixed row
+//    blocks, one backend call per block, OpenBLAS held at one thread as the library holds it)
+//    for each backend this build contains, at the shapes of the update's products, on 1 and 2
+//    library threads; the median and the best of the batches in GFLOP/s (2 m n k per product).
+//
 // The last lines are machine-readable:
-//   peak threads=1 gflops=<best over sizes> size=<n>
-//   peak threads=2 gflops=<best over sizes> size=<n>
-// "best" is the fastest batch, so a busy machine lowers it and the share of peak computed
-// against it is conservative (a too-low peak would flatter the ratio).
+//   limit threads=<t> kind=<avx2_fma_fp32|avx512_fma_fp32|avx512_bf16_dot> gflops=<best>
+//   peak threads=<t> gflops=<the FP32 limit of the widest unit> kind=<...>
+//   gemm backend=<name> threads=<t> shape=<name> m= n= k= median= best=
+// "best" is the fastest batch: a busy machine lowers it, so a share of it is conservative.
 #include <Eigen/Core>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <sstream>
+#include <string>
 #include <vector>
 
-extern "C" {
-void openblas_set_num_threads(int num_threads);
-int openblas_get_num_threads(void);
-char* openblas_get_config(void);
-char* openblas_get_corename(void);
-}
+#include "core/nn/gemm.h"
+#include "core/util/blas_threads.h"
+#include "core/util/parallel.h"
+#include "fma_limit.h"
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using Matrix = Eigen::MatrixXf;
+using RowMajorMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+namespace nn = mofb::core::nn;
+
+// One product of the update as mlp.cpp and fb_loss.cpp issue it.
+enum class Form {
+  forward,          // y (N x out) += x (N x in) * W^T, W row-major {out, in}
+  weight_gradient,  // dW (row-major {out, in}) += dy^T (out x N) * x (N x in)
+  input_gradient,   // dx (N x in) = dy (N x out) * W
+  latent_gram,      // M (N x N) = F (N x d) * B^T
+};
+
+struct Shape {
+  const char* name;
+  Form form;
+  int batch, in, out;  // latent_gram: batch N, in = d
+};
 
 struct Result {
   double median = 0, best = 0;
+  double m = 0, n = 0, k = 0;
 };
 
-Result measure(int n, double seconds_per_batch, int batches) {
-  Eigen::MatrixXf a = Eigen::MatrixXf::Random(n, n);
-  Eigen::MatrixXf b = Eigen::MatrixXf::Random(n, n);
-  Eigen::MatrixXf c(n, n);
-  const double flops = 2.0 * n * static_cast<double>(n) * n;
-  // Warm up (thread start-up, page faults, OpenBLAS buffers).
-  for (int i = 0; i < 2; ++i) c.noalias() = a * b;
+Result measure(const Shape& s, int threads, double seconds_per_batch, int batches) {
+  const mofb::core::ScopedParallelism parallelism(threads);
+  const mofb::core::ScopedSingleThreadedBlas single_blas;
+  Matrix x = Matrix::Random(s.batch, s.in);
+  Matrix dy = Matrix::Random(s.batch, s.out);
+  RowMajorMatrix w = RowMajorMatrix::Random(s.out, s.in);
+  RowMajorMatrix dw = RowMajorMatrix::Zero(s.out, s.in);
+  Matrix y(s.batch, s.out), dx(s.batch, s.in), gram(s.batch, s.batch);
+  Matrix f = Matrix::Random(s.batch, s.in), b = Matrix::Random(s.batch, s.in);
+  Result r;
+  auto run = [&] {
+    switch (s.form) {
+      case Form::forward:
+        nn::product_by_rows(y, x, w.transpose(), true);
+        break;
+      case Form::weight_gradient:
+        nn::product_by_rows(dw, dy.transpose(), x, true);
+        break;
+      case Form::input_gradient:
+        nn::product_by_rows(dx, dy, w, false);
+        break;
+      case Form::latent_gram:
+        nn::product_by_rows(gram, f, b.transpose(), false);
+        break;
+    }
+  };
+  switch (s.form) {
+    case Form::forward:
+      r = {0, 0, double(s.batch), double(s.out), double(s.in)};
+      break;
+    case Form::weight_gradient:
+      r = {0, 0, double(s.out), double(s.in), double(s.batch)};
+      break;
+    case Form::input_gradient:
+      r = {0, 0, double(s.batch), double(s.in), double(s.out)};
+      break;
+    case Form::latent_gram:
+      r = {0, 0, double(s.batch), double(s.batch), double(s.in)};
+      break;
+  }
+  const double flops = 2.0 * r.m * r.n * r.k;
+  for (int i = 0; i < 3; ++i) run();  // JIT, page faults, packing buffers
   std::vector<double> rates;
   for (int batch = 0; batch < batches; ++batch) {
     long reps = 0;
     const auto start = Clock::now();
     double elapsed = 0;
     do {
-      c.noalias() = a * b;
+      run();
       ++reps;
       elapsed = std::chrono::duration<double>(Clock::now() - start).count();
     } while (elapsed < seconds_per_batch || reps < 2);
-    rates.push_back(flops * reps / elapsed / 1e9);
+    rates.push_back(flops * static_cast<double>(reps) / elapsed / 1e9);
   }
-  // Keep the result alive.
-  volatile float sink = c(0, 0);
+  volatile float sink = y.sum() + dw.sum() + dx.sum() + gram.sum();
   (void)sink;
   std::sort(rates.begin(), rates.end());
-  return {rates[rates.size() / 2], rates.back()};
+  r.median = rates[rates.size() / 2];
+  r.best = rates.back();
+  return r;
+}
+
+std::vector<int> parse_threads(const char* text) {
+  std::vector<int> threads;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    const int t = std::atoi(item.c_str());
+    if (t >= 1) threads.push_back(t);
+  }
+  return threads;
 }
 
 }  // namespace
@@ -65,34 +134,91 @@ Result measure(int n, double seconds_per_batch, int batches) {
 int main(int argc, char** argv) {
   const double seconds = argc > 1 ? std::atof(argv[1]) : 0.4;
   const int batches = argc > 2 ? std::atoi(argv[2]) : 5;
-  const int sizes[] = {256, 384, 512, 768, 1024, 1536, 2048};
-  const int previous = openblas_get_num_threads();
-  std::printf("OpenBLAS: %s (core %s), default threads %d\n", openblas_get_config(),
-              openblas_get_corename(), previous);
-  std::printf(
-      "sgemm through Eigen (EIGEN_USE_BLAS), GFLOP/s, median / best of %d batches of >= %.2f s\n",
-      batches, seconds);
-  std::printf("%6s %20s %20s\n", "n", "1 thread", "2 threads");
-  double peak[3] = {0, 0, 0};
-  int peak_size[3] = {0, 0, 0};
-  for (int n : sizes) {
-    Result r[3];
-    for (int threads = 1; threads <= 2; ++threads) {
-      openblas_set_num_threads(threads);
-      r[threads] = measure(n, seconds, batches);
-      if (r[threads].best > peak[threads]) {
-        peak[threads] = r[threads].best;
-        peak_size[threads] = n;
+  const std::vector<int> thread_counts = parse_threads(argc > 3 ? argv[3] : "1,2");
+
+  using mofb_bench::LimitKind;
+  const LimitKind kinds[] = {LimitKind::avx2_fma_fp32, LimitKind::avx512_fma_fp32,
+                             LimitKind::avx512_bf16_dot};
+  std::printf("The limit: register-only loops, GFLOP/s, best of %d batches of ~%.2f s\n", batches,
+              seconds);
+  std::printf("%-18s", "kind");
+  for (const int t : thread_counts) std::printf(" %9d thr", t);
+  std::printf("\n");
+  std::vector<std::string> limit_lines;
+  std::vector<double> fp32_limit(thread_counts.size(), 0.0);
+  std::vector<LimitKind> fp32_kind(thread_counts.size(), LimitKind::avx2_fma_fp32);
+  for (const LimitKind kind : kinds) {
+    std::printf("%-18s", mofb_bench::limit_name(kind));
+    for (std::size_t i = 0; i < thread_counts.size(); ++i) {
+      const double g = mofb_bench::measure_limit(kind, thread_counts[i], seconds, batches);
+      if (g <= 0) {
+        std::printf(" %13s", "n/a");
+        continue;
       }
+      std::printf(" %13.1f", g);
+      if (kind != LimitKind::avx512_bf16_dot) {
+        fp32_limit[i] = g;  // the widest unit the CPU has comes last
+        fp32_kind[i] = kind;
+      }
+      char line[160];
+      std::snprintf(line, sizeof line, "limit threads=%d kind=%s gflops=%.1f", thread_counts[i],
+                    mofb_bench::limit_name(kind), g);
+      limit_lines.emplace_back(line);
     }
-    std::printf("%6d %9.1f / %8.1f %9.1f / %8.1f\n", n, r[1].median, r[1].best, r[2].median,
-                r[2].best);
+    std::printf("\n");
     std::fflush(stdout);
   }
-  openblas_set_num_threads(previous);
-  for (int threads = 1; threads <= 2; ++threads) {
-    std::printf("peak threads=%d gflops=%.1f size=%d\n", threads, peak[threads],
-                peak_size[threads]);
+
+  const Shape shapes[] = {
+      {"b_forward_hidden", Form::forward, 1024, 1024, 1024},
+      {"b_forward_input", Form::forward, 1024, 171, 1024},
+      {"b_weight_gradient", Form::weight_gradient, 1024, 1024, 1024},
+      {"b_input_gradient", Form::input_gradient, 1024, 1024, 1024},
+      {"b_latent_gram", Form::latent_gram, 1024, 50, 0},
+      {"a_forward_hidden", Form::forward, 256, 256, 256},
+      {"a_weight_gradient", Form::weight_gradient, 256, 256, 256},
+      {"a_latent_gram", Form::latent_gram, 256, 32, 0},
+      {"default_forward_hidden", Form::forward, 128, 128, 128},
+  };
+  std::printf(
+      "\nsgemm through the library's seam, GFLOP/s, median / best of %d batches of >= %.2f s\n",
+      batches, seconds);
+  std::vector<std::string> gemm_lines;
+  for (const nn::GemmBackend backend : nn::gemm_backends_compiled()) {
+    const nn::GemmBackend previous = nn::set_gemm_backend(backend);
+    std::printf("backend %s\n%-24s %6s %6s %6s", nn::gemm_backend_name(backend), "shape", "m", "n",
+                "k");
+    for (const int t : thread_counts) std::printf(" %15d thr", t);
+    std::printf("\n");
+    for (const Shape& s : shapes) {
+      Result first;
+      std::string row;
+      for (std::size_t i = 0; i < thread_counts.size(); ++i) {
+        const Result r = measure(s, thread_counts[i], seconds, batches);
+        if (i == 0) {
+          first = r;
+          std::printf("%-24s %6.0f %6.0f %6.0f", s.name, r.m, r.n, r.k);
+        }
+        std::printf(" %8.1f / %7.1f", r.median, r.best);
+        std::fflush(stdout);
+        char line[256];
+        std::snprintf(line, sizeof line,
+                      "gemm backend=%s threads=%d shape=%s m=%.0f n=%.0f k=%.0f median=%.1f "
+                      "best=%.1f",
+                      nn::gemm_backend_name(backend), thread_counts[i], s.name, r.m, r.n, r.k,
+                      r.median, r.best);
+        gemm_lines.emplace_back(line);
+      }
+      std::printf("\n");
+    }
+    nn::set_gemm_backend(previous);
   }
+  std::printf("\n");
+  for (const std::string& line : limit_lines) std::printf("%s\n", line.c_str());
+  for (std::size_t i = 0; i < thread_counts.size(); ++i) {
+    std::printf("peak threads=%d gflops=%.1f kind=%s\n", thread_counts[i], fp32_limit[i],
+                mofb_bench::limit_name(fp32_kind[i]));
+  }
+  for (const std::string& line : gemm_lines) std::printf("%s\n", line.c_str());
   return 0;
 }

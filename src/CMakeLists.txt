@@ -24,6 +24,11 @@ add_library(mofb_core OBJECT
   core/pareto/hypervolume.cpp
   core/pareto/indicators.cpp
   core/pareto/weights.cpp
+  core/nn/gemm.cpp
+  core/nn/kernels.cpp
+  core/nn/kernels_baseline.cpp
+  core/nn/kernels_avx2.cpp
+  core/nn/kernels_avx512.cpp
   core/nn/mlp.cpp
   core/nn/adam.cpp
   core/nn/orthogonal.cpp
@@ -58,11 +63,24 @@ add_library(mofb_core OBJECT
   core/io/safetensors.cpp
 )
 target_include_directories(mofb_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
+# The element-wise kernels, once per instruction set (core/nn/kernels.h): vectorised at -O3,
+# with no contraction into FMAs (so every ISA gives the same bits) and sqrt without errno.
+set(MOFB_KERNEL_FLAGS -O3 -ffp-contract=off -fno-math-errno)
+set_source_files_properties(core/nn/kernels_baseline.cpp PROPERTIES
+  COMPILE_OPTIONS "${MOFB_KERNEL_FLAGS}")
+set_source_files_properties(core/nn/kernels_avx2.cpp PROPERTIES
+  COMPILE_OPTIONS "${MOFB_KERNEL_FLAGS};-mavx2")
+set_source_files_properties(core/nn/kernels_avx512.cpp PROPERTIES
+  COMPILE_OPTIONS "${MOFB_KERNEL_FLAGS};-mavx512f;-mavx512bw;-mavx512dq;-mavx512vl;-mprefer-vector-width=512")
 # Eigen routes its large matrix products to OpenBLAS, which picks its kernels for the CPU at
 # run time (Debian builds it with DYNAMIC_ARCH): the packaged library is fast on any x86-64
 # without -march=native. Defined PUBLIC: every translation unit must agree (ODR).
 target_link_libraries(mofb_core PUBLIC Eigen3::Eigen ${BLAS_LIBRARIES} ZLIB::ZLIB nlohmann_json::nlohmann_json)
 target_compile_definitions(mofb_core PUBLIC EIGEN_USE_BLAS)
+if(MOFB_GEMM_BACKEND STREQUAL "onednn")
+  target_link_libraries(mofb_core PUBLIC mofb_dnnl)
+  target_compile_definitions(mofb_core PRIVATE MOFB_WITH_ONEDNN)
+endif()
 # Training's chunked products run on OpenMP threads (util/parallel.h); without OpenMP the same
 # chunks run one after another, with the same results.
 if(MOFB_USE_OPENMP)
@@ -97,6 +115,9 @@ if(MOFB_USE_OPENMP)
   target_link_libraries(mofb PRIVATE OpenMP::OpenMP_CXX)
 endif()
 target_compile_definitions(mofb PRIVATE EIGEN_USE_BLAS)
+if(MOFB_GEMM_BACKEND STREQUAL "onednn")
+  target_link_libraries(mofb PRIVATE mofb_dnnl)
+endif()
 target_compile_definitions(mofb PRIVATE MOFB_BUILDING_LIBRARY)
 target_compile_options(mofb PRIVATE -Wall -Wextra)
 target_link_options(mofb PRIVATE

@@ -22,6 +22,8 @@ add_executable(mofb_core_tests
   test_weights.cpp
   test_nn_layers.cpp
   test_nn_adam.cpp
+  test_nn_gemm.cpp
+  test_nn_kernels.cpp
   test_fb_loss.cpp
   test_fb_tabular.cpp
   test_tabular_model.cpp

@@ -11,6 +11,7 @@
 #include "core/env/registry.h"
 #include "core/fb/checkpoint.h"
 #include "core/io/atomic_file.h"
+#include "core/nn/gemm.h"
 #include "core/util/blas_threads.h"
 #include "core/util/error.h"
 #include "core_errors.h"
@@ -195,6 +196,22 @@ TEST(FbDeterminism, SameSeedGivesBitIdenticalCheckpointsWithOneTwoAndThreeAgentT
   one->set_threads(2);
   one->q_values(obs.data(), z.data(), n, q2.data());
   EXPECT_EQ(q1, q2);
+}
+
+// The same with each GEMM backend the build contains (core/nn/gemm.h); different backends
+// round differently, so their checkpoints differ from each other.
+TEST(FbDeterminism, EveryGemmBackendTrainsBitIdenticallyOnOneAndTwoThreads) {
+  std::vector<std::string> per_backend;
+  for (const nn::GemmBackend backend : nn::gemm_backends_compiled()) {
+    const nn::GemmBackend previous = nn::set_gemm_backend(backend);
+    const auto one = train_small_agent(5, 1, 300, 256, 1);
+    const auto two = train_small_agent(5, 1, 300, 256, 2);
+    nn::set_gemm_backend(previous);
+    ASSERT_GT(one->updates(), 20u);
+    EXPECT_EQ(checkpoint_bytes(*one), checkpoint_bytes(*two)) << nn::gemm_backend_name(backend);
+    per_backend.push_back(checkpoint_bytes(*one));
+  }
+  if (per_backend.size() == 2) EXPECT_NE(per_backend[0], per_backend[1]);
 }
 
 TEST(FbDeterminism, ChunkedTrainingEqualsOneCall) {

@@ -2,13 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include <Eigen/Eigenvalues>
 
+#include "core/nn/gemm.h"
+#include "core/nn/kernels.h"
 #include "core/util/error.h"
 #include "core/util/parallel.h"
 
 namespace mofb::core {
+
+using nn::product_by_rows;
 
 template <typename Scalar>
 void FbGradients<Scalar>::resize_like(const FbNetworks<Scalar>& net) {
@@ -124,9 +129,11 @@ void FbLoss<Scalar>::target_matrix(const FbNetworks<Scalar>& online,
     }
     t_ = t_heads_[0].cwiseMin(t_heads_[1]);
   }
-  // Row i of the target is discounted by gamma_i (zero after a true terminal).
-  for (Eigen::Index i = 0; i < t_.rows(); ++i)
-    t_.row(i) *= batch.discount[static_cast<std::size_t>(i)];
+  // Row i of the target is discounted by gamma_i (zero after a true terminal): column by column,
+  // since t_ is column-major (row by row strided through N x N values and cost 4 % of an update).
+  const Eigen::Map<const Eigen::Array<Scalar, Eigen::Dynamic, 1>> discount(batch.discount.data(),
+                                                                           t_.rows());
+  t_.array().colwise() *= discount;
 }
 
 template <typename Scalar>
@@ -206,13 +213,24 @@ FbLossTerms FbLoss<Scalar>::compute(const FbNetworks<Scalar>& online,
     m_.resize(n, n);
     product_by_rows(m_, f_[k], b_.transpose(), false);
     // g_ = dL/dM: the off-diagonal TD error over N(N-1), and -1/N on the diagonal.
-    g_ = m_ - t_;
-    g_.diagonal().setZero();
-    terms.fb_offdiag +=
-        0.5 * static_cast<double>(g_.squaredNorm()) / static_cast<double>(off_count);
-    terms.fb_diag -= static_cast<double>(m_.trace()) / static_cast<double>(n);
-    g_ /= off_count;
-    g_.diagonal().setConstant(Scalar(-1) / static_cast<Scalar>(n));
+    if constexpr (std::is_same_v<Scalar, float>) {
+      // One fused pass over the N x N values in this CPU's kernels (nn/kernels.h).
+      g_.resize(n, n);
+      double trace = 0;
+      const double squares =
+          nn::kernels().td_gradient(m_.data(), t_.data(), n, 0, n, off_count,
+                                    Scalar(-1) / static_cast<Scalar>(n), g_.data(), &trace);
+      terms.fb_offdiag += 0.5 * squares / static_cast<double>(off_count);
+      terms.fb_diag -= trace / static_cast<double>(n);
+    } else {
+      g_ = m_ - t_;
+      g_.diagonal().setZero();
+      terms.fb_offdiag +=
+          0.5 * static_cast<double>(g_.squaredNorm()) / static_cast<double>(off_count);
+      terms.fb_diag -= static_cast<double>(m_.trace()) / static_cast<double>(n);
+      g_ /= off_count;
+      g_.diagonal().setConstant(Scalar(-1) / static_cast<Scalar>(n));
+    }
 
     d_f_.resize(n, b_.cols());
     product_by_rows(d_f_, g_, b_, false);

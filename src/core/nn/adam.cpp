@@ -1,10 +1,11 @@
-// Adam and Polyak averaging over flat parameter arrays. Both are written as Eigen array
-// expressions over Maps, which Eigen evaluates as one SIMD loop per statement (including the
-// square root, which a plain loop would only vectorise under -fno-math-errno).
+// Adam and Polyak averaging over flat parameter arrays: in float, the kernels of this CPU's ISA
+// (kernels.h); in double (the gradient checks), Eigen array expressions over Maps.
 #include <Eigen/Core>
 #include <cmath>
 #include <string>
+#include <type_traits>
 
+#include "core/nn/kernels.h"
 #include "core/nn/mlp.h"
 #include "core/util/error.h"
 #include "core/util/parallel.h"
@@ -70,6 +71,12 @@ void Adam<Scalar>::step(Scalar* params, const Scalar* grad) {
   if (n == 0) return;
 
   for_each_block(n, [&](Eigen::Index begin, Eigen::Index count) {
+    if constexpr (std::is_same_v<Scalar, float>) {
+      kernels().adam(params + begin, grad + begin, m_.data() + begin, v_.data() + begin,
+                     static_cast<std::size_t>(count), beta1, beta2, one_minus_beta1,
+                     one_minus_beta2, step_size, sqrt_bias_correction2, epsilon);
+      return;
+    }
     ArrayMap<Scalar> m(m_.data() + begin, count);
     ArrayMap<Scalar> v(v_.data() + begin, count);
     ArrayMap<Scalar> p(params + begin, count);
@@ -93,6 +100,10 @@ void polyak_update(Scalar* target, const Scalar* online, std::size_t n, double t
   const auto keep = static_cast<Scalar>(1.0 - tau);
   const auto take = static_cast<Scalar>(tau);
   for_each_block(static_cast<Eigen::Index>(n), [&](Eigen::Index begin, Eigen::Index count) {
+    if constexpr (std::is_same_v<Scalar, float>) {
+      kernels().polyak(target + begin, online + begin, static_cast<std::size_t>(count), keep, take);
+      return;
+    }
     ArrayMap<Scalar> t(target + begin, count);
     const ConstArrayMap<Scalar> o(online + begin, count);
     // With tau = 0 this is 1 * t + 0 * o and with tau = 1 it is 0 * t + 1 * o: exact.

@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 #include <utility>
 
+#include "core/nn/gemm.h"
+#include "core/nn/kernels.h"
 #include "core/nn/orthogonal.h"
 #include "core/util/error.h"
 #include "core/util/parallel.h"
@@ -95,6 +98,16 @@ void layer_norm_rows(const Scalar* params, int width, const X& x, XHat&& x_hat, 
   const ConstVectorMap<Scalar> offset(params + width, width);
   // Rows are independent: blocks of them run in parallel.
   for_each_row_block(x.rows(), width, [&](Eigen::Index begin, Eigen::Index count) {
+    if constexpr (std::is_same_v<Scalar, float>) {
+      // The same two-pass arithmetic in the kernels of this CPU's ISA (kernels.h).
+      auto x_hat_b = x_hat.middleRows(begin, count);
+      auto y_b = y.middleRows(begin, count);
+      kernels().layer_norm(x.middleRows(begin, count).data(), x.outerStride(), count, width, params,
+                           params + width, Scalar(kLayerNormEpsilon), x_hat_b.data(),
+                           x_hat.outerStride(), inv_std.segment(begin, count).data(), y_b.data(),
+                           y.outerStride());
+      return;
+    }
     const auto xb = x.middleRows(begin, count);
     auto x_hat_b = x_hat.middleRows(begin, count);
     auto inv_std_b = inv_std.segment(begin, count);
@@ -140,6 +153,15 @@ void layer_norm_input_gradient(const Scalar* params, int width, const Matrix<Sca
   mean_a.resize(dy.rows());
   mean_b.resize(dy.rows());
   for_each_row_block(dy.rows(), width, [&](Eigen::Index begin, Eigen::Index count) {
+    if constexpr (std::is_same_v<Scalar, float>) {
+      auto dxb = dx.middleRows(begin, count);
+      kernels().layer_norm_gradient(
+          dy.middleRows(begin, count).data(), dy.outerStride(),
+          x_hat.middleRows(begin, count).data(), x_hat.outerStride(),
+          inv_std.segment(begin, count).data(), params, count, width, dxb.data(), dx.outerStride(),
+          mean_a.segment(begin, count).data(), mean_b.segment(begin, count).data());
+      return;
+    }
     auto dxb = dx.middleRows(begin, count);
     const auto x_hat_b = x_hat.middleRows(begin, count);
     auto mean_a_b = mean_a.segment(begin, count);
@@ -158,18 +180,66 @@ void layer_norm_input_gradient(const Scalar* params, int width, const Matrix<Sca
 
 // --- Activations: their backward passes only need the output. -----------------------------
 
+// dx = kernel(y, dy) column by column (each column's rows are contiguous in all three), in
+// fixed blocks of columns that run in parallel.
+using GradientKernel = void (*)(const float*, const float*, float*, std::size_t);
+void activation_gradient_columns(GradientKernel kernel, const Matrix<float>& y,
+                                 const ConstMatrixRef<float>& dy, MatrixRef<float> dx) {
+  const Eigen::Index rows = dy.rows();
+  const Eigen::Index cols_per_block =
+      std::max<Eigen::Index>(1, kElementBlock / std::max<Eigen::Index>(rows, 1));
+  const Eigen::Index blocks = (dy.cols() + cols_per_block - 1) / cols_per_block;
+  const auto run_block = [&](Eigen::Index block) {
+    const Eigen::Index end = std::min(dy.cols(), (block + 1) * cols_per_block);
+    for (Eigen::Index j = block * cols_per_block; j < end; ++j) {
+      kernel(y.col(j).data(), dy.col(j).data(), dx.col(j).data(), static_cast<std::size_t>(rows));
+    }
+  };
+  if (blocks <= 1) {
+    if (blocks == 1) run_block(0);
+    return;
+  }
+  run_chunks(static_cast<int>(blocks), [&](int c) { run_block(c); });
+}
+
 template <typename Scalar>
 void tanh_input_gradient(const Matrix<Scalar>& y, const ConstMatrixRef<Scalar>& dy,
                          MatrixRef<Scalar> dx) {
-  dx.array() = dy.array() * (Scalar(1) - y.array().square());
+  if constexpr (std::is_same_v<Scalar, float>) {
+    activation_gradient_columns(kernels().tanh_gradient, y, dy, dx);
+  } else {
+    dx.array() = dy.array() * (Scalar(1) - y.array().square());
+  }
 }
 
 // The derivative at 0 is taken as 0, as PyTorch does.
 template <typename Scalar>
 void relu_input_gradient(const Matrix<Scalar>& y, const ConstMatrixRef<Scalar>& dy,
                          MatrixRef<Scalar> dx) {
-  // A multiply by the 0/1 mask vectorises; select() here compiled to a scalar loop.
-  dx.array() = dy.array() * (y.array() > Scalar(0)).template cast<Scalar>();
+  if constexpr (std::is_same_v<Scalar, float>) {
+    activation_gradient_columns(kernels().relu_gradient, y, dy, dx);
+  } else {
+    // A multiply by the 0/1 mask vectorises; select() here compiled to a scalar loop.
+    dx.array() = dy.array() * (y.array() > Scalar(0)).template cast<Scalar>();
+  }
+}
+
+// out = tanh(in) or max(in, 0) over n contiguous values: this CPU's kernel for float, Eigen's
+// array functions for double (the gradient checks).
+template <typename Scalar>
+void activation_values(LayerKind kind, const Scalar* in, Scalar* out, Eigen::Index n) {
+  if constexpr (std::is_same_v<Scalar, float>) {
+    (kind == LayerKind::tanh ? kernels().tanh : kernels().relu)(in, out,
+                                                                static_cast<std::size_t>(n));
+  } else {
+    const ConstFlatMap<Scalar> a(in, n);
+    FlatMap<Scalar> b(out, n);
+    if (kind == LayerKind::tanh) {
+      b = a.tanh();
+    } else {
+      b = a.max(Scalar(0));
+    }
+  }
 }
 
 void require_width_kept(const LayerSpec& layer, int width, std::size_t index) {
@@ -297,17 +367,10 @@ const Matrix<Scalar>& Mlp<Scalar>::forward(const Matrix<Scalar>& x, MlpCache<Sca
         layer_norm_forward(params, widths_[i], in, cache.normalized[i], cache.inv_std[i], out);
         break;
       case LayerKind::tanh:
-        out.resize(in.rows(), in.cols());
-        for_each_block(in.size(), [&](Eigen::Index begin, Eigen::Index count) {
-          FlatMap<Scalar>(out.data() + begin, count) =
-              ConstFlatMap<Scalar>(in.data() + begin, count).tanh();
-        });
-        break;
       case LayerKind::relu:
         out.resize(in.rows(), in.cols());
         for_each_block(in.size(), [&](Eigen::Index begin, Eigen::Index count) {
-          FlatMap<Scalar>(out.data() + begin, count) =
-              ConstFlatMap<Scalar>(in.data() + begin, count).max(Scalar(0));
+          activation_values(layers_[i].kind, in.data() + begin, out.data() + begin, count);
         });
         break;
     }
@@ -354,15 +417,8 @@ const Matrix<Scalar>& Mlp<Scalar>::infer(const Matrix<Scalar>& x, Eigen::Index r
       case LayerKind::relu: {
         // Column by column: each column's first rows are contiguous.
         grow_rows(out, rows, width_in);
-        const bool tanh = layers_[i].kind == LayerKind::tanh;
         for (Eigen::Index j = 0; j < width_in; ++j) {
-          const ConstFlatMap<Scalar> a(in.col(j).data(), rows);
-          FlatMap<Scalar> b(out.col(j).data(), rows);
-          if (tanh) {
-            b = a.tanh();
-          } else {
-            b = a.max(Scalar(0));
-          }
+          activation_values(layers_[i].kind, in.col(j).data(), out.col(j).data(), rows);
         }
         break;
       }

@@ -74,9 +74,9 @@ void for_each_row_block(Eigen::Index rows, Eigen::Index cols, const Block& block
   });
 }
 
-// The number of row blocks product_by_rows() splits a (rows x depth) * (depth x cols) product
-// into: 1 for products too small to gain from threads, otherwise kProductChunks. A function of
-// the shape only.
+// The number of row blocks product_by_rows() (nn/gemm.h) splits a (rows x depth) * (depth x cols)
+// product into: 1 for products too small to gain from threads, otherwise kProductChunks. A function
+// of the shape only.
 constexpr int kProductChunks = 2;
 inline int product_chunks(Eigen::Index rows, Eigen::Index cols, Eigen::Index depth) {
   constexpr double kMinMultiplyAdds = 1 << 20;  // below this, waking a thread costs more
@@ -85,31 +85,6 @@ inline int product_chunks(Eigen::Index rows, Eigen::Index cols, Eigen::Index dep
                                            kMinMultiplyAdds
              ? kProductChunks
              : 1;
-}
-
-// dst = lhs * rhs (or dst += lhs * rhs with accumulate), computed in fixed blocks of dst's
-// rows. dst must already have its final shape and must not alias lhs or rhs.
-template <typename Dst, typename Lhs, typename Rhs>
-void product_by_rows(Dst&& dst, const Lhs& lhs, const Rhs& rhs, bool accumulate) {
-  const Eigen::Index rows = dst.rows();
-  const int chunks = product_chunks(rows, dst.cols(), lhs.cols());
-  auto block = [&](Eigen::Index begin, Eigen::Index count) {
-    auto out = dst.middleRows(begin, count);
-    if (accumulate) {
-      out.noalias() += lhs.middleRows(begin, count) * rhs;
-    } else {
-      out.noalias() = lhs.middleRows(begin, count) * rhs;
-    }
-  };
-  if (chunks == 1) {
-    block(0, rows);
-    return;
-  }
-  run_chunks(chunks, [&](int c) {
-    const Eigen::Index begin = rows * c / chunks;
-    const Eigen::Index end = rows * (c + 1) / chunks;
-    block(begin, end - begin);
-  });
 }
 
 }  // namespace mofb::core

@@ -1,0 +1,222 @@
+// The element-wise kernels (kernels.h), included by kernels_baseline.cpp, kernels_avx2.cpp and
+// kernels_avx512.cpp, each of which defines MOFB_KERNEL_NAMESPACE and is compiled with its own
+// target flags plus -ffp-contract=off -fno-math-errno. Plain loops over arrays that the
+// compiler vectorises; nothing here calls a function or instantiates a template from a header,
+// so no code compiled for one ISA can be shared with another by the linker.
+//
+// Reductions add into kLanes independent partial sums, element i into lane i % kLanes, and
+// combine the lanes in a fixed order: the same bits whatever the vector width.
+
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+
+#include "core/nn/kernels.h"
+
+namespace mofb::core::nn::MOFB_KERNEL_NAMESPACE {
+namespace {
+
+constexpr int kLanes = 16;
+
+inline float maxf(float a, float b) { return a > b ? a : b; }
+inline float minf(float a, float b) { return a < b ? a : b; }
+
+// e^y for y in [-18, 0]: y = k ln2 + r with |r| <= ln2 / 2 (Cody and Waite's two-part ln 2, so
+// k ln2 is exact), e^r by its Taylor polynomial of degree 7 (truncation error below 6e-9), and
+// 2^k from the exponent bits. k is rounded by the 1.5 * 2^23 trick, which vectorises on every ISA.
+inline float exp_nonpositive(float y) {
+  const float kLog2e = 1.44269504088896341f;
+  const float kLn2Hi = 0.693145751953125f;
+  const float kLn2Lo = 1.42860682030941723212e-6f;
+  const float kRound = 12582912.0f;  // 1.5 * 2^23
+  const float k = (y * kLog2e + kRound) - kRound;
+  const float r = (y - k * kLn2Hi) - k * kLn2Lo;
+  float p = 1.0f / 5040.0f;
+  p = p * r + 1.0f / 720.0f;
+  p = p * r + 1.0f / 120.0f;
+  p = p * r + 1.0f / 24.0f;
+  p = p * r + 1.0f / 6.0f;
+  p = p * r + 0.5f;
+  p = p * r + 1.0f;
+  p = p * r + 1.0f;
+  const std::int32_t bits = (static_cast<std::int32_t>(k) + 127) << 23;
+  float scale;
+  std::memcpy(&scale, &bits, sizeof scale);
+  return p * scale;
+}
+
+// tanh: an odd Taylor polynomial below |x| = 1/4 (next term below 1e-8 relative), otherwise
+// (1 - e) / (1 + e) with e = exp(-2|x|) and the sign of x; |x| is clamped at 9, where tanh is 1
+// in float.
+inline float tanh_one(float x) {
+  const float a = minf(x < 0.0f ? -x : x, 9.0f);
+  const float x2 = x * x;
+  float p = 62.0f / 2835.0f;
+  p = p * x2 - 17.0f / 315.0f;
+  p = p * x2 + 2.0f / 15.0f;
+  p = p * x2 - 1.0f / 3.0f;
+  const float small = x + x * x2 * p;
+  const float e = exp_nonpositive(-2.0f * a);
+  const float large = (1.0f - e) / (1.0f + e);
+  const float signed_large = x < 0.0f ? -large : large;
+  return a < 0.25f ? small : signed_large;
+}
+
+void relu(const float* in, float* out, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) out[i] = in[i] > 0.0f ? in[i] : 0.0f;
+}
+
+void relu_gradient(const float* y, const float* dy, float* dx, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) dx[i] = dy[i] * (y[i] > 0.0f ? 1.0f : 0.0f);
+}
+
+void tanh_values(const float* in, float* out, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) out[i] = tanh_one(in[i]);
+}
+
+void tanh_gradient(const float* y, const float* dy, float* dx, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) dx[i] = dy[i] * (1.0f - y[i] * y[i]);
+}
+
+// Row sums of a rows x cols column-major block into sums (rows values): columns are added in
+// order, each row on its own, so the result does not depend on the vector width.
+void row_sums(const float* x, std::ptrdiff_t ldx, std::ptrdiff_t rows, std::ptrdiff_t cols,
+              float* sums) {
+  for (std::ptrdiff_t i = 0; i < rows; ++i) sums[i] = 0.0f;
+  for (std::ptrdiff_t j = 0; j < cols; ++j) {
+    const float* col = x + j * ldx;
+    for (std::ptrdiff_t i = 0; i < rows; ++i) sums[i] += col[i];
+  }
+}
+
+void layer_norm(const float* x, std::ptrdiff_t ldx, std::ptrdiff_t rows, std::ptrdiff_t cols,
+                const float* gain, const float* offset, float epsilon, float* x_hat,
+                std::ptrdiff_t ld_hat, float* inv_std, float* y, std::ptrdiff_t ldy) {
+  if (rows <= 0 || cols <= 0) return;
+  const float inverse_cols = 1.0f / static_cast<float>(cols);
+  // Two passes (the mean, then the mean squared deviation), not E[x^2] - E[x]^2, which cancels
+  // in float when |mean| >> sigma. inv_std holds the means until the deviations are summed;
+  // y's first column holds those sums until the last pass overwrites it.
+  float* mean = inv_std;
+  row_sums(x, ldx, rows, cols, mean);
+  for (std::ptrdiff_t i = 0; i < rows; ++i) mean[i] *= inverse_cols;
+  float* squares = y;
+  for (std::ptrdiff_t i = 0; i < rows; ++i) squares[i] = 0.0f;
+  for (std::ptrdiff_t j = 0; j < cols; ++j) {
+    const float* xc = x + j * ldx;
+    float* hc = x_hat + j * ld_hat;
+    for (std::ptrdiff_t i = 0; i < rows; ++i) {
+      const float d = xc[i] - mean[i];
+      hc[i] = d;
+      squares[i] += d * d;
+    }
+  }
+  for (std::ptrdiff_t i = 0; i < rows; ++i) {
+    // A constant row has x_hat = 0 and a finite 1/sigma = 1/sqrt(eps): y = offset, no NaN.
+    inv_std[i] = 1.0f / __builtin_sqrtf(squares[i] * inverse_cols + epsilon);
+  }
+  for (std::ptrdiff_t j = 0; j < cols; ++j) {
+    float* hc = x_hat + j * ld_hat;
+    float* yc = y + j * ldy;
+    const float g = gain[j], o = offset[j];
+    for (std::ptrdiff_t i = 0; i < rows; ++i) {
+      const float h = hc[i] * inv_std[i];
+      hc[i] = h;
+      yc[i] = h * g + o;
+    }
+  }
+}
+
+void layer_norm_gradient(const float* dy, std::ptrdiff_t ldy, const float* x_hat,
+                         std::ptrdiff_t ld_hat, const float* inv_std, const float* gain,
+                         std::ptrdiff_t rows, std::ptrdiff_t cols, float* dx, std::ptrdiff_t ldx,
+                         float* mean_a, float* mean_b) {
+  if (rows <= 0 || cols <= 0) return;
+  const float inverse_cols = 1.0f / static_cast<float>(cols);
+  for (std::ptrdiff_t i = 0; i < rows; ++i) {
+    mean_a[i] = 0.0f;
+    mean_b[i] = 0.0f;
+  }
+  for (std::ptrdiff_t j = 0; j < cols; ++j) {
+    const float* dyc = dy + j * ldy;
+    const float* hc = x_hat + j * ld_hat;
+    const float g = gain[j];
+    for (std::ptrdiff_t i = 0; i < rows; ++i) {
+      const float d = dyc[i] * g;
+      mean_a[i] += d;
+      mean_b[i] += d * hc[i];
+    }
+  }
+  for (std::ptrdiff_t i = 0; i < rows; ++i) {
+    mean_a[i] *= inverse_cols;
+    mean_b[i] *= inverse_cols;
+  }
+  for (std::ptrdiff_t j = 0; j < cols; ++j) {
+    const float* dyc = dy + j * ldy;
+    const float* hc = x_hat + j * ld_hat;
+    float* dxc = dx + j * ldx;
+    const float g = gain[j];
+    for (std::ptrdiff_t i = 0; i < rows; ++i) {
+      dxc[i] = ((dyc[i] * g - mean_a[i]) - hc[i] * mean_b[i]) * inv_std[i];
+    }
+  }
+}
+
+void adam(float* params, const float* grad, float* m, float* v, std::size_t n, float beta1,
+          float beta2, float one_minus_beta1, float one_minus_beta2, float step_size,
+          float sqrt_bias_correction2, float epsilon) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const float g = grad[i];
+    const float mi = beta1 * m[i] + one_minus_beta1 * g;
+    const float vi = beta2 * v[i] + one_minus_beta2 * (g * g);
+    m[i] = mi;
+    v[i] = vi;
+    params[i] -= step_size * (mi / (__builtin_sqrtf(vi) / sqrt_bias_correction2 + epsilon));
+  }
+}
+
+void polyak(float* target, const float* online, std::size_t n, float keep, float take) {
+  for (std::size_t i = 0; i < n; ++i) target[i] = keep * target[i] + take * online[i];
+}
+
+double td_gradient(const float* m, const float* t, std::ptrdiff_t n, std::ptrdiff_t col_begin,
+                   std::ptrdiff_t cols, float off_count, float diagonal_value, float* g,
+                   double* trace) {
+  double total = 0.0;
+  for (std::ptrdiff_t j = col_begin; j < col_begin + cols; ++j) {
+    const float* mc = m + j * n;
+    const float* tc = t + j * n;
+    float* gc = g + j * n;
+    // Lane sums of this column in float (short: n values), then added to the total in double.
+    // The diagonal element counts as 0 (its gradient is set below).
+    float lanes[kLanes] = {};
+    const std::ptrdiff_t whole = n / kLanes * kLanes;
+    for (std::ptrdiff_t i = 0; i < whole; i += kLanes) {
+      for (int l = 0; l < kLanes; ++l) {
+        const float d = i + l == j ? 0.0f : mc[i + l] - tc[i + l];
+        gc[i + l] = d / off_count;
+        lanes[l] += d * d;
+      }
+    }
+    for (std::ptrdiff_t i = whole; i < n; ++i) {
+      const float d = i == j ? 0.0f : mc[i] - tc[i];
+      gc[i] = d / off_count;
+      lanes[i - whole] += d * d;
+    }
+    double column = 0.0;
+    for (int l = 0; l < kLanes; ++l) column += static_cast<double>(lanes[l]);
+    total += column;
+    gc[j] = diagonal_value;
+    *trace += static_cast<double>(mc[j]);
+  }
+  return total;
+}
+
+}  // namespace
+
+extern const ElementwiseKernels kKernels;
+const ElementwiseKernels kKernels = {relu,   relu_gradient, tanh_values, tanh_gradient,
+                                     layer_norm, layer_norm_gradient, adam,
+                                     polyak, td_gradient};
+
+}  // namespace mofb::core::nn::MOFB_KERNEL_NAMESPACE
