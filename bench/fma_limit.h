@@ -48,7 +48,7 @@ inline bool limit_supported(LimitKind kind) {
 // Ten (AVX2: 16 registers) or sixteen (AVX-512: 32 registers) accumulators: more chains than
 // FMA latency x ports on current cores, so the loop is throughput-bound. Returns the FLOPs.
 __attribute__((target("avx2,fma"))) inline double avx2_fma_loop(std::int64_t iterations,
-                                                                   float* sink) {
+                                                                float* sink) {
   __m256 acc[10];
   for (int j = 0; j < 10; ++j) acc[j] = _mm256_set1_ps(0.001f * static_cast<float>(j));
   const __m256 a = _mm256_set1_ps(0.999999f), b = _mm256_set1_ps(1e-7f);
@@ -64,7 +64,7 @@ __attribute__((target("avx2,fma"))) inline double avx2_fma_loop(std::int64_t ite
 }
 
 __attribute__((target("avx512f"))) inline double avx512_fma_loop(std::int64_t iterations,
-                                                                   float* sink) {
+                                                                 float* sink) {
   __m512 acc[16];
   for (int j = 0; j < 16; ++j) acc[j] = _mm512_set1_ps(0.001f * static_cast<float>(j));
   const __m512 a = _mm512_set1_ps(0.999999f), b = _mm512_set1_ps(1e-7f);

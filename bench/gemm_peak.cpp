@@ -8,13 +8,14 @@
 //    bench/README.md is a share of the FP32 limit of the widest vector unit the CPU has.
 // 2. sgemm through the library's own seam (src/core/nn/gemm.h: product_by_rows in fixed row
 //    blocks, one backend call per block, OpenBLAS held at one thread as the library holds it)
-//    for each backend this build contains, at the shapes of the update's products, on 1 and 2
-//    library threads; the median and the best of the batches in GFLOP/s (2 m n k per product).
+//    for each backend this build contains (and oneDNN's BF16 products, FP32 accumulation, the
+//    operands' conversion included), at the shapes of the update's products, on 1 and 2 library
+//    threads; the median and the best of the batches in GFLOP/s (2 m n k per product).
 //
 // The last lines are machine-readable:
 //   limit threads=<t> kind=<avx2_fma_fp32|avx512_fma_fp32|avx512_bf16_dot> gflops=<best>
 //   peak threads=<t> gflops=<the FP32 limit of the widest unit> kind=<...>
-//   gemm backend=<name> threads=<t> shape=<name> m= n= k= median= best=
+//   gemm backend=<name> precision=<fp32|bf16> threads=<t> shape=<name> m= n= k= median= best=
 // "best" is the fastest batch: a busy machine lowers it, so a share of it is conservative.
 #include <Eigen/Core>
 #include <algorithm>
@@ -184,10 +185,23 @@ int main(int argc, char** argv) {
       "\nsgemm through the library's seam, GFLOP/s, median / best of %d batches of >= %.2f s\n",
       batches, seconds);
   std::vector<std::string> gemm_lines;
+  struct Path {
+    nn::GemmBackend backend;
+    nn::GemmPrecision precision;
+  };
+  std::vector<Path> paths;
   for (const nn::GemmBackend backend : nn::gemm_backends_compiled()) {
+    paths.push_back({backend, nn::GemmPrecision::fp32});
+    // BF16 products on the openblas backend are only rounded operands: no speed to measure.
+    if (backend == nn::GemmBackend::onednn) paths.push_back({backend, nn::GemmPrecision::bf16});
+  }
+  for (const Path& path : paths) {
+    const nn::GemmBackend backend = path.backend;
     const nn::GemmBackend previous = nn::set_gemm_backend(backend);
-    std::printf("backend %s\n%-24s %6s %6s %6s", nn::gemm_backend_name(backend), "shape", "m", "n",
-                "k");
+    const nn::ScopedGemmPrecision precision(path.precision);
+    const char* precision_name = path.precision == nn::GemmPrecision::bf16 ? "bf16" : "fp32";
+    std::printf("backend %s, %s products\n%-24s %6s %6s %6s", nn::gemm_backend_name(backend),
+                precision_name, "shape", "m", "n", "k");
     for (const int t : thread_counts) std::printf(" %15d thr", t);
     std::printf("\n");
     for (const Shape& s : shapes) {
@@ -203,10 +217,10 @@ int main(int argc, char** argv) {
         std::fflush(stdout);
         char line[256];
         std::snprintf(line, sizeof line,
-                      "gemm backend=%s threads=%d shape=%s m=%.0f n=%.0f k=%.0f median=%.1f "
-                      "best=%.1f",
-                      nn::gemm_backend_name(backend), thread_counts[i], s.name, r.m, r.n, r.k,
-                      r.median, r.best);
+                      "gemm backend=%s precision=%s threads=%d shape=%s m=%.0f n=%.0f k=%.0f "
+                      "median=%.1f best=%.1f",
+                      nn::gemm_backend_name(backend), precision_name, thread_counts[i], s.name, r.m,
+                      r.n, r.k, r.median, r.best);
         gemm_lines.emplace_back(line);
       }
       std::printf("\n");

@@ -211,7 +211,32 @@ TEST(FbDeterminism, EveryGemmBackendTrainsBitIdenticallyOnOneAndTwoThreads) {
     EXPECT_EQ(checkpoint_bytes(*one), checkpoint_bytes(*two)) << nn::gemm_backend_name(backend);
     per_backend.push_back(checkpoint_bytes(*one));
   }
-  if (per_backend.size() == 2) EXPECT_NE(per_backend[0], per_backend[1]);
+  if (per_backend.size() == 2) {
+    EXPECT_NE(per_backend[0], per_backend[1]);
+  }
+}
+
+// BF16 products (FbHyperparameters::bf16_products) are deterministic too, on every backend,
+// and train a different agent from FP32's.
+TEST(FbDeterminism, Bf16ProductsTrainBitIdenticallyOnOneAndTwoThreads) {
+  for (const nn::GemmBackend backend : nn::gemm_backends_compiled()) {
+    const nn::GemmBackend previous = nn::set_gemm_backend(backend);
+    std::string bytes[3];
+    for (int run = 0; run < 3; ++run) {
+      auto env = make_builtin("dst-convex", {});
+      FbHyperparameters hp;
+      hp.batch_size = 256;
+      hp.random_steps = 100;
+      hp.bf16_products = run < 2;
+      FbAgent agent(architecture_for(*env, 16, 256, 5), hp, 2);
+      agent.set_threads(run == 1 ? 2 : 1);
+      agent.train_online(*env, 300, nullptr, 0);
+      bytes[run] = checkpoint_bytes(agent);
+    }
+    nn::set_gemm_backend(previous);
+    EXPECT_EQ(bytes[0], bytes[1]) << nn::gemm_backend_name(backend);
+    EXPECT_NE(bytes[0], bytes[2]) << nn::gemm_backend_name(backend);
+  }
 }
 
 TEST(FbDeterminism, ChunkedTrainingEqualsOneCall) {

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/nn/gemm.h"
+#include "core/nn/kernels.h"
 #include "core/util/error.h"
 #include "core/util/parallel.h"
 
@@ -16,7 +17,10 @@ using mofb::core::nn::gemm_backend;
 using mofb::core::nn::gemm_backend_name;
 using mofb::core::nn::gemm_backends_compiled;
 using mofb::core::nn::GemmBackend;
+using mofb::core::nn::GemmPrecision;
+using mofb::core::nn::kernels;
 using mofb::core::nn::product_by_rows;
+using mofb::core::nn::ScopedGemmPrecision;
 using mofb::core::nn::set_gemm_backend;
 
 using ColMajor = Eigen::MatrixXf;
@@ -119,6 +123,49 @@ TEST(GemmSeam, EveryBackendGivesTheSameBitsOnOneTwoAndThreeThreads) {
       EXPECT_EQ(y, reference) << gemm_backend_name(backend) << ", " << threads << " threads";
     }
   }
+}
+
+// BF16 products: both operands rounded to bfloat16, accumulated in FP32. On every backend the
+// result is the FP32 product of the rounded operands (to FP32 rounding), which differs from the
+// FP32 product of the originals by about 2^-8 relative, and is the same on 1 and 2 threads.
+TEST(GemmSeam, Bf16ProductsMultiplyTheRoundedOperandsInFp32) {
+  const Eigen::Index m = 96, n = 80, k = 300;
+  const ColMajor x = ColMajor::Random(m, k);
+  const RowMajor w = RowMajor::Random(n, k);
+  ColMajor x16(m, k);
+  RowMajor w16(n, k);
+  kernels().round_to_bf16(x.data(), x16.data(), static_cast<std::size_t>(x.size()));
+  kernels().round_to_bf16(w.data(), w16.data(), static_cast<std::size_t>(w.size()));
+  EXPECT_NE(x16, x);
+  const Eigen::MatrixXd exact16 = x16.cast<double>() * w16.transpose().cast<double>();
+  const Eigen::MatrixXd exact = x.cast<double>() * w.transpose().cast<double>();
+  for (const GemmBackend backend : gemm_backends_compiled()) {
+    const UsingBackend using_backend(backend);
+    const ScopedGemmPrecision bf16(GemmPrecision::bf16);
+    ColMajor one(m, n), two(m, n);
+    {
+      const ScopedParallelism parallelism(1);
+      product_by_rows(one, x, w.transpose(), false);
+    }
+    {
+      const ScopedParallelism parallelism(2);
+      product_by_rows(two, x, w.transpose(), false);
+    }
+    EXPECT_EQ(one, two) << gemm_backend_name(backend);
+    EXPECT_LE((one.cast<double>() - exact16).cwiseAbs().maxCoeff(), tolerance(k))
+        << gemm_backend_name(backend);
+    EXPECT_GT((one.cast<double>() - exact).cwiseAbs().maxCoeff(), 10 * tolerance(k))
+        << gemm_backend_name(backend) << ": the operands were not rounded";
+    // Accumulating adds onto what is there.
+    ColMajor acc = ColMajor::Constant(m, n, 1.0f);
+    product_by_rows(acc, x, w.transpose(), true);
+    EXPECT_LE((acc.cast<double>() - exact16 - Eigen::MatrixXd::Ones(m, n)).cwiseAbs().maxCoeff(),
+              tolerance(k));
+  }
+  // Without the scope, products are FP32 again.
+  ColMajor y(m, n);
+  product_by_rows(y, x, w.transpose(), false);
+  EXPECT_LE((y.cast<double>() - exact).cwiseAbs().maxCoeff(), tolerance(k));
 }
 
 TEST(GemmSeam, BothBackendsAreNamedAndTheOpenBlasPathIsAlwaysBuilt) {

@@ -124,7 +124,8 @@ TEST(ElementwiseKernels, LayerNormMatchesItsDefinitionInDouble) {
   std::vector<float> x = random_values(ld * cols, 3.0f, 5);
   for (std::ptrdiff_t j = 0; j < cols; ++j) x[3 + j * ld] = 1000.0f + 0.01f * j;  // |mean| >> sigma
   for (std::ptrdiff_t j = 0; j < cols; ++j) x[4 + j * ld] = 2.5f;                 // constant row
-  const std::vector<float> gain = random_values(cols, 2.0f, 6), offset = random_values(cols, 1.0f, 7);
+  const std::vector<float> gain = random_values(cols, 2.0f, 6),
+                           offset = random_values(cols, 1.0f, 7);
   std::vector<float> x_hat(ld * cols), inv_std(rows), y(ld * cols);
   kernels().layer_norm(x.data(), ld, rows, cols, gain.data(), offset.data(), 1e-5f, x_hat.data(),
                        ld, inv_std.data(), y.data(), ld);
@@ -132,7 +133,8 @@ TEST(ElementwiseKernels, LayerNormMatchesItsDefinitionInDouble) {
     double mean = 0, var = 0;
     for (std::ptrdiff_t j = 0; j < cols; ++j) mean += x[i + j * ld];
     mean /= cols;
-    for (std::ptrdiff_t j = 0; j < cols; ++j) var += (x[i + j * ld] - mean) * (x[i + j * ld] - mean);
+    for (std::ptrdiff_t j = 0; j < cols; ++j)
+      var += (x[i + j * ld] - mean) * (x[i + j * ld] - mean);
     var /= cols;
     const double inv = 1 / std::sqrt(var + 1e-5);
     EXPECT_NEAR(inv_std[i], inv, 1e-4 * inv) << "row " << i;
@@ -152,7 +154,8 @@ TEST(ElementwiseKernels, TdGradientIsTheScaledOffDiagonalErrorWithItsSumsInDoubl
   double trace = 0, squares = 0;
   // In two column blocks, as a caller splitting the work would.
   squares += kernels().td_gradient(m.data(), t.data(), n, 0, 20, off, -1.0f / n, g.data(), &trace);
-  squares += kernels().td_gradient(m.data(), t.data(), n, 20, n - 20, off, -1.0f / n, g.data(), &trace);
+  squares +=
+      kernels().td_gradient(m.data(), t.data(), n, 20, n - 20, off, -1.0f / n, g.data(), &trace);
   double expected_squares = 0, expected_trace = 0;
   for (std::ptrdiff_t j = 0; j < n; ++j) {
     for (std::ptrdiff_t i = 0; i < n; ++i) {

@@ -161,6 +161,7 @@ std::unique_ptr<FbAgent> agent_from_tensors(const io::TensorFile& file, const st
     hp.update_repeats = 1;
     hp.restart_ratio = 0.0;
     hp.multistep_cut = true;
+    hp.bf16_products = false;
     for (const auto& [name, value] : config.at("hyperparameters").items()) {
       set_hyperparameter(hp, name, value.get<double>());
     }

@@ -114,6 +114,10 @@ struct FbHyperparameters {
   // collection has found to it (replayed steps are real steps: stored and counted), then
   // explore from there with a fresh latent. 0 = off (docs/fb-training.md, "Collection").
   double restart_ratio = 0.0;
+  // BF16 training (bench/README.md, "BF16 products"): the update's matrix products take their
+  // operands rounded to bfloat16 and accumulate in FP32 into FP32 results; weights, Adam's
+  // moments and everything element-wise stay FP32. Queries and extraction always run FP32.
+  bool bf16_products = false;
   // Copies of the environment that collection steps in lockstep (1 = the environment alone).
   // With N > 1 each round takes one step in each of N episodes — the given environment and
   // N - 1 clones the agent keeps between calls — with one batched network pass for their

@@ -5,6 +5,7 @@
 
 #include "core/fb/hyperparameters.h"
 #include "core/fb/training_support.h"
+#include "core/nn/gemm.h"
 #include "core/util/error.h"
 
 namespace mofb::core {
@@ -92,6 +93,8 @@ FbLossTerms FbAgent::update() {
   sample_latents(updates_);
   assemble_multistep();
   grads_.set_zero();
+  const nn::ScopedGemmPrecision precision(hp_.bf16_products ? nn::GemmPrecision::bf16
+                                                            : nn::GemmPrecision::fp32);
   const FbLossTerms terms =
       loss_.compute(online_, target_, batch_, arch_.num_actions, loss_options(hp_), grads_);
   require(std::isfinite(terms.total()), ErrorKind::internal, [&] {

@@ -78,6 +78,8 @@ Field field_of(const std::string& name) {
     f.flag = &H::double_target;
   else if (name == "multistep_cut")
     f.flag = &H::multistep_cut;
+  else if (name == "bf16_products")
+    f.flag = &H::bf16_products;
   return f;
 }
 
@@ -143,6 +145,8 @@ const std::vector<HyperparameterInfo>& hyperparameter_table() {
       {"restart_ratio", d.restart_ratio, 0.0, 1.0, false,
        "share of episodes that first replay the path to a rarely entered observation "
        "(deterministic environments)"},
+      {"bf16_products", d.bf16_products ? 1.0 : 0.0, 0.0, 1.0, true,
+       "1 = the update's matrix products take bfloat16 operands (FP32 accumulation and weights)"},
   };
   return table;
 }

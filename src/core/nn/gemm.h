@@ -39,6 +39,25 @@ std::vector<GemmBackend> gemm_backends_compiled();
 // running concurrently. Error(not_supported) for a backend the build lacks.
 GemmBackend set_gemm_backend(GemmBackend backend);
 
+// The precision of the float products issued on the calling thread: fp32, or bf16 (both
+// operands rounded to bfloat16 - round to nearest even - then multiplied with FP32 accumulation
+// into the FP32 result: oneDNN's BF16 matmul where the backend is oneDNN, which runs AVX-512
+// BF16 dot products on CPUs that have them; the same rounding followed by sgemm otherwise).
+// Training's optional BF16 mode (FbHyperparameters::bf16_products) holds a ScopedGemmPrecision
+// around each update; inference always runs fp32.
+enum class GemmPrecision { fp32, bf16 };
+GemmPrecision gemm_precision();
+class ScopedGemmPrecision {
+ public:
+  explicit ScopedGemmPrecision(GemmPrecision precision);
+  ~ScopedGemmPrecision();
+  ScopedGemmPrecision(const ScopedGemmPrecision&) = delete;
+  ScopedGemmPrecision& operator=(const ScopedGemmPrecision&) = delete;
+
+ private:
+  GemmPrecision previous_;
+};
+
 // One operand of a float GEMM as memory: rows x cols, element (i, j) at
 // data[i * outer_stride + j] when row_major, data[j * outer_stride + i] otherwise.
 struct GemmOperand {
@@ -50,13 +69,14 @@ struct GemmOperand {
 // c (+)= a * b through the backend in use (c as a GemmOperand whose memory is written), on
 // the calling thread only. Shapes must agree (a.rows = c.rows, a.cols = b.rows, b.cols =
 // c.cols); c must not alias a or b.
-void gemm_f32(const GemmOperand& c, const GemmOperand& a, const GemmOperand& b, bool accumulate);
+void gemm_f32(const GemmOperand& c, const GemmOperand& a, const GemmOperand& b, bool accumulate,
+              GemmPrecision precision = GemmPrecision::fp32);
 
 namespace detail {
 
 template <typename Expr>
-constexpr bool direct_access_v =
-    (Eigen::internal::traits<std::decay_t<Expr>>::Flags & Eigen::DirectAccessBit) != 0;
+constexpr bool direct_access_v = (Eigen::internal::traits<std::decay_t<Expr>>::Flags &
+                                  Eigen::DirectAccessBit) != 0;
 
 template <typename Expr>
 GemmOperand operand_of(const Expr& x) {
@@ -70,23 +90,26 @@ GemmOperand operand_of(const Expr& x) {
 }
 
 // Whether the block can go to gemm_f32: float, direct access, unit inner strides.
+// Whether the block goes to gemm_f32 (float, direct access, unit inner strides) rather than
+// to Eigen's product: with the oneDNN backend, or for a BF16 product on either.
 template <typename Dst, typename Lhs, typename Rhs>
-bool backend_takes(const Dst& dst, const Lhs& lhs, const Rhs& rhs) {
-  if constexpr (std::is_same_v<typename std::decay_t<Dst>::Scalar, float> &&
-                direct_access_v<Dst> && direct_access_v<Lhs> && direct_access_v<Rhs>) {
-    return gemm_backend() != GemmBackend::openblas && dst.innerStride() == 1 &&
-           lhs.innerStride() == 1 && rhs.innerStride() == 1;
+bool backend_takes(const Dst& dst, const Lhs& lhs, const Rhs& rhs, GemmPrecision precision) {
+  if constexpr (std::is_same_v<typename std::decay_t<Dst>::Scalar, float> && direct_access_v<Dst> &&
+                direct_access_v<Lhs> && direct_access_v<Rhs>) {
+    return (gemm_backend() != GemmBackend::openblas || precision != GemmPrecision::fp32) &&
+           dst.innerStride() == 1 && lhs.innerStride() == 1 && rhs.innerStride() == 1;
   } else {
     return false;
   }
 }
 
 template <typename Dst, typename Lhs, typename Rhs>
-void multiply_block(Dst&& out, const Lhs& lhs, const Rhs& rhs, bool accumulate) {
-  if constexpr (std::is_same_v<typename std::decay_t<Dst>::Scalar, float> &&
-                direct_access_v<Dst> && direct_access_v<Lhs> && direct_access_v<Rhs>) {
-    if (backend_takes(out, lhs, rhs)) {
-      gemm_f32(operand_of(out), operand_of(lhs), operand_of(rhs), accumulate);
+void multiply_block(Dst&& out, const Lhs& lhs, const Rhs& rhs, bool accumulate,
+                    GemmPrecision precision) {
+  if constexpr (std::is_same_v<typename std::decay_t<Dst>::Scalar, float> && direct_access_v<Dst> &&
+                direct_access_v<Lhs> && direct_access_v<Rhs>) {
+    if (backend_takes(out, lhs, rhs, precision)) {
+      gemm_f32(operand_of(out), operand_of(lhs), operand_of(rhs), accumulate, precision);
       return;
     }
   }
@@ -106,9 +129,11 @@ template <typename Dst, typename Lhs, typename Rhs>
 void product_by_rows(Dst&& dst, const Lhs& lhs, const Rhs& rhs, bool accumulate) {
   const Eigen::Index rows = dst.rows();
   const int chunks = product_chunks(rows, dst.cols(), lhs.cols());
+  // Read on the calling thread: the blocks may run on other threads.
+  const GemmPrecision precision = gemm_precision();
   auto block = [&](Eigen::Index begin, Eigen::Index count) {
     detail::multiply_block(dst.middleRows(begin, count), lhs.middleRows(begin, count), rhs,
-                           accumulate);
+                           accumulate, precision);
   };
   if (chunks == 1) {
     block(0, rows);

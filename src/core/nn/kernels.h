@@ -53,13 +53,17 @@ struct ElementwiseKernels {
                float sqrt_bias_correction2, float epsilon);
   // target = keep * target + take * online.
   void (*polyak)(float* target, const float* online, std::size_t n, float keep, float take);
+  // bfloat16 of n floats, rounded to nearest even (a NaN stays a quiet NaN): as bits, or as
+  // the floats those bits stand for (for a backend without BF16 products).
+  void (*to_bf16)(const float* in, std::uint16_t* out, std::size_t n);
+  void (*round_to_bf16)(const float* in, float* out, std::size_t n);
   // The FB loss's N x N pass for one block of columns [col_begin, col_begin + cols) of
   // M and T (n x n, column-major, leading dimension n): G = (M - T) / off_count off the
   // diagonal and diagonal_value on it. Returns the sum of (M - T)^2 off the diagonal and adds
   // M's diagonal into *trace, both in double.
   double (*td_gradient)(const float* m, const float* t, std::ptrdiff_t n, std::ptrdiff_t col_begin,
-                        std::ptrdiff_t cols, float off_count, float diagonal_value,
-                        float* g, double* trace);
+                        std::ptrdiff_t cols, float off_count, float diagonal_value, float* g,
+                        double* trace);
 };
 
 // The kernels chosen for this CPU (capped by MOFB_CPU_ISA), fixed at load time.

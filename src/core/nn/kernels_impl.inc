@@ -179,6 +179,26 @@ void polyak(float* target, const float* online, std::size_t n, float keep, float
   for (std::size_t i = 0; i < n; ++i) target[i] = keep * target[i] + take * online[i];
 }
 
+// Round to nearest even on the upper 16 bits; a NaN keeps its sign and becomes quiet.
+inline std::uint32_t bf16_bits(float x) {
+  std::uint32_t u;
+  std::memcpy(&u, &x, sizeof u);
+  const std::uint32_t rounded = (u + 0x7FFFu + ((u >> 16) & 1u)) >> 16;
+  const bool nan = (u & 0x7FFFFFFFu) > 0x7F800000u;
+  return nan ? ((u >> 16) | 0x0040u) : rounded;
+}
+
+void to_bf16(const float* in, std::uint16_t* out, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<std::uint16_t>(bf16_bits(in[i]));
+}
+
+void round_to_bf16(const float* in, float* out, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t u = bf16_bits(in[i]) << 16;
+    std::memcpy(&out[i], &u, sizeof u);
+  }
+}
+
 double td_gradient(const float* m, const float* t, std::ptrdiff_t n, std::ptrdiff_t col_begin,
                    std::ptrdiff_t cols, float off_count, float diagonal_value, float* g,
                    double* trace) {
@@ -215,8 +235,8 @@ double td_gradient(const float* m, const float* t, std::ptrdiff_t n, std::ptrdif
 }  // namespace
 
 extern const ElementwiseKernels kKernels;
-const ElementwiseKernels kKernels = {relu,   relu_gradient, tanh_values, tanh_gradient,
-                                     layer_norm, layer_norm_gradient, adam,
-                                     polyak, td_gradient};
+const ElementwiseKernels kKernels = {
+    relu, relu_gradient, tanh_values, tanh_gradient, layer_norm, layer_norm_gradient,
+    adam, polyak,        to_bf16,     round_to_bf16, td_gradient};
 
 }  // namespace mofb::core::nn::MOFB_KERNEL_NAMESPACE

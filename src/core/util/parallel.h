@@ -79,7 +79,10 @@ void for_each_row_block(Eigen::Index rows, Eigen::Index cols, const Block& block
 // of the shape only.
 constexpr int kProductChunks = 2;
 inline int product_chunks(Eigen::Index rows, Eigen::Index cols, Eigen::Index depth) {
-  constexpr double kMinMultiplyAdds = 1 << 20;  // below this, waking a thread costs more
+  // Below this, waking a thread costs more than it saves: measured with oneDNN (about 240
+  // GFLOP/s per core), 256 x 256 x 32 ran slower on two threads than on one and 128^3 only 1.2x
+  // faster (mofb_bench_gemm_peak, bench/README.md).
+  constexpr double kMinMultiplyAdds = 1 << 22;
   return rows >= 8 * kProductChunks && static_cast<double>(rows) * static_cast<double>(cols) *
                                                static_cast<double>(depth) >=
                                            kMinMultiplyAdds
