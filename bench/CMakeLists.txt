@@ -34,3 +34,23 @@ target_compile_options(mofb_bench_env_steps PRIVATE -Wall -Wextra)
 add_executable(mofb_bench_rollouts rollouts.cpp)
 target_link_libraries(mofb_bench_rollouts PRIVATE mofb_core)
 target_compile_options(mofb_bench_rollouts PRIVATE -Wall -Wextra)
+
+# The libraries compared for the GEMM seam (bench/README.md, "The GEMM seam"): built only where
+# oneDNN, BLIS (libblis-dev) and libxsmm (libxsmm-dev) are all installed; the library itself
+# needs none but the backend it was configured with. OpenBLAS comes first on the link line:
+# BLIS exports the BLAS names too, and sgemm_ must be OpenBLAS's.
+find_path(MOFB_BLIS_INCLUDE_DIR blis.h PATH_SUFFIXES x86_64-linux-gnu/blis-openmp)
+find_library(MOFB_BLIS_LIBRARY blis PATH_SUFFIXES blis-openmp)
+find_library(MOFB_XSMM_LIBRARY NAMES libxsmm.a xsmm)
+find_library(MOFB_XSMMEXT_LIBRARY NAMES libxsmmext.a xsmmext)
+if(MOFB_BLIS_INCLUDE_DIR AND MOFB_BLIS_LIBRARY AND MOFB_XSMM_LIBRARY AND MOFB_XSMMEXT_LIBRARY
+   AND MOFB_GEMM_BACKEND STREQUAL "onednn")
+  add_executable(mofb_bench_gemm_libraries gemm_libraries.cpp)
+  target_include_directories(mofb_bench_gemm_libraries PRIVATE ${MOFB_BLIS_INCLUDE_DIR})
+  target_link_libraries(mofb_bench_gemm_libraries PRIVATE ${MOFB_XSMM_LIBRARY}
+    ${MOFB_XSMMEXT_LIBRARY} ${BLAS_LIBRARIES} mofb_dnnl ${MOFB_BLIS_LIBRARY} OpenMP::OpenMP_CXX
+    ${CMAKE_DL_LIBS} pthread m)
+  target_compile_options(mofb_bench_gemm_libraries PRIVATE -Wall -Wextra)
+else()
+  message(STATUS "mofb_bench_gemm_libraries not built: it needs libblis-dev and libxsmm-dev")
+endif()

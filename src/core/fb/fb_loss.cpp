@@ -38,9 +38,15 @@ void gather_action_columns(const Mat<Scalar>& heads, const std::vector<int>& act
   const auto a_count = static_cast<Eigen::Index>(num_actions);
   const Eigen::Index d = heads.cols() / a_count;
   out.resize(n, d);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const Eigen::Index a = actions[static_cast<std::size_t>(i)];
-    for (Eigen::Index c = 0; c < d; ++c) out(i, c) = heads(i, c * a_count + a);
+  // Column by column (both matrices are column-major): out's column c reads row i of column
+  // c*A + a_i, so every access walks down a column instead of striding along a row.
+  for (Eigen::Index c = 0; c < d; ++c) {
+    const Scalar* group = heads.col(c * a_count).data();
+    const Eigen::Index stride = heads.outerStride();
+    Scalar* column = out.col(c).data();
+    for (Eigen::Index i = 0; i < n; ++i) {
+      column[i] = group[actions[static_cast<std::size_t>(i)] * stride + i];
+    }
   }
 }
 
@@ -51,9 +57,14 @@ void scatter_action_columns(const Mat<Scalar>& d_f, const std::vector<int>& acti
   const Eigen::Index n = d_f.rows(), d = d_f.cols();
   const auto a_count = static_cast<Eigen::Index>(num_actions);
   d_heads.setZero(n, d * a_count);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const Eigen::Index a = actions[static_cast<std::size_t>(i)];
-    for (Eigen::Index c = 0; c < d; ++c) d_heads(i, c * a_count + a) = d_f(i, c);
+  // Column by column, as gather_action_columns.
+  for (Eigen::Index c = 0; c < d; ++c) {
+    Scalar* group = d_heads.col(c * a_count).data();
+    const Eigen::Index stride = d_heads.outerStride();
+    const Scalar* column = d_f.col(c).data();
+    for (Eigen::Index i = 0; i < n; ++i) {
+      group[actions[static_cast<std::size_t>(i)] * stride + i] = column[i];
+    }
   }
 }
 
@@ -266,10 +277,14 @@ FbLossTerms FbLoss<Scalar>::compute(const FbNetworks<Scalar>& online,
 
   if (options.ortho_coef != 0) add_orthonormality(options.ortho_coef, off_count, terms);
   {
+    // Through the GEMM seam into a kept buffer (an Eigen product here went to OpenBLAS and
+    // allocated its result at every update).
     const Eigen::Index d = b_.cols();
-    Mat<Scalar> covariance = b_.transpose() * b_ / static_cast<Scalar>(n);
-    covariance.diagonal().array() -= Scalar(1);
-    terms.ortho_error = static_cast<double>(covariance.norm()) / std::sqrt(static_cast<double>(d));
+    covariance_.resize(d, d);
+    product_by_rows(covariance_, b_.transpose(), b_, false);
+    covariance_ /= static_cast<Scalar>(n);
+    covariance_.diagonal().array() -= Scalar(1);
+    terms.ortho_error = static_cast<double>(covariance_.norm()) / std::sqrt(static_cast<double>(d));
   }
   backward_b(online, online_cache_.b, b_raw, d_b_, b_norms_, grads);
   if (later != 0) backward_b(online, later_cache_, *b_later_raw, d_b_later_, b_later_norms_, grads);

@@ -116,6 +116,7 @@ class FbLoss {
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> b_later_norms_;
   Mat<Scalar> q_, q_chooser_, f_bar_[2], b_bar_, t_heads_[2], t_;
   Mat<Scalar> f_[2], b_, m_, g_, c_, h_, d_f_, d_b_, d_heads_[2], d_trunk_, d_trunk_part_, d_b_raw_;
+  Mat<Scalar> covariance_;  // B^T B / N - I, the ortho_error diagnostic
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> b_norms_, v_bar_, q_target_;
   Mat<Scalar> sigma_inverse_, implied_;
   std::vector<int> next_actions_;

@@ -169,14 +169,21 @@ void q_values(const std::array<const Mat<Scalar>*, 2>& heads, const Mat<Scalar>&
   const Eigen::Index n = z.rows(), d = z.cols();
   const auto actions = static_cast<Eigen::Index>(num_actions);
   q.resize(n, actions);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    for (Eigen::Index a = 0; a < actions; ++a) {
-      Scalar q0 = 0, q1 = 0;
-      for (Eigen::Index c = 0; c < d; ++c) {
-        q0 += (*heads[0])(i, c * actions + a) * z(i, c);
-        q1 += (*heads[1])(i, c * actions + a) * z(i, c);
-      }
-      q(i, a) = reduction == TwinReduction::min ? std::min(q0, q1) : (q0 + q1) / 2;
+  // Column by column, as q_values_of_rows (each entry sums its d products in the order
+  // c = 0, 1, ..., the same bits as a row-by-row loop, without striding along rows).
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> second(n);
+  for (Eigen::Index a = 0; a < actions; ++a) {
+    auto first = q.col(a);
+    first.setZero();
+    second.setZero();
+    for (Eigen::Index c = 0; c < d; ++c) {
+      first.array() += heads[0]->col(c * actions + a).array() * z.col(c).array();
+      second.array() += heads[1]->col(c * actions + a).array() * z.col(c).array();
+    }
+    if (reduction == TwinReduction::min) {
+      first = first.cwiseMin(second);
+    } else {
+      first = (first + second) / Scalar(2);
     }
   }
 }

@@ -1,8 +1,9 @@
 // The element-wise kernels (kernels.h), included by kernels_baseline.cpp, kernels_avx2.cpp and
 // kernels_avx512.cpp, each of which defines MOFB_KERNEL_NAMESPACE and is compiled with its own
 // target flags plus -ffp-contract=off -fno-math-errno. Plain loops over arrays that the
-// compiler vectorises; nothing here calls a function or instantiates a template from a header,
-// so no code compiled for one ISA can be shared with another by the linker.
+// compiler vectorises; nothing here calls a function or instantiates a template from a header
+// (the only templates are this file's own, inside its anonymous namespace), so no code compiled
+// for one ISA can be shared with another by the linker.
 //
 // Reductions add into kLanes independent partial sums, element i into lane i % kLanes, and
 // combine the lanes in a fixed order: the same bits whatever the vector width.
@@ -78,14 +79,46 @@ void tanh_gradient(const float* y, const float* dy, float* dx, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) dx[i] = dy[i] * (1.0f - y[i] * y[i]);
 }
 
-// Row sums of a rows x cols column-major block into sums (rows values): columns are added in
-// order, each row on its own, so the result does not depend on the vector width.
-void row_sums(const float* x, std::ptrdiff_t ldx, std::ptrdiff_t rows, std::ptrdiff_t cols,
-              float* sums) {
-  for (std::ptrdiff_t i = 0; i < rows; ++i) sums[i] = 0.0f;
+// LayerNorm of a group of R rows (R = kLanes, or the remainder of a block): the per-row sums
+// live in local arrays of R values that the compiler keeps in registers across the columns.
+// Each row's sums add its columns in order, so the bits do not depend on R or the ISA.
+template <int R>
+void layer_norm_group(const float* x, std::ptrdiff_t ldx, int rows, std::ptrdiff_t cols,
+                      const float* gain, const float* offset, float epsilon, float* x_hat,
+                      std::ptrdiff_t ld_hat, float* inv_std, float* y, std::ptrdiff_t ldy) {
+  const int r = R > 0 ? R : rows;
+  const float inverse_cols = 1.0f / static_cast<float>(cols);
+  float mean[kLanes] = {}, squares[kLanes] = {}, inv[kLanes];
+  // Two passes (the mean, then the mean squared deviation), not E[x^2] - E[x]^2, which cancels
+  // in float when |mean| >> sigma.
   for (std::ptrdiff_t j = 0; j < cols; ++j) {
-    const float* col = x + j * ldx;
-    for (std::ptrdiff_t i = 0; i < rows; ++i) sums[i] += col[i];
+    const float* xc = x + j * ldx;
+    for (int l = 0; l < r; ++l) mean[l] += xc[l];
+  }
+  for (int l = 0; l < r; ++l) mean[l] *= inverse_cols;
+  for (std::ptrdiff_t j = 0; j < cols; ++j) {
+    const float* xc = x + j * ldx;
+    float* hc = x_hat + j * ld_hat;
+    for (int l = 0; l < r; ++l) {
+      const float d = xc[l] - mean[l];
+      hc[l] = d;
+      squares[l] += d * d;
+    }
+  }
+  // A constant row has x_hat = 0 and a finite 1/sigma = 1/sqrt(eps): y = offset, no NaN.
+  for (int l = 0; l < r; ++l) {
+    inv[l] = 1.0f / __builtin_sqrtf(squares[l] * inverse_cols + epsilon);
+    inv_std[l] = inv[l];
+  }
+  for (std::ptrdiff_t j = 0; j < cols; ++j) {
+    float* hc = x_hat + j * ld_hat;
+    float* yc = y + j * ldy;
+    const float g = gain[j], o = offset[j];
+    for (int l = 0; l < r; ++l) {
+      const float h = hc[l] * inv[l];
+      hc[l] = h;
+      yc[l] = h * g + o;
+    }
   }
 }
 
@@ -93,37 +126,48 @@ void layer_norm(const float* x, std::ptrdiff_t ldx, std::ptrdiff_t rows, std::pt
                 const float* gain, const float* offset, float epsilon, float* x_hat,
                 std::ptrdiff_t ld_hat, float* inv_std, float* y, std::ptrdiff_t ldy) {
   if (rows <= 0 || cols <= 0) return;
+  std::ptrdiff_t i = 0;
+  for (; i + kLanes <= rows; i += kLanes) {
+    layer_norm_group<kLanes>(x + i, ldx, kLanes, cols, gain, offset, epsilon, x_hat + i, ld_hat,
+                             inv_std + i, y + i, ldy);
+  }
+  if (i < rows) {
+    layer_norm_group<0>(x + i, ldx, static_cast<int>(rows - i), cols, gain, offset, epsilon,
+                        x_hat + i, ld_hat, inv_std + i, y + i, ldy);
+  }
+}
+
+template <int R>
+void layer_norm_gradient_group(const float* dy, std::ptrdiff_t ldy, const float* x_hat,
+                               std::ptrdiff_t ld_hat, const float* inv_std, const float* gain,
+                               int rows, std::ptrdiff_t cols, float* dx, std::ptrdiff_t ldx,
+                               float* mean_a, float* mean_b) {
+  const int r = R > 0 ? R : rows;
   const float inverse_cols = 1.0f / static_cast<float>(cols);
-  // Two passes (the mean, then the mean squared deviation), not E[x^2] - E[x]^2, which cancels
-  // in float when |mean| >> sigma. inv_std holds the means until the deviations are summed;
-  // y's first column holds those sums until the last pass overwrites it.
-  float* mean = inv_std;
-  row_sums(x, ldx, rows, cols, mean);
-  for (std::ptrdiff_t i = 0; i < rows; ++i) mean[i] *= inverse_cols;
-  float* squares = y;
-  for (std::ptrdiff_t i = 0; i < rows; ++i) squares[i] = 0.0f;
+  float ma[kLanes] = {}, mb[kLanes] = {}, inv[kLanes];
   for (std::ptrdiff_t j = 0; j < cols; ++j) {
-    const float* xc = x + j * ldx;
-    float* hc = x_hat + j * ld_hat;
-    for (std::ptrdiff_t i = 0; i < rows; ++i) {
-      const float d = xc[i] - mean[i];
-      hc[i] = d;
-      squares[i] += d * d;
+    const float* dyc = dy + j * ldy;
+    const float* hc = x_hat + j * ld_hat;
+    const float g = gain[j];
+    for (int l = 0; l < r; ++l) {
+      const float d = dyc[l] * g;
+      ma[l] += d;
+      mb[l] += d * hc[l];
     }
   }
-  for (std::ptrdiff_t i = 0; i < rows; ++i) {
-    // A constant row has x_hat = 0 and a finite 1/sigma = 1/sqrt(eps): y = offset, no NaN.
-    inv_std[i] = 1.0f / __builtin_sqrtf(squares[i] * inverse_cols + epsilon);
+  for (int l = 0; l < r; ++l) {
+    ma[l] *= inverse_cols;
+    mb[l] *= inverse_cols;
+    mean_a[l] = ma[l];
+    mean_b[l] = mb[l];
+    inv[l] = inv_std[l];
   }
   for (std::ptrdiff_t j = 0; j < cols; ++j) {
-    float* hc = x_hat + j * ld_hat;
-    float* yc = y + j * ldy;
-    const float g = gain[j], o = offset[j];
-    for (std::ptrdiff_t i = 0; i < rows; ++i) {
-      const float h = hc[i] * inv_std[i];
-      hc[i] = h;
-      yc[i] = h * g + o;
-    }
+    const float* dyc = dy + j * ldy;
+    const float* hc = x_hat + j * ld_hat;
+    float* dxc = dx + j * ldx;
+    const float g = gain[j];
+    for (int l = 0; l < r; ++l) dxc[l] = ((dyc[l] * g - ma[l]) - hc[l] * mb[l]) * inv[l];
   }
 }
 
@@ -132,33 +176,15 @@ void layer_norm_gradient(const float* dy, std::ptrdiff_t ldy, const float* x_hat
                          std::ptrdiff_t rows, std::ptrdiff_t cols, float* dx, std::ptrdiff_t ldx,
                          float* mean_a, float* mean_b) {
   if (rows <= 0 || cols <= 0) return;
-  const float inverse_cols = 1.0f / static_cast<float>(cols);
-  for (std::ptrdiff_t i = 0; i < rows; ++i) {
-    mean_a[i] = 0.0f;
-    mean_b[i] = 0.0f;
+  std::ptrdiff_t i = 0;
+  for (; i + kLanes <= rows; i += kLanes) {
+    layer_norm_gradient_group<kLanes>(dy + i, ldy, x_hat + i, ld_hat, inv_std + i, gain, kLanes,
+                                      cols, dx + i, ldx, mean_a + i, mean_b + i);
   }
-  for (std::ptrdiff_t j = 0; j < cols; ++j) {
-    const float* dyc = dy + j * ldy;
-    const float* hc = x_hat + j * ld_hat;
-    const float g = gain[j];
-    for (std::ptrdiff_t i = 0; i < rows; ++i) {
-      const float d = dyc[i] * g;
-      mean_a[i] += d;
-      mean_b[i] += d * hc[i];
-    }
-  }
-  for (std::ptrdiff_t i = 0; i < rows; ++i) {
-    mean_a[i] *= inverse_cols;
-    mean_b[i] *= inverse_cols;
-  }
-  for (std::ptrdiff_t j = 0; j < cols; ++j) {
-    const float* dyc = dy + j * ldy;
-    const float* hc = x_hat + j * ld_hat;
-    float* dxc = dx + j * ldx;
-    const float g = gain[j];
-    for (std::ptrdiff_t i = 0; i < rows; ++i) {
-      dxc[i] = ((dyc[i] * g - mean_a[i]) - hc[i] * mean_b[i]) * inv_std[i];
-    }
+  if (i < rows) {
+    layer_norm_gradient_group<0>(dy + i, ldy, x_hat + i, ld_hat, inv_std + i, gain,
+                                 static_cast<int>(rows - i), cols, dx + i, ldx, mean_a + i,
+                                 mean_b + i);
   }
 }
 

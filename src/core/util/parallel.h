@@ -41,7 +41,10 @@ void run_chunks(int chunks, const std::function<void(int)>& chunk);
 // Calls block(begin, count) over [0, n) cut into fixed blocks of kElementBlock elements (the
 // last one shorter), on up to parallel_threads() threads: for element-wise passes over large
 // arrays (optimiser steps, target-network averaging).
-constexpr Eigen::Index kElementBlock = Eigen::Index{1} << 16;
+// 256K values: a small network's arrays (the DST default has 68K parameters per head) stay one
+// block on the calling thread, where waking a second thread for half of them cost more than it
+// saved (measured in the whole pretraining loop, bench/README.md).
+constexpr Eigen::Index kElementBlock = Eigen::Index{1} << 18;
 template <typename Block>
 void for_each_block(Eigen::Index n, const Block& block) {
   const Eigen::Index blocks = (n + kElementBlock - 1) / kElementBlock;
@@ -79,13 +82,16 @@ void for_each_row_block(Eigen::Index rows, Eigen::Index cols, const Block& block
 // of the shape only.
 constexpr int kProductChunks = 2;
 inline int product_chunks(Eigen::Index rows, Eigen::Index cols, Eigen::Index depth) {
-  // Below this, waking a thread costs more than it saves: measured with oneDNN (about 240
-  // GFLOP/s per core), 256 x 256 x 32 ran slower on two threads than on one and 128^3 only 1.2x
-  // faster (mofb_bench_gemm_peak, bench/README.md).
+  // Below these, waking a thread costs more than it saves. Measured with oneDNN (about 240
+  // GFLOP/s per core): 256 x 256 x 32 ran slower on two threads than on one and 128^3 only 1.2x
+  // faster (mofb_bench_gemm_peak), and the DST default's pretraining loop (batch 128) ran
+  // faster on one thread than with its 128-row products cut in two (bench/README.md).
   constexpr double kMinMultiplyAdds = 1 << 22;
-  return rows >= 8 * kProductChunks && static_cast<double>(rows) * static_cast<double>(cols) *
-                                               static_cast<double>(depth) >=
-                                           kMinMultiplyAdds
+  constexpr Eigen::Index kMinRowsPerChunk = 128;
+  return rows >= kMinRowsPerChunk * kProductChunks && static_cast<double>(rows) *
+                                                              static_cast<double>(cols) *
+                                                              static_cast<double>(depth) >=
+                                                          kMinMultiplyAdds
              ? kProductChunks
              : 1;
 }
