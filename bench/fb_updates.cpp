@@ -1,10 +1,10 @@
 // Speed of Forward-Backward training: gradient updates per second at two network sizes, their
-// achieved GFLOP/s against a measured sgemm peak, and env steps per second of the whole
+// achieved GFLOP/s against the machine's measured FP32 limit, and env steps per second of the whole
 // pretraining loop (FbAgent::train_online) on dst-convex.
 //
 // Usage: mofb_bench_fb_updates [key=value ...]
-//   peak1=G peak2=G    sgemm peak in GFLOP/s with 1 and 2 OpenBLAS threads (from
-//                      mofb_bench_gemm_peak); measured here (1024^2..2048^2) when absent
+//   peak1=G peak2=G    the FP32 limit in GFLOP/s on 1 and 2 threads (the peak lines of
+//                      mofb_bench_gemm_peak); measured here (fma_limit.h) when absent
 //   only=a,b,loop      which parts to run (default all three)
 //   seconds=5          minimum length of one timed repetition of updates
 //   reps=3             repetitions; the median is reported
@@ -47,6 +47,7 @@
 #include "core/fb/encoder.h"
 #include "core/fb/fb_agent.h"
 #include "core/fb/hyperparameters.h"
+#include "fma_limit.h"
 
 extern "C" {
 void openblas_set_num_threads(int num_threads);
@@ -121,23 +122,13 @@ FbArchitecture dst_architecture(const Environment& env) {
   return arch;
 }
 
-// A quick sgemm peak when none is given: the best of a few 1024^2 and 2048^2 products.
+// The limit when none is given: the FP32 FMA loops of the widest vector unit (fma_limit.h).
 double quick_peak(int threads) {
-  const int previous = openblas_get_num_threads();
-  openblas_set_num_threads(threads);
-  double best = 0;
-  for (int n : {1024, 2048}) {
-    Eigen::MatrixXf a = Eigen::MatrixXf::Random(n, n), b = Eigen::MatrixXf::Random(n, n), c(n, n);
-    c.noalias() = a * b;
-    for (int rep = 0; rep < 5; ++rep) {
-      const int count = n == 1024 ? 8 : 2;
-      const auto start = Clock::now();
-      for (int i = 0; i < count; ++i) c.noalias() = a * b;
-      best = std::max(best, 2.0 * n * double(n) * n * count / since(start) / 1e9);
-    }
-  }
-  openblas_set_num_threads(previous);
-  return best;
+  using mofb_bench::LimitKind;
+  const LimitKind kind = mofb_bench::limit_supported(LimitKind::avx512_fma_fp32)
+                             ? LimitKind::avx512_fma_fp32
+                             : LimitKind::avx2_fma_fp32;
+  return mofb_bench::measure_limit(kind, threads, 0.3, 3);
 }
 
 struct Options {
@@ -249,7 +240,7 @@ void run_updates(const Shape& shape, const Options& opt, double peak1, double pe
     const double peak = threads == 1 ? peak1 : peak2;
     std::printf(
         "(%s) %d thread%s: %.2f updates/s (median of %d), %.1f GFLOP/s = %.0f%% of the "
-        "%d-thread sgemm peak (%.1f), %.0f%% of the 2-thread peak (%.1f)\n",
+        "%d-thread FP32 limit (%.1f), %.0f%% of the 2-thread limit (%.1f)\n",
         shape.name, threads, threads == 1 ? " " : "s", ups, reps, gflops, 100 * gflops / peak,
         threads == 1 ? 1 : 2, peak, 100 * gflops / peak2, peak2);
     std::printf(
@@ -333,10 +324,10 @@ int main(int argc, char** argv) {
       peak1 = quick_peak(1);
       peak2 = quick_peak(2);
       std::printf(
-          "sgemm peak measured here (1024^2, 2048^2): %.1f GFLOP/s (1 thread), %.1f (2 threads)\n",
+          "FP32 limit measured here (FMA loops): %.1f GFLOP/s (1 thread), %.1f (2 threads)\n",
           peak1, peak2);
     } else if (want_updates) {
-      std::printf("sgemm peak given: %.1f GFLOP/s (1 thread), %.1f (2 threads)\n", peak1, peak2);
+      std::printf("FP32 limit given: %.1f GFLOP/s (1 thread), %.1f (2 threads)\n", peak1, peak2);
     }
     const Shape a{"a", 256, 256, 32, 256};
     const Shape b{"b", 1024, 526, 50, 1024};

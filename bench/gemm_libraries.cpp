@@ -15,6 +15,7 @@
 // Built only where all four are installed (bench/CMakeLists.txt).
 #include <blis.h>
 #include <libxsmm.h>
+#include <omp.h>
 #include <oneapi/dnnl/dnnl.h>
 
 #include <algorithm>
@@ -66,8 +67,10 @@ double best_gflops(const Gemm& gemm, char ta, char tb, int m, int n, int k, doub
 int main(int argc, char** argv) {
   const double seconds = argc > 1 ? std::atof(argv[1]) : 0.3;
   const int batches = argc > 2 ? std::atoi(argv[2]) : 3;
+  // One thread each: OpenBLAS and BLIS by their own calls, oneDNN through OpenMP's setting.
   openblas_set_num_threads(1);
   bli_thread_set_num_threads(1);
+  omp_set_num_threads(1);
   const float one = 1.0f;
   const Gemm openblas = [&](char ta, char tb, int m, int n, int k, const float* a, int lda,
                             const float* b, int ldb, float* c, int ldc) {

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The FB speed benchmark of bench/README.md: sgemm peak, libmofb updates/s at (a) and (b) and
+# The FB speed benchmark of bench/README.md: the FP32 limit (register-only FMA loops), libmofb updates/s at (a) and (b) and
 # whole-loop env steps/s, the same computation in PyTorch, and one table with the ratios.
 #
 # Usage: bench/run_fb_speed.sh [name=value ...]
@@ -87,7 +87,7 @@ if [[ "${SKIP_TORCH:-0}" != 1 ]]; then
 fi
 
 echo
-echo "=== sgemm peak (Eigen + OpenBLAS, the library's product path) === load average $(load)"
+echo "=== the limit (register-only FMA loops) and the GEMM seam === load average $(load)"
 measure gemm "$LOG_DIR/gemm_peak.txt" "$gemm"
 peak1="$(sed -n 's/^peak threads=1 gflops=\([0-9.]*\).*/\1/p' "$LOG_DIR/gemm_peak.txt")"
 peak2="$(sed -n 's/^peak threads=2 gflops=\([0-9.]*\).*/\1/p' "$LOG_DIR/gemm_peak.txt")"
@@ -129,7 +129,7 @@ awk -v peak1="$peak1" -v peak2="$peak2" '
   function v(x, fmt) { return x == "" ? "-" : sprintf(fmt, x) }
   function o(name) { return (name in others) ? sprintf("%.2f", others[name]) : "-" }
   END {
-    printf "sgemm peak (Eigen+OpenBLAS, best over 256..2048): %.1f GFLOP/s 1 thread, %.1f GFLOP/s 2 threads (others busy %s CPUs); torch 1024^2 matmul %s GFLOP/s (best of its runs)\n\n", peak1, peak2, o("gemm"), v(torch_mm, "%.1f")
+    printf "FP32 limit (widest FMA unit, register-only loops): %.1f GFLOP/s 1 thread, %.1f GFLOP/s 2 threads (others busy %s CPUs); torch 1024^2 matmul %s GFLOP/s (best of its runs)\n\n", peak1, peak2, o("gemm"), v(torch_mm, "%.1f")
     fmt = "%-36s %12s %12s %12s %10s %10s %14s\n"
     printf fmt, "figure", "libmofb 1thr", "libmofb 2thr", "PyTorch 2thr", "ratio 1thr", "ratio 2thr", "others busy*"
     n = split("a b", parts, " ")
@@ -140,15 +140,15 @@ awk -v peak1="$peak1" -v peak2="$peak2" '
       label = (p == "a") ? "(a) H256 Hb256 d32 N256: updates/s" : "(b) H1024 Hb526 d50 N1024: updates/s"
       printf fmt, label, v(l1, "%.2f"), v(l2, "%.2f"), v(t2, "%.2f"), r(l1, t2), r(l2, t2), o("libmofb_" p) " / " o("torch_" p)
       printf fmt, sprintf("    GFLOP/s (%.3f GFLOP/update)", gf[p]), v(l1 == "" ? "" : l1 * gf[p], "%.1f"), v(l2 == "" ? "" : l2 * gf[p], "%.1f"), v(t2 == "" ? "" : t2 * gf[p], "%.1f"), "", "", ""
-      printf fmt, "    share of 1-thread sgemm peak", v(l1 == "" ? "" : 100 * l1 * gf[p] / peak1, "%.0f%%"), "", "", "", "", ""
-      printf fmt, "    share of 2-thread sgemm peak", v(l1 == "" ? "" : 100 * l1 * gf[p] / peak2, "%.0f%%"), v(l2 == "" ? "" : 100 * l2 * gf[p] / peak2, "%.0f%%"), v(t2 == "" ? "" : 100 * t2 * gf[p] / peak2, "%.0f%%"), "", "", ""
+      printf fmt, "    share of the 1-thread limit", v(l1 == "" ? "" : 100 * l1 * gf[p] / peak1, "%.0f%%"), "", "", "", "", ""
+      printf fmt, "    share of the 2-thread limit", v(l1 == "" ? "" : 100 * l1 * gf[p] / peak2, "%.0f%%"), v(l2 == "" ? "" : 100 * l2 * gf[p] / peak2, "%.0f%%"), v(t2 == "" ? "" : 100 * t2 * gf[p] / peak2, "%.0f%%"), "", "", ""
     }
     if (loop["libmofb"] != "" || loop["torch"] != "") {
       printf fmt, "whole loop env steps/s (learning)", v(loop["libmofb"], "%.1f"), "", v(loop["torch"], "%.1f"), r(loop["libmofb"], loop["torch"]), "", o("libmofb_loop") " / " o("torch_loop")
       printf fmt, "    incl. the random warm-up steps", v(loopw["libmofb"], "%.1f"), "", v(loopw["torch"], "%.1f"), r(loopw["libmofb"], loopw["torch"]), "", ""
     }
     printf "\n* CPUs kept busy by OTHER processes during the libmofb / PyTorch run (0 = quiet machine, 2 = both cores taken).\n"
-    printf "targets: (a) libmofb >= 1.5x PyTorch; (b) >= 1.0x PyTorch and >= 60%% of the sgemm peak; whole loop >= 10x PyTorch.\n"
+    printf "targets: (a) >= 3x PyTorch with AVX-512 kernels; (b) >= 1.3x PyTorch and >= 75%% of the FP32 limit.\n"
     printf "libmofb's 1thr / 2thr columns are the agent's own thread count (mofb_agent_options.num_threads) over a\n"
     printf "single-threaded OpenBLAS; both give bit-identical results (src/core/util/parallel.h). The whole loop runs 2.\n"
   }' "$LOG_DIR/others.txt" "$LOG_DIR/libmofb.txt" "$LOG_DIR/torch.txt"

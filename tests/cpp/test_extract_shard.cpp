@@ -200,7 +200,10 @@ TEST(ExtractShard, ShardRangesAreWholeChunksCoveringThePlan) {
     for (std::size_t r = 0; r < shards; ++r) {
       const auto [first, count] = job.shard_range(r, shards);
       EXPECT_EQ(first, next);
-      EXPECT_EQ(first % plan.chunk_size, 0u);
+      // A range starts at a chunk boundary, or is an empty one past the last candidate (more
+      // shards than chunks; the plan's size need not be a whole number of chunks).
+      EXPECT_TRUE(first % plan.chunk_size == 0 || (count == 0 && first == plan.candidates.size()))
+          << "shard " << r << " of " << shards << " starts at " << first;
       next = first + count;
     }
     EXPECT_EQ(next, plan.candidates.size()) << shards;

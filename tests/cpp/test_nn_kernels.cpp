@@ -104,12 +104,14 @@ TEST(ElementwiseKernels, EveryIsaGivesTheBitsOfTheBaseline) {
     }));
     // LayerNorm of a 37 x 27 block inside a 40-row matrix, and its gradient.
     const std::ptrdiff_t rows = 37, cols = 27, ld = 40;
+    const std::vector<float> x = random_values(ld * cols, 4.0f, 3),
+                             dy = random_values(ld * cols, 1.0f, 4);
     EXPECT_TRUE(same([&](const ElementwiseKernels& t, std::vector<float>& out) {
       std::vector<float> x_hat(ld * cols), inv_std(rows), y(ld * cols);
-      t.layer_norm(a.data(), ld, rows, cols, b.data(), b.data() + cols, 1e-5f, x_hat.data(), ld,
+      t.layer_norm(x.data(), ld, rows, cols, b.data(), b.data() + cols, 1e-5f, x_hat.data(), ld,
                    inv_std.data(), y.data(), ld);
       std::vector<float> dx(ld * cols), ma(rows), mb(rows);
-      t.layer_norm_gradient(b.data(), ld, x_hat.data(), ld, inv_std.data(), a.data(), rows, cols,
+      t.layer_norm_gradient(dy.data(), ld, x_hat.data(), ld, inv_std.data(), a.data(), rows, cols,
                             dx.data(), ld, ma.data(), mb.data());
       out.assign(y.begin(), y.end());
       out.insert(out.end(), dx.begin(), dx.end());
