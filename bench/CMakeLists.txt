@@ -43,7 +43,7 @@ find_path(MOFB_BLIS_INCLUDE_DIR blis.h PATH_SUFFIXES x86_64-linux-gnu/blis-openm
 find_library(MOFB_BLIS_LIBRARY blis PATH_SUFFIXES blis-openmp)
 find_library(MOFB_XSMM_LIBRARY NAMES libxsmm.a xsmm)
 find_library(MOFB_XSMMEXT_LIBRARY NAMES libxsmmext.a xsmmext)
-if(MOFB_BLIS_INCLUDE_DIR AND MOFB_BLIS_LIBRARY AND MOFB_XSMM_LIBRARY AND MOFB_XSMMEXT_LIBRARY
+if(MOFB_BLIS_INCLUDE_DIR AND MOFB_BLIS_LIBRARY AND MOFB_XSMM_LIBRARY AND MOFB_XSMMEXT_LIBRARY AND MOFB_USE_OPENMP
    AND MOFB_GEMM_BACKEND STREQUAL "onednn")
   add_executable(mofb_bench_gemm_libraries gemm_libraries.cpp)
   target_include_directories(mofb_bench_gemm_libraries PRIVATE ${MOFB_BLIS_INCLUDE_DIR})
@@ -52,5 +52,5 @@ if(MOFB_BLIS_INCLUDE_DIR AND MOFB_BLIS_LIBRARY AND MOFB_XSMM_LIBRARY AND MOFB_XS
     ${CMAKE_DL_LIBS} pthread m)
   target_compile_options(mofb_bench_gemm_libraries PRIVATE -Wall -Wextra)
 else()
-  message(STATUS "mofb_bench_gemm_libraries not built: it needs libblis-dev and libxsmm-dev")
+  message(STATUS "mofb_bench_gemm_libraries not built: it needs libblis-dev, libxsmm-dev and OpenMP")
 endif()
