@@ -233,15 +233,21 @@ void onednn_bf16_gemm(GemmOperand c, GemmOperand a, GemmOperand b, bool accumula
   as_row_major_problem(c, a, b);
   Bf16State& state = bf16_state();
   const ElementwiseKernels& k = kernels();
-  const GemmOperand a16 = pack_operand(a, state.a, k.to_bf16);
-  const GemmOperand b16 = pack_operand(b, state.b, k.to_bf16);
-  Bf16Matmul& mm = bf16_matmul_for(state, c, a16, b16, accumulate);
+  // The primitive is looked up by the packed operands' layout (dense: the outer stride is the
+  // inner size), before anything is converted: a CPU without BF16 kernels packs only once.
+  auto dense = [](GemmOperand x) {
+    x.outer_stride = x.row_major ? x.cols : x.rows;
+    return x;
+  };
+  Bf16Matmul& mm = bf16_matmul_for(state, c, dense(a), dense(b), accumulate);
   if (mm.primitive == nullptr) {
     thread_local std::vector<float> rounded_a, rounded_b;
     onednn_gemm(c, pack_operand(a, rounded_a, k.round_to_bf16),
                 pack_operand(b, rounded_b, k.round_to_bf16), accumulate);
     return;
   }
+  const GemmOperand a16 = pack_operand(a, state.a, k.to_bf16);
+  const GemmOperand b16 = pack_operand(b, state.b, k.to_bf16);
   check(dnnl_memory_set_data_handle(mm.a, const_cast<float*>(a16.data)), "set_data_handle");
   check(dnnl_memory_set_data_handle(mm.b, const_cast<float*>(b16.data)), "set_data_handle");
   check(dnnl_memory_set_data_handle(mm.c, const_cast<float*>(c.data)), "set_data_handle");
