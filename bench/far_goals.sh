@@ -40,6 +40,9 @@ arms=(
   "online-restart0.5-n4|100000|restart_ratio=0.5 multistep=4"
   "online-restart0.5-f256|100000|restart_ratio=0.5 f_hidden=256"
   "online-restart0.5-f512|100000|restart_ratio=0.5 f_hidden=512"
+  "uniform-slowb|48000|dataset=uniform learning_rate_b=0.00001"
+  "online-restart0.5-slowb|100000|restart_ratio=0.5 learning_rate_b=0.00001"
+  "online-restart0.5-disagree16|100000|restart_ratio=0.5 collection_disagreement=16"
 )
 wanted=${4:-}
 jobs=()

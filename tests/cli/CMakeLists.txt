@@ -116,5 +116,20 @@ mofb_cli_test(reproduce_adaptive_tiny "DST mirrored, 121 weights.*FTN-6, all 6 o
   --dst-steps 300 --ftn-steps 300 --curve-pool-episodes 2 --search-budget 2000 --ftn-search-budget 500
   --no-plots --quiet)
 set_tests_properties(cli_reproduce_paper_tiny cli_reproduce_adaptive_tiny PROPERTIES DEPENDS cli_reproduce_tiny)
+# Several pretraining budgets: one pretraining per seed through both, a checkpoint at each, and
+# the recovery against pretraining steps. The checkpoint at 300 steps is byte for byte
+# reproduce_tiny's (chunked training continues exactly).
+mofb_cli_test(reproduce_steps_tiny "DST: recovery against pretraining env steps.*\\| 300 steps \\| 600 steps \\|.*FTN-6: recovery against pretraining env steps"
+  reproduce --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_steps_tiny --seeds 1 --dst-steps 300,600
+  --ftn-steps 300,600 --gaussians 16 --pool-episodes 2 --no-plots --quiet)
+add_test(NAME cli_reproduce_steps_checkpoint_is_the_single_budgets
+  COMMAND ${CMAKE_COMMAND} -E compare_files ${CMAKE_CURRENT_BINARY_DIR}/reproduce_tiny/dst/seed0/agent.mofb
+  ${CMAKE_CURRENT_BINARY_DIR}/reproduce_steps_tiny/dst/seed0/steps300/agent.mofb)
+set_tests_properties(cli_reproduce_steps_checkpoint_is_the_single_budgets PROPERTIES
+  DEPENDS "cli_reproduce_tiny;cli_reproduce_steps_tiny")
+mofb_cli_error_test(reproduce_steps_not_increasing "--dst-steps must list budgets in increasing order, not 600 then 300"
+  reproduce --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_bad --dst-steps 600,300 --quiet)
+mofb_cli_error_test(reproduce_budget_curve_one_budget "--budget-curve takes one --dst-steps"
+  reproduce --budget-curve --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_bad --dst-steps 300,600 --quiet)
 mofb_cli_error_test(reproduce_bad_protocol "--protocol must be whole-pool, paper or adaptive"
   reproduce --protocol fast --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_bad --quiet)

@@ -33,6 +33,7 @@ add_executable(mofb_core_tests
   test_fb_collection_lanes.cpp
   test_fb_hindsight.cpp
   test_fb_restarts.cpp
+  test_fb_disagreement.cpp
   test_waypoints.cpp
   test_waypoint_candidates.cpp
   test_fb_goal_reaching.cpp

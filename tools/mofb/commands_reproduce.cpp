@@ -14,7 +14,10 @@
 // that what pretraining contributes can be read off (--no-control skips it). Writes results.md
 // and results.json (mean +- std recovery, perfect-seed counts, hypervolumes, budgets, wall
 // times), one JSON per extraction for the plots (scripts/plot_fronts.py), and each seed's
-// checkpoints (agent.mofb, control.mofb). --budget-curve runs reproduce_budget.cpp instead.
+// checkpoints (agent.mofb, control.mofb). Several --dst-steps / --ftn-steps budgets train each
+// seed once through all of them (a checkpoint and the extractions at each, in seedN/stepsB/) and
+// add the recovery against pretraining steps; the main table shows the last budget.
+// --budget-curve runs reproduce_budget.cpp instead.
 #include <iostream>
 #include <map>
 #include <memory>
@@ -118,7 +121,31 @@ std::string recipe_note(const std::vector<Recipe>& recipes, std::size_t k) {
   return recipes.size() > 1 ? " (" + recipes[k].name + ")" : "";
 }
 
-void run_dst(const ReproduceOptions& o, std::vector<Row>& rows, nlohmann::json& budgets) {
+// The rows of one part (DST or Fruit Tree) at each of its pretraining budgets, in table order.
+struct PartRows {
+  std::string name;             // "DST", "FTN-6"
+  std::vector<uint64_t> steps;  // its budgets, increasing; the last is the results table's
+  std::map<uint64_t, std::vector<Row>> by_steps;
+};
+
+// The budgets an outcome belongs to: the pretrained agent's own, or (the control, trained for
+// none of them) every one.
+std::vector<uint64_t> budgets_of(AgentRole role, uint64_t steps, const std::vector<uint64_t>& all) {
+  return role == AgentRole::control ? all : std::vector<uint64_t>{steps};
+}
+
+void note_pretraining(nlohmann::json& budgets, const std::string& part,
+                      const std::vector<uint64_t>& steps, const std::vector<double>& seconds,
+                      const char* encoding) {
+  const auto [pm, ps] = mean_std(seconds);
+  budgets[part] = {{"pretrain_env_steps", steps.back()},
+                   {"pretrain_seconds_mean", pm},
+                   {"pretrain_seconds_std", ps},
+                   {"encoding", encoding}};
+  if (steps.size() > 1) budgets[part]["pretrain_env_steps_curve"] = steps;
+}
+
+PartRows run_dst(const ReproduceOptions& o, nlohmann::json& budgets) {
   const std::vector<Recipe> recipes = protocol_recipes(o, o.search_budget);
   const std::vector<std::pair<std::string, std::string>> variants = {
       {"dst-convex", "1.00 ± 0.00 (5/5)"},
@@ -127,13 +154,15 @@ void run_dst(const ReproduceOptions& o, std::vector<Row>& rows, nlohmann::json& 
   const std::map<std::string, std::string> paper41 = {{"dst-convex", "1.00 ± 0.00"},
                                                       {"dst-concave", "0.84 ± 0.12"},
                                                       {"dst-mirrored", "0.82 ± 0.10"}};
-  std::map<std::string, Row> by_key;
+  std::map<uint64_t, std::map<std::string, Row>> by_key;
   std::vector<double> pretrain_seconds;
-  for_each_seed_agent(
+  for_each_seed_agent_at(
       o, roles(o), "dst", "dst-convex", MOFB_ENCODING_SCALED, o.dst_steps,
-      [&](uint32_t seed, AgentRole role, const Agent& agent, const std::string& dir,
+      [&](uint32_t seed, AgentRole role, uint64_t steps, const Agent& agent, const std::string& dir,
           double seconds) {
-        if (role == AgentRole::pretrained) pretrain_seconds.push_back(seconds);
+        if (role == AgentRole::pretrained && steps == o.dst_steps.back()) {
+          pretrain_seconds.push_back(seconds);
+        }
         for (const auto& [variant, paper] : variants) {
           for (std::size_t k = 0; k < recipes.size(); ++k) {
             Job job = create_job(agent, role, variant, seed, recipes[k], o.threads);
@@ -143,41 +172,52 @@ void run_dst(const ReproduceOptions& o, std::vector<Row>& rows, nlohmann::json& 
               const Outcome out = run_job(
                   job, dir + "/" + variant + "_w" + std::to_string(count) + suffix + ".json");
               const std::string key = variant + " " + std::to_string(count);
-              Row& row = by_key[key];
-              row.experiment =
-                  "DST " + variant.substr(4) + ", " + std::to_string(count) + " weights";
-              row.paper = count == 121 ? paper : paper41.at(variant);
-              row.per_seed[{k, role}].push_back(out);
+              for (const uint64_t b : budgets_of(role, steps, o.dst_steps)) {
+                Row& row = by_key[b][key];
+                row.experiment =
+                    "DST " + variant.substr(4) + ", " + std::to_string(count) + " weights";
+                row.paper = count == 121 ? paper : paper41.at(variant);
+                row.per_seed[{k, role}].push_back(out);
+              }
               log_outcome(o, key + " weights" + recipe_note(recipes, k), role, out);
             }
           }
         }
       });
-  for (const uint32_t count : {121u, 41u}) {
-    for (const auto& v : variants) rows.push_back(by_key[v.first + " " + std::to_string(count)]);
+  PartRows part{"DST", o.dst_steps, {}};
+  for (const uint64_t b : o.dst_steps) {
+    for (const uint32_t count : {121u, 41u}) {
+      for (const auto& v : variants) {
+        part.by_steps[b].push_back(by_key[b][v.first + " " + std::to_string(count)]);
+      }
+    }
   }
-  const auto [pm, ps] = mean_std(pretrain_seconds);
-  budgets["dst"] = {{"pretrain_env_steps", o.dst_steps},
-                    {"pretrain_seconds_mean", pm},
-                    {"pretrain_seconds_std", ps},
-                    {"encoding", "scaled"}};
+  note_pretraining(budgets, "dst", o.dst_steps, pretrain_seconds, "scaled");
+  return part;
 }
 
-void run_ftn(const ReproduceOptions& o, std::vector<Row>& rows, nlohmann::json& budgets) {
+PartRows run_ftn(const ReproduceOptions& o, nlohmann::json& budgets) {
   const std::vector<Recipe> recipes = protocol_recipes(o, o.ftn_search_budget);
   const std::map<std::string, std::string> paper_pairs = {
       {"0,1", "7/7"}, {"4,5", "5/5"}, {"2,3", "8/10"}};
-  std::map<std::string, Row> by_pair;
-  Row all_pairs{"FTN-6, all 15 pairs, 61 weights (points recovered of the pairs' total)", "—", {}};
-  Row all_six{"FTN-6, all 6 objectives at once (simplex lattice, 8 divisions = 1287 weights)",
-              "not attempted",
-              {}};
+  struct BudgetRows {
+    std::map<std::string, Row> by_pair;
+    Row all_pairs{
+        "FTN-6, all 15 pairs, 61 weights (points recovered of the pairs' total)", "—", {}};
+    Row all_six{"FTN-6, all 6 objectives at once (simplex lattice, 8 divisions = 1287 weights)",
+                "not attempted",
+                {}};
+  };
+  std::map<uint64_t, BudgetRows> at;
   std::vector<double> pretrain_seconds;
-  for_each_seed_agent(
+  for_each_seed_agent_at(
       o, roles(o), "ftn6", "ftn-6", MOFB_ENCODING_ONE_HOT, o.ftn_steps,
-      [&](uint32_t seed, AgentRole role, const Agent& agent, const std::string& dir,
+      [&](uint32_t seed, AgentRole role, uint64_t steps, const Agent& agent, const std::string& dir,
           double seconds) {
-        if (role == AgentRole::pretrained) pretrain_seconds.push_back(seconds);
+        if (role == AgentRole::pretrained && steps == o.ftn_steps.back()) {
+          pretrain_seconds.push_back(seconds);
+        }
+        const std::vector<uint64_t> targets = budgets_of(role, steps, o.ftn_steps);
         for (std::size_t k = 0; k < recipes.size(); ++k) {
           const std::string suffix = file_suffix(o, recipes, k, role);
           // The all-six job runs first on a fresh job, so that an adaptive search is spent on its
@@ -186,7 +226,7 @@ void run_ftn(const ReproduceOptions& o, std::vector<Row>& rows, nlohmann::json& 
           Job job = create_job(agent, role, "ftn-6", seed, recipes[k], o.threads);
           job.generate_weights(MOFB_WEIGHTS_SIMPLEX_LATTICE, 8);
           const Outcome six = run_job(job, dir + "/all_six" + suffix + ".json");
-          all_six.per_seed[{k, role}].push_back(six);
+          for (const uint64_t b : targets) at[b].all_six.per_seed[{k, role}].push_back(six);
           log_outcome(o, "all six" + recipe_note(recipes, k), role, six);
           Outcome pairs_total;
           for_each_objective_pair(job, 6, 61, [&](uint32_t i, uint32_t j) {
@@ -195,24 +235,65 @@ void run_ftn(const ReproduceOptions& o, std::vector<Row>& rows, nlohmann::json& 
                 job, dir + "/pair_" + std::to_string(i) + std::to_string(j) + suffix + ".json");
             pairs_total += out;
             if (paper_pairs.count(name)) {
-              Row& row = by_pair[name];
-              row.experiment = "FTN-6 pair (" + name + "), 61 weights";
-              row.paper = paper_pairs.at(name) + " (one seed)";
-              row.per_seed[{k, role}].push_back(out);
+              for (const uint64_t b : targets) {
+                Row& row = at[b].by_pair[name];
+                row.experiment = "FTN-6 pair (" + name + "), 61 weights";
+                row.paper = paper_pairs.at(name) + " (one seed)";
+                row.per_seed[{k, role}].push_back(out);
+              }
             }
             log_outcome(o, "pair (" + name + ")" + recipe_note(recipes, k), role, out);
           });
-          all_pairs.per_seed[{k, role}].push_back(pairs_total);
+          for (const uint64_t b : targets)
+            at[b].all_pairs.per_seed[{k, role}].push_back(pairs_total);
         }
       });
-  for (const char* p : {"0,1", "4,5", "2,3"}) rows.push_back(by_pair[p]);
-  rows.push_back(all_pairs);
-  rows.push_back(all_six);
-  const auto [pm, ps] = mean_std(pretrain_seconds);
-  budgets["ftn6"] = {{"pretrain_env_steps", o.ftn_steps},
-                     {"pretrain_seconds_mean", pm},
-                     {"pretrain_seconds_std", ps},
-                     {"encoding", "one_hot"}};
+  PartRows part{"FTN-6", o.ftn_steps, {}};
+  for (const uint64_t b : o.ftn_steps) {
+    std::vector<Row>& rows = part.by_steps[b];
+    for (const char* p : {"0,1", "4,5", "2,3"}) rows.push_back(at[b].by_pair[p]);
+    rows.push_back(at[b].all_pairs);
+    rows.push_back(at[b].all_six);
+  }
+  note_pretraining(budgets, "ftn6", o.ftn_steps, pretrain_seconds, "one_hot");
+  return part;
+}
+
+// The recovery against pretraining steps of one part: per row the control's and, at each
+// budget, the pretrained agent's recovery (mean ± std, perfect seeds; with several recipes the
+// better recipe's, as the paper reports).
+std::string steps_table(const ReproduceOptions& o, const PartRows& part,
+                        const std::vector<Recipe>& recipes) {
+  const auto cell = [&](const Row& r, AgentRole role) {
+    Summary best;
+    best.recovery_mean = -1;
+    for (std::size_t k = 0; k < recipes.size(); ++k) {
+      const Summary s = summarise(r.per_seed.at({k, role}));
+      if (s.recovery_mean > best.recovery_mean) best = s;
+    }
+    return recovery_cell(best) + " (" + std::to_string(best.perfect) + "/" +
+           std::to_string(o.seeds) + ")";
+  };
+  std::ostringstream md;
+  md << "\n"
+     << part.name << ": recovery against pretraining env steps (" << o.seeds << " seeds"
+     << (recipes.size() > 1 ? ", the better recipe per cell" : "") << ")\n\n| experiment | paper |";
+  if (o.control) md << " control |";
+  for (const uint64_t b : part.steps) md << " " << b << " steps |";
+  md << "\n|---|---|";
+  if (o.control) md << "---|";
+  for (std::size_t i = 0; i < part.steps.size(); ++i) md << "---|";
+  md << "\n";
+  const std::vector<Row>& first = part.by_steps.at(part.steps.front());
+  for (std::size_t r = 0; r < first.size(); ++r) {
+    md << "| " << first[r].experiment << " | " << first[r].paper << " |";
+    if (o.control) md << " " << cell(first[r], AgentRole::control) << " |";
+    for (const uint64_t b : part.steps) {
+      md << " " << cell(part.by_steps.at(b)[r], AgentRole::pretrained) << " |";
+    }
+    md << "\n";
+  }
+  return md.str();
 }
 
 // The results table: per role and recipe the recovery (mean ± std and perfect seeds) and the
@@ -274,13 +355,29 @@ void run_reproduce(const ReproduceOptions& o) {
     run_budget_curve(o);
     return;
   }
+  check_pretraining_budgets(o.dst_steps, "--dst-steps");
+  check_pretraining_budgets(o.ftn_steps, "--ftn-steps");
   make_dir(o.out);
   const auto total_start = std::chrono::steady_clock::now();
   std::vector<Row> rows;
   nlohmann::json budgets = nlohmann::json::object();
   const std::vector<Recipe> recipes = protocol_recipes(o, o.search_budget);  // checks --protocol
-  if (o.wants("dst")) run_dst(o, rows, budgets);
-  if (o.wants("ftn")) run_ftn(o, rows, budgets);
+  std::vector<PartRows> parts;
+  if (o.wants("dst")) parts.push_back(run_dst(o, budgets));
+  if (o.wants("ftn")) parts.push_back(run_ftn(o, budgets));
+  std::string curves_md;
+  nlohmann::json curves = nlohmann::json::array();
+  for (const PartRows& part : parts) {
+    const std::vector<Row>& final_rows = part.by_steps.at(part.steps.back());
+    rows.insert(rows.end(), final_rows.begin(), final_rows.end());
+    if (part.steps.size() == 1) continue;
+    curves_md += steps_table(o, part, recipes);
+    for (const uint64_t b : part.steps) {
+      nlohmann::json at = {{"part", part.name}, {"pretrain_env_steps", b}, {"rows", {}}};
+      for (const Row& r : part.by_steps.at(b)) at["rows"].push_back(row_json(r, recipes));
+      curves.push_back(at);
+    }
+  }
 
   nlohmann::json extraction = {{"protocol", o.protocol}, {"recipes", nlohmann::json::array()}};
   for (const Recipe& r : recipes) {
@@ -305,9 +402,10 @@ void run_reproduce(const ReproduceOptions& o) {
                         {"rows", nlohmann::json::array()},
                         {"wall_seconds", 0.0}};
   for (const Row& r : rows) doc["rows"].push_back(row_json(r, recipes));
+  if (!curves.empty()) doc["steps_curve"] = curves;
   const std::string stem = o.protocol == "whole-pool" ? "results" : "results_" + o.protocol;
-  finish_results(o, stem, doc, results_table(o, rows, recipes), "plot_fronts.py", "'" + o.out + "'",
-                 "}, plots beside each extraction's JSON", total_start);
+  finish_results(o, stem, doc, results_table(o, rows, recipes) + curves_md, "plot_fronts.py",
+                 "'" + o.out + "'", "}, plots beside each extraction's JSON", total_start);
 }
 
 }  // namespace
@@ -318,9 +416,15 @@ void add_reproduce_command(CLI::App& app) {
   auto o = std::make_shared<ReproduceOptions>();
   cmd->add_option("--out", o->out, "Output directory")->capture_default_str();
   cmd->add_option("--seeds", o->seeds, "Pretraining seeds (0 .. N-1)")->capture_default_str();
-  cmd->add_option("--dst-steps", o->dst_steps, "DST pretraining env steps per seed")
+  cmd->add_option("--dst-steps", o->dst_steps,
+                  "DST pretraining env steps per seed; several (increasing, e.g. "
+                  "100000,200000,500000,1000000) add the recovery against pretraining steps, one "
+                  "pretraining per seed with a checkpoint at each (the tables show the last)")
+      ->delimiter(',')
       ->capture_default_str();
-  cmd->add_option("--ftn-steps", o->ftn_steps, "Fruit Tree pretraining env steps per seed")
+  cmd->add_option("--ftn-steps", o->ftn_steps,
+                  "Fruit Tree pretraining env steps per seed (one, or several as --dst-steps)")
+      ->delimiter(',')
       ->capture_default_str();
   cmd->add_option("--gaussians", o->gaussians, "Gaussian candidates per job")
       ->capture_default_str();

@@ -40,7 +40,7 @@ std::string budget_label(uint32_t gaussians) {
 
 void dst_curves(const ReproduceOptions& o, Curves& curves) {
   for_each_seed_agent(
-      o, kBothRoles, "dst", "dst-convex", MOFB_ENCODING_SCALED, o.dst_steps,
+      o, kBothRoles, "dst", "dst-convex", MOFB_ENCODING_SCALED, o.dst_steps[0],
       [&](uint32_t seed, AgentRole role, const Agent& agent, const std::string&, double) {
         for (const char* variant : {"dst-convex", "dst-concave", "dst-mirrored"}) {
           for (const uint32_t budget : o.budgets) {
@@ -61,7 +61,7 @@ void dst_curves(const ReproduceOptions& o, Curves& curves) {
 
 void ftn_curves(const ReproduceOptions& o, Curves& curves) {
   for_each_seed_agent(
-      o, kBothRoles, "ftn6", "ftn-6", MOFB_ENCODING_ONE_HOT, o.ftn_steps,
+      o, kBothRoles, "ftn6", "ftn-6", MOFB_ENCODING_ONE_HOT, o.ftn_steps[0],
       [&](uint32_t seed, AgentRole role, const Agent& agent, const std::string&, double) {
         for (const uint32_t budget : o.budgets) {
           Job job = create_job(agent, role, "ftn-6", seed,
@@ -97,6 +97,11 @@ std::string hypervolume_cell(const std::vector<Outcome>& outcomes) {
 }  // namespace
 
 void run_budget_curve(const ReproduceOptions& o) {
+  if (o.dst_steps.size() != 1 || o.ftn_steps.size() != 1) {
+    throw std::runtime_error(
+        "--budget-curve takes one --dst-steps and one --ftn-steps budget (a list of budgets is "
+        "the recovery against pretraining steps, of --protocol whole-pool, paper or adaptive)");
+  }
   make_dir(o.out);
   const auto start = std::chrono::steady_clock::now();
   Curves curves;
@@ -106,8 +111,8 @@ void run_budget_curve(const ReproduceOptions& o) {
   nlohmann::json doc = {{"format", "mofb-budget-curve"},
                         {"library_version", mofb_version_string()},
                         {"seeds", o.seeds},
-                        {"dst_steps", o.dst_steps},
-                        {"ftn_steps", o.ftn_steps},
+                        {"dst_steps", o.dst_steps[0]},
+                        {"ftn_steps", o.ftn_steps[0]},
                         {"pool_episodes", o.curve_pool_episodes},
                         {"pool_size", o.curve_pool_size},
                         {"budgets", o.budgets},

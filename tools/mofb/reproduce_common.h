@@ -23,8 +23,10 @@ constexpr uint32_t kHarderEvalEpisodes = 16;
 struct ReproduceOptions {
   std::string out = "reproduce";
   uint32_t seeds = 5;
-  uint64_t dst_steps = 100000;
-  uint64_t ftn_steps = 50000;
+  // Pretraining env steps per seed; several (increasing) give the recovery against pretraining
+  // steps, from one pretraining per seed with a checkpoint at each budget.
+  std::vector<uint64_t> dst_steps = {100000};
+  std::vector<uint64_t> ftn_steps = {50000};
   uint32_t threads = 0;
   uint32_t gaussians = 16384;
   uint32_t pool_episodes = 512;
@@ -66,13 +68,17 @@ struct ReproduceOptions {
 enum class AgentRole { pretrained, control };
 const char* role_name(AgentRole role);
 
-// The agent of `role` for (env_id, encoding, seed): pretrained for `steps` env steps, or the
-// control, the same architecture and seed with no training. With o.reuse_agents a checkpoint
-// at `path` of the same environment and budget is loaded instead; otherwise the agent is saved
-// there. Returns the pretraining wall time (0 when loaded or for the control).
-double make_agent(Agent& agent, AgentRole role, const std::string& env_id, int32_t encoding,
-                  uint64_t steps, uint64_t seed, const std::string& path,
-                  const ReproduceOptions& o);
+// The agent for (env_id, encoding, seed), trained through `steps` (increasing env-step budgets;
+// {0} is the untrained control) with a checkpoint at each budget at the matching `paths` entry.
+// Chunked training continues exactly, so each checkpoint is the one that budget alone gives.
+// With o.reuse_agents, checkpoints at every path of the same budgets and --set values are
+// loaded instead (the last one into `agent`). Returns the pretraining wall time (0 when loaded).
+double make_agent_through(Agent& agent, const std::string& env_id, int32_t encoding,
+                          const std::vector<uint64_t>& steps, uint64_t seed,
+                          const std::vector<std::string>& paths, const ReproduceOptions& o);
+
+// Throws unless `steps` (the values of `option`) is one budget or increasing budgets above 0.
+void check_pretraining_budgets(const std::vector<uint64_t>& steps, const std::string& option);
 
 // A fresh (untrained) agent of the reproduce architecture for env, encoding and seed, with o's
 // --set values.
@@ -89,6 +95,17 @@ using SeedAgentFn = std::function<void(uint32_t seed, AgentRole role, const Agen
 void for_each_seed_agent(const ReproduceOptions& o, const std::vector<AgentRole>& roles,
                          const std::string& subdir, const std::string& env_id, int32_t encoding,
                          uint64_t steps, const SeedAgentFn& body);
+
+// The same over several pretraining budgets (increasing): each seed's pretrained agent trains
+// once through all of them and body(seed, pretrained, budget, agent, dir, seconds) runs at each,
+// with the checkpoint in dir = SEED_DIR/steps<budget> (SEED_DIR itself for a single budget);
+// the control runs once, as budget 0, in SEED_DIR. `seconds` is the whole pretraining's.
+using SeedBudgetAgentFn =
+    std::function<void(uint32_t seed, AgentRole role, uint64_t steps, const Agent& agent,
+                       const std::string& dir, double pretrain_seconds)>;
+void for_each_seed_agent_at(const ReproduceOptions& o, const std::vector<AgentRole>& roles,
+                            const std::string& subdir, const std::string& env_id, int32_t encoding,
+                            const std::vector<uint64_t>& steps, const SeedBudgetAgentFn& body);
 
 // For every pair i < j of the job's first `num_objectives` objectives: selects that pair and
 // `num_weights` evenly spaced weights on the job, then calls body(i, j), which runs it.

@@ -162,6 +162,7 @@ std::unique_ptr<FbAgent> agent_from_tensors(const io::TensorFile& file, const st
     hp.restart_ratio = 0.0;
     hp.multistep_cut = true;
     hp.bf16_products = false;
+    hp.collection_disagreement = 0;
     for (const auto& [name, value] : config.at("hyperparameters").items()) {
       set_hyperparameter(hp, name, value.get<double>());
     }

@@ -114,6 +114,11 @@ struct FbHyperparameters {
   // collection has found to it (replayed steps are real steps: stored and counted), then
   // explore from there with a fresh latent. 0 = off (docs/fb-training.md, "Collection").
   double restart_ratio = 0.0;
+  // Collection latents chosen by the twin F heads' disagreement (0 or 1 = off): each resample
+  // after the warm-up draws this many candidates (goal and sphere latents as above) and keeps
+  // the one whose heads disagree most at the current observation, max_a |F_0(s, a, z)^T z -
+  // F_1(s, a, z)^T z| — the policy whose value the agent knows least (docs/fb-training.md).
+  std::size_t collection_disagreement = 0;
   // BF16 training (bench/README.md, "BF16 products"): the update's matrix products take their
   // operands rounded to bfloat16 and accumulate in FP32 into FP32 results; weights, Adam's
   // moments and everything element-wise stay FP32. Queries and extraction always run FP32.

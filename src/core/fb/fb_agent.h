@@ -105,6 +105,10 @@ class FbAgent {
   void greedy_actions(const double* obs, const double* z, std::size_t count, int* actions,
                       QueryWorkspace& work) const;
   void q_values(const double* obs, const double* z, std::size_t count, double* q) const;
+  // Of `count` latents z (rows of z_dim), the index of the one whose twin F heads disagree most
+  // at the observation obs, max_a |F_0(obs, a, z)^T z - F_1(obs, a, z)^T z| (ties: the first).
+  // Collection's choice with collection_disagreement > 1; uses the collection workspace.
+  std::size_t most_disputed_latent(const double* obs, const double* z, std::size_t count);
   void embed(const double* obs, std::size_t count, double* z_out) const;
   // F(s, ., z) averaged over the twin heads: count rows of d * A values, element (c, a) of a
   // row at c * A + a. F(s, a, z)^T B(s+) rho(s+) is the learned successor measure.
@@ -162,7 +166,10 @@ class FbAgent {
   // One round: a step in each of the first `count` lanes; the updates it takes add their loss
   // terms to `losses`.
   void collect_round(std::size_t count, detail::LossMean& losses);
-  void resample_collection_latent(double* z);
+  // A new collection latent for a lane at observation obs: one draw, or with
+  // collection_disagreement > 1 (after the warm-up) the most disputed of that many.
+  void resample_collection_latent(const double* obs, double* z);
+  void draw_collection_latent(double* z);
   // Go-Explore restarts (restart_ratio > 0), at the start of episode `episode`: whether it
   // returns to a rarely entered observation; if so its path's actions go to `replay` and its
   // reset seed to `seed` (else `replay` is emptied and `seed` kept).
@@ -229,6 +236,7 @@ class FbAgent {
   std::vector<double> distinct_obs_;
   std::vector<std::uint64_t> distinct_visits_;  // collection steps that entered each one
   QueryWorkspace collection_work_;
+  std::vector<double> disputed_obs_, disputed_z_;  // resample_collection_latent()'s candidates
   // Collection with collection_envs > 1: lane 0 is the caller's environment (its pointer set
   // for the call), lanes 1.. are clones the agent owns.
   struct CollectionLane {

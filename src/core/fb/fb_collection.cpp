@@ -31,7 +31,44 @@ void FbAgent::remember_distinct(const double* obs) {
   distinct_visits_.push_back(1);
 }
 
-void FbAgent::resample_collection_latent(double* z_out) {
+void FbAgent::resample_collection_latent(const double* obs, double* z_out) {
+  const std::size_t candidates = hp_.collection_disagreement;
+  // During the warm-up actions are random and the heads untrained: one draw, as without it.
+  if (candidates <= 1 || env_steps_ < hp_.random_steps) {
+    draw_collection_latent(z_out);
+    return;
+  }
+  const std::size_t zd = arch_.z_dim;
+  disputed_z_.resize(candidates * zd);
+  for (std::size_t k = 0; k < candidates; ++k) draw_collection_latent(disputed_z_.data() + k * zd);
+  const std::size_t chosen = most_disputed_latent(obs, disputed_z_.data(), candidates);
+  std::copy_n(disputed_z_.data() + chosen * zd, zd, z_out);
+}
+
+std::size_t FbAgent::most_disputed_latent(const double* obs, const double* z, std::size_t count) {
+  require(count > 0, ErrorKind::invalid_argument, "most_disputed_latent needs a latent");
+  const std::size_t od = arch_.obs_dim;
+  disputed_obs_.resize(count * od);
+  for (std::size_t k = 0; k < count; ++k) std::copy_n(obs, od, disputed_obs_.data() + k * od);
+  const ComputeScope compute(threads_);
+  twin_q_values_of_rows(forward_f(disputed_obs_.data(), z, count, collection_work_),
+                        collection_work_.latents, static_cast<Eigen::Index>(count),
+                        arch_.num_actions, collection_work_.q);
+  const auto actions = static_cast<Eigen::Index>(arch_.num_actions);
+  std::size_t chosen = 0;
+  float widest = -1.0f;
+  for (std::size_t k = 0; k < count; ++k) {
+    const auto row = collection_work_.q.row(static_cast<Eigen::Index>(k));
+    const float gap = (row.head(actions) - row.segment(actions, actions)).cwiseAbs().maxCoeff();
+    if (gap > widest) {  // ties keep the first
+      widest = gap;
+      chosen = k;
+    }
+  }
+  return chosen;
+}
+
+void FbAgent::draw_collection_latent(double* z_out) {
   const std::size_t distinct = distinct_obs_.size() / arch_.obs_dim;
   const bool goal = collection_stream_.uniform() < hp_.collection_goal_ratio;
   if (goal && distinct != 0) {
@@ -170,11 +207,11 @@ void FbAgent::collect_alone(Environment& env, std::uint64_t steps, const Progres
       replay_next_ = 0;
       env.reset(seed, obs_.data());
       if (hp_.restart_ratio > 0) path_node_ = paths_.root(obs_.data(), seed);
-      resample_collection_latent(collection_z_.data());
+      resample_collection_latent(obs_.data(), collection_z_.data());
       episode_running_ = true;
       episode_previous_ = ReplayBuffer::kNoPrevious;
     } else if (env_steps_ % hp_.z_resample_every == 0) {
-      resample_collection_latent(collection_z_.data());
+      resample_collection_latent(obs_.data(), collection_z_.data());
     }
     const bool replaying = replay_next_ < replay_actions_.size();
     const int action = replaying ? replay_actions_[replay_next_++] : collection_action(obs_.data());
@@ -185,7 +222,7 @@ void FbAgent::collect_alone(Environment& env, std::uint64_t steps, const Progres
       episode_running_ = false;
     } else if (replaying && replay_next_ == replay_actions_.size()) {
       // Arrived: explore from here with a latent of its own.
-      resample_collection_latent(collection_z_.data());
+      resample_collection_latent(next_obs_.data(), collection_z_.data());
     }
     obs_.swap(next_obs_);
     if (!reporter.after(done, done + 1, *this, losses)) return;
@@ -273,7 +310,7 @@ void FbAgent::collect_round(std::size_t count, LossMean& losses) {
   for (std::size_t i = 0; i < count; ++i) {
     CollectionLane& lane = lanes_[i];
     if (lane.latent_steps >= hp_.z_resample_every) {
-      resample_collection_latent(lane_z_.data() + i * zd);
+      resample_collection_latent(lane_obs_.data() + i * d, lane_z_.data() + i * zd);
       lane.latent_steps = 0;
     }
     if (lane.replay_next < lane.replay.size()) {

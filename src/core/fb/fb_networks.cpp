@@ -137,9 +137,8 @@ std::array<const Mat<Scalar>*, 2> infer_heads(const FbNetworks<Scalar>& net,
 }
 
 template <typename Scalar>
-void q_values_of_rows(const std::array<const Mat<Scalar>*, 2>& heads, const Mat<Scalar>& z,
-                      Eigen::Index rows, std::size_t num_actions, TwinReduction reduction,
-                      Mat<Scalar>& q) {
+void twin_q_values_of_rows(const std::array<const Mat<Scalar>*, 2>& heads, const Mat<Scalar>& z,
+                           Eigen::Index rows, std::size_t num_actions, Mat<Scalar>& q) {
   const Eigen::Index d = z.cols();
   const auto actions = static_cast<Eigen::Index>(num_actions);
   nn::grow_rows(q, rows, 2 * actions);  // head 0's values in the first A columns, head 1's next
@@ -156,6 +155,16 @@ void q_values_of_rows(const std::array<const Mat<Scalar>*, 2>& heads, const Mat<
       q1.col(a).array() += heads[1]->col(c * actions + a).head(rows).array() * zc;
     }
   }
+}
+
+template <typename Scalar>
+void q_values_of_rows(const std::array<const Mat<Scalar>*, 2>& heads, const Mat<Scalar>& z,
+                      Eigen::Index rows, std::size_t num_actions, TwinReduction reduction,
+                      Mat<Scalar>& q) {
+  twin_q_values_of_rows(heads, z, rows, num_actions, q);
+  const auto actions = static_cast<Eigen::Index>(num_actions);
+  auto q0 = q.topRows(rows).leftCols(actions);
+  auto q1 = q.topRows(rows).rightCols(actions);
   if (reduction == TwinReduction::min) {
     q0 = q0.cwiseMin(q1);
   } else {
@@ -227,6 +236,8 @@ void embed(const FbNetworks<Scalar>& net, const Mat<Scalar>& encoded_obs, Mat<Sc
                             TwinReduction, Mat<S>&);                                          \
   template void q_values_of_rows<S>(const std::array<const Mat<S>*, 2>&, const Mat<S>&,       \
                                     Eigen::Index, std::size_t, TwinReduction, Mat<S>&);       \
+  template void twin_q_values_of_rows<S>(const std::array<const Mat<S>*, 2>&, const Mat<S>&,  \
+                                         Eigen::Index, std::size_t, Mat<S>&);                 \
   template std::array<const Mat<S>*, 2> infer_heads<S>(                                       \
       const FbNetworks<S>&, const Mat<S>&, const Mat<S>&, Eigen::Index, FbQueryCache<S>&);    \
   template void argmax_rows<S>(const Mat<S>&, std::vector<int>&);                             \

@@ -72,6 +72,12 @@ template <typename Scalar>
 void q_values_of_rows(const std::array<const Mat<Scalar>*, 2>& heads, const Mat<Scalar>& z,
                       Eigen::Index rows, std::size_t num_actions, TwinReduction reduction,
                       Mat<Scalar>& q);
+// Both heads' values, unreduced, for the first `rows` rows: F_0's in the first num_actions
+// columns of q, F_1's in the next num_actions (q only grows), the same bits as q_values_of_rows
+// before its reduction.
+template <typename Scalar>
+void twin_q_values_of_rows(const std::array<const Mat<Scalar>*, 2>& heads, const Mat<Scalar>& z,
+                           Eigen::Index rows, std::size_t num_actions, Mat<Scalar>& q);
 
 // Index of the largest entry of each row (of the first `rows` rows and `columns` columns, if
 // given); ties go to the lowest action.

@@ -46,6 +46,8 @@ Field field_of(const std::string& name) {
     f.real = &H::hindsight_ratio;
   else if (name == "restart_ratio")
     f.real = &H::restart_ratio;
+  else if (name == "collection_disagreement")
+    f.size = &H::collection_disagreement;
   else if (name == "gamma_final")
     f.real = &H::gamma_final;
   else if (name == "multistep")
@@ -147,6 +149,9 @@ const std::vector<HyperparameterInfo>& hyperparameter_table() {
        "(deterministic environments)"},
       {"bf16_products", d.bf16_products ? 1.0 : 0.0, 0.0, 1.0, true,
        "1 = the update's matrix products take bfloat16 operands (FP32 accumulation and weights)"},
+      {"collection_disagreement", static_cast<double>(d.collection_disagreement), 0, 4096, true,
+       "collection latents: keep the one of this many candidates whose twin F heads disagree "
+       "most at the current observation (0 or 1 = off)"},
   };
   return table;
 }
