@@ -116,16 +116,16 @@ TEST(DisagreementLatents, TrainBitIdenticallyOnOneAndTwoThreadsAndInLanes) {
 TEST(DisagreementLatents, RoundTripInCheckpointsAndLoadOffFromOlderOnes) {
   const auto agent = trained(8, 600);
   io::TensorFile file = agent_to_tensors(*agent, "1.2.0");
-  EXPECT_EQ(agent_from_tensors(file, "a current checkpoint")
-                ->hyperparameters()
-                .collection_disagreement,
-            8u);
+  EXPECT_EQ(
+      agent_from_tensors(file, "a current checkpoint")->hyperparameters().collection_disagreement,
+      8u);
   std::string& config_text = file.metadata.at("mofb.agent");
   nlohmann::json config = nlohmann::json::parse(config_text);
   ASSERT_EQ(config.at("hyperparameters").erase("collection_disagreement"), 1u);
   config_text = config.dump();
-  EXPECT_EQ(agent_from_tensors(file, "an older checkpoint")->hyperparameters().collection_disagreement,
-            0u);
+  EXPECT_EQ(
+      agent_from_tensors(file, "an older checkpoint")->hyperparameters().collection_disagreement,
+      0u);
 }
 
 }  // namespace

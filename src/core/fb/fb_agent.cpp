@@ -105,11 +105,16 @@ FbLossTerms FbAgent::update() {
   optimizers_[1].set_learning_rate(hp_.learning_rate_f * decay);
   optimizers_[2].set_learning_rate(hp_.learning_rate_f * decay);
   optimizers_[3].set_learning_rate(hp_.learning_rate_b * decay);
-  optimizers_[0].step(online_.f_trunk.parameters(), grads_.f_trunk.data());
-  optimizers_[1].step(online_.f_heads[0].parameters(), grads_.f_head0.data());
-  optimizers_[2].step(online_.f_heads[1].parameters(), grads_.f_head1.data());
-  optimizers_[3].step(online_.b.parameters(), grads_.b.data());
-  target_.polyak_from(online_, hp_.tau);
+  // Each network's Adam step and Polyak average is its own task (nn::run_tasks); with two
+  // threads the trunk and head 1 share one, head 0 and B the other (about equal halves).
+  const auto step = [&](int k, nn::Mlp<float>& net, const float* grad, nn::Mlp<float>& averaged) {
+    optimizers_[static_cast<std::size_t>(k)].step(net.parameters(), grad);
+    nn::polyak_update(averaged.parameters(), net.parameters(), net.num_parameters(), hp_.tau);
+  };
+  nn::run_tasks({[&] { step(0, online_.f_trunk, grads_.f_trunk.data(), target_.f_trunk); },
+                 [&] { step(1, online_.f_heads[0], grads_.f_head0.data(), target_.f_heads[0]); },
+                 [&] { step(2, online_.f_heads[1], grads_.f_head1.data(), target_.f_heads[1]); },
+                 [&] { step(3, online_.b, grads_.b.data(), target_.b); }});
   ++updates_;
   return terms;
 }

@@ -94,9 +94,9 @@ void boltzmann_columns(const Mat<Scalar>& heads, const Mat<Scalar>& q, double te
 }  // namespace
 
 template <typename Scalar>
-void FbLoss<Scalar>::target_matrix(const FbNetworks<Scalar>& online,
-                                   const FbNetworks<Scalar>& target, const FbBatch<Scalar>& batch,
-                                   std::size_t num_actions, const FbLossOptions& options) {
+void FbLoss<Scalar>::target_columns(const FbNetworks<Scalar>& online,
+                                    const FbNetworks<Scalar>& target, const FbBatch<Scalar>& batch,
+                                    std::size_t num_actions, const FbLossOptions& options) {
   // The state each row's target bootstraps from: s'_i, or s_{t+n_i} with multi-step targets.
   const Mat<Scalar>& from = batch.multistep() ? batch.bootstrap_obs : batch.next_obs;
   const auto heads = forward_heads(target, from, batch.z, target_cache_);
@@ -116,7 +116,6 @@ void FbLoss<Scalar>::target_matrix(const FbNetworks<Scalar>& online,
     for (int k = 0; k < 2; ++k)
       gather_action_columns(*heads[k], next_actions_, num_actions, f_bar_[k]);
   }
-  embed(target, batch.next_obs, b_bar_, target_cache_);
   if (options.q_loss_coef != 0) {
     // Vbar_i = reduce_k Fbar_k(s'_i, a*_i, z_i)^T z_i, before the heads are merged below.
     const Eigen::Matrix<Scalar, Eigen::Dynamic, 1> v0 =
@@ -129,6 +128,10 @@ void FbLoss<Scalar>::target_matrix(const FbNetworks<Scalar>& online,
       v_bar_ = v0.cwiseMin(v1);
     }
   }
+}
+
+template <typename Scalar>
+void FbLoss<Scalar>::target_matrix(const FbBatch<Scalar>& batch, const FbLossOptions& options) {
   if (options.target_reduction == TwinReduction::mean) {
     f_bar_[0] = (f_bar_[0] + f_bar_[1]) * Scalar(0.5);
     t_.resize(f_bar_[0].rows(), b_bar_.rows());
@@ -190,105 +193,158 @@ FbLossTerms FbLoss<Scalar>::compute(const FbNetworks<Scalar>& online,
   const Eigen::Index n = batch.obs.rows();
   require(n >= 2, ErrorKind::invalid_argument, "an FB batch needs at least 2 transitions");
   const Scalar off_count = static_cast<Scalar>(n) * static_cast<Scalar>(n - 1);
-  target_matrix(online, target, batch, num_actions, options);
-
-  // Online forward: the stored actions' columns of both heads, and normalised B(s').
-  const auto heads = forward_heads(online, batch.obs, batch.z, online_cache_);
-  for (int k = 0; k < 2; ++k) gather_action_columns(*heads[k], batch.actions, num_actions, f_[k]);
-  const Mat<Scalar>& b_raw = online.b.forward(batch.next_obs, online_cache_.b);
-  if (online.normalize_b) {
-    normalize_rows_to_sqrt_d(b_raw, b_, &b_norms_);
-  } else {
-    b_ = b_raw;
-  }
-
-  // Multi-step positives: B of the later states, with gradient.
   const auto later = static_cast<Eigen::Index>(batch.later_rows.size());
-  const Mat<Scalar>* b_later_raw = nullptr;
-  if (later != 0) {
-    b_later_raw = &online.b.forward(batch.later_obs, later_cache_);
-    if (online.normalize_b) {
-      normalize_rows_to_sqrt_d(*b_later_raw, b_later_, &b_later_norms_);
-    } else {
-      b_later_ = *b_later_raw;
-    }
-    d_b_later_.setZero(later, b_.cols());
-  }
 
+  // The update runs as independent tasks, each on one thread (nn::run_tasks): on two threads
+  // the small networks of the defaults, whose products are too small to split (util/parallel.h),
+  // still use both cores. Every task writes its own buffers and every sum keeps its order, so
+  // the bits are those of running the tasks one after another.
+  // 1. The forward passes: the target's F columns and its B, the online F columns and B.
+  //    (Ordered so that with two threads both F passes go to different threads.)
+  std::array<const Mat<Scalar>*, 2> heads{};
+  const Mat<Scalar>* b_raw = nullptr;
+  const Mat<Scalar>* b_later_raw = nullptr;
+  nn::run_tasks({
+      [&] { target_columns(online, target, batch, num_actions, options); },
+      [&] {
+        heads = forward_heads(online, batch.obs, batch.z, online_cache_);
+        for (int k = 0; k < 2; ++k)
+          gather_action_columns(*heads[k], batch.actions, num_actions, f_[k]);
+      },
+      [&] { embed(target, batch.next_obs, b_bar_, target_cache_); },
+      [&] {
+        // Normalised B(s'), and for multi-step positives B of the later states, with gradient.
+        b_raw = &online.b.forward(batch.next_obs, online_cache_.b);
+        if (online.normalize_b) {
+          normalize_rows_to_sqrt_d(*b_raw, b_, &b_norms_);
+        } else {
+          b_ = *b_raw;
+        }
+        if (later != 0) {
+          b_later_raw = &online.b.forward(batch.later_obs, later_cache_);
+          if (online.normalize_b) {
+            normalize_rows_to_sqrt_d(*b_later_raw, b_later_, &b_later_norms_);
+          } else {
+            b_later_ = *b_later_raw;
+          }
+        }
+      },
+  });
+  target_matrix(batch, options);
+  if (options.q_loss_coef != 0) q_targets(batch);
+
+  // 2. Each head's TD error, its gradient and its backward pass.
+  std::array<HeadTerms, 2> head_terms{};
+  nn::run_tasks({[&] {
+                   head_gradient(0, online, batch, num_actions, options, off_count,
+                                 grads.f_head0.data(), head_terms[0]);
+                 },
+                 [&] {
+                   head_gradient(1, online, batch, num_actions, options, off_count,
+                                 grads.f_head1.data(), head_terms[1]);
+                 }});
   FbLossTerms terms;
   terms.later_steps = static_cast<double>(later) / static_cast<double>(n);
-  if (options.q_loss_coef != 0) q_targets(batch);
-  d_b_.setZero(n, b_.cols());
-  d_trunk_.setZero(n, online.f_trunk.out_features());
-  for (int k = 0; k < 2; ++k) {
-    m_.resize(n, n);
-    product_by_rows(m_, f_[k], b_.transpose(), false);
-    // g_ = dL/dM: the off-diagonal TD error over N(N-1), and -1/N on the diagonal.
-    if constexpr (std::is_same_v<Scalar, float>) {
-      // One fused pass over the N x N values in this CPU's kernels (nn/kernels.h).
-      g_.resize(n, n);
-      double trace = 0;
-      const double squares =
-          nn::kernels().td_gradient(m_.data(), t_.data(), n, 0, n, off_count,
-                                    Scalar(-1) / static_cast<Scalar>(n), g_.data(), &trace);
-      terms.fb_offdiag += 0.5 * squares / static_cast<double>(off_count);
-      terms.fb_diag -= trace / static_cast<double>(n);
-    } else {
-      g_ = m_ - t_;
-      g_.diagonal().setZero();
-      terms.fb_offdiag +=
-          0.5 * static_cast<double>(g_.squaredNorm()) / static_cast<double>(off_count);
-      terms.fb_diag -= static_cast<double>(m_.trace()) / static_cast<double>(n);
-      g_ /= off_count;
-      g_.diagonal().setConstant(Scalar(-1) / static_cast<Scalar>(n));
-    }
-
-    d_f_.resize(n, b_.cols());
-    product_by_rows(d_f_, g_, b_, false);
-    product_by_rows(d_b_, g_.transpose(), f_[k], true);
-    // Multi-step positives: - w_l F_k(i_l)^T B(x_l) / N each.
-    const Scalar inverse_n = Scalar(1) / static_cast<Scalar>(n);
-    double positives = 0;
-    for (Eigen::Index l = 0; l < later; ++l) {
-      const Eigen::Index i = batch.later_rows[static_cast<std::size_t>(l)];
-      const Scalar w = batch.later_weights[static_cast<std::size_t>(l)] * inverse_n;
-      positives += static_cast<double>(w * f_[k].row(i).dot(b_later_.row(l)));
-      d_f_.row(i) -= w * b_later_.row(l);
-      d_b_later_.row(l) -= w * f_[k].row(i);
-    }
-    terms.fb_diag -= positives;
-    if (options.q_loss_coef != 0) {
-      // dL_Q/dF_k(i) = 2 coef (Q_k(i) - target_i) z_i / N.
-      const Scalar coef = static_cast<Scalar>(options.q_loss_coef);
-      double squares = 0;
-      for (Eigen::Index i = 0; i < n; ++i) {
-        const Scalar error = f_[k].row(i).dot(batch.z.row(i)) - q_target_(i);
-        squares += static_cast<double>(error) * static_cast<double>(error);
-        d_f_.row(i) += (Scalar(2) * coef * error / static_cast<Scalar>(n)) * batch.z.row(i);
-      }
-      terms.q_loss += options.q_loss_coef * squares / static_cast<double>(n);
-    }
-    scatter_action_columns(d_f_, batch.actions, num_actions, d_heads_[k]);
-    Scalar* head_grad = k == 0 ? grads.f_head0.data() : grads.f_head1.data();
-    online.f_heads[k].backward(online_cache_.head[k], d_heads_[k], head_grad, &d_trunk_part_);
-    d_trunk_ += d_trunk_part_;
+  for (const HeadTerms& h : head_terms) {  // in the order of one head after the other
+    terms.fb_offdiag += h.offdiag;
+    terms.fb_diag -= h.trace / static_cast<double>(n);
+    terms.fb_diag -= h.positives;
+    terms.q_loss += h.q_loss;
   }
-  online.f_trunk.backward(online_cache_.trunk, d_trunk_, grads.f_trunk.data(), nullptr);
 
-  if (options.ortho_coef != 0) add_orthonormality(options.ortho_coef, off_count, terms);
-  {
-    // Through the GEMM seam into a kept buffer (an Eigen product here went to OpenBLAS and
-    // allocated its result at every update).
-    const Eigen::Index d = b_.cols();
-    covariance_.resize(d, d);
-    product_by_rows(covariance_, b_.transpose(), b_, false);
-    covariance_ /= static_cast<Scalar>(n);
-    covariance_.diagonal().array() -= Scalar(1);
-    terms.ortho_error = static_cast<double>(covariance_.norm()) / std::sqrt(static_cast<double>(d));
-  }
-  backward_b(online, online_cache_.b, b_raw, d_b_, b_norms_, grads);
-  if (later != 0) backward_b(online, later_cache_, *b_later_raw, d_b_later_, b_later_norms_, grads);
+  // 3. Back through F's trunk, and B's gradient (both heads' share, orthonormality) through B.
+  nn::run_tasks({
+      [&] {
+        d_trunk_.setZero(n, online.f_trunk.out_features());
+        for (int k = 0; k < 2; ++k) d_trunk_ += d_trunk_part_[k];
+        online.f_trunk.backward(online_cache_.trunk, d_trunk_, grads.f_trunk.data(), nullptr);
+      },
+      [&] {
+        d_b_.setZero(n, b_.cols());
+        if (later != 0) d_b_later_.setZero(later, b_.cols());
+        const Scalar inverse_n = Scalar(1) / static_cast<Scalar>(n);
+        for (int k = 0; k < 2; ++k) {
+          product_by_rows(d_b_, g_[k].transpose(), f_[k], true);
+          // Multi-step positives: - w_l F_k(i_l)^T B(x_l) / N each.
+          for (Eigen::Index l = 0; l < later; ++l) {
+            const Eigen::Index i = batch.later_rows[static_cast<std::size_t>(l)];
+            const Scalar w = batch.later_weights[static_cast<std::size_t>(l)] * inverse_n;
+            d_b_later_.row(l) -= w * f_[k].row(i);
+          }
+        }
+        if (options.ortho_coef != 0) add_orthonormality(options.ortho_coef, off_count, terms);
+        // Through the GEMM seam into a kept buffer (an Eigen product here went to OpenBLAS and
+        // allocated its result at every update).
+        const Eigen::Index d = b_.cols();
+        covariance_.resize(d, d);
+        product_by_rows(covariance_, b_.transpose(), b_, false);
+        covariance_ /= static_cast<Scalar>(n);
+        covariance_.diagonal().array() -= Scalar(1);
+        terms.ortho_error =
+            static_cast<double>(covariance_.norm()) / std::sqrt(static_cast<double>(d));
+        backward_b(online, online_cache_.b, *b_raw, d_b_, b_norms_, grads);
+        if (later != 0)
+          backward_b(online, later_cache_, *b_later_raw, d_b_later_, b_later_norms_, grads);
+      },
+  });
   return terms;
+}
+
+template <typename Scalar>
+void FbLoss<Scalar>::head_gradient(int k, const FbNetworks<Scalar>& online,
+                                   const FbBatch<Scalar>& batch, std::size_t num_actions,
+                                   const FbLossOptions& options, Scalar off_count,
+                                   Scalar* head_grad, HeadTerms& out) {
+  const Eigen::Index n = batch.obs.rows();
+  Mat<Scalar>& m = m_[k];
+  Mat<Scalar>& g = g_[k];
+  Mat<Scalar>& d_f = d_f_[k];
+  m.resize(n, n);
+  product_by_rows(m, f_[k], b_.transpose(), false);
+  // g = dL/dM: the off-diagonal TD error over N(N-1), and -1/N on the diagonal.
+  if constexpr (std::is_same_v<Scalar, float>) {
+    // One fused pass over the N x N values in this CPU's kernels (nn/kernels.h).
+    g.resize(n, n);
+    double trace = 0;
+    const double squares =
+        nn::kernels().td_gradient(m.data(), t_.data(), n, 0, n, off_count,
+                                  Scalar(-1) / static_cast<Scalar>(n), g.data(), &trace);
+    out.offdiag = 0.5 * squares / static_cast<double>(off_count);
+    out.trace = trace;
+  } else {
+    g = m - t_;
+    g.diagonal().setZero();
+    out.offdiag = 0.5 * static_cast<double>(g.squaredNorm()) / static_cast<double>(off_count);
+    out.trace = static_cast<double>(m.trace());
+    g /= off_count;
+    g.diagonal().setConstant(Scalar(-1) / static_cast<Scalar>(n));
+  }
+  d_f.resize(n, b_.cols());
+  product_by_rows(d_f, g, b_, false);
+  // Multi-step positives: - w_l F_k(i_l)^T B(x_l) / N each (B's share in compute()).
+  const Scalar inverse_n = Scalar(1) / static_cast<Scalar>(n);
+  double positives = 0;
+  for (std::size_t l = 0; l < batch.later_rows.size(); ++l) {
+    const Eigen::Index i = batch.later_rows[l];
+    const Scalar w = batch.later_weights[l] * inverse_n;
+    const auto b_l = b_later_.row(static_cast<Eigen::Index>(l));
+    positives += static_cast<double>(w * f_[k].row(i).dot(b_l));
+    d_f.row(i) -= w * b_l;
+  }
+  out.positives = positives;
+  if (options.q_loss_coef != 0) {
+    // dL_Q/dF_k(i) = 2 coef (Q_k(i) - target_i) z_i / N.
+    const Scalar coef = static_cast<Scalar>(options.q_loss_coef);
+    double squares = 0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const Scalar error = f_[k].row(i).dot(batch.z.row(i)) - q_target_(i);
+      squares += static_cast<double>(error) * static_cast<double>(error);
+      d_f.row(i) += (Scalar(2) * coef * error / static_cast<Scalar>(n)) * batch.z.row(i);
+    }
+    out.q_loss = options.q_loss_coef * squares / static_cast<double>(n);
+  }
+  scatter_action_columns(d_f, batch.actions, num_actions, d_heads_[k]);
+  online.f_heads[k].backward(online_cache_.head[k], d_heads_[k], head_grad, &d_trunk_part_[k]);
 }
 
 // Orthonormality: lambda (mean_{i!=j} C_ij^2 - 2 mean_i C_ii), dL/dB = 2 H B.

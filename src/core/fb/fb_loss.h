@@ -94,9 +94,20 @@ class FbLoss {
                       const FbLossOptions& options, FbGradients<Scalar>& grads);
 
  private:
-  void target_matrix(const FbNetworks<Scalar>& online, const FbNetworks<Scalar>& target,
-                     const FbBatch<Scalar>& batch, std::size_t num_actions,
-                     const FbLossOptions& options);
+  // The target's F columns at each row's bootstrap state and next action (f_bar_, and v_bar_
+  // for the Q-loss); then, with the target's B(s') in b_bar_, the discounted target t_.
+  void target_columns(const FbNetworks<Scalar>& online, const FbNetworks<Scalar>& target,
+                      const FbBatch<Scalar>& batch, std::size_t num_actions,
+                      const FbLossOptions& options);
+  void target_matrix(const FbBatch<Scalar>& batch, const FbLossOptions& options);
+  // Head k's share of the loss: M_k = F_k B^T, its TD gradient g_[k], dL/dF_k and the head's
+  // backward pass (its weights' gradient into head_grad, its input's into d_trunk_part_[k]).
+  struct HeadTerms {
+    double offdiag = 0, trace = 0, positives = 0, q_loss = 0;
+  };
+  void head_gradient(int k, const FbNetworks<Scalar>& online, const FbBatch<Scalar>& batch,
+                     std::size_t num_actions, const FbLossOptions& options, Scalar off_count,
+                     Scalar* head_grad, HeadTerms& out);
   // The Q-loss targets r_i + g_i Vbar_i from b_ (online B(s')) and v_bar_.
   void q_targets(const FbBatch<Scalar>& batch);
   // The orthonormality penalty's value into terms and its gradient into d_b_; off_count =
@@ -115,7 +126,8 @@ class FbLoss {
   Mat<Scalar> b_later_, d_b_later_;
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> b_later_norms_;
   Mat<Scalar> q_, q_chooser_, f_bar_[2], b_bar_, t_heads_[2], t_;
-  Mat<Scalar> f_[2], b_, m_, g_, c_, h_, d_f_, d_b_, d_heads_[2], d_trunk_, d_trunk_part_, d_b_raw_;
+  Mat<Scalar> f_[2], b_, m_[2], g_[2], c_, h_, d_f_[2], d_b_, d_heads_[2], d_trunk_,
+      d_trunk_part_[2], d_b_raw_;
   Mat<Scalar> covariance_;  // B^T B / N - I, the ortho_error diagnostic
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> b_norms_, v_bar_, q_target_;
   Mat<Scalar> sigma_inverse_, implied_;

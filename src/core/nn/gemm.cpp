@@ -309,6 +309,15 @@ ScopedGemmPrecision::ScopedGemmPrecision(GemmPrecision precision) : previous_(t_
 
 ScopedGemmPrecision::~ScopedGemmPrecision() { t_precision = previous_; }
 
+void run_tasks(std::initializer_list<std::function<void()>> tasks) {
+  const GemmPrecision precision = t_precision;
+  const std::function<void()>* first = tasks.begin();
+  run_chunks(static_cast<int>(tasks.size()), [&](int i) {
+    const ScopedGemmPrecision same(precision);  // a worker thread's own is fp32
+    first[i]();
+  });
+}
+
 void gemm_f32(const GemmOperand& c, const GemmOperand& a_in, const GemmOperand& b_in,
               bool accumulate, GemmPrecision precision) {
   GemmOperand a = a_in, b = b_in;

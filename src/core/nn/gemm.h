@@ -20,6 +20,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
+#include <initializer_list>
 #include <type_traits>
 #include <vector>
 
@@ -57,6 +59,13 @@ class ScopedGemmPrecision {
  private:
   GemmPrecision previous_;
 };
+
+// Calls each task once, concurrently on up to parallel_threads() threads (run_chunks: task i is
+// chunk i, so with two threads tasks 0, 2, ... share one thread and 1, 3, ... the other), each
+// with the calling thread's GEMM precision. For independent pieces of one computation that
+// write disjoint memory; work nested inside a task runs on its thread, in the same fixed
+// blocks, so the bits do not depend on the thread count.
+void run_tasks(std::initializer_list<std::function<void()>> tasks);
 
 // One operand of a float GEMM as memory: rows x cols, element (i, j) at
 // data[i * outer_stride + j] when row_major, data[j * outer_stride + i] otherwise.
