@@ -30,6 +30,7 @@ arms=(
   "walks-n4|48000|dataset=walks multistep=4"
   "walks-n8|48000|dataset=walks multistep=8"
   "uniform-d256|48000|dataset=uniform z_dim=256"
+  "uniform-d1024|48000|dataset=uniform z_dim=1024"
   "uniform-f512|48000|dataset=uniform f_hidden=512"
   "uniform-constlr|48000|dataset=uniform learning_rate_half_life=0"
   "uniform-150k|150000|dataset=uniform"
