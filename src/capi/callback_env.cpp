@@ -237,7 +237,8 @@ mofb_status mofb_env_create_custom(mofb_env** out, const mofb_env_spec* spec,
                                    const mofb_env_callbacks* callbacks, void* user_data) {
   // Take ownership of user_data first: whatever fails below, destroy runs exactly once.
   void (*destroy)(void*) = nullptr;
-  if (callbacks != nullptr && callbacks->struct_size >= kCallbacksSize10) {
+  if (callbacks != nullptr && mofb::capi::readable_struct_size<mofb_env_callbacks>(
+                                  callbacks->struct_size, kCallbacksSize10)) {
     destroy = callbacks->destroy;
   }
   std::unique_ptr<UserData> owner;

@@ -109,18 +109,39 @@ inline int thread_count(std::uint32_t requested, const char* name) {
   return online == 0 ? 1 : static_cast<int>(online);
 }
 
+// Whether `size` can be the struct_size of a T: at least `min_size` (the first published
+// size) and, below sizeof(T), either that size or a whole number of T's alignment. Every
+// header's sizeof(T) is such a multiple (the 1.0 size is named because an append could raise
+// the alignment); any other size ends inside a field, and reading that many bytes would take
+// part of a pointer for a pointer (fuzz_c_api found it: a spec whose obs_high was cut after
+// one byte). Sizes above sizeof(T) are a newer caller's: what lies beyond is never read.
+template <typename T>
+bool readable_struct_size(std::size_t size, std::size_t min_size) {
+  return size >= min_size && (size >= sizeof(T) || size == min_size || size % alignof(T) == 0);
+}
+
+// The message for a struct_size that readable_struct_size refuses (or, for init_versioned,
+// one above sizeof(T)).
+template <typename T>
+std::string struct_size_refusal(std::size_t size, std::size_t min_size) {
+  if (size >= min_size && size < sizeof(T)) {
+    return "struct_size " + std::to_string(size) + " is not a multiple of " +
+           std::to_string(alignof(T)) + ": no version of the header has that size";
+  }
+  return "struct_size " + std::to_string(size) + " unsupported (min " + std::to_string(min_size) +
+         ", max " + std::to_string(sizeof(T)) + ")";
+}
+
 // Reads a caller's versioned struct (struct_size first) into `out`, which holds the defaults.
-// Accepts sizes from `min_size` (the first published size) up to sizeof(T); a larger size is
-// accepted only if the caller's unknown tail is all zero (the caller was compiled against a
-// newer header but uses no new field).
+// Accepts sizes from `min_size` (the first published size) up to sizeof(T) that
+// readable_struct_size allows; a larger size is accepted only if the caller's unknown tail is
+// all zero (the caller was compiled against a newer header but uses no new field).
 template <typename T>
 void read_versioned(T& out, const T* in, std::size_t min_size, const char* name) {
   if (in == nullptr) return;
   const std::size_t size = in->struct_size;
-  if (size < min_size) {
-    fail(MOFB_EVERSION, std::string(name) + ": struct_size " + std::to_string(size) +
-                            " unsupported (min " + std::to_string(min_size) + ", max " +
-                            std::to_string(sizeof(T)) + ")");
+  if (!readable_struct_size<T>(size, min_size)) {
+    fail(MOFB_EVERSION, std::string(name) + ": " + struct_size_refusal<T>(size, min_size));
   }
   if (size > sizeof(T)) {
     const unsigned char* tail = reinterpret_cast<const unsigned char*>(in) + sizeof(T);
@@ -145,24 +166,23 @@ template <typename T>
 void write_versioned(T* out, const T& value, std::size_t min_size, const char* init_hint) {
   require_arg(out, "out");
   const std::uint32_t caller_size = out->struct_size;
-  if (caller_size < min_size) {
-    fail(MOFB_EVERSION, "out->struct_size " + std::to_string(caller_size) + " unsupported (min " +
-                            std::to_string(min_size) + "); initialise it with " + init_hint);
+  if (!readable_struct_size<T>(caller_size, min_size)) {
+    fail(MOFB_EVERSION, "out->" + struct_size_refusal<T>(caller_size, min_size) +
+                            "; initialise it with " + init_hint);
   }
   std::memcpy(out, &value, caller_size < sizeof(T) ? caller_size : sizeof(T));
   out->struct_size = caller_size;
 }
 
 // Initialises a caller's versioned struct with `defaults`: the struct_size must be a size the
-// library knows (from min_size up to sizeof(T)); only that many bytes are written.
+// library knows (from min_size up to sizeof(T), as readable_struct_size allows); only that
+// many bytes are written.
 template <typename T>
 void init_versioned(T* out, std::size_t struct_size, const T& defaults, std::size_t min_size,
                     const char* name) {
   require_arg(out, name);
-  if (struct_size < min_size || struct_size > sizeof(T)) {
-    fail(MOFB_EVERSION, std::string(name) + ": struct_size " + std::to_string(struct_size) +
-                            " unsupported (min " + std::to_string(min_size) + ", max " +
-                            std::to_string(sizeof(T)) + ")");
+  if (!readable_struct_size<T>(struct_size, min_size) || struct_size > sizeof(T)) {
+    fail(MOFB_EVERSION, std::string(name) + ": " + struct_size_refusal<T>(struct_size, min_size));
   }
   std::memcpy(out, &defaults, struct_size);
   out->struct_size = static_cast<std::uint32_t>(struct_size);

@@ -119,6 +119,50 @@ static void test_declared_bounds_are_reported_and_cloned(void **state) {
   mofb_env_destroy(env);
 }
 
+static void must_not_be_destroyed(void *user_data) {
+  (void)user_data;
+  fail_msg("destroy was read from a callback table of a size no header has");
+}
+
+/* A struct_size that ends inside a field (no header has one) is refused, never read: the
+ * library once took the first byte of obs_high for a pointer (found by fuzz_c_api). Every
+ * size from the 1.0 size up to the whole struct that is not a multiple of its alignment. */
+static void test_a_struct_size_inside_a_field_is_refused(void **state) {
+  mofb_env_spec spec = grid_spec();
+  mofb_env_callbacks callbacks = MOFB_ENV_CALLBACKS_INIT;
+  mofb_env *env = NULL;
+  uint32_t size;
+  (void)state;
+  for (size = (uint32_t)offsetof(mofb_env_spec, obs_low); size <= sizeof spec; ++size) {
+    spec.struct_size = size;
+    if (size == offsetof(mofb_env_spec, obs_high) || size == offsetof(mofb_env_spec, reward_high)) {
+      /* A whole field, but half of a pair of bounds: refused for what it says. */
+      expect_error(create_grid(&env, &spec, ESCAPE_NONE), MOFB_EINVAL, "both bounds or neither");
+    } else if (size % sizeof(void *) == 0) {
+      expect_ok(create_grid(&env, &spec, ESCAPE_NONE));
+      mofb_env_destroy(env);
+    } else {
+      expect_error(create_grid(&env, &spec, ESCAPE_NONE), MOFB_EVERSION, "not a multiple of 8");
+      assert_null(env);
+    }
+  }
+  /* The callback table too (a cut function pointer would be called), and its destroy is not
+   * read from a table of a size no header has: the caller keeps its user data. */
+  callbacks.reset = grid_reset;
+  callbacks.step = grid_step;
+  callbacks.destroy = must_not_be_destroyed;
+  callbacks.struct_size = (uint32_t)offsetof(mofb_env_callbacks, step_batch) + 4u;
+  spec = grid_spec();
+  expect_error(mofb_env_create_custom(&env, &spec, &callbacks, NULL), MOFB_EVERSION, "callbacks");
+  /* Output structs: a spec of such a size is not written. */
+  expect_ok(create_grid(&env, &spec, ESCAPE_NONE));
+  memset(&spec, 0xAB, sizeof spec);
+  spec.struct_size = (uint32_t)offsetof(mofb_env_spec, obs_low) + 1u;
+  expect_error(mofb_env_get_spec(&spec, env), MOFB_EVERSION, "struct_size");
+  assert_int_equal(spec.obs_dim, 0xABABABABu);
+  mofb_env_destroy(env);
+}
+
 static void test_unbounded_without_declaration_and_for_a_1_0_caller(void **state) {
   mofb_env_spec spec = grid_spec();
   mofb_env *env = NULL;
@@ -241,6 +285,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_declared_bounds_are_reported_and_cloned),
       cmocka_unit_test(test_unbounded_without_declaration_and_for_a_1_0_caller),
+      cmocka_unit_test(test_a_struct_size_inside_a_field_is_refused),
       cmocka_unit_test(test_invalid_bounds_are_refused_naming_them),
       cmocka_unit_test(test_values_outside_the_declared_bounds_fail_the_call),
       cmocka_unit_test(test_one_hot_and_scaled_agents_train_on_a_user_grid),
