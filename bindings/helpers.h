@@ -169,6 +169,13 @@ inline mofb_status mofb_bind_env_reward_bounds(double* low_out, size_t low_len, 
   return mofb_env_reward_bounds(low_out, high_out, low_len, env);
 }
 
+inline mofb_status mofb_bind_env_action_bounds(double* low_out, size_t low_len, double* high_out,
+                                               size_t high_len, const mofb_env* env) {
+  mofb_clear_error();
+  if (!mofb_bind::same_length(low_len, "low_out", high_len, "high_out")) return MOFB_ERANGE;
+  return mofb_env_action_bounds(low_out, high_out, low_len, env);
+}
+
 inline mofb_status mofb_bind_agent_create_for_spaces(mofb_agent** out, uint32_t obs_dim,
                                                      uint32_t num_actions, const double* obs_low,
                                                      size_t low_len, const double* obs_high,

@@ -86,6 +86,9 @@ MOFB_RESULT_STRUCT(mofb_front_metrics, MOFB_FRONT_METRICS_INIT)
 %immutable mofb_env_spec::name;
 %immutable mofb_param_info::name;
 %immutable mofb_param_info::description;
+/* Bounds are read as arrays with mofb_env_obs_bounds, mofb_env_action_bounds, ... */
+%ignore mofb_env_spec::action_low;
+%ignore mofb_env_spec::action_high;
 /* Names are read one by one with mofb_env_objective_name. */
 %ignore mofb_env_spec::objective_names;
 /* Only seen inside training progress callbacks, which convert it. */
@@ -100,7 +103,7 @@ MOFB_RESULT_STRUCT(mofb_front_metrics, MOFB_FRONT_METRICS_INIT)
   (const double *ref, size_t ref_len), (const double *ref, size_t len),
   (const double *points, size_t points_len), (const double *front, size_t front_len),
   (const double *obs_low, size_t low_len), (const double *obs_high, size_t high_len),
-  (const double *values, size_t values_len)
+  (const double *values, size_t values_len), (const double *action, size_t action_len)
 }
 %apply (const int32_t *MOFB_IN, size_t MOFB_IN_LEN) {
   (const int32_t *actions, size_t actions_len), (const int32_t *terminals, size_t terminals_len)
@@ -146,6 +149,7 @@ MOFB_RESULT_STRUCT(mofb_front_metrics, MOFB_FRONT_METRICS_INIT)
 %ignore mofb_pareto_recovered;     %rename(mofb_pareto_recovered) mofb_bind_pareto_recovered;
 %ignore mofb_env_obs_bounds;       %rename(mofb_env_obs_bounds) mofb_bind_env_obs_bounds;
 %ignore mofb_env_reward_bounds;    %rename(mofb_env_reward_bounds) mofb_bind_env_reward_bounds;
+%ignore mofb_env_action_bounds;    %rename(mofb_env_action_bounds) mofb_bind_env_action_bounds;
 %ignore mofb_agent_create_for_spaces;
 %rename(mofb_agent_create_for_spaces) mofb_bind_agent_create_for_spaces;
 %ignore mofb_agent_add_transitions;
@@ -158,6 +162,7 @@ MOFB_RESULT_STRUCT(mofb_front_metrics, MOFB_FRONT_METRICS_INIT)
  * per-call overhead that a C caller pays, not a binding's). */
 %ignore mofb_env_reset_batch;
 %ignore mofb_env_step_batch;
+%ignore mofb_env_step_batch_continuous;
 /* Function-pointer tables: each language file creates user-defined environments its own way. */
 %ignore mofb_env_callbacks;
 %ignore mofb_env_callbacks_init;

@@ -228,6 +228,10 @@ struct EnvSpec {
    * box lets scaled and one-hot agents use the environment. */
   std::vector<double> obs_low, obs_high;
   std::vector<double> reward_low, reward_high;
+  /* Continuous actions (since 1.2): vectors of action_dim values in [action_low, action_high]
+   * (both required, finite); num_actions is then 0. action_dim 0: discrete actions. */
+  std::uint32_t action_dim = 0;
+  std::vector<double> action_low, action_high;
 };
 
 /* The flags a step returns. */
@@ -276,6 +280,29 @@ struct HasStepBatch<Impl,
                         std::declval<span<double>>(), std::declval<span<double>>(),
                         std::declval<span<StepFlags>>()))>> : std::true_type {};
 template <class Impl, class = void>
+struct HasStepBatchContinuous : std::false_type {};
+template <class Impl>
+struct HasStepBatchContinuous<Impl,
+                              std::void_t<decltype(Impl::step_batch(
+                                  std::declval<span<Impl* const>>(),
+                                  std::declval<span<const double>>(), std::declval<span<double>>(),
+                                  std::declval<span<double>>(), std::declval<span<StepFlags>>()))>>
+    : std::true_type {};
+/* Whether a C++ environment class steps with an action index, or with an action vector. */
+template <class Impl, class = void>
+struct HasDiscreteStep : std::false_type {};
+template <class Impl>
+struct HasDiscreteStep<
+    Impl, std::void_t<decltype(std::declval<Impl&>().step(
+              std::int32_t{}, std::declval<span<double>>(), std::declval<span<double>>()))>>
+    : std::true_type {};
+template <class Impl, class = void>
+struct HasContinuousStep : std::false_type {};
+template <class Impl>
+struct HasContinuousStep<Impl, std::void_t<decltype(std::declval<Impl&>().step(
+                                   std::declval<span<const double>>(), std::declval<span<double>>(),
+                                   std::declval<span<double>>()))>> : std::true_type {};
+template <class Impl, class = void>
 struct HasResetBatch : std::false_type {};
 template <class Impl>
 struct HasResetBatch<Impl,
@@ -314,6 +341,17 @@ struct CustomEnvCallbacks {
       *truncated = flags.truncated ? 1 : 0;
     });
   }
+  static int step_continuous(void* self, const double* action, std::size_t action_len, double* obs,
+                             std::size_t obs_len, double* reward, std::size_t reward_len,
+                             std::int32_t* terminated, std::int32_t* truncated) {
+    return guard([&] {
+      const StepFlags flags = static_cast<Impl*>(self)->step(span<const double>(action, action_len),
+                                                             span<double>(obs, obs_len),
+                                                             span<double>(reward, reward_len));
+      *terminated = flags.terminated ? 1 : 0;
+      *truncated = flags.truncated ? 1 : 0;
+    });
+  }
   static int clone(void* self, void** out) {
     return guard([&] { *out = new Impl(*static_cast<const Impl*>(self)); });
   }
@@ -332,6 +370,22 @@ struct CustomEnvCallbacks {
       thread_local std::vector<StepFlags> flags;
       flags.assign(count, StepFlags{});
       Impl::step_batch(copies(user_data, count), span<const std::int32_t>(actions, count),
+                       span<double>(obs, obs_len), span<double>(reward, reward_len),
+                       span<StepFlags>(flags.data(), count));
+      for (std::size_t i = 0; i < count; ++i) {
+        terminated[i] = flags[i].terminated ? 1 : 0;
+        truncated[i] = flags[i].truncated ? 1 : 0;
+      }
+    });
+  }
+  static int step_batch_continuous(void* const* user_data, std::size_t count, const double* actions,
+                                   std::size_t actions_len, double* obs, std::size_t obs_len,
+                                   double* reward, std::size_t reward_len, std::int32_t* terminated,
+                                   std::int32_t* truncated) {
+    return guard([&] {
+      thread_local std::vector<StepFlags> flags;
+      flags.assign(count, StepFlags{});
+      Impl::step_batch(copies(user_data, count), span<const double>(actions, actions_len),
                        span<double>(obs, obs_len), span<double>(reward, reward_len),
                        span<StepFlags>(flags.data(), count));
       for (std::size_t i = 0; i < count; ++i) {
@@ -395,6 +449,13 @@ class Env {
    *                             mofb::span<const uint64_t> seeds, mofb::span<double> obs);
    * (row i of obs and rewards, and flags[i], belong to copies[i]); extraction chunks and
    * training lanes (collection_envs) then make one call per step for all their copies.
+   *
+   * For continuous actions (spec.action_dim >= 1, with its action bounds; since 1.2) the class
+   * steps with an action vector instead,
+   *     mofb::StepFlags step(mofb::span<const double> action, mofb::span<double> obs,
+   *                          mofb::span<double> reward);
+   * (already checked against the bounds), and batches with step_batch taking
+   * mofb::span<const double> actions (row i for copies[i]).
    */
   template <class Impl>
   static Env custom(const EnvSpec& spec, Impl impl) {
@@ -406,6 +467,7 @@ class Env {
     }
     detail::check_box("obs", spec.obs_low, spec.obs_high, spec.obs_dim);
     detail::check_box("reward", spec.reward_low, spec.reward_high, spec.reward_dim);
+    detail::check_box("action", spec.action_low, spec.action_high, spec.action_dim);
     std::vector<const char*> names;
     for (const std::string& name : spec.objective_names) names.push_back(name.c_str());
     mofb_env_spec c_spec = detail::sized<mofb_env_spec>();
@@ -419,11 +481,29 @@ class Env {
     c_spec.obs_high = spec.obs_high.empty() ? nullptr : spec.obs_high.data();
     c_spec.reward_low = spec.reward_low.empty() ? nullptr : spec.reward_low.data();
     c_spec.reward_high = spec.reward_high.empty() ? nullptr : spec.reward_high.data();
+    c_spec.action_dim = spec.action_dim;
+    c_spec.action_low = spec.action_low.empty() ? nullptr : spec.action_low.data();
+    c_spec.action_high = spec.action_high.empty() ? nullptr : spec.action_high.data();
+    static_assert(detail::HasDiscreteStep<Impl>::value || detail::HasContinuousStep<Impl>::value,
+                  "an environment class needs step(int32_t, obs, reward) or "
+                  "step(span<const double> action, obs, reward)");
     mofb_env_callbacks callbacks = detail::sized<mofb_env_callbacks>();
     callbacks.reset = &Callbacks::reset;
-    callbacks.step = &Callbacks::step;
+    // The step of the spec's kind of action (the library refuses a class without it).
+    const bool continuous = spec.action_dim != 0;
+    if constexpr (detail::HasDiscreteStep<Impl>::value) {
+      if (!continuous) callbacks.step = &Callbacks::step;
+    }
+    if constexpr (detail::HasContinuousStep<Impl>::value) {
+      if (continuous) callbacks.step_continuous = &Callbacks::step_continuous;
+    }
     if constexpr (std::is_copy_constructible_v<Impl>) callbacks.clone = &Callbacks::clone;
-    if constexpr (detail::HasStepBatch<Impl>::value) callbacks.step_batch = &Callbacks::step_batch;
+    if constexpr (detail::HasStepBatch<Impl>::value) {
+      if (!continuous) callbacks.step_batch = &Callbacks::step_batch;
+    }
+    if constexpr (detail::HasStepBatchContinuous<Impl>::value) {
+      if (continuous) callbacks.step_batch_continuous = &Callbacks::step_batch_continuous;
+    }
     if constexpr (detail::HasResetBatch<Impl>::value) {
       callbacks.reset_batch = &Callbacks::reset_batch;
     }
@@ -465,6 +545,9 @@ class Env {
     spec.obs_high = copy(c_spec.obs_high, c_spec.obs_dim);
     spec.reward_low = copy(c_spec.reward_low, c_spec.reward_dim);
     spec.reward_high = copy(c_spec.reward_high, c_spec.reward_dim);
+    spec.action_dim = c_spec.action_dim;
+    spec.action_low = copy(c_spec.action_low, c_spec.action_dim);
+    spec.action_high = copy(c_spec.action_high, c_spec.action_dim);
     return spec;
   }
 
@@ -484,6 +567,15 @@ class Env {
     return bounds;
   }
 
+  /* The box of a continuous environment's actions (MOFB_EINVAL for discrete actions). */
+  Bounds action_bounds() const {
+    Bounds bounds;
+    bounds.low.resize(spec().action_dim);
+    bounds.high.resize(bounds.low.size());
+    check(mofb_env_action_bounds(bounds.low.data(), bounds.high.data(), bounds.low.size(), get()));
+    return bounds;
+  }
+
   /* Starts an episode; returns the first observation. */
   std::vector<double> reset(std::uint64_t seed) {
     std::vector<double> obs(spec().obs_dim);
@@ -492,16 +584,19 @@ class Env {
   }
 
   Step step(std::int32_t action) {
-    const EnvSpec s = spec();
-    Step out;
-    out.obs.resize(s.obs_dim);
-    out.reward.resize(s.reward_dim);
-    std::int32_t terminated = 0, truncated = 0;
-    check(mofb_env_step(out.obs.data(), out.obs.size(), out.reward.data(), out.reward.size(),
-                        &terminated, &truncated, get(), action));
-    out.terminated = terminated != 0;
-    out.truncated = truncated != 0;
-    return out;
+    return step_with([&](Step& out, std::int32_t* terminated, std::int32_t* truncated) {
+      return mofb_env_step(out.obs.data(), out.obs.size(), out.reward.data(), out.reward.size(),
+                           terminated, truncated, get(), action);
+    });
+  }
+
+  /* A step of a continuous environment: action_dim values within action_bounds(). */
+  Step step_continuous(span<const double> action) {
+    return step_with([&](Step& out, std::int32_t* terminated, std::int32_t* truncated) {
+      return mofb_env_step_continuous(out.obs.data(), out.obs.size(), out.reward.data(),
+                                      out.reward.size(), terminated, truncated, get(),
+                                      action.data(), action.size());
+    });
   }
 
   std::uint64_t episode_steps() const {
@@ -522,6 +617,20 @@ class Env {
   }
 
  private:
+  // A step through `call` (a C step function) into a Step sized by the spec.
+  template <class Call>
+  Step step_with(const Call& call) {
+    const EnvSpec s = spec();
+    Step out;
+    out.obs.resize(s.obs_dim);
+    out.reward.resize(s.reward_dim);
+    std::int32_t terminated = 0, truncated = 0;
+    check(call(out, &terminated, &truncated));
+    out.terminated = terminated != 0;
+    out.truncated = truncated != 0;
+    return out;
+  }
+
   std::unique_ptr<mofb_env, detail::EnvDeleter> handle_;
 };
 

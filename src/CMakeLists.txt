@@ -17,6 +17,7 @@ add_library(mofb_core OBJECT
   core/env/maze.cpp
   core/env/minecart.cpp
   core/env/mountain_car.cpp
+  core/env/mountain_car_continuous.cpp
   core/env/resource_gathering.cpp
   core/env/registry.cpp
   core/env/reference_front.cpp
@@ -49,6 +50,7 @@ add_library(mofb_core OBJECT
   core/analysis/fb_ground_truth.cpp
   core/analysis/waypoints.cpp
   core/util/blas_threads.cpp
+  core/util/float32.cpp
   core/util/parallel.cpp
   core/extract/utility.cpp
   core/extract/candidates.cpp

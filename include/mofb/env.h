@@ -65,7 +65,7 @@ MOFB_API mofb_status mofb_env_options_init(mofb_env_options *opts, size_t struct
 typedef struct mofb_env_spec {
   uint32_t struct_size; /* sizeof(mofb_env_spec) as compiled by the caller                  */
   uint32_t obs_dim;     /* length of an observation vector (>= 1)                           */
-  uint32_t num_actions; /* actions are 0 .. num_actions - 1 (>= 1)                          */
+  uint32_t num_actions; /* discrete actions 0 .. num_actions - 1; 0 for continuous actions  */
   uint32_t reward_dim;  /* number of objectives (>= 1)                                      */
   uint32_t max_steps;   /* step limit after which an episode is truncated; 0 = no limit     */
   const char *name;     /* environment id; may be NULL for a user-defined one ("custom")    */
@@ -84,10 +84,23 @@ typedef struct mofb_env_spec {
   const double *obs_high;
   const double *reward_low;
   const double *reward_high;
+  /* --- since 1.2 --- */
+  /* Continuous actions: an action is a vector of action_dim values, value j in
+   * [action_low[j], action_high[j]] (finite, low <= high). action_dim is 0 for discrete actions;
+   * a continuous environment has num_actions 0 and declares both bound arrays. Stepped with
+   * mofb_env_step_continuous(); mofb_env_step() refuses it, as the reverse refuses a discrete
+   * one (MOFB_EINVAL). Copied by mofb_env_create_custom(); borrowed from the environment in
+   * mofb_env_get_spec() (NULL there for a discrete one). */
+  uint32_t action_dim;
+  const double *action_low;
+  const double *action_high;
 } mofb_env_spec;
 
-#define MOFB_ENV_SPEC_INIT \
-  { (uint32_t)sizeof(mofb_env_spec), 0u, 0u, 0u, 0u, NULL, NULL, NULL, NULL, NULL, NULL }
+#define MOFB_ENV_SPEC_INIT                                                                         \
+  {                                                                                                \
+    (uint32_t)sizeof(mofb_env_spec), 0u, 0u, 0u, 0u, NULL, NULL, NULL, NULL, NULL, NULL, 0u, NULL, \
+        NULL                                                                                       \
+  }
 
 /* Fills `spec` with zero dimensions and NULL names and bounds. */
 MOFB_API mofb_status mofb_env_spec_init(mofb_env_spec *spec, size_t struct_size);
@@ -96,7 +109,8 @@ MOFB_API mofb_status mofb_env_spec_init(mofb_env_spec *spec, size_t struct_size)
 
 /* Number of built-in environment ids ("dst-convex", "dst-concave", "dst-mirrored", "ftn-5",
  * "ftn-6", "ftn-7", "four-room", "resource-gathering", "mo-mountaincar",
- * "minecart-deterministic"; later versions may append more). The procedural mazes are a
+ * "minecart-deterministic", and since 1.2 "mo-mountaincarcontinuous", the first with
+ * continuous actions; later versions may append more). The procedural mazes are a
  * family of ids, not listed here (see mofb_env_create). Thread-safe. */
 MOFB_API size_t mofb_env_builtin_count(void);
 
@@ -107,7 +121,8 @@ MOFB_API mofb_status mofb_env_builtin_id(const char **out, size_t index);
 /* Creates a built-in environment by id. The MO-Gymnasium ids are accepted as aliases:
  * "deep-sea-treasure-v0" (dst-convex), "deep-sea-treasure-concave-v0",
  * "deep-sea-treasure-mirrored-v0", "fruit-tree-v0" (ftn-6), "four-room-v0",
- * "resource-gathering-v0", "mo-mountaincar-v0" and "minecart-deterministic-v0".
+ * "resource-gathering-v0", "mo-mountaincar-v0", "minecart-deterministic-v0" and
+ * "mo-mountaincarcontinuous-v0".
  *
  * Procedural mazes are created from ids of the form
  * "maze-<rows>x<cols>-k<objectives>[-n<treasures>][-w<wall %>][-h<horizon>]-s<seed>", e.g.
@@ -149,6 +164,12 @@ MOFB_API mofb_status mofb_env_obs_bounds(double *low_out, double *high_out, size
 MOFB_API mofb_status mofb_env_reward_bounds(double *low_out, double *high_out, size_t len,
                                             const mofb_env *env);
 
+/* Writes the box of a continuous environment's actions: action_dim values into each of low_out
+ * and high_out (len must equal action_dim). A discrete environment has none: MOFB_EINVAL.
+ * Since 1.2. */
+MOFB_API mofb_status mofb_env_action_bounds(double *low_out, double *high_out, size_t len,
+                                            const mofb_env *env);
+
 /* --- Episodes ---------------------------------------------------------------------------- */
 
 /* Starts an episode and writes the first observation (obs_len must equal obs_dim). The seed
@@ -163,6 +184,14 @@ MOFB_API mofb_status mofb_env_reset(double *obs_out, size_t obs_len, mofb_env *e
 MOFB_API mofb_status mofb_env_step(double *obs_out, size_t obs_len, double *reward_out,
                                    size_t reward_len, int32_t *terminated_out,
                                    int32_t *truncated_out, mofb_env *env, int32_t action);
+
+/* mofb_env_step() for a continuous environment: `action` holds action_len (= action_dim)
+ * values, each finite and within the declared bounds (else MOFB_ERANGE naming the coordinate;
+ * nothing changes). A discrete environment refuses it (MOFB_EINVAL). Since 1.2. */
+MOFB_API mofb_status mofb_env_step_continuous(double *obs_out, size_t obs_len, double *reward_out,
+                                              size_t reward_len, int32_t *terminated_out,
+                                              int32_t *truncated_out, mofb_env *env,
+                                              const double *action, size_t action_len);
 
 /* Resets num_envs environments with the same dimensions (else MOFB_EINVAL); environment i
  * gets seed `seed + i` and writes its observation at obs_out[i * obs_dim]. obs_len must equal
@@ -184,6 +213,18 @@ MOFB_API mofb_status mofb_env_step_batch(double *obs_out, size_t obs_len, double
                                          int32_t *truncated_out, size_t flags_len,
                                          mofb_env *const *envs, size_t num_envs,
                                          const int32_t *actions, size_t actions_len);
+
+/* mofb_env_step_batch() for continuous environments: row i of `actions` (actions_len =
+ * num_envs * action_dim values) is environment i's action, every value checked as
+ * mofb_env_step_continuous() checks it before any environment is stepped. Copies of a
+ * user-defined environment with a step_batch_continuous callback are stepped by one call to
+ * it. Since 1.2. */
+MOFB_API mofb_status mofb_env_step_batch_continuous(double *obs_out, size_t obs_len,
+                                                    double *reward_out, size_t reward_len,
+                                                    int32_t *terminated_out, int32_t *truncated_out,
+                                                    size_t flags_len, mofb_env *const *envs,
+                                                    size_t num_envs, const double *actions,
+                                                    size_t actions_len);
 
 /* Number of steps taken in the current episode (0 right after reset). */
 MOFB_API mofb_status mofb_env_episode_steps(uint64_t *out, const mofb_env *env);

@@ -141,6 +141,7 @@ mofb_status mofb_agent_create(mofb_agent** out, const mofb_env* env,
     require_arg(env, "env");
     const mofb_agent_options o = read_agent_options(opts);
     const mofb::core::EnvSpec& spec = env->impl->spec();
+    mofb::core::require_discrete_actions(spec);
     return create_agent(
         out, architecture(o, spec.obs_dim, spec.num_actions, spec.obs_low, spec.obs_high),
         spec.reward_dim, o.num_threads);

@@ -60,20 +60,19 @@ class CallbackEnvironment final : public mofb::core::Environment {
   }
 
   mofb::core::StepOutcome do_step(int action, double* obs, double* reward) override {
-    int32_t terminated = 0;
-    // A step that pays only some objectives may write only those: the others are zero.
-    std::fill(reward, reward + spec().reward_dim, 0.0);
-    int32_t truncated = 0;
-    const std::uint64_t errors_before = mofb::capi::error_count();
-    check(callbacks_.step(user_data_->get(), action, obs, spec().obs_dim, reward, spec().reward_dim,
-                          &terminated, &truncated),
-          "step", errors_before);
-    check_bounds(obs, spec().obs_low, spec().obs_high, "step", "observation");
-    check_bounds(reward, spec().reward_low, spec().reward_high, "step", "reward");
-    mofb::core::StepOutcome outcome;
-    outcome.terminated = terminated != 0;
-    outcome.truncated = truncated != 0;
-    return outcome;
+    return call_step("step", obs, reward, [&](int32_t* terminated, int32_t* truncated) {
+      return callbacks_.step(user_data_->get(), action, obs, spec().obs_dim, reward,
+                             spec().reward_dim, terminated, truncated);
+    });
+  }
+
+  mofb::core::StepOutcome do_step_continuous(const double* action, double* obs,
+                                             double* reward) override {
+    return call_step("step_continuous", obs, reward, [&](int32_t* terminated, int32_t* truncated) {
+      return callbacks_.step_continuous(user_data_->get(), action, spec().action_dim, obs,
+                                        spec().obs_dim, reward, spec().reward_dim, terminated,
+                                        truncated);
+    });
   }
 
  private:
@@ -94,27 +93,24 @@ class CallbackEnvironment final : public mofb::core::Environment {
     for (std::size_t i = 0; i < low.size(); ++i) {
       if (values[i] >= low[i] && values[i] <= high[i]) continue;
       if (std::isnan(values[i])) continue;
-      throw Error(ErrorKind::callback, "callback '" + std::string(callback) + "' of environment '" +
-                                           spec().name + "' returned " + what + "[" +
-                                           std::to_string(i) + "] = " + number(values[i]) +
-                                           ", outside its declared bounds [" + number(low[i]) +
-                                           ", " + number(high[i]) + "]");
+      throw Error(ErrorKind::callback,
+                  "callback '" + std::string(callback) + "' of environment '" + spec().name +
+                      "' returned " + what + "[" + std::to_string(i) +
+                      "] = " + mofb::core::format_number(values[i]) +
+                      ", outside its declared bounds [" + mofb::core::format_number(low[i]) + ", " +
+                      mofb::core::format_number(high[i]) + "]");
     }
-  }
-
-  static std::string number(double value) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%.9g", value);
-    return text;
   }
 
   // Copies batch when they share the batched callbacks (clones of one environment do).
   bool batches_with(const Environment& other) const override {
     const auto* peer = dynamic_cast<const CallbackEnvironment*>(&other);
     return peer != nullptr &&
-           (callbacks_.step_batch != nullptr || callbacks_.reset_batch != nullptr) &&
+           (callbacks_.step_batch != nullptr || callbacks_.reset_batch != nullptr ||
+            callbacks_.step_batch_continuous != nullptr) &&
            peer->callbacks_.step_batch == callbacks_.step_batch &&
-           peer->callbacks_.reset_batch == callbacks_.reset_batch;
+           peer->callbacks_.reset_batch == callbacks_.reset_batch &&
+           peer->callbacks_.step_batch_continuous == callbacks_.step_batch_continuous;
   }
 
   void do_reset_many(Environment* const* envs, std::size_t n, const std::uint64_t* seeds,
@@ -136,17 +132,60 @@ class CallbackEnvironment final : public mofb::core::Environment {
     if (callbacks_.step_batch == nullptr) {
       return Environment::do_step_many(envs, n, actions, obs, rewards, outcomes);
     }
+    call_step_batch("step_batch", envs, n, obs, rewards, outcomes,
+                    [&](int32_t* terminated, int32_t* truncated) {
+                      return callbacks_.step_batch(batch_user_data_.data(), n, actions, obs,
+                                                   n * spec().obs_dim, rewards,
+                                                   n * spec().reward_dim, terminated, truncated);
+                    });
+  }
+
+  void do_step_many_continuous(Environment* const* envs, std::size_t n, const double* actions,
+                               double* obs, double* rewards,
+                               mofb::core::StepOutcome* outcomes) override {
+    if (callbacks_.step_batch_continuous == nullptr) {
+      return Environment::do_step_many_continuous(envs, n, actions, obs, rewards, outcomes);
+    }
+    call_step_batch("step_batch_continuous", envs, n, obs, rewards, outcomes,
+                    [&](int32_t* terminated, int32_t* truncated) {
+                      return callbacks_.step_batch_continuous(
+                          batch_user_data_.data(), n, actions, n * spec().action_dim, obs,
+                          n * spec().obs_dim, rewards, n * spec().reward_dim, terminated,
+                          truncated);
+                    });
+  }
+
+  // One step callback: the reward pre-set to zero (a step that pays only some objectives may
+  // write only those), then its code, bounds and flags checked.
+  template <typename Call>
+  mofb::core::StepOutcome call_step(const char* callback, double* obs, double* reward,
+                                    const Call& call) const {
+    int32_t terminated = 0, truncated = 0;
+    std::fill(reward, reward + spec().reward_dim, 0.0);
+    const std::uint64_t errors_before = mofb::capi::error_count();
+    check(call(&terminated, &truncated), callback, errors_before);
+    check_bounds(obs, spec().obs_low, spec().obs_high, callback, "observation");
+    check_bounds(reward, spec().reward_low, spec().reward_high, callback, "reward");
+    mofb::core::StepOutcome outcome;
+    outcome.terminated = terminated != 0;
+    outcome.truncated = truncated != 0;
+    return outcome;
+  }
+
+  // One batched step callback for the copies envs[0..n): every row checked as a single step's.
+  template <typename Call>
+  void call_step_batch(const char* callback, Environment* const* envs, std::size_t n,
+                       const double* obs, double* rewards, mofb::core::StepOutcome* outcomes,
+                       const Call& call) {
     const std::size_t obs_dim = spec().obs_dim, reward_dim = spec().reward_dim;
     gather_user_data(envs, n);
     std::fill(rewards, rewards + n * reward_dim, 0.0);
     batch_flags_.assign(2 * n, 0);
     const std::uint64_t errors_before = mofb::capi::error_count();
-    check(callbacks_.step_batch(batch_user_data_.data(), n, actions, obs, n * obs_dim, rewards,
-                                n * reward_dim, batch_flags_.data(), batch_flags_.data() + n),
-          "step_batch", errors_before);
+    check(call(batch_flags_.data(), batch_flags_.data() + n), callback, errors_before);
     for (std::size_t i = 0; i < n; ++i) {
-      check_bounds(obs + i * obs_dim, spec().obs_low, spec().obs_high, "step_batch", "observation");
-      check_bounds(rewards + i * reward_dim, spec().reward_low, spec().reward_high, "step_batch",
+      check_bounds(obs + i * obs_dim, spec().obs_low, spec().obs_high, callback, "observation");
+      check_bounds(rewards + i * reward_dim, spec().reward_low, spec().reward_high, callback,
                    "reward");
       outcomes[i].terminated = batch_flags_[i] != 0;
       outcomes[i].truncated = batch_flags_[n + i] != 0;
@@ -182,14 +221,43 @@ void read_bounds(const double* low_in, const double* high_in, std::size_t dim, c
   high.assign(high_in, high_in + dim);
 }
 
+// The step callbacks of the spec's kind of action: step (and optionally step_batch) for
+// discrete actions, step_continuous (and optionally step_batch_continuous) for continuous ones.
+void check_step_callbacks(const mofb_env_spec& spec, const mofb_env_callbacks& table) {
+  using mofb::capi::fail;
+  if (spec.action_dim == 0) {
+    if (table.step_continuous != nullptr || table.step_batch_continuous != nullptr) {
+      fail(MOFB_EINVAL,
+           std::string("callbacks->") +
+               (table.step_continuous != nullptr ? "step_continuous" : "step_batch_continuous") +
+               " is set but spec->action_dim is 0 (discrete actions)");
+    }
+    if (table.step == nullptr) fail(MOFB_EINVAL, "callbacks->step is NULL");
+    return;
+  }
+  if (table.step_continuous == nullptr) {
+    fail(MOFB_EINVAL, "callbacks->step_continuous is NULL but spec->action_dim is " +
+                          std::to_string(spec.action_dim) + " (continuous actions)");
+  }
+  if (table.step != nullptr || table.step_batch != nullptr) {
+    fail(MOFB_EINVAL, std::string("callbacks->") + (table.step != nullptr ? "step" : "step_batch") +
+                          " is set but spec->action_dim is " + std::to_string(spec.action_dim) +
+                          " (continuous actions take step_continuous)");
+  }
+}
+
 mofb::core::EnvSpec core_spec(const mofb_env_spec& spec) {
   using mofb::capi::fail;
   if (spec.obs_dim == 0) fail(MOFB_EINVAL, "spec->obs_dim must be >= 1");
-  if (spec.num_actions == 0) fail(MOFB_EINVAL, "spec->num_actions must be >= 1");
+  if (spec.num_actions == 0 && spec.action_dim == 0) {
+    fail(MOFB_EINVAL,
+         "spec->num_actions must be >= 1 (or spec->action_dim >= 1 for continuous actions)");
+  }
   if (spec.reward_dim == 0) fail(MOFB_EINVAL, "spec->reward_dim must be >= 1");
   // Far beyond any real environment, and low enough that buffers of these sizes can always be
   // allocated: an absurd spec fails here instead of exhausting memory later.
   constexpr std::uint32_t kMaxObsDim = 1u << 20, kMaxActions = 1u << 20, kMaxObjectives = 1024;
+  constexpr std::uint32_t kMaxActionDim = 4096;
   const auto require_at_most = [](std::uint32_t value, std::uint32_t limit, const char* name) {
     if (value > limit) {
       fail(MOFB_ERANGE, std::string(name) + " is " + std::to_string(value) + ", above the limit " +
@@ -199,6 +267,7 @@ mofb::core::EnvSpec core_spec(const mofb_env_spec& spec) {
   require_at_most(spec.obs_dim, kMaxObsDim, "spec->obs_dim");
   require_at_most(spec.num_actions, kMaxActions, "spec->num_actions");
   require_at_most(spec.reward_dim, kMaxObjectives, "spec->reward_dim");
+  require_at_most(spec.action_dim, kMaxActionDim, "spec->action_dim");
   mofb::core::EnvSpec out;
   out.name = spec.name != nullptr ? spec.name : "custom";
   out.obs_dim = spec.obs_dim;
@@ -217,6 +286,14 @@ mofb::core::EnvSpec core_spec(const mofb_env_spec& spec) {
               out.obs_high);
   read_bounds(spec.reward_low, spec.reward_high, spec.reward_dim, "reward_low", "reward_high",
               out.reward_low, out.reward_high);
+  out.action_dim = spec.action_dim;
+  if (spec.action_dim != 0 && (spec.action_low == nullptr || spec.action_high == nullptr)) {
+    fail(MOFB_EINVAL, std::string("spec->") +
+                          (spec.action_low == nullptr ? "action_low" : "action_high") +
+                          " is NULL: continuous actions need both bounds");
+  }
+  read_bounds(spec.action_low, spec.action_high, spec.action_dim, "action_low", "action_high",
+              out.action_low, out.action_high);
   return out;
 }
 
@@ -262,7 +339,7 @@ mofb_status mofb_env_create_custom(mofb_env** out, const mofb_env_spec* spec,
     mofb_env_callbacks table = MOFB_ENV_CALLBACKS_INIT;
     mofb::capi::read_versioned(table, callbacks, kCallbacksSize10, "callbacks");
     if (table.reset == nullptr) fail(MOFB_EINVAL, "callbacks->reset is NULL");
-    if (table.step == nullptr) fail(MOFB_EINVAL, "callbacks->step is NULL");
+    check_step_callbacks(spec_copy, table);
     auto environment =
         std::make_unique<CallbackEnvironment>(core_spec(spec_copy), table, std::move(owner));
     mofb::capi::publish_env(out, std::move(environment));

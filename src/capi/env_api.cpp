@@ -67,6 +67,30 @@ std::vector<mofb::core::Environment*> batch_impls(mofb_env* const* envs, std::si
   return impls;
 }
 
+// The output arguments of a batched step, checked against num_envs environments of `spec`.
+void check_batch_outputs(const mofb::core::EnvSpec& spec, size_t num_envs, const double* obs_out,
+                         size_t obs_len, const double* reward_out, size_t reward_len,
+                         const int32_t* terminated_out, const int32_t* truncated_out,
+                         size_t flags_len) {
+  using mofb::capi::checked_product;
+  require_array(obs_out, obs_len, checked_product(num_envs, spec.obs_dim, "obs_len"), "obs_out",
+                "obs_len");
+  require_array(reward_out, reward_len, checked_product(num_envs, spec.reward_dim, "reward_len"),
+                "reward_out", "reward_len");
+  if ((terminated_out != nullptr || truncated_out != nullptr) && flags_len != num_envs) {
+    fail(MOFB_ERANGE,
+         "flags_len is " + std::to_string(flags_len) + ", expected " + std::to_string(num_envs));
+  }
+}
+
+void write_batch_flags(const std::vector<mofb::core::StepOutcome>& outcomes,
+                       int32_t* terminated_out, int32_t* truncated_out) {
+  for (std::size_t i = 0; i < outcomes.size(); ++i) {
+    if (terminated_out != nullptr) write_flag(terminated_out + i, outcomes[i].terminated);
+    if (truncated_out != nullptr) write_flag(truncated_out + i, outcomes[i].truncated);
+  }
+}
+
 }  // namespace
 
 extern "C" {
@@ -157,6 +181,9 @@ mofb_status mofb_env_get_spec(mofb_env_spec* out, const mofb_env* env) {
     full.obs_high = spec.obs_high.data();
     full.reward_low = spec.reward_low.data();
     full.reward_high = spec.reward_high.data();
+    full.action_dim = static_cast<uint32_t>(spec.action_dim);
+    full.action_low = spec.continuous_actions() ? spec.action_low.data() : nullptr;
+    full.action_high = spec.continuous_actions() ? spec.action_high.data() : nullptr;
     mofb::capi::write_versioned(out, full, kEnvSpecSize10, "MOFB_ENV_SPEC_INIT");
     return MOFB_OK;
   });
@@ -200,6 +227,22 @@ mofb_status mofb_env_reward_bounds(double* low_out, double* high_out, size_t len
   });
 }
 
+mofb_status mofb_env_action_bounds(double* low_out, double* high_out, size_t len,
+                                   const mofb_env* env) {
+  return guarded(__func__, [&] {
+    const mofb::core::EnvSpec& spec = env_ref(env).spec();
+    if (!spec.continuous_actions()) {
+      fail(MOFB_EINVAL, "environment '" + spec.name + "' has discrete actions (" +
+                            std::to_string(spec.num_actions) + "): it has no action bounds");
+    }
+    require_array(low_out, len, spec.action_dim, "low_out", "len");
+    require_arg(high_out, "high_out");
+    std::copy(spec.action_low.begin(), spec.action_low.end(), low_out);
+    std::copy(spec.action_high.begin(), spec.action_high.end(), high_out);
+    return MOFB_OK;
+  });
+}
+
 mofb_status mofb_env_reset(double* obs_out, size_t obs_len, mofb_env* env, uint64_t seed) {
   return guarded(__func__, [&] {
     mofb::core::Environment& e = env_ref(env);
@@ -223,6 +266,25 @@ mofb_status mofb_env_step(double* obs_out, size_t obs_len, double* reward_out, s
   });
 }
 
+mofb_status mofb_env_step_continuous(double* obs_out, size_t obs_len, double* reward_out,
+                                     size_t reward_len, int32_t* terminated_out,
+                                     int32_t* truncated_out, mofb_env* env, const double* action,
+                                     size_t action_len) {
+  return guarded(__func__, [&] {
+    mofb::core::Environment& e = env_ref(env);
+    const mofb::core::EnvSpec& spec = e.spec();
+    require_array(obs_out, obs_len, spec.obs_dim, "obs_out", "obs_len");
+    require_array(reward_out, reward_len, spec.reward_dim, "reward_out", "reward_len");
+    // A discrete environment's own message (step it with an index) before the length check.
+    if (spec.continuous_actions())
+      require_array(action, action_len, spec.action_dim, "action", "action_len");
+    const mofb::core::StepOutcome outcome = e.step_continuous(action, obs_out, reward_out);
+    write_flag(terminated_out, outcome.terminated);
+    write_flag(truncated_out, outcome.truncated);
+    return MOFB_OK;
+  });
+}
+
 mofb_status mofb_env_reset_batch(double* obs_out, size_t obs_len, mofb_env* const* envs,
                                  size_t num_envs, uint64_t seed) {
   return guarded(__func__, [&] {
@@ -240,22 +302,34 @@ mofb_status mofb_env_step_batch(double* obs_out, size_t obs_len, double* reward_
                                 const int32_t* actions, size_t actions_len) {
   return guarded(__func__, [&] {
     const mofb::core::EnvSpec& spec = first_spec(envs, num_envs);
-    using mofb::capi::checked_product;
-    require_array(obs_out, obs_len, checked_product(num_envs, spec.obs_dim, "obs_len"), "obs_out",
-                  "obs_len");
-    require_array(reward_out, reward_len, checked_product(num_envs, spec.reward_dim, "reward_len"),
-                  "reward_out", "reward_len");
+    check_batch_outputs(spec, num_envs, obs_out, obs_len, reward_out, reward_len, terminated_out,
+                        truncated_out, flags_len);
     require_array(actions, actions_len, num_envs, "actions", "actions_len");
-    if ((terminated_out != nullptr || truncated_out != nullptr) && flags_len != num_envs) {
-      fail(MOFB_ERANGE,
-           "flags_len is " + std::to_string(flags_len) + ", expected " + std::to_string(num_envs));
-    }
     std::vector<mofb::core::StepOutcome> outcomes;
     mofb::core::step_batch(batch_impls(envs, num_envs), actions, obs_out, reward_out, outcomes);
-    for (std::size_t i = 0; i < num_envs; ++i) {
-      if (terminated_out != nullptr) write_flag(terminated_out + i, outcomes[i].terminated);
-      if (truncated_out != nullptr) write_flag(truncated_out + i, outcomes[i].truncated);
+    write_batch_flags(outcomes, terminated_out, truncated_out);
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_env_step_batch_continuous(double* obs_out, size_t obs_len, double* reward_out,
+                                           size_t reward_len, int32_t* terminated_out,
+                                           int32_t* truncated_out, size_t flags_len,
+                                           mofb_env* const* envs, size_t num_envs,
+                                           const double* actions, size_t actions_len) {
+  return guarded(__func__, [&] {
+    const mofb::core::EnvSpec& spec = first_spec(envs, num_envs);
+    check_batch_outputs(spec, num_envs, obs_out, obs_len, reward_out, reward_len, terminated_out,
+                        truncated_out, flags_len);
+    if (spec.continuous_actions()) {
+      require_array(actions, actions_len,
+                    mofb::capi::checked_product(num_envs, spec.action_dim, "actions_len"),
+                    "actions", "actions_len");
     }
+    std::vector<mofb::core::StepOutcome> outcomes;
+    mofb::core::step_batch_continuous(batch_impls(envs, num_envs), actions, obs_out, reward_out,
+                                      outcomes);
+    write_batch_flags(outcomes, terminated_out, truncated_out);
     return MOFB_OK;
   });
 }

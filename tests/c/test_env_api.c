@@ -216,11 +216,17 @@ static void test_init_padding_bytes(void **state) {
 /* --- Built-in ids and creation ------------------------------------------------------------- */
 
 static void test_builtin_ids(void **state) {
-  static const char *const expected[] = {"dst-convex",     "dst-concave",
-                                         "dst-mirrored",   "ftn-5",
-                                         "ftn-6",          "ftn-7",
-                                         "four-room",      "resource-gathering",
-                                         "mo-mountaincar", "minecart-deterministic"};
+  static const char *const expected[] = {"dst-convex",
+                                         "dst-concave",
+                                         "dst-mirrored",
+                                         "ftn-5",
+                                         "ftn-6",
+                                         "ftn-7",
+                                         "four-room",
+                                         "resource-gathering",
+                                         "mo-mountaincar",
+                                         "minecart-deterministic",
+                                         "mo-mountaincarcontinuous"};
   const char *id = SENTINEL_STR;
   size_t i;
   (void)state;

@@ -11,6 +11,7 @@ mofb_cli_test(envs_json "\"id\": \"ftn-7\"" envs --json)
 mofb_cli_test(envs_four_room "four-room +Box\\[0,12\\]x\\[0,12\\]x\\[0,1\\]\\^12 +Discrete\\(4\\) +200" envs)
 mofb_cli_test(envs_maze "maze-16x16-k3-s7 +Box\\[0,15\\]x\\[0,15\\] +Discrete\\(4\\) +64 +treasure_1,treasure_2,time"
   envs maze-16x16-k3-s7)
+mofb_cli_test(envs_continuous "mo-mountaincarcontinuous +Box\\[-1.200000048,0.6000000238\\]x\\[-0.0700000003,0.0700000003\\] +Box\\[-1,1\\] +999 +time,fuel" envs)
 mofb_cli_test(front_four_room "four-room-v0: 1 reference points, gamma = 1" front four-room-v0)
 mofb_cli_test(front_maze "maze-12x10-k2-n6-s3: [1-6] reference points" front maze-12x10-k2-n6-s3 --gamma 0.99)
 mofb_cli_test(front_dst_concave "dst-concave: 10 reference points.*9  124 +-19" front dst-concave)

@@ -139,11 +139,17 @@ TEST(Environment, CompleteSpecFillsDefaultsAndValidates) {
 
 TEST(Registry, ListsTheBuiltInsInOrder) {
   const auto& list = builtin_environments();
-  const char* expected[] = {"dst-convex",     "dst-concave",
-                            "dst-mirrored",   "ftn-5",
-                            "ftn-6",          "ftn-7",
-                            "four-room",      "resource-gathering",
-                            "mo-mountaincar", "minecart-deterministic"};
+  const char* expected[] = {"dst-convex",
+                            "dst-concave",
+                            "dst-mirrored",
+                            "ftn-5",
+                            "ftn-6",
+                            "ftn-7",
+                            "four-room",
+                            "resource-gathering",
+                            "mo-mountaincar",
+                            "minecart-deterministic",
+                            "mo-mountaincarcontinuous"};
   ASSERT_EQ(list.size(), std::size(expected));
   for (std::size_t i = 0; i < list.size(); ++i) EXPECT_STREQ(list[i].id, expected[i]);
 }

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <stdexcept>
@@ -359,6 +360,82 @@ TEST(CxxCustomEnv, DeclaredBoundsGiveAOneHotAgentAndAreEnforced) {
   }
   spec.obs_high = {};
   EXPECT_THROW(mofb::Env::custom(spec, Corridor{}), mofb::Error);  // half a pair
+}
+
+// A slider on [0, 10] pushed by a force in [-1, 1]: continuous actions (since 1.2), reward
+// (position, -force^2); batched, counting its calls.
+struct Slider {
+  static inline std::atomic<int> batch_calls{0};
+  double x = 0.0;
+  void reset(std::uint64_t, mofb::span<double> obs) { obs[0] = x = 0.0; }
+  mofb::StepFlags step(mofb::span<const double> action, mofb::span<double> obs,
+                       mofb::span<double> reward) {
+    x = std::min(10.0, std::max(0.0, x + action[0]));
+    obs[0] = x;
+    reward[0] = x;
+    reward[1] = -action[0] * action[0];
+    mofb::StepFlags flags;
+    flags.terminated = x >= 10.0;
+    return flags;
+  }
+  static void step_batch(mofb::span<Slider* const> copies, mofb::span<const double> actions,
+                         mofb::span<double> obs, mofb::span<double> rewards,
+                         mofb::span<mofb::StepFlags> flags) {
+    ++batch_calls;
+    for (std::size_t i = 0; i < copies.size(); ++i) {
+      flags[i] = copies[i]->step(mofb::span<const double>(actions.data() + i, 1),
+                                 mofb::span<double>(obs.data() + i, 1),
+                                 mofb::span<double>(rewards.data() + 2 * i, 2));
+    }
+  }
+};
+
+TEST(CxxContinuousEnv, ABuiltinAndAClassStepWithActionVectors) {
+  mofb::Env car("mo-mountaincarcontinuous");
+  const mofb::EnvSpec spec = car.spec();
+  EXPECT_EQ(spec.action_dim, 1u);
+  EXPECT_EQ(spec.num_actions, 0u);
+  EXPECT_EQ(car.action_bounds().high, std::vector<double>{1.0});
+  car.reset(0);
+  const mofb::Step step = car.step_continuous({0.5});
+  EXPECT_EQ(step.reward, (std::vector<double>{-1.0, -0.25}));
+  try {
+    car.step(0);
+    FAIL() << "a discrete step of a continuous environment was accepted";
+  } catch (const mofb::Error& e) {
+    EXPECT_EQ(e.status(), MOFB_EINVAL);
+    EXPECT_NE(std::string(e.what()).find("continuous actions"), std::string::npos);
+  }
+  EXPECT_THROW(mofb::Env("dst-convex").action_bounds(), mofb::Error);
+
+  mofb::EnvSpec slider_spec;
+  slider_spec.obs_dim = 1;
+  slider_spec.reward_dim = 2;
+  slider_spec.action_dim = 1;
+  slider_spec.action_low = {-1.0};
+  slider_spec.action_high = {1.0};
+  mofb::Env slider = mofb::Env::custom(slider_spec, Slider{});
+  EXPECT_EQ(slider.spec().action_dim, 1u);
+  slider.reset(0);
+  EXPECT_EQ(slider.step_continuous({0.75}).obs, std::vector<double>{0.75});
+  try {
+    slider.step_continuous({1.5});
+    FAIL() << "an action outside the box was accepted";
+  } catch (const mofb::Error& e) {
+    EXPECT_EQ(e.status(), MOFB_ERANGE);
+  }
+  // The batched member steps clones together through the C batch call.
+  mofb::Env copy = slider.clone();
+  mofb_env* envs[2] = {slider.get(), copy.get()};
+  double obs[2], rewards[4];
+  const double actions[2] = {0.5, 1.0};
+  ASSERT_EQ(mofb_env_reset_batch(obs, 2, envs, 2, 0), MOFB_OK);
+  ASSERT_EQ(
+      mofb_env_step_batch_continuous(obs, 2, rewards, 4, nullptr, nullptr, 0, envs, 2, actions, 2),
+      MOFB_OK);
+  EXPECT_EQ(Slider::batch_calls.load(), 1);
+  EXPECT_EQ(obs[1], 1.0);
+  EXPECT_EQ(rewards[3], -1.0);
 }
 
 TEST(CxxJob, PreferencesResultsAndCallbacks) {

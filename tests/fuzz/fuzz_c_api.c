@@ -104,6 +104,20 @@ static int fuzz_step(void *user_data, int32_t action, double *obs_out, size_t ob
   return 0;
 }
 
+/* The continuous step of fuzzed specs: fills whatever lengths it is given. */
+static int fuzz_step_continuous(void *user_data, const double *action, size_t action_len,
+                                double *obs_out, size_t obs_len, double *reward_out,
+                                size_t reward_len, int32_t *terminated_out,
+                                int32_t *truncated_out) {
+  size_t i;
+  (void)user_data;
+  (void)truncated_out;
+  for (i = 0; i < obs_len; ++i) obs_out[i] = action_len > 0 ? action[i % action_len] : 0.0;
+  for (i = 0; i < reward_len; ++i) reward_out[i] = -1.0;
+  *terminated_out = action_len > 0 && action[0] > 0.5;
+  return 0;
+}
+
 /* Agent options from raw bytes, with the networks kept small (each input must stay fast). */
 static void take_agent_options(input *in, uint8_t *raw, size_t size) {
   mofb_agent_options *o = (mofb_agent_options *)raw;
@@ -168,9 +182,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
       break;
     case 5: {
       /* A built-in, or a maze id spelled from the input (the id parser and the generator). */
-      static const char *const ids[] = {"ftn-5",          "dst-mirrored",
-                                        "four-room",      "resource-gathering",
-                                        "mo-mountaincar", "minecart-deterministic"};
+      static const char *const ids[] = {"ftn-5",
+                                        "dst-mirrored",
+                                        "four-room",
+                                        "resource-gathering",
+                                        "mo-mountaincar",
+                                        "minecart-deterministic",
+                                        "mo-mountaincarcontinuous"};
       static const char alphabet[] = "0123456789xknwhs-";
       char maze[40] = "maze-";
       uint8_t raw[64];
@@ -193,8 +211,21 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         int steps = take_byte(&in) % 40, i;
         mofb_env_reset(out, take_byte(&in) % 16, env, 0); /* obs_dim 2 .. 14 */
         for (i = 0; i < steps; ++i) {
-          mofb_env_step(out, take_byte(&in) % 16, b, take_byte(&in) % 8, &t, &u, env,
-                        (int32_t)(int8_t)take_byte(&in));
+          if (take_byte(&in) % 2) {
+            /* Either kind of step on either kind of environment: the wrong one is refused. */
+            double action[2];
+            action[0] = take_double(&in);
+            action[1] = (double)(int8_t)take_byte(&in) / 64.0;
+            mofb_env_step_continuous(out, take_byte(&in) % 16, b, take_byte(&in) % 8, &t, &u, env,
+                                     action, take_byte(&in) % 3);
+          } else {
+            mofb_env_step(out, take_byte(&in) % 16, b, take_byte(&in) % 8, &t, &u, env,
+                          (int32_t)(int8_t)take_byte(&in));
+          }
+        }
+        {
+          double low[2], high[2];
+          mofb_env_action_bounds(low, high, take_byte(&in) % 3, env);
         }
         mofb_env_destroy(env);
       }
@@ -284,7 +315,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     }
     case 14: {
       /* A user-defined environment from a fuzzed spec, reset and stepped. */
-      uint8_t raw[96];
+      uint8_t raw[128];
       mofb_env_spec *spec = (mofb_env_spec *)raw;
       mofb_env_callbacks callbacks = MOFB_ENV_CALLBACKS_INIT;
       mofb_env *env = NULL;
@@ -307,15 +338,34 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         spec->reward_low = bounded ? low : NULL;
         spec->reward_high = bounded ? high : NULL;
       }
+      if (spec->struct_size >= offsetof(mofb_env_spec, action_low)) {
+        const uint8_t pick = take_byte(&in);
+        const int fits = spec->action_dim <= MAX_VALUES; /* low and high hold MAX_VALUES */
+        spec->action_low = fits && pick % 2 ? low : NULL;
+        spec->action_high = fits && pick % 4 < 3 ? high : NULL;
+      }
       callbacks.reset = fuzz_reset;
       callbacks.step = fuzz_step;
+      if (spec->struct_size >= offsetof(mofb_env_spec, action_dim) + sizeof(uint32_t) &&
+          spec->action_dim != 0) {
+        /* A continuous spec: mostly its own callbacks, sometimes the discrete one as well. */
+        callbacks.step_continuous = fuzz_step_continuous;
+        if (take_byte(&in) % 4 != 0) callbacks.step = NULL;
+      }
       if (mofb_env_create_custom(&env, spec, &callbacks, NULL) == MOFB_OK) {
         int32_t t = 0, u = 0;
         int steps = take_byte(&in) % 16, i;
         mofb_env_reset(out, take_byte(&in) % (4 * MAX_VALUES + 1), env, take_u64(&in));
         for (i = 0; i < steps; ++i) {
-          mofb_env_step(out, take_byte(&in) % (4 * MAX_VALUES + 1), b, take_byte(&in) % MAX_VALUES,
-                        &t, &u, env, (int32_t)(int8_t)take_byte(&in));
+          if (take_byte(&in) % 2) {
+            mofb_env_step_continuous(out, take_byte(&in) % (4 * MAX_VALUES + 1), b,
+                                     take_byte(&in) % MAX_VALUES, &t, &u, env, c,
+                                     take_byte(&in) % MAX_VALUES);
+          } else {
+            mofb_env_step(out, take_byte(&in) % (4 * MAX_VALUES + 1), b,
+                          take_byte(&in) % MAX_VALUES, &t, &u, env,
+                          (int32_t)(int8_t)take_byte(&in));
+          }
         }
         mofb_env_destroy(env);
       }

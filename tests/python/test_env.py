@@ -13,7 +13,7 @@ from conftest import REFDATA, Corridor
 def test_builtin_ids_and_aliases():
     assert mofb.builtin_ids() == ["dst-convex", "dst-concave", "dst-mirrored", "ftn-5", "ftn-6", "ftn-7",
                                   "four-room", "resource-gathering", "mo-mountaincar",
-                                  "minecart-deterministic"]
+                                  "minecart-deterministic", "mo-mountaincarcontinuous"]
     assert mofb.make("deep-sea-treasure-v0").name == "dst-convex"
     assert mofb.make("fruit-tree-v0").reward_dim == 6
     assert mofb.make("four-room-v0").name == "four-room"
@@ -190,3 +190,29 @@ def test_gymnasium_style_spaces_are_read():
     assert env.step(0)[0].tolist() == [0.25]
     with pytest.raises(ValueError, match="obs_dim is not given"):
         mofb.Env.from_python(object())
+
+
+def test_continuous_actions_of_the_mountain_car():
+    env = mofb.make("mo-mountaincarcontinuous-v0")
+    assert env.continuous_actions and env.action_dim == 1 and env.num_actions == 0
+    assert env.objective_names == ("time", "fuel") and env.max_steps == 999
+    low, high = env.action_bounds
+    assert low.tolist() == [-1.0] and high.tolist() == [1.0]
+    assert "action_dim=1" in repr(env)
+    obs, _ = env.reset(seed=3)
+    assert obs.shape == (2,) and -0.6 <= obs[0] < -0.4
+    obs2, reward, terminated, truncated, _ = env.step(np.array([0.5]))
+    assert reward.tolist() == [-1.0, -0.25] and not terminated and not truncated
+    _, reward, _, _, _ = env.step(-1.0)  # a scalar for a one-dimensional action
+    assert reward[1] == -1.0
+    with pytest.raises(mofb.RangeError, match=r"action\[0\] = 1.5 is outside \[-1, 1\]"):
+        env.step([1.5])
+    with pytest.raises(mofb.RangeError, match="outside"):
+        env.step([float("nan")])
+    with pytest.raises(ValueError, match="action"):
+        env.step([0.1, 0.2])
+    assert env.episode_steps == 2  # the refused steps changed nothing
+    with pytest.raises(mofb.InvalidArgumentError, match="discrete actions"):
+        mofb.make("dst-convex").action_bounds
+    with pytest.raises(mofb.NotSupportedError, match="continuous actions"):
+        mofb.Agent(env, encoding="scaled")

@@ -15,14 +15,20 @@ nlohmann::json describe_env(const std::string& id) {
   const Env env(id);
   const mofb::EnvSpec spec = env.spec();
   const mofb::Bounds bounds = env.obs_bounds();
-  return {{"id", id},
-          {"obs_dim", spec.obs_dim},
-          {"obs_low", bounds.low},
-          {"obs_high", bounds.high},
-          {"num_actions", spec.num_actions},
-          {"reward_dim", spec.reward_dim},
-          {"max_steps", spec.max_steps},
-          {"objectives", spec.objective_names}};
+  nlohmann::json out = {{"id", id},
+                        {"obs_dim", spec.obs_dim},
+                        {"obs_low", bounds.low},
+                        {"obs_high", bounds.high},
+                        {"num_actions", spec.num_actions},
+                        {"action_dim", spec.action_dim},
+                        {"reward_dim", spec.reward_dim},
+                        {"max_steps", spec.max_steps},
+                        {"objectives", spec.objective_names}};
+  if (spec.action_dim != 0) {
+    out["action_low"] = spec.action_low;
+    out["action_high"] = spec.action_high;
+  }
+  return out;
 }
 
 std::string join(const std::vector<std::string>& parts, const char* separator) {
@@ -92,7 +98,10 @@ void add_envs_command(CLI::App& app) {
       rows.push_back(
           {e["id"].get<std::string>(),
            box(e["obs_low"].get<std::vector<double>>(), e["obs_high"].get<std::vector<double>>()),
-           "Discrete(" + std::to_string(e["num_actions"].get<unsigned>()) + ")",
+           e["action_dim"].get<unsigned>() != 0
+               ? box(e["action_low"].get<std::vector<double>>(),
+                     e["action_high"].get<std::vector<double>>())
+               : "Discrete(" + std::to_string(e["num_actions"].get<unsigned>()) + ")",
            max_steps == 0 ? "none" : std::to_string(max_steps),
            join(e["objectives"].get<std::vector<std::string>>(), ",")});
     }

@@ -364,7 +364,9 @@ def _dimension(explicit: Optional[int], env: Any, attribute: str, space: str, na
 
 
 class Env(HandleOwner):
-    """A multi-objective environment: continuous observations, discrete actions, vector rewards.
+    """A multi-objective environment: continuous observations, vector rewards, and discrete
+    actions (num_actions of them) or continuous ones (vectors of action_dim values in
+    action_bounds; num_actions is then 0).
 
     Create one with mofb.make(id) or Env.from_python(obj). Use it from one thread at a time.
     """
@@ -376,6 +378,7 @@ class Env(HandleOwner):
         spec = capi.mofb_env_get_spec(handle)
         self.obs_dim: int = spec.obs_dim
         self.num_actions: int = spec.num_actions
+        self.action_dim: int = spec.action_dim
         self.reward_dim: int = spec.reward_dim
         self.max_steps: int = spec.max_steps
         self.name: str = spec.name
@@ -475,11 +478,22 @@ class Env(HandleOwner):
         s = 0 if seed is None else _arrays.count(seed, "seed")
         return capi.mofb_env_reset(self.obs_dim, self._live(), s), {}
 
-    def step(self, action: int) -> Tuple[np.ndarray, np.ndarray, bool, bool, Dict[str, Any]]:
-        """Applies an action: (observation, reward vector, terminated, truncated, info)."""
-        a = _arrays.index(action, "action", self.num_actions)
-        obs, reward, terminated, truncated = capi.mofb_env_step(self.obs_dim, self.reward_dim,
-                                                                self._live(), a)
+    @property
+    def continuous_actions(self) -> bool:
+        """True when an action is a vector of action_dim values (num_actions is then 0)."""
+        return self.action_dim != 0
+
+    def step(self, action: Any) -> Tuple[np.ndarray, np.ndarray, bool, bool, Dict[str, Any]]:
+        """Applies an action - an index, or for continuous actions an array of action_dim
+        values within action_bounds: (observation, reward vector, terminated, truncated, info)."""
+        if self.continuous_actions:
+            a = _arrays.floats(np.atleast_1d(action), "action", (self.action_dim,))
+            obs, reward, terminated, truncated = capi.mofb_env_step_continuous(
+                self.obs_dim, self.reward_dim, self._live(), a)
+        else:
+            a = _arrays.index(action, "action", self.num_actions)
+            obs, reward, terminated, truncated = capi.mofb_env_step(self.obs_dim, self.reward_dim,
+                                                                    self._live(), a)
         return obs, reward, bool(terminated), bool(truncated), {}
 
     @property
@@ -499,6 +513,12 @@ class Env(HandleOwner):
     def reward_bounds(self) -> Tuple[np.ndarray, np.ndarray]:
         """(low, high) of the per-step reward vector."""
         low, high = capi.mofb_env_reward_bounds(self.reward_dim, self.reward_dim, self._live())
+        return low, high
+
+    @property
+    def action_bounds(self) -> Tuple[np.ndarray, np.ndarray]:
+        """(low, high) of a continuous action; InvalidArgumentError for discrete actions."""
+        low, high = capi.mofb_env_action_bounds(self.action_dim, self.action_dim, self._live())
         return low, high
 
     def pareto_front(self, gamma: float = 1.0, objectives: Optional[Sequence[int]] = None,
@@ -534,5 +554,7 @@ class Env(HandleOwner):
 
     def __repr__(self) -> str:
         state = " closed" if self._handle is None else ""
-        return (f"<mofb.Env {self.name!r}: obs_dim={self.obs_dim}, num_actions={self.num_actions}, "
+        actions = (f"action_dim={self.action_dim}" if self.continuous_actions
+                   else f"num_actions={self.num_actions}")
+        return (f"<mofb.Env {self.name!r}: obs_dim={self.obs_dim}, {actions}, "
                 f"objectives={list(self.objective_names)}, max_steps={self.max_steps}{state}>")

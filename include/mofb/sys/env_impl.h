@@ -9,7 +9,8 @@
  * interprets the code further, so a language binding can round-trip its own error.
  *
  * libmofb keeps the episode bookkeeping for the callbacks: it refuses to step before reset or
- * after the episode ended, validates actions against num_actions, enforces spec->max_steps
+ * after the episode ended, validates actions against num_actions (or, for continuous actions,
+ * against action_dim and the declared action bounds), enforces spec->max_steps
  * (truncation), and rejects observations or rewards that are NaN or infinite
  * (MOFB_ECALLBACK) so that they never reach training.
  *
@@ -67,10 +68,27 @@ typedef struct mofb_env_callbacks {
    * with seeds[i]; obs_out receives count rows of obs_dim values. Used as step_batch is. */
   int MOFB_CALLBACK(reset_batch)(void *const *user_data, size_t count, const uint64_t *seeds,
                                  double *obs_out, size_t obs_len);
+
+  /* --- since 1.2 --- */
+  /* Required for a continuous environment (spec->action_dim >= 1, whose `step` must then be
+   * NULL), NULL otherwise. As `step`, with the action given as action_len (= action_dim)
+   * values, each already checked to be finite and within the declared bounds. */
+  int MOFB_CALLBACK(step_continuous)(void *user_data, const double *action, size_t action_len,
+                                     double *obs_out, size_t obs_len, double *reward_out,
+                                     size_t reward_len, int32_t *terminated_out,
+                                     int32_t *truncated_out);
+
+  /* Optional (may be NULL) for a continuous environment: step_batch with continuous actions,
+   * row i of `actions` (actions_len = count * action_dim values) for copy i. */
+  int MOFB_CALLBACK(step_batch_continuous)(void *const *user_data, size_t count,
+                                           const double *actions, size_t actions_len,
+                                           double *obs_out, size_t obs_len, double *reward_out,
+                                           size_t reward_len, int32_t *terminated_out,
+                                           int32_t *truncated_out);
 } mofb_env_callbacks;
 
 #define MOFB_ENV_CALLBACKS_INIT \
-  { (uint32_t)sizeof(mofb_env_callbacks), NULL, NULL, NULL, NULL, NULL, NULL }
+  { (uint32_t)sizeof(mofb_env_callbacks), NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL }
 
 /* Fills `callbacks` with NULL members. */
 MOFB_API mofb_status mofb_env_callbacks_init(mofb_env_callbacks *callbacks, size_t struct_size);
@@ -78,13 +96,14 @@ MOFB_API mofb_status mofb_env_callbacks_init(mofb_env_callbacks *callbacks, size
 /*
  * Creates an environment backed by `callbacks` and `user_data`. spec gives the dimensions
  * (obs_dim and num_actions from 1 to 2^20, reward_dim from 1 to 1024; else MOFB_EINVAL or
- * MOFB_ERANGE), the step limit (0 = none) and optional names and bounds, which are copied. The
- * environment takes ownership of user_data: callbacks->destroy (if set) is called once, at
- * mofb_env_destroy() (or, if an extraction job still uses the environment in place because it
- * has no clone callback, when that job is destroyed) or right away when this call fails. The
- * one exception:
- * when callbacks is NULL or its struct_size is unsupported, destroy cannot be read and is not
- * called (MOFB_EINVAL / MOFB_EVERSION); the caller still owns user_data then.
+ * MOFB_ERANGE; or, for continuous actions, num_actions 0 and action_dim from 1 to 4096 with
+ * both action bound arrays, and the step_continuous callback instead of step), the step limit (0 =
+ * none) and optional names and bounds, which are copied. The environment takes ownership of
+ * user_data: callbacks->destroy (if set) is called once, at mofb_env_destroy() (or, if an
+ * extraction job still uses the environment in place because it has no clone callback, when that
+ * job is destroyed) or right away when this call fails. The one exception: when callbacks is NULL
+ * or its struct_size is unsupported, destroy cannot be read and is not called (MOFB_EINVAL /
+ * MOFB_EVERSION); the caller still owns user_data then.
  */
 MOFB_API mofb_status mofb_env_create_custom(mofb_env **out, const mofb_env_spec *spec,
                                             const mofb_env_callbacks *callbacks, void *user_data);

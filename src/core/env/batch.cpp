@@ -14,7 +14,7 @@ void check_batch(const std::vector<Environment*>& envs) {
   for (std::size_t i = 1; i < envs.size(); ++i) {
     const EnvSpec& other = envs[i]->spec();
     if (other.obs_dim != first.obs_dim || other.reward_dim != first.reward_dim ||
-        other.num_actions != first.num_actions) {
+        other.num_actions != first.num_actions || other.action_dim != first.action_dim) {
       throw Error(ErrorKind::invalid_argument,
                   "envs[" + std::to_string(i) + "] has different dimensions from envs[0]");
     }
@@ -39,15 +39,33 @@ void reset_batch(const std::vector<Environment*>& envs, std::uint64_t seed, doub
   Environment::reset_many(envs.data(), envs.size(), seeds.data(), obs);
 }
 
-void step_batch(const std::vector<Environment*>& envs, const std::int32_t* actions, double* obs,
-                double* rewards, std::vector<StepOutcome>& outcomes) {
-  check_batch(envs);
+namespace {
+
+// The batch's action kind is `continuous`, and every environment has a running episode.
+void check_steppable(const std::vector<Environment*>& envs, bool continuous) {
   const EnvSpec& spec = envs[0]->spec();
+  if (spec.continuous_actions() != continuous) {
+    throw Error(ErrorKind::invalid_argument,
+                "envs[0] ('" + spec.name + "') has " +
+                    (continuous ? "discrete actions: step the batch with action indices"
+                                : "continuous actions: step the batch with action vectors"));
+  }
   for (std::size_t i = 0; i < envs.size(); ++i) {
     if (!envs[i]->episode_running()) {
       throw Error(ErrorKind::bad_state,
                   "envs[" + std::to_string(i) + "] has no running episode; reset it first");
     }
+  }
+}
+
+}  // namespace
+
+void step_batch(const std::vector<Environment*>& envs, const std::int32_t* actions, double* obs,
+                double* rewards, std::vector<StepOutcome>& outcomes) {
+  check_batch(envs);
+  check_steppable(envs, false);
+  const EnvSpec& spec = envs[0]->spec();
+  for (std::size_t i = 0; i < envs.size(); ++i) {
     if (actions[i] < 0 || static_cast<std::size_t>(actions[i]) >= spec.num_actions) {
       throw Error(ErrorKind::out_of_range,
                   "actions[" + std::to_string(i) + "] = " + std::to_string(actions[i]) +
@@ -56,6 +74,19 @@ void step_batch(const std::vector<Environment*>& envs, const std::int32_t* actio
   }
   outcomes.resize(envs.size());
   Environment::step_many(envs.data(), envs.size(), actions, obs, rewards, outcomes.data());
+}
+
+void step_batch_continuous(const std::vector<Environment*>& envs, const double* actions,
+                           double* obs, double* rewards, std::vector<StepOutcome>& outcomes) {
+  check_batch(envs);
+  check_steppable(envs, true);
+  const std::size_t action_dim = envs[0]->spec().action_dim;
+  for (std::size_t i = 0; i < envs.size(); ++i) {
+    envs[i]->check_continuous_action(actions + i * action_dim, "actions", i * action_dim);
+  }
+  outcomes.resize(envs.size());
+  Environment::step_many_continuous(envs.data(), envs.size(), actions, obs, rewards,
+                                    outcomes.data());
 }
 
 }  // namespace mofb::core

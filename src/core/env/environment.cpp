@@ -20,16 +20,46 @@ void check_box(const std::vector<double>& low, const std::vector<double>& high,
     require(!std::isnan(high[i]), ErrorKind::invalid_argument,
             "spec." + what + "_high" + at + " is NaN");
     require(low[i] <= high[i], ErrorKind::invalid_argument,
-            "spec." + what + "_low" + at + " = " + std::to_string(low[i]) + " is above spec." +
-                what + "_high" + at + " = " + std::to_string(high[i]));
+            "spec." + what + "_low" + at + " = " + format_number(low[i]) + " is above spec." +
+                what + "_high" + at + " = " + format_number(high[i]));
   }
+}
+
+// The action space: discrete (num_actions >= 1) or continuous (action_dim >= 1 with a finite
+// box: an actor maps its tanh output onto it), never both.
+void check_action_space(const EnvSpec& spec) {
+  if (!spec.continuous_actions()) {
+    require(spec.num_actions >= 1, ErrorKind::invalid_argument,
+            "spec.num_actions must be >= 1 (or spec.action_dim >= 1 for continuous actions)");
+    require(spec.action_low.empty() && spec.action_high.empty(), ErrorKind::invalid_argument,
+            "spec.action_low / action_high are set but spec.action_dim is 0");
+    return;
+  }
+  require(spec.num_actions == 0, ErrorKind::invalid_argument, [&] {
+    return "spec declares both num_actions (" + std::to_string(spec.num_actions) +
+           ") and action_dim (" + std::to_string(spec.action_dim) +
+           "): an environment's actions are discrete or continuous";
+  });
+  require(spec.action_low.size() == spec.action_dim && spec.action_high.size() == spec.action_dim,
+          ErrorKind::invalid_argument, [&] {
+            return "spec.action_low and action_high must hold action_dim = " +
+                   std::to_string(spec.action_dim) + " values each";
+          });
+  for (std::size_t i = 0; i < spec.action_dim; ++i) {
+    const std::string at = "[" + std::to_string(i) + "]";
+    require(std::isfinite(spec.action_low[i]) && std::isfinite(spec.action_high[i]),
+            ErrorKind::invalid_argument,
+            "spec.action_low" + at + " and spec.action_high" + at +
+                " must be finite (continuous actions need a box)");
+  }
+  check_box(spec.action_low, spec.action_high, "action");
 }
 
 }  // namespace
 
 void complete_spec(EnvSpec& spec) {
   require(spec.obs_dim >= 1, ErrorKind::invalid_argument, "spec.obs_dim must be >= 1");
-  require(spec.num_actions >= 1, ErrorKind::invalid_argument, "spec.num_actions must be >= 1");
+  check_action_space(spec);
   require(spec.reward_dim >= 1, ErrorKind::invalid_argument, "spec.reward_dim must be >= 1");
   if (spec.name.empty()) spec.name = "custom";
   if (spec.objective_names.empty()) {
@@ -82,6 +112,14 @@ StepOutcome Environment::step(std::int64_t action, double* obs, double* reward) 
   return outcome;
 }
 
+StepOutcome Environment::step_continuous(const double* action, double* obs, double* reward) {
+  check_can_step_continuous(action);
+  state_ = State::ended;
+  StepOutcome outcome = do_step_continuous(action, obs, reward);
+  finish_step(obs, reward, outcome);
+  return outcome;
+}
+
 bool Environment::one_batch(Environment* const* envs, std::size_t n) {
   if (n < 2) return false;
   for (std::size_t i = 1; i < n; ++i) {
@@ -128,7 +166,46 @@ void Environment::step_many(Environment* const* envs, std::size_t n, const std::
   }
 }
 
+void Environment::step_many_continuous(Environment* const* envs, std::size_t n,
+                                       const double* actions, double* obs, double* rewards,
+                                       StepOutcome* outcomes) {
+  if (n == 0) return;
+  const EnvSpec& spec = envs[0]->spec_;
+  const std::size_t obs_dim = spec.obs_dim, reward_dim = spec.reward_dim;
+  const std::size_t action_dim = spec.action_dim;
+  if (!one_batch(envs, n)) {
+    for (std::size_t i = 0; i < n; ++i) {
+      outcomes[i] = envs[i]->step_continuous(actions + i * action_dim, obs + i * obs_dim,
+                                             rewards + i * reward_dim);
+    }
+    return;
+  }
+  for (std::size_t i = 0; i < n; ++i) envs[i]->check_can_step_continuous(actions + i * action_dim);
+  for (std::size_t i = 0; i < n; ++i) envs[i]->state_ = State::ended;
+  envs[0]->do_step_many_continuous(envs, n, actions, obs, rewards, outcomes);
+  for (std::size_t i = 0; i < n; ++i) {
+    envs[i]->finish_step(obs + i * obs_dim, rewards + i * reward_dim, outcomes[i]);
+  }
+}
+
 bool Environment::batches_with(const Environment&) const { return false; }
+
+StepOutcome Environment::do_step(int, double*, double*) {
+  throw Error(ErrorKind::internal, "environment '" + spec_.name + "' has no discrete dynamics");
+}
+
+StepOutcome Environment::do_step_continuous(const double*, double*, double*) {
+  throw Error(ErrorKind::internal, "environment '" + spec_.name + "' has no continuous dynamics");
+}
+
+void Environment::do_step_many_continuous(Environment* const* envs, std::size_t n,
+                                          const double* actions, double* obs, double* rewards,
+                                          StepOutcome* outcomes) {
+  for (std::size_t i = 0; i < n; ++i) {
+    outcomes[i] = envs[i]->do_step_continuous(
+        actions + i * spec_.action_dim, obs + i * spec_.obs_dim, rewards + i * spec_.reward_dim);
+  }
+}
 
 void Environment::do_reset_many(Environment* const* envs, std::size_t n, const std::uint64_t* seeds,
                                 double* obs) {
@@ -143,18 +220,48 @@ void Environment::do_step_many(Environment* const* envs, std::size_t n, const st
   }
 }
 
-void Environment::check_can_step(std::int64_t action) const {
+void Environment::check_running() const {
   // The hot path of every rollout: messages are built only when a check fails.
   require(state_ != State::fresh, ErrorKind::bad_state,
           [&] { return "environment '" + spec_.name + "': step before the first reset"; });
   require(state_ == State::running, ErrorKind::bad_state, [&] {
     return "environment '" + spec_.name + "': the episode has ended; call reset first";
   });
+}
+
+void Environment::check_can_step(std::int64_t action) const {
+  require(!spec_.continuous_actions(), ErrorKind::invalid_argument, [&] {
+    return "environment '" + spec_.name + "' has continuous actions (action_dim " +
+           std::to_string(spec_.action_dim) + "): step it with a vector of that many values";
+  });
+  check_running();
   require(action >= 0 && static_cast<std::uint64_t>(action) < spec_.num_actions,
           ErrorKind::out_of_range, [&] {
             return "action " + std::to_string(action) + " is out of range [0, " +
                    std::to_string(spec_.num_actions) + ") for environment '" + spec_.name + "'";
           });
+}
+
+void Environment::check_can_step_continuous(const double* action) const {
+  require(spec_.continuous_actions(), ErrorKind::invalid_argument, [&] {
+    return "environment '" + spec_.name + "' has discrete actions (" +
+           std::to_string(spec_.num_actions) + "): step it with an action index";
+  });
+  check_running();
+  check_continuous_action(action, "action");
+}
+
+void Environment::check_continuous_action(const double* action, const char* action_name,
+                                          std::size_t first) const {
+  for (std::size_t j = 0; j < spec_.action_dim; ++j) {
+    // NaN fails both comparisons.
+    if (action[j] >= spec_.action_low[j] && action[j] <= spec_.action_high[j]) continue;
+    throw Error(ErrorKind::out_of_range,
+                std::string(action_name) + "[" + std::to_string(first + j) +
+                    "] = " + format_number(action[j]) + " is outside [" +
+                    format_number(spec_.action_low[j]) + ", " +
+                    format_number(spec_.action_high[j]) + "] for environment '" + spec_.name + "'");
+  }
 }
 
 void Environment::finish_step(const double* obs, const double* reward, StepOutcome& outcome) {

@@ -1,10 +1,12 @@
 // The environment interface of the libmofb core.
 //
-// Environment is an episodic MDP with a real observation vector, discrete actions and a vector
-// reward. The public reset()/step() enforce the episode protocol for every implementation
-// (non-virtual interface): no step before reset or after the episode ended, actions in range,
-// the step limit (truncation, as Gymnasium's TimeLimit reports it) and finite outputs.
-// Implementations supply only the dynamics in do_reset()/do_step().
+// Environment is an episodic MDP with a real observation vector, actions that are either
+// discrete (0 .. num_actions - 1) or continuous (vectors of action_dim values in a declared
+// box), and a vector reward. The public reset()/step()/step_continuous() enforce the episode
+// protocol for every implementation (non-virtual interface): no step before reset or after the
+// episode ended, actions of the environment's kind and in range, the step limit (truncation,
+// as Gymnasium's TimeLimit reports it) and finite outputs. Implementations supply only the
+// dynamics in do_reset() and do_step() (discrete) or do_step_continuous() (continuous).
 #pragma once
 
 #include <cstddef>
@@ -20,16 +22,24 @@ namespace mofb::core {
 struct EnvSpec {
   std::string name;
   std::size_t obs_dim = 0;
-  std::size_t num_actions = 0;
+  std::size_t num_actions = 0;  // discrete actions; 0 for a continuous environment
   std::size_t reward_dim = 0;
   std::uint32_t max_steps = 0;  // 0 = no step limit
   std::vector<std::string> objective_names;
   std::vector<double> obs_low, obs_high;        // obs_dim each
   std::vector<double> reward_low, reward_high;  // reward_dim each
+  // Continuous actions: vectors of action_dim values, each in [action_low, action_high]
+  // (finite). action_dim is 0 for a discrete environment.
+  std::size_t action_dim = 0;
+  std::vector<double> action_low, action_high;  // action_dim each
+
+  bool continuous_actions() const { return action_dim != 0; }
 };
 
-// Fills the bounds with -inf/+inf and the objective names with "objective_<i>" where missing,
-// and checks the dimensions (each >= 1). Throws Error on an invalid spec.
+// Fills the observation and reward bounds with -inf/+inf and the objective names with
+// "objective_<i>" where missing, and checks the dimensions (each >= 1) and the action space:
+// either num_actions >= 1 and no action_dim (discrete), or action_dim >= 1, num_actions 0 and
+// finite action bounds low <= high (continuous). Throws Error on an invalid spec.
 void complete_spec(EnvSpec& spec);
 
 struct StepOutcome {
@@ -57,8 +67,18 @@ class Environment {
   // Starts an episode; obs receives obs_dim values.
   void reset(std::uint64_t seed, double* obs);
 
-  // Advances the episode; obs receives obs_dim values and reward reward_dim values.
+  // Advances the episode of a discrete environment; obs receives obs_dim values and reward
+  // reward_dim values.
   StepOutcome step(std::int64_t action, double* obs, double* reward);
+
+  // Advances the episode of a continuous environment with action_dim values, each finite and
+  // in its declared bounds (Error out_of_range naming the coordinate otherwise).
+  StepOutcome step_continuous(const double* action, double* obs, double* reward);
+
+  // Error out_of_range unless action[0 .. action_dim) are finite and in the declared bounds;
+  // the message names action_name[first + j].
+  void check_continuous_action(const double* action, const char* action_name,
+                               std::size_t first = 0) const;
 
   // reset() and step() of n distinct environments of the same dimensions at once: envs[i]
   // gets seeds[i] or actions[i], and row i of obs (n x obs_dim) and rewards (n x reward_dim).
@@ -69,6 +89,9 @@ class Environment {
                          double* obs);
   static void step_many(Environment* const* envs, std::size_t n, const std::int32_t* actions,
                         double* obs, double* rewards, StepOutcome* outcomes);
+  // step_many for continuous environments: row i of actions (n x action_dim) is envs[i]'s.
+  static void step_many_continuous(Environment* const* envs, std::size_t n, const double* actions,
+                                   double* obs, double* rewards, StepOutcome* outcomes);
 
   std::uint64_t episode_steps() const { return steps_; }
 
@@ -95,7 +118,10 @@ class Environment {
 
  protected:
   virtual void do_reset(std::uint64_t seed, double* obs) = 0;
-  virtual StepOutcome do_step(int action, double* obs, double* reward) = 0;
+  // The dynamics of the environment's kind of action; the other one is never called (the
+  // protocol refuses the wrong kind first), and by default throws Error(internal).
+  virtual StepOutcome do_step(int action, double* obs, double* reward);
+  virtual StepOutcome do_step_continuous(const double* action, double* obs, double* reward);
 
   // Whether `other` can share one do_step_many / do_reset_many call with this environment
   // (the same batched dynamics). By default none can.
@@ -106,13 +132,18 @@ class Environment {
                              double* obs);
   virtual void do_step_many(Environment* const* envs, std::size_t n, const std::int32_t* actions,
                             double* obs, double* rewards, StepOutcome* outcomes);
+  virtual void do_step_many_continuous(Environment* const* envs, std::size_t n,
+                                       const double* actions, double* obs, double* rewards,
+                                       StepOutcome* outcomes);
 
  private:
   enum class State { fresh, running, ended };
   void check_finite(const double* values, std::size_t n, const char* what) const;
   // step()'s protocol around the dynamics: what must hold before (nothing changes if not),
   // and the checks, counters and state after.
+  void check_running() const;
   void check_can_step(std::int64_t action) const;
+  void check_can_step_continuous(const double* action) const;
   void finish_step(const double* obs, const double* reward, StepOutcome& outcome);
   void finish_reset(const double* obs);
   // True if n >= 2 and envs[1..n) all batch with envs[0].

@@ -47,11 +47,13 @@ void MountainCar::write_observation(double* obs) const {
   }
 }
 
-void MountainCar::do_reset(std::uint64_t seed, double* obs) {
-  // Gymnasium draws the start from its seeded numpy generator; libmofb from its own stream of
-  // the reset seed (the same distribution, not the same numbers).
+double draw_mountain_car_start(std::uint64_t seed) {
   RandomStream stream(seed, kPurposeEnvReset);
-  position_ = -0.6 + 0.2 * stream.uniform();
+  return -0.6 + 0.2 * stream.uniform();
+}
+
+void MountainCar::do_reset(std::uint64_t seed, double* obs) {
+  position_ = draw_mountain_car_start(seed);
   velocity_ = 0.0;
   write_observation(obs);
 }

@@ -16,6 +16,11 @@
 
 namespace mofb::core {
 
+// Gymnasium's start of both mountain cars: a position uniform in [-0.6, -0.4), drawn from a
+// stream of the reset seed (the same distribution as Gymnasium's seeded numpy generator, not
+// the same numbers).
+double draw_mountain_car_start(std::uint64_t seed);
+
 class MountainCar final : public Environment {
  public:
   static constexpr double kMinPosition = -1.2, kMaxPosition = 0.6, kMaxSpeed = 0.07;

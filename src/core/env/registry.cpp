@@ -6,6 +6,7 @@
 #include "core/env/maze.h"
 #include "core/env/minecart.h"
 #include "core/env/mountain_car.h"
+#include "core/env/mountain_car_continuous.h"
 #include "core/env/resource_gathering.h"
 #include "core/util/error.h"
 
@@ -30,6 +31,8 @@ const std::vector<BuiltinInfo>& builtin_environments() {
        "Mountain Car with time, reverse and forward penalties, continuous state"},
       {"minecart-deterministic", "minecart-deterministic-v0",
        "Minecart (Abels et al. 2019), deterministic mines: 2 ores and fuel, continuous state"},
+      {"mo-mountaincarcontinuous", "mo-mountaincarcontinuous-v0",
+       "Continuous Mountain Car with time and fuel penalties: one continuous action"},
   };
   return list;
 }
@@ -68,6 +71,8 @@ std::unique_ptr<Environment> make_builtin(const std::string& id_or_alias,
   if (canonical == "resource-gathering") return std::make_unique<ResourceGathering>(options);
   if (canonical == "mo-mountaincar") return std::make_unique<MountainCar>(options);
   if (canonical == "minecart-deterministic") return std::make_unique<Minecart>(options);
+  if (canonical == "mo-mountaincarcontinuous")
+    return std::make_unique<MountainCarContinuous>(options);
   return std::make_unique<FruitTree>(7, options);
 }
 

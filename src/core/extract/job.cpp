@@ -37,11 +37,7 @@ ExtractionJob::ExtractionJob(const FbAgent& agent, Environment& env, const Extra
     : agent_(agent), env_(&env), config_(config), reward_dim_(env.spec().reward_dim) {
   const EnvSpec& spec = env.spec();
   const FbArchitecture& arch = agent.architecture();
-  require(spec.obs_dim == arch.obs_dim && spec.num_actions == arch.num_actions,
-          ErrorKind::invalid_argument,
-          "environment '" + spec.name + "' has obs_dim " + std::to_string(spec.obs_dim) + " and " +
-              std::to_string(spec.num_actions) + " actions; the agent expects " +
-              std::to_string(arch.obs_dim) + " and " + std::to_string(arch.num_actions));
+  check_env_fits(arch, spec);
   require(agent.encoder().covers(spec.obs_low, spec.obs_high), ErrorKind::invalid_argument,
           "environment '" + spec.name +
               "' has observations outside the one-hot layout the agent "

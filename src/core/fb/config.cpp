@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "core/env/environment.h"
 #include "core/util/error.h"
 
 namespace mofb::core {
@@ -30,6 +31,24 @@ void validate_spaces(std::size_t obs_dim, std::size_t num_actions) {
           "obs_dim is " + std::to_string(obs_dim) + ", above the limit 2^20");
   require(num_actions >= 1, ErrorKind::invalid_argument, "num_actions must be >= 1");
   require(num_actions <= 4096, ErrorKind::out_of_range, "num_actions must be in [1, 4096]");
+}
+
+void require_discrete_actions(const EnvSpec& spec) {
+  require(!spec.continuous_actions(), ErrorKind::not_supported, [&] {
+    return "environment '" + spec.name + "' has continuous actions (action_dim " +
+           std::to_string(spec.action_dim) +
+           "), and the Forward-Backward agent of this version chooses among discrete actions";
+  });
+}
+
+void check_env_fits(const FbArchitecture& arch, const EnvSpec& spec) {
+  require_discrete_actions(spec);
+  require(spec.obs_dim == arch.obs_dim && spec.num_actions == arch.num_actions,
+          ErrorKind::invalid_argument, [&] {
+            return "environment '" + spec.name + "' has obs_dim " + std::to_string(spec.obs_dim) +
+                   " and " + std::to_string(spec.num_actions) + " actions; the agent expects " +
+                   std::to_string(arch.obs_dim) + " and " + std::to_string(arch.num_actions);
+          });
 }
 
 void validate(const FbArchitecture& arch) {

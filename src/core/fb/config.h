@@ -147,6 +147,14 @@ void validate(const FbArchitecture& arch);
 // reading arrays of obs_dim values: obs_dim >= 1 (invalid_argument) and <= 2^20, num_actions
 // >= 1 (invalid_argument) and <= 4096 (out_of_range).
 void validate_spaces(std::size_t obs_dim, std::size_t num_actions);
+
+struct EnvSpec;
+// Error(not_supported) for an environment with continuous actions: this agent's F has one
+// output block per discrete action, so it has no action to give such an environment.
+void require_discrete_actions(const EnvSpec& spec);
+// The environment has the architecture's spaces: discrete actions, obs_dim and num_actions
+// (Error invalid_argument naming both sides otherwise).
+void check_env_fits(const FbArchitecture& arch, const EnvSpec& spec);
 void validate(const FbHyperparameters& hp);
 
 }  // namespace mofb::core

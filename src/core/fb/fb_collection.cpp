@@ -148,11 +148,7 @@ bool FbAgent::record_transition(const double* obs, int action, const double* nex
 }
 
 void FbAgent::check_collection_env(const EnvSpec& spec) const {
-  require(spec.obs_dim == arch_.obs_dim && spec.num_actions == arch_.num_actions,
-          ErrorKind::invalid_argument,
-          "environment '" + spec.name + "' has obs_dim " + std::to_string(spec.obs_dim) + " and " +
-              std::to_string(spec.num_actions) + " actions; the agent expects " +
-              std::to_string(arch_.obs_dim) + " and " + std::to_string(arch_.num_actions));
+  check_env_fits(arch_, spec);
   require(buffer_.reward_dim() == 0 || buffer_.reward_dim() == spec.reward_dim,
           ErrorKind::invalid_argument,
           "environment '" + spec.name + "' has a different reward_dim");

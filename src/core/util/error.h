@@ -5,6 +5,7 @@
 // public mofb_status at the boundary.
 #pragma once
 
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -33,6 +34,14 @@ class Error : public std::runtime_error {
  private:
   ErrorKind kind_;
 };
+
+// A number as messages show it: 9 significant digits, "nan" and "inf" spelled out
+// (std::to_string prints a fixed 6 decimals, which turns 1e-9 into 0.000000).
+inline std::string format_number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.9g", value);
+  return text;
+}
 
 // Throws Error(kind, message) when `condition` is false.
 inline void require(bool condition, ErrorKind kind, const std::string& message) {

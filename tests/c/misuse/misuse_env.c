@@ -44,9 +44,9 @@ static void builtin_ids(void **state) {
   /* No arguments to get wrong; the count is fixed, whatever happened before. */
   MISUSE_SAFE(
       MISUSE_ORDER, mofb_env_builtin_count(),
-      (mofb_env_builtin_id(&id, HUGE_LEN), mofb_env_builtin_count() == count && count == 10));
+      (mofb_env_builtin_id(&id, HUGE_LEN), mofb_env_builtin_count() == count && count == 11));
   MISUSE(MISUSE_NULL, mofb_env_builtin_id(NULL, 0), MOFB_EINVAL, "out is NULL");
-  MISUSE(MISUSE_VALUE, mofb_env_builtin_id(&id, count), MOFB_ERANGE, "index 10");
+  MISUSE(MISUSE_VALUE, mofb_env_builtin_id(&id, count), MOFB_ERANGE, "index 11");
   MISUSE(MISUSE_VALUE, mofb_env_builtin_id(&id, HUGE_LEN), MOFB_ERANGE, "out of range");
   assert_null(id); /* a failed call sets *out to NULL */
 }
@@ -169,6 +169,97 @@ static void reset_and_step(void **state) {
   MISUSE(MISUSE_NULL, mofb_env_episode_steps(NULL, env), MOFB_EINVAL, "out is NULL");
   MISUSE(MISUSE_NULL, mofb_env_episode_steps(&steps, NULL), MOFB_EINVAL, "env is NULL");
   mofb_env_destroy(env);
+}
+
+/* Continuous actions (since 1.2): the wrong kind of step either way, lengths, NaN, infinities
+ * and values outside the box, none of which advances the episode. */
+static void continuous_actions(void **state) {
+  mofb_env *car = misuse_env("mo-mountaincarcontinuous"), *grid = misuse_env("dst-convex");
+  mofb_env *copy = NULL, *envs[2], *mixed[2];
+  double obs[4], reward[4], low[1], high[1], action[2] = {0.5, 0.5};
+  int32_t terminated[2], truncated[2];
+  uint64_t steps = 0;
+  (void)state;
+  MISUSE(MISUSE_NULL, mofb_env_action_bounds(NULL, high, 1, car), MOFB_EINVAL, "low_out is NULL");
+  MISUSE(MISUSE_NULL, mofb_env_action_bounds(low, NULL, 1, car), MOFB_EINVAL, "high_out is NULL");
+  MISUSE(MISUSE_NULL, mofb_env_action_bounds(low, high, 1, NULL), MOFB_EINVAL, "env is NULL");
+  MISUSE(MISUSE_LENGTH, mofb_env_action_bounds(low, high, 2, car), MOFB_ERANGE, "len is 2");
+  MISUSE(MISUSE_VALUE, mofb_env_action_bounds(low, high, 1, grid), MOFB_EINVAL, "discrete actions");
+  expect_ok(mofb_env_action_bounds(low, high, 1, car));
+  assert_true(low[0] == -1.0 && high[0] == 1.0);
+
+  MISUSE(MISUSE_ORDER, mofb_env_step_continuous(obs, 2, reward, 2, NULL, NULL, car, action, 1),
+         MOFB_ESTATE, "before the first reset");
+  expect_ok(mofb_env_reset(obs, 2, car, 3));
+  MISUSE(MISUSE_NULL, mofb_env_step_continuous(NULL, 2, reward, 2, NULL, NULL, car, action, 1),
+         MOFB_EINVAL, "obs_out is NULL");
+  MISUSE(MISUSE_NULL, mofb_env_step_continuous(obs, 2, NULL, 2, NULL, NULL, car, action, 1),
+         MOFB_EINVAL, "reward_out is NULL");
+  MISUSE(MISUSE_NULL, mofb_env_step_continuous(obs, 2, reward, 2, NULL, NULL, NULL, action, 1),
+         MOFB_EINVAL, "env is NULL");
+  MISUSE(MISUSE_NULL, mofb_env_step_continuous(obs, 2, reward, 2, NULL, NULL, car, NULL, 1),
+         MOFB_EINVAL, "action is NULL");
+  MISUSE(MISUSE_LENGTH, mofb_env_step_continuous(obs, 2, reward, 2, NULL, NULL, car, action, 2),
+         MOFB_ERANGE, "action_len is 2");
+  MISUSE(MISUSE_LENGTH, mofb_env_step_continuous(obs, 1, reward, 2, NULL, NULL, car, action, 1),
+         MOFB_ERANGE, "obs_len is 1");
+  action[0] = NAN;
+  MISUSE(MISUSE_NUMBER, mofb_env_step_continuous(obs, 2, reward, 2, NULL, NULL, car, action, 1),
+         MOFB_ERANGE, "action[0] = nan is outside [-1, 1]");
+  action[0] = INFINITY;
+  MISUSE(MISUSE_NUMBER, mofb_env_step_continuous(obs, 2, reward, 2, NULL, NULL, car, action, 1),
+         MOFB_ERANGE, "action[0] = inf");
+  action[0] = 1.0000001;
+  MISUSE(MISUSE_NUMBER, mofb_env_step_continuous(obs, 2, reward, 2, NULL, NULL, car, action, 1),
+         MOFB_ERANGE, "outside [-1, 1]");
+  MISUSE(MISUSE_VALUE, mofb_env_step(obs, 2, reward, 2, NULL, NULL, car, 0), MOFB_EINVAL,
+         "continuous actions (action_dim 1)");
+  expect_ok(mofb_env_reset(obs, 2, grid, 0));
+  action[0] = 0.5;
+  MISUSE(MISUSE_VALUE, mofb_env_step_continuous(obs, 2, reward, 2, NULL, NULL, grid, action, 1),
+         MOFB_EINVAL, "discrete actions");
+  /* None of the refused steps advanced either episode. */
+  expect_ok(mofb_env_episode_steps(&steps, car));
+  assert_int_equal(steps, 0);
+  expect_ok(mofb_env_episode_steps(&steps, grid));
+  assert_int_equal(steps, 0);
+
+  expect_ok(mofb_env_clone(&copy, car));
+  envs[0] = car;
+  envs[1] = copy;
+  mixed[0] = car;
+  mixed[1] = grid;
+  expect_ok(mofb_env_reset_batch(obs, 4, envs, 2, 0));
+  MISUSE(MISUSE_NULL,
+         mofb_env_step_batch_continuous(obs, 4, reward, 4, NULL, NULL, 0, envs, 2, NULL, 2),
+         MOFB_EINVAL, "actions is NULL");
+  MISUSE(MISUSE_NULL,
+         mofb_env_step_batch_continuous(NULL, 4, reward, 4, NULL, NULL, 0, envs, 2, action, 2),
+         MOFB_EINVAL, "obs_out is NULL");
+  MISUSE(MISUSE_LENGTH,
+         mofb_env_step_batch_continuous(obs, 4, reward, 4, NULL, NULL, 0, envs, 2, action, 1),
+         MOFB_ERANGE, "actions_len is 1");
+  MISUSE(MISUSE_LENGTH,
+         mofb_env_step_batch_continuous(obs, 4, reward, 4, terminated, truncated, 1, envs, 2,
+                                        action, 2),
+         MOFB_ERANGE, "flags_len is 1");
+  MISUSE(MISUSE_VALUE,
+         mofb_env_step_batch_continuous(obs, 4, reward, 4, NULL, NULL, 0, mixed, 2, action, 2),
+         MOFB_EINVAL, "different dimensions");
+  action[1] = -2.0;
+  MISUSE(MISUSE_NUMBER,
+         mofb_env_step_batch_continuous(obs, 4, reward, 4, NULL, NULL, 0, envs, 2, action, 2),
+         MOFB_ERANGE, "actions[1] = -2");
+  action[1] = 0.25;
+  MISUSE(MISUSE_VALUE,
+         mofb_env_step_batch(obs, 4, reward, 4, NULL, NULL, 0, envs, 2, terminated, 2), MOFB_EINVAL,
+         "continuous actions");
+  expect_ok(mofb_env_step_batch_continuous(obs, 4, reward, 4, terminated, truncated, 2, envs, 2,
+                                           action, 2));
+  assert_true(reward[0] == -1.0 && reward[1] == -0.25 && reward[3] == (double)(float)-0.0625);
+  mofb_env_destroy(copy);
+  mofb_env_destroy(grid);
+  mofb_env_destroy(car);
 }
 
 static void batches(void **state) {
@@ -442,6 +533,7 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(description),
     cmocka_unit_test(reset_and_step),
     cmocka_unit_test(batches),
+    cmocka_unit_test(continuous_actions),
     cmocka_unit_test(reference_front),
     cmocka_unit_test(create_custom),
 };
