@@ -420,12 +420,12 @@ class Env {
     handle_.reset(env);
   }
 
-  /* Every built-in id, in the library's order. */
+  /* Every built-in id, continuous-action ones included, in the library's order. */
   static std::vector<std::string> builtin_ids() {
     std::vector<std::string> ids;
-    for (std::size_t i = 0; i < mofb_env_builtin_count(); ++i) {
+    for (std::size_t i = 0; i < mofb_env_builtin_count_all(); ++i) {
       const char* id = nullptr;
-      check(mofb_env_builtin_id(&id, i));
+      check(mofb_env_builtin_id_all(&id, i));
       ids.emplace_back(id);
     }
     return ids;

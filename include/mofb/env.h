@@ -107,16 +107,25 @@ MOFB_API mofb_status mofb_env_spec_init(mofb_env_spec *spec, size_t struct_size)
 
 /* --- Built-in environments --------------------------------------------------------------- */
 
-/* Number of built-in environment ids ("dst-convex", "dst-concave", "dst-mirrored", "ftn-5",
- * "ftn-6", "ftn-7", "four-room", "resource-gathering", "mo-mountaincar",
- * "minecart-deterministic", and since 1.2 "mo-mountaincarcontinuous", the first with
- * continuous actions; later versions may append more). The procedural mazes are a
- * family of ids, not listed here (see mofb_env_create). Thread-safe. */
+/* Number of built-in environment ids with discrete actions ("dst-convex", "dst-concave",
+ * "dst-mirrored", "ftn-5", "ftn-6", "ftn-7", "four-room", "resource-gathering",
+ * "mo-mountaincar", "minecart-deterministic"; later versions may append more). Every one has
+ * num_actions >= 1, as 1.0 and 1.1 callers expect; mofb_env_builtin_count_all() also counts
+ * those with continuous actions. Thread-safe. */
 MOFB_API size_t mofb_env_builtin_count(void);
 
-/* The index-th built-in id, in the order above. *out is static storage. Fails with
- * MOFB_ERANGE when index >= mofb_env_builtin_count(). Thread-safe. */
+/* The index-th built-in id with discrete actions, in the order above. *out is static storage.
+ * Fails with MOFB_ERANGE when index >= mofb_env_builtin_count(). Thread-safe. */
 MOFB_API mofb_status mofb_env_builtin_id(const char **out, size_t index);
+
+/* Since 1.2: every built-in id, those with discrete actions first (the same ids in the same
+ * order as mofb_env_builtin_id), then those with continuous actions ("mo-mountaincarcontinuous";
+ * later versions may append more of either kind, each to its part). As the pair above:
+ * static storage, MOFB_ERANGE for an index >= mofb_env_builtin_count_all(), thread-safe. */
+MOFB_API size_t mofb_env_builtin_count_all(void);
+MOFB_API mofb_status mofb_env_builtin_id_all(const char **out, size_t index);
+
+/* The procedural mazes are a family of ids, listed by neither (see mofb_env_create). */
 
 /* Creates a built-in environment by id. The MO-Gymnasium ids are accepted as aliases:
  * "deep-sea-treasure-v0" (dst-convex), "deep-sea-treasure-concave-v0",
@@ -176,7 +185,8 @@ MOFB_API mofb_status mofb_env_action_bounds(double *low_out, double *high_out, s
  * is passed to a user-defined environment's reset; the built-ins are deterministic. */
 MOFB_API mofb_status mofb_env_reset(double *obs_out, size_t obs_len, mofb_env *env, uint64_t seed);
 
-/* Applies `action` (0 .. num_actions - 1) and writes the next observation (obs_len ==
+/* Applies `action` (0 .. num_actions - 1) of a discrete environment (a continuous one refuses
+ * it with MOFB_EINVAL: see mofb_env_step_continuous) and writes the next observation (obs_len ==
  * obs_dim), the vector reward (reward_len == reward_dim), and whether the episode terminated
  * or was truncated (0 or 1; either pointer may be NULL). As in Gymnasium's TimeLimit, the step
  * that reaches max_steps reports truncated = 1 even when it also terminates.
@@ -186,8 +196,9 @@ MOFB_API mofb_status mofb_env_step(double *obs_out, size_t obs_len, double *rewa
                                    int32_t *truncated_out, mofb_env *env, int32_t action);
 
 /* mofb_env_step() for a continuous environment: `action` holds action_len (= action_dim)
- * values, each finite and within the declared bounds (else MOFB_ERANGE naming the coordinate;
- * nothing changes). A discrete environment refuses it (MOFB_EINVAL). Since 1.2. */
+ * values, each finite (else MOFB_EINVAL) and within the declared bounds (else MOFB_ERANGE),
+ * the message naming the coordinate; nothing changes then. A discrete environment refuses it
+ * (MOFB_EINVAL). Since 1.2. */
 MOFB_API mofb_status mofb_env_step_continuous(double *obs_out, size_t obs_len, double *reward_out,
                                               size_t reward_len, int32_t *terminated_out,
                                               int32_t *truncated_out, mofb_env *env,
@@ -216,9 +227,10 @@ MOFB_API mofb_status mofb_env_step_batch(double *obs_out, size_t obs_len, double
 
 /* mofb_env_step_batch() for continuous environments: row i of `actions` (actions_len =
  * num_envs * action_dim values) is environment i's action, every value checked as
- * mofb_env_step_continuous() checks it before any environment is stepped. Copies of a
- * user-defined environment with a step_batch_continuous callback are stepped by one call to
- * it. Since 1.2. */
+ * mofb_env_step_continuous() checks it before any environment is stepped; a batch of discrete
+ * environments is refused (MOFB_EINVAL), as mofb_env_step_batch() refuses continuous ones.
+ * Copies of a user-defined environment with a step_batch_continuous callback are stepped by
+ * one call to it, whose failure ends all of their episodes. Since 1.2. */
 MOFB_API mofb_status mofb_env_step_batch_continuous(double *obs_out, size_t obs_len,
                                                     double *reward_out, size_t reward_len,
                                                     int32_t *terminated_out, int32_t *truncated_out,

@@ -287,6 +287,11 @@ mofb::core::EnvSpec core_spec(const mofb_env_spec& spec) {
   read_bounds(spec.reward_low, spec.reward_high, spec.reward_dim, "reward_low", "reward_high",
               out.reward_low, out.reward_high);
   out.action_dim = spec.action_dim;
+  if (spec.action_dim == 0 && (spec.action_low != nullptr || spec.action_high != nullptr)) {
+    fail(MOFB_EINVAL, std::string("spec->") +
+                          (spec.action_low != nullptr ? "action_low" : "action_high") +
+                          " is set but spec->action_dim is 0 (discrete actions have no bounds)");
+  }
   if (spec.action_dim != 0 && (spec.action_low == nullptr || spec.action_high == nullptr)) {
     fail(MOFB_EINVAL, std::string("spec->") +
                           (spec.action_low == nullptr ? "action_low" : "action_high") +

@@ -67,6 +67,18 @@ std::vector<mofb::core::Environment*> batch_impls(mofb_env* const* envs, std::si
   return impls;
 }
 
+// The index-th of the first `count` built-in ids into *out.
+mofb_status builtin_id(const char** out, std::size_t index, std::size_t count) {
+  require_arg(out, "out");
+  *out = nullptr;
+  if (index >= count) {
+    fail(MOFB_ERANGE,
+         "index " + std::to_string(index) + " is out of range [0, " + std::to_string(count) + ")");
+  }
+  *out = mofb::core::builtin_environments()[index].id;
+  return MOFB_OK;
+}
+
 // The output arguments of a batched step, checked against num_envs environments of `spec`.
 void check_batch_outputs(const mofb::core::EnvSpec& spec, size_t num_envs, const double* obs_out,
                          size_t obs_len, const double* reward_out, size_t reward_len,
@@ -113,20 +125,18 @@ mofb_status mofb_env_spec_init(mofb_env_spec* spec, size_t struct_size) {
   });
 }
 
-size_t mofb_env_builtin_count(void) { return mofb::core::builtin_environments().size(); }
+// 1.0 and 1.1 callers were promised num_actions >= 1 for every listed id: the original pair
+// lists the discrete built-ins (the first part of the list), the _all pair every one.
+size_t mofb_env_builtin_count(void) { return mofb::core::discrete_builtin_count(); }
+
+size_t mofb_env_builtin_count_all(void) { return mofb::core::builtin_environments().size(); }
 
 mofb_status mofb_env_builtin_id(const char** out, size_t index) {
-  return guarded(__func__, [&] {
-    require_arg(out, "out");
-    *out = nullptr;
-    const auto& list = mofb::core::builtin_environments();
-    if (index >= list.size()) {
-      fail(MOFB_ERANGE, "index " + std::to_string(index) + " is out of range [0, " +
-                            std::to_string(list.size()) + ")");
-    }
-    *out = list[index].id;
-    return MOFB_OK;
-  });
+  return guarded(__func__, [&] { return builtin_id(out, index, mofb_env_builtin_count()); });
+}
+
+mofb_status mofb_env_builtin_id_all(const char** out, size_t index) {
+  return guarded(__func__, [&] { return builtin_id(out, index, mofb_env_builtin_count_all()); });
 }
 
 mofb_status mofb_env_create(mofb_env** out, const char* id, const mofb_env_options* opts) {

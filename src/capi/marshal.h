@@ -48,6 +48,10 @@ static_assert(offsetof(mofb_env_spec, obs_low) == abi10::kEnvSpec,
               "mofb_env_spec's 1.0 fields moved");
 static_assert(offsetof(mofb_env_callbacks, step_batch) == abi10::kEnvCallbacks,
               "mofb_env_callbacks' 1.0 fields moved");
+// The 1.1 sizes of the two structs 1.2 appended to: their 1.1 fields stay where they were.
+static_assert(offsetof(mofb_env_spec, action_dim) == 72, "mofb_env_spec's 1.1 fields moved");
+static_assert(offsetof(mofb_env_callbacks, step_continuous) == 56,
+              "mofb_env_callbacks' 1.1 fields moved");
 static_assert(sizeof(mofb_agent_options) == abi10::kAgentOptions,
               "mofb_agent_options grew: see abi10");
 static_assert(sizeof(mofb_param_info) == abi10::kParamInfo, "mofb_param_info grew: see abi10");

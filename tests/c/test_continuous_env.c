@@ -106,7 +106,8 @@ static void test_dynamics_match_gymnasium(void **state) {
     const double action = t < 3 ? 1.0 : (v >= 0 ? 1.0 : -1.0) * (t % 2 ? 0.75 : 1.0);
     double position = x, velocity = v;
     int reference_done;
-    expect_ok(mofb_env_step_continuous(obs, 2, reward, 2, &terminated, &truncated, env, &action, 1));
+    expect_ok(
+        mofb_env_step_continuous(obs, 2, reward, 2, &terminated, &truncated, env, &action, 1));
     reference_done = reference_step(&position, &velocity, action);
     if (t == 0) {
       /* The first step started from the float64 reset position, which the float32 observation
@@ -137,7 +138,8 @@ static void test_dynamics_match_gymnasium(void **state) {
     const double action = v < 0 ? -1.0 : x < -0.6 ? 1.0 : -0.2;
     double position = x, velocity = v;
     reference_step(&position, &velocity, action);
-    expect_ok(mofb_env_step_continuous(obs, 2, reward, 2, &terminated, &truncated, env, &action, 1));
+    expect_ok(
+        mofb_env_step_continuous(obs, 2, reward, 2, &terminated, &truncated, env, &action, 1));
     if (t > 0) assert_true(obs[0] == position && obs[1] == velocity);
     x = obs[0];
     v = obs[1];
@@ -181,8 +183,7 @@ static void test_the_discrete_agent_refuses_continuous_actions(void **state) {
   /* An agent for discrete spaces of the same observation size cannot be given it either. */
   opts.encoding = MOFB_ENCODING_RAW;
   expect_ok(mofb_agent_create_for_spaces(&agent, 2, 3, NULL, NULL, 0, &opts));
-  expect_error(mofb_agent_train(agent, env, 10, 0, NULL, NULL), MOFB_ENOTSUP,
-               "continuous actions");
+  expect_error(mofb_agent_train(agent, env, 10, 0, NULL, NULL), MOFB_ENOTSUP, "continuous actions");
   expect_error(mofb_job_create(&job, agent, env, &job_opts), MOFB_ENOTSUP, "continuous actions");
   assert_null(job);
   mofb_agent_destroy(agent);
@@ -253,6 +254,34 @@ static int point_clone(void *user_data, void **clone_out) {
   return 0;
 }
 
+/* Discrete callbacks, only ever refused here (never called). */
+static int discrete_step(void *user_data, int32_t action, double *obs, size_t obs_len,
+                         double *reward, size_t reward_len, int32_t *terminated,
+                         int32_t *truncated) {
+  (void)user_data, (void)action, (void)obs, (void)obs_len, (void)reward, (void)reward_len;
+  (void)terminated, (void)truncated;
+  return 97;
+}
+
+static int discrete_step_batch(void *const *user_data, size_t count, const int32_t *actions,
+                               double *obs, size_t obs_len, double *rewards, size_t rewards_len,
+                               int32_t *terminated, int32_t *truncated) {
+  (void)user_data, (void)count, (void)actions, (void)obs, (void)obs_len, (void)rewards;
+  (void)rewards_len, (void)terminated, (void)truncated;
+  return 96;
+}
+
+/* A continuous step that returns a NaN observation: the library refuses what it returned. */
+static int nan_step(void *user_data, const double *action, size_t action_len, double *obs,
+                    size_t obs_len, double *reward, size_t reward_len, int32_t *terminated,
+                    int32_t *truncated) {
+  (void)user_data, (void)action, (void)action_len, (void)obs_len, (void)reward, (void)reward_len;
+  (void)terminated, (void)truncated;
+  obs[0] = NAN;
+  obs[1] = 0.0;
+  return 0;
+}
+
 static const double kActionLow[2] = {-1.0, -0.5}, kActionHigh[2] = {1.0, 0.5};
 
 static mofb_env_spec point_spec(void) {
@@ -305,11 +334,24 @@ static void test_a_user_environment_steps_with_vectors(void **state) {
   assert_true(obs[0] == 0.75 && obs[1] == -0.5 && reward[1] == -(0.75 * 0.75 + 0.25));
   /* Out of the box: refused before the callback runs. */
   action[1] = 0.6;
-  expect_error(mofb_env_step_continuous(obs, 2, reward, 2, NULL, NULL, env, action, 2),
-               MOFB_ERANGE, "action[1] = 0.6 is outside [-0.5, 0.5]");
+  expect_error(mofb_env_step_continuous(obs, 2, reward, 2, NULL, NULL, env, action, 2), MOFB_ERANGE,
+               "action[1] = 0.6 is outside [-0.5, 0.5]");
   assert_int_equal(p->steps, 1);
   expect_error(mofb_env_step(obs, 2, reward, 2, NULL, NULL, env, 0), MOFB_EINVAL,
                "continuous actions");
+  {
+    /* What a continuous step callback returns is checked as a discrete one's. */
+    mofb_env_callbacks bad = point_callbacks(0);
+    mofb_env *broken = NULL;
+    bad.step_continuous = nan_step;
+    bad.clone = NULL;
+    expect_ok(create_point(&broken, &declared, &bad, NULL));
+    expect_ok(mofb_env_reset(obs, 2, broken, 0));
+    action[1] = 0.0;
+    expect_error(mofb_env_step_continuous(obs, 2, reward, 2, NULL, NULL, broken, action, 2),
+                 MOFB_ECALLBACK, "non-finite observation value at index 0");
+    mofb_env_destroy(broken);
+  }
   /* A clone is independent. */
   expect_ok(mofb_env_clone(&copy, env));
   expect_ok(mofb_env_get_spec(&spec, copy));
@@ -336,8 +378,8 @@ static void test_batches_of_user_environments(void **state) {
     envs[1] = copy;
     expect_ok(mofb_env_reset_batch(obs, 4, envs, 2, 0));
     for (t = 0; t < 3; ++t) {
-      expect_ok(mofb_env_step_batch_continuous(obs, 4, reward, 4, terminated, truncated, 2, envs,
-                                               2, actions, 4));
+      expect_ok(mofb_env_step_batch_continuous(obs, 4, reward, 4, terminated, truncated, 2, envs, 2,
+                                               actions, 4));
     }
     assert_true(obs[0] == 3.0 && obs[2] == -3.0 && obs[3] == 1.5);
     assert_int_equal(terminated[0], 1);
@@ -345,9 +387,9 @@ static void test_batches_of_user_environments(void **state) {
     assert_int_equal(p->steps, 3);
     assert_int_equal(p->batch_calls, batched ? 3 : 0);
     /* The ended episode is refused for the whole batch, before anything moves. */
-    expect_error(mofb_env_step_batch_continuous(obs, 4, reward, 4, NULL, NULL, 0, envs, 2,
-                                                actions, 4),
-                 MOFB_ESTATE, "envs[0] has no running episode");
+    expect_error(
+        mofb_env_step_batch_continuous(obs, 4, reward, 4, NULL, NULL, 0, envs, 2, actions, 4),
+        MOFB_ESTATE, "envs[0] has no running episode");
     mofb_env_destroy(copy);
     mofb_env_destroy(env);
   }
@@ -396,13 +438,25 @@ static void test_invalid_continuous_specs_are_refused_by_name(void **state) {
   spec.num_actions = 2;
   expect_error(create_point(&env, &spec, &callbacks, NULL), MOFB_EINVAL,
                "callbacks->step_continuous is set but spec->action_dim is 0");
-  /* Bounds without a dimension are a mistake too. */
+  /* Bounds without a dimension are a mistake too (given a discrete step, so that the spec
+   * itself is what is refused). */
   spec = point_spec();
   spec.action_dim = 0;
   spec.num_actions = 2;
   callbacks = point_callbacks(0);
   callbacks.step_continuous = NULL;
-  expect_error(create_point(&env, &spec, &callbacks, NULL), MOFB_EINVAL, "callbacks->step is NULL");
+  callbacks.step = discrete_step;
+  expect_error(create_point(&env, &spec, &callbacks, NULL), MOFB_EINVAL,
+               "spec->action_low is set but spec->action_dim is 0");
+  spec.action_low = NULL;
+  expect_error(create_point(&env, &spec, &callbacks, NULL), MOFB_EINVAL,
+               "spec->action_high is set but spec->action_dim is 0");
+  /* A continuous spec with a discrete batched step. */
+  spec = point_spec();
+  callbacks = point_callbacks(0);
+  callbacks.step_batch = discrete_step_batch;
+  expect_error(create_point(&env, &spec, &callbacks, NULL), MOFB_EINVAL,
+               "callbacks->step_batch is set but spec->action_dim is 2");
   assert_null(env);
 }
 

@@ -216,17 +216,11 @@ static void test_init_padding_bytes(void **state) {
 /* --- Built-in ids and creation ------------------------------------------------------------- */
 
 static void test_builtin_ids(void **state) {
-  static const char *const expected[] = {"dst-convex",
-                                         "dst-concave",
-                                         "dst-mirrored",
-                                         "ftn-5",
-                                         "ftn-6",
-                                         "ftn-7",
-                                         "four-room",
-                                         "resource-gathering",
-                                         "mo-mountaincar",
-                                         "minecart-deterministic",
-                                         "mo-mountaincarcontinuous"};
+  static const char *const expected[] = {"dst-convex",     "dst-concave",
+                                         "dst-mirrored",   "ftn-5",
+                                         "ftn-6",          "ftn-7",
+                                         "four-room",      "resource-gathering",
+                                         "mo-mountaincar", "minecart-deterministic"};
   const char *id = SENTINEL_STR;
   size_t i;
   (void)state;
@@ -243,6 +237,14 @@ static void test_builtin_ids(void **state) {
     assert_string_equal(spec.name, expected[i]);
     mofb_env_destroy(env);
   }
+  /* The _all pair: the same ids first, then those with continuous actions. */
+  assert_int_equal(mofb_env_builtin_count_all(), ARRAY_LEN(expected) + 1);
+  for (i = 0; i < ARRAY_LEN(expected); ++i) {
+    expect_ok(mofb_env_builtin_id_all(&id, i));
+    assert_string_equal(id, expected[i]);
+  }
+  expect_ok(mofb_env_builtin_id_all(&id, ARRAY_LEN(expected)));
+  assert_string_equal(id, "mo-mountaincarcontinuous");
   id = SENTINEL_STR;
   expect_error(mofb_env_builtin_id(&id, ARRAY_LEN(expected)), MOFB_ERANGE, "index");
   assert_null(id);

@@ -207,7 +207,7 @@ def test_continuous_actions_of_the_mountain_car():
     assert reward[1] == -1.0
     with pytest.raises(mofb.RangeError, match=r"action\[0\] = 1.5 is outside \[-1, 1\]"):
         env.step([1.5])
-    with pytest.raises(mofb.RangeError, match="outside"):
+    with pytest.raises(mofb.InvalidArgumentError, match="not a finite number"):
         env.step([float("nan")])
     with pytest.raises(ValueError, match="action"):
         env.step([0.1, 0.2])

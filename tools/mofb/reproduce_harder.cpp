@@ -25,6 +25,7 @@ const std::vector<AgentRole> kBothRoles = {AgentRole::pretrained, AgentRole::con
 // integer bounds alone do not make a grid (Minecart's box is [0, 1]^3 x [-1, 1]^2 x [0, 1]^2).
 bool observations_look_integer(Env& env) {
   const uint32_t num_actions = env.spec().num_actions;
+  if (num_actions == 0) return false;  // continuous actions: not a grid (and no index to cycle)
   std::vector<double> obs = env.reset(0);
   const auto integer = [&] {
     for (double v : obs) {

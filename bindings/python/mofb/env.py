@@ -20,8 +20,9 @@ _OBS_MODES = {"raw": capi.MOFB_OBS_RAW, "scaled": capi.MOFB_OBS_SCALED}
 
 
 def builtin_ids() -> List[str]:
-    """The ids of libmofb's built-in environments."""
-    return [capi.mofb_env_builtin_id(i) for i in range(capi.mofb_env_builtin_count())]
+    """The ids of libmofb's built-in environments: those with discrete actions, then those with
+    continuous actions."""
+    return [capi.mofb_env_builtin_id_all(i) for i in range(capi.mofb_env_builtin_count_all())]
 
 
 def make(env_id: str, *, obs_mode: str = "raw", max_steps: int = 0) -> "Env":

@@ -35,7 +35,8 @@ typedef struct mofb_env_callbacks {
   /* Required. Starts an episode and writes obs_len (= obs_dim) values into obs_out. */
   int MOFB_CALLBACK(reset)(void *user_data, uint64_t seed, double *obs_out, size_t obs_len);
 
-  /* Required. Applies action and writes the next observation, the reward vector and the
+  /* Required for discrete actions (NULL for continuous ones: step_continuous below). Applies
+   * action and writes the next observation, the reward vector and the
    * terminated / truncated flags (0 or non-zero). The reward vector and both flags are pre-set
    * to 0, so a step may write only the objectives it pays. */
   int MOFB_CALLBACK(step)(void *user_data, int32_t action, double *obs_out, size_t obs_len,
@@ -52,10 +53,10 @@ typedef struct mofb_env_callbacks {
   void MOFB_CALLBACK(destroy)(void *user_data);
 
   /* --- since 1.1 --- */
-  /* Optional (may be NULL). Steps `count` copies of the environment at once: copy i is the
-   * one whose user data is user_data[i] (this environment's, or a clone's), and it takes
-   * actions[i]; obs_out receives count rows of obs_dim values (obs_len = count * obs_dim),
-   * reward_out count rows of reward_dim values (pre-set to 0), terminated_out and
+  /* Optional (may be NULL; must be NULL for continuous actions). Steps `count` copies of the
+   * environment at once: copy i is the one whose user data is user_data[i] (this environment's, or
+   * a clone's), and it takes actions[i]; obs_out receives count rows of obs_dim values (obs_len =
+   * count * obs_dim), reward_out count rows of reward_dim values (pre-set to 0), terminated_out and
    * truncated_out count flags (pre-set to 0). libmofb calls it instead of `step` when it
    * steps several copies together (an extraction job's chunks, a training agent's
    * collection_envs lanes, mofb_env_step_batch), with the checks of a step applied to every

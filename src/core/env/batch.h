@@ -25,8 +25,8 @@ void step_batch(const std::vector<Environment*>& envs, const std::int32_t* actio
                 double* rewards, std::vector<StepOutcome>& outcomes);
 
 // step_batch for continuous environments: row i of actions (n x action_dim) is envs[i]'s, each
-// value finite and in its bounds (Error out_of_range naming actions[k]). Error invalid_argument
-// for a batch of discrete environments (and step_batch refuses continuous ones).
+// value finite and in its bounds (Error invalid_argument / out_of_range naming actions[k]). Error
+// invalid_argument for a batch of discrete environments (and step_batch refuses continuous ones).
 void step_batch_continuous(const std::vector<Environment*>& envs, const double* actions,
                            double* obs, double* rewards, std::vector<StepOutcome>& outcomes);
 

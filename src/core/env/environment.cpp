@@ -254,8 +254,12 @@ void Environment::check_can_step_continuous(const double* action) const {
 void Environment::check_continuous_action(const double* action, const char* action_name,
                                           std::size_t first) const {
   for (std::size_t j = 0; j < spec_.action_dim; ++j) {
-    // NaN fails both comparisons.
     if (action[j] >= spec_.action_low[j] && action[j] <= spec_.action_high[j]) continue;
+    if (!std::isfinite(action[j])) {
+      throw Error(ErrorKind::invalid_argument,
+                  std::string(action_name) + "[" + std::to_string(first + j) + "] is " +
+                      format_number(action[j]) + ", not a finite number");
+    }
     throw Error(ErrorKind::out_of_range,
                 std::string(action_name) + "[" + std::to_string(first + j) +
                     "] = " + format_number(action[j]) + " is outside [" +

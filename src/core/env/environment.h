@@ -71,12 +71,13 @@ class Environment {
   // reward_dim values.
   StepOutcome step(std::int64_t action, double* obs, double* reward);
 
-  // Advances the episode of a continuous environment with action_dim values, each finite and
-  // in its declared bounds (Error out_of_range naming the coordinate otherwise).
+  // Advances the episode of a continuous environment with action_dim values, each finite
+  // (Error invalid_argument) and in its declared bounds (Error out_of_range), naming the
+  // coordinate otherwise.
   StepOutcome step_continuous(const double* action, double* obs, double* reward);
 
-  // Error out_of_range unless action[0 .. action_dim) are finite and in the declared bounds;
-  // the message names action_name[first + j].
+  // Error invalid_argument for a non-finite value of action[0 .. action_dim), out_of_range for
+  // one outside the declared bounds; the message names action_name[first + j].
   void check_continuous_action(const double* action, const char* action_name,
                                std::size_t first = 0) const;
 

@@ -32,9 +32,15 @@ const std::vector<BuiltinInfo>& builtin_environments() {
       {"minecart-deterministic", "minecart-deterministic-v0",
        "Minecart (Abels et al. 2019), deterministic mines: 2 ores and fuel, continuous state"},
       {"mo-mountaincarcontinuous", "mo-mountaincarcontinuous-v0",
-       "Continuous Mountain Car with time and fuel penalties: one continuous action"},
+       "Continuous Mountain Car with time and fuel penalties: one continuous action", true},
   };
   return list;
+}
+
+std::size_t discrete_builtin_count() {
+  std::size_t n = 0;
+  while (n < builtin_environments().size() && !builtin_environments()[n].continuous_actions) ++n;
+  return n;
 }
 
 const char* canonical_builtin_id(const std::string& id_or_alias) {

@@ -44,9 +44,13 @@ static void builtin_ids(void **state) {
   /* No arguments to get wrong; the count is fixed, whatever happened before. */
   MISUSE_SAFE(
       MISUSE_ORDER, mofb_env_builtin_count(),
-      (mofb_env_builtin_id(&id, HUGE_LEN), mofb_env_builtin_count() == count && count == 11));
+      (mofb_env_builtin_id(&id, HUGE_LEN), mofb_env_builtin_count() == count && count == 10));
+  MISUSE_SAFE(MISUSE_ORDER, mofb_env_builtin_count_all(),
+              (mofb_env_builtin_id_all(&id, HUGE_LEN), mofb_env_builtin_count_all() == 11));
+  MISUSE(MISUSE_NULL, mofb_env_builtin_id_all(NULL, 0), MOFB_EINVAL, "out is NULL");
+  MISUSE(MISUSE_VALUE, mofb_env_builtin_id_all(&id, 11), MOFB_ERANGE, "index 11");
   MISUSE(MISUSE_NULL, mofb_env_builtin_id(NULL, 0), MOFB_EINVAL, "out is NULL");
-  MISUSE(MISUSE_VALUE, mofb_env_builtin_id(&id, count), MOFB_ERANGE, "index 11");
+  MISUSE(MISUSE_VALUE, mofb_env_builtin_id(&id, count), MOFB_ERANGE, "index 10");
   MISUSE(MISUSE_VALUE, mofb_env_builtin_id(&id, HUGE_LEN), MOFB_ERANGE, "out of range");
   assert_null(id); /* a failed call sets *out to NULL */
 }
@@ -205,10 +209,10 @@ static void continuous_actions(void **state) {
          MOFB_ERANGE, "obs_len is 1");
   action[0] = NAN;
   MISUSE(MISUSE_NUMBER, mofb_env_step_continuous(obs, 2, reward, 2, NULL, NULL, car, action, 1),
-         MOFB_ERANGE, "action[0] = nan is outside [-1, 1]");
+         MOFB_EINVAL, "action[0] is nan, not a finite number");
   action[0] = INFINITY;
   MISUSE(MISUSE_NUMBER, mofb_env_step_continuous(obs, 2, reward, 2, NULL, NULL, car, action, 1),
-         MOFB_ERANGE, "action[0] = inf");
+         MOFB_EINVAL, "action[0] is inf");
   action[0] = 1.0000001;
   MISUSE(MISUSE_NUMBER, mofb_env_step_continuous(obs, 2, reward, 2, NULL, NULL, car, action, 1),
          MOFB_ERANGE, "outside [-1, 1]");
@@ -250,6 +254,27 @@ static void continuous_actions(void **state) {
   MISUSE(MISUSE_NUMBER,
          mofb_env_step_batch_continuous(obs, 4, reward, 4, NULL, NULL, 0, envs, 2, action, 2),
          MOFB_ERANGE, "actions[1] = -2");
+  action[1] = NAN;
+  MISUSE(MISUSE_NUMBER,
+         mofb_env_step_batch_continuous(obs, 4, reward, 4, NULL, NULL, 0, envs, 2, action, 2),
+         MOFB_EINVAL, "actions[1] is nan");
+  /* A refused batch moved neither environment. */
+  expect_ok(mofb_env_episode_steps(&steps, car));
+  assert_int_equal(steps, 0);
+  expect_ok(mofb_env_episode_steps(&steps, copy));
+  assert_int_equal(steps, 0);
+  {
+    /* A batch of discrete environments refuses continuous actions. */
+    mofb_env *grid_copy = NULL, *grids[2];
+    expect_ok(mofb_env_clone(&grid_copy, grid));
+    grids[0] = grid;
+    grids[1] = grid_copy;
+    expect_ok(mofb_env_reset_batch(obs, 4, grids, 2, 0));
+    MISUSE(MISUSE_VALUE,
+           mofb_env_step_batch_continuous(obs, 4, reward, 4, NULL, NULL, 0, grids, 2, action, 2),
+           MOFB_EINVAL, "discrete actions: step the batch with action indices");
+    mofb_env_destroy(grid_copy);
+  }
   action[1] = 0.25;
   MISUSE(MISUSE_VALUE,
          mofb_env_step_batch(obs, 4, reward, 4, NULL, NULL, 0, envs, 2, terminated, 2), MOFB_EINVAL,
