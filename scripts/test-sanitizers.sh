@@ -28,7 +28,8 @@ configure() {  # configure DIR ARGS...
   shift
   CC=clang CXX=clang++ cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
-    -DMOFB_BUILD_BENCH=OFF -DMOFB_BUILD_PYTHON=OFF -DMOFB_BUILD_MPI=OFF "$@" > "$dir.configure.log" 2>&1 ||
+    -DMOFB_BUILD_BENCH=OFF -DMOFB_BUILD_PYTHON=OFF -DMOFB_BUILD_MPI=OFF \
+    -DMOFB_PROGRAMS_DEBUG_INFO=OFF "$@" > "$dir.configure.log" 2>&1 ||
     { cat "$dir.configure.log"; exit 1; }
 }
 

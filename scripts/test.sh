@@ -14,7 +14,9 @@ stage() {  # stage NAME COMMAND...: runs COMMAND, records its wall time under NA
   echo "test.sh: $name took $((SECONDS - start)) s"
 }
 
-stage build scripts/build.sh
+# The programs around the library without debug information (CMakeLists.txt,
+# MOFB_PROGRAMS_DEBUG_INFO): half their compile time; the library keeps it.
+stage build scripts/build.sh -DMOFB_PROGRAMS_DEBUG_INFO=OFF
 stage ctest ctest --test-dir "$build_dir" --output-on-failure --parallel "$(nproc)"
 
 # The suite again under AddressSanitizer + UndefinedBehaviorSanitizer (with the fuzz targets),

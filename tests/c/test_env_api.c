@@ -129,7 +129,12 @@ static void test_spec_init(void **state) {
   ASSERT_MEMBER_BYTES(&spec, &from_macro, mofb_env_spec, max_steps);
   ASSERT_MEMBER_BYTES(&spec, &from_macro, mofb_env_spec, name);
   ASSERT_MEMBER_BYTES(&spec, &from_macro, mofb_env_spec, objective_names);
+  ASSERT_MEMBER_BYTES(&spec, &from_macro, mofb_env_spec, action_dim);
+  ASSERT_MEMBER_BYTES(&spec, &from_macro, mofb_env_spec, action_low);
+  ASSERT_MEMBER_BYTES(&spec, &from_macro, mofb_env_spec, action_high);
   assert_int_equal(spec.struct_size, sizeof(mofb_env_spec));
+  assert_int_equal(spec.action_dim, 0);
+  assert_null(spec.action_low);
   assert_int_equal(spec.obs_dim, 0);
   assert_null(spec.name);
   assert_null(spec.objective_names);
@@ -154,7 +159,10 @@ static void test_callbacks_init(void **state) {
   ASSERT_MEMBER_BYTES(&callbacks, &from_macro, mofb_env_callbacks, step);
   ASSERT_MEMBER_BYTES(&callbacks, &from_macro, mofb_env_callbacks, clone);
   ASSERT_MEMBER_BYTES(&callbacks, &from_macro, mofb_env_callbacks, destroy);
+  ASSERT_MEMBER_BYTES(&callbacks, &from_macro, mofb_env_callbacks, step_continuous);
+  ASSERT_MEMBER_BYTES(&callbacks, &from_macro, mofb_env_callbacks, step_batch_continuous);
   assert_int_equal(callbacks.struct_size, sizeof(mofb_env_callbacks));
+  assert_null(callbacks.step_continuous);
   assert_null(callbacks.reset);
   assert_null(callbacks.step);
   assert_null(callbacks.clone);
@@ -204,10 +212,16 @@ static void test_init_padding_bytes(void **state) {
     got.struct_size = sizeof got;
     dirty_stack();
     expect_ok(mofb_env_get_spec(&got, env));
-    /* The bytes between max_steps and name (if any) must still be zero. */
+    const size_t pad_1_2 = offsetof(mofb_env_spec, action_dim) + sizeof(uint32_t);
+    /* The bytes between max_steps and name, and between action_dim and action_low (if any),
+     * must still be zero. */
     if (offsetof(mofb_env_spec, name) > pad) {
       assert_memory_equal((const unsigned char *)&got + pad, zeros,
                           offsetof(mofb_env_spec, name) - pad);
+    }
+    if (offsetof(mofb_env_spec, action_low) > pad_1_2) {
+      assert_memory_equal((const unsigned char *)&got + pad_1_2, zeros,
+                          offsetof(mofb_env_spec, action_low) - pad_1_2);
     }
     mofb_env_destroy(env);
   }
