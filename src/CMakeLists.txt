@@ -46,6 +46,13 @@ add_library(mofb_core OBJECT
   core/fb/exploration_paths.cpp
   core/fb/goal_reaching.cpp
   core/fb/checkpoint.cpp
+  core/actor/actor_config.cpp
+  core/actor/actor_networks.cpp
+  core/actor/running_normalizer.cpp
+  core/actor/transition_store.cpp
+  core/actor/actor_agent.cpp
+  core/actor/actor_update.cpp
+  core/actor/actor_collection.cpp
   core/analysis/tabular_model.cpp
   core/analysis/fb_ground_truth.cpp
   core/analysis/waypoints.cpp

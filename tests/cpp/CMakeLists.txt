@@ -25,6 +25,8 @@ add_executable(mofb_core_tests
   test_nn_gemm.cpp
   test_nn_kernels.cpp
   test_fb_loss.cpp
+  test_actor_gradients.cpp
+  test_actor_agent.cpp
   test_fb_tabular.cpp
   test_tabular_model.cpp
   test_atomic_file.cpp

@@ -80,6 +80,11 @@ void complete_spec(EnvSpec& spec) {
           ErrorKind::internal, "environment bounds do not match its dimensions");
   check_box(spec.obs_low, spec.obs_high, "obs");
   check_box(spec.reward_low, spec.reward_high, "reward");
+  for (std::size_t i = spec.feature_names.size(); i < spec.feature_dim; ++i) {
+    spec.feature_names.push_back("feature_" + std::to_string(i));
+  }
+  require(spec.feature_names.size() == spec.feature_dim, ErrorKind::out_of_range,
+          "spec.feature_names must have feature_dim entries");
 }
 
 namespace {
@@ -192,6 +197,12 @@ bool Environment::batches_with(const Environment&) const { return false; }
 
 StepOutcome Environment::do_step(int, double*, double*) {
   throw Error(ErrorKind::internal, "environment '" + spec_.name + "' has no discrete dynamics");
+}
+
+void Environment::outcome_features(double*) const {
+  require(spec_.feature_dim == 0, ErrorKind::internal, [&] {
+    return "environment '" + spec_.name + "' declares features but does not report them";
+  });
 }
 
 StepOutcome Environment::do_step_continuous(const double*, double*, double*) {

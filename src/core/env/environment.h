@@ -32,6 +32,12 @@ struct EnvSpec {
   // (finite). action_dim is 0 for a discrete environment.
   std::size_t action_dim = 0;
   std::vector<double> action_low, action_high;  // action_dim each
+  // Outcome features: feature_dim values an environment reports after each step
+  // (Environment::outcome_features), quantities its objectives depend on that the observation
+  // leaves out, such as MO-MuJoCo's forward velocity. The continuous FB agent's B reads them
+  // (core/actor/actor_config.h). 0 = none; feature names default to "feature_<i>".
+  std::size_t feature_dim = 0;
+  std::vector<std::string> feature_names;
 
   bool continuous_actions() const { return action_dim != 0; }
 };
@@ -94,6 +100,9 @@ class Environment {
   static void step_many_continuous(Environment* const* envs, std::size_t n, const double* actions,
                                    double* obs, double* rewards, StepOutcome* outcomes);
 
+  // The spec's feature_dim outcome features of the step just taken (nothing when it declares
+  // none): read after a step, before the next step or reset.
+  virtual void outcome_features(double* features) const;
   std::uint64_t episode_steps() const { return steps_; }
 
   // A number no other Environment of this process has had: lets a trainer tell whether it is

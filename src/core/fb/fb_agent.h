@@ -24,25 +24,13 @@
 #include "core/fb/fb_loss.h"
 #include "core/fb/fb_networks.h"
 #include "core/fb/replay_buffer.h"
+#include "core/fb/train_progress.h"
 #include "core/util/random.h"
 
 namespace mofb::core {
 namespace detail {
 struct LossMean;  // training_support.h
 }
-
-struct TrainProgress {
-  std::uint64_t env_steps = 0;   // total over the agent's life
-  std::uint64_t updates = 0;     // total gradient updates
-  std::uint64_t episodes = 0;    // total finished episodes
-  std::uint64_t chunk_done = 0;  // steps (online) or updates (offline) done in this call
-  std::uint64_t chunk_total = 0;
-  double elapsed_seconds = 0;  // in this call
-  FbLossTerms loss;            // mean over the updates since the last report
-};
-
-// Called every `report_every` steps or updates and at the end; returning false stops early.
-using ProgressFn = std::function<bool(const TrainProgress&)>;
 
 class FbAgent {
  public:

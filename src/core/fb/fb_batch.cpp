@@ -6,23 +6,9 @@
 #include <cmath>
 
 #include "core/fb/fb_agent.h"
+#include "core/fb/sphere.h"
 
 namespace mofb::core {
-namespace {
-
-// A point uniformly distributed on the sphere of radius sqrt(d).
-template <typename Row>
-void sample_sphere(RandomStream& stream, Row&& row) {
-  const Eigen::Index d = row.size();
-  double norm = 0.0;
-  while (norm == 0.0) {
-    for (Eigen::Index c = 0; c < d; ++c) row(c) = static_cast<float>(stream.normal());
-    norm = static_cast<double>(row.norm());
-  }
-  row *= static_cast<float>(std::sqrt(static_cast<double>(d)) / norm);
-}
-
-}  // namespace
 
 void FbAgent::sample_batch() {
   const std::size_t n = hp_.batch_size;

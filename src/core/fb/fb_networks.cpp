@@ -47,15 +47,16 @@ std::vector<LayerSpec> backward_layers(int hidden, int z_dim, bool layer_norm) {
 }  // namespace
 
 template <typename Scalar>
-FbNetworks<Scalar>::FbNetworks(std::size_t input_dim, const FbArchitecture& arch) {
-  const int in = static_cast<int>(input_dim);
+FbNetworks<Scalar>::FbNetworks(std::size_t f_input_dim, std::size_t b_input_dim,
+                               const FbArchitecture& arch) {
+  const int in = static_cast<int>(f_input_dim);
   const int d = static_cast<int>(arch.z_dim);
   const int fh = static_cast<int>(arch.f_hidden);
   const int bh = static_cast<int>(arch.b_hidden);
   const int outputs = d * static_cast<int>(arch.num_actions);
   f_trunk = nn::Mlp<Scalar>(in + d, trunk_layers(fh, arch.layer_norm));
   for (auto& head : f_heads) head = nn::Mlp<Scalar>(fh, head_layers(fh, outputs));
-  b = nn::Mlp<Scalar>(in, backward_layers(bh, d, arch.layer_norm));
+  b = nn::Mlp<Scalar>(static_cast<int>(b_input_dim), backward_layers(bh, d, arch.layer_norm));
   normalize_b = arch.normalize_b;
   twin_heads = arch.twin_heads;
 }

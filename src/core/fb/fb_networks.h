@@ -25,7 +25,11 @@ struct FbNetworks {
   bool twin_heads = true;
 
   FbNetworks() = default;
-  FbNetworks(std::size_t input_dim, const FbArchitecture& arch);
+  FbNetworks(std::size_t input_dim, const FbArchitecture& arch)
+      : FbNetworks(input_dim, input_dim, arch) {}
+  // F reads f_input_dim features (and z), B reads b_input_dim: the continuous agent's F takes
+  // the action among its inputs and its B the transition outcome (core/actor/actor_config.h).
+  FbNetworks(std::size_t f_input_dim, std::size_t b_input_dim, const FbArchitecture& arch);
 
   // Orthogonal initialisation from (seed, kPurposeNetworkInit, network index).
   void initialize(std::uint64_t seed);

@@ -1,12 +1,13 @@
-// What the agent's training loops share (fb_agent.cpp: updates and offline training;
-// fb_collection.cpp: online collection). Internal to the fb module.
+// What the agents' training loops share (fb_agent.cpp: updates and offline training;
+// fb_collection.cpp: online collection; core/actor: the continuous agent's). Internal to the
+// core.
 #pragma once
 
 #include <chrono>
 #include <cstdint>
 
-#include "core/fb/fb_agent.h"
 #include "core/fb/fb_loss.h"
+#include "core/fb/train_progress.h"
 #include "core/util/blas_threads.h"
 #include "core/util/parallel.h"
 
@@ -27,8 +28,10 @@ inline double seconds_since(std::chrono::steady_clock::time_point start) {
 // Accumulates loss terms between progress reports.
 struct LossMean {
   FbLossTerms sum;
+  double actor_sum = 0;  // the continuous agent's actor loss
   std::uint64_t count = 0;
-  void add(const FbLossTerms& t) {
+  void add(const FbLossTerms& t, double actor_loss = 0) {
+    actor_sum += actor_loss;
     sum.fb_offdiag += t.fb_offdiag;
     sum.fb_diag += t.fb_diag;
     sum.ortho += t.ortho;
@@ -37,8 +40,10 @@ struct LossMean {
     sum.later_steps += t.later_steps;
     ++count;
   }
-  FbLossTerms take() {
+  // The mean terms since the last take(), and the mean actor loss into *actor_mean if given.
+  FbLossTerms take(double* actor_mean = nullptr) {
     FbLossTerms mean;
+    if (actor_mean != nullptr) *actor_mean = count != 0 ? actor_sum / count : 0.0;
     if (count != 0) {
       mean.fb_offdiag = sum.fb_offdiag / count;
       mean.fb_diag = sum.fb_diag / count;
@@ -62,23 +67,27 @@ class ProgressReporter {
   }
   // After the call's count went from `before` to `done` (one step, one update, or a round of
   // lanes): false if the callback asked to stop.
-  bool after(std::uint64_t before, std::uint64_t done, const FbAgent& agent, LossMean& losses) {
+  // Agent: FbAgent or ActorFbAgent (env_steps(), updates(), episodes()).
+  template <class Agent>
+  bool after(std::uint64_t before, std::uint64_t done, const Agent& agent, LossMean& losses) {
     if (!progress_ || report_every_ == 0 || done >= report_.chunk_total) return true;
     if (done / report_every_ == before / report_every_) return true;
     return progress_(fill(done, agent, losses));
   }
-  void finish(const FbAgent& agent, LossMean& losses) {
+  template <class Agent>
+  void finish(const Agent& agent, LossMean& losses) {
     if (progress_) progress_(fill(report_.chunk_total, agent, losses));
   }
 
  private:
-  const TrainProgress& fill(std::uint64_t done, const FbAgent& agent, LossMean& losses) {
+  template <class Agent>
+  const TrainProgress& fill(std::uint64_t done, const Agent& agent, LossMean& losses) {
     report_.env_steps = agent.env_steps();
     report_.updates = agent.updates();
     report_.episodes = agent.episodes();
     report_.chunk_done = done;
     report_.elapsed_seconds = seconds_since(start_);
-    report_.loss = losses.take();
+    report_.loss = losses.take(&report_.actor_loss);
     return report_;
   }
 

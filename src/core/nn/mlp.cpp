@@ -429,7 +429,8 @@ const Matrix<Scalar>& Mlp<Scalar>::infer(const Matrix<Scalar>& x, Eigen::Index r
 
 template <typename Scalar>
 void Mlp<Scalar>::check_backward_arguments(const MlpCache<Scalar>& cache, const Matrix<Scalar>& dy,
-                                           const Scalar* grad, const Matrix<Scalar>* dx) const {
+                                           const Scalar* grad, const Matrix<Scalar>* dx,
+                                           bool needs_grad) const {
   if (layers_.empty()) throw Error(ErrorKind::bad_state, "Mlp::backward: the Mlp has no layers");
   // Shapes only, O(layers): enough to rule out reading past a buffer, not a proof that the
   // pass came from this very Mlp.
@@ -456,7 +457,7 @@ void Mlp<Scalar>::check_backward_arguments(const MlpCache<Scalar>& cache, const 
                                              std::to_string(y.rows()) + "x" +
                                              std::to_string(y.cols()));
   }
-  if (grad == nullptr && !parameters_.empty()) {
+  if (needs_grad && grad == nullptr && !parameters_.empty()) {
     throw Error(ErrorKind::invalid_argument, "Mlp::backward: grad is null");
   }
   if (dx == &dy) throw Error(ErrorKind::invalid_argument, "Mlp::backward: dx is &dy");
@@ -466,6 +467,19 @@ template <typename Scalar>
 void Mlp<Scalar>::backward(const MlpCache<Scalar>& cache, const Matrix<Scalar>& dy, Scalar* grad,
                            Matrix<Scalar>* dx) const {
   check_backward_arguments(cache, dy, grad, dx);
+  backward_pass(cache, dy, grad, dx);
+}
+
+template <typename Scalar>
+void Mlp<Scalar>::backward_input(const MlpCache<Scalar>& cache, const Matrix<Scalar>& dy,
+                                 Matrix<Scalar>& dx) const {
+  check_backward_arguments(cache, dy, nullptr, &dx, false);
+  backward_pass(cache, dy, nullptr, &dx);
+}
+
+template <typename Scalar>
+void Mlp<Scalar>::backward_pass(const MlpCache<Scalar>& cache, const Matrix<Scalar>& dy,
+                                Scalar* grad, Matrix<Scalar>* dx) const {
   const auto workspace_size = static_cast<Eigen::Index>(dy.rows()) * widest_hidden_;
   cache.grad_a.resize(workspace_size);  // no-ops unless the batch size changed
   cache.grad_b.resize(workspace_size);
@@ -496,19 +510,22 @@ void Mlp<Scalar>::backward_layer(std::size_t layer, const MlpCache<Scalar>& cach
   const Eigen::Map<const Matrix<Scalar>> dy(dy_data, batch, out);
   const Scalar* params = parameters_.data() + layer_offset_[layer];
   const Matrix<Scalar>& y = cache.activations[layer + 1];
-  // Only layers with parameters touch grad, which may be null when there are none.
-  switch (layers_[layer].kind) {
-    case LayerKind::linear:
-      linear_parameter_gradients<Scalar>(in, out, cache.activations[layer], dy,
-                                         grad + layer_offset_[layer]);
-      break;
-    case LayerKind::layer_norm:
-      layer_norm_parameter_gradients<Scalar>(in, cache.normalized[layer], dy,
-                                             grad + layer_offset_[layer]);
-      break;
-    case LayerKind::tanh:
-    case LayerKind::relu:
-      break;
+  // Only layers with parameters touch grad, which is null when there are none or when only the
+  // input's gradient is wanted (backward_input).
+  if (grad != nullptr) {
+    switch (layers_[layer].kind) {
+      case LayerKind::linear:
+        linear_parameter_gradients<Scalar>(in, out, cache.activations[layer], dy,
+                                           grad + layer_offset_[layer]);
+        break;
+      case LayerKind::layer_norm:
+        layer_norm_parameter_gradients<Scalar>(in, cache.normalized[layer], dy,
+                                               grad + layer_offset_[layer]);
+        break;
+      case LayerKind::tanh:
+      case LayerKind::relu:
+        break;
+    }
   }
   if (dx_data == nullptr) return;
   Eigen::Map<Matrix<Scalar>> dx(dx_data, batch, in);

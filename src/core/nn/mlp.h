@@ -118,6 +118,10 @@ class Mlp {
   // Error(invalid_argument) for a null grad or dx == &dy.
   void backward(const MlpCache<Scalar>& cache, const Matrix<Scalar>& dy, Scalar* grad,
                 Matrix<Scalar>* dx) const;
+  // backward() for dL/dx alone: writes dx and computes no parameter gradient (an actor's
+  // gradient through a critic whose own weights it does not train). The same errors.
+  void backward_input(const MlpCache<Scalar>& cache, const Matrix<Scalar>& dy,
+                      Matrix<Scalar>& dx) const;
 
   // Copies parameters from an Mlp of the same architecture (target networks); throws
   // Error(invalid_argument) if in_features or any layer differ.
@@ -136,7 +140,11 @@ class Mlp {
   void add_tensor(const std::string& name, std::vector<std::int64_t> shape);
   void prepare_cache(MlpCache<Scalar>& cache) const;
   void check_backward_arguments(const MlpCache<Scalar>& cache, const Matrix<Scalar>& dy,
-                                const Scalar* grad, const Matrix<Scalar>* dx) const;
+                                const Scalar* grad, const Matrix<Scalar>* dx,
+                                bool needs_grad = true) const;
+  // The backward loop; a null grad skips every parameter gradient.
+  void backward_pass(const MlpCache<Scalar>& cache, const Matrix<Scalar>& dy, Scalar* grad,
+                     Matrix<Scalar>* dx) const;
   void backward_layer(std::size_t layer, const MlpCache<Scalar>& cache, const Scalar* dy,
                       Scalar* grad, Scalar* dx) const;
   bool same_architecture(const Mlp& other) const;

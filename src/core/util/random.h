@@ -75,6 +75,7 @@ enum RandomPurpose : std::uint64_t {
   kPurposeHindsightGoal = 13,     // index: update number (which rows, and their offsets)
   kPurposeRestart = 14,           // index: episode number (whether it returns, and where)
   kPurposePoolRestart = 15,       // index: pool rollout episode (whether it returns, and where)
+  kPurposeTargetNoise = 16,       // index: update number (the continuous agent's TD3 noise)
 };
 
 }  // namespace mofb::core

@@ -1,0 +1,167 @@
+// The continuous FB agent on mo-mountaincarcontinuous: its checks of the environment, bit-exact
+// determinism over thread counts and training chunks, actions in the box, reward latents.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "core/actor/actor_agent.h"
+#include "core/env/registry.h"
+#include "core/util/error.h"
+
+namespace mofb::core {
+namespace {
+
+std::unique_ptr<Environment> mountain_car() { return make_builtin("mo-mountaincarcontinuous", {}); }
+
+ActorHyperparameters quick_hyperparameters() {
+  ActorHyperparameters hp;
+  hp.batch_size = 32;
+  hp.random_steps = 200;
+  hp.z_resample_every = 50;
+  hp.replay_capacity = 10000;
+  return hp;
+}
+
+ActorFbAgent small_agent(const Environment& env, std::uint64_t seed) {
+  ActorArchitecture arch = actor_architecture_for(env.spec(), seed);
+  arch.z_dim = 8;
+  arch.f_hidden = arch.b_hidden = arch.actor_hidden = 32;
+  return ActorFbAgent(arch, quick_hyperparameters(), env.spec().reward_dim);
+}
+
+std::vector<float> all_parameters(ActorFbAgent& agent) {
+  std::vector<float> out;
+  const auto append = [&](const nn::Mlp<float>& net) {
+    out.insert(out.end(), net.parameters(), net.parameters() + net.num_parameters());
+  };
+  append(agent.online().fb.f_trunk);
+  append(agent.online().fb.f_heads[0]);
+  append(agent.online().fb.f_heads[1]);
+  append(agent.online().fb.b);
+  append(agent.online().actor);
+  append(agent.target().f_trunk);
+  append(agent.target().b);
+  return out;
+}
+
+TEST(ActorFbAgent, RefusesDiscreteEnvironmentsAndOtherSpaces) {
+  auto dst = make_builtin("dst-convex", {});
+  try {
+    actor_architecture_for(dst->spec(), 0);
+    FAIL() << "a discrete environment was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::not_supported);
+  }
+  auto car = mountain_car();
+  ActorFbAgent agent = small_agent(*car, 1);
+  try {
+    agent.train_online(*dst, 10, nullptr, 0);
+    FAIL() << "training on a discrete environment was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::not_supported);
+  }
+  ActorArchitecture wider = agent.architecture();
+  wider.obs_dim = 3;
+  ActorFbAgent other(wider, quick_hyperparameters(), 2);
+  try {
+    other.train_online(*car, 10, nullptr, 0);
+    FAIL() << "an environment of other spaces was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::invalid_argument);
+  }
+  EXPECT_EQ(other.env_steps(), 0u);
+  ActorHyperparameters bad = quick_hyperparameters();
+  bad.noise_clip = std::nan("");
+  EXPECT_THROW(ActorFbAgent(agent.architecture(), bad, 2), Error);
+}
+
+TEST(ActorFbAgent, SameSeedGivesBitIdenticalNetworksOnOneAndTwoThreads) {
+  std::vector<float> first;
+  for (const int threads : {1, 2}) {
+    auto car = mountain_car();
+    ActorFbAgent agent = small_agent(*car, 7);
+    agent.set_threads(threads);
+    agent.train_online(*car, 600, nullptr, 0);
+    EXPECT_EQ(agent.env_steps(), 600u);
+    EXPECT_EQ(agent.updates(), 285u);  // at every even step from the 32nd (a batch) to the 600th
+    if (first.empty()) {
+      first = all_parameters(agent);
+    } else {
+      EXPECT_EQ(all_parameters(agent), first);
+    }
+  }
+}
+
+TEST(ActorFbAgent, TrainingInChunksEqualsOneCall) {
+  auto car_one = mountain_car();
+  ActorFbAgent one = small_agent(*car_one, 3);
+  one.train_online(*car_one, 500, nullptr, 0);
+  auto car_chunks = mountain_car();
+  ActorFbAgent chunks = small_agent(*car_chunks, 3);
+  chunks.train_online(*car_chunks, 180, nullptr, 0);
+  chunks.train_online(*car_chunks, 320, nullptr, 0);
+  EXPECT_EQ(all_parameters(one), all_parameters(chunks));
+  EXPECT_EQ(one.obs_normalizer().mean(), chunks.obs_normalizer().mean());
+  // Another seed trains other networks.
+  auto car_other = mountain_car();
+  ActorFbAgent other = small_agent(*car_other, 4);
+  other.train_online(*car_other, 500, nullptr, 0);
+  EXPECT_NE(all_parameters(one), all_parameters(other));
+}
+
+TEST(ActorFbAgent, ActsInsideTheActionBoxAndReportsProgress) {
+  auto car = mountain_car();
+  ActorFbAgent agent = small_agent(*car, 5);
+  std::vector<TrainProgress> reports;
+  agent.train_online(
+      *car, 400,
+      [&](const TrainProgress& p) {
+        reports.push_back(p);
+        return true;
+      },
+      100);
+  ASSERT_EQ(reports.size(), 4u);
+  EXPECT_EQ(reports.back().env_steps, 400u);
+  EXPECT_TRUE(std::isfinite(reports.back().loss.total()));
+  EXPECT_NE(reports.back().actor_loss, 0.0);
+  std::vector<double> obs = {-0.5, 0.0, 0.3, 0.05}, z(16, 0.0), actions(2);
+  z[0] = z[8] = std::sqrt(8.0);
+  agent.act(obs.data(), z.data(), 2, actions.data());
+  for (const double a : actions) {
+    EXPECT_GE(a, car->spec().action_low[0]);
+    EXPECT_LE(a, car->spec().action_high[0]);
+  }
+  // Q of the policy's own action is finite and depends on the action.
+  std::vector<double> q(2), other_actions = {-actions[0], -actions[1]}, q_other(2);
+  agent.q_values(obs.data(), actions.data(), z.data(), 2, q.data());
+  agent.q_values(obs.data(), other_actions.data(), z.data(), 2, q_other.data());
+  EXPECT_TRUE(std::isfinite(q[0]));
+  EXPECT_NE(q[0], q_other[0]);
+}
+
+TEST(ActorFbAgent, RewardLatentsComeFromTheBufferAndRefuseBadWeights) {
+  auto car = mountain_car();
+  ActorFbAgent agent = small_agent(*car, 9);
+  std::vector<double> w = {1.0, 0.0}, z(8);
+  try {
+    agent.reward_latent_for_weights(w.data(), z.data());
+    FAIL() << "an empty buffer gave a latent";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::bad_state);
+  }
+  agent.train_online(*car, 100, nullptr, 0);
+  agent.reward_latent_for_weights(w.data(), z.data());
+  double norm = 0;
+  for (const double v : z) norm += v * v;
+  EXPECT_NEAR(norm, 8.0, 1e-9);
+  std::vector<double> other(8), w2 = {0.0, 1.0};
+  agent.reward_latent_for_weights(w2.data(), other.data());
+  EXPECT_NE(z, other);
+  std::vector<double> zero = {0.0, 0.0}, nan = {std::nan(""), 1.0};
+  EXPECT_THROW(agent.reward_latent_for_weights(zero.data(), z.data()), Error);
+  EXPECT_THROW(agent.reward_latent_for_weights(nan.data(), z.data()), Error);
+}
+
+}  // namespace
+}  // namespace mofb::core
