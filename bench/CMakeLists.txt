@@ -54,3 +54,10 @@ if(MOFB_BLIS_INCLUDE_DIR AND MOFB_BLIS_LIBRARY AND MOFB_XSMM_LIBRARY AND MOFB_XS
 else()
   message(STATUS "mofb_bench_gemm_libraries not built: it needs libblis-dev, libxsmm-dev and OpenMP")
 endif()
+
+# The continuous FB agent (core/actor): pretraining speed and the front of its reward-latent
+# policies next to the untrained control. Links the core (the agent has no C API of its own yet
+# for its buffer's reward latents per weight outside extraction).
+add_executable(mofb_bench_actor_fb actor_fb.cpp)
+target_link_libraries(mofb_bench_actor_fb PRIVATE mofb_core)
+target_compile_options(mofb_bench_actor_fb PRIVATE -Wall -Wextra)

@@ -47,6 +47,8 @@ add_library(mofb_core OBJECT
   core/fb/goal_reaching.cpp
   core/fb/checkpoint.cpp
   core/actor/actor_config.cpp
+  core/actor/actor_hyperparameters.cpp
+  core/actor/actor_checkpoint.cpp
   core/actor/actor_networks.cpp
   core/actor/running_normalizer.cpp
   core/actor/transition_store.cpp

@@ -6,7 +6,9 @@
 #include <vector>
 
 #include "core/actor/actor_agent.h"
+#include "core/actor/actor_checkpoint.h"
 #include "core/env/registry.h"
+#include "core/fb/checkpoint.h"
 #include "core/util/error.h"
 
 namespace mofb::core {
@@ -161,6 +163,59 @@ TEST(ActorFbAgent, RewardLatentsComeFromTheBufferAndRefuseBadWeights) {
   std::vector<double> zero = {0.0, 0.0}, nan = {std::nan(""), 1.0};
   EXPECT_THROW(agent.reward_latent_for_weights(zero.data(), z.data()), Error);
   EXPECT_THROW(agent.reward_latent_for_weights(nan.data(), z.data()), Error);
+}
+
+TEST(ActorFbAgent, CheckpointsRoundTripTheNetworksNormalisersAndData) {
+  auto car = mountain_car();
+  ActorFbAgent agent = small_agent(*car, 11);
+  agent.set_param("exploration_noise", 0.3);
+  agent.train_online(*car, 400, nullptr, 0);
+  const io::TensorFile file = actor_agent_to_tensors(agent, "test");
+  EXPECT_TRUE(is_actor_checkpoint(file));
+  const auto loaded = actor_agent_from_tensors(file, "memory");
+  EXPECT_EQ(loaded->updates(), agent.updates());
+  EXPECT_EQ(loaded->env_steps(), 400u);
+  EXPECT_EQ(loaded->buffer().size(), 400u);
+  EXPECT_EQ(loaded->hyperparameters().exploration_noise, 0.3);
+  EXPECT_EQ(loaded->obs_normalizer().mean(), agent.obs_normalizer().mean());
+  EXPECT_EQ(loaded->obs_normalizer().count(), agent.obs_normalizer().count());
+  EXPECT_EQ(loaded->environment_name(), "mo-mountaincarcontinuous");
+  std::vector<double> obs = {-0.5, 0.01}, z(8, 1.0), a(1), b(1), w = {0.5, 0.5}, za(8), zb(8);
+  agent.act(obs.data(), z.data(), 1, a.data());
+  loaded->act(obs.data(), z.data(), 1, b.data());
+  EXPECT_EQ(a, b);
+  agent.reward_latent_for_weights(w.data(), za.data());
+  loaded->reward_latent_for_weights(w.data(), zb.data());
+  EXPECT_EQ(za, zb);
+  // A discrete agent's reader refuses the file, naming what it lacks; a later format is refused.
+  EXPECT_THROW(agent_from_tensors(file, "memory"), Error);
+  io::TensorFile later = file;
+  auto config = later.metadata["mofb.actor_agent"];
+  config.replace(config.find("\"format_version\":1"), 18, "\"format_version\":9");
+  later.metadata["mofb.actor_agent"] = config;
+  try {
+    actor_agent_from_tensors(later, "later");
+    FAIL() << "a later format was read";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::version);
+  }
+}
+
+TEST(ActorFbAgent, SetParamChecksNamesRangesAndState) {
+  auto car = mountain_car();
+  ActorFbAgent agent = small_agent(*car, 12);
+  agent.set_param("replay_capacity", 500);
+  EXPECT_EQ(agent.buffer().capacity(), 500u);
+  EXPECT_THROW(agent.set_param("epsilon", 0.1), Error);  // a discrete agent's parameter
+  EXPECT_THROW(agent.set_param("gamma", 1.5), Error);
+  EXPECT_THROW(agent.set_param("batch_size", 2.5), Error);
+  agent.train_online(*car, 10, nullptr, 0);
+  try {
+    agent.set_param("replay_capacity", 600);
+    FAIL() << "the capacity changed under stored data";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::bad_state);
+  }
 }
 
 }  // namespace

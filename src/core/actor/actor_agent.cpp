@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/actor/actor_hyperparameters.h"
 #include "core/fb/training_support.h"
 #include "core/util/error.h"
 
@@ -65,6 +66,19 @@ void ActorFbAgent::encode_outcome(const double* next_obs, const double* action,
   if (arch_.feature_dim != 0) {
     feature_norm_.apply(features, &out(row, obs_dim + static_cast<Eigen::Index>(arch_.action_dim)),
                         stride);
+  }
+}
+
+void ActorFbAgent::set_param(const std::string& name, double value) {
+  ActorHyperparameters validated = hp_;
+  set_actor_hyperparameter(validated, name, value);  // the name and range, before the state check
+  const bool capacity = name == "replay_capacity";
+  require(!capacity || buffer_.size() == 0, ErrorKind::bad_state,
+          "replay_capacity cannot change once the agent holds transitions");
+  hp_ = validated;
+  if (capacity) {
+    buffer_ = TransitionStore(hp_.replay_capacity, arch_.obs_dim, arch_.action_dim,
+                              arch_.feature_dim, reward_dim_);
   }
 }
 

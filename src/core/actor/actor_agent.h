@@ -44,6 +44,16 @@ class ActorFbAgent {
   const ActorArchitecture& architecture() const { return arch_; }
   ActorHyperparameters& hyperparameters() { return hp_; }
   const ActorHyperparameters& hyperparameters() const { return hp_; }
+  // Sets one hyperparameter by name (actor_hyperparameters.h): an unknown name or a value out of
+  // its range throws Error naming it and changes nothing; replay_capacity cannot change once
+  // the buffer holds transitions (Error bad_state).
+  void set_param(const std::string& name, double value);
+  // Appends a stored transition as collection would (for checkpoints): the normalisers are
+  // restored separately, so they do not see it.
+  void restore_transition(const double* obs, const double* action, const double* next_obs,
+                          const double* features, const double* reward, bool terminal) {
+    buffer_.add(obs, action, next_obs, features, reward, terminal);
+  }
   std::size_t z_dim() const { return arch_.z_dim; }
   std::size_t reward_dim() const { return reward_dim_; }
   const TransitionStore& buffer() const { return buffer_; }

@@ -173,8 +173,8 @@ double get_hyperparameter(const FbHyperparameters& hp, const std::string& name) 
   return hp.target_reduction == TwinReduction::mean ? 1.0 : 0.0;
 }
 
-void set_hyperparameter(FbHyperparameters& hp, const std::string& name, double value) {
-  const HyperparameterInfo& info = hyperparameter_info(name);
+void check_hyperparameter_value(const HyperparameterInfo& info, double value) {
+  const std::string name = info.name;
   require(std::isfinite(value), ErrorKind::invalid_argument,
           "hyperparameter '" + name + "' must be finite");
   require(value >= info.min_value && value <= info.max_value, ErrorKind::out_of_range,
@@ -182,6 +182,10 @@ void set_hyperparameter(FbHyperparameters& hp, const std::string& name, double v
               std::to_string(info.min_value) + ", " + std::to_string(info.max_value) + "]");
   require(!info.integer || value == std::floor(value), ErrorKind::invalid_argument,
           "hyperparameter '" + name + "' must be a whole number");
+}
+
+void set_hyperparameter(FbHyperparameters& hp, const std::string& name, double value) {
+  check_hyperparameter_value(hyperparameter_info(name), value);
   const Field f = field_of(name);
   if (f.real)
     hp.*f.real = value;

@@ -27,6 +27,10 @@ const HyperparameterInfo& hyperparameter_info(const std::string& name);
 
 double get_hyperparameter(const FbHyperparameters& hp, const std::string& name);
 
+// Error(invalid_argument) for a non-finite value or a fraction where the entry needs a whole
+// number, Error(out_of_range) outside its bounds; the message names the hyperparameter.
+void check_hyperparameter_value(const HyperparameterInfo& info, double value);
+
 // Validates `value` against the entry's bounds (Error(out_of_range) or invalid_argument for
 // NaN / a fraction where a whole number is needed) and stores it.
 void set_hyperparameter(FbHyperparameters& hp, const std::string& name, double value);
