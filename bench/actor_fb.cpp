@@ -71,7 +71,8 @@ Evaluation evaluate(const ActorFbAgent& agent, Environment& env, std::size_t wei
       z(agent.z_dim());
   ActorFbAgent::QueryWorkspace work;
   for (std::size_t k = 0; k < weights; ++k) {
-    const double w0 = weights == 1 ? 0.5 : static_cast<double>(k) / static_cast<double>(weights - 1);
+    const double w0 =
+        weights == 1 ? 0.5 : static_cast<double>(k) / static_cast<double>(weights - 1);
     const std::vector<double> w = {w0, 1.0 - w0};
     agent.reward_latent_for_weights(w.data(), z.data());
     std::vector<double> mean(spec.reward_dim, 0.0);
@@ -160,11 +161,12 @@ int main(int argc, char** argv) {
   real_arg("mix_ratio", hp.mix_ratio);
   hp.replay_capacity = std::max<std::size_t>(steps, 16);
 
-  std::printf("env %s, %llu reward-free steps, seed %llu, %d threads; d %zu, F %zu, B %zu, actor %zu, "
-              "batch %zu, gamma %.3f\n",
-              id.c_str(), static_cast<unsigned long long>(steps),
-              static_cast<unsigned long long>(seed), threads, arch.z_dim, arch.f_hidden,
-              arch.b_hidden, arch.actor_hidden, hp.batch_size, hp.gamma);
+  std::printf(
+      "env %s, %llu reward-free steps, seed %llu, %d threads; d %zu, F %zu, B %zu, actor %zu, "
+      "batch %zu, gamma %.3f\n",
+      id.c_str(), static_cast<unsigned long long>(steps), static_cast<unsigned long long>(seed),
+      threads, arch.z_dim, arch.f_hidden, arch.b_hidden, arch.actor_hidden, hp.batch_size,
+      hp.gamma);
   ActorFbAgent agent(arch, hp, env->spec().reward_dim);
   agent.set_threads(threads);
   const auto start = Clock::now();
@@ -191,8 +193,8 @@ int main(int argc, char** argv) {
   auto control_env = make_builtin(id, {});
   control.train_online(*control_env, steps, nullptr, 0);
 
-  for (const auto& [name, who] : {std::pair<const char*, const ActorFbAgent*>{"pretrained", &agent},
-                                  {"control", &control}}) {
+  for (const auto& [name, who] :
+       {std::pair<const char*, const ActorFbAgent*>{"pretrained", &agent}, {"control", &control}}) {
     Evaluation eval = evaluate(*who, *env, weights, episodes, eval_gamma);
     const PointSet front = nondominated(eval.points);
     std::printf("%s: %zu weights x %zu episodes (%llu env steps)\n", name, weights, episodes,
@@ -202,10 +204,11 @@ int main(int argc, char** argv) {
                   weights == 1 ? 0.5 : static_cast<double>(i) / static_cast<double>(weights - 1),
                   eval.points.point(i)[0], eval.points.point(i)[1]);
     }
-    std::printf("RESULT %s hypervolume=%.1f eum=%.3f front_points=%zu eval_env_steps=%llu "
-                "ref=%.1f,%.1f\n",
-                name, hypervolume(front, ref), expected_utility(eval.points, 50 > weights ? weights : 50),
-                front.size(), static_cast<unsigned long long>(eval.env_steps), ref[0], ref[1]);
+    std::printf(
+        "RESULT %s hypervolume=%.1f eum=%.3f front_points=%zu eval_env_steps=%llu "
+        "ref=%.1f,%.1f\n",
+        name, hypervolume(front, ref), expected_utility(eval.points, 50 > weights ? weights : 50),
+        front.size(), static_cast<unsigned long long>(eval.env_steps), ref[0], ref[1]);
   }
   return 0;
 }

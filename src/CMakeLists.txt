@@ -111,6 +111,7 @@ add_library(mofb SHARED
   capi/callback_env.cpp
   capi/pareto_api.cpp
   capi/agent_api.cpp
+  capi/actor_agent_api.cpp
   capi/extract_api.cpp
   capi/shard_api.cpp
   $<TARGET_OBJECTS:mofb_core>

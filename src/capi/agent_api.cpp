@@ -7,8 +7,11 @@
 #include "capi/agent_handle.h"
 #include "capi/env_handle.h"
 #include "capi/marshal.h"
+#include "core/actor/actor_checkpoint.h"
+#include "core/actor/actor_hyperparameters.h"
 #include "core/fb/checkpoint.h"
 #include "core/fb/hyperparameters.h"
+#include "core/io/safetensors.h"
 
 using mofb::capi::checked_product;
 using mofb::capi::fail;
@@ -17,25 +20,73 @@ using mofb::capi::require_arg;
 using mofb::capi::require_array;
 using mofb::capi::require_finite;
 
-namespace {
+namespace mofb::capi {
 
-const mofb::core::FbAgent& agent_ref(const mofb_agent* agent) {
+const mofb::core::FbAgent& discrete_agent(const mofb_agent* agent, const char* instead) {
   require_arg(agent, "agent");
+  if (agent->continuous()) {
+    fail(MOFB_EINVAL, std::string("agent has continuous actions: use ") + instead);
+  }
   return *agent->impl;
 }
+
+const mofb::core::ActorFbAgent& continuous_agent(const mofb_agent* agent, const char* instead) {
+  require_arg(agent, "agent");
+  if (!agent->continuous()) {
+    fail(MOFB_EINVAL, std::string("agent has discrete actions: use ") + instead);
+  }
+  return *agent->actor;
+}
+
+}  // namespace mofb::capi
+
+namespace {
+
+using mofb::capi::continuous_agent;
+using mofb::capi::discrete_agent;
 
 // The agent for a call that changes it. Jobs hold shared references to the agent they borrow
 // (job_handle.h) and read it while they exist, so a change must wait until they are destroyed:
 // refusing it turns what would be a data race or a silently different front into an error.
-mofb::core::FbAgent& mutable_agent(mofb_agent* agent) {
+mofb_agent& mutable_agent(mofb_agent* agent) {
   require_arg(agent, "agent");
-  const long jobs = agent->impl.use_count() - 1;
+  const long jobs = agent->borrowers();
   if (jobs > 0) {
     fail(MOFB_ESTATE, "the agent is borrowed by " + std::to_string(jobs) + " extraction job" +
                           (jobs == 1 ? "" : "s") + ": destroy " + (jobs == 1 ? "it" : "them") +
                           " before training or changing the agent");
   }
-  return *agent->impl;
+  return *agent;
+}
+
+mofb::core::FbAgent& mutable_discrete(mofb_agent* agent, const char* instead) {
+  mofb_agent& handle = mutable_agent(agent);
+  discrete_agent(&handle, instead);
+  return *handle.impl;
+}
+
+// A continuous agent from the options (encoding is not used: its inputs are normalised).
+mofb::core::ActorArchitecture actor_architecture(const mofb_agent_options& o,
+                                                 const mofb::core::EnvSpec& spec) {
+  mofb::core::ActorArchitecture arch = mofb::core::actor_architecture_for(spec, o.seed);
+  arch.z_dim = o.z_dim;
+  arch.f_hidden = o.f_hidden;
+  arch.b_hidden = o.b_hidden;
+  arch.actor_hidden = static_cast<std::size_t>(
+      std::min<uint64_t>(o.actor_hidden, uint64_t{1} << 20));  // the core names a wide one
+  return arch;
+}
+
+// The named-hyperparameter table of a mofb_agent_kind.
+const std::vector<mofb::core::HyperparameterInfo>& param_table(int32_t kind) {
+  switch (kind) {
+    case MOFB_AGENT_DISCRETE:
+      return mofb::core::hyperparameter_table();
+    case MOFB_AGENT_CONTINUOUS:
+      return mofb::core::actor_hyperparameter_table();
+    default:
+      fail(MOFB_EINVAL, "kind " + std::to_string(kind) + " is not a mofb_agent_kind");
+  }
 }
 
 mofb::core::FbArchitecture architecture(const mofb_agent_options& o, std::size_t obs_dim,
@@ -106,6 +157,7 @@ struct ProgressBridge {
       c.loss_fb_diag = p.loss.fb_diag;
       c.loss_ortho = p.loss.ortho;
       c.ortho_error = p.loss.ortho_error;
+      c.loss_actor = p.actor_loss;
       stopped = callback(&c, user_data) != 0;
       return !stopped;
     };
@@ -141,7 +193,15 @@ mofb_status mofb_agent_create(mofb_agent** out, const mofb_env* env,
     require_arg(env, "env");
     const mofb_agent_options o = read_agent_options(opts);
     const mofb::core::EnvSpec& spec = env->impl->spec();
-    mofb::core::require_discrete_actions(spec);
+    if (spec.continuous_actions()) {
+      const int threads = mofb::capi::thread_count(o.num_threads, "opts->num_threads");
+      auto agent = std::make_unique<mofb_agent>();
+      agent->actor = std::make_shared<mofb::core::ActorFbAgent>(
+          actor_architecture(o, spec), mofb::core::ActorHyperparameters{}, spec.reward_dim);
+      agent->actor->set_threads(threads);
+      *out = agent.release();
+      return MOFB_OK;
+    }
     return create_agent(
         out, architecture(o, spec.obs_dim, spec.num_actions, spec.obs_low, spec.obs_high),
         spec.reward_dim, o.num_threads);
@@ -175,8 +235,21 @@ mofb_status mofb_agent_set_threads(mofb_agent* agent, uint32_t num_threads) {
   return guarded(__func__, [&] {
     // The thread count never changes results, so jobs holding the agent do not forbid it.
     require_arg(agent, "agent");
-    mofb::core::FbAgent& a = *agent->impl;
-    a.set_threads(mofb::capi::thread_count(num_threads, "num_threads"));
+    const int threads = mofb::capi::thread_count(num_threads, "num_threads");
+    if (agent->continuous()) {
+      agent->actor->set_threads(threads);
+    } else {
+      agent->impl->set_threads(threads);
+    }
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_agent_get_kind(int32_t* out, const mofb_agent* agent) {
+  return guarded(__func__, [&] {
+    require_arg(out, "out");
+    require_arg(agent, "agent");
+    *out = agent->continuous() ? MOFB_AGENT_CONTINUOUS : MOFB_AGENT_DISCRETE;
     return MOFB_OK;
   });
 }
@@ -184,9 +257,21 @@ mofb_status mofb_agent_set_threads(mofb_agent* agent, uint32_t num_threads) {
 size_t mofb_agent_param_count(void) { return mofb::core::hyperparameter_table().size(); }
 
 mofb_status mofb_agent_param_info(mofb_param_info* out, size_t index) {
+  return mofb_agent_kind_param_info(out, MOFB_AGENT_DISCRETE, index);
+}
+
+mofb_status mofb_agent_kind_param_count(size_t* out, int32_t kind) {
   return guarded(__func__, [&] {
     require_arg(out, "out");
-    const auto& table = mofb::core::hyperparameter_table();
+    *out = param_table(kind).size();
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_agent_kind_param_info(mofb_param_info* out, int32_t kind, size_t index) {
+  return guarded("mofb_agent_param_info", [&] {
+    require_arg(out, "out");
+    const auto& table = param_table(kind);
     if (index >= table.size()) {
       fail(MOFB_ERANGE, "index " + std::to_string(index) + " is out of range [0, " +
                             std::to_string(table.size()) + ")");
@@ -208,18 +293,24 @@ mofb_status mofb_agent_param_info(mofb_param_info* out, size_t index) {
 mofb_status mofb_agent_get_param(double* out, const mofb_agent* agent, const char* name) {
   return guarded(__func__, [&] {
     require_arg(out, "out");
-    const auto& a = agent_ref(agent);
+    require_arg(agent, "agent");
     require_arg(name, "name");
-    *out = mofb::core::get_hyperparameter(a.hyperparameters(), name);
+    *out = agent->continuous()
+               ? mofb::core::get_actor_hyperparameter(agent->actor->hyperparameters(), name)
+               : mofb::core::get_hyperparameter(agent->impl->hyperparameters(), name);
     return MOFB_OK;
   });
 }
 
 mofb_status mofb_agent_set_param(mofb_agent* agent, const char* name, double value) {
   return guarded(__func__, [&] {
-    auto& a = mutable_agent(agent);
+    mofb_agent& a = mutable_agent(agent);
     require_arg(name, "name");
-    a.set_param(name, value);
+    if (a.continuous()) {
+      a.actor->set_param(name, value);
+    } else {
+      a.impl->set_param(name, value);
+    }
     return MOFB_OK;
   });
 }
@@ -227,12 +318,17 @@ mofb_status mofb_agent_set_param(mofb_agent* agent, const char* name, double val
 mofb_status mofb_agent_train(mofb_agent* agent, mofb_env* env, uint64_t env_steps,
                              uint64_t report_every, mofb_progress_fn progress, void* user_data) {
   return guarded(__func__, [&] {
-    auto& a = mutable_agent(agent);
+    mofb_agent& a = mutable_agent(agent);
     require_arg(env, "env");
     ProgressBridge bridge{progress, user_data};
-    const uint64_t before = a.env_steps();
-    a.train_online(*env->impl, env_steps, bridge.function(), report_every);
-    return bridge.result(a.env_steps() - before, env_steps);
+    if (a.continuous()) {
+      const uint64_t before = a.actor->env_steps();
+      a.actor->train_online(*env->impl, env_steps, bridge.function(), report_every);
+      return bridge.result(a.actor->env_steps() - before, env_steps);
+    }
+    const uint64_t before = a.impl->env_steps();
+    a.impl->train_online(*env->impl, env_steps, bridge.function(), report_every);
+    return bridge.result(a.impl->env_steps() - before, env_steps);
   });
 }
 
@@ -241,7 +337,8 @@ mofb_status mofb_agent_add_transitions(mofb_agent* agent, const double* obs, siz
                                        size_t next_obs_len, const int32_t* terminals,
                                        size_t num_transitions) {
   return guarded(__func__, [&] {
-    auto& a = mutable_agent(agent);
+    auto& a =
+        mutable_discrete(agent, "mofb_agent_train (continuous agents collect their own data)");
     const std::size_t d = a.architecture().obs_dim;
     const std::size_t values = checked_product(num_transitions, d, "obs_len");
     require_array(obs, obs_len, values, "obs", "obs_len");
@@ -258,18 +355,23 @@ mofb_status mofb_agent_add_transitions(mofb_agent* agent, const double* obs, siz
 mofb_status mofb_agent_train_offline(mofb_agent* agent, uint64_t updates, uint64_t report_every,
                                      mofb_progress_fn progress, void* user_data) {
   return guarded(__func__, [&] {
-    auto& a = mutable_agent(agent);
+    mofb_agent& a = mutable_agent(agent);
     ProgressBridge bridge{progress, user_data};
-    const uint64_t before = a.updates();
-    a.train_offline(updates, bridge.function(), report_every);
-    return bridge.result(a.updates() - before, updates);
+    if (a.continuous()) {
+      const uint64_t before = a.actor->updates();
+      a.actor->train_offline(updates, bridge.function(), report_every);
+      return bridge.result(a.actor->updates() - before, updates);
+    }
+    const uint64_t before = a.impl->updates();
+    a.impl->train_offline(updates, bridge.function(), report_every);
+    return bridge.result(a.impl->updates() - before, updates);
   });
 }
 
 mofb_status mofb_agent_act(int32_t* actions_out, size_t count, const mofb_agent* agent,
                            const double* obs, size_t obs_len, const double* z, size_t z_len) {
   return guarded(__func__, [&] {
-    const auto& a = agent_ref(agent);
+    const auto& a = discrete_agent(agent, "mofb_agent_act_continuous");
     if (count == 0) fail(MOFB_ERANGE, "count is 0");
     require_arg(actions_out, "actions_out");
     require_array(obs, obs_len, checked_product(count, a.architecture().obs_dim, "obs_len"), "obs",
@@ -288,7 +390,7 @@ mofb_status mofb_agent_q_values(double* q_out, size_t q_len, const mofb_agent* a
                                 const double* obs, size_t obs_len, const double* z, size_t z_len,
                                 size_t count) {
   return guarded(__func__, [&] {
-    const auto& a = agent_ref(agent);
+    const auto& a = discrete_agent(agent, "mofb_agent_q_values_continuous");
     if (count == 0) fail(MOFB_ERANGE, "count is 0");
     require_array(q_out, q_len, checked_product(count, a.architecture().num_actions, "q_len"),
                   "q_out", "q_len");
@@ -305,7 +407,7 @@ mofb_status mofb_agent_q_values(double* q_out, size_t q_len, const mofb_agent* a
 mofb_status mofb_agent_embed(double* z_out, size_t z_len, const mofb_agent* agent,
                              const double* obs, size_t obs_len, size_t count) {
   return guarded(__func__, [&] {
-    const auto& a = agent_ref(agent);
+    const auto& a = discrete_agent(agent, "mofb_agent_embed_outcomes");
     if (count == 0) fail(MOFB_ERANGE, "count is 0");
     require_array(z_out, z_len, checked_product(count, a.z_dim(), "z_len"), "z_out", "z_len");
     require_array(obs, obs_len, checked_product(count, a.architecture().obs_dim, "obs_len"), "obs",
@@ -319,13 +421,15 @@ mofb_status mofb_agent_embed(double* z_out, size_t z_len, const mofb_agent* agen
 mofb_status mofb_agent_reward_latent(double* z_out, size_t z_len, const mofb_agent* agent,
                                      const double* weights, size_t num_weights) {
   return guarded(__func__, [&] {
-    const auto& a = agent_ref(agent);
-    require_array(z_out, z_len, a.z_dim(), "z_out", "z_len");
-    // The weights' length is the agent's reward_dim; 0 (a reward-free agent) is the core's
-    // state error, so an empty weights array is passed through for it to report.
-    const std::size_t reward_dim = a.buffer().reward_dim();
-    if (reward_dim != 0) require_array(weights, num_weights, reward_dim, "weights", "num_weights");
-    a.reward_latent_for_weights(weights, z_out);
+    mofb::capi::visit_agent(agent, [&](const auto& a) {
+      require_array(z_out, z_len, a.z_dim(), "z_out", "z_len");
+      // The weights' length is the agent's reward_dim; 0 (a reward-free agent) is the core's
+      // state error, so an empty weights array is passed through for it to report.
+      const std::size_t reward_dim = a.buffer().reward_dim();
+      if (reward_dim != 0)
+        require_array(weights, num_weights, reward_dim, "weights", "num_weights");
+      a.reward_latent_for_weights(weights, z_out);
+    });
     return MOFB_OK;
   });
 }
@@ -333,34 +437,40 @@ mofb_status mofb_agent_reward_latent(double* z_out, size_t z_len, const mofb_age
 mofb_status mofb_agent_reward_latent_fn(double* z_out, size_t z_len, const mofb_agent* agent,
                                         mofb_reward_fn reward, void* user_data) {
   return guarded(__func__, [&] {
-    const auto& a = agent_ref(agent);
-    require_array(z_out, z_len, a.z_dim(), "z_out", "z_len");
-    if (reward == nullptr) fail(MOFB_EINVAL, "reward is NULL");
-    const std::size_t d = a.architecture().obs_dim;
-    std::vector<double> rewards(a.buffer().size());
-    for (std::size_t i = 0; i < rewards.size(); ++i) {
-      const std::uint64_t errors_before = mofb::capi::error_count();
-      const int code = reward(&rewards[i], a.buffer().next_obs(i), d, user_data);
-      if (code != 0) {
-        fail(MOFB_ECALLBACK, "reward callback failed with code " + std::to_string(code) +
-                                 " on transition " + std::to_string(i) +
-                                 mofb::capi::callback_message(errors_before));
+    mofb::capi::visit_agent(agent, [&](const auto& a) {
+      require_array(z_out, z_len, a.z_dim(), "z_out", "z_len");
+      if (reward == nullptr) fail(MOFB_EINVAL, "reward is NULL");
+      const std::size_t d = a.architecture().obs_dim;
+      std::vector<double> rewards(a.buffer().size());
+      for (std::size_t i = 0; i < rewards.size(); ++i) {
+        const std::uint64_t errors_before = mofb::capi::error_count();
+        const int code = reward(&rewards[i], a.buffer().next_obs(i), d, user_data);
+        if (code != 0) {
+          fail(MOFB_ECALLBACK, "reward callback failed with code " + std::to_string(code) +
+                                   " on transition " + std::to_string(i) +
+                                   mofb::capi::callback_message(errors_before));
+        }
+        if (!std::isfinite(rewards[i])) {
+          fail(MOFB_ECALLBACK,
+               "reward callback returned a non-finite reward on transition " + std::to_string(i));
+        }
       }
-      if (!std::isfinite(rewards[i])) {
-        fail(MOFB_ECALLBACK,
-             "reward callback returned a non-finite reward on transition " + std::to_string(i));
-      }
-    }
-    a.reward_latent(rewards.data(), z_out);
+      a.reward_latent(rewards.data(), z_out);
+    });
     return MOFB_OK;
   });
 }
 
 mofb_status mofb_agent_save(const mofb_agent* agent, const char* path) {
   return guarded(__func__, [&] {
-    const auto& a = agent_ref(agent);
+    require_arg(agent, "agent");
     require_arg(path, "path");
-    mofb::core::save_agent(path, a, MOFB_VERSION_STRING);
+    if (agent->continuous()) {
+      mofb::core::io::save_safetensors(
+          path, mofb::core::actor_agent_to_tensors(*agent->actor, MOFB_VERSION_STRING));
+    } else {
+      mofb::core::save_agent(path, *agent->impl, MOFB_VERSION_STRING);
+    }
     return MOFB_OK;
   });
 }
@@ -370,8 +480,13 @@ mofb_status mofb_agent_load(mofb_agent** out, const char* path) {
     require_arg(out, "out");
     *out = nullptr;
     require_arg(path, "path");
+    const mofb::core::io::TensorFile file = mofb::core::io::load_safetensors(path);
     auto agent = std::make_unique<mofb_agent>();
-    agent->impl = mofb::core::load_agent(path);
+    if (mofb::core::is_actor_checkpoint(file)) {
+      agent->actor = mofb::core::actor_agent_from_tensors(file, path);
+    } else {
+      agent->impl = mofb::core::agent_from_tensors(file, path);
+    }
     *out = agent.release();
     return MOFB_OK;
   });
@@ -380,22 +495,34 @@ mofb_status mofb_agent_load(mofb_agent** out, const char* path) {
 mofb_status mofb_agent_get_info(mofb_agent_info* out, const mofb_agent* agent) {
   return guarded(__func__, [&] {
     require_arg(out, "out");
-    const auto& a = agent_ref(agent);
-    const auto& arch = a.architecture();
     mofb_agent_info info;
     std::memset(&info, 0, sizeof info);  // no uninitialised padding reaches the caller
-    info.obs_dim = static_cast<uint32_t>(arch.obs_dim);
-    info.num_actions = static_cast<uint32_t>(arch.num_actions);
-    info.reward_dim = static_cast<uint32_t>(a.buffer().reward_dim());
-    info.z_dim = static_cast<uint32_t>(arch.z_dim);
-    info.f_hidden = static_cast<uint32_t>(arch.f_hidden);
-    info.b_hidden = static_cast<uint32_t>(arch.b_hidden);
-    info.encoding = static_cast<int32_t>(arch.encoding);
-    info.seed = arch.seed;
-    info.env_steps = a.env_steps();
-    info.updates = a.updates();
-    info.episodes = a.episodes();
-    info.transitions = a.buffer().size();
+    mofb::capi::visit_agent(agent, [&](const auto& a) {
+      const auto& arch = a.architecture();
+      info.obs_dim = static_cast<uint32_t>(arch.obs_dim);
+      info.reward_dim = static_cast<uint32_t>(a.buffer().reward_dim());
+      info.z_dim = static_cast<uint32_t>(arch.z_dim);
+      info.f_hidden = static_cast<uint32_t>(arch.f_hidden);
+      info.b_hidden = static_cast<uint32_t>(arch.b_hidden);
+      info.seed = arch.seed;
+      info.env_steps = a.env_steps();
+      info.updates = a.updates();
+      info.episodes = a.episodes();
+      info.transitions = a.buffer().size();
+    });
+    if (agent->continuous()) {
+      const auto& arch = agent->actor->architecture();
+      info.kind = MOFB_AGENT_CONTINUOUS;
+      info.encoding = MOFB_ENCODING_RAW;  // normalised by running statistics, not by bounds
+      info.action_dim = static_cast<uint32_t>(arch.action_dim);
+      info.feature_dim = static_cast<uint32_t>(arch.feature_dim);
+      info.actor_hidden = static_cast<uint32_t>(arch.actor_hidden);
+    } else {
+      const auto& arch = agent->impl->architecture();
+      info.kind = MOFB_AGENT_DISCRETE;
+      info.num_actions = static_cast<uint32_t>(arch.num_actions);
+      info.encoding = static_cast<int32_t>(arch.encoding);
+    }
     mofb::capi::write_versioned(out, info, mofb::capi::abi10::kAgentInfo, "MOFB_AGENT_INFO_INIT");
     return MOFB_OK;
   });

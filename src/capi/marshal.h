@@ -52,12 +52,13 @@ static_assert(offsetof(mofb_env_callbacks, step_batch) == abi10::kEnvCallbacks,
 static_assert(offsetof(mofb_env_spec, action_dim) == 72, "mofb_env_spec's 1.1 fields moved");
 static_assert(offsetof(mofb_env_callbacks, step_continuous) == 56,
               "mofb_env_callbacks' 1.1 fields moved");
-static_assert(sizeof(mofb_agent_options) == abi10::kAgentOptions,
-              "mofb_agent_options grew: see abi10");
+static_assert(offsetof(mofb_agent_options, actor_hidden) == abi10::kAgentOptions,
+              "mofb_agent_options' 1.0 fields moved");
 static_assert(sizeof(mofb_param_info) == abi10::kParamInfo, "mofb_param_info grew: see abi10");
-static_assert(sizeof(mofb_train_progress) == abi10::kTrainProgress,
-              "mofb_train_progress grew: see abi10");
-static_assert(sizeof(mofb_agent_info) == abi10::kAgentInfo, "mofb_agent_info grew: see abi10");
+static_assert(offsetof(mofb_train_progress, loss_actor) == abi10::kTrainProgress,
+              "mofb_train_progress' 1.0 fields moved");
+static_assert(offsetof(mofb_agent_info, kind) == abi10::kAgentInfo,
+              "mofb_agent_info's 1.0 fields moved");
 static_assert(offsetof(mofb_job_options, flags) == abi10::kJobOptions,
               "mofb_job_options' 1.0 fields moved");
 static_assert(sizeof(mofb_job_progress) == abi10::kJobProgress,

@@ -395,7 +395,7 @@ static void test_options_struct_size(void **state) {
   expect_error(mofb_agent_create_for_spaces(&agent, 2, 4, low, high, 2, &opts), MOFB_EVERSION,
                "opts");
   assert_null(agent);
-  opts.struct_size = (uint32_t)sizeof opts - 8; /* without `num_threads` */
+  opts.struct_size = 32; /* the 1.0 struct (40 bytes) without `num_threads` */
   expect_error(mofb_agent_create(&agent, env, &opts), MOFB_EVERSION, "opts");
   opts.struct_size = 0;
   expect_error(mofb_agent_create(&agent, env, &opts), MOFB_EVERSION, "opts");
@@ -630,7 +630,7 @@ static void test_get_info(void **state) {
   expect_error(mofb_agent_get_info(&info, agent), MOFB_EVERSION, "struct_size");
   info.struct_size = 0;
   expect_error(mofb_agent_get_info(&info, agent), MOFB_EVERSION, "struct_size");
-  info.struct_size = (uint32_t)sizeof info - 8;
+  info.struct_size = 64; /* the 1.0 struct (72 bytes) without `transitions` */
   expect_error(mofb_agent_get_info(&info, agent), MOFB_EVERSION, "struct_size");
 
   info = info_of(agent);

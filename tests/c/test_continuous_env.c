@@ -175,12 +175,15 @@ static void test_the_discrete_agent_refuses_continuous_actions(void **state) {
   mofb_agent_options opts = MOFB_AGENT_OPTIONS_INIT;
   mofb_job *job = NULL;
   mofb_job_options job_opts = MOFB_JOB_OPTIONS_INIT;
+  int32_t kind = -1;
   (void)state;
   job_opts.flags = MOFB_JOB_ALLOW_UNTRAINED;
-  opts.encoding = MOFB_ENCODING_SCALED;
-  expect_error(mofb_agent_create(&agent, env, &opts), MOFB_ENOTSUP, "continuous actions");
-  assert_null(agent);
-  /* An agent for discrete spaces of the same observation size cannot be given it either. */
+  /* mofb_agent_create gives the environment the kind it needs (tests/c/test_continuous_agent.c). */
+  expect_ok(mofb_agent_create(&agent, env, &opts));
+  expect_ok(mofb_agent_get_kind(&kind, agent));
+  assert_int_equal(kind, MOFB_AGENT_CONTINUOUS);
+  mofb_agent_destroy(agent);
+  /* An agent for discrete spaces of the same observation size cannot be given it. */
   opts.encoding = MOFB_ENCODING_RAW;
   expect_ok(mofb_agent_create_for_spaces(&agent, 2, 3, NULL, NULL, 0, &opts));
   expect_error(mofb_agent_train(agent, env, 10, 0, NULL, NULL), MOFB_ENOTSUP, "continuous actions");

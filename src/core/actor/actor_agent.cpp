@@ -178,19 +178,30 @@ void ActorFbAgent::reward_latent_for_weights(const double* weights, double* z_ou
     any = any || weights[k] != 0;
   }
   require(any, ErrorKind::invalid_argument, "weights are all zero");
+  std::vector<double> rewards(buffer_.size(), 0.0);
+  for (std::size_t i = 0; i < rewards.size(); ++i) {
+    const double* reward = buffer_.reward(i);
+    for (std::size_t k = 0; k < reward_dim_; ++k) rewards[i] += weights[k] * reward[k];
+  }
+  reward_latent(rewards.data(), z_out);
+}
+
+void ActorFbAgent::reward_latent(const double* rewards, double* z_out) const {
+  require(buffer_.size() >= 1, ErrorKind::bad_state,
+          "the replay buffer is empty: no data to infer a reward latent from");
   // In blocks, so that B's pass over a million transitions does not hold them all at once.
   constexpr std::size_t kBlock = 4096;
   const std::size_t d = arch_.z_dim;
-  std::vector<double> sum(d, 0.0), embedded(kBlock * d), next_obs, actions, features;
+  std::vector<double> sum(d, 0.0), embedded(kBlock * d);
   for (std::size_t begin = 0; begin < buffer_.size(); begin += kBlock) {
     const std::size_t count = std::min(kBlock, buffer_.size() - begin);
     // Stored rows are contiguous in the store's arrays.
     embed(buffer_.next_obs(begin), buffer_.action(begin),
           arch_.feature_dim == 0 ? nullptr : buffer_.features(begin), count, embedded.data());
     for (std::size_t i = 0; i < count; ++i) {
-      double r = 0;
-      const double* reward = buffer_.reward(begin + i);
-      for (std::size_t k = 0; k < reward_dim_; ++k) r += weights[k] * reward[k];
+      const double r = rewards[begin + i];
+      require(std::isfinite(r), ErrorKind::invalid_argument,
+              [&] { return "rewards[" + std::to_string(begin + i) + "] is not finite"; });
       for (std::size_t c = 0; c < d; ++c) sum[c] += r * embedded[i * d + c];
     }
   }

@@ -97,6 +97,9 @@ class ActorFbAgent {
   // (reward_dim() finite weights, not all zero). Error bad_state for an empty buffer or a
   // weighted reward that is zero on every transition.
   void reward_latent_for_weights(const double* weights, double* z_out) const;
+  // The same for any reward: rewards[i] is the reward of stored transition i (buffer().size()
+  // finite values).
+  void reward_latent(const double* rewards, double* z_out) const;
 
   // Parameters and state, for checkpoints.
   ActorFbNetworks<float>& online() { return online_; }

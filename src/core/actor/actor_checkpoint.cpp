@@ -21,10 +21,10 @@ template <class Networks>
 auto networks(Networks& net) {
   using Pointer = decltype(&net.actor);
   return std::vector<std::pair<std::string, Pointer>>{{"F.trunk.", &net.fb.f_trunk},
-          {"F.head0.", &net.fb.f_heads[0]},
-          {"F.head1.", &net.fb.f_heads[1]},
-          {"B.", &net.fb.b},
-          {"actor.", &net.actor}};
+                                                      {"F.head0.", &net.fb.f_heads[0]},
+                                                      {"F.head1.", &net.fb.f_heads[1]},
+                                                      {"B.", &net.fb.b},
+                                                      {"actor.", &net.actor}};
 }
 
 json config_json(const ActorFbAgent& agent) {
@@ -128,9 +128,9 @@ io::TensorFile actor_agent_to_tensors(const ActorFbAgent& agent,
 std::unique_ptr<ActorFbAgent> actor_agent_from_tensors(const io::TensorFile& file,
                                                        const std::string& what) {
   const auto config_it = file.metadata.find(kConfigKey);
-  require(config_it != file.metadata.end(), ErrorKind::io,
-          what + ": not a continuous agent checkpoint (no '" + std::string(kConfigKey) +
-              "' metadata)");
+  require(
+      config_it != file.metadata.end(), ErrorKind::io,
+      what + ": not a continuous agent checkpoint (no '" + std::string(kConfigKey) + "' metadata)");
   try {
     const json config = json::parse(config_it->second);
     const int version = config.at("format_version").get<int>();
@@ -183,11 +183,11 @@ std::unique_ptr<ActorFbAgent> actor_agent_from_tensors(const io::TensorFile& fil
     const auto obs_dim = static_cast<std::int64_t>(arch.obs_dim);
     StoredData data;
     data.obs = io::require_values<double>(file, "data.obs", {n, obs_dim});
-    data.actions = io::require_values<double>(
-        file, "data.actions", {n, static_cast<std::int64_t>(arch.action_dim)});
+    data.actions = io::require_values<double>(file, "data.actions",
+                                              {n, static_cast<std::int64_t>(arch.action_dim)});
     data.next_obs = io::require_values<double>(file, "data.next_obs", {n, obs_dim});
-    data.features = io::require_values<double>(
-        file, "data.features", {n, static_cast<std::int64_t>(arch.feature_dim)});
+    data.features = io::require_values<double>(file, "data.features",
+                                               {n, static_cast<std::int64_t>(arch.feature_dim)});
     data.rewards = io::require_values<double>(file, "data.rewards",
                                               {n, static_cast<std::int64_t>(reward_dim)});
     data.terminals = io::require_values<std::uint8_t>(file, "data.terminals", {n});
@@ -195,10 +195,9 @@ std::unique_ptr<ActorFbAgent> actor_agent_from_tensors(const io::TensorFile& fil
       const auto k = static_cast<std::size_t>(i);
       const double* action = data.actions.data() + k * arch.action_dim;
       for (std::size_t j = 0; j < arch.action_dim; ++j) {
-        require(action[j] >= arch.action_low[j] && action[j] <= arch.action_high[j],
-                ErrorKind::io, [&] {
-                  return what + ": data.actions[" + std::to_string(i) + "] is outside the box";
-                });
+        require(
+            action[j] >= arch.action_low[j] && action[j] <= arch.action_high[j], ErrorKind::io,
+            [&] { return what + ": data.actions[" + std::to_string(i) + "] is outside the box"; });
       }
       agent->restore_transition(data.obs.data() + k * arch.obs_dim, action,
                                 data.next_obs.data() + k * arch.obs_dim,

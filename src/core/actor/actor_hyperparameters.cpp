@@ -16,22 +16,38 @@ struct Field {
 Field field_of(const std::string& name) {
   using H = ActorHyperparameters;
   Field f;
-  if (name == "learning_rate_f") f.real = &H::learning_rate_f;
-  else if (name == "learning_rate_b") f.real = &H::learning_rate_b;
-  else if (name == "learning_rate_actor") f.real = &H::learning_rate_actor;
-  else if (name == "gamma") f.real = &H::gamma;
-  else if (name == "tau") f.real = &H::tau;
-  else if (name == "ortho_coef") f.real = &H::ortho_coef;
-  else if (name == "mix_ratio") f.real = &H::mix_ratio;
-  else if (name == "policy_noise") f.real = &H::policy_noise;
-  else if (name == "noise_clip") f.real = &H::noise_clip;
-  else if (name == "exploration_noise") f.real = &H::exploration_noise;
-  else if (name == "target_reduction_mean") f.is_reduction = true;
-  else if (name == "batch_size") f.size = &H::batch_size;
-  else if (name == "replay_capacity") f.size = &H::replay_capacity;
-  else if (name == "random_steps") f.count = &H::random_steps;
-  else if (name == "update_every") f.count = &H::update_every;
-  else if (name == "z_resample_every") f.count = &H::z_resample_every;
+  if (name == "learning_rate_f")
+    f.real = &H::learning_rate_f;
+  else if (name == "learning_rate_b")
+    f.real = &H::learning_rate_b;
+  else if (name == "learning_rate_actor")
+    f.real = &H::learning_rate_actor;
+  else if (name == "gamma")
+    f.real = &H::gamma;
+  else if (name == "tau")
+    f.real = &H::tau;
+  else if (name == "ortho_coef")
+    f.real = &H::ortho_coef;
+  else if (name == "mix_ratio")
+    f.real = &H::mix_ratio;
+  else if (name == "policy_noise")
+    f.real = &H::policy_noise;
+  else if (name == "noise_clip")
+    f.real = &H::noise_clip;
+  else if (name == "exploration_noise")
+    f.real = &H::exploration_noise;
+  else if (name == "target_reduction_mean")
+    f.is_reduction = true;
+  else if (name == "batch_size")
+    f.size = &H::batch_size;
+  else if (name == "replay_capacity")
+    f.size = &H::replay_capacity;
+  else if (name == "random_steps")
+    f.count = &H::random_steps;
+  else if (name == "update_every")
+    f.count = &H::update_every;
+  else if (name == "z_resample_every")
+    f.count = &H::z_resample_every;
   return f;
 }
 

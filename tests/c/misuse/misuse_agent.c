@@ -458,11 +458,106 @@ static void checkpoints(void **state) {
   MISUSE(MISUSE_VERSION, mofb_agent_get_info(&info, g_agent), MOFB_EVERSION, "struct_size");
 }
 
+/* Agents with continuous actions (since 1.2): their own queries, the kind and its table. */
+static void continuous_agents(void **state) {
+  mofb_env *car = misuse_env("mo-mountaincarcontinuous");
+  mofb_agent *agent = NULL;
+  mofb_param_info info = MOFB_PARAM_INFO_INIT;
+  double obs[2] = {-0.5, 0.0}, z[Z_DIM] = {1, 1, 1, 1, 1, 1, 1, 1}, action = 0.2, q = 0;
+  double out[Z_DIM], feature = 0;
+  size_t count = 0;
+  int32_t kind = 0;
+  mofb_agent_options opts = MOFB_AGENT_OPTIONS_INIT;
+  (void)state;
+  opts.z_dim = Z_DIM;
+  opts.f_hidden = opts.b_hidden = 16;
+  opts.actor_hidden = 16;
+  expect_ok(mofb_agent_create(&agent, car, &opts));
+
+  MISUSE(MISUSE_NULL, mofb_agent_get_kind(NULL, agent), MOFB_EINVAL, "out is NULL");
+  MISUSE(MISUSE_NULL, mofb_agent_get_kind(&kind, NULL), MOFB_EINVAL, "agent is NULL");
+  MISUSE(MISUSE_NULL, mofb_agent_kind_param_count(NULL, MOFB_AGENT_CONTINUOUS), MOFB_EINVAL,
+         "out is NULL");
+  MISUSE(MISUSE_VALUE, mofb_agent_kind_param_count(&count, 2), MOFB_EINVAL, "kind 2");
+  MISUSE(MISUSE_VALUE, mofb_agent_kind_param_count(&count, -1), MOFB_EINVAL, "kind -1");
+  MISUSE(MISUSE_NULL, mofb_agent_kind_param_info(NULL, MOFB_AGENT_CONTINUOUS, 0), MOFB_EINVAL,
+         "out is NULL");
+  MISUSE(MISUSE_VALUE, mofb_agent_kind_param_info(&info, 5, 0), MOFB_EINVAL, "kind 5");
+  MISUSE(MISUSE_VALUE, mofb_agent_kind_param_info(&info, MOFB_AGENT_CONTINUOUS, 1000), MOFB_ERANGE,
+         "index 1000");
+  info.struct_size = 4;
+  MISUSE(MISUSE_VERSION, mofb_agent_kind_param_info(&info, MOFB_AGENT_CONTINUOUS, 0), MOFB_EVERSION,
+         "struct_size");
+
+  MISUSE(MISUSE_NULL, mofb_agent_act_continuous(&action, 1, NULL, obs, 2, z, Z_DIM, 1), MOFB_EINVAL,
+         "agent is NULL");
+  MISUSE(MISUSE_VALUE, mofb_agent_act_continuous(&action, 1, g_agent, obs, 2, z, Z_DIM, 1),
+         MOFB_EINVAL, "use mofb_agent_act");
+  MISUSE(MISUSE_LENGTH, mofb_agent_act_continuous(&action, 1, agent, obs, 2, z, Z_DIM, 0),
+         MOFB_ERANGE, "count is 0");
+  MISUSE(MISUSE_LENGTH, mofb_agent_act_continuous(&action, 1, agent, obs, 2, z, Z_DIM, HUGE_LEN),
+         MOFB_ERANGE, "actions_len is 1");
+  MISUSE(MISUSE_NULL, mofb_agent_act_continuous(NULL, 1, agent, obs, 2, z, Z_DIM, 1), MOFB_EINVAL,
+         "actions_out is NULL");
+  MISUSE(MISUSE_LENGTH, mofb_agent_act_continuous(&action, 1, agent, obs, 1, z, Z_DIM, 1),
+         MOFB_ERANGE, "obs_len");
+  MISUSE(MISUSE_LENGTH, mofb_agent_act_continuous(&action, 1, agent, obs, 2, z, 3, 1), MOFB_ERANGE,
+         "z_len");
+  z[3] = NAN;
+  MISUSE(MISUSE_NUMBER, mofb_agent_act_continuous(&action, 1, agent, obs, 2, z, Z_DIM, 1),
+         MOFB_EINVAL, "z[3]");
+  z[3] = 1;
+  obs[0] = INFINITY;
+  MISUSE(MISUSE_NUMBER, mofb_agent_act_continuous(&action, 1, agent, obs, 2, z, Z_DIM, 1),
+         MOFB_EINVAL, "obs[0]");
+  obs[0] = -0.5;
+
+  MISUSE(MISUSE_NULL, mofb_agent_q_values_continuous(NULL, 1, agent, obs, 2, &action, 1, z, Z_DIM),
+         MOFB_EINVAL, "q_out is NULL");
+  MISUSE(MISUSE_VALUE, mofb_agent_q_values_continuous(&q, 1, g_agent, obs, 2, &action, 1, z, Z_DIM),
+         MOFB_EINVAL, "use mofb_agent_q_values");
+  MISUSE(MISUSE_LENGTH, mofb_agent_q_values_continuous(&q, 0, agent, obs, 2, &action, 1, z, Z_DIM),
+         MOFB_ERANGE, "count is 0");
+  MISUSE(MISUSE_LENGTH, mofb_agent_q_values_continuous(&q, 1, agent, obs, 2, &action, 2, z, Z_DIM),
+         MOFB_ERANGE, "actions_len");
+  action = 1.5;
+  MISUSE(MISUSE_NUMBER, mofb_agent_q_values_continuous(&q, 1, agent, obs, 2, &action, 1, z, Z_DIM),
+         MOFB_ERANGE, "actions[0] = 1.5");
+  action = NAN;
+  MISUSE(MISUSE_NUMBER, mofb_agent_q_values_continuous(&q, 1, agent, obs, 2, &action, 1, z, Z_DIM),
+         MOFB_EINVAL, "actions[0] is not finite");
+  action = 0.2;
+
+  MISUSE(MISUSE_NULL, mofb_agent_embed_outcomes(NULL, Z_DIM, agent, obs, 2, &action, 1, NULL, 0, 1),
+         MOFB_EINVAL, "z_out is NULL");
+  MISUSE(MISUSE_VALUE,
+         mofb_agent_embed_outcomes(out, Z_DIM, g_agent, obs, 2, &action, 1, NULL, 0, 1),
+         MOFB_EINVAL, "use mofb_agent_embed");
+  MISUSE(MISUSE_LENGTH,
+         mofb_agent_embed_outcomes(out, Z_DIM, agent, obs, 2, &action, 1, &feature, 1, 1),
+         MOFB_ERANGE, "features_len");
+  MISUSE(MISUSE_LENGTH,
+         mofb_agent_embed_outcomes(out, Z_DIM, agent, obs, 2, &action, 1, NULL, 0, 0), MOFB_ERANGE,
+         "count is 0");
+  MISUSE(MISUSE_NULL, mofb_agent_embed_outcomes(out, Z_DIM, agent, NULL, 2, &action, 1, NULL, 0, 1),
+         MOFB_EINVAL, "next_obs is NULL");
+  action = -2;
+  MISUSE(MISUSE_NUMBER,
+         mofb_agent_embed_outcomes(out, Z_DIM, agent, obs, 2, &action, 1, NULL, 0, 1), MOFB_ERANGE,
+         "actions[0] = -2");
+  /* The discrete agent's calls refuse the continuous agent, naming the one to use. */
+  MISUSE(MISUSE_VALUE, mofb_agent_embed(out, Z_DIM, agent, obs, 2, 1), MOFB_EINVAL,
+         "mofb_agent_embed_outcomes");
+  mofb_agent_destroy(agent);
+  mofb_env_destroy(car);
+}
+
 static const struct CMUnitTest tests[] = {
     cmocka_unit_test(options_and_create), cmocka_unit_test(create_for_spaces),
     cmocka_unit_test(threads_and_params), cmocka_unit_test(online_training),
     cmocka_unit_test(offline_training),   cmocka_unit_test(queries),
     cmocka_unit_test(reward_latents),     cmocka_unit_test(checkpoints),
+    cmocka_unit_test(continuous_agents),
 };
 
 const struct misuse_group misuse_agent_group = {"misuse: agents", tests, MISUSE_ARRAY_LEN(tests),
