@@ -80,6 +80,20 @@ find_package(nlohmann_json 3.2 REQUIRED)    # checkpoint headers and the CLI's J
 
 add_subdirectory(src)
 include(cmake/install.cmake)
+# The MO-MuJoCo environments (plugins/mujoco): their own plugin library on Debian's MuJoCo 2.2.2,
+# so that libmofb itself never depends on MuJoCo.
+set(MOFB_BUILD_MUJOCO AUTO CACHE STRING
+    "Build the MuJoCo environment plugin: AUTO (when libmujoco-dev is found), ON or OFF")
+if(MOFB_BUILD_MUJOCO STREQUAL "AUTO")
+  find_package(mujoco 2.2.2 QUIET)
+  if(mujoco_FOUND)
+    add_subdirectory(plugins/mujoco)
+  else()
+    message(STATUS "MuJoCo plugin not built: libmujoco-dev (and libqhull-dev) not found")
+  endif()
+elseif(MOFB_BUILD_MUJOCO)
+  add_subdirectory(plugins/mujoco)
+endif()
 if(NOT MOFB_PROGRAMS_DEBUG_INFO)
   # Directories added from here on; the library's targets above keep -g.
   add_compile_options(-g0)

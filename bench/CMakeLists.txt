@@ -61,3 +61,12 @@ endif()
 add_executable(mofb_bench_actor_fb actor_fb.cpp)
 target_link_libraries(mofb_bench_actor_fb PRIVATE mofb_core)
 target_compile_options(mofb_bench_actor_fb PRIVATE -Wall -Wextra)
+# The same on the MO-MuJoCo tasks, when the plugin is built.
+if(TARGET mofb_mujoco_tasks)
+  add_executable(mofb_bench_actor_fb_mujoco actor_fb.cpp)
+  target_compile_definitions(mofb_bench_actor_fb_mujoco PRIVATE MOFB_BENCH_MUJOCO)
+  target_include_directories(mofb_bench_actor_fb_mujoco PRIVATE
+                             ${PROJECT_SOURCE_DIR}/plugins/mujoco/bench)
+  target_link_libraries(mofb_bench_actor_fb_mujoco PRIVATE mofb_core mofb_mujoco_tasks)
+  target_compile_options(mofb_bench_actor_fb_mujoco PRIVATE -Wall -Wextra)
+endif()

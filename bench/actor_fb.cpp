@@ -29,6 +29,9 @@
 #include "core/env/registry.h"
 #include "core/pareto/dominance.h"
 #include "core/pareto/hypervolume.h"
+#ifdef MOFB_BENCH_MUJOCO
+#include "task_environment.h"
+#endif
 
 using namespace mofb::core;
 using Clock = std::chrono::steady_clock;
@@ -108,6 +111,18 @@ double expected_utility(const PointSet& points, std::size_t weights) {
   return total / static_cast<double>(weights);
 }
 
+// A built-in, or with the MuJoCo plugin's tasks compiled in, one of those.
+std::unique_ptr<Environment> make_env(const std::string& id) {
+#ifdef MOFB_BENCH_MUJOCO
+  for (const std::string& task : mofb::mujoco::task_ids()) {
+    if (task == id) {
+      return std::make_unique<mofb::mujoco::TaskEnvironment>(mofb::mujoco::make_task(id));
+    }
+  }
+#endif
+  return make_builtin(id, {});
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -123,7 +138,7 @@ int main(int argc, char** argv) {
   const auto weights = std::stoul(get("weights", "11"));
   const auto episodes = std::stoul(get("episodes", "5"));
   const double eval_gamma = std::stod(get("eval_gamma", "0.99"));
-  auto env = make_builtin(id, {});
+  auto env = make_env(id);
   if (env->spec().reward_dim != 2) {
     std::fprintf(stderr, "this bench evaluates two objectives; '%s' has %zu\n", id.c_str(),
                  env->spec().reward_dim);
@@ -190,7 +205,7 @@ int main(int argc, char** argv) {
   control_hp.update_every = steps + 1;  // collects the same number of steps, never updates
   ActorFbAgent control(arch, control_hp, env->spec().reward_dim);
   control.set_threads(threads);
-  auto control_env = make_builtin(id, {});
+  auto control_env = make_env(id);
   control.train_online(*control_env, steps, nullptr, 0);
 
   for (const auto& [name, who] :

@@ -91,6 +91,7 @@ MOFB_RESULT_STRUCT(mofb_front_metrics, MOFB_FRONT_METRICS_INIT)
 %ignore mofb_env_spec::action_high;
 /* Names are read one by one with mofb_env_objective_name. */
 %ignore mofb_env_spec::objective_names;
+%ignore mofb_env_spec::feature_names;
 /* Only seen inside training progress callbacks, which convert it. */
 %ignore mofb_train_progress;
 
@@ -103,7 +104,8 @@ MOFB_RESULT_STRUCT(mofb_front_metrics, MOFB_FRONT_METRICS_INIT)
   (const double *ref, size_t ref_len), (const double *ref, size_t len),
   (const double *points, size_t points_len), (const double *front, size_t front_len),
   (const double *obs_low, size_t low_len), (const double *obs_high, size_t high_len),
-  (const double *values, size_t values_len), (const double *action, size_t action_len)
+  (const double *values, size_t values_len), (const double *action, size_t action_len),
+  (const double *actions, size_t actions_len), (const double *features, size_t features_len)
 }
 %apply (const int32_t *MOFB_IN, size_t MOFB_IN_LEN) {
   (const int32_t *actions, size_t actions_len), (const int32_t *terminals, size_t terminals_len)
@@ -118,7 +120,8 @@ MOFB_RESULT_STRUCT(mofb_front_metrics, MOFB_FRONT_METRICS_INIT)
   (double *latents_out, size_t latents_len), (double *estimated_out, size_t estimated_len),
   (double *evaluated_out, size_t evaluated_len), (double *low_out, size_t low_len),
   (double *high_out, size_t high_len), (double *values_out, size_t values_len),
-  (double *waypoints_out, size_t waypoints_len)
+  (double *waypoints_out, size_t waypoints_len), (double *actions_out, size_t actions_len),
+  (double *q_out, size_t count), (double *features_out, size_t features_len)
 }
 %apply (uint64_t *MOFB_OUT, size_t MOFB_OUT_LEN) { (uint64_t *budgets_out, size_t budgets_len) }
 %apply (int32_t *MOFB_OUT, size_t MOFB_OUT_LEN) { (int32_t *actions_out, size_t count) }
@@ -133,7 +136,7 @@ MOFB_RESULT_STRUCT(mofb_front_metrics, MOFB_FRONT_METRICS_INIT)
   uint64_t *values_per_candidate_out, uint64_t *first_out, uint64_t *count_out,
   uint64_t *num_hops
 };
-%apply int32_t *OUTPUT { int32_t *terminated_out, int32_t *truncated_out };
+%apply int32_t *OUTPUT { int32_t *terminated_out, int32_t *truncated_out, int32_t *out };
 
 /* --- Functions re-declared with explicit lengths (bindings/helpers.h) ----------------------- */
 
@@ -167,6 +170,10 @@ MOFB_RESULT_STRUCT(mofb_front_metrics, MOFB_FRONT_METRICS_INIT)
 %ignore mofb_env_callbacks;
 %ignore mofb_env_callbacks_init;
 %ignore mofb_env_create_custom;
+/* C factories: plugins register environments in C (mofb/sys/plugin.h); a binding creates
+ * user-defined environments its own way and reaches registered ones by id. */
+%ignore mofb_env_register;
+%ignore mofb_env_factory_fn;
 /* The status of the last failure is carried by the language's error. */
 %ignore mofb_last_status;
 %ignore mofb_clear_error;

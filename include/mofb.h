@@ -25,6 +25,7 @@
 #include "mofb/extract.h"
 #include "mofb/pareto.h"
 #include "mofb/sys/env_impl.h"
+#include "mofb/sys/plugin.h"
 #include "mofb/version.h"
 
 #endif /* MOFB_H */

@@ -109,6 +109,7 @@ add_library(mofb SHARED
   capi/version.cpp
   capi/env_api.cpp
   capi/callback_env.cpp
+  capi/env_registry.cpp
   capi/pareto_api.cpp
   capi/agent_api.cpp
   capi/actor_agent_api.cpp
@@ -130,7 +131,9 @@ target_compile_definitions(mofb PRIVATE EIGEN_USE_BLAS)
 if(MOFB_GEMM_BACKEND STREQUAL "onednn")
   target_link_libraries(mofb PRIVATE mofb_dnnl)
 endif()
-target_compile_definitions(mofb PRIVATE MOFB_BUILDING_LIBRARY)
+target_compile_definitions(mofb PRIVATE MOFB_BUILDING_LIBRARY
+  MOFB_PLUGIN_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/mofb/plugins")
+target_link_libraries(mofb PRIVATE ${CMAKE_DL_LIBS})  # the plugin loader's dlopen
 target_compile_options(mofb PRIVATE -Wall -Wextra)
 target_link_options(mofb PRIVATE
   LINKER:--version-script=${MOFB_VERSION_SCRIPT})

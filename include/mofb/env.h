@@ -94,12 +94,21 @@ typedef struct mofb_env_spec {
   uint32_t action_dim;
   const double *action_low;
   const double *action_high;
+  /* Outcome features: feature_dim values the environment reports after each step
+   * (mofb_env_outcome_features), quantities its objectives depend on that the observation
+   * leaves out, such as MO-MuJoCo's forward velocity. A continuous agent's B reads them with the
+   * next observation and the action (agent.h). 0 = none; at most 4096. feature_names (may be
+   * NULL: "feature_0", ...) has feature_dim entries. A user-defined environment that declares
+   * features provides the `outcome_features` callback. Copied by mofb_env_create_custom();
+   * borrowed in mofb_env_get_spec(). */
+  uint32_t feature_dim;
+  const char *const *feature_names;
 } mofb_env_spec;
 
 #define MOFB_ENV_SPEC_INIT                                                                         \
   {                                                                                                \
     (uint32_t)sizeof(mofb_env_spec), 0u, 0u, 0u, 0u, NULL, NULL, NULL, NULL, NULL, NULL, 0u, NULL, \
-        NULL                                                                                       \
+        NULL, 0u, NULL                                                                             \
   }
 
 /* Fills `spec` with zero dimensions and NULL names and bounds. */
@@ -127,6 +136,27 @@ MOFB_API mofb_status mofb_env_builtin_id_all(const char **out, size_t index);
 
 /* The procedural mazes are a family of ids, listed by neither (see mofb_env_create). */
 
+/* --- Registered environments (since 1.2) ------------------------------------------------- */
+
+/* Creates the environment a registered id stands for, with `opts` (NULL for the defaults),
+ * into *out. Returns MOFB_OK, or a status describing the failure (mofb_error_set() records a
+ * message for it). */
+typedef mofb_status MOFB_CALLBACK(mofb_env_factory_fn)(mofb_env **out, const mofb_env_options *opts,
+                                                       void *factory_data);
+
+/* Registers `id` (1 to 255 printable characters, copied) so that mofb_env_create(id) calls
+ * `factory` with `factory_data`, which must stay valid for the life of the process. An id that
+ * is already built in, a maze id or already registered fails with MOFB_EINVAL. This is how
+ * plugins provide environments (mofb/sys/plugin.h). Thread-safe. */
+MOFB_API mofb_status mofb_env_register(const char *id, mofb_env_factory_fn factory,
+                                       void *factory_data);
+
+/* The registered ids, in the order of registration, after loading the plugins found (as
+ * mofb_env_create does for an id it does not know). *out is valid for the life of the
+ * process; MOFB_ERANGE for an index >= mofb_env_registered_count(). Thread-safe. */
+MOFB_API size_t mofb_env_registered_count(void);
+MOFB_API mofb_status mofb_env_registered_id(const char **out, size_t index);
+
 /* Creates a built-in environment by id. The MO-Gymnasium ids are accepted as aliases:
  * "deep-sea-treasure-v0" (dst-convex), "deep-sea-treasure-concave-v0",
  * "deep-sea-treasure-mirrored-v0", "fruit-tree-v0" (ftn-6), "four-room-v0",
@@ -142,8 +172,13 @@ MOFB_API mofb_status mofb_env_builtin_id_all(const char **out, size_t index);
  * out of range with MOFB_ERANGE, and a seed whose layouts cannot hold the treasures with
  * MOFB_EINVAL; each message names the parameter.
  *
- * `opts` may be NULL for the defaults. Unknown ids fail with MOFB_ENOTFOUND. On failure *out
- * is set to NULL. */
+ * Any other id is looked up among the registered ones (mofb_env_register); the first time an
+ * id is neither built in nor registered, the plugins are loaded (mofb/sys/plugin.h) and the id
+ * is looked up again.
+ *
+ * `opts` may be NULL for the defaults. Unknown ids fail with MOFB_ENOTFOUND, whose message also
+ * names every plugin that could not be loaded and why (e.g. the MuJoCo plugin without
+ * libmujoco). On failure *out is set to NULL. */
 MOFB_API mofb_status mofb_env_create(mofb_env **out, const char *id, const mofb_env_options *opts);
 
 /* Creates an independent copy of `env` in its initial (not yet reset) state. A user-defined
@@ -203,6 +238,12 @@ MOFB_API mofb_status mofb_env_step_continuous(double *obs_out, size_t obs_len, d
                                               size_t reward_len, int32_t *terminated_out,
                                               int32_t *truncated_out, mofb_env *env,
                                               const double *action, size_t action_len);
+
+/* The outcome features (mofb_env_spec.feature_dim values; features_len must equal it) of the
+ * step just taken, by either kind of step. MOFB_ESTATE before the first step of an episode,
+ * MOFB_EINVAL for an environment that declares no features. Since 1.2. */
+MOFB_API mofb_status mofb_env_outcome_features(double *features_out, size_t features_len,
+                                               const mofb_env *env);
 
 /* Resets num_envs environments with the same dimensions (else MOFB_EINVAL); environment i
  * gets seed `seed + i` and writes its observation at obs_out[i * obs_dim]. obs_len must equal

@@ -75,6 +75,22 @@ class CallbackEnvironment final : public mofb::core::Environment {
     });
   }
 
+ public:
+  void outcome_features(double* features) const override {
+    const std::size_t n = spec().feature_dim;
+    if (n == 0) return;
+    const std::uint64_t errors_before = mofb::capi::error_count();
+    check(callbacks_.outcome_features(user_data_->get(), features, n), "outcome_features",
+          errors_before);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (std::isfinite(features[i])) continue;
+      throw Error(ErrorKind::callback, "callback 'outcome_features' of environment '" +
+                                           spec().name + "' returned features[" +
+                                           std::to_string(i) +
+                                           "] = " + mofb::core::format_number(features[i]));
+    }
+  }
+
  private:
   // A non-zero code fails the call, with the callback's own message if it recorded one
   // (mofb_error_set) since errors_before was read.
@@ -268,6 +284,7 @@ mofb::core::EnvSpec core_spec(const mofb_env_spec& spec) {
   require_at_most(spec.num_actions, kMaxActions, "spec->num_actions");
   require_at_most(spec.reward_dim, kMaxObjectives, "spec->reward_dim");
   require_at_most(spec.action_dim, kMaxActionDim, "spec->action_dim");
+  require_at_most(spec.feature_dim, kMaxActionDim, "spec->feature_dim");
   mofb::core::EnvSpec out;
   out.name = spec.name != nullptr ? spec.name : "custom";
   out.obs_dim = spec.obs_dim;
@@ -299,6 +316,15 @@ mofb::core::EnvSpec core_spec(const mofb_env_spec& spec) {
   }
   read_bounds(spec.action_low, spec.action_high, spec.action_dim, "action_low", "action_high",
               out.action_low, out.action_high);
+  out.feature_dim = spec.feature_dim;
+  if (spec.feature_names != nullptr) {
+    for (uint32_t i = 0; i < spec.feature_dim; ++i) {
+      if (spec.feature_names[i] == nullptr) {
+        fail(MOFB_EINVAL, "spec->feature_names[" + std::to_string(i) + "] is NULL");
+      }
+      out.feature_names.emplace_back(spec.feature_names[i]);
+    }
+  }
   return out;
 }
 
@@ -345,6 +371,13 @@ mofb_status mofb_env_create_custom(mofb_env** out, const mofb_env_spec* spec,
     mofb::capi::read_versioned(table, callbacks, kCallbacksSize10, "callbacks");
     if (table.reset == nullptr) fail(MOFB_EINVAL, "callbacks->reset is NULL");
     check_step_callbacks(spec_copy, table);
+    if ((spec_copy.feature_dim != 0) != (table.outcome_features != nullptr)) {
+      fail(MOFB_EINVAL, spec_copy.feature_dim != 0
+                            ? "callbacks->outcome_features is NULL but spec->feature_dim is " +
+                                  std::to_string(spec_copy.feature_dim)
+                            : std::string("callbacks->outcome_features is set but "
+                                          "spec->feature_dim is 0"));
+    }
     auto environment =
         std::make_unique<CallbackEnvironment>(core_spec(spec_copy), table, std::move(owner));
     mofb::capi::publish_env(out, std::move(environment));

@@ -5,8 +5,10 @@
 #include <vector>
 
 #include "capi/env_handle.h"
+#include "capi/env_registry.h"
 #include "capi/marshal.h"
 #include "core/env/batch.h"
+#include "core/env/maze.h"
 #include "core/env/reference_front.h"
 #include "core/env/registry.h"
 
@@ -20,6 +22,9 @@ mofb_env::mofb_env(std::unique_ptr<mofb::core::Environment> environment)
     : impl(std::move(environment)) {
   for (const std::string& name : impl->spec().objective_names) {
     objective_name_ptrs.push_back(name.c_str());
+  }
+  for (const std::string& name : impl->spec().feature_names) {
+    feature_name_ptrs.push_back(name.c_str());
   }
 }
 
@@ -159,7 +164,18 @@ mofb_status mofb_env_create(mofb_env** out, const char* id, const mofb_env_optio
              "opts->obs_mode " + std::to_string(options.obs_mode) + " is not a mofb_obs_mode");
     }
     builtin.max_steps = options.max_steps;
-    mofb::capi::publish_env(out, mofb::core::make_builtin(id, builtin));
+    const std::string name = id;
+    const bool built_in =
+        mofb::core::is_maze_id(name) || mofb::core::canonical_builtin_id(name) != nullptr;
+    if (!built_in && mofb::capi::create_registered(out, name, opts)) return MOFB_OK;
+    if (!built_in) {
+      fail(MOFB_ENOTFOUND, "unknown environment id '" + name +
+                               "' (see mofb_env_builtin_id_all and mofb_env_registered_id for "
+                               "the list; procedural mazes are "
+                               "'maze-<rows>x<cols>-k<objectives>-s<seed>')" +
+                               mofb::capi::plugin_failures());
+    }
+    mofb::capi::publish_env(out, mofb::core::make_builtin(name, builtin));
     return MOFB_OK;
   });
 }
@@ -194,6 +210,8 @@ mofb_status mofb_env_get_spec(mofb_env_spec* out, const mofb_env* env) {
     full.action_dim = static_cast<uint32_t>(spec.action_dim);
     full.action_low = spec.continuous_actions() ? spec.action_low.data() : nullptr;
     full.action_high = spec.continuous_actions() ? spec.action_high.data() : nullptr;
+    full.feature_dim = static_cast<uint32_t>(spec.feature_dim);
+    full.feature_names = spec.feature_dim != 0 ? env->feature_name_ptrs.data() : nullptr;
     mofb::capi::write_versioned(out, full, kEnvSpecSize10, "MOFB_ENV_SPEC_INIT");
     return MOFB_OK;
   });
@@ -348,6 +366,24 @@ mofb_status mofb_env_episode_steps(uint64_t* out, const mofb_env* env) {
   return guarded(__func__, [&] {
     require_arg(out, "out");
     *out = env_ref(env).episode_steps();
+    return MOFB_OK;
+  });
+}
+
+mofb_status mofb_env_outcome_features(double* features_out, size_t features_len,
+                                      const mofb_env* env) {
+  return guarded(__func__, [&] {
+    const mofb::core::Environment& e = env_ref(env);
+    const mofb::core::EnvSpec& spec = e.spec();
+    if (spec.feature_dim == 0) {
+      fail(MOFB_EINVAL, "environment '" + spec.name + "' declares no outcome features");
+    }
+    require_array(features_out, features_len, spec.feature_dim, "features_out", "features_len");
+    if (e.episode_steps() == 0) {
+      fail(MOFB_ESTATE, "environment '" + spec.name +
+                            "' has taken no step since its reset: there are no features to read");
+    }
+    e.outcome_features(features_out);
     return MOFB_OK;
   });
 }

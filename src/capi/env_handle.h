@@ -15,6 +15,7 @@ struct mofb_env {
   std::shared_ptr<mofb::core::Environment> impl;
   // Borrowed C views of the spec's names, valid for the handle's lifetime.
   std::vector<const char*> objective_name_ptrs;
+  std::vector<const char*> feature_name_ptrs;
 };
 
 namespace mofb::capi {

@@ -53,6 +53,27 @@ mofb_add_c_test(test_custom_env_bounds)
 mofb_add_c_test(test_custom_env_batch)
 mofb_add_c_test(test_continuous_env)
 mofb_add_c_test(test_continuous_agent)
+
+# Plugins for the registry test (mofb/sys/plugin.h), in a directory of their own that the test
+# names in MOFB_PLUGIN_PATH: one that registers an environment, one whose entry point fails, and
+# one whose dependency is nowhere on the loader's path (as the MuJoCo plugin without libmujoco).
+set(MOFB_TEST_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/test-plugins)
+add_library(mofb_test_missing_dependency SHARED plugins/missing_dependency.c)
+set_target_properties(mofb_test_missing_dependency PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/test-plugin-deps)
+foreach(plugin walk failing missing)
+  add_library(mofb_test_plugin_${plugin} MODULE plugins/${plugin}_plugin.c)
+  set_target_properties(mofb_test_plugin_${plugin} PROPERTIES
+    OUTPUT_NAME mofb-${plugin} PREFIX lib LIBRARY_OUTPUT_DIRECTORY ${MOFB_TEST_PLUGIN_DIR}
+    C_VISIBILITY_PRESET hidden SKIP_BUILD_RPATH ON)
+  target_link_libraries(mofb_test_plugin_${plugin} PRIVATE mofb::mofb)
+endforeach()
+target_link_libraries(mofb_test_plugin_missing PRIVATE mofb_test_missing_dependency)
+mofb_add_c_test(test_env_registry)
+add_dependencies(c_test_env_registry mofb_test_plugin_walk mofb_test_plugin_failing
+                 mofb_test_plugin_missing)
+set_tests_properties(c_test_env_registry PROPERTIES
+  ENVIRONMENT "MALLOC_CHECK_=3;MOFB_PLUGIN_PATH=${MOFB_TEST_PLUGIN_DIR}")
 mofb_add_c_test(test_pareto_api)
 mofb_add_c_test(test_agent_api)
 mofb_add_c_test(test_extract_api)

@@ -86,10 +86,17 @@ typedef struct mofb_env_callbacks {
                                            double *obs_out, size_t obs_len, double *reward_out,
                                            size_t reward_len, int32_t *terminated_out,
                                            int32_t *truncated_out);
+
+  /* Required when spec->feature_dim >= 1, NULL otherwise. Writes the outcome features of the
+   * step just taken by `step`, `step_continuous` or a batch callback for this copy (features_len
+   * = feature_dim finite values). libmofb calls it after a step, before that copy's next step
+   * or reset, whenever it reads the step's features (a continuous agent's collection does at
+   * every step). */
+  int MOFB_CALLBACK(outcome_features)(void *user_data, double *features_out, size_t features_len);
 } mofb_env_callbacks;
 
 #define MOFB_ENV_CALLBACKS_INIT \
-  { (uint32_t)sizeof(mofb_env_callbacks), NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL }
+  { (uint32_t)sizeof(mofb_env_callbacks), NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL }
 
 /* Fills `callbacks` with NULL members. */
 MOFB_API mofb_status mofb_env_callbacks_init(mofb_env_callbacks *callbacks, size_t struct_size);

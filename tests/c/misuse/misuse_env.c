@@ -177,6 +177,55 @@ static void reset_and_step(void **state) {
 
 /* Continuous actions (since 1.2): the wrong kind of step either way, lengths, NaN, infinities
  * and values outside the box, none of which advances the episode. */
+static mofb_status misuse_factory(mofb_env **out, const mofb_env_options *opts, void *data) {
+  (void)opts, (void)data;
+  *out = NULL;
+  return MOFB_OK; /* "succeeds" without an environment: the registry must refuse that */
+}
+
+/* Registered environments and outcome features (since 1.2). */
+static void registry_and_features(void **state) {
+  mofb_env *env = (mofb_env *)(uintptr_t)1, *car = misuse_env("mo-mountaincarcontinuous");
+  const char *id = NULL;
+  double features[1], obs[2], reward[2], action = 0.1;
+  char long_id[300];
+  (void)state;
+  memset(long_id, 'x', sizeof long_id - 1);
+  long_id[sizeof long_id - 1] = '\0';
+  MISUSE(MISUSE_NULL, mofb_env_register(NULL, misuse_factory, NULL), MOFB_EINVAL, "id is NULL");
+  MISUSE(MISUSE_NULL, mofb_env_register("misuse-x", NULL, NULL), MOFB_EINVAL, "factory is NULL");
+  MISUSE(MISUSE_LENGTH, mofb_env_register(long_id, misuse_factory, NULL), MOFB_ERANGE, "1 to 255");
+  MISUSE(MISUSE_VALUE, mofb_env_register("bad\tid", misuse_factory, NULL), MOFB_EINVAL,
+         "non-printable");
+  MISUSE(MISUSE_VALUE, mofb_env_register("ftn-6", misuse_factory, NULL), MOFB_EINVAL, "built-in");
+  expect_ok(mofb_env_register("misuse-null-factory", misuse_factory, NULL));
+  MISUSE(MISUSE_VALUE, mofb_env_register("misuse-null-factory", misuse_factory, NULL), MOFB_EINVAL,
+         "already registered");
+  MISUSE(MISUSE_CALLBACK, mofb_env_create(&env, "misuse-null-factory", NULL), MOFB_ECALLBACK,
+         "returned no environment");
+  assert_null(env);
+  /* A failed registration adds nothing. */
+  {
+    const size_t count = mofb_env_registered_count();
+    MISUSE_SAFE(
+        MISUSE_ORDER, mofb_env_registered_count(),
+        (mofb_env_register("ftn-6", misuse_factory, NULL), mofb_env_registered_count() == count));
+  }
+  MISUSE(MISUSE_NULL, mofb_env_registered_id(NULL, 0), MOFB_EINVAL, "out is NULL");
+  MISUSE(MISUSE_VALUE, mofb_env_registered_id(&id, mofb_env_registered_count()), MOFB_ERANGE,
+         "out of range");
+  MISUSE(MISUSE_VALUE, mofb_env_registered_id(&id, (size_t)-1), MOFB_ERANGE, "out of range");
+
+  MISUSE(MISUSE_NULL, mofb_env_outcome_features(features, 1, NULL), MOFB_EINVAL, "env is NULL");
+  MISUSE(MISUSE_VALUE, mofb_env_outcome_features(features, 1, car), MOFB_EINVAL,
+         "declares no outcome features");
+  expect_ok(mofb_env_reset(obs, 2, car, 0));
+  expect_ok(mofb_env_step_continuous(obs, 2, reward, 2, NULL, NULL, car, &action, 1));
+  MISUSE(MISUSE_VALUE, mofb_env_outcome_features(NULL, 0, car), MOFB_EINVAL,
+         "declares no outcome features");
+  mofb_env_destroy(car);
+}
+
 static void continuous_actions(void **state) {
   mofb_env *car = misuse_env("mo-mountaincarcontinuous"), *grid = misuse_env("dst-convex");
   mofb_env *copy = NULL, *envs[2], *mixed[2];
@@ -559,6 +608,7 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(reset_and_step),
     cmocka_unit_test(batches),
     cmocka_unit_test(continuous_actions),
+    cmocka_unit_test(registry_and_features),
     cmocka_unit_test(reference_front),
     cmocka_unit_test(create_custom),
 };
