@@ -160,7 +160,8 @@ int main(int argc, char** argv) {
         count, static_cast<unsigned long long>(spec.horizon), threads, threads == 1 ? "" : "s",
         "chunk", "env steps", "env steps/s", "evaluations/s/core", "seconds");
     for (std::size_t chunk : {16, 32, 64, 128, 256, 512, 0}) {  // 0: the library's choice
-      const RolloutEngine engine(*agent, *env, threads, nullptr, chunk);
+      const auto policies = policies_of(*agent);
+      const RolloutEngine engine(*policies, *env, threads, nullptr, chunk);
       double best = 1e30;
       std::uint64_t steps = 0;
       for (int rep = 0; rep < 3; ++rep) {

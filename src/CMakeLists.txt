@@ -63,6 +63,7 @@ add_library(mofb_core OBJECT
   core/util/parallel.cpp
   core/extract/utility.cpp
   core/extract/candidates.cpp
+  core/extract/latent_policies.cpp
   core/extract/rollouts.cpp
   core/extract/job.cpp
   core/extract/job_search.cpp

@@ -144,8 +144,8 @@ bool create_registered(mofb_env** out, const std::string& id, const mofb_env_opt
   const mofb_status status = r->factory(&env, opts, r->data);
   if (status != MOFB_OK) {
     mofb_env_destroy(env);
-    fail(status, "the factory of environment '" + id + "' failed" +
-                     callback_message(errors_before));
+    fail(status,
+         "the factory of environment '" + id + "' failed" + callback_message(errors_before));
   }
   if (env == nullptr) {
     fail(MOFB_ECALLBACK, "the factory of environment '" + id + "' returned no environment");

@@ -171,15 +171,22 @@ mofb_status mofb_job_create(mofb_job** out, const mofb_agent* agent, mofb_env* e
     // An agent that never took a gradient update has random networks: extracting from it is
     // usually a mistake (before pretraining or loading), unless the caller asks for exactly
     // that, as the untrained-network control.
-    if (agent->impl->updates() == 0 && (o.flags & MOFB_JOB_ALLOW_UNTRAINED) == 0) {
+    const std::uint64_t updates =
+        agent->continuous() ? agent->actor->updates() : agent->impl->updates();
+    if (updates == 0 && (o.flags & MOFB_JOB_ALLOW_UNTRAINED) == 0) {
       fail(MOFB_ESTATE,
            "the agent is untrained (0 gradient updates): pretrain it with "
            "mofb_agent_train / mofb_agent_train_offline or load a checkpoint first "
            "(or set MOFB_JOB_ALLOW_UNTRAINED in opts->flags for the untrained control)");
     }
     auto job = std::make_unique<mofb_job>();
-    job->agent = agent->impl;
-    job->impl = std::make_unique<ExtractionJob>(*agent->impl, *env->impl, config);
+    if (agent->continuous()) {
+      job->agent = agent->actor;
+      job->impl = std::make_unique<ExtractionJob>(*agent->actor, *env->impl, config);
+    } else {
+      job->agent = agent->impl;
+      job->impl = std::make_unique<ExtractionJob>(*agent->impl, *env->impl, config);
+    }
     if (job->impl->uses_env_in_place()) job->env_in_place = env->impl;
     *out = job.release();
     return MOFB_OK;

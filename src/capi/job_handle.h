@@ -11,7 +11,7 @@ struct mofb_job {
   // What the core job refers to, kept alive for as long as it exists: the agent always, the
   // environment when the job uses the caller's in place. Declared before impl, so destroyed
   // after it.
-  std::shared_ptr<const mofb::core::FbAgent> agent;
+  std::shared_ptr<const void> agent;  // an FbAgent or an ActorFbAgent
   std::shared_ptr<mofb::core::Environment> env_in_place;
   std::unique_ptr<mofb::core::ExtractionJob> impl;
   // The C utility callback, kept so that set_utility_fn can be validated and rebound.

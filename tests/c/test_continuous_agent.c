@@ -203,6 +203,56 @@ static void test_checkpoints_round_trip(void **state) {
   mofb_env_destroy(car);
 }
 
+/* Extraction with a continuous agent: the same job, its candidates B of pool transitions'
+ * outcomes plus Gaussian latents, the actor's mean as the greedy action, the selection per
+ * weight, and a re-selection for new weights from the cache with no environment step. */
+static void test_extraction(void **state) {
+  mofb_env *car = make_car();
+  mofb_agent *agent = make_agent(car, 5);
+  mofb_job *job = NULL;
+  mofb_job_options opts = MOFB_JOB_OPTIONS_INIT;
+  mofb_job_info info = MOFB_JOB_INFO_INIT;
+  double estimated[5 * 2], evaluated[5 * 2], weights[3 * 2] = {1, 0, 0.5, 0.5, 0, 1};
+  size_t points = 0;
+  uint64_t steps_before;
+  (void)state;
+  expect_ok(mofb_agent_train(agent, car, 300, 0, NULL, NULL));
+  opts.pool_size = 16;
+  opts.pool_episodes = 2;
+  opts.gaussian_count = 8;
+  opts.horizon = 60;
+  opts.seed = 3;
+  expect_ok(mofb_job_create(&job, agent, car, &opts));
+  expect_ok(mofb_job_generate_weights(job, MOFB_WEIGHTS_EVENLY_SPACED, 5, 0));
+  expect_ok(mofb_job_run(job, NULL, NULL));
+  expect_ok(mofb_job_get_info(&info, job));
+  assert_int_equal(info.num_candidates, 16 + 8);
+  assert_true(info.last_run_env_steps > 0);
+  expect_ok(mofb_job_get_selection(NULL, 0, estimated, 10, evaluated, 10, job));
+  assert_true(estimated[0] <= 0.0 && estimated[1] <= 0.0); /* time and fuel are costs */
+  expect_ok(mofb_job_get_front(NULL, 0, &points, job, MOFB_FRONT_SELECTED));
+  assert_true(points >= 1);
+  /* Late binding: new weights are re-selected from the cache (their fresh evaluation
+   * episodes are the only steps: eval_episodes 0 would take none). */
+  steps_before = info.total_env_steps;
+  expect_ok(mofb_job_set_weights(job, weights, 6, 3));
+  expect_ok(mofb_job_run(job, NULL, NULL));
+  expect_ok(mofb_job_get_info(&info, job));
+  assert_int_equal(info.num_weights, 3);
+  assert_int_equal(info.num_candidates, 16 + 8);
+  assert_true(info.last_run_env_steps <= 3 * 60);
+  assert_true(info.total_env_steps == steps_before + info.last_run_env_steps);
+  mofb_job_destroy(job);
+  /* What needs discrete actions is refused by name. */
+  opts.waypoint_max_hop = 4;
+  expect_error(mofb_job_create(&job, agent, car, &opts), MOFB_ENOTSUP, "waypoint_max_hop");
+  opts.waypoint_max_hop = 0;
+  opts.pool_restart_ratio = 0.5;
+  expect_error(mofb_job_create(&job, agent, car, &opts), MOFB_ENOTSUP, "pool_restart_ratio");
+  mofb_agent_destroy(agent);
+  mofb_env_destroy(car);
+}
+
 static int group_setup(void **state) {
   char dir[] = "/tmp/mofb-continuous-XXXXXX";
   (void)state;
@@ -228,6 +278,7 @@ int main(void) {
       cmocka_unit_test(test_kinds_refuse_each_others_calls),
       cmocka_unit_test(test_hyperparameters_of_the_continuous_kind),
       cmocka_unit_test(test_checkpoints_round_trip),
+      cmocka_unit_test(test_extraction),
   };
   return cmocka_run_group_tests(tests, group_setup, group_teardown);
 }

@@ -114,7 +114,8 @@ TEST(WaypointRollouts, FollowARouteHopByHopAsWrittenOut) {
   const std::vector<const CandidateRoute*> routes = {&plain, &entered, &budgeted, nullptr};
   std::vector<double> z = z2;
   for (int k = 0; k < 3; ++k) z.insert(z.end(), z2.begin(), z2.end());
-  const RolloutEngine engine(agent, *env, 1, nullptr);
+  const auto policies = policies_of(agent);
+  const RolloutEngine engine(*policies, *env, 1, nullptr);
   const RolloutReturns out = engine.evaluate(z.data(), 4, spec, nullptr, &routes);
   const RolloutReturns without = engine.evaluate(z.data(), 4, spec, nullptr);
   for (std::size_t i = 0; i < 4; ++i) {
@@ -162,9 +163,9 @@ TEST(PoolRestarts, ReachMoreCellsAndNeedADeterministicEnvironment) {
   spec.episodes = 48;
   spec.horizon = 40;
   spec.epsilon = 1.0;  // random walks: what the restarts add is where they start
-  const PoolData plain = collect_pool(agent, *env, spec);
+  const PoolData plain = collect_pool(*policies_of(agent), *env, spec);
   spec.restart_ratio = 0.8;
-  const PoolData restarts = collect_pool(agent, *env, spec);
+  const PoolData restarts = collect_pool(*policies_of(agent), *env, spec);
   const std::size_t plain_cells = plain.distinct_obs.size() / plain.obs_dim;
   const std::size_t restart_cells = restarts.distinct_obs.size() / restarts.obs_dim;
   std::cout << "[ pool ] distinct observations of 48 random walks: " << plain_cells << " without, "
@@ -178,7 +179,7 @@ TEST(PoolRestarts, ReachMoreCellsAndNeedADeterministicEnvironment) {
   Corridor slippery(5, /*deterministic=*/false);
   const FbAgent corridor_agent(architecture_for(slippery, 8, 16), FbHyperparameters{}, 1);
   try {
-    collect_pool(corridor_agent, slippery, spec);
+    collect_pool(*policies_of(corridor_agent), slippery, spec);
     ADD_FAILURE() << "accepted";
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::not_supported);
@@ -192,7 +193,7 @@ TEST(PoolRestarts, MarkTerminalObservations) {
   spec.episodes = 8;
   spec.horizon = 30;
   spec.epsilon = 1.0;
-  const PoolData pool = collect_pool(agent, corridor, spec);
+  const PoolData pool = collect_pool(*policies_of(agent), corridor, spec);
   for (std::size_t k = 0; k < pool.terminal.size(); ++k)
     EXPECT_EQ(pool.terminal[k] != 0, pool.distinct_obs[k] == 3.0)
         << "cell " << pool.distinct_obs[k];

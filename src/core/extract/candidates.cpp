@@ -29,8 +29,15 @@ void sphere_point(RandomStream& stream, double* z, std::size_t d) {
 
 }  // namespace
 
-PoolData collect_pool(const FbAgent& agent, Environment& env, const PoolSpec& spec) {
+std::size_t pool_transitions(const PoolData& pool) {
+  return pool.obs_dim == 0 ? 0 : pool.next_obs.size() / pool.obs_dim;
+}
+
+PoolData collect_pool(const LatentPolicies& policies, Environment& env, const PoolSpec& spec) {
   const EnvSpec& s = env.spec();
+  require(spec.restart_ratio == 0 || !policies.continuous(), ErrorKind::not_supported,
+          "pool restarts replay discrete action paths; agent with continuous actions cannot use "
+          "them (pool_restart_ratio must be 0)");
   require(spec.restart_ratio == 0 || env.deterministic(), ErrorKind::not_supported,
           "pool restarts return to observations by replaying action paths, which needs a "
           "deterministic environment; '" +
@@ -38,8 +45,11 @@ PoolData collect_pool(const FbAgent& agent, Environment& env, const PoolSpec& sp
   PoolData pool;
   pool.obs_dim = s.obs_dim;
   pool.reward_dim = s.reward_dim;
-  const std::size_t d = agent.z_dim();
+  pool.action_dim = s.action_dim;
+  pool.feature_dim = s.feature_dim;
+  const std::size_t d = policies.z_dim();
   std::vector<double> obs(s.obs_dim), next(s.obs_dim), reward(s.reward_dim), z(d);
+  std::vector<double> action_vector(s.action_dim), features(s.feature_dim);
   // Observations are compared exactly (bit for bit), as the replay buffer groups them. A hash
   // of their bits finds the candidates among those seen, so a step that revisits an
   // observation allocates nothing. Returns the observation's index in distinct_obs.
@@ -67,7 +77,7 @@ PoolData collect_pool(const FbAgent& agent, Environment& env, const PoolSpec& sp
   const bool restarts = spec.restart_ratio > 0;
   ExplorationPaths paths(s.obs_dim);
   std::vector<int> replay;
-  FbAgent::QueryWorkspace work;
+  const std::unique_ptr<LatentPolicies::Workspace> work = policies.workspace();
   for (std::size_t e = 0; e < spec.episodes; ++e) {
     RandomStream stream(spec.seed, kPurposePoolRollout, e);
     std::uint64_t seed = stream.next_u64();
@@ -89,15 +99,31 @@ PoolData collect_pool(const FbAgent& agent, Environment& env, const PoolSpec& sp
       if (spec.z_every != 0 && t != 0 && t % spec.z_every == 0) sphere_point(stream, z.data(), d);
       int action = 0;
       const double explore = stream.uniform();
-      const auto random_action = static_cast<int>(stream.below(s.num_actions));
-      if (t < replay.size()) {
-        action = replay[t];
-      } else if (explore < spec.epsilon) {
-        action = random_action;
+      StepOutcome outcome;
+      if (policies.continuous()) {
+        // Uniform in the box with the rate epsilon, the actor's mean otherwise.
+        for (std::size_t j = 0; j < s.action_dim; ++j) {
+          const double u = stream.uniform();
+          action_vector[j] = s.action_low[j] + u * (s.action_high[j] - s.action_low[j]);
+        }
+        if (explore >= spec.epsilon) {
+          policies.act(obs.data(), z.data(), 1, nullptr, action_vector.data(), *work);
+        }
+        outcome = env.step_continuous(action_vector.data(), next.data(), reward.data());
+        env.outcome_features(features.data());
+        pool.actions.insert(pool.actions.end(), action_vector.begin(), action_vector.end());
+        pool.features.insert(pool.features.end(), features.begin(), features.end());
       } else {
-        agent.greedy_actions(obs.data(), z.data(), 1, &action, work);
+        const auto random_action = static_cast<int>(stream.below(s.num_actions));
+        if (t < replay.size()) {
+          action = replay[t];
+        } else if (explore < spec.epsilon) {
+          action = random_action;
+        } else {
+          policies.act(obs.data(), z.data(), 1, &action, nullptr, *work);
+        }
+        outcome = env.step(action, next.data(), reward.data());
       }
-      const StepOutcome outcome = env.step(action, next.data(), reward.data());
       ++pool.env_steps;
       const std::size_t entered = remember(next.data());
       if (outcome.terminated && s.obs_dim != 0) pool.terminal[entered] = 1;
@@ -113,8 +139,10 @@ PoolData collect_pool(const FbAgent& agent, Environment& env, const PoolSpec& sp
   return pool;
 }
 
-std::vector<std::size_t> pool_choice(const PoolData& pool, const PoolSpec& spec) {
-  const std::size_t distinct = pool.obs_dim == 0 ? 0 : pool.distinct_obs.size() / pool.obs_dim;
+namespace {
+
+// Up to spec.pool_size of 0 .. n - 1: all if fewer, otherwise a seeded subset, in order.
+std::vector<std::size_t> seeded_subset(std::size_t distinct, const PoolSpec& spec) {
   std::vector<std::size_t> chosen(distinct);
   for (std::size_t i = 0; i < distinct; ++i) chosen[i] = i;
   if (distinct > spec.pool_size) {
@@ -130,6 +158,12 @@ std::vector<std::size_t> pool_choice(const PoolData& pool, const PoolSpec& spec)
   return chosen;
 }
 
+}  // namespace
+
+std::vector<std::size_t> pool_choice(const PoolData& pool, const PoolSpec& spec) {
+  return seeded_subset(pool.obs_dim == 0 ? 0 : pool.distinct_obs.size() / pool.obs_dim, spec);
+}
+
 std::vector<double> pool_observations(const PoolData& pool,
                                       const std::vector<std::size_t>& chosen) {
   std::vector<double> obs(chosen.size() * pool.obs_dim);
@@ -140,11 +174,34 @@ std::vector<double> pool_observations(const PoolData& pool,
   return obs;
 }
 
-std::vector<double> pool_latents(const FbAgent& agent, const PoolData& pool, const PoolSpec& spec) {
+std::vector<double> pool_latents(const LatentPolicies& policies, const PoolData& pool,
+                                 const PoolSpec& spec) {
+  const std::size_t d = policies.z_dim();
+  if (policies.continuous()) {
+    const std::vector<std::size_t> chosen = seeded_subset(pool_transitions(pool), spec);
+    std::vector<double> next_obs, actions, features, z(chosen.size() * d);
+    for (const std::size_t t : chosen) {
+      const auto copy = [t](const std::vector<double>& from, std::size_t width,
+                            std::vector<double>& to) {
+        to.insert(to.end(), from.begin() + static_cast<std::ptrdiff_t>(t * width),
+                  from.begin() + static_cast<std::ptrdiff_t>((t + 1) * width));
+      };
+      copy(pool.next_obs, pool.obs_dim, next_obs);
+      copy(pool.actions, pool.action_dim, actions);
+      copy(pool.features, pool.feature_dim, features);
+    }
+    if (!chosen.empty()) {
+      policies.embed_outcomes(next_obs.data(), actions.data(),
+                              pool.feature_dim == 0 ? nullptr : features.data(), chosen.size(),
+                              z.data());
+    }
+    return z;
+  }
   const std::vector<std::size_t> chosen = pool_choice(pool, spec);
   const std::vector<double> obs = pool_observations(pool, chosen);
-  std::vector<double> z(chosen.size() * agent.z_dim());
-  if (!chosen.empty()) agent.embed(obs.data(), chosen.size(), z.data());
+  std::vector<double> z(chosen.size() * d);
+  if (!chosen.empty())
+    policies.embed_outcomes(obs.data(), nullptr, nullptr, chosen.size(), z.data());
   return z;
 }
 
@@ -170,10 +227,13 @@ void perturbed_latent(const double* parent, std::size_t d, double step, RandomSt
   for (std::size_t c = 0; c < d; ++c) child[c] *= radius / norm;
 }
 
-std::vector<double> embed_transitions(const FbAgent& agent, const PoolData& pool) {
-  const std::size_t n = pool.obs_dim == 0 ? 0 : pool.next_obs.size() / pool.obs_dim;
-  std::vector<double> z(n * agent.z_dim());
-  if (n != 0) agent.embed(pool.next_obs.data(), n, z.data());
+std::vector<double> embed_transitions(const LatentPolicies& policies, const PoolData& pool) {
+  const std::size_t n = pool_transitions(pool);
+  std::vector<double> z(n * policies.z_dim());
+  if (n != 0) {
+    policies.embed_outcomes(pool.next_obs.data(), pool.actions.data(),
+                            pool.feature_dim == 0 ? nullptr : pool.features.data(), n, z.data());
+  }
   return z;
 }
 

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "core/env/environment.h"
-#include "core/fb/fb_agent.h"
+#include "core/extract/latent_policies.h"
 #include "core/util/random.h"
 
 namespace mofb::core {
@@ -43,6 +43,10 @@ struct PoolData {
   std::vector<double> start_obs;     // the first rollout's reset observation
   std::vector<double> next_obs;      // every transition's next observation ...
   std::vector<double> rewards;       // ... and reward vector, for reward inference
+  // Continuous actions: every transition's action (action_dim values) and outcome features
+  // (feature_dim), the rest of the outcome a continuous agent's B reads. Empty otherwise.
+  std::size_t action_dim = 0, feature_dim = 0;
+  std::vector<double> actions, features;
   std::uint64_t env_steps = 0;
 };
 
@@ -50,7 +54,11 @@ struct PoolData {
 // steps), epsilon-greedy, on `env` (which it resets and steps); with spec.restart_ratio, a
 // share of them first replays the path to a rarely entered observation (Error not_supported
 // on an environment that is not deterministic).
-PoolData collect_pool(const FbAgent& agent, Environment& env, const PoolSpec& spec);
+// With continuous actions, a random action is uniform in the box and the others are the
+// actor's mean; restarts (which replay discrete action paths) are not supported there.
+PoolData collect_pool(const LatentPolicies& policies, Environment& env, const PoolSpec& spec);
+// The number of transitions the pool holds.
+std::size_t pool_transitions(const PoolData& pool);
 
 // Which distinct observations become candidates: up to spec.pool_size of them (all if fewer;
 // otherwise a seeded uniform subset), as indices in order of first visit.
@@ -59,8 +67,11 @@ std::vector<std::size_t> pool_choice(const PoolData& pool, const PoolSpec& spec)
 // The chosen observations (pool_choice), rows of a count x obs_dim matrix.
 std::vector<double> pool_observations(const PoolData& pool, const std::vector<std::size_t>& chosen);
 
-// B(o) of the chosen observations: rows of a count x d matrix.
-std::vector<double> pool_latents(const FbAgent& agent, const PoolData& pool, const PoolSpec& spec);
+// B(o) of the chosen observations: rows of a count x d matrix. A continuous agent's B reads
+// transition outcomes, so its candidates are B(x') of up to pool_size transitions instead (a
+// seeded subset, in order of collection): every observation of a continuous task is distinct.
+std::vector<double> pool_latents(const LatentPolicies& policies, const PoolData& pool,
+                                 const PoolSpec& spec);
 
 // `count` latents sqrt(d) g / |g|, g ~ N(0, I), from the stream (seed, Gaussian candidates).
 std::vector<double> gaussian_latents(std::size_t count, std::size_t d, std::uint64_t seed);
@@ -73,7 +84,7 @@ void perturbed_latent(const double* parent, std::size_t d, double step, RandomSt
 
 // B(s') of every pool transition (transitions x d), computed once and kept by a job so that
 // reward embeddings of new weights cost no environment steps.
-std::vector<double> embed_transitions(const FbAgent& agent, const PoolData& pool);
+std::vector<double> embed_transitions(const LatentPolicies& policies, const PoolData& pool);
 
 // z_r = sqrt(d) normalise(mean_t (w . r_t[objectives]) B(s'_t)) for one weight. Returns false
 // (and leaves z untouched) when the weighted reward is zero on every transition.

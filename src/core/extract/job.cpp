@@ -34,14 +34,27 @@ PointSet default_weights(std::size_t dim) {
 }  // namespace
 
 ExtractionJob::ExtractionJob(const FbAgent& agent, Environment& env, const ExtractionConfig& config)
-    : agent_(agent), env_(&env), config_(config), reward_dim_(env.spec().reward_dim) {
+    : ExtractionJob(policies_of(agent), env, config) {}
+
+ExtractionJob::ExtractionJob(const ActorFbAgent& agent, Environment& env,
+                             const ExtractionConfig& config)
+    : ExtractionJob(policies_of(agent), env, config) {
+  require(config_.waypoints.max_hop == 0, ErrorKind::not_supported,
+          "waypoint candidates follow a discrete agent's learned measure per action; an agent "
+          "with continuous actions cannot use them (waypoint_max_hop must be 0)");
+  require(config_.pool.restart_ratio == 0, ErrorKind::not_supported,
+          "pool restarts replay discrete action paths; an agent with continuous actions cannot "
+          "use them (pool_restart_ratio must be 0)");
+}
+
+ExtractionJob::ExtractionJob(std::unique_ptr<LatentPolicies> policies, Environment& env,
+                             const ExtractionConfig& config)
+    : policies_(std::move(policies)),
+      env_(&env),
+      config_(config),
+      reward_dim_(env.spec().reward_dim) {
   const EnvSpec& spec = env.spec();
-  const FbArchitecture& arch = agent.architecture();
-  check_env_fits(arch, spec);
-  require(agent.encoder().covers(spec.obs_low, spec.obs_high), ErrorKind::invalid_argument,
-          "environment '" + spec.name +
-              "' has observations outside the one-hot layout the agent "
-              "was trained on (agents for other layouts need the scaled or raw encoding)");
+  policies_->check_env(spec);
   try {
     owned_env_ = env.clone();
     env_ = owned_env_.get();
@@ -331,17 +344,17 @@ std::vector<std::size_t> ExtractionJob::build_candidates(RunContext& run) {
   const bool adaptive = config_.strategy == CandidateStrategy::adaptive;
   if (!pool_built_) {
     report(run.progress, JobPhase::pool, 0, config_.pool.episodes, run.steps, run.start);
-    pool_ = collect_pool(agent_, *env_, config_.pool);
+    pool_ = collect_pool(*policies_, *env_, config_.pool);
     run.steps += pool_.env_steps;
     total_env_steps_ += pool_.env_steps;
-    if (uses_embedding) pool_embeddings_ = embed_transitions(agent_, pool_);
+    if (uses_embedding) pool_embeddings_ = embed_transitions(*policies_, pool_);
     if (uses_pool) {
-      add_candidates(pool_latents(agent_, pool_, config_.pool));
+      add_candidates(pool_latents(*policies_, pool_, config_.pool));
       num_pool_candidates_ = num_candidates();
       if (config_.waypoints.max_hop > 0) add_waypoint_candidates(run);
     }
     if (config_.strategy == CandidateStrategy::pool_plus_gaussian || adaptive) {
-      add_candidates(gaussian_latents(config_.gaussian_count, agent_.z_dim(), config_.seed));
+      add_candidates(gaussian_latents(config_.gaussian_count, policies_->z_dim(), config_.seed));
     }
     pool_built_ = true;
     report(run.progress, JobPhase::pool, config_.pool.episodes, config_.pool.episodes, run.steps,
@@ -481,7 +494,7 @@ void ExtractionJob::evaluate_selected(RunContext& run, const std::vector<std::si
 // estimated candidate, the hypervolume reference and the environment's reference front.
 ExtractionJob::Results ExtractionJob::assemble_results(const CandidateLists& choose_from,
                                                        std::vector<std::size_t> selected) const {
-  const std::size_t d = agent_.z_dim(), k = objectives_.size();
+  const std::size_t d = policies_->z_dim(), k = objectives_.size();
   Results r;
   r.weights = weights_;
   r.objectives = objectives_;
@@ -561,7 +574,7 @@ std::size_t ExtractionJob::add_candidates(const std::vector<double>& z,
 }
 
 void ExtractionJob::ensure_embedding_candidates(std::vector<std::size_t>& per_weight) {
-  const std::size_t d = agent_.z_dim();
+  const std::size_t d = policies_->z_dim();
   std::vector<double> z(d);
   for (std::size_t w = 0; w < weights_.size(); ++w) {
     // Keyed by the objective indices and the weight, which decide z_r.
@@ -705,7 +718,7 @@ RolloutReturns ExtractionJob::roll_out(const std::vector<std::size_t>& which, st
                                        std::uint64_t horizon, std::uint64_t seeds,
                                        const RolloutProgressFn& progress, std::uint64_t& steps,
                                        std::size_t chunk_size) {
-  const std::size_t d = agent_.z_dim();
+  const std::size_t d = policies_->z_dim();
   std::vector<double> z(which.size() * d);
   for (std::size_t k = 0; k < which.size(); ++k) {
     std::copy_n(candidates_.data() + which[k] * d, d, z.data() + k * d);
@@ -724,7 +737,7 @@ RolloutReturns ExtractionJob::roll_out(const std::vector<std::size_t>& which, st
     routes[k] = &routes_[which[k]];
     composite = true;
   }
-  const RolloutEngine engine(agent_, *env_, config_.threads, &cancel_, chunk_size);
+  const RolloutEngine engine(*policies_, *env_, config_.threads, &cancel_, chunk_size);
   RolloutReturns out =
       engine.evaluate(z.data(), which.size(), spec, progress, composite ? &routes : nullptr);
   steps += out.env_steps;

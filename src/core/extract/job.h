@@ -26,8 +26,10 @@
 #include <utility>
 #include <vector>
 
+#include "core/actor/actor_agent.h"
 #include "core/env/environment.h"
 #include "core/extract/candidates.h"
+#include "core/extract/latent_policies.h"
 #include "core/extract/rollouts.h"
 #include "core/extract/utility.h"
 #include "core/extract/waypoints.h"
@@ -117,6 +119,10 @@ class ExtractionJob {
   // the job and must not be trained while it runs; env is cloned when it can be (so the
   // caller's environment stays untouched), otherwise used in place and must outlive the job.
   ExtractionJob(const FbAgent& agent, Environment& env, const ExtractionConfig& config);
+  // The same for an agent with continuous actions (its policies act with the actor's mean and
+  // its candidates are B of pool transitions' outcomes); waypoint candidates and pool
+  // restarts, which need discrete actions, fail with Error(not_supported).
+  ExtractionJob(const ActorFbAgent& agent, Environment& env, const ExtractionConfig& config);
   ~ExtractionJob();  // cancels and joins a background run
   ExtractionJob(const ExtractionJob&) = delete;
   ExtractionJob& operator=(const ExtractionJob&) = delete;
@@ -126,7 +132,7 @@ class ExtractionJob {
   const EnvSpec& environment_spec() const { return env_->spec(); }
   // True when the environment could not be cloned and the caller's is used in place.
   bool uses_env_in_place() const { return owned_env_ == nullptr; }
-  std::size_t z_dim() const { return agent_.z_dim(); }
+  std::size_t z_dim() const { return policies_->z_dim(); }
 
   // --- Preferences (late-bound; Error(bad_state) while running) ---
   // Objective indices (< reward_dim, no repeats); empty = all. Resets the weights to the
@@ -230,7 +236,7 @@ class ExtractionJob {
   std::uint64_t pending_env_steps() const { return pending_steps_; }
 
   // Lifetime counters.
-  std::size_t num_candidates() const { return candidates_.size() / agent_.z_dim(); }
+  std::size_t num_candidates() const { return candidates_.size() / policies_->z_dim(); }
   // Distinct observations the pool rollouts visited, and how many of them are candidates.
   std::size_t num_pool_observations() const {
     return pool_.obs_dim == 0 ? 0 : pool_.distinct_obs.size() / pool_.obs_dim;
@@ -251,7 +257,11 @@ class ExtractionJob {
     std::uint64_t steps = 0, prescore_steps = 0;   // of the full / prescore rollouts
   };
 
-  const FbAgent& agent_;
+  // The constructors' shared part, once policies_ is set.
+  ExtractionJob(std::unique_ptr<LatentPolicies> policies, Environment& env,
+                const ExtractionConfig& config);
+
+  std::unique_ptr<LatentPolicies> policies_;  // a view of the agent, which outlives the job
   std::unique_ptr<Environment> owned_env_;
   Environment* env_;
   ExtractionConfig config_;

@@ -115,7 +115,7 @@ std::size_t fit_children(Parents& parents, std::size_t children, double remainin
 
 void ExtractionJob::search(std::uint64_t& steps, const ProgressFn& progress, double start) {
   const AdaptiveSearchSpec& spec = config_.search;
-  const std::size_t d = agent_.z_dim();
+  const std::size_t d = policies_->z_dim();
   search_step_.resize(num_candidates(), 0.0);
   for (double& s : search_step_) {
     if (s == 0.0) s = spec.initial_step;

@@ -34,7 +34,7 @@ const ExtractionJob::ShardPlan& ExtractionJob::plan(const ProgressFn& progress) 
   ShardPlan next;
   next.candidates = first_stage(initial_lists(embedding_of), next.prescore);
   next.horizon = next.prescore ? config_.prescore_horizon : horizon_;
-  const RolloutEngine engine(agent_, *env_, config_.threads, &cancel_);
+  const RolloutEngine engine(*policies_, *env_, config_.threads, &cancel_);
   next.chunk_size = engine.chunk_size(next.candidates.size());
   plan_ = std::move(next);
   plan_valid_ = true;
@@ -97,7 +97,7 @@ void ExtractionJob::evaluate_planned(std::size_t first, std::size_t count,
 void ExtractionJob::planned_latents(std::size_t first, std::size_t count, double* out) const {
   require_not_running("planned_latents");
   require_plan(first, count, "planned_latents");
-  const std::size_t d = agent_.z_dim();
+  const std::size_t d = policies_->z_dim();
   for (std::size_t r = 0; r < count; ++r) {
     std::copy_n(candidates_.data() + plan_.candidates[first + r] * d, d, out + r * d);
   }

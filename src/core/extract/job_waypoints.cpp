@@ -18,15 +18,17 @@ using job_detail::kWaypointCheckSeeds;
 // hop each one missed and plans those goals again; every route planned is kept. The rounds'
 // rollouts honour cancellation and count in run.steps.
 void ExtractionJob::add_waypoint_candidates(RunContext& run) {
-  const std::size_t d = agent_.z_dim();
+  const std::size_t d = policies_->z_dim();
+  const FbAgent* agent = policies_->discrete_agent();
+  require(agent != nullptr, ErrorKind::not_supported, "waypoint candidates need a discrete agent");
   const std::vector<std::size_t> chosen = pool_choice(pool_, config_.pool);
   if (chosen.empty() || pool_.start_obs.size() != pool_.obs_dim) return;
   std::vector<double> latents(candidates_.begin(),
                               candidates_.begin() + static_cast<std::ptrdiff_t>(chosen.size() * d));
   std::vector<char> terminal(chosen.size());
   for (std::size_t k = 0; k < chosen.size(); ++k) terminal[k] = pool_.terminal[chosen[k]];
-  WaypointGraph graph(agent_, pool_observations(pool_, chosen), latents, chosen.size(),
-                      std::move(terminal), pool_.start_obs.data(), agent_.training_gamma(),
+  WaypointGraph graph(*agent, pool_observations(pool_, chosen), latents, chosen.size(),
+                      std::move(terminal), pool_.start_obs.data(), policies_->training_gamma(),
                       config_.waypoints);
   std::vector<WaypointGraph::Plan> plans(chosen.size());
   // Every route planned becomes a candidate, the first plans and every re-plan after a
@@ -50,7 +52,7 @@ void ExtractionJob::add_waypoint_candidates(RunContext& run) {
   spec.seed = config_.seed;
   spec.seed_purpose_index = kWaypointCheckSeeds;
   spec.waypoint_radius = config_.waypoints.radius;
-  const RolloutEngine engine(agent_, *env_, config_.threads, &cancel_);
+  const RolloutEngine engine(*policies_, *env_, config_.threads, &cancel_);
   for (std::size_t round = 0; round < config_.waypoints.checks; ++round) {
     std::vector<std::size_t> goals;
     std::vector<CandidateRoute> checking;

@@ -19,9 +19,9 @@ std::size_t chunk_size_for(std::size_t count) {
   return std::clamp<std::size_t>((count + 7) / 8, 32, 256);
 }
 
-RolloutEngine::RolloutEngine(const FbAgent& agent, Environment& prototype, int threads,
+RolloutEngine::RolloutEngine(const LatentPolicies& policies, Environment& prototype, int threads,
                              const std::atomic<bool>* cancel, std::size_t chunk_size)
-    : agent_(agent),
+    : policies_(policies),
       prototype_(prototype),
       threads_(threads < 1 ? 1 : threads),
       cancel_(cancel),
@@ -40,7 +40,7 @@ void RolloutEngine::run_chunk(const double* z, const std::vector<const Candidate
                               std::uint64_t& steps) const {
   const EnvSpec& env_spec = prototype_.spec();
   const std::size_t obs_dim = env_spec.obs_dim, reward_dim = env_spec.reward_dim;
-  const std::size_t d = agent_.z_dim();
+  const std::size_t d = policies_.z_dim(), action_dim = policies_.action_dim();
   std::vector<std::unique_ptr<Environment>> copies;
   std::vector<Environment*> envs(count);
   for (std::size_t i = 0; i < count; ++i) {
@@ -55,7 +55,8 @@ void RolloutEngine::run_chunk(const double* z, const std::vector<const Candidate
   std::vector<double> sum(count * reward_dim, 0.0), discounted_sum(count * reward_dim, 0.0);
   std::vector<std::size_t> active;
   std::vector<int> actions(count);
-  FbAgent::QueryWorkspace work;
+  std::vector<double> continuous_actions(count * action_dim);
+  const std::unique_ptr<LatentPolicies::Workspace> work = policies_.workspace();
   std::vector<double> batch_obs(count * obs_dim), batch_z(count * d);
   // The active environments of a step, stepped in one call (a user environment's batched
   // callback when it has one): their actions, next observations, rewards and outcomes.
@@ -101,14 +102,20 @@ void RolloutEngine::run_chunk(const double* z, const std::vector<const Candidate
         std::copy_n(obs.data() + i * obs_dim, obs_dim, batch_obs.data() + r * obs_dim);
         std::copy_n(latent_of(i), d, batch_z.data() + r * d);
       }
-      agent_.greedy_actions(batch_obs.data(), batch_z.data(), k, actions.data(), work);
+      policies_.act(batch_obs.data(), batch_z.data(), k, actions.data(), continuous_actions.data(),
+                    *work);
       for (std::size_t r = 0; r < k; ++r) {
         stepping[r] = envs[active[r]];
         step_actions[r] = actions[r];
       }
       // batch_obs is free again: it receives the next observations, row r for active[r].
-      Environment::step_many(stepping.data(), k, step_actions.data(), batch_obs.data(),
-                             step_rewards.data(), outcomes.data());
+      if (action_dim != 0) {
+        Environment::step_many_continuous(stepping.data(), k, continuous_actions.data(),
+                                          batch_obs.data(), step_rewards.data(), outcomes.data());
+      } else {
+        Environment::step_many(stepping.data(), k, step_actions.data(), batch_obs.data(),
+                               step_rewards.data(), outcomes.data());
+      }
       std::size_t kept = 0;
       for (std::size_t r = 0; r < k; ++r) {
         const std::size_t i = active[r];

@@ -1,7 +1,8 @@
 // Batched rollouts of many frozen policies pi_z at once: the hot path of extraction.
 //
 // Candidates are cut into chunks. A chunk steps one environment copy per candidate in lockstep
-// and asks the agent for all of its greedy actions in one batched forward pass. Chunks run on
+// and asks the agent for all of its actions (greedy discrete ones, or the actor's mean) in one
+// batched forward pass. Chunks run on
 // the job's threads (util/parallel.h); their size and composition depend only on the
 // candidate list, so the returns are bit-identical for any thread count.
 // Every candidate's episode e starts from the same reset seed (common random numbers), which
@@ -15,8 +16,8 @@
 #include <vector>
 
 #include "core/env/environment.h"
+#include "core/extract/latent_policies.h"
 #include "core/extract/waypoints.h"
-#include "core/fb/fb_agent.h"
 
 namespace mofb::core {
 
@@ -61,7 +62,7 @@ class RolloutEngine {
   // `chunk_size` candidates step in lockstep (one batched forward per step); 0 = by
   // chunk_size_for(count). Results can depend on it through the float rounding of the batched
   // products, never on the thread count.
-  RolloutEngine(const FbAgent& agent, Environment& prototype, int threads,
+  RolloutEngine(const LatentPolicies& policies, Environment& prototype, int threads,
                 const std::atomic<bool>* cancel, std::size_t chunk_size = 0);
 
   // Runs the greedy policy of each latent (z: count x d, row-major). With `routes` (count
@@ -78,7 +79,7 @@ class RolloutEngine {
   std::size_t chunk_size(std::size_t count) const;
 
  private:
-  const FbAgent& agent_;
+  const LatentPolicies& policies_;
   Environment& prototype_;
   int threads_;
   const std::atomic<bool>* cancel_;
