@@ -232,6 +232,12 @@ struct EnvSpec {
    * (both required, finite); num_actions is then 0. action_dim 0: discrete actions. */
   std::uint32_t action_dim = 0;
   std::vector<double> action_low, action_high;
+  /* Outcome features (since 1.2): feature_dim values the environment reports after each step
+   * (Env::outcome_features), e.g. a forward velocity the observation leaves out; a continuous
+   * agent's B reads them. Names optional (empty: "feature_0", ...). For Env::custom the class
+   * then provides outcome_features (see there). */
+  std::uint32_t feature_dim = 0;
+  std::vector<std::string> feature_names;
 };
 
 /* The flags a step returns. */
@@ -303,6 +309,11 @@ struct HasContinuousStep<Impl, std::void_t<decltype(std::declval<Impl&>().step(
                                    std::declval<span<const double>>(), std::declval<span<double>>(),
                                    std::declval<span<double>>()))>> : std::true_type {};
 template <class Impl, class = void>
+struct HasOutcomeFeatures : std::false_type {};
+template <class Impl>
+struct HasOutcomeFeatures<Impl, std::void_t<decltype(std::declval<const Impl&>().outcome_features(
+                                    std::declval<span<double>>()))>> : std::true_type {};
+template <class Impl, class = void>
 struct HasResetBatch : std::false_type {};
 template <class Impl>
 struct HasResetBatch<Impl,
@@ -350,6 +361,13 @@ struct CustomEnvCallbacks {
                                                              span<double>(reward, reward_len));
       *terminated = flags.terminated ? 1 : 0;
       *truncated = flags.truncated ? 1 : 0;
+    });
+  }
+  static int outcome_features(void* self, double* features, std::size_t features_len) {
+    return guard([&] {
+      if constexpr (HasOutcomeFeatures<Impl>::value) {
+        static_cast<const Impl*>(self)->outcome_features(span<double>(features, features_len));
+      }
     });
   }
   static int clone(void* self, void** out) {
@@ -431,6 +449,18 @@ class Env {
     return ids;
   }
 
+  /* Since 1.2: the ids registered by plugins (such as the MuJoCo environments, when the
+   * libmofb-mujoco1 package is installed) or by mofb_env_register, in registration order. */
+  static std::vector<std::string> registered_ids() {
+    std::vector<std::string> ids;
+    for (std::size_t i = 0; i < mofb_env_registered_count(); ++i) {
+      const char* id = nullptr;
+      check(mofb_env_registered_id(&id, i));
+      ids.emplace_back(id);
+    }
+    return ids;
+  }
+
   /*
    * An environment backed by `impl`, an object of a class with
    *     void reset(uint64_t seed, mofb::span<double> obs);
@@ -455,7 +485,9 @@ class Env {
    *     mofb::StepFlags step(mofb::span<const double> action, mofb::span<double> obs,
    *                          mofb::span<double> reward);
    * (already checked against the bounds), and batches with step_batch taking
-   * mofb::span<const double> actions (row i for copies[i]).
+   * mofb::span<const double> actions (row i for copies[i]). A spec with feature_dim >= 1 needs
+   *     void outcome_features(mofb::span<double> features) const;
+   * which writes the features of the step just taken.
    */
   template <class Impl>
   static Env custom(const EnvSpec& spec, Impl impl) {
@@ -484,6 +516,15 @@ class Env {
     c_spec.action_dim = spec.action_dim;
     c_spec.action_low = spec.action_low.empty() ? nullptr : spec.action_low.data();
     c_spec.action_high = spec.action_high.empty() ? nullptr : spec.action_high.data();
+    if (!spec.feature_names.empty() && spec.feature_names.size() != spec.feature_dim) {
+      throw Error(MOFB_ERANGE, "mofb::Env::custom: " + std::to_string(spec.feature_names.size()) +
+                                   " feature names for feature_dim " +
+                                   std::to_string(spec.feature_dim));
+    }
+    std::vector<const char*> feature_names;
+    for (const std::string& name : spec.feature_names) feature_names.push_back(name.c_str());
+    c_spec.feature_dim = spec.feature_dim;
+    c_spec.feature_names = feature_names.empty() ? nullptr : feature_names.data();
     static_assert(detail::HasDiscreteStep<Impl>::value || detail::HasContinuousStep<Impl>::value,
                   "an environment class needs step(int32_t, obs, reward) or "
                   "step(span<const double> action, obs, reward)");
@@ -506,6 +547,9 @@ class Env {
     }
     if constexpr (detail::HasResetBatch<Impl>::value) {
       callbacks.reset_batch = &Callbacks::reset_batch;
+    }
+    if constexpr (detail::HasOutcomeFeatures<Impl>::value) {
+      if (spec.feature_dim != 0) callbacks.outcome_features = &Callbacks::outcome_features;
     }
     callbacks.destroy = &Callbacks::destroy;
     mofb_env* env = nullptr;
@@ -548,7 +592,18 @@ class Env {
     spec.action_dim = c_spec.action_dim;
     spec.action_low = copy(c_spec.action_low, c_spec.action_dim);
     spec.action_high = copy(c_spec.action_high, c_spec.action_dim);
+    spec.feature_dim = c_spec.feature_dim;
+    for (std::uint32_t i = 0; i < c_spec.feature_dim && c_spec.feature_names != nullptr; ++i) {
+      spec.feature_names.emplace_back(c_spec.feature_names[i]);
+    }
     return spec;
+  }
+
+  /* Since 1.2: the outcome features of the step just taken (spec().feature_dim values). */
+  std::vector<double> outcome_features() const {
+    std::vector<double> features(spec().feature_dim);
+    check(mofb_env_outcome_features(features.data(), features.size(), get()));
+    return features;
   }
 
   Bounds obs_bounds() const {
@@ -695,16 +750,28 @@ class Agent {
     return Agent(agent);
   }
 
-  /* The named hyperparameters, their defaults and bounds (static strings). */
-  static std::vector<mofb_param_info> params() {
+  /* The named hyperparameters of a kind of agent (a mofb_agent_kind; discrete by default),
+   * their defaults and bounds (static strings). */
+  static std::vector<mofb_param_info> params(std::int32_t kind = MOFB_AGENT_DISCRETE) {
+    std::size_t count = 0;
+    check(mofb_agent_kind_param_count(&count, kind));
     std::vector<mofb_param_info> infos;
-    for (std::size_t i = 0; i < mofb_agent_param_count(); ++i) {
+    for (std::size_t i = 0; i < count; ++i) {
       mofb_param_info info = detail::sized<mofb_param_info>();
-      check(mofb_agent_param_info(&info, i));
+      check(mofb_agent_kind_param_info(&info, kind, i));
       infos.push_back(info);
     }
     return infos;
   }
+
+  /* Since 1.2: MOFB_AGENT_DISCRETE or MOFB_AGENT_CONTINUOUS (an actor, for continuous
+   * actions). */
+  std::int32_t kind() const {
+    std::int32_t k = 0;
+    check(mofb_agent_get_kind(&k, get()));
+    return k;
+  }
+  bool continuous() const { return kind() == MOFB_AGENT_CONTINUOUS; }
 
   mofb_agent* get() const noexcept { return handle_.get(); }
   mofb_agent* release() noexcept { return handle_.release(); }
@@ -765,6 +832,36 @@ class Agent {
     std::vector<std::int32_t> actions(count);
     check(mofb_agent_act(actions.data(), count, get(), obs.data(), obs.size(), z.data(), z.size()));
     return actions;
+  }
+
+  /* Since 1.2, continuous agents: the actor's mean actions for `count` (observation, latent)
+   * rows, count * action_dim values in the action box. */
+  std::vector<double> act_continuous(span<const double> obs, span<const double> z,
+                                     std::size_t count = 1) const {
+    std::vector<double> actions(count * info().action_dim);
+    check(mofb_agent_act_continuous(actions.data(), actions.size(), get(), obs.data(), obs.size(),
+                                    z.data(), z.size(), count));
+    return actions;
+  }
+
+  /* Since 1.2, continuous agents: Q(s, a, z) for `count` (observation, action, latent) rows. */
+  std::vector<double> q_values_continuous(span<const double> obs, span<const double> actions,
+                                          span<const double> z, std::size_t count = 1) const {
+    std::vector<double> q(count);
+    check(mofb_agent_q_values_continuous(q.data(), count, get(), obs.data(), obs.size(),
+                                         actions.data(), actions.size(), z.data(), z.size()));
+    return q;
+  }
+
+  /* Since 1.2, continuous agents: B(x') of `count` transition outcomes (next observations,
+   * actions and the environment's outcome features), count * z_dim values. */
+  std::vector<double> embed_outcomes(span<const double> next_obs, span<const double> actions,
+                                     span<const double> features, std::size_t count = 1) const {
+    std::vector<double> z(count * info().z_dim);
+    check(mofb_agent_embed_outcomes(
+        z.data(), z.size(), get(), next_obs.data(), next_obs.size(), actions.data(), actions.size(),
+        features.size() == 0 ? nullptr : features.data(), features.size(), count));
+    return z;
   }
 
   /* Q(s, ., z) for `count` rows: count * num_actions values. */

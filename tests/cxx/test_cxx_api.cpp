@@ -438,6 +438,61 @@ TEST(CxxContinuousEnv, ABuiltinAndAClassStepWithActionVectors) {
   EXPECT_EQ(rewards[3], -1.0);
 }
 
+// The slider reporting its last push as an outcome feature (since 1.2).
+struct FeatureSlider : Slider {
+  double push = 0.0;
+  mofb::StepFlags step(mofb::span<const double> action, mofb::span<double> obs,
+                       mofb::span<double> reward) {
+    push = action[0];
+    return Slider::step(action, obs, reward);
+  }
+  void outcome_features(mofb::span<double> features) const { features[0] = push; }
+};
+
+TEST(CxxContinuousAgent, TrainsActsEmbedsOutcomesAndExtracts) {
+  mofb::EnvSpec spec;
+  spec.obs_dim = 1;
+  spec.reward_dim = 2;
+  spec.max_steps = 40;
+  spec.action_dim = 1;
+  spec.action_low = {-1.0};
+  spec.action_high = {1.0};
+  spec.feature_dim = 1;
+  spec.feature_names = {"push"};
+  mofb::Env env = mofb::Env::custom(spec, FeatureSlider{});
+  EXPECT_EQ(env.spec().feature_names, std::vector<std::string>{"push"});
+  env.reset(0);
+  env.step_continuous({0.25});
+  EXPECT_EQ(env.outcome_features(), std::vector<double>{0.25});
+
+  mofb_agent_options options = mofb::agent_options();
+  options.z_dim = 4;
+  options.f_hidden = options.b_hidden = 16;
+  options.actor_hidden = 16;
+  mofb::Agent agent(env, options);
+  EXPECT_TRUE(agent.continuous());
+  EXPECT_EQ(mofb::Agent::params(MOFB_AGENT_CONTINUOUS).size(), 16u);  // the actor's table
+  agent.set_param("batch_size", 16);
+  agent.set_param("random_steps", 40);
+  agent.train(env, 160);
+  const std::vector<double> z = {2.0, 0.0, 0.0, 0.0};
+  const std::vector<double> action = agent.act_continuous({3.0}, z);
+  ASSERT_EQ(action.size(), 1u);
+  EXPECT_LE(std::abs(action[0]), 1.0);
+  EXPECT_EQ(agent.q_values_continuous({3.0}, action, z).size(), 1u);
+  EXPECT_NE(agent.embed_outcomes({3.0}, {0.5}, {0.5}), agent.embed_outcomes({3.0}, {0.5}, {-0.5}));
+  try {
+    agent.act({3.0}, z);
+    FAIL() << "a discrete query of a continuous agent was accepted";
+  } catch (const mofb::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("mofb_agent_act_continuous"), std::string::npos);
+  }
+  mofb::Job job(agent, env, small_job(2));
+  job.set_weights({1.0, 0.0, 0.0, 1.0}, 2);
+  job.run();
+  EXPECT_EQ(job.selection().evaluated.size(), 2u);
+}
+
 TEST(CxxJob, PreferencesResultsAndCallbacks) {
   mofb::Env env = mofb::Env::custom(corridor_spec(), Corridor{});
   const mofb::Agent agent(env, small_agent(MOFB_ENCODING_RAW));
