@@ -8,3 +8,8 @@ foreach(file ${MOFB_PYTEST_FILES})
   set_tests_properties(python_${name} PROPERTIES ENVIRONMENT
     "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MOFB_CLI=$<TARGET_FILE:mofb_cli>;MOFB_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
 endforeach()
+# The MuJoCo environments are reached by id through their plugin when it is built.
+if(TARGET mofb_mujoco_plugin)
+  set_property(TEST python_test_continuous_agent APPEND PROPERTY ENVIRONMENT
+               "MOFB_PLUGIN_PATH=${PROJECT_BINARY_DIR}/plugins")
+endif()

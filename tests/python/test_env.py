@@ -214,5 +214,5 @@ def test_continuous_actions_of_the_mountain_car():
     assert env.episode_steps == 2  # the refused steps changed nothing
     with pytest.raises(mofb.InvalidArgumentError, match="discrete actions"):
         mofb.make("dst-convex").action_bounds
-    with pytest.raises(mofb.NotSupportedError, match="continuous actions"):
-        mofb.Agent(env, encoding="scaled")
+    # An agent for it is a continuous one (tests/python/test_continuous_agent.py).
+    assert mofb.Agent(env, z_dim=4, f_hidden=8, b_hidden=8, actor_hidden=8).kind == "continuous"

@@ -14,7 +14,7 @@ Every call into the library releases the GIL.
 """
 from . import capi
 from .agent import Agent, param_info
-from .env import Env, builtin_ids, make
+from .env import Env, builtin_ids, make, registered_ids
 from .errors import (CallbackError, CanceledError, Error, FileError, InternalError,
                      InvalidArgumentError, NotFoundError, NotSupportedError, OutOfMemoryError,
                      RangeError, StateError, VersionError)
@@ -24,7 +24,7 @@ from . import pareto
 
 __version__: str = capi.mofb_version_string()
 
-__all__ = ["Agent", "Env", "VectorEnv", "Job", "ExtractionResult", "Route", "extract", "make", "builtin_ids",
+__all__ = ["Agent", "Env", "VectorEnv", "Job", "ExtractionResult", "Route", "extract", "make", "builtin_ids", "registered_ids",
            "param_info", "pareto", "capi", "Error", "InvalidArgumentError", "OutOfMemoryError",
            "RangeError", "StateError", "VersionError", "NotSupportedError", "FileError",
            "CallbackError", "CanceledError", "InternalError", "NotFoundError", "__version__"]

@@ -23,8 +23,11 @@ _OFFLINE_HEARTBEAT_UPDATES = 8
 PathLike = Union[str, "os.PathLike[str]"]
 
 
+_KINDS = {capi.MOFB_AGENT_DISCRETE: "discrete", capi.MOFB_AGENT_CONTINUOUS: "continuous"}
+
+
 def _options(encoding: str, z_dim: int, f_hidden: int, b_hidden: int, seed: int,
-             threads: int) -> Any:
+             threads: int, actor_hidden: int = 256) -> Any:
     if encoding not in _ENCODINGS:
         raise ValueError(f"encoding is {encoding!r}, expected one of {sorted(_ENCODINGS)}")
     options = capi.mofb_agent_options()
@@ -34,14 +37,19 @@ def _options(encoding: str, z_dim: int, f_hidden: int, b_hidden: int, seed: int,
     options.b_hidden = _arrays.count(b_hidden, "b_hidden", 1)
     options.seed = _arrays.count(seed, "seed")
     options.num_threads = _arrays.count(threads, "threads")
+    options.actor_hidden = _arrays.count(actor_hidden, "actor_hidden", 1)
     return options
 
 
-def param_info() -> List[Dict[str, Any]]:
-    """The named hyperparameters: name, default, bounds, integer, description."""
+def param_info(kind: str = "discrete") -> List[Dict[str, Any]]:
+    """The named hyperparameters of a kind of agent ("discrete" or "continuous"): name,
+    default, bounds, integer, description."""
+    codes = {name: code for code, name in _KINDS.items()}
+    if kind not in codes:
+        raise ValueError(f"kind is {kind!r}, expected 'discrete' or 'continuous'")
     result = []
-    for i in range(capi.mofb_agent_param_count()):
-        p = capi.mofb_agent_param_info(i)
+    for i in range(capi.mofb_agent_kind_param_count(codes[kind])):
+        p = capi.mofb_agent_kind_param_info(codes[kind], i)
         result.append({"name": p.name, "default": p.default_value, "min": p.min_value,
                        "max": p.max_value, "integer": bool(p.integer),
                        "description": p.description})
@@ -55,17 +63,23 @@ class Agent(HandleOwner):
     Agent(env, ...) creates an untrained agent for env's spaces; Agent.load(path) reads a
     checkpoint (one written by the C API or `mofb pretrain`). Queries may run from several
     threads at once while nobody trains the agent.
+
+    For an environment with continuous actions the agent has an actor (kind "continuous"):
+    act() returns action vectors, q_values() takes the actions to score, and embed_outcomes()
+    embeds transition outcomes (next observation, action, the environment's features); encoding
+    does not apply (its inputs are normalised with running statistics).
     """
 
     _kind = "agent"
 
     def __init__(self, env: Env, *, encoding: str = "one_hot", z_dim: int = 100,
                  f_hidden: int = 128, b_hidden: int = 128, seed: int = 0, threads: int = 1,
-                 params: Optional[Dict[str, float]] = None):
+                 actor_hidden: int = 256, params: Optional[Dict[str, float]] = None):
         if not isinstance(env, Env):
             raise TypeError(f"env must be a mofb.Env, not {type(env).__name__}")
         self._handle = capi.mofb_agent_create(
-            env._live(), _options(encoding, z_dim, f_hidden, b_hidden, seed, threads))
+            env._live(),
+            _options(encoding, z_dim, f_hidden, b_hidden, seed, threads, actor_hidden))
         self._set_params(params)
 
     @classmethod
@@ -164,15 +178,35 @@ class Agent(HandleOwner):
         return o, zz, single
 
     def act(self, obs: Any, z: Any) -> Union[int, np.ndarray]:
-        """The greedy action of pi_z: one int for one observation, else an int32 array (n,)."""
-        o, zz, single = self._pairs(obs, z)
-        actions = capi.mofb_agent_act(o.shape[0], self._live(), o, zz)
-        return int(actions[0]) if single else actions
-
-    def q_values(self, obs: Any, z: Any) -> np.ndarray:
-        """Q(s, ., z) = F(s, ., z)^T z: (num_actions,) for one observation, else (n, num_actions)."""
+        """The greedy action of pi_z: one int for one observation, else an int32 array (n,).
+        A continuous agent's: the actor's mean, (action_dim,) for one observation, else
+        (n, action_dim)."""
         o, zz, single = self._pairs(obs, z)
         n = o.shape[0]
+        if self.kind == "continuous":
+            a_dim = self.info["action_dim"]
+            actions = capi.mofb_agent_act_continuous(n * a_dim, self._live(), o, zz, n)
+            actions = actions.reshape(n, a_dim)
+            return actions[0] if single else actions
+        actions = capi.mofb_agent_act(n, self._live(), o, zz)
+        return int(actions[0]) if single else actions
+
+    def q_values(self, obs: Any, z: Any, actions: Any = None) -> np.ndarray:
+        """Q(s, ., z) = F(s, ., z)^T z: (num_actions,) for one observation, else (n, num_actions).
+        A continuous agent scores the given actions instead: a float for one observation, else
+        (n,)."""
+        o, zz, single = self._pairs(obs, z)
+        n = o.shape[0]
+        if self.kind == "continuous":
+            if actions is None:
+                raise TypeError("a continuous agent's q_values needs the actions to score")
+            a = _arrays.rows(_arrays.floats(actions, "actions"), "actions",
+                             self.info["action_dim"])
+            _arrays.check_shape(a, (n, self.info["action_dim"]), "actions")
+            q = capi.mofb_agent_q_values_continuous(n, self._live(), o, a, zz)
+            return float(q[0]) if single else q
+        if actions is not None:
+            raise TypeError("a discrete agent's q_values scores every action: give no actions")
         q = capi.mofb_agent_q_values(n * self.num_actions, self._live(), o, zz, n)
         q = q.reshape(n, self.num_actions)
         return q[0] if single else q
@@ -184,6 +218,27 @@ class Agent(HandleOwner):
         o = _arrays.rows(o, "obs", self.obs_dim)
         n = o.shape[0]
         z = capi.mofb_agent_embed(n * self.z_dim, self._live(), o, n).reshape(n, self.z_dim)
+        return z[0] if single else z
+
+    def embed_outcomes(self, next_obs: Any, actions: Any, features: Any = None) -> np.ndarray:
+        """A continuous agent's B(x') of transition outcomes: next observations (n, obs_dim),
+        actions (n, action_dim) and the environment's outcome features (n, feature_dim; None
+        when it declares none), rescaled to norm sqrt(z_dim)."""
+        i = self.info
+        o = _arrays.floats(next_obs, "next_obs")
+        single = o.ndim == 1
+        o = _arrays.rows(o, "next_obs", i["obs_dim"])
+        n = o.shape[0]
+        a = _arrays.rows(_arrays.floats(actions, "actions"), "actions", i["action_dim"])
+        _arrays.check_shape(a, (n, i["action_dim"]), "actions")
+        if features is None:
+            f = np.zeros((n, 0))
+        else:
+            f = _arrays.rows(_arrays.floats(features, "features"), "features", i["feature_dim"])
+            _arrays.check_shape(f, (n, i["feature_dim"]), "features")
+        z = capi.mofb_agent_embed_outcomes(n * self.z_dim, self._live(), o, a,
+                                           np.ascontiguousarray(f).reshape(-1), n)
+        z = z.reshape(n, self.z_dim)
         return z[0] if single else z
 
     def reward_latent(self, weights: Any = None, *,
@@ -211,7 +266,7 @@ class Agent(HandleOwner):
     @property
     def params(self) -> Dict[str, float]:
         """Every named hyperparameter's current value."""
-        return {p["name"]: self.get_param(p["name"]) for p in param_info()}
+        return {p["name"]: self.get_param(p["name"]) for p in param_info(self.kind)}
 
     def _set_params(self, params: Optional[Dict[str, float]]) -> None:
         for name, value in (params or {}).items():
@@ -225,11 +280,18 @@ class Agent(HandleOwner):
     def info(self) -> Dict[str, Any]:
         """Dimensions, seed, encoding and training counters."""
         i = capi.mofb_agent_get_info(self._live())
-        return {"obs_dim": i.obs_dim, "num_actions": i.num_actions, "reward_dim": i.reward_dim,
-                "z_dim": i.z_dim, "f_hidden": i.f_hidden, "b_hidden": i.b_hidden,
+        return {"kind": _KINDS.get(i.kind, i.kind), "obs_dim": i.obs_dim,
+                "num_actions": i.num_actions, "action_dim": i.action_dim,
+                "feature_dim": i.feature_dim, "reward_dim": i.reward_dim, "z_dim": i.z_dim,
+                "f_hidden": i.f_hidden, "b_hidden": i.b_hidden, "actor_hidden": i.actor_hidden,
                 "encoding": _ENCODING_NAMES.get(i.encoding, i.encoding), "seed": i.seed,
                 "env_steps": i.env_steps, "updates": i.updates, "episodes": i.episodes,
                 "transitions": i.transitions}
+
+    @property
+    def kind(self) -> str:
+        """"discrete" (argmax over F(s, ., z)^T z) or "continuous" (an actor pi(s, z))."""
+        return _KINDS[capi.mofb_agent_get_kind(self._live())]
 
     @property
     def obs_dim(self) -> int:

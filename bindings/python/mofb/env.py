@@ -25,6 +25,13 @@ def builtin_ids() -> List[str]:
     return [capi.mofb_env_builtin_id_all(i) for i in range(capi.mofb_env_builtin_count_all())]
 
 
+def registered_ids() -> List[str]:
+    """The ids that plugins registered (e.g. "mo-hopper-2d-v4" and "mo-halfcheetah-v4" when the
+    MuJoCo plugin, package libmofb-mujoco1, is installed), in registration order. make()
+    accepts them like the built-in ones."""
+    return [capi.mofb_env_registered_id(i) for i in range(capi.mofb_env_registered_count())]
+
+
 def make(env_id: str, *, obs_mode: str = "raw", max_steps: int = 0) -> "Env":
     """Creates a built-in environment, like gymnasium.make: "dst-convex", "dst-concave",
     "dst-mirrored", "ftn-5", "ftn-6", "ftn-7" (or the MO-Gymnasium ids, such as
@@ -380,6 +387,9 @@ class Env(HandleOwner):
         self.obs_dim: int = spec.obs_dim
         self.num_actions: int = spec.num_actions
         self.action_dim: int = spec.action_dim
+        # Outcome features (since 1.2): values the environment reports after each step
+        # (outcome_features()), which a continuous agent's B reads with the next observation.
+        self.feature_dim: int = spec.feature_dim
         self.reward_dim: int = spec.reward_dim
         self.max_steps: int = spec.max_steps
         self.name: str = spec.name
@@ -496,6 +506,12 @@ class Env(HandleOwner):
             obs, reward, terminated, truncated = capi.mofb_env_step(self.obs_dim, self.reward_dim,
                                                                     self._live(), a)
         return obs, reward, bool(terminated), bool(truncated), {}
+
+    def outcome_features(self) -> np.ndarray:
+        """The outcome features of the step just taken (feature_dim values): quantities the
+        objectives depend on that the observation leaves out, such as a forward velocity.
+        InvalidArgumentError for an environment that declares none, StateError before a step."""
+        return capi.mofb_env_outcome_features(self.feature_dim, self._live())
 
     @property
     def episode_steps(self) -> int:

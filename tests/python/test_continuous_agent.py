@@ -1,0 +1,84 @@
+"""Agents with continuous actions from Python: training, the actor's actions, Q-values of given
+actions, B of outcomes, reward latents, checkpoints and extraction; the MuJoCo environments by
+id when the plugin is built (MOFB_PLUGIN_PATH)."""
+import os
+
+import numpy as np
+import pytest
+
+import mofb
+
+
+def small_agent(env, seed=0):
+    return mofb.Agent(env, z_dim=8, f_hidden=32, b_hidden=32, actor_hidden=32, seed=seed,
+                      params={"batch_size": 32, "random_steps": 100})
+
+
+def test_train_act_and_query():
+    env = mofb.make("mo-mountaincarcontinuous")
+    agent = small_agent(env)
+    assert agent.kind == "continuous"
+    info = agent.train(env, 300)
+    assert info["updates"] > 0 and info["action_dim"] == 1 and info["num_actions"] == 0
+    z = np.zeros(8)
+    z[0] = np.sqrt(8)
+    action = agent.act([-0.5, 0.0], z)
+    assert action.shape == (1,) and -1 <= action[0] <= 1
+    actions = agent.act(np.array([[-0.5, 0.0], [0.3, 0.05]]), z)
+    assert actions.shape == (2, 1)
+    q = agent.q_values([-0.5, 0.0], z, action)
+    assert np.isfinite(q)
+    assert agent.q_values([-0.5, 0.0], z, -action) != q
+    embedded = agent.embed_outcomes([-0.5, 0.0], [0.5])
+    assert embedded.shape == (8,) and abs(np.linalg.norm(embedded) - np.sqrt(8)) < 1e-5  # float32 networks
+    latent = agent.reward_latent([0.0, 1.0])
+    assert latent.shape == (8,)
+    with pytest.raises(TypeError, match="needs the actions"):
+        agent.q_values([-0.5, 0.0], z)
+    with pytest.raises(mofb.RangeError, match=r"actions\[0\]"):
+        agent.q_values([-0.5, 0.0], z, [2.0])
+    with pytest.raises(mofb.InvalidArgumentError, match="mofb_agent_embed_outcomes"):
+        agent.embed([-0.5, 0.0])
+    with pytest.raises(mofb.NotFoundError):
+        agent.get_param("epsilon")  # a discrete agent's
+    assert "policy_noise" in agent.params
+    assert [p["name"] for p in mofb.agent.param_info("continuous")] == list(agent.params)
+
+
+def test_checkpoint_round_trip(tmp_path):
+    env = mofb.make("mo-mountaincarcontinuous")
+    agent = small_agent(env, seed=3)
+    agent.train(env, 200)
+    path = tmp_path / "car.mofb"
+    agent.save(path)
+    loaded = mofb.Agent.load(path)
+    assert loaded.kind == "continuous" and loaded.info["updates"] == agent.info["updates"]
+    z = np.full(8, 1.0)
+    assert np.array_equal(agent.act([-0.4, 0.0], z), loaded.act([-0.4, 0.0], z))
+
+
+def test_extraction_selects_per_weight():
+    env = mofb.make("mo-mountaincarcontinuous")
+    agent = small_agent(env, seed=4)
+    agent.train(env, 300)
+    result = mofb.extract(agent, env, weights=[[1, 0], [0.5, 0.5], [0, 1]], pool_size=8,
+                          pool_episodes=2, gaussians=8, horizon=60, seed=1)
+    assert len(result.weights) == 3
+    assert result.info["num_candidates"] == 16
+    with pytest.raises(mofb.NotSupportedError, match="waypoint"):
+        mofb.extract(agent, env, weights=[[1, 0]], waypoint_hop=3, horizon=10)
+
+
+@pytest.mark.skipif(not os.environ.get("MOFB_PLUGIN_PATH"),
+                    reason="the MuJoCo plugin is not built (MOFB_PLUGIN_PATH unset)")
+def test_mujoco_environments_by_id():
+    assert {"mo-hopper-2d-v4", "mo-halfcheetah-v4"} <= set(mofb.registered_ids())
+    env = mofb.make("mo-hopper-2d-v4")
+    assert env.action_dim == 3 and env.feature_dim == 1 and env.obs_dim == 11
+    env.reset(seed=0)
+    _, reward, _, _, _ = env.step(np.zeros(3))
+    assert reward.shape == (2,)
+    velocity = env.outcome_features()
+    assert velocity.shape == (1,) and np.isfinite(velocity[0])
+    with pytest.raises(mofb.InvalidArgumentError, match="MOFB_OBS_RAW"):
+        mofb.make("mo-halfcheetah-v4", obs_mode="scaled")
