@@ -134,3 +134,27 @@ mofb_cli_error_test(reproduce_budget_curve_one_budget "--budget-curve takes one 
   reproduce --budget-curve --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_bad --dst-steps 300,600 --quiet)
 mofb_cli_error_test(reproduce_bad_protocol "--protocol must be whole-pool, paper or adaptive"
   reproduce --protocol fast --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_bad --quiet)
+
+# Continuous actions (issue 30): pretraining, info and extraction of an agent with an actor on
+# the built-in mo-mountaincarcontinuous, and reproduce-continuous's protocol on it (a tiny
+# budget: the MO-MuJoCo runs are bench figures, docs/RESULTS.md).
+set(MOFB_CLI_CONTINUOUS ${CMAKE_CURRENT_BINARY_DIR}/cli_test_continuous.mofb)
+mofb_cli_test(pretrain_continuous "saved .*cli_test_continuous.mofb: 600 env steps, [0-9]+ updates"
+  pretrain --env mo-mountaincarcontinuous --steps 600 -o ${MOFB_CLI_CONTINUOUS} --z-dim 8
+  --f-hidden 32 --b-hidden 32 --actor-hidden 32 --set batch_size=32 --set random_steps=200 -q)
+mofb_cli_test(info_continuous "action_dim +1.*kind +continuous.*policy_noise +0.2"
+  info ${MOFB_CLI_CONTINUOUS})
+set_tests_properties(cli_info_continuous PROPERTIES DEPENDS cli_pretrain_continuous)
+mofb_cli_test(extract_continuous "mo-mountaincarcontinuous +selected +[0-9]+ +- +[0-9.]+"
+  extract --agent ${MOFB_CLI_CONTINUOUS} --env mo-mountaincarcontinuous --weights 3 --pool-size 8
+  --pool-episodes 2 --gaussians 4 --horizon 50)
+set_tests_properties(cli_extract_continuous PROPERTIES DEPENDS cli_pretrain_continuous)
+mofb_cli_test(reproduce_continuous_tiny
+  "## mo-mountaincarcontinuous.*FB, pretrained \\(2 seeds\\).*untrained control"
+  reproduce-continuous --env mo-mountaincarcontinuous --seeds 2 --steps 400 --weights 4
+  --eval-episodes 1 --pool-size 8 --pool-episodes 1 --z-dim 8 --f-hidden 32 --b-hidden 32
+  --actor-hidden 32 --set batch_size=32 --set random_steps=200 -q
+  --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_continuous_tiny)
+mofb_cli_error_test(reproduce_continuous_discrete "'dst-convex' has discrete actions"
+  reproduce-continuous --env dst-convex --seeds 1 --steps 10
+  --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_continuous_discrete)

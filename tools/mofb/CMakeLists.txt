@@ -15,6 +15,7 @@ add_library(mofb_cli_commands STATIC
   reproduce_harder.cpp
   reproduce_common.cpp
   reproduce_tasks.cpp
+  reproduce_continuous.cpp
   output.cpp
   job_runner.cpp
 )

@@ -13,5 +13,7 @@ void add_pretrain_command(CLI::App& app);
 void add_info_command(CLI::App& app);
 void add_extract_command(CLI::App& app);
 void add_reproduce_command(CLI::App& app);
+// `mofb reproduce-continuous` (reproduce_continuous.cpp): the MO-MuJoCo protocol.
+void add_reproduce_continuous_command(CLI::App& app);
 
 }  // namespace mofb_cli

@@ -26,6 +26,7 @@ struct PretrainOptions {
   uint32_t z_dim = mofb::agent_options().z_dim;
   uint32_t f_hidden = mofb::agent_options().f_hidden;
   uint32_t b_hidden = mofb::agent_options().b_hidden;
+  uint64_t actor_hidden = mofb::agent_options().actor_hidden;
   std::vector<std::string> params;  // name=value
   bool quiet = false;
   bool json = false;
@@ -83,6 +84,7 @@ void run_pretrain(const PretrainOptions& o) {
   options.b_hidden = o.b_hidden;
   options.seed = o.seed;
   options.num_threads = o.threads;
+  options.actor_hidden = o.actor_hidden;
   Agent agent(env, options);
   set_agent_params(agent, o.params);
   // --steps 0 saves the initial networks: the untrained-network control of this architecture
@@ -116,12 +118,17 @@ void run_info(const std::string& path, bool json) {
   const Agent agent = Agent::load(path);
   const mofb_agent_info info = agent.info();
   nlohmann::json params = nlohmann::json::object();
-  for (const mofb_param_info& p : Agent::params()) params[p.name] = agent.param(p.name);
+  for (const mofb_param_info& p : Agent::params(info.kind)) params[p.name] = agent.param(p.name);
+  const bool continuous = info.kind == MOFB_AGENT_CONTINUOUS;
   nlohmann::json out = {{"checkpoint", path},
+                        {"kind", continuous ? "continuous" : "discrete"},
                         {"obs_dim", info.obs_dim},
                         {"num_actions", info.num_actions},
+                        {"action_dim", info.action_dim},
+                        {"feature_dim", info.feature_dim},
                         {"reward_dim", info.reward_dim},
-                        {"encoding", encoding_name(info.encoding)},
+                        {"encoding", continuous ? "normalised" : encoding_name(info.encoding)},
+                        {"actor_hidden", info.actor_hidden},
                         {"z_dim", info.z_dim},
                         {"f_hidden", info.f_hidden},
                         {"b_hidden", info.b_hidden},
@@ -149,11 +156,16 @@ void run_info(const std::string& path, bool json) {
 }
 
 std::string parameter_help() {
-  std::string help = "Set a hyperparameter, name=value (repeatable). Names, defaults and bounds:\n";
-  for (const mofb_param_info& p : Agent::params()) {
-    help += std::string("  ") + p.name + " = " + format_number(p.default_value) + " in [" +
-            format_number(p.min_value) + ", " + format_number(p.max_value) + "]: " + p.description +
-            "\n";
+  std::string help = "Set a hyperparameter, name=value (repeatable). Names, defaults and bounds";
+  for (const std::int32_t kind : {MOFB_AGENT_DISCRETE, MOFB_AGENT_CONTINUOUS}) {
+    help += kind == MOFB_AGENT_DISCRETE
+                ? " (discrete actions):\n"
+                : "\nfor environments with continuous actions (an actor):\n";
+    for (const mofb_param_info& p : Agent::params(kind)) {
+      help += std::string("  ") + p.name + " = " + format_number(p.default_value) + " in [" +
+              format_number(p.min_value) + ", " + format_number(p.max_value) +
+              "]: " + p.description + "\n";
+    }
   }
   return help;
 }
@@ -180,6 +192,10 @@ void add_pretrain_command(CLI::App& app) {
   cmd->add_option("--z-dim", o->z_dim, "Latent dimension d")->capture_default_str();
   cmd->add_option("--f-hidden", o->f_hidden, "Width of F's layers")->capture_default_str();
   cmd->add_option("--b-hidden", o->b_hidden, "Width of B's layers")->capture_default_str();
+  cmd->add_option("--actor-hidden", o->actor_hidden,
+                  "Width of the actor's layers (environments with continuous actions, whose "
+                  "agents normalise their inputs and ignore --encoding)")
+      ->capture_default_str();
   cmd->add_option("--set", o->params, parameter_help());
   cmd->add_flag("-q,--quiet", o->quiet, "No progress line");
   cmd->add_flag("--json", o->json, "Print the result as JSON");

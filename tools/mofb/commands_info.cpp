@@ -23,7 +23,8 @@ nlohmann::json describe_env(const std::string& id) {
                         {"action_dim", spec.action_dim},
                         {"reward_dim", spec.reward_dim},
                         {"max_steps", spec.max_steps},
-                        {"objectives", spec.objective_names}};
+                        {"objectives", spec.objective_names},
+                        {"features", spec.feature_names}};
   if (spec.action_dim != 0) {
     out["action_low"] = spec.action_low;
     out["action_high"] = spec.action_high;
@@ -86,8 +87,12 @@ void add_envs_command(CLI::App& app) {
       "Describe these ids instead (any id mofb_env_create accepts, e.g. maze-16x16-k3-s7)");
   cmd->callback([json, ids] {
     nlohmann::json all = nlohmann::json::array();
-    for (const std::string& id : ids->empty() ? Env::builtin_ids() : *ids)
-      all.push_back(describe_env(id));
+    std::vector<std::string> listed = *ids;
+    if (listed.empty()) {
+      listed = Env::builtin_ids();
+      for (const std::string& id : Env::registered_ids()) listed.push_back(id);
+    }
+    for (const std::string& id : listed) all.push_back(describe_env(id));
     if (*json) {
       std::cout << all.dump(2) << '\n';
       return;

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   mofb_cli::add_info_command(app);
   mofb_cli::add_extract_command(app);
   mofb_cli::add_reproduce_command(app);
+  mofb_cli::add_reproduce_continuous_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -109,4 +109,16 @@ void write_text_file_atomically(const std::string& path, const std::string& text
   }
 }
 
+int32_t strategy_from(const std::string& name) {
+  if (name == "pool_only") return MOFB_CANDIDATES_POOL_ONLY;
+  if (name == "pool_plus_gaussian") return MOFB_CANDIDATES_POOL_PLUS_GAUSSIAN;
+  if (name == "pool_plus_embedding") return MOFB_CANDIDATES_POOL_PLUS_EMBEDDING;
+  if (name == "embedding_only") return MOFB_CANDIDATES_EMBEDDING_ONLY;
+  if (name == "adaptive") return MOFB_CANDIDATES_ADAPTIVE;
+  throw std::runtime_error(
+      "--strategy must be pool_only, pool_plus_gaussian, pool_plus_embedding, "
+      "embedding_only or adaptive, not '" +
+      name + "'");
+}
+
 }  // namespace mofb_cli

@@ -22,6 +22,9 @@ void set_agent_params(Agent& agent, const std::vector<std::string>& assignments)
 // was trained with them).
 bool agent_params_match(const Agent& agent, const std::vector<std::string>& assignments);
 
+// The mofb_candidate_strategy of a --strategy name (std::runtime_error listing the names).
+int32_t strategy_from(const std::string& name);
+
 // Formats a number compactly for a table (shortest round-trip up to 10 significant digits).
 std::string format_number(double value);
 
