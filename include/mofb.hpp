@@ -450,7 +450,7 @@ class Env {
   }
 
   /* Since 1.2: the ids registered by plugins (such as the MuJoCo environments, when the
-   * libmofb-mujoco1 package is installed) or by mofb_env_register, in registration order. */
+   * mofb-plugin-mujoco package is installed) or by mofb_env_register, in registration order. */
   static std::vector<std::string> registered_ids() {
     std::vector<std::string> ids;
     for (std::size_t i = 0; i < mofb_env_registered_count(); ++i) {

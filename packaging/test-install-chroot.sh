@@ -105,11 +105,32 @@ in_root sh -c 'mofb extract --agent /tmp/a.mofb --env dst-convex --weights 11 --
   cmp /tmp/one.txt /tmp/two.txt && echo "mofb-mpi on 2 ranks: the summary of one process" &&
   (man -w mofb-mpi 2> /dev/null || test -f /usr/share/man/man1/mofb-mpi.1.gz)'
 
+step "the MuJoCo plugin: absent, libmofb has no MuJoCo; installed, its ids work; MuJoCo gone, a clear error"
+in_root sh -c '! dpkg-query -W -f="\${Status}" libmujoco2.2.2 2>/dev/null | grep -q "install ok" &&
+  echo "libmujoco2.2.2 is not installed with libmofb" &&
+  ! mofb envs | grep -q mo-hopper-2d-v4'
+cp "$debs"/mofb-plugin-mujoco_*.deb "$root/tmp/debs/"
+in_root sh -c 'apt-get install -y -qq --no-install-recommends /tmp/debs/mofb-plugin-mujoco_*.deb' \
+  > "$work/apt-mujoco.log" 2>&1 || { tail -30 "$work/apt-mujoco.log"; exit 1; }
+in_root sh -c 'mofb envs | grep -E "^mo-(hopper-2d|halfcheetah)-v4" &&
+  mofb pretrain --env mo-hopper-2d-v4 --steps 600 --z-dim 8 --f-hidden 32 --b-hidden 32 --actor-hidden 32 --set batch_size=32 --set random_steps=200 -o /tmp/h.mofb --quiet &&
+  mofb info /tmp/h.mofb | grep -E "kind +continuous"'
+in_root /usr/bin/python3 -c '
+import mofb, numpy as np
+env = mofb.make("mo-halfcheetah-v4")
+env.reset(seed=0)
+_, reward, _, _, _ = env.step(np.zeros(env.action_dim))
+print("mo-halfcheetah-v4 from Python:", env, reward, env.outcome_features())'
+in_root dpkg --force-depends -r libmujoco2.2.2 > /dev/null 2>&1
+in_root sh -c 'mofb envs mo-hopper-2d-v4 2>&1 | tee /tmp/missing.txt; grep -q "libmofb-mujoco.so could not be loaded: libmujoco.so.2.2.2" /tmp/missing.txt' ||
+  { echo "FAIL: no clear error without libmujoco"; exit 1; }
+echo "without libmujoco: the error names the plugin and the missing library"
+
 step "removing the packages"
-files=$(in_root dpkg -L libmofb1 libmofb-dev python3-mofb mofb-tools mofb-mpi | sort -u)
-in_root apt-get purge -y -qq libmofb1 libmofb-dev python3-mofb mofb-tools mofb-mpi > "$work/purge.log" 2>&1 ||
+files=$(in_root dpkg -L libmofb1 libmofb-dev python3-mofb mofb-tools mofb-mpi mofb-plugin-mujoco | sort -u)
+in_root apt-get purge -y -qq libmofb1 libmofb-dev python3-mofb mofb-tools mofb-mpi mofb-plugin-mujoco > "$work/purge.log" 2>&1 ||
   { tail -20 "$work/purge.log"; exit 1; }
-left=$(in_root dpkg-query -W -f='${Package} ${Status}\n' libmofb1 libmofb-dev python3-mofb mofb-tools mofb-mpi 2>/dev/null |
+left=$(in_root dpkg-query -W -f='${Package} ${Status}\n' libmofb1 libmofb-dev python3-mofb mofb-tools mofb-mpi mofb-plugin-mujoco 2>/dev/null |
        grep -v "not-installed" || true)
 [ -z "$left" ] || { echo "FAIL: still registered: $left"; exit 1; }
 leftovers=0

@@ -19,6 +19,8 @@ packages=(
   llvm valgrind                            # llvm-symbolizer for sanitizer reports; memcheck
   clang-format-14                          # the format check (scripts/check-format.sh)
   libopenmpi-dev openmpi-bin python3-mpi4py # the MPI driver mofb-mpi and its tests
+  libmujoco-dev libqhull-dev               # the MuJoCo environment plugin (plugins/mujoco); its
+                                           # CMake target names libqhull_r's include directory
 )
 
 missing=()

@@ -27,7 +27,7 @@ def builtin_ids() -> List[str]:
 
 def registered_ids() -> List[str]:
     """The ids that plugins registered (e.g. "mo-hopper-2d-v4" and "mo-halfcheetah-v4" when the
-    MuJoCo plugin, package libmofb-mujoco1, is installed), in registration order. make()
+    MuJoCo plugin, package mofb-plugin-mujoco, is installed), in registration order. make()
     accepts them like the built-in ones."""
     return [capi.mofb_env_registered_id(i) for i in range(capi.mofb_env_registered_count())]
 

@@ -13,7 +13,7 @@
  * ones (mofb/sys/env_impl.h) made by the factories it registers. One that cannot be loaded (a
  * library it needs is missing) or whose entry point fails is skipped, and mofb_env_create()'s
  * MOFB_ENOTFOUND message for an unknown id names it with the loader's reason. So the MuJoCo
- * environments (package libmofb-mujoco1) need nothing of a user who does not install them.
+ * environments (package mofb-plugin-mujoco) need nothing of a user who does not install them.
  */
 #ifndef MOFB_SYS_PLUGIN_H
 #define MOFB_SYS_PLUGIN_H
