@@ -13,6 +13,11 @@
 //   episodes=5         evaluation episodes per weight (mean discounted return)
 //   eval_gamma=0.99    the discount of the reported returns (morl-baselines' protocol)
 //   ref=-100,-100      the hypervolume reference point (default: the environment's, else this)
+//   coverage=PATH      only describe what a checkpoint's stored transitions cover (the per-step
+//                      reward and feature ranges of its sample of up to 10,000), e.g. one of
+//                      `mofb reproduce-continuous`'s: where a front stays short, whether the
+//                      data ever held fast or high motion decides between exploration and
+//                      learning (docs/RESULTS.md)
 //
 // Each weight's policy is pi(s, z_w) with z_w = the reward latent of w over the agent's buffer
 // (ActorFbAgent::reward_latent_for_weights), acting with the actor's mean. Env steps of the
@@ -20,13 +25,16 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <map>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "core/actor/actor_agent.h"
+#include "core/actor/actor_checkpoint.h"
 #include "core/env/registry.h"
+#include "core/io/safetensors.h"
 #include "core/pareto/dominance.h"
 #include "core/pareto/hypervolume.h"
 #ifdef MOFB_BENCH_MUJOCO
@@ -123,10 +131,46 @@ std::unique_ptr<Environment> make_env(const std::string& id) {
   return make_builtin(id, {});
 }
 
+// Per column of `count` rows of `width` values: min, mean and max.
+void describe_columns(const char* what, const std::vector<std::string>& names,
+                      const std::function<const double*(std::size_t)>& row, std::size_t count,
+                      std::size_t width) {
+  for (std::size_t j = 0; j < width; ++j) {
+    double low = 1e300, high = -1e300, sum = 0;
+    for (std::size_t i = 0; i < count; ++i) {
+      const double v = row(i)[j];
+      low = std::min(low, v);
+      high = std::max(high, v);
+      sum += v;
+    }
+    std::printf("RESULT coverage %s=%s min=%.4f mean=%.4f max=%.4f transitions=%zu\n", what,
+                j < names.size() ? names[j].c_str() : std::to_string(j).c_str(), low,
+                sum / static_cast<double>(count), high, count);
+  }
+}
+
+int describe_coverage(const std::string& path) {
+  const auto agent = actor_agent_from_tensors(io::load_safetensors(path), path);
+  const TransitionStore& b = agent->buffer();
+  std::printf("%s: %s, %llu env steps, %zu stored transitions kept\n", path.c_str(),
+              agent->environment_name().c_str(),
+              static_cast<unsigned long long>(agent->env_steps()), b.size());
+  describe_columns(
+      "reward", agent->objective_names(), [&](std::size_t i) { return b.reward(i); }, b.size(),
+      b.reward_dim());
+  describe_columns(
+      "feature", {}, [&](std::size_t i) { return b.features(i); }, b.size(), b.feature_dim());
+  describe_columns(
+      "next_obs", {}, [&](std::size_t i) { return b.next_obs(i); }, b.size(),
+      std::min<std::size_t>(b.obs_dim(), 2));
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   auto args = parse(argc, argv);
+  if (args.count("coverage")) return describe_coverage(args["coverage"]);
   const auto get = [&](const std::string& key, const std::string& fallback) {
     const auto it = args.find(key);
     return it == args.end() ? fallback : it->second;

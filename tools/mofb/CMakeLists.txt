@@ -35,12 +35,12 @@ if(MOFB_SANITIZE)
   target_compile_options(mofb_cli PRIVATE -O0)
 endif()
 # `mofb reproduce` draws its plots with scripts/plot_fronts.py, scripts/plot_budget_curve.py and
-# scripts/plot_harder.py
+# scripts/plot_harder.py, `mofb reproduce-continuous` with scripts/plot_continuous.py
 # (Python + matplotlib), found next to the sources or where they are installed.
 target_compile_definitions(mofb_cli_commands PRIVATE
   MOFB_SOURCE_SCRIPT_DIR="${PROJECT_SOURCE_DIR}/scripts"
   MOFB_INSTALLED_SCRIPT_DIR="${CMAKE_INSTALL_FULL_DATADIR}/mofb")
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/plot_fronts.py ${PROJECT_SOURCE_DIR}/scripts/plot_budget_curve.py
-  ${PROJECT_SOURCE_DIR}/scripts/plot_harder.py
+  ${PROJECT_SOURCE_DIR}/scripts/plot_harder.py ${PROJECT_SOURCE_DIR}/scripts/plot_continuous.py
         DESTINATION ${CMAKE_INSTALL_DATADIR}/mofb)
 install(TARGETS mofb_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

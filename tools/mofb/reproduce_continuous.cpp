@@ -26,6 +26,7 @@
 
 #include "commands.h"
 #include "output.h"
+#include "reproduce_common.h"
 
 namespace mofb_cli {
 namespace {
@@ -47,7 +48,7 @@ struct ContinuousOptions {
   uint32_t weights = 100, eval_episodes = 5, eum_weights = 50;
   double gamma = 0.99;
   std::vector<double> reference = {-100.0, -100.0};
-  bool reuse_agents = false, control = true, quiet = false;
+  bool reuse_agents = false, control = true, quiet = false, plots = true;
 };
 
 // The peers' figures (docs/RESULTS.md gives the sources): morl-baselines' runs as plotted by
@@ -82,9 +83,8 @@ double seconds_since(Clock::time_point start) {
 // and the expected utility over `count` equally spaced weights. Written here for two objectives
 // only (the tasks this command runs); the library's own metrics work on the undiscounted front.
 std::vector<std::array<double, 2>> nondominated(std::vector<std::array<double, 2>> points) {
-  std::sort(points.begin(), points.end(), [](const auto& a, const auto& b) {
-    return a[0] != b[0] ? a[0] > b[0] : a[1] > b[1];
-  });
+  std::sort(points.begin(), points.end(),
+            [](const auto& a, const auto& b) { return a[0] != b[0] ? a[0] > b[0] : a[1] > b[1]; });
   std::vector<std::array<double, 2>> front;
   for (const auto& p : points) {
     if (front.empty() || p[1] > front.back()[1]) front.push_back(p);
@@ -92,7 +92,8 @@ std::vector<std::array<double, 2>> nondominated(std::vector<std::array<double, 2
   return front;
 }
 
-double hypervolume(const std::vector<std::array<double, 2>>& front, const std::vector<double>& ref) {
+double hypervolume(const std::vector<std::array<double, 2>>& front,
+                   const std::vector<double>& ref) {
   double area = 0, previous_y = ref[1];
   // front is sorted by x descending with y ascending.
   for (const auto& p : front) {
@@ -161,8 +162,8 @@ Figures extract(const Agent& agent, const std::string& env_id, bool untrained,
 json figures_json(const Figures& f) {
   json front = json::array();
   for (const auto& p : f.front) front.push_back({p[0], p[1]});
-  return {{"hypervolume", f.hypervolume},       {"eum", f.eum},
-          {"front_points", f.front_points},     {"front", front},
+  return {{"hypervolume", f.hypervolume},           {"eum", f.eum},
+          {"front_points", f.front_points},         {"front", front},
           {"pretrain_env_steps", f.pretrain_steps}, {"pretrain_seconds", f.pretrain_seconds},
           {"extract_env_steps", f.extract_steps},   {"extract_seconds", f.extract_seconds}};
 }
@@ -189,17 +190,16 @@ Agent pretrained_agent(const std::string& env_id, unsigned seed, const Continuou
   }
   set_agent_params(agent, o.params);
   const auto start = Clock::now();
-  agent.train(env, o.steps, std::max<uint64_t>(o.steps / 20, 1),
-              [&](const mofb_train_progress& p) {
-                if (!o.quiet) {
-                  char line[200];
-                  std::snprintf(line, sizeof line, "  %s seed %u: %llu/%llu steps, %llu updates",
-                                env_id.c_str(), seed, (unsigned long long)p.done,
-                                (unsigned long long)p.total, (unsigned long long)p.updates);
-                  progress_line(line, true);
-                }
-                return true;
-              });
+  agent.train(env, o.steps, std::max<uint64_t>(o.steps / 20, 1), [&](const mofb_train_progress& p) {
+    if (!o.quiet) {
+      char line[200];
+      std::snprintf(line, sizeof line, "  %s seed %u: %llu/%llu steps, %llu updates",
+                    env_id.c_str(), seed, (unsigned long long)p.done, (unsigned long long)p.total,
+                    (unsigned long long)p.updates);
+      progress_line(line, true);
+    }
+    return true;
+  });
   f.pretrain_seconds = seconds_since(start);
   f.pretrain_steps = agent.info().env_steps;
   agent.save(path);
@@ -255,9 +255,8 @@ void run_continuous(const ContinuousOptions& o) {
      << "discounted by " << o.gamma << ", hypervolume w.r.t. (" << o.reference[0] << ", "
      << o.reference[1] << "), EUM over " << o.eum_weights << " weights. One reward-free "
      << "pretraining of " << o.steps << " env steps per seed; the control has the same "
-     << "architecture and seed and no update; both are extracted by the same job ("
-     << o.strategy << ", pool " << o.pool_size << " from " << o.pool_episodes
-     << " rollouts).\n\n";
+     << "architecture and seed and no update; both are extracted by the same job (" << o.strategy
+     << ", pool " << o.pool_size << " from " << o.pool_episodes << " rollouts).\n\n";
   for (const std::string& env_id : o.envs) {
     json per_env = {{"seeds", json::array()}};
     std::vector<double> hv, eum, control_hv, control_eum;
@@ -268,8 +267,7 @@ void run_continuous(const ContinuousOptions& o) {
       Figures trained;
       const Agent agent = pretrained_agent(env_id, seed, o, stem + ".mofb", trained);
       if (!o.quiet) end_progress();
-      const Figures extracted =
-          extract(agent, env_id, false, o, seed, stem + "-extraction.json");
+      const Figures extracted = extract(agent, env_id, false, o, seed, stem + "-extraction.json");
       trained.hypervolume = extracted.hypervolume;
       trained.eum = extracted.eum;
       trained.front = extracted.front;
@@ -304,8 +302,10 @@ void run_continuous(const ContinuousOptions& o) {
       }
       per_env["seeds"].push_back(row);
     }
-    per_env["mean"] = {{"hypervolume", mean(hv)},       {"hypervolume_std", stddev(hv)},
-                       {"eum", mean(eum)},              {"eum_std", stddev(eum)},
+    per_env["mean"] = {{"hypervolume", mean(hv)},
+                       {"hypervolume_std", stddev(hv)},
+                       {"eum", mean(eum)},
+                       {"eum_std", stddev(eum)},
                        {"control_hypervolume", mean(control_hv)},
                        {"control_eum", mean(control_eum)},
                        {"pretrain_seconds", pretrain_seconds / o.seeds},
@@ -336,8 +336,9 @@ void run_continuous(const ContinuousOptions& o) {
   write_text_file_atomically(o.out + "/continuous.json", results.dump(2) + "\n");
   write_text_file_atomically(o.out + "/continuous.md", md.str());
   std::cout << md.str();
-  std::cout << "wrote " << o.out << "/continuous.{md,json} and each seed's checkpoint and "
-            << "extraction JSON\n";
+  if (o.plots) run_plot_script("plot_continuous.py", "'" + o.out + "'", o.quiet);
+  std::cout << "wrote " << o.out << "/continuous.{md,json" << (o.plots ? ",-<env>.png" : "")
+            << "} and each seed's checkpoint and extraction JSON\n";
 }
 
 }  // namespace
@@ -362,8 +363,9 @@ void add_reproduce_continuous_command(CLI::App& app) {
   cmd->add_option("--b-hidden", o->b_hidden, "Width of B's layers")->capture_default_str();
   cmd->add_option("--actor-hidden", o->actor_hidden, "Width of the actor's layers")
       ->capture_default_str();
-  cmd->add_option("--set", o->params, "A continuous agent's hyperparameter, name=value "
-                                      "(repeatable; `mofb pretrain --help` lists them)");
+  cmd->add_option("--set", o->params,
+                  "A continuous agent's hyperparameter, name=value "
+                  "(repeatable; `mofb pretrain --help` lists them)");
   cmd->add_option("--strategy", o->strategy,
                   "Candidates: pool_only, pool_plus_gaussian, pool_plus_embedding, embedding_only")
       ->capture_default_str();
@@ -383,6 +385,7 @@ void add_reproduce_continuous_command(CLI::App& app) {
   cmd->add_flag("--reuse-agents", o->reuse_agents, "Load each seed's checkpoint if it exists");
   cmd->add_flag("!--no-control", o->control, "Skip the untrained control");
   cmd->add_flag("-q,--quiet", o->quiet, "No per-seed log");
+  cmd->add_flag("!--no-plots", o->plots, "Do not draw the PNG plots");
   cmd->callback([o] { run_continuous(*o); });
 }
 
