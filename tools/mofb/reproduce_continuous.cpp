@@ -168,6 +168,18 @@ json figures_json(const Figures& f) {
           {"extract_env_steps", f.extract_steps},   {"extract_seconds", f.extract_seconds}};
 }
 
+// The agent options of one seed (the pretrained agent's and its control's).
+mofb_agent_options agent_options_of(const ContinuousOptions& o, unsigned seed) {
+  mofb_agent_options options = mofb::agent_options();
+  options.z_dim = o.z_dim;
+  options.f_hidden = o.f_hidden;
+  options.b_hidden = o.b_hidden;
+  options.actor_hidden = o.actor_hidden;
+  options.seed = seed;
+  options.num_threads = o.threads;
+  return options;
+}
+
 // The agent of one seed: loaded when --reuse-agents finds it, else pretrained and saved.
 Agent pretrained_agent(const std::string& env_id, unsigned seed, const ContinuousOptions& o,
                        const std::string& path, Figures& f) {
@@ -177,14 +189,7 @@ Agent pretrained_agent(const std::string& env_id, unsigned seed, const Continuou
     return agent;
   }
   Env env(env_id);
-  mofb_agent_options options = mofb::agent_options();
-  options.z_dim = o.z_dim;
-  options.f_hidden = o.f_hidden;
-  options.b_hidden = o.b_hidden;
-  options.actor_hidden = o.actor_hidden;
-  options.seed = seed;
-  options.num_threads = o.threads;
-  Agent agent(env, options);
+  Agent agent(env, agent_options_of(o, seed));
   if (!agent.continuous()) {
     throw std::runtime_error("'" + env_id + "' has discrete actions: see `mofb reproduce`");
   }
@@ -282,14 +287,7 @@ void run_continuous(const ContinuousOptions& o) {
       extract_steps += trained.extract_steps;
       if (o.control) {
         Env env(env_id);
-        mofb_agent_options options = mofb::agent_options();
-        options.z_dim = o.z_dim;
-        options.f_hidden = o.f_hidden;
-        options.b_hidden = o.b_hidden;
-        options.actor_hidden = o.actor_hidden;
-        options.seed = seed;
-        options.num_threads = o.threads;
-        const Agent untrained(env, options);
+        const Agent untrained(env, agent_options_of(o, seed));
         const Figures c = extract(untrained, env_id, true, o, seed, stem + "-control.json");
         row["control"] = figures_json(c);
         control_hv.push_back(c.hypervolume);

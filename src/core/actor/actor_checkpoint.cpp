@@ -4,6 +4,7 @@
 
 #include "core/actor/actor_hyperparameters.h"
 #include "core/fb/checkpoint.h"
+#include "core/fb/checkpoint_parts.h"
 #include "core/util/error.h"
 
 namespace mofb::core {
@@ -46,14 +47,8 @@ json config_json(const ActorFbAgent& agent) {
             {"actor_hidden", a.actor_hidden},
             {"seed", a.seed}}},
           {"hyperparameters", hp},
-          {"environment",
-           {{"name", agent.environment_name()},
-            {"reward_dim", agent.reward_dim()},
-            {"objective_names", agent.objective_names()}}},
-          {"counters",
-           {{"env_steps", agent.env_steps()},
-            {"updates", agent.updates()},
-            {"episodes", agent.episodes()}}},
+          {"environment", checkpoint::environment_json(agent, agent.reward_dim())},
+          {"counters", checkpoint::counters_json(agent)},
           {"normalizers",
            {{"obs_count", agent.obs_normalizer().count()},
             {"feature_count", agent.feature_normalizer().count()}}}};
@@ -88,9 +83,7 @@ io::TensorFile actor_agent_to_tensors(const ActorFbAgent& agent,
                                       const std::string& library_version) {
   io::TensorFile file;
   for (const auto& [prefix, mlp] : networks(agent.online())) {
-    for (const nn::TensorInfo& t : mlp->tensors()) {
-      io::add_tensor(file, prefix + t.name, t.shape, mlp->parameters() + t.offset, t.size);
-    }
+    checkpoint::write_network(file, prefix, *mlp);
   }
   add_normalizer(file, "norm.obs.", agent.obs_normalizer());
   add_normalizer(file, "norm.features.", agent.feature_normalizer());
@@ -154,21 +147,11 @@ std::unique_ptr<ActorFbAgent> actor_agent_from_tensors(const io::TensorFile& fil
     for (const auto& [name, value] : config.at("hyperparameters").items()) {
       set_actor_hyperparameter(hp, name, value.get<double>());
     }
-    const json& env = config.at("environment");
-    const auto reward_dim = env.at("reward_dim").get<std::size_t>();
+    const auto reward_dim = checkpoint::reward_dim(config);
     auto agent = std::make_unique<ActorFbAgent>(arch, hp, reward_dim);
-    agent->set_environment_info(env.at("name").get<std::string>(),
-                                env.at("objective_names").get<std::vector<std::string>>());
-    const json& counters = config.at("counters");
-    agent->set_counters(counters.at("env_steps").get<std::uint64_t>(),
-                        counters.at("updates").get<std::uint64_t>(),
-                        counters.at("episodes").get<std::uint64_t>());
+    checkpoint::restore_environment_and_counters(config, *agent);
     for (const auto& [prefix, mlp] : networks(agent->online())) {
-      for (const nn::TensorInfo& t : mlp->tensors()) {
-        const io::Tensor& tensor =
-            io::require_tensor(file, prefix + t.name, io::kDtypeF32, t.shape);
-        io::copy_tensor_values(tensor, mlp->parameters() + t.offset, t.size);
-      }
+      checkpoint::read_network(file, prefix, *mlp);
     }
     agent->target().copy_parameters_from(agent->online().fb);
     const json& norms = config.at("normalizers");

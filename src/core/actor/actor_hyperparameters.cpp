@@ -5,13 +5,7 @@
 namespace mofb::core {
 namespace {
 
-// One accessor per name: a pointer to the field, with its type.
-struct Field {
-  double ActorHyperparameters::*real = nullptr;
-  std::size_t ActorHyperparameters::*size = nullptr;
-  std::uint64_t ActorHyperparameters::*count = nullptr;
-  bool is_reduction = false;
-};
+using Field = HyperparameterField<ActorHyperparameters>;
 
 Field field_of(const std::string& name) {
   using H = ActorHyperparameters;
@@ -37,7 +31,7 @@ Field field_of(const std::string& name) {
   else if (name == "exploration_noise")
     f.real = &H::exploration_noise;
   else if (name == "target_reduction_mean")
-    f.is_reduction = true;
+    f.reduction = &H::target_reduction;
   else if (name == "batch_size")
     f.size = &H::batch_size;
   else if (name == "replay_capacity")
@@ -99,24 +93,12 @@ const HyperparameterInfo& actor_hyperparameter_info(const std::string& name) {
 
 double get_actor_hyperparameter(const ActorHyperparameters& hp, const std::string& name) {
   actor_hyperparameter_info(name);
-  const Field f = field_of(name);
-  if (f.real) return hp.*f.real;
-  if (f.size) return static_cast<double>(hp.*f.size);
-  if (f.count) return static_cast<double>(hp.*f.count);
-  return hp.target_reduction == TwinReduction::mean ? 1.0 : 0.0;
+  return read_field(hp, field_of(name));
 }
 
 void set_actor_hyperparameter(ActorHyperparameters& hp, const std::string& name, double value) {
   check_hyperparameter_value(actor_hyperparameter_info(name), value);
-  const Field f = field_of(name);
-  if (f.real)
-    hp.*f.real = value;
-  else if (f.size)
-    hp.*f.size = static_cast<std::size_t>(value);
-  else if (f.count)
-    hp.*f.count = static_cast<std::uint64_t>(value);
-  else
-    hp.target_reduction = value != 0.0 ? TwinReduction::mean : TwinReduction::min;
+  write_field(hp, field_of(name), value);
 }
 
 }  // namespace mofb::core

@@ -41,8 +41,8 @@ class LatentPolicies {
   // B of `count` transition outcomes into z (count x z_dim): the next observations, plus for
   // continuous agents the actions (count x action_dim) and features (count x feature_dim,
   // null when there are none). A discrete agent's B reads the next observation alone.
-  virtual void embed_outcomes(const double* next_obs, const double* actions,
-                              const double* features, std::size_t count, double* z) const = 0;
+  virtual void embed_outcomes(const double* next_obs, const double* actions, const double* features,
+                              std::size_t count, double* z) const = 0;
 
   // Error(invalid_argument / not_supported) unless `spec` is an environment these policies can
   // act in (the agent's spaces, and for one-hot agents observations inside their layout).

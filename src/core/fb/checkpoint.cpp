@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/fb/checkpoint_parts.h"
 #include "core/fb/hyperparameters.h"
 #include "core/util/error.h"
 
@@ -64,14 +65,8 @@ json config_json(const FbAgent& agent) {
             {"normalize_b", a.normalize_b},
             {"twin_heads", a.twin_heads}}},
           {"hyperparameters", hp},
-          {"environment",
-           {{"name", agent.environment_name()},
-            {"reward_dim", agent.buffer().reward_dim()},
-            {"objective_names", agent.objective_names()}}},
-          {"counters",
-           {{"env_steps", agent.env_steps()},
-            {"updates", agent.updates()},
-            {"episodes", agent.episodes()}}}};
+          {"environment", checkpoint::environment_json(agent, agent.buffer().reward_dim())},
+          {"counters", checkpoint::counters_json(agent)}};
 }
 
 // Indices of up to kCheckpointTransitions transitions, evenly spread.
@@ -87,9 +82,7 @@ std::vector<std::size_t> kept_transitions(std::size_t size) {
 io::TensorFile agent_to_tensors(const FbAgent& agent, const std::string& library_version) {
   io::TensorFile file;
   for (const auto& [prefix, mlp] : networks(agent.online())) {
-    for (const nn::TensorInfo& t : mlp->tensors()) {
-      io::add_tensor(file, prefix + t.name, t.shape, mlp->parameters() + t.offset, t.size);
-    }
+    checkpoint::write_network(file, prefix, *mlp);
   }
   const ReplayBuffer& buffer = agent.buffer();
   const std::vector<std::size_t> kept = kept_transitions(buffer.size());
@@ -166,22 +159,11 @@ std::unique_ptr<FbAgent> agent_from_tensors(const io::TensorFile& file, const st
     for (const auto& [name, value] : config.at("hyperparameters").items()) {
       set_hyperparameter(hp, name, value.get<double>());
     }
-    const json& env = config.at("environment");
-    const auto reward_dim = env.at("reward_dim").get<std::size_t>();
+    const auto reward_dim = checkpoint::reward_dim(config);
     auto agent = std::make_unique<FbAgent>(arch, hp, reward_dim);
-    agent->set_environment_info(env.at("name").get<std::string>(),
-                                env.at("objective_names").get<std::vector<std::string>>());
-    const json& counters = config.at("counters");
-    agent->set_counters(counters.at("env_steps").get<std::uint64_t>(),
-                        counters.at("updates").get<std::uint64_t>(),
-                        counters.at("episodes").get<std::uint64_t>());
+    checkpoint::restore_environment_and_counters(config, *agent);
     for (const auto& [prefix, mlp_view] : networks(agent->online())) {
-      auto* mlp = const_cast<nn::Mlp<float>*>(mlp_view);
-      for (const nn::TensorInfo& t : mlp->tensors()) {
-        const io::Tensor& tensor =
-            io::require_tensor(file, prefix + t.name, io::kDtypeF32, t.shape);
-        io::copy_tensor_values(tensor, mlp->parameters() + t.offset, t.size);
-      }
+      checkpoint::read_network(file, prefix, *const_cast<nn::Mlp<float>*>(mlp_view));
     }
     agent->target().copy_parameters_from(agent->online());
     const io::Tensor* actions_tensor = io::find_tensor(file, "data.actions");

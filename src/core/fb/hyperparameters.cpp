@@ -8,14 +8,7 @@
 namespace mofb::core {
 namespace {
 
-// One accessor per name: a pointer to the field, with its type.
-struct Field {
-  double FbHyperparameters::*real = nullptr;
-  std::size_t FbHyperparameters::*size = nullptr;
-  std::uint64_t FbHyperparameters::*count = nullptr;
-  bool is_reduction = false;
-  bool FbHyperparameters::*flag = nullptr;
-};
+using Field = HyperparameterField<FbHyperparameters>;
 
 Field field_of(const std::string& name) {
   using H = FbHyperparameters;
@@ -73,7 +66,7 @@ Field field_of(const std::string& name) {
   else if (name == "learning_rate_half_life")
     f.count = &H::learning_rate_half_life;
   else if (name == "target_reduction_mean")
-    f.is_reduction = true;
+    f.reduction = &H::target_reduction;
   else if (name == "absorbing_terminals")
     f.flag = &H::absorbing_terminals;
   else if (name == "double_target")
@@ -165,12 +158,7 @@ const HyperparameterInfo& hyperparameter_info(const std::string& name) {
 
 double get_hyperparameter(const FbHyperparameters& hp, const std::string& name) {
   hyperparameter_info(name);
-  const Field f = field_of(name);
-  if (f.real) return hp.*f.real;
-  if (f.size) return static_cast<double>(hp.*f.size);
-  if (f.count) return static_cast<double>(hp.*f.count);
-  if (f.flag) return hp.*f.flag ? 1.0 : 0.0;
-  return hp.target_reduction == TwinReduction::mean ? 1.0 : 0.0;
+  return read_field(hp, field_of(name));
 }
 
 void check_hyperparameter_value(const HyperparameterInfo& info, double value) {
@@ -186,17 +174,7 @@ void check_hyperparameter_value(const HyperparameterInfo& info, double value) {
 
 void set_hyperparameter(FbHyperparameters& hp, const std::string& name, double value) {
   check_hyperparameter_value(hyperparameter_info(name), value);
-  const Field f = field_of(name);
-  if (f.real)
-    hp.*f.real = value;
-  else if (f.size)
-    hp.*f.size = static_cast<std::size_t>(value);
-  else if (f.count)
-    hp.*f.count = static_cast<std::uint64_t>(value);
-  else if (f.flag)
-    hp.*f.flag = value != 0.0;
-  else
-    hp.target_reduction = value != 0.0 ? TwinReduction::mean : TwinReduction::min;
+  write_field(hp, field_of(name), value);
 }
 
 }  // namespace mofb::core
