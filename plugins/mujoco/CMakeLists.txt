@@ -66,7 +66,11 @@ if(TARGET mofb)
     CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
   target_link_libraries(mofb_mujoco_plugin PRIVATE mofb::mofb mofb_mujoco_tasks)
   target_compile_options(mofb_mujoco_plugin PRIVATE -Wall -Wextra)
-  target_link_options(mofb_mujoco_plugin PRIVATE LINKER:--no-undefined)
+  # Every symbol must resolve at link time, as for libmofb (not with sanitizers, whose runtime
+  # clang leaves to the executable).
+  if(NOT MOFB_SANITIZE)
+    target_link_options(mofb_mujoco_plugin PRIVATE LINKER:--no-undefined)
+  endif()
   install(TARGETS mofb_mujoco_plugin LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}/mofb/plugins"
           COMPONENT mujoco)
 endif()

@@ -28,8 +28,7 @@ class TaskEnvironment final : public core::Environment {
 
  protected:
   void do_reset(std::uint64_t seed, double* obs) override { task_->reset(seed, obs); }
-  core::StepOutcome do_step_continuous(const double* action, double* obs,
-                                       double* reward) override {
+  core::StepOutcome do_step_continuous(const double* action, double* obs, double* reward) override {
     features_.resize(task_->info().feature_names.size());
     core::StepOutcome outcome;
     outcome.terminated = task_->step(action, obs, reward, features_.data()).terminated;

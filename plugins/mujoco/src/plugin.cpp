@@ -41,8 +41,8 @@ int reset(void* user_data, uint64_t seed, double* obs_out, size_t) {
   return guarded([&] { state_of(user_data)->task->reset(seed, obs_out); });
 }
 
-int step(void* user_data, const double* action, size_t, double* obs_out, size_t,
-         double* reward_out, size_t, int32_t* terminated_out, int32_t*) {
+int step(void* user_data, const double* action, size_t, double* obs_out, size_t, double* reward_out,
+         size_t, int32_t* terminated_out, int32_t*) {
   return guarded([&] {
     TaskState* s = state_of(user_data);
     *terminated_out = s->task->step(action, obs_out, reward_out, s->features.data()).terminated;
