@@ -122,12 +122,15 @@ static int fuzz_step_continuous(void *user_data, const double *action, size_t ac
 static void take_agent_options(input *in, uint8_t *raw, size_t size) {
   mofb_agent_options *o = (mofb_agent_options *)raw;
   take_struct(in, raw, size);
-  if (o->struct_size >= sizeof(mofb_agent_options)) {
+  /* Clamped from the 1.0 size (40 bytes) on, and actor_hidden (since 1.2, at offset 40) where
+   * the struct reaches it: a 1.0-sized struct is read with the library's default for it. */
+  if (o->struct_size >= offsetof(mofb_agent_options, actor_hidden)) {
     o->z_dim %= 64;
     o->f_hidden %= 64;
     o->b_hidden %= 64;
     o->num_threads %= 4;
   }
+  if (o->struct_size >= sizeof(mofb_agent_options)) o->actor_hidden %= 64;
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
@@ -254,6 +257,30 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
       take_agent_options(&in, raw, sizeof raw);
       mofb_agent_create(&agent, g_env, (const mofb_agent_options *)raw);
       mofb_agent_destroy(agent);
+      agent = NULL;
+      /* The same options for a continuous environment: an agent with an actor, trained for a
+       * few steps, then its own queries with fuzzed arrays and lengths. */
+      {
+        mofb_env *car = NULL;
+        mofb_env_create(&car, "mo-mountaincarcontinuous", NULL);
+        if (mofb_agent_create(&agent, car, (const mofb_agent_options *)raw) == MOFB_OK) {
+          mofb_agent_set_param(agent, "batch_size", 2 + take_byte(&in) % 8);
+          mofb_agent_set_param(agent, "random_steps", take_byte(&in) % 16);
+          mofb_agent_train(agent, car, take_byte(&in) % 24, 0, NULL, NULL);
+          na = take_doubles(&in, a, 16);
+          nb = take_doubles(&in, b, 64);
+          nc = take_doubles(&in, c, 8);
+          mofb_agent_act_continuous(out, take_byte(&in) % 9, agent, a, na, b, nb,
+                                    take_byte(&in) % 5);
+          mofb_agent_q_values_continuous(out, take_byte(&in) % 5, agent, a, na, c, nc, b, nb);
+          mofb_agent_embed_outcomes(out, take_byte(&in) % 72, agent, a, na, c, nc,
+                                    take_byte(&in) % 2 ? c : NULL, take_byte(&in) % 3,
+                                    take_byte(&in) % 5);
+          mofb_agent_reward_latent(out, take_byte(&in) % 9, agent, c, take_byte(&in) % 4);
+        }
+        mofb_agent_destroy(agent);
+        mofb_env_destroy(car);
+      }
       break;
     }
     case 9: {
