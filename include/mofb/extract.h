@@ -130,7 +130,13 @@ typedef enum mofb_job_flag {
    * point and scales come from the ideal and nadir of the non-dominated candidates: dominated
    * candidates, such as policies that never reach a goal, would otherwise stretch the scales
    * and leave points of the archive unselected at sparse weights (docs/extraction.md). */
-  MOFB_JOB_NORMALISE_OVER_ALL_CANDIDATES = 2
+  MOFB_JOB_NORMALISE_OVER_ALL_CANDIDATES = 2,
+  /* Since 1.2: select (and search, and normalise the automatic Chebyshev utility) on each
+   * candidate's estimated return discounted by opts->gamma instead of its undiscounted one: the
+   * quantity the hypervolume and the continuous-control protocols (morl-baselines, gamma 0.99)
+   * score, so each weight gets the candidate best for what is reported. Fronts and recovery
+   * stay as documented (mofb_job_get_front). */
+  MOFB_JOB_SELECT_DISCOUNTED = 4
 } mofb_job_flag;
 
 #define MOFB_JOB_OPTIONS_INIT                                                                     \

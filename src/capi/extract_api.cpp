@@ -164,7 +164,9 @@ mofb_status mofb_job_create(mofb_job** out, const mofb_agent* agent, mofb_env* e
     if (o.flags & MOFB_JOB_NORMALISE_OVER_ALL_CANDIDATES) {
       config.normalisation = mofb::core::ChebyshevNormalisation::all_candidates;
     }
-    const std::uint64_t known = MOFB_JOB_ALLOW_UNTRAINED | MOFB_JOB_NORMALISE_OVER_ALL_CANDIDATES;
+    config.select_discounted = (o.flags & MOFB_JOB_SELECT_DISCOUNTED) != 0;
+    const std::uint64_t known = MOFB_JOB_ALLOW_UNTRAINED | MOFB_JOB_NORMALISE_OVER_ALL_CANDIDATES |
+                                MOFB_JOB_SELECT_DISCOUNTED;
     if ((o.flags & ~known) != 0) {
       fail(MOFB_EINVAL, "opts->flags has unknown bits (" + std::to_string(o.flags & ~known) + ")");
     }

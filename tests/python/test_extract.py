@@ -266,3 +266,33 @@ def test_waypoint_routes(dst_agent):
     plain = r.to_dict()
     json.dumps(plain)
     assert len(plain["routes"]) == 21
+
+
+def test_select_discounted_takes_each_weights_best_discounted_estimate(dst_agent, tmp_path):
+    """MOFB_JOB_SELECT_DISCOUNTED: every weight's selection maximises w . (discounted estimate)
+    over the candidates, where the default maximises the undiscounted one; at gamma 0.5 on DST
+    far treasures are worth little, so the two choices differ."""
+    env = mofb.make("dst-convex")
+    chosen = {}
+    for discounted in (False, True):
+        job = mofb.Job(dst_agent, env, pool_episodes=8, gaussians=64, gamma=0.5, seed=2,
+                       select_discounted=discounted)
+        job.set_weights([[1.0, 0.0], [0.7, 0.3], [0.4, 0.6]])
+        count = job.plan()["candidates"]
+        job.evaluate_range(0, count)
+        values = job.export_range(0, count)
+        job.run()
+        path = tmp_path / f"{discounted}.json"
+        job.export(path)
+        doc = json.loads(path.read_text())
+        assert doc["options"]["select_discounted"] is discounted
+        returns = values[:, 2:4] if discounted else values[:, 0:2]
+        for selection in doc["selections"]:
+            w = np.array(selection["weight"])
+            best = (returns @ w).max()
+            assert returns[selection["candidate"]] @ w == pytest.approx(best, rel=1e-12)
+        chosen[discounted] = [s["candidate"] for s in doc["selections"]]
+        job.close()
+    assert chosen[False] != chosen[True]
+    with pytest.raises(TypeError, match="select_discounted must be a bool"):
+        mofb.Job(dst_agent, env, select_discounted=1)

@@ -31,6 +31,7 @@ struct ExtractOptions {
   bool quiet = false;
   bool json = false;
   bool allow_untrained = false;
+  bool select_discounted = false;
   std::string normalisation = "archive";
   std::string protocol = "whole-pool";
 };
@@ -102,6 +103,7 @@ void run_extract(const ExtractOptions& o) {
   mofb_job_options options = o.job;
   options.strategy = strategy_from(o.strategy);
   if (o.allow_untrained) options.flags |= MOFB_JOB_ALLOW_UNTRAINED;
+  if (o.select_discounted) options.flags |= MOFB_JOB_SELECT_DISCOUNTED;
   if (o.normalisation == "all") {
     options.flags |= MOFB_JOB_NORMALISE_OVER_ALL_CANDIDATES;
   } else if (o.normalisation != "archive") {
@@ -309,6 +311,9 @@ void add_extract_command(CLI::App& app) {
          "What the automatic Chebyshev utility is normalised over: archive (the ideal and nadir of "
          "the non-dominated candidates) or all (every candidate's estimate, as in 1.0)")
       ->capture_default_str();
+  cmd->add_flag("--select-discounted", o->select_discounted,
+                "Select each weight's candidate on its return discounted by --gamma (what the "
+                "hypervolume scores) instead of its undiscounted one");
   cmd->add_flag("--allow-untrained", o->allow_untrained,
                 "Accept an agent that took no gradient update (`mofb pretrain --steps 0`): the "
                 "untrained-network control");

@@ -49,6 +49,7 @@ struct ContinuousOptions {
   double gamma = 0.99;
   std::vector<double> reference = {-100.0, -100.0};
   bool reuse_agents = false, control = true, quiet = false, plots = true;
+  bool select_discounted = true;
 };
 
 // The peers' figures (docs/RESULTS.md gives the sources): morl-baselines' runs as plotted by
@@ -136,6 +137,8 @@ Figures extract(const Agent& agent, const std::string& env_id, bool untrained,
   options.num_threads = o.threads;
   options.seed = seed;
   if (untrained) options.flags |= MOFB_JOB_ALLOW_UNTRAINED;
+  // The protocol scores discounted returns: each weight takes the candidate best under them.
+  if (o.select_discounted) options.flags |= MOFB_JOB_SELECT_DISCOUNTED;
   Job job(agent, env, options);
   job.generate_weights(MOFB_WEIGHTS_EVENLY_SPACED, o.weights);
   job.set_hv_reference(o.reference);
@@ -241,6 +244,7 @@ void run_continuous(const ContinuousOptions& o) {
                     {"reference", o.reference},
                     {"eum_weights", o.eum_weights},
                     {"strategy", o.strategy},
+                    {"select_discounted", o.select_discounted},
                     {"pool_size", o.pool_size},
                     {"pool_episodes", o.pool_episodes},
                     {"gaussians", o.gaussians}}},
@@ -381,6 +385,9 @@ void add_reproduce_continuous_command(CLI::App& app) {
       ->expected(2)
       ->capture_default_str();
   cmd->add_flag("--reuse-agents", o->reuse_agents, "Load each seed's checkpoint if it exists");
+  cmd->add_flag("!--select-undiscounted", o->select_discounted,
+                "Select on undiscounted estimates (by default on the discounted returns the "
+                "protocol scores, MOFB_JOB_SELECT_DISCOUNTED)");
   cmd->add_flag("!--no-control", o->control, "Skip the untrained control");
   cmd->add_flag("-q,--quiet", o->quiet, "No per-seed log");
   cmd->add_flag("!--no-plots", o->plots, "Do not draw the PNG plots");

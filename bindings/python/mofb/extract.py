@@ -75,6 +75,12 @@ def _job_options(strategy: str, options: Dict[str, Any]) -> Any:
             if value:
                 o.flags |= capi.MOFB_JOB_ALLOW_UNTRAINED
             continue
+        if name == "select_discounted":
+            if not isinstance(value, (bool, np.bool_)):
+                raise TypeError(f"select_discounted must be a bool, not {type(value).__name__}")
+            if value:
+                o.flags |= capi.MOFB_JOB_SELECT_DISCOUNTED
+            continue
         if name == "normalisation":
             if value not in ("archive", "all"):
                 raise ValueError(f"normalisation is {value!r}, expected 'archive' or 'all'")
@@ -82,7 +88,8 @@ def _job_options(strategy: str, options: Dict[str, Any]) -> Any:
                 o.flags |= capi.MOFB_JOB_NORMALISE_OVER_ALL_CANDIDATES
             continue
         if name not in _OPTION_FIELDS:
-            known = sorted(list(_OPTION_FIELDS) + ["allow_untrained", "normalisation", "protocol"])
+            known = sorted(list(_OPTION_FIELDS) + ["allow_untrained", "normalisation", "protocol",
+                                                   "select_discounted"])
             raise TypeError(f"unknown extraction option {name!r}; known: {known}")
         if name in _FLOAT_OPTIONS:
             setattr(o, _OPTION_FIELDS[name], float(value))

@@ -672,13 +672,12 @@ std::vector<std::size_t> ExtractionJob::select(const CandidateLists& choose_from
     if (!have_front) {
       PointSet all(dim);
       for (std::size_t c = 0; c < num_candidates(); ++c) {
-        if (estimates_[c].full)
-          all.push_back(project(estimates_[c].undiscounted, objectives_).data());
+        if (estimates_[c].full) all.push_back(project(selection_returns(c), objectives_).data());
       }
       front = nondominated(all);
       have_front = true;
     }
-    const std::vector<double> p = project(estimates_[i].undiscounted, objectives_);
+    const std::vector<double> p = project(selection_returns(i), objectives_);
     for (std::size_t f = 0; f < front.size(); ++f) {
       if (dominates(front.point(f), p.data(), dim)) return false;
     }
@@ -691,7 +690,7 @@ std::vector<std::size_t> ExtractionJob::select(const CandidateLists& choose_from
     value.resize(c.size());
     double best_value = -std::numeric_limits<double>::infinity();
     for (std::size_t k = 0; k < c.size(); ++k) {
-      value[k] = utility_of(estimates_[c[k]].undiscounted, w);
+      value[k] = utility_of(selection_returns(c[k]), w);
       best_value = std::max(best_value, value[k]);
     }
     const double tie = best_value - kTieTolerance * std::max(1.0, std::abs(best_value));
@@ -796,7 +795,7 @@ void ExtractionJob::resolve_utility(const std::vector<std::vector<std::size_t>>&
   std::vector<double> p(dim);
   for (std::size_t i = 0; i < chosen.size(); ++i) {
     if (!chosen[i]) continue;
-    const std::vector<double>& r = prescores ? estimates_[i].prescore : estimates_[i].undiscounted;
+    const std::vector<double>& r = prescores ? estimates_[i].prescore : selection_returns(i);
     for (std::size_t k = 0; k < dim; ++k) p[k] = r[objectives_[k]];
     returns.push_back(p.data());
   }

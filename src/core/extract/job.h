@@ -76,6 +76,9 @@ struct ExtractionConfig {
   // every candidate's estimate (1.0's behaviour), which dominated candidates, such as policies
   // that never reach a treasure, stretch.
   ChebyshevNormalisation normalisation = ChebyshevNormalisation::archive;
+  // Select, search and normalise on the gamma-discounted estimates instead of the undiscounted
+  // ones (MOFB_JOB_SELECT_DISCOUNTED).
+  bool select_discounted = false;
   // > 0: each weight chooses from its own seeded random subset of this many candidates (all of
   // them if there are fewer), drawn from (seed, weight index): the paper's protocol, with a
   // subset of 96 and the linear utility. Only candidates in some subset are rolled out.
@@ -333,6 +336,11 @@ class ExtractionJob {
   bool two_stage() const;
   void require_plan(std::size_t first, std::size_t count, const char* what) const;
   // Stores rolled-out or imported values of candidate i for the stage.
+  // The estimate a selection compares for candidate i: undiscounted, or discounted with
+  // config().select_discounted.
+  const std::vector<double>& selection_returns(std::size_t i) const {
+    return config_.select_discounted ? estimates_[i].discounted : estimates_[i].undiscounted;
+  }
   void store_estimate(std::size_t i, bool prescore, const double* undiscounted,
                       const double* discounted, std::uint64_t steps);
   CandidateLists top_k_by_prescore(const CandidateLists& lists);

@@ -125,7 +125,7 @@ void ExtractionJob::search(std::uint64_t& steps, const ProgressFn& progress, dou
   for (std::size_t i = 0; i < num_candidates(); ++i) {
     if (!estimates_[i].full) continue;
     estimated.push_back(i);
-    groups.add(project(estimates_[i].undiscounted, objectives_), i);
+    groups.add(project(selection_returns(i), objectives_), i);
   }
   if (groups.members.empty()) return;  // nothing estimated to search around
   // Mean episode length so far, for fitting the last generation into the budget: over the
@@ -133,7 +133,7 @@ void ExtractionJob::search(std::uint64_t& steps, const ProgressFn& progress, dou
   double steps_per_rollout =
       std::max(1.0, static_cast<double>(total_env_steps_) / static_cast<double>(estimated.size()));
   const auto utility_of_candidate = [&](std::size_t i, std::size_t w) {
-    return utility_of(estimates_[i].undiscounted, w);
+    return utility_of(selection_returns(i), w);
   };
 
   for (std::size_t generation = 0; generation < spec.max_generations && steps < search_budget_;
@@ -168,7 +168,7 @@ void ExtractionJob::search(std::uint64_t& steps, const ProgressFn& progress, dou
     update_search_steps(parents.candidates, parents.served, parents.best_value, first, per_parent);
     for (std::size_t i : children) {
       estimated.push_back(i);
-      groups.add(project(estimates_[i].undiscounted, objectives_), i);
+      groups.add(project(selection_returns(i), objectives_), i);
     }
   }
 }
@@ -184,7 +184,7 @@ void ExtractionJob::update_search_steps(const std::vector<std::size_t>& parents,
   for (std::size_t p = 0; p < parents.size(); ++p) {
     bool improved = false;
     for (std::size_t c = 0; c < per_parent && !improved; ++c) {
-      const std::vector<double>& child = estimates_[first_child + p * per_parent + c].undiscounted;
+      const std::vector<double>& child = selection_returns(first_child + p * per_parent + c);
       for (std::size_t w : served[p]) {
         if (utility_of(child, w) > improvement_threshold(best_value[w])) {
           improved = true;

@@ -105,6 +105,7 @@ std::string results_to_json(const ExtractionJob& job, const std::string& library
                 {"match_tolerance", c.tolerance},
                 {"chebyshev_normalisation",
                  c.normalisation == ChebyshevNormalisation::archive ? "archive" : "all_candidates"},
+                {"select_discounted", c.select_discounted},
                 {"subset_size", c.subset_size},
                 {"search",
                  {{"budget", c.search.budget},

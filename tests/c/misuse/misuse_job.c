@@ -84,10 +84,11 @@ static void options_init_and_create(void **state) {
     ao.f_hidden = ao.b_hidden = 8;
     expect_ok(mofb_agent_create(&untrained, g_env, &ao));
     MISUSE(MISUSE_ORDER, mofb_job_create(&job, untrained, g_env, &o), MOFB_ESTATE, "untrained");
-    o.flags = 4; /* not a mofb_job_flag */
+    o.flags = 16; /* not a mofb_job_flag */
     MISUSE(MISUSE_VALUE, mofb_job_create(&job, untrained, g_env, &o), MOFB_EINVAL, "flags");
-    o.flags =
-        (uint64_t)MOFB_JOB_ALLOW_UNTRAINED | (uint64_t)MOFB_JOB_NORMALISE_OVER_ALL_CANDIDATES | 8u;
+    o.flags = (uint64_t)MOFB_JOB_ALLOW_UNTRAINED |
+              (uint64_t)MOFB_JOB_NORMALISE_OVER_ALL_CANDIDATES |
+              (uint64_t)MOFB_JOB_SELECT_DISCOUNTED | 8u;
     MISUSE(MISUSE_VALUE, mofb_job_create(&job, g_agent, g_env, &o), MOFB_EINVAL, "flags");
     o = small_options();
     mofb_agent_destroy(untrained);
