@@ -152,7 +152,8 @@ set_tests_properties(cli_extract_continuous PROPERTIES DEPENDS cli_pretrain_cont
 mofb_cli_test(reproduce_continuous_tiny
   "## mo-mountaincarcontinuous.*FB, pretrained \\(2 seeds\\).*untrained control"
   reproduce-continuous --env mo-mountaincarcontinuous --seeds 2 --steps 400 --weights 4
-  --eval-episodes 1 --pool-size 8 --pool-episodes 1 --z-dim 8 --f-hidden 32 --b-hidden 32
+  --eval-episodes 1 --pool-size 8 --pool-episodes 1 --gaussians 4 --z-dim 8 --f-hidden 32
+  --b-hidden 32
   --actor-hidden 32 --set batch_size=32 --set random_steps=200 -q
   --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_continuous_tiny)
 mofb_cli_error_test(reproduce_continuous_discrete "'dst-convex' has discrete actions"

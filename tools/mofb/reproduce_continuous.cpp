@@ -43,8 +43,10 @@ struct ContinuousOptions {
   uint32_t z_dim = 50, f_hidden = 256, b_hidden = 256;
   uint64_t actor_hidden = 256;
   std::vector<std::string> params;  // --set name=value for the continuous agent
-  std::string strategy = "pool_plus_embedding";
-  uint32_t pool_size = 256, pool_episodes = 16, gaussians = 0;
+  // Measured on mo-hopper-2d-v4 (docs/RESULTS.md, "Continuous control"): 256 Gaussian
+  // candidates beside the pool beat the pool's 256 plus one reward embedding per weight.
+  std::string strategy = "pool_plus_gaussian";
+  uint32_t pool_size = 256, pool_episodes = 16, gaussians = 256;
   uint32_t weights = 100, eval_episodes = 5, eum_weights = 50;
   double gamma = 0.99;
   std::vector<double> reference = {-100.0, -100.0};
@@ -265,7 +267,9 @@ void run_continuous(const ContinuousOptions& o) {
      << o.reference[1] << "), EUM over " << o.eum_weights << " weights. One reward-free "
      << "pretraining of " << o.steps << " env steps per seed; the control has the same "
      << "architecture and seed and no update; both are extracted by the same job (" << o.strategy
-     << ", pool " << o.pool_size << " from " << o.pool_episodes << " rollouts).\n\n";
+     << ", pool " << o.pool_size << " from " << o.pool_episodes << " rollouts, " << o.gaussians
+     << " Gaussian latents" << (o.select_discounted ? ", selection on discounted estimates" : "")
+     << ").\n\n";
   for (const std::string& env_id : o.envs) {
     json per_env = {{"seeds", json::array()}};
     std::vector<double> hv, eum, control_hv, control_eum;
