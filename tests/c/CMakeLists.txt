@@ -69,11 +69,9 @@ foreach(plugin walk failing missing)
   target_link_libraries(mofb_test_plugin_${plugin} PRIVATE mofb::mofb)
 endforeach()
 target_link_libraries(mofb_test_plugin_missing PRIVATE mofb_test_missing_dependency)
-mofb_add_c_test(test_env_registry)
+mofb_add_c_test(test_env_registry ARGS ${MOFB_TEST_PLUGIN_DIR})
 add_dependencies(c_test_env_registry mofb_test_plugin_walk mofb_test_plugin_failing
                  mofb_test_plugin_missing)
-set_tests_properties(c_test_env_registry PROPERTIES
-  ENVIRONMENT "MALLOC_CHECK_=3;MOFB_PLUGIN_PATH=${MOFB_TEST_PLUGIN_DIR}")
 mofb_add_c_test(test_pareto_api)
 mofb_add_c_test(test_agent_api)
 mofb_add_c_test(test_extract_api)

@@ -5,6 +5,7 @@
  * features of a user-defined environment, and a continuous agent trained on a plugin's
  * environment, whose B reads the features.
  */
+#define _POSIX_C_SOURCE 200112L
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -202,7 +203,10 @@ static void test_a_continuous_agent_trains_on_a_plugin_environment(void **state)
   mofb_env_destroy(walk);
 }
 
-int main(void) {
+/* argv[1]: the directory of the test plugins, given as an argument (not only through the
+ * environment) so that every runner of the test's command line, valgrind's included, loads
+ * them. */
+int main(int argc, char **argv) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_register_rules),
       cmocka_unit_test(test_plugins_register_and_failures_are_named),
@@ -210,5 +214,6 @@ int main(void) {
       cmocka_unit_test(test_features_rules_of_a_custom_spec),
       cmocka_unit_test(test_a_continuous_agent_trains_on_a_plugin_environment),
   };
+  if (argc > 1) setenv("MOFB_PLUGIN_PATH", argv[1], 1);
   return cmocka_run_group_tests(tests, NULL, expect_report_teardown);
 }
