@@ -1133,7 +1133,8 @@ class Job {
     check(mofb_job_get_hv_reference(ref.data(), ref.size(), get()));
     return ref;
   }
-  /* Writes the last run's results atomically (MOFB_EXPORT_JSON or MOFB_EXPORT_CSV). */
+  /* Writes the last run's results atomically (MOFB_EXPORT_JSON, MOFB_EXPORT_CSV, or
+   * MOFB_EXPORT_HTML: the front explorer page, docs/explorer.md). */
   void export_to(const std::string& path, mofb_export_format format) const {
     check(mofb_job_export(get(), path.c_str(), format));
   }

@@ -21,6 +21,7 @@ packages=(
   libopenmpi-dev openmpi-bin python3-mpi4py # the MPI driver mofb-mpi and its tests
   libmujoco-dev libqhull-dev               # the MuJoCo environment plugin (plugins/mujoco); its
                                            # CMake target names libqhull_r's include directory
+  chromium chromium-driver python3-selenium # the front explorer's tests in a real browser
 )
 
 missing=()

@@ -5,6 +5,19 @@ configure_file(${PROJECT_SOURCE_DIR}/include/mofb/version.h.in
 set(MOFB_PUBLIC_INCLUDE_DIRS ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/include)
 
 # --- The C++ core: knows nothing of the C ABI. Tests link these objects directly. ----------
+# The front explorer's page, script and style, compiled into the library (core/extract/explorer.h).
+set(MOFB_EXPLORER_ASSETS ${PROJECT_SOURCE_DIR}/web/explorer/explorer.html
+    ${PROJECT_SOURCE_DIR}/web/explorer/explorer.js ${PROJECT_SOURCE_DIR}/web/explorer/explorer.css)
+add_custom_command(
+  OUTPUT ${PROJECT_BINARY_DIR}/generated/explorer_assets.cpp
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${PROJECT_BINARY_DIR}/generated/explorer_assets.cpp
+          -DNAMESPACE=mofb::core::explorer_assets -DNAMES=page|script|style
+          -DFILES=${PROJECT_SOURCE_DIR}/web/explorer/explorer.html|${PROJECT_SOURCE_DIR}/web/explorer/explorer.js|${PROJECT_SOURCE_DIR}/web/explorer/explorer.css
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
+  VERBATIM
+  DEPENDS ${MOFB_EXPLORER_ASSETS} ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
+  COMMENT "Embedding the front explorer's page")
+
 add_library(mofb_core OBJECT
   core/env/batch.cpp
   core/env/environment.cpp
@@ -70,6 +83,8 @@ add_library(mofb_core OBJECT
   core/extract/job_shard.cpp
   core/extract/job_waypoints.cpp
   core/extract/report.cpp
+  core/extract/explorer.cpp
+  ${PROJECT_BINARY_DIR}/generated/explorer_assets.cpp
   core/extract/waypoints.cpp
   core/io/atomic_file.cpp
   core/io/safetensors.cpp

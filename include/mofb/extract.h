@@ -427,7 +427,15 @@ MOFB_API mofb_status mofb_job_get_hv_reference(double *out, size_t out_len, cons
 
 typedef enum mofb_export_format {
   MOFB_EXPORT_JSON = 0, /* everything: options, preferences, selections, fronts, metrics */
-  MOFB_EXPORT_CSV = 1   /* one row per weight                                            */
+  MOFB_EXPORT_CSV = 1,  /* one row per weight                                            */
+  /* The front explorer (docs/explorer.md): one self-contained HTML page (no network) with
+   * the fronts, every weight's choice, preference controls that re-select from the embedded
+   * candidate estimates with the library's rule, and each selectable candidate's traced
+   * episode (its path on a grid or tree world, its returns over time). Tracing rolls out up
+   * to 256 candidates once on a copy of the environment; the job and its caches are
+   * unchanged. MOFB_ERANGE when more than 50,000 non-dominated distinct estimates would have
+   * to be embedded. Since 1.2. */
+  MOFB_EXPORT_HTML = 2
 } mofb_export_format;
 
 /* Writes the last run's results to `path`, atomically (a temporary file renamed over it: a

@@ -11,6 +11,7 @@
 #include "capi/env_handle.h"
 #include "capi/job_access.h"
 #include "capi/marshal.h"
+#include "core/extract/explorer.h"
 #include "core/extract/report.h"
 #include "core/io/atomic_file.h"
 #include "core/pareto/weights.h"
@@ -511,6 +512,13 @@ mofb_status mofb_job_export(const mofb_job* job, const char* path, int32_t forma
       case MOFB_EXPORT_CSV:
         text = mofb::core::results_to_csv(j);
         break;
+      case MOFB_EXPORT_HTML: {
+        mofb::core::ExplorerOptions options;
+        options.library_version = MOFB_VERSION_STRING;
+        std::uint64_t trace_steps = 0;
+        text = mofb::core::results_to_html(j, options, trace_steps);
+        break;
+      }
       default:
         fail(MOFB_EINVAL, "format " + std::to_string(format) + " is not a mofb_export_format");
     }

@@ -37,7 +37,11 @@ def library_objects(build: pathlib.Path):
     objects = []
     for e in entries:
         src = pathlib.Path(e["file"])
-        if "/src/" not in str(src) or not ("/src/capi/" in str(src) or "/src/core/" in str(src)):
+        # The core's and the C layer's sources, and the core's generated ones (the explorer's
+        # embedded page, <build>/generated).
+        generated = src.parent == build.resolve() / "generated"
+        if not generated and ("/src/" not in str(src) or
+                              not ("/src/capi/" in str(src) or "/src/core/" in str(src))):
             continue
         args = shlex.split(e["command"])
         out = pathlib.Path(e["directory"]) / args[args.index("-o") + 1]

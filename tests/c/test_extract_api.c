@@ -379,19 +379,39 @@ static void test_cancel_and_background_runs(void **state) {
 static void test_export(void **state) {
   mofb_job_options opts = small_job_options();
   mofb_job *job = make_job("dst-convex", &opts);
-  char json_path[64], csv_path[64], line[512];
+  char json_path[64], csv_path[64], html_path[64], line[512];
   FILE *f;
   (void)state;
   snprintf(json_path, sizeof json_path, "/tmp/mofb_extract_%ld.json", (long)getpid());
   snprintf(csv_path, sizeof csv_path, "/tmp/mofb_extract_%ld.csv", (long)getpid());
+  snprintf(html_path, sizeof html_path, "/tmp/mofb_extract_%ld.html", (long)getpid());
   expect_ok(mofb_job_run(job, NULL, NULL));
   expect_ok(mofb_job_export(job, json_path, MOFB_EXPORT_JSON));
   expect_ok(mofb_job_export(job, csv_path, MOFB_EXPORT_CSV));
+  expect_ok(mofb_job_export(job, html_path, MOFB_EXPORT_HTML));
   expect_error(mofb_job_export(job, csv_path, 4), MOFB_EINVAL, "format");
   expect_error(mofb_job_export(job, NULL, MOFB_EXPORT_CSV), MOFB_EINVAL, "path");
   expect_error(mofb_job_export(job, "", MOFB_EXPORT_CSV), MOFB_EINVAL, "path");
   expect_error(mofb_job_export(job, "/nonexistent-dir/x.json", MOFB_EXPORT_JSON), MOFB_EIO,
                "nonexistent");
+  /* The explorer page: self-contained HTML with the job's data in it. */
+  f = fopen(html_path, "rb");
+  assert_non_null(f);
+  {
+    char *page = malloc(1 << 22);
+    size_t size;
+    assert_non_null(page);
+    size = fread(page, 1, (1 << 22) - 1, f);
+    page[size] = '\0';
+    assert_int_equal(strncmp(page, "<!DOCTYPE html>\n", 16), 0);
+    assert_non_null(strstr(page, "\"format\":\"mofb-front-explorer\""));
+    /* No CDN, no network: the only URL is SVG's namespace name. */
+    assert_null(strstr(page, "https://"));
+    assert_null(strstr(page, "src=\"http"));
+    free(page);
+  }
+  fclose(f);
+  remove(html_path);
   f = fopen(csv_path, "r");
   assert_non_null(f);
   assert_non_null(fgets(line, sizeof line, f));

@@ -2,6 +2,7 @@
 // determinism over thread counts and training chunks, actions in the box, reward latents.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -110,6 +111,51 @@ TEST(ActorFbAgent, TrainingInChunksEqualsOneCall) {
   ActorFbAgent other = small_agent(*car_other, 4);
   other.train_online(*car_other, 500, nullptr, 0);
   EXPECT_NE(all_parameters(one), all_parameters(other));
+}
+
+// The largest |z - B(x'_i)| coordinate over the nearest stored outcome i.
+double distance_to_nearest_embedding(const ActorFbAgent& agent, const std::vector<double>& z) {
+  const TransitionStore& buffer = agent.buffer();
+  const std::size_t d = agent.z_dim();
+  std::vector<double> embedded(d);
+  double nearest = 1e300;
+  for (std::size_t i = 0; i < buffer.size(); ++i) {
+    agent.embed(buffer.next_obs(i), buffer.action(i), nullptr, 1, embedded.data());
+    double worst = 0;
+    for (std::size_t c = 0; c < d; ++c) worst = std::max(worst, std::abs(embedded[c] - z[c]));
+    nearest = std::min(nearest, worst);
+  }
+  return nearest;
+}
+
+TEST(ActorFbAgent, GoalSeekingCollectionFollowsStoredOutcomesAndStaysDeterministic) {
+  std::vector<float> first;
+  for (const int threads : {1, 2}) {
+    auto car = mountain_car();
+    ActorFbAgent agent = small_agent(*car, 5);
+    agent.set_param("collection_goal_ratio", 1.0);
+    agent.set_param("collection_goal_candidates", 16);
+    agent.set_threads(threads);
+    // 401 steps: the latent drawn before step 400 (past random_steps) is a goal's, and the
+    // networks have not changed since (the next update comes after step 402). The embedding is
+    // not exact only because the observation normaliser saw one more state after the draw.
+    agent.train_online(*car, 401, nullptr, 0);
+    EXPECT_LT(distance_to_nearest_embedding(agent, agent.collection_latent()), 1e-2);
+    agent.train_online(*car, 199, nullptr, 0);
+    if (first.empty()) {
+      first = all_parameters(agent);
+    } else {
+      EXPECT_EQ(all_parameters(agent), first);
+    }
+  }
+  // Off (the default), the latents are points of the sphere, not embeddings, and the run differs.
+  auto car = mountain_car();
+  ActorFbAgent plain = small_agent(*car, 5);
+  EXPECT_EQ(plain.hyperparameters().collection_goal_ratio, 0.0);
+  plain.train_online(*car, 401, nullptr, 0);
+  EXPECT_GT(distance_to_nearest_embedding(plain, plain.collection_latent()), 0.5);
+  plain.train_online(*car, 199, nullptr, 0);
+  EXPECT_NE(all_parameters(plain), first);
 }
 
 TEST(ActorFbAgent, ActsInsideTheActionBoxAndReportsProgress) {

@@ -471,7 +471,7 @@ TEST(CxxContinuousAgent, TrainsActsEmbedsOutcomesAndExtracts) {
   options.actor_hidden = 16;
   mofb::Agent agent(env, options);
   EXPECT_TRUE(agent.continuous());
-  EXPECT_EQ(mofb::Agent::params(MOFB_AGENT_CONTINUOUS).size(), 16u);  // the actor's table
+  EXPECT_EQ(mofb::Agent::params(MOFB_AGENT_CONTINUOUS).size(), 18u);  // the actor's table
   agent.set_param("batch_size", 16);
   agent.set_param("random_steps", 40);
   agent.train(env, 160);

@@ -14,6 +14,7 @@ add_library(mofb_cli_commands STATIC
   reproduce_budget.cpp
   reproduce_harder.cpp
   reproduce_common.cpp
+  explorer_index.cpp
   reproduce_tasks.cpp
   reproduce_continuous.cpp
   output.cpp

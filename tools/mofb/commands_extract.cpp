@@ -26,7 +26,7 @@ struct ExtractOptions {
   std::string utility = "linear";
   std::vector<double> chebyshev_reference;
   mofb_job_options job = mofb::job_options();
-  std::string json_path, csv_path;
+  std::string json_path, csv_path, html_path;
   bool show_fronts = false;
   bool quiet = false;
   bool json = false;
@@ -150,8 +150,10 @@ void run_extract(const ExtractOptions& o) {
                               (several_envs ? id : "");
       const std::string json_path = tagged_path(o.json_path, tag);
       const std::string csv_path = tagged_path(o.csv_path, tag);
+      const std::string html_path = tagged_path(o.html_path, tag);
       if (!json_path.empty() && writes_outputs()) job.export_to(json_path, MOFB_EXPORT_JSON);
       if (!csv_path.empty() && writes_outputs()) job.export_to(csv_path, MOFB_EXPORT_CSV);
+      if (!html_path.empty() && writes_outputs()) job.export_to(html_path, MOFB_EXPORT_HTML);
       nlohmann::json entry = {{"agent", agent_path},
                               {"env", id},
                               {"weights", info.num_weights},
@@ -306,6 +308,10 @@ void add_extract_command(CLI::App& app) {
       "--json", o->json_path,
       "Write the full results as JSON to FILE (FILE.AGENT.ENV.json for several agents or envs)");
   cmd->add_option("--csv", o->csv_path, "Write one row per weight as CSV to FILE");
+  cmd->add_option(
+      "--html", o->html_path,
+      "Write the front explorer to FILE: one self-contained page with the fronts, every "
+      "weight's choice, preference controls and the chosen policies' episodes");
   cmd->add_option(
          "--normalisation", o->normalisation,
          "What the automatic Chebyshev utility is normalised over: archive (the ideal and nadir of "

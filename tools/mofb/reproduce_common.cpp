@@ -1,5 +1,6 @@
 #include "reproduce_common.h"
 
+#include "explorer_index.h"
 #include "job_runner.h"
 #include "reproduce_tasks.h"
 
@@ -199,8 +200,12 @@ void finish_results(const ReproduceOptions& o, const std::string& stem, nlohmann
   write_text_file_atomically(o.out + "/" + stem + ".md", markdown);
   std::cout << markdown;
   if (o.plots) run_plot_script(plot_script, plot_args, o.quiet);
+  const std::size_t pages = write_explorer_index(o.out, "libmofb reproduction: " + stem);
   std::cout << "\nwall time " << fixed(seconds_since(start), 1) << " s; results in " << o.out << "/"
             << stem << ".{md,json" << (o.plots ? plot_note : std::string("}")) << '\n';
+  if (pages != 0) {
+    std::cout << "front explorer: " << o.out << "/index.html links " << pages << " pages\n";
+  }
 }
 
 Outcome& Outcome::operator+=(const Outcome& other) {
@@ -278,7 +283,10 @@ Outcome run_job(Job& job, const std::string& export_path) {
   const mofb_front_metrics selected = job.metrics(MOFB_FRONT_SELECTED);
   const mofb_front_metrics archive = job.metrics(MOFB_FRONT_ARCHIVE);
   const mofb_job_info info = job.info();
-  if (!export_path.empty()) job.export_to(export_path, MOFB_EXPORT_JSON);
+  if (!export_path.empty()) {
+    job.export_to(export_path, MOFB_EXPORT_JSON);
+    job.export_to(explorer_path_for(export_path), MOFB_EXPORT_HTML);
+  }
   Outcome out;
   out.recovered = selected.recovered;
   out.archive_recovered = archive.recovered;

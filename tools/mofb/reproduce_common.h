@@ -143,7 +143,8 @@ std::vector<Recipe> protocol_recipes(const ReproduceOptions& o, uint64_t search_
 Job create_job(const Agent& agent, AgentRole role, const std::string& env_id, uint64_t seed,
                const Recipe& recipe, uint32_t threads);
 
-// Runs the job's current preferences; writes its JSON to export_path unless empty.
+// Runs the job's current preferences; writes its JSON to export_path unless empty, and its
+// front explorer page beside it (NAME.html).
 Outcome run_job(Job& job, const std::string& export_path);
 
 nlohmann::json outcome_json(const Outcome& o);

@@ -25,6 +25,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "explorer_index.h"
 #include "output.h"
 #include "reproduce_common.h"
 
@@ -150,6 +151,7 @@ Figures extract(const Agent& agent, const std::string& env_id, bool untrained,
   f.extract_seconds = seconds_since(start);
   f.extract_steps = job.info().total_env_steps;
   job.export_to(export_path, MOFB_EXPORT_JSON);
+  job.export_to(explorer_path_for(export_path), MOFB_EXPORT_HTML);
   std::ifstream in(export_path);
   const json doc = json::parse(in);
   std::vector<std::array<double, 2>> points;
@@ -343,6 +345,8 @@ void run_continuous(const ContinuousOptions& o) {
   write_text_file_atomically(o.out + "/continuous.md", md.str());
   std::cout << md.str();
   if (o.plots) run_plot_script("plot_continuous.py", "'" + o.out + "'", o.quiet);
+  const std::size_t pages = write_explorer_index(o.out, "libmofb continuous reproduction");
+  std::cout << "front explorer: " << o.out << "/index.html links " << pages << " pages\n";
   std::cout << "wrote " << o.out << "/continuous.{md,json" << (o.plots ? ",-<env>.png" : "")
             << "} and each seed's checkpoint and extraction JSON\n";
 }

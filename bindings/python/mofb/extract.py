@@ -32,7 +32,8 @@ STATES = {capi.MOFB_JOB_IDLE: "idle", capi.MOFB_JOB_RUNNING: "running",
           capi.MOFB_JOB_SUCCEEDED: "succeeded", capi.MOFB_JOB_FAILED: "failed",
           capi.MOFB_JOB_CANCELED: "canceled"}
 _FRONTS = {"selected": capi.MOFB_FRONT_SELECTED, "archive": capi.MOFB_FRONT_ARCHIVE}
-_EXPORTS = {"json": capi.MOFB_EXPORT_JSON, "csv": capi.MOFB_EXPORT_CSV}
+_EXPORTS = {"json": capi.MOFB_EXPORT_JSON, "csv": capi.MOFB_EXPORT_CSV,
+            "html": capi.MOFB_EXPORT_HTML}
 
 Utility = Union[str, Callable[[np.ndarray, np.ndarray], float]]
 
@@ -458,10 +459,17 @@ class Job(HandleOwner):
                      budgets=budgets)
 
     def export(self, path: Union[str, "os.PathLike[str]"], format: str = "json") -> None:
-        """Writes the last run's results atomically: "json" (everything) or "csv" (per weight)."""
+        """Writes the last run's results atomically: "json" (everything), "csv" (per weight) or
+        "html" (the front explorer, see to_html)."""
         if format not in _EXPORTS:
-            raise ValueError(f"format is {format!r}, expected 'json' or 'csv'")
+            raise ValueError(f"format is {format!r}, expected 'json', 'csv' or 'html'")
         capi.mofb_job_export(self._live(), os.fspath(path), _EXPORTS[format])
+
+    def to_html(self, path: Union[str, "os.PathLike[str]"]) -> None:
+        """Writes the front explorer atomically: one self-contained page (no network) with the
+        fronts, every weight's choice, preference sliders that re-select from the job's cached
+        estimates as the library does, and the selectable policies' episodes."""
+        self.export(path, "html")
 
     # --- Lifetime ------------------------------------------------------------------------------
 

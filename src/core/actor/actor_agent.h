@@ -60,6 +60,8 @@ class ActorFbAgent {
   std::uint64_t env_steps() const { return env_steps_; }
   std::uint64_t updates() const { return updates_; }
   std::uint64_t episodes() const { return episodes_; }
+  // The latent collection currently follows (z_dim values; empty before the first episode).
+  const std::vector<double>& collection_latent() const { return collection_z_; }
   void set_threads(int threads) { threads_ = threads < 1 ? 1 : threads; }
   int threads() const { return threads_; }
 
@@ -131,6 +133,8 @@ class ActorFbAgent {
   void start_episode(Environment& env);
   void collection_action(double* action);
   void draw_collection_latent();
+  // collection_z_ <- B(x') of a stored outcome isolated in B's space (collection_goal_ratio).
+  void draw_goal_latent();
 
   ActorArchitecture arch_;
   ActorHyperparameters hp_;
@@ -162,6 +166,7 @@ class ActorFbAgent {
   bool episode_running_ = false;
   std::uint64_t latent_steps_ = 0;
   std::vector<double> obs_, next_obs_, action_, features_, reward_, collection_z_;
+  std::vector<double> goal_next_obs_, goal_actions_, goal_features_, goal_latents_;
   QueryWorkspace collection_work_;
 };
 

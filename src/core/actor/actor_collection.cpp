@@ -12,18 +12,67 @@ using detail::ComputeScope;
 using detail::LossMean;
 using detail::ProgressReporter;
 
+namespace {
+
+// A point uniformly distributed on the sphere of radius `radius`.
+void sample_sphere_point(RandomStream& stream, double radius, std::vector<double>& point) {
+  double norm = 0;
+  while (norm == 0) {
+    for (double& v : point) v = stream.normal();
+    norm = 0;
+    for (const double v : point) norm += v * v;
+    norm = std::sqrt(norm);
+  }
+  for (double& v : point) v *= radius / norm;
+}
+
+}  // namespace
+
 void ActorFbAgent::draw_collection_latent() {
   const std::size_t d = arch_.z_dim;
   collection_z_.assign(d, 0.0);
-  double norm = 0;
-  while (norm == 0) {
-    for (double& v : collection_z_) v = collection_stream_.normal();
-    norm = 0;
-    for (const double v : collection_z_) norm += v * v;
-    norm = std::sqrt(norm);
-  }
-  for (double& v : collection_z_) v *= std::sqrt(static_cast<double>(d)) / norm;
   latent_steps_ = 0;
+  // The draw happens only when the option is on, so that collection without it keeps its stream.
+  const bool seek_goal = hp_.collection_goal_ratio > 0 && env_steps_ >= hp_.random_steps &&
+                         buffer_.size() != 0 &&
+                         collection_stream_.uniform() < hp_.collection_goal_ratio;
+  if (seek_goal) {
+    draw_goal_latent();
+    return;
+  }
+  sample_sphere_point(collection_stream_, std::sqrt(static_cast<double>(d)), collection_z_);
+}
+
+void ActorFbAgent::draw_goal_latent() {
+  const std::size_t d = arch_.z_dim, k = hp_.collection_goal_candidates;
+  const std::size_t obs_dim = arch_.obs_dim, action_dim = arch_.action_dim;
+  const std::size_t feature_dim = arch_.feature_dim;
+  goal_next_obs_.resize(k * obs_dim);
+  goal_actions_.resize(k * action_dim);
+  goal_features_.resize(k * feature_dim);
+  goal_latents_.resize(k * d);
+  for (std::size_t i = 0; i < k; ++i) {
+    const auto slot = static_cast<std::size_t>(collection_stream_.below(buffer_.size()));
+    std::copy_n(buffer_.next_obs(slot), obs_dim, goal_next_obs_.begin() + i * obs_dim);
+    std::copy_n(buffer_.action(slot), action_dim, goal_actions_.begin() + i * action_dim);
+    std::copy_n(buffer_.features(slot), feature_dim, goal_features_.begin() + i * feature_dim);
+  }
+  embed(goal_next_obs_.data(), goal_actions_.data(),
+        feature_dim == 0 ? nullptr : goal_features_.data(), k, goal_latents_.data());
+  // The embeddings have norm sqrt(d): the nearest to a random direction has the largest
+  // inner product with it.
+  sample_sphere_point(collection_stream_, 1.0, collection_z_);
+  std::size_t best = 0;
+  double best_dot = -1e300;
+  for (std::size_t i = 0; i < k; ++i) {
+    double dot = 0;
+    for (std::size_t c = 0; c < d; ++c) dot += collection_z_[c] * goal_latents_[i * d + c];
+    if (dot > best_dot) {
+      best_dot = dot;
+      best = i;
+    }
+  }
+  std::copy_n(goal_latents_.begin() + best * d, d, collection_z_.begin());
 }
 
 void ActorFbAgent::start_episode(Environment& env) {

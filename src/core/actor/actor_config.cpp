@@ -76,6 +76,9 @@ void validate(const ActorHyperparameters& hp) {
   require(hp.replay_capacity >= 16, ErrorKind::out_of_range, "replay_capacity must be >= 16");
   require(hp.update_every >= 1, ErrorKind::out_of_range, "update_every must be >= 1");
   require(hp.z_resample_every >= 1, ErrorKind::out_of_range, "z_resample_every must be >= 1");
+  require_fraction(hp.collection_goal_ratio, "collection_goal_ratio");
+  require(hp.collection_goal_candidates >= 1 && hp.collection_goal_candidates <= 65536,
+          ErrorKind::out_of_range, "collection_goal_candidates must be in [1, 65536]");
 }
 
 ActorArchitecture actor_architecture_for(const EnvSpec& spec, std::uint64_t seed) {

@@ -54,6 +54,14 @@ struct ActorHyperparameters {
   std::uint64_t random_steps = 4000;
   std::uint64_t update_every = 2;
   std::uint64_t z_resample_every = 300;
+  // Goal-seeking collection (reward-free): at each latent draw after random_steps, with this
+  // probability z is B(x') of a stored outcome instead of a point of the sphere. The outcome
+  // is the one of collection_goal_candidates uniformly drawn stored ones whose embedding lies
+  // closest to a uniformly random direction: an embedding is chosen with the probability of its
+  // cell on the sphere, so isolated outcomes (rare in the buffer) are sought more often than
+  // crowded ones. 0 turns it off and leaves collection as it was.
+  double collection_goal_ratio = 0.0;
+  std::size_t collection_goal_candidates = 256;
 };
 
 // Throws Error (invalid_argument / out_of_range) naming the first bad field.

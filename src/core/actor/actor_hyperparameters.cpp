@@ -42,6 +42,10 @@ Field field_of(const std::string& name) {
     f.count = &H::update_every;
   else if (name == "z_resample_every")
     f.count = &H::z_resample_every;
+  else if (name == "collection_goal_ratio")
+    f.real = &H::collection_goal_ratio;
+  else if (name == "collection_goal_candidates")
+    f.size = &H::collection_goal_candidates;
   return f;
 }
 
@@ -79,6 +83,10 @@ const std::vector<HyperparameterInfo>& actor_hyperparameter_table() {
        "environment steps per gradient update"},
       {"z_resample_every", static_cast<double>(d.z_resample_every), 1, 1e12, true,
        "environment steps between latent resamples during collection (also at every episode)"},
+      {"collection_goal_ratio", d.collection_goal_ratio, 0.0, 1.0, false,
+       "share of collection latents that are B(x') of a rarely seen stored outcome (0 = off)"},
+      {"collection_goal_candidates", static_cast<double>(d.collection_goal_candidates), 1, 65536,
+       true, "stored outcomes drawn per goal-seeking collection latent, the rarest-in-B kept"},
   };
   return table;
 }

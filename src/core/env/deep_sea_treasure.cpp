@@ -1,6 +1,9 @@
 #include "core/env/deep_sea_treasure.h"
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
 
 #include "core/env/reference_front.h"
 #include "core/util/error.h"
@@ -55,6 +58,30 @@ const DstTreasure* DstMap::treasure_at(int row, int col) const {
     if (t.row == row && t.col == col) return &t;
   }
   return nullptr;
+}
+
+// A treasure's value as its label: the shortest decimal that reads back as the same double.
+static std::string value_label(double v) {
+  char text[32];
+  for (int precision = 1; precision <= 17; ++precision) {
+    std::snprintf(text, sizeof text, "%.*g", precision, v);
+    if (std::strtod(text, nullptr) == v) break;
+  }
+  return text;
+}
+
+EnvLayout DeepSeaTreasure::layout() const {
+  EnvLayout out;
+  out.kind = EnvLayout::Kind::grid;
+  out.rows = map_.rows;
+  out.cols = map_.cols;
+  out.walls.resize(static_cast<std::size_t>(map_.rows * map_.cols));
+  for (int r = 0; r < map_.rows; ++r) {
+    for (int c = 0; c < map_.cols; ++c) out.walls[r * map_.cols + c] = map_.is_rock(r, c) ? 1 : 0;
+  }
+  for (const DstTreasure& t : map_.treasures)
+    out.marks.push_back({t.row, t.col, value_label(t.value), true});
+  return out;
 }
 
 const DstMap& dst_map(DstVariant variant) {

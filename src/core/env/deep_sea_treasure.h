@@ -47,6 +47,12 @@ class DeepSeaTreasure final : public Environment {
   PointSet reference_front(double gamma) const override;
   bool deterministic() const override { return true; }
   std::vector<double> hypervolume_reference() const override { return {0.0, -25.0}; }
+  EnvLayout layout() const override;
+  bool layout_position(int& row, int& col) const override {
+    row = row_;
+    col = col_;
+    return true;
+  }
 
   DstVariant variant() const { return variant_; }
   const DstMap& map() const { return map_; }

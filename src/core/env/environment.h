@@ -61,6 +61,21 @@ struct BuiltinOptions {
   std::uint32_t max_steps = 0;  // 0 = the environment's registered limit
 };
 
+// A picture of a world for reports (the front explorer draws a policy's path on it): a grid
+// of cells, or a full binary tree whose row r holds 2^r nodes.
+struct EnvLayout {
+  enum class Kind { none, grid, tree };
+  struct Mark {
+    int row = 0, col = 0;
+    std::string label;      // e.g. a treasure's value
+    bool terminal = false;  // entering it ends the episode
+  };
+  Kind kind = Kind::none;
+  int rows = 0, cols = 0;           // grid cells; a tree's depth + 1 rows, 2^depth leaves
+  std::vector<std::uint8_t> walls;  // grid: rows * cols, row-major, 1 = wall or rock
+  std::vector<Mark> marks;
+};
+
 class Environment {
  public:
   explicit Environment(EnvSpec spec);
@@ -125,6 +140,15 @@ class Environment {
   // The hypervolume reference point the MORL literature uses for this environment (the
   // morl-baselines points for the built-ins), or empty if there is none.
   virtual std::vector<double> hypervolume_reference() const { return {}; }
+
+  // The world's picture (Kind::none for most), and where the running episode is on it (row,
+  // col: a grid cell, or a tree node's depth and position); false without a layout.
+  virtual EnvLayout layout() const { return {}; }
+  virtual bool layout_position(int& row, int& col) const {
+    (void)row;
+    (void)col;
+    return false;
+  }
 
  protected:
   virtual void do_reset(std::uint64_t seed, double* obs) = 0;

@@ -43,6 +43,17 @@ std::unique_ptr<Environment> FruitTree::clone() const {
   return std::make_unique<FruitTree>(depth_, options_);
 }
 
+EnvLayout FruitTree::layout() const {
+  EnvLayout out;
+  out.kind = EnvLayout::Kind::tree;
+  out.rows = depth_ + 1;
+  out.cols = 1 << depth_;
+  // Each leaf's label is its index: its nutrients are in the page's reference front.
+  for (int leaf = 0; leaf < out.cols; ++leaf)
+    out.marks.push_back({depth_, leaf, std::to_string(leaf), true});
+  return out;
+}
+
 void FruitTree::write_observation(double* obs) const {
   if (options_.obs_mode == ObsMode::scaled) {
     obs[0] = static_cast<double>(row_) / depth_;

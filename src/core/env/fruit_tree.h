@@ -27,6 +27,12 @@ class FruitTree final : public Environment {
   PointSet reference_front(double gamma) const override;
   bool deterministic() const override { return true; }
   std::vector<double> hypervolume_reference() const override { return std::vector<double>(6, 0.0); }
+  EnvLayout layout() const override;
+  bool layout_position(int& row, int& col) const override {
+    row = row_;
+    col = static_cast<int>(pos_);
+    return true;
+  }
 
   int depth() const { return depth_; }
   std::size_t num_leaves() const { return std::size_t{1} << depth_; }

@@ -86,6 +86,26 @@ GridWorld::GridWorld(std::shared_ptr<const GridMap> map, const BuiltinOptions& o
       options_(options),
       fronts_(std::make_shared<FrontCache>()) {}
 
+EnvLayout GridWorld::layout() const {
+  const GridMap& m = *map_;
+  EnvLayout out;
+  out.kind = EnvLayout::Kind::grid;
+  out.rows = m.rows;
+  out.cols = m.cols;
+  out.walls = m.walls;
+  for (const GridObject& o : m.objects) {
+    // The label names the objectives the object rewards, by their first letters.
+    std::string label;
+    for (std::size_t k = 0; k < o.reward.size(); ++k) {
+      if (o.reward[k] != 0 && k < m.objective_names.size() && !m.objective_names[k].empty()) {
+        label += m.objective_names[k][0];
+      }
+    }
+    out.marks.push_back({o.row, o.col, label.empty() ? "*" : label, o.terminal});
+  }
+  return out;
+}
+
 std::unique_ptr<Environment> GridWorld::clone() const {
   auto copy = std::make_unique<GridWorld>(map_, options_);
   copy->fronts_ = fronts_;

@@ -78,6 +78,12 @@ class GridWorld final : public Environment {
   std::vector<double> hypervolume_reference() const override { return map_->hypervolume_reference; }
 
   const GridMap& map() const { return *map_; }
+  EnvLayout layout() const override;
+  bool layout_position(int& row, int& col) const override {
+    row = row_;
+    col = col_;
+    return true;
+  }
 
  protected:
   void do_reset(std::uint64_t seed, double* obs) override;

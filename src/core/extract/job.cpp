@@ -328,6 +328,7 @@ void ExtractionJob::run_pipeline(RunContext& run) {
   std::vector<std::size_t> selected = select(choose_from);
   evaluate_selected(run, selected);
   results_ = assemble_results(choose_from, std::move(selected));
+  if (choose_from.shared) results_.shared_choices = choose_from.lists[0];
   results_.env_steps = run.steps;
   results_.seconds = now_seconds() - run.start + pending_seconds_;
   has_results_ = true;
@@ -717,11 +718,35 @@ RolloutReturns ExtractionJob::roll_out(const std::vector<std::size_t>& which, st
                                        std::uint64_t horizon, std::uint64_t seeds,
                                        const RolloutProgressFn& progress, std::uint64_t& steps,
                                        std::size_t chunk_size) {
+  std::vector<double> z;
+  std::vector<const CandidateRoute*> routes;
+  const bool composite = gather_candidates(which, z, routes);
+  const RolloutEngine engine(*policies_, *env_, config_.threads, &cancel_, chunk_size);
+  RolloutReturns out =
+      engine.evaluate(z.data(), which.size(), rollout_spec(episodes, horizon, seeds), progress,
+                      composite ? &routes : nullptr);
+  steps += out.env_steps;
+  total_env_steps_ += out.env_steps;
+  return out;
+}
+
+bool ExtractionJob::gather_candidates(const std::vector<std::size_t>& which, std::vector<double>& z,
+                                      std::vector<const CandidateRoute*>& routes) const {
   const std::size_t d = policies_->z_dim();
-  std::vector<double> z(which.size() * d);
+  z.resize(which.size() * d);
+  routes.assign(which.size(), nullptr);
+  bool composite = false;
   for (std::size_t k = 0; k < which.size(); ++k) {
     std::copy_n(candidates_.data() + which[k] * d, d, z.data() + k * d);
+    if (routes_[which[k]].empty()) continue;
+    routes[k] = &routes_[which[k]];
+    composite = true;
   }
+  return composite;
+}
+
+RolloutSpec ExtractionJob::rollout_spec(std::size_t episodes, std::uint64_t horizon,
+                                        std::uint64_t seeds) const {
   RolloutSpec spec;
   spec.episodes = episodes;
   spec.horizon = horizon;
@@ -729,19 +754,30 @@ RolloutReturns ExtractionJob::roll_out(const std::vector<std::size_t>& which, st
   spec.seed = config_.seed;
   spec.seed_purpose_index = seeds;
   spec.waypoint_radius = config_.waypoints.radius;
-  std::vector<const CandidateRoute*> routes(which.size(), nullptr);
-  bool composite = false;
-  for (std::size_t k = 0; k < which.size(); ++k) {
-    if (routes_[which[k]].empty()) continue;
-    routes[k] = &routes_[which[k]];
-    composite = true;
+  return spec;
+}
+
+std::vector<EpisodeTrace> ExtractionJob::trace_candidates(const std::vector<std::size_t>& which,
+                                                          std::uint64_t& steps) const {
+  require_not_running("trace candidates");
+  for (std::size_t i : which) {
+    require(i < num_candidates(), ErrorKind::out_of_range,
+            [&] { return "candidate " + std::to_string(i) + " does not exist"; });
   }
-  const RolloutEngine engine(*policies_, *env_, config_.threads, &cancel_, chunk_size);
+  require(!uses_env_in_place(), ErrorKind::not_supported,
+          "the environment cannot be cloned, so its episodes cannot be traced apart from the job");
+  if (which.empty()) return {};
+  std::vector<double> z;
+  std::vector<const CandidateRoute*> routes;
+  const bool composite = gather_candidates(which, z, routes);
+  const std::unique_ptr<Environment> env = env_->clone();
+  RolloutSpec spec = rollout_spec(1, horizon_, kEvaluationSeeds);
+  spec.record = true;
+  const RolloutEngine engine(*policies_, *env, config_.threads, nullptr);
   RolloutReturns out =
-      engine.evaluate(z.data(), which.size(), spec, progress, composite ? &routes : nullptr);
+      engine.evaluate(z.data(), which.size(), spec, nullptr, composite ? &routes : nullptr);
   steps += out.env_steps;
-  total_env_steps_ += out.env_steps;
-  return out;
+  return std::move(out.traces);
 }
 
 void ExtractionJob::estimate(const std::vector<std::size_t>& which, std::uint64_t horizon,

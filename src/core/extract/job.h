@@ -136,6 +136,9 @@ class ExtractionJob {
   // True when the environment could not be cloned and the caller's is used in place.
   bool uses_env_in_place() const { return owned_env_ == nullptr; }
   std::size_t z_dim() const { return policies_->z_dim(); }
+  // The environment's picture and randomness (for reports).
+  EnvLayout environment_layout() const { return env_->layout(); }
+  bool environment_deterministic() const { return env_->deterministic(); }
 
   // --- Preferences (late-bound; Error(bad_state) while running) ---
   // Objective indices (< reward_dim, no repeats); empty = all. Resets the weights to the
@@ -189,6 +192,10 @@ class ExtractionJob {
     PointSet reference_front;     // the environment's (undiscounted), if it has one
     std::uint64_t env_steps = 0;  // of that run
     double seconds = 0.0;
+    // When every weight chose from one list: its candidates, one per distinct estimate (the
+    // lowest index), ascending; empty when each weight had its own list (per-weight reward
+    // embeddings, subsets, two-stage top-k).
+    std::vector<std::size_t> shared_choices;
   };
   const Results& results() const;
 
@@ -237,6 +244,27 @@ class ExtractionJob {
   // Env steps taken by plan(), evaluate_planned() and import_planned() since the last run;
   // the next successful run counts them, and the seconds plan() and evaluate_planned() took.
   std::uint64_t pending_env_steps() const { return pending_steps_; }
+
+  // --- The candidate cache, read-only (the front explorer, core/extract/explorer.h) ---
+  // The estimate selections compare for candidate i (reward_dim values: undiscounted, or
+  // discounted with config().select_discounted); empty until it has a full estimate.
+  const std::vector<double>& candidate_selection_returns(std::size_t i) const {
+    return selection_returns(i);
+  }
+  // Its undiscounted evaluation, or nullptr if no selection has evaluated it.
+  const std::vector<double>* candidate_evaluation(std::size_t i) const {
+    return estimates_[i].evaluated ? &estimates_[i].eval : nullptr;
+  }
+  // The utility as set, and as the last run applied it (an automatic reference resolved).
+  const Utility& utility() const { return utility_; }
+  const Utility& resolved_utility() const { return active_utility_; }
+  const LatentPolicies& policies() const { return *policies_; }
+  // The first evaluation episode of each candidate in `which`, step by step, on a clone of
+  // the environment (the job's own and its caches are untouched; the env steps go to
+  // `steps`, not to the job's counters). Error(not_supported) when the environment cannot be
+  // cloned, bad_state while running.
+  std::vector<EpisodeTrace> trace_candidates(const std::vector<std::size_t>& which,
+                                             std::uint64_t& steps) const;
 
   // Lifetime counters.
   std::size_t num_candidates() const { return candidates_.size() / policies_->z_dim(); }
@@ -356,6 +384,11 @@ class ExtractionJob {
   // rollouts count in run.steps).
   void add_waypoint_candidates(RunContext& run);
   void ensure_embedding_candidates(std::vector<std::size_t>& per_weight);
+  // The latents (which.size() x d) and routes (nullptr for a plain candidate) of `which`;
+  // returns whether any has a route.
+  bool gather_candidates(const std::vector<std::size_t>& which, std::vector<double>& z,
+                         std::vector<const CandidateRoute*>& routes) const;
+  RolloutSpec rollout_spec(std::size_t episodes, std::uint64_t horizon, std::uint64_t seeds) const;
   // Rolls out the candidates `which` and adds their env steps to `steps` and the lifetime count.
   // chunk_size 0: the engine's choice for which.size() candidates (RolloutEngine).
   RolloutReturns roll_out(const std::vector<std::size_t>& which, std::size_t episodes,

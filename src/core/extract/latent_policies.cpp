@@ -7,12 +7,47 @@
 namespace mofb::core {
 namespace {
 
+// 64-bit FNV-1a over the bytes of networks' parameters, in order.
+class Fingerprint {
+ public:
+  void add(const nn::Mlp<float>& net) {
+    const auto* bytes = reinterpret_cast<const unsigned char*>(net.parameters());
+    for (std::size_t i = 0; i < net.num_parameters() * sizeof(float); ++i) {
+      hash_ = (hash_ ^ bytes[i]) * 0x100000001b3ull;
+    }
+  }
+  std::uint64_t value() const { return hash_; }
+
+ private:
+  std::uint64_t hash_ = 0xcbf29ce484222325ull;
+};
+
+// The fingerprint covers F, B and, for an agent with one, the actor (agents with the same F and
+// B but other policies differ).
+template <typename Agent>
+AgentSummary summary_of(const Agent& agent, const char* kind, const FbNetworks<float>& fb,
+                        const nn::Mlp<float>* actor = nullptr) {
+  AgentSummary s;
+  s.kind = kind;
+  s.env_steps = agent.env_steps();
+  s.updates = agent.updates();
+  s.episodes = agent.episodes();
+  Fingerprint print;
+  print.add(fb.f_trunk);
+  for (const auto& head : fb.f_heads) print.add(head);
+  print.add(fb.b);
+  if (actor != nullptr) print.add(*actor);
+  s.fingerprint = print.value();
+  return s;
+}
+
 class DiscretePolicies final : public LatentPolicies {
  public:
   explicit DiscretePolicies(const FbAgent& agent) : agent_(agent) {}
 
   std::size_t z_dim() const override { return agent_.z_dim(); }
   std::size_t action_dim() const override { return 0; }
+  AgentSummary summary() const override { return summary_of(agent_, "discrete", agent_.online()); }
   double training_gamma() const override { return agent_.training_gamma(); }
   const FbAgent* discrete_agent() const override { return &agent_; }
 
@@ -46,6 +81,9 @@ class ContinuousPolicies final : public LatentPolicies {
 
   std::size_t z_dim() const override { return agent_.z_dim(); }
   std::size_t action_dim() const override { return agent_.architecture().action_dim; }
+  AgentSummary summary() const override {
+    return summary_of(agent_, "continuous", agent_.online().fb, &agent_.online().actor);
+  }
   double training_gamma() const override { return agent_.hyperparameters().gamma; }
 
   struct Work final : Workspace {

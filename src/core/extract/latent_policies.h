@@ -15,9 +15,20 @@ class FbAgent;
 class ActorFbAgent;
 struct EnvSpec;
 
+// Where a set of policies came from, for reports: the agent's kind, training counters and a
+// fingerprint of its online parameters (64-bit FNV-1a over their float bytes: two pages or
+// reports with the same fingerprint came from the same weights).
+struct AgentSummary {
+  const char* kind = "";  // "discrete" or "continuous"
+  std::uint64_t env_steps = 0, updates = 0, episodes = 0;
+  std::uint64_t fingerprint = 0;
+};
+
 class LatentPolicies {
  public:
   virtual ~LatentPolicies() = default;
+
+  virtual AgentSummary summary() const = 0;
 
   virtual std::size_t z_dim() const = 0;
   // 0 for discrete actions, else the action dimension.

@@ -84,6 +84,14 @@ void RolloutEngine::run_chunk(const double* z, const std::vector<const Candidate
     return r != nullptr && hop[i] < r->hops() ? r->latents.data() + hop[i] * d
                                               : z + (first + i) * d;
   };
+  // The first episode's trace of candidate i, with spec.record.
+  auto trace_position = [&](std::size_t i) {
+    int row = 0, col = 0;
+    if (envs[i]->layout_position(row, col)) {
+      out.traces[first + i].positions.push_back(row);
+      out.traces[first + i].positions.push_back(col);
+    }
+  };
   for (std::size_t e = 0; e < spec.episodes; ++e) {
     active.clear();
     std::fill(hop.begin(), hop.end(), 0);
@@ -91,6 +99,8 @@ void RolloutEngine::run_chunk(const double* z, const std::vector<const Candidate
     std::fill(seeds.begin(), seeds.end(), episode_seeds[e]);
     Environment::reset_many(envs.data(), count, seeds.data(), obs.data());
     for (std::size_t i = 0; i < count; ++i) active.push_back(i);
+    const bool record = spec.record && e == 0;
+    for (std::size_t i = 0; record && i < count; ++i) trace_position(i);
     double discount = 1.0;
     for (std::uint64_t t = 0; t < spec.horizon && !active.empty(); ++t) {
       if (cancel_ != nullptr && cancel_->load(std::memory_order_relaxed)) {
@@ -126,6 +136,11 @@ void RolloutEngine::run_chunk(const double* z, const std::vector<const Candidate
           discounted_sum[i * reward_dim + j] += discount * reward[j];
         }
         ++out.candidate_steps[first + i];
+        if (record) {
+          out.traces[first + i].rewards.insert(out.traces[first + i].rewards.end(), reward,
+                                               reward + reward_dim);
+          trace_position(i);
+        }
         if (const CandidateRoute* route_i = route[i];
             route_i != nullptr && hop[i] < route_i->hops()) {
           // The hop ends on entering its waypoint or when its budget is spent.
@@ -178,6 +193,7 @@ RolloutReturns RolloutEngine::evaluate(const double* z, std::size_t count, const
   out.discounted.assign(count * out.reward_dim, 0.0);
   out.candidate_steps.assign(count, 0);
   out.missed_hop.assign(count, 0);
+  if (spec.record) out.traces.resize(count);
   std::vector<std::uint64_t> episode_seeds(spec.episodes);
   RandomStream seeds(spec.seed, kPurposeEpisodeSeed, spec.seed_purpose_index);
   for (auto& s : episode_seeds) s = seeds.next_u64();

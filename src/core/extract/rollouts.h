@@ -34,6 +34,15 @@ struct RolloutSpec {
   std::uint64_t seed = 0;
   std::uint64_t seed_purpose_index = 0;  // separates estimation, evaluation and prescoring seeds
   double waypoint_radius = 0.0;  // when a composite candidate enters a waypoint (waypoints.h)
+  bool record = false;           // keep each candidate's first episode (RolloutReturns::traces)
+};
+
+// One candidate's first episode, step by step.
+struct EpisodeTrace {
+  std::vector<double> rewards;  // steps x reward_dim
+  // (steps + 1) x 2: (row, col) on the environment's layout after the reset and each step;
+  // empty when it has none (Environment::layout_position).
+  std::vector<int> positions;
 };
 
 // Mean returns over a candidate's episodes, over every objective of the environment.
@@ -47,6 +56,7 @@ struct RolloutReturns {
   // waypoint (its budget ran out or the episode ended first), or its route's hops() if every
   // hop did (0 for a plain candidate).
   std::vector<std::size_t> missed_hop;
+  std::vector<EpisodeTrace> traces;  // per candidate, with RolloutSpec::record
 };
 
 // Called on the calling thread between waves of chunks with the candidates done and the

@@ -56,6 +56,8 @@ class Utility {
   // utility is returned unchanged.
   Utility resolved(const std::vector<double>& best, const std::vector<double>& worst) const;
   const std::vector<double>& reference() const { return reference_; }
+  // The resolved automatic reference's per-objective scales (empty = 1).
+  const std::vector<double>& scale() const { return scale_; }
 
   // Throws Error(out_of_range) unless a Chebyshev reference point has dim values.
   void check(std::size_t dim) const;

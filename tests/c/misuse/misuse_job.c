@@ -367,11 +367,13 @@ static void results_after_a_run(void **state) {
          "job is NULL");
   MISUSE(MISUSE_NULL, mofb_job_export(job, NULL, MOFB_EXPORT_JSON), MOFB_EINVAL, "path is NULL");
   MISUSE(MISUSE_VALUE, mofb_job_export(job, "", MOFB_EXPORT_JSON), MOFB_EINVAL, "path is empty");
-  MISUSE(MISUSE_VALUE, mofb_job_export(job, "/tmp/x.json", 2), MOFB_EINVAL,
+  MISUSE(MISUSE_VALUE, mofb_job_export(job, "/tmp/x.json", 3), MOFB_EINVAL,
          "not a mofb_export_format");
   MISUSE(MISUSE_IO, mofb_job_export(job, MISUSE_MISSING_PATH, MOFB_EXPORT_CSV), MOFB_EIO,
          MISUSE_MISSING_PATH);
   MISUSE(MISUSE_IO, mofb_job_export(job, "/tmp", MOFB_EXPORT_JSON), MOFB_EIO, "/tmp");
+  MISUSE(MISUSE_IO, mofb_job_export(job, MISUSE_MISSING_PATH, MOFB_EXPORT_HTML), MOFB_EIO,
+         MISUSE_MISSING_PATH);
 
   MISUSE(MISUSE_NULL, mofb_job_run(NULL, NULL, NULL), MOFB_EINVAL, "job is NULL");
   MISUSE(MISUSE_NULL, mofb_job_start(NULL, NULL, NULL), MOFB_EINVAL, "job is NULL");
