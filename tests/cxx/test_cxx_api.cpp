@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <fstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -544,6 +545,13 @@ TEST(CxxJob, PreferencesResultsAndCallbacks) {
 
   const std::string path = ::testing::TempDir() + "cxx_job.json";
   fresh.export_to(path, MOFB_EXPORT_JSON);
+  // The front explorer page, through the same call.
+  const std::string page = ::testing::TempDir() + "cxx_job.html";
+  fresh.export_to(page, MOFB_EXPORT_HTML);
+  std::ifstream in(page);
+  std::string first_line;
+  std::getline(in, first_line);
+  EXPECT_EQ(first_line, "<!DOCTYPE html>");
   mofb::Job moved = std::move(fresh);
   EXPECT_FALSE(fresh);  // NOLINT(bugprone-use-after-move)
   EXPECT_EQ(moved.front().dim, 2u);
