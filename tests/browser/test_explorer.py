@@ -157,6 +157,15 @@ def test_typed_weights_select_what_mofb_extract_selects(browser, tmp_path):
         assert chosen == selection["candidate"], (selection["weight"], text)
         range_value = float(browser.find_element(By.ID, "w-range-0").get_attribute("value"))
         assert range_value == pytest.approx(min(1.0, selection["weight"][0]), abs=1e-3)
+    # The sliders moved with the keyboard (steps of 0.001) to (0.25, 0.75), one of the nine.
+    target = next(s for s in nine["selections"] if s["weight"] == [0.25, 0.75])
+    for i, value in enumerate(target["weight"]):
+        slider = browser.find_element(By.ID, f"w-range-{i}")
+        slider.send_keys(Keys.HOME + Keys.ARROW_RIGHT * round(value * 1000))
+        assert float(slider.get_attribute("value")) == value
+    text = browser.find_element(By.ID, "choice").text
+    assert "Weight (0.25, 0.75)" in text, text
+    assert int(re.search(r"selects candidate (\d+)", text).group(1)) == target["candidate"]
 
 
 def test_a_16384_candidate_page_is_small_fast_and_reselects_121_weights_quickly(browser, tmp_path):
