@@ -69,6 +69,27 @@ def test_extraction_selects_per_weight():
         mofb.extract(agent, env, weights=[[1, 0]], waypoint_hop=3, horizon=10)
 
 
+def test_the_explorer_page_of_a_continuous_job(tmp_path):
+    import json
+    import re
+    env = mofb.make("mo-mountaincarcontinuous")
+    agent = small_agent(env, seed=5)
+    agent.train(env, 300)
+    job = mofb.Job(agent, env, pool_size=8, pool_episodes=2, gaussians=8, horizon=60, seed=1)
+    job.set_weights([[1, 0], [0.5, 0.5], [0, 1]])
+    job.run()
+    job.to_html(tmp_path / "car.html")
+    text = (tmp_path / "car.html").read_text()
+    data = json.loads(re.search(r'id="mofb-data">(.*?)</script>', text, re.S).group(1))
+    assert data["agent"]["kind"] == "continuous"
+    assert data["layout"] is None  # no map: the page draws returns over time
+    selected = {s["candidate"] for s in data["results"]["selections"]}
+    for candidate in selected:
+        trace = data["traces"][str(candidate)]
+        assert 1 <= trace["steps"] <= 60 and trace["positions"] == []
+        assert len(trace["returns"][0]) == 2
+
+
 @pytest.mark.skipif(not os.environ.get("MOFB_PLUGIN_PATH"),
                     reason="the MuJoCo plugin is not built (MOFB_PLUGIN_PATH unset)")
 def test_mujoco_environments_by_id():
