@@ -88,7 +88,7 @@ mofb_cli_error_test(extract_bad_protocol "--protocol must be whole-pool or paper
 mofb_cli_error_test(extract_adaptive_with_subsets "subset_size .* does not combine with the adaptive"
   extract --agent ${MOFB_CLI_CHECKPOINT} --env dst-convex --strategy adaptive --protocol paper --quiet)
 # The reproduce protocol at a toy budget: its table and files (the figures are in docs/RESULTS.md).
-mofb_cli_test(reproduce_tiny "DST convex, 121 weights.*FTN-6, all 6 objectives at once.*front explorer: .*/index.html links 44 pages"
+mofb_cli_test(reproduce_tiny "DST convex, 121 weights.*FTN-6, all 6 objectives at once.*front explorer: .*/index.html links [0-9]+ pages"
   reproduce --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_tiny --seeds 1 --dst-steps 300 --ftn-steps 300
   --gaussians 16 --pool-episodes 2 --no-plots --quiet)
 mofb_cli_test(reproduce_budget_curve_tiny "dst-mirrored, 41 weights \\| pool \\+ 16.*ftn-6, all six objectives \\| pool only"

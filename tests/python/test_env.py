@@ -216,3 +216,11 @@ def test_continuous_actions_of_the_mountain_car():
         mofb.make("dst-convex").action_bounds
     # An agent for it is a continuous one (tests/python/test_continuous_agent.py).
     assert mofb.Agent(env, z_dim=4, f_hidden=8, b_hidden=8, actor_hidden=8).kind == "continuous"
+
+
+def test_env_is_not_constructed_from_an_id():
+    # The door is mofb.make: the constructor says so instead of a SWIG TypeError.
+    with pytest.raises(TypeError, match=r"call mofb.make\('dst-convex'\)"):
+        mofb.Env("dst-convex")
+    with pytest.raises(TypeError, match="from_python"):
+        mofb.Env(42)

@@ -301,6 +301,7 @@ void add_extract_command(CLI::App& app) {
   cmd->add_option("--gamma", o->job.gamma, "Discount of the returns behind hypervolumes")
       ->capture_default_str();
   cmd->add_option("--seed", o->job.seed, "Seed of every random choice")->capture_default_str();
+  o->job.num_threads = 0;  // every CPU, as `mofb pretrain`
   cmd->add_option("--threads", o->job.num_threads,
                   "Rollout threads, 0 = one per CPU (results do not depend on it)")
       ->capture_default_str();

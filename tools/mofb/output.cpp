@@ -1,12 +1,15 @@
 #include "output.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <stdexcept>
-
-#include <unistd.h>
 
 namespace mofb_cli {
 
@@ -90,22 +93,44 @@ void end_progress() {
   if (stderr_is_terminal()) std::fprintf(stderr, "\n");
 }
 
+// Durable as the library's checkpoints are (src/core/io/atomic_file.cpp, which the CLI cannot
+// call: it uses the public API only): the data are synced before the rename makes them
+// visible, and the directory after it, so a crash leaves the old file or the whole new one.
 void write_text_file_atomically(const std::string& path, const std::string& text) {
   // The same directory keeps the rename on one file system, hence atomic; the process id keeps
   // two concurrent writers of one path from sharing a temporary file.
   const std::string temporary = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) {
-      std::remove(temporary.c_str());
-      throw std::runtime_error("cannot write '" + temporary + "'");
-    }
-  }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+  const auto fail = [&](const std::string& what) {
+    const std::string reason = std::strerror(errno);
     std::remove(temporary.c_str());
-    throw std::runtime_error("cannot replace '" + path + "'");
+    throw std::runtime_error("cannot write '" + path + "': " + what + " (" + reason + ")");
+  };
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) fail("creating " + temporary + " failed");
+  for (std::size_t done = 0; done < text.size();) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      ::close(fd);
+      fail("writing " + temporary + " failed");
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0) {
+    ::close(fd);
+    fail("syncing " + temporary + " failed");
+  }
+  if (::close(fd) != 0 && errno != EINTR) fail("closing " + temporary + " failed");
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) fail("renaming " + temporary + " failed");
+  // The rename itself reaches the disk with the directory (some file systems refuse to sync a
+  // directory, EINVAL: nothing more can be done there).
+  const std::size_t slash = path.find_last_of('/');
+  const std::string directory = slash == std::string::npos ? "." : path.substr(0, slash + 1);
+  const int dir_fd = ::open(directory.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dir_fd >= 0) {
+    const bool synced = ::fsync(dir_fd) == 0 || errno == EINVAL;
+    ::close(dir_fd);
+    if (!synced) throw std::runtime_error("cannot sync the directory of '" + path + "'");
   }
 }
 

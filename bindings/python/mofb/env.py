@@ -382,6 +382,13 @@ class Env(HandleOwner):
     _kind = "environment"
 
     def __init__(self, handle: Any):
+        if not isinstance(handle, capi.mofb_env):
+            # The handle comes from mofb.make or from_python; say so rather than let SWIG
+            # refuse the argument with a TypeError about its C type.
+            shown = repr(handle) if isinstance(handle, str) else "'<id>'"
+            raise TypeError(f"mofb.Env is not constructed directly: call mofb.make({shown}) for a "
+                            "built-in or registered environment, or mofb.Env.from_python(obj) "
+                            "for your own")
         self._handle = handle
         spec = capi.mofb_env_get_spec(handle)
         self.obs_dim: int = spec.obs_dim
