@@ -103,3 +103,61 @@ def test_mujoco_environments_by_id():
     assert velocity.shape == (1,) and np.isfinite(velocity[0])
     with pytest.raises(mofb.InvalidArgumentError, match="MOFB_OBS_RAW"):
         mofb.make("mo-halfcheetah-v4", obs_mode="scaled")
+
+
+class Slider:
+    """A Python environment with continuous actions: a point on [-1, 1] pushed by a force in
+    [-0.5, 0.5]; the objectives are its speed to the right (an outcome feature, not in the
+    observation) and the force's cost. Episodes last 20 steps."""
+
+    obs_dim = 1
+    reward_dim = 2
+    max_steps = 20
+    objective_names = ("right", "effort")
+    feature_names = ("velocity",)
+
+    def __init__(self):
+        self.x = 0.0
+        self.velocity = 0.0
+        self.action_space = type("Box", (), {"low": np.array([-0.5]), "high": np.array([0.5]),
+                                             "shape": (1,)})()
+
+    def reset(self, seed=None):
+        self.x = 0.0
+        return np.array([self.x])
+
+    def step(self, action):
+        assert isinstance(action, np.ndarray) and action.shape == (1,)
+        before = self.x
+        self.x = float(np.clip(self.x + action[0], -1.0, 1.0))
+        self.velocity = self.x - before
+        return np.array([self.x]), np.array([self.velocity, -action[0] ** 2]), False, False
+
+    def outcome_features(self):
+        return np.array([self.velocity])
+
+
+def test_a_python_environment_with_continuous_actions_and_outcome_features():
+    env = mofb.Env.from_python(Slider())
+    assert env.continuous_actions and env.num_actions == 0 and env.action_dim == 1
+    assert env.feature_dim == 1
+    np.testing.assert_array_equal(env.action_bounds[0], [-0.5])
+    env.reset(seed=0)
+    env.step(np.array([0.25]))
+    np.testing.assert_allclose(env.outcome_features(), [0.25])
+    with pytest.raises(mofb.RangeError, match="action"):
+        env.step(np.array([0.9]))  # outside the declared box: refused before the object sees it
+    agent = small_agent(env, seed=6)
+    agent.train(env, 300)
+    result = mofb.extract(agent, env, weights=[[1, 0], [0, 1]], pool_size=8, pool_episodes=2,
+                          gaussians=8, seed=2)
+    assert len(result.weights) == 2
+
+
+def test_a_python_environment_declaring_features_needs_outcome_features():
+    class NoFeatures(Slider):
+        outcome_features = None
+    with pytest.raises(TypeError, match="outcome_features"):
+        mofb.Env.from_python(NoFeatures())
+    with pytest.raises(TypeError, match="not both"):
+        mofb.Env.from_python(Slider(), num_actions=2, action_bounds=([-1], [1]))

@@ -113,10 +113,22 @@ def test_what_libmofb_cannot_use_is_refused_with_a_message():
     del no_rewards.reward_space
     with pytest.raises(ValueError, match="reward_space"):
         mofb.Env.from_gymnasium(no_rewards)
+    unusable = Recorder()
+    unusable.action_space = object()  # neither Discrete nor a Box
+    with pytest.raises(ValueError, match="Discrete or a Box"):
+        mofb.Env.from_gymnasium(unusable)
+
+
+def test_a_box_action_space_gives_continuous_actions_in_its_shape():
     continuous = Recorder()
     continuous.action_space = Box(-1, 1, (1,))
-    with pytest.raises(ValueError, match="Discrete"):
-        mofb.Env.from_gymnasium(continuous)
+    env = mofb.Env.from_gymnasium(continuous)
+    assert env.continuous_actions and env.action_dim == 1 and env.num_actions == 0
+    env.reset(seed=0)
+    env.step(np.array([0.5]))
+    assert continuous.actions[-1].shape == (1,) and continuous.actions[-1][0] == 0.5
+    with pytest.raises(mofb.RangeError):
+        env.step(np.array([2.0]))
 
 
 def test_results_equal_the_builtins_with_the_same_agent_and_seed():

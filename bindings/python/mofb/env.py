@@ -103,10 +103,11 @@ class _PythonEnvAdapter:
     which every clone shares."""
 
     def __init__(self, env: Any, obs_dim: int, reward_dim: int,
-                 errors: Optional[_CallbackErrors] = None):
+                 errors: Optional[_CallbackErrors] = None, feature_dim: int = 0):
         self.env = env
         self.obs_dim = obs_dim
         self.reward_dim = reward_dim
+        self.feature_dim = feature_dim
         self.errors = errors if errors is not None else _CallbackErrors()
         # What step_batch calls per copy: the object's own step, or for a Gymnasium object the
         # wrapped environment's step with the adapter's conversions applied to the whole batch.
@@ -124,9 +125,19 @@ class _PythonEnvAdapter:
             self.errors.record(error)
             raise
 
-    def step(self, action: int) -> Tuple[np.ndarray, np.ndarray, bool, bool]:
+    def step(self, action: Any) -> Tuple[np.ndarray, np.ndarray, bool, bool]:
+        """An int, or for continuous actions a float64 array the library checked to lie in
+        the declared box."""
         try:
             return self._checked(self.env.step(action))
+        except BaseException as error:
+            self.errors.record(error)
+            raise
+
+    def outcome_features(self) -> np.ndarray:
+        try:
+            return _arrays.floats(self.env.outcome_features(), "outcome_features()",
+                                  (self.feature_dim,))
         except BaseException as error:
             self.errors.record(error)
             raise
@@ -204,7 +215,8 @@ class _PythonEnvAdapter:
         except BaseException as error:
             self.errors.record(error)
             raise
-        return _PythonEnvAdapter(env, self.obs_dim, self.reward_dim, self.errors)
+        return _PythonEnvAdapter(env, self.obs_dim, self.reward_dim, self.errors,
+                                 self.feature_dim)
 
 
 def _can_deep_copy(env: Any) -> bool:
@@ -267,10 +279,20 @@ class _GymnasiumAdapter:
         self.env = env
         self.obs_dim, self.obs_bounds = _observation_layout(_space_of(env, "observation_space"))
         actions = _space_of(env, "action_space")
-        if not hasattr(actions, "n"):
-            raise ValueError("action_space must be Discrete (libmofb's actions are discrete)")
-        self.num_actions = int(actions.n)
-        self.action_start = int(getattr(actions, "start", 0))
+        # Discrete(n, start) actions, or a Box of continuous ones (passed back in its shape).
+        self.action_bounds: Any = None
+        self.action_shape: Any = None
+        if hasattr(actions, "n"):
+            self.num_actions = int(actions.n)
+            self.action_start = int(getattr(actions, "start", 0))
+        elif hasattr(actions, "low") and hasattr(actions, "high") and getattr(actions, "shape", None):
+            self.num_actions = None
+            self.action_start = 0
+            self.action_shape = tuple(actions.shape)
+            self.action_bounds = (np.asarray(actions.low, dtype=np.float64).ravel(),
+                                  np.asarray(actions.high, dtype=np.float64).ravel())
+        else:
+            raise ValueError("action_space must be Discrete or a Box")
         rewards = _space_of(env, "reward_space")
         shape = getattr(rewards, "shape", None)
         if not shape or len(shape) != 1:
@@ -291,7 +313,9 @@ class _GymnasiumAdapter:
         step, start = self.env.step, self.action_start
         return step if start == 0 else (lambda action: step(action + start))
 
-    def step(self, action: int) -> Tuple[Any, ...]:
+    def step(self, action: Any) -> Tuple[Any, ...]:
+        if self.action_shape is not None:
+            return self.finish(self.env.step(np.reshape(action, self.action_shape)))
         return self.finish(self.env.step(action + self.action_start))
 
     @staticmethod
@@ -317,11 +341,19 @@ class _PythonSpec:
     def read(cls, env: Any, obs_dim: Optional[int], num_actions: Optional[int],
              reward_dim: Optional[int], max_steps: Optional[int], name: Optional[str],
              objective_names: Optional[Sequence[str]], obs_bounds: Any,
-             reward_bounds: Any) -> "_PythonSpec":
+             reward_bounds: Any, action_bounds: Any = None,
+             feature_names: Optional[Sequence[str]] = None) -> "_PythonSpec":
         obs = _dimension(obs_dim, env, "obs_dim", "observation_space", "obs_dim",
                          lambda s: s.shape[-1])
-        actions = _dimension(num_actions, env, "num_actions", "action_space", "num_actions",
-                             lambda s: s.n)
+        action_low, action_high = _action_box(action_bounds, num_actions, env)
+        actions = 0 if action_low is not None else _dimension(
+            num_actions, env, "num_actions", "action_space", "num_actions", lambda s: s.n)
+        features = feature_names if feature_names is not None else getattr(
+            env, "feature_names", None)
+        features = [] if features is None else [str(f) for f in features]
+        if features and not callable(getattr(env, "outcome_features", None)):
+            raise TypeError("an environment that declares feature_names needs an "
+                            "outcome_features() method")
         rewards = _dimension(reward_dim, env, "reward_dim", "reward_space", "reward_dim",
                              lambda s: s.shape[-1])
         steps = max_steps if max_steps is not None else getattr(env, "max_steps", 0)
@@ -335,7 +367,35 @@ class _PythonSpec:
                    max_steps=_arrays.count(steps, "max_steps"), name=str(label),
                    objective_names=None if names is None else [str(n) for n in names],
                    obs_low=obs_low, obs_high=obs_high, reward_low=reward_low,
-                   reward_high=reward_high)
+                   reward_high=reward_high, action_low=action_low, action_high=action_high,
+                   feature_names=features)
+
+
+def _action_box(explicit: Any, num_actions: Optional[int], env: Any):
+    """(low, high) float64 arrays of a continuous action box, or (None, None) for discrete
+    actions: from `explicit` ((low, high)), else, when no num_actions is given or declared,
+    from an action_space with .low / .high and no .n (a Gymnasium Box)."""
+    if explicit is None:
+        if num_actions is not None or hasattr(env, "num_actions"):
+            return None, None
+        space = getattr(env, "action_space", None)
+        if space is None or hasattr(space, "n") or not (hasattr(space, "low") and
+                                                        hasattr(space, "high")):
+            return None, None
+        explicit = (space.low, space.high)
+    elif num_actions is not None:
+        raise TypeError("give num_actions (discrete actions) or action_bounds (continuous), "
+                        "not both")
+    try:
+        low, high = explicit
+    except (TypeError, ValueError):
+        raise TypeError("action_bounds must be (low, high)") from None
+    low = np.ascontiguousarray(_arrays.floats(low, "action_bounds' low")).ravel()
+    high = np.ascontiguousarray(_arrays.floats(high, "action_bounds' high")).ravel()
+    if low.size == 0 or low.shape != high.shape:
+        raise ValueError(f"action_bounds' low and high must hold the same number (>= 1) of "
+                         f"values, not {low.size} and {high.size}")
+    return low, high
 
 
 def _bounds(explicit: Any, env: Any, space: str, name: str, dim: int):
@@ -409,7 +469,8 @@ class Env(HandleOwner):
                     max_steps: Optional[int] = None, name: Optional[str] = None,
                     objective_names: Optional[Sequence[str]] = None,
                     obs_bounds: Any = None, reward_bounds: Any = None,
-                    clone: Optional[bool] = None) -> "Env":
+                    clone: Optional[bool] = None, action_bounds: Any = None,
+                    feature_names: Optional[Sequence[str]] = None) -> "Env":
         """Wraps your own environment: any object with reset(seed=...) returning an
         observation (or (observation, info)) and step(action) returning (observation,
         reward vector, terminated, truncated[, info]).
@@ -426,6 +487,14 @@ class Env(HandleOwner):
         (one-hot needs finite integer bounds); every observation and reward is then checked
         against them, and one outside fails the call with CallbackError.
 
+        Continuous actions: action_bounds=(low, high) declares a box of action_dim = len(low)
+        values (or it is read from an action_space with .low / .high and no .n, a Gymnasium
+        Box, when num_actions is neither given nor an attribute); step() then receives float64
+        arrays inside it. feature_names (or the object's feature_names attribute) declares
+        outcome features, which the object's outcome_features() returns after each step: what
+        its objectives depend on beyond the observation, such as a velocity, which a
+        continuous agent's B reads (docs/environments.md, "Outcome features").
+
         clone: whether the library may copy the object with copy.deepcopy (Env.clone(), and
         extraction jobs, which then step copies in lockstep chunks with one batched network
         pass per step, on their threads); None (the default) tries one deep copy now and
@@ -433,10 +502,12 @@ class Env(HandleOwner):
         simulator connection, say). Either way an exception a copy raises reaches the caller.
         """
         spec = _PythonSpec.read(env, obs_dim, num_actions, reward_dim, max_steps, name,
-                                objective_names, obs_bounds, reward_bounds)
+                                objective_names, obs_bounds, reward_bounds, action_bounds,
+                                feature_names)
         clonable = _can_deep_copy(env) if clone is None else bool(clone)
-        return cls._from_adapter(env, _PythonEnvAdapter(env, spec.obs_dim, spec.reward_dim),
-                                 spec, clonable)
+        adapter = _PythonEnvAdapter(env, spec.obs_dim, spec.reward_dim,
+                                    feature_dim=len(spec.feature_names))
+        return cls._from_adapter(env, adapter, spec, clonable)
 
     @classmethod
     def _from_adapter(cls, env: Any, adapter: Any, spec: "_PythonSpec", clonable: bool) -> "Env":
@@ -444,7 +515,8 @@ class Env(HandleOwner):
         handle = capi.mofb_py_env_create(
             adapter, spec.obs_dim, spec.num_actions, spec.reward_dim, spec.max_steps, spec.name,
             spec.objective_names, spec.obs_low, spec.obs_high, spec.reward_low, spec.reward_high,
-            1 if clonable else 0, 1 if getattr(adapter, "batched", False) else 0)
+            1 if clonable else 0, 1 if getattr(adapter, "batched", False) else 0,
+            spec.action_low, spec.action_high, spec.feature_names or None)
         created = cls(handle)
         created.unwrapped = env
         created._callback_errors = adapter.errors
@@ -474,7 +546,8 @@ class Env(HandleOwner):
         5-tuple with a reward vector). Everything is read from the object: obs_dim and the
         observation bounds from observation_space (a Box, flattened; Discrete(n) is one
         coordinate in [0, n - 1]; MultiDiscrete one per entry), num_actions from a Discrete
-        action_space (its start offset applied), reward_dim and the reward bounds from
+        action_space (its start offset applied) or the continuous action box from a Box one
+        (actions are passed back in its shape), reward_dim and the reward bounds from
         reward_space, the step limit from a TimeLimit wrapper (or env.spec.max_episode_steps),
         the name from env.spec.id. Attributes the wrappers do not forward are read from
         env.unwrapped. Gymnasium itself is not needed. clone is as in from_python.
@@ -483,6 +556,7 @@ class Env(HandleOwner):
         limit = _max_episode_steps(env) if max_steps is None else max_steps
         return cls.from_python(adapter, obs_dim=adapter.obs_dim,
                                num_actions=adapter.num_actions, reward_dim=adapter.reward_dim,
+                               action_bounds=adapter.action_bounds,
                                max_steps=limit or 0,
                                name=name if name is not None else adapter.name,
                                objective_names=objective_names,
