@@ -78,6 +78,7 @@ add_library(mofb_core OBJECT
   core/extract/candidates.cpp
   core/extract/latent_policies.cpp
   core/extract/rollouts.cpp
+  core/extract/job_config.cpp
   core/extract/job.cpp
   core/extract/job_search.cpp
   core/extract/job_shard.cpp

@@ -1,6 +1,5 @@
 // The C API of extraction jobs: options, preferences, running, results and export.
 #include <algorithm>
-#include <cmath>
 #include <cstddef>
 #include <cstring>
 #include <limits>
@@ -69,14 +68,7 @@ mofb::core::ExtractionConfig config_from(const mofb_job_options& o) {
       fail(MOFB_EINVAL,
            "opts->strategy " + std::to_string(o.strategy) + " is not a mofb_candidate_strategy");
   }
-  const bool uses_pool = o.strategy != MOFB_CANDIDATES_EMBEDDING_ONLY;
-  if (uses_pool && o.pool_size == 0)
-    fail(MOFB_ERANGE, "opts->pool_size is 0: the candidate pool would be empty");
-  if (o.pool_episodes == 0) fail(MOFB_ERANGE, "opts->pool_episodes is 0");
-  if (o.episodes_per_candidate == 0) fail(MOFB_ERANGE, "opts->episodes_per_candidate is 0");
-  if (o.eval_episodes == 0) fail(MOFB_ERANGE, "opts->eval_episodes is 0");
-  if (o.prescore_horizon != 0 && o.top_k == 0)
-    fail(MOFB_ERANGE, "opts->top_k is 0 with two-stage prescoring");
+  // Limits only: what the values mean is the core's to check (core/extract/job_config.h).
   require_at_most(static_cast<std::uint64_t>(o.pool_size) + o.gaussian_count, kMaxCandidates,
                   "opts->pool_size + opts->gaussian_count");
   require_at_most(o.pool_episodes, kMaxEpisodes, "opts->pool_episodes");
@@ -84,15 +76,6 @@ mofb::core::ExtractionConfig config_from(const mofb_job_options& o) {
   require_at_most(o.eval_episodes, kMaxEpisodes, "opts->eval_episodes");
   require_at_most(o.horizon, kMaxHorizon, "opts->horizon");
   require_at_most(o.prescore_horizon, kMaxHorizon, "opts->prescore_horizon");
-  if (!(std::isfinite(o.pool_epsilon) && o.pool_epsilon >= 0.0 && o.pool_epsilon <= 1.0)) {
-    fail(MOFB_EINVAL, "opts->pool_epsilon must be in [0, 1]");
-  }
-  if (!(std::isfinite(o.gamma) && o.gamma > 0.0 && o.gamma <= 1.0)) {
-    fail(MOFB_EINVAL, "opts->gamma must be in (0, 1]");
-  }
-  if (!(std::isfinite(o.match_tolerance) && o.match_tolerance >= 0.0)) {
-    fail(MOFB_EINVAL, "opts->match_tolerance must be finite and >= 0");
-  }
   c.pool.pool_size = o.pool_size;
   c.pool.episodes = o.pool_episodes;
   c.pool.z_every = o.pool_z_every;
@@ -109,7 +92,7 @@ mofb::core::ExtractionConfig config_from(const mofb_job_options& o) {
   c.tolerance = o.match_tolerance;
   c.subset_size = o.subset_size;
   // The search's zero fields take the defaults, so that a zero-filled struct means "defaults";
-  // the core checks what the values mean (ExtractionJob's constructor).
+  // the core checks what the values mean (validate(ExtractionConfig)).
   require_at_most(o.search_children, kMaxCandidates, "opts->search_children");
   require_at_most(o.search_parents, kMaxCandidates, "opts->search_parents");
   c.search.budget = o.search_budget;
@@ -118,7 +101,7 @@ mofb::core::ExtractionConfig config_from(const mofb_job_options& o) {
   if (o.search_max_generations != 0) c.search.max_generations = o.search_max_generations;
   if (o.search_initial_step != 0.0) c.search.initial_step = o.search_initial_step;
   if (o.search_min_step != 0.0) c.search.min_step = o.search_min_step;
-  // The core checks the waypoint settings (ExtractionJob's constructor, by the same names).
+  // The core checks the waypoint settings too, by the same names.
   c.pool.restart_ratio = o.pool_restart_ratio;
   c.waypoints.max_hop = o.waypoint_max_hop;
   c.waypoints.radius = o.waypoint_radius;

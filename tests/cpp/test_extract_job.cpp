@@ -191,5 +191,39 @@ TEST(ExtractionJob, BadPreferencesAreRefused) {
   EXPECT_THROW(ExtractionJob(dst_agent(), *other, small_config()), Error);
 }
 
+// Every rule of meaning is the core's (core/extract/job_config.h): a job made from C++
+// directly refuses what the C API refuses, naming the option.
+TEST(ExtractionJob, AJobMadeDirectlyRefusesOptionsWithoutMeaning) {
+  auto env = make_builtin("dst-convex", {});
+  const auto refused = [&](const char* option, ErrorKind kind, auto change) {
+    ExtractionConfig c = small_config();
+    change(c);
+    try {
+      ExtractionJob job(dst_agent(), *env, c);
+      ADD_FAILURE() << option << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), kind) << option;
+      EXPECT_NE(std::string(e.what()).find(option), std::string::npos) << e.what();
+    }
+  };
+  refused("gamma", ErrorKind::invalid_argument, [](ExtractionConfig& c) { c.gamma = 2.0; });
+  refused("pool_epsilon", ErrorKind::invalid_argument,
+          [](ExtractionConfig& c) { c.pool.epsilon = std::nan(""); });
+  refused("match_tolerance", ErrorKind::invalid_argument,
+          [](ExtractionConfig& c) { c.tolerance = -1.0; });
+  refused("top_k", ErrorKind::out_of_range, [](ExtractionConfig& c) {
+    c.prescore_horizon = 5;
+    c.top_k = 0;
+  });
+  refused("pool_size", ErrorKind::out_of_range, [](ExtractionConfig& c) { c.pool.pool_size = 0; });
+  refused("eval_episodes", ErrorKind::out_of_range,
+          [](ExtractionConfig& c) { c.eval_episodes = 0; });
+  // The embedding-only strategy needs no pool candidates.
+  ExtractionConfig embeddings = small_config();
+  embeddings.strategy = CandidateStrategy::embedding_only;
+  embeddings.pool.pool_size = 0;
+  EXPECT_NO_THROW(ExtractionJob(dst_agent(), *env, embeddings));
+}
+
 }  // namespace
 }  // namespace mofb::core

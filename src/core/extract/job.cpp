@@ -53,6 +53,7 @@ ExtractionJob::ExtractionJob(std::unique_ptr<LatentPolicies> policies, Environme
       env_(&env),
       config_(config),
       reward_dim_(env.spec().reward_dim) {
+  validate(config_);
   const EnvSpec& spec = env.spec();
   policies_->check_env(spec);
   try {
@@ -67,42 +68,12 @@ ExtractionJob::ExtractionJob(std::unique_ptr<LatentPolicies> policies, Environme
   config_.pool.horizon = horizon_;
   config_.pool.seed = config_.seed;
   if (env_->deterministic()) config_.episodes_per_candidate = 1;
-  // The search's settings are checked whatever the strategy, so that a bad value never passes
-  // silently; only the adaptive strategy uses them.
-  const AdaptiveSearchSpec& a = config_.search;
-  require(a.parents >= 1 && a.children >= 1, ErrorKind::out_of_range,
-          "the adaptive search needs at least one parent per weight (search_parents) and one "
-          "child per parent (search_children)");
-  require(std::isfinite(a.initial_step) && std::isfinite(a.min_step) && a.min_step > 0.0 &&
-              a.initial_step >= a.min_step,
-          ErrorKind::invalid_argument,
-          "the adaptive search's step sizes (search_initial_step " +
-              std::to_string(a.initial_step) + ", search_min_step " + std::to_string(a.min_step) +
-              ") must be finite with 0 < min_step <= initial_step");
-  require(std::isfinite(a.grow) && a.grow >= 1.0 && std::isfinite(a.shrink) && a.shrink > 0.0 &&
-              a.shrink < 1.0,
-          ErrorKind::invalid_argument,
-          "the adaptive search's step factors must be grow >= 1 and 0 < shrink < 1");
-  const WaypointSpec& w = config_.waypoints;
-  require(std::isfinite(w.max_hop) && w.max_hop >= 0.0, ErrorKind::invalid_argument,
-          "waypoint_max_hop must be finite and >= 0 (0 = no waypoint candidates)");
-  require(std::isfinite(w.radius) && w.radius >= 0.0, ErrorKind::invalid_argument,
-          "waypoint_radius must be finite and >= 0 (0 = observations equal)");
-  const double restarts = config_.pool.restart_ratio;
-  require(std::isfinite(restarts) && restarts >= 0.0 && restarts <= 1.0,
-          ErrorKind::invalid_argument, "pool_restart_ratio must be in [0, 1]");
-  require(restarts == 0.0 || env_->deterministic(), ErrorKind::not_supported,
+  // (validate() has checked the options' meaning; what depends on the environment is here.)
+  require(config_.pool.restart_ratio == 0.0 || env_->deterministic(), ErrorKind::not_supported,
           "pool_restart_ratio > 0 returns to observations by replaying action paths, which needs "
           "a deterministic environment; '" +
               spec.name + "' is not");
-  if (config_.strategy == CandidateStrategy::adaptive) {
-    require(config_.subset_size == 0, ErrorKind::invalid_argument,
-            "subset_size (the paper's per-weight subsets) does not combine with the adaptive "
-            "strategy, which searches around every weight's best candidates");
-    require(config_.prescore_horizon == 0, ErrorKind::invalid_argument,
-            "prescore_horizon (two-stage estimation) does not combine with the adaptive strategy");
-    search_budget_ = a.budget;
-  }
+  if (config_.strategy == CandidateStrategy::adaptive) search_budget_ = config_.search.budget;
   set_objectives({});
 }
 
