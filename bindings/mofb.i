@@ -136,7 +136,9 @@ MOFB_RESULT_STRUCT(mofb_front_metrics, MOFB_FRONT_METRICS_INIT)
   uint64_t *values_per_candidate_out, uint64_t *first_out, uint64_t *count_out,
   uint64_t *num_hops
 };
-%apply int32_t *OUTPUT { int32_t *terminated_out, int32_t *truncated_out, int32_t *out };
+%apply int32_t *OUTPUT { int32_t *terminated_out, int32_t *truncated_out, int32_t *out,
+                         int32_t *value_out };
+%apply const char **out { const char **name_out };
 
 /* --- Functions re-declared with explicit lengths (bindings/helpers.h) ----------------------- */
 
@@ -185,5 +187,6 @@ MOFB_RESULT_STRUCT(mofb_front_metrics, MOFB_FRONT_METRICS_INIT)
 %include "mofb/pareto.h"
 %include "mofb/agent.h"
 %include "mofb/extract.h"
+%include "mofb/names.h"
 
 %include "helpers.h"

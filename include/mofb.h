@@ -23,6 +23,7 @@
 #include "mofb/env.h"
 #include "mofb/errors.h"
 #include "mofb/extract.h"
+#include "mofb/names.h"
 #include "mofb/pareto.h"
 #include "mofb/sys/env_impl.h"
 #include "mofb/sys/plugin.h"

@@ -212,6 +212,30 @@ struct CallbackError {
 /* The version of the libmofb.so the program runs with ("1.1.0"). */
 inline std::string version_string() { return mofb_version_string(); }
 
+/* The library's names of an enum's values (mofb_enum_kind, <mofb/names.h>): the value of a
+ * name (mofb::Error MOFB_ENOTFOUND listing the known ones), the name of a value, and every
+ * name in value order. */
+inline std::int32_t enum_value(mofb_enum_kind kind, const std::string& name) {
+  std::int32_t value = 0;
+  check(mofb_enum_value(&value, kind, name.c_str()));
+  return value;
+}
+inline std::string enum_name(mofb_enum_kind kind, std::int32_t value) {
+  const char* name = nullptr;
+  check(mofb_enum_name(&name, kind, value));
+  return name;
+}
+inline std::vector<std::string> enum_names(mofb_enum_kind kind) {
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < mofb_enum_count(kind); ++i) {
+    std::int32_t value = 0;
+    const char* name = nullptr;
+    check(mofb_enum_entry(&value, &name, kind, i));
+    names.emplace_back(name);
+  }
+  return names;
+}
+
 /* --- Environments -------------------------------------------------------------------------- */
 
 /* The shape of an environment (mofb_env_spec with owned strings). */

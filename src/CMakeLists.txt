@@ -83,6 +83,7 @@ add_library(mofb_core OBJECT
   core/extract/job_search.cpp
   core/extract/job_shard.cpp
   core/extract/job_waypoints.cpp
+  core/extract/names.cpp
   core/extract/report.cpp
   core/extract/explorer.cpp
   ${PROJECT_BINARY_DIR}/generated/explorer_assets.cpp
@@ -131,6 +132,7 @@ add_library(mofb SHARED
   capi/agent_api.cpp
   capi/actor_agent_api.cpp
   capi/extract_api.cpp
+  capi/names_api.cpp
   capi/shard_api.cpp
   $<TARGET_OBJECTS:mofb_core>
 )

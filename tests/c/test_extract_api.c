@@ -376,6 +376,42 @@ static void test_cancel_and_background_runs(void **state) {
   mofb_job_destroy(job);
 }
 
+/* Every named value round-trips through its name, in value order; the names are the ones the
+ * reports write. */
+static void test_enum_names(void **state) {
+  const int32_t kinds[] = {
+      MOFB_ENUM_CANDIDATE_STRATEGY, MOFB_ENUM_WEIGHT_SCHEME, MOFB_ENUM_UTILITY_KIND,
+      MOFB_ENUM_OBS_ENCODING,       MOFB_ENUM_EXPORT_FORMAT, MOFB_ENUM_JOB_PHASE,
+      MOFB_ENUM_JOB_STATE,          MOFB_ENUM_AGENT_KIND,    MOFB_ENUM_FRONT_KIND};
+  size_t k, i;
+  const char *name = NULL;
+  int32_t value = -1, previous;
+  (void)state;
+  for (k = 0; k < sizeof kinds / sizeof kinds[0]; ++k) {
+    assert_true(mofb_enum_count(kinds[k]) >= 2);
+    previous = -1;
+    for (i = 0; i < mofb_enum_count(kinds[k]); ++i) {
+      int32_t back = -1;
+      const char *again = NULL;
+      expect_ok(mofb_enum_entry(&value, &name, kinds[k], i));
+      assert_true(value > previous);
+      previous = value;
+      expect_ok(mofb_enum_value(&back, kinds[k], name));
+      assert_int_equal(back, value);
+      expect_ok(mofb_enum_name(&again, kinds[k], value));
+      assert_string_equal(again, name);
+    }
+  }
+  assert_int_equal(mofb_enum_count(MOFB_ENUM_CANDIDATE_STRATEGY), 5);
+  expect_ok(
+      mofb_enum_name(&name, MOFB_ENUM_CANDIDATE_STRATEGY, MOFB_CANDIDATES_POOL_PLUS_GAUSSIAN));
+  assert_string_equal(name, "pool_plus_gaussian");
+  expect_ok(mofb_enum_value(&value, MOFB_ENUM_OBS_ENCODING, "one_hot"));
+  assert_int_equal(value, MOFB_ENCODING_ONE_HOT);
+  expect_ok(mofb_enum_value(&value, MOFB_ENUM_EXPORT_FORMAT, "html"));
+  assert_int_equal(value, MOFB_EXPORT_HTML);
+}
+
 static void test_export(void **state) {
   mofb_job_options opts = small_job_options();
   mofb_job *job = make_job("dst-convex", &opts);
@@ -625,6 +661,7 @@ int main(void) {
       cmocka_unit_test(test_results_before_a_run),
       cmocka_unit_test(test_run_results_and_late_binding),
       cmocka_unit_test(test_cancel_and_background_runs),
+      cmocka_unit_test(test_enum_names),
       cmocka_unit_test(test_export),
       cmocka_unit_test(test_untrained_control),
       cmocka_unit_test(test_adaptive_search_and_refinement),

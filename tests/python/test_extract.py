@@ -296,3 +296,34 @@ def test_select_discounted_takes_each_weights_best_discounted_estimate(dst_agent
     assert chosen[False] != chosen[True]
     with pytest.raises(TypeError, match="select_discounted must be a bool"):
         mofb.Job(dst_agent, env, select_discounted=1)
+
+
+def test_every_name_the_package_accepts_is_the_librarys():
+    # The package spells no name of its own: its tables come from mofb_enum_*, and a name it
+    # accepts is one the CLI and exported reports use too. Only 1.1's strategy aliases remain.
+    import importlib
+    extract_module = importlib.import_module("mofb.extract")
+    agent_module = importlib.import_module("mofb.agent")
+    capi = mofb.capi
+    for table, kind in ((extract_module.STRATEGIES, capi.MOFB_ENUM_CANDIDATE_STRATEGY),
+                        (extract_module.WEIGHT_SCHEMES, capi.MOFB_ENUM_WEIGHT_SCHEME),
+                        (extract_module._UTILITIES, capi.MOFB_ENUM_UTILITY_KIND),
+                        (extract_module._EXPORTS, capi.MOFB_ENUM_EXPORT_FORMAT),
+                        (extract_module._FRONTS, capi.MOFB_ENUM_FRONT_KIND),
+                        (agent_module._ENCODINGS, capi.MOFB_ENUM_OBS_ENCODING)):
+        for name, value in table.items():
+            assert capi.mofb_enum_value(kind, name) == value, name
+    for alias, name in extract_module._STRATEGY_ALIASES.items():
+        assert name in extract_module.STRATEGIES, alias
+
+
+def test_an_exported_report_names_a_strategy_python_accepts(dst_agent, tmp_path):
+    env = mofb.make("dst-convex")
+    job = mofb.Job(dst_agent, env, strategy="pool+gaussian", gaussians=8)  # 1.1's alias
+    job.generate_weights(5)
+    job.run()
+    job.export(tmp_path / "r.json")
+    import json
+    strategy = json.loads((tmp_path / "r.json").read_text())["options"]["strategy"]
+    assert strategy == "pool_plus_gaussian"
+    mofb.Job(dst_agent, env, strategy=strategy, gaussians=8)  # accepted as written

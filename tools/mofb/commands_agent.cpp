@@ -33,22 +33,11 @@ struct PretrainOptions {
 };
 
 int32_t encoding_from(const std::string& name) {
-  if (name == "raw") return MOFB_ENCODING_RAW;
-  if (name == "scaled") return MOFB_ENCODING_SCALED;
-  if (name == "one_hot") return MOFB_ENCODING_ONE_HOT;
-  throw std::runtime_error("--encoding must be raw, scaled or one_hot, not '" + name + "'");
+  return enum_option(MOFB_ENUM_OBS_ENCODING, name, "--encoding");
 }
 
-const char* encoding_name(int32_t encoding) {
-  switch (encoding) {
-    case MOFB_ENCODING_RAW:
-      return "raw";
-    case MOFB_ENCODING_SCALED:
-      return "scaled";
-    case MOFB_ENCODING_ONE_HOT:
-      return "one_hot";
-  }
-  return "?";
+std::string encoding_name(int32_t encoding) {
+  return mofb::enum_name(MOFB_ENUM_OBS_ENCODING, encoding);
 }
 
 // The progress line: steps, throughput, losses and the time left; redrawn at most about five
@@ -187,7 +176,8 @@ void add_pretrain_command(CLI::App& app) {
                   "Threads to train with, 0 = one per CPU (the result does not depend on it)")
       ->capture_default_str();
   cmd->add_option("-o,--output", o->output, "Checkpoint file to write (atomically)")->required();
-  cmd->add_option("--encoding", o->encoding, "Observation encoding: raw, scaled or one_hot")
+  cmd->add_option("--encoding", o->encoding,
+                  "Observation encoding: " + joined_names(MOFB_ENUM_OBS_ENCODING))
       ->capture_default_str();
   cmd->add_option("--z-dim", o->z_dim, "Latent dimension d")->capture_default_str();
   cmd->add_option("--f-hidden", o->f_hidden, "Width of F's layers")->capture_default_str();

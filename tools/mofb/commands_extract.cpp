@@ -124,22 +124,19 @@ void run_extract(const ExtractOptions& o) {
       mofb_job_info info = job.info();
       const uint32_t dim = info.num_objectives;
       std::string scheme = o.scheme;
-      if (scheme == "auto") scheme = dim == 2 ? "even" : "lattice";
-      if (scheme == "even") {
-        job.generate_weights(MOFB_WEIGHTS_EVENLY_SPACED, o.weights != 0 ? o.weights : 121);
-      } else if (scheme == "lattice") {
+      const int32_t weight_scheme =
+          o.scheme == "auto"
+              ? (dim == 2 ? MOFB_WEIGHTS_EVENLY_SPACED : MOFB_WEIGHTS_SIMPLEX_LATTICE)
+              : enum_option(MOFB_ENUM_WEIGHT_SCHEME, o.scheme, "--scheme");
+      if (weight_scheme == MOFB_WEIGHTS_SIMPLEX_LATTICE) {
         job.generate_weights(MOFB_WEIGHTS_SIMPLEX_LATTICE, o.weights != 0 ? o.weights : 4);
-      } else if (scheme == "random") {
-        job.generate_weights(MOFB_WEIGHTS_RANDOM, o.weights != 0 ? o.weights : 121, o.job.seed);
       } else {
-        throw std::runtime_error("--scheme must be auto, even, lattice or random, not '" + scheme +
-                                 "'");
+        job.generate_weights(static_cast<mofb_weight_scheme>(weight_scheme),
+                             o.weights != 0 ? o.weights : 121, o.job.seed);
       }
-      if (o.utility == "chebyshev") {
+      const int32_t utility = enum_option(MOFB_ENUM_UTILITY_KIND, o.utility, "--utility");
+      if (utility == MOFB_UTILITY_CHEBYSHEV)
         job.set_utility(MOFB_UTILITY_CHEBYSHEV, o.chebyshev_reference);
-      } else if (o.utility != "linear") {
-        throw std::runtime_error("--utility must be linear or chebyshev, not '" + o.utility + "'");
-      }
       if (!o.quiet)
         std::fprintf(stderr, "%s%s:\n", several_agents ? (label + " on ").c_str() : "", id.c_str());
       run_extraction(job, o.quiet ? mofb::JobProgressFn() : print_progress);
@@ -227,11 +224,11 @@ void add_extract_command(CLI::App& app) {
   cmd->add_option("--weights", o->weights,
                   "Number of weights (for --scheme lattice: divisions); default 121, lattice 4");
   cmd->add_option("--scheme", o->scheme,
-                  "Weights: auto (even for 2 objectives, else lattice), even, lattice, random")
+                  "Weights: auto (even for 2 objectives, else lattice), " +
+                      joined_names(MOFB_ENUM_WEIGHT_SCHEME))
       ->capture_default_str();
-  cmd->add_option(
-         "--strategy", o->strategy,
-         "Candidates: pool_only, pool_plus_gaussian, pool_plus_embedding, embedding_only, adaptive")
+  cmd->add_option("--strategy", o->strategy,
+                  "Candidates: " + joined_names(MOFB_ENUM_CANDIDATE_STRATEGY))
       ->capture_default_str();
   cmd->add_option(
          "--protocol", o->protocol,
@@ -258,7 +255,8 @@ void add_extract_command(CLI::App& app) {
       "adaptive: first step size, about the angle in radians between parent and child (0 = 1.0)");
   cmd->add_option("--objectives", o->objectives, "Objective indices, comma-separated (default all)")
       ->delimiter(',');
-  cmd->add_option("--utility", o->utility, "linear or chebyshev")->capture_default_str();
+  cmd->add_option("--utility", o->utility, joined_names(MOFB_ENUM_UTILITY_KIND))
+      ->capture_default_str();
   cmd->add_option("--chebyshev-ref", o->chebyshev_reference,
                   "Chebyshev reference point, comma-separated")
       ->delimiter(',');

@@ -134,16 +134,21 @@ void write_text_file_atomically(const std::string& path, const std::string& text
   }
 }
 
+int32_t enum_option(mofb_enum_kind kind, const std::string& name, const char* option) {
+  int32_t value = 0;
+  if (mofb_enum_value(&value, kind, name.c_str()) == MOFB_OK) return value;
+  throw std::runtime_error(std::string(option) + " must be one of " + joined_names(kind) +
+                           ", not '" + name + "'");
+}
+
+std::string joined_names(mofb_enum_kind kind) {
+  std::string out;
+  for (const std::string& name : mofb::enum_names(kind)) out += (out.empty() ? "" : ", ") + name;
+  return out;
+}
+
 int32_t strategy_from(const std::string& name) {
-  if (name == "pool_only") return MOFB_CANDIDATES_POOL_ONLY;
-  if (name == "pool_plus_gaussian") return MOFB_CANDIDATES_POOL_PLUS_GAUSSIAN;
-  if (name == "pool_plus_embedding") return MOFB_CANDIDATES_POOL_PLUS_EMBEDDING;
-  if (name == "embedding_only") return MOFB_CANDIDATES_EMBEDDING_ONLY;
-  if (name == "adaptive") return MOFB_CANDIDATES_ADAPTIVE;
-  throw std::runtime_error(
-      "--strategy must be pool_only, pool_plus_gaussian, pool_plus_embedding, "
-      "embedding_only or adaptive, not '" +
-      name + "'");
+  return enum_option(MOFB_ENUM_CANDIDATE_STRATEGY, name, "--strategy");
 }
 
 }  // namespace mofb_cli

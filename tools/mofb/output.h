@@ -22,7 +22,12 @@ void set_agent_params(Agent& agent, const std::vector<std::string>& assignments)
 // was trained with them).
 bool agent_params_match(const Agent& agent, const std::vector<std::string>& assignments);
 
-// The mofb_candidate_strategy of a --strategy name (std::runtime_error listing the names).
+// The value of an option's name among the library's names of `kind` (mofb_enum_value: the
+// CLI spells no name of its own); std::runtime_error naming the option and listing the names.
+int32_t enum_option(mofb_enum_kind kind, const std::string& name, const char* option);
+// The library's names of `kind`, comma-separated, for help texts and errors.
+std::string joined_names(mofb_enum_kind kind);
+// The mofb_candidate_strategy of a --strategy name.
 int32_t strategy_from(const std::string& name);
 
 // Formats a number compactly for a table (shortest round-trip up to 10 significant digits).

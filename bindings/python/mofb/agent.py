@@ -6,13 +6,12 @@ from typing import Any, Callable, Dict, List, Optional, Sequence, Union
 
 import numpy as np
 
-from . import _arrays, capi
+from . import _arrays, _names, capi
 from ._handle import HandleOwner
 from ._progress import Progress, ProgressRelay
 from .env import Env
 
-_ENCODINGS = {"raw": capi.MOFB_ENCODING_RAW, "scaled": capi.MOFB_ENCODING_SCALED,
-              "one_hot": capi.MOFB_ENCODING_ONE_HOT}
+_ENCODINGS = _names.names(capi.MOFB_ENUM_OBS_ENCODING)
 _ENCODING_NAMES = {v: k for k, v in _ENCODINGS.items()}
 
 # How often the library calls back into Python even without a progress callable, so that
@@ -23,7 +22,7 @@ _OFFLINE_HEARTBEAT_UPDATES = 8
 PathLike = Union[str, "os.PathLike[str]"]
 
 
-_KINDS = {capi.MOFB_AGENT_DISCRETE: "discrete", capi.MOFB_AGENT_CONTINUOUS: "continuous"}
+_KINDS = _names.by_value(capi.MOFB_ENUM_AGENT_KIND)
 
 
 def _options(encoding: str, z_dim: int, f_hidden: int, b_hidden: int, seed: int,

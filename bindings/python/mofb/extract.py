@@ -10,30 +10,23 @@ from typing import Any, Callable, Dict, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-from . import _arrays, capi
+from . import _arrays, _names, capi
 from ._handle import HandleOwner
 from ._progress import Progress, ProgressRelay
 from .agent import Agent
 from .env import Env
 
-STRATEGIES = {"pool": capi.MOFB_CANDIDATES_POOL_ONLY,
-              "pool+gaussian": capi.MOFB_CANDIDATES_POOL_PLUS_GAUSSIAN,
-              "pool+embedding": capi.MOFB_CANDIDATES_POOL_PLUS_EMBEDDING,
-              "embedding": capi.MOFB_CANDIDATES_EMBEDDING_ONLY,
-              "adaptive": capi.MOFB_CANDIDATES_ADAPTIVE}
-WEIGHT_SCHEMES = {"even": capi.MOFB_WEIGHTS_EVENLY_SPACED,
-                  "lattice": capi.MOFB_WEIGHTS_SIMPLEX_LATTICE,
-                  "random": capi.MOFB_WEIGHTS_RANDOM}
-PHASES = {capi.MOFB_PHASE_IDLE: "idle", capi.MOFB_PHASE_POOL: "pool",
-          capi.MOFB_PHASE_PRESCORE: "prescore", capi.MOFB_PHASE_ESTIMATE: "estimate",
-          capi.MOFB_PHASE_EVALUATE: "evaluate", capi.MOFB_PHASE_DONE: "done",
-          capi.MOFB_PHASE_SEARCH: "search"}
-STATES = {capi.MOFB_JOB_IDLE: "idle", capi.MOFB_JOB_RUNNING: "running",
-          capi.MOFB_JOB_SUCCEEDED: "succeeded", capi.MOFB_JOB_FAILED: "failed",
-          capi.MOFB_JOB_CANCELED: "canceled"}
-_FRONTS = {"selected": capi.MOFB_FRONT_SELECTED, "archive": capi.MOFB_FRONT_ARCHIVE}
-_EXPORTS = {"json": capi.MOFB_EXPORT_JSON, "csv": capi.MOFB_EXPORT_CSV,
-            "html": capi.MOFB_EXPORT_HTML}
+# The library's names (mofb_enum_*), which the CLI and exported reports use too.
+STRATEGIES = _names.names(capi.MOFB_ENUM_CANDIDATE_STRATEGY)
+# The names of 1.0 and 1.1's Python package, still accepted.
+_STRATEGY_ALIASES = {"pool": "pool_only", "pool+gaussian": "pool_plus_gaussian",
+                     "pool+embedding": "pool_plus_embedding", "embedding": "embedding_only"}
+WEIGHT_SCHEMES = _names.names(capi.MOFB_ENUM_WEIGHT_SCHEME)
+PHASES = _names.by_value(capi.MOFB_ENUM_JOB_PHASE)
+STATES = _names.by_value(capi.MOFB_ENUM_JOB_STATE)
+_UTILITIES = _names.names(capi.MOFB_ENUM_UTILITY_KIND)
+_FRONTS = _names.names(capi.MOFB_ENUM_FRONT_KIND)
+_EXPORTS = _names.names(capi.MOFB_ENUM_EXPORT_FORMAT)
 
 Utility = Union[str, Callable[[np.ndarray, np.ndarray], float]]
 
@@ -60,8 +53,9 @@ _PAPER_PROTOCOL = {"subset_size": 96, "episodes_per_candidate": 3, "eval_episode
 
 
 def _job_options(strategy: str, options: Dict[str, Any]) -> Any:
+    strategy = _STRATEGY_ALIASES.get(strategy, strategy)
     if strategy not in STRATEGIES:
-        raise ValueError(f"strategy is {strategy!r}, expected one of {sorted(STRATEGIES)}")
+        raise ValueError(f"strategy is {strategy!r}, expected one of {list(STRATEGIES)}")
     o = capi.mofb_job_options()
     o.strategy = STRATEGIES[strategy]
     protocol = options.pop("protocol", "whole-pool")
@@ -207,7 +201,8 @@ class Job(HandleOwner):
 
     _kind = "job"
 
-    def __init__(self, agent: Agent, env: Env, *, strategy: str = "pool+gaussian", **options: Any):
+    def __init__(self, agent: Agent, env: Env, *, strategy: str = "pool_plus_gaussian",
+                 **options: Any):
         if not isinstance(agent, Agent):
             raise TypeError(f"agent must be a mofb.Agent, not {type(agent).__name__}")
         if not isinstance(env, Env):
@@ -268,9 +263,9 @@ class Job(HandleOwner):
             capi.mofb_job_set_utility_fn(self._live(), utility)
             self._utility_fn = utility  # the C job borrows it
             return
-        kinds = {"linear": capi.MOFB_UTILITY_LINEAR, "chebyshev": capi.MOFB_UTILITY_CHEBYSHEV}
+        kinds = _UTILITIES
         if utility not in kinds:
-            raise ValueError(f"utility is {utility!r}, expected 'linear', 'chebyshev' or a callable")
+            raise ValueError(f"utility is {utility!r}, expected one of {list(kinds)} or a callable")
         ref = None if reference is None else _arrays.floats(reference, "reference", (None,))
         capi.mofb_job_set_utility(self._live(), kinds[utility], ref)
         self._utility_fn = None
@@ -498,7 +493,7 @@ class Job(HandleOwner):
 def extract(agent: Agent, env: Env, *, weights: Union[int, Any, None] = None,
             scheme: str = "auto", objectives: Optional[Sequence[int]] = None,
             utility: Utility = "linear", reference: Optional[Sequence[float]] = None,
-            strategy: str = "pool+gaussian", progress: Progress = None,
+            strategy: str = "pool_plus_gaussian", progress: Progress = None,
             **options: Any) -> ExtractionResult:
     """One call: a Job on (agent, env) with these preferences, run once.
 

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string_view>
 
+#include "core/extract/names.h"
 #include "core/extract/report.h"
 #include "core/pareto/dominance.h"
 #include "core/util/error.h"
@@ -71,9 +72,7 @@ json utility_json(const ExtractionJob& job) {
   const Utility& set = job.utility();
   const Utility& resolved = job.resolved_utility();
   json u;
-  u["kind"] = set.kind() == UtilityKind::chebyshev ? "chebyshev"
-              : set.kind() == UtilityKind::linear  ? "linear"
-                                                   : "callback";
+  u["kind"] = utility_kind_name(set.kind());
   u["automatic"] = set.kind() == UtilityKind::chebyshev && set.reference().empty();
   u["reference"] = resolved.reference();
   u["scale"] = resolved.scale().empty() ? json(nullptr) : json(resolved.scale());
@@ -218,17 +217,14 @@ std::string results_to_html(const ExtractionJob& job, const ExplorerOptions& opt
             "The job used the caller's utility function, which the page cannot run: it offers "
             "the linear and Chebyshev utilities.";
   }
-  data["selection"] = {
-      {"returns", job.config().select_discounted ? "discounted" : "undiscounted"},
-      {"utility", utility_json(job)},
-      {"normalisation", job.config().normalisation == ChebyshevNormalisation::archive
-                            ? "archive"
-                            : "all_candidates"},
-      {"exact", choices.exact && job.utility().kind() != UtilityKind::callback},
-      {"note", note},
-      {"groups", groups},
-      {"complete", choices.complete},
-      {"distinct_total", choices.distinct}};
+  data["selection"] = {{"returns", job.config().select_discounted ? "discounted" : "undiscounted"},
+                       {"utility", utility_json(job)},
+                       {"normalisation", normalisation_name(job.config().normalisation)},
+                       {"exact", choices.exact && job.utility().kind() != UtilityKind::callback},
+                       {"note", note},
+                       {"groups", groups},
+                       {"complete", choices.complete},
+                       {"distinct_total", choices.distinct}};
 
   // Traces: the selections first, then the non-dominated choices, up to max_traces.
   std::vector<std::size_t> traced;

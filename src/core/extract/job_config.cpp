@@ -33,7 +33,8 @@ void validate(const ExtractionConfig& c) {
           ErrorKind::invalid_argument, [&] {
             return "the adaptive search's step sizes (search_initial_step " +
                    std::to_string(a.initial_step) + ", search_min_step " +
-                   std::to_string(a.min_step) + ") must be finite with 0 < min_step <= initial_step";
+                   std::to_string(a.min_step) +
+                   ") must be finite with 0 < min_step <= initial_step";
           });
   require(std::isfinite(a.grow) && a.grow >= 1.0 && std::isfinite(a.shrink) && a.shrink > 0.0 &&
               a.shrink < 1.0,

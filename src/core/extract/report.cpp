@@ -4,6 +4,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "core/extract/names.h"
+
 namespace mofb::core {
 namespace {
 
@@ -32,22 +34,6 @@ json metrics_json(const FrontMetrics& m) {
           {"eum", number(m.eum)},
           {"mul", number(m.mul)},
           {"sparsity", number(m.sparsity)}};
-}
-
-const char* strategy_name(CandidateStrategy s) {
-  switch (s) {
-    case CandidateStrategy::pool_only:
-      return "pool_only";
-    case CandidateStrategy::pool_plus_gaussian:
-      return "pool_plus_gaussian";
-    case CandidateStrategy::pool_plus_embedding:
-      return "pool_plus_embedding";
-    case CandidateStrategy::embedding_only:
-      return "embedding_only";
-    case CandidateStrategy::adaptive:
-      return "adaptive";
-  }
-  return "?";
 }
 
 }  // namespace
@@ -103,8 +89,7 @@ std::string results_to_json(const ExtractionJob& job, const std::string& library
                 {"seed", c.seed},
                 {"gamma", c.gamma},
                 {"match_tolerance", c.tolerance},
-                {"chebyshev_normalisation",
-                 c.normalisation == ChebyshevNormalisation::archive ? "archive" : "all_candidates"},
+                {"chebyshev_normalisation", normalisation_name(c.normalisation)},
                 {"select_discounted", c.select_discounted},
                 {"subset_size", c.subset_size},
                 {"search",

@@ -26,18 +26,6 @@ std::vector<std::pair<std::string, const nn::Mlp<float>*>> networks(const FbNetw
           {"B.", &net.b}};
 }
 
-const char* encoding_name(ObsEncoding e) {
-  switch (e) {
-    case ObsEncoding::raw:
-      return "raw";
-    case ObsEncoding::scaled:
-      return "scaled";
-    case ObsEncoding::one_hot:
-      return "one_hot";
-  }
-  return "raw";
-}
-
 ObsEncoding encoding_from(const std::string& name, const std::string& what) {
   if (name == "raw") return ObsEncoding::raw;
   if (name == "scaled") return ObsEncoding::scaled;

@@ -8,6 +8,18 @@
 
 namespace mofb::core {
 
+const char* encoding_name(ObsEncoding e) {
+  switch (e) {
+    case ObsEncoding::raw:
+      return "raw";
+    case ObsEncoding::scaled:
+      return "scaled";
+    case ObsEncoding::one_hot:
+      return "one_hot";
+  }
+  return "raw";
+}
+
 namespace {
 constexpr std::size_t kMaxOneHotCells = 1 << 20;
 constexpr std::size_t kMaxWidth = 1 << 14;

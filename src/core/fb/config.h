@@ -19,6 +19,9 @@ enum class ObsEncoding {
   scaled,  // (obs - low) / (high - low) per coordinate, with the training environment's bounds
   one_hot  // integer grid coordinates within the bounds -> one-hot cell index (fixed layouts)
 };
+// The encoding's one spelling ("raw", "scaled", "one_hot"): checkpoints, reports, the C API's
+// names (mofb_enum_name) and every front end use it.
+const char* encoding_name(ObsEncoding e);
 
 // What reduces the two F heads in the target and when acting.
 enum class TwinReduction { min, mean };

@@ -71,10 +71,35 @@ static void version_matches_the_headers(void **state) {
       mofb_version_string() != NULL && strcmp(mofb_version_string(), MOFB_VERSION_STRING) == 0);
 }
 
+/* The names of enum values: NULL outputs, unknown kinds, values, indices and names. */
+static void enum_names_with_bad_arguments(void **state) {
+  const char *name = NULL;
+  int32_t value = 0;
+  (void)state;
+  MISUSE_SAFE(MISUSE_VALUE, mofb_enum_count(-1), mofb_enum_count(-1) == 0);
+  MISUSE_SAFE(MISUSE_VALUE, mofb_enum_count(999), mofb_enum_count(999) == 0);
+  MISUSE(MISUSE_NULL, mofb_enum_entry(NULL, &name, MOFB_ENUM_JOB_STATE, 0), MOFB_EINVAL,
+         "value_out is NULL");
+  MISUSE(MISUSE_NULL, mofb_enum_entry(&value, NULL, MOFB_ENUM_JOB_STATE, 0), MOFB_EINVAL,
+         "name_out is NULL");
+  MISUSE(MISUSE_VALUE, mofb_enum_entry(&value, &name, 999, 0), MOFB_EINVAL, "mofb_enum_kind");
+  MISUSE(MISUSE_LENGTH, mofb_enum_entry(&value, &name, MOFB_ENUM_JOB_STATE, 5), MOFB_ERANGE,
+         "index 5");
+  MISUSE(MISUSE_NULL, mofb_enum_name(NULL, MOFB_ENUM_JOB_STATE, 0), MOFB_EINVAL, "out is NULL");
+  MISUSE(MISUSE_VALUE, mofb_enum_name(&name, -1, 0), MOFB_EINVAL, "mofb_enum_kind");
+  MISUSE(MISUSE_VALUE, mofb_enum_name(&name, MOFB_ENUM_JOB_STATE, 77), MOFB_EINVAL, "value 77");
+  MISUSE(MISUSE_NULL, mofb_enum_value(NULL, MOFB_ENUM_UTILITY_KIND, "linear"), MOFB_EINVAL,
+         "out is NULL");
+  MISUSE(MISUSE_NULL, mofb_enum_value(&value, MOFB_ENUM_UTILITY_KIND, NULL), MOFB_EINVAL,
+         "name is NULL");
+  MISUSE(MISUSE_VALUE, mofb_enum_value(&value, 999, "linear"), MOFB_EINVAL, "mofb_enum_kind");
+  MISUSE(MISUSE_VALUE, mofb_enum_value(&value, MOFB_ENUM_UTILITY_KIND, "Linear"), MOFB_ENOTFOUND,
+         "not one of linear, chebyshev");
+}
+
 static const struct CMUnitTest tests[] = {
-    cmocka_unit_test(status_str_of_any_int),
-    cmocka_unit_test(last_error_in_every_state),
-    cmocka_unit_test(error_set_with_bad_arguments),
+    cmocka_unit_test(enum_names_with_bad_arguments), cmocka_unit_test(status_str_of_any_int),
+    cmocka_unit_test(last_error_in_every_state),     cmocka_unit_test(error_set_with_bad_arguments),
     cmocka_unit_test(version_matches_the_headers),
 };
 
