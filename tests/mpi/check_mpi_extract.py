@@ -2,7 +2,7 @@
 """mofb-mpi against mofb: the same extraction on 1, 2 and 4 ranks writes the JSON and CSV that
 one process writes (the seconds aside), for several environments in one command, the paper's
 protocol (per-weight subsets, 3 estimation and 20 evaluation episodes), the two-stage and the
-adaptive strategies and a stochastic environment; `reproduce` (its protocol, --budget-curve and
+adaptive strategies, a stochastic environment and an agent with continuous actions; `reproduce` (its protocol, --budget-curve and
 --harder) on 2 and 3 ranks writes the results, checkpoints and per-extraction files of one
 process (the timings aside); a rank that fails ends the run, with a message naming it, instead
 of hanging; a failure every rank meets is reported the same way.
@@ -113,6 +113,18 @@ def main():
     check_case("stochastic", ["--agent", str(stochastic), "--env", "resource-gathering",
                               "--pool-episodes", "16", "--gaussians", "500", "--episodes", "3",
                               "--eval-episodes", "5"], ["resource-gathering"])
+    # An agent with continuous actions: its candidates are sharded across ranks in the same
+    # chunks, with the pool plus Gaussians and with the adaptive search.
+    car = WORK / "car.mofb"
+    trained = run([MOFB, "pretrain", "--env", "mo-mountaincarcontinuous", "--steps", "2000",
+                   "--z-dim", "16", "--f-hidden", "32", "--b-hidden", "32", "--actor-hidden", "32",
+                   "--set", "random_steps=500", "-o", str(car)])
+    assert trained.returncode == 0, trained.stderr
+    continuous = ["--agent", str(car), "--env", "mo-mountaincarcontinuous", "--horizon", "200",
+                  "--pool-episodes", "4", "--gaussians", "300", "--weights", "11"]
+    check_case("continuous", continuous, ["mo-mountaincarcontinuous"])
+    check_case("continuous-adaptive", continuous + ["--strategy", "adaptive", "--search-budget",
+                                                    "30000"], ["mo-mountaincarcontinuous"])
     check_reproduce("protocol", ["--seeds", "2", "--dst-steps", "600", "--ftn-steps", "400",
                                  "--gaussians", "32", "--pool-episodes", "4"])
     check_reproduce("budget-curve", ["--budget-curve", "--seeds", "2", "--dst-steps", "400",
