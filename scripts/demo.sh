@@ -31,7 +31,9 @@ maze_steps=${MAZE_STEPS:-50000}
 seed=${SEED:-0}
 threads=${THREADS:-0}
 out=${OUT:-$build_dir/demo}
-scripts/build.sh > /dev/null
+# The command-line tool and the library it links: no test, example or binding (scripts/test.sh
+# builds those).
+MOFB_BUILD_TARGETS=mofb_cli scripts/build.sh > /dev/null
 mofb="$build_dir/tools/mofb/mofb"
 mkdir -p "$out"
 "$mofb" version
