@@ -30,7 +30,8 @@ const std::vector<Entry>* entries_of(int32_t kind) {
        core::strategy_name(core::CandidateStrategy::pool_plus_gaussian)},
       {MOFB_CANDIDATES_POOL_PLUS_EMBEDDING,
        core::strategy_name(core::CandidateStrategy::pool_plus_embedding)},
-      {MOFB_CANDIDATES_EMBEDDING_ONLY, core::strategy_name(core::CandidateStrategy::embedding_only)},
+      {MOFB_CANDIDATES_EMBEDDING_ONLY,
+       core::strategy_name(core::CandidateStrategy::embedding_only)},
       {MOFB_CANDIDATES_ADAPTIVE, core::strategy_name(core::CandidateStrategy::adaptive)}};
   static const std::vector<Entry> schemes = {{MOFB_WEIGHTS_EVENLY_SPACED, "even"},
                                              {MOFB_WEIGHTS_SIMPLEX_LATTICE, "lattice"},
@@ -88,7 +89,8 @@ const std::vector<Entry>* entries_of(int32_t kind) {
 
 const std::vector<Entry>& known_kind(int32_t kind) {
   const std::vector<Entry>* entries = entries_of(kind);
-  if (entries == nullptr) fail(MOFB_EINVAL, "kind " + std::to_string(kind) + " is not a mofb_enum_kind");
+  if (entries == nullptr)
+    fail(MOFB_EINVAL, "kind " + std::to_string(kind) + " is not a mofb_enum_kind");
   return *entries;
 }
 
@@ -101,8 +103,7 @@ size_t mofb_enum_count(int32_t kind) {
   return entries == nullptr ? 0 : entries->size();
 }
 
-mofb_status mofb_enum_entry(int32_t* value_out, const char** name_out, int32_t kind,
-                            size_t index) {
+mofb_status mofb_enum_entry(int32_t* value_out, const char** name_out, int32_t kind, size_t index) {
   return guarded(__func__, [&] {
     require_arg(value_out, "value_out");
     require_arg(name_out, "name_out");
@@ -126,7 +127,8 @@ mofb_status mofb_enum_name(const char** out, int32_t kind, int32_t value) {
         return MOFB_OK;
       }
     }
-    fail(MOFB_EINVAL, "value " + std::to_string(value) + " has no name in kind " + std::to_string(kind));
+    fail(MOFB_EINVAL,
+         "value " + std::to_string(value) + " has no name in kind " + std::to_string(kind));
   });
 }
 

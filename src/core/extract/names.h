@@ -9,10 +9,10 @@
 
 namespace mofb::core {
 
-const char* strategy_name(CandidateStrategy s);          // "pool_only", "pool_plus_gaussian", ...
-const char* utility_kind_name(UtilityKind k);            // "linear", "chebyshev", "callback"
+const char* strategy_name(CandidateStrategy s);            // "pool_only", "pool_plus_gaussian", ...
+const char* utility_kind_name(UtilityKind k);              // "linear", "chebyshev", "callback"
 const char* normalisation_name(ChebyshevNormalisation n);  // "archive", "all_candidates"
-const char* phase_name(JobPhase p);                      // "idle", "pool", ..., "search"
-const char* state_name(JobState s);                      // "idle", "running", ..., "canceled"
+const char* phase_name(JobPhase p);                        // "idle", "pool", ..., "search"
+const char* state_name(JobState s);                        // "idle", "running", ..., "canceled"
 
 }  // namespace mofb::core
