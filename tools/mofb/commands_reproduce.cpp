@@ -136,12 +136,12 @@ std::vector<uint64_t> budgets_of(AgentRole role, uint64_t steps, const std::vect
 
 void note_pretraining(nlohmann::json& budgets, const std::string& part,
                       const std::vector<uint64_t>& steps, const std::vector<double>& seconds,
-                      const char* encoding) {
+                      mofb_obs_encoding encoding) {
   const auto [pm, ps] = mean_std(seconds);
   budgets[part] = {{"pretrain_env_steps", steps.back()},
                    {"pretrain_seconds_mean", pm},
                    {"pretrain_seconds_std", ps},
-                   {"encoding", encoding}};
+                   {"encoding", mofb::enum_name(MOFB_ENUM_OBS_ENCODING, encoding)}};
   if (steps.size() > 1) budgets[part]["pretrain_env_steps_curve"] = steps;
 }
 
@@ -192,7 +192,7 @@ PartRows run_dst(const ReproduceOptions& o, nlohmann::json& budgets) {
       }
     }
   }
-  note_pretraining(budgets, "dst", o.dst_steps, pretrain_seconds, "scaled");
+  note_pretraining(budgets, "dst", o.dst_steps, pretrain_seconds, MOFB_ENCODING_SCALED);
   return part;
 }
 
@@ -255,7 +255,7 @@ PartRows run_ftn(const ReproduceOptions& o, nlohmann::json& budgets) {
     rows.push_back(at[b].all_pairs);
     rows.push_back(at[b].all_six);
   }
-  note_pretraining(budgets, "ftn6", o.ftn_steps, pretrain_seconds, "one_hot");
+  note_pretraining(budgets, "ftn6", o.ftn_steps, pretrain_seconds, MOFB_ENCODING_ONE_HOT);
   return part;
 }
 

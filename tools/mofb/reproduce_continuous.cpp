@@ -377,7 +377,7 @@ void add_reproduce_continuous_command(CLI::App& app) {
                   "A continuous agent's hyperparameter, name=value "
                   "(repeatable; `mofb pretrain --help` lists them)");
   cmd->add_option("--strategy", o->strategy,
-                  "Candidates: pool_only, pool_plus_gaussian, pool_plus_embedding, embedding_only")
+                  "Candidates: " + joined_names(MOFB_ENUM_CANDIDATE_STRATEGY))
       ->capture_default_str();
   cmd->add_option("--pool-size", o->pool_size, "Pool transitions embedded as candidates")
       ->capture_default_str();

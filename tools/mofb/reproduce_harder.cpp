@@ -210,7 +210,7 @@ void run_harder(const ReproduceOptions& o) {
     nlohmann::json entry = {
         {"environment", row.env},
         {"objectives", row.objectives},
-        {"encoding", row.encoding == MOFB_ENCODING_ONE_HOT ? "one_hot" : "scaled"},
+        {"encoding", mofb::enum_name(MOFB_ENUM_OBS_ENCODING, row.encoding)},
         {"reference_hypervolume",
          std::isnan(row.reference_hv) ? nlohmann::json(nullptr) : nlohmann::json(row.reference_hv)},
         {"pretrain_seconds", row.pretrain_seconds},
