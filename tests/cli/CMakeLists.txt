@@ -1,7 +1,15 @@
-# Smoke tests of the mofb command-line tool: its output, its JSON, and its errors.
-function(mofb_cli_test name regex)
-  add_test(NAME cli_${name} COMMAND mofb_cli ${ARGN})
+# Smoke tests of the command-line tools, mofb and mofb-reproduce: their output, their JSON, and
+# their errors. mofb_cli_test(NAME REGEX ARGS...) runs `mofb ARGS` as test cli_NAME;
+# mofb_reproduce_test(NAME REGEX ARGS...) runs `mofb-reproduce ARGS` as cli_reproduce_NAME.
+function(mofb_tool_test tool name regex)
+  add_test(NAME cli_${name} COMMAND ${tool} ${ARGN})
   set_tests_properties(cli_${name} PROPERTIES PASS_REGULAR_EXPRESSION "${regex}")
+endfunction()
+function(mofb_cli_test name regex)
+  mofb_tool_test(mofb_cli ${name} "${regex}" ${ARGN})
+endfunction()
+function(mofb_reproduce_test name regex)
+  mofb_tool_test(mofb_reproduce reproduce_${name} "${regex}" ${ARGN})
 endfunction()
 
 mofb_cli_test(version "libmofb ${PROJECT_VERSION} \\(headers ${PROJECT_VERSION}, ABI ${MOFB_SOVERSION}\\)" version)
@@ -21,12 +29,19 @@ mofb_cli_test(front_json "\"num_points\": 64" front ftn-6 --json)
 mofb_cli_test(help "Print an environment's reference Pareto front" --help)
 mofb_cli_test(front_help "--objectives" front --help)
 
-# Errors: a clear message from the library and a non-zero exit status.
-function(mofb_cli_error_test name regex)
-  add_test(NAME cli_error_${name} COMMAND mofb_cli ${ARGN})
+# Errors: a clear message from the library and a non-zero exit status (cli_error_NAME and
+# cli_error_NAME_message; mofb_reproduce_error_test: cli_error_reproduce_NAME...).
+function(mofb_tool_error_test tool name regex)
+  add_test(NAME cli_error_${name} COMMAND ${tool} ${ARGN})
   set_tests_properties(cli_error_${name} PROPERTIES WILL_FAIL TRUE)
-  add_test(NAME cli_error_${name}_message COMMAND mofb_cli ${ARGN})
+  add_test(NAME cli_error_${name}_message COMMAND ${tool} ${ARGN})
   set_tests_properties(cli_error_${name}_message PROPERTIES PASS_REGULAR_EXPRESSION "${regex}")
+endfunction()
+function(mofb_cli_error_test name regex)
+  mofb_tool_error_test(mofb_cli ${name} "${regex}" ${ARGN})
+endfunction()
+function(mofb_reproduce_error_test name regex)
+  mofb_tool_error_test(mofb_reproduce reproduce_${name} "${regex}" ${ARGN})
 endfunction()
 mofb_cli_error_test(unknown_env "unknown environment id 'nope'" front nope)
 mofb_cli_error_test(bad_maze "maze id 'maze-16x16-k9-s1': k \\(objectives\\) must be in \\[2, 6\\], got 9"
@@ -63,7 +78,15 @@ mofb_cli_test(extract_json "\"recovered\": [0-9]+"
   --utility chebyshev --objectives 0,1 --print-json --quiet)
 set_tests_properties(cli_extract_json PROPERTIES DEPENDS cli_pretrain)
 mofb_cli_test(extract_help "--strategy" extract --help)
-mofb_cli_test(reproduce_help "--dst-steps" reproduce --help)
+mofb_reproduce_test(help "--dst-steps" discrete --help)
+mofb_reproduce_test(tool_help "discrete.*continuous" --help)
+# `mofb reproduce` moved to mofb-reproduce: the old commands fail with status 2 and the new one.
+mofb_cli_error_test(reproduce_moved "mofb reproduce moved to mofb-reproduce: run `mofb-reproduce discrete"
+  reproduce --seeds 1 --quiet)
+mofb_cli_error_test(reproduce_continuous_moved "run `mofb-reproduce continuous"
+  reproduce-continuous --help)
+add_test(NAME cli_error_reproduce_moved_status
+  COMMAND sh -c "\"$0\" reproduce --out x\ntest $? -eq 2" $<TARGET_FILE:mofb_cli>)
 mofb_cli_error_test(extract_wrong_spaces "obs_dim 2 and 2 actions; the agent expects 2 and 4"
   extract --agent ${MOFB_CLI_CHECKPOINT} --env ftn-5 --quiet)
 mofb_cli_error_test(extract_bad_objective "objective index 7"
@@ -87,56 +110,57 @@ mofb_cli_error_test(extract_bad_protocol "--protocol must be whole-pool or paper
   extract --agent ${MOFB_CLI_CHECKPOINT} --env dst-convex --protocol fast --quiet)
 mofb_cli_error_test(extract_adaptive_with_subsets "subset_size .* does not combine with the adaptive"
   extract --agent ${MOFB_CLI_CHECKPOINT} --env dst-convex --strategy adaptive --protocol paper --quiet)
-# The reproduce protocol at a toy budget: its table and files (the figures are in docs/RESULTS.md).
-mofb_cli_test(reproduce_tiny "DST convex, 121 weights.*FTN-6, all 6 objectives at once.*front explorer: .*/index.html links [0-9]+ pages"
-  reproduce --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_tiny --seeds 1 --dst-steps 300 --ftn-steps 300
+# mofb-reproduce discrete (the seed paper's protocol) at a toy budget: its table and files (the
+# figures are in docs/RESULTS.md).
+mofb_reproduce_test(tiny "DST convex, 121 weights.*FTN-6, all 6 objectives at once.*front explorer: .*/index.html links [0-9]+ pages"
+  discrete --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_tiny --seeds 1 --dst-steps 300 --ftn-steps 300
   --gaussians 16 --pool-episodes 2 --no-plots --quiet)
-mofb_cli_test(reproduce_budget_curve_tiny "dst-mirrored, 41 weights \\| pool \\+ 16.*ftn-6, all six objectives \\| pool only"
-  reproduce --budget-curve --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_curve_tiny --seeds 1 --dst-steps 300
+mofb_reproduce_test(budget_curve_tiny "dst-mirrored, 41 weights \\| pool \\+ 16.*ftn-6, all six objectives \\| pool only"
+  discrete --budget-curve --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_curve_tiny --seeds 1 --dst-steps 300
   --ftn-steps 300 --budgets 0,16 --curve-pool-episodes 2 --no-plots --quiet)
 # The harder benchmarks, tiny: Four-Room and a small maze, one seed, pool only and + 16.
-mofb_cli_test(reproduce_harder_tiny "steps per seed \\(gamma=0.95\\).*four-room \\| pool \\+ 16 .*minecart-deterministic \\| pool only .*maze-6x6-k2-s1 \\| pool only \\([0-9]+\\) \\| [01]\\.[0-9]+ ± 0\\.000"
-  reproduce --harder --harder-envs four-room,minecart-deterministic,maze-6x6-k2-s1
+mofb_reproduce_test(harder_tiny "steps per seed \\(gamma=0.95\\).*four-room \\| pool \\+ 16 .*minecart-deterministic \\| pool only .*maze-6x6-k2-s1 \\| pool only \\([0-9]+\\) \\| [01]\\.[0-9]+ ± 0\\.000"
+  discrete --harder --harder-envs four-room,minecart-deterministic,maze-6x6-k2-s1
   --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_harder_tiny --set gamma=0.95
   --seeds 1 --harder-steps 300 --budgets 0,16 --curve-pool-episodes 2 --no-plots --quiet)
-mofb_cli_error_test(reproduce_harder_bad_param "unknown hyperparameter 'nope'"
-  reproduce --harder --harder-envs maze-6x6-k2-s1 --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_harder_bad --seeds 1
+mofb_reproduce_error_test(harder_bad_param "unknown hyperparameter 'nope'"
+  discrete --harder --harder-envs maze-6x6-k2-s1 --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_harder_bad --seeds 1
   --harder-steps 300 --set nope=1 --no-plots --quiet)
-mofb_cli_error_test(reproduce_harder_bad_episodes "--harder-episodes: Value 0 not in range 1 to 1024"
-  reproduce --harder --harder-envs resource-gathering --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_harder_bad
+mofb_reproduce_error_test(harder_bad_episodes "--harder-episodes: Value 0 not in range 1 to 1024"
+  discrete --harder --harder-envs resource-gathering --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_harder_bad
   --seeds 1 --harder-steps 300 --harder-episodes 0 --no-plots --quiet)
-mofb_cli_error_test(reproduce_harder_bad_env "maze id 'maze-6x6-k9-s1': k \\(objectives\\)"
-  reproduce --harder --harder-envs maze-6x6-k9-s1 --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_harder_bad --seeds 1
+mofb_reproduce_error_test(harder_bad_env "maze id 'maze-6x6-k9-s1': k \\(objectives\\)"
+  discrete --harder --harder-envs maze-6x6-k9-s1 --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_harder_bad --seeds 1
   --harder-steps 300 --no-plots --quiet)
 # The other protocols on reproduce_tiny's checkpoints (--reuse-agents: no second pretraining).
-mofb_cli_test(reproduce_paper_tiny "pretrained, better.*DST concave, 121 weights.*FTN-6, all 6 objectives"
-  reproduce --protocol paper --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_tiny --reuse-agents --seeds 1
+mofb_reproduce_test(paper_tiny "pretrained, better.*DST concave, 121 weights.*FTN-6, all 6 objectives"
+  discrete --protocol paper --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_tiny --reuse-agents --seeds 1
   --dst-steps 300 --ftn-steps 300 --gaussians 16 --pool-episodes 2 --no-plots --quiet)
-mofb_cli_test(reproduce_adaptive_tiny "DST mirrored, 121 weights.*FTN-6, all 6 objectives"
-  reproduce --protocol adaptive --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_tiny --reuse-agents --seeds 1
+mofb_reproduce_test(adaptive_tiny "DST mirrored, 121 weights.*FTN-6, all 6 objectives"
+  discrete --protocol adaptive --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_tiny --reuse-agents --seeds 1
   --dst-steps 300 --ftn-steps 300 --curve-pool-episodes 2 --search-budget 2000 --ftn-search-budget 500
   --no-plots --quiet)
 set_tests_properties(cli_reproduce_paper_tiny cli_reproduce_adaptive_tiny PROPERTIES DEPENDS cli_reproduce_tiny)
 # Several pretraining budgets: one pretraining per seed through both, a checkpoint at each, and
 # the recovery against pretraining steps. The checkpoint at 300 steps is byte for byte
 # reproduce_tiny's (chunked training continues exactly).
-mofb_cli_test(reproduce_steps_tiny "DST: recovery against pretraining env steps.*\\| 300 steps \\| 600 steps \\|.*FTN-6: recovery against pretraining env steps"
-  reproduce --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_steps_tiny --seeds 1 --dst-steps 300,600
+mofb_reproduce_test(steps_tiny "DST: recovery against pretraining env steps.*\\| 300 steps \\| 600 steps \\|.*FTN-6: recovery against pretraining env steps"
+  discrete --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_steps_tiny --seeds 1 --dst-steps 300,600
   --ftn-steps 300,600 --gaussians 16 --pool-episodes 2 --no-plots --quiet)
 add_test(NAME cli_reproduce_steps_checkpoint_is_the_single_budgets
   COMMAND ${CMAKE_COMMAND} -E compare_files ${CMAKE_CURRENT_BINARY_DIR}/reproduce_tiny/dst/seed0/agent.mofb
   ${CMAKE_CURRENT_BINARY_DIR}/reproduce_steps_tiny/dst/seed0/steps300/agent.mofb)
 set_tests_properties(cli_reproduce_steps_checkpoint_is_the_single_budgets PROPERTIES
   DEPENDS "cli_reproduce_tiny;cli_reproduce_steps_tiny")
-mofb_cli_error_test(reproduce_steps_not_increasing "--dst-steps must list budgets in increasing order, not 600 then 300"
-  reproduce --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_bad --dst-steps 600,300 --quiet)
-mofb_cli_error_test(reproduce_budget_curve_one_budget "--budget-curve takes one --dst-steps"
-  reproduce --budget-curve --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_bad --dst-steps 300,600 --quiet)
-mofb_cli_error_test(reproduce_bad_protocol "--protocol must be whole-pool, paper or adaptive"
-  reproduce --protocol fast --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_bad --quiet)
+mofb_reproduce_error_test(steps_not_increasing "--dst-steps must list budgets in increasing order, not 600 then 300"
+  discrete --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_bad --dst-steps 600,300 --quiet)
+mofb_reproduce_error_test(budget_curve_one_budget "--budget-curve takes one --dst-steps"
+  discrete --budget-curve --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_bad --dst-steps 300,600 --quiet)
+mofb_reproduce_error_test(bad_protocol "--protocol must be whole-pool, paper or adaptive"
+  discrete --protocol fast --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_bad --quiet)
 
 # Continuous actions (issue 30): pretraining, info and extraction of an agent with an actor on
-# the built-in mo-mountaincarcontinuous, and reproduce-continuous's protocol on it (a tiny
+# the built-in mo-mountaincarcontinuous, and mofb-reproduce continuous's protocol on it (a tiny
 # budget: the MO-MuJoCo runs are bench figures, docs/RESULTS.md).
 set(MOFB_CLI_CONTINUOUS ${CMAKE_CURRENT_BINARY_DIR}/cli_test_continuous.mofb)
 mofb_cli_test(pretrain_continuous "saved .*cli_test_continuous.mofb: 600 env steps, [0-9]+ updates"
@@ -149,13 +173,13 @@ mofb_cli_test(extract_continuous "mo-mountaincarcontinuous +selected +[0-9]+ +- 
   extract --agent ${MOFB_CLI_CONTINUOUS} --env mo-mountaincarcontinuous --weights 3 --pool-size 8
   --pool-episodes 2 --gaussians 4 --horizon 50)
 set_tests_properties(cli_extract_continuous PROPERTIES DEPENDS cli_pretrain_continuous)
-mofb_cli_test(reproduce_continuous_tiny
+mofb_reproduce_test(continuous_tiny
   "## mo-mountaincarcontinuous.*FB, pretrained \\(2 seeds\\).*untrained control"
-  reproduce-continuous --env mo-mountaincarcontinuous --seeds 2 --steps 400 --weights 4
+  continuous --env mo-mountaincarcontinuous --seeds 2 --steps 400 --weights 4
   --eval-episodes 1 --pool-size 8 --pool-episodes 1 --gaussians 4 --z-dim 8 --f-hidden 32
   --b-hidden 32
   --actor-hidden 32 --set batch_size=32 --set random_steps=200 -q
   --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_continuous_tiny)
-mofb_cli_error_test(reproduce_continuous_discrete "'dst-convex' has discrete actions"
-  reproduce-continuous --env dst-convex --seeds 1 --steps 10
+mofb_reproduce_error_test(continuous_discrete "'dst-convex' has discrete actions"
+  continuous --env dst-convex --seeds 1 --steps 10
   --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_continuous_discrete)

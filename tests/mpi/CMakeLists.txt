@@ -1,12 +1,13 @@
 # mofb-mpi on 1, 2 and 4 ranks (oversubscribed on a small machine) against the single-process
-# CLI, and its failure paths. They need mpiexec (Debian: openmpi-bin).
+# tools (mofb, mofb-reproduce), and its failure paths. They need mpiexec (Debian: openmpi-bin).
 if(NOT MPIEXEC_EXECUTABLE)
   message(STATUS "the MPI tests are not run: no mpiexec (Debian: openmpi-bin)")
   return()
 endif()
 add_test(NAME mpi_extract_matches_one_process
          COMMAND /usr/bin/env python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_mpi_extract.py
-                 $<TARGET_FILE:mofb_cli> $<TARGET_FILE:mofb_mpi> ${MPIEXEC_EXECUTABLE}
+                 $<TARGET_FILE:mofb_cli> $<TARGET_FILE:mofb_reproduce> $<TARGET_FILE:mofb_mpi>
+                 ${MPIEXEC_EXECUTABLE}
                  ${CMAKE_CURRENT_BINARY_DIR}/work)
 set_tests_properties(mpi_extract_matches_one_process PROPERTIES COST 60 TIMEOUT 900)
 # The mpi4py example (examples/python/mpi_extract.py) on 2 ranks: the merged run equals one

@@ -1,13 +1,14 @@
 #!/usr/bin/env python3
-"""mofb-mpi against mofb: the same extraction on 1, 2 and 4 ranks writes the JSON and CSV that
-one process writes (the seconds aside), for several environments in one command, the paper's
-protocol (per-weight subsets, 3 estimation and 20 evaluation episodes), the two-stage and the
-adaptive strategies, a stochastic environment and an agent with continuous actions; `reproduce` (its protocol, --budget-curve and
---harder) on 2 and 3 ranks writes the results, checkpoints and per-extraction files of one
-process (the timings aside); a rank that fails ends the run, with a message naming it, instead
+"""mofb-mpi against mofb and mofb-reproduce: the same extraction on 1, 2 and 4 ranks writes the
+JSON and CSV that one process writes (the seconds aside), for several environments in one
+command, the paper's protocol (per-weight subsets, 3 estimation and 20 evaluation episodes), the
+two-stage and the adaptive strategies, a stochastic environment and an agent with continuous
+actions; `reproduce discrete` (its protocol, --budget-curve and --harder) on 2 and 3 ranks
+writes the results, checkpoints and per-extraction files of one process of `mofb-reproduce
+discrete` (the timings aside); a rank that fails ends the run, with a message naming it, instead
 of hanging; a failure every rank meets is reported the same way.
 
-  check_mpi_extract.py MOFB MOFB_MPI MPIEXEC WORKDIR
+  check_mpi_extract.py MOFB MOFB_REPRODUCE MOFB_MPI MPIEXEC WORKDIR
 """
 import json
 import os
@@ -15,7 +16,8 @@ import pathlib
 import subprocess
 import sys
 
-MOFB, MOFB_MPI, MPIEXEC, WORK = sys.argv[1], sys.argv[2], sys.argv[3], pathlib.Path(sys.argv[4])
+MOFB, MOFB_REPRODUCE, MOFB_MPI, MPIEXEC = sys.argv[1:5]
+WORK = pathlib.Path(sys.argv[5])
 ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
            OMPI_MCA_rmaps_base_oversubscribe="1")
 TIMEOUT = 300  # a hang fails the test instead of blocking ctest
@@ -68,12 +70,12 @@ def without_timings(value):
 
 def check_reproduce(name, args):
     one = WORK / name / "one"
-    done = run([MOFB, "reproduce", *args, "--out", str(one), "--no-plots", "-q"])
+    done = run([MOFB_REPRODUCE, "discrete", *args, "--out", str(one), "--no-plots", "-q"])
     assert done.returncode == 0, done.stderr
     files = sorted(p.relative_to(one) for p in one.rglob("*") if p.is_file())
     for ranks in (2, 3):
         out = WORK / name / f"ranks{ranks}"
-        got = mpirun(ranks, "reproduce", *args, "--out", str(out), "--no-plots", "-q")
+        got = mpirun(ranks, "reproduce", "discrete", *args, "--out", str(out), "--no-plots", "-q")
         assert got.returncode == 0, f"{name}, {ranks} ranks: {got.stderr}"
         assert "task 0 (" in got.stderr and "done in" in got.stderr, got.stderr
         assert sorted(p.relative_to(out) for p in out.rglob("*") if p.is_file()) == files

@@ -10,8 +10,6 @@
 #include <string>
 #include <vector>
 
-#include "mpi_rank.h"
-
 namespace mofb_mpi {
 namespace {
 
@@ -35,13 +33,14 @@ std::uint64_t fingerprint(const mofb::Job& job, const mofb::Job::Plan& plan) {
   return hash;
 }
 
-void check_same_plan_everywhere(const mofb::Job& job, const mofb::Job::Plan& plan) {
+void check_same_plan_everywhere(const Rank& rank, const mofb::Job& job,
+                                const mofb::Job::Plan& plan) {
   const std::uint64_t mine = fingerprint(job, plan);
   std::uint64_t low = 0, high = 0;
   MPI_Allreduce(&mine, &low, 1, MPI_UINT64_T, MPI_MIN, MPI_COMM_WORLD);
   MPI_Allreduce(&mine, &high, 1, MPI_UINT64_T, MPI_MAX, MPI_COMM_WORLD);
   if (low != high) {
-    fail_on_this_rank(
+    rank.fail(
         "the ranks planned different candidates (different checkpoints, options or CPUs): "
         "every rank must run the same extraction");
   }
@@ -53,23 +52,23 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 
 // With MOFB_MPI_TIMINGS set, rank 0 prints one JSON line per job to stderr: the seconds of
 // each phase, for the scaling model (bench/mpi_scaling.py, docs/scaling.md).
-void print_timings(const double* seconds, std::uint64_t candidates, std::uint64_t plan_steps,
-                   std::uint64_t bytes) {
-  if (world_rank() != 0 || std::getenv("MOFB_MPI_TIMINGS") == nullptr) return;
-  std::fprintf(saved_stderr(),
+void print_timings(const Rank& rank, const double* seconds, std::uint64_t candidates,
+                   std::uint64_t plan_steps, std::uint64_t bytes) {
+  if (!rank.is_root() || std::getenv("MOFB_MPI_TIMINGS") == nullptr) return;
+  std::fprintf(rank.log(),
                "{\"ranks\": %d, \"candidates\": %llu, \"plan\": %.6f, \"shard\": %.6f, "
                "\"exchange\": %.6f, \"import\": %.6f, \"run\": %.6f, \"plan_env_steps\": "
                "%llu, \"gathered_bytes\": %llu}\n",
-               world_size(), static_cast<unsigned long long>(candidates), seconds[0], seconds[1],
-               seconds[2], seconds[3], seconds[4], static_cast<unsigned long long>(plan_steps),
-               static_cast<unsigned long long>(bytes));
-  std::fflush(saved_stderr());
+               rank.world_size(), static_cast<unsigned long long>(candidates), seconds[0],
+               seconds[1], seconds[2], seconds[3], seconds[4],
+               static_cast<unsigned long long>(plan_steps), static_cast<unsigned long long>(bytes));
+  std::fflush(rank.log());
 }
 
 }  // namespace
 
-void run_job_on_all_ranks(mofb::Job& job, const mofb::JobProgressFn& progress) {
-  const int rank = world_rank(), ranks = world_size();
+void run_job_on_all_ranks(const Rank& rank, mofb::Job& job, const mofb::JobProgressFn& progress) {
+  const int me = rank.world_rank(), ranks = rank.world_size();
   double seconds[5] = {0, 0, 0, 0, 0};  // plan, own shard, exchange, import, merged run
   auto phase = std::chrono::steady_clock::now();
   auto next_phase = [&](int index) {
@@ -79,9 +78,9 @@ void run_job_on_all_ranks(mofb::Job& job, const mofb::JobProgressFn& progress) {
   const std::uint64_t steps_before = job.info().total_env_steps;
   const mofb::Job::Plan plan = job.plan(progress);
   const std::uint64_t plan_steps = job.info().total_env_steps - steps_before;  // the pool's
-  check_same_plan_everywhere(job, plan);
+  check_same_plan_everywhere(rank, job, plan);
   const mofb::Job::Range mine =
-      job.shard_range(static_cast<std::uint64_t>(rank), static_cast<std::uint64_t>(ranks));
+      job.shard_range(static_cast<std::uint64_t>(me), static_cast<std::uint64_t>(ranks));
   next_phase(0);
   job.evaluate_range(mine, progress);
   const std::vector<double> own = job.export_range(mine);
@@ -100,14 +99,14 @@ void run_job_on_all_ranks(mofb::Job& job, const mofb::JobProgressFn& progress) {
                  offsets.data(), MPI_DOUBLE, MPI_COMM_WORLD);
   next_phase(2);
   for (int r = 0; r < ranks; ++r) {
-    if (r == rank || ranges[r].count == 0) continue;
+    if (r == me || ranges[r].count == 0) continue;
     job.import_range(ranges[r], mofb::span<const double>(all.data() + offsets[r],
                                                          static_cast<std::size_t>(counts[r])));
   }
   next_phase(3);
   job.run(progress);
   next_phase(4);
-  print_timings(seconds, plan.candidates, plan_steps, all.size() * sizeof(double));
+  print_timings(rank, seconds, plan.candidates, plan_steps, all.size() * sizeof(double));
 }
 
 }  // namespace mofb_mpi

@@ -4,12 +4,13 @@
 // rank's run gives the results one process gives alone (docs/scaling.md).
 #pragma once
 
-#include <string>
-
 #include <mofb.hpp>
+
+#include "mpi_rank.h"
 
 namespace mofb_mpi {
 
-void run_job_on_all_ranks(mofb::Job& job, const mofb::JobProgressFn& progress);
+// A mofb_cli::JobRunner once bound to `rank` (tools/mofb-mpi/main.cpp).
+void run_job_on_all_ranks(const Rank& rank, mofb::Job& job, const mofb::JobProgressFn& progress);
 
 }  // namespace mofb_mpi

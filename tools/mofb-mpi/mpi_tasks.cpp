@@ -6,9 +6,6 @@
 #include <cstdio>
 #include <vector>
 
-#include "mpi_job_runner.h"
-#include "mpi_rank.h"
-
 namespace mofb_mpi {
 namespace {
 
@@ -16,12 +13,12 @@ MPI_Win& as_window(void*& storage) { return *static_cast<MPI_Win*>(storage); }
 
 }  // namespace
 
-MpiTaskScheduler::MpiTaskScheduler() {
+MpiTaskScheduler::MpiTaskScheduler(const Rank& rank) : rank_(rank) {
   window_ = new MPI_Win;
-  const MPI_Aint size = world_rank() == 0 ? sizeof(std::uint64_t) : 0;
+  const MPI_Aint size = rank_.is_root() ? sizeof(std::uint64_t) : 0;
   MPI_Win_allocate(size, sizeof(std::uint64_t), MPI_INFO_NULL, MPI_COMM_WORLD, &counter_,
                    &as_window(window_));
-  if (world_rank() == 0) *static_cast<std::uint64_t*>(counter_) = 0;
+  if (rank_.is_root()) *static_cast<std::uint64_t*>(counter_) = 0;
   MPI_Barrier(MPI_COMM_WORLD);  // the counter is 0 before anyone claims
   MPI_Win_lock_all(0, as_window(window_));
   claimed_ = claim();
@@ -37,23 +34,23 @@ std::size_t MpiTaskScheduler::claim() {
   return static_cast<std::size_t>(got);
 }
 
-mofb_cli::TaskMode MpiTaskScheduler::begin_task(std::size_t index, const std::string&) {
-  if (replaying_) return mofb_cli::TaskMode::replay;
-  if (index != claimed_) return mofb_cli::TaskMode::skip;
+mofb_reproduce::TaskMode MpiTaskScheduler::begin_task(std::size_t index, const std::string&) {
+  if (replaying_) return mofb_reproduce::TaskMode::replay;
+  if (index != claimed_) return mofb_reproduce::TaskMode::skip;
   task_start_ = MPI_Wtime();
-  return mofb_cli::TaskMode::run;
+  return mofb_reproduce::TaskMode::run;
 }
 
 void MpiTaskScheduler::end_task(std::size_t index, const std::string& label,
-                                mofb_cli::TaskRecord record) {
+                                mofb_reproduce::TaskRecord record) {
   records_[index] = std::move(record);
-  std::fprintf(saved_stderr(), "mofb-mpi: rank %d: task %zu (%s) done in %.1f s\n", world_rank(),
+  std::fprintf(rank_.log(), "mofb-mpi: rank %d: task %zu (%s) done in %.1f s\n", rank_.world_rank(),
                index, label.c_str(), MPI_Wtime() - task_start_);
-  std::fflush(saved_stderr());
+  std::fflush(rank_.log());
   claimed_ = claim();
 }
 
-const mofb_cli::TaskRecord* MpiTaskScheduler::replayed(std::size_t index) const {
+const mofb_reproduce::TaskRecord* MpiTaskScheduler::replayed(std::size_t index) const {
   const auto found = records_.find(index);
   return found == records_.end() ? nullptr : &found->second;
 }
@@ -63,14 +60,14 @@ void MpiTaskScheduler::gather_records() {
   MPI_Win_free(&as_window(window_));
   nlohmann::json mine = nlohmann::json::object();
   for (const auto& [index, record] : records_) {
-    mine[std::to_string(index)] = mofb_cli::task_record_json(record);
+    mine[std::to_string(index)] = mofb_reproduce::task_record_json(record);
   }
   const std::string text = mine.dump();
-  const int length = static_cast<int>(text.size()), ranks = world_size();
+  const int length = static_cast<int>(text.size()), ranks = rank_.world_size();
   std::vector<int> lengths(static_cast<std::size_t>(ranks)), offsets(lengths.size());
   MPI_Gather(&length, 1, MPI_INT, lengths.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
   std::vector<char> all;
-  if (world_rank() == 0) {
+  if (rank_.is_root()) {
     int total = 0;
     for (int r = 0; r < ranks; ++r) {
       offsets[r] = total;
@@ -80,12 +77,12 @@ void MpiTaskScheduler::gather_records() {
   }
   MPI_Gatherv(text.data(), length, MPI_CHAR, all.data(), lengths.data(), offsets.data(), MPI_CHAR,
               0, MPI_COMM_WORLD);
-  if (world_rank() != 0) return;
+  if (!rank_.is_root()) return;
   for (int r = 0; r < ranks; ++r) {
     const nlohmann::json theirs =
         nlohmann::json::parse(all.begin() + offsets[r], all.begin() + offsets[r] + lengths[r]);
     for (const auto& [index, record] : theirs.items()) {
-      records_[std::stoul(index)] = mofb_cli::task_record_from_json(record);
+      records_[std::stoul(index)] = mofb_reproduce::task_record_from_json(record);
     }
   }
   replaying_ = true;

@@ -1,4 +1,5 @@
-// `mofb-mpi reproduce`: the tasks of `mofb reproduce` (reproduce_tasks.h) spread over the ranks
+// `mofb-mpi reproduce discrete`: the tasks of `mofb-reproduce discrete` (task_scheduler.h) spread
+// over the ranks
 // with dynamic load balancing. Every rank walks the same command; a rank that is free claims the
 // next task number from a counter on rank 0 (MPI_Fetch_and_op on a one-sided window), so tasks
 // of very different sizes (a 100k-step pretraining, a control that trains nothing) keep every
@@ -9,20 +10,22 @@
 #include <map>
 #include <string>
 
-#include "reproduce_tasks.h"
+#include "mpi_rank.h"
+#include "task_scheduler.h"
 
 namespace mofb_mpi {
 
-class MpiTaskScheduler final : public mofb_cli::TaskScheduler {
+class MpiTaskScheduler final : public mofb_reproduce::TaskScheduler {
  public:
-  MpiTaskScheduler();  // collective
+  explicit MpiTaskScheduler(const Rank& rank);  // collective; `rank` must outlive it
   ~MpiTaskScheduler() override;
   MpiTaskScheduler(const MpiTaskScheduler&) = delete;
   MpiTaskScheduler& operator=(const MpiTaskScheduler&) = delete;
 
-  mofb_cli::TaskMode begin_task(std::size_t index, const std::string& label) override;
-  void end_task(std::size_t index, const std::string& label, mofb_cli::TaskRecord record) override;
-  const mofb_cli::TaskRecord* replayed(std::size_t index) const override;
+  mofb_reproduce::TaskMode begin_task(std::size_t index, const std::string& label) override;
+  void end_task(std::size_t index, const std::string& label,
+                mofb_reproduce::TaskRecord record) override;
+  const mofb_reproduce::TaskRecord* replayed(std::size_t index) const override;
 
   // Collective, after the first pass: frees the counter and sends every record to rank 0,
   // whose later passes replay them.
@@ -31,12 +34,13 @@ class MpiTaskScheduler final : public mofb_cli::TaskScheduler {
  private:
   std::size_t claim();
 
+  const Rank& rank_;
   void* window_ = nullptr;  // an MPI_Win, kept opaque so that this header needs no <mpi.h>
   void* counter_ = nullptr;
   std::size_t claimed_ = 0;
   bool replaying_ = false;
   double task_start_ = 0.0;
-  std::map<std::size_t, mofb_cli::TaskRecord> records_;
+  std::map<std::size_t, mofb_reproduce::TaskRecord> records_;
 };
 
 }  // namespace mofb_mpi

@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
-#include "job_runner.h"
+#include "extract_context.h"
 #include "output.h"
 
 namespace mofb_cli {
@@ -99,7 +99,7 @@ nlohmann::json metrics_json(const mofb_front_metrics& m) {
           {"mul", number(m.mul)}};
 }
 
-void run_extract(const ExtractOptions& o) {
+void run_extract(const ExtractOptions& o, const ExtractContext& context) {
   mofb_job_options options = o.job;
   options.strategy = strategy_from(o.strategy);
   if (o.allow_untrained) options.flags |= MOFB_JOB_ALLOW_UNTRAINED;
@@ -139,7 +139,7 @@ void run_extract(const ExtractOptions& o) {
         job.set_utility(MOFB_UTILITY_CHEBYSHEV, o.chebyshev_reference);
       if (!o.quiet)
         std::fprintf(stderr, "%s%s:\n", several_agents ? (label + " on ").c_str() : "", id.c_str());
-      run_extraction(job, o.quiet ? mofb::JobProgressFn() : print_progress);
+      context.run_job(job, o.quiet ? mofb::JobProgressFn() : print_progress);
       if (!o.quiet) end_progress();
       info = job.info();
       const std::string tag = std::string(several_agents ? label : "") +
@@ -148,9 +148,9 @@ void run_extract(const ExtractOptions& o) {
       const std::string json_path = tagged_path(o.json_path, tag);
       const std::string csv_path = tagged_path(o.csv_path, tag);
       const std::string html_path = tagged_path(o.html_path, tag);
-      if (!json_path.empty() && writes_outputs()) job.export_to(json_path, MOFB_EXPORT_JSON);
-      if (!csv_path.empty() && writes_outputs()) job.export_to(csv_path, MOFB_EXPORT_CSV);
-      if (!html_path.empty() && writes_outputs()) job.export_to(html_path, MOFB_EXPORT_HTML);
+      if (!json_path.empty() && context.writes_outputs) job.export_to(json_path, MOFB_EXPORT_JSON);
+      if (!csv_path.empty() && context.writes_outputs) job.export_to(csv_path, MOFB_EXPORT_CSV);
+      if (!html_path.empty() && context.writes_outputs) job.export_to(html_path, MOFB_EXPORT_HTML);
       nlohmann::json entry = {{"agent", agent_path},
                               {"env", id},
                               {"weights", info.num_weights},
@@ -193,7 +193,7 @@ void run_extract(const ExtractOptions& o) {
       summary.push_back(entry);
     }
   }
-  if (!writes_outputs()) return;
+  if (!context.writes_outputs) return;
   if (o.json) {
     std::cout << summary.dump(2) << '\n';
     return;
@@ -206,7 +206,7 @@ void run_extract(const ExtractOptions& o) {
 
 }  // namespace
 
-void add_extract_command(CLI::App& app) {
+void add_extract_command(CLI::App& app, const ExtractContext& context) {
   auto* cmd = app.add_subcommand(
       "extract",
       "Extract Pareto fronts from a pretrained agent, zero-shot, and print the recovery table");
@@ -325,7 +325,7 @@ void add_extract_command(CLI::App& app) {
   cmd->add_flag("--fronts", o->show_fronts, "Also print the fronts' points (to stderr)");
   cmd->add_flag("-q,--quiet", o->quiet, "No progress line");
   cmd->add_flag("--print-json", o->json, "Print the summary as JSON instead of the table");
-  cmd->callback([o, subset, episodes, eval] {
+  cmd->callback([o, subset, episodes, eval, &context] {
     if (o->protocol == "paper") {
       if (subset->count() == 0) o->job.subset_size = kPaperSubsetSize;
       if (episodes->count() == 0) o->job.episodes_per_candidate = kPaperCandidateEpisodes;
@@ -333,7 +333,7 @@ void add_extract_command(CLI::App& app) {
     } else if (o->protocol != "whole-pool") {
       throw std::runtime_error("--protocol must be whole-pool or paper, not '" + o->protocol + "'");
     }
-    run_extract(*o);
+    run_extract(*o, context);
   });
 }
 

@@ -1,10 +1,9 @@
 // mofb: the libmofb command-line tool. Built on the public API only (<mofb.hpp> over <mofb.h>).
-#include <iostream>
-
 #include <CLI/CLI.hpp>
+#include <mofb.hpp>
 
 #include "commands.h"
-#include "output.h"
+#include "parse_and_run.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"mofb - zero-shot multi-objective RL with Forward-Backward agents"};
@@ -15,19 +14,8 @@ int main(int argc, char** argv) {
   mofb_cli::add_front_command(app);
   mofb_cli::add_pretrain_command(app);
   mofb_cli::add_info_command(app);
-  mofb_cli::add_extract_command(app);
-  mofb_cli::add_reproduce_command(app);
-  mofb_cli::add_reproduce_continuous_command(app);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  } catch (const mofb::Error& e) {
-    std::cerr << "mofb: error: " << e.what() << " (" << mofb_status_str(e.status()) << ")\n";
-    return 1;
-  } catch (const std::exception& e) {
-    std::cerr << "mofb: error: " << e.what() << '\n';
-    return 1;
-  }
-  return 0;
+  const mofb_cli::ExtractContext in_this_process;  // every job runs here; results are written
+  mofb_cli::add_extract_command(app, in_this_process);
+  mofb_cli::add_moved_commands(app);
+  return mofb_cli::parse_and_run(app, argc, argv, "mofb");
 }

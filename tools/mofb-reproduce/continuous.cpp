@@ -1,4 +1,4 @@
-// `mofb reproduce-continuous`: zero-shot Pareto fronts on continuous-control tasks under the
+// `mofb-reproduce continuous`: zero-shot Pareto fronts on continuous-control tasks under the
 // morl-baselines protocol (docs/RESULTS.md, "Continuous control"), the pretrained agent next to
 // the untrained control of the same architecture and seed, with the peers' published figures.
 //
@@ -24,15 +24,24 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "commands.h"
 #include "explorer_index.h"
 #include "output.h"
-#include "reproduce_common.h"
+#include "reproduce_commands.h"
+#include "results.h"
 
-namespace mofb_cli {
+namespace mofb_reproduce {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using mofb::Agent;
+using mofb::Env;
+using mofb::Job;
+using mofb_cli::end_progress;
+using mofb_cli::joined_names;
+using mofb_cli::progress_line;
+using mofb_cli::set_agent_params;
+using mofb_cli::strategy_from;
+using mofb_cli::write_text_file_atomically;
 using nlohmann::json;
 
 struct ContinuousOptions {
@@ -77,10 +86,6 @@ const std::map<std::string, std::vector<Peer>>& peers() {
         {"PGMORL", 10000, 0, "400k steps"}}},
   };
   return table;
-}
-
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
 // Two-objective fronts: the non-dominated points (maximisation), their hypervolume w.r.t. ref,
@@ -198,7 +203,8 @@ Agent pretrained_agent(const std::string& env_id, unsigned seed, const Continuou
   Env env(env_id);
   Agent agent(env, agent_options_of(o, seed));
   if (!agent.continuous()) {
-    throw std::runtime_error("'" + env_id + "' has discrete actions: see `mofb reproduce`");
+    throw std::runtime_error("'" + env_id +
+                             "' has discrete actions: see `mofb-reproduce discrete`");
   }
   set_agent_params(agent, o.params);
   const auto start = Clock::now();
@@ -216,27 +222,6 @@ Agent pretrained_agent(const std::string& env_id, unsigned seed, const Continuou
   f.pretrain_steps = agent.info().env_steps;
   agent.save(path);
   return agent;
-}
-
-std::string fixed(double value, int digits) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << value;
-  return s.str();
-}
-
-double mean(const std::vector<double>& v) {
-  double s = 0;
-  for (const double x : v) s += x;
-  return v.empty() ? 0 : s / v.size();
-}
-
-double stddev(const std::vector<double>& v) {
-  const double m = mean(v);
-  double s = 0;
-  for (const double x : v) s += (x - m) * (x - m);
-  return v.size() < 2 ? 0 : std::sqrt(s / (v.size() - 1));
 }
 
 void run_continuous(const ContinuousOptions& o) {
@@ -263,7 +248,7 @@ void run_continuous(const ContinuousOptions& o) {
                   {"environments", json::object()}};
   std::ostringstream md;
   md << "# Zero-shot fronts on continuous control (morl-baselines protocol)\n\n"
-     << "`mofb reproduce-continuous` (libmofb " << mofb_version_string() << "): " << o.weights
+     << "`mofb-reproduce continuous` (libmofb " << mofb_version_string() << "): " << o.weights
      << " equally spaced weights x " << o.eval_episodes << " evaluation episodes, returns "
      << "discounted by " << o.gamma << ", hypervolume w.r.t. (" << o.reference[0] << ", "
      << o.reference[1] << "), EUM over " << o.eum_weights << " weights. One reward-free "
@@ -310,27 +295,31 @@ void run_continuous(const ContinuousOptions& o) {
       }
       per_env["seeds"].push_back(row);
     }
-    per_env["mean"] = {{"hypervolume", mean(hv)},
-                       {"hypervolume_std", stddev(hv)},
-                       {"eum", mean(eum)},
-                       {"eum_std", stddev(eum)},
-                       {"control_hypervolume", mean(control_hv)},
-                       {"control_eum", mean(control_eum)},
+    const auto [hv_mean, hv_std] = mean_std(hv);
+    const auto [eum_mean, eum_std] = mean_std(eum);
+    const auto [control_hv_mean, control_hv_std] = mean_std(control_hv);
+    const auto [control_eum_mean, control_eum_std] = mean_std(control_eum);
+    per_env["mean"] = {{"hypervolume", hv_mean},
+                       {"hypervolume_std", hv_std},
+                       {"eum", eum_mean},
+                       {"eum_std", eum_std},
+                       {"control_hypervolume", control_hv_mean},
+                       {"control_eum", control_eum_mean},
                        {"pretrain_seconds", pretrain_seconds / o.seeds},
                        {"extract_seconds", extract_seconds / o.seeds},
                        {"extract_env_steps", extract_steps / o.seeds}};
     results["environments"][env_id] = per_env;
     md << "## " << env_id << "\n\n| agent | hypervolume | EUM | env steps | wall time |\n"
        << "|---|---|---|---|---|\n"
-       << "| FB, pretrained (" << o.seeds << " seeds) | " << fixed(mean(hv), 0) << " ± "
-       << fixed(stddev(hv), 0) << " | " << fixed(mean(eum), 1) << " ± " << fixed(stddev(eum), 1)
-       << " | " << o.steps << " reward-free + " << extract_steps / std::max(1u, o.seeds)
-       << " extraction | " << fixed(pretrain_seconds / o.seeds / 60, 1) << " + "
+       << "| FB, pretrained (" << o.seeds << " seeds) | " << fixed(hv_mean, 0) << " ± "
+       << fixed(hv_std, 0) << " | " << fixed(eum_mean, 1) << " ± " << fixed(eum_std, 1) << " | "
+       << o.steps << " reward-free + " << extract_steps / std::max(1u, o.seeds) << " extraction | "
+       << fixed(pretrain_seconds / o.seeds / 60, 1) << " + "
        << fixed(extract_seconds / o.seeds / 60, 1) << " min |\n";
     if (o.control) {
-      md << "| untrained control | " << fixed(mean(control_hv), 0) << " ± "
-         << fixed(stddev(control_hv), 0) << " | " << fixed(mean(control_eum), 1) << " ± "
-         << fixed(stddev(control_eum), 1) << " | same extraction | |\n";
+      md << "| untrained control | " << fixed(control_hv_mean, 0) << " ± "
+         << fixed(control_hv_std, 0) << " | " << fixed(control_eum_mean, 1) << " ± "
+         << fixed(control_eum_std, 1) << " | same extraction | |\n";
     }
     const auto peer = peers().find(env_id);
     if (peer != peers().end()) {
@@ -353,9 +342,9 @@ void run_continuous(const ContinuousOptions& o) {
 
 }  // namespace
 
-void add_reproduce_continuous_command(CLI::App& app) {
+void add_continuous_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(
-      "reproduce-continuous",
+      "continuous",
       "Zero-shot fronts on continuous-control tasks (MO-MuJoCo) under the morl-baselines "
       "protocol, pretrained against the untrained control, with the peers' figures");
   auto o = std::make_shared<ContinuousOptions>();
@@ -402,4 +391,4 @@ void add_reproduce_continuous_command(CLI::App& app) {
   cmd->callback([o] { run_continuous(*o); });
 }
 
-}  // namespace mofb_cli
+}  // namespace mofb_reproduce

@@ -9,7 +9,7 @@
 
 #include "output.h"
 
-namespace mofb_cli {
+namespace mofb_reproduce {
 namespace {
 
 namespace fs = std::filesystem;
@@ -85,8 +85,8 @@ std::size_t write_explorer_index(const std::string& dir, const std::string& titl
          << summary_cells(json_path) << "</tr>\n";
   }
   html << "</table>\n</body>\n</html>\n";
-  write_text_file_atomically((fs::path(dir) / "index.html").string(), html.str());
+  mofb_cli::write_text_file_atomically((fs::path(dir) / "index.html").string(), html.str());
   return pages.size();
 }
 
-}  // namespace mofb_cli
+}  // namespace mofb_reproduce

@@ -1,4 +1,4 @@
-// `mofb reproduce --harder`: the benchmarks random search cannot solve (docs/RESULTS.md,
+// `mofb-reproduce discrete --harder`: the benchmarks random search cannot solve (docs/RESULTS.md,
 // "Harder benchmarks"). For every environment of --harder-envs (Four-Room and a ladder of
 // procedural mazes by default) and every seed: one reward-free pretraining of
 // --harder-steps env steps and the untrained-network control of the same architecture and
@@ -14,10 +14,17 @@
 #include <map>
 #include <sstream>
 
-#include "reproduce_common.h"
+#include "agents.h"
+#include "experiments.h"
+#include "extraction_jobs.h"
+#include "results.h"
 
-namespace mofb_cli {
+namespace mofb_reproduce {
 namespace {
+
+using mofb::Agent;
+using mofb::Env;
+using mofb::Job;
 
 const std::vector<AgentRole> kBothRoles = {AgentRole::pretrained, AgentRole::control};
 
@@ -69,7 +76,7 @@ void set_weights(Job& job, uint32_t objectives) {
   uint32_t divisions = 1;
   for (uint32_t d = 2; d <= 64; ++d) {
     size_t count = 0;
-    check(mofb_weights_simplex_lattice_count(&count, objectives, d));  // no Points needed
+    mofb::check(mofb_weights_simplex_lattice_count(&count, objectives, d));  // no Points needed
     if (count > 200) break;
     divisions = d;
   }
@@ -126,7 +133,7 @@ std::string subdir_of(const std::string& env_id) { return "harder/" + env_id; }
 
 }  // namespace
 
-void run_harder(const ReproduceOptions& o) {
+void run_harder(const ReproduceOptions& o, ReproduceContext& context) {
   make_dir(o.out);
   make_dir(o.out + "/harder");
   const auto start = std::chrono::steady_clock::now();
@@ -140,7 +147,7 @@ void run_harder(const ReproduceOptions& o) {
       row.encoding = encoding_for(env);
     }
     for_each_seed_agent(
-        o, kBothRoles, subdir_of(env_id), env_id, row.encoding, o.harder_steps,
+        o, context, kBothRoles, subdir_of(env_id), env_id, row.encoding, o.harder_steps,
         [&](uint32_t seed, AgentRole role, const Agent& agent, const std::string&, double seconds) {
           if (role == AgentRole::pretrained) row.pretrain_seconds.push_back(seconds);
           for (const uint32_t budget : o.budgets) {
@@ -152,9 +159,9 @@ void run_harder(const ReproduceOptions& o) {
             recipe.options.pool_restart_ratio = o.pool_restarts;
             recipe.options.waypoint_max_hop = o.waypoint_hop;
             recipe.options.waypoint_checks = o.waypoint_checks;
-            Job job = create_job(agent, role, env_id, seed, recipe, o.threads);
+            Job job = create_job(context, agent, role, env_id, seed, recipe, o.threads);
             set_weights(job, row.objectives);
-            const Outcome out = run_job(job, "");
+            const Outcome out = run_job(context, job, "");
             row.by_budget[budget][role].push_back(out);
             if (!row.has_reference_hv) {  // the job's reference point is known once it has run
               row.has_reference_hv = true;
@@ -162,7 +169,8 @@ void run_harder(const ReproduceOptions& o) {
                   reference_hypervolume(out.hv_reference, env_id, mofb::job_options().gamma);
             }
           }
-          o.log("  seed " + std::to_string(seed) + " " + role_name(role) + " " + env_id + " done");
+          context.log(
+              o, "  seed " + std::to_string(seed) + " " + role_name(role) + " " + env_id + " done");
         });
     rows.push_back(std::move(row));
   }
@@ -251,8 +259,8 @@ void run_harder(const ReproduceOptions& o) {
     }
     doc["rows"].push_back(entry);
   }
-  finish_results(o, "results_harder", doc, md.str(), "plot_harder.py",
+  finish_results(o, context, "results_harder", doc, md.str(), "plot_harder.py",
                  "'" + o.out + "/results_harder.json'", ",png}", start);
 }
 
-}  // namespace mofb_cli
+}  // namespace mofb_reproduce

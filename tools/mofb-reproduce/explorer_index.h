@@ -4,7 +4,7 @@
 
 #include <string>
 
-namespace mofb_cli {
+namespace mofb_reproduce {
 
 // NAME.json -> NAME.html (any other path gets .html appended).
 std::string explorer_path_for(const std::string& json_path);
@@ -14,4 +14,4 @@ std::string explorer_path_for(const std::string& json_path);
 // Returns the number of pages linked; writes nothing and returns 0 when there is none.
 std::size_t write_explorer_index(const std::string& dir, const std::string& title);
 
-}  // namespace mofb_cli
+}  // namespace mofb_reproduce

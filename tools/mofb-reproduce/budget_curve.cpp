@@ -1,5 +1,5 @@
-// `mofb reproduce --budget-curve`: recovery and hypervolume against the number of candidate
-// latents, for the pretrained agent and the untrained-network control of the same
+// `mofb-reproduce discrete --budget-curve`: recovery and hypervolume against the number of
+// candidate latents, for the pretrained agent and the untrained-network control of the same
 // architecture and seed, with the same candidates and weights.
 //
 // The candidates are B of up to curve_pool_size distinct observations visited by
@@ -15,10 +15,17 @@
 #include <map>
 #include <sstream>
 
-#include "reproduce_common.h"
+#include "agents.h"
+#include "experiments.h"
+#include "extraction_jobs.h"
+#include "results.h"
 
-namespace mofb_cli {
+namespace mofb_reproduce {
 namespace {
+
+using mofb::Agent;
+using mofb::Env;
+using mofb::Job;
 
 using Curve =
     std::map<AgentRole, std::map<uint32_t, std::vector<Outcome>>>;  // role -> budget -> seeds
@@ -38,44 +45,45 @@ std::string budget_label(uint32_t gaussians) {
   return gaussians == 0 ? "pool only" : "pool + " + std::to_string(gaussians);
 }
 
-void dst_curves(const ReproduceOptions& o, Curves& curves) {
+void dst_curves(const ReproduceOptions& o, ReproduceContext& context, Curves& curves) {
   for_each_seed_agent(
-      o, kBothRoles, "dst", "dst-convex", MOFB_ENCODING_SCALED, o.dst_steps[0],
+      o, context, kBothRoles, "dst", "dst-convex", MOFB_ENCODING_SCALED, o.dst_steps[0],
       [&](uint32_t seed, AgentRole role, const Agent& agent, const std::string&, double) {
         for (const char* variant : {"dst-convex", "dst-concave", "dst-mirrored"}) {
           for (const uint32_t budget : o.budgets) {
             Job job = create_job(
-                agent, role, variant, seed,
+                context, agent, role, variant, seed,
                 whole_pool_recipe(o.curve_pool_episodes, o.curve_pool_size, budget), o.threads);
             for (const uint32_t count : {121u, 41u}) {
               job.generate_weights(MOFB_WEIGHTS_EVENLY_SPACED, count);
-              const Outcome out = run_job(job, "");
+              const Outcome out = run_job(context, job, "");
               curves.add(std::string(variant) + ", " + std::to_string(count) + " weights", role,
                          budget, out);
             }
           }
-          o.log("  seed " + std::to_string(seed) + " " + role_name(role) + " " + variant + " done");
+          context.log(o, "  seed " + std::to_string(seed) + " " + role_name(role) + " " + variant +
+                             " done");
         }
       });
 }
 
-void ftn_curves(const ReproduceOptions& o, Curves& curves) {
+void ftn_curves(const ReproduceOptions& o, ReproduceContext& context, Curves& curves) {
   for_each_seed_agent(
-      o, kBothRoles, "ftn6", "ftn-6", MOFB_ENCODING_ONE_HOT, o.ftn_steps[0],
+      o, context, kBothRoles, "ftn6", "ftn-6", MOFB_ENCODING_ONE_HOT, o.ftn_steps[0],
       [&](uint32_t seed, AgentRole role, const Agent& agent, const std::string&, double) {
         for (const uint32_t budget : o.budgets) {
-          Job job = create_job(agent, role, "ftn-6", seed,
+          Job job = create_job(context, agent, role, "ftn-6", seed,
                                whole_pool_recipe(o.curve_pool_episodes, o.curve_pool_size, budget),
                                o.threads);
           Outcome pairs;
           for_each_objective_pair(job, 6, 61,
-                                  [&](uint32_t, uint32_t) { pairs += run_job(job, ""); });
+                                  [&](uint32_t, uint32_t) { pairs += run_job(context, job, ""); });
           curves.add("ftn-6, 15 pairs, 61 weights", role, budget, pairs);
           job.set_objectives({});
           job.generate_weights(MOFB_WEIGHTS_SIMPLEX_LATTICE, 8);
-          curves.add("ftn-6, all six objectives", role, budget, run_job(job, ""));
+          curves.add("ftn-6, all six objectives", role, budget, run_job(context, job, ""));
         }
-        o.log("  seed " + std::to_string(seed) + " " + role_name(role) + " ftn-6 done");
+        context.log(o, "  seed " + std::to_string(seed) + " " + role_name(role) + " ftn-6 done");
       });
 }
 
@@ -96,7 +104,7 @@ std::string hypervolume_cell(const std::vector<Outcome>& outcomes) {
 
 }  // namespace
 
-void run_budget_curve(const ReproduceOptions& o) {
+void run_budget_curve(const ReproduceOptions& o, ReproduceContext& context) {
   if (o.dst_steps.size() != 1 || o.ftn_steps.size() != 1) {
     throw std::runtime_error(
         "--budget-curve takes one --dst-steps and one --ftn-steps budget (a list of budgets is "
@@ -105,8 +113,8 @@ void run_budget_curve(const ReproduceOptions& o) {
   make_dir(o.out);
   const auto start = std::chrono::steady_clock::now();
   Curves curves;
-  if (o.wants("dst")) dst_curves(o, curves);
-  if (o.wants("ftn")) ftn_curves(o, curves);
+  if (o.wants("dst")) dst_curves(o, context, curves);
+  if (o.wants("ftn")) ftn_curves(o, context, curves);
 
   nlohmann::json doc = {{"format", "mofb-budget-curve"},
                         {"library_version", mofb_version_string()},
@@ -146,8 +154,8 @@ void run_budget_curve(const ReproduceOptions& o) {
     }
     doc["curves"].push_back(entry);
   }
-  finish_results(o, "budget_curve", doc, md.str(), "plot_budget_curve.py",
+  finish_results(o, context, "budget_curve", doc, md.str(), "plot_budget_curve.py",
                  "'" + o.out + "/budget_curve.json'", ",png}", start);
 }
 
-}  // namespace mofb_cli
+}  // namespace mofb_reproduce

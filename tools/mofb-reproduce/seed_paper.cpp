@@ -1,4 +1,4 @@
-// `mofb reproduce`: the seed paper's experiments end to end, against its reported numbers
+// `mofb-reproduce discrete`: the seed paper's experiments end to end, against its reported numbers
 // (docs/extraction.md, "The seed paper"), with one FB checkpoint per seed and every front
 // extracted zero-shot from it.
 //
@@ -17,17 +17,22 @@
 // checkpoints (agent.mofb, control.mofb). Several --dst-steps / --ftn-steps budgets train each
 // seed once through all of them (a checkpoint and the extractions at each, in seedN/stepsB/) and
 // add the recovery against pretraining steps; the main table shows the last budget.
-// --budget-curve runs reproduce_budget.cpp instead.
+// --budget-curve runs budget_curve.cpp instead, --harder harder.cpp (discrete_command.cpp).
 #include <iostream>
 #include <map>
 #include <memory>
 #include <sstream>
 
-#include "commands.h"
-#include "reproduce_common.h"
+#include "agents.h"
+#include "experiments.h"
+#include "extraction_jobs.h"
+#include "results.h"
 
-namespace mofb_cli {
+namespace mofb_reproduce {
 namespace {
+
+using mofb::Agent;
+using mofb::Job;
 
 // Results of one experiment row over seeds, for both agents and every recipe of the protocol.
 using RecipeRole = std::pair<std::size_t, AgentRole>;
@@ -95,13 +100,13 @@ std::string recovery_cell(const Summary& s) {
   return fixed(s.recovery_mean, 2) + " ± " + fixed(s.recovery_std, 2);
 }
 
-void log_outcome(const ReproduceOptions& o, const std::string& what, AgentRole role,
-                 const Outcome& out) {
-  o.log("  " + std::string(role_name(role)) + " " + what + ": " + std::to_string(out.recovered) +
-        "/" + std::to_string(out.reference_size) + " (archive " +
-        std::to_string(out.archive_recovered) + "), " + std::to_string(out.candidates) +
-        " candidates, " + fixed(out.seconds, 1) + " s, " + std::to_string(out.env_steps) +
-        " env steps");
+void log_outcome(const ReproduceOptions& o, ReproduceContext& context, const std::string& what,
+                 AgentRole role, const Outcome& out) {
+  context.log(o, "  " + std::string(role_name(role)) + " " + what + ": " +
+                     std::to_string(out.recovered) + "/" + std::to_string(out.reference_size) +
+                     " (archive " + std::to_string(out.archive_recovered) + "), " +
+                     std::to_string(out.candidates) + " candidates, " + fixed(out.seconds, 1) +
+                     " s, " + std::to_string(out.env_steps) + " env steps");
 }
 
 // The file name suffix of one extraction's JSON: the recipe (when the protocol has several, or
@@ -145,7 +150,7 @@ void note_pretraining(nlohmann::json& budgets, const std::string& part,
   if (steps.size() > 1) budgets[part]["pretrain_env_steps_curve"] = steps;
 }
 
-PartRows run_dst(const ReproduceOptions& o, nlohmann::json& budgets) {
+PartRows run_dst(const ReproduceOptions& o, ReproduceContext& context, nlohmann::json& budgets) {
   const std::vector<Recipe> recipes = protocol_recipes(o, o.search_budget);
   const std::vector<std::pair<std::string, std::string>> variants = {
       {"dst-convex", "1.00 ± 0.00 (5/5)"},
@@ -157,7 +162,7 @@ PartRows run_dst(const ReproduceOptions& o, nlohmann::json& budgets) {
   std::map<uint64_t, std::map<std::string, Row>> by_key;
   std::vector<double> pretrain_seconds;
   for_each_seed_agent_at(
-      o, roles(o), "dst", "dst-convex", MOFB_ENCODING_SCALED, o.dst_steps,
+      o, context, roles(o), "dst", "dst-convex", MOFB_ENCODING_SCALED, o.dst_steps,
       [&](uint32_t seed, AgentRole role, uint64_t steps, const Agent& agent, const std::string& dir,
           double seconds) {
         if (role == AgentRole::pretrained && steps == o.dst_steps.back()) {
@@ -165,12 +170,13 @@ PartRows run_dst(const ReproduceOptions& o, nlohmann::json& budgets) {
         }
         for (const auto& [variant, paper] : variants) {
           for (std::size_t k = 0; k < recipes.size(); ++k) {
-            Job job = create_job(agent, role, variant, seed, recipes[k], o.threads);
+            Job job = create_job(context, agent, role, variant, seed, recipes[k], o.threads);
             for (const uint32_t count : {121u, 41u}) {
               job.generate_weights(MOFB_WEIGHTS_EVENLY_SPACED, count);
               const std::string suffix = file_suffix(o, recipes, k, role);
-              const Outcome out = run_job(
-                  job, dir + "/" + variant + "_w" + std::to_string(count) + suffix + ".json");
+              const Outcome out =
+                  run_job(context, job,
+                          dir + "/" + variant + "_w" + std::to_string(count) + suffix + ".json");
               const std::string key = variant + " " + std::to_string(count);
               for (const uint64_t b : budgets_of(role, steps, o.dst_steps)) {
                 Row& row = by_key[b][key];
@@ -179,7 +185,7 @@ PartRows run_dst(const ReproduceOptions& o, nlohmann::json& budgets) {
                 row.paper = count == 121 ? paper : paper41.at(variant);
                 row.per_seed[{k, role}].push_back(out);
               }
-              log_outcome(o, key + " weights" + recipe_note(recipes, k), role, out);
+              log_outcome(o, context, key + " weights" + recipe_note(recipes, k), role, out);
             }
           }
         }
@@ -196,7 +202,7 @@ PartRows run_dst(const ReproduceOptions& o, nlohmann::json& budgets) {
   return part;
 }
 
-PartRows run_ftn(const ReproduceOptions& o, nlohmann::json& budgets) {
+PartRows run_ftn(const ReproduceOptions& o, ReproduceContext& context, nlohmann::json& budgets) {
   const std::vector<Recipe> recipes = protocol_recipes(o, o.ftn_search_budget);
   const std::map<std::string, std::string> paper_pairs = {
       {"0,1", "7/7"}, {"4,5", "5/5"}, {"2,3", "8/10"}};
@@ -211,7 +217,7 @@ PartRows run_ftn(const ReproduceOptions& o, nlohmann::json& budgets) {
   std::map<uint64_t, BudgetRows> at;
   std::vector<double> pretrain_seconds;
   for_each_seed_agent_at(
-      o, roles(o), "ftn6", "ftn-6", MOFB_ENCODING_ONE_HOT, o.ftn_steps,
+      o, context, roles(o), "ftn6", "ftn-6", MOFB_ENCODING_ONE_HOT, o.ftn_steps,
       [&](uint32_t seed, AgentRole role, uint64_t steps, const Agent& agent, const std::string& dir,
           double seconds) {
         if (role == AgentRole::pretrained && steps == o.ftn_steps.back()) {
@@ -223,16 +229,17 @@ PartRows run_ftn(const ReproduceOptions& o, nlohmann::json& budgets) {
           // The all-six job runs first on a fresh job, so that an adaptive search is spent on its
           // weights; the pairs then select from its cache (late binding, no env steps), except
           // under the paper's protocol, where each pair has its own subsets.
-          Job job = create_job(agent, role, "ftn-6", seed, recipes[k], o.threads);
+          Job job = create_job(context, agent, role, "ftn-6", seed, recipes[k], o.threads);
           job.generate_weights(MOFB_WEIGHTS_SIMPLEX_LATTICE, 8);
-          const Outcome six = run_job(job, dir + "/all_six" + suffix + ".json");
+          const Outcome six = run_job(context, job, dir + "/all_six" + suffix + ".json");
           for (const uint64_t b : targets) at[b].all_six.per_seed[{k, role}].push_back(six);
-          log_outcome(o, "all six" + recipe_note(recipes, k), role, six);
+          log_outcome(o, context, "all six" + recipe_note(recipes, k), role, six);
           Outcome pairs_total;
           for_each_objective_pair(job, 6, 61, [&](uint32_t i, uint32_t j) {
             const std::string name = std::to_string(i) + "," + std::to_string(j);
-            const Outcome out = run_job(
-                job, dir + "/pair_" + std::to_string(i) + std::to_string(j) + suffix + ".json");
+            const Outcome out =
+                run_job(context, job,
+                        dir + "/pair_" + std::to_string(i) + std::to_string(j) + suffix + ".json");
             pairs_total += out;
             if (paper_pairs.count(name)) {
               for (const uint64_t b : targets) {
@@ -242,7 +249,7 @@ PartRows run_ftn(const ReproduceOptions& o, nlohmann::json& budgets) {
                 row.per_seed[{k, role}].push_back(out);
               }
             }
-            log_outcome(o, "pair (" + name + ")" + recipe_note(recipes, k), role, out);
+            log_outcome(o, context, "pair (" + name + ")" + recipe_note(recipes, k), role, out);
           });
           for (const uint64_t b : targets)
             at[b].all_pairs.per_seed[{k, role}].push_back(pairs_total);
@@ -346,15 +353,9 @@ std::string results_table(const ReproduceOptions& o, const std::vector<Row>& row
   return md.str();
 }
 
-void run_reproduce(const ReproduceOptions& o) {
-  if (o.harder) {
-    run_harder(o);
-    return;
-  }
-  if (o.budget_curve) {
-    run_budget_curve(o);
-    return;
-  }
+}  // namespace
+
+void run_seed_paper(const ReproduceOptions& o, ReproduceContext& context) {
   check_pretraining_budgets(o.dst_steps, "--dst-steps");
   check_pretraining_budgets(o.ftn_steps, "--ftn-steps");
   make_dir(o.out);
@@ -363,8 +364,8 @@ void run_reproduce(const ReproduceOptions& o) {
   nlohmann::json budgets = nlohmann::json::object();
   const std::vector<Recipe> recipes = protocol_recipes(o, o.search_budget);  // checks --protocol
   std::vector<PartRows> parts;
-  if (o.wants("dst")) parts.push_back(run_dst(o, budgets));
-  if (o.wants("ftn")) parts.push_back(run_ftn(o, budgets));
+  if (o.wants("dst")) parts.push_back(run_dst(o, context, budgets));
+  if (o.wants("ftn")) parts.push_back(run_ftn(o, context, budgets));
   std::string curves_md;
   nlohmann::json curves = nlohmann::json::array();
   for (const PartRows& part : parts) {
@@ -404,107 +405,9 @@ void run_reproduce(const ReproduceOptions& o) {
   for (const Row& r : rows) doc["rows"].push_back(row_json(r, recipes));
   if (!curves.empty()) doc["steps_curve"] = curves;
   const std::string stem = o.protocol == "whole-pool" ? "results" : "results_" + o.protocol;
-  finish_results(o, stem, doc, results_table(o, rows, recipes) + curves_md, "plot_fronts.py",
-                 "'" + o.out + "'", "}, plots beside each extraction's JSON", total_start);
+  finish_results(o, context, stem, doc, results_table(o, rows, recipes) + curves_md,
+                 "plot_fronts.py", "'" + o.out + "'", "}, plots beside each extraction's JSON",
+                 total_start);
 }
 
-}  // namespace
-
-void add_reproduce_command(CLI::App& app) {
-  auto* cmd =
-      app.add_subcommand("reproduce", "Run the paper's DST and Fruit Tree protocol end to end");
-  auto o = std::make_shared<ReproduceOptions>();
-  cmd->add_option("--out", o->out, "Output directory")->capture_default_str();
-  cmd->add_option("--seeds", o->seeds, "Pretraining seeds (0 .. N-1)")->capture_default_str();
-  cmd->add_option("--dst-steps", o->dst_steps,
-                  "DST pretraining env steps per seed; several (increasing, e.g. "
-                  "100000,200000,500000,1000000) add the recovery against pretraining steps, one "
-                  "pretraining per seed with a checkpoint at each (the tables show the last)")
-      ->delimiter(',')
-      ->capture_default_str();
-  cmd->add_option("--ftn-steps", o->ftn_steps,
-                  "Fruit Tree pretraining env steps per seed (one, or several as --dst-steps)")
-      ->delimiter(',')
-      ->capture_default_str();
-  cmd->add_option("--gaussians", o->gaussians, "Gaussian candidates per job")
-      ->capture_default_str();
-  cmd->add_option("--pool-episodes", o->pool_episodes, "Pool rollouts per job")
-      ->capture_default_str();
-  cmd->add_option("--pool-size", o->pool_size, "Distinct pool observations embedded per job")
-      ->capture_default_str();
-  cmd->add_option("--threads", o->threads, "Threads, 0 = one per CPU (results do not depend on it)")
-      ->capture_default_str();
-  cmd->add_option("--only", o->only, "Parts: dst, ftn")->delimiter(',')->capture_default_str();
-  cmd->add_flag(
-      "!--no-control", o->control,
-      "Skip the untrained-network control (same architecture, seed, candidates, weights)");
-  cmd->add_flag(
-      "--budget-curve", o->budget_curve,
-      "Recovery and hypervolume against the number of candidates (pool only, then + each of "
-      "--budgets Gaussian latents), pretrained against control; writes budget_curve.{md,json,png}");
-  cmd->add_flag(
-      "--harder", o->harder,
-      "The harder benchmarks instead: --harder-envs (Four-Room and a ladder of procedural mazes), "
-      "pretrained against control at each of --budgets, hypervolume as a fraction of the exact "
-      "front's; writes results_harder.{md,json,png}");
-  cmd->add_option("--harder-envs", o->harder_envs,
-                  "Environments of --harder (any ids, e.g. maze-24x24-k3-s2)")
-      ->delimiter(',')
-      ->capture_default_str();
-  cmd->add_option("--harder-steps", o->harder_steps, "Pretraining env steps per seed of --harder")
-      ->capture_default_str();
-  cmd->add_option("--harder-episodes", o->harder_episodes,
-                  "Estimation episodes per candidate of --harder on stochastic environments (each "
-                  "selection is then evaluated on " +
-                      std::to_string(kHarderEvalEpisodes) + " fresh ones)")
-      ->check(CLI::Range(1u, 1024u))
-      ->capture_default_str();
-  cmd->add_option("--budgets", o->budgets,
-                  "Gaussian latents added to the pool at each point of the budget curve")
-      ->delimiter(',')
-      ->capture_default_str();
-  cmd->add_option("--curve-pool-episodes", o->curve_pool_episodes,
-                  "Pool rollouts of the budget curve's jobs")
-      ->capture_default_str();
-  cmd->add_option("--curve-pool-size", o->curve_pool_size,
-                  "Pool observations of the budget curve's jobs")
-      ->capture_default_str();
-  cmd->add_option("--pool-restarts", o->pool_restarts,
-                  "--harder: share of pool rollouts that first return to a rarely entered "
-                  "observation (deterministic environments only)")
-      ->check(CLI::Range(0.0, 1.0))
-      ->capture_default_str();
-  cmd->add_option("--waypoint-hop", o->waypoint_hop,
-                  "--harder: > 0 adds composite candidates through waypoints, hops of at most "
-                  "this many estimated steps (0 = none)")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  cmd->add_option("--waypoint-checks", o->waypoint_checks,
-                  "--harder: rounds of route checking of the waypoint candidates (0 = none)")
-      ->capture_default_str();
-  cmd->add_option(
-         "--protocol", o->protocol,
-         "Extraction: whole-pool (Chebyshev over the pool and --gaussians, every weight choosing "
-         "from "
-         "every candidate), paper (per-weight random subsets of 96, linear utility, pool only and "
-         "pool + Gaussians, the better reported) or adaptive (the adaptive search); writes "
-         "results.{md,json}, results_paper.* or results_adaptive.*")
-      ->capture_default_str();
-  cmd->add_option("--search-budget", o->search_budget, "adaptive: env steps per DST job")
-      ->capture_default_str();
-  cmd->add_option("--ftn-search-budget", o->ftn_search_budget,
-                  "adaptive: env steps per Fruit Tree job")
-      ->capture_default_str();
-  cmd->add_option(
-      "--set", o->agent_params,
-      "Hyperparameters name=value for every pretraining and its control, e.g. gamma=0.98 "
-      "(see `mofb pretrain --help`)");
-  cmd->add_flag("--reuse-agents", o->reuse_agents,
-                "Load each seed's checkpoints from --out when a previous run left them (same "
-                "budget and --set)");
-  cmd->add_flag("-q,--quiet", o->quiet, "No per-seed log");
-  cmd->add_flag("!--no-plots", o->plots, "Do not draw the PNG plots");
-  cmd->callback([o] { run_reproduce(*o); });
-}
-
-}  // namespace mofb_cli
+}  // namespace mofb_reproduce

@@ -1,4 +1,5 @@
-// Helpers shared by the CLI's commands: hyperparameter assignments, tables, files, progress.
+// Helpers shared by the command-line tools (mofb, mofb-reproduce, mofb-mpi): hyperparameter
+// assignments, enum names as options, tables, files, progress.
 #pragma once
 
 #include <string>
