@@ -90,6 +90,9 @@ add_library(mofb_core OBJECT
   core/extract/waypoints.cpp
   core/io/atomic_file.cpp
   core/io/safetensors.cpp
+  core/io/safetensors_header.cpp
+  core/io/safetensors_encode.cpp
+  core/io/safetensors_decode.cpp
 )
 target_include_directories(mofb_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 # The element-wise kernels, once per instruction set (core/nn/kernels.h): vectorised at -O3,
