@@ -38,7 +38,7 @@ using Matrix = Eigen::MatrixXf;
 using RowMajorMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 namespace nn = mofb::core::nn;
 
-// One product of the update as mlp.cpp and fb_loss.cpp issue it.
+// One product of the update as mlp_forward.cpp, mlp_backward.cpp and fb_loss.cpp issue it.
 enum class Form {
   forward,          // y (N x out) += x (N x in) * W^T, W row-major {out, in}
   weight_gradient,  // dW (row-major {out, in}) += dy^T (out x N) * x (N x in)

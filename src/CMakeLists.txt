@@ -44,6 +44,8 @@ add_library(mofb_core OBJECT
   core/nn/kernels_avx2.cpp
   core/nn/kernels_avx512.cpp
   core/nn/mlp.cpp
+  core/nn/mlp_forward.cpp
+  core/nn/mlp_backward.cpp
   core/nn/adam.cpp
   core/nn/orthogonal.cpp
   core/fb/config.cpp

@@ -545,7 +545,7 @@ TEST(MlpBackward, AddsParameterGradientsAndOverwritesDx) {
   EXPECT_EQ(without_dx, once);
 }
 
-// The cache keeps its buffers across calls at the same batch size. mlp.cpp explains why such a
+// The cache keeps its buffers across calls at the same batch size. mlp_views.h explains why such a
 // call allocates nothing (and reports the malloc count measured); this test catches a buffer
 // that gets reallocated, unless the allocator happens to hand back the same block.
 TEST(MlpCache, KeepsItsBuffersForTheSameBatchSize) {
