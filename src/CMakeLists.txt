@@ -135,6 +135,10 @@ add_library(mofb SHARED
   capi/env_registry.cpp
   capi/pareto_api.cpp
   capi/agent_api.cpp
+  capi/agent_params_api.cpp
+  capi/agent_train_api.cpp
+  capi/agent_query_api.cpp
+  capi/agent_checkpoint_api.cpp
   capi/actor_agent_api.cpp
   capi/extract_api.cpp
   capi/names_api.cpp

@@ -1,5 +1,5 @@
 // The C API of continuous agents' own queries: actions, Q-values and B of transition outcomes.
-// (Creation, training, checkpoints and reward latents serve both kinds in agent_api.cpp.)
+// (Creation, training, checkpoints and reward latents serve both kinds: the agent_*api.cpp files.)
 #include <string>
 
 #include "capi/agent_handle.h"

@@ -29,6 +29,12 @@ const mofb::core::FbAgent& discrete_agent(const mofb_agent* agent, const char* i
 // The continuous agent (MOFB_EINVAL for NULL or a discrete agent, naming `instead`).
 const mofb::core::ActorFbAgent& continuous_agent(const mofb_agent* agent, const char* instead);
 
+// The agent for a call that changes it: MOFB_EINVAL for NULL, MOFB_ESTATE while extraction
+// jobs borrow it (agent_api.cpp says why).
+mofb_agent& mutable_agent(mofb_agent* agent);
+// mutable_agent's discrete agent (MOFB_EINVAL for a continuous one, naming `instead`).
+mofb::core::FbAgent& mutable_discrete(mofb_agent* agent, const char* instead);
+
 // Calls f with the agent of either kind (FbAgent or ActorFbAgent), for what both do alike;
 // MOFB_EINVAL for NULL.
 template <class Function>
