@@ -141,6 +141,7 @@ add_library(mofb SHARED
   capi/agent_checkpoint_api.cpp
   capi/actor_agent_api.cpp
   capi/extract_api.cpp
+  capi/extract_results_api.cpp
   capi/names_api.cpp
   capi/shard_api.cpp
   $<TARGET_OBJECTS:mofb_core>

@@ -1,5 +1,5 @@
-// What the C API's job functions (extract_api.cpp, shard_api.cpp) share: the checked handle
-// and the adapter of C progress callbacks.
+// What the C API's job functions (extract_api.cpp, extract_results_api.cpp, shard_api.cpp)
+// share: the checked handle and the adapter of C progress callbacks.
 #pragma once
 
 #include <cstring>
