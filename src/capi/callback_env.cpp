@@ -262,7 +262,8 @@ void check_step_callbacks(const mofb_env_spec& spec, const mofb_env_callbacks& t
   }
 }
 
-mofb::core::EnvSpec core_spec(const mofb_env_spec& spec) {
+// The spec's sizes: each at least 1 where it must be, none absurdly large.
+void check_spec_sizes(const mofb_env_spec& spec) {
   using mofb::capi::fail;
   if (spec.obs_dim == 0) fail(MOFB_EINVAL, "spec->obs_dim must be >= 1");
   if (spec.num_actions == 0 && spec.action_dim == 0) {
@@ -285,25 +286,24 @@ mofb::core::EnvSpec core_spec(const mofb_env_spec& spec) {
   require_at_most(spec.reward_dim, kMaxObjectives, "spec->reward_dim");
   require_at_most(spec.action_dim, kMaxActionDim, "spec->action_dim");
   require_at_most(spec.feature_dim, kMaxActionDim, "spec->feature_dim");
-  mofb::core::EnvSpec out;
-  out.name = spec.name != nullptr ? spec.name : "custom";
-  out.obs_dim = spec.obs_dim;
-  out.num_actions = spec.num_actions;
-  out.reward_dim = spec.reward_dim;
-  out.max_steps = spec.max_steps;
-  if (spec.objective_names != nullptr) {
-    for (uint32_t i = 0; i < spec.reward_dim; ++i) {
-      if (spec.objective_names[i] == nullptr) {
-        fail(MOFB_EINVAL, "spec->objective_names[" + std::to_string(i) + "] is NULL");
-      }
-      out.objective_names.emplace_back(spec.objective_names[i]);
+}
+
+// Copies `count` names (spec->`field`, which may be NULL for none) into `out`.
+void read_names(const char* const* names, std::uint32_t count, const char* field,
+                std::vector<std::string>& out) {
+  if (names == nullptr) return;
+  for (uint32_t i = 0; i < count; ++i) {
+    if (names[i] == nullptr) {
+      mofb::capi::fail(MOFB_EINVAL,
+                       std::string("spec->") + field + "[" + std::to_string(i) + "] is NULL");
     }
+    out.emplace_back(names[i]);
   }
-  read_bounds(spec.obs_low, spec.obs_high, spec.obs_dim, "obs_low", "obs_high", out.obs_low,
-              out.obs_high);
-  read_bounds(spec.reward_low, spec.reward_high, spec.reward_dim, "reward_low", "reward_high",
-              out.reward_low, out.reward_high);
-  out.action_dim = spec.action_dim;
+}
+
+// The action bounds: both for continuous actions, none for discrete ones.
+void read_action_bounds(const mofb_env_spec& spec, mofb::core::EnvSpec& out) {
+  using mofb::capi::fail;
   if (spec.action_dim == 0 && (spec.action_low != nullptr || spec.action_high != nullptr)) {
     fail(MOFB_EINVAL, std::string("spec->") +
                           (spec.action_low != nullptr ? "action_low" : "action_high") +
@@ -316,15 +316,25 @@ mofb::core::EnvSpec core_spec(const mofb_env_spec& spec) {
   }
   read_bounds(spec.action_low, spec.action_high, spec.action_dim, "action_low", "action_high",
               out.action_low, out.action_high);
+}
+
+mofb::core::EnvSpec core_spec(const mofb_env_spec& spec) {
+  check_spec_sizes(spec);
+  mofb::core::EnvSpec out;
+  out.name = spec.name != nullptr ? spec.name : "custom";
+  out.obs_dim = spec.obs_dim;
+  out.num_actions = spec.num_actions;
+  out.reward_dim = spec.reward_dim;
+  out.max_steps = spec.max_steps;
+  read_names(spec.objective_names, spec.reward_dim, "objective_names", out.objective_names);
+  read_bounds(spec.obs_low, spec.obs_high, spec.obs_dim, "obs_low", "obs_high", out.obs_low,
+              out.obs_high);
+  read_bounds(spec.reward_low, spec.reward_high, spec.reward_dim, "reward_low", "reward_high",
+              out.reward_low, out.reward_high);
+  out.action_dim = spec.action_dim;
+  read_action_bounds(spec, out);
   out.feature_dim = spec.feature_dim;
-  if (spec.feature_names != nullptr) {
-    for (uint32_t i = 0; i < spec.feature_dim; ++i) {
-      if (spec.feature_names[i] == nullptr) {
-        fail(MOFB_EINVAL, "spec->feature_names[" + std::to_string(i) + "] is NULL");
-      }
-      out.feature_names.emplace_back(spec.feature_names[i]);
-    }
-  }
+  read_names(spec.feature_names, spec.feature_dim, "feature_names", out.feature_names);
   return out;
 }
 

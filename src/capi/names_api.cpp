@@ -22,8 +22,8 @@ struct Entry {
   const char* name;
 };
 
-// Each kind's values in increasing order.
-const std::vector<Entry>* entries_of(int32_t kind) {
+// The job's enums, named by the core: candidate strategies, phases and states.
+const std::vector<Entry>& strategy_entries() {
   static const std::vector<Entry> strategies = {
       {MOFB_CANDIDATES_POOL_ONLY, core::strategy_name(core::CandidateStrategy::pool_only)},
       {MOFB_CANDIDATES_POOL_PLUS_GAUSSIAN,
@@ -33,6 +33,33 @@ const std::vector<Entry>* entries_of(int32_t kind) {
       {MOFB_CANDIDATES_EMBEDDING_ONLY,
        core::strategy_name(core::CandidateStrategy::embedding_only)},
       {MOFB_CANDIDATES_ADAPTIVE, core::strategy_name(core::CandidateStrategy::adaptive)}};
+  return strategies;
+}
+
+const std::vector<Entry>& phase_entries() {
+  static const std::vector<Entry> phases = {
+      {MOFB_PHASE_IDLE, core::phase_name(core::JobPhase::idle)},
+      {MOFB_PHASE_POOL, core::phase_name(core::JobPhase::pool)},
+      {MOFB_PHASE_PRESCORE, core::phase_name(core::JobPhase::prescore)},
+      {MOFB_PHASE_ESTIMATE, core::phase_name(core::JobPhase::estimate)},
+      {MOFB_PHASE_EVALUATE, core::phase_name(core::JobPhase::evaluate)},
+      {MOFB_PHASE_DONE, core::phase_name(core::JobPhase::done)},
+      {MOFB_PHASE_SEARCH, core::phase_name(core::JobPhase::search)}};
+  return phases;
+}
+
+const std::vector<Entry>& state_entries() {
+  static const std::vector<Entry> states = {
+      {MOFB_JOB_IDLE, core::state_name(core::JobState::idle)},
+      {MOFB_JOB_RUNNING, core::state_name(core::JobState::running)},
+      {MOFB_JOB_SUCCEEDED, core::state_name(core::JobState::succeeded)},
+      {MOFB_JOB_FAILED, core::state_name(core::JobState::failed)},
+      {MOFB_JOB_CANCELED, core::state_name(core::JobState::canceled)}};
+  return states;
+}
+
+// Each kind's values in increasing order.
+const std::vector<Entry>* entries_of(int32_t kind) {
   static const std::vector<Entry> schemes = {{MOFB_WEIGHTS_EVENLY_SPACED, "even"},
                                              {MOFB_WEIGHTS_SIMPLEX_LATTICE, "lattice"},
                                              {MOFB_WEIGHTS_RANDOM, "random"}};
@@ -45,27 +72,13 @@ const std::vector<Entry>* entries_of(int32_t kind) {
       {MOFB_ENCODING_ONE_HOT, core::encoding_name(core::ObsEncoding::one_hot)}};
   static const std::vector<Entry> formats = {
       {MOFB_EXPORT_JSON, "json"}, {MOFB_EXPORT_CSV, "csv"}, {MOFB_EXPORT_HTML, "html"}};
-  static const std::vector<Entry> phases = {
-      {MOFB_PHASE_IDLE, core::phase_name(core::JobPhase::idle)},
-      {MOFB_PHASE_POOL, core::phase_name(core::JobPhase::pool)},
-      {MOFB_PHASE_PRESCORE, core::phase_name(core::JobPhase::prescore)},
-      {MOFB_PHASE_ESTIMATE, core::phase_name(core::JobPhase::estimate)},
-      {MOFB_PHASE_EVALUATE, core::phase_name(core::JobPhase::evaluate)},
-      {MOFB_PHASE_DONE, core::phase_name(core::JobPhase::done)},
-      {MOFB_PHASE_SEARCH, core::phase_name(core::JobPhase::search)}};
-  static const std::vector<Entry> states = {
-      {MOFB_JOB_IDLE, core::state_name(core::JobState::idle)},
-      {MOFB_JOB_RUNNING, core::state_name(core::JobState::running)},
-      {MOFB_JOB_SUCCEEDED, core::state_name(core::JobState::succeeded)},
-      {MOFB_JOB_FAILED, core::state_name(core::JobState::failed)},
-      {MOFB_JOB_CANCELED, core::state_name(core::JobState::canceled)}};
   static const std::vector<Entry> agent_kinds = {{MOFB_AGENT_DISCRETE, "discrete"},
                                                  {MOFB_AGENT_CONTINUOUS, "continuous"}};
   static const std::vector<Entry> fronts = {{MOFB_FRONT_SELECTED, "selected"},
                                             {MOFB_FRONT_ARCHIVE, "archive"}};
   switch (kind) {
     case MOFB_ENUM_CANDIDATE_STRATEGY:
-      return &strategies;
+      return &strategy_entries();
     case MOFB_ENUM_WEIGHT_SCHEME:
       return &schemes;
     case MOFB_ENUM_UTILITY_KIND:
@@ -75,9 +88,9 @@ const std::vector<Entry>* entries_of(int32_t kind) {
     case MOFB_ENUM_EXPORT_FORMAT:
       return &formats;
     case MOFB_ENUM_JOB_PHASE:
-      return &phases;
+      return &phase_entries();
     case MOFB_ENUM_JOB_STATE:
-      return &states;
+      return &state_entries();
     case MOFB_ENUM_AGENT_KIND:
       return &agent_kinds;
     case MOFB_ENUM_FRONT_KIND:

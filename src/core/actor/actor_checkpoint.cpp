@@ -73,6 +73,55 @@ struct StoredData {
   std::vector<std::uint8_t> terminals;
 };
 
+// The architecture part of the configuration JSON.
+ActorArchitecture architecture_from(const json& a) {
+  ActorArchitecture arch;
+  arch.obs_dim = a.at("obs_dim").get<std::size_t>();
+  arch.action_dim = a.at("action_dim").get<std::size_t>();
+  arch.action_low = a.at("action_low").get<std::vector<double>>();
+  arch.action_high = a.at("action_high").get<std::vector<double>>();
+  arch.feature_dim = a.at("feature_dim").get<std::size_t>();
+  arch.z_dim = a.at("z_dim").get<std::size_t>();
+  arch.f_hidden = a.at("f_hidden").get<std::size_t>();
+  arch.b_hidden = a.at("b_hidden").get<std::size_t>();
+  arch.actor_hidden = a.at("actor_hidden").get<std::size_t>();
+  arch.seed = a.at("seed").get<std::uint64_t>();
+  return arch;
+}
+
+// The stored transitions, checked against the architecture, into the agent's store.
+void restore_transitions(const io::TensorFile& file, const ActorArchitecture& arch,
+                         std::size_t reward_dim, const std::string& what, ActorFbAgent& agent) {
+  const io::Tensor* terminals_tensor = io::find_tensor(file, "data.terminals");
+  require(terminals_tensor != nullptr && terminals_tensor->shape.size() == 1, ErrorKind::io,
+          what + ": missing tensor 'data.terminals'");
+  const std::int64_t n = terminals_tensor->shape[0];
+  const auto obs_dim = static_cast<std::int64_t>(arch.obs_dim);
+  StoredData data;
+  data.obs = io::require_values<double>(file, "data.obs", {n, obs_dim});
+  data.actions = io::require_values<double>(file, "data.actions",
+                                            {n, static_cast<std::int64_t>(arch.action_dim)});
+  data.next_obs = io::require_values<double>(file, "data.next_obs", {n, obs_dim});
+  data.features = io::require_values<double>(file, "data.features",
+                                             {n, static_cast<std::int64_t>(arch.feature_dim)});
+  data.rewards =
+      io::require_values<double>(file, "data.rewards", {n, static_cast<std::int64_t>(reward_dim)});
+  data.terminals = io::require_values<std::uint8_t>(file, "data.terminals", {n});
+  for (std::int64_t i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const double* action = data.actions.data() + k * arch.action_dim;
+    for (std::size_t j = 0; j < arch.action_dim; ++j) {
+      require(
+          action[j] >= arch.action_low[j] && action[j] <= arch.action_high[j], ErrorKind::io,
+          [&] { return what + ": data.actions[" + std::to_string(i) + "] is outside the box"; });
+    }
+    agent.restore_transition(data.obs.data() + k * arch.obs_dim, action,
+                             data.next_obs.data() + k * arch.obs_dim,
+                             data.features.data() + k * arch.feature_dim,
+                             data.rewards.data() + k * reward_dim, data.terminals[k] != 0);
+  }
+}
+
 }  // namespace
 
 bool is_actor_checkpoint(const io::TensorFile& file) {
@@ -131,18 +180,7 @@ std::unique_ptr<ActorFbAgent> actor_agent_from_tensors(const io::TensorFile& fil
       return what + ": continuous agent checkpoint of format " + std::to_string(version) +
              " (this library reads 1 to " + std::to_string(kFormatVersion) + ")";
     });
-    const json& a = config.at("architecture");
-    ActorArchitecture arch;
-    arch.obs_dim = a.at("obs_dim").get<std::size_t>();
-    arch.action_dim = a.at("action_dim").get<std::size_t>();
-    arch.action_low = a.at("action_low").get<std::vector<double>>();
-    arch.action_high = a.at("action_high").get<std::vector<double>>();
-    arch.feature_dim = a.at("feature_dim").get<std::size_t>();
-    arch.z_dim = a.at("z_dim").get<std::size_t>();
-    arch.f_hidden = a.at("f_hidden").get<std::size_t>();
-    arch.b_hidden = a.at("b_hidden").get<std::size_t>();
-    arch.actor_hidden = a.at("actor_hidden").get<std::size_t>();
-    arch.seed = a.at("seed").get<std::uint64_t>();
+    const ActorArchitecture arch = architecture_from(config.at("architecture"));
     ActorHyperparameters hp;
     for (const auto& [name, value] : config.at("hyperparameters").items()) {
       set_actor_hyperparameter(hp, name, value.get<double>());
@@ -159,34 +197,7 @@ std::unique_ptr<ActorFbAgent> actor_agent_from_tensors(const io::TensorFile& fil
                     agent->obs_normalizer());
     read_normalizer(file, "norm.features.", norms.at("feature_count").get<std::uint64_t>(),
                     agent->feature_normalizer());
-    const io::Tensor* terminals_tensor = io::find_tensor(file, "data.terminals");
-    require(terminals_tensor != nullptr && terminals_tensor->shape.size() == 1, ErrorKind::io,
-            what + ": missing tensor 'data.terminals'");
-    const std::int64_t n = terminals_tensor->shape[0];
-    const auto obs_dim = static_cast<std::int64_t>(arch.obs_dim);
-    StoredData data;
-    data.obs = io::require_values<double>(file, "data.obs", {n, obs_dim});
-    data.actions = io::require_values<double>(file, "data.actions",
-                                              {n, static_cast<std::int64_t>(arch.action_dim)});
-    data.next_obs = io::require_values<double>(file, "data.next_obs", {n, obs_dim});
-    data.features = io::require_values<double>(file, "data.features",
-                                               {n, static_cast<std::int64_t>(arch.feature_dim)});
-    data.rewards = io::require_values<double>(file, "data.rewards",
-                                              {n, static_cast<std::int64_t>(reward_dim)});
-    data.terminals = io::require_values<std::uint8_t>(file, "data.terminals", {n});
-    for (std::int64_t i = 0; i < n; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      const double* action = data.actions.data() + k * arch.action_dim;
-      for (std::size_t j = 0; j < arch.action_dim; ++j) {
-        require(
-            action[j] >= arch.action_low[j] && action[j] <= arch.action_high[j], ErrorKind::io,
-            [&] { return what + ": data.actions[" + std::to_string(i) + "] is outside the box"; });
-      }
-      agent->restore_transition(data.obs.data() + k * arch.obs_dim, action,
-                                data.next_obs.data() + k * arch.obs_dim,
-                                data.features.data() + k * arch.feature_dim,
-                                data.rewards.data() + k * reward_dim, data.terminals[k] != 0);
-    }
+    restore_transitions(file, arch, reward_dim, what, *agent);
     return agent;
   } catch (const json::exception& e) {
     throw Error(ErrorKind::io, what + ": malformed agent configuration: " + e.what());

@@ -14,6 +14,102 @@ std::string key_of(const double* obs, std::size_t dim) {
   return std::string(reinterpret_cast<const char*>(obs), dim * sizeof(double));
 }
 
+// Breadth-first search of the states reachable from reset(0). The action path from reset to
+// each state is kept: replaying it on a fresh clone restores the state, which needs nothing
+// from the environment but determinism.
+class Tabulation {
+ public:
+  Tabulation(const Environment& env, std::size_t max_states)
+      : env_(env),
+        spec_(env.spec()),
+        max_states_(max_states),
+        A_(spec_.num_actions),
+        obs_(spec_.obs_dim),
+        reward_(spec_.reward_dim) {
+    model_.obs_dim = spec_.obs_dim;
+    model_.num_actions = spec_.num_actions;
+    model_.reward_dim = spec_.reward_dim;
+  }
+
+  TabularModel run() {
+    {
+      std::unique_ptr<Environment> e = env_.clone();
+      e->reset(0, obs_.data());
+      model_.start = add_state(obs_, {});
+    }
+    std::deque<std::size_t> frontier{model_.start};
+    while (!frontier.empty()) {
+      const std::size_t s = frontier.front();
+      frontier.pop_front();
+      if (model_.terminal[s]) continue;
+      for (std::size_t a = 0; a < A_; ++a) expand(s, a, frontier);
+    }
+    return std::move(model_);
+  }
+
+ private:
+  std::size_t add_state(const std::vector<double>& o, std::vector<int> p) {
+    require(model_.num_states() < max_states_, ErrorKind::out_of_range,
+            "environment '" + spec_.name + "' has more than " + std::to_string(max_states_) +
+                " reachable states");
+    const std::size_t s = model_.num_states();
+    model_.index.emplace(key_of(o.data(), o.size()), s);
+    model_.observations.push_back(o);
+    path_.push_back(std::move(p));
+    model_.terminal.push_back(0);
+    model_.next.resize(model_.next.size() + A_, s);
+    model_.ends.resize(model_.ends.size() + A_, 1);
+    model_.reward.resize(model_.reward.size() + A_ * spec_.reward_dim, 0.0);
+    return s;
+  }
+
+  // Action a from state s, on a fresh clone: the observation and reward land in obs_, reward_.
+  StepOutcome step_from(std::size_t s, std::size_t a) {
+    std::unique_ptr<Environment> e = env_.clone();
+    e->reset(0, obs_.data());
+    StepOutcome outcome;
+    for (int step : path_[s]) {
+      outcome = e->step(step, obs_.data(), reward_.data());
+      require(!outcome.truncated, ErrorKind::out_of_range,
+              "environment '" + spec_.name + "': a shortest path meets the step limit");
+    }
+    outcome = e->step(static_cast<std::int64_t>(a), obs_.data(), reward_.data());
+    require(!outcome.truncated || outcome.terminated, ErrorKind::out_of_range,
+            "environment '" + spec_.name + "': a shortest path meets the step limit");
+    return outcome;
+  }
+
+  // Records the step (s, a), adding the state it reaches when that one is new.
+  void expand(std::size_t s, std::size_t a, std::deque<std::size_t>& frontier) {
+    const StepOutcome outcome = step_from(s, a);
+    std::size_t t = 0;
+    if (const auto known = model_.find(obs_.data())) {
+      t = *known;
+    } else {
+      std::vector<int> p = path_[s];
+      p.push_back(static_cast<int>(a));
+      t = add_state(obs_, std::move(p));
+      if (outcome.terminated) {
+        model_.terminal[t] = 1;
+      } else {
+        frontier.push_back(t);
+      }
+    }
+    model_.next[s * A_ + a] = t;
+    model_.ends[s * A_ + a] = outcome.terminated ? 1 : 0;
+    std::copy(reward_.begin(), reward_.end(),
+              model_.reward.begin() + static_cast<std::ptrdiff_t>((s * A_ + a) * spec_.reward_dim));
+  }
+
+  const Environment& env_;
+  const EnvSpec& spec_;
+  const std::size_t max_states_;
+  const std::size_t A_;
+  TabularModel model_;
+  std::vector<std::vector<int>> path_;
+  std::vector<double> obs_, reward_;
+};
+
 }  // namespace
 
 std::optional<std::size_t> TabularModel::find(const double* obs) const {
@@ -27,73 +123,7 @@ TabularModel tabulate(const Environment& env, std::size_t max_states) {
   require(
       env.deterministic(), ErrorKind::not_supported,
       "environment '" + spec.name + "' is not deterministic: it has no exact tabular model here");
-  TabularModel model;
-  model.obs_dim = spec.obs_dim;
-  model.num_actions = spec.num_actions;
-  model.reward_dim = spec.reward_dim;
-  const std::size_t A = spec.num_actions;
-  // The action path from reset to each state: replaying it on a fresh clone restores the state,
-  // which needs nothing from the environment but determinism.
-  std::vector<std::vector<int>> path;
-  std::vector<double> obs(spec.obs_dim), reward(spec.reward_dim);
-
-  auto add_state = [&](const std::vector<double>& o, std::vector<int> p) {
-    require(model.num_states() < max_states, ErrorKind::out_of_range,
-            "environment '" + spec.name + "' has more than " + std::to_string(max_states) +
-                " reachable states");
-    const std::size_t s = model.num_states();
-    model.index.emplace(key_of(o.data(), o.size()), s);
-    model.observations.push_back(o);
-    path.push_back(std::move(p));
-    model.terminal.push_back(0);
-    model.next.resize(model.next.size() + A, s);
-    model.ends.resize(model.ends.size() + A, 1);
-    model.reward.resize(model.reward.size() + A * spec.reward_dim, 0.0);
-    return s;
-  };
-
-  {
-    std::unique_ptr<Environment> e = env.clone();
-    e->reset(0, obs.data());
-    model.start = add_state(obs, {});
-  }
-  std::deque<std::size_t> frontier{model.start};
-  while (!frontier.empty()) {
-    const std::size_t s = frontier.front();
-    frontier.pop_front();
-    if (model.terminal[s]) continue;
-    for (std::size_t a = 0; a < A; ++a) {
-      std::unique_ptr<Environment> e = env.clone();
-      e->reset(0, obs.data());
-      StepOutcome outcome;
-      for (int step : path[s]) {
-        outcome = e->step(step, obs.data(), reward.data());
-        require(!outcome.truncated, ErrorKind::out_of_range,
-                "environment '" + spec.name + "': a shortest path meets the step limit");
-      }
-      outcome = e->step(static_cast<std::int64_t>(a), obs.data(), reward.data());
-      require(!outcome.truncated || outcome.terminated, ErrorKind::out_of_range,
-              "environment '" + spec.name + "': a shortest path meets the step limit");
-      std::size_t t = 0;
-      if (const auto known = model.find(obs.data())) {
-        t = *known;
-      } else {
-        std::vector<int> p = path[s];
-        p.push_back(static_cast<int>(a));
-        t = add_state(obs, std::move(p));
-        if (outcome.terminated) {
-          model.terminal[t] = 1;
-        } else {
-          frontier.push_back(t);
-        }
-      }
-      model.next[s * A + a] = t;
-      model.ends[s * A + a] = outcome.terminated ? 1 : 0;
-      std::copy(reward.begin(), reward.end(),
-                model.reward.begin() + static_cast<std::ptrdiff_t>((s * A + a) * spec.reward_dim));
-    }
-  }
-  return model;
+  return Tabulation(env, max_states).run();
 }
 
 Eigen::MatrixXd successor_measure(const TabularModel& model, const std::vector<int>& policy,

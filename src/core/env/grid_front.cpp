@@ -85,77 +85,105 @@ void check_solvable(const GridMap& map) {
               std::to_string(kMaxSolverItems) + " items, the world has " + std::to_string(items));
 }
 
+// The label-setting search behind exact_grid_front. Labels are rows [return..., -time], so that
+// label dominance is plain dominance. layers_[k] holds the nodes with k items collected, keyed
+// by (cell, collected); std::map keeps the processing order, and so the output, deterministic.
+class GridFrontSolver {
+ public:
+  GridFrontSolver(const GridMap& map, double gamma, std::uint32_t horizon)
+      : map_(map),
+        gamma_(gamma),
+        horizon_(horizon),
+        dim_(map.reward_dim()),
+        layers_(map.num_items() + 1),
+        finals_(dim_),
+        distance_(map.walls.size()),
+        row_(dim_ + 1) {
+    Inbox root{PointSet(dim_ + 1), 0};
+    root.labels.values.assign(dim_ + 1, 0.0);
+    layers_[0].emplace(NodeKey{map.cell(map.start_row, map.start_col), 0}, std::move(root));
+  }
+
+  PointSet solve() {
+    for (std::size_t k = 0; k < layers_.size(); ++k) {
+      for (auto& [key, inbox] : layers_[k]) expand(k, key, inbox);
+      layers_[k].clear();
+      if (finals_.size() > 2 * finals_pruned_ + 4096) {
+        finals_ = nondominated_sorted(finals_);
+        finals_pruned_ = finals_.size();
+      }
+    }
+    return nondominated_sorted(finals_);
+  }
+
+ private:
+  using NodeKey = std::pair<std::size_t, std::uint64_t>;
+
+  // gamma^t and gamma^t + ... + gamma^(u-1) in closed form, so that a huge step limit costs
+  // nothing (no table of horizon entries).
+  double power(std::uint32_t t) const { return std::pow(gamma_, static_cast<double>(t)); }
+  double steps_between(std::uint32_t t, std::uint32_t u) const {
+    return gamma_ == 1.0 ? static_cast<double>(u - t) : (power(t) - power(u)) / (1.0 - gamma_);
+  }
+
+  // Every non-dominated label of the node (cell, collected) in layer k, ended here or carried
+  // on to each event reachable from the cell.
+  void expand(std::size_t k, const NodeKey& key, Inbox& inbox) {
+    const PointSet labels = nondominated_sorted(inbox.labels);
+    inbox.labels = PointSet(dim_ + 1);  // release the memory
+    const std::vector<Event> events = next_events(map_, key.first, key.second, horizon_, distance_);
+    for (std::size_t l = 0; l < labels.size(); ++l) {
+      const double* label = labels.point(l);
+      const auto t = static_cast<std::uint32_t>(-label[dim_]);
+      // Ending here: walk without events until the step limit.
+      for (std::size_t j = 0; j < dim_; ++j) {
+        row_[j] = label[j] + map_.step_reward[j] * steps_between(t, horizon_);
+      }
+      finals_.push_back(row_.data());
+      for (const Event& event : events) reach(k, key, label, t, event);
+    }
+  }
+
+  // The label, at time t, walking to `event`: a final return at a terminal object, else a new
+  // label of the node in layer k + 1 with the item collected.
+  void reach(std::size_t k, const NodeKey& key, const double* label, std::uint32_t t,
+             const Event& event) {
+    const std::uint32_t arrival = t + static_cast<std::uint32_t>(event.steps);
+    if (arrival > horizon_) return;
+    const GridObject& object = map_.objects[event.object];
+    for (std::size_t j = 0; j < dim_; ++j) {
+      row_[j] = label[j] + map_.step_reward[j] * steps_between(t, arrival) +
+                power(arrival - 1) * object.reward[j];
+    }
+    if (object.terminal) {
+      finals_.push_back(row_.data());
+      return;
+    }
+    row_[dim_] = -static_cast<double>(arrival);
+    const std::uint64_t collected = key.second | (std::uint64_t{1} << map_.item_slot[event.object]);
+    auto [it, inserted] = layers_[k + 1].try_emplace(
+        NodeKey{map_.cell(object.row, object.col), collected}, Inbox{PointSet(dim_ + 1), 0});
+    it->second.add(row_.data());
+  }
+
+  const GridMap& map_;
+  const double gamma_;
+  const std::uint32_t horizon_;
+  const std::size_t dim_;
+  std::vector<std::map<NodeKey, Inbox>> layers_;
+  PointSet finals_;
+  std::size_t finals_pruned_ = 0;
+  std::vector<int> distance_;
+  std::vector<double> row_;
+};
+
 }  // namespace
 
 PointSet exact_grid_front(const GridMap& map, double gamma, std::uint32_t horizon) {
   check_discount(gamma);
   require(horizon >= 1, ErrorKind::invalid_argument, "horizon must be >= 1");
   check_solvable(map);
-  const std::size_t dim = map.reward_dim();
-  const std::size_t items = map.num_items();
-
-  // gamma^t and gamma^t + ... + gamma^(u-1) in closed form, so that a huge step limit costs
-  // nothing (no table of horizon entries).
-  const auto power = [gamma](std::uint32_t t) { return std::pow(gamma, static_cast<double>(t)); };
-  const auto steps_between = [gamma, &power](std::uint32_t t, std::uint32_t u) {
-    return gamma == 1.0 ? static_cast<double>(u - t) : (power(t) - power(u)) / (1.0 - gamma);
-  };
-
-  // Labels are rows [return..., -time], so that label dominance is plain dominance.
-  // layers[k] holds the nodes with k items collected, keyed by (cell, collected); std::map
-  // keeps the processing order, and so the output, deterministic.
-  using NodeKey = std::pair<std::size_t, std::uint64_t>;
-  std::vector<std::map<NodeKey, Inbox>> layers(items + 1);
-  {
-    Inbox root{PointSet(dim + 1), 0};
-    root.labels.values.assign(dim + 1, 0.0);
-    layers[0].emplace(NodeKey{map.cell(map.start_row, map.start_col), 0}, std::move(root));
-  }
-  PointSet finals(dim);
-  std::size_t finals_pruned = 0;
-  std::vector<int> distance(map.walls.size());
-  std::vector<double> row(dim + 1);
-  for (std::size_t k = 0; k <= items; ++k) {
-    for (auto& [key, inbox] : layers[k]) {
-      const PointSet labels = nondominated_sorted(inbox.labels);
-      inbox.labels = PointSet(dim + 1);  // release the memory
-      const std::vector<Event> events = next_events(map, key.first, key.second, horizon, distance);
-      for (std::size_t l = 0; l < labels.size(); ++l) {
-        const double* label = labels.point(l);
-        const auto t = static_cast<std::uint32_t>(-label[dim]);
-        // Ending here: walk without events until the step limit.
-        for (std::size_t j = 0; j < dim; ++j) {
-          row[j] = label[j] + map.step_reward[j] * steps_between(t, horizon);
-        }
-        finals.push_back(row.data());
-        for (const Event& event : events) {
-          const std::uint32_t arrival = t + static_cast<std::uint32_t>(event.steps);
-          if (arrival > horizon) continue;
-          const GridObject& object = map.objects[event.object];
-          for (std::size_t j = 0; j < dim; ++j) {
-            row[j] = label[j] + map.step_reward[j] * steps_between(t, arrival) +
-                     power(arrival - 1) * object.reward[j];
-          }
-          if (object.terminal) {
-            finals.push_back(row.data());
-            continue;
-          }
-          row[dim] = -static_cast<double>(arrival);
-          const std::uint64_t collected =
-              key.second | (std::uint64_t{1} << map.item_slot[event.object]);
-          auto [it, inserted] = layers[k + 1].try_emplace(
-              NodeKey{map.cell(object.row, object.col), collected}, Inbox{PointSet(dim + 1), 0});
-          it->second.add(row.data());
-        }
-      }
-    }
-    layers[k].clear();
-    if (finals.size() > 2 * finals_pruned + 4096) {
-      finals = nondominated_sorted(finals);
-      finals_pruned = finals.size();
-    }
-  }
-  return nondominated_sorted(finals);
+  return GridFrontSolver(map, gamma, horizon).solve();
 }
 
 }  // namespace mofb::core

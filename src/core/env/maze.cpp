@@ -152,18 +152,15 @@ bool try_layout(const MazeParams& params, int attempt, GridMap& map) {
   return true;
 }
 
-}  // namespace
+Error malformed_maze_id(const std::string& id, const std::string& why) {
+  return Error(ErrorKind::invalid_argument,
+               "maze id '" + id + "': " + why +
+                   " (expected maze-<rows>x<cols>-k<objectives>[-n<treasures>][-w<wall "
+                   "%>][-h<horizon>]-s<seed>)");
+}
 
-bool is_maze_id(const std::string& id) { return id.rfind("maze-", 0) == 0; }
-
-MazeParams parse_maze_id(const std::string& id) {
-  const auto malformed = [&](const std::string& why) {
-    return Error(ErrorKind::invalid_argument,
-                 "maze id '" + id + "': " + why +
-                     " (expected maze-<rows>x<cols>-k<objectives>[-n<treasures>][-w<wall "
-                     "%>][-h<horizon>]-s<seed>)");
-  };
-  if (!is_maze_id(id)) throw malformed("it does not start with 'maze-'");
+// The id's dash-separated tokens after "maze-".
+std::vector<std::string> maze_id_tokens(const std::string& id) {
   std::vector<std::string> tokens;
   std::size_t begin = 5;
   while (true) {
@@ -172,6 +169,44 @@ MazeParams parse_maze_id(const std::string& id) {
     if (end == std::string::npos) break;
     begin = end + 1;
   }
+  return tokens;
+}
+
+// The value of one token <key><value> after the size.
+void set_maze_option(const std::string& id, char key, std::uint64_t value, MazeParams& params) {
+  switch (key) {
+    case 'k':
+      check_range(id, "k (objectives)", value, 2, 6);
+      params.objectives = static_cast<int>(value);
+      break;
+    case 'n':
+      check_range(id, "n (treasures)", value, 1, kMaxTreasures);
+      params.treasures = static_cast<int>(value);
+      break;
+    case 'w':
+      check_range(id, "w (wall percent)", value, 0, kMaxWallPercent);
+      params.wall_percent = static_cast<int>(value);
+      break;
+    case 'h':
+      check_range(id, "h (horizon)", value, 1, kMaxHorizon);
+      params.horizon = static_cast<std::uint32_t>(value);
+      break;
+    case 's':
+      params.seed = value;
+      break;
+    default:
+      throw malformed_maze_id(id, std::string("unknown token '") + key + "'");
+  }
+}
+
+}  // namespace
+
+bool is_maze_id(const std::string& id) { return id.rfind("maze-", 0) == 0; }
+
+MazeParams parse_maze_id(const std::string& id) {
+  const auto malformed = [&](const std::string& why) { return malformed_maze_id(id, why); };
+  if (!is_maze_id(id)) throw malformed("it does not start with 'maze-'");
+  const std::vector<std::string> tokens = maze_id_tokens(id);
   MazeParams params;
   const std::size_t x = tokens[0].find('x');
   std::uint64_t rows = 0, cols = 0;
@@ -194,29 +229,7 @@ MazeParams parse_maze_id(const std::string& id) {
     const char key = token[0];
     if (seen[key - 'a']) throw malformed(std::string("'") + key + "' is given twice");
     seen[key - 'a'] = true;
-    switch (key) {
-      case 'k':
-        check_range(id, "k (objectives)", value, 2, 6);
-        params.objectives = static_cast<int>(value);
-        break;
-      case 'n':
-        check_range(id, "n (treasures)", value, 1, kMaxTreasures);
-        params.treasures = static_cast<int>(value);
-        break;
-      case 'w':
-        check_range(id, "w (wall percent)", value, 0, kMaxWallPercent);
-        params.wall_percent = static_cast<int>(value);
-        break;
-      case 'h':
-        check_range(id, "h (horizon)", value, 1, kMaxHorizon);
-        params.horizon = static_cast<std::uint32_t>(value);
-        break;
-      case 's':
-        params.seed = value;
-        break;
-      default:
-        throw malformed(std::string("unknown token '") + key + "'");
-    }
+    set_maze_option(id, key, value, params);
   }
   if (!seen['k' - 'a']) throw malformed("k (objectives) is missing");
   if (!seen['s' - 'a']) throw malformed("s (seed) is missing");

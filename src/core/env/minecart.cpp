@@ -229,6 +229,55 @@ std::vector<std::vector<int>> approach_patterns(double distance) {
   return patterns;
 }
 
+// The returns of every trip to `mine` (per_step_fuel: the fuel of each action over a frame skip):
+// turn towards it, approach by each pattern, mine each amount up to a full cart (or turn round
+// at once at the empty "mine"), and come back by the same pattern.
+void add_mine_returns(const MinecartMine& mine, double gamma, const double (&fuel)[6],
+                      int half_turn, PointSet& returns) {
+  constexpr int kFrames = Minecart::kFrameSkip;
+  const double distance =
+      magnitude(mine.x, mine.y) - Minecart::kMineRadius - Minecart::kBaseRadius / 2;
+  const double angle = angle_to_start_heading(mine.x, mine.y);
+  const int rotations =
+      static_cast<int>(std::ceil(std::abs(angle) / (Minecart::kRotation * kFrames)));
+  const std::vector<std::vector<int>> patterns = approach_patterns(distance);
+  const std::array<double, 2> per_step = {mine.ore[0] * kFrames, mine.ore[1] * kFrames};
+  const double per_step_total = per_step[0] + per_step[1];
+  const int max_mining =
+      per_step_total == 0 ? 0 : static_cast<int>(std::ceil(Minecart::kCapacity / per_step_total));
+
+  auto add = [&](const std::vector<int>& actions, int mining) {
+    double point[3] = {0.0, 0.0, 0.0};
+    for (std::size_t t = 0; t < actions.size(); ++t)
+      point[2] += std::pow(gamma, static_cast<double>(t)) * fuel[actions[t]];
+    const double scale =
+        mining * 1.0 / std::max(1.0, per_step_total * mining / Minecart::kCapacity);
+    const double last = std::pow(gamma, static_cast<double>(actions.size() - 1));
+    point[0] = last * per_step[0] * scale;
+    point[1] = last * per_step[1] * scale;
+    returns.push_back(point);
+  };
+  for (const std::vector<int>& pattern : patterns) {
+    std::vector<int> actions(rotations, kLeft);
+    actions.insert(actions.end(), pattern.begin(), pattern.end());
+    if (max_mining == 0) {
+      actions.insert(actions.end(), half_turn, kLeft);
+      actions.push_back(kNone);
+      actions.insert(actions.end(), pattern.begin() + 1, pattern.end());
+      add(actions, 0);
+      continue;
+    }
+    actions.push_back(kBrake);
+    actions.insert(actions.end(), half_turn, kLeft);
+    for (int mining = 1; mining <= max_mining; ++mining) {
+      std::vector<int> full = actions;
+      full.insert(full.end(), mining, kMine);
+      full.insert(full.end(), pattern.begin(), pattern.end());
+      add(full, mining);
+    }
+  }
+}
+
 }  // namespace
 
 PointSet minecart_source_front(double gamma) {
@@ -248,49 +297,7 @@ PointSet minecart_source_front(double gamma) {
       180 / (static_cast<int>(Minecart::kRotation) * kFrames);  // 4 steps: 160 degrees
 
   PointSet returns(3);
-  for (const MinecartMine& mine : mines) {
-    const double distance =
-        magnitude(mine.x, mine.y) - Minecart::kMineRadius - Minecart::kBaseRadius / 2;
-    const double angle = angle_to_start_heading(mine.x, mine.y);
-    const int rotations =
-        static_cast<int>(std::ceil(std::abs(angle) / (Minecart::kRotation * kFrames)));
-    const std::vector<std::vector<int>> patterns = approach_patterns(distance);
-    const std::array<double, 2> per_step = {mine.ore[0] * kFrames, mine.ore[1] * kFrames};
-    const double per_step_total = per_step[0] + per_step[1];
-    const int max_mining =
-        per_step_total == 0 ? 0 : static_cast<int>(std::ceil(Minecart::kCapacity / per_step_total));
-
-    auto add = [&](const std::vector<int>& actions, int mining) {
-      double point[3] = {0.0, 0.0, 0.0};
-      for (std::size_t t = 0; t < actions.size(); ++t)
-        point[2] += std::pow(gamma, static_cast<double>(t)) * fuel[actions[t]];
-      const double scale =
-          mining * 1.0 / std::max(1.0, per_step_total * mining / Minecart::kCapacity);
-      const double last = std::pow(gamma, static_cast<double>(actions.size() - 1));
-      point[0] = last * per_step[0] * scale;
-      point[1] = last * per_step[1] * scale;
-      returns.push_back(point);
-    };
-    for (const std::vector<int>& pattern : patterns) {
-      std::vector<int> actions(rotations, kLeft);
-      actions.insert(actions.end(), pattern.begin(), pattern.end());
-      if (max_mining == 0) {
-        actions.insert(actions.end(), half_turn, kLeft);
-        actions.push_back(kNone);
-        actions.insert(actions.end(), pattern.begin() + 1, pattern.end());
-        add(actions, 0);
-        continue;
-      }
-      actions.push_back(kBrake);
-      actions.insert(actions.end(), half_turn, kLeft);
-      for (int mining = 1; mining <= max_mining; ++mining) {
-        std::vector<int> full = actions;
-        full.insert(full.end(), mining, kMine);
-        full.insert(full.end(), pattern.begin(), pattern.end());
-        add(full, mining);
-      }
-    }
-  }
+  for (const MinecartMine& mine : mines) add_mine_returns(mine, gamma, fuel, half_turn, returns);
   return nondominated_sorted(returns);
 }
 
@@ -378,16 +385,12 @@ void drive_legs(const Branch& start, int min_turn, int max_turn, int max_coast, 
   }
 }
 
-}  // namespace
+constexpr int kMaxCoast = 25, kMaxMining = 3;
 
-PointSet minecart_searched_front(double gamma, std::uint32_t horizon) {
-  check_discount(gamma);
-  require(horizon >= 1, ErrorKind::invalid_argument, "horizon must be >= 1");
-  constexpr int kMaxCoast = 25, kMaxMining = 3;
-  PointSet returns(3);
-  // Outbound legs that end standing at a mine. Of the stops with the same step count in the
-  // same 0.05-wide square, the one with the best fuel value stands for all (the return legs
-  // from nearby stops differ little), which keeps the search to seconds.
+// Outbound legs that end standing at a mine. Of the stops with the same step count in the
+// same 0.05-wide square, the one with the best fuel value stands for all (the return legs
+// from nearby stops differ little), which keeps the search to seconds.
+std::vector<Branch> mine_stops(double gamma, std::uint32_t horizon) {
   std::vector<Branch> stops;
   std::map<std::array<long, 3>, std::size_t> seen;
   drive_legs(Branch{}, 0, 3, kMaxCoast, true, gamma, horizon, [&](const Branch& moving) {
@@ -416,8 +419,11 @@ PointSet minecart_searched_front(double gamma, std::uint32_t horizon) {
     it->second = stop.value[2];
     kept.push_back(stop);
   }
-  stops.swap(kept);
-  // The empty trip: leave the base and come straight back.
+  return kept;
+}
+
+// The empty trip: leave the base and come straight back.
+void add_empty_trips(double gamma, std::uint32_t horizon, PointSet& returns) {
   drive_legs(Branch{}, 0, 0, 2, true, gamma, horizon, [&](const Branch& moving) {
     Branch back = moving;
     if (!advance(back, kBrake, gamma, horizon)) return;
@@ -425,31 +431,43 @@ PointSet minecart_searched_front(double gamma, std::uint32_t horizon) {
       if (coast_home(returning, gamma, horizon)) returns.push_back(returning.value);
     });
   });
-  for (const Branch& stop : stops) {
-    // Mining leaves the cart where it stands, so the ways home are those of the stop itself:
-    // simulated once from the empty stop, as (steps, fuel value discounted from their start),
-    // and combined with each amount mined.
-    Branch start;
-    start.cart = stop.cart;
-    std::vector<std::pair<std::uint32_t, double>> ways_home;
-    drive_legs(start, 3, 5, kMaxCoast, false, gamma, horizon, [&](Branch returning) {
-      if (coast_home(returning, gamma, horizon))
-        ways_home.emplace_back(returning.steps, returning.value[2]);
-    });
-    for (int mining = 1; mining <= kMaxMining; ++mining) {
-      Branch loaded = stop;
-      if (!repeat(loaded, kMine, mining, gamma, horizon)) break;
-      for (const auto& [steps, fuel] : ways_home) {
-        if (loaded.steps + steps > horizon) continue;
-        const double arrival = loaded.discount * std::pow(gamma, static_cast<double>(steps - 1));
-        const double point[3] = {loaded.value[0] + arrival * loaded.cart.content[0],
-                                 loaded.value[1] + arrival * loaded.cart.content[1],
-                                 loaded.value[2] + loaded.discount * fuel};
-        returns.push_back(point);
-      }
-      if (loaded.cart.content[0] + loaded.cart.content[1] >= Minecart::kCapacity) break;
+}
+
+// The trips that mine at `stop`. Mining leaves the cart where it stands, so the ways home are
+// those of the stop itself: simulated once from the empty stop, as (steps, fuel value
+// discounted from their start), and combined with each amount mined.
+void add_mining_trips(const Branch& stop, double gamma, std::uint32_t horizon, PointSet& returns) {
+  Branch start;
+  start.cart = stop.cart;
+  std::vector<std::pair<std::uint32_t, double>> ways_home;
+  drive_legs(start, 3, 5, kMaxCoast, false, gamma, horizon, [&](Branch returning) {
+    if (coast_home(returning, gamma, horizon))
+      ways_home.emplace_back(returning.steps, returning.value[2]);
+  });
+  for (int mining = 1; mining <= kMaxMining; ++mining) {
+    Branch loaded = stop;
+    if (!repeat(loaded, kMine, mining, gamma, horizon)) break;
+    for (const auto& [steps, fuel] : ways_home) {
+      if (loaded.steps + steps > horizon) continue;
+      const double arrival = loaded.discount * std::pow(gamma, static_cast<double>(steps - 1));
+      const double point[3] = {loaded.value[0] + arrival * loaded.cart.content[0],
+                               loaded.value[1] + arrival * loaded.cart.content[1],
+                               loaded.value[2] + loaded.discount * fuel};
+      returns.push_back(point);
     }
+    if (loaded.cart.content[0] + loaded.cart.content[1] >= Minecart::kCapacity) break;
   }
+}
+
+}  // namespace
+
+PointSet minecart_searched_front(double gamma, std::uint32_t horizon) {
+  check_discount(gamma);
+  require(horizon >= 1, ErrorKind::invalid_argument, "horizon must be >= 1");
+  PointSet returns(3);
+  const std::vector<Branch> stops = mine_stops(gamma, horizon);
+  add_empty_trips(gamma, horizon, returns);
+  for (const Branch& stop : stops) add_mining_trips(stop, gamma, horizon, returns);
   return nondominated_sorted(returns);
 }
 

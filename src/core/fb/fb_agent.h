@@ -143,6 +143,13 @@ class FbAgent {
   // Multi-step targets (hp_.multistep > 1): each row's later positives, bootstrap state and
   // discount from its episode, cut at the first action that is not its latent's greedy one.
   void assemble_multistep();
+  // Its steps: each row's candidate later steps (chain_slots_ from chain_begin_), the greedy
+  // action at each (chain_greedy_, with multistep_cut), how many of them each row keeps
+  // (chain_kept_; returns their total), and the later positives, bootstraps and discounts.
+  void gather_chains();
+  void choose_chain_actions();
+  std::size_t cut_chains();
+  void write_later_positives(std::size_t kept);
   // Online collection (fb_collection.cpp).
   void check_collection_env(const EnvSpec& spec) const;
   void collect_alone(Environment& env, std::uint64_t steps, const ProgressFn& progress,
@@ -154,6 +161,11 @@ class FbAgent {
   // One round: a step in each of the first `count` lanes; the updates it takes add their loss
   // terms to `losses`.
   void collect_round(std::size_t count, detail::LossMean& losses);
+  // Its steps: new episodes in the lanes whose episode ended, each lane's action (replayed,
+  // exploratory or greedy), then one step of every lane, recorded.
+  void start_lane_episodes(std::size_t count);
+  void choose_lane_actions(std::size_t count);
+  void step_lanes(std::size_t count, detail::LossMean& losses);
   // A new collection latent for a lane at observation obs: one draw, or with
   // collection_disagreement > 1 (after the warm-up) the most disputed of that many.
   void resample_collection_latent(const double* obs, double* z);

@@ -56,7 +56,6 @@ double FbAgent::training_gamma() const {
 
 void FbAgent::assemble_multistep() {
   FbBatch<float>& b = batch_;
-  const auto n = static_cast<std::size_t>(b.obs.rows());
   const auto in = b.obs.cols();
   b.later_rows.clear();
   b.later_weights.clear();
@@ -65,8 +64,15 @@ void FbAgent::assemble_multistep() {
     b.bootstrap_obs.resize(0, in);
     return;
   }
-  // 1. Each row's candidate continuation: up to multistep - 1 later steps of its episode,
-  // stopping after a step that ends it (a terminal is included, then absorbs or ends).
+  gather_chains();
+  choose_chain_actions();
+  write_later_positives(cut_chains());
+}
+
+// 1. Each row's candidate continuation: up to multistep - 1 later steps of its episode,
+// stopping after a step that ends it (a terminal is included, then absorbs or ends).
+void FbAgent::gather_chains() {
+  const auto n = static_cast<std::size_t>(batch_.obs.rows());
   chain_slots_.clear();
   chain_begin_.assign(n + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
@@ -82,8 +88,14 @@ void FbAgent::assemble_multistep() {
     }
   }
   chain_begin_[n] = chain_slots_.size();
-  // 2. The greedy action of each row's latent at each candidate step's state: one pass of the
-  // online networks, as acting would choose.
+}
+
+// 2. The greedy action of each row's latent at each candidate step's state: one pass of the
+// online networks, as acting would choose.
+void FbAgent::choose_chain_actions() {
+  const FbBatch<float>& b = batch_;
+  const auto n = static_cast<std::size_t>(b.obs.rows());
+  const auto in = b.obs.cols();
   const auto total = static_cast<Eigen::Index>(chain_slots_.size());
   if (total != 0 && hp_.multistep_cut) {
     nn::grow_rows(chain_input_, total, in);
@@ -98,8 +110,12 @@ void FbAgent::assemble_multistep() {
     q_values_of_rows(heads, chain_z_, total, arch_.num_actions, hp_.target_reduction, chain_q_);
     argmax_rows(chain_q_, total, static_cast<Eigen::Index>(arch_.num_actions), chain_greedy_);
   }
-  // 3. Cut each chain at the first step whose stored action is not the greedy one; the kept
-  // steps' next states are the later positives, the last one's next state the bootstrap.
+}
+
+// 3. Cut each chain at the first step whose stored action is not the greedy one; the kept
+// steps' next states are the later positives, the last one's next state the bootstrap.
+std::size_t FbAgent::cut_chains() {
+  const auto n = static_cast<std::size_t>(batch_.obs.rows());
   chain_kept_.assign(n, 0);
   std::size_t kept = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -110,6 +126,13 @@ void FbAgent::assemble_multistep() {
     chain_kept_[i] = c - chain_begin_[i];
     kept += chain_kept_[i];
   }
+  return kept;
+}
+
+void FbAgent::write_later_positives(std::size_t kept) {
+  FbBatch<float>& b = batch_;
+  const auto n = static_cast<std::size_t>(b.obs.rows());
+  const auto in = b.obs.cols();
   b.later_obs.resize(static_cast<Eigen::Index>(kept), in);
   b.bootstrap_obs = b.next_obs;
   const double gamma = training_gamma();

@@ -271,8 +271,14 @@ void FbAgent::collect_in_lanes(std::uint64_t steps, const ProgressFn& progress,
 }
 
 void FbAgent::collect_round(std::size_t count, LossMean& losses) {
-  const std::size_t d = arch_.obs_dim, zd = arch_.z_dim;
-  // Lanes whose episode ended start a new one, in lane order (their seeds in that order).
+  start_lane_episodes(count);
+  choose_lane_actions(count);
+  step_lanes(count, losses);
+}
+
+// Lanes whose episode ended start a new one, in lane order (their seeds in that order).
+void FbAgent::start_lane_episodes(std::size_t count) {
+  const std::size_t d = arch_.obs_dim;
   round_envs_.clear();
   round_seeds_.clear();
   round_rows_.clear();
@@ -287,20 +293,23 @@ void FbAgent::collect_round(std::size_t count, LossMean& losses) {
     round_seeds_.push_back(seed);
     round_rows_.push_back(i);
   }
-  if (!round_envs_.empty()) {
-    greedy_obs_.resize(round_envs_.size() * d);
-    Environment::reset_many(round_envs_.data(), round_envs_.size(), round_seeds_.data(),
-                            greedy_obs_.data());
-    for (std::size_t r = 0; r < round_rows_.size(); ++r) {
-      std::copy_n(greedy_obs_.data() + r * d, d, lane_obs_.data() + round_rows_[r] * d);
-      CollectionLane& lane = lanes_[round_rows_[r]];
-      lane.running = true;
-      lane.previous = ReplayBuffer::kNoPrevious;
-      lane.latent_steps = hp_.z_resample_every;  // a new episode, a new z
-      if (hp_.restart_ratio > 0)
-        lane.path_node = paths_.root(lane_obs_.data() + round_rows_[r] * d, round_seeds_[r]);
-    }
+  if (round_envs_.empty()) return;
+  greedy_obs_.resize(round_envs_.size() * d);
+  Environment::reset_many(round_envs_.data(), round_envs_.size(), round_seeds_.data(),
+                          greedy_obs_.data());
+  for (std::size_t r = 0; r < round_rows_.size(); ++r) {
+    std::copy_n(greedy_obs_.data() + r * d, d, lane_obs_.data() + round_rows_[r] * d);
+    CollectionLane& lane = lanes_[round_rows_[r]];
+    lane.running = true;
+    lane.previous = ReplayBuffer::kNoPrevious;
+    lane.latent_steps = hp_.z_resample_every;  // a new episode, a new z
+    if (hp_.restart_ratio > 0)
+      lane.path_node = paths_.root(lane_obs_.data() + round_rows_[r] * d, round_seeds_[r]);
   }
+}
+
+void FbAgent::choose_lane_actions(std::size_t count) {
+  const std::size_t d = arch_.obs_dim, zd = arch_.z_dim;
   // The collection stream's draws lane by lane: each lane's latent, then its exploration.
   round_rows_.clear();
   for (std::size_t i = 0; i < count; ++i) {
@@ -317,19 +326,22 @@ void FbAgent::collect_round(std::size_t count, LossMean& losses) {
     if (lane_actions_[i] < 0) round_rows_.push_back(i);
   }
   // One network pass for every greedy lane.
-  if (!round_rows_.empty()) {
-    const std::size_t g = round_rows_.size();
-    greedy_obs_.resize(g * d);
-    greedy_z_.resize(g * zd);
-    for (std::size_t r = 0; r < g; ++r) {
-      std::copy_n(lane_obs_.data() + round_rows_[r] * d, d, greedy_obs_.data() + r * d);
-      std::copy_n(lane_z_.data() + round_rows_[r] * zd, zd, greedy_z_.data() + r * zd);
-    }
-    compute_q(greedy_obs_.data(), greedy_z_.data(), g, collection_work_);
-    argmax_rows(collection_work_.q, static_cast<Eigen::Index>(g),
-                static_cast<Eigen::Index>(arch_.num_actions), collection_work_.best);
-    for (std::size_t r = 0; r < g; ++r) lane_actions_[round_rows_[r]] = collection_work_.best[r];
+  if (round_rows_.empty()) return;
+  const std::size_t g = round_rows_.size();
+  greedy_obs_.resize(g * d);
+  greedy_z_.resize(g * zd);
+  for (std::size_t r = 0; r < g; ++r) {
+    std::copy_n(lane_obs_.data() + round_rows_[r] * d, d, greedy_obs_.data() + r * d);
+    std::copy_n(lane_z_.data() + round_rows_[r] * zd, zd, greedy_z_.data() + r * zd);
   }
+  compute_q(greedy_obs_.data(), greedy_z_.data(), g, collection_work_);
+  argmax_rows(collection_work_.q, static_cast<Eigen::Index>(g),
+              static_cast<Eigen::Index>(arch_.num_actions), collection_work_.best);
+  for (std::size_t r = 0; r < g; ++r) lane_actions_[round_rows_[r]] = collection_work_.best[r];
+}
+
+void FbAgent::step_lanes(std::size_t count, LossMean& losses) {
+  const std::size_t d = arch_.obs_dim;
   round_envs_.clear();
   for (std::size_t i = 0; i < count; ++i) round_envs_.push_back(lanes_[i].env);
   Environment::step_many(round_envs_.data(), count, lane_actions_.data(), lane_next_obs_.data(),

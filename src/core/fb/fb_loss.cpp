@@ -193,14 +193,31 @@ FbLossTerms FbLoss<Scalar>::compute(const FbNetworks<Scalar>& online,
   const Eigen::Index n = batch.obs.rows();
   require(n >= 2, ErrorKind::invalid_argument, "an FB batch needs at least 2 transitions");
   const Scalar off_count = static_cast<Scalar>(n) * static_cast<Scalar>(n - 1);
-  const auto later = static_cast<Eigen::Index>(batch.later_rows.size());
 
   // The update runs as independent tasks, each on one thread (nn::run_tasks): on two threads
   // the small networks of the defaults, whose products are too small to split (util/parallel.h),
   // still use both cores. Every task writes its own buffers and every sum keeps its order, so
   // the bits are those of running the tasks one after another.
-  // 1. The forward passes: the target's F columns and its B, the online F columns and B.
-  //    (Ordered so that with two threads both F passes go to different threads.)
+  const std::array<const Mat<Scalar>*, 2> b_raw =
+      forward_passes(online, target, batch, num_actions, options);
+  target_matrix(batch, options);
+  if (options.q_loss_coef != 0) q_targets(batch);
+  FbLossTerms terms = head_losses(online, batch, num_actions, options, off_count, grads);
+  nn::run_tasks({
+      [&] { backward_trunk(online, n, grads); },
+      [&] { b_gradient(online, batch, options, off_count, b_raw, terms, grads); },
+  });
+  return terms;
+}
+
+// (Ordered so that with two threads both F passes go to different threads.)
+template <typename Scalar>
+std::array<const Mat<Scalar>*, 2> FbLoss<Scalar>::forward_passes(const FbNetworks<Scalar>& online,
+                                                                 const FbNetworks<Scalar>& target,
+                                                                 const FbBatch<Scalar>& batch,
+                                                                 std::size_t num_actions,
+                                                                 const FbLossOptions& options) {
+  const auto later = static_cast<Eigen::Index>(batch.later_rows.size());
   std::array<const Mat<Scalar>*, 2> heads{};
   const Mat<Scalar>* b_raw = nullptr;
   const Mat<Scalar>* b_later_raw = nullptr;
@@ -230,10 +247,16 @@ FbLossTerms FbLoss<Scalar>::compute(const FbNetworks<Scalar>& online,
         }
       },
   });
-  target_matrix(batch, options);
-  if (options.q_loss_coef != 0) q_targets(batch);
+  return {b_raw, b_later_raw};
+}
 
-  // 2. Each head's TD error, its gradient and its backward pass.
+template <typename Scalar>
+FbLossTerms FbLoss<Scalar>::head_losses(const FbNetworks<Scalar>& online,
+                                        const FbBatch<Scalar>& batch, std::size_t num_actions,
+                                        const FbLossOptions& options, Scalar off_count,
+                                        FbGradients<Scalar>& grads) {
+  const Eigen::Index n = batch.obs.rows();
+  const auto later = static_cast<Eigen::Index>(batch.later_rows.size());
   std::array<HeadTerms, 2> head_terms{};
   nn::run_tasks({[&] {
                    head_gradient(0, online, batch, num_actions, options, off_count,
@@ -251,43 +274,47 @@ FbLossTerms FbLoss<Scalar>::compute(const FbNetworks<Scalar>& online,
     terms.fb_diag -= h.positives;
     terms.q_loss += h.q_loss;
   }
-
-  // 3. Back through F's trunk, and B's gradient (both heads' share, orthonormality) through B.
-  nn::run_tasks({
-      [&] {
-        d_trunk_.setZero(n, online.f_trunk.out_features());
-        for (int k = 0; k < 2; ++k) d_trunk_ += d_trunk_part_[k];
-        online.f_trunk.backward(online_cache_.trunk, d_trunk_, grads.f_trunk.data(), nullptr);
-      },
-      [&] {
-        d_b_.setZero(n, b_.cols());
-        if (later != 0) d_b_later_.setZero(later, b_.cols());
-        const Scalar inverse_n = Scalar(1) / static_cast<Scalar>(n);
-        for (int k = 0; k < 2; ++k) {
-          product_by_rows(d_b_, g_[k].transpose(), f_[k], true);
-          // Multi-step positives: - w_l F_k(i_l)^T B(x_l) / N each.
-          for (Eigen::Index l = 0; l < later; ++l) {
-            const Eigen::Index i = batch.later_rows[static_cast<std::size_t>(l)];
-            const Scalar w = batch.later_weights[static_cast<std::size_t>(l)] * inverse_n;
-            d_b_later_.row(l) -= w * f_[k].row(i);
-          }
-        }
-        if (options.ortho_coef != 0) add_orthonormality(options.ortho_coef, off_count, terms);
-        // Through the GEMM seam into a kept buffer (an Eigen product here went to OpenBLAS and
-        // allocated its result at every update).
-        const Eigen::Index d = b_.cols();
-        covariance_.resize(d, d);
-        product_by_rows(covariance_, b_.transpose(), b_, false);
-        covariance_ /= static_cast<Scalar>(n);
-        covariance_.diagonal().array() -= Scalar(1);
-        terms.ortho_error =
-            static_cast<double>(covariance_.norm()) / std::sqrt(static_cast<double>(d));
-        backward_b(online, online_cache_.b, *b_raw, d_b_, b_norms_, grads);
-        if (later != 0)
-          backward_b(online, later_cache_, *b_later_raw, d_b_later_, b_later_norms_, grads);
-      },
-  });
   return terms;
+}
+
+template <typename Scalar>
+void FbLoss<Scalar>::backward_trunk(const FbNetworks<Scalar>& online, Eigen::Index n,
+                                    FbGradients<Scalar>& grads) {
+  d_trunk_.setZero(n, online.f_trunk.out_features());
+  for (int k = 0; k < 2; ++k) d_trunk_ += d_trunk_part_[k];
+  online.f_trunk.backward(online_cache_.trunk, d_trunk_, grads.f_trunk.data(), nullptr);
+}
+
+template <typename Scalar>
+void FbLoss<Scalar>::b_gradient(const FbNetworks<Scalar>& online, const FbBatch<Scalar>& batch,
+                                const FbLossOptions& options, Scalar off_count,
+                                const std::array<const Mat<Scalar>*, 2>& b_raw, FbLossTerms& terms,
+                                FbGradients<Scalar>& grads) {
+  const Eigen::Index n = batch.obs.rows();
+  const auto later = static_cast<Eigen::Index>(batch.later_rows.size());
+  d_b_.setZero(n, b_.cols());
+  if (later != 0) d_b_later_.setZero(later, b_.cols());
+  const Scalar inverse_n = Scalar(1) / static_cast<Scalar>(n);
+  for (int k = 0; k < 2; ++k) {
+    product_by_rows(d_b_, g_[k].transpose(), f_[k], true);
+    // Multi-step positives: - w_l F_k(i_l)^T B(x_l) / N each.
+    for (Eigen::Index l = 0; l < later; ++l) {
+      const Eigen::Index i = batch.later_rows[static_cast<std::size_t>(l)];
+      const Scalar w = batch.later_weights[static_cast<std::size_t>(l)] * inverse_n;
+      d_b_later_.row(l) -= w * f_[k].row(i);
+    }
+  }
+  if (options.ortho_coef != 0) add_orthonormality(options.ortho_coef, off_count, terms);
+  // Through the GEMM seam into a kept buffer (an Eigen product here went to OpenBLAS and
+  // allocated its result at every update).
+  const Eigen::Index d = b_.cols();
+  covariance_.resize(d, d);
+  product_by_rows(covariance_, b_.transpose(), b_, false);
+  covariance_ /= static_cast<Scalar>(n);
+  covariance_.diagonal().array() -= Scalar(1);
+  terms.ortho_error = static_cast<double>(covariance_.norm()) / std::sqrt(static_cast<double>(d));
+  backward_b(online, online_cache_.b, *b_raw[0], d_b_, b_norms_, grads);
+  if (later != 0) backward_b(online, later_cache_, *b_raw[1], d_b_later_, b_later_norms_, grads);
 }
 
 template <typename Scalar>

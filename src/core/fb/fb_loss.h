@@ -94,6 +94,25 @@ class FbLoss {
                       const FbLossOptions& options, FbGradients<Scalar>& grads);
 
  private:
+  // compute()'s stages, each running its independent tasks on threads (nn::run_tasks).
+  // 1. The forward passes: the target's F columns and its B, the online F columns and B;
+  //    returns B's raw (unnormalised) outputs for the next states and the later states (null
+  //    without multi-step positives).
+  std::array<const Mat<Scalar>*, 2> forward_passes(const FbNetworks<Scalar>& online,
+                                                   const FbNetworks<Scalar>& target,
+                                                   const FbBatch<Scalar>& batch,
+                                                   std::size_t num_actions,
+                                                   const FbLossOptions& options);
+  // 2. Each head's TD error, its gradient and its backward pass; the loss terms they give.
+  FbLossTerms head_losses(const FbNetworks<Scalar>& online, const FbBatch<Scalar>& batch,
+                          std::size_t num_actions, const FbLossOptions& options, Scalar off_count,
+                          FbGradients<Scalar>& grads);
+  // 3. Back through F's trunk, and B's gradient (both heads' share, orthonormality) through B.
+  void backward_trunk(const FbNetworks<Scalar>& online, Eigen::Index n, FbGradients<Scalar>& grads);
+  void b_gradient(const FbNetworks<Scalar>& online, const FbBatch<Scalar>& batch,
+                  const FbLossOptions& options, Scalar off_count,
+                  const std::array<const Mat<Scalar>*, 2>& b_raw, FbLossTerms& terms,
+                  FbGradients<Scalar>& grads);
   // The target's F columns at each row's bootstrap state and next action (f_bar_, and v_bar_
   // for the Q-loss); then, with the target's B(s') in b_bar_, the discounted target t_.
   void target_columns(const FbNetworks<Scalar>& online, const FbNetworks<Scalar>& target,

@@ -8,81 +8,73 @@
 namespace mofb::core {
 namespace {
 
-using Field = HyperparameterField<FbHyperparameters>;
+using H = FbHyperparameters;
+using Field = HyperparameterField<H>;
 
+// The real-valued fields.
+double H::*real_field(const std::string& name) {
+  if (name == "learning_rate_f") return &H::learning_rate_f;
+  if (name == "learning_rate_b") return &H::learning_rate_b;
+  if (name == "gamma") return &H::gamma;
+  if (name == "tau") return &H::tau;
+  if (name == "ortho_coef") return &H::ortho_coef;
+  if (name == "mix_ratio") return &H::mix_ratio;
+  if (name == "boltzmann_temperature") return &H::boltzmann_temperature;
+  if (name == "q_loss_coef") return &H::q_loss_coef;
+  if (name == "epsilon") return &H::epsilon;
+  if (name == "collection_goal_ratio") return &H::collection_goal_ratio;
+  if (name == "collection_goal_rarity") return &H::collection_goal_rarity;
+  if (name == "hindsight_ratio") return &H::hindsight_ratio;
+  if (name == "restart_ratio") return &H::restart_ratio;
+  if (name == "gamma_final") return &H::gamma_final;
+  if (name == "replay_balance") return &H::replay_balance;
+  return nullptr;
+}
+
+// The sizes.
+std::size_t H::*size_field(const std::string& name) {
+  if (name == "collection_disagreement") return &H::collection_disagreement;
+  if (name == "multistep") return &H::multistep;
+  if (name == "batch_size") return &H::batch_size;
+  if (name == "replay_capacity") return &H::replay_capacity;
+  if (name == "collection_envs") return &H::collection_envs;
+  return nullptr;
+}
+
+// The counts (of steps or updates).
+std::uint64_t H::*count_field(const std::string& name) {
+  if (name == "gamma_anneal_updates") return &H::gamma_anneal_updates;
+  if (name == "update_repeats") return &H::update_repeats;
+  if (name == "random_steps") return &H::random_steps;
+  if (name == "update_every") return &H::update_every;
+  if (name == "z_resample_every") return &H::z_resample_every;
+  if (name == "learning_rate_half_life") return &H::learning_rate_half_life;
+  return nullptr;
+}
+
+// The flags.
+bool H::*flag_field(const std::string& name) {
+  if (name == "absorbing_terminals") return &H::absorbing_terminals;
+  if (name == "double_target") return &H::double_target;
+  if (name == "multistep_cut") return &H::multistep_cut;
+  if (name == "bf16_products") return &H::bf16_products;
+  return nullptr;
+}
+
+// The field called `name`; none is set for an unknown name.
 Field field_of(const std::string& name) {
-  using H = FbHyperparameters;
   Field f;
-  if (name == "learning_rate_f")
-    f.real = &H::learning_rate_f;
-  else if (name == "learning_rate_b")
-    f.real = &H::learning_rate_b;
-  else if (name == "gamma")
-    f.real = &H::gamma;
-  else if (name == "tau")
-    f.real = &H::tau;
-  else if (name == "ortho_coef")
-    f.real = &H::ortho_coef;
-  else if (name == "mix_ratio")
-    f.real = &H::mix_ratio;
-  else if (name == "boltzmann_temperature")
-    f.real = &H::boltzmann_temperature;
-  else if (name == "q_loss_coef")
-    f.real = &H::q_loss_coef;
-  else if (name == "epsilon")
-    f.real = &H::epsilon;
-  else if (name == "collection_goal_ratio")
-    f.real = &H::collection_goal_ratio;
-  else if (name == "collection_goal_rarity")
-    f.real = &H::collection_goal_rarity;
-  else if (name == "hindsight_ratio")
-    f.real = &H::hindsight_ratio;
-  else if (name == "restart_ratio")
-    f.real = &H::restart_ratio;
-  else if (name == "collection_disagreement")
-    f.size = &H::collection_disagreement;
-  else if (name == "gamma_final")
-    f.real = &H::gamma_final;
-  else if (name == "multistep")
-    f.size = &H::multistep;
-  else if (name == "gamma_anneal_updates")
-    f.count = &H::gamma_anneal_updates;
-  else if (name == "update_repeats")
-    f.count = &H::update_repeats;
-  else if (name == "replay_balance")
-    f.real = &H::replay_balance;
-  else if (name == "batch_size")
-    f.size = &H::batch_size;
-  else if (name == "replay_capacity")
-    f.size = &H::replay_capacity;
-  else if (name == "collection_envs")
-    f.size = &H::collection_envs;
-  else if (name == "random_steps")
-    f.count = &H::random_steps;
-  else if (name == "update_every")
-    f.count = &H::update_every;
-  else if (name == "z_resample_every")
-    f.count = &H::z_resample_every;
-  else if (name == "learning_rate_half_life")
-    f.count = &H::learning_rate_half_life;
-  else if (name == "target_reduction_mean")
-    f.reduction = &H::target_reduction;
-  else if (name == "absorbing_terminals")
-    f.flag = &H::absorbing_terminals;
-  else if (name == "double_target")
-    f.flag = &H::double_target;
-  else if (name == "multistep_cut")
-    f.flag = &H::multistep_cut;
-  else if (name == "bf16_products")
-    f.flag = &H::bf16_products;
+  f.real = real_field(name);
+  f.size = size_field(name);
+  f.count = count_field(name);
+  f.flag = flag_field(name);
+  if (name == "target_reduction_mean") f.reduction = &H::target_reduction;
   return f;
 }
 
-}  // namespace
-
-const std::vector<HyperparameterInfo>& hyperparameter_table() {
-  static const FbHyperparameters d;
-  static const std::vector<HyperparameterInfo> table = {
+// The entries of 1.0, whose indices mofb_agent_param_info() keeps.
+std::vector<HyperparameterInfo> entries_of_1_0(const FbHyperparameters& d) {
+  return {
       {"learning_rate_f", d.learning_rate_f, 1e-7, 1.0, false,
        "Adam learning rate of the forward network F"},
       {"learning_rate_b", d.learning_rate_b, 1e-7, 1.0, false,
@@ -111,7 +103,12 @@ const std::vector<HyperparameterInfo>& hyperparameter_table() {
        "share of each batch sampled uniformly over distinct next observations (flattens rho)"},
       {"replay_capacity", static_cast<double>(d.replay_capacity), 16, 1e9, true,
        "transitions kept in the replay buffer (oldest dropped first)"},
-      // Since 1.1; appended, so that the indices of mofb_agent_param_info() stay stable.
+  };
+}
+
+// Since 1.1; appended, so that the indices of mofb_agent_param_info() stay stable.
+std::vector<HyperparameterInfo> entries_since_1_1(const FbHyperparameters& d) {
+  return {
       {"q_loss_coef", d.q_loss_coef, 0.0, 1e3, false,
        "weight of the auxiliary Q-loss on the implied reward B(s')^T Sigma^+ z (0 = off)"},
       {"absorbing_terminals", d.absorbing_terminals ? 1.0 : 0.0, 0.0, 1.0, true,
@@ -146,6 +143,18 @@ const std::vector<HyperparameterInfo>& hyperparameter_table() {
        "collection latents: keep the one of this many candidates whose twin F heads disagree "
        "most at the current observation (0 or 1 = off)"},
   };
+}
+
+}  // namespace
+
+const std::vector<HyperparameterInfo>& hyperparameter_table() {
+  static const FbHyperparameters d;
+  static const std::vector<HyperparameterInfo> table = [] {
+    std::vector<HyperparameterInfo> entries = entries_of_1_0(d);
+    const std::vector<HyperparameterInfo> later = entries_since_1_1(d);
+    entries.insert(entries.end(), later.begin(), later.end());
+    return entries;
+  }();
   return table;
 }
 

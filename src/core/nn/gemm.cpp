@@ -271,6 +271,56 @@ void onednn_gemm(GemmOperand c, GemmOperand a, GemmOperand b, bool accumulate) {
 }
 #endif
 
+// c = 0 for empty operands (row by row or column by column, skipping the padding).
+void zero_output(const GemmOperand& c) {
+  const Eigen::Index outer = c.row_major ? c.rows : c.cols;
+  const Eigen::Index inner = c.row_major ? c.cols : c.rows;
+  for (Eigen::Index i = 0; i < outer; ++i) {
+    std::fill_n(const_cast<float*>(c.data) + i * c.outer_stride, inner, 0.0f);
+  }
+}
+
+// c (+)= a b by Eigen's product of the operands' strided views.
+void eigen_gemm(const GemmOperand& c, const GemmOperand& a, const GemmOperand& b, bool accumulate) {
+  using Strided = Eigen::Stride<Eigen::Dynamic, 1>;
+  using ColMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic>;
+  using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  auto eval = [&](auto&& out) {
+    auto with_b = [&](const auto& lhs) {
+      if (b.row_major) {
+        const Eigen::Map<const RowMajor, 0, Strided> rhs(b.data, b.rows, b.cols,
+                                                         Strided(b.outer_stride, 1));
+        if (accumulate) {
+          out.noalias() += lhs * rhs;
+        } else {
+          out.noalias() = lhs * rhs;
+        }
+      } else {
+        const Eigen::Map<const ColMajor, 0, Strided> rhs(b.data, b.rows, b.cols,
+                                                         Strided(b.outer_stride, 1));
+        if (accumulate) {
+          out.noalias() += lhs * rhs;
+        } else {
+          out.noalias() = lhs * rhs;
+        }
+      }
+    };
+    if (a.row_major) {
+      with_b(Eigen::Map<const RowMajor, 0, Strided>(a.data, a.rows, a.cols,
+                                                    Strided(a.outer_stride, 1)));
+    } else {
+      with_b(Eigen::Map<const ColMajor, 0, Strided>(a.data, a.rows, a.cols,
+                                                    Strided(a.outer_stride, 1)));
+    }
+  };
+  float* c_data = const_cast<float*>(c.data);
+  if (c.row_major) {
+    eval(Eigen::Map<RowMajor, 0, Strided>(c_data, c.rows, c.cols, Strided(c.outer_stride, 1)));
+  } else {
+    eval(Eigen::Map<ColMajor, 0, Strided>(c_data, c.rows, c.cols, Strided(c.outer_stride, 1)));
+  }
+}
+
 }  // namespace
 
 GemmBackend gemm_backend() { return backend_in_use().load(std::memory_order_relaxed); }
@@ -323,14 +373,7 @@ void gemm_f32(const GemmOperand& c, const GemmOperand& a_in, const GemmOperand& 
   GemmOperand a = a_in, b = b_in;
   if (c.rows == 0 || c.cols == 0) return;
   if (a.cols == 0) {
-    if (!accumulate) {
-      // The operands are empty: c = 0 (row by row or column by column, skipping the padding).
-      const Eigen::Index outer = c.row_major ? c.rows : c.cols;
-      const Eigen::Index inner = c.row_major ? c.cols : c.rows;
-      for (Eigen::Index i = 0; i < outer; ++i) {
-        std::fill_n(const_cast<float*>(c.data) + i * c.outer_stride, inner, 0.0f);
-      }
-    }
+    if (!accumulate) zero_output(c);
     return;
   }
 #if defined(MOFB_WITH_ONEDNN)
@@ -350,43 +393,7 @@ void gemm_f32(const GemmOperand& c, const GemmOperand& a_in, const GemmOperand& 
     a = pack_operand(a, rounded_a, kernels().round_to_bf16);
     b = pack_operand(b, rounded_b, kernels().round_to_bf16);
   }
-  using Strided = Eigen::Stride<Eigen::Dynamic, 1>;
-  using ColMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic>;
-  using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  auto eval = [&](auto&& out) {
-    auto with_b = [&](const auto& lhs) {
-      if (b.row_major) {
-        const Eigen::Map<const RowMajor, 0, Strided> rhs(b.data, b.rows, b.cols,
-                                                         Strided(b.outer_stride, 1));
-        if (accumulate) {
-          out.noalias() += lhs * rhs;
-        } else {
-          out.noalias() = lhs * rhs;
-        }
-      } else {
-        const Eigen::Map<const ColMajor, 0, Strided> rhs(b.data, b.rows, b.cols,
-                                                         Strided(b.outer_stride, 1));
-        if (accumulate) {
-          out.noalias() += lhs * rhs;
-        } else {
-          out.noalias() = lhs * rhs;
-        }
-      }
-    };
-    if (a.row_major) {
-      with_b(Eigen::Map<const RowMajor, 0, Strided>(a.data, a.rows, a.cols,
-                                                    Strided(a.outer_stride, 1)));
-    } else {
-      with_b(Eigen::Map<const ColMajor, 0, Strided>(a.data, a.rows, a.cols,
-                                                    Strided(a.outer_stride, 1)));
-    }
-  };
-  float* c_data = const_cast<float*>(c.data);
-  if (c.row_major) {
-    eval(Eigen::Map<RowMajor, 0, Strided>(c_data, c.rows, c.cols, Strided(c.outer_stride, 1)));
-  } else {
-    eval(Eigen::Map<ColMajor, 0, Strided>(c_data, c.rows, c.cols, Strided(c.outer_stride, 1)));
-  }
+  eigen_gemm(c, a, b, accumulate);
 }
 
 }  // namespace mofb::core::nn
