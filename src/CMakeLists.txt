@@ -79,10 +79,17 @@ add_library(mofb_core OBJECT
   core/extract/latent_policies.cpp
   core/extract/rollouts.cpp
   core/extract/job_config.cpp
+  core/extract/preferences.cpp
+  core/extract/candidate_cache.cpp
+  core/extract/selection.cpp
+  core/extract/pipeline.cpp
+  core/extract/pipeline_candidates.cpp
+  core/extract/pipeline_estimate.cpp
+  core/extract/pipeline_results.cpp
+  core/extract/adaptive_search.cpp
+  core/extract/waypoint_candidates.cpp
   core/extract/job.cpp
-  core/extract/job_search.cpp
   core/extract/job_shard.cpp
-  core/extract/job_waypoints.cpp
   core/extract/names.cpp
   core/extract/report.cpp
   core/extract/explorer.cpp

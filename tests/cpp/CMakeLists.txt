@@ -40,6 +40,7 @@ add_executable(mofb_core_tests
   test_waypoint_candidates.cpp
   test_fb_goal_reaching.cpp
   test_extract_job.cpp
+  test_candidate_cache.cpp
   test_explorer_page.cpp
   test_extract_search.cpp
   test_extract_shard.cpp

@@ -15,10 +15,8 @@
 #pragma once
 
 #include <atomic>
-#include <condition_variable>
 #include <cstdint>
 #include <functional>
-#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -28,34 +26,19 @@
 
 #include "core/actor/actor_agent.h"
 #include "core/env/environment.h"
-#include "core/extract/candidates.h"
+#include "core/extract/candidate_cache.h"
 #include "core/extract/job_config.h"
 #include "core/extract/latent_policies.h"
+#include "core/extract/pipeline.h"
+#include "core/extract/preferences.h"
+#include "core/extract/results.h"
 #include "core/extract/rollouts.h"
 #include "core/extract/utility.h"
-#include "core/extract/waypoints.h"
 #include "core/fb/fb_agent.h"
 #include "core/pareto/point_set.h"
 #include "core/util/error.h"
 
 namespace mofb::core {
-
-// Quality of one front against the environment's reference front (undiscounted returns for
-// recovery, IGD, EUM and MUL; gamma-discounted returns for the hypervolume).
-struct FrontMetrics {
-  std::size_t points = 0;
-  bool has_reference = false;
-  std::size_t reference_size = 0;
-  std::size_t recovered = 0;
-  double hypervolume = 0.0;
-  double igd = 0.0, igd_plus = 0.0;  // against the reference front (NaN without one)
-  double eum = 0.0;                  // mean over the job's weights of max_front w . R
-  double mul = 0.0;                  // maximum utility loss against the reference (NaN without)
-  double sparsity = 0.0;
-};
-
-// The values are those of the C API's mofb_job_phase (search was added after done).
-enum class JobPhase { idle, pool, prescore, estimate, evaluate, done, search };
 
 struct JobProgress {
   JobPhase phase = JobPhase::idle;
@@ -66,6 +49,10 @@ struct JobProgress {
 
 enum class JobState { idle, running, succeeded, failed, canceled };
 
+// The job holds what lasts between runs — the options, the preferences, the candidate cache
+// (candidate_cache.h) and the adaptive search's state — and is the runner: run, start, wait,
+// cancel, state and errors, the only code of an extraction that touches threads. A run is the
+// pipeline of pipeline.h over the cache; sharding (job_shard.cpp) runs its first stage apart.
 class ExtractionJob {
  public:
   // Error(invalid_argument) if env's spaces differ from the agent's. The agent must outlive
@@ -94,11 +81,11 @@ class ExtractionJob {
   // Objective indices (< reward_dim, no repeats); empty = all. Resets the weights to the
   // default for the new count unless they match it.
   void set_objectives(std::vector<std::size_t> objectives);
-  const std::vector<std::size_t>& objectives() const { return objectives_; }
-  std::size_t num_objectives() const { return objectives_.size(); }
+  const std::vector<std::size_t>& objectives() const { return prefs_.objectives; }
+  std::size_t num_objectives() const { return prefs_.objectives.size(); }
   // weights.dim must be num_objectives(); every value finite and >= 0, rows not all zero.
   void set_weights(PointSet weights);
-  const PointSet& weights() const { return weights_; }
+  const PointSet& weights() const { return prefs_.weights; }
   void set_utility(Utility utility);
   // num_objectives() values, or empty for the default (the environment's, else the
   // coordinate-wise minimum of all evaluated returns minus 1). Every value must be finite
@@ -127,26 +114,7 @@ class ExtractionJob {
   std::string error_message() const;
 
   // --- Results of the last successful run (Error(bad_state) otherwise) ---
-  struct Results {
-    PointSet weights;  // over objectives
-    std::vector<std::size_t> objectives;
-    std::vector<std::size_t> selected;   // candidate index per weight
-    std::vector<double> latents;         // weights x d (a composite's: its last hop's)
-    std::vector<CandidateRoute> routes;  // per weight: the hops before it (empty: pi_z alone)
-    std::vector<double> estimated;       // weights x reward_dim, undiscounted estimates
-    std::vector<double> evaluated;       // weights x reward_dim, undiscounted evaluations
-    std::vector<double> evaluated_discounted;
-    PointSet selected_front, archive_front;  // undiscounted, over objectives
-    FrontMetrics selected_metrics, archive_metrics;
-    std::vector<double> hv_reference;
-    PointSet reference_front;     // the environment's (undiscounted), if it has one
-    std::uint64_t env_steps = 0;  // of that run
-    double seconds = 0.0;
-    // When every weight chose from one list: its candidates, one per distinct estimate (the
-    // lowest index), ascending; empty when each weight had its own list (per-weight reward
-    // embeddings, subsets, two-stage top-k).
-    std::vector<std::size_t> shared_choices;
-  };
+  using Results = ExtractionResults;
   const Results& results() const;
 
   // --- Sharding (docs/scaling.md; Error(bad_state) while running) ---
@@ -199,14 +167,14 @@ class ExtractionJob {
   // The estimate selections compare for candidate i (reward_dim values: undiscounted, or
   // discounted with config().select_discounted); empty until it has a full estimate.
   const std::vector<double>& candidate_selection_returns(std::size_t i) const {
-    return selection_returns(i);
+    return cache_.selection_returns(i);
   }
   // Its undiscounted evaluation, or nullptr if no selection has evaluated it.
   const std::vector<double>* candidate_evaluation(std::size_t i) const {
-    return estimates_[i].evaluated ? &estimates_[i].eval : nullptr;
+    return cache_.estimate(i).evaluated ? &cache_.estimate(i).eval : nullptr;
   }
   // The utility as set, and as the last run applied it (an automatic reference resolved).
-  const Utility& utility() const { return utility_; }
+  const Utility& utility() const { return prefs_.utility; }
   const Utility& resolved_utility() const { return active_utility_; }
   const LatentPolicies& policies() const { return *policies_; }
   // The first evaluation episode of each candidate in `which`, step by step, on a clone of
@@ -217,27 +185,20 @@ class ExtractionJob {
                                              std::uint64_t& steps) const;
 
   // Lifetime counters.
-  std::size_t num_candidates() const { return candidates_.size() / policies_->z_dim(); }
+  std::size_t num_candidates() const { return cache_.size(); }
   // Distinct observations the pool rollouts visited, and how many of them are candidates.
   std::size_t num_pool_observations() const {
-    return pool_.obs_dim == 0 ? 0 : pool_.distinct_obs.size() / pool_.obs_dim;
+    const PoolData& pool = cache_.pool();
+    return pool.obs_dim == 0 ? 0 : pool.distinct_obs.size() / pool.obs_dim;
   }
-  std::size_t num_pool_candidates() const { return num_pool_candidates_; }
+  std::size_t num_pool_candidates() const { return cache_.num_pool_candidates(); }
   // Composite candidates through waypoints (config().waypoints).
-  std::size_t num_route_candidates() const { return num_route_candidates_; }
-  std::uint64_t total_env_steps() const { return total_env_steps_; }
+  std::size_t num_route_candidates() const { return cache_.num_route_candidates(); }
+  std::uint64_t total_env_steps() const { return cache_.total_env_steps(); }
   // Adaptive search generations over the job's life.
-  std::size_t search_generations() const { return search_generations_; }
+  std::size_t search_generations() const { return search_.generations; }
 
  private:
-  struct Estimate {
-    bool full = false, prescored = false, evaluated = false;
-    std::vector<double> undiscounted, discounted;  // reward_dim, full horizon
-    std::vector<double> prescore;                  // reward_dim, prescore horizon (undiscounted)
-    std::vector<double> eval, eval_discounted;     // reward_dim
-    std::uint64_t steps = 0, prescore_steps = 0;   // of the full / prescore rollouts
-  };
-
   // The constructors' shared part, once policies_ is set.
   ExtractionJob(std::unique_ptr<LatentPolicies> policies, Environment& env,
                 const ExtractionConfig& config);
@@ -245,35 +206,15 @@ class ExtractionJob {
   std::unique_ptr<LatentPolicies> policies_;  // a view of the agent, which outlives the job
   std::unique_ptr<Environment> owned_env_;
   Environment* env_;
-  ExtractionConfig config_;
+  ExtractionConfig config_;  // with the pool's horizon and seed, and the episodes, resolved
   std::size_t reward_dim_;
   std::uint64_t horizon_;
 
-  std::vector<std::size_t> objectives_;
-  PointSet weights_;
-  Utility utility_;
-  Utility active_utility_;  // utility_ with an automatic reference point resolved
-  std::vector<double> hv_reference_;
-
-  // Candidate cache.
-  bool pool_built_ = false;
-  PoolData pool_;
-  std::vector<double> pool_embeddings_;  // B(s') of pool transitions, for reward embeddings
-  std::vector<double> candidates_;       // n x d
-  std::vector<CandidateRoute> routes_;   // per candidate: its hops before pi_z (mostly none)
-  std::size_t num_route_candidates_ = 0;
-  std::vector<Estimate> estimates_;
-  std::map<std::vector<double>, std::size_t> embedding_candidate_;  // (objectives, weight) -> index
-  std::uint64_t total_env_steps_ = 0;
-  std::size_t num_pool_candidates_ = 0;
-  std::vector<double> search_step_;  // per candidate: its step size as a search parent
-  struct DistinctCache {
-    std::vector<std::size_t> objectives;
-    std::size_t candidates = 0;
-    std::vector<std::size_t> representatives;
-  } distinct_cache_;
+  Preferences prefs_;
+  Utility active_utility_;  // prefs_.utility as the last run applied it
+  CandidateCache cache_;
+  SearchState search_;
   std::uint64_t search_budget_ = 0;
-  std::size_t search_generations_ = 0;
   // Sharding.
   ShardPlan plan_;
   bool plan_valid_ = false;
@@ -294,88 +235,16 @@ class ExtractionJob {
   Results results_;
 
   void require_not_running(const char* what) const;
-  // One run: the runner (execute: state, failures) around the pipeline's phases.
-  struct RunContext {
-    const ProgressFn& progress;
-    double start;
-    std::uint64_t steps = 0;  // env steps of this run so far
-  };
+  // The runner: one run of the pipeline with its failure recorded (kind and message).
   void execute(const ProgressFn& progress);
   void record_failure(ErrorKind kind, const std::string& message);
-  void run_pipeline(RunContext& run);
-  std::vector<std::size_t> build_candidates(RunContext& run);
-  struct CandidateLists;
-  CandidateLists estimate_candidates(RunContext& run, const std::vector<std::size_t>& embedding_of);
-  // The lists the weights choose from before any estimation stage.
-  CandidateLists initial_lists(const std::vector<std::size_t>& embedding_of) const;
-  // The candidates the first estimation stage rolls out, for those lists: every candidate
-  // without a prescore (two-stage), else those the lists hold without a full estimate.
-  std::vector<std::size_t> first_stage(const CandidateLists& lists, bool& prescore) const;
-  bool two_stage() const;
-  void require_plan(std::size_t first, std::size_t count, const char* what) const;
-  // Stores rolled-out or imported values of candidate i for the stage.
-  // The estimate a selection compares for candidate i: undiscounted, or discounted with
-  // config().select_discounted.
-  const std::vector<double>& selection_returns(std::size_t i) const {
-    return config_.select_discounted ? estimates_[i].discounted : estimates_[i].undiscounted;
-  }
-  void store_estimate(std::size_t i, bool prescore, const double* undiscounted,
-                      const double* discounted, std::uint64_t steps);
-  CandidateLists top_k_by_prescore(const CandidateLists& lists);
-  void evaluate_selected(RunContext& run, const std::vector<std::size_t>& selected);
-  Results assemble_results(const CandidateLists& choose_from,
-                           std::vector<std::size_t> selected) const;
-  std::vector<double> hv_reference_for(const PointSet& archive_discounted) const;
+  // The phases' context for a run (or a shard stage) that started at `start`: the job's
+  // policies, environment and options, and a report that publishes progress and honours
+  // cancellation.
+  PhaseContext context(const ProgressFn& progress, double start);
   void report(const ProgressFn& progress, JobPhase phase, std::size_t done, std::size_t total,
-              std::uint64_t steps, double seconds);
-  // Appends candidates (z: rows of d), with routes (one per row) or plain.
-  std::size_t add_candidates(const std::vector<double>& z, std::vector<CandidateRoute> routes = {});
-  // The composite candidates through waypoints toward the pool's observations (their checking
-  // rollouts count in run.steps).
-  void add_waypoint_candidates(RunContext& run);
-  void ensure_embedding_candidates(std::vector<std::size_t>& per_weight);
-  // The latents (which.size() x d) and routes (nullptr for a plain candidate) of `which`;
-  // returns whether any has a route.
-  bool gather_candidates(const std::vector<std::size_t>& which, std::vector<double>& z,
-                         std::vector<const CandidateRoute*>& routes) const;
-  RolloutSpec rollout_spec(std::size_t episodes, std::uint64_t horizon, std::uint64_t seeds) const;
-  // Rolls out the candidates `which` and adds their env steps to `steps` and the lifetime count.
-  // chunk_size 0: the engine's choice for which.size() candidates (RolloutEngine).
-  RolloutReturns roll_out(const std::vector<std::size_t>& which, std::size_t episodes,
-                          std::uint64_t horizon, std::uint64_t seeds,
-                          const RolloutProgressFn& progress, std::uint64_t& steps,
-                          std::size_t chunk_size = 0);
-  void estimate(const std::vector<std::size_t>& which, std::uint64_t horizon, bool prescore,
-                std::uint64_t& steps, const ProgressFn& progress, JobPhase phase, double start,
-                std::size_t chunk_size = 0);
-  // The adaptive search (job_search.cpp): adds and estimates candidates until the run has
-  // taken search_budget_ steps.
-  void search(std::uint64_t& steps, const ProgressFn& progress, double start);
-  void update_search_steps(const std::vector<std::size_t>& parents,
-                           const std::vector<std::vector<std::size_t>>& served,
-                           const std::vector<double>& best_value, std::size_t first_child,
-                           std::size_t per_parent);
-  // The candidates each weight chooses from: one list shared by every weight (the candidates
-  // 0 .. n-1), or one per weight (subsets, reward embeddings, two-stage top k).
-  struct CandidateLists {
-    bool shared = false;
-    std::vector<std::vector<std::size_t>> lists;
-    const std::vector<std::size_t>& of(std::size_t w) const { return lists[shared ? 0 : w]; }
-  };
-  CandidateLists candidate_lists(std::size_t base,
-                                 const std::vector<std::size_t>& embedding_of) const;
-  // The lowest-index candidate of each distinct pair of estimated returns (undiscounted and
-  // discounted, over the objectives) among the candidates 0 .. n-1, ascending; cached between
-  // runs, so that re-weighting a large cache costs in proportion to its distinct returns.
-  const std::vector<std::size_t>& distinct_candidates(std::size_t n);
-  // Per weight, the candidate of the best utility; exact and near ties (within kTieTolerance of
-  // the best, relative) go to a candidate that no estimated candidate dominates over the
-  // objectives, then to the lower index.
-  std::vector<std::size_t> select(const CandidateLists& choose_from) const;
-  void resolve_utility(const std::vector<std::vector<std::size_t>>& choose_from, bool prescores);
-  double utility_of(const std::vector<double>& returns, std::size_t weight) const;
-  // The metrics of a front against r's hypervolume reference and reference front.
-  FrontMetrics metrics(const PointSet& front, const PointSet& discounted, const Results& r) const;
+              std::uint64_t steps, double start);
+  void require_plan(std::size_t first, std::size_t count, const char* what) const;
 };
 
 }  // namespace mofb::core

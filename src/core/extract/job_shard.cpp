@@ -26,19 +26,21 @@ std::string range_text(std::size_t first, std::size_t count) {
 
 const ExtractionJob::ShardPlan& ExtractionJob::plan(const ProgressFn& progress) {
   require_not_running("plan");
-  utility_.check(objectives_.size());
-  require(!weights_.empty(), ErrorKind::bad_state, "no weights");
-  RunContext context{progress, job_detail::now_seconds()};
-  const std::vector<std::size_t> embedding_of = build_candidates(context);
-  pending_steps_ += context.steps;
+  prefs_.utility.check(prefs_.objectives.size());
+  require(!prefs_.weights.empty(), ErrorKind::bad_state, "no weights");
+  const double start = job_detail::now_seconds();
+  PhaseContext ctx = context(progress, start);
+  const std::vector<std::size_t> embedding_of = build_candidates(ctx, cache_, prefs_);
+  pending_steps_ += ctx.steps;
   ShardPlan next;
-  next.candidates = first_stage(initial_lists(embedding_of), next.prescore);
+  next.candidates = first_stage(cache_, initial_lists(cache_, prefs_, config_, embedding_of),
+                                two_stage(config_, horizon_), next.prescore);
   next.horizon = next.prescore ? config_.prescore_horizon : horizon_;
   const RolloutEngine engine(*policies_, *env_, config_.threads, &cancel_);
   next.chunk_size = engine.chunk_size(next.candidates.size());
   plan_ = std::move(next);
   plan_valid_ = true;
-  pending_seconds_ += job_detail::now_seconds() - context.start;
+  pending_seconds_ += job_detail::now_seconds() - start;
   return plan_;
 }
 
@@ -89,17 +91,20 @@ void ExtractionJob::evaluate_planned(std::size_t first, std::size_t count,
   const double start = job_detail::now_seconds();
   // The single process's rollouts of these candidates, in its chunks; the steps count in the
   // next run.
-  estimate(which, plan_.horizon, plan_.prescore, pending_steps_, progress,
-           plan_.prescore ? JobPhase::prescore : JobPhase::estimate, start, size);
+  PhaseContext ctx = context(progress, start);
+  ctx.steps = pending_steps_;
+  estimate(ctx, cache_, which, plan_.horizon, plan_.prescore,
+           plan_.prescore ? JobPhase::prescore : JobPhase::estimate, size);
+  pending_steps_ = ctx.steps;
   pending_seconds_ += job_detail::now_seconds() - start;
 }
 
 void ExtractionJob::planned_latents(std::size_t first, std::size_t count, double* out) const {
   require_not_running("planned_latents");
   require_plan(first, count, "planned_latents");
-  const std::size_t d = policies_->z_dim();
+  const std::size_t d = cache_.z_dim();
   for (std::size_t r = 0; r < count; ++r) {
-    std::copy_n(candidates_.data() + plan_.candidates[first + r] * d, d, out + r * d);
+    std::copy_n(cache_.latent(plan_.candidates[first + r]), d, out + r * d);
   }
 }
 
@@ -109,7 +114,7 @@ void ExtractionJob::export_planned(std::size_t first, std::size_t count, double*
   const std::size_t k = reward_dim_, stride = values_per_candidate();
   for (std::size_t r = 0; r < count; ++r) {
     const std::size_t i = plan_.candidates[first + r];
-    const Estimate& e = estimates_[i];
+    const CandidateEstimate& e = cache_.estimate(i);
     const bool has = plan_.prescore ? e.prescored : e.full;
     require(has, ErrorKind::bad_state,
             "planned candidate " + std::to_string(first + r) + " (job candidate " +
@@ -144,7 +149,7 @@ void ExtractionJob::import_planned(std::size_t first, std::size_t count, const d
   std::vector<double> mine(stride);
   for (std::size_t r = 0; r < count; ++r) {
     const std::size_t i = plan_.candidates[first + r];
-    const Estimate& e = estimates_[i];
+    const CandidateEstimate& e = cache_.estimate(i);
     if (!(plan_.prescore ? e.prescored : e.full)) continue;
     export_planned(first + r, 1, mine.data());
     require(std::equal(mine.begin(), mine.end(), values + r * stride), ErrorKind::invalid_argument,
@@ -154,13 +159,13 @@ void ExtractionJob::import_planned(std::size_t first, std::size_t count, const d
   }
   for (std::size_t r = 0; r < count; ++r) {
     const std::size_t i = plan_.candidates[first + r];
-    const Estimate& e = estimates_[i];
+    const CandidateEstimate& e = cache_.estimate(i);
     if (plan_.prescore ? e.prescored : e.full) continue;
     const double* row = values + r * stride;
     const auto steps = static_cast<std::uint64_t>(row[2 * k]);
-    store_estimate(i, plan_.prescore, row, row + k, steps);
+    cache_.store_estimate(i, plan_.prescore, row, row + k, steps);
     pending_steps_ += steps;
-    total_env_steps_ += steps;
+    cache_.count_env_steps(steps);
   }
 }
 

@@ -11,7 +11,7 @@
 #include <limits>
 #include <map>
 
-#include "core/extract/job.h"
+#include "core/extract/pipeline.h"
 #include "core/util/random.h"
 
 namespace mofb::core {
@@ -111,91 +111,93 @@ std::size_t fit_children(Parents& parents, std::size_t children, double remainin
   return std::max<std::size_t>(1, affordable / n);
 }
 
-}  // namespace
-
-void ExtractionJob::search(std::uint64_t& steps, const ProgressFn& progress, double start) {
-  const AdaptiveSearchSpec& spec = config_.search;
-  const std::size_t d = policies_->z_dim();
-  search_step_.resize(num_candidates(), 0.0);
-  for (double& s : search_step_) {
-    if (s == 0.0) s = spec.initial_step;
-  }
-  ReturnGroups groups;
-  std::vector<std::size_t> estimated;
-  for (std::size_t i = 0; i < num_candidates(); ++i) {
-    if (!estimates_[i].full) continue;
-    estimated.push_back(i);
-    groups.add(project(selection_returns(i), objectives_), i);
-  }
-  if (groups.members.empty()) return;  // nothing estimated to search around
-  // Mean episode length so far, for fitting the last generation into the budget: over the
-  // job's life, since a refinement run starts with no step of its own (at least 1 step).
-  double steps_per_rollout =
-      std::max(1.0, static_cast<double>(total_env_steps_) / static_cast<double>(estimated.size()));
-  const auto utility_of_candidate = [&](std::size_t i, std::size_t w) {
-    return utility_of(selection_returns(i), w);
-  };
-
-  for (std::size_t generation = 0; generation < spec.max_generations && steps < search_budget_;
-       ++generation) {
-    resolve_utility({estimated}, /*prescores=*/false);
-    Parents parents =
-        choose_parents(groups, weights_.size(), spec, search_step_, utility_of_candidate);
-    if (parents.candidates.empty()) break;  // every good group has converged
-    const std::size_t per_parent = fit_children(
-        parents, spec.children, static_cast<double>(search_budget_ - steps), steps_per_rollout);
-
-    RandomStream stream(config_.seed, kPurposeAdaptiveSearch, search_generations_);
-    std::vector<double> z(parents.candidates.size() * per_parent * d);
-    // A composite parent's children keep its route and perturb its last hop's latent.
-    std::vector<CandidateRoute> routes(z.size() / d);
-    for (std::size_t p = 0; p < parents.candidates.size(); ++p) {
-      const std::size_t parent = parents.candidates[p];
-      for (std::size_t c = 0; c < per_parent; ++c) {
-        perturbed_latent(candidates_.data() + parent * d, d, search_step_[parent], stream,
-                         z.data() + (p * per_parent + c) * d);
-        routes[p * per_parent + c] = routes_[parent];
-      }
-    }
-    const std::size_t first = add_candidates(z, std::move(routes));
-    std::vector<std::size_t> children(num_candidates() - first);
-    for (std::size_t k = 0; k < children.size(); ++k) children[k] = first + k;
-    const std::uint64_t before = steps;
-    estimate(children, horizon_, false, steps, progress, JobPhase::search, start);
-    ++search_generations_;
-    steps_per_rollout =
-        std::max(1.0, static_cast<double>(steps - before) / static_cast<double>(children.size()));
-    update_search_steps(parents.candidates, parents.served, parents.best_value, first, per_parent);
-    for (std::size_t i : children) {
-      estimated.push_back(i);
-      groups.add(project(selection_returns(i), objectives_), i);
-    }
-  }
-}
-
 // Step sizes: a parent whose children improved one of its weights grows its step and passes
 // it on to its children; otherwise it shrinks.
-void ExtractionJob::update_search_steps(const std::vector<std::size_t>& parents,
-                                        const std::vector<std::vector<std::size_t>>& served,
-                                        const std::vector<double>& best_value,
-                                        std::size_t first_child, std::size_t per_parent) {
-  const AdaptiveSearchSpec& spec = config_.search;
-  search_step_.resize(num_candidates(), 0.0);
-  for (std::size_t p = 0; p < parents.size(); ++p) {
+void update_steps(const CandidateCache& cache, const AdaptiveSearchSpec& spec, const Scorer& score,
+                  const Parents& parents, std::size_t first_child, std::size_t per_parent,
+                  std::vector<double>& step) {
+  step.resize(cache.size(), 0.0);
+  for (std::size_t p = 0; p < parents.candidates.size(); ++p) {
     bool improved = false;
     for (std::size_t c = 0; c < per_parent && !improved; ++c) {
-      const std::vector<double>& child = selection_returns(first_child + p * per_parent + c);
-      for (std::size_t w : served[p]) {
-        if (utility_of(child, w) > improvement_threshold(best_value[w])) {
+      const std::vector<double>& child = cache.selection_returns(first_child + p * per_parent + c);
+      for (std::size_t w : parents.served[p]) {
+        if (score(child, w) > improvement_threshold(parents.best_value[w])) {
           improved = true;
           break;
         }
       }
     }
-    double& step = search_step_[parents[p]];
-    step *= improved ? spec.grow : spec.shrink;
+    double& own = step[parents.candidates[p]];
+    own *= improved ? spec.grow : spec.shrink;
+    for (std::size_t c = 0; c < per_parent; ++c) step[first_child + p * per_parent + c] = own;
+  }
+}
+
+// One generation's children: per_parent perturbed latents of each parent at its step size; a
+// composite parent's children keep its route and perturb its last hop's latent. Returns the
+// index of the first child.
+std::size_t add_children(CandidateCache& cache, const Parents& parents, std::size_t per_parent,
+                         const std::vector<double>& step, RandomStream& stream) {
+  const std::size_t d = cache.z_dim();
+  std::vector<double> z(parents.candidates.size() * per_parent * d);
+  std::vector<CandidateRoute> routes(z.size() / d);
+  for (std::size_t p = 0; p < parents.candidates.size(); ++p) {
+    const std::size_t parent = parents.candidates[p];
     for (std::size_t c = 0; c < per_parent; ++c) {
-      search_step_[first_child + p * per_parent + c] = step;
+      perturbed_latent(cache.latent(parent), d, step[parent], stream,
+                       z.data() + (p * per_parent + c) * d);
+      routes[p * per_parent + c] = cache.route(parent);
+    }
+  }
+  return cache.add(z, std::move(routes));
+}
+
+}  // namespace
+
+void adaptive_search(PhaseContext& ctx, CandidateCache& cache, const Preferences& prefs,
+                     std::uint64_t budget, SearchState& state) {
+  const AdaptiveSearchSpec& spec = ctx.config.search;
+  state.step.resize(cache.size(), 0.0);
+  for (double& s : state.step) {
+    if (s == 0.0) s = spec.initial_step;
+  }
+  ReturnGroups groups;
+  std::vector<std::size_t> estimated;
+  for (std::size_t i = 0; i < cache.size(); ++i) {
+    if (!cache.estimate(i).full) continue;
+    estimated.push_back(i);
+    groups.add(project(cache.selection_returns(i), prefs.objectives), i);
+  }
+  if (groups.members.empty()) return;  // nothing estimated to search around
+  // Mean episode length so far, for fitting the last generation into the budget: over the
+  // job's life, since a refinement run starts with no step of its own (at least 1 step).
+  double steps_per_rollout = std::max(
+      1.0, static_cast<double>(cache.total_env_steps()) / static_cast<double>(estimated.size()));
+  for (std::size_t generation = 0; generation < spec.max_generations && ctx.steps < budget;
+       ++generation) {
+    const Scorer score = resolve_scorer(cache, prefs, ctx.config.normalisation, {estimated}, false);
+    const auto utility_of_candidate = [&](std::size_t i, std::size_t w) {
+      return score(cache.selection_returns(i), w);
+    };
+    Parents parents =
+        choose_parents(groups, prefs.weights.size(), spec, state.step, utility_of_candidate);
+    if (parents.candidates.empty()) break;  // every good group has converged
+    const std::size_t per_parent = fit_children(
+        parents, spec.children, static_cast<double>(budget - ctx.steps), steps_per_rollout);
+    RandomStream stream(ctx.config.seed, kPurposeAdaptiveSearch, state.generations);
+    const std::size_t first = add_children(cache, parents, per_parent, state.step, stream);
+    std::vector<std::size_t> children(cache.size() - first);
+    for (std::size_t k = 0; k < children.size(); ++k) children[k] = first + k;
+    const std::uint64_t before = ctx.steps;
+    estimate(ctx, cache, children, ctx.horizon, false, JobPhase::search);
+    ++state.generations;
+    steps_per_rollout = std::max(
+        1.0, static_cast<double>(ctx.steps - before) / static_cast<double>(children.size()));
+    update_steps(cache, spec, score, parents, first, per_parent, state.step);
+    for (std::size_t i : children) {
+      estimated.push_back(i);
+      groups.add(project(cache.selection_returns(i), prefs.objectives), i);
     }
   }
 }

@@ -4,32 +4,31 @@
 #include <utility>
 #include <vector>
 
-#include "core/extract/job.h"
-#include "core/extract/job_constants.h"
+#include "core/extract/pipeline.h"
+#include "core/util/error.h"
 
 namespace mofb::core {
 
-using job_detail::kWaypointCheckSeeds;
-
-// After the pool's candidates (0 .. num_pool_candidates_ - 1, B of the chosen observations):
+// After the pool's candidates (0 .. num_pool_candidates() - 1, B of the chosen observations):
 // composites toward every chosen observation that only a route of two hops or more reaches,
 // from the pool's first reset observation, their last hop that observation's latent. Each
 // checking round (WaypointSpec::checks) rolls out the routes not yet checked, drops the first
 // hop each one missed and plans those goals again; every route planned is kept. The rounds'
-// rollouts honour cancellation and count in run.steps.
-void ExtractionJob::add_waypoint_candidates(RunContext& run) {
-  const std::size_t d = policies_->z_dim();
-  const FbAgent* agent = policies_->discrete_agent();
+// rollouts honour cancellation and count in ctx.steps.
+void add_waypoint_candidates(PhaseContext& ctx, CandidateCache& cache) {
+  const std::size_t d = cache.z_dim();
+  const WaypointSpec& spec = ctx.config.waypoints;
+  const PoolData& pool = cache.pool();
+  const FbAgent* agent = ctx.policies.discrete_agent();
   require(agent != nullptr, ErrorKind::not_supported, "waypoint candidates need a discrete agent");
-  const std::vector<std::size_t> chosen = pool_choice(pool_, config_.pool);
-  if (chosen.empty() || pool_.start_obs.size() != pool_.obs_dim) return;
-  std::vector<double> latents(candidates_.begin(),
-                              candidates_.begin() + static_cast<std::ptrdiff_t>(chosen.size() * d));
+  const std::vector<std::size_t> chosen = pool_choice(pool, ctx.config.pool);
+  if (chosen.empty() || pool.start_obs.size() != pool.obs_dim) return;
+  std::vector<double> latents(cache.latent(0), cache.latent(0) + chosen.size() * d);
   std::vector<char> terminal(chosen.size());
-  for (std::size_t k = 0; k < chosen.size(); ++k) terminal[k] = pool_.terminal[chosen[k]];
-  WaypointGraph graph(*agent, pool_observations(pool_, chosen), latents, chosen.size(),
-                      std::move(terminal), pool_.start_obs.data(), policies_->training_gamma(),
-                      config_.waypoints);
+  for (std::size_t k = 0; k < chosen.size(); ++k) terminal[k] = pool.terminal[chosen[k]];
+  WaypointGraph graph(*agent, pool_observations(pool, chosen), latents, chosen.size(),
+                      std::move(terminal), pool.start_obs.data(), ctx.policies.training_gamma(),
+                      spec);
   std::vector<WaypointGraph::Plan> plans(chosen.size());
   // Every route planned becomes a candidate, the first plans and every re-plan after a
   // dropped hop: a route that misses its goal may still end somewhere worth its return.
@@ -46,14 +45,9 @@ void ExtractionJob::add_waypoint_candidates(RunContext& run) {
     keep(g);
   }
   std::vector<char> checked(chosen.size(), 0);
-  RolloutSpec spec;
-  spec.horizon = horizon_;
-  spec.gamma = config_.gamma;
-  spec.seed = config_.seed;
-  spec.seed_purpose_index = kWaypointCheckSeeds;
-  spec.waypoint_radius = config_.waypoints.radius;
-  const RolloutEngine engine(*policies_, *env_, config_.threads, &cancel_);
-  for (std::size_t round = 0; round < config_.waypoints.checks; ++round) {
+  const RolloutSpec check = rollout_spec(ctx, 1, ctx.horizon, kWaypointCheckSeeds);
+  const RolloutEngine engine(ctx.policies, ctx.env, ctx.config.threads, ctx.cancel);
+  for (std::size_t round = 0; round < spec.checks; ++round) {
     std::vector<std::size_t> goals;
     std::vector<CandidateRoute> checking;
     for (std::size_t g = 0; g < plans.size(); ++g) {
@@ -71,9 +65,9 @@ void ExtractionJob::add_waypoint_candidates(RunContext& run) {
       pointers.push_back(&checking[k]);
     }
     const RolloutReturns out =
-        engine.evaluate(goal_latents.data(), goals.size(), spec, nullptr, &pointers);
-    run.steps += out.env_steps;
-    total_env_steps_ += out.env_steps;
+        engine.evaluate(goal_latents.data(), goals.size(), check, nullptr, &pointers);
+    ctx.steps += out.env_steps;
+    cache.count_env_steps(out.env_steps);
     bool dropped = false;
     for (std::size_t k = 0; k < goals.size(); ++k) {
       const std::size_t g = goals[k], missed = out.missed_hop[k];
@@ -93,8 +87,7 @@ void ExtractionJob::add_waypoint_candidates(RunContext& run) {
       keep(g);
     }
   }
-  num_route_candidates_ = routes.size();
-  if (!routes.empty()) add_candidates(z, std::move(routes));
+  cache.add_route_candidates(z, std::move(routes));
 }
 
 }  // namespace mofb::core
