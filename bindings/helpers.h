@@ -125,6 +125,23 @@ inline mofb_status mofb_bind_pareto_mul(double* out, const double* front, size_t
   return mofb_pareto_mul(out, front, nf, reference, nr, weights, nw, dim);
 }
 
+/* mofb_front_metrics_json into a string the binding copies out: `out` points into a
+ * thread-local buffer, valid until the thread's next call. */
+inline mofb_status mofb_bind_front_metrics_json(const char** out,
+                                                const mofb_front_metrics* metrics) {
+  mofb_clear_error();
+  static thread_local std::string text;
+  size_t length = 0;
+  mofb_status status = mofb_front_metrics_json(NULL, 0, &length, metrics);
+  if (status != MOFB_OK) return status;
+  text.assign(length + 1, '\0');
+  status = mofb_front_metrics_json(&text[0], text.size(), &length, metrics);
+  if (status != MOFB_OK) return status;
+  text.resize(length);
+  *out = text.c_str();
+  return MOFB_OK;
+}
+
 inline mofb_status mofb_bind_pareto_sparsity(double* out, const double* points, size_t points_len,
                                              size_t dim) {
   mofb_clear_error();

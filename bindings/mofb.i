@@ -143,6 +143,7 @@ MOFB_RESULT_STRUCT(mofb_front_metrics, MOFB_FRONT_METRICS_INIT)
 /* --- Functions re-declared with explicit lengths (bindings/helpers.h) ----------------------- */
 
 /* Each helper mofb_bind_<name> replaces mofb_<name>. */
+%ignore mofb_front_metrics_json;   %rename(mofb_front_metrics_json) mofb_bind_front_metrics_json;
 %ignore mofb_pareto_filter;        %rename(mofb_pareto_filter) mofb_bind_pareto_filter;
 %ignore mofb_pareto_hypervolume;   %rename(mofb_pareto_hypervolume) mofb_bind_pareto_hypervolume;
 %ignore mofb_pareto_igd;           %rename(mofb_pareto_igd) mofb_bind_pareto_igd;

@@ -77,6 +77,23 @@ inline mofb_job_options job_options() {
   check(mofb_job_options_init(&options, sizeof options));
   return options;
 }
+/* The defaults with a selection protocol's presets (mofb_job_options_apply_protocol); set the
+ * options given explicitly after, so that they win. */
+inline mofb_job_options job_options(mofb_job_protocol protocol) {
+  mofb_job_options options = job_options();
+  check(mofb_job_options_apply_protocol(&options, protocol));
+  return options;
+}
+
+/* One front's metrics as a JSON object, the serialisation reports use (mofb_front_metrics_json). */
+inline std::string metrics_json(const mofb_front_metrics& metrics) {
+  std::size_t length = 0;
+  check(mofb_front_metrics_json(nullptr, 0, &length, &metrics));
+  std::string text(length + 1, '\0');
+  check(mofb_front_metrics_json(&text[0], text.size(), &length, &metrics));
+  text.resize(length);
+  return text;
+}
 
 namespace detail {
 

@@ -78,7 +78,9 @@ add_library(mofb_core OBJECT
   core/extract/candidates.cpp
   core/extract/latent_policies.cpp
   core/extract/rollouts.cpp
+  core/extract/rollout_chunk.cpp
   core/extract/job_config.cpp
+  core/extract/protocols.cpp
   core/extract/preferences.cpp
   core/extract/candidate_cache.cpp
   core/extract/selection.cpp
@@ -140,6 +142,7 @@ add_library(mofb SHARED
   capi/actor_agent_api.cpp
   capi/extract_api.cpp
   capi/names_api.cpp
+  capi/job_presets_api.cpp
   capi/shard_api.cpp
   $<TARGET_OBJECTS:mofb_core>
 )

@@ -148,6 +148,31 @@ typedef enum mofb_job_flag {
 
 MOFB_API mofb_status mofb_job_options_init(mofb_job_options *opts, size_t struct_size);
 
+/* Selection protocols (since 1.2): presets of the options a published protocol fixes. */
+typedef enum mofb_job_protocol {
+  /* Every weight chooses from every candidate; one estimation episode per candidate and one
+   * evaluation episode per selection (the defaults). */
+  MOFB_PROTOCOL_WHOLE_POOL = 0,
+  /* The seed paper's (docs/extraction.md): each weight chooses from its own seeded random
+   * subset of 96 candidates; 3 estimation episodes per candidate and 20 evaluation episodes
+   * per selection (episodes only matter on a stochastic environment). Its utility is the
+   * linear one, the default (mofb_job_set_utility). */
+  MOFB_PROTOCOL_PAPER = 1
+} mofb_job_protocol;
+
+/* Sets the options `protocol` fixes (subset_size, episodes_per_candidate, eval_episodes) in
+ * opts (initialised by mofb_job_options_init or MOFB_JOB_OPTIONS_INIT) and leaves every other
+ * field. To let options given explicitly win, apply the protocol first and set them after.
+ * MOFB_EINVAL for a NULL opts or an unknown protocol. Thread-safe. Since 1.2. */
+MOFB_API mofb_status mofb_job_options_apply_protocol(mofb_job_options *opts, int32_t protocol);
+
+/* What the automatic Chebyshev utility is normalised over: the names of the two settings of
+ * MOFB_JOB_NORMALISE_OVER_ALL_CANDIDATES (mofb_enum_name with MOFB_ENUM_NORMALISATION). */
+typedef enum mofb_normalisation {
+  MOFB_NORMALISATION_ARCHIVE = 0,       /* the flag clear: the non-dominated candidates */
+  MOFB_NORMALISATION_ALL_CANDIDATES = 1 /* the flag set: every candidate                */
+} mofb_normalisation;
+
 /* Creates a job for `agent` on `env` (opts NULL for the defaults). MOFB_EINVAL if env's
  * observation or action space differs from the agent's, or (one-hot agents) if env's
  * observations leave the agent's layout; MOFB_ESTATE if the agent is untrained (no gradient
@@ -421,6 +446,15 @@ typedef struct mofb_front_metrics {
 
 MOFB_API mofb_status mofb_job_get_metrics(mofb_front_metrics *out, const mofb_job *job,
                                           int32_t which);
+
+/* One front's metrics as a JSON object, the serialisation reports use: every field of
+ * mofb_front_metrics but struct_size by its name, null for a value without meaning (NaN: no
+ * reference front). Writes the text and a NUL into out when out_len exceeds its length, and
+ * its length (without the NUL) to *length_out; out NULL with out_len 0 asks for the length.
+ * MOFB_ERANGE (with *length_out set) if out_len is too small, MOFB_EINVAL for NULL metrics or
+ * length_out. Thread-safe. Since 1.2. */
+MOFB_API mofb_status mofb_front_metrics_json(char *out, size_t out_len, size_t *length_out,
+                                             const mofb_front_metrics *metrics);
 
 /* The hypervolume reference point the last run used (num_objectives values). */
 MOFB_API mofb_status mofb_job_get_hv_reference(double *out, size_t out_len, const mofb_job *job);

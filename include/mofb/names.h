@@ -26,7 +26,9 @@ typedef enum mofb_enum_kind {
   MOFB_ENUM_JOB_PHASE = 5,          /* mofb_job_phase: "idle", "pool", ..., "search"         */
   MOFB_ENUM_JOB_STATE = 6,          /* mofb_job_state: "idle", ..., "canceled"               */
   MOFB_ENUM_AGENT_KIND = 7,         /* mofb_agent_kind: "discrete", "continuous"             */
-  MOFB_ENUM_FRONT_KIND = 8          /* mofb_front_kind: "selected", "archive"                */
+  MOFB_ENUM_FRONT_KIND = 8,         /* mofb_front_kind: "selected", "archive"                */
+  MOFB_ENUM_JOB_PROTOCOL = 9,       /* mofb_job_protocol: "whole_pool", "paper"              */
+  MOFB_ENUM_NORMALISATION = 10      /* mofb_normalisation: "archive", "all_candidates"       */
 } mofb_enum_kind;
 
 /* How many named values `kind` has (0 for a kind this library does not know). Since 1.2. */

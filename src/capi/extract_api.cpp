@@ -149,21 +149,11 @@ mofb_status mofb_job_create(mofb_job** out, const mofb_agent* agent, mofb_env* e
       config.normalisation = mofb::core::ChebyshevNormalisation::all_candidates;
     }
     config.select_discounted = (o.flags & MOFB_JOB_SELECT_DISCOUNTED) != 0;
+    config.allow_untrained = (o.flags & MOFB_JOB_ALLOW_UNTRAINED) != 0;
     const std::uint64_t known = MOFB_JOB_ALLOW_UNTRAINED | MOFB_JOB_NORMALISE_OVER_ALL_CANDIDATES |
                                 MOFB_JOB_SELECT_DISCOUNTED;
     if ((o.flags & ~known) != 0) {
       fail(MOFB_EINVAL, "opts->flags has unknown bits (" + std::to_string(o.flags & ~known) + ")");
-    }
-    // An agent that never took a gradient update has random networks: extracting from it is
-    // usually a mistake (before pretraining or loading), unless the caller asks for exactly
-    // that, as the untrained-network control.
-    const std::uint64_t updates =
-        agent->continuous() ? agent->actor->updates() : agent->impl->updates();
-    if (updates == 0 && (o.flags & MOFB_JOB_ALLOW_UNTRAINED) == 0) {
-      fail(MOFB_ESTATE,
-           "the agent is untrained (0 gradient updates): pretrain it with "
-           "mofb_agent_train / mofb_agent_train_offline or load a checkpoint first "
-           "(or set MOFB_JOB_ALLOW_UNTRAINED in opts->flags for the untrained control)");
     }
     auto job = std::make_unique<mofb_job>();
     if (agent->continuous()) {
@@ -199,7 +189,7 @@ mofb_status mofb_job_set_weights(mofb_job* job, const double* weights, size_t we
                                  size_t num_weights) {
   return guarded(__func__, [&] {
     ExtractionJob& j = job_ref(job);
-    if (num_weights == 0) fail(MOFB_ERANGE, "num_weights is 0");
+    if (num_weights == 0) fail(MOFB_ERANGE, "num_weights is 0");  // a length
     require_at_most(num_weights, mofb::core::kMaxWeights, "num_weights");
     const std::size_t dim = j.num_objectives();
     require_array(weights, weights_len,
@@ -214,29 +204,24 @@ mofb_status mofb_job_generate_weights(mofb_job* job, int32_t scheme, uint32_t co
                                       uint64_t seed) {
   return guarded(__func__, [&] {
     ExtractionJob& j = job_ref(job);
-    const std::size_t dim = j.num_objectives();
+    mofb::core::WeightScheme s{};
     switch (scheme) {
       case MOFB_WEIGHTS_EVENLY_SPACED:
-        if (dim != 2) {
-          fail(MOFB_EINVAL, "scheme MOFB_WEIGHTS_EVENLY_SPACED needs 2 objectives, the job has " +
-                                std::to_string(dim));
-        }
-        if (count < 2) fail(MOFB_ERANGE, "count is " + std::to_string(count) + ", expected >= 2");
-        require_at_most(count, mofb::core::kMaxWeights, "count");
-        j.set_weights(mofb::core::evenly_spaced_weights(count));
+        s = mofb::core::WeightScheme::evenly_spaced;
         break;
       case MOFB_WEIGHTS_SIMPLEX_LATTICE:
-        if (count == 0 && dim > 1) fail(MOFB_ERANGE, "count (divisions) is 0");
-        j.set_weights(mofb::core::simplex_lattice(dim, count));
+        s = mofb::core::WeightScheme::simplex_lattice;
         break;
       case MOFB_WEIGHTS_RANDOM:
-        if (count == 0) fail(MOFB_ERANGE, "count is 0");
-        require_at_most(count, mofb::core::kMaxWeights, "count");
-        j.set_weights(mofb::core::random_weights(count, dim, seed));
+        s = mofb::core::WeightScheme::random;
         break;
       default:
         fail(MOFB_EINVAL, "scheme " + std::to_string(scheme) + " is not a mofb_weight_scheme");
     }
+    // A lattice's count is its divisions; the core refuses one of more than kMaxWeights points.
+    if (s != mofb::core::WeightScheme::simplex_lattice)
+      require_at_most(count, mofb::core::kMaxWeights, "count");
+    j.set_weights(mofb::core::generate_weights(s, j.num_objectives(), count, seed));
     return MOFB_OK;
   });
 }

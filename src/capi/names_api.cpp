@@ -33,9 +33,17 @@ const std::vector<Entry>* entries_of(int32_t kind) {
       {MOFB_CANDIDATES_EMBEDDING_ONLY,
        core::strategy_name(core::CandidateStrategy::embedding_only)},
       {MOFB_CANDIDATES_ADAPTIVE, core::strategy_name(core::CandidateStrategy::adaptive)}};
-  static const std::vector<Entry> schemes = {{MOFB_WEIGHTS_EVENLY_SPACED, "even"},
-                                             {MOFB_WEIGHTS_SIMPLEX_LATTICE, "lattice"},
-                                             {MOFB_WEIGHTS_RANDOM, "random"}};
+  static const std::vector<Entry> schemes = {
+      {MOFB_WEIGHTS_EVENLY_SPACED, core::weight_scheme_name(core::WeightScheme::evenly_spaced)},
+      {MOFB_WEIGHTS_SIMPLEX_LATTICE, core::weight_scheme_name(core::WeightScheme::simplex_lattice)},
+      {MOFB_WEIGHTS_RANDOM, core::weight_scheme_name(core::WeightScheme::random)}};
+  static const std::vector<Entry> protocols = {
+      {MOFB_PROTOCOL_WHOLE_POOL, core::protocol_name(core::SelectionProtocol::whole_pool)},
+      {MOFB_PROTOCOL_PAPER, core::protocol_name(core::SelectionProtocol::paper)}};
+  static const std::vector<Entry> normalisations = {
+      {MOFB_NORMALISATION_ARCHIVE, core::normalisation_name(core::ChebyshevNormalisation::archive)},
+      {MOFB_NORMALISATION_ALL_CANDIDATES,
+       core::normalisation_name(core::ChebyshevNormalisation::all_candidates)}};
   static const std::vector<Entry> utilities = {
       {MOFB_UTILITY_LINEAR, core::utility_kind_name(core::UtilityKind::linear)},
       {MOFB_UTILITY_CHEBYSHEV, core::utility_kind_name(core::UtilityKind::chebyshev)}};
@@ -82,6 +90,10 @@ const std::vector<Entry>* entries_of(int32_t kind) {
       return &agent_kinds;
     case MOFB_ENUM_FRONT_KIND:
       return &fronts;
+    case MOFB_ENUM_JOB_PROTOCOL:
+      return &protocols;
+    case MOFB_ENUM_NORMALISATION:
+      return &normalisations;
     default:
       return nullptr;
   }

@@ -10,6 +10,7 @@
 
 #include "core/env/registry.h"
 #include "core/extract/job.h"
+#include "core/extract/protocols.h"
 #include "core/pareto/weights.h"
 #include "extract_fixture.h"
 
@@ -223,6 +224,38 @@ TEST(ExtractionJob, AJobMadeDirectlyRefusesOptionsWithoutMeaning) {
   embeddings.strategy = CandidateStrategy::embedding_only;
   embeddings.pool.pool_size = 0;
   EXPECT_NO_THROW(ExtractionJob(dst_agent(), *env, embeddings));
+}
+
+// An agent that took no gradient update is refused unless the untrained control is asked for,
+// by a job made in C++ as by the C API.
+TEST(ExtractionJob, AnUntrainedAgentNeedsAllowUntrained) {
+  auto env = make_builtin("dst-convex", {});
+  const FbAgent untrained(architecture_for(*env, 32, 64, /*seed=*/3), FbHyperparameters{},
+                          env->spec().reward_dim);
+  try {
+    ExtractionJob job(untrained, *env, small_config());
+    ADD_FAILURE() << "an untrained agent was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::bad_state);
+    EXPECT_NE(std::string(e.what()).find("allow_untrained"), std::string::npos) << e.what();
+  }
+  ExtractionConfig control = small_config();
+  control.allow_untrained = true;
+  EXPECT_NO_THROW(ExtractionJob(untrained, *env, control));
+}
+
+// The protocol presets set the options the protocol fixes and leave the others.
+TEST(SelectionProtocol, PaperSetsSubsetsAndEpisodesOnly) {
+  ExtractionConfig c = small_config();
+  apply_protocol(c, SelectionProtocol::paper);
+  EXPECT_EQ(c.subset_size, 96u);
+  EXPECT_EQ(c.episodes_per_candidate, 3u);
+  EXPECT_EQ(c.eval_episodes, 20u);
+  EXPECT_EQ(c.gaussian_count, small_config().gaussian_count);
+  apply_protocol(c, SelectionProtocol::whole_pool);
+  EXPECT_EQ(c.subset_size, 0u);
+  EXPECT_EQ(c.episodes_per_candidate, 1u);
+  EXPECT_EQ(c.eval_episodes, 1u);
 }
 
 }  // namespace

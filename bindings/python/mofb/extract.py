@@ -3,6 +3,8 @@ or another with the same spaces), the Pareto front for any preferences, without 
 """
 from __future__ import annotations
 
+import json
+import math
 import os
 import threading
 from dataclasses import dataclass, field
@@ -30,26 +32,54 @@ _EXPORTS = _names.names(capi.MOFB_ENUM_EXPORT_FORMAT)
 
 Utility = Union[str, Callable[[np.ndarray, np.ndarray], float]]
 
-# Option name -> (mofb_job_options field, converter).
-_OPTION_FIELDS = {
-    "pool_size": "pool_size", "pool_episodes": "pool_episodes", "pool_z_every": "pool_z_every",
-    "pool_epsilon": "pool_epsilon", "gaussians": "gaussian_count",
-    "episodes_per_candidate": "episodes_per_candidate", "horizon": "horizon",
-    "prescore_horizon": "prescore_horizon", "top_k": "top_k", "eval_episodes": "eval_episodes",
-    "threads": "num_threads", "seed": "seed", "gamma": "gamma",
-    "match_tolerance": "match_tolerance", "subset_size": "subset_size",
-    "search_budget": "search_budget", "search_parents": "search_parents",
-    "search_children": "search_children", "search_max_generations": "search_max_generations",
-    "search_initial_step": "search_initial_step", "search_min_step": "search_min_step",
-    "pool_restarts": "pool_restart_ratio", "waypoint_hop": "waypoint_max_hop",
-    "waypoint_radius": "waypoint_radius", "waypoint_checks": "waypoint_checks",
-}
-_FLOAT_OPTIONS = {"pool_epsilon", "gamma", "match_tolerance", "search_initial_step", "search_min_step",
-                  "pool_restarts", "waypoint_hop", "waypoint_radius"}
-_WIDE_OPTIONS = {"horizon", "prescore_horizon", "seed", "search_budget"}  # uint64_t fields
-# The paper's protocol (docs/extraction.md): per weight a random subset of 96 candidates, 3
-# estimation and 20 evaluation episodes; options given explicitly win.
-_PAPER_PROTOCOL = {"subset_size": 96, "episodes_per_candidate": 3, "eval_episodes": 20}
+PROTOCOLS = _names.names(capi.MOFB_ENUM_JOB_PROTOCOL)
+_NORMALISATIONS = _names.names(capi.MOFB_ENUM_NORMALISATION)
+# 1.1's spellings, still accepted.
+_PROTOCOL_ALIASES = {"whole-pool": "whole_pool"}
+_NORMALISATION_ALIASES = {"all": "all_candidates"}
+
+# Every field of mofb_job_options is an option of the same name (the struct, from the public
+# header, is the table: a field added there is an option here with no edit); these are the
+# fields set otherwise (the strategy argument, the flags below) ...
+_NOT_OPTIONS = {"struct_size", "strategy", "flags", "this", "thisown"}
+# ... and the shorter names of 1.0, still accepted.
+_OPTION_ALIASES = {"gaussians": "gaussian_count", "threads": "num_threads",
+                   "pool_restarts": "pool_restart_ratio", "waypoint_hop": "waypoint_max_hop"}
+
+
+def _option_fields() -> Dict[str, type]:
+    """The options: each field of mofb_job_options and its type (float or int), read from a
+    default-constructed struct."""
+    o = capi.mofb_job_options()
+    return {name: type(getattr(o, name)) for name in dir(o)
+            if not name.startswith("_") and name not in _NOT_OPTIONS
+            and isinstance(getattr(o, name), (int, float))}
+
+
+_OPTION_FIELDS = _option_fields()
+
+
+def _set_option(o: Any, name: str, value: Any) -> None:
+    field = _OPTION_ALIASES.get(name, name)
+    if field not in _OPTION_FIELDS:
+        known = sorted(list(_OPTION_FIELDS) + list(_OPTION_ALIASES) +
+                       ["allow_untrained", "normalisation", "protocol", "select_discounted"])
+        raise TypeError(f"unknown extraction option {name!r}; known: {known}")
+    if _OPTION_FIELDS[field] is float:
+        setattr(o, field, float(value))
+        return
+    v = _arrays.count(value, name)
+    try:
+        setattr(o, field, v)
+    except OverflowError:
+        raise ValueError(f"{name} is {v}, above the limit of its field") from None
+
+
+def _set_flag(o: Any, name: str, value: Any, bit: int) -> None:
+    if not isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"{name} must be a bool, not {type(value).__name__}")
+    if value:
+        o.flags |= bit
 
 
 def _job_options(strategy: str, options: Dict[str, Any]) -> Any:
@@ -58,50 +88,34 @@ def _job_options(strategy: str, options: Dict[str, Any]) -> Any:
         raise ValueError(f"strategy is {strategy!r}, expected one of {list(STRATEGIES)}")
     o = capi.mofb_job_options()
     o.strategy = STRATEGIES[strategy]
-    protocol = options.pop("protocol", "whole-pool")
-    if protocol == "paper":
-        options = {**_PAPER_PROTOCOL, **options}
-    elif protocol != "whole-pool":
-        raise ValueError(f"protocol is {protocol!r}, expected 'whole-pool' or 'paper'")
+    protocol = options.pop("protocol", "whole_pool")
+    protocol = _PROTOCOL_ALIASES.get(protocol, protocol)
+    if protocol not in PROTOCOLS:
+        raise ValueError(f"protocol is {protocol!r}, expected one of {list(PROTOCOLS)}")
+    # The protocol's presets first, so that the options given explicitly win.
+    capi.mofb_job_options_apply_protocol(o, PROTOCOLS[protocol])
     for name, value in options.items():
         if name == "allow_untrained":
-            if not isinstance(value, (bool, np.bool_)):
-                raise TypeError(f"allow_untrained must be a bool, not {type(value).__name__}")
-            if value:
-                o.flags |= capi.MOFB_JOB_ALLOW_UNTRAINED
-            continue
-        if name == "select_discounted":
-            if not isinstance(value, (bool, np.bool_)):
-                raise TypeError(f"select_discounted must be a bool, not {type(value).__name__}")
-            if value:
-                o.flags |= capi.MOFB_JOB_SELECT_DISCOUNTED
-            continue
-        if name == "normalisation":
-            if value not in ("archive", "all"):
-                raise ValueError(f"normalisation is {value!r}, expected 'archive' or 'all'")
-            if value == "all":
+            _set_flag(o, name, value, capi.MOFB_JOB_ALLOW_UNTRAINED)
+        elif name == "select_discounted":
+            _set_flag(o, name, value, capi.MOFB_JOB_SELECT_DISCOUNTED)
+        elif name == "normalisation":
+            value = _NORMALISATION_ALIASES.get(value, value)
+            if value not in _NORMALISATIONS:
+                raise ValueError(f"normalisation is {value!r}, expected one of "
+                                 f"{list(_NORMALISATIONS)}")
+            if _NORMALISATIONS[value] == capi.MOFB_NORMALISATION_ALL_CANDIDATES:
                 o.flags |= capi.MOFB_JOB_NORMALISE_OVER_ALL_CANDIDATES
-            continue
-        if name not in _OPTION_FIELDS:
-            known = sorted(list(_OPTION_FIELDS) + ["allow_untrained", "normalisation", "protocol",
-                                                   "select_discounted"])
-            raise TypeError(f"unknown extraction option {name!r}; known: {known}")
-        if name in _FLOAT_OPTIONS:
-            setattr(o, _OPTION_FIELDS[name], float(value))
         else:
-            bits = 64 if name in _WIDE_OPTIONS else 32
-            v = _arrays.count(value, name)
-            if v >= 1 << bits:
-                raise ValueError(f"{name} is {v}, above the limit {(1 << bits) - 1}")
-            setattr(o, _OPTION_FIELDS[name], v)
+            _set_option(o, name, value)
     return o
 
 
 def _metrics_dict(m: Any) -> Dict[str, Any]:
-    return {"points": m.points, "has_reference": bool(m.has_reference),
-            "reference_size": m.reference_size, "recovered": m.recovered,
-            "hypervolume": m.hypervolume, "igd": m.igd, "igd_plus": m.igd_plus, "eum": m.eum,
-            "mul": m.mul, "sparsity": m.sparsity}
+    # The library's serialisation (mofb_front_metrics_json), so that the keys are the report's;
+    # a metric without a value is NaN here, as in the struct.
+    return {k: math.nan if v is None else v
+            for k, v in json.loads(capi.mofb_front_metrics_json(m)).items()}
 
 
 @dataclass(frozen=True)
@@ -189,11 +203,14 @@ class Job(HandleOwner):
     weights and seeds as a pretrained agent, shows what pretraining itself contributes.
 
     normalisation="archive" (default) normalises the automatic Chebyshev utility over the ideal
-    and nadir of the non-dominated candidates; "all" over every candidate's estimate (1.0).
+    and nadir of the non-dominated candidates; "all_candidates" ("all" in 1.1) over every
+    candidate's estimate (1.0).
 
     protocol="paper" selects as the seed paper does (docs/extraction.md): each weight from its own
     seeded random subset of 96 candidates (subset_size), with 3 estimation and 20 evaluation
-    episodes; pair it with the linear utility (the default). strategy="adaptive" searches around
+    episodes (the library's preset, mofb_job_options_apply_protocol; options given explicitly
+    win); pair it with the linear utility (the default). protocol="whole_pool" (default;
+    "whole-pool" in 1.1) lets every weight choose from every candidate. strategy="adaptive" searches around
     each weight's best candidates until the first run has taken search_budget environment steps
     (default 100000); later runs select from the cache unless set_search_budget() asks for a
     refinement.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <unordered_map>
 
@@ -33,110 +34,157 @@ std::size_t pool_transitions(const PoolData& pool) {
   return pool.obs_dim == 0 ? 0 : pool.next_obs.size() / pool.obs_dim;
 }
 
+namespace {
+
+// The reward-free rollouts of collect_pool, one episode at a time, into one PoolData.
+class PoolCollector {
+ public:
+  PoolCollector(const LatentPolicies& policies, Environment& env, const PoolSpec& spec)
+      : policies_(policies),
+        env_(env),
+        spec_(spec),
+        s_(env.spec()),
+        d_(policies.z_dim()),
+        obs_(s_.obs_dim),
+        next_(s_.obs_dim),
+        reward_(s_.reward_dim),
+        z_(d_),
+        action_vector_(s_.action_dim),
+        features_(s_.feature_dim),
+        paths_(s_.obs_dim),
+        work_(policies.workspace()) {
+    pool_.obs_dim = s_.obs_dim;
+    pool_.reward_dim = s_.reward_dim;
+    pool_.action_dim = s_.action_dim;
+    pool_.feature_dim = s_.feature_dim;
+  }
+
+  void run_episode(std::size_t e) {
+    RandomStream stream(spec_.seed, kPurposePoolRollout, e);
+    const std::uint64_t seed = restart_seed(e, stream.next_u64());
+    env_.reset(seed, obs_.data());
+    remember(obs_.data());
+    if (e == 0) pool_.start_obs = obs_;
+    std::size_t node = restarts() ? paths_.root(obs_.data(), seed) : ExplorationPaths::kNone;
+    sphere_point(stream, z_.data(), d_);
+    for (std::uint64_t t = 0; t < spec_.horizon; ++t) {
+      if (spec_.z_every != 0 && t != 0 && t % spec_.z_every == 0)
+        sphere_point(stream, z_.data(), d_);
+      int action = 0;
+      const StepOutcome outcome = step(t, stream, action);
+      ++pool_.env_steps;
+      const std::size_t entered = remember(next_.data());
+      if (outcome.terminated && s_.obs_dim != 0) pool_.terminal[entered] = 1;
+      if (restarts()) node = paths_.step(node, action, next_.data());
+      pool_.next_obs.insert(pool_.next_obs.end(), next_.begin(), next_.end());
+      pool_.rewards.insert(pool_.rewards.end(), reward_.begin(), reward_.end());
+      obs_.swap(next_);
+      if (outcome.terminated || outcome.truncated) break;
+      // Arrived: explore from here with a latent of its own.
+      if (!replay_.empty() && t + 1 == replay_.size()) sphere_point(stream, z_.data(), d_);
+    }
+  }
+
+  PoolData take() { return std::move(pool_); }
+
+ private:
+  const LatentPolicies& policies_;
+  Environment& env_;
+  const PoolSpec& spec_;
+  const EnvSpec& s_;
+  std::size_t d_;
+  PoolData pool_;
+  std::vector<double> obs_, next_, reward_, z_, action_vector_, features_;
+  // Observations are compared exactly (bit for bit), as the replay buffer groups them. A hash
+  // of their bits finds the candidates among those seen, so a step that revisits an
+  // observation allocates nothing.
+  std::unordered_multimap<std::uint64_t, std::size_t> seen_;  // hash -> index in distinct_obs
+  ExplorationPaths paths_;
+  std::vector<int> replay_;  // the action path this episode replays first (restarts)
+  std::unique_ptr<LatentPolicies::Workspace> work_;
+
+  bool restarts() const { return spec_.restart_ratio > 0; }
+
+  // The observation's index in distinct_obs, added if new.
+  std::size_t remember(const double* o) {
+    if (s_.obs_dim == 0) return 0;
+    std::uint64_t hash = 0;
+    for (std::size_t i = 0; i < s_.obs_dim; ++i) {
+      std::uint64_t bits;
+      std::memcpy(&bits, o + i, sizeof bits);
+      hash = mix64(hash ^ bits);
+    }
+    const auto range = seen_.equal_range(hash);
+    for (auto it = range.first; it != range.second; ++it) {
+      if (std::memcmp(pool_.distinct_obs.data() + it->second * s_.obs_dim, o,
+                      s_.obs_dim * sizeof(double)) == 0)
+        return it->second;
+    }
+    const std::size_t index = pool_.terminal.size();
+    seen_.emplace(hash, index);
+    pool_.distinct_obs.insert(pool_.distinct_obs.end(), o, o + s_.obs_dim);
+    pool_.terminal.push_back(0);
+    return index;
+  }
+
+  // With restarts, a share of the episodes first replays the path to a rarely entered
+  // observation (replay_), from that path's reset seed; returns the episode's reset seed.
+  std::uint64_t restart_seed(std::size_t e, std::uint64_t seed) {
+    replay_.clear();
+    if (!restarts()) return seed;
+    // Its own stream, so that the rollouts without restarts stay those of restart_ratio 0.
+    RandomStream restart(spec_.seed, kPurposePoolRestart, e);
+    if (restart.uniform() < spec_.restart_ratio) {
+      const std::size_t target = paths_.choose(restart);
+      if (target != ExplorationPaths::kNone) seed = paths_.path(target, replay_);
+    }
+    return seed;
+  }
+
+  // One step at t: epsilon-greedy (a replayed action first), into next_ and reward_.
+  StepOutcome step(std::uint64_t t, RandomStream& stream, int& action) {
+    const double explore = stream.uniform();
+    if (!policies_.continuous()) {
+      const auto random_action = static_cast<int>(stream.below(s_.num_actions));
+      if (t < replay_.size()) {
+        action = replay_[t];
+      } else if (explore < spec_.epsilon) {
+        action = random_action;
+      } else {
+        policies_.act(obs_.data(), z_.data(), 1, &action, nullptr, *work_);
+      }
+      return env_.step(action, next_.data(), reward_.data());
+    }
+    // Uniform in the box with the rate epsilon, the actor's mean otherwise.
+    for (std::size_t j = 0; j < s_.action_dim; ++j) {
+      const double u = stream.uniform();
+      action_vector_[j] = s_.action_low[j] + u * (s_.action_high[j] - s_.action_low[j]);
+    }
+    if (explore >= spec_.epsilon) {
+      policies_.act(obs_.data(), z_.data(), 1, nullptr, action_vector_.data(), *work_);
+    }
+    const StepOutcome outcome =
+        env_.step_continuous(action_vector_.data(), next_.data(), reward_.data());
+    env_.outcome_features(features_.data());
+    pool_.actions.insert(pool_.actions.end(), action_vector_.begin(), action_vector_.end());
+    pool_.features.insert(pool_.features.end(), features_.begin(), features_.end());
+    return outcome;
+  }
+};
+
+}  // namespace
+
 PoolData collect_pool(const LatentPolicies& policies, Environment& env, const PoolSpec& spec) {
-  const EnvSpec& s = env.spec();
   require(spec.restart_ratio == 0 || !policies.continuous(), ErrorKind::not_supported,
           "pool restarts replay discrete action paths; agent with continuous actions cannot use "
           "them (pool_restart_ratio must be 0)");
   require(spec.restart_ratio == 0 || env.deterministic(), ErrorKind::not_supported,
           "pool restarts return to observations by replaying action paths, which needs a "
           "deterministic environment; '" +
-              s.name + "' is not");
-  PoolData pool;
-  pool.obs_dim = s.obs_dim;
-  pool.reward_dim = s.reward_dim;
-  pool.action_dim = s.action_dim;
-  pool.feature_dim = s.feature_dim;
-  const std::size_t d = policies.z_dim();
-  std::vector<double> obs(s.obs_dim), next(s.obs_dim), reward(s.reward_dim), z(d);
-  std::vector<double> action_vector(s.action_dim), features(s.feature_dim);
-  // Observations are compared exactly (bit for bit), as the replay buffer groups them. A hash
-  // of their bits finds the candidates among those seen, so a step that revisits an
-  // observation allocates nothing. Returns the observation's index in distinct_obs.
-  std::unordered_multimap<std::uint64_t, std::size_t> seen;  // hash -> index in distinct_obs
-  auto remember = [&](const double* o) -> std::size_t {
-    if (s.obs_dim == 0) return 0;
-    std::uint64_t hash = 0;
-    for (std::size_t i = 0; i < s.obs_dim; ++i) {
-      std::uint64_t bits;
-      std::memcpy(&bits, o + i, sizeof bits);
-      hash = mix64(hash ^ bits);
-    }
-    const auto range = seen.equal_range(hash);
-    for (auto it = range.first; it != range.second; ++it) {
-      if (std::memcmp(pool.distinct_obs.data() + it->second * s.obs_dim, o,
-                      s.obs_dim * sizeof(double)) == 0)
-        return it->second;
-    }
-    const std::size_t index = pool.terminal.size();
-    seen.emplace(hash, index);
-    pool.distinct_obs.insert(pool.distinct_obs.end(), o, o + s.obs_dim);
-    pool.terminal.push_back(0);
-    return index;
-  };
-  const bool restarts = spec.restart_ratio > 0;
-  ExplorationPaths paths(s.obs_dim);
-  std::vector<int> replay;
-  const std::unique_ptr<LatentPolicies::Workspace> work = policies.workspace();
-  for (std::size_t e = 0; e < spec.episodes; ++e) {
-    RandomStream stream(spec.seed, kPurposePoolRollout, e);
-    std::uint64_t seed = stream.next_u64();
-    replay.clear();
-    if (restarts) {
-      // Its own stream, so that the rollouts without restarts stay those of restart_ratio 0.
-      RandomStream restart(spec.seed, kPurposePoolRestart, e);
-      if (restart.uniform() < spec.restart_ratio) {
-        const std::size_t target = paths.choose(restart);
-        if (target != ExplorationPaths::kNone) seed = paths.path(target, replay);
-      }
-    }
-    env.reset(seed, obs.data());
-    remember(obs.data());
-    if (e == 0) pool.start_obs = obs;
-    std::size_t node = restarts ? paths.root(obs.data(), seed) : ExplorationPaths::kNone;
-    sphere_point(stream, z.data(), d);
-    for (std::uint64_t t = 0; t < spec.horizon; ++t) {
-      if (spec.z_every != 0 && t != 0 && t % spec.z_every == 0) sphere_point(stream, z.data(), d);
-      int action = 0;
-      const double explore = stream.uniform();
-      StepOutcome outcome;
-      if (policies.continuous()) {
-        // Uniform in the box with the rate epsilon, the actor's mean otherwise.
-        for (std::size_t j = 0; j < s.action_dim; ++j) {
-          const double u = stream.uniform();
-          action_vector[j] = s.action_low[j] + u * (s.action_high[j] - s.action_low[j]);
-        }
-        if (explore >= spec.epsilon) {
-          policies.act(obs.data(), z.data(), 1, nullptr, action_vector.data(), *work);
-        }
-        outcome = env.step_continuous(action_vector.data(), next.data(), reward.data());
-        env.outcome_features(features.data());
-        pool.actions.insert(pool.actions.end(), action_vector.begin(), action_vector.end());
-        pool.features.insert(pool.features.end(), features.begin(), features.end());
-      } else {
-        const auto random_action = static_cast<int>(stream.below(s.num_actions));
-        if (t < replay.size()) {
-          action = replay[t];
-        } else if (explore < spec.epsilon) {
-          action = random_action;
-        } else {
-          policies.act(obs.data(), z.data(), 1, &action, nullptr, *work);
-        }
-        outcome = env.step(action, next.data(), reward.data());
-      }
-      ++pool.env_steps;
-      const std::size_t entered = remember(next.data());
-      if (outcome.terminated && s.obs_dim != 0) pool.terminal[entered] = 1;
-      if (restarts) node = paths.step(node, action, next.data());
-      pool.next_obs.insert(pool.next_obs.end(), next.begin(), next.end());
-      pool.rewards.insert(pool.rewards.end(), reward.begin(), reward.end());
-      obs.swap(next);
-      if (outcome.terminated || outcome.truncated) break;
-      // Arrived: explore from here with a latent of its own.
-      if (!replay.empty() && t + 1 == replay.size()) sphere_point(stream, z.data(), d);
-    }
-  }
-  return pool;
+              env.spec().name + "' is not");
+  PoolCollector collector(policies, env, spec);
+  for (std::size_t e = 0; e < spec.episodes; ++e) collector.run_episode(e);
+  return collector.take();
 }
 
 namespace {

@@ -177,13 +177,10 @@ std::string render(std::string_view page, const std::map<std::string, std::strin
   return out;
 }
 
-}  // namespace
-
-std::string results_to_html(const ExtractionJob& job, const ExplorerOptions& options,
-                            std::uint64_t& trace_steps) {
+// What produced the page: the environment, the objectives scored and the agent.
+json provenance(const ExtractionJob& job, const ExplorerOptions& options, json data) {
   const auto& r = job.results();
   const EnvSpec& spec = job.environment_spec();
-  json data = {{"format", "mofb-front-explorer"}, {"format_version", 1}};
   data["library_version"] = options.library_version;
   data["environment"] = spec.name;
   data["objectives"] = r.objectives;
@@ -195,9 +192,12 @@ std::string results_to_html(const ExtractionJob& job, const ExplorerOptions& opt
   data["agent"] = {{"kind", agent.kind},           {"z_dim", job.z_dim()},
                    {"env_steps", agent.env_steps}, {"updates", agent.updates},
                    {"episodes", agent.episodes},   {"fingerprint", hex64(agent.fingerprint)}};
-  data["results"] = json::parse(results_to_json(job, options.library_version));
+  return data;
+}
 
-  const Choices choices = choices_of(job, options.max_choices);
+// What the page re-selects from: the distinct candidate estimates and the job's rule.
+json selection_json(const ExtractionJob& job, const Choices& choices) {
+  const auto& r = job.results();
   json groups = json::array();
   for (std::size_t g = 0; g < choices.first.size(); ++g) {
     const std::vector<double>* eval = job.candidate_evaluation(choices.first[g]);
@@ -217,16 +217,21 @@ std::string results_to_html(const ExtractionJob& job, const ExplorerOptions& opt
             "The job used the caller's utility function, which the page cannot run: it offers "
             "the linear and Chebyshev utilities.";
   }
-  data["selection"] = {{"returns", job.config().select_discounted ? "discounted" : "undiscounted"},
-                       {"utility", utility_json(job)},
-                       {"normalisation", normalisation_name(job.config().normalisation)},
-                       {"exact", choices.exact && job.utility().kind() != UtilityKind::callback},
-                       {"note", note},
-                       {"groups", groups},
-                       {"complete", choices.complete},
-                       {"distinct_total", choices.distinct}};
+  return {{"returns", job.config().select_discounted ? "discounted" : "undiscounted"},
+          {"utility", utility_json(job)},
+          {"normalisation", normalisation_name(job.config().normalisation)},
+          {"exact", choices.exact && job.utility().kind() != UtilityKind::callback},
+          {"note", note},
+          {"groups", groups},
+          {"complete", choices.complete},
+          {"distinct_total", choices.distinct}};
+}
 
-  // Traces: the selections first, then the non-dominated choices, up to max_traces.
+// The traced episodes: the selections first, then the non-dominated choices, up to
+// max_traces; sets data's "traces" and "traces_note".
+void add_traces(const ExtractionJob& job, const ExplorerOptions& options, const Choices& choices,
+                json& data, std::uint64_t& trace_steps) {
+  const auto& r = job.results();
   std::vector<std::size_t> traced;
   auto add = [&](std::size_t i) {
     if (traced.size() < options.max_traces &&
@@ -249,18 +254,25 @@ std::string results_to_html(const ExtractionJob& job, const ExplorerOptions& opt
           trace_json(episodes[k], job.reward_dim(), options.max_trace_points);
     }
     traces_note = "Traced " + std::to_string(traced.size()) +
-                  " candidates' first evaluation "
-                  "episodes (" +
-                  std::to_string(trace_steps) +
-                  " env steps, not counted in the "
-                  "job's).";
+                  " candidates' first evaluation episodes (" + std::to_string(trace_steps) +
+                  " env steps, not counted in the job's).";
   }
   data["traces"] = traces;
   data["traces_note"] = traces_note;
-  data["layout"] = layout_json(job.environment_layout());
+}
 
+}  // namespace
+
+std::string results_to_html(const ExtractionJob& job, const ExplorerOptions& options,
+                            std::uint64_t& trace_steps) {
+  json data = provenance(job, options, {{"format", "mofb-front-explorer"}, {"format_version", 1}});
+  data["results"] = json::parse(results_to_json(job, options.library_version));
+  const Choices choices = choices_of(job, options.max_choices);
+  data["selection"] = selection_json(job, choices);
+  add_traces(job, options, choices, data, trace_steps);
+  data["layout"] = layout_json(job.environment_layout());
   return render(explorer_assets::page,
-                {{"TITLE", html_escape("libmofb front explorer: " + spec.name)},
+                {{"TITLE", html_escape("libmofb front explorer: " + job.environment_spec().name)},
                  {"CSS", explorer_assets::style},
                  {"JS", explorer_assets::script},
                  {"DATA", script_safe(data.dump())}});

@@ -36,6 +36,10 @@ ExtractionJob::ExtractionJob(std::unique_ptr<LatentPolicies> policies, Environme
   validate(config_);
   const EnvSpec& spec = env.spec();
   policies_->check_env(spec);
+  require(config_.allow_untrained || policies_->summary().updates > 0, ErrorKind::bad_state,
+          "the agent is untrained (0 gradient updates): pretrain it or load a checkpoint first, "
+          "or allow the untrained-network control explicitly (allow_untrained; "
+          "MOFB_JOB_ALLOW_UNTRAINED in the C API's opts->flags)");
   try {
     owned_env_ = env.clone();
     env_ = owned_env_.get();

@@ -59,6 +59,10 @@ struct ExtractionConfig {
   // 0 = every weight chooses from every candidate.
   std::size_t subset_size = 0;
   AdaptiveSearchSpec search;  // the adaptive strategy's search (ignored by the others)
+  // Accept an agent that took no gradient update: the untrained-network control, which every
+  // quality figure is compared with. Without it such an agent is refused (Error bad_state),
+  // since extracting before pretraining is usually a mistake.
+  bool allow_untrained = false;
   // Composite candidates through waypoints (waypoints.h), built from the pool's candidates
   // (ignored by embedding_only); max_hop 0 = none.
   WaypointSpec waypoints;

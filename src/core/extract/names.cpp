@@ -70,4 +70,20 @@ const char* state_name(JobState s) {
   return "?";
 }
 
+const char* weight_scheme_name(WeightScheme s) {
+  switch (s) {
+    case WeightScheme::evenly_spaced:
+      return "even";
+    case WeightScheme::simplex_lattice:
+      return "lattice";
+    case WeightScheme::random:
+      return "random";
+  }
+  return "?";
+}
+
+const char* protocol_name(SelectionProtocol p) {
+  return p == SelectionProtocol::paper ? "paper" : "whole_pool";
+}
+
 }  // namespace mofb::core

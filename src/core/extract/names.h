@@ -5,7 +5,9 @@
 
 #include "core/extract/candidates.h"
 #include "core/extract/job.h"
+#include "core/extract/protocols.h"
 #include "core/extract/utility.h"
+#include "core/pareto/weights.h"
 
 namespace mofb::core {
 
@@ -14,5 +16,7 @@ const char* utility_kind_name(UtilityKind k);              // "linear", "chebysh
 const char* normalisation_name(ChebyshevNormalisation n);  // "archive", "all_candidates"
 const char* phase_name(JobPhase p);                        // "idle", "pool", ..., "search"
 const char* state_name(JobState s);                        // "idle", "running", ..., "canceled"
+const char* weight_scheme_name(WeightScheme s);            // "even", "lattice", "random"
+const char* protocol_name(SelectionProtocol p);            // "whole_pool", "paper"
 
 }  // namespace mofb::core

@@ -95,11 +95,6 @@ class RolloutEngine {
   const std::atomic<bool>* cancel_;
   std::size_t chunk_size_;
   bool clonable_ = true;
-
-  void run_chunk(const double* z, const std::vector<const CandidateRoute*>* routes,
-                 std::size_t first, std::size_t count, const RolloutSpec& spec,
-                 const std::vector<std::uint64_t>& episode_seeds, RolloutReturns& out,
-                 std::uint64_t& steps) const;
 };
 
 }  // namespace mofb::core

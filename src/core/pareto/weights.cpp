@@ -162,4 +162,25 @@ PointSet random_weights(std::size_t num_weights, std::size_t dim, std::uint64_t 
   return weights;
 }
 
+PointSet generate_weights(WeightScheme scheme, std::size_t dim, std::size_t count,
+                          std::uint64_t seed) {
+  switch (scheme) {
+    case WeightScheme::evenly_spaced:
+      require(dim == 2, ErrorKind::invalid_argument,
+              "evenly spaced weights need 2 objectives, the job has " + std::to_string(dim));
+      require(count >= 2, ErrorKind::out_of_range,
+              "count is " + std::to_string(count) + ", expected >= 2");
+      return evenly_spaced_weights(count);
+    case WeightScheme::simplex_lattice:
+      require(count > 0 || dim <= 1, ErrorKind::out_of_range, "count (divisions) is 0");
+      require(count <= std::numeric_limits<std::uint32_t>::max(), ErrorKind::out_of_range,
+              "count (divisions) is " + std::to_string(count) + ", above 2^32 - 1");
+      return simplex_lattice(dim, static_cast<std::uint32_t>(count));
+    case WeightScheme::random:
+      require(count > 0, ErrorKind::out_of_range, "count is 0");
+      return random_weights(count, dim, seed);
+  }
+  throw Error(ErrorKind::internal, "generate_weights: unknown scheme");
+}
+
 }  // namespace mofb::core

@@ -28,6 +28,15 @@ PointSet simplex_lattice(std::size_t dim, std::uint32_t divisions);
 // num_weights Dirichlet(1) weights from the stream (seed, kPurposeWeights).
 PointSet random_weights(std::size_t num_weights, std::size_t dim, std::uint64_t seed);
 
+// The weight generators by name (the C API's mofb_weight_scheme, same values).
+enum class WeightScheme { evenly_spaced, simplex_lattice, random };
+
+// `count` weights (evenly_spaced: at least 2, for 2 objectives; random: at least 1) or, for
+// simplex_lattice, divisions (0 only for one objective), over `dim` objectives; Error
+// invalid_argument / out_of_range naming what is wrong. seed is used by random only.
+PointSet generate_weights(WeightScheme scheme, std::size_t dim, std::size_t count,
+                          std::uint64_t seed);
+
 // Makes the left-to-right sum of a row of non-negative values that sum to 1 up to rounding
 // (k_i / divisions, or normalised draws) exactly 1.0, by setting the last positive coordinate
 // to 1 minus the sum of those before it. Zeros stay zero, and the coordinate moves by about
