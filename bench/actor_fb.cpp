@@ -15,7 +15,7 @@
 //   ref=-100,-100      the hypervolume reference point (default: the environment's, else this)
 //   coverage=PATH      only describe what a checkpoint's stored transitions cover (the per-step
 //                      reward and feature ranges of its sample of up to 10,000), e.g. one of
-//                      `mofb reproduce-continuous`'s: where a front stays short, whether the
+//                      `mofb-reproduce continuous`'s: where a front stays short, whether the
 //                      data ever held fast or high motion decides between exploration and
 //                      learning (docs/RESULTS.md)
 //

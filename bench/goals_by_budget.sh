@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Goal reaching against pretraining steps, from the checkpoints of
-#   mofb reproduce --dst-steps B1,B2,... --ftn-steps C1,C2,... --out OUT_DIR
+#   mofb-reproduce discrete --dst-steps B1,B2,... --ftn-steps C1,C2,... --out OUT_DIR
 # (OUT_DIR/{dst,ftn6}/seedN/stepsB/agent.mofb and the untrained control seedN/control.mofb):
 # for every seed and budget, the goals z = B(goal) reaches by a shortest path (DST: 10
 # treasures, Fruit Tree depth 6: 64 leaves) and the goals exact planning on the same B reaches,

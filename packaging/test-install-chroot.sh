@@ -12,7 +12,8 @@
 # In the root it: installs libmofb1, libmofb-dev, python3-mofb, mofb-tools and mofb-mpi with apt;
 # compiles and runs examples/c/extract_custom_env.c through pkg-config and through CMake
 # find_package(mofb); imports mofb with /usr/bin/python3 and runs a pretrain -> extract; runs the
-# mofb CLI; purges the packages and checks that none of their files is left.
+# mofb and mofb-reproduce commands; purges the packages and checks that none of their files is
+# left.
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 debs=$(cd "${1:-$repo/build/debs}" && pwd)
@@ -97,6 +98,11 @@ in_root sh -c 'mofb version && mofb front dst-concave --gamma 0.99 | head -4 &&
   mofb pretrain --env dst-convex --steps 2000 --z-dim 16 --f-hidden 32 --b-hidden 32 --set random_steps=500 -o /tmp/a.mofb --quiet &&
   mofb extract --agent /tmp/a.mofb --env dst-convex --weights 11 --pool-episodes 8 --gaussians 64 --quiet | head -3 &&
   man -w mofb 2> /dev/null || test -f /usr/share/man/man1/mofb.1.gz'
+
+step "the mofb-reproduce command, and the old mofb reproduce naming it"
+in_root sh -c 'mofb-reproduce --version && mofb-reproduce discrete --help | grep -q -- --budget-curve &&
+  mofb reproduce 2>&1 | grep "mofb-reproduce discrete" &&
+  (man -w mofb-reproduce 2> /dev/null || test -f /usr/share/man/man1/mofb-reproduce.1.gz)'
 
 step "the mofb-mpi command on 2 ranks (the same table as mofb extract)"
 in_root sh -c 'mofb extract --agent /tmp/a.mofb --env dst-convex --weights 11 --pool-episodes 8 --gaussians 64 --quiet --print-json > /tmp/one.json &&

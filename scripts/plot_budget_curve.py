@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The budget-curve plot of `mofb reproduce --budget-curve`.
+"""The budget-curve plot of `mofb-reproduce discrete --budget-curve`.
 
 Usage: /usr/bin/python3 scripts/plot_budget_curve.py BUDGET_CURVE_JSON [OUT_PNG]
 

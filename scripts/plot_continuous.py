@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The fronts of `mofb reproduce-continuous`: per environment, every seed's front of discounted
+"""The fronts of `mofb-reproduce continuous`: per environment, every seed's front of discounted
 returns (pretrained and untrained control), the hypervolume reference point, and the peers'
 hypervolumes in the legend.
 

@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""Front-versus-reference plots of `mofb reproduce` (or `mofb extract --json FILE`) results.
+"""Front-versus-reference plots of `mofb-reproduce discrete` results (or `mofb extract --json
+FILE`).
 
 Usage: /usr/bin/python3 scripts/plot_fronts.py DIR_OR_JSON...
 

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The plot of `mofb reproduce --harder`.
+"""The plot of `mofb-reproduce discrete --harder`.
 
 Usage: /usr/bin/python3 scripts/plot_harder.py RESULTS_HARDER_JSON [OUT_PNG]
 

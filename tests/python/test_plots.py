@@ -1,6 +1,6 @@
-"""The plot scripts of `mofb reproduce` (scripts/plot_*.py) on small hand-written results files:
-every panel drawn, including an environment without a reference front (Mountain Car), which the
-harder plot shows as the hypervolume itself."""
+"""The plot scripts of `mofb-reproduce` (scripts/plot_*.py) on small hand-written results
+files: every panel drawn, including an environment without a reference front (Mountain Car),
+which the harder plot shows as the hypervolume itself."""
 import json
 import os
 import subprocess
