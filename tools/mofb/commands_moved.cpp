@@ -11,7 +11,7 @@
 namespace mofb_cli {
 namespace {
 
-constexpr int kMovedExitStatus = 2;  // a usage error, as CLI11 reports an unknown command
+constexpr int kMovedExitStatus = 2;  // the conventional status of a command-line usage error
 
 void add_moved_command(CLI::App& app, const std::string& old_name, const std::string& new_name) {
   auto* cmd = app.add_subcommand(old_name, "");
