@@ -382,7 +382,8 @@ static void test_enum_names(void **state) {
   const int32_t kinds[] = {
       MOFB_ENUM_CANDIDATE_STRATEGY, MOFB_ENUM_WEIGHT_SCHEME, MOFB_ENUM_UTILITY_KIND,
       MOFB_ENUM_OBS_ENCODING,       MOFB_ENUM_EXPORT_FORMAT, MOFB_ENUM_JOB_PHASE,
-      MOFB_ENUM_JOB_STATE,          MOFB_ENUM_AGENT_KIND,    MOFB_ENUM_FRONT_KIND};
+      MOFB_ENUM_JOB_STATE,          MOFB_ENUM_AGENT_KIND,    MOFB_ENUM_FRONT_KIND,
+      MOFB_ENUM_JOB_PROTOCOL,       MOFB_ENUM_NORMALISATION};
   size_t k, i;
   const char *name = NULL;
   int32_t value = -1, previous;
@@ -410,6 +411,46 @@ static void test_enum_names(void **state) {
   assert_int_equal(value, MOFB_ENCODING_ONE_HOT);
   expect_ok(mofb_enum_value(&value, MOFB_ENUM_EXPORT_FORMAT, "html"));
   assert_int_equal(value, MOFB_EXPORT_HTML);
+}
+
+/* The paper's protocol is one preset of the library's: it sets the options the protocol fixes
+ * and leaves the others; whole_pool sets them back. */
+static void test_protocol_presets(void **state) {
+  mofb_job_options opts = MOFB_JOB_OPTIONS_INIT;
+  (void)state;
+  opts.gaussian_count = 17;
+  expect_ok(mofb_job_options_apply_protocol(&opts, MOFB_PROTOCOL_PAPER));
+  assert_int_equal(opts.subset_size, 96);
+  assert_int_equal(opts.episodes_per_candidate, 3);
+  assert_int_equal(opts.eval_episodes, 20);
+  assert_int_equal(opts.gaussian_count, 17);
+  expect_ok(mofb_job_options_apply_protocol(&opts, MOFB_PROTOCOL_WHOLE_POOL));
+  assert_int_equal(opts.subset_size, 0);
+  assert_int_equal(opts.episodes_per_candidate, 1);
+  assert_int_equal(opts.eval_episodes, 1);
+}
+
+/* The metrics' JSON is the report's: every field by name, null for NaN. */
+static void test_metrics_json(void **state) {
+  mofb_front_metrics m = MOFB_FRONT_METRICS_INIT;
+  char text[512];
+  size_t length = 0, again = 0;
+  (void)state;
+  m.points = 3;
+  m.recovered = 2;
+  m.has_reference = 1;
+  m.hypervolume = 1.5;
+  m.igd = NAN;
+  expect_ok(mofb_front_metrics_json(NULL, 0, &length, &m));
+  expect_ok(mofb_front_metrics_json(text, sizeof text, &again, &m));
+  assert_int_equal(again, length);
+  assert_int_equal(strlen(text), length);
+  assert_non_null(strstr(text, "\"points\":3"));
+  assert_non_null(strstr(text, "\"has_reference\":true"));
+  assert_non_null(strstr(text, "\"hypervolume\":1.5"));
+  assert_non_null(strstr(text, "\"igd\":null"));
+  assert_non_null(strstr(text, "\"igd_plus\":"));
+  assert_non_null(strstr(text, "\"sparsity\":"));
 }
 
 static void test_export(void **state) {
@@ -662,6 +703,8 @@ int main(void) {
       cmocka_unit_test(test_run_results_and_late_binding),
       cmocka_unit_test(test_cancel_and_background_runs),
       cmocka_unit_test(test_enum_names),
+      cmocka_unit_test(test_protocol_presets),
+      cmocka_unit_test(test_metrics_json),
       cmocka_unit_test(test_export),
       cmocka_unit_test(test_untrained_control),
       cmocka_unit_test(test_adaptive_search_and_refinement),

@@ -93,7 +93,7 @@ mofb_cli_error_test(extract_bad_objective "objective index 7"
   extract --agent ${MOFB_CLI_CHECKPOINT} --env dst-convex --objectives 7 --quiet)
 mofb_cli_error_test(extract_bad_strategy "--strategy must be"
   extract --agent ${MOFB_CLI_CHECKPOINT} --env dst-convex --strategy nope --quiet)
-mofb_cli_error_test(extract_bad_normalisation "--normalisation must be archive or all"
+mofb_cli_error_test(extract_bad_normalisation "--normalisation must be one of archive, all_candidates"
   extract --agent ${MOFB_CLI_CHECKPOINT} --env dst-convex --normalisation pareto --quiet)
 mofb_cli_test(extract_normalisation_all "dst-convex +selected"
   extract --agent ${MOFB_CLI_CHECKPOINT} --env dst-convex --utility chebyshev --normalisation all
@@ -106,7 +106,7 @@ mofb_cli_test(extract_paper_protocol "dst-convex +selected"
   extract --agent ${MOFB_CLI_CHECKPOINT} --env dst-convex --protocol paper --weights 11
   --pool-episodes 4 --gaussians 200 --quiet)
 set_tests_properties(cli_extract_paper_protocol PROPERTIES DEPENDS cli_pretrain)
-mofb_cli_error_test(extract_bad_protocol "--protocol must be whole-pool or paper"
+mofb_cli_error_test(extract_bad_protocol "--protocol must be one of whole_pool, paper"
   extract --agent ${MOFB_CLI_CHECKPOINT} --env dst-convex --protocol fast --quiet)
 mofb_cli_error_test(extract_adaptive_with_subsets "subset_size .* does not combine with the adaptive"
   extract --agent ${MOFB_CLI_CHECKPOINT} --env dst-convex --strategy adaptive --protocol paper --quiet)

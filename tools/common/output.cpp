@@ -137,6 +137,11 @@ void write_text_file_atomically(const std::string& path, const std::string& text
 int32_t enum_option(mofb_enum_kind kind, const std::string& name, const char* option) {
   int32_t value = 0;
   if (mofb_enum_value(&value, kind, name.c_str()) == MOFB_OK) return value;
+  // The library's names use underscores; a command line may spell them with hyphens
+  // ("whole-pool", as 1.1's --protocol did).
+  std::string underscored = name;
+  std::replace(underscored.begin(), underscored.end(), '-', '_');
+  if (mofb_enum_value(&value, kind, underscored.c_str()) == MOFB_OK) return value;
   throw std::runtime_error(std::string(option) + " must be one of " + joined_names(kind) +
                            ", not '" + name + "'");
 }

@@ -28,9 +28,8 @@ std::vector<Recipe> protocol_recipes(const ReproduceOptions& o, uint64_t search_
     std::vector<Recipe> recipes = {whole_pool_recipe(o.pool_episodes, o.pool_size, 0),
                                    whole_pool_recipe(o.pool_episodes, o.pool_size, o.gaussians)};
     for (Recipe& r : recipes) {
-      r.options.subset_size = 96;
-      r.options.episodes_per_candidate = 3;
-      r.options.eval_episodes = 20;
+      // The library's preset: per-weight subsets of 96, 3 estimation and 20 evaluation episodes.
+      mofb::check(mofb_job_options_apply_protocol(&r.options, MOFB_PROTOCOL_PAPER));
       r.chebyshev = false;
     }
     return recipes;

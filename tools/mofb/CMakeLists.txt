@@ -7,6 +7,7 @@ add_library(mofb_cli_commands STATIC
   commands_front.cpp
   commands_agent.cpp
   commands_extract.cpp
+  job_option_flags.cpp
   commands_moved.cpp
 )
 target_include_directories(mofb_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

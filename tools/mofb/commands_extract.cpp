@@ -11,10 +11,18 @@
 
 #include "commands.h"
 #include "extract_context.h"
+#include "job_option_flags.h"
 #include "output.h"
 
 namespace mofb_cli {
 namespace {
+
+// The library's defaults, but every CPU for the rollouts (as `mofb pretrain`).
+mofb_job_options cli_job_defaults() {
+  mofb_job_options options = mofb::job_options();
+  options.num_threads = 0;
+  return options;
+}
 
 struct ExtractOptions {
   std::vector<std::string> agents;
@@ -25,7 +33,7 @@ struct ExtractOptions {
   std::vector<uint32_t> objectives;
   std::string utility = "linear";
   std::vector<double> chebyshev_reference;
-  mofb_job_options job = mofb::job_options();
+  mofb_job_options job = cli_job_defaults();
   std::string json_path, csv_path, html_path;
   bool show_fronts = false;
   bool quiet = false;
@@ -33,13 +41,8 @@ struct ExtractOptions {
   bool allow_untrained = false;
   bool select_discounted = false;
   std::string normalisation = "archive";
-  std::string protocol = "whole-pool";
+  std::string protocol = "whole_pool";
 };
-
-// The paper's protocol (docs/extraction.md): per weight a random subset of 96 candidates, 3
-// estimation episodes per candidate and 20 evaluation episodes per selection (episodes only
-// matter on a stochastic environment), with the linear utility. Options given explicitly win.
-constexpr uint32_t kPaperSubsetSize = 96, kPaperCandidateEpisodes = 3, kPaperEvalEpisodes = 20;
 
 const char* phase_name(int32_t phase) {
   switch (phase) {
@@ -86,30 +89,16 @@ std::string agent_label(const std::string& path) {
   return dot == std::string::npos || dot == 0 ? name : name.substr(0, dot);
 }
 
-nlohmann::json metrics_json(const mofb_front_metrics& m) {
-  auto number = [](double v) {
-    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-  };
-  return {{"points", m.points},
-          {"recovered", m.recovered},
-          {"reference_size", m.reference_size},
-          {"hypervolume", m.hypervolume},
-          {"igd", number(m.igd)},
-          {"eum", number(m.eum)},
-          {"mul", number(m.mul)}};
-}
-
 void run_extract(const ExtractOptions& o, const ExtractContext& context) {
   mofb_job_options options = o.job;
   options.strategy = strategy_from(o.strategy);
   if (o.allow_untrained) options.flags |= MOFB_JOB_ALLOW_UNTRAINED;
   if (o.select_discounted) options.flags |= MOFB_JOB_SELECT_DISCOUNTED;
-  if (o.normalisation == "all") {
+  // "all" is 1.1's spelling of all_candidates.
+  const std::string normalisation = o.normalisation == "all" ? "all_candidates" : o.normalisation;
+  if (enum_option(MOFB_ENUM_NORMALISATION, normalisation, "--normalisation") ==
+      MOFB_NORMALISATION_ALL_CANDIDATES)
     options.flags |= MOFB_JOB_NORMALISE_OVER_ALL_CANDIDATES;
-  } else if (o.normalisation != "archive") {
-    throw std::runtime_error("--normalisation must be archive or all, not '" + o.normalisation +
-                             "'");
-  }
   const bool several_envs = o.envs.size() > 1, several_agents = o.agents.size() > 1;
   std::vector<std::vector<std::string>> rows;
   nlohmann::json summary = nlohmann::json::array();
@@ -159,8 +148,8 @@ void run_extract(const ExtractOptions& o, const ExtractContext& context) {
                               {"seconds", info.last_run_seconds}};
       for (const mofb_front_kind which : {MOFB_FRONT_SELECTED, MOFB_FRONT_ARCHIVE}) {
         const mofb_front_metrics m = job.metrics(which);
-        const char* kind = which == MOFB_FRONT_SELECTED ? "selected" : "archive";
-        entry[kind] = metrics_json(m);
+        const std::string kind = mofb::enum_name(MOFB_ENUM_FRONT_KIND, which);
+        entry[kind] = nlohmann::json::parse(mofb::metrics_json(m));  // the library's keys
         std::vector<std::string> row;
         if (several_agents) row.push_back(label);
         const std::vector<std::string> cells = {
@@ -230,29 +219,13 @@ void add_extract_command(CLI::App& app, const ExtractContext& context) {
   cmd->add_option("--strategy", o->strategy,
                   "Candidates: " + joined_names(MOFB_ENUM_CANDIDATE_STRATEGY))
       ->capture_default_str();
-  cmd->add_option(
-         "--protocol", o->protocol,
-         "Selection: whole-pool (every weight chooses from every candidate) or paper (per weight "
-         "a random subset of --subset-size 96 candidates, --episodes 3, --eval-episodes 20)")
+  cmd->add_option("--protocol", o->protocol,
+                  "Selection protocol: " + joined_names(MOFB_ENUM_JOB_PROTOCOL) +
+                      " (every weight chooses from every candidate; or the seed paper's per-weight "
+                      "random subsets of 96 candidates, 3 estimation and 20 evaluation episodes, "
+                      "the library's preset); options given explicitly win")
       ->capture_default_str();
-  auto* subset =
-      cmd->add_option(
-             "--subset-size", o->job.subset_size,
-             "Each weight chooses from its own random subset of this many candidates (0 = all)")
-          ->capture_default_str();
-  auto* episodes = cmd->add_option("--episodes", o->job.episodes_per_candidate,
-                                   "Estimation episodes per candidate (stochastic environments)")
-                       ->capture_default_str();
-  cmd->add_option("--search-budget", o->job.search_budget,
-                  "adaptive: environment steps of the run, pool included (0 = no search)")
-      ->capture_default_str();
-  cmd->add_option("--search-parents", o->job.search_parents,
-                  "adaptive: best distinct candidates per weight that parent a generation (0 = 2)");
-  cmd->add_option("--search-children", o->job.search_children,
-                  "adaptive: new latents per parent per generation (0 = 8)");
-  cmd->add_option(
-      "--search-step", o->job.search_initial_step,
-      "adaptive: first step size, about the angle in radians between parent and child (0 = 1.0)");
+  auto job_flags = std::make_shared<JobOptionFlags>(*cmd, o->job);
   cmd->add_option("--objectives", o->objectives, "Objective indices, comma-separated (default all)")
       ->delimiter(',');
   cmd->add_option("--utility", o->utility, joined_names(MOFB_ENUM_UTILITY_KIND))
@@ -260,49 +233,6 @@ void add_extract_command(CLI::App& app, const ExtractContext& context) {
   cmd->add_option("--chebyshev-ref", o->chebyshev_reference,
                   "Chebyshev reference point, comma-separated")
       ->delimiter(',');
-  cmd->add_option("--pool-size", o->job.pool_size, "Distinct visited observations embedded")
-      ->capture_default_str();
-  cmd->add_option("--pool-episodes", o->job.pool_episodes, "Reward-free pool rollouts")
-      ->capture_default_str();
-  cmd->add_option("--pool-epsilon", o->job.pool_epsilon, "Random-action rate of the pool rollouts")
-      ->capture_default_str();
-  cmd->add_option("--pool-z-every", o->job.pool_z_every,
-                  "Pool rollouts resample z every k steps (0 = per episode)")
-      ->capture_default_str();
-  cmd->add_option("--pool-restarts", o->job.pool_restart_ratio,
-                  "Share of the pool rollouts that first return to a rarely entered observation "
-                  "by replaying its action path (deterministic environments)")
-      ->capture_default_str();
-  cmd->add_option("--waypoint-hop", o->job.waypoint_max_hop,
-                  "> 0: composite candidates toward far pool observations through others, in "
-                  "hops of at most this many estimated steps (0 = none)")
-      ->capture_default_str();
-  cmd->add_option("--waypoint-checks", o->job.waypoint_checks,
-                  "Rounds of route checking: rollouts drop the hops they miss, then routes are "
-                  "planned again (0 = none)")
-      ->capture_default_str();
-  cmd->add_option("--waypoint-radius", o->job.waypoint_radius,
-                  "A waypoint is entered within this distance (0 = equal observations)")
-      ->capture_default_str();
-  cmd->add_option("--gaussians", o->job.gaussian_count, "Gaussian candidates")
-      ->capture_default_str();
-  cmd->add_option("--horizon", o->job.horizon, "Steps per episode, 0 = the environment's limit")
-      ->capture_default_str();
-  cmd->add_option("--prescore-horizon", o->job.prescore_horizon,
-                  "Two-stage: prescore horizon (0 = off)")
-      ->capture_default_str();
-  cmd->add_option("--top-k", o->job.top_k, "Two-stage: candidates refined per weight")
-      ->capture_default_str();
-  auto* eval = cmd->add_option("--eval-episodes", o->job.eval_episodes,
-                               "Fresh evaluation episodes per selection")
-                   ->capture_default_str();
-  cmd->add_option("--gamma", o->job.gamma, "Discount of the returns behind hypervolumes")
-      ->capture_default_str();
-  cmd->add_option("--seed", o->job.seed, "Seed of every random choice")->capture_default_str();
-  o->job.num_threads = 0;  // every CPU, as `mofb pretrain`
-  cmd->add_option("--threads", o->job.num_threads,
-                  "Rollout threads, 0 = one per CPU (results do not depend on it)")
-      ->capture_default_str();
   cmd->add_option(
       "--json", o->json_path,
       "Write the full results as JSON to FILE (FILE.AGENT.ENV.json for several agents or envs)");
@@ -311,10 +241,11 @@ void add_extract_command(CLI::App& app, const ExtractContext& context) {
       "--html", o->html_path,
       "Write the front explorer to FILE: one self-contained page with the fronts, every "
       "weight's choice, preference controls and the chosen policies' episodes");
-  cmd->add_option(
-         "--normalisation", o->normalisation,
-         "What the automatic Chebyshev utility is normalised over: archive (the ideal and nadir of "
-         "the non-dominated candidates) or all (every candidate's estimate, as in 1.0)")
+  cmd->add_option("--normalisation", o->normalisation,
+                  "What the automatic Chebyshev utility is normalised over: " +
+                      joined_names(MOFB_ENUM_NORMALISATION) +
+                      " (the ideal and nadir of the non-dominated candidates; or every candidate's "
+                      "estimate, as in 1.0, 'all' in 1.1)")
       ->capture_default_str();
   cmd->add_flag("--select-discounted", o->select_discounted,
                 "Select each weight's candidate on its return discounted by --gamma (what the "
@@ -325,14 +256,12 @@ void add_extract_command(CLI::App& app, const ExtractContext& context) {
   cmd->add_flag("--fronts", o->show_fronts, "Also print the fronts' points (to stderr)");
   cmd->add_flag("-q,--quiet", o->quiet, "No progress line");
   cmd->add_flag("--print-json", o->json, "Print the summary as JSON instead of the table");
-  cmd->callback([o, subset, episodes, eval, &context] {
-    if (o->protocol == "paper") {
-      if (subset->count() == 0) o->job.subset_size = kPaperSubsetSize;
-      if (episodes->count() == 0) o->job.episodes_per_candidate = kPaperCandidateEpisodes;
-      if (eval->count() == 0) o->job.eval_episodes = kPaperEvalEpisodes;
-    } else if (o->protocol != "whole-pool") {
-      throw std::runtime_error("--protocol must be whole-pool or paper, not '" + o->protocol + "'");
-    }
+  cmd->callback([o, job_flags, &context] {
+    // The protocol's presets under the options given explicitly.
+    mofb_job_options base = cli_job_defaults();
+    mofb::check(mofb_job_options_apply_protocol(
+        &base, enum_option(MOFB_ENUM_JOB_PROTOCOL, o->protocol, "--protocol")));
+    o->job = job_flags->given_over(base, o->job);
     run_extract(*o, context);
   });
 }

@@ -98,7 +98,9 @@ json options_json(const ExtractionJob& job) {
 
 }  // namespace
 
-std::string front_metrics_to_json(const FrontMetrics& metrics) { return metrics_json(metrics).dump(); }
+std::string front_metrics_to_json(const FrontMetrics& metrics) {
+  return metrics_json(metrics).dump();
+}
 
 std::string results_to_json(const ExtractionJob& job, const std::string& library_version) {
   const auto& r = job.results();

@@ -145,9 +145,9 @@ void ChunkRollout::step_active(std::size_t e, bool record, double discount) {
 void ChunkRollout::follow_route(std::size_t i, std::size_t e) {
   const CandidateRoute& route = *route_[i];
   ++hop_steps_[i];
-  const bool entered = enters_waypoint(obs_.data() + i * obs_dim_,
-                                       route.waypoints.data() + hop_[i] * obs_dim_, obs_dim_,
-                                       spec_.waypoint_radius);
+  const bool entered =
+      enters_waypoint(obs_.data() + i * obs_dim_, route.waypoints.data() + hop_[i] * obs_dim_,
+                      obs_dim_, spec_.waypoint_radius);
   if (entered || hop_steps_[i] >= route.budgets[hop_[i]]) {
     if (!entered) missed(i, e);
     ++hop_[i];
@@ -160,7 +160,8 @@ void ChunkRollout::write_means(std::size_t episodes) {
   for (std::size_t i = 0; i < count_; ++i) {
     for (std::size_t j = 0; j < reward_dim_; ++j) {
       out_.undiscounted[(first_ + i) * reward_dim_ + j] = sum_[i * reward_dim_ + j] * scale;
-      out_.discounted[(first_ + i) * reward_dim_ + j] = discounted_sum_[i * reward_dim_ + j] * scale;
+      out_.discounted[(first_ + i) * reward_dim_ + j] =
+          discounted_sum_[i * reward_dim_ + j] * scale;
     }
   }
 }

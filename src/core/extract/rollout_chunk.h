@@ -22,8 +22,8 @@ class ChunkRollout {
   // their returns, steps, missed hops and traces go to those rows of `out`. Without clonable,
   // count must be 1 and the prototype itself is stepped.
   ChunkRollout(const LatentPolicies& policies, Environment& prototype, bool clonable,
-               const double* z, const std::vector<const CandidateRoute*>* routes,
-               std::size_t first, std::size_t count, const RolloutSpec& spec, RolloutReturns& out);
+               const double* z, const std::vector<const CandidateRoute*>* routes, std::size_t first,
+               std::size_t count, const RolloutSpec& spec, RolloutReturns& out);
 
   // Episode e from reset seed `seed`, to the horizon or until every candidate's episode ends;
   // adds the env steps to `steps`. `cancel`, if given, is polled before each step.
@@ -61,9 +61,7 @@ class ChunkRollout {
   void step_active(std::size_t e, bool record, double discount);
   // Candidate i's hop ends on entering its waypoint or when its budget is spent.
   void follow_route(std::size_t i, std::size_t e);
-  bool on_route(std::size_t i) const {
-    return route_[i] != nullptr && hop_[i] < route_[i]->hops();
-  }
+  bool on_route(std::size_t i) const { return route_[i] != nullptr && hop_[i] < route_[i]->hops(); }
   // The first episode's first hop that ended without entering its waypoint.
   void missed(std::size_t i, std::size_t e);
   const double* latent_of(std::size_t i) const;

@@ -97,9 +97,39 @@ static void enum_names_with_bad_arguments(void **state) {
          "not one of linear, chebyshev");
 }
 
+/* The protocol presets and the metrics' serialisation: NULL pointers, unknown protocols, short
+ * buffers, and a struct_size no library knows. */
+static void presets_and_metrics_json_with_bad_arguments(void **state) {
+  mofb_job_options opts = MOFB_JOB_OPTIONS_INIT;
+  mofb_front_metrics metrics = MOFB_FRONT_METRICS_INIT;
+  char text[8];
+  size_t length = 0;
+  (void)state;
+  MISUSE(MISUSE_NULL, mofb_job_options_apply_protocol(NULL, MOFB_PROTOCOL_PAPER), MOFB_EINVAL,
+         "opts is NULL");
+  MISUSE(MISUSE_VALUE, mofb_job_options_apply_protocol(&opts, 7), MOFB_EINVAL,
+         "not a mofb_job_protocol");
+  assert_int_equal(opts.subset_size, 0); /* a refused call changes nothing */
+  opts.struct_size = 3;
+  MISUSE(MISUSE_VERSION, mofb_job_options_apply_protocol(&opts, MOFB_PROTOCOL_PAPER), MOFB_EVERSION,
+         "struct_size");
+  MISUSE(MISUSE_NULL, mofb_front_metrics_json(text, sizeof text, NULL, &metrics), MOFB_EINVAL,
+         "length_out is NULL");
+  MISUSE(MISUSE_NULL, mofb_front_metrics_json(text, sizeof text, &length, NULL), MOFB_EINVAL,
+         "metrics is NULL");
+  MISUSE(MISUSE_NULL, mofb_front_metrics_json(NULL, 4, &length, &metrics), MOFB_EINVAL,
+         "out is NULL");
+  MISUSE(MISUSE_LENGTH, mofb_front_metrics_json(text, sizeof text, &length, &metrics), MOFB_ERANGE,
+         "out_len is 8");
+  assert_true(length > sizeof text); /* the length it needs, for a second call */
+}
+
 static const struct CMUnitTest tests[] = {
-    cmocka_unit_test(enum_names_with_bad_arguments), cmocka_unit_test(status_str_of_any_int),
-    cmocka_unit_test(last_error_in_every_state),     cmocka_unit_test(error_set_with_bad_arguments),
+    cmocka_unit_test(presets_and_metrics_json_with_bad_arguments),
+    cmocka_unit_test(enum_names_with_bad_arguments),
+    cmocka_unit_test(status_str_of_any_int),
+    cmocka_unit_test(last_error_in_every_state),
+    cmocka_unit_test(error_set_with_bad_arguments),
     cmocka_unit_test(version_matches_the_headers),
 };
 
