@@ -44,10 +44,20 @@ add_executable(mofb_core_tests
   test_extract_search.cpp
   test_extract_shard.cpp
   test_versioned_structs.cpp
+  test_cached_agent.cpp
 )
 target_link_libraries(mofb_core_tests PRIVATE mofb_core GTest::gtest_main nlohmann_json::nlohmann_json)
+# The agents that several tests share, trained by the first test that needs each and loaded by
+# the others (cached_agent.h); emptied whenever the binary is linked again, since a changed core
+# would train them differently.
+set(MOFB_TEST_AGENT_DIR ${CMAKE_CURRENT_BINARY_DIR}/agents)
 target_compile_definitions(mofb_core_tests PRIVATE
-  MOFB_REFDATA_DIR="${PROJECT_SOURCE_DIR}/tests/data/refdata")
+  MOFB_REFDATA_DIR="${PROJECT_SOURCE_DIR}/tests/data/refdata"
+  MOFB_TEST_AGENT_DIR="${MOFB_TEST_AGENT_DIR}")
+add_custom_command(TARGET mofb_core_tests POST_BUILD
+  COMMAND ${CMAKE_COMMAND} -E rm -rf ${MOFB_TEST_AGENT_DIR}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${MOFB_TEST_AGENT_DIR}
+  VERBATIM)
 target_compile_options(mofb_core_tests PRIVATE -Wall -Wextra)
 # test_versioned_structs.cpp tests the C shims' struct_size rules (capi/marshal.h), which use
 # the public header's status codes.

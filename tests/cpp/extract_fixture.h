@@ -3,24 +3,28 @@
 
 #include <memory>
 
+#include "cached_agent.h"
 #include "core/env/registry.h"
 #include "core/extract/job.h"
 #include "env_architecture.h"
 
 namespace mofb::core {
 
-// A briefly trained DST agent, built once per process (training dominates the tests' cost).
+// A briefly trained DST agent.
+inline std::unique_ptr<FbAgent> train_dst_agent() {
+  auto env = make_builtin("dst-convex", {});
+  const FbArchitecture arch = architecture_for(*env, 32, 64, /*seed=*/3);
+  FbHyperparameters hp;
+  hp.batch_size = 64;
+  hp.random_steps = 500;
+  auto a = std::make_unique<FbAgent>(arch, hp, env->spec().reward_dim);
+  a->train_online(*env, 3000, nullptr, 0);
+  return a;
+}
+
+// That agent, trained once per build (training dominates the tests' cost; cached_agent.h).
 inline const FbAgent& dst_agent() {
-  static const std::unique_ptr<FbAgent> agent = [] {
-    auto env = make_builtin("dst-convex", {});
-    const FbArchitecture arch = architecture_for(*env, 32, 64, /*seed=*/3);
-    FbHyperparameters hp;
-    hp.batch_size = 64;
-    hp.random_steps = 500;
-    auto a = std::make_unique<FbAgent>(arch, hp, env->spec().reward_dim);
-    a->train_online(*env, 3000, nullptr, 0);
-    return a;
-  }();
+  static const std::unique_ptr<FbAgent> agent = cached_agent("dst-convex-3000", train_dst_agent);
   return *agent;
 }
 

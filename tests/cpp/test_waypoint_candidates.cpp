@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "cached_agent.h"
 #include "core/env/registry.h"
 #include "core/extract/candidates.h"
 #include "core/extract/job.h"
@@ -199,9 +200,10 @@ TEST(PoolRestarts, MarkTerminalObservations) {
         << "cell " << pool.distinct_obs[k];
 }
 
-// A briefly trained agent of the 8x8 maze, built once (training dominates the tests' cost).
+// A briefly trained agent of the 8x8 maze, built once per build (training dominates the tests'
+// cost; cached_agent.h).
 const FbAgent& maze_agent() {
-  static const std::unique_ptr<FbAgent> agent = [] {
+  static const std::unique_ptr<FbAgent> agent = cached_agent("maze-4000", [] {
     auto env = maze();
     FbHyperparameters hp;
     hp.batch_size = 64;
@@ -211,7 +213,7 @@ const FbAgent& maze_agent() {
         std::make_unique<FbAgent>(architecture_for(*env, 32, 64, 3), hp, env->spec().reward_dim);
     a->train_online(*env, 4000, nullptr, 0);
     return a;
-  }();
+  });
   return *agent;
 }
 
