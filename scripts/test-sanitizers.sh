@@ -22,12 +22,17 @@ supp=$PWD/tests/sanitizers
 export MOFB_TEST_QUICK=1
 
 # Clang, at -O1: it compiles the Eigen-heavy core with sanitizers several times faster than
-# GCC at -O2, and its libFuzzer runtime lets the same build hold the fuzz targets.
+# GCC at -O2, and its libFuzzer runtime lets the same build hold the fuzz targets. Line tables
+# only: the reports' stacks need functions, files and lines (inlined frames included), not the
+# types and variables of full DWARF, which cost 13 % of fb_loss.cpp's compile time under ASan
+# and make its object four times larger (so the two abidiff gates, which read those types, are
+# not run on these builds; the normal build runs them).
 configure() {  # configure DIR ARGS...
   local dir=$1
   shift
   CC=clang CXX=clang++ cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+    -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" \
     -DMOFB_BUILD_BENCH=OFF -DMOFB_BUILD_PYTHON=OFF -DMOFB_BUILD_MPI=OFF \
     -DMOFB_PROGRAMS_DEBUG_INFO=OFF "$@" > "$dir.configure.log" 2>&1 ||
     { cat "$dir.configure.log"; exit 1; }
@@ -43,7 +48,7 @@ for stage in $stages; do
       LSAN_OPTIONS=suppressions=$supp/lsan.supp:print_suppressions=0 \
       UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
         ctest --test-dir build-asan --output-on-failure --parallel "$jobs" \
-          -E '^(abi_gate_catches_breaks|abi_abidiff_baseline|install_prefix_c_and_python)$'
+          -E '^(abi_gate_catches_breaks|abi_abidiff_baseline(_1_1)?|install_prefix_c_and_python)$'
       ;;
     tsan)
       echo "== ThreadSanitizer (build-tsan)"
@@ -76,12 +81,19 @@ for stage in $stages; do
         name=$(basename "$1")
         log=build/valgrind-$name.log
         start=$SECONDS
-        if valgrind --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite,indirect \
-             --show-leak-kinds=definite,indirect --track-origins=yes --quiet \
-             --log-file="$log" "$@" > "$log.out" 2>&1; then
+        # shellcheck disable=SC2054 # the commas are in the options' values
+        local vg=(valgrind --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite,indirect
+                  --show-leak-kinds=definite,indirect --quiet --log-file="$log")
+        # Without --track-origins: memcheck reports every use of an uninitialised value either
+        # way; the option only adds where each value came from (measured: 3 % of
+        # test_custom_env_batch's time under memcheck, 13 % of test_shard_api's). A failing
+        # test runs again with it, so that its report says.
+        if "${vg[@]}" "$@" > "$log.out" 2>&1; then
           echo "valgrind $name: 0 errors ($((SECONDS - start)) s)"
         else
-          echo "valgrind $name: FAILED"; cat "$log" "$log.out"; return 1
+          echo "valgrind $name: FAILED; again with --track-origins=yes:"
+          "${vg[@]}" --track-origins=yes "$@" > "$log.out" 2>&1
+          cat "$log" "$log.out"; return 1
         fi
       }
       # The canary first: valgrind must report its invalid read, or this stage checks nothing.
