@@ -80,11 +80,20 @@ add_library(mofb_core OBJECT
   core/extract/candidates.cpp
   core/extract/latent_policies.cpp
   core/extract/rollouts.cpp
+  core/extract/rollout_chunk.cpp
   core/extract/job_config.cpp
+  core/extract/protocols.cpp
+  core/extract/preferences.cpp
+  core/extract/candidate_cache.cpp
+  core/extract/selection.cpp
+  core/extract/pipeline.cpp
+  core/extract/pipeline_candidates.cpp
+  core/extract/pipeline_estimate.cpp
+  core/extract/pipeline_results.cpp
+  core/extract/adaptive_search.cpp
+  core/extract/waypoint_candidates.cpp
   core/extract/job.cpp
-  core/extract/job_search.cpp
   core/extract/job_shard.cpp
-  core/extract/job_waypoints.cpp
   core/extract/names.cpp
   core/extract/report.cpp
   core/extract/explorer.cpp
@@ -143,6 +152,7 @@ add_library(mofb SHARED
   capi/extract_api.cpp
   capi/extract_results_api.cpp
   capi/names_api.cpp
+  capi/job_presets_api.cpp
   capi/shard_api.cpp
   $<TARGET_OBJECTS:mofb_core>
 )
