@@ -17,7 +17,7 @@ packages=(
   debootstrap                              # their install test in a fresh root
   clang libclang-rt-14-dev libomp-14-dev   # sanitizer and libFuzzer builds (test-sanitizers.sh)
   llvm valgrind                            # llvm-symbolizer for sanitizer reports; memcheck
-  clang-format-14                          # the format check (scripts/check-format.sh)
+  clang-format-14 universal-ctags          # the format and function-length checks (scripts/)
   libopenmpi-dev openmpi-bin python3-mpi4py # the MPI driver mofb-mpi and its tests
   libmujoco-dev libqhull-dev               # the MuJoCo environment plugin (plugins/mujoco); its
                                            # CMake target names libqhull_r's include directory

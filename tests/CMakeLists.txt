@@ -32,3 +32,7 @@ add_subdirectory(sanitizers)
 # Every C and C++ source formatted as .clang-format says (skipped without clang-format 14).
 add_test(NAME format_check COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(format_check PROPERTIES SKIP_RETURN_CODE 77)
+# No function in src/ over 60 lines, no file over 500 (issue 32; skipped without universal-ctags).
+add_test(NAME function_length_check
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-function-length.sh ${PROJECT_SOURCE_DIR}/src)
+set_tests_properties(function_length_check PROPERTIES SKIP_RETURN_CODE 77)
