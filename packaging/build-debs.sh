@@ -22,6 +22,10 @@ fi
 rm -rf "$tree/debian"
 cp -a "$root/packaging/debian" "$tree/debian"
 
+# With ccache as CMake's compiler launcher (CMAKE_CXX_COMPILER_LAUNCHER=ccache, as
+# scripts/test.sh sets it), paths under the tree are hashed relative to it, so a build of the
+# same sources with the same flags elsewhere (scripts/test.sh's build stage) gives cache hits.
+export CCACHE_BASEDIR=$tree
 echo "build-debs: dpkg-buildpackage in $tree (DEB_BUILD_OPTIONS=${DEB_BUILD_OPTIONS:-})"
 (cd "$tree" && dpkg-buildpackage -b -us -uc -j"$(nproc)") > "$work/build.log" 2>&1 ||
   { tail -60 "$work/build.log"; echo "build-debs: dpkg-buildpackage failed"; exit 1; }

@@ -2,6 +2,9 @@
 # The install test: the built .deb files installed into a fresh Debian 12 root made by
 # debootstrap, used there as a user would, then removed. Run as root.
 #   packaging/test-install-chroot.sh [DEB_DIR] [WORK_DIR]     (defaults build/debs, build/chroot)
+#   packaging/test-install-chroot.sh --bootstrap [WORK_DIR]   only makes the root, for a later
+#                                                             run to use once (scripts/test.sh
+#                                                             makes it while it builds)
 #
 # Why a debootstrap chroot: it is a minimal Debian 12 system that shares nothing with the build
 # machine but the kernel, so apt must resolve every dependency the packages declare from the
@@ -16,14 +19,21 @@
 # left.
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
-debs=$(cd "${1:-$repo/build/debs}" && pwd)
-work=${2:-$repo/build/chroot}
+bootstrap_only=0
+if [ "${1:-}" = "--bootstrap" ]; then
+  bootstrap_only=1
+  work=${2:-$repo/build/chroot}
+else
+  debs=$(cd "${1:-$repo/build/debs}" && pwd)
+  work=${2:-$repo/build/chroot}
+fi
 mirror=${MOFB_DEBIAN_MIRROR:-http://deb.debian.org/debian}
 root=$work/root
 [ "$(id -u)" -eq 0 ] || { echo "test-install-chroot: must run as root"; exit 1; }
 command -v debootstrap > /dev/null || { echo "test-install-chroot: needs debootstrap"; exit 1; }
-ls "$debs"/libmofb1_*.deb "$debs"/libmofb-dev_*.deb "$debs"/python3-mofb_*.deb \
-   "$debs"/mofb-tools_*.deb "$debs"/mofb-mpi_*.deb > /dev/null
+[ "$bootstrap_only" = 1 ] ||
+  ls "$debs"/libmofb1_*.deb "$debs"/libmofb-dev_*.deb "$debs"/python3-mofb_*.deb \
+     "$debs"/mofb-tools_*.deb "$debs"/mofb-mpi_*.deb > /dev/null
 
 step() { echo; echo "== $*"; }
 in_root() { chroot "$root" /usr/bin/env -i PATH=/usr/sbin:/usr/bin:/sbin:/bin HOME=/root \
@@ -35,12 +45,23 @@ cleanup() {
 trap cleanup EXIT
 
 step "a fresh Debian 12 root (debootstrap --variant=minbase bookworm)"
-rm -rf "$work"
-mkdir -p "$work"
-start=$(date +%s)
-debootstrap --variant=minbase bookworm "$root" "$mirror" > "$work/debootstrap.log" 2>&1 ||
-  { tail -20 "$work/debootstrap.log"; exit 1; }
-echo "debootstrap: $(( $(date +%s) - start )) s, $(du -sh "$root" | cut -f1)"
+if [ "$bootstrap_only" = 0 ] && [ -f "$work/bootstrapped" ]; then
+  # Made by --bootstrap and not used since: this run takes it, and no other run will.
+  rm "$work/bootstrapped"
+  echo "debootstrap: made beforehand (--bootstrap: $(cat "$work/debootstrap.time")), $(du -sh "$root" | cut -f1)"
+else
+  rm -rf "$work"
+  mkdir -p "$work"
+  start=$(date +%s)
+  debootstrap --variant=minbase bookworm "$root" "$mirror" > "$work/debootstrap.log" 2>&1 ||
+    { tail -20 "$work/debootstrap.log"; exit 1; }
+  echo "$(( $(date +%s) - start )) s" > "$work/debootstrap.time"
+  echo "debootstrap: $(cat "$work/debootstrap.time"), $(du -sh "$root" | cut -f1)"
+  if [ "$bootstrap_only" = 1 ]; then
+    touch "$work/bootstrapped"
+    exit 0
+  fi
+fi
 cp /etc/resolv.conf "$root/etc/resolv.conf"
 mount -t proc proc "$root/proc"
 mount -t sysfs sysfs "$root/sys"  # OpenMPI's hwloc reads the CPU topology there

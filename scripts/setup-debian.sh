@@ -5,6 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config         # toolchain
+  ccache                                   # test.sh: the package build reuses the build's objects
   libeigen3-dev libopenblas-dev            # the core's linear algebra; BLAS with CPU dispatch
   libdnnl-dev                              # oneDNN: the GEMM backend (AVX-512 by CPU at run time)
   nlohmann-json3-dev zlib1g-dev            # checkpoint headers and checksums
