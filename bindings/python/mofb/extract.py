@@ -210,10 +210,11 @@ class Job(HandleOwner):
     seeded random subset of 96 candidates (subset_size), with 3 estimation and 20 evaluation
     episodes (the library's preset, mofb_job_options_apply_protocol; options given explicitly
     win); pair it with the linear utility (the default). protocol="whole_pool" (default;
-    "whole-pool" in 1.1) lets every weight choose from every candidate. strategy="adaptive" searches around
-    each weight's best candidates until the first run has taken search_budget environment steps
-    (default 100000); later runs select from the cache unless set_search_budget() asks for a
-    refinement.
+    "whole-pool" in 1.1) lets every weight choose from every candidate.
+
+    strategy="adaptive" searches around each weight's best candidates until the first run has
+    taken search_budget environment steps (default 100000); later runs select from the cache
+    unless set_search_budget() asks for a refinement.
     """
 
     _kind = "job"
