@@ -21,11 +21,13 @@ option(MOFB_BUILD_BENCH "Build the benchmark programs" ON)
 option(MOFB_BUILD_PYTHON "Build the Python bindings (SWIG, numpy)" ON)
 set(MOFB_BUILD_MPI AUTO CACHE STRING
     "Build the MPI driver mofb-mpi: AUTO (when MPI is found), ON (MPI required) or OFF")
-# Debug information for the programs around the library (tools, bindings, examples, benchmarks,
-# tests): about half of their compile time is the DWARF of Eigen's templates (a core test file:
-# 28 s with -g, 14 s without). The library keeps it whatever this says: the ABI gate reads its
-# DWARF, and sanitizer and valgrind reports need its lines. scripts/test.sh turns it off.
-option(MOFB_PROGRAMS_DEBUG_INFO "Compile the tools, bindings, examples, benchmarks and tests with debug information" ON)
+# Debug information for the programs no package ships (tests, examples, benchmarks): about half
+# of their compile time is the DWARF of Eigen's templates (a core test file: 28 s with -g, 14 s
+# without). The library, the tools and the bindings keep it whatever this says: the ABI gate
+# reads the library's DWARF, sanitizer and valgrind reports need its lines, and the package
+# build (which ships the DWARF in -dbgsym packages) then takes every object it compiles from
+# scripts/test.sh's build through ccache. scripts/test.sh turns it off.
+option(MOFB_TESTS_DEBUG_INFO "Compile the tests, examples and benchmarks with debug information" ON)
 option(MOFB_BUILD_FUZZERS "Build the libFuzzer targets (clang, with MOFB_SANITIZE including fuzzer-no-link)" OFF)
 set(MOFB_SANITIZE "" CACHE STRING
     "Sanitizers for every target, e.g. address,undefined or thread (scripts/test-sanitizers.sh)")
@@ -94,15 +96,15 @@ if(MOFB_BUILD_MUJOCO STREQUAL "AUTO")
 elseif(MOFB_BUILD_MUJOCO)
   add_subdirectory(plugins/mujoco)
 endif()
-if(NOT MOFB_PROGRAMS_DEBUG_INFO)
-  # Directories added from here on; the library's targets above keep -g.
-  add_compile_options(-g0)
-endif()
 if(MOFB_BUILD_TOOLS)
   add_subdirectory(tools)
 endif()
 if(MOFB_BUILD_PYTHON)
   add_subdirectory(bindings)
+endif()
+if(NOT MOFB_TESTS_DEBUG_INFO)
+  # Directories added from here on; the shipped targets above keep -g.
+  add_compile_options(-g0)
 endif()
 if(MOFB_BUILD_EXAMPLES)
   add_subdirectory(examples)

@@ -17,8 +17,8 @@ cd "$(dirname "$0")/.."
 stages=${*:-asan tsan valgrind}
 jobs=$(nproc)
 supp=$PWD/tests/sanitizers
-# The two long quality tests (20,000 and 10,000 training steps) skip themselves: instrumented,
-# each would take over ten minutes, and shorter tests run the same code.
+# The long quality tests skip themselves (docs/hardening.md): instrumented, the longest would
+# take over ten minutes, and shorter tests run the same code.
 export MOFB_TEST_QUICK=1
 
 # Clang, at -O1: it compiles the Eigen-heavy core with sanitizers several times faster than
@@ -34,7 +34,7 @@ configure() {  # configure DIR ARGS...
     -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" \
     -DMOFB_BUILD_BENCH=OFF -DMOFB_BUILD_PYTHON=OFF -DMOFB_BUILD_MPI=OFF \
-    -DMOFB_PROGRAMS_DEBUG_INFO=OFF "$@" > "$dir.configure.log" 2>&1 ||
+    -DMOFB_TESTS_DEBUG_INFO=OFF "$@" > "$dir.configure.log" 2>&1 ||
     { cat "$dir.configure.log"; exit 1; }
 }
 
@@ -76,6 +76,18 @@ for stage in $stages; do
       mapfile -t commands < <(ctest --test-dir build -N -V -R '^c_test_' -E '^c_test_concurrency$' |
                               sed -n 's/^[0-9]*: Test command: //p')
       [ ${#commands[@]} -gt 0 ] || { echo "valgrind: no C test found in build/"; exit 1; }
+      # The longest under memcheck first (measured, docs/hardening.md "CI's time"), so that no
+      # long test starts last while the other CPU idles; the rest keep ctest's order.
+      slow_first=(test_agent_api test_extract_api test_continuous_agent test_crash_safety
+                  test_shard_api test_custom_env_batch test_custom_env_bounds test_misuse)
+      ordered=()
+      for name in "${slow_first[@]}"; do
+        for c in "${commands[@]}"; do [ "$(basename "${c%% *}")" != "$name" ] || ordered+=("$c"); done
+      done
+      for c in "${commands[@]}"; do
+        [[ " ${slow_first[*]} " == *" $(basename "${c%% *}") "* ]] || ordered+=("$c")
+      done
+      commands=("${ordered[@]}")
       memcheck() {  # memcheck COMMAND...: one test under valgrind; its log is build/valgrind-NAME.log
         local name log start
         name=$(basename "$1")

@@ -33,9 +33,9 @@ if [ "$packages" = 1 ]; then
   trap '[ -z "$bootstrap_pid" ] || kill "$bootstrap_pid" 2> /dev/null || true' EXIT
 fi
 
-# The programs around the library without debug information (CMakeLists.txt,
-# MOFB_PROGRAMS_DEBUG_INFO): half their compile time; the library keeps it.
-build_args=(-DMOFB_PROGRAMS_DEBUG_INFO=OFF)
+# The tests, examples and benchmarks without debug information (CMakeLists.txt,
+# MOFB_TESTS_DEBUG_INFO): half their compile time; what the packages ship keeps it.
+build_args=(-DMOFB_TESTS_DEBUG_INFO=OFF)
 # The flags of the Debian package build (dpkg-buildflags with packaging/debian/rules'
 # DEB_BUILD_MAINT_OPTIONS; debhelper appends CPPFLAGS), so that the tests run what the packages
 # ship, and, through ccache, the package stage below takes the library's objects from this

@@ -42,6 +42,14 @@ function(mofb_add_c_test name)
                                                 ${MOFB_CMOCKA_INCLUDE_DIRS})
   target_link_libraries(c_${name} PRIVATE mofb::mofb ${MOFB_CMOCKA_LIBRARIES} ${ARG_LIBS}
                         ${MOFB_LIBM})
+  # The agents its fixtures cache (agent_fixture.h): emptied whenever the test is linked again,
+  # which it is whenever the library changed, since a changed library would train them otherwise.
+  set(agent_dir ${CMAKE_CURRENT_BINARY_DIR}/agents/${name})
+  target_compile_definitions(c_${name} PRIVATE MOFB_TEST_AGENT_DIR="${agent_dir}")
+  add_custom_command(TARGET c_${name} POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -E rm -rf ${agent_dir}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${agent_dir}
+    VERBATIM)
   add_test(NAME c_${name} COMMAND c_${name} ${ARG_ARGS})
   set_tests_properties(c_${name} PROPERTIES ENVIRONMENT "MALLOC_CHECK_=3")
 endfunction()

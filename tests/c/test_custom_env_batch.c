@@ -238,7 +238,10 @@ static void test_extraction_uses_the_batch_and_matches_one_by_one(void **state) 
   agent_options.z_dim = 8;
   agent_options.f_hidden = agent_options.b_hidden = 32;
   expect_ok(mofb_agent_create(&agent, plain, &agent_options)); /* one-hot from the bounds */
+  /* Small batches: this test also runs under valgrind, where every update is slow; any
+   * trained agent shows that the batched and one-by-one extractions agree. */
   expect_ok(mofb_agent_set_param(agent, "random_steps", 200));
+  expect_ok(mofb_agent_set_param(agent, "batch_size", 16));
   expect_ok(mofb_agent_train(agent, plain, 800, 0, NULL, NULL));
   extract(agent, batched, front_a, &points_a, eval_a);
   extract(agent, plain, front_b, &points_b, eval_b);

@@ -227,7 +227,9 @@ static size_t train_and_extract(mofb_agent *agent, mofb_env *env) {
   mofb_job_options job_options = MOFB_JOB_OPTIONS_INIT;
   mofb_job *job = NULL;
   size_t points = 0;
+  /* Small batches: this test also runs under valgrind, where every update is slow. */
   expect_ok(mofb_agent_set_param(agent, "random_steps", 200));
+  expect_ok(mofb_agent_set_param(agent, "batch_size", 16));
   expect_ok(mofb_agent_train(agent, env, 600, 0, NULL, NULL));
   job_options.pool_episodes = 16;
   job_options.gaussian_count = 64;
@@ -257,6 +259,7 @@ static void test_one_hot_and_scaled_agents_train_on_a_user_grid(void **state) {
   mofb_agent_destroy(agent);
   /* The same layout declared on the agent's side (offline-style creation), trained online. */
   expect_ok(mofb_agent_create_for_spaces(&agent, 2, 4, kObsLow, kObsHigh, 2, &options));
+  expect_ok(mofb_agent_set_param(agent, "batch_size", 16));
   expect_ok(mofb_agent_train(agent, env, 300, 0, NULL, NULL));
   mofb_agent_destroy(agent);
   /* Scaled by the declared box. */

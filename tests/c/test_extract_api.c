@@ -36,13 +36,14 @@ static mofb_env *make_env(const char *id) {
 }
 
 /* A small agent trained briefly on dst-convex: enough for the API tests (not for quality). */
-static mofb_agent *small_agent(uint64_t steps, int32_t encoding) {
+static mofb_agent *small_agent(uint64_t steps, int32_t encoding, const char *cache_name) {
   const agent_fixture f = {.encoding = encoding,
                            .z_dim = 16,
                            .hidden = 32,
                            .batch_size = 32,
                            .random_steps = 200,
-                           .steps = steps};
+                           .steps = steps,
+                           .cache_name = cache_name};
   return agent_fixture_train(&f);
 }
 
@@ -58,7 +59,7 @@ static mofb_agent *g_agent;
 
 static int group_setup(void **state) {
   (void)state;
-  g_agent = small_agent(1500, MOFB_ENCODING_ONE_HOT);
+  g_agent = small_agent(1500, MOFB_ENCODING_ONE_HOT, "extract_api");
   return 0;
 }
 

@@ -23,8 +23,12 @@ static mofb_agent *g_agent;
 static mofb_env *g_env;
 
 static int setup(void **state) {
-  const agent_fixture f = {
-      .z_dim = 16, .hidden = 32, .batch_size = 32, .random_steps = 300, .steps = 600};
+  const agent_fixture f = {.z_dim = 16,
+                           .hidden = 32,
+                           .batch_size = 32,
+                           .random_steps = 300,
+                           .steps = 600,
+                           .cache_name = "shard_api"};
   (void)state;
   g_agent = agent_fixture_train(&f);
   return mofb_env_create(&g_env, "dst-convex", NULL) == MOFB_OK ? 0 : -1;

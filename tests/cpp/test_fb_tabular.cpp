@@ -12,6 +12,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
 
 #include "core/analysis/fb_ground_truth.h"
@@ -63,7 +64,14 @@ FbAgent train_on_uniform_data(double gamma) {
   return agent;
 }
 
+// Both tests are quality tests of 3,000 and 2 x 2,500 updates: the sanitizer runs skip them
+// (MOFB_TEST_QUICK), where they were the longest core tests (24 s and 41 s under ASan); shorter
+// tests run the same code there (offline training, absorbing terminals: test_fb_hindsight.cpp,
+// test_fb_checkpoint.cpp).
+bool quick_run() { return std::getenv("MOFB_TEST_QUICK") != nullptr; }
+
 TEST(FbTabular, LearnedSuccessorMeasureMatchesTheExactOne) {
+  if (quick_run()) GTEST_SKIP() << "MOFB_TEST_QUICK is set";
   const double gamma = 0.8;
   FbAgent agent = train_on_uniform_data(gamma);
   // rho: the next-state distribution of the (uniform over (s, a)) dataset.
@@ -199,6 +207,7 @@ double corridor_measure_error(bool absorbing, double* terminal_goal_from_neighbo
 }
 
 TEST(FbTabular, TerminalStatesEndOrAbsorbTheLearnedMeasure) {
+  if (quick_run()) GTEST_SKIP() << "MOFB_TEST_QUICK is set";
   for (const bool absorbing : {false, true}) {
     double from_neighbour = 0;
     const double relative = corridor_measure_error(absorbing, &from_neighbour);
