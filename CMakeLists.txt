@@ -28,7 +28,7 @@ set(MOFB_BUILD_MPI AUTO CACHE STRING
 # build (which ships the DWARF in -dbgsym packages) then takes every object it compiles from
 # scripts/test.sh's build through ccache. scripts/test.sh turns it off.
 option(MOFB_TESTS_DEBUG_INFO "Compile the tests, examples and benchmarks with debug information" ON)
-option(MOFB_BUILD_FUZZERS "Build the libFuzzer targets (clang, with MOFB_SANITIZE including fuzzer-no-link)" OFF)
+option(MOFB_BUILD_FUZZERS "Build the libFuzzer targets, and the library with their coverage (clang, with MOFB_SANITIZE)" OFF)
 set(MOFB_SANITIZE "" CACHE STRING
     "Sanitizers for every target, e.g. address,undefined or thread (scripts/test-sanitizers.sh)")
 

@@ -26,7 +26,9 @@ export MOFB_TEST_QUICK=1
 # only: the reports' stacks need functions, files and lines (inlined frames included), not the
 # types and variables of full DWARF, which cost 13 % of fb_loss.cpp's compile time under ASan
 # and make its object four times larger (so the two abidiff gates, which read those types, are
-# not run on these builds; the normal build runs them).
+# not run on these builds; the normal build runs them). The core in unity batches
+# (MOFB_UNITY_CORE, src/CMakeLists.txt), and libFuzzer's coverage on the library alone
+# (MOFB_BUILD_FUZZERS), for the same reason: compile time.
 configure() {  # configure DIR ARGS...
   local dir=$1
   shift
@@ -34,7 +36,7 @@ configure() {  # configure DIR ARGS...
     -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" \
     -DMOFB_BUILD_BENCH=OFF -DMOFB_BUILD_PYTHON=OFF -DMOFB_BUILD_MPI=OFF \
-    -DMOFB_TESTS_DEBUG_INFO=OFF "$@" > "$dir.configure.log" 2>&1 ||
+    -DMOFB_TESTS_DEBUG_INFO=OFF -DMOFB_UNITY_CORE=ON "$@" > "$dir.configure.log" 2>&1 ||
     { cat "$dir.configure.log"; exit 1; }
 }
 
@@ -42,7 +44,7 @@ for stage in $stages; do
   case $stage in
     asan)
       echo "== AddressSanitizer + UndefinedBehaviorSanitizer (build-asan)"
-      configure build-asan -DMOFB_SANITIZE=address,undefined,fuzzer-no-link -DMOFB_BUILD_FUZZERS=ON
+      configure build-asan -DMOFB_SANITIZE=address,undefined -DMOFB_BUILD_FUZZERS=ON
       cmake --build build-asan --parallel "$jobs"
       ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1 \
       LSAN_OPTIONS=suppressions=$supp/lsan.supp:print_suppressions=0 \

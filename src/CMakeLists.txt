@@ -133,6 +133,19 @@ endif()
 target_compile_options(mofb_core PRIVATE -Wall -Wextra)
 set_target_properties(mofb_core PROPERTIES
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+# The sanitizer builds compile the core in unity batches (scripts/test-sanitizers.sh): Eigen's
+# headers are then parsed once per batch, not once per file (measured: the core under ASan in
+# 124 s instead of 146 s). The normal and package builds do not: ccache shares their objects.
+option(MOFB_UNITY_CORE "Compile the core in unity batches (the sanitizer builds)" OFF)
+if(MOFB_UNITY_CORE)
+  set_target_properties(mofb_core PROPERTIES UNITY_BUILD ON)
+endif()
+# libFuzzer's guidance (tests/fuzz/): coverage of the library's own code, which the fuzz targets
+# drive. Only the library: the tests, tools and examples of the same build do without it (it
+# made the core's compile under ASan 24 % longer, and every instrumented comparison slower).
+if(MOFB_BUILD_FUZZERS)
+  target_compile_options(mofb_core PRIVATE -fsanitize=fuzzer-no-link)
+endif()
 
 # --- The shared library: the C shims plus the core objects. ---------------------------------
 set(MOFB_VERSION_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/libmofb.map)
@@ -169,6 +182,10 @@ endif()
 target_compile_definitions(mofb PRIVATE EIGEN_USE_BLAS)
 if(MOFB_GEMM_BACKEND STREQUAL "onednn")
   target_link_libraries(mofb PRIVATE mofb_dnnl)
+endif()
+if(MOFB_BUILD_FUZZERS)
+  target_compile_options(mofb PRIVATE -fsanitize=fuzzer-no-link)
+  target_link_options(mofb PRIVATE -fsanitize=fuzzer-no-link)
 endif()
 target_compile_definitions(mofb PRIVATE MOFB_BUILDING_LIBRARY
   MOFB_PLUGIN_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/mofb/plugins")

@@ -132,21 +132,33 @@ mofb_reproduce_error_test(harder_bad_episodes "--harder-episodes: Value 0 not in
 mofb_reproduce_error_test(harder_bad_env "maze id 'maze-6x6-k9-s1': k \\(objectives\\)"
   discrete --harder --harder-envs maze-6x6-k9-s1 --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_harder_bad --seeds 1
   --harder-steps 300 --no-plots --quiet)
-# The other protocols on reproduce_tiny's checkpoints (--reuse-agents: no second pretraining).
+# The other protocols on reproduce_tiny's checkpoints (--reuse-agents: no second pretraining),
+# without explorer pages (reproduce_tiny has them; under ASan, writing and indexing them was
+# 40 % of these runs' time).
 mofb_reproduce_test(paper_tiny "pretrained, better.*DST concave, 121 weights.*FTN-6, all 6 objectives"
   discrete --protocol paper --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_tiny --reuse-agents --seeds 1
-  --dst-steps 300 --ftn-steps 300 --gaussians 16 --pool-episodes 2 --no-plots --quiet)
+  --dst-steps 300 --ftn-steps 300 --gaussians 16 --pool-episodes 2 --no-plots --no-explorer --quiet)
 mofb_reproduce_test(adaptive_tiny "DST mirrored, 121 weights.*FTN-6, all 6 objectives"
   discrete --protocol adaptive --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_tiny --reuse-agents --seeds 1
   --dst-steps 300 --ftn-steps 300 --curve-pool-episodes 2 --search-budget 2000 --ftn-search-budget 500
-  --no-plots --quiet)
+  --no-plots --no-explorer --quiet)
 set_tests_properties(cli_reproduce_paper_tiny cli_reproduce_adaptive_tiny PROPERTIES DEPENDS cli_reproduce_tiny)
 # Several pretraining budgets: one pretraining per seed through both, a checkpoint at each, and
 # the recovery against pretraining steps. The checkpoint at 300 steps is byte for byte
 # reproduce_tiny's (chunked training continues exactly).
 mofb_reproduce_test(steps_tiny "DST: recovery against pretraining env steps.*\\| 300 steps \\| 600 steps \\|.*FTN-6: recovery against pretraining env steps"
   discrete --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_steps_tiny --seeds 1 --dst-steps 300,600
-  --ftn-steps 300,600 --gaussians 16 --pool-episodes 2 --no-plots --quiet)
+  --ftn-steps 300,600 --gaussians 16 --pool-episodes 2 --no-plots --no-explorer --quiet)
+# --no-explorer: the results and checkpoints, no page and no index (in a directory emptied first,
+# so that an earlier build's pages do not count).
+add_test(NAME cli_reproduce_steps_tiny_empty_out
+  COMMAND ${CMAKE_COMMAND} -E rm -rf ${CMAKE_CURRENT_BINARY_DIR}/reproduce_steps_tiny)
+set_tests_properties(cli_reproduce_steps_tiny_empty_out PROPERTIES FIXTURES_SETUP steps_tiny_out)
+set_tests_properties(cli_reproduce_steps_tiny PROPERTIES FIXTURES_REQUIRED steps_tiny_out)
+add_test(NAME cli_reproduce_no_explorer_writes_no_page
+  COMMAND sh -c "test -f \"$0/results.json\" && test -z \"$(find \"$0\" -name '*.html')\""
+          ${CMAKE_CURRENT_BINARY_DIR}/reproduce_steps_tiny)
+set_tests_properties(cli_reproduce_no_explorer_writes_no_page PROPERTIES DEPENDS cli_reproduce_steps_tiny)
 add_test(NAME cli_reproduce_steps_checkpoint_is_the_single_budgets
   COMMAND ${CMAKE_COMMAND} -E compare_files ${CMAKE_CURRENT_BINARY_DIR}/reproduce_tiny/dst/seed0/agent.mofb
   ${CMAKE_CURRENT_BINARY_DIR}/reproduce_steps_tiny/dst/seed0/steps300/agent.mofb)

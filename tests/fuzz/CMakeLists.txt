@@ -1,5 +1,5 @@
-# libFuzzer targets (clang; the library built with -fsanitize=...,fuzzer-no-link, see
-# scripts/test-sanitizers.sh). ctest replays each committed corpus, then fuzzes each target for
+# libFuzzer targets (clang; the library built with -fsanitize=fuzzer-no-link, its coverage for
+# libFuzzer, src/CMakeLists.txt; see scripts/test-sanitizers.sh). ctest replays each committed corpus, then fuzzes each target for
 # a short time from a fixed seed; bench/fuzz.sh runs them for minutes.
 if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "MOFB_BUILD_FUZZERS needs clang (CC=clang CXX=clang++)")

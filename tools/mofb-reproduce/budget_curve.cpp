@@ -56,7 +56,7 @@ void dst_curves(const ReproduceOptions& o, ReproduceContext& context, Curves& cu
                 whole_pool_recipe(o.curve_pool_episodes, o.curve_pool_size, budget), o.threads);
             for (const uint32_t count : {121u, 41u}) {
               job.generate_weights(MOFB_WEIGHTS_EVENLY_SPACED, count);
-              const Outcome out = run_job(context, job, "");
+              const Outcome out = run_job(context, job, "", false);
               curves.add(std::string(variant) + ", " + std::to_string(count) + " weights", role,
                          budget, out);
             }
@@ -76,12 +76,12 @@ void ftn_curves(const ReproduceOptions& o, ReproduceContext& context, Curves& cu
                                whole_pool_recipe(o.curve_pool_episodes, o.curve_pool_size, budget),
                                o.threads);
           Outcome pairs;
-          for_each_objective_pair(job, 6, 61,
-                                  [&](uint32_t, uint32_t) { pairs += run_job(context, job, ""); });
+          for_each_objective_pair(
+              job, 6, 61, [&](uint32_t, uint32_t) { pairs += run_job(context, job, "", false); });
           curves.add("ftn-6, 15 pairs, 61 weights", role, budget, pairs);
           job.set_objectives({});
           job.generate_weights(MOFB_WEIGHTS_SIMPLEX_LATTICE, 8);
-          curves.add("ftn-6, all six objectives", role, budget, run_job(context, job, ""));
+          curves.add("ftn-6, all six objectives", role, budget, run_job(context, job, "", false));
         }
         context.log(o, "  seed " + std::to_string(seed) + " " + role_name(role) + " ftn-6 done");
       });

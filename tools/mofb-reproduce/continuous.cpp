@@ -60,7 +60,7 @@ struct ContinuousOptions {
   uint32_t weights = 100, eval_episodes = 5, eum_weights = 50;
   double gamma = 0.99;
   std::vector<double> reference = {-100.0, -100.0};
-  bool reuse_agents = false, control = true, quiet = false, plots = true;
+  bool reuse_agents = false, control = true, quiet = false, plots = true, explorer = true;
   bool select_discounted = true;
 };
 
@@ -156,7 +156,7 @@ Figures extract(const Agent& agent, const std::string& env_id, bool untrained,
   f.extract_seconds = seconds_since(start);
   f.extract_steps = job.info().total_env_steps;
   job.export_to(export_path, MOFB_EXPORT_JSON);
-  job.export_to(explorer_path_for(export_path), MOFB_EXPORT_HTML);
+  if (o.explorer) job.export_to(explorer_path_for(export_path), MOFB_EXPORT_HTML);
   std::ifstream in(export_path);
   const json doc = json::parse(in);
   std::vector<std::array<double, 2>> points;
@@ -334,8 +334,10 @@ void run_continuous(const ContinuousOptions& o) {
   write_text_file_atomically(o.out + "/continuous.md", md.str());
   std::cout << md.str();
   if (o.plots) run_plot_script("plot_continuous.py", "'" + o.out + "'", o.quiet);
-  const std::size_t pages = write_explorer_index(o.out, "libmofb continuous reproduction");
-  std::cout << "front explorer: " << o.out << "/index.html links " << pages << " pages\n";
+  if (o.explorer) {
+    const std::size_t pages = write_explorer_index(o.out, "libmofb continuous reproduction");
+    std::cout << "front explorer: " << o.out << "/index.html links " << pages << " pages\n";
+  }
   std::cout << "wrote " << o.out << "/continuous.{md,json" << (o.plots ? ",-<env>.png" : "")
             << "} and each seed's checkpoint and extraction JSON\n";
 }
@@ -388,6 +390,9 @@ void add_continuous_command(CLI::App& app) {
   cmd->add_flag("!--no-control", o->control, "Skip the untrained control");
   cmd->add_flag("-q,--quiet", o->quiet, "No per-seed log");
   cmd->add_flag("!--no-plots", o->plots, "Do not draw the PNG plots");
+  cmd->add_flag("!--no-explorer", o->explorer,
+                "Do not write the front explorer pages (NAME.html beside each extraction's JSON, "
+                "and index.html)");
   cmd->callback([o] { run_continuous(*o); });
 }
 

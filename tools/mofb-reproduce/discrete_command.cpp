@@ -118,6 +118,9 @@ void add_discrete_command(CLI::App& app, ReproduceContext& context) {
                 "budget and --set)");
   cmd->add_flag("-q,--quiet", o->quiet, "No per-seed log");
   cmd->add_flag("!--no-plots", o->plots, "Do not draw the PNG plots");
+  cmd->add_flag("!--no-explorer", o->explorer,
+                "Do not write the front explorer pages (NAME.html beside each extraction's JSON, "
+                "about as large, and index.html)");
   cmd->callback([o, &context] { run_discrete(*o, context); });
 }
 

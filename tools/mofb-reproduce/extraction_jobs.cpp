@@ -65,7 +65,8 @@ Job create_job(const ReproduceContext& context, const Agent& agent, AgentRole ro
   return job;
 }
 
-Outcome run_job(ReproduceContext& context, Job& job, const std::string& export_path) {
+Outcome run_job(ReproduceContext& context, Job& job, const std::string& export_path,
+                bool explorer_page) {
   // A task that runs in another process: its outcome is recorded there (or not needed here).
   if (context.mode() != TaskMode::run) return context.next_replayed_outcome();
   job.run();
@@ -74,7 +75,7 @@ Outcome run_job(ReproduceContext& context, Job& job, const std::string& export_p
   const mofb_job_info info = job.info();
   if (!export_path.empty()) {
     job.export_to(export_path, MOFB_EXPORT_JSON);
-    job.export_to(explorer_path_for(export_path), MOFB_EXPORT_HTML);
+    if (explorer_page) job.export_to(explorer_path_for(export_path), MOFB_EXPORT_HTML);
   }
   Outcome out;
   out.recovered = selected.recovered;

@@ -41,10 +41,11 @@ mofb::Job create_job(const ReproduceContext& context, const mofb::Agent& agent, 
                      const std::string& env_id, uint64_t seed, const Recipe& recipe,
                      uint32_t threads);
 
-// Runs the job's current preferences; writes its JSON to export_path unless empty, and its
-// front explorer page beside it (NAME.html). In a task that does not run here, runs nothing
-// and returns the recorded outcome (zero in a skipped task).
-Outcome run_job(ReproduceContext& context, mofb::Job& job, const std::string& export_path);
+// Runs the job's current preferences; writes its JSON to export_path unless empty, and, if
+// explorer_page, its front explorer page beside it (NAME.html). In a task that does not run
+// here, runs nothing and returns the recorded outcome (zero in a skipped task).
+Outcome run_job(ReproduceContext& context, mofb::Job& job, const std::string& export_path,
+                bool explorer_page);
 
 // For every pair i < j of the job's first `num_objectives` objectives: selects that pair and
 // `num_weights` evenly spaced weights on the job, then calls body(i, j), which runs it.

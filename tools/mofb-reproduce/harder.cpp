@@ -161,7 +161,7 @@ void run_harder(const ReproduceOptions& o, ReproduceContext& context) {
             recipe.options.waypoint_checks = o.waypoint_checks;
             Job job = create_job(context, agent, role, env_id, seed, recipe, o.threads);
             set_weights(job, row.objectives);
-            const Outcome out = run_job(context, job, "");
+            const Outcome out = run_job(context, job, "", false);
             row.by_budget[budget][role].push_back(out);
             if (!row.has_reference_hv) {  // the job's reference point is known once it has run
               row.has_reference_hv = true;

@@ -52,6 +52,7 @@ struct ReproduceOptions {
   uint64_t ftn_search_budget = 10000;  // adaptive: env steps per Fruit Tree job
   bool quiet = false;
   bool plots = true;
+  bool explorer = true;  // a front explorer page per extraction, and index.html
 
   bool wants(const std::string& part) const {
     return std::find(only.begin(), only.end(), part) != only.end();

@@ -84,7 +84,8 @@ void finish_results(const ReproduceOptions& o, const ReproduceContext& context,
   mofb_cli::write_text_file_atomically(o.out + "/" + stem + ".md", markdown);
   std::cout << markdown;
   if (o.plots) run_plot_script(plot_script, plot_args, o.quiet);
-  const std::size_t pages = write_explorer_index(o.out, "libmofb reproduction: " + stem);
+  const std::size_t pages =
+      o.explorer ? write_explorer_index(o.out, "libmofb reproduction: " + stem) : 0;
   std::cout << "\nwall time " << fixed(seconds_since(start), 1) << " s; results in " << o.out << "/"
             << stem << ".{md,json" << (o.plots ? plot_note : std::string("}")) << '\n';
   if (pages != 0) {

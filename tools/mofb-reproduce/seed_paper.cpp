@@ -176,7 +176,8 @@ PartRows run_dst(const ReproduceOptions& o, ReproduceContext& context, nlohmann:
               const std::string suffix = file_suffix(o, recipes, k, role);
               const Outcome out =
                   run_job(context, job,
-                          dir + "/" + variant + "_w" + std::to_string(count) + suffix + ".json");
+                          dir + "/" + variant + "_w" + std::to_string(count) + suffix + ".json",
+                          o.explorer);
               const std::string key = variant + " " + std::to_string(count);
               for (const uint64_t b : budgets_of(role, steps, o.dst_steps)) {
                 Row& row = by_key[b][key];
@@ -231,7 +232,8 @@ PartRows run_ftn(const ReproduceOptions& o, ReproduceContext& context, nlohmann:
           // under the paper's protocol, where each pair has its own subsets.
           Job job = create_job(context, agent, role, "ftn-6", seed, recipes[k], o.threads);
           job.generate_weights(MOFB_WEIGHTS_SIMPLEX_LATTICE, 8);
-          const Outcome six = run_job(context, job, dir + "/all_six" + suffix + ".json");
+          const Outcome six =
+              run_job(context, job, dir + "/all_six" + suffix + ".json", o.explorer);
           for (const uint64_t b : targets) at[b].all_six.per_seed[{k, role}].push_back(six);
           log_outcome(o, context, "all six" + recipe_note(recipes, k), role, six);
           Outcome pairs_total;
@@ -239,7 +241,8 @@ PartRows run_ftn(const ReproduceOptions& o, ReproduceContext& context, nlohmann:
             const std::string name = std::to_string(i) + "," + std::to_string(j);
             const Outcome out =
                 run_job(context, job,
-                        dir + "/pair_" + std::to_string(i) + std::to_string(j) + suffix + ".json");
+                        dir + "/pair_" + std::to_string(i) + std::to_string(j) + suffix + ".json",
+                        o.explorer);
             pairs_total += out;
             if (paper_pairs.count(name)) {
               for (const uint64_t b : targets) {
