@@ -8,10 +8,10 @@
  *
  * A fixture with a `cache_name` is trained once per build of the tests: the first process
  * trains it and saves it (atomically, mofb_agent_save) in MOFB_TEST_AGENT_DIR
- * (<build>/tests/c/agents, emptied whenever the test is linked again, so whenever the library
- * changed); later processes load it (mofb_agent_load: the loaded agent acts bit-identically to
- * the saved one). So the valgrind stage, which runs the C tests of the build that ctest just ran,
- * memchecks the API calls that use the agent without the long training first; the tests of
+ * (<build>/tests/c/agents/<test>, emptied whenever the test is linked again, so whenever the
+ * library changed); later processes load it (mofb_agent_load: the loaded agent acts bit-identically
+ * to the saved one). So the valgrind stage, which runs the C tests of the build that ctest just
+ * ran, memchecks the API calls that use the agent without the long training first; the tests of
  * training itself train their own agents.
  *
  * Include after <cmocka.h> (as expect.h, which it includes).
@@ -20,6 +20,7 @@
 #define MOFB_TESTS_C_AGENT_FIXTURE_H
 
 #include <mofb.h>
+#include <stdio.h>
 
 #include "expect.h"
 
@@ -35,8 +36,6 @@ typedef struct agent_fixture {
   uint64_t steps;         /* environment steps of training                        */
   const char *cache_name; /* NULL: trained in every process (see above)         */
 } agent_fixture;
-
-#include <stdio.h>
 
 static inline mofb_agent *agent_fixture_train_now(const agent_fixture *f) {
   mofb_env *env = NULL;
