@@ -28,6 +28,21 @@ set(MOFB_BUILD_MPI AUTO CACHE STRING
 # build (which ships the DWARF in -dbgsym packages) then takes every object it compiles from
 # scripts/test.sh's build through ccache. scripts/test.sh turns it off.
 option(MOFB_TESTS_DEBUG_INFO "Compile the tests, examples and benchmarks with debug information" ON)
+# Unity batches (CMake's UNITY_BUILD) for the targets whose files share heavy headers: Eigen in
+# the core and its tests, CLI11 and nlohmann-json in the tools. A batch parses those headers, and
+# compiles the template code they instantiate, once instead of once per file: measured on
+# 2 cores, scripts/test.sh's build without ccache took 295 s instead of 513 s (591 s of
+# compiler time instead of 1,032 s; docs/hardening.md, "CI's time").
+# Every build of the project uses it (scripts/, the sanitizer and the package builds), so that
+# ccache gives the package build the objects of the test build. OFF rebuilds one edited file
+# alone, for quicker edit-compile cycles. The C layer (src/capi) is never batched: tests/abi
+# recompiles its files one by one.
+option(MOFB_UNITY_BUILD "Compile the core, its tests and the tools in unity batches" ON)
+function(mofb_unity_batches)
+  if(MOFB_UNITY_BUILD)
+    set_target_properties(${ARGN} PROPERTIES UNITY_BUILD ON)
+  endif()
+endfunction()
 option(MOFB_BUILD_FUZZERS "Build the libFuzzer targets, and the library with their coverage (clang, with MOFB_SANITIZE)" OFF)
 set(MOFB_SANITIZE "" CACHE STRING
     "Sanitizers for every target, e.g. address,undefined or thread (scripts/test-sanitizers.sh)")

@@ -26,9 +26,9 @@ export MOFB_TEST_QUICK=1
 # only: the reports' stacks need functions, files and lines (inlined frames included), not the
 # types and variables of full DWARF, which cost 13 % of fb_loss.cpp's compile time under ASan
 # and make its object four times larger (so the two abidiff gates, which read those types, are
-# not run on these builds; the normal build runs them). The core in unity batches
-# (MOFB_UNITY_CORE, src/CMakeLists.txt), and libFuzzer's coverage on the library alone
-# (MOFB_BUILD_FUZZERS), for the same reason: compile time.
+# not run on these builds; the normal build runs them). libFuzzer's coverage on the library
+# alone (MOFB_BUILD_FUZZERS), for the same reason: compile time. (The core, its tests and the
+# tools compile in unity batches here as in every build: MOFB_UNITY_BUILD, CMakeLists.txt.)
 configure() {  # configure DIR ARGS...
   local dir=$1
   shift
@@ -36,7 +36,7 @@ configure() {  # configure DIR ARGS...
     -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" \
     -DMOFB_BUILD_BENCH=OFF -DMOFB_BUILD_PYTHON=OFF -DMOFB_BUILD_MPI=OFF \
-    -DMOFB_TESTS_DEBUG_INFO=OFF -DMOFB_UNITY_CORE=ON "$@" > "$dir.configure.log" 2>&1 ||
+    -DMOFB_TESTS_DEBUG_INFO=OFF "$@" > "$dir.configure.log" 2>&1 ||
     { cat "$dir.configure.log"; exit 1; }
 }
 

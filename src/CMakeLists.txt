@@ -133,13 +133,7 @@ endif()
 target_compile_options(mofb_core PRIVATE -Wall -Wextra)
 set_target_properties(mofb_core PROPERTIES
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-# The sanitizer builds compile the core in unity batches (scripts/test-sanitizers.sh): Eigen's
-# headers are then parsed once per batch, not once per file (measured: the core under ASan in
-# 124 s instead of 146 s). The normal and package builds do not: ccache shares their objects.
-option(MOFB_UNITY_CORE "Compile the core in unity batches (the sanitizer builds)" OFF)
-if(MOFB_UNITY_CORE)
-  set_target_properties(mofb_core PROPERTIES UNITY_BUILD ON)
-endif()
+mofb_unity_batches(mofb_core)  # MOFB_UNITY_BUILD, CMakeLists.txt
 # libFuzzer's guidance (tests/fuzz/): coverage of the library's own code, which the fuzz targets
 # drive. Only the library: the tests, tools and examples of the same build do without it (it
 # made the core's compile under ASan 24 % longer, and every instrumented comparison slower).

@@ -3,8 +3,9 @@
 in a temporary directory and requires check_abidiff.sh to reject each one, after checking that
 an unmodified relink of the same objects passes.
 
-The copies are relinked from the build's own object files (their commands come from
-compile_commands.json); each recompiles at most one source against patched headers:
+The copies are relinked from the build's own object files, the core's without their DWARF
+(their commands come from compile_commands.json); each recompiles at most one source against
+patched headers:
   unmodified - nothing changed: must pass (else the method itself is unsound)
   private    - a member added to the private struct behind the mofb_job handle: must pass
   removed    - mofb_env_clone left out of the version script: an exported function removed
@@ -32,21 +33,37 @@ HERE = pathlib.Path(__file__).resolve().parent
 
 
 def library_objects(build: pathlib.Path):
-    """(object path, compile command) of every source of the shared library."""
+    """(source, object path, compile command) of every object of the shared library."""
     entries = json.loads((build / "compile_commands.json").read_text())
     objects = []
     for e in entries:
         src = pathlib.Path(e["file"])
-        # The core's and the C layer's sources, and the core's generated ones (the explorer's
-        # embedded page, <build>/generated).
-        generated = src.parent == build.resolve() / "generated"
-        if not generated and ("/src/" not in str(src) or
-                              not ("/src/capi/" in str(src) or "/src/core/" in str(src))):
-            continue
         args = shlex.split(e["command"])
         out = pathlib.Path(e["directory"]) / args[args.index("-o") + 1]
+        # The objects of the library's two targets, by their directories: the C layer's
+        # (mofb.dir, one object per source) and the core's (mofb_core.dir: its unity batches
+        # under MOFB_UNITY_BUILD, the sources that stay out of them, the generated ones).
+        if not any(f"/CMakeFiles/{target}.dir/" in str(out) for target in ("mofb", "mofb_core")):
+            continue
         objects.append((src, out, e))
     return objects
+
+
+def without_core_dwarf(objects, out_dir: pathlib.Path):
+    """{object: the object each copy links}: the core's objects stripped of their DWARF, once.
+    The gate reads the exported functions and the public types, all in the C layer's objects
+    (the core knows nothing of the C ABI); the core's DWARF is most of the library's 136 MB,
+    and relinking and reading it again for every copy was most of this test's time. The
+    unmodified copy passing shows that the stripped DWARF held nothing the gate compares."""
+    out_dir.mkdir(parents=True)
+    linked = {}
+    for i, (_, obj, _) in enumerate(objects):
+        if "/CMakeFiles/mofb_core.dir/" in str(obj):
+            linked[obj] = out_dir / f"{i}-{obj.name}"
+            subprocess.run(["objcopy", "--strip-debug", str(obj), str(linked[obj])], check=True)
+        else:
+            linked[obj] = obj
+    return linked
 
 
 def needed_libraries(lib: pathlib.Path):
@@ -101,6 +118,7 @@ def main(build: pathlib.Path, source: pathlib.Path, real: pathlib.Path) -> int:
     job_handle_h = (source / "src" / "capi" / "job_handle.h").read_text()
     with tempfile.TemporaryDirectory() as tmp:
         tmp = pathlib.Path(os.environ.get("MOFB_ABI_WORKDIR", tmp))
+        linked = without_core_dwarf(objects, tmp / "core-objects")
 
         def variant(name, map_body=map_text, env_header=None, env_source=None, job_handle=None):
             """A relinked copy of the library: env_api.cpp rebuilt against a patched env.h
@@ -111,7 +129,7 @@ def main(build: pathlib.Path, source: pathlib.Path, real: pathlib.Path) -> int:
             overlay = d / "overlay"
             shutil.copytree(source / "include", overlay)
             shutil.copy(build / "include" / "mofb" / "version.h", overlay / "mofb" / "version.h")
-            objs = {o[1]: o[1] for o in objects}
+            objs = dict(linked)
             if env_header is not None:
                 (overlay / "mofb" / "env.h").write_text(env_header)
                 src = d / "env_api.cpp"
@@ -131,7 +149,7 @@ def main(build: pathlib.Path, source: pathlib.Path, real: pathlib.Path) -> int:
             lib, root = built
             # A copy ships its own (possibly patched) public headers: abidiff reads those.
             headers_root = root / "shipped"
-            (headers_root / "include").mkdir(parents=True)
+            (headers_root / "include").mkdir(parents=True, exist_ok=True)
             shutil.copytree(root / "overlay", headers_root / "include", dirs_exist_ok=True)
             shutil.rmtree(headers_root / "include" / "capi", ignore_errors=True)
             command = [str(HERE / "check_abidiff.sh"), str(lib), str(headers_root), str(build)]
@@ -162,11 +180,15 @@ def main(build: pathlib.Path, source: pathlib.Path, real: pathlib.Path) -> int:
              True, "appended"),
         ]
         appended_declared = "\n[suppress_type]\n  name = mofb_env_options\n  has_data_member_inserted_at = end\n"
-        cases.append(("appended, declared in abidiff.suppr", dict(cases[-1][1]), False, ""))
+        cases.append(("appended, declared in abidiff.suppr", cases[-1][1], False, ""))
         failures = 0
+        built = {}  # the copy of each break: "appended" is gated undeclared, then declared
         for name, arguments, must_fail, text in cases:
             declared = appended_declared if "declared" in name else None
-            rc, report = gate(variant(name.split(",")[0] + ("-declared" if declared else ""), **arguments), declared)
+            key = name.split(",")[0]
+            if key not in built:
+                built[key] = variant(key, **arguments)
+            rc, report = gate(built[key], declared)
             ok = (rc != 0 and text in report) if must_fail else rc == 0
             summary = next((line for line in report.splitlines() if line.startswith("Functions changes summary")), "")
             verdict = ("flagged" if rc != 0 else "passed") + ("" if ok else "  <-- WRONG")

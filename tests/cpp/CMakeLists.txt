@@ -60,6 +60,7 @@ add_custom_command(TARGET mofb_core_tests POST_BUILD
   COMMAND ${CMAKE_COMMAND} -E make_directory ${MOFB_TEST_AGENT_DIR}
   VERBATIM)
 target_compile_options(mofb_core_tests PRIVATE -Wall -Wextra)
+mofb_unity_batches(mofb_core_tests)
 # test_versioned_structs.cpp tests the C shims' struct_size rules (capi/marshal.h), which use
 # the public header's status codes.
 target_include_directories(mofb_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/include

@@ -16,13 +16,13 @@
 namespace mofb::core {
 namespace {
 
-constexpr std::size_t kObs = 3, kActions = 2, kFeatures = 1, kLatent = 4;
+constexpr std::size_t kObs = 3, kActionDims = 2, kFeatures = 1, kLatent = 4;
 constexpr int kRows = 6;
 
 ActorArchitecture small_architecture() {
   ActorArchitecture arch;
   arch.obs_dim = kObs;
-  arch.action_dim = kActions;
+  arch.action_dim = kActionDims;
   arch.action_low = {-1, -2};
   arch.action_high = {1, 2};
   arch.feature_dim = kFeatures;
@@ -74,7 +74,7 @@ struct ContinuousSetup {
   Mat<double> obs;  // the batch's s, the actor's input
 };
 
-ContinuousSetup make_setup(std::uint64_t seed) {
+ContinuousSetup make_actor_setup(std::uint64_t seed) {
   ContinuousSetup s;
   s.online.initialize(seed);
   FbNetworks<double> other(f_input_dim(s.arch), outcome_dim(s.arch), fb_part(s.arch));
@@ -82,11 +82,12 @@ ContinuousSetup make_setup(std::uint64_t seed) {
   s.target.copy_parameters_from(other);
   RandomStream stream(seed, 99);
   s.obs = gaussian(stream, kRows, kObs, 1.0);
-  s.batch.obs.resize(kRows, kObs + kActions);
+  s.batch.obs.resize(kRows, kObs + kActionDims);
   s.batch.obs.leftCols(kObs) = s.obs;
-  s.batch.obs.rightCols(kActions) = gaussian(stream, kRows, kActions, 0.5).array().tanh().matrix();
+  s.batch.obs.rightCols(kActionDims) =
+      gaussian(stream, kRows, kActionDims, 0.5).array().tanh().matrix();
   s.batch.next_obs = gaussian(stream, kRows, outcome_dim(s.arch), 1.0);
-  s.batch.bootstrap_obs = gaussian(stream, kRows, kObs + kActions, 1.0);
+  s.batch.bootstrap_obs = gaussian(stream, kRows, kObs + kActionDims, 1.0);
   s.batch.z = sphere_rows(stream, kRows, kLatent);
   s.batch.actions.assign(kRows, 0);
   for (int i = 0; i < kRows; ++i) s.batch.discount.push_back(i == 3 ? 0.0 : 0.98);
@@ -95,7 +96,7 @@ ContinuousSetup make_setup(std::uint64_t seed) {
 
 TEST(ActorGradients, FbLossWithActionInputsAndOutcomeB) {
   for (const TwinReduction reduction : {TwinReduction::min, TwinReduction::mean}) {
-    ContinuousSetup s = make_setup(3);
+    ContinuousSetup s = make_actor_setup(3);
     FbLossOptions options;
     options.target_reduction = reduction;
     const auto loss = [&] {
@@ -120,13 +121,13 @@ TEST(ActorGradients, FbLossWithActionInputsAndOutcomeB) {
     EXPECT_LT(head0, 1e-6);
     EXPECT_LT(head1, 1e-6);
     EXPECT_LT(b, 1e-6);
-    EXPECT_EQ(s.online.fb.b.in_features(), int(kObs + kActions + kFeatures));
+    EXPECT_EQ(s.online.fb.b.in_features(), int(kObs + kActionDims + kFeatures));
   }
 }
 
 TEST(ActorGradients, ActorLossThroughF) {
   for (const TwinReduction reduction : {TwinReduction::min, TwinReduction::mean}) {
-    ContinuousSetup s = make_setup(5);
+    ContinuousSetup s = make_actor_setup(5);
     const auto loss = [&] {
       ActorLoss<double> actor_loss;
       std::vector<double> g(s.online.actor.num_parameters(), 0.0);
@@ -149,7 +150,7 @@ TEST(ActorGradients, ActorLossThroughF) {
 }
 
 TEST(ActorGradients, ActorLossIsMinusTheReducedQOfThePolicysActions) {
-  ContinuousSetup s = make_setup(8);
+  ContinuousSetup s = make_actor_setup(8);
   ActorLoss<double> actor_loss;
   std::vector<double> grad(s.online.actor.num_parameters(), 0.0);
   const double value = actor_loss.compute(s.online.fb, s.online.actor, s.obs, s.batch.z,
@@ -157,7 +158,7 @@ TEST(ActorGradients, ActorLossIsMinusTheReducedQOfThePolicysActions) {
   ActorCache<double> cache;
   const Mat<double> u = policy_infer(s.online.actor, s.obs, s.batch.z, kRows, cache);
   EXPECT_LE(u.cwiseAbs().maxCoeff(), 1.0);
-  Mat<double> obs_action(kRows, kObs + kActions);
+  Mat<double> obs_action(kRows, kObs + kActionDims);
   obs_action << s.obs, u;
   FbQueryCache<double> f_cache;
   Eigen::VectorXd q;

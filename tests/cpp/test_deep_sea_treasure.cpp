@@ -39,9 +39,9 @@ const Variant kVariants[] = {
 
 // The reference model of a variant, read from the JSON grid (cell codes: 0 sea, -10 rock,
 // anything else a treasure of that value) and the documented action deltas.
-class ReferenceModel {
+class DstReference {
  public:
-  explicit ReferenceModel(const nlohmann::json& variant) : v_(variant) {
+  explicit DstReference(const nlohmann::json& variant) : v_(variant) {
     grid_ = v_["grid"].get<std::vector<std::vector<double>>>();
     start_ = {v_["start_row_col"][0].get<int>(), v_["start_row_col"][1].get<int>()};
   }
@@ -92,7 +92,7 @@ const nlohmann::json& variant_data(const Variant& v) {
 class DstTest : public ::testing::TestWithParam<Variant> {};
 
 TEST_P(DstTest, MapMatchesReferenceGrid) {
-  const ReferenceModel model(variant_data(GetParam()));
+  const DstReference model(variant_data(GetParam()));
   const DstMap& map = dst_map(GetParam().variant);
   ASSERT_EQ(map.rows, model.rows());
   ASSERT_EQ(map.cols, model.cols());
@@ -116,7 +116,7 @@ TEST_P(DstTest, MapMatchesReferenceGrid) {
 }
 
 TEST_P(DstTest, EveryTransitionFollowsTheReferenceRule) {
-  const ReferenceModel model(variant_data(GetParam()));
+  const DstReference model(variant_data(GetParam()));
   DeepSeaTreasure env(GetParam().variant, {});
   const auto paths = model.shortest_paths();
   int transitions = 0;
@@ -145,7 +145,7 @@ TEST_P(DstTest, EveryTransitionFollowsTheReferenceRule) {
 }
 
 TEST_P(DstTest, EveryTreasureIsReachedInItsShortestStepCount) {
-  const ReferenceModel model(variant_data(GetParam()));
+  const DstReference model(variant_data(GetParam()));
   const auto paths = model.shortest_paths();
   DeepSeaTreasure env(GetParam().variant, {});
   for (const auto& t : variant_data(GetParam())["treasures"]) {
@@ -200,7 +200,7 @@ TEST_P(DstTest, ScaledObservationsAreCoordinatesTimesATenth) {
   DeepSeaTreasure env(GetParam().variant, options);
   double obs[2], reward[2];
   env.reset(0, obs);
-  const ReferenceModel model(variant_data(GetParam()));
+  const DstReference model(variant_data(GetParam()));
   EXPECT_DOUBLE_EQ(obs[0], model.start().first * 0.1);
   EXPECT_DOUBLE_EQ(obs[1], model.start().second * 0.1);
   env.step(3, obs, reward);  // right

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "checkpoint_bytes.h"
 #include "core/env/registry.h"
 #include "core/fb/checkpoint.h"
 #include "core/io/atomic_file.h"
@@ -42,10 +43,6 @@ std::unique_ptr<FbAgent> train_small_agent(std::uint64_t seed, int threads,
 
 std::string temp_path(const std::string& name) {
   return ::testing::TempDir() + "mofb_" + std::to_string(::getpid()) + "_" + name;
-}
-
-std::string checkpoint_bytes(const FbAgent& agent) {
-  return io::encode_safetensors(agent_to_tensors(agent, "test"));
 }
 
 ErrorKind load_error(const std::string& path) {

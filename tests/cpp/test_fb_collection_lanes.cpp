@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "checkpoint_bytes.h"
 #include "core/env/registry.h"
 #include "core/fb/checkpoint.h"
 #include "core/io/safetensors.h"
@@ -18,7 +19,7 @@
 namespace mofb::core {
 namespace {
 
-FbHyperparameters small_hyperparameters(std::size_t lanes) {
+FbHyperparameters lanes_hyperparameters(std::size_t lanes) {
   FbHyperparameters hp;
   hp.batch_size = 32;
   hp.random_steps = 100;
@@ -29,11 +30,7 @@ FbHyperparameters small_hyperparameters(std::size_t lanes) {
 std::unique_ptr<FbAgent> small_agent(const Environment& env, std::size_t lanes,
                                      std::uint64_t seed = 3) {
   return std::make_unique<FbAgent>(architecture_for(env, 16, 32, seed),
-                                   small_hyperparameters(lanes), env.spec().reward_dim);
-}
-
-std::string checkpoint_bytes(const FbAgent& agent) {
-  return io::encode_safetensors(agent_to_tensors(agent, "test"));
+                                   lanes_hyperparameters(lanes), env.spec().reward_dim);
 }
 
 // A corridor that counts, over all its clones, the copies made and each copy's steps.

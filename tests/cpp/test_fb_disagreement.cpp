@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "checkpoint_bytes.h"
 #include "core/env/registry.h"
 #include "core/fb/checkpoint.h"
 #include "core/fb/fb_agent.h"
@@ -20,7 +21,7 @@
 namespace mofb::core {
 namespace {
 
-FbHyperparameters small_hyperparameters(std::size_t candidates) {
+FbHyperparameters disagreement_hyperparameters(std::size_t candidates) {
   FbHyperparameters hp;
   hp.batch_size = 32;
   hp.random_steps = 200;
@@ -29,10 +30,11 @@ FbHyperparameters small_hyperparameters(std::size_t candidates) {
   return hp;
 }
 
-std::unique_ptr<FbAgent> trained(std::size_t candidates, std::uint64_t steps, int threads = 1,
-                                 std::size_t lanes = 1, std::uint64_t random_steps = 200) {
+std::unique_ptr<FbAgent> trained_with_disagreement(std::size_t candidates, std::uint64_t steps,
+                                                   int threads = 1, std::size_t lanes = 1,
+                                                   std::uint64_t random_steps = 200) {
   auto env = make_builtin("dst-convex", BuiltinOptions{});
-  FbHyperparameters hp = small_hyperparameters(candidates);
+  FbHyperparameters hp = disagreement_hyperparameters(candidates);
   hp.collection_envs = lanes;
   hp.random_steps = random_steps;
   auto agent =
@@ -40,10 +42,6 @@ std::unique_ptr<FbAgent> trained(std::size_t candidates, std::uint64_t steps, in
   agent->set_threads(threads);
   agent->train_online(*env, steps, nullptr, 0);
   return agent;
-}
-
-std::string checkpoint_bytes(const FbAgent& agent) {
-  return io::encode_safetensors(agent_to_tensors(agent, "test"));
 }
 
 // The checkpoint with the setting itself left out: the networks, counters and data.
@@ -80,7 +78,7 @@ std::vector<double> disagreements(FbAgent& agent, const double* obs, const std::
 }
 
 TEST(DisagreementLatents, TheChoiceIsTheLatentWhoseHeadsDisagreeMost) {
-  const auto agent = trained(1, 1500);
+  const auto agent = trained_with_disagreement(1, 1500);
   const std::size_t d = agent->architecture().z_dim, count = 32;
   RandomStream stream(11, 0, 0);
   for (const std::vector<double>& obs : {std::vector<double>{0, 0}, std::vector<double>{3, 2}}) {
@@ -99,22 +97,25 @@ TEST(DisagreementLatents, TheChoiceIsTheLatentWhoseHeadsDisagreeMost) {
 }
 
 TEST(DisagreementLatents, ChangeNothingWithOneCandidateOrDuringTheWarmUp) {
-  EXPECT_TRUE(learned_bytes(*trained(0, 600)) == learned_bytes(*trained(1, 600)));
+  EXPECT_TRUE(learned_bytes(*trained_with_disagreement(0, 600)) ==
+              learned_bytes(*trained_with_disagreement(1, 600)));
   // Random actions throughout: the same data and networks as without them.
-  EXPECT_TRUE(learned_bytes(*trained(0, 600, 1, 1, 1000)) ==
-              learned_bytes(*trained(8, 600, 1, 1, 1000)));
+  EXPECT_TRUE(learned_bytes(*trained_with_disagreement(0, 600, 1, 1, 1000)) ==
+              learned_bytes(*trained_with_disagreement(8, 600, 1, 1, 1000)));
   // After the warm-up they choose other latents, so other data.
-  EXPECT_FALSE(learned_bytes(*trained(0, 1500)) == learned_bytes(*trained(8, 1500)));
+  EXPECT_FALSE(learned_bytes(*trained_with_disagreement(0, 1500)) ==
+               learned_bytes(*trained_with_disagreement(8, 1500)));
 }
 
 TEST(DisagreementLatents, TrainBitIdenticallyOnOneAndTwoThreadsAndInLanes) {
-  EXPECT_TRUE(checkpoint_bytes(*trained(8, 1500, 1)) == checkpoint_bytes(*trained(8, 1500, 2)));
-  EXPECT_TRUE(checkpoint_bytes(*trained(8, 1500, 1, 4)) ==
-              checkpoint_bytes(*trained(8, 1500, 2, 4)));
+  EXPECT_TRUE(checkpoint_bytes(*trained_with_disagreement(8, 1500, 1)) ==
+              checkpoint_bytes(*trained_with_disagreement(8, 1500, 2)));
+  EXPECT_TRUE(checkpoint_bytes(*trained_with_disagreement(8, 1500, 1, 4)) ==
+              checkpoint_bytes(*trained_with_disagreement(8, 1500, 2, 4)));
 }
 
 TEST(DisagreementLatents, RoundTripInCheckpointsAndLoadOffFromOlderOnes) {
-  const auto agent = trained(8, 600);
+  const auto agent = trained_with_disagreement(8, 600);
   io::TensorFile file = agent_to_tensors(*agent, "1.2.0");
   EXPECT_EQ(
       agent_from_tensors(file, "a current checkpoint")->hyperparameters().collection_disagreement,

@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "checkpoint_bytes.h"
 #include "core/env/registry.h"
 #include "core/fb/checkpoint.h"
 #include "core/fb/fb_agent.h"
@@ -25,7 +26,7 @@
 namespace mofb::core {
 namespace {
 
-constexpr std::size_t kNone = ReplayBuffer::kNoSlot;
+constexpr std::size_t kNoSlot = ReplayBuffer::kNoSlot;
 
 // Adds the corridor walk 0 -> 1 -> ... -> length as one episode ending as told.
 std::vector<std::uint64_t> add_walk(ReplayBuffer& buffer, int first, int length, EpisodeEnd end) {
@@ -46,8 +47,8 @@ TEST(ReplayEpisodes, LinksFollowTheEpisodeAndStopAtItsEnd) {
   add_walk(buffer, 10, 3, EpisodeEnd::truncated);  // slots 5-7
   EXPECT_EQ(buffer.next_in_episode(0), 1u);
   EXPECT_EQ(buffer.next_in_episode(3), 4u);
-  EXPECT_EQ(buffer.next_in_episode(4), kNone);  // terminal: the episode ends
-  EXPECT_EQ(buffer.next_in_episode(7), kNone);  // truncated too
+  EXPECT_EQ(buffer.next_in_episode(4), kNoSlot);  // terminal: the episode ends
+  EXPECT_EQ(buffer.next_in_episode(7), kNoSlot);  // truncated too
   EXPECT_TRUE(buffer.terminal(4));
   EXPECT_EQ(buffer.end(7), EpisodeEnd::truncated);
   EXPECT_FALSE(buffer.terminal(7));
@@ -65,12 +66,12 @@ TEST(ReplayEpisodes, OverwrittenStepsAreNeverLinkedAndLinksSurviveTheRing) {
   // Slots now hold steps 4, 5, 2, 3 (serials 4, 5, 2, 3): 2 -> 3 -> 4 -> 5 still link.
   EXPECT_EQ(buffer.later_in_episode(2, 4), 1u);
   EXPECT_EQ(*buffer.next_obs(buffer.later_in_episode(2, 4)), 6.0);
-  EXPECT_EQ(buffer.next_in_episode(1), kNone);
+  EXPECT_EQ(buffer.next_in_episode(1), kNoSlot);
   // A predecessor that was overwritten gives no link (and does not link the slot it became).
   const double obs = 42, next = 43;
   buffer.add(&obs, 0, &next, EpisodeEnd::none, nullptr, serials[0]);
-  EXPECT_EQ(buffer.next_in_episode(2), kNone);  // slot 2 held serials[2]: not serials[0]
-  EXPECT_EQ(buffer.next_in_episode(3), 0u);     // 3 -> 4 (slot 0) kept
+  EXPECT_EQ(buffer.next_in_episode(2), kNoSlot);  // slot 2 held serials[2]: not serials[0]
+  EXPECT_EQ(buffer.next_in_episode(3), 0u);       // 3 -> 4 (slot 0) kept
 }
 
 TEST(ReplayEpisodes, ContinuedByCutsADatasetIntoEpisodes) {
@@ -92,7 +93,7 @@ void expect_consistent_episodes(const ReplayBuffer& buffer, std::size_t* linked 
   std::vector<int> incoming(buffer.size(), 0);
   for (std::size_t i = 0; i < buffer.size(); ++i) {
     const std::size_t next = buffer.next_in_episode(i);
-    if (next == kNone) continue;
+    if (next == kNoSlot) continue;
     ++links;
     ++incoming[next];
     EXPECT_EQ(buffer.end(i), EpisodeEnd::none) << i;
@@ -103,7 +104,7 @@ void expect_consistent_episodes(const ReplayBuffer& buffer, std::size_t* linked 
   if (linked) *linked = links;
 }
 
-FbHyperparameters small_hyperparameters() {
+FbHyperparameters hindsight_hyperparameters() {
   FbHyperparameters hp;
   hp.batch_size = 32;
   hp.random_steps = 200;
@@ -115,7 +116,7 @@ TEST(ReplayEpisodes, CollectionLinksEveryEpisodeAloneAndInLanes) {
     BuiltinOptions options;
     options.max_steps = 7;  // short episodes: many truncations
     auto env = make_builtin("dst-convex", options);
-    FbHyperparameters hp = small_hyperparameters();
+    FbHyperparameters hp = hindsight_hyperparameters();
     hp.collection_envs = lanes;
     FbAgent agent(architecture_for(*env, 8, 16, 1), hp, env->spec().reward_dim);
     agent.train_online(*env, 700, nullptr, 0);
@@ -138,15 +139,15 @@ TEST(ReplayEpisodes, CollectionLinksEveryEpisodeAloneAndInLanes) {
 
 TEST(ReplayEpisodes, AddTransitionsInfersEpisodesFromContinuity) {
   Corridor corridor(6);
-  FbAgent agent(architecture_for(corridor, 8, 16), small_hyperparameters(), 0);
+  FbAgent agent(architecture_for(corridor, 8, 16), hindsight_hyperparameters(), 0);
   const std::vector<double> obs = {0, 1, 2, 0, 1}, next = {1, 2, 3, 1, 0};
   const std::vector<std::int32_t> actions = {1, 1, 1, 1, 0}, terminals = {0, 0, 1, 0, 0};
   agent.add_transitions(obs.data(), actions.data(), next.data(), terminals.data(), 5);
   const ReplayBuffer& buffer = agent.buffer();
   EXPECT_EQ(buffer.next_in_episode(0), 1u);
   EXPECT_EQ(buffer.next_in_episode(1), 2u);
-  EXPECT_EQ(buffer.next_in_episode(2), kNone);  // terminal
-  EXPECT_EQ(buffer.next_in_episode(3), 4u);     // 0 -> 1, then 1 -> 0
+  EXPECT_EQ(buffer.next_in_episode(2), kNoSlot);  // terminal
+  EXPECT_EQ(buffer.next_in_episode(3), 4u);       // 0 -> 1, then 1 -> 0
   // A later call continues the last episode when it starts where that one stopped.
   const double more_obs = 0, more_next = 1;
   const std::int32_t action = 1, terminal = 0;
@@ -154,11 +155,12 @@ TEST(ReplayEpisodes, AddTransitionsInfersEpisodesFromContinuity) {
   EXPECT_EQ(buffer.next_in_episode(4), 5u);
 }
 
-std::unique_ptr<FbAgent> trained(double hindsight_ratio, int threads, std::uint64_t steps = 900) {
+std::unique_ptr<FbAgent> trained_with_hindsight(double hindsight_ratio, int threads,
+                                                std::uint64_t steps = 900) {
   BuiltinOptions options;
   options.max_steps = 30;
   auto env = make_builtin("dst-convex", options);
-  FbHyperparameters hp = small_hyperparameters();
+  FbHyperparameters hp = hindsight_hyperparameters();
   hp.hindsight_ratio = hindsight_ratio;
   auto agent =
       std::make_unique<FbAgent>(architecture_for(*env, 8, 16, 5), hp, env->spec().reward_dim);
@@ -167,25 +169,22 @@ std::unique_ptr<FbAgent> trained(double hindsight_ratio, int threads, std::uint6
   return agent;
 }
 
-std::string checkpoint_bytes(const FbAgent& agent) {
-  return io::encode_safetensors(agent_to_tensors(agent, "test"));
-}
-
 TEST(HindsightGoals, ChangeTrainingAndStayDeterministicAcrossThreads) {
-  const auto off = trained(0.0, 1), on = trained(0.5, 1), on_two = trained(0.5, 2);
+  const auto off = trained_with_hindsight(0.0, 1), on = trained_with_hindsight(0.5, 1),
+             on_two = trained_with_hindsight(0.5, 2);
   EXPECT_NE(checkpoint_bytes(*off), checkpoint_bytes(*on));
   EXPECT_EQ(checkpoint_bytes(*on), checkpoint_bytes(*on_two));
   EXPECT_EQ(on->hyperparameters().hindsight_ratio, 0.5);
 }
 
 TEST(HindsightGoals, EveryRowHindsightTrainsOnlineAndOnADataset) {
-  const auto online = trained(1.0, 1, 600);
+  const auto online = trained_with_hindsight(1.0, 1, 600);
   EXPECT_GT(online->updates(), 0u);
   // A dataset of walks 0 -> 1 -> ... -> 4 -> 3 (linked while each next is the following obs,
   // cut where the next walk starts at 0): hindsight goals follow the walks, and a walk's last
   // step takes its own next state.
   Corridor corridor(6);
-  FbHyperparameters hp = small_hyperparameters();
+  FbHyperparameters hp = hindsight_hyperparameters();
   hp.hindsight_ratio = 1.0;
   FbAgent agent(architecture_for(corridor, 8, 16), hp, 0);
   std::vector<double> obs, next;
@@ -207,7 +206,7 @@ TEST(HindsightGoals, EveryRowHindsightTrainsOnlineAndOnADataset) {
 }
 
 TEST(CheckpointEpisodes, RoundTripKeepsEpisodesAndVersionOneInfersThem) {
-  const auto agent = trained(0.5, 1, 500);
+  const auto agent = trained_with_hindsight(0.5, 1, 500);
   std::size_t links = 0;
   expect_consistent_episodes(agent->buffer(), &links);
   ASSERT_GT(links, 0u);
@@ -233,14 +232,14 @@ TEST(CheckpointEpisodes, RoundTripKeepsEpisodesAndVersionOneInfersThem) {
   EXPECT_GE(inferred_links, links);
   for (std::size_t i = 0; i < agent->buffer().size(); ++i) {
     const std::size_t next = agent->buffer().next_in_episode(i);
-    if (next != kNone) {
+    if (next != kNoSlot) {
       EXPECT_EQ(inferred->buffer().next_in_episode(i), next) << i;
     }
   }
 }
 
 TEST(CheckpointEpisodes, BadEpisodeTensorsAndUnknownVersionsAreRefused) {
-  const auto agent = trained(0.0, 1, 300);
+  const auto agent = trained_with_hindsight(0.0, 1, 300);
   const io::TensorFile file = agent_to_tensors(*agent, "test");
   auto expect_refused = [](io::TensorFile f, const std::string& needle) {
     try {
@@ -314,7 +313,7 @@ int decode_cell(const Mat<float>& one_hot, Eigen::Index row) {
 // multistep - 1 of them and up to the terminal; weights gamma^k, the target bootstraps from the
 // last one with gamma^(k+1).
 TEST(MultistepTargets, FollowTheEpisodeWhileTheStoredActionIsGreedy) {
-  FbHyperparameters hp = small_hyperparameters();
+  FbHyperparameters hp = hindsight_hyperparameters();
   hp.multistep = 5;
   hp.absorbing_terminals = false;
   const auto owned = corridor_walk_agent(hp, 40);
@@ -370,7 +369,7 @@ TEST(MultistepTargets, FollowTheEpisodeWhileTheStoredActionIsGreedy) {
 
 // Without the cut every row keeps its episode's next multistep - 1 steps, or up to the terminal.
 TEST(MultistepTargets, UncutTracesFollowTheStoredActionsToTheirLength) {
-  FbHyperparameters hp = small_hyperparameters();
+  FbHyperparameters hp = hindsight_hyperparameters();
   hp.multistep = 5;
   hp.multistep_cut = false;
   const auto owned = corridor_walk_agent(hp, 3);
@@ -390,7 +389,7 @@ TEST(MultistepTargets, ChangeTrainingAndStayDeterministicAcrossThreads) {
     BuiltinOptions options;
     options.max_steps = 30;
     auto env = make_builtin("dst-convex", options);
-    FbHyperparameters hp = small_hyperparameters();
+    FbHyperparameters hp = hindsight_hyperparameters();
     hp.multistep = multistep;
     hp.hindsight_ratio = 0.3;
     auto agent =
@@ -406,7 +405,7 @@ TEST(MultistepTargets, ChangeTrainingAndStayDeterministicAcrossThreads) {
 
 TEST(GammaSchedule, MovesLinearlyInTheHorizonAndStays) {
   Corridor corridor(6);
-  FbHyperparameters hp = small_hyperparameters();
+  FbHyperparameters hp = hindsight_hyperparameters();
   hp.gamma = 0.9;         // horizon 10
   hp.gamma_final = 0.99;  // horizon 100
   hp.gamma_anneal_updates = 100;
@@ -428,7 +427,7 @@ TEST(GammaSchedule, MovesLinearlyInTheHorizonAndStays) {
 TEST(UpdateRepeats, TakeThatManyUpdatesPerDueStep) {
   BuiltinOptions options;
   auto env = make_builtin("dst-convex", options);
-  FbHyperparameters hp = small_hyperparameters();
+  FbHyperparameters hp = hindsight_hyperparameters();
   hp.update_every = 2;
   hp.update_repeats = 3;
   FbAgent agent(architecture_for(*env, 8, 16), hp, env->spec().reward_dim);

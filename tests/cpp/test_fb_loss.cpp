@@ -22,7 +22,7 @@ struct LossSetup {
   FbBatch<double> batch;
 };
 
-LossSetup make_setup(std::uint64_t seed, bool at_variant = false) {
+LossSetup make_loss_setup(std::uint64_t seed, bool at_variant = false) {
   LossSetup s;
   s.arch.layer_norm = s.arch.normalize_b = s.arch.twin_heads = !at_variant;
   s.arch.encoding = ObsEncoding::raw;
@@ -57,7 +57,7 @@ LossSetup make_setup(std::uint64_t seed, bool at_variant = false) {
   return s;
 }
 
-// make_setup() with multi-step targets: rows 0, 1 and 4 continue 2, 1 and 3 steps (positives
+// make_loss_setup() with multi-step targets: rows 0, 1 and 4 continue 2, 1 and 3 steps (positives
 // weighted gamma^k), every row bootstraps from a state of its own with gamma^{n_i}.
 void add_multistep(LossSetup& s) {
   RandomStream stream(1234, 99);
@@ -115,7 +115,7 @@ double check_network(LossSetup& s, nn::Mlp<double>& net, const std::vector<doubl
 // design (finite differences would see that dependence).
 void check_gradients(const FbLossOptions& options, const std::string& label, bool check_b = true,
                      bool at_variant = false, bool multistep = false) {
-  LossSetup s = make_setup(7, at_variant);
+  LossSetup s = make_loss_setup(7, at_variant);
   if (multistep) add_multistep(s);
   FbLoss<double> loss;
   FbGradients<double> grads;
@@ -160,11 +160,11 @@ TEST(FbLossGradients, MultiStepTargetsWithQLoss) {
 // Multi-step fields that say "one step" (no later positives, bootstrap at s') give the
 // one-step loss and gradients exactly; later positives change both.
 TEST(FbLoss, MultiStepWithoutLaterStepsIsTheOneStepLoss) {
-  LossSetup one = make_setup(11);
-  LossSetup same = make_setup(11);
+  LossSetup one = make_loss_setup(11);
+  LossSetup same = make_loss_setup(11);
   same.batch.bootstrap_obs = same.batch.next_obs;
   ASSERT_TRUE(same.batch.multistep());
-  LossSetup more = make_setup(11);
+  LossSetup more = make_loss_setup(11);
   add_multistep(more);
   FbLossOptions options;
   options.q_loss_coef = 0.3;
@@ -214,7 +214,7 @@ TEST(FbLossGradients, DoubleTargetWithQLoss) {
 TEST(FbLoss, DoubleTargetLetsTheOnlineNetworksChooseTheNextAction) {
   // With identical online and target networks the choice is the same; with different ones
   // the target term changes (the online networks choose).
-  LossSetup s = make_setup(13);
+  LossSetup s = make_loss_setup(13);
   FbLossOptions plain, with_double;
   with_double.double_target = true;
   FbLoss<double> loss;
@@ -246,7 +246,7 @@ TEST(FbLossGradients, QLossOnTheImpliedReward) {
 }
 
 TEST(FbLoss, QLossLeavesTheGradientOfBUnchangedAndMatchesADirectComputation) {
-  LossSetup s = make_setup(5);
+  LossSetup s = make_loss_setup(5);
   FbLossOptions plain, with_q;
   with_q.q_loss_coef = 0.3;
   FbLoss<double> loss;
@@ -288,7 +288,7 @@ TEST(FbLoss, QLossLeavesTheGradientOfBUnchangedAndMatchesADirectComputation) {
 }
 
 TEST(FbLoss, TermsMatchADirectComputation) {
-  LossSetup s = make_setup(11);
+  LossSetup s = make_loss_setup(11);
   FbLossOptions options;
   options.target_reduction = TwinReduction::min;
   FbLoss<double> loss;

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "checkpoint_bytes.h"
 #include "core/env/registry.h"
 #include "core/fb/checkpoint.h"
 #include "core/fb/exploration_paths.h"
@@ -22,7 +23,7 @@
 namespace mofb::core {
 namespace {
 
-constexpr std::size_t kNone = ExplorationPaths::kNone;
+constexpr std::size_t kNoPath = ExplorationPaths::kNone;
 
 TEST(ExplorationPaths, KeepTheShortestPathToEachObservation) {
   ExplorationPaths paths(1);
@@ -38,7 +39,7 @@ TEST(ExplorationPaths, KeepTheShortestPathToEachObservation) {
   std::vector<int> actions;
   EXPECT_EQ(paths.path(at, actions), 7u);
   EXPECT_EQ(actions, (std::vector<int>{1, 1, 1}));
-  EXPECT_EQ(paths.visits(paths.step(kNone, 0, &cells[1])), 3u);  // entered three times
+  EXPECT_EQ(paths.visits(paths.step(kNoPath, 0, &cells[1])), 3u);  // entered three times
   // A longer way in keeps the shorter path; a shorter one replaces it.
   const double far = 9;
   std::size_t long_way = paths.step(at, 5, &far);  // 0 1 2 3 -> 9: four steps
@@ -81,10 +82,10 @@ TEST(ExplorationPaths, ChooseRarelyEnteredObservationsMost) {
   }
   EXPECT_EQ(picks.count(root), 0u);  // never entered: never chosen
   // Weights 1 and 1/10: the rare one about 10 times as often.
-  EXPECT_GT(picks[rare_node], 8 * picks[paths.step(kNone, 0, &common)] / 2);
+  EXPECT_GT(picks[rare_node], 8 * picks[paths.step(kNoPath, 0, &common)] / 2);
   ExplorationPaths empty(1);
   RandomStream stream(3, kPurposeRestart, 0);
-  EXPECT_EQ(empty.choose(stream), kNone);
+  EXPECT_EQ(empty.choose(stream), kNoPath);
 }
 
 FbHyperparameters restart_hyperparameters(double ratio) {
@@ -134,10 +135,6 @@ TEST(Restarts, ReachMoreOfAMazeForTheSameSteps) {
   std::cout << "[ restarts ] distinct next states after 6000 steps: " << plain_cells << " without, "
             << restart_cells << " with restarts\n";
   EXPECT_GT(restart_cells, plain_cells * 3 / 2);
-}
-
-std::string checkpoint_bytes(const FbAgent& agent) {
-  return io::encode_safetensors(agent_to_tensors(agent, "test"));
 }
 
 TEST(Restarts, AreDeterministicAcrossThreadsAndInLanes) {

@@ -24,7 +24,7 @@ namespace mofb::core {
 namespace {
 
 constexpr int kStates = 7;
-constexpr int kActions = 3;  // left, stay, right
+constexpr int kTabularActions = 3;  // left, stay, right
 
 int next_state(int s, int a) {
   if (a == 0 && s > 0) return s - 1;
@@ -36,7 +36,7 @@ FbAgent train_on_uniform_data(double gamma) {
   FbArchitecture arch;
   arch.encoding = ObsEncoding::one_hot;
   arch.obs_dim = 2;
-  arch.num_actions = kActions;
+  arch.num_actions = kTabularActions;
   arch.obs_low = {0, 0};
   arch.obs_high = {1, kStates - 1};
   arch.z_dim = 16;
@@ -52,7 +52,7 @@ FbAgent train_on_uniform_data(double gamma) {
   FbAgent agent(arch, hp, 0);
   for (int repeat = 0; repeat < 20; ++repeat) {
     for (int s = 0; s < kStates; ++s) {
-      for (int a = 0; a < kActions; ++a) {
+      for (int a = 0; a < kTabularActions; ++a) {
         const int t = next_state(s, a);
         const double obs[2] = {0.0, static_cast<double>(s)};
         const double next[2] = {0.0, static_cast<double>(t)};
@@ -77,7 +77,8 @@ TEST(FbTabular, LearnedSuccessorMeasureMatchesTheExactOne) {
   // rho: the next-state distribution of the (uniform over (s, a)) dataset.
   Eigen::VectorXd rho = Eigen::VectorXd::Zero(kStates);
   for (int s = 0; s < kStates; ++s) {
-    for (int a = 0; a < kActions; ++a) rho(next_state(s, a)) += 1.0 / (kStates * kActions);
+    for (int a = 0; a < kTabularActions; ++a)
+      rho(next_state(s, a)) += 1.0 / (kStates * kTabularActions);
   }
   std::vector<double> all_obs;
   for (int s = 0; s < kStates; ++s) {
@@ -113,14 +114,14 @@ TEST(FbTabular, LearnedSuccessorMeasureMatchesTheExactOne) {
     }
     const auto heads = forward_heads(agent.online(), input, zm, cache);
     for (int s = 0; s < kStates; ++s) {
-      for (int a = 0; a < kActions; ++a) {
+      for (int a = 0; a < kTabularActions; ++a) {
         const Eigen::VectorXd exact = resolvent.row(next_state(s, a)).transpose();
         Eigen::VectorXd learned(kStates);
         for (int target = 0; target < kStates; ++target) {
           double m = 0;
           for (int c = 0; c < 16; ++c) {
-            const double f =
-                0.5 * ((*heads[0])(s, c * kActions + a) + (*heads[1])(s, c * kActions + a));
+            const double f = 0.5 * ((*heads[0])(s, c * kTabularActions + a) +
+                                    (*heads[1])(s, c * kTabularActions + a));
             m += f * b(target, c);
           }
           learned(target) = m * rho(target);

@@ -23,9 +23,9 @@ using test::four_room_refdata;
 using Cell = std::pair<int, int>;
 
 // MO-Gymnasium's FourRoom.step(), re-derived from the JSON alone.
-class ReferenceModel {
+class FourRoomReference {
  public:
-  ReferenceModel() {
+  FourRoomReference() {
     const auto& data = four_room_refdata();
     maze_ = data["maze"].get<std::vector<std::string>>();
     for (int c = 0; c < 13; ++c) {  // shape ids: column by column
@@ -113,7 +113,7 @@ TEST(FourRoom, SpecFollowsTheSource) {
 }
 
 TEST(FourRoom, ItemsAreNumberedColumnByColumnAsTheSourceDoes) {
-  const ReferenceModel model;
+  const FourRoomReference model;
   const GridMap& map = *four_room_map();
   ASSERT_EQ(map.num_items(), model.shapes());
   for (std::size_t i = 0; i < map.objects.size(); ++i) {
@@ -131,7 +131,7 @@ TEST(FourRoom, ItemsAreNumberedColumnByColumnAsTheSourceDoes) {
 // flags, rewards, termination and the 200-step truncation.
 TEST(FourRoom, RandomWalksMatchTheSourceStepByStep) {
   const auto env = make_four_room();
-  ReferenceModel model;
+  FourRoomReference model;
   RandomStream actions(2026, 0);
   std::vector<double> obs(14), reward(3);
   int goals = 0, truncations = 0, collections = 0;

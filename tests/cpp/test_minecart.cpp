@@ -26,13 +26,13 @@ double constant(const char* name) { return minecart_refdata()[name].get<double>(
 double clip(double v, double lo, double hi) { return v <= lo ? lo : v >= hi ? hi : v; }
 
 // Minecart.step() and Cart.step(), re-derived from the JSON's derivation alone.
-struct ReferenceModel {
+struct MinecartReference {
   double x = 0, y = 0, speed = 0, angle = 0;
   double content[2] = {0, 0};
   bool departed = false, end = false;
   int slides = 0, mined_frames = 0, capped = 0;
 
-  ReferenceModel() { angle = constant("start_angle"); }
+  MinecartReference() { angle = constant("start_angle"); }
 
   void cart_step() {
     if (speed < constant("eps_speed")) return;
@@ -155,7 +155,7 @@ TEST(Minecart, ResetIsTheBaseFacingTheDiagonalWhateverTheSeed) {
   std::vector<double> obs(7), reward(3);
   for (std::uint64_t seed : {0ull, 1ull, 123456789ull}) {
     env->reset(seed, obs.data());
-    expect_near(obs, ReferenceModel().observation(), "obs", 0, 0);
+    expect_near(obs, MinecartReference().observation(), "obs", 0, 0);
     EXPECT_NEAR(obs[3], std::sqrt(0.5), 1e-15);
     env->step(kAccelerate, obs.data(), reward.data());  // a reset also clears a running episode
   }
@@ -167,7 +167,7 @@ TEST(Minecart, ATripToTheCornerMineBringsHomeAFullCart) {
   const auto env = make_builtin("minecart-deterministic", {});
   std::vector<double> obs(7), reward(3);
   env->reset(0, obs.data());
-  ReferenceModel model;
+  MinecartReference model;
   // Accelerate twice, coast 4 steps, brake 0.87 along the diagonal, mine twice (1.6 units per
   // step: the first already fills the cart, the second mines nothing), turn left 4 x 40 degrees
   // to 245 (20 degrees off the way home, 225) and accelerate 3 times: the cart hits the top
@@ -206,7 +206,7 @@ TEST(Minecart, RandomEpisodesMatchTheSourceStepByStep) {
   int homecomings = 0, with_ore = 0, truncations = 0, slides = 0, mined_frames = 0, capped = 0;
   for (int episode = 0; episode < 240; ++episode) {
     env->reset(episode, obs.data());
-    ReferenceModel model;
+    MinecartReference model;
     const int kind = episode % 3;
     for (int t = 1;; ++t) {
       int action = static_cast<int>(random.below(6));

@@ -19,7 +19,7 @@ namespace {
 using test::mountain_car_refdata;
 
 // MOMountainCar.step(), re-derived from the JSON alone.
-struct ReferenceModel {
+struct MountainCarReference {
   double position = 0.0, velocity = 0.0;
 
   double constant(const char* name) const { return mountain_car_refdata()[name].get<double>(); }
@@ -78,7 +78,7 @@ TEST(MountainCar, RandomEpisodesMatchTheSourceStepByStep) {
   int goals = 0, truncations = 0, wall_stops = 0;
   for (int episode = 0; episode < 300; ++episode) {
     env->reset(episode, obs.data());
-    ReferenceModel model{obs[0], obs[1]};
+    MountainCarReference model{obs[0], obs[1]};
     // A bang-bang policy that follows the velocity's sign reaches the goal; random actions
     // mostly do not; mixing both covers every branch.
     const bool swing = episode % 2 == 0;

@@ -20,7 +20,7 @@ namespace {
 using test::resource_gathering_refdata;
 
 // The map and moves of the JSON, and the exact expected return of an action sequence.
-struct ReferenceModel {
+struct ResourceGatheringReference {
   std::string cell(int row, int col) const {
     return resource_gathering_refdata()["map"][row][col].get<std::string>();
   }
@@ -136,7 +136,7 @@ TEST(ResourceGathering, EnemiesKillOneStepInTen) {
 // Brute force: the exact expected return of every action sequence of 9 steps (4^9), against
 // the solver at the same horizon.
 TEST(ResourceGathering, ExactFrontEqualsBruteForceAtShortHorizons) {
-  const ReferenceModel model;
+  const ResourceGatheringReference model;
   for (const double gamma : {1.0, 0.9}) {
     const int horizon = 9;
     PointSet returns(3);
@@ -156,7 +156,7 @@ TEST(ResourceGathering, ExactFrontEqualsBruteForceAtShortHorizons) {
 // Monte Carlo: the environment's mean return of a risky route (through E1 to the gold and back)
 // matches the model's expectation.
 TEST(ResourceGathering, MonteCarloReturnsMatchTheExpectation) {
-  const ReferenceModel model;
+  const ResourceGatheringReference model;
   const std::vector<int> route = {0, 0, 0, 0, 1, 1, 1, 1};  // up through E1 to R1, back down
   const std::vector<double> expected = model.expected_return(route, 0.95);
   const auto env = make_builtin("resource-gathering", {});

@@ -20,6 +20,7 @@ target_include_directories(mofb_reproduce_commands PUBLIC ${CMAKE_CURRENT_SOURCE
 target_link_libraries(mofb_reproduce_commands PUBLIC mofb_cli_common mofb::mofb CLI11::CLI11
                       nlohmann_json::nlohmann_json)
 target_compile_options(mofb_reproduce_commands PRIVATE -Wall -Wextra)
+mofb_unity_batches(mofb_reproduce_commands)
 # The plots: scripts/plot_fronts.py, plot_budget_curve.py and plot_harder.py for `discrete`,
 # plot_continuous.py for `continuous` (Python + matplotlib), found next to the sources or where
 # they are installed.

@@ -17,6 +17,8 @@ namespace mofb_reproduce {
 // The two agents of one seed, by role.
 enum class AgentRole { pretrained, control };
 const char* role_name(AgentRole role);
+// Both, the pretrained agent first: the runs whose table always has the control's column.
+inline const std::vector<AgentRole> kBothRoles = {AgentRole::pretrained, AgentRole::control};
 
 // The roles that o asks for: the pretrained agent, then the control unless --no-control.
 std::vector<AgentRole> roles(const ReproduceOptions& o);

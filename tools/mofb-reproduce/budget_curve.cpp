@@ -39,8 +39,6 @@ struct Curves {
   }
 };
 
-const std::vector<AgentRole> kBothRoles = {AgentRole::pretrained, AgentRole::control};
-
 std::string budget_label(uint32_t gaussians) {
   return gaussians == 0 ? "pool only" : "pool + " + std::to_string(gaussians);
 }

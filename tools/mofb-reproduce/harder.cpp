@@ -26,8 +26,6 @@ using mofb::Agent;
 using mofb::Env;
 using mofb::Job;
 
-const std::vector<AgentRole> kBothRoles = {AgentRole::pretrained, AgentRole::control};
-
 // True if 200 steps of a fixed action cycle from reset seed 0 show only integer observations:
 // integer bounds alone do not make a grid (Minecart's box is [0, 1]^3 x [-1, 1]^2 x [0, 1]^2).
 bool observations_look_integer(Env& env) {
@@ -100,7 +98,7 @@ double reference_hypervolume(const std::vector<double>& hv_reference, const std:
   return mofb::pareto::hypervolume(front, hv_reference);
 }
 
-struct Row {
+struct HarderRow {
   std::string env;
   uint32_t objectives = 0;
   int32_t encoding = 0;
@@ -137,9 +135,9 @@ void run_harder(const ReproduceOptions& o, ReproduceContext& context) {
   make_dir(o.out);
   make_dir(o.out + "/harder");
   const auto start = std::chrono::steady_clock::now();
-  std::vector<Row> rows;
+  std::vector<HarderRow> rows;
   for (const std::string& env_id : o.harder_envs) {
-    Row row;
+    HarderRow row;
     row.env = env_id;
     {
       Env env(env_id);
@@ -214,7 +212,7 @@ void run_harder(const ReproduceOptions& o, ReproduceContext& context) {
      << "| environment | candidates | pretrained: HV ratio | archive | recovered | control: HV "
         "ratio | archive | "
         "recovered | pretraining s | extraction s |\n|---|---|---|---|---|---|---|---|---|---|\n";
-  for (const Row& row : rows) {
+  for (const HarderRow& row : rows) {
     nlohmann::json entry = {
         {"environment", row.env},
         {"objectives", row.objectives},

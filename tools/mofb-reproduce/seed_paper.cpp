@@ -36,7 +36,7 @@ using mofb::Job;
 
 // Results of one experiment row over seeds, for both agents and every recipe of the protocol.
 using RecipeRole = std::pair<std::size_t, AgentRole>;
-struct Row {
+struct PaperRow {
   std::string experiment;
   std::string paper;
   std::map<RecipeRole, std::vector<Outcome>> per_seed;
@@ -70,7 +70,7 @@ Summary summarise(const std::vector<Outcome>& outcomes) {
   return s;
 }
 
-nlohmann::json row_json(const Row& r, const std::vector<Recipe>& recipes) {
+nlohmann::json row_json(const PaperRow& r, const std::vector<Recipe>& recipes) {
   nlohmann::json j = {{"experiment", r.experiment}, {"paper", r.paper}};
   for (const auto& [key, outcomes] : r.per_seed) {
     nlohmann::json seeds = nlohmann::json::array();
@@ -130,7 +130,7 @@ std::string recipe_note(const std::vector<Recipe>& recipes, std::size_t k) {
 struct PartRows {
   std::string name;             // "DST", "FTN-6"
   std::vector<uint64_t> steps;  // its budgets, increasing; the last is the results table's
-  std::map<uint64_t, std::vector<Row>> by_steps;
+  std::map<uint64_t, std::vector<PaperRow>> by_steps;
 };
 
 // The budgets an outcome belongs to: the pretrained agent's own, or (the control, trained for
@@ -159,7 +159,7 @@ PartRows run_dst(const ReproduceOptions& o, ReproduceContext& context, nlohmann:
   const std::map<std::string, std::string> paper41 = {{"dst-convex", "1.00 ± 0.00"},
                                                       {"dst-concave", "0.84 ± 0.12"},
                                                       {"dst-mirrored", "0.82 ± 0.10"}};
-  std::map<uint64_t, std::map<std::string, Row>> by_key;
+  std::map<uint64_t, std::map<std::string, PaperRow>> by_key;
   std::vector<double> pretrain_seconds;
   for_each_seed_agent_at(
       o, context, roles(o), "dst", "dst-convex", MOFB_ENCODING_SCALED, o.dst_steps,
@@ -180,7 +180,7 @@ PartRows run_dst(const ReproduceOptions& o, ReproduceContext& context, nlohmann:
                           o.explorer);
               const std::string key = variant + " " + std::to_string(count);
               for (const uint64_t b : budgets_of(role, steps, o.dst_steps)) {
-                Row& row = by_key[b][key];
+                PaperRow& row = by_key[b][key];
                 row.experiment =
                     "DST " + variant.substr(4) + ", " + std::to_string(count) + " weights";
                 row.paper = count == 121 ? paper : paper41.at(variant);
@@ -208,12 +208,13 @@ PartRows run_ftn(const ReproduceOptions& o, ReproduceContext& context, nlohmann:
   const std::map<std::string, std::string> paper_pairs = {
       {"0,1", "7/7"}, {"4,5", "5/5"}, {"2,3", "8/10"}};
   struct BudgetRows {
-    std::map<std::string, Row> by_pair;
-    Row all_pairs{
+    std::map<std::string, PaperRow> by_pair;
+    PaperRow all_pairs{
         "FTN-6, all 15 pairs, 61 weights (points recovered of the pairs' total)", "—", {}};
-    Row all_six{"FTN-6, all 6 objectives at once (simplex lattice, 8 divisions = 1287 weights)",
-                "not attempted",
-                {}};
+    PaperRow all_six{
+        "FTN-6, all 6 objectives at once (simplex lattice, 8 divisions = 1287 weights)",
+        "not attempted",
+        {}};
   };
   std::map<uint64_t, BudgetRows> at;
   std::vector<double> pretrain_seconds;
@@ -246,7 +247,7 @@ PartRows run_ftn(const ReproduceOptions& o, ReproduceContext& context, nlohmann:
             pairs_total += out;
             if (paper_pairs.count(name)) {
               for (const uint64_t b : targets) {
-                Row& row = at[b].by_pair[name];
+                PaperRow& row = at[b].by_pair[name];
                 row.experiment = "FTN-6 pair (" + name + "), 61 weights";
                 row.paper = paper_pairs.at(name) + " (one seed)";
                 row.per_seed[{k, role}].push_back(out);
@@ -260,7 +261,7 @@ PartRows run_ftn(const ReproduceOptions& o, ReproduceContext& context, nlohmann:
       });
   PartRows part{"FTN-6", o.ftn_steps, {}};
   for (const uint64_t b : o.ftn_steps) {
-    std::vector<Row>& rows = part.by_steps[b];
+    std::vector<PaperRow>& rows = part.by_steps[b];
     for (const char* p : {"0,1", "4,5", "2,3"}) rows.push_back(at[b].by_pair[p]);
     rows.push_back(at[b].all_pairs);
     rows.push_back(at[b].all_six);
@@ -274,7 +275,7 @@ PartRows run_ftn(const ReproduceOptions& o, ReproduceContext& context, nlohmann:
 // better recipe's, as the paper reports).
 std::string steps_table(const ReproduceOptions& o, const PartRows& part,
                         const std::vector<Recipe>& recipes) {
-  const auto cell = [&](const Row& r, AgentRole role) {
+  const auto cell = [&](const PaperRow& r, AgentRole role) {
     Summary best;
     best.recovery_mean = -1;
     for (std::size_t k = 0; k < recipes.size(); ++k) {
@@ -294,7 +295,7 @@ std::string steps_table(const ReproduceOptions& o, const PartRows& part,
   if (o.control) md << "---|";
   for (std::size_t i = 0; i < part.steps.size(); ++i) md << "---|";
   md << "\n";
-  const std::vector<Row>& first = part.by_steps.at(part.steps.front());
+  const std::vector<PaperRow>& first = part.by_steps.at(part.steps.front());
   for (std::size_t r = 0; r < first.size(); ++r) {
     md << "| " << first[r].experiment << " | " << first[r].paper << " |";
     if (o.control) md << " " << cell(first[r], AgentRole::control) << " |";
@@ -309,7 +310,7 @@ std::string steps_table(const ReproduceOptions& o, const PartRows& part,
 // The results table: per role and recipe the recovery (mean ± std and perfect seeds) and the
 // hypervolume; with one recipe also the archive's recovery; with several, the better recipe
 // of each row (the paper reports the better strategy per layout); env steps and wall time.
-std::string results_table(const ReproduceOptions& o, const std::vector<Row>& rows,
+std::string results_table(const ReproduceOptions& o, const std::vector<PaperRow>& rows,
                           const std::vector<Recipe>& recipes) {
   std::ostringstream md;
   std::vector<AgentRole> shown = roles(o);
@@ -332,7 +333,7 @@ std::string results_table(const ReproduceOptions& o, const std::vector<Row>& row
   md << " env steps (mean) | seconds (mean) |\n|";
   for (std::size_t c = 0; c < columns + 2; ++c) md << "---|";
   md << "\n";
-  for (const Row& r : rows) {
+  for (const PaperRow& r : rows) {
     md << "| " << r.experiment << " | " << r.paper << " |";
     std::vector<double> steps, seconds;
     for (const AgentRole role : shown) {
@@ -363,7 +364,7 @@ void run_seed_paper(const ReproduceOptions& o, ReproduceContext& context) {
   check_pretraining_budgets(o.ftn_steps, "--ftn-steps");
   make_dir(o.out);
   const auto total_start = std::chrono::steady_clock::now();
-  std::vector<Row> rows;
+  std::vector<PaperRow> rows;
   nlohmann::json budgets = nlohmann::json::object();
   const std::vector<Recipe> recipes = protocol_recipes(o, o.search_budget);  // checks --protocol
   std::vector<PartRows> parts;
@@ -372,13 +373,13 @@ void run_seed_paper(const ReproduceOptions& o, ReproduceContext& context) {
   std::string curves_md;
   nlohmann::json curves = nlohmann::json::array();
   for (const PartRows& part : parts) {
-    const std::vector<Row>& final_rows = part.by_steps.at(part.steps.back());
+    const std::vector<PaperRow>& final_rows = part.by_steps.at(part.steps.back());
     rows.insert(rows.end(), final_rows.begin(), final_rows.end());
     if (part.steps.size() == 1) continue;
     curves_md += steps_table(o, part, recipes);
     for (const uint64_t b : part.steps) {
       nlohmann::json at = {{"part", part.name}, {"pretrain_env_steps", b}, {"rows", {}}};
-      for (const Row& r : part.by_steps.at(b)) at["rows"].push_back(row_json(r, recipes));
+      for (const PaperRow& r : part.by_steps.at(b)) at["rows"].push_back(row_json(r, recipes));
       curves.push_back(at);
     }
   }
@@ -405,7 +406,7 @@ void run_seed_paper(const ReproduceOptions& o, ReproduceContext& context) {
                         {"budgets", budgets},
                         {"rows", nlohmann::json::array()},
                         {"wall_seconds", 0.0}};
-  for (const Row& r : rows) doc["rows"].push_back(row_json(r, recipes));
+  for (const PaperRow& r : rows) doc["rows"].push_back(row_json(r, recipes));
   if (!curves.empty()) doc["steps_curve"] = curves;
   const std::string stem = o.protocol == "whole-pool" ? "results" : "results_" + o.protocol;
   finish_results(o, context, stem, doc, results_table(o, rows, recipes) + curves_md,

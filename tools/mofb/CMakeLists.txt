@@ -14,6 +14,7 @@ target_include_directories(mofb_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mofb_cli_commands PUBLIC mofb_cli_common mofb::mofb CLI11::CLI11
                       nlohmann_json::nlohmann_json)
 target_compile_options(mofb_cli_commands PRIVATE -Wall -Wextra)
+mofb_unity_batches(mofb_cli_commands)
 add_executable(mofb_cli main.cpp)
 set_target_properties(mofb_cli PROPERTIES OUTPUT_NAME mofb)
 target_link_libraries(mofb_cli PRIVATE mofb_cli_commands)

@@ -47,7 +47,7 @@ struct ProgressState {
   uint64_t next_milestone = 0;
 };
 
-bool print_progress(const mofb_train_progress& p, ProgressState& state) {
+bool print_training_progress(const mofb_train_progress& p, ProgressState& state) {
   const bool milestone = p.done >= state.next_milestone || p.done == p.total;
   if (!milestone && p.elapsed_seconds - state.last_draw < 0.2) return true;
   if (milestone) state.next_milestone = p.done + std::max<uint64_t>(1, p.total / 10);
@@ -83,7 +83,9 @@ void run_pretrain(const PretrainOptions& o) {
     ProgressState progress;
     mofb::TrainProgressFn show;
     if (!o.quiet)
-      show = [&progress](const mofb_train_progress& p) { return print_progress(p, progress); };
+      show = [&progress](const mofb_train_progress& p) {
+        return print_training_progress(p, progress);
+      };
     agent.train(env, o.steps, report_every, show);
     if (!o.quiet) end_progress();
   }

@@ -62,7 +62,7 @@ const char* phase_name(int32_t phase) {
 }
 
 // The progress line of a job; the end of each phase is a milestone (a line of its own in a log).
-bool print_progress(const mofb_job_progress& p) {
+bool print_job_progress(const mofb_job_progress& p) {
   char line[160];
   std::snprintf(line, sizeof line, "  %-18s %8llu/%-8llu  %10llu env steps  %6.1fs ",
                 phase_name(p.phase), (unsigned long long)p.done, (unsigned long long)p.total,
@@ -128,7 +128,7 @@ void run_extract(const ExtractOptions& o, const ExtractContext& context) {
         job.set_utility(MOFB_UTILITY_CHEBYSHEV, o.chebyshev_reference);
       if (!o.quiet)
         std::fprintf(stderr, "%s%s:\n", several_agents ? (label + " on ").c_str() : "", id.c_str());
-      context.run_job(job, o.quiet ? mofb::JobProgressFn() : print_progress);
+      context.run_job(job, o.quiet ? mofb::JobProgressFn() : print_job_progress);
       if (!o.quiet) end_progress();
       info = job.info();
       const std::string tag = std::string(several_agents ? label : "") +
