@@ -20,6 +20,9 @@ supp=$PWD/tests/sanitizers
 # The long quality tests skip themselves (docs/hardening.md): instrumented, the longest would
 # take over ten minutes, and shorter tests run the same code.
 export MOFB_TEST_QUICK=1
+# Tests run as many at once as there are CPUs: OpenMP threads wait passively instead of spinning
+# on CPUs that other tests need (scripts/test.sh).
+export OMP_WAIT_POLICY=passive
 
 # Clang, at -O1: it compiles the Eigen-heavy core with sanitizers several times faster than
 # GCC at -O2, and its libFuzzer runtime lets the same build hold the fuzz targets. Line tables

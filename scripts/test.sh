@@ -61,6 +61,11 @@ if command -v ccache > /dev/null; then
   build_args+=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 fi
 stage build env "${ccache_env[@]}" CCACHE_BASEDIR="$PWD" scripts/build.sh "${build_args[@]}"
+# ctest runs as many tests at once as there are CPUs, so a test's OpenMP threads share the CPUs
+# with other tests, and OpenMP's default of spinning while it waits takes CPU time from them:
+# passive waits made the ctest stage 173 s instead of 264 s, and a 2-thread training test
+# 34 s instead of 65 s (docs/hardening.md, "CI's time"). Results do not depend on it.
+export OMP_WAIT_POLICY=passive
 stage ctest ctest --test-dir "$build_dir" --output-on-failure --parallel "$(nproc)"
 
 # The suite again under AddressSanitizer + UndefinedBehaviorSanitizer (with the fuzz targets),
