@@ -118,11 +118,13 @@ mofb_reproduce_test(tiny "DST convex, 121 weights.*FTN-6, all 6 objectives at on
 mofb_reproduce_test(budget_curve_tiny "dst-mirrored, 41 weights \\| pool \\+ 16.*ftn-6, all six objectives \\| pool only"
   discrete --budget-curve --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_curve_tiny --seeds 1 --dst-steps 300
   --ftn-steps 300 --budgets 0,16 --curve-pool-episodes 2 --no-plots --quiet)
-# The harder benchmarks, tiny: Four-Room and a small maze, one seed, pool only and + 16.
+# The harder benchmarks, tiny: Four-Room, Minecart and a small maze, one seed, pool only and
+# + 16, pools of 32 observations (Minecart's 163 were two thirds of the run's time under ASan).
 mofb_reproduce_test(harder_tiny "steps per seed \\(gamma=0.95\\).*four-room \\| pool \\+ 16 .*minecart-deterministic \\| pool only .*maze-6x6-k2-s1 \\| pool only \\([0-9]+\\) \\| [01]\\.[0-9]+ ± 0\\.000"
   discrete --harder --harder-envs four-room,minecart-deterministic,maze-6x6-k2-s1
   --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_harder_tiny --set gamma=0.95
-  --seeds 1 --harder-steps 300 --budgets 0,16 --curve-pool-episodes 2 --no-plots --quiet)
+  --seeds 1 --harder-steps 300 --budgets 0,16 --curve-pool-episodes 2 --curve-pool-size 32
+  --no-plots --quiet)
 mofb_reproduce_error_test(harder_bad_param "unknown hyperparameter 'nope'"
   discrete --harder --harder-envs maze-6x6-k2-s1 --out ${CMAKE_CURRENT_BINARY_DIR}/reproduce_harder_bad --seeds 1
   --harder-steps 300 --set nope=1 --no-plots --quiet)
