@@ -34,11 +34,11 @@ option(MOFB_TESTS_DEBUG_INFO "Compile the tests, examples and benchmarks with de
 # 2 cores, scripts/test.sh's build without ccache took 295 s instead of 513 s (591 s of
 # compiler time instead of 1,032 s; docs/hardening.md, "CI's time").
 # Every build of the project uses it (scripts/, the sanitizer and the package builds), so that
-# ccache gives the package build the objects of the test build. OFF rebuilds one edited file
-# alone, for quicker edit-compile cycles; CI does not build it (a TSan build without batches
-# took 141 s instead of 86-95 s), so a file that no longer compiles on its own, for want of an
-# #include that its batch supplies, shows there first. The C layer (src/capi) is never batched: tests/abi
-# recompiles its files one by one.
+# ccache gives the package build the objects of the test build. The C layer (src/capi) is never
+# batched: tests/abi recompiles its files one by one. OFF rebuilds one edited file alone, for
+# quicker edit-compile cycles. CI does not build OFF (a TSan build without batches took 141 s
+# instead of 86-95 s), so a file that no longer compiles on its own, for want of an #include
+# that its batch supplies, shows first in an OFF build.
 option(MOFB_UNITY_BUILD "Compile the core, its tests and the tools in unity batches" ON)
 function(mofb_unity_batches)
   if(MOFB_UNITY_BUILD)
